@@ -1,0 +1,13 @@
+#pragma once
+/// @file types.h
+/// Array types at the library's boundary. Row-major so that numpy's C-contiguous (n,3) arrays map without copies.
+
+#include <Eigen/Core>
+
+namespace genusmap {
+
+using RowMatrixX3d = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;  ///< #V by 3 positions
+using RowMatrixX3i = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;     ///< #F by 3 vertex indices
+using VectorXi = Eigen::VectorXi;
+
+}  // namespace genusmap

@@ -1,0 +1,22 @@
+#pragma once
+/// @file read_polygons.h
+/// Reading mesh files through OpenMesh's readers (.obj .off .ply ascii/binary .stl ascii/binary) into plain
+/// polygon arrays, without building a half-edge mesh: non-manifold and misoriented faces survive reading, so that
+/// build_mesh can repair and report them instead of the reader dropping them.
+
+#include <string>
+
+#include "genusmap/common/types.h"
+
+namespace genusmap {
+
+struct PolygonSoup {
+  RowMatrixX3d positions;  ///< #V by 3
+  VectorXi loop_vertices;  ///< the vertex indices of all polygons, one after another
+  VectorXi polygon_sizes;  ///< #P: how many of loop_vertices each polygon takes
+};
+
+/// Throws std::invalid_argument if the file is missing, of an unknown format, or cannot be parsed.
+PolygonSoup read_polygons(const std::string& path);
+
+}  // namespace genusmap

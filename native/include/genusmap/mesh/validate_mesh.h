@@ -1,0 +1,39 @@
+#pragma once
+/// @file validate_mesh.h
+/// Validation of triangle arrays before any mesh is built: the hard errors (empty input, non-finite coordinates,
+/// out-of-range indices) and the per-face problems (repeated vertices, duplicates, zero area, unreferenced vertices)
+/// that are either repaired and reported or, in strict mode, refused.
+
+#include <Eigen/Core>
+
+#include "genusmap/common/findings.h"
+#include "genusmap/common/types.h"
+
+namespace genusmap {
+
+struct ValidationOptions {
+  bool strict = false;                 ///< true: every per-face problem throws instead of being repaired/reported
+  double zero_area_tolerance = 1e-14;  ///< zero-area face: area < tolerance * (bounding-box diagonal)^2
+};
+
+/// Throws std::invalid_argument naming the first problem: no vertices, no faces, a non-finite coordinate, or a face
+/// index outside [0, #V).
+/// @param[in] V  #V by 3 vertex positions
+/// @param[in] F  #F by 3 vertex indices
+void check_mesh_arrays(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F);
+
+/// Keeps the faces that can take part in a surface: drops faces that repeat a vertex and exact duplicates of an
+/// earlier face (same vertex set), reports zero-area faces and unreferenced vertices as warnings.
+/// @param[in] V  #V by 3 vertex positions (already checked by check_mesh_arrays)
+/// @param[in] F  #F by 3 vertex indices (possibly remapped by welding; indices refer to V)
+/// @param[in] unreferenced_F  faces used to count unreferenced vertices (the user's faces before welding)
+/// @return the indices into F of the faces kept, in order. Throws std::invalid_argument when none is left, or in
+///         strict mode at the first problem.
+VectorXi select_valid_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                            const Eigen::Ref<const RowMatrixX3i>& unreferenced_F, const ValidationOptions& options,
+                            Findings& findings);
+
+/// Length of the diagonal of the axis-aligned bounding box of V (0 for a single point).
+double bounding_box_diagonal(const Eigen::Ref<const RowMatrixX3d>& V);
+
+}  // namespace genusmap

@@ -1,0 +1,99 @@
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+
+#include "bindings.h"
+#include "genusmap/common/stopwatch.h"
+#include "genusmap/mesh/build_mesh.h"
+#include "genusmap/topology/analyze_topology.h"
+
+namespace py = pybind11;
+
+namespace genusmap::python {
+namespace {
+
+py::list finding_list(const std::vector<Finding>& items) {
+  py::list out;
+  for (const Finding& f : items) {
+    py::dict d;
+    d["kind"] = f.kind;
+    d["count"] = f.count;
+    d["example"] = f.example;
+    d["message"] = f.message;
+    out.append(d);
+  }
+  return out;
+}
+
+py::object optional_int(int value) { return value < 0 ? py::object(py::none()) : py::object(py::int_(value)); }
+
+py::dict component_dict(const ComponentTopology& c) {
+  py::dict d;
+  d["index"] = c.index;
+  d["vertices"] = c.vertices;
+  d["edges"] = c.edges;
+  d["faces"] = c.faces;
+  if (c.polygons >= 0) d["polygons"] = c.polygons;
+  d["euler_characteristic"] = c.euler_characteristic;
+  d["boundary_loops"] = c.boundary_loops();
+  d["boundary_loop_vertices"] = c.boundary_loop_vertices;
+  d["orientable"] = c.orientable;
+  d["closed"] = c.closed;
+  d["genus"] = optional_int(c.genus);
+  d["crosscaps"] = optional_int(c.crosscaps);
+  return d;
+}
+
+}  // namespace
+
+void put_findings(const Findings& findings, py::dict& out) {
+  out["repairs"] = finding_list(findings.repairs);
+  out["warnings"] = finding_list(findings.warnings);
+  py::dict timings;
+  for (const StageTime& t : findings.timings) timings[py::str(t.stage)] = t.seconds;
+  out["timings"] = timings;
+}
+
+void bind_topology(py::module_& m) {
+  m.def(
+      "analyze",
+      [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F, bool weld,
+         double weld_distance, bool strict, double zero_area_tolerance, std::optional<VectorXi> tri_polygon) {
+        MeshBuildOptions options;
+        options.weld = weld;
+        options.weld_distance = weld_distance;
+        options.validation.strict = strict;
+        options.validation.zero_area_tolerance = zero_area_tolerance;
+        Mesh mesh;
+        TopologyReport report;
+        {
+          py::gil_scoped_release release;
+          mesh = build_mesh(V, F, options);
+          Stopwatch clock(mesh.findings.timings);
+          report = analyze_topology(mesh, tri_polygon ? &*tri_polygon : nullptr);
+          clock.lap("topology");
+        }
+        py::dict d;
+        d["vertices"] = report.vertices;
+        d["edges"] = report.edges;
+        d["faces"] = report.faces;
+        if (report.polygons >= 0) d["polygons"] = report.polygons;
+        d["euler_characteristic"] = report.euler_characteristic;
+        d["genus"] = report.genus;
+        d["boundary_loops"] = report.boundary_loops;
+        d["orientable"] = report.orientable;
+        d["closed"] = report.closed;
+        py::list components;
+        for (const ComponentTopology& c : report.components) components.append(component_dict(c));
+        d["components"] = components;
+        put_findings(mesh.findings, d);
+        return d;
+      },
+      py::arg("V"), py::arg("F"), py::arg("weld") = false, py::arg("weld_distance") = -1.0,
+      py::arg("strict") = false, py::arg("zero_area_tolerance") = 1e-14, py::arg("tri_polygon") = py::none(),
+      "analyze(V float64 (n,3), F int32 (m,3), ...) -> dict; see genusmap.analyze");
+}
+
+}  // namespace genusmap::python

@@ -1,0 +1,79 @@
+#include "genusmap/mesh/build_mesh.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "common/openmesh_log.h"
+#include "genusmap/common/stopwatch.h"
+#include "genusmap/mesh/make_manifold.h"
+#include "genusmap/mesh/weld_vertices.h"
+#include "mesh/halfedge_mesh.h"
+
+namespace genusmap {
+
+std::shared_ptr<const HalfedgeMesh> make_halfedge_mesh(const RowMatrixX3d& positions, const RowMatrixX3i& faces) {
+  auto result = std::make_shared<HalfedgeMesh>();
+  OpenMeshTriMesh& om = result->mesh;
+  om.reserve(static_cast<size_t>(positions.rows()), static_cast<size_t>(faces.rows()) * 3 / 2 + 3,
+             static_cast<size_t>(faces.rows()));
+  for (Eigen::Index v = 0; v < positions.rows(); ++v)
+    om.add_vertex(OpenMeshTriMesh::Point(positions(v, 0), positions(v, 1), positions(v, 2)));
+  OpenMeshLogCapture log;
+  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+    const auto fh = om.add_face(OpenMesh::VertexHandle(faces(f, 0)), OpenMesh::VertexHandle(faces(f, 1)),
+                                OpenMesh::VertexHandle(faces(f, 2)));
+    if (!fh.is_valid()) {
+      std::ostringstream s;
+      s << "internal error: the half-edge mesh refused repaired face " << f << " (" << log.text() << ")";
+      throw std::logic_error(s.str());
+    }
+  }
+  return result;
+}
+
+Mesh build_mesh(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                const MeshBuildOptions& options) {
+  Mesh mesh;
+  Stopwatch clock(mesh.findings.timings);
+  check_mesh_arrays(V, F);
+  mesh.input_vertex_count = static_cast<int>(V.rows());
+  mesh.input_face_count = static_cast<int>(F.rows());
+
+  RowMatrixX3i faces = F;
+  if (options.weld) {
+    double distance = options.weld_distance;
+    if (!(distance > 0.0)) distance = 1e-6 * bounding_box_diagonal(V);
+    if (!(distance > 0.0)) distance = 1e-12;  // all vertices coincide: merge exact copies only
+    std::int64_t merged = 0;
+    const VectorXi remap = weld_vertices(V, distance, merged);
+    for (Eigen::Index f = 0; f < faces.rows(); ++f)
+      for (int k = 0; k < 3; ++k) faces(f, k) = remap[faces(f, k)];
+    if (merged > 0) {
+      std::int64_t example = -1;
+      for (Eigen::Index v = 0; v < remap.size() && example < 0; ++v)
+        if (remap[v] != v) example = v;
+      std::ostringstream s;
+      s << "welded " << merged << " vertex/vertices lying within " << distance << " of another; first: vertex "
+        << example << " into vertex " << remap[example];
+      mesh.findings.repairs.push_back({"welded_vertex", merged, example, s.str()});
+    }
+    clock.lap("weld");
+  }
+
+  const VectorXi kept = select_valid_faces(V, faces, F, options.validation, mesh.findings);
+  RowMatrixX3i valid(kept.size(), 3);
+  for (Eigen::Index i = 0; i < kept.size(); ++i) valid.row(i) = faces.row(kept[i]);
+  clock.lap("validate");
+
+  mesh.surface = make_manifold(valid, kept, mesh.findings);
+  mesh.positions.resize(mesh.surface.vertex_origin.size(), 3);
+  for (Eigen::Index v = 0; v < mesh.surface.vertex_origin.size(); ++v)
+    mesh.positions.row(v) = V.row(mesh.surface.vertex_origin[v]);
+  clock.lap("manifold");
+
+  mesh.halfedge = make_halfedge_mesh(mesh.positions, mesh.surface.faces);
+  clock.lap("halfedge");
+  return mesh;
+}
+
+}  // namespace genusmap

@@ -1,0 +1,310 @@
+#include "genusmap/mesh/make_manifold.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <deque>
+#include <numeric>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+namespace genusmap {
+namespace {
+
+class UnionFind {
+ public:
+  explicit UnionFind(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  int find(int x) {
+    while (parent_[x] != x) {
+      parent_[x] = parent_[parent_[x]];
+      x = parent_[x];
+    }
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);  // the root is the first corner of its class
+  }
+
+ private:
+  std::vector<int> parent_;
+};
+
+inline int next3(int i) { return i == 2 ? 0 : i + 1; }
+
+// Vertex (or vertex class) at corner c of the faces F.
+inline int corner_vertex(const Eigen::Ref<const RowMatrixX3i>& F, int c) { return F(c / 3, c % 3); }
+
+// Glue the corners at both ends of glued face-edges x and y.
+void unite_edge_corners(const Eigen::Ref<const RowMatrixX3i>& F, int x, int y, UnionFind& corners) {
+  const int f = x / 3, i = x % 3, g = y / 3, j = y % 3;
+  if (F(f, i) == F(g, j)) {  // both faces run the edge the same way
+    corners.unite(3 * f + i, 3 * g + j);
+    corners.unite(3 * f + next3(i), 3 * g + next3(j));
+  } else {
+    corners.unite(3 * f + i, 3 * g + next3(j));
+    corners.unite(3 * f + next3(i), 3 * g + j);
+  }
+}
+
+// Corner classes of the gluing `mate`, numbered by their first corner.
+int corner_classes(const Eigen::Ref<const RowMatrixX3i>& F, const std::vector<int>& mate, std::vector<int>& class_of) {
+  const int corner_count = static_cast<int>(mate.size());
+  UnionFind corners(static_cast<size_t>(corner_count));
+  for (int x = 0; x < corner_count; ++x)
+    if (mate[x] > x) unite_edge_corners(F, x, mate[x], corners);
+  class_of.assign(static_cast<size_t>(corner_count), -1);
+  int count = 0;
+  for (int c = 0; c < corner_count; ++c) {
+    const int r = corners.find(c);
+    if (class_of[r] < 0) class_of[r] = count++;
+    class_of[c] = class_of[r];
+  }
+  return count;
+}
+
+// Runs of face-edges (ids) with the same undirected endpoints under `vertex_of_corner`; only face-edges for which
+// `take` is true are considered. Calls visit(begin, end) per run, over a sorted vector of (key, face-edge id).
+template <class Take, class Visit>
+void for_each_edge_run(int corner_count, const std::vector<int>& vertex_of_corner, Take take, Visit visit) {
+  std::vector<std::pair<std::uint64_t, int>> keyed;
+  keyed.reserve(static_cast<size_t>(corner_count));
+  for (int x = 0; x < corner_count; ++x) {
+    if (!take(x)) continue;
+    const int f = x / 3, i = x % 3;
+    const auto a = static_cast<std::uint32_t>(vertex_of_corner[3 * f + i]);
+    const auto b = static_cast<std::uint32_t>(vertex_of_corner[3 * f + next3(i)]);
+    keyed.push_back({(static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b), x});
+  }
+  std::sort(keyed.begin(), keyed.end());
+  for (size_t lo = 0; lo < keyed.size();) {
+    size_t hi = lo + 1;
+    while (hi < keyed.size() && keyed[hi].first == keyed[lo].first) ++hi;
+    visit(keyed.data() + lo, keyed.data() + hi);
+    lo = hi;
+  }
+}
+
+void cut_loose(int f, std::vector<int>& mate) {
+  for (int i = 0; i < 3; ++i) {
+    const int x = 3 * f + i;
+    if (mate[x] >= 0) mate[mate[x]] = -1;
+    mate[x] = -1;
+  }
+}
+
+// Makes the gluing `mate` a 2-manifold: loose face-edges (no mate) that join the same two vertex classes are glued
+// in pairs when `may_glue`; faces on a set of loose copies that cannot be paired are cut loose from all neighbours.
+// Repeats until the classes are stable. Marks cut faces in `loose`; returns how many faces were newly cut.
+std::int64_t close_gluing(const Eigen::Ref<const RowMatrixX3i>& F, bool may_glue, std::vector<int>& mate,
+                          std::vector<std::uint8_t>& loose, std::vector<int>& class_of) {
+  const int corner_count = static_cast<int>(mate.size());
+  std::int64_t cut = 0;
+  for (int round = 0; round < 64; ++round) {
+    corner_classes(F, mate, class_of);
+    std::vector<int> to_cut;
+    bool glued = false;
+    for_each_edge_run(
+        corner_count, class_of, [&](int x) { return mate[x] < 0; },
+        [&](const std::pair<std::uint64_t, int>* b, const std::pair<std::uint64_t, int>* e) {
+          if (e - b == 2 && may_glue) {
+            mate[b[0].second] = b[1].second;
+            mate[b[1].second] = b[0].second;
+            glued = true;
+          } else if (e - b >= 2) {
+            for (auto* p = b; p != e; ++p) to_cut.push_back(p->second / 3);
+          }
+        });
+    for (int f : to_cut) {
+      if (!loose[f]) ++cut;
+      loose[f] = 1;
+      cut_loose(f, mate);
+    }
+    if (!glued && to_cut.empty()) break;
+  }
+  return cut;
+}
+
+}  // namespace
+
+ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const VectorXi& face_origin, Findings& findings) {
+  const int m = static_cast<int>(F.rows());
+  const int corner_count = 3 * m;
+  ManifoldSurface s;
+  s.face_origin = face_origin;
+
+  // 1. Glue face-edges that share an input edge with exactly one other face-edge; an edge with more is split.
+  std::vector<int> mate(static_cast<size_t>(corner_count), -1);
+  std::vector<int> input_vertex(static_cast<size_t>(corner_count));
+  for (int c = 0; c < corner_count; ++c) input_vertex[c] = corner_vertex(F, c);
+  std::int64_t nm_example = -1;
+  std::string nm_first;
+  for_each_edge_run(
+      corner_count, input_vertex, [](int) { return true; },
+      [&](const std::pair<std::uint64_t, int>* b, const std::pair<std::uint64_t, int>* e) {
+        if (e - b == 2) {
+          mate[b[0].second] = b[1].second;
+          mate[b[1].second] = b[0].second;
+        } else if (e - b > 2 && s.nonmanifold_edges++ == 0) {
+          const int x = b[0].second;
+          nm_example = face_origin[x / 3];
+          std::ostringstream t;
+          t << "edge (" << F(x / 3, x % 3) << ", " << F(x / 3, next3(x % 3)) << ") shared by " << (e - b)
+            << " faces";
+          nm_first = t.str();
+        }
+      });
+
+  // 2. The true surface: splitting vertices into fans can leave two loose face-edges on the same two vertices.
+  std::vector<int> surface_class;
+  std::vector<std::uint8_t> isolated(static_cast<size_t>(m), 0);
+  s.isolated_faces = close_gluing(F, true, mate, isolated, surface_class);
+
+  // 3. Components and orientation: a 0-1 breadth-first search (edges that keep the neighbour's input orientation
+  //    first), so flips are confined to faces that disagree with their surroundings.
+  std::vector<signed char> orient(static_cast<size_t>(m), 0);
+  s.face_component = VectorXi::Constant(m, -1);
+  std::deque<std::pair<int, signed char>> frontier;
+  std::vector<int> members;
+  for (int seed = 0; seed < m; ++seed) {
+    if (s.face_component[seed] >= 0) continue;
+    const int c = s.component_count();
+    s.component_orientable.push_back(1);
+    members.clear();
+    frontier.push_back({seed, 1});
+    while (!frontier.empty()) {
+      const auto [f, o] = frontier.front();
+      frontier.pop_front();
+      if (s.face_component[f] >= 0) continue;
+      s.face_component[f] = c;
+      orient[f] = o;
+      members.push_back(f);
+      for (int i = 0; i < 3; ++i) {
+        const int y = mate[3 * f + i];
+        if (y < 0 || s.face_component[y / 3] >= 0) continue;
+        const bool same_direction = F(f, i) == F(y / 3, y % 3);
+        if (same_direction)
+          frontier.push_back({y / 3, static_cast<signed char>(-o)});
+        else
+          frontier.push_front({y / 3, o});
+      }
+    }
+    std::int64_t reversed = 0;
+    for (int f : members) reversed += orient[f] < 0;
+    if (2 * reversed > static_cast<std::int64_t>(members.size()))
+      for (int f : members) orient[f] = static_cast<signed char>(-orient[f]);
+  }
+
+  // 4. Orientation conflicts: glued pairs whose faces, as oriented, run the edge the same way.
+  std::vector<std::uint8_t> conflict(static_cast<size_t>(corner_count), 0);
+  std::int64_t conflict_example = -1;
+  std::string conflict_first;
+  for (int x = 0; x < corner_count; ++x) {
+    const int y = mate[x];
+    if (y < x) continue;
+    const int f = x / 3, g = y / 3;
+    const bool same_direction = F(f, x % 3) == F(g, y % 3);
+    if (same_direction == (orient[f] == orient[g])) {
+      conflict[x] = conflict[y] = 1;
+      s.component_orientable[s.face_component[f]] = 0;
+      if (s.conflict_edges++ == 0) {
+        conflict_example = face_origin[f];
+        std::ostringstream t;
+        t << "edge (" << F(f, x % 3) << ", " << F(f, next3(x % 3)) << ") of face " << face_origin[f];
+        conflict_first = t.str();
+      }
+    }
+  }
+
+  // 5. The half-edge mesh: the surface cut along conflicts. Where that leaves loose face-edges on the same two
+  //    vertices, those faces are cut loose in the half-edge mesh only (the topology keeps the true surface).
+  std::vector<int> build_mate = mate;
+  for (int x = 0; x < corner_count; ++x)
+    if (conflict[x]) build_mate[x] = -1;
+  std::vector<std::uint8_t> build_loose(static_cast<size_t>(m), 0);
+  std::vector<int> build_class;
+  const std::int64_t build_loose_count = close_gluing(F, false, build_mate, build_loose, build_class);
+  const int build_vertices = build_class.empty() ? 0 : *std::max_element(build_class.begin(), build_class.end()) + 1;
+  std::int64_t build_glued_pairs = 0;
+  for (int x = 0; x < corner_count; ++x) build_glued_pairs += build_mate[x] > x;
+  s.halfedge_edges = corner_count - build_glued_pairs;
+
+  // 6. Outputs.
+  const int surface_vertices =
+      surface_class.empty() ? 0 : *std::max_element(surface_class.begin(), surface_class.end()) + 1;
+  s.mate = Eigen::Map<const RowMatrixX3i>(mate.data(), m, 3);
+  s.conflict = Eigen::Map<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>>(conflict.data(), m, 3);
+  s.vertex_origin.resize(build_vertices);
+  s.surface_vertex_origin.resize(surface_vertices);
+  s.surface_corner_vertex.resize(m, 3);
+  for (int c = 0; c < corner_count; ++c) {
+    const int v = corner_vertex(F, c);
+    s.vertex_origin[build_class[c]] = v;
+    s.surface_vertex_origin[surface_class[c]] = v;
+    s.surface_corner_vertex(c / 3, c % 3) = surface_class[c];
+  }
+  s.faces.resize(m, 3);
+  s.face_flipped.resize(m);
+  std::int64_t flip_example = -1;
+  for (int f = 0; f < m; ++f) {
+    const bool flip = orient[f] < 0;
+    s.face_flipped[f] = flip;
+    s.faces(f, 0) = build_class[3 * f];
+    s.faces(f, 1) = build_class[3 * f + (flip ? 2 : 1)];
+    s.faces(f, 2) = build_class[3 * f + (flip ? 1 : 2)];
+    if (flip && s.flipped_faces++ == 0) flip_example = face_origin[f];
+  }
+
+  // 7. Findings, in the order the repairs happened.
+  if (s.nonmanifold_edges > 0)
+    findings.repairs.push_back({"nonmanifold_edge", s.nonmanifold_edges, nm_example,
+                                "split " + std::to_string(s.nonmanifold_edges) +
+                                    " non-manifold edge(s) so that each of their faces has its own copy; first: " +
+                                    nm_first});
+  {
+    const int max_vertex = F.maxCoeff();
+    std::vector<int> fans_per_vertex(static_cast<size_t>(max_vertex + 1), 0);
+    for (int u = 0; u < surface_vertices; ++u) ++fans_per_vertex[s.surface_vertex_origin[u]];
+    std::int64_t example = -1, added = 0;
+    for (int v = 0; v <= max_vertex; ++v) {
+      if (fans_per_vertex[v] <= 1) continue;
+      added += fans_per_vertex[v] - 1;
+      if (s.nonmanifold_vertices++ == 0) example = v;
+    }
+    if (s.nonmanifold_vertices > 0)
+      findings.repairs.push_back({"nonmanifold_vertex", s.nonmanifold_vertices, example,
+                                  "split " + std::to_string(s.nonmanifold_vertices) +
+                                      " non-manifold vertex/vertices (their faces form several fans) into one vertex "
+                                      "per fan, adding " +
+                                      std::to_string(added) + " vertices; first: vertex " + std::to_string(example)});
+  }
+  if (s.isolated_faces > 0) {
+    std::int64_t example = -1;
+    for (int f = 0; f < m && example < 0; ++f)
+      if (isolated[f]) example = face_origin[f];
+    findings.repairs.push_back({"isolated_face", s.isolated_faces, example,
+                                "cut " + std::to_string(s.isolated_faces) +
+                                    " face(s) loose from their neighbours where an edge stayed non-manifold after "
+                                    "splitting; first: face " +
+                                    std::to_string(example)});
+  }
+  if (s.flipped_faces > 0)
+    findings.repairs.push_back({"flipped_face", s.flipped_faces, flip_example,
+                                "flipped " + std::to_string(s.flipped_faces) +
+                                    " face(s) so that each component is oriented consistently; first: face " +
+                                    std::to_string(flip_example)});
+  if (s.conflict_edges > 0) {
+    const auto non_orientable =
+        std::count(s.component_orientable.begin(), s.component_orientable.end(), std::uint8_t{0});
+    findings.warnings.push_back(
+        {"non_orientable", static_cast<std::int64_t>(non_orientable), conflict_example,
+         std::to_string(non_orientable) + " component(s) are non-orientable (like a Moebius strip): " +
+             std::to_string(s.conflict_edges) + " edge(s) cannot be oriented consistently; first: " + conflict_first +
+             (build_loose_count > 0 ? " (" + std::to_string(build_loose_count) + " face(s) kept apart)" : "") +
+             ". Their genus is reported as a crosscap count; algorithms that need an orientable surface refuse them."});
+  }
+  return s;
+}
+
+}  // namespace genusmap

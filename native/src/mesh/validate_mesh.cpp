@@ -1,0 +1,164 @@
+#include "genusmap/mesh/validate_mesh.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace genusmap {
+namespace {
+
+std::string face_text(const Eigen::Ref<const RowMatrixX3i>& F, Eigen::Index f) {
+  std::ostringstream s;
+  s << "face " << f << " (" << F(f, 0) << ", " << F(f, 1) << ", " << F(f, 2) << ")";
+  return s.str();
+}
+
+// One aggregated finding: counts occurrences and remembers the first.
+struct Tally {
+  std::int64_t count = 0;
+  std::int64_t example = -1;
+  std::string first;
+  void add(std::int64_t where, const std::string& what) {
+    if (count++ == 0) {
+      example = where;
+      first = what;
+    }
+  }
+};
+
+}  // namespace
+
+double bounding_box_diagonal(const Eigen::Ref<const RowMatrixX3d>& V) {
+  if (V.rows() == 0) return 0.0;
+  return (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+}
+
+void check_mesh_arrays(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
+  if (V.rows() == 0) throw std::invalid_argument("the mesh has no vertices");
+  if (F.rows() == 0) throw std::invalid_argument("the mesh has no faces");
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    if (!V.row(v).allFinite()) {
+      std::ostringstream s;
+      s << "vertex " << v << " has a non-finite coordinate (" << V(v, 0) << ", " << V(v, 1) << ", " << V(v, 2)
+        << ")";
+      throw std::invalid_argument(s.str());
+    }
+  }
+  const Eigen::Index n = V.rows();
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int v = F(f, k);
+      if (v < 0 || v >= n) {
+        std::ostringstream s;
+        s << face_text(F, f) << " uses vertex " << v << " but the mesh has " << n << " vertices";
+        throw std::invalid_argument(s.str());
+      }
+    }
+  }
+}
+
+VectorXi select_valid_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                            const Eigen::Ref<const RowMatrixX3i>& unreferenced_F, const ValidationOptions& options,
+                            Findings& findings) {
+  const Eigen::Index m = F.rows();
+  const double diag = bounding_box_diagonal(V);
+  const double min_area = options.zero_area_tolerance * diag * diag;
+
+  auto refuse = [&](const std::string& what) {
+    throw std::invalid_argument(what + " (strict validation; analyse without strict to repair)");
+  };
+
+  // 1. faces that repeat a vertex
+  Tally repeated;
+  std::vector<char> keep(static_cast<size_t>(m), 1);
+  for (Eigen::Index f = 0; f < m; ++f) {
+    if (F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 0) == F(f, 2)) {
+      keep[f] = 0;
+      repeated.add(f, face_text(F, f));
+      if (options.strict) refuse(face_text(F, f) + " repeats a vertex");
+    }
+  }
+
+  // 2. duplicates of an earlier face (same vertex set, either orientation)
+  std::vector<std::pair<std::array<int, 3>, Eigen::Index>> keyed;
+  keyed.reserve(static_cast<size_t>(m));
+  for (Eigen::Index f = 0; f < m; ++f) {
+    if (!keep[f]) continue;
+    std::array<int, 3> key{F(f, 0), F(f, 1), F(f, 2)};
+    std::sort(key.begin(), key.end());
+    keyed.push_back({key, f});
+  }
+  std::sort(keyed.begin(), keyed.end());
+  Tally duplicate;
+  std::vector<Eigen::Index> duplicates;
+  for (size_t i = 1; i < keyed.size(); ++i) {
+    if (keyed[i].first == keyed[i - 1].first) duplicates.push_back(keyed[i].second);  // sorted: later face index
+  }
+  std::sort(duplicates.begin(), duplicates.end());
+  for (Eigen::Index f : duplicates) {
+    keep[f] = 0;
+    duplicate.add(f, face_text(F, f));
+    if (options.strict) refuse(face_text(F, f) + " duplicates an earlier face with the same vertices");
+  }
+
+  // 3. zero-area faces: kept (their topology is sound) but reported
+  Tally zero_area;
+  for (Eigen::Index f = 0; f < m; ++f) {
+    if (!keep[f]) continue;
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const double area = 0.5 * (b - a).cross(c - a).norm();
+    if (!(area >= min_area) || area == 0.0) {
+      zero_area.add(f, face_text(F, f));
+      if (options.strict) refuse(face_text(F, f) + " has zero area");
+    }
+  }
+
+  // 4. vertices no face of the user's uses
+  std::vector<char> used(static_cast<size_t>(V.rows()), 0);
+  for (Eigen::Index f = 0; f < unreferenced_F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) used[unreferenced_F(f, k)] = 1;
+  Tally unreferenced;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    if (!used[v]) {
+      std::ostringstream s;
+      s << "vertex " << v;
+      unreferenced.add(v, s.str());
+      if (options.strict) refuse("vertex " + std::to_string(v) + " is not used by any face");
+    }
+  }
+
+  if (repeated.count > 0)
+    findings.repairs.push_back({"degenerate_face", repeated.count, repeated.example,
+                                "removed " + std::to_string(repeated.count) +
+                                    " face(s) that repeat a vertex; first: " + repeated.first});
+  if (duplicate.count > 0)
+    findings.repairs.push_back({"duplicate_face", duplicate.count, duplicate.example,
+                                "removed " + std::to_string(duplicate.count) +
+                                    " duplicate face(s) (same vertices as an earlier face); first: " + duplicate.first});
+  if (zero_area.count > 0)
+    findings.warnings.push_back({"zero_area_face", zero_area.count, zero_area.example,
+                                 std::to_string(zero_area.count) + " face(s) have zero area; first: " +
+                                     zero_area.first});
+  if (unreferenced.count > 0)
+    findings.warnings.push_back({"unreferenced_vertex", unreferenced.count, unreferenced.example,
+                                 std::to_string(unreferenced.count) + " vertex/vertices are used by no face; first: " +
+                                     unreferenced.first});
+
+  std::vector<int> kept;
+  kept.reserve(static_cast<size_t>(m));
+  for (Eigen::Index f = 0; f < m; ++f)
+    if (keep[f]) kept.push_back(static_cast<int>(f));
+  if (kept.empty()) {
+    std::ostringstream s;
+    s << "no valid face left: all " << m << " face(s) repeat a vertex or duplicate another face; first: "
+      << (repeated.count > 0 ? repeated.first : duplicate.first);
+    throw std::invalid_argument(s.str());
+  }
+  return Eigen::Map<VectorXi>(kept.data(), static_cast<Eigen::Index>(kept.size()));
+}
+
+}  // namespace genusmap

@@ -1,0 +1,75 @@
+#include "genusmap/mesh/weld_vertices.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <unordered_map>
+#include <vector>
+
+namespace genusmap {
+namespace {
+
+int find_root(std::vector<int>& parent, int v) {
+  while (parent[v] != v) {
+    parent[v] = parent[parent[v]];
+    v = parent[v];
+  }
+  return v;
+}
+
+struct CellHash {
+  size_t operator()(const std::array<std::int64_t, 3>& c) const {
+    // large odd multipliers spread neighbouring cells over the table
+    return static_cast<size_t>(c[0] * 73856093LL ^ c[1] * 19349663LL ^ c[2] * 83492791LL);
+  }
+};
+
+}  // namespace
+
+VectorXi weld_vertices(const Eigen::Ref<const RowMatrixX3d>& V, double distance, std::int64_t& merged) {
+  if (!(distance > 0.0) || !std::isfinite(distance))
+    throw std::invalid_argument("weld distance must be a positive finite number, got " + std::to_string(distance));
+  const int n = static_cast<int>(V.rows());
+  const Eigen::RowVector3d lo = n > 0 ? Eigen::RowVector3d(V.colwise().minCoeff()) : Eigen::RowVector3d::Zero();
+
+  // Each vertex goes into the cell of side `distance` containing it; a partner within `distance` lies in one of the
+  // 27 cells around it.
+  using Cell = std::array<std::int64_t, 3>;
+  std::vector<Cell> cell_of(static_cast<size_t>(n));
+  std::unordered_map<Cell, std::vector<int>, CellHash> grid;
+  grid.reserve(static_cast<size_t>(n));
+  for (int v = 0; v < n; ++v) {
+    for (int k = 0; k < 3; ++k) cell_of[v][k] = static_cast<std::int64_t>(std::floor((V(v, k) - lo[k]) / distance));
+    grid[cell_of[v]].push_back(v);
+  }
+
+  std::vector<int> parent(static_cast<size_t>(n));
+  std::iota(parent.begin(), parent.end(), 0);
+  const double d2 = distance * distance;
+  for (int v = 0; v < n; ++v) {
+    const Cell& c = cell_of[v];
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == grid.end()) continue;
+          for (int w : it->second) {
+            if (w >= v || (V.row(v) - V.row(w)).squaredNorm() > d2) continue;
+            const int a = find_root(parent, v), b = find_root(parent, w);
+            if (a != b) parent[std::max(a, b)] = std::min(a, b);
+          }
+        }
+  }
+
+  VectorXi remap(n);
+  merged = 0;
+  for (int v = 0; v < n; ++v) {
+    remap[v] = find_root(parent, v);
+    if (remap[v] != v) ++merged;
+  }
+  return remap;
+}
+
+}  // namespace genusmap
