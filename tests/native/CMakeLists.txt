@@ -1,0 +1,8 @@
+find_package(GTest REQUIRED)
+file(GLOB GENUSMAP_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_executable(genusmap_native_tests ${GENUSMAP_TEST_SOURCES})
+target_link_libraries(genusmap_native_tests PRIVATE genusmap_native GTest::gtest GTest::gtest_main)
+target_include_directories(genusmap_native_tests PRIVATE "${CMAKE_SOURCE_DIR}/native/src")
+target_compile_definitions(genusmap_native_tests PRIVATE GENUSMAP_MESH_DIR="${GENUSMAP_MESH_DIR}")
+include(GoogleTest)
+gtest_discover_tests(genusmap_native_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,120 @@
+// Bad input is refused with a message that names the problem and where, or repaired and reported.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "test_support.h"
+
+namespace genusmap::test {
+namespace {
+
+RowMatrixX3d tetra_vertices() {
+  RowMatrixX3d V(4, 3);
+  V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  return V;
+}
+RowMatrixX3i tetra_faces() {
+  RowMatrixX3i F(4, 3);
+  F << 0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2;
+  return F;
+}
+
+std::string error_of(const RowMatrixX3d& V, const RowMatrixX3i& F, const MeshBuildOptions& o = {}) {
+  try {
+    build_mesh(V, F, o);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Validation, OutOfRangeIndexNamesFaceAndVertex) {
+  RowMatrixX3i F = tetra_faces();
+  F(2, 1) = 99999;
+  EXPECT_EQ(error_of(tetra_vertices(), F), "face 2 (1, 99999, 3) uses vertex 99999 but the mesh has 4 vertices");
+  F(2, 1) = -1;
+  EXPECT_NE(error_of(tetra_vertices(), F).find("uses vertex -1"), std::string::npos);
+}
+
+TEST(Validation, NonFiniteCoordinateNamesVertex) {
+  RowMatrixX3d V = tetra_vertices();
+  V(3, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(error_of(V, tetra_faces()).find("vertex 3 has a non-finite coordinate"), std::string::npos);
+  V(3, 1) = std::numeric_limits<double>::infinity();
+  EXPECT_NE(error_of(V, tetra_faces()).find("vertex 3"), std::string::npos);
+}
+
+TEST(Validation, EmptyInput) {
+  EXPECT_EQ(error_of(RowMatrixX3d(0, 3), RowMatrixX3i(0, 3)), "the mesh has no vertices");
+  EXPECT_EQ(error_of(tetra_vertices(), RowMatrixX3i(0, 3)), "the mesh has no faces");
+}
+
+TEST(Validation, AllDegenerateFacesAreRefused) {
+  RowMatrixX3i F(2, 3);
+  F << 0, 0, 1, 2, 3, 3;
+  const std::string e = error_of(tetra_vertices(), F);
+  EXPECT_NE(e.find("no valid face left"), std::string::npos) << e;
+  EXPECT_NE(e.find("face 0 (0, 0, 1)"), std::string::npos) << e;
+}
+
+TEST(Validation, DegenerateAndDuplicateFacesAreDroppedAndReported) {
+  RowMatrixX3i F(6, 3);
+  F << tetra_faces(), 1, 1, 2, 2, 1, 0;  // face 4 repeats a vertex, face 5 duplicates face 0 reversed
+  const Mesh mesh = build_mesh(tetra_vertices(), F);
+  const Finding* degenerate = find_kind(mesh.findings.repairs, "degenerate_face");
+  const Finding* duplicate = find_kind(mesh.findings.repairs, "duplicate_face");
+  ASSERT_NE(degenerate, nullptr);
+  ASSERT_NE(duplicate, nullptr);
+  EXPECT_EQ(degenerate->example, 4);
+  EXPECT_EQ(duplicate->example, 5);
+  EXPECT_EQ(mesh.face_count(), 4);
+  EXPECT_EQ(analyze_topology(mesh).genus, 0);
+  EXPECT_EQ(mesh.surface.face_origin[3], 3);
+}
+
+TEST(Validation, StrictModeRefusesWhatItWouldRepair) {
+  MeshBuildOptions strict;
+  strict.validation.strict = true;
+  RowMatrixX3i F(5, 3);
+  F << tetra_faces(), 1, 1, 2;
+  EXPECT_NE(error_of(tetra_vertices(), F, strict).find("face 4 (1, 1, 2) repeats a vertex"), std::string::npos);
+  RowMatrixX3d V(5, 3);
+  V << tetra_vertices(), 5, 5, 5;
+  EXPECT_NE(error_of(V, tetra_faces(), strict).find("vertex 4 is not used by any face"), std::string::npos);
+}
+
+TEST(Validation, ZeroAreaAndUnreferencedAreWarnings) {
+  RowMatrixX3d V(6, 3);
+  V << tetra_vertices(), 2, 0, 0, 9, 9, 9;  // vertex 4 collinear with 0 and 1; vertex 5 unused
+  RowMatrixX3i F(5, 3);
+  F << tetra_faces(), 0, 1, 4;
+  const Mesh mesh = build_mesh(V, F);
+  const Finding* zero = find_kind(mesh.findings.warnings, "zero_area_face");
+  const Finding* unused = find_kind(mesh.findings.warnings, "unreferenced_vertex");
+  ASSERT_NE(zero, nullptr);
+  ASSERT_NE(unused, nullptr);
+  EXPECT_EQ(zero->example, 4);
+  EXPECT_EQ(unused->example, 5);
+  EXPECT_EQ(unused->count, 1);
+}
+
+TEST(Validation, TriangulationRejectsInconsistentSizes) {
+  VectorXi loops(5), sizes(2);
+  loops << 0, 1, 2, 3, 4;
+  sizes << 3, 3;
+  EXPECT_THROW(triangulate_polygons(loops, sizes), std::invalid_argument);
+}
+
+TEST(Validation, ReaderErrorsNameTheFile) {
+  try {
+    read_polygons("/nonexistent/mesh.off");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/mesh.off"), std::string::npos);
+  }
+  EXPECT_THROW(read_polygons(mesh_path("MANIFEST.md")), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace genusmap::test
