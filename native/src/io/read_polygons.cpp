@@ -48,9 +48,9 @@ class PolygonSoupImporter : public IO::BaseImporter {
   size_t n_edges() const override { return 0; }
   void reserve(unsigned int nV, unsigned int, unsigned int nF) override {
     // sizes come from file headers: cap what is reserved so a lying header cannot exhaust memory
-    points.reserve(std::min(nV, 1u << 24));
-    polygon_sizes.reserve(std::min(nF, 1u << 24));
-    loop_vertices.reserve(3 * static_cast<size_t>(std::min(nF, 1u << 24)));
+    points.reserve(std::min(nV, 1u << 20));
+    polygon_sizes.reserve(std::min(nF, 1u << 20));
+    loop_vertices.reserve(3 * static_cast<size_t>(std::min(nF, 1u << 20)));
   }
 
   // Attributes genusmap does not read (normals, colours, texture coordinates, status) and half-edge level calls.
@@ -91,29 +91,49 @@ class PolygonSoupImporter : public IO::BaseImporter {
 };
 
 // OFF files written by many tools (CGAL's among them) carry '#' comment lines before the OFF keyword and between
-// sections, and blank lines before it, which OpenMesh's OFF reader rejects. For ASCII OFF those lines are removed.
-bool strip_off_comments(const std::string& path, std::string& text) {
+// sections, and blank lines before it, which OpenMesh's OFF reader rejects; those lines are removed. OpenMesh's
+// reader also trusts each face line's vertex count and grows its index list until that count is reached even when
+// the line ends early (a corrupt "2000000000 1 2 3" exhausts memory), so face lines are checked here first.
+// Returns true if `text` holds a cleaned copy to read instead of the file; throws std::invalid_argument for a
+// face line whose count exceeds what it lists.
+bool clean_ascii_off(const std::string& path, std::string& text) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream all;
   all << in.rdbuf();
-  const std::string raw = all.str();
-  std::istringstream lines(raw);
+  std::istringstream lines(all.str());
   std::string line, kept;
-  bool saw_comment = false, header_seen = false;
+  bool changed = false;
+  std::vector<std::string> body;  // non-comment lines
   while (std::getline(lines, line)) {
     const size_t first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') {  // comment or blank line
-      saw_comment = true;
+      changed = true;
       continue;
     }
-    if (!header_seen && first != std::string::npos) {
-      header_seen = true;
-      if (line.find("BINARY") != std::string::npos) return false;  // binary body: leave the file as it is
-    }
-    kept += line;
-    kept += '\n';
+    if (body.empty() && line.find("BINARY") != std::string::npos) return false;  // binary body: OpenMesh's own
+    body.push_back(line);
   }
-  if (!saw_comment) return false;
+  // Header: a keyword line ending in OFF, then "#V #F [#E]"; then #V vertex lines and #F face lines.
+  long long n_vertices = -1, n_faces = -1;
+  if (body.size() >= 2 && body[0].find("OFF") != std::string::npos) {
+    std::istringstream counts(body[1]);
+    if (!(counts >> n_vertices >> n_faces)) n_vertices = n_faces = -1;
+  }
+  if (n_vertices >= 0 && n_faces >= 0) {
+    const long long first_face = 2 + n_vertices;
+    for (long long f = 0; f < n_faces && first_face + f < static_cast<long long>(body.size()); ++f) {
+      std::istringstream face(body[static_cast<size_t>(first_face + f)]);
+      long long k = 0;
+      if (!(face >> k)) continue;
+      long long listed = 0;
+      for (long long index; listed <= k && face >> index;) ++listed;
+      if (k < 0 || listed < k)
+        throw std::invalid_argument("face " + std::to_string(f) + " declares " +
+                                    std::to_string(k) + " vertices but lists " + std::to_string(listed));
+    }
+  }
+  if (!changed) return false;
+  for (const std::string& l : body) kept += l + '\n';
   text = std::move(kept);
   return true;
 }
@@ -152,7 +172,7 @@ PolygonSoup read_polygons(const std::string& path) {
   bool ok = false;
   try {
     std::string off_text;
-    if (extension == ".off" && strip_off_comments(path, off_text)) {
+    if (extension == ".off" && clean_ascii_off(path, off_text)) {
       // OpenMesh's stream entry point skips the header check its file entry point does, so the cleaned text goes
       // through a private temporary file.
       TemporaryFile clean(".off");
