@@ -1,0 +1,45 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Analyze Blender mesh objects: read with mesh_io, run the bpy-free core, return its report. Never writes."""
+
+from ..core import api
+from . import mesh_io
+
+
+def analyze_object(obj, depsgraph=None, use_modifiers=False, weld=False):
+    """Topology report (``genusmap.analyze`` dict) of mesh object ``obj``, plus ``source`` and ``name`` keys.
+
+    Raises ValueError (bad or empty mesh) or RuntimeError (native module missing) with a message naming the object.
+    """
+    arrays = mesh_io.read_object(obj, depsgraph=depsgraph, use_modifiers=use_modifiers)
+    if len(arrays.triangles) == 0:
+        raise ValueError(
+            f"'{obj.name}' has no faces to analyze ({len(arrays.vertices)} vertices, {arrays.polygon_count} faces)"
+        )
+    try:
+        report = api.analyze(arrays.vertices, arrays.triangles, weld=weld, tri_polygon=arrays.tri_polygon)
+    except ValueError as error:
+        raise ValueError(f"'{obj.name}': {error}") from error
+    except RuntimeError as error:
+        raise RuntimeError(f"'{obj.name}': {error}") from error
+    report = dict(report)
+    report["name"] = obj.name
+    report["source"] = arrays.source
+    report["use_modifiers"] = bool(use_modifiers)
+    report["weld"] = bool(weld)
+    return report
+
+
+def mesh_objects_in_context(context):
+    """The mesh objects the operator works on, deduplicated by mesh data.
+
+    Edit mode: every mesh object in edit mode. Object mode: every selected mesh object.
+    """
+    if context.mode == "EDIT_MESH":
+        candidates = [obj for obj in context.view_layer.objects if obj.type == "MESH" and obj.mode == "EDIT"]
+        seen, result = set(), []
+        for obj in candidates:
+            if obj.data.name_full not in seen:
+                seen.add(obj.data.name_full)
+                result.append(obj)
+        return result
+    return [obj for obj in context.selected_objects if obj.type == "MESH"]

@@ -1,0 +1,82 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Read the mesh the user sees into numpy arrays, with ``foreach_get`` only (no per-element Python loops).
+
+Nothing here writes to the user's mesh. Edit mode is read from a temporary copy of the edit BMesh (removed again
+before returning), so the edit mesh is neither flushed to ``obj.data`` nor changed.
+
+Index spaces: without modifiers, vertex/loop/polygon indices are those of the user's mesh (in edit mode the same
+as after leaving edit mode). With ``use_modifiers`` they index the evaluated mesh (modifiers may add elements).
+"""
+
+from dataclasses import dataclass
+
+import bmesh
+import bpy
+import numpy as np
+
+from .. import compat
+
+
+@dataclass
+class MeshArrays:
+    """One triangulated mesh as numpy arrays (the dtype contract of the native module)."""
+
+    vertices: np.ndarray  # (n, 3) float64 positions in object space
+    triangles: np.ndarray  # (m, 3) int32 vertex indices of the loop triangles
+    tri_polygon: np.ndarray  # (m,) int32 polygon index of each triangle
+    tri_loops: np.ndarray  # (m, 3) int32 loop (face corner) index of each triangle corner
+    polygon_count: int  # number of polygons of the mesh
+    source: str  # "mesh", "edit-mesh", "evaluated" or "edit-evaluated"
+
+
+def read_mesh_datablock(mesh, source="mesh"):
+    """Arrays of a ``bpy.types.Mesh`` (object-mode data, a temporary copy or an evaluated mesh)."""
+    n = len(mesh.vertices)
+    co = np.empty(n * 3, dtype=np.float32)
+    mesh.vertices.foreach_get("co", co)
+    compat.ensure_loop_triangles(mesh)
+    m = len(mesh.loop_triangles)
+    tri_vertices = np.empty(m * 3, dtype=np.int32)
+    tri_polygon = np.empty(m, dtype=np.int32)
+    tri_loops = np.empty(m * 3, dtype=np.int32)
+    mesh.loop_triangles.foreach_get("vertices", tri_vertices)
+    mesh.loop_triangles.foreach_get("polygon_index", tri_polygon)
+    mesh.loop_triangles.foreach_get("loops", tri_loops)
+    return MeshArrays(
+        vertices=co.reshape(n, 3).astype(np.float64),
+        triangles=tri_vertices.reshape(m, 3),
+        tri_polygon=tri_polygon,
+        tri_loops=tri_loops.reshape(m, 3),
+        polygon_count=len(mesh.polygons),
+        source=source,
+    )
+
+
+def read_object(obj, depsgraph=None, use_modifiers=False):
+    """Arrays of the mesh object ``obj`` as the user sees it (object or edit mode).
+
+    ``use_modifiers`` reads the evaluated mesh (modifier stack applied); it needs ``depsgraph``
+    (``context.evaluated_depsgraph_get()``).
+    """
+    if obj.type != "MESH":
+        raise ValueError(f"object '{obj.name}' is a {obj.type.lower()}, not a mesh")
+    mesh = obj.data
+    in_edit_mode = mesh.is_editmode
+    if use_modifiers:
+        if depsgraph is None:
+            raise ValueError("use_modifiers needs a depsgraph")
+        evaluated = obj.evaluated_get(depsgraph)
+        temporary = evaluated.to_mesh()
+        try:
+            return read_mesh_datablock(temporary, "edit-evaluated" if in_edit_mode else "evaluated")
+        finally:
+            evaluated.to_mesh_clear()
+    if in_edit_mode:
+        edit_bmesh = bmesh.from_edit_mesh(mesh)
+        temporary = bpy.data.meshes.new(f".genusmap_read_{mesh.name}")
+        try:
+            edit_bmesh.to_mesh(temporary)
+            return read_mesh_datablock(temporary, "edit-mesh")
+        finally:
+            bpy.data.meshes.remove(temporary)
+    return read_mesh_datablock(mesh, "mesh")
