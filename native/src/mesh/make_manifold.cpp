@@ -65,19 +65,31 @@ int corner_classes(const Eigen::Ref<const RowMatrixX3i>& F, const std::vector<in
 }
 
 // Runs of face-edges (ids) with the same undirected endpoints under `vertex_of_corner`; only face-edges for which
-// `take` is true are considered. Calls visit(begin, end) per run, over a sorted vector of (key, face-edge id).
+// `take` is true are considered. Calls visit(begin, end) per run of (key, face-edge id) pairs. The pairs are
+// bucketed by their smaller endpoint (a counting sort, linear time) and each small bucket sorted by the other.
 template <class Take, class Visit>
 void for_each_edge_run(int corner_count, const std::vector<int>& vertex_of_corner, Take take, Visit visit) {
-  std::vector<std::pair<std::uint64_t, int>> keyed;
-  keyed.reserve(static_cast<size_t>(corner_count));
+  int vertex_count = 0;
+  for (int v : vertex_of_corner) vertex_count = std::max(vertex_count, v + 1);
+  std::vector<int> bucket_start(static_cast<size_t>(vertex_count) + 1, 0);
+  auto ends = [&](int x) {
+    const int f = x / 3, i = x % 3;
+    const int a = vertex_of_corner[3 * f + i], b = vertex_of_corner[3 * f + next3(i)];
+    return std::pair<int, int>(std::min(a, b), std::max(a, b));
+  };
+  for (int x = 0; x < corner_count; ++x)
+    if (take(x)) ++bucket_start[ends(x).first + 1];
+  for (int v = 0; v < vertex_count; ++v) bucket_start[v + 1] += bucket_start[v];
+  std::vector<std::pair<std::uint64_t, int>> keyed(static_cast<size_t>(bucket_start[vertex_count]));
+  std::vector<int> fill(bucket_start.begin(), bucket_start.end() - 1);
   for (int x = 0; x < corner_count; ++x) {
     if (!take(x)) continue;
-    const int f = x / 3, i = x % 3;
-    const auto a = static_cast<std::uint32_t>(vertex_of_corner[3 * f + i]);
-    const auto b = static_cast<std::uint32_t>(vertex_of_corner[3 * f + next3(i)]);
-    keyed.push_back({(static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b), x});
+    const auto [lo, hi] = ends(x);
+    keyed[fill[lo]++] = {(static_cast<std::uint64_t>(lo) << 32) | static_cast<std::uint32_t>(hi), x};
   }
-  std::sort(keyed.begin(), keyed.end());
+  for (int v = 0; v < vertex_count; ++v)
+    if (bucket_start[v + 1] - bucket_start[v] > 1)
+      std::sort(keyed.begin() + bucket_start[v], keyed.begin() + bucket_start[v + 1]);
   for (size_t lo = 0; lo < keyed.size();) {
     size_t hi = lo + 1;
     while (hi < keyed.size() && keyed[hi].first == keyed[lo].first) ++hi;
@@ -220,11 +232,14 @@ ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const Vec
   // 5. The half-edge mesh: the surface cut along conflicts. Where that leaves loose face-edges on the same two
   //    vertices, those faces are cut loose in the half-edge mesh only (the topology keeps the true surface).
   std::vector<int> build_mate = mate;
-  for (int x = 0; x < corner_count; ++x)
-    if (conflict[x]) build_mate[x] = -1;
-  std::vector<std::uint8_t> build_loose(static_cast<size_t>(m), 0);
-  std::vector<int> build_class;
-  const std::int64_t build_loose_count = close_gluing(F, false, build_mate, build_loose, build_class);
+  std::vector<int> build_class = surface_class;  // the same when nothing is cut
+  std::int64_t build_loose_count = 0;
+  if (s.conflict_edges > 0) {
+    for (int x = 0; x < corner_count; ++x)
+      if (conflict[x]) build_mate[x] = -1;
+    std::vector<std::uint8_t> build_loose(static_cast<size_t>(m), 0);
+    build_loose_count = close_gluing(F, false, build_mate, build_loose, build_class);
+  }
   const int build_vertices = build_class.empty() ? 0 : *std::max_element(build_class.begin(), build_class.end()) + 1;
   std::int64_t build_glued_pairs = 0;
   for (int x = 0; x < corner_count; ++x) build_glued_pairs += build_mate[x] > x;
