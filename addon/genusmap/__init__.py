@@ -78,27 +78,18 @@ def register():
 
             props.attach()
             _registered_props = True
-            menus = _menus()
-            for menu, draw in menus:
+            for menu, draw in _menus():
                 menu.append(draw)
-            _registered_menus = menus
+                _registered_menus += ((menu, draw),)
     except Exception:
         # Never leave a half-registered add-on behind.
-        for menu, draw in reversed(_registered_menus):
-            menu.remove(draw)
-        _registered_menus = ()
-        if _registered_props:
-            from . import props
-
-            props.detach()
-            _registered_props = False
-        for cls in reversed(done):
-            bpy.utils.unregister_class(cls)
+        _teardown(done)
         raise
     _registered_classes = classes
 
 
-def unregister():
+def _teardown(classes):
+    """Removes menus, properties and the given classes (in reverse order) - whatever register() got to."""
     global _registered_classes, _registered_menus, _registered_props
     import bpy
 
@@ -110,6 +101,10 @@ def unregister():
 
         props.detach()
         _registered_props = False
-    for cls in reversed(_registered_classes):
+    for cls in reversed(classes):
         bpy.utils.unregister_class(cls)
     _registered_classes = ()
+
+
+def unregister():
+    _teardown(_registered_classes)
