@@ -1,0 +1,31 @@
+#pragma once
+/// @file cut_open.h
+/// Cutting a surface open along seam edges (each seam vertex is split into one copy per wedge between seams), and
+/// checking what the result is.
+
+#include <vector>
+
+#include "genusmap/common/types.h"
+#include "genusmap/geometry/surface_graph.h"
+#include "genusmap/topology/analyze_topology.h"
+
+namespace genusmap {
+
+struct CutMesh {
+  RowMatrixX3d positions;   ///< per vertex of the cut mesh
+  RowMatrixX3i faces;       ///< the same faces, over the cut mesh's vertices
+  VectorXi vertex_origin;   ///< per cut-mesh vertex: the vertex of the uncut surface
+  TopologyReport topology;  ///< computed from scratch on the cut mesh by analyze_topology
+  /// one connected component that is a topological disk: chi = 1 and one boundary loop
+  bool is_disk() const {
+    return topology.components.size() == 1 && topology.components[0].euler_characteristic == 1 &&
+           topology.components[0].boundary_loops() == 1;
+  }
+};
+
+/// @param[in] V, F  an oriented manifold surface; graph  its SurfaceGraph
+/// @param[in] seam  per edge of graph: 1 to cut along it (boundary edges are already open)
+CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                 const SurfaceGraph& graph, const std::vector<char>& seam);
+
+}  // namespace genusmap

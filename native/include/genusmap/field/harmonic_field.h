@@ -1,0 +1,18 @@
+#pragma once
+/// @file harmonic_field.h
+/// Harmonic scalar fields on a surface (cotangent Laplacian, Dirichlet values at chosen vertices, natural boundary
+/// elsewhere): Lee et al.'s f = 0 at a source and 1 at a sink.
+
+#include <vector>
+
+#include "genusmap/common/types.h"
+
+namespace genusmap {
+
+/// Solves L f = 0 at free vertices with f(constrained[i]) = values[i].
+/// @param[in] V, F  one connected, oriented manifold component
+/// @return #V field values
+Eigen::VectorXd harmonic_field(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                               const std::vector<int>& constrained, const std::vector<double>& values);
+
+}  // namespace genusmap

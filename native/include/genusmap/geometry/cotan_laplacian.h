@@ -1,0 +1,23 @@
+#pragma once
+/// @file cotan_laplacian.h
+/// The cotangent Laplacian, robust to obtuse and near-degenerate triangles.
+
+#include <Eigen/Sparse>
+
+#include "genusmap/common/types.h"
+
+namespace genusmap {
+
+struct CotanOptions {
+  double min_weight = 1e-8;  ///< edge weights are clamped to at least this times the mean |weight|: with negative
+                             ///< (obtuse) weights a harmonic field can have spurious extrema, so they are clamped
+};
+
+/// Symmetric positive semi-definite L with L(i,j) = -w_ij, L(i,i) = sum_j w_ij, w_ij = (cot a_ij + cot b_ij) / 2.
+/// Cotangents come from edge lengths (cot = (b^2 + c^2 - a^2) / 4A) with the area floored, so zero-area faces give
+/// finite weights.
+/// @param[in] V  #V by 3 positions; F  #F by 3 faces
+Eigen::SparseMatrix<double> cotan_laplacian(const Eigen::Ref<const RowMatrixX3d>& V,
+                                            const Eigen::Ref<const RowMatrixX3i>& F, const CotanOptions& options = {});
+
+}  // namespace genusmap

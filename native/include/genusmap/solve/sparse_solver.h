@@ -1,0 +1,31 @@
+#pragma once
+/// @file sparse_solver.h
+/// One wrapper over sparse symmetric positive definite solvers: CHOLMOD (SuiteSparse) when genusmap was built with
+/// it, Eigen's SimplicialLDLT otherwise. Factor once, solve many.
+
+#include <Eigen/Sparse>
+#include <memory>
+#include <string>
+
+namespace genusmap {
+
+class SparseSolver {
+ public:
+  SparseSolver();
+  ~SparseSolver();
+  SparseSolver(const SparseSolver&) = delete;
+  SparseSolver& operator=(const SparseSolver&) = delete;
+
+  /// Factors A (symmetric positive definite). Throws std::runtime_error if the factorization fails.
+  void factor(const Eigen::SparseMatrix<double>& A);
+  /// Solves A x = b for the factored A.
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
+  /// "cholmod" or "eigen-ldlt"
+  static std::string backend();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace genusmap
