@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""genusmap: topology analysis (and later handle cutting / unwrapping) of any-genus meshes.
+"""genusmap: topology analysis and handle cutting (later unwrapping) of any-genus meshes.
 
 This file holds registration only. The numpy API (``genusmap.analyze`` ...) is re-exported from the bpy-free
 ``core`` so that plain Python can ``import genusmap``; every module that needs ``bpy`` is imported lazily inside
@@ -14,8 +14,10 @@ bl_info = {
     "author": "genusmap developers",
     "version": (0, 1, 0),
     "blender": (3, 4, 0),
-    "location": "View3D > Object / Mesh menu > Analyze Topology; View3D > Sidebar > genusmap",
-    "description": "Topology analysis (genus, boundaries, components, orientability) of meshes of any genus",
+    "location": "View3D > Object / Mesh menu > Analyze Topology; Object / Edge / UV menu > Cut Handles; "
+    "View3D > Sidebar > genusmap",
+    "description": "Topology analysis (genus, boundaries, components, orientability) and handle cutting (seams "
+    "that open any genus into a disk) of meshes of any genus",
     "category": "Mesh",
 }
 
@@ -36,7 +38,7 @@ def _classes(native):
     if not native:
         return (preferences.GENUSMAP_AddonPreferences,)
     from . import props
-    from .ops import analyze_topology
+    from .ops import analyze_topology, cut_handles
     from .ui import view3d_pt_genusmap
 
     return (
@@ -44,19 +46,23 @@ def _classes(native):
         props.GENUSMAP_PG_object_report,
         props.GENUSMAP_PG_scene,
         analyze_topology.GENUSMAP_OT_analyze_topology,
+        cut_handles.GENUSMAP_OT_cut_handles,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_topology,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_components,
+        view3d_pt_genusmap.VIEW3D_PT_genusmap_cut,
     )
 
 
 def _menus():
     """(menu type, draw function) pairs appended to Blender's menus."""
     import bpy
-    from .ui import view3d_mt_edit_mesh, view3d_mt_object
+    from .ui import view3d_mt_edit_mesh, view3d_mt_edit_mesh_edges, view3d_mt_object, view3d_mt_uv_map
 
     return (
         (bpy.types.VIEW3D_MT_object, view3d_mt_object.draw),
         (bpy.types.VIEW3D_MT_edit_mesh, view3d_mt_edit_mesh.draw),
+        (bpy.types.VIEW3D_MT_edit_mesh_edges, view3d_mt_edit_mesh_edges.draw),
+        (bpy.types.VIEW3D_MT_uv_map, view3d_mt_uv_map.draw),
     )
 
 

@@ -7,4 +7,5 @@ PYBIND11_MODULE(_genusmap, m) {
   m.doc() = "genusmap native library (arrays in, arrays and dicts out). Use the genusmap package, not this module.";
   genusmap::python::bind_io(m);
   genusmap::python::bind_topology(m);
+  genusmap::python::bind_cut(m);
 }

@@ -117,12 +117,127 @@ def genusmap_cli(*args, env=None):
     )
 
 
+def grab_array(collection, attribute, dtype, per_item=1):
+    buffer = np.empty(len(collection) * per_item, dtype=dtype)
+    collection.foreach_get(attribute, buffer)
+    return buffer.reshape(-1, per_item) if per_item > 1 else buffer
+
+
+def seam_pairs(mesh):
+    """The mesh's seam edges as a set of sorted vertex pairs."""
+    edges = grab_array(mesh.edges, "vertices", np.int32, 2)
+    marked = grab_array(mesh.edges, "use_seam", bool)
+    return {tuple(sorted(pair)) for pair in edges[marked].tolist()}
+
+
+def selected_pairs(mesh):
+    edges = grab_array(mesh.edges, "vertices", np.int32, 2)
+    selected = grab_array(mesh.edges, "select", bool)
+    return {tuple(sorted(pair)) for pair in edges[selected].tolist()}
+
+
+def library_cut(mesh, **options):
+    """genusmap.cut_handles on the object-mode mesh (read here with foreach_get, not through the add-on)."""
+    import importlib
+
+    package = importlib.import_module(OPTIONS.module)
+    mesh.calc_loop_triangles()
+    V = grab_array(mesh.vertices, "co", np.float32, 3).astype(np.float64)
+    F = grab_array(mesh.loop_triangles, "vertices", np.int32, 3)
+    tri_polygon = grab_array(mesh.loop_triangles, "polygon_index", np.int32)
+    return package.cut_handles(V, F, tri_polygon=tri_polygon, **options)
+
+
+def as_pairs(seams):
+    return {tuple(sorted(pair)) for pair in np.asarray(seams).reshape(-1, 2).tolist()}
+
+
+class UnionFind:
+    def __init__(self, size):
+        self.parent = list(range(size))
+
+    def find(self, item):
+        parent = self.parent
+        while parent[item] != item:
+            parent[item] = parent[parent[item]]
+            item = parent[item]
+        return item
+
+    def union(self, first, second):
+        first, second = self.find(first), self.find(second)
+        if first != second:
+            self.parent[first] = second
+
+
+def cut_open_topology(mesh):
+    """[(euler characteristic, boundary loops)] per component of ``mesh`` cut open along its seam edges.
+
+    Independent of genusmap: every polygon corner starts as its own vertex; corners of the same vertex are merged
+    across each edge that two polygons share and that is not a seam. A component is a disk iff it gives (1, 1).
+    """
+    loop_vertex = grab_array(mesh.loops, "vertex_index", np.int32)
+    loop_start = grab_array(mesh.polygons, "loop_start", np.int32)
+    loop_total = grab_array(mesh.polygons, "loop_total", np.int32)
+    following = np.arange(len(loop_vertex)) + 1
+    following[loop_start + loop_total - 1] = loop_start
+    polygon_of = np.repeat(np.arange(len(loop_start)), loop_total).tolist()
+    start, end, following = loop_vertex.tolist(), loop_vertex[following].tolist(), following.tolist()
+    cut = seam_pairs(mesh)
+    sides = {}
+    for side in range(len(start)):
+        sides.setdefault(tuple(sorted((start[side], end[side]))), []).append(side)
+
+    def corner(side, vertex):  # the polygon corner of ``side``'s polygon at ``vertex``
+        return side if start[side] == vertex else following[side]
+
+    corners, polygons = UnionFind(len(start)), UnionFind(len(loop_start))
+    glued, open_sides = [], []
+    for key, group in sides.items():
+        if len(group) == 2 and key not in cut:
+            first, second = group
+            glued.append(first)
+            polygons.union(polygon_of[first], polygon_of[second])
+            for vertex in key:
+                corners.union(corner(first, vertex), corner(second, vertex))
+        else:
+            open_sides.extend(group)
+    per_component = {}
+
+    def component(side):
+        return per_component.setdefault(polygons.find(polygon_of[side]),
+                                         dict(faces=set(), vertices=set(), edges=0, open=[]))
+
+    for side in range(len(start)):
+        entry = component(side)
+        entry["faces"].add(polygon_of[side])
+        entry["vertices"].add(corners.find(side))
+    for side in glued:
+        component(side)["edges"] += 1
+    for side in open_sides:
+        entry = component(side)
+        entry["edges"] += 1
+        entry["open"].append((corners.find(side), corners.find(following[side])))
+    result = []
+    for entry in per_component.values():
+        chi = len(entry["vertices"]) - entry["edges"] + len(entry["faces"])
+        ends = sorted({vertex for pair in entry["open"] for vertex in pair})
+        index = {vertex: number for number, vertex in enumerate(ends)}
+        loops = UnionFind(len(ends))
+        for first, second in entry["open"]:
+            loops.union(index[first], index[second])
+        result.append((chi, len({loops.find(number) for number in range(len(ends))})))
+    return sorted(result)
+
+
 # ----------------------------------------------------------------------------------------------- tests
 
 class RegistrationTest(unittest.TestCase):
     def test_operator_and_ui_registered(self):
         self.assertTrue(hasattr(bpy.types, "MESH_OT_genusmap_analyze_topology"))
         self.assertIn("genusmap_analyze_topology", dir(bpy.ops.mesh))
+        self.assertTrue(hasattr(bpy.types, "MESH_OT_genusmap_cut_handles"))
+        self.assertEqual(bpy.types.MESH_OT_genusmap_cut_handles.bl_options, {"REGISTER", "UNDO"})
+        self.assertTrue(hasattr(bpy.types, "VIEW3D_PT_genusmap_cut"))
         self.assertTrue(hasattr(bpy.types, "VIEW3D_PT_genusmap_topology"))
         self.assertTrue(hasattr(bpy.types.Scene, "genusmap"))
         addon = bpy.context.preferences.addons.get(OPTIONS.module)
@@ -136,11 +251,12 @@ class RegistrationTest(unittest.TestCase):
         for menu, draw in package._registered_menus:
             self.assertIn(draw, menu._dyn_ui_initialize())
         self.assertEqual({menu.__name__ for menu, _ in package._registered_menus},
-                         {"VIEW3D_MT_object", "VIEW3D_MT_edit_mesh"})
+                         {"VIEW3D_MT_object", "VIEW3D_MT_edit_mesh", "VIEW3D_MT_edit_mesh_edges", "VIEW3D_MT_uv_map"})
 
     def test_poll_needs_a_mesh(self):
         bpy.ops.wm.read_homefile(use_empty=True)
         self.assertFalse(bpy.ops.mesh.genusmap_analyze_topology.poll())
+        self.assertFalse(bpy.ops.mesh.genusmap_cut_handles.poll())
 
     def test_without_native_module_only_preferences_register(self):
         """Two-stage registration: a package copy without the native module registers the preferences only."""
@@ -158,6 +274,7 @@ class RegistrationTest(unittest.TestCase):
                 "genusmap.register()\n"
                 "assert Preferences.is_registered, 'preferences not registered'\n"
                 "assert not hasattr(bpy.types, 'MESH_OT_genusmap_analyze_topology')\n"
+                "assert not hasattr(bpy.types, 'MESH_OT_genusmap_cut_handles')\n"
                 "assert not hasattr(bpy.types, 'VIEW3D_PT_genusmap_topology')\n"
                 "assert not hasattr(bpy.types.Scene, 'genusmap')\n"
                 "genusmap.unregister()\n"
@@ -384,10 +501,16 @@ class UserInterfaceTest(unittest.TestCase):
         from importlib import import_module
 
         package = self.package()
+        expected = {
+            "VIEW3D_MT_object": ["mesh.genusmap_analyze_topology", "mesh.genusmap_cut_handles"],
+            "VIEW3D_MT_edit_mesh": ["mesh.genusmap_analyze_topology"],
+            "VIEW3D_MT_edit_mesh_edges": ["mesh.genusmap_cut_handles"],
+            "VIEW3D_MT_uv_map": ["mesh.genusmap_cut_handles"],
+        }
         for menu, draw in package._registered_menus:
             layout = MockLayout()
             draw(types.SimpleNamespace(layout=layout), bpy.context)
-            self.assertEqual([op.idname for op in layout.operators], ["mesh.genusmap_analyze_topology"])
+            self.assertEqual([op.idname for op in layout.operators], expected[menu.__name__], menu.__name__)
         preferences = import_module(OPTIONS.module + ".preferences").GENUSMAP_AddonPreferences
         layout = MockLayout()
         preferences.draw(types.SimpleNamespace(layout=layout), bpy.context)
@@ -559,6 +682,236 @@ class CommandLineTest(unittest.TestCase):
         self.assertIn("1 of 3 files failed", result.stderr)
 
 
+CUT_SAMPLES = ("eight", "double-torus-3-holes", "knot2")
+
+
+def run_cut(**kwargs):
+    return bpy.ops.mesh.genusmap_cut_handles(**kwargs)
+
+
+def without_seams(data):
+    return {key: value for key, value in data.items() if key != "use_seam"}
+
+
+class CutHandlesTest(unittest.TestCase):
+    """Cut Handles writes exactly the library's seams, changes nothing else, and the seams cut each part to a disk."""
+
+    def check_cut(self, name, obj, before, expected_seams, handles_only=False):
+        after = snapshot(obj.data)
+        self.assertEqual(without_seams(after), without_seams(before), f"{name}: more than use_seam changed")
+        self.assertEqual(seam_pairs(obj.data), expected_seams, f"{name}: seams differ from the library's")
+        topology = cut_open_topology(obj.data)
+        self.assertEqual(len(topology), EXPECTED[name]["components"], f"{name}: cut must not split a component")
+        if handles_only:
+            for chi, boundaries in topology:
+                self.assertGreaterEqual(boundaries, 1, name)
+                self.assertEqual((2 - chi - boundaries) // 2, 0, f"{name}: cut along the handle loops is not genus 0")
+        else:
+            self.assertEqual(topology, [(1, 1)] * len(topology), f"{name}: cut-open components are not disks")
+
+    def test_verification_helper_sees_the_uncut_topology(self):
+        """The disk check can fail: without seams it gives chi = 2 - 2g - b and b boundary loops."""
+        for name in CUT_SAMPLES:
+            with self.subTest(sample=name):
+                obj = open_sample(name)
+                obj.data.edges.foreach_set("use_seam", np.zeros(len(obj.data.edges), dtype=bool))
+                expected = sorted((2 - 2 * g - b, b) for g, b in zip(EXPECTED[name]["component_genus"],
+                                  [EXPECTED[name]["boundary_loops"]] * EXPECTED[name]["components"]))
+                self.assertEqual(cut_open_topology(obj.data), expected)
+
+    def test_object_mode(self):
+        for name in CUT_SAMPLES:
+            with self.subTest(sample=name):
+                obj = open_sample(name)
+                decorate(obj.data)
+                expected = as_pairs(library_cut(obj.data)["seams"])
+                self.assertTrue(expected, f"{name}: the library found no seams")
+                before = snapshot(obj.data)
+                self.assertEqual(run_cut(), {"FINISHED"})
+                self.check_cut(name, obj, before, expected)
+
+    def test_edit_mode(self):
+        for name in CUT_SAMPLES:
+            with self.subTest(sample=name):
+                obj = open_sample(name)
+                decorate(obj.data)
+                expected = as_pairs(library_cut(obj.data)["seams"])
+                before = snapshot(obj.data)
+                bpy.ops.object.mode_set(mode="EDIT")
+                self.assertEqual(run_cut(), {"FINISHED"})
+                bpy.ops.object.mode_set(mode="OBJECT")
+                self.check_cut(name, obj, before, expected)
+                self.assertEqual(len(bpy.data.meshes), 1, "temporary mesh left behind")
+
+    def test_keep_existing_seams(self):
+        for mode in ("OBJECT", "EDIT"):
+            with self.subTest(mode=mode):
+                obj = open_sample("eight")
+                decorate(obj.data)
+                existing = seam_pairs(obj.data)
+                self.assertTrue(existing)
+                expected = as_pairs(library_cut(obj.data)["seams"])
+                self.assertFalse(existing <= expected, "the test needs seams the cut does not make")
+                before = snapshot(obj.data)
+                bpy.ops.object.mode_set(mode=mode)
+                self.assertEqual(run_cut(clear_seams=False), {"FINISHED"})
+                bpy.ops.object.mode_set(mode="OBJECT")
+                self.assertEqual(seam_pairs(obj.data), existing | expected)
+                self.assertEqual(without_seams(snapshot(obj.data)), without_seams(before))
+
+    def test_handles_only(self):
+        obj = open_sample("eight")
+        result = library_cut(obj.data, handles_only=True)
+        self.assertEqual(len(result["loops"]), 2, "genus 2: two handle loops")
+        before = snapshot(obj.data)
+        self.assertEqual(run_cut(handles_only=True), {"FINISHED"})
+        self.check_cut("eight", obj, before, as_pairs(result["seams"]), handles_only=True)
+
+    def test_select_seams(self):
+        for mode in ("OBJECT", "EDIT"):
+            with self.subTest(mode=mode):
+                obj = open_sample("knot2")
+                expected = as_pairs(library_cut(obj.data)["seams"])
+                bpy.ops.object.mode_set(mode=mode)
+                self.assertEqual(run_cut(select_seams=True), {"FINISHED"})
+                bpy.ops.object.mode_set(mode="OBJECT")
+                self.assertEqual(selected_pairs(obj.data), expected)
+                self.assertEqual(seam_pairs(obj.data), expected)
+
+    def test_loop_style_paragraph(self):
+        """Para-Graph loops: the library's seams if it supports the mode, else the operator reports its error."""
+        for name in CUT_SAMPLES:
+            with self.subTest(sample=name):
+                obj = open_sample(name)
+                before = snapshot(obj.data)
+                try:
+                    result = library_cut(obj.data, mode="paragraph")
+                except ValueError as error:
+                    with self.assertRaises(RuntimeError) as caught:
+                        run_cut(loop_style="PARAGRAPH")
+                    self.assertIn(str(error).splitlines()[0], str(caught.exception))
+                    self.assertEqual(snapshot(obj.data), before)
+                    continue
+                self.assertEqual(run_cut(loop_style="PARAGRAPH"), {"FINISHED"})
+                self.check_cut(name, obj, before, as_pairs(result["seams"]))
+
+    def test_non_orientable_is_cancelled(self):
+        for mode in ("OBJECT", "EDIT"):
+            with self.subTest(mode=mode):
+                obj = open_sample("moebius")
+                decorate(obj.data)
+                before = snapshot(obj.data)
+                bpy.ops.object.mode_set(mode=mode)
+                with self.assertRaises(RuntimeError) as caught:  # bpy.ops turns the ERROR report into RuntimeError
+                    run_cut()
+                bpy.ops.object.mode_set(mode="OBJECT")
+                self.assertIn("moebius", str(caught.exception))
+                self.assertIn("orientable", str(caught.exception))
+                self.assertEqual(snapshot(obj.data), before, "a failed cut must leave the mesh byte-identical")
+
+    def test_one_failure_cancels_every_object(self):
+        obj = open_sample("eight")
+        with bpy.data.libraries.load(os.path.join(OPTIONS.samples, "moebius.blend")) as (source, target):
+            target.objects = ["moebius"]
+        moebius = target.objects[0]
+        bpy.context.scene.collection.objects.link(moebius)
+        moebius.select_set(True)
+        before = snapshot(obj.data)
+        with self.assertRaises(RuntimeError) as caught:
+            run_cut()
+        self.assertIn("nothing was changed", str(caught.exception))
+        self.assertEqual(snapshot(obj.data), before, "eight was cut although moebius failed")
+
+    def test_sidebar_button(self):
+        from importlib import import_module
+
+        panels = import_module(OPTIONS.module + ".ui.view3d_pt_genusmap")
+        open_sample("eight")
+        layout = MockLayout()
+        panels.VIEW3D_PT_genusmap_cut.draw(types.SimpleNamespace(layout=layout), bpy.context)
+        self.assertEqual([op.idname for op in layout.operators], ["mesh.genusmap_cut_handles"])
+
+
+def read_obj_with_lines(path):
+    """(V, faces, line pairs) of an OBJ file, 0-based (a tiny reader for the CLI test)."""
+    vertices, faces, lines = [], [], []
+    with open(path) as stream:
+        for text in stream:
+            fields = text.split()
+            if not fields:
+                continue
+            if fields[0] == "v":
+                vertices.append([float(value) for value in fields[1:4]])
+            elif fields[0] == "f":
+                faces.append([int(value.split("/")[0]) - 1 for value in fields[1:]])
+            elif fields[0] == "l":
+                lines.append([int(value) - 1 for value in fields[1:]])
+    return vertices, faces, lines
+
+
+class CutCommandLineTest(unittest.TestCase):
+    def test_cut_mesh_file_to_blend(self):
+        with tempfile.TemporaryDirectory() as folder:
+            out = os.path.join(folder, "x.blend")
+            result = genusmap_cli("cut", os.path.join(OPTIONS.meshes, "eight.off"), "--out", out, "--json")
+            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+            report = json.loads(result.stdout)
+            self.assertEqual(report["genus"], 2)
+            self.assertEqual(report["output"], out)
+            self.assertTrue(all(component["disk"] for component in report["components"]))
+            bpy.ops.wm.open_mainfile(filepath=out, load_ui=False)
+        meshes = [obj for obj in bpy.data.objects if obj.type == "MESH"]
+        self.assertEqual([obj.name for obj in meshes], ["eight"])
+        mesh = meshes[0].data
+        self.assertEqual(len(mesh.polygons), 634)
+        self.assertEqual(len(seam_pairs(mesh)), report["seam_edges"])
+        self.assertGreater(report["seam_edges"], 0)
+        self.assertEqual(cut_open_topology(mesh), [(1, 1)])
+
+    def test_cut_blend_to_obj(self):
+        import importlib
+
+        package = importlib.import_module(OPTIONS.module)
+        with tempfile.TemporaryDirectory() as folder:
+            out = os.path.join(folder, "knot2.obj")
+            result = genusmap_cli("cut", os.path.join(OPTIONS.samples, "knot2.blend"), "--out", out, "--json")
+            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+            report = json.loads(result.stdout)
+            vertices, faces, lines = read_obj_with_lines(out)
+            V, F = package.read_mesh(out)  # genusmap's own reader skips the 'l' lines
+        self.assertEqual(report["name"], "knot2.blend:knot2")
+        self.assertEqual(len(report["components"]), 2)
+        self.assertEqual(len(lines), report["seam_edges"])
+        self.assertEqual(len(V), len(vertices))
+        bpy.ops.wm.read_homefile(use_empty=True)
+        mesh = bpy.data.meshes.new("from_obj")
+        mesh.from_pydata(vertices, [], faces)
+        marked = as_pairs(lines)
+        edges = grab_array(mesh.edges, "vertices", np.int32, 2)
+        mesh.edges.foreach_set("use_seam", np.array([tuple(sorted(e)) in marked for e in edges.tolist()]))
+        self.assertEqual(seam_pairs(mesh), marked, "every 'l' line must be an edge of the polygons")
+        self.assertEqual(cut_open_topology(mesh), [(1, 1), (1, 1)])
+
+    def test_cut_failure_writes_nothing(self):
+        with tempfile.TemporaryDirectory() as folder:
+            out = os.path.join(folder, "m.blend")
+            result = genusmap_cli("cut", os.path.join(OPTIONS.meshes, "moebius.obj"), "--out", out, "--json")
+            self.assertFalse(os.path.exists(out))
+        self.assertNotEqual(result.returncode, 0)
+        self.assertEqual(result.stdout, "")
+        self.assertRegex(result.stderr, r"genusmap: cut: \S*moebius\.obj: ")
+        self.assertEqual(len([line for line in result.stderr.splitlines() if line.startswith("genusmap:")]), 1)
+        self.assertIn("orientable", result.stderr)
+
+    def test_cut_help(self):
+        result = genusmap_cli("--help")
+        self.assertIn("cut", result.stdout)
+        result = genusmap_cli("cut", "--help")
+        self.assertEqual(result.returncode, 0)
+        for option in ("--out", "--json", "--handles-only", "--mode", "--weld", "'l'"):
+            self.assertIn(option, result.stdout)
+
+
 # ----------------------------------------------------------------------------------------------- runner
 
 def parse_arguments():
@@ -620,7 +973,9 @@ def install_addon(zip_path):
 def selected_tests(patterns):
     suite = unittest.TestSuite()
     loader = unittest.TestLoader()
-    for case in (RegistrationTest, SampleTopologyTest, UserInterfaceTest, ModifierTest, InvalidInputTest, CommandLineTest):
+    cases = (RegistrationTest, SampleTopologyTest, UserInterfaceTest, ModifierTest, InvalidInputTest, CommandLineTest,
+             CutHandlesTest, CutCommandLineTest)
+    for case in cases:
         for test in loader.loadTestsFromTestCase(case):
             if not patterns or any(pattern in test.id() for pattern in patterns):
                 suite.addTest(test)

@@ -4,8 +4,9 @@
 Nothing here writes to the user's mesh. Edit mode is read from a temporary copy of the edit BMesh (removed again
 before returning), so the edit mesh is neither flushed to ``obj.data`` nor changed.
 
-Index spaces: without modifiers, vertex/loop/polygon indices are those of the user's mesh (in edit mode the same
-as after leaving edit mode). With ``use_modifiers`` they index the evaluated mesh (modifiers may add elements).
+Index spaces: without modifiers, vertex/edge/loop/polygon indices are those of the user's mesh (in edit mode the
+same as after leaving edit mode, and as the order of ``bm.verts`` / ``bm.edges`` of the edit BMesh). With
+``use_modifiers`` they index the evaluated mesh (modifiers may add elements).
 """
 
 from dataclasses import dataclass
@@ -27,6 +28,8 @@ class MeshArrays:
     tri_loops: np.ndarray  # (m, 3) int32 loop (face corner) index of each triangle corner
     polygon_count: int  # number of polygons of the mesh
     source: str  # "mesh", "edit-mesh", "evaluated" or "edit-evaluated"
+    edges: np.ndarray  # (e, 2) int32 vertex indices of the mesh's edges (edge index = row)
+    use_seam: np.ndarray  # (e,) bool seam flag of each edge
 
 
 def read_mesh_datablock(mesh, source="mesh"):
@@ -42,6 +45,11 @@ def read_mesh_datablock(mesh, source="mesh"):
     mesh.loop_triangles.foreach_get("vertices", tri_vertices)
     mesh.loop_triangles.foreach_get("polygon_index", tri_polygon)
     mesh.loop_triangles.foreach_get("loops", tri_loops)
+    e = len(mesh.edges)
+    edges = np.empty(e * 2, dtype=np.int32)
+    use_seam = np.empty(e, dtype=bool)
+    mesh.edges.foreach_get("vertices", edges)
+    mesh.edges.foreach_get("use_seam", use_seam)
     return MeshArrays(
         vertices=co.reshape(n, 3).astype(np.float64),
         triangles=tri_vertices.reshape(m, 3),
@@ -49,6 +57,8 @@ def read_mesh_datablock(mesh, source="mesh"):
         tri_loops=tri_loops.reshape(m, 3),
         polygon_count=len(mesh.polygons),
         source=source,
+        edges=edges.reshape(e, 2),
+        use_seam=use_seam,
     )
 
 

@@ -16,6 +16,7 @@ from .version import __version__
 __all__ = [
     "__version__",
     "analyze",
+    "cut_handles",
     "format_report",
     "native_available",
     "native_error",
@@ -89,3 +90,37 @@ def analyze(V, F, weld=False, weld_distance=None, tri_polygon=None, strict=False
     if weld and weld_distance is not None and not distance > 0:
         raise ValueError(f"weld_distance must be positive, got {weld_distance}")
     return module().analyze(V, F, bool(weld), distance, bool(strict), float(zero_area_tolerance), tri_polygon)
+
+
+def cut_handles(V, F, tri_polygon=None, mode="lee", join="geodesic", handles_only=False, smoothing=True, weld=False,
+                tree_cotree=False):
+    """Find and cut the handles of every component, then open it into one disk.
+
+    Per component: a harmonic field between the two farthest vertices (Lee et al.), its exact Reeb graph, one loop per
+    Reeb cycle (``mode="lee"``: Lee's node-to-node shortest paths; ``"paragraph"``: Para-Graph's meridian contours),
+    min-cut smoothing of each loop (``smoothing``), then the boundaries are linked into one (``join="geodesic"``).
+    The cut-open component is verified to be a disk (chi = 1, one boundary); if not, the tree-cotree cut graph is
+    used instead (``tree_cotree=True`` forces it). ``handles_only`` cuts only the g loops.
+
+    ``tri_polygon`` (m,) maps triangles to the user's polygons: seams then never use triangulation diagonals.
+
+    Returns a dict: ``seams`` int32 (k,2) input vertex pairs (mesh edges), ``loops`` (list of dicts ``vertices,
+    kind`` ("handle" | "tunnel" | "unknown"), ``length, component, smoothed``), ``components`` (list of dicts ``index,
+    genus, boundary_loops, method`` ("reeb" | "tree-cotree" | "already-disk" | "single-cut" | "skipped"), ``loops,
+    reeb_loops, critical_points, disk, reason``), ``seam_length``, ``repairs``, ``warnings``, ``timings``.
+    Non-orientable components are skipped (method "skipped", reason given, and a warning).
+    """
+    V = arrays.positions(V)
+    F = arrays.faces(F)
+    if tri_polygon is not None:
+        tri_polygon = arrays.index_array(tri_polygon, None, "tri_polygon")
+        if tri_polygon.shape[0] != F.shape[0]:
+            raise ValueError(f"tri_polygon has {tri_polygon.shape[0]} entries but F has {F.shape[0]} triangles")
+    result = module().cut_handles(V, F, tri_polygon, str(mode), str(join), bool(handles_only), bool(smoothing),
+                                  bool(weld), bool(tree_cotree))
+    result["seams"] = np.ascontiguousarray(result["seams"], dtype=np.int32).reshape(-1, 2)
+    for c in result["components"]:
+        if c["method"] == "skipped":
+            result["warnings"].append({"kind": "component_skipped", "count": 1, "example": c["index"],
+                                       "message": f"component {c['index']} was not cut: {c['reason']}"})
+    return result

@@ -1,10 +1,12 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Entry in the 3D view's Object menu."""
+"""Entries in the 3D view's Object menu."""
 
 from ..ops.analyze_topology import GENUSMAP_OT_analyze_topology
+from ..ops.cut_handles import GENUSMAP_OT_cut_handles
 
 
 def draw(self, context):
     layout = self.layout
     layout.separator()
     layout.operator(GENUSMAP_OT_analyze_topology.bl_idname, icon="MESH_TORUS")
+    layout.operator(GENUSMAP_OT_cut_handles.bl_idname, icon="MOD_EDGESPLIT")

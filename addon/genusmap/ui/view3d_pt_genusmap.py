@@ -1,10 +1,12 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""The "genusmap" tab of the 3D view sidebar (N panel): last topology report per object, and a button to run it."""
+"""The "genusmap" tab of the 3D view sidebar (N panel): last topology report per object with a button to run it,
+and a Cut Handles button."""
 
 import bpy
 
 from .. import compat, props
 from ..ops.analyze_topology import GENUSMAP_OT_analyze_topology
+from ..ops.cut_handles import GENUSMAP_OT_cut_handles
 
 
 def _yes_no(value):
@@ -108,3 +110,16 @@ class VIEW3D_PT_genusmap_components(bpy.types.Panel):
             )
         if len(components) > limit:
             column.label(text=f"... and {len(components) - limit} more (see Preferences to show more)")
+
+
+class VIEW3D_PT_genusmap_cut(bpy.types.Panel):
+    bl_label = "Cut Handles"
+    bl_idname = "VIEW3D_PT_genusmap_cut"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "genusmap"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.operator(GENUSMAP_OT_cut_handles.bl_idname, icon="MOD_EDGESPLIT")
+        layout.label(text="Marks seams; options in the Adjust Last Operation panel", icon="INFO")

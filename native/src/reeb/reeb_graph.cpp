@@ -36,7 +36,7 @@ int ReebGraph::loop_count() const {
   return static_cast<int>(arcs.size()) - node_count() + components;
 }
 
-std::vector<std::pair<int, std::vector<int>>> ReebGraph::cycle_basis() const {
+std::vector<ReebCycle> ReebGraph::cycle_basis() const {
   const int n = node_count();
   std::vector<std::vector<std::pair<int, int>>> adjacent(static_cast<size_t>(n));  // (arc, other node)
   for (int a = 0; a < static_cast<int>(arcs.size()); ++a) {
@@ -61,24 +61,31 @@ std::vector<std::pair<int, std::vector<int>>> ReebGraph::cycle_basis() const {
       }
     }
   }
-  std::vector<std::pair<int, std::vector<int>>> cycles;
+  std::vector<ReebCycle> cycles;
   for (int a = 0; a < static_cast<int>(arcs.size()); ++a) {
     if (tree_arc[a]) continue;
-    // tree path lower -> ... -> lca <- ... <- upper, then the arc closes it
+    // tree path from the arc's lower node up to the common ancestor and down to its upper node, closed by the arc
     int x = arcs[a].lower, y = arcs[a].upper;
-    std::vector<int> from_x, from_y;
+    std::vector<int> nodes_x, arcs_x, nodes_y, arcs_y;
     while (x != y) {
       if (depth[x] >= depth[y]) {
-        from_x.push_back(x);
+        nodes_x.push_back(x);
+        arcs_x.push_back(parent_arc[x]);
         x = parent[x];
       } else {
-        from_y.push_back(y);
+        nodes_y.push_back(y);
+        arcs_y.push_back(parent_arc[y]);
         y = parent[y];
       }
     }
-    from_x.push_back(x);
-    from_x.insert(from_x.end(), from_y.rbegin(), from_y.rend());
-    cycles.push_back({a, from_x});  // lower ... upper; the arc goes upper -> lower
+    ReebCycle cycle;
+    cycle.nodes = nodes_x;
+    cycle.nodes.push_back(x);
+    cycle.nodes.insert(cycle.nodes.end(), nodes_y.rbegin(), nodes_y.rend());
+    cycle.arcs = arcs_x;
+    cycle.arcs.insert(cycle.arcs.end(), arcs_y.rbegin(), arcs_y.rend());
+    cycle.arcs.push_back(a);  // upper -> lower closes it
+    cycles.push_back(std::move(cycle));
   }
   return cycles;
 }

@@ -6,9 +6,10 @@ A command is a module with ``NAME``, ``HELP`` (one line for the command list), `
 write the module and append it to ``COMMANDS``.
 """
 
-from . import analyze, batch
+from . import analyze, batch, cut
 
 COMMANDS = (
     analyze,
     batch,
+    cut,
 )

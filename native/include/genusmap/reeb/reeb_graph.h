@@ -25,6 +25,13 @@ struct ReebArc {
   std::vector<int> contour_edges;  ///< the mesh edges the contour crosses, in order around it
 };
 
+/// A cycle of the Reeb graph: arcs[i] joins nodes[i] and nodes[i + 1] (cyclically); arcs.back() is the arc outside
+/// the spanning tree that closes it.
+struct ReebCycle {
+  std::vector<int> nodes;
+  std::vector<int> arcs;
+};
+
 struct ReebGraph {
   std::vector<int> vertex_rank;           ///< per vertex: position in the (value, index) order
   std::vector<int> critical_vertices;     ///< in increasing order of value
@@ -36,8 +43,8 @@ struct ReebGraph {
   int node_count() const { return static_cast<int>(node_band.size()); }
   /// independent loops: #arcs - #nodes + #connected components of the graph
   int loop_count() const;
-  /// a basis of cycles: per non-tree arc of a breadth-first spanning tree, the arc index and the nodes of its cycle
-  std::vector<std::pair<int, std::vector<int>>> cycle_basis() const;
+  /// a basis of cycles: one per arc outside a breadth-first spanning tree
+  std::vector<ReebCycle> cycle_basis() const;
 };
 
 /// @param[in] graph  edge adjacency of one connected surface

@@ -1,0 +1,115 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Cut Handles on Blender mesh objects: plan (read + compute, never writes), then write the seams in one step.
+
+``plan_cut`` reads the mesh with mesh_io, runs ``genusmap.cut_handles`` with the triangle -> polygon map (so the
+seams are polygon edges, i.e. real Blender edges) and maps the seam vertex pairs to edge indices. ``write_seams``
+applies a plan: one ``foreach_set`` of ``use_seam`` in object mode, the changed edges of the edit BMesh in edit
+mode (so edit-mode undo records it like any edit).
+"""
+
+from dataclasses import dataclass
+
+import bmesh
+import numpy as np
+
+from .. import seams
+from ..core import api
+from . import mesh_io
+
+
+@dataclass
+class CutPlan:
+    obj: object  # the bpy.types.Object
+    result: dict  # the genusmap.cut_handles result
+    seam_edges: np.ndarray  # (k,) int64 indices of the mesh edges the cut marks
+    previous: np.ndarray  # (e,) bool use_seam before the cut
+    use_seam: np.ndarray  # (e,) bool use_seam after the cut
+    edit_mode: bool  # the mesh is in edit mode (write through the edit BMesh)
+
+
+def objects_to_cut(context):
+    """Edit mode: the meshes in edit mode; object mode: the selected meshes. One object per mesh datablock."""
+    from .analysis import mesh_objects_in_context
+
+    seen, result = set(), []
+    for obj in mesh_objects_in_context(context):
+        if obj.data.name_full not in seen:
+            seen.add(obj.data.name_full)
+            result.append(obj)
+    return result
+
+
+def plan_cut(obj, clear_seams=True, mode="lee", handles_only=False, smoothing=True, weld=False):
+    """Compute the seams of ``obj`` without writing anything. Raises ValueError / RuntimeError naming the object."""
+    if obj.data.library is not None:
+        raise ValueError(f"'{obj.name}': its mesh is linked from the library '{obj.data.library.filepath}' "
+                         "and cannot be changed")
+    arrays = mesh_io.read_object(obj)
+    if len(arrays.triangles) == 0:
+        raise ValueError(
+            f"'{obj.name}' has no faces to cut ({len(arrays.vertices)} vertices, {arrays.polygon_count} faces)"
+        )
+    try:
+        result = api.cut_handles(
+            arrays.vertices, arrays.triangles, tri_polygon=arrays.tri_polygon, mode=mode,
+            handles_only=handles_only, smoothing=smoothing, weld=weld,
+        )
+        seams.require_every_component_cut(result)
+        seam_edges = seams.seam_edge_indices(arrays.edges, result["seams"], len(arrays.vertices))
+    except ValueError as error:
+        raise ValueError(f"'{obj.name}': {error}") from error
+    except RuntimeError as error:
+        raise RuntimeError(f"'{obj.name}': {error}") from error
+    keep = None if clear_seams else arrays.use_seam
+    return CutPlan(
+        obj=obj,
+        result=result,
+        seam_edges=seam_edges,
+        previous=arrays.use_seam,
+        use_seam=seams.seam_mask(len(arrays.edges), seam_edges, keep=keep),
+        edit_mode=arrays.source == "edit-mesh",
+    )
+
+
+def write_seams(plan, select=False):
+    """Write the plan's ``use_seam`` to its mesh; with ``select`` the cut's seam edges become the selection."""
+    mesh = plan.obj.data
+    if plan.edit_mode:
+        edit = bmesh.from_edit_mesh(mesh)
+        edit.edges.ensure_lookup_table()
+        if len(edit.edges) != len(plan.use_seam):
+            raise RuntimeError(f"'{plan.obj.name}': the edit mesh changed while cutting")
+        for index in np.flatnonzero(plan.use_seam != plan.previous).tolist():
+            edit.edges[index].seam = bool(plan.use_seam[index])
+        if select:
+            _select_edit_edges(edit, plan.seam_edges)
+        bmesh.update_edit_mesh(mesh, loop_triangles=False, destructive=False)
+        return
+    mesh.edges.foreach_set("use_seam", plan.use_seam)
+    if select:
+        _select_mesh_edges(mesh, plan.seam_edges)
+    mesh.update()
+
+
+def _select_mesh_edges(mesh, edge_indices):
+    edge_select = seams.seam_mask(len(mesh.edges), edge_indices)
+    edge_vertices = np.empty(len(mesh.edges) * 2, dtype=np.int32)
+    mesh.edges.foreach_get("vertices", edge_vertices)
+    vertex_select = np.zeros(len(mesh.vertices), dtype=bool)
+    vertex_select[edge_vertices.reshape(-1, 2)[edge_select].ravel()] = True
+    mesh.vertices.foreach_set("select", vertex_select)
+    mesh.edges.foreach_set("select", edge_select)
+    mesh.polygons.foreach_set("select", np.zeros(len(mesh.polygons), dtype=bool))
+
+
+def _select_edit_edges(edit, edge_indices):
+    edit.select_mode = {"EDGE"}
+    for face in edit.faces:
+        face.select = False
+    for edge in edit.edges:
+        edge.select = False
+    for vertex in edit.verts:
+        vertex.select = False
+    for index in np.asarray(edge_indices).tolist():
+        edit.edges[index].select_set(True)
+    edit.select_flush_mode()

@@ -1,0 +1,203 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""genusmap cut INPUT --out OUT: mark the seams that cut the handles (by default: open every component into a disk)."""
+
+import contextlib
+import os
+import sys
+
+import numpy as np
+
+from ... import jsonutil, seams
+from .. import inputs
+from ..errors import CommandError
+
+NAME = "cut"
+HELP = "cut the handles of a mesh file / .blend objects: write a .blend with seams marked, or an OBJ"
+DESCRIPTION = (
+    "Find loops that cut the handles of every component of INPUT (a mesh file .obj .off .ply .stl, or a .blend: "
+    "every mesh object) and, unless --handles-only, join them with the boundaries into a cut graph that opens each "
+    "component into one disk. Seams lie on polygon edges of the input. OUT.blend gets one object per mesh with the "
+    "seams marked (edge use_seam); OUT.obj gets the positions (object space), the polygons and one 'l a b' line "
+    "element per seam edge (an 'o' group per mesh). Nothing is written if any mesh fails; the exit code is then "
+    "non-zero with a one-line reason."
+)
+
+OUTPUT_SUFFIXES = (".blend", ".obj")
+
+
+def add_arguments(parser):
+    parser.add_argument("path", metavar="INPUT", help="mesh file (.obj .off .ply .stl) or .blend file")
+    parser.add_argument("--out", required=True, metavar="OUT",
+                        help="output file: OUT.blend (seams marked on the edges) or OUT.obj (seams as 'l' lines)")
+    parser.add_argument("--json", action="store_true", help="print a JSON report instead of a summary per mesh")
+    parser.add_argument("--handles-only", action="store_true",
+                        help="cut only one loop per handle instead of the full cut graph to a disk")
+    parser.add_argument("--mode", choices=("lee", "paragraph"), default="lee",
+                        help="how handle loops are found: Lee et al. (default) or Para-Graph")
+    parser.add_argument("--no-smoothing", action="store_true", help="do not straighten the loops by min-cut")
+    parser.add_argument("--weld", action="store_true",
+                        help="merge coincident vertices inside the computation (the output keeps the input's vertices)")
+    parser.add_argument("--keep-seams", action="store_true",
+                        help=".blend input: keep the existing seams (default: replace them)")
+
+
+def _options(args):
+    return dict(mode=args.mode, handles_only=args.handles_only, smoothing=not args.no_smoothing, weld=args.weld)
+
+
+def _cut_mesh_file(path, options):
+    """[(name, V, loop_vertices, polygon_sizes, result)] for a mesh file (one entry)."""
+    from ...core import api
+
+    try:
+        V, loop_vertices, sizes = api.read_polygons(path)
+        _, F, tri_polygon = api.read_mesh(path, polygons=True)
+        result = api.cut_handles(V, F, tri_polygon=tri_polygon, **options)
+        seams.require_every_component_cut(result)
+    except (ValueError, OSError, RuntimeError) as error:
+        raise CommandError(inputs._prefixed(path, error)) from error
+    # Polygons with fewer than three vertices make no face (read_mesh skipped them too).
+    usable = sizes >= 3
+    if not usable.all():
+        loop_vertices, sizes = loop_vertices[np.repeat(usable, sizes)], sizes[usable]
+    name = os.path.splitext(os.path.basename(path))[0]
+    return [(name, V, loop_vertices, sizes, result)]
+
+
+def _mesh_polygons(mesh):
+    n = len(mesh.vertices)
+    co = np.empty(n * 3, dtype=np.float32)
+    mesh.vertices.foreach_get("co", co)
+    loop_vertices = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", loop_vertices)
+    sizes = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", sizes)
+    return co.reshape(n, 3).astype(np.float64), loop_vertices, sizes
+
+
+def _cut_blend_file(path, options, keep_seams):
+    """(plans, parts) for every mesh object of a .blend (sorted by name, one per mesh datablock); nothing written."""
+    import bpy
+
+    from ...blender import cutting
+
+    inputs.open_blend(path)
+    objects, seen = [], set()
+    for obj in sorted((obj for obj in bpy.data.objects if obj.type == "MESH"), key=lambda obj: obj.name):
+        if obj.data.name_full not in seen:
+            seen.add(obj.data.name_full)
+            objects.append(obj)
+    if not objects:
+        raise CommandError(f"{path}: no mesh objects in this .blend file")
+    plans, parts = [], []
+    base = os.path.basename(path)
+    for obj in objects:
+        try:
+            plan = cutting.plan_cut(obj, clear_seams=not keep_seams, **options)
+        except (ValueError, RuntimeError) as error:
+            raise CommandError(inputs._prefixed(f"{base}:{obj.name}", error)) from error
+        plans.append(plan)
+        parts.append((obj.name, *_mesh_polygons(obj.data), plan.result))
+    return plans, parts
+
+
+def _new_blend_with_meshes(parts):
+    """Replace Blender's main file by an empty scene holding one object per part, seams marked."""
+    import bpy
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    scene = bpy.context.scene
+    for name, V, loop_vertices, sizes, result in parts:
+        starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+        flat = np.asarray(loop_vertices).tolist()
+        faces = [flat[s:s + k] for s, k in zip(starts.tolist(), np.asarray(sizes).tolist())]
+        mesh = bpy.data.meshes.new(name)
+        mesh.from_pydata(np.asarray(V).tolist(), [], faces)
+        edges = np.empty(len(mesh.edges) * 2, dtype=np.int32)
+        mesh.edges.foreach_get("vertices", edges)
+        try:
+            indices = seams.seam_edge_indices(edges.reshape(-1, 2), result["seams"], len(mesh.vertices))
+        except ValueError as error:
+            raise CommandError(f"{name}: {error}") from error
+        mesh.edges.foreach_set("use_seam", seams.seam_mask(len(mesh.edges), indices))
+        mesh.update()
+        scene.collection.objects.link(bpy.data.objects.new(name, mesh))
+
+
+def _save_blend(out):
+    import bpy
+
+    try:
+        with contextlib.redirect_stdout(sys.stderr):  # Blender prints the operator's "Info: Saved" to sys.stdout
+            bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(out), check_existing=False)
+    except RuntimeError as error:
+        raise CommandError(f"{out}: Blender cannot write it: {inputs._one_line(error)}") from error
+
+
+def _write_obj(out, parts):
+    try:
+        with open(out, "w") as stream:
+            seams.write_obj(stream, [(name, V, loops, sizes, result["seams"])
+                                     for name, V, loops, sizes, result in parts])
+    except OSError as error:
+        raise CommandError(f"{out}: cannot write it: {error.strerror or error}") from error
+
+
+def result_record(name, path, out, result):
+    """The JSON record of one cut mesh (seams as a count: the edges themselves are in the output file)."""
+    result = jsonutil.to_jsonable(result)
+    loops = [dict(kind=loop.get("kind"), length=loop.get("length"), component=loop.get("component"),
+                  vertices=len(loop.get("vertices", []))) for loop in result.get("loops", [])]
+    record = {"name": name, "path": os.path.abspath(path), "output": os.path.abspath(out),
+              "genus": seams.cut_genus(result), "seam_edges": len(result.get("seams", [])),
+              "seam_length": result.get("seam_length"), "loops": loops}
+    record.update((key, value) for key, value in result.items() if key not in record and key != "seams")
+    return record
+
+
+def run(args, out):
+    try:
+        inputs.check_exists(args.path)
+        kind = inputs.kind_of(args.path)
+    except inputs.InputError as error:
+        raise CommandError(str(error)) from error
+    suffix = os.path.splitext(args.out)[1].lower()
+    if suffix not in OUTPUT_SUFFIXES:
+        raise CommandError(f"{args.out}: unsupported output type '{suffix or '(none)'}' (expected .blend or .obj)")
+    options = _options(args)
+    try:
+        if kind == "blend":
+            plans, parts = _cut_blend_file(args.path, options, args.keep_seams)
+            names = [f"{os.path.basename(args.path)}:{part[0]}" for part in parts]
+        else:
+            plans, parts = None, _cut_mesh_file(args.path, options)
+            names = [os.path.basename(args.path)]
+    except inputs.InputError as error:
+        raise CommandError(str(error)) from error
+
+    # Everything is computed; now write.
+    if suffix == ".obj":
+        _write_obj(args.out, parts)
+    else:
+        if plans is not None:
+            from ...blender import cutting
+
+            for plan in plans:
+                cutting.write_seams(plan)
+        else:
+            _new_blend_with_meshes(parts)
+        _save_blend(args.out)
+
+    results = [(name, part[-1]) for name, part in zip(names, parts)]
+    if args.json:
+        records = [result_record(name, args.path, args.out, result) for name, result in results]
+        out.write(jsonutil.dumps(records[0] if len(records) == 1 else records, indent=2) + "\n")
+    else:
+        lines = []
+        for name, result in results:
+            lines.append(seams.cut_summary_line(result, name=name))
+            lines.extend(f"  {level.lower()}: {message}"
+                         for level, message in seams.cut_messages(result, name, handles_only=args.handles_only))
+        lines.append(f"wrote {args.out}")
+        out.write("\n".join(lines) + "\n")
+    return 0

@@ -1,0 +1,103 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Cut Handles: mark seams that cut every handle (and, by default, open each component into one disk)."""
+
+import bpy
+
+from .. import seams
+from ..blender import cutting
+
+
+class GENUSMAP_OT_cut_handles(bpy.types.Operator):
+    """Mark seams along loops that cut the handles of the selected / edited meshes, joined into a cut graph that \
+opens each component into one disk (ready for unwrapping)"""
+
+    bl_idname = "mesh.genusmap_cut_handles"
+    bl_label = "Cut Handles"
+    bl_options = {"REGISTER", "UNDO"}
+
+    clear_seams: bpy.props.BoolProperty(
+        name="Clear Seams",
+        description="Clear the existing seams first (otherwise they are kept and the new seams are added)",
+        default=True,
+    )
+    handles_only: bpy.props.BoolProperty(
+        name="Handles Only",
+        description="Cut only one loop per handle (genus g: g loops) instead of the full cut graph to a disk",
+        default=False,
+    )
+    loop_style: bpy.props.EnumProperty(
+        name="Loop Style",
+        description="How the handle loops are found",
+        items=(
+            ("LEE", "Lee", "Reeb graph of a harmonic field between far-apart seeds, cut paths smoothed by "
+             "min-cut (Lee et al. 2006)"),
+            ("PARAGRAPH", "Para-Graph", "Reeb graph loops and boundary links of Para-Graph (Patanè et al.)"),
+        ),
+        default="LEE",
+    )
+    smoothing: bpy.props.BoolProperty(
+        name="Smoothing",
+        description="Straighten the loops with a min-cut on a strip around them (shorter, smoother seams)",
+        default=True,
+    )
+    select_seams: bpy.props.BoolProperty(
+        name="Select Seams",
+        description="Select the new seam edges and nothing else (edit mode switches to edge select mode)",
+        default=False,
+    )
+
+    @classmethod
+    def poll(cls, context):
+        if context.mode not in {"OBJECT", "EDIT_MESH"}:
+            cls.poll_message_set("Needs object mode or mesh edit mode")
+            return False
+        if not cutting.objects_to_cut(context):
+            cls.poll_message_set("Select at least one mesh object")
+            return False
+        return True
+
+    def execute(self, context):
+        objects = cutting.objects_to_cut(context)
+        options = dict(clear_seams=self.clear_seams, mode=self.loop_style.lower(), handles_only=self.handles_only,
+                       smoothing=self.smoothing)
+        # Everything is computed before anything is written: one failure cancels the whole run.
+        plans, failures = [], []
+        window_manager = context.window_manager
+        window_manager.progress_begin(0, len(objects))
+        try:
+            for number, obj in enumerate(objects):
+                try:
+                    plans.append(cutting.plan_cut(obj, **options))
+                except (ValueError, RuntimeError) as error:
+                    failures.append(str(error))
+                window_manager.progress_update(number + 1)
+        finally:
+            window_manager.progress_end()
+        if failures:
+            for message in failures:
+                self.report({"ERROR"}, message)
+            if plans:
+                self.report({"ERROR"}, "nothing was changed (the other meshes are cut only when all can be)")
+            return {"CANCELLED"}
+
+        if self.select_seams and context.mode == "EDIT_MESH":
+            # Edge select mode: in vertex mode every edge between two selected vertices would count as selected.
+            context.tool_settings.mesh_select_mode = (False, True, False)
+        for plan in plans:
+            cutting.write_seams(plan, select=self.select_seams)
+
+        for plan in plans:
+            name = plan.obj.name
+            self.report({"INFO"}, seams.cut_summary_line(plan.result, name=name))
+            for level, message in seams.cut_messages(plan.result, name, handles_only=self.handles_only):
+                self.report({level}, message)
+        return {"FINISHED"}
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.prop(self, "loop_style")
+        layout.prop(self, "handles_only")
+        layout.prop(self, "smoothing")
+        layout.prop(self, "clear_seams")
+        layout.prop(self, "select_seams")

@@ -1,0 +1,10 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Entry in the 3D view's edit-mode Edge menu (with Mark Seam / Clear Seam)."""
+
+from ..ops.cut_handles import GENUSMAP_OT_cut_handles
+
+
+def draw(self, context):
+    layout = self.layout
+    layout.separator()
+    layout.operator(GENUSMAP_OT_cut_handles.bl_idname, icon="MOD_EDGESPLIT")

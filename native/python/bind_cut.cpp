@@ -1,0 +1,108 @@
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+
+#include "bindings.h"
+#include "genusmap/common/stopwatch.h"
+#include "genusmap/cut/cut_handles.h"
+#include "genusmap/mesh/build_mesh.h"
+
+namespace py = pybind11;
+
+namespace genusmap::python {
+namespace {
+
+LoopStyle loop_style_from(const std::string& mode) {
+  if (mode == "lee") return LoopStyle::lee;
+  if (mode == "paragraph") return LoopStyle::paragraph;
+  throw std::invalid_argument("mode must be 'lee' or 'paragraph', got '" + mode + "'");
+}
+
+JoinMethod join_from(const std::string& join) {
+  if (join == "geodesic") return JoinMethod::geodesic;
+  if (join == "parameter") return JoinMethod::parameter;
+  throw std::invalid_argument("join must be 'geodesic' or 'parameter', got '" + join + "'");
+}
+
+}  // namespace
+
+void bind_cut(py::module_& m) {
+  m.def(
+      "cut_handles",
+      [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+         std::optional<VectorXi> tri_polygon, const std::string& mode, const std::string& join, bool handles_only,
+         bool smoothing, bool weld, bool tree_cotree) {
+        CutOptions options;
+        options.loop_style = loop_style_from(mode);
+        options.join = join_from(join);
+        options.handles_only = handles_only;
+        options.smoothing = smoothing;
+        options.force_tree_cotree = tree_cotree;
+        MeshBuildOptions build;
+        build.weld = weld;
+        Mesh mesh;
+        CutResult cut;
+        {
+          py::gil_scoped_release release;
+          mesh = build_mesh(V, F, build);
+          VectorXi face_polygon;
+          if (tri_polygon) {
+            if (tri_polygon->size() != F.rows())
+              throw std::invalid_argument("tri_polygon needs one entry per triangle");
+            face_polygon.resize(mesh.face_count());
+            for (int f = 0; f < mesh.face_count(); ++f) face_polygon[f] = (*tri_polygon)[mesh.surface.face_origin[f]];
+          }
+          cut = cut_handles(mesh, options, tri_polygon ? &face_polygon : nullptr);
+        }
+        const VectorXi& origin = mesh.surface.vertex_origin;
+        Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor> seams(static_cast<Eigen::Index>(cut.seams.size()), 2);
+        for (size_t i = 0; i < cut.seams.size(); ++i) {
+          seams(static_cast<Eigen::Index>(i), 0) = origin[cut.seams[i][0]];
+          seams(static_cast<Eigen::Index>(i), 1) = origin[cut.seams[i][1]];
+        }
+        py::list loops;
+        for (const CutLoop& l : cut.loops) {
+          py::dict d;
+          std::vector<int> vertices;
+          for (int v : l.vertices) vertices.push_back(origin[v]);
+          d["vertices"] = vertices;
+          d["kind"] = to_string(l.kind);
+          d["length"] = l.length;
+          d["component"] = l.component;
+          d["smoothed"] = l.smoothed;
+          loops.append(d);
+        }
+        py::list components;
+        for (const ComponentCut& c : cut.components) {
+          py::dict d;
+          d["index"] = c.index;
+          d["genus"] = c.genus < 0 ? py::object(py::none()) : py::object(py::int_(c.genus));
+          d["boundary_loops"] = c.boundary_loops;
+          d["method"] = to_string(c.method);
+          d["loops"] = c.loops;
+          d["reeb_loops"] = c.reeb_loops < 0 ? py::object(py::none()) : py::object(py::int_(c.reeb_loops));
+          d["critical_points"] =
+              c.critical_points < 0 ? py::object(py::none()) : py::object(py::int_(c.critical_points));
+          d["disk"] = c.disk;
+          d["reason"] = c.reason.empty() ? py::object(py::none()) : py::object(py::str(c.reason));
+          components.append(d);
+        }
+        py::dict out;
+        out["seams"] = seams;
+        out["loops"] = loops;
+        out["components"] = components;
+        out["seam_length"] = cut.seam_length;
+        Findings findings = mesh.findings;
+        findings.warnings.insert(findings.warnings.end(), cut.findings.warnings.begin(), cut.findings.warnings.end());
+        findings.timings.insert(findings.timings.end(), cut.findings.timings.begin(), cut.findings.timings.end());
+        put_findings(findings, out);
+        return out;
+      },
+      py::arg("V"), py::arg("F"), py::arg("tri_polygon") = py::none(), py::arg("mode") = "lee",
+      py::arg("join") = "geodesic", py::arg("handles_only") = false, py::arg("smoothing") = true,
+      py::arg("weld") = false, py::arg("tree_cotree") = false, "cut_handles(V, F, ...) -> dict; see genusmap.cut_handles");
+}
+
+}  // namespace genusmap::python

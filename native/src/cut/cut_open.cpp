@@ -1,0 +1,55 @@
+#include "genusmap/cut/cut_open.h"
+
+#include <numeric>
+
+#include "genusmap/mesh/build_mesh.h"
+
+namespace genusmap {
+
+CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                 const SurfaceGraph& graph, const std::vector<char>& seam) {
+  // Corners are glued across every interior edge that is not a seam; each class of corners is one cut vertex.
+  const int m = static_cast<int>(F.rows());
+  std::vector<int> parent(static_cast<size_t>(3 * m));
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  auto unite = [&](int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  };
+  auto corner_of = [&](int f, int v) {
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) == v) return 3 * f + k;
+    return -1;
+  };
+  for (int e = 0; e < graph.edge_count(); ++e) {
+    if (seam[e] || graph.is_boundary(e)) continue;
+    const int f = graph.edge_faces[e][0], g = graph.edge_faces[e][1];
+    for (int v : graph.edge_vertices[e]) unite(corner_of(f, v), corner_of(g, v));
+  }
+  CutMesh cut;
+  std::vector<int> id(static_cast<size_t>(3 * m), -1);
+  std::vector<int> origin;
+  cut.faces.resize(m, 3);
+  for (int c = 0; c < 3 * m; ++c) {
+    const int r = find(c);
+    if (id[r] < 0) {
+      id[r] = static_cast<int>(origin.size());
+      origin.push_back(F(c / 3, c % 3));
+    }
+    cut.faces(c / 3, c % 3) = id[r];
+  }
+  cut.vertex_origin = Eigen::Map<VectorXi>(origin.data(), static_cast<Eigen::Index>(origin.size()));
+  cut.positions.resize(cut.vertex_origin.size(), 3);
+  for (Eigen::Index v = 0; v < cut.vertex_origin.size(); ++v) cut.positions.row(v) = V.row(cut.vertex_origin[v]);
+  // verification from scratch: the same building and topology code as for the user's meshes
+  const Mesh built = build_mesh(cut.positions, cut.faces);
+  cut.topology = analyze_topology(built);
+  return cut;
+}
+
+}  // namespace genusmap
