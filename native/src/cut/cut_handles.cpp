@@ -1,9 +1,9 @@
 #include "genusmap/cut/cut_handles.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <algorithm>
 #include <map>
 #include <stdexcept>
 
@@ -22,33 +22,45 @@ namespace genusmap {
 
 std::string to_string(LoopStyle s) {
   switch (s) {
-    case LoopStyle::lee: return "lee";
-    case LoopStyle::paragraph: return "paragraph";
+    case LoopStyle::lee:
+      return "lee";
+    case LoopStyle::paragraph:
+      return "paragraph";
   }
   return "?";
 }
 std::string to_string(JoinMethod j) {
   switch (j) {
-    case JoinMethod::geodesic: return "geodesic";
-    case JoinMethod::parameter: return "parameter";
+    case JoinMethod::geodesic:
+      return "geodesic";
+    case JoinMethod::parameter:
+      return "parameter";
   }
   return "?";
 }
 std::string to_string(CutMethod m) {
   switch (m) {
-    case CutMethod::reeb: return "reeb";
-    case CutMethod::tree_cotree: return "tree-cotree";
-    case CutMethod::already_disk: return "already-disk";
-    case CutMethod::single_cut: return "single-cut";
-    case CutMethod::skipped: return "skipped";
+    case CutMethod::reeb:
+      return "reeb";
+    case CutMethod::tree_cotree:
+      return "tree-cotree";
+    case CutMethod::already_disk:
+      return "already-disk";
+    case CutMethod::single_cut:
+      return "single-cut";
+    case CutMethod::skipped:
+      return "skipped";
   }
   return "?";
 }
 std::string to_string(LoopKind k) {
   switch (k) {
-    case LoopKind::handle: return "handle";
-    case LoopKind::tunnel: return "tunnel";
-    case LoopKind::unknown: return "unknown";
+    case LoopKind::handle:
+      return "handle";
+    case LoopKind::tunnel:
+      return "tunnel";
+    case LoopKind::unknown:
+      return "unknown";
   }
   return "?";
 }
@@ -187,6 +199,20 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
         loop_weights[e] = gc.edge_length[e];
         loop_blocked[e] = 0;
       }
+      // Loops keep off boundary vertices: through a boundary vertex a loop would pinch the surface against the hole,
+      // and on meshes with many small holes that cuts off slivers between holes.
+      std::vector<char> on_boundary(static_cast<size_t>(gc.vertex_count), 0);
+      for (int e = 0; e < g.edge_count(); ++e)
+        if (g.is_boundary(e)) on_boundary[g.edge_vertices[e][0]] = on_boundary[g.edge_vertices[e][1]] = 1;
+      for (int e = 0; e < gc.edge_count(); ++e)
+        if (on_boundary[gc.edge_vertices[e][0]] || on_boundary[gc.edge_vertices[e][1]]) {
+          loop_weights[e] = kBlocked;
+          loop_blocked[e] = 1;
+        }
+      std::vector<char> usable(static_cast<size_t>(gc.vertex_count), 0);  // has an edge a loop may use
+      for (int e = 0; e < gc.edge_count(); ++e)
+        if (!loop_blocked[e]) usable[gc.edge_vertices[e][0]] = usable[gc.edge_vertices[e][1]] = 1;
+      for (int v = 0; v < gc.vertex_count; ++v) usable[v] = usable[v] && !on_boundary[v];
       std::vector<char> seam_c(static_cast<size_t>(gc.edge_count()), 0);
       auto allowed = [&](const std::vector<int>& cycle) {
         for (int e : cycle_edges(gc, cycle))
@@ -200,58 +226,80 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
       cc.reeb_loops = reeb.loop_count();
       cc.critical_points = static_cast<int>(reeb.critical_vertices.size());
       clock.lap("reeb");
-      for (const ReebCycle& reeb_cycle : reeb.cycle_basis()) {
-        if (cc.loops == cc.genus) break;
-        // Lee: one walk around the cycle. Para-Graph: the meridian on the closing arc, else on another of its arcs.
-        // When the chosen style's loop is not independent of the loops already cut (Lee's loops share tree paths of
-        // the Reeb graph), the other style's loop of the same Reeb cycle is tried.
-        std::vector<std::vector<int>> candidates;
-        auto add_lee = [&] { candidates.push_back(lee_loop_walk(gc, filled.positions, reeb, reeb_cycle, loop_weights)); };
-        auto add_meridians = [&] {
-          for (auto it = reeb_cycle.arcs.rbegin(); it != reeb_cycle.arcs.rend(); ++it)
-            candidates.push_back(meridian_walk(gc, reeb, reeb.arcs[*it]));
-        };
-        if (options.loop_style == LoopStyle::lee) {
-          add_lee();
-          add_meridians();
-        } else {
-          add_meridians();
-          add_lee();
+      const std::vector<ReebCycle> reeb_cycles = reeb.cycle_basis();
+      // Two passes: the chosen style first; if its loops leave some handle uncut (an early loop can make a later
+      // cycle's loops dependent), everything is redone with the other style first.
+      for (int pass = 0; pass < 2 && cc.loops < cc.genus; ++pass) {
+        const bool lee_first = (options.loop_style == LoopStyle::lee) == (pass == 0);
+        if (pass == 1) {
+          std::fill(seam_c.begin(), seam_c.end(), 0);
+          std::fill(seam.begin(), seam.end(), 0);
+          loops.clear();
+          cc.loops = 0;
         }
-        std::vector<std::vector<int>> cycles;
-        for (std::vector<int>& walk : candidates) {
-          if (walk.empty()) continue;
-          walk = route_on_allowed_edges(gc, walk, loop_weights);
-          for (std::vector<int>& c : simple_cycles(walk)) cycles.push_back(std::move(c));
-        }
-        for (const std::vector<int>& cycle : cycles) {
-          if (!allowed(cycle) || !keeps_connected(gc, seam_c, cycle)) continue;
-          CutLoop loop;
-          loop.vertices = cycle;
-          clock.lap("loops");
-          if (options.smoothing) {
-            std::vector<char> fixed = loop_blocked;
-            for (int e = 0; e < gc.edge_count(); ++e) fixed[e] = fixed[e] || seam_c[e];
-            std::vector<int> smooth =
-                min_cut_smoothing(gc, filled.positions, filled.faces, cycle, fixed, options.smoothing_options);
-            if (smooth != cycle && allowed(smooth) && keeps_connected(gc, seam_c, smooth)) {
-              loop.vertices = std::move(smooth);
-              loop.smoothed = true;
+        for (const ReebCycle& reeb_cycle : reeb_cycles) {
+          if (cc.loops == cc.genus) break;
+          // Lee: one walk around the cycle. Para-Graph: the meridian on the closing arc, else on another of its arcs.
+          // When the chosen style's loop is not independent of the loops already cut (Lee's loops share tree paths of
+          // the Reeb graph), the other style's loop of the same Reeb cycle is tried.
+          std::vector<std::vector<int>> candidates;
+          auto add_lee = [&] {
+            candidates.push_back(lee_loop_walk(gc, filled.positions, reeb, reeb_cycle, loop_weights));
+          };
+          auto add_meridians = [&] {
+            for (auto it = reeb_cycle.arcs.rbegin(); it != reeb_cycle.arcs.rend(); ++it)
+              candidates.push_back(meridian_walk(gc, reeb, reeb.arcs[*it]));
+          };
+          if (lee_first) {
+            add_lee();
+            add_meridians();
+          } else {
+            add_meridians();
+            add_lee();
+          }
+          std::vector<std::vector<int>> cycles;
+          for (std::vector<int>& walk : candidates) {
+            // a contour can cross a closed hole: leave out the vertices no loop may use (cones, boundary corners with
+            // only boundary edges) and route around them instead
+            walk.erase(std::remove_if(walk.begin(), walk.end(), [&](int v) { return !usable[v]; }), walk.end());
+            if (walk.size() < 3) continue;
+            walk = route_on_allowed_edges(gc, walk, loop_weights);
+            for (std::vector<int>& c : simple_cycles(walk)) cycles.push_back(std::move(c));
+          }
+          for (const std::vector<int>& cycle : cycles) {
+            // independent: the closed surface stays connected; and the surface itself too (through a hole's cone two
+            // parts could still meet)
+            auto independent = [&](const std::vector<int>& c) {
+              return allowed(c) && keeps_connected(gc, seam_c, c) && (filled.cones == 0 || keeps_connected(g, seam, c));
+            };
+            if (!independent(cycle)) continue;
+            CutLoop loop;
+            loop.vertices = cycle;
+            clock.lap("loops");
+            if (options.smoothing) {
+              std::vector<char> fixed = loop_blocked;
+              for (int e = 0; e < gc.edge_count(); ++e) fixed[e] = fixed[e] || seam_c[e];
+              std::vector<int> smooth =
+                  min_cut_smoothing(gc, filled.positions, filled.faces, cycle, fixed, options.smoothing_options);
+              if (smooth != cycle && independent(smooth)) {
+                loop.vertices = std::move(smooth);
+                loop.smoothed = true;
+              }
+              clock.lap("smoothing");
             }
-            clock.lap("smoothing");
+            for (int e : cycle_edges(gc, loop.vertices)) {
+              seam_c[e] = 1;
+              seam[edge_in_component[e]] = 1;
+            }
+            loop.length = cycle_length(s.positions, loop.vertices);
+            loop.kind = classify_loop(filled.positions, filled.faces, loop.vertices);
+            loop.component = component.index;
+            loops.push_back(std::move(loop));
+            ++cc.loops;
+            break;
           }
-          for (int e : cycle_edges(gc, loop.vertices)) {
-            seam_c[e] = 1;
-            seam[edge_in_component[e]] = 1;
-          }
-          loop.length = cycle_length(s.positions, loop.vertices);
-          loop.kind = classify_loop(filled.positions, filled.faces, loop.vertices);
-          loop.component = component.index;
-          loops.push_back(std::move(loop));
-          ++cc.loops;
-          break;
+          clock.lap("loops");
         }
-        clock.lap("loops");
       }
       if (cc.loops < cc.genus) {
         cc.reason = "the Reeb graph (" + std::to_string(cc.reeb_loops) + " loops) gave " + std::to_string(cc.loops) +
@@ -292,13 +340,13 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
       result.loops.push_back(std::move(loop));
     }
     if (!cc.disk)
-      result.findings.warnings.push_back({"cut_not_verified", 1, cc.index,
-                                          "component " + std::to_string(cc.index) +
-                                              " could not be cut into a verified disk: " + cc.reason});
+      result.findings.warnings.push_back(
+          {"cut_not_verified", 1, cc.index,
+           "component " + std::to_string(cc.index) + " could not be cut into a verified disk: " + cc.reason});
     else if (cc.method == CutMethod::tree_cotree && !cc.reason.empty())
-      result.findings.warnings.push_back({"cut_fallback", 1, cc.index,
-                                          "component " + std::to_string(cc.index) +
-                                              " used the tree-cotree fallback: " + cc.reason});
+      result.findings.warnings.push_back(
+          {"cut_fallback", 1, cc.index,
+           "component " + std::to_string(cc.index) + " used the tree-cotree fallback: " + cc.reason});
     result.components.push_back(cc);
   }
   clock.write(result.findings.timings);

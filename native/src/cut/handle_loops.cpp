@@ -1,6 +1,7 @@
 #include "genusmap/cut/handle_loops.h"
 
 #include <algorithm>
+#include <utility>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -189,6 +190,36 @@ std::vector<int> meridian_walk(const SurfaceGraph& graph, const ReebGraph& reeb,
   for (size_t i = 0; i < walk.size(); ++i)
     if (find_edge(graph, walk[i], walk[(i + 1) % walk.size()]) < 0) return {};
   return walk;
+}
+
+std::vector<int> crossing_loop(const SurfaceGraph& graph, const Eigen::Ref<const RowMatrixX3d>& V,
+                               const ReebArc& arc, const std::vector<double>& weights) {
+  std::vector<double> w = weights;
+  for (int e : arc.contour_edges) w[e] = kBlocked;
+  // try the crossed edges nearest the contour's centroid
+  Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
+  for (int e : arc.contour_edges) centroid += 0.5 * (V.row(graph.edge_vertices[e][0]) + V.row(graph.edge_vertices[e][1]));
+  centroid /= static_cast<double>(std::max<size_t>(arc.contour_edges.size(), 1));
+  std::vector<std::pair<double, int>> by_distance;
+  for (int e : arc.contour_edges)
+    if (weights[e] < kBlocked)
+      by_distance.push_back(
+          {(0.5 * (V.row(graph.edge_vertices[e][0]) + V.row(graph.edge_vertices[e][1])) - centroid).squaredNorm(), e});
+  std::sort(by_distance.begin(), by_distance.end());
+  std::vector<int> best;
+  double best_length = kBlocked;
+  for (size_t k = 0; k < std::min<size_t>(by_distance.size(), 4); ++k) {
+    const int e = by_distance[k].second;
+    const int u = graph.edge_vertices[e][0], v = graph.edge_vertices[e][1];
+    const ShortestPaths sp = shortest_paths(graph, {u}, w);
+    if (!(sp.distance[v] < kBlocked)) continue;
+    const double length = sp.distance[v] + graph.edge_length[e];
+    if (length < best_length) {
+      best_length = length;
+      best = sp.path_to_source(v);  // v ... u; the edge u-v closes it
+    }
+  }
+  return best;
 }
 
 double cycle_length(const Eigen::Ref<const RowMatrixX3d>& V, const std::vector<int>& cycle) {

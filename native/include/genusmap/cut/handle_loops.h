@@ -45,6 +45,13 @@ std::vector<int> lee_loop_walk(const SurfaceGraph& graph, const Eigen::Ref<const
 /// Para-Graph's meridian: the contour of `arc`, snapped to the edges on its lower side. Empty if the contour is open.
 std::vector<int> meridian_walk(const SurfaceGraph& graph, const ReebGraph& reeb, const ReebArc& arc);
 
+/// The shortest loop that crosses the contour of `arc` exactly once: one crossed edge (u, v) (the allowed one with the
+/// shortest loop, among a few near the contour's centre) plus the shortest path from v back to u that crosses no
+/// other edge of the contour. Its intersection number with the contour is one, so if the contour does not separate
+/// the surface (the arc closes a Reeb cycle), neither does the loop. Empty if there is none.
+std::vector<int> crossing_loop(const SurfaceGraph& graph, const Eigen::Ref<const RowMatrixX3d>& V,
+                               const ReebArc& arc, const std::vector<double>& weights);
+
 /// Length of a closed vertex cycle.
 double cycle_length(const Eigen::Ref<const RowMatrixX3d>& V, const std::vector<int>& cycle);
 

@@ -1,0 +1,222 @@
+// Cut Handles on every shared mesh and on generated plates with 1 to 5 holes: each component opens into one verified
+// disk, the Reeb path cuts exactly g non-separating loops, and every seam is an edge of the input mesh.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "genusmap/cut/cut_handles.h"
+#include "genusmap/cut/cut_open.h"
+#include "genusmap/cut/handle_loops.h"
+#include "genusmap/mesh/component_submesh.h"
+#include "test_support.h"
+
+namespace genusmap::test {
+namespace {
+
+// The surface of a slab of voxels (2k+1) x 3 x 1 cells, each cell res^3 voxels, with k holes through it: a closed
+// surface of genus k. Quads split into two triangles.
+std::pair<RowMatrixX3d, RowMatrixX3i> holed_plate(int holes, int res) {
+  const int nx = (2 * holes + 1) * res, ny = 3 * res, nz = res;
+  auto solid = [&](int x, int y, int z) {
+    if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) return false;
+    const int cx = x / res, cy = y / res;
+    return !(cy == 1 && cx % 2 == 1);
+  };
+  std::map<std::array<int, 3>, int> index;
+  std::vector<std::array<double, 3>> points;
+  std::vector<std::array<int, 3>> tris;
+  auto vertex = [&](int x, int y, int z) {
+    auto [it, fresh] = index.insert({{x, y, z}, static_cast<int>(points.size())});
+    if (fresh) points.push_back({double(x), double(y), double(z)});
+    return it->second;
+  };
+  auto quad = [&](std::array<int, 3> a, std::array<int, 3> b, std::array<int, 3> c, std::array<int, 3> d) {
+    const int va = vertex(a[0], a[1], a[2]), vb = vertex(b[0], b[1], b[2]), vc = vertex(c[0], c[1], c[2]),
+              vd = vertex(d[0], d[1], d[2]);
+    tris.push_back({va, vb, vc});
+    tris.push_back({va, vc, vd});
+  };
+  for (int x = 0; x < nx; ++x)
+    for (int y = 0; y < ny; ++y)
+      for (int z = 0; z < nz; ++z) {
+        if (!solid(x, y, z)) continue;
+        // outward faces, counter-clockwise seen from outside
+        if (!solid(x - 1, y, z)) quad({x, y, z}, {x, y, z + 1}, {x, y + 1, z + 1}, {x, y + 1, z});
+        if (!solid(x + 1, y, z)) quad({x + 1, y, z}, {x + 1, y + 1, z}, {x + 1, y + 1, z + 1}, {x + 1, y, z + 1});
+        if (!solid(x, y - 1, z)) quad({x, y, z}, {x + 1, y, z}, {x + 1, y, z + 1}, {x, y, z + 1});
+        if (!solid(x, y + 1, z)) quad({x, y + 1, z}, {x, y + 1, z + 1}, {x + 1, y + 1, z + 1}, {x + 1, y + 1, z});
+        if (!solid(x, y, z - 1)) quad({x, y, z}, {x, y + 1, z}, {x + 1, y + 1, z}, {x + 1, y, z});
+        if (!solid(x, y, z + 1)) quad({x, y, z + 1}, {x + 1, y, z + 1}, {x + 1, y + 1, z + 1}, {x, y + 1, z + 1});
+      }
+  RowMatrixX3d V(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i) V.row(static_cast<Eigen::Index>(i)) << points[i][0], points[i][1], points[i][2];
+  RowMatrixX3i F(static_cast<Eigen::Index>(tris.size()), 3);
+  for (size_t i = 0; i < tris.size(); ++i) F.row(static_cast<Eigen::Index>(i)) << tris[i][0], tris[i][1], tris[i][2];
+  return {V, F};
+}
+
+// Independent of the cut code's own verification: cut the whole mesh along the seams and analyse the result.
+void expect_cut_is_disks(const Mesh& mesh, const CutResult& cut, const TopologyReport& topology) {
+  const SurfaceGraph graph = build_surface_graph(mesh.positions, mesh.surface.faces);
+  std::vector<char> seam(static_cast<size_t>(graph.edge_count()), 0);
+  for (const auto& [a, b] : cut.seams) {
+    const int e = find_edge(graph, a, b);
+    ASSERT_GE(e, 0) << "seam " << a << "-" << b << " is not a mesh edge";
+    EXPECT_FALSE(graph.is_boundary(e)) << "seam on a boundary edge";
+    seam[e] = 1;
+  }
+  const CutMesh open = cut_open(mesh.positions, mesh.surface.faces, graph, seam);
+  int orientable = 0;
+  for (const auto& c : topology.components) orientable += c.orientable;
+  ASSERT_EQ(open.topology.components.size(), topology.components.size()) << "the cut split a component";
+  for (const auto& c : open.topology.components) {
+    EXPECT_EQ(c.euler_characteristic, 1) << "component " << c.index;
+    EXPECT_EQ(c.boundary_loops(), 1) << "component " << c.index;
+  }
+  EXPECT_EQ(static_cast<int>(cut.components.size()), static_cast<int>(topology.components.size()));
+  EXPECT_EQ(orientable, static_cast<int>(topology.components.size()));
+}
+
+void expect_loops_non_separating(const Mesh& mesh, const CutResult& cut) {
+  for (const CutLoop& loop : cut.loops) {
+    const Submesh s = component_submesh(mesh, loop.component);
+    const SurfaceGraph g = build_surface_graph(s.positions, s.faces);
+    std::map<int, int> local;
+    for (Eigen::Index v = 0; v < s.mesh_vertex.size(); ++v) local[s.mesh_vertex[v]] = static_cast<int>(v);
+    std::vector<int> cycle;
+    for (int v : loop.vertices) cycle.push_back(local.at(v));
+    EXPECT_TRUE(keeps_connected(g, std::vector<char>(static_cast<size_t>(g.edge_count()), 0), cycle))
+        << "a loop separates component " << loop.component;
+    EXPECT_GT(loop.length, 0.0);
+  }
+}
+
+struct CutCase {
+  const char* file;
+  bool expect_reeb;  // the Reeb path (not the fallback) is expected on every component with genus > 0
+};
+
+class CutShared : public ::testing::TestWithParam<std::tuple<CutCase, LoopStyle>> {};
+
+TEST_P(CutShared, EveryComponentOpensIntoADisk) {
+  const auto& [c, style] = GetParam();
+  const Analysed a = analyse_file(c.file);
+  CutOptions options;
+  options.loop_style = style;
+  const CutResult cut = cut_handles(a.mesh, options);
+  expect_cut_is_disks(a.mesh, cut, a.topology);
+  expect_loops_non_separating(a.mesh, cut);
+  int loops = 0;
+  for (const ComponentCut& cc : cut.components) {
+    EXPECT_TRUE(cc.disk) << cc.reason;
+    if (cc.method == CutMethod::reeb) {
+      EXPECT_EQ(cc.loops, cc.genus);
+      loops += cc.loops;
+    }
+    if (c.expect_reeb && cc.genus > 0) EXPECT_EQ(cc.method, CutMethod::reeb) << cc.reason;
+  }
+  EXPECT_EQ(static_cast<int>(cut.loops.size()), loops);
+  EXPECT_GT(cut.seam_length, a.topology.closed || a.topology.boundary_loops > 1 ? 0.0 : -1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SharedMeshes, CutShared,
+    ::testing::Combine(::testing::Values(CutCase{"bob_small.ply", true}, CutCase{"eight.off", true},
+                                         CutCase{"couplingdown.off", true}, CutCase{"3holes.off", true},
+                                         CutCase{"fertility.off", true}, CutCase{"knot2.off", true},
+                                         CutCase{"rocker-arm.obj", true}, CutCase{"spot.obj", true},
+                                         CutCase{"holes.off", true}, CutCase{"camelhead.off", true},
+                                         CutCase{"double-torus-3-holes.off", true}, CutCase{"suzanne.obj", true},
+                                         CutCase{"elephant-with-holes.off", false}),
+                       ::testing::Values(LoopStyle::lee, LoopStyle::paragraph)),
+    [](const auto& info) {
+      std::string name = std::get<0>(info.param).file;
+      for (char& ch : name)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return name + "_" + to_string(std::get<1>(info.param));
+    });
+
+TEST(CutGenerated, PlatesWithOneToFiveHoles) {
+  for (int holes = 1; holes <= 5; ++holes) {
+    SCOPED_TRACE("holes " + std::to_string(holes));
+    const auto [V, F] = holed_plate(holes, 3);
+    const Mesh mesh = build_mesh(V, F);
+    const TopologyReport t = analyze_topology(mesh);
+    ASSERT_EQ(t.genus, holes);
+    ASSERT_TRUE(mesh.findings.repairs.empty());
+    for (LoopStyle style : {LoopStyle::lee, LoopStyle::paragraph}) {
+      CutOptions options;
+      options.loop_style = style;
+      const CutResult cut = cut_handles(mesh, options);
+      expect_cut_is_disks(mesh, cut, t);
+      expect_loops_non_separating(mesh, cut);
+      ASSERT_EQ(cut.components.size(), 1u);
+      EXPECT_EQ(cut.components[0].method, CutMethod::reeb) << cut.components[0].reason;
+      EXPECT_EQ(cut.components[0].reeb_loops, holes);
+      EXPECT_EQ(static_cast<int>(cut.loops.size()), holes);
+    }
+  }
+}
+
+TEST(CutGenerated, HandlesOnlyLeavesAConnectedGenusZeroSurface) {
+  const auto [V, F] = holed_plate(3, 3);
+  const Mesh mesh = build_mesh(V, F);
+  CutOptions options;
+  options.handles_only = true;
+  const CutResult cut = cut_handles(mesh, options);
+  ASSERT_EQ(cut.loops.size(), 3u);
+  const SurfaceGraph graph = build_surface_graph(mesh.positions, mesh.surface.faces);
+  std::vector<char> seam(static_cast<size_t>(graph.edge_count()), 0);
+  for (const auto& [a, b] : cut.seams) seam[find_edge(graph, a, b)] = 1;
+  const CutMesh open = cut_open(mesh.positions, mesh.surface.faces, graph, seam);
+  ASSERT_EQ(open.topology.components.size(), 1u);
+  EXPECT_EQ(open.topology.components[0].genus, 0);
+  EXPECT_EQ(open.topology.components[0].boundary_loops(), 6);  // two sides per handle loop
+}
+
+TEST(CutGenerated, TreeCotreeFallbackAlsoGivesADisk) {
+  const Analysed a = analyse_file("3holes.off");
+  CutOptions options;
+  options.force_tree_cotree = true;
+  const CutResult forced = cut_handles(a.mesh, options);
+  expect_cut_is_disks(a.mesh, forced, a.topology);
+  EXPECT_EQ(forced.components[0].method, CutMethod::tree_cotree);
+  const CutResult reeb = cut_handles(a.mesh);
+  EXPECT_LT(reeb.seam_length, forced.seam_length);  // the Reeb + min-cut seams are the shorter ones
+}
+
+TEST(CutGenerated, MoebiusIsSkippedWithAReason) {
+  const Analysed a = analyse_file("moebius.obj");
+  const CutResult cut = cut_handles(a.mesh);
+  ASSERT_EQ(cut.components.size(), 1u);
+  EXPECT_EQ(cut.components[0].method, CutMethod::skipped);
+  EXPECT_NE(cut.components[0].reason.find("non-orientable"), std::string::npos);
+  EXPECT_TRUE(cut.seams.empty());
+}
+
+TEST(CutGenerated, SeamsAvoidPolygonDiagonals) {
+  const Analysed a = analyse_file("double-torus-3-holes.off");
+  VectorXi face_polygon(a.mesh.face_count());
+  for (int f = 0; f < a.mesh.face_count(); ++f) face_polygon[f] = a.triangles.tri_polygon[a.mesh.surface.face_origin[f]];
+  const CutResult cut = cut_handles(a.mesh, {}, &face_polygon);
+  expect_cut_is_disks(a.mesh, cut, a.topology);
+  // every seam is an edge of one of the file's polygons
+  std::set<std::pair<int, int>> polygon_edges;
+  int start = 0;
+  for (Eigen::Index p = 0; p < a.soup.polygon_sizes.size(); ++p) {
+    const int k = a.soup.polygon_sizes[p];
+    for (int i = 0; i < k; ++i) {
+      const int u = a.soup.loop_vertices[start + i], v = a.soup.loop_vertices[start + (i + 1) % k];
+      polygon_edges.insert({std::min(u, v), std::max(u, v)});
+    }
+    start += k;
+  }
+  for (const auto& [a0, b0] : cut.seams) {
+    const int u = a.mesh.surface.vertex_origin[a0], v = a.mesh.surface.vertex_origin[b0];
+    EXPECT_TRUE(polygon_edges.count({std::min(u, v), std::max(u, v)})) << "seam on a diagonal " << u << "-" << v;
+  }
+}
+
+}  // namespace
+}  // namespace genusmap::test
