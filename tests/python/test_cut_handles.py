@@ -1,0 +1,132 @@
+"""genusmap.cut_handles through the Python API: the seams open every component into a disk (checked here with an
+independent numpy cut), loops are non-separating, seams avoid polygon diagonals, errors are clear."""
+
+import numpy as np
+import pytest
+
+import genusmap
+
+SHARED = ["bob_small.ply", "eight.off", "couplingdown.off", "3holes.off", "fertility.off", "knot2.off",
+          "rocker-arm.obj", "spot.obj", "holes.off", "camelhead.off", "double-torus-3-holes.off", "suzanne.obj",
+          "elephant-with-holes.off"]
+
+
+def cut_open(F, seams):
+    """Split vertices along the seam edges: corners are glued across every non-seam edge shared by two faces."""
+    F = np.asarray(F)
+    m = len(F)
+    parent = np.arange(3 * m)
+
+    def find(x):
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    seam_set = {tuple(sorted(map(int, s))) for s in seams}
+    sides = {}
+    for f in range(m):
+        for i in range(3):
+            a, b = int(F[f, i]), int(F[f, (i + 1) % 3])
+            sides.setdefault((min(a, b), max(a, b)), []).append((f, i))
+    for key, faces in sides.items():
+        if len(faces) != 2 or key in seam_set:
+            continue
+        (f, i), (g, j) = faces
+        for v in key:
+            cf = 3 * f + list(F[f]).index(v)
+            cg = 3 * g + list(F[g]).index(v)
+            rf, rg = find(cf), find(cg)
+            if rf != rg:
+                parent[max(rf, rg)] = min(rf, rg)
+    roots = np.array([find(c) for c in range(3 * m)])
+    _, new_ids = np.unique(roots, return_inverse=True)
+    return new_ids.reshape(m, 3).astype(np.int32), sides
+
+
+@pytest.mark.parametrize("name", SHARED)
+@pytest.mark.parametrize("mode", ["lee", "paragraph"])
+def test_cut_opens_every_component_into_a_disk(meshes, name, mode):
+    V, F, tri_polygon = genusmap.read_mesh(meshes / name, polygons=True)
+    before = genusmap.analyze(V, F)
+    result = genusmap.cut_handles(V, F, tri_polygon=tri_polygon, mode=mode)
+    seams = result["seams"]
+    assert seams.dtype == np.int32 and seams.shape[1] == 2
+    F_cut, sides = cut_open(F, seams)
+    for s in seams:  # every seam is an interior edge of the input
+        assert len(sides[tuple(sorted(map(int, s)))]) == 2
+    # the cut mesh, analysed from scratch: one disk per original component
+    V_cut = np.zeros((F_cut.max() + 1, 3))
+    V_cut[F_cut.reshape(-1)] = V[F.reshape(-1)]
+    after = genusmap.analyze(V_cut, F_cut)
+    assert len(after["components"]) == len(before["components"])
+    for c in after["components"]:
+        assert (c["euler_characteristic"], c["boundary_loops"]) == (1, 1)
+    for c in result["components"]:
+        assert c["disk"] is True
+        if c["method"] == "reeb":
+            assert c["loops"] == c["genus"]
+    assert sum(c["loops"] for c in result["components"]) == len(result["loops"])
+    for loop in result["loops"]:
+        assert loop["kind"] in ("handle", "tunnel")
+        assert loop["length"] > 0 and len(loop["vertices"]) >= 3
+
+
+def test_reeb_path_is_used_on_most_shared_meshes(meshes):
+    methods = []
+    for name in SHARED:
+        V, F = genusmap.read_mesh(meshes / name)
+        methods += [c["method"] for c in genusmap.cut_handles(V, F)["components"] if c["genus"]]
+    assert methods.count("reeb") >= 0.8 * len(methods), methods
+
+
+def test_seams_avoid_polygon_diagonals(meshes):
+    V, loops, sizes = genusmap.read_polygons(meshes / "double-torus-3-holes.off")
+    V, F, tri_polygon = genusmap.read_mesh(meshes / "double-torus-3-holes.off", polygons=True)
+    edges = set()
+    start = 0
+    for k in sizes:
+        poly = loops[start:start + k]
+        edges |= {tuple(sorted((int(poly[i]), int(poly[(i + 1) % k])))) for i in range(k)}
+        start += k
+    result = genusmap.cut_handles(V, F, tri_polygon=tri_polygon)
+    assert len(result["seams"]) > 0
+    assert all(tuple(sorted(map(int, s))) in edges for s in result["seams"])
+
+
+def test_handles_only_cuts_g_loops(meshes):
+    V, F = genusmap.read_mesh(meshes / "fertility.off")
+    result = genusmap.cut_handles(V, F, handles_only=True)
+    assert len(result["loops"]) == 4
+    F_cut, _ = cut_open(F, result["seams"])
+    V_cut = np.zeros((F_cut.max() + 1, 3))
+    V_cut[F_cut.reshape(-1)] = V[F.reshape(-1)]
+    (c,) = genusmap.analyze(V_cut, F_cut)["components"]
+    assert c["genus"] == 0 and c["boundary_loops"] == 8
+
+
+def test_non_orientable_component_is_skipped_with_reason(meshes):
+    V, F = genusmap.read_mesh(meshes / "moebius.obj")
+    result = genusmap.cut_handles(V, F)
+    (c,) = result["components"]
+    assert c["method"] == "skipped" and "non-orientable" in c["reason"]
+    assert any(w["kind"] == "component_skipped" for w in result["warnings"])
+
+
+def test_tree_cotree_is_longer_than_reeb(meshes):
+    V, F = genusmap.read_mesh(meshes / "eight.off")
+    reeb = genusmap.cut_handles(V, F)
+    cotree = genusmap.cut_handles(V, F, tree_cotree=True)
+    assert cotree["components"][0]["method"] == "tree-cotree"
+    assert reeb["seam_length"] < cotree["seam_length"]
+
+
+@pytest.mark.parametrize("kwargs,message", [
+    ({"mode": "spiral"}, "mode must be 'lee' or 'paragraph'"),
+    ({"join": "parameter"}, "not available yet"),
+    ({"tri_polygon": [0, 1]}, "tri_polygon has 2 entries"),
+])
+def test_bad_options(meshes, kwargs, message):
+    V, F = genusmap.read_mesh(meshes / "eight.off")
+    with pytest.raises(ValueError, match=message):
+        genusmap.cut_handles(V, F, **kwargs)
