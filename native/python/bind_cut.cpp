@@ -2,12 +2,15 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <optional>
 
 #include "bindings.h"
 #include "genusmap/common/stopwatch.h"
 #include "genusmap/cut/cut_handles.h"
+#include "genusmap/geometry/cotan_laplacian.h"
 #include "genusmap/mesh/build_mesh.h"
+#include "genusmap/solve/sparse_solver.h"
 
 namespace py = pybind11;
 
@@ -29,6 +32,23 @@ JoinMethod join_from(const std::string& join) {
 }  // namespace
 
 void bind_cut(py::module_& m) {
+  m.def(
+      "time_laplacian_factorization",
+      [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
+        py::gil_scoped_release release;
+        Eigen::SparseMatrix<double> L = cotan_laplacian(V, F);
+        Eigen::SparseMatrix<double> I(L.rows(), L.cols());
+        I.setIdentity();
+        L += 1e-8 * I;  // the Laplacian is singular; a tiny shift makes it definite without changing the work
+        const auto start = std::chrono::steady_clock::now();
+        SparseSolver solver;
+        solver.factor(L);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return std::make_pair(seconds, SparseSolver::backend());
+      },
+      py::arg("V"), py::arg("F"),
+      "Benchmarks' floor: seconds to factor the cotangent Laplacian of (V, F) once, and the solver backend.");
+
   m.def(
       "cut_handles",
       [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,

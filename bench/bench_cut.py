@@ -1,0 +1,77 @@
+"""Benchmark: Cut Handles per mesh, against the tree-cotree cut graph and one Cholesky factorization (the floor).
+
+For each mesh: time per stage (field, Reeb graph, loops, smoothing, joining, verification), seam length divided by
+sqrt(surface area) for Reeb + min-cut (Lee loops and Para-Graph meridians) and for the tree-cotree cut graph, and
+the time of one factorization of the same mesh's cotangent Laplacian (CHOLMOD when built with it) in the same run.
+Includes a >= 1M-face mesh (rocker-arm, genus 1, midpoint-subdivided).
+
+usage: /usr/bin/python3 bench/bench_cut.py [--big-faces N] [--no-big]
+"""
+
+import argparse
+import os
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(pathlib.Path(os.environ.get("GENUSMAP_BUILD", ROOT / "build")) / "python"))
+sys.path.insert(0, str(ROOT / "bench"))
+import genusmap  # noqa: E402
+from genusmap.core.native import module  # noqa: E402
+from bench_analyze import midpoint_subdivide  # noqa: E402
+
+MESHES = pathlib.Path(os.environ.get("GENUSMAP_MESHES", ROOT.parent / "shared" / "meshes"))
+NAMES = ["bob_small.ply", "eight.off", "couplingdown.off", "3holes.off", "fertility.off", "knot2.off",
+         "rocker-arm.obj", "double-torus-3-holes.off", "elephant-with-holes.off", "holes.off", "spot.obj"]
+
+
+def area(V, F):
+    return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1).sum()
+
+
+def run(name, V, F):
+    scale = np.sqrt(area(V, F))
+    floor, backend = module().time_laplacian_factorization(V, F)
+    rows = {}
+    for label, kwargs in (("lee", {"mode": "lee"}), ("paragraph", {"mode": "paragraph"}),
+                          ("tree-cotree", {"tree_cotree": True})):
+        t = time.perf_counter()
+        r = genusmap.cut_handles(V, F, **kwargs)
+        rows[label] = (time.perf_counter() - t, r)
+    total, lee = rows["lee"]
+    methods = ",".join(sorted({c["method"] for c in lee["components"]}))
+    stages = {k: v for k, v in lee["timings"].items()
+              if k in ("field", "reeb", "loops", "smoothing", "joining", "verify")}
+    print(f"{name:26s} {len(F):>9,} {methods:>12s} "
+          + " ".join(f"{rows[k][1]['seam_length'] / scale:>8.3f}" for k in ("lee", "paragraph", "tree-cotree"))
+          + f" {total:>8.3f} {floor:>8.3f} {total / floor:>7.1f}x  "
+          + " ".join(f"{k}={v:.3f}" for k, v in stages.items()))
+    return backend
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--big-faces", type=int, default=1_000_000)
+    parser.add_argument("--no-big", action="store_true")
+    args = parser.parse_args()
+    print("seam length / sqrt(area): Reeb + min-cut with Lee loops, with Para-Graph meridians, and tree-cotree;")
+    print("time of the default cut (Lee) against one Laplacian factorization of the same mesh (the floor)\n")
+    print(f"{'mesh':26s} {'faces':>9s} {'method':>12s} {'lee':>8s} {'paragr.':>8s} {'cotree':>8s} "
+          f"{'cut s':>8s} {'floor s':>8s} {'ratio':>8s}  stages (s)")
+    backend = None
+    for name in NAMES:
+        V, F = genusmap.read_mesh(MESHES / name)
+        backend = run(name, V, F)
+    if not args.no_big:
+        V, F = genusmap.read_mesh(MESHES / "rocker-arm.obj")
+        while len(F) < args.big_faces:
+            V, F = midpoint_subdivide(V, F)
+        run("rocker-arm (subdivided)", V, F)
+    print(f"\nsolver: {backend}")
+
+
+if __name__ == "__main__":
+    main()
