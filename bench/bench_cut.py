@@ -3,6 +3,7 @@
 For each mesh: time per stage (field, Reeb graph, loops, smoothing, joining, verification), seam length divided by
 sqrt(surface area) for Reeb + min-cut (Lee loops and Para-Graph meridians) and for the tree-cotree cut graph, and
 the time of one factorization of the same mesh's cotangent Laplacian (CHOLMOD when built with it) in the same run.
+Boundaries are linked by geodesic paths (default) and, for comparison, in Para-Graph's parameter domain.
 Includes a >= 1M-face mesh (rocker-arm, genus 1, midpoint-subdivided).
 
 usage: /usr/bin/python3 bench/bench_cut.py [--big-faces N] [--no-big]
@@ -37,7 +38,7 @@ def run(name, V, F):
     floor, backend = module().time_laplacian_factorization(V, F)
     rows = {}
     for label, kwargs in (("lee", {"mode": "lee"}), ("paragraph", {"mode": "paragraph"}),
-                          ("tree-cotree", {"tree_cotree": True})):
+                          ("param-join", {"mode": "lee", "join": "parameter"}), ("tree-cotree", {"tree_cotree": True})):
         t = time.perf_counter()
         r = genusmap.cut_handles(V, F, **kwargs)
         rows[label] = (time.perf_counter() - t, r)
@@ -46,7 +47,8 @@ def run(name, V, F):
     stages = {k: v for k, v in lee["timings"].items()
               if k in ("field", "reeb", "loops", "smoothing", "joining", "verify")}
     print(f"{name:26s} {len(F):>9,} {methods:>12s} "
-          + " ".join(f"{rows[k][1]['seam_length'] / scale:>8.3f}" for k in ("lee", "paragraph", "tree-cotree"))
+          + " ".join(f"{rows[k][1]['seam_length'] / scale:>8.3f}"
+                   for k in ("lee", "paragraph", "param-join", "tree-cotree"))
           + f" {total:>8.3f} {floor:>8.3f} {total / floor:>7.1f}x  "
           + " ".join(f"{k}={v:.3f}" for k, v in stages.items()))
     return backend
@@ -57,9 +59,10 @@ def main():
     parser.add_argument("--big-faces", type=int, default=1_000_000)
     parser.add_argument("--no-big", action="store_true")
     args = parser.parse_args()
-    print("seam length / sqrt(area): Reeb + min-cut with Lee loops, with Para-Graph meridians, and tree-cotree;")
+    print("seam length / sqrt(area): Reeb + min-cut with Lee loops, with Para-Graph meridians, Lee loops with")
+    print("Para-Graph's parameter-domain linking (p-join), and the tree-cotree cut graph;")
     print("time of the default cut (Lee) against one Laplacian factorization of the same mesh (the floor)\n")
-    print(f"{'mesh':26s} {'faces':>9s} {'method':>12s} {'lee':>8s} {'paragr.':>8s} {'cotree':>8s} "
+    print(f"{'mesh':26s} {'faces':>9s} {'method':>12s} {'lee':>8s} {'paragr.':>8s} {'p-join':>8s} {'cotree':>8s} "
           f"{'cut s':>8s} {'floor s':>8s} {'ratio':>8s}  stages (s)")
     backend = None
     for name in NAMES:

@@ -45,11 +45,11 @@ def cut_open(F, seams):
 
 
 @pytest.mark.parametrize("name", SHARED)
-@pytest.mark.parametrize("mode", ["lee", "paragraph"])
-def test_cut_opens_every_component_into_a_disk(meshes, name, mode):
+@pytest.mark.parametrize("mode,join", [("lee", "geodesic"), ("paragraph", "geodesic"), ("lee", "parameter")])
+def test_cut_opens_every_component_into_a_disk(meshes, name, mode, join):
     V, F, tri_polygon = genusmap.read_mesh(meshes / name, polygons=True)
     before = genusmap.analyze(V, F)
-    result = genusmap.cut_handles(V, F, tri_polygon=tri_polygon, mode=mode)
+    result = genusmap.cut_handles(V, F, tri_polygon=tri_polygon, mode=mode, join=join)
     seams = result["seams"]
     assert seams.dtype == np.int32 and seams.shape[1] == 2
     F_cut, sides = cut_open(F, seams)
@@ -123,7 +123,7 @@ def test_tree_cotree_is_longer_than_reeb(meshes):
 
 @pytest.mark.parametrize("kwargs,message", [
     ({"mode": "spiral"}, "mode must be 'lee' or 'paragraph'"),
-    ({"join": "parameter"}, "not available yet"),
+    ({"join": "straight"}, "join must be 'geodesic' or 'parameter'"),
     ({"tri_polygon": [0, 1]}, "tri_polygon has 2 entries"),
 ])
 def test_bad_options(meshes, kwargs, message):

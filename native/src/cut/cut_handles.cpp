@@ -11,6 +11,7 @@
 #include "genusmap/cut/cut_open.h"
 #include "genusmap/cut/fill_holes.h"
 #include "genusmap/cut/handle_loops.h"
+#include "genusmap/cut/parameter_linking.h"
 #include "genusmap/cut/tree_cotree.h"
 #include "genusmap/field/harmonic_field.h"
 #include "genusmap/geometry/shortest_paths.h"
@@ -120,9 +121,6 @@ bool verify(const Submesh& s, const SurfaceGraph& g, const std::vector<char>& se
 }  // namespace
 
 CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorXi* face_polygon) {
-  if (options.join == JoinMethod::parameter)
-    throw std::invalid_argument(
-        "join='parameter' (Para-Graph's parameter-domain linking) is not available yet; use join='geodesic'");
   if (face_polygon && face_polygon->size() != mesh.face_count())
     throw std::invalid_argument("the face-to-polygon map needs one entry per face");
   CutResult result;
@@ -156,6 +154,11 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
       if (blocked[e]) weights[e] = kBlocked;
     std::vector<char> seam(static_cast<size_t>(g.edge_count()), 0);
     std::vector<CutLoop> loops;
+    auto link = [&](std::vector<char>& cuts) {
+      return options.join == JoinMethod::parameter
+                 ? link_boundaries_in_parameter_domain(s.positions, s.faces, g, cuts, weights)
+                 : link_boundaries_geodesic(s.positions, s.faces, g, cuts, weights);
+    };
     bool done = false;
     clock.lap("setup");
 
@@ -178,7 +181,7 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
       clock.lap("joining");
     } else if (cc.genus == 0) {
       cc.method = CutMethod::reeb;  // no handle: only the boundaries are linked
-      done = options.handles_only || link_boundaries_geodesic(s.positions, s.faces, g, seam, weights);
+      done = options.handles_only || link(seam);
       if (done) prune_dangling_seams(g, seam);
       clock.lap("joining");
     } else if (!options.force_tree_cotree) {
@@ -306,7 +309,7 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
                     " of " + std::to_string(cc.genus) + " independent non-separating loops";
       } else {
         cc.method = CutMethod::reeb;
-        done = options.handles_only || link_boundaries_geodesic(s.positions, s.faces, g, seam, weights);
+        done = options.handles_only || link(seam);
         if (!done) cc.reason = "linking the boundaries of the cut surface failed";
         if (done && !options.handles_only) prune_dangling_seams(g, seam);
         clock.lap("joining");
