@@ -2,6 +2,7 @@
 // in [g, 2g + k - 1] on the bordered ones.
 #include <gtest/gtest.h>
 
+#include "genusmap/field/extremum_constraints.h"
 #include "genusmap/field/harmonic_field.h"
 #include "genusmap/geometry/shortest_paths.h"
 #include "genusmap/mesh/component_submesh.h"
@@ -35,6 +36,18 @@ TEST_P(ReebLoops, LoopCountMatchesGenus) {
       EXPECT_LE(loops, 2 * c.genus + c.boundary_loops() - 1);
     }
     EXPECT_EQ(static_cast<int>(r.cycle_basis().size()), loops);
+
+    // Para-Graph's field: the minimum at the source and equal maxima at the protrusion tips; still g loops
+    const ExtremumConstraints ex = protrusion_extrema(g, seeds[0]);
+    ASSERT_FALSE(ex.maxima.empty());
+    std::vector<int> constrained{ex.minimum};
+    constrained.insert(constrained.end(), ex.maxima.begin(), ex.maxima.end());
+    std::vector<double> values(constrained.size(), 1.0);
+    values[0] = 0.0;
+    const Eigen::VectorXd fp = harmonic_field(s.positions, s.faces, constrained, values);
+    for (int tip : ex.maxima) EXPECT_NEAR(fp[tip], 1.0, 1e-12);
+    const ReebGraph rp = reeb_graph(g, fp);
+    if (c.closed) EXPECT_EQ(rp.loop_count(), c.genus);
     // every vertex belongs to a node of its own band, and arcs join consecutive bands
     for (const ReebArc& arc : r.arcs) {
       EXPECT_EQ(r.node_band[arc.lower], arc.level);

@@ -13,6 +13,7 @@
 #include "genusmap/cut/handle_loops.h"
 #include "genusmap/cut/parameter_linking.h"
 #include "genusmap/cut/tree_cotree.h"
+#include "genusmap/field/extremum_constraints.h"
 #include "genusmap/field/harmonic_field.h"
 #include "genusmap/geometry/shortest_paths.h"
 #include "genusmap/mesh/component_submesh.h"
@@ -222,8 +223,19 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
           if (loop_blocked[e]) return false;
         return true;
       };
+      // Lee: f = 0 at a source, 1 at a sink, the farthest pair. Para-Graph: f = 0 at the source and 1 at the tip of
+      // every protrusion (constrained extrema with equal values).
       const auto seeds = farthest_pair(gc);
-      const Eigen::VectorXd f = harmonic_field(filled.positions, filled.faces, {seeds[0], seeds[1]}, {0.0, 1.0});
+      std::vector<int> constrained{seeds[0]};
+      std::vector<double> values{0.0};
+      if (options.loop_style == LoopStyle::paragraph) {
+        for (int tip : protrusion_extrema(gc, seeds[0]).maxima)
+          if (tip != seeds[0]) constrained.push_back(tip);
+      } else {
+        constrained.push_back(seeds[1]);
+      }
+      values.resize(constrained.size(), 1.0);
+      const Eigen::VectorXd f = harmonic_field(filled.positions, filled.faces, constrained, values);
       clock.lap("field");
       const ReebGraph reeb = reeb_graph(gc, f);
       cc.reeb_loops = reeb.loop_count();
