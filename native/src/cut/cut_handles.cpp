@@ -226,6 +226,7 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
       // Lee: f = 0 at a source, 1 at a sink, the farthest pair. Para-Graph: f = 0 at the source and 1 at the tip of
       // every protrusion (constrained extrema with equal values).
       const auto seeds = farthest_pair(gc);
+      clock.lap("seeds");
       std::vector<int> constrained{seeds[0]};
       std::vector<double> values{0.0};
       if (options.loop_style == LoopStyle::paragraph) {

@@ -47,7 +47,9 @@ CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const
   cut.positions.resize(cut.vertex_origin.size(), 3);
   for (Eigen::Index v = 0; v < cut.vertex_origin.size(); ++v) cut.positions.row(v) = V.row(cut.vertex_origin[v]);
   // verification from scratch: the same building and topology code as for the user's meshes
-  const Mesh built = build_mesh(cut.positions, cut.faces);
+  MeshBuildOptions build;
+  build.halfedge = false;  // only the topology is needed
+  const Mesh built = build_mesh(cut.positions, cut.faces, build);
   cut.topology = analyze_topology(built);
   return cut;
 }

@@ -32,24 +32,29 @@ Eigen::SparseMatrix<double> cotan_laplacian(const Eigen::Ref<const RowMatrixX3d>
       sum_abs += std::abs(w);
     }
   }
-  // sum the two half-weights of each edge, then clamp
-  Eigen::SparseMatrix<double> W(n, n);
-  W.setFromTriplets(weights.begin(), weights.end());
-  Eigen::SparseMatrix<double> Wsym = Eigen::SparseMatrix<double>(W.transpose()) + W;  // both orientations
-  const double floor = options.min_weight * sum_abs / std::max<size_t>(weights.size(), 1);
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(static_cast<size_t>(Wsym.nonZeros()) + static_cast<size_t>(n));
-  Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(n);
-  for (int j = 0; j < Wsym.outerSize(); ++j)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(Wsym, j); it; ++it) {
-      if (it.row() == it.col()) continue;
-      const double w = std::max(it.value(), floor);
-      entries.emplace_back(it.row(), it.col(), -w);
-      diagonal[it.row()] += w;
-    }
-  for (Eigen::Index i = 0; i < n; ++i) entries.emplace_back(i, i, diagonal[i]);
+  // one assembly: both orientations of every half-weight plus an explicit (zero) diagonal, summed by setFromTriplets;
+  // then each edge weight is clamped and the diagonal set to the row sum, in place
+  const size_t half_weights = weights.size();
+  weights.reserve(2 * half_weights + static_cast<size_t>(n));
+  for (size_t k = 0; k < half_weights; ++k) weights.emplace_back(weights[k].col(), weights[k].row(), weights[k].value());
+  for (Eigen::Index i = 0; i < n; ++i) weights.emplace_back(i, i, 0.0);
   Eigen::SparseMatrix<double> L(n, n);
-  L.setFromTriplets(entries.begin(), entries.end());
+  L.setFromTriplets(weights.begin(), weights.end());
+  const double floor = options.min_weight * sum_abs / std::max<size_t>(half_weights, 1);
+  for (int j = 0; j < L.outerSize(); ++j) {
+    double sum = 0.0;
+    double* diagonal = nullptr;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(L, j); it; ++it) {
+      if (it.row() == it.col()) {
+        diagonal = &it.valueRef();
+        continue;
+      }
+      const double w = std::max(it.value(), floor);
+      it.valueRef() = -w;
+      sum += w;
+    }
+    *diagonal = sum;  // symmetric: the column sum is the row sum
+  }
   return L;
 }
 

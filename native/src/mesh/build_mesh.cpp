@@ -71,8 +71,10 @@ Mesh build_mesh(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const 
     mesh.positions.row(v) = V.row(mesh.surface.vertex_origin[v]);
   clock.lap("manifold");
 
-  mesh.halfedge = make_halfedge_mesh(mesh.positions, mesh.surface.faces);
-  clock.lap("halfedge");
+  if (options.halfedge) {
+    mesh.halfedge = make_halfedge_mesh(mesh.positions, mesh.surface.faces);
+    clock.lap("halfedge");
+  }
   return mesh;
 }
 

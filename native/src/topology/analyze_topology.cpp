@@ -133,6 +133,7 @@ TopologyReport analyze_topology(const Mesh& mesh, const VectorXi* tri_polygon) {
   }
 
   // Cross-check with the half-edge mesh, which is the true surface cut along orientation conflicts.
+  if (!mesh.halfedge) return report;
   const OpenMeshTriMesh& om = mesh.halfedge->mesh;
   const auto expected_edges = static_cast<size_t>(s.halfedge_edges);
   if (om.n_faces() != static_cast<size_t>(report.faces) || om.n_vertices() != static_cast<size_t>(mesh.vertex_count()) ||

@@ -14,6 +14,7 @@ struct MeshBuildOptions {
   bool weld = false;            ///< merge coincident vertices before anything else
   double weld_distance = -1.0;  ///< merge radius; <= 0: 1e-6 times the bounding-box diagonal
   ValidationOptions validation; ///< strictness and zero-area tolerance
+  bool halfedge = true;         ///< also build the OpenMesh half-edge mesh (internal checks of a cut skip it)
 };
 
 /// Validates, optionally welds, drops degenerate and duplicate faces, splits non-manifold edges and vertices,

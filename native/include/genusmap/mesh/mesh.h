@@ -19,7 +19,7 @@ struct Mesh {
   Findings findings;        ///< repairs, warnings and timings of the build
   int input_vertex_count = 0;
   int input_face_count = 0;
-  std::shared_ptr<const HalfedgeMesh> halfedge;  ///< the same faces as a half-edge mesh
+  std::shared_ptr<const HalfedgeMesh> halfedge;  ///< the same faces as a half-edge mesh (null if not requested)
 
   int vertex_count() const { return static_cast<int>(positions.rows()); }
   int face_count() const { return static_cast<int>(surface.faces.rows()); }
