@@ -81,7 +81,7 @@ def _obj_name(name):
     return "_".join(str(name).split()) or "mesh"
 
 
-FALLBACK_METHODS = {"tree-cotree"}  # methods that mean "the Reeb-graph loops were not used"
+FALLBACK_METHODS = {"tree-cotree", "reeb+tree-cotree"}  # the Reeb-graph loops were not (all) used
 
 
 def require_every_component_cut(result):

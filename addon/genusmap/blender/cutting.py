@@ -39,7 +39,7 @@ def objects_to_cut(context):
     return result
 
 
-def plan_cut(obj, clear_seams=True, mode="lee", handles_only=False, smoothing=True, weld=False):
+def plan_cut(obj, clear_seams=True, mode="lee", join="geodesic", handles_only=False, smoothing=True, weld=False):
     """Compute the seams of ``obj`` without writing anything. Raises ValueError / RuntimeError naming the object."""
     if obj.data.library is not None:
         raise ValueError(f"'{obj.name}': its mesh is linked from the library '{obj.data.library.filepath}' "
@@ -51,7 +51,7 @@ def plan_cut(obj, clear_seams=True, mode="lee", handles_only=False, smoothing=Tr
         )
     try:
         result = api.cut_handles(
-            arrays.vertices, arrays.triangles, tri_polygon=arrays.tri_polygon, mode=mode,
+            arrays.vertices, arrays.triangles, tri_polygon=arrays.tri_polygon, mode=mode, join=join,
             handles_only=handles_only, smoothing=smoothing, weld=weld,
         )
         seams.require_every_component_cut(result)

@@ -106,7 +106,7 @@ def cut_handles(V, F, tri_polygon=None, mode="lee", join="geodesic", handles_onl
 
     Returns a dict: ``seams`` int32 (k,2) input vertex pairs (mesh edges), ``loops`` (list of dicts ``vertices,
     kind`` ("handle" | "tunnel" | "unknown"), ``length, component, smoothed``), ``components`` (list of dicts ``index,
-    genus, boundary_loops, method`` ("reeb" | "tree-cotree" | "already-disk" | "single-cut" | "skipped"), ``loops,
+    genus, boundary_loops, method`` ("reeb" | "reeb+tree-cotree" | "tree-cotree" | "already-disk" | "single-cut" | "skipped"), ``loops,
     reeb_loops, critical_points, disk, reason``), ``seam_length``, ``repairs``, ``warnings``, ``timings``.
     Non-orientable components are skipped (method "skipped", reason given, and a warning).
     """

@@ -31,9 +31,20 @@ opens each component into one disk (ready for unwrapping)"""
         items=(
             ("LEE", "Lee", "Reeb graph of a harmonic field between far-apart seeds, cut paths smoothed by "
              "min-cut (Lee et al. 2006)"),
-            ("PARAGRAPH", "Para-Graph", "Reeb graph loops and boundary links of Para-Graph (Patanè et al.)"),
+            ("PARAGRAPH", "Para-Graph", "Meridians (iso-contours of a harmonic field with a minimum and equal maxima at "
+             "the protrusion tips) around each handle, smoothed by min-cut (Patanè et al.)"),
         ),
         default="LEE",
+    )
+    join: bpy.props.EnumProperty(
+        name="Join Boundaries",
+        description="How the cut loops and holes are linked into one boundary",
+        items=(
+            ("GEODESIC", "Shortest Paths", "Link each boundary to the nearest one by a shortest path on the surface"),
+            ("PARAMETER", "Parameter Domain", "Para-Graph: straight cuts in a disk map of the surface, mapped back "
+             "(independent of the mesh's irregularities, usually longer)"),
+        ),
+        default="GEODESIC",
     )
     smoothing: bpy.props.BoolProperty(
         name="Smoothing",
@@ -58,8 +69,8 @@ opens each component into one disk (ready for unwrapping)"""
 
     def execute(self, context):
         objects = cutting.objects_to_cut(context)
-        options = dict(clear_seams=self.clear_seams, mode=self.loop_style.lower(), handles_only=self.handles_only,
-                       smoothing=self.smoothing)
+        options = dict(clear_seams=self.clear_seams, mode=self.loop_style.lower(), join=self.join.lower(),
+                       handles_only=self.handles_only, smoothing=self.smoothing)
         # Everything is computed before anything is written: one failure cancels the whole run.
         plans, failures = [], []
         window_manager = context.window_manager

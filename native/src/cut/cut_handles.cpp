@@ -44,6 +44,8 @@ std::string to_string(CutMethod m) {
   switch (m) {
     case CutMethod::reeb:
       return "reeb";
+    case CutMethod::reeb_tree_cotree:
+      return "reeb+tree-cotree";
     case CutMethod::tree_cotree:
       return "tree-cotree";
     case CutMethod::already_disk:
@@ -320,6 +322,26 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
       if (cc.loops < cc.genus) {
         cc.reason = "the Reeb graph (" + std::to_string(cc.reeb_loops) + " loops) gave " + std::to_string(cc.loops) +
                     " of " + std::to_string(cc.genus) + " independent non-separating loops";
+        if (cc.loops > 0 && !options.handles_only) {
+          // keep the Reeb loops; the tree-cotree cut graph of the surface cut along them does the rest
+          const CutMesh partial = cut_open(s.positions, s.faces, g, seam);
+          const SurfaceGraph pg = build_surface_graph(partial.positions, partial.faces);
+          std::vector<int> original(static_cast<size_t>(pg.edge_count()));
+          std::vector<char> partial_blocked(static_cast<size_t>(pg.edge_count()), 0);
+          for (int e = 0; e < pg.edge_count(); ++e) {
+            original[e] = find_edge(g, partial.vertex_origin[pg.edge_vertices[e][0]],
+                                    partial.vertex_origin[pg.edge_vertices[e][1]]);
+            partial_blocked[e] = original[e] < 0 || blocked[original[e]];
+          }
+          const std::vector<char> rest = tree_cotree_cut(pg, partial_blocked);
+          for (int e = 0; e < pg.edge_count(); ++e)
+            if (rest[e] && original[e] >= 0) seam[original[e]] = 1;
+          prune_dangling_seams(g, seam);
+          cc.method = CutMethod::reeb_tree_cotree;
+          cc.reason += "; the remaining handles were cut by the tree-cotree cut graph";
+          done = true;
+          clock.lap("tree-cotree");
+        }
       } else {
         cc.method = CutMethod::reeb;
         done = options.handles_only || link(seam);
@@ -333,7 +355,7 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
 
     if (done) {
       cc.disk = verify(s, g, seam, options.handles_only);
-      if (!cc.disk) cc.reason = "the Reeb cut did not verify as a disk";
+      if (!cc.disk) cc.reason = (cc.reason.empty() ? "" : cc.reason + "; ") + "the cut did not verify as a disk";
       clock.lap("verify");
     }
     if (!cc.disk && cc.genus >= 0 && !(cc.genus == 0 && cc.boundary_loops == 1)) {
@@ -359,7 +381,7 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
       result.findings.warnings.push_back(
           {"cut_not_verified", 1, cc.index,
            "component " + std::to_string(cc.index) + " could not be cut into a verified disk: " + cc.reason});
-    else if (cc.method == CutMethod::tree_cotree && !cc.reason.empty())
+    else if ((cc.method == CutMethod::tree_cotree || cc.method == CutMethod::reeb_tree_cotree) && !cc.reason.empty())
       result.findings.warnings.push_back(
           {"cut_fallback", 1, cc.index,
            "component " + std::to_string(cc.index) + " used the tree-cotree fallback: " + cc.reason});

@@ -34,6 +34,9 @@ def add_arguments(parser):
                         help="cut only one loop per handle instead of the full cut graph to a disk")
     parser.add_argument("--mode", choices=("lee", "paragraph"), default="lee",
                         help="how handle loops are found: Lee et al. (default) or Para-Graph")
+    parser.add_argument("--join", choices=("geodesic", "parameter"), default="geodesic",
+                        help="how boundaries are linked into one: shortest paths on the surface (default) or "
+                             "Para-Graph's straight cuts in the parameter domain")
     parser.add_argument("--no-smoothing", action="store_true", help="do not straighten the loops by min-cut")
     parser.add_argument("--weld", action="store_true",
                         help="merge coincident vertices inside the computation (the output keeps the input's vertices)")
@@ -42,7 +45,8 @@ def add_arguments(parser):
 
 
 def _options(args):
-    return dict(mode=args.mode, handles_only=args.handles_only, smoothing=not args.no_smoothing, weld=args.weld)
+    return dict(mode=args.mode, join=args.join, handles_only=args.handles_only, smoothing=not args.no_smoothing,
+                weld=args.weld)
 
 
 def _cut_mesh_file(path, options):

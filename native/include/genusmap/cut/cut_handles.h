@@ -15,7 +15,7 @@ namespace genusmap {
 
 enum class LoopStyle { lee, paragraph };
 enum class JoinMethod { geodesic, parameter };
-enum class CutMethod { reeb, tree_cotree, already_disk, single_cut, skipped };
+enum class CutMethod { reeb, reeb_tree_cotree, tree_cotree, already_disk, single_cut, skipped };
 enum class LoopKind { handle, tunnel, unknown };
 
 std::string to_string(LoopStyle s);
