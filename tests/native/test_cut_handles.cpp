@@ -110,10 +110,9 @@ TEST_P(CutShared, EveryComponentOpensIntoADisk) {
   int loops = 0;
   for (const ComponentCut& cc : cut.components) {
     EXPECT_TRUE(cc.disk) << cc.reason;
-    if (cc.method == CutMethod::reeb) {
-      EXPECT_EQ(cc.loops, cc.genus);
-      loops += cc.loops;
-    }
+    if (cc.method == CutMethod::reeb) EXPECT_EQ(cc.loops, cc.genus);
+    if (cc.method == CutMethod::reeb_tree_cotree) EXPECT_LT(cc.loops, cc.genus);
+    loops += cc.loops;
     if (c.expect_reeb && cc.genus > 0) EXPECT_EQ(cc.method, CutMethod::reeb) << cc.reason;
   }
   EXPECT_EQ(static_cast<int>(cut.loops.size()), loops);
