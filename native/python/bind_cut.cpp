@@ -3,11 +3,14 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <map>
 #include <optional>
 
 #include "bindings.h"
 #include "genusmap/common/stopwatch.h"
 #include "genusmap/cut/cut_handles.h"
+#include "genusmap/cut/cut_open.h"
+#include "genusmap/geometry/surface_graph.h"
 #include "genusmap/geometry/cotan_laplacian.h"
 #include "genusmap/mesh/build_mesh.h"
 #include "genusmap/solve/sparse_solver.h"
@@ -32,6 +35,59 @@ JoinMethod join_from(const std::string& join) {
 }  // namespace
 
 void bind_cut(py::module_& m) {
+  m.def(
+      "cut_open",
+      [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+         const Eigen::Ref<const Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor>>& seams, bool weld) {
+        MeshBuildOptions build;
+        build.weld = weld;
+        Mesh mesh;
+        CutMesh cut;
+        {
+          py::gil_scoped_release release;
+          mesh = build_mesh(V, F, build);
+          const SurfaceGraph graph = build_surface_graph(mesh.positions, mesh.surface.faces);
+          // input vertex pair -> the mesh edges between copies of those vertices
+          std::map<std::pair<int, int>, std::vector<int>> edges_of;
+          const VectorXi& origin = mesh.surface.vertex_origin;
+          for (int e = 0; e < graph.edge_count(); ++e) {
+            int a = origin[graph.edge_vertices[e][0]], b = origin[graph.edge_vertices[e][1]];
+            edges_of[{std::min(a, b), std::max(a, b)}].push_back(e);
+          }
+          std::vector<char> seam(static_cast<size_t>(graph.edge_count()), 0);
+          for (Eigen::Index k = 0; k < seams.rows(); ++k) {
+            const int a = seams(k, 0), b = seams(k, 1);
+            auto it = edges_of.find({std::min(a, b), std::max(a, b)});
+            if (it == edges_of.end())
+              throw std::invalid_argument("seam " + std::to_string(k) + " (" + std::to_string(a) + ", " +
+                                          std::to_string(b) + ") is not an edge of the mesh");
+            for (int e : it->second) seam[e] = 1;
+          }
+          cut = cut_open(mesh.positions, mesh.surface.faces, graph, seam);
+        }
+        VectorXi vertex_origin(cut.vertex_origin.size());
+        for (Eigen::Index v = 0; v < vertex_origin.size(); ++v)
+          vertex_origin[v] = mesh.surface.vertex_origin[cut.vertex_origin[v]];
+        py::list components;
+        for (const ComponentTopology& c : cut.topology.components) {
+          py::dict d;
+          d["euler_characteristic"] = c.euler_characteristic;
+          d["boundary_loops"] = c.boundary_loops();
+          d["disk"] = c.euler_characteristic == 1 && c.boundary_loops() == 1;
+          components.append(d);
+        }
+        py::dict out;
+        out["V"] = cut.positions;
+        out["F"] = cut.faces;
+        out["vertex_origin"] = vertex_origin;
+        out["face_origin"] = mesh.surface.face_origin;
+        out["face_flipped"] = Eigen::VectorXi(mesh.surface.face_flipped.cast<int>());
+        out["components"] = components;
+        return out;
+      },
+      py::arg("V"), py::arg("F"), py::arg("seams"), py::arg("weld") = false,
+      "cut_open(V, F, seams (k,2) input vertex pairs) -> dict; see genusmap.cut_open");
+
   m.def(
       "time_laplacian_factorization",
       [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {

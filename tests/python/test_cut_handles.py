@@ -130,3 +130,19 @@ def test_bad_options(meshes, kwargs, message):
     V, F = genusmap.read_mesh(meshes / "eight.off")
     with pytest.raises(ValueError, match=message):
         genusmap.cut_handles(V, F, **kwargs)
+
+
+def test_cut_open_api_matches_the_independent_check(meshes):
+    V, F = genusmap.read_mesh(meshes / "fertility.off")
+    result = genusmap.cut_handles(V, F)
+    opened = genusmap.cut_open(V, F, result["seams"])
+    assert [c["disk"] for c in opened["components"]] == [True]
+    assert opened["V"].shape[0] == opened["vertex_origin"].shape[0] > V.shape[0]
+    assert np.allclose(opened["V"], V[opened["vertex_origin"]])
+    # every cut face is its input triangle, possibly with the orientation reversed
+    for row, (f, flipped) in enumerate(zip(opened["face_origin"], opened["face_flipped"])):
+        assert sorted(opened["vertex_origin"][opened["F"][row]]) == sorted(F[f])
+    F_check, _ = cut_open(F, result["seams"])
+    assert F_check.max() + 1 == opened["V"].shape[0]
+    with pytest.raises(ValueError, match="is not an edge of the mesh"):
+        genusmap.cut_open(V, F, [[0, int(F.max())]])

@@ -17,6 +17,7 @@ __all__ = [
     "__version__",
     "analyze",
     "cut_handles",
+    "cut_open",
     "format_report",
     "native_available",
     "native_error",
@@ -123,4 +124,23 @@ def cut_handles(V, F, tri_polygon=None, mode="lee", join="geodesic", handles_onl
         if c["method"] == "skipped":
             result["warnings"].append({"kind": "component_skipped", "count": 1, "example": c["index"],
                                        "message": f"component {c['index']} was not cut: {c['reason']}"})
+    return result
+
+
+def cut_open(V, F, seams, weld=False):
+    """The mesh cut open along ``seams`` ((k,2) input vertex pairs, e.g. ``cut_handles(...)["seams"]``).
+
+    Returns a dict: ``V`` (n',3) and ``F`` (m',3) of the cut mesh (each seam vertex split into one copy per side),
+    ``vertex_origin`` (n',) the input vertex each cut vertex copies, ``face_origin`` (m',) the input triangle of each
+    row of F (degenerate or duplicate input triangles are left out), ``face_flipped`` (m',) 1 where the repaired
+    orientation reverses the input triangle, and ``components``: per component of the cut mesh its
+    ``euler_characteristic``, ``boundary_loops`` and ``disk`` (chi = 1 and one boundary loop).
+    Raises ValueError if a seam is not an edge of the mesh.
+    """
+    V = arrays.positions(V)
+    F = arrays.faces(F)
+    seams = arrays.index_array(np.asarray(seams).reshape(-1, 2), 2, "seams")
+    result = module().cut_open(V, F, seams, bool(weld))
+    for key in ("F", "vertex_origin", "face_origin", "face_flipped"):
+        result[key] = np.ascontiguousarray(result[key], dtype=np.int32)
     return result
