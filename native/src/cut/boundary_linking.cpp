@@ -10,11 +10,11 @@ namespace genusmap {
 
 bool link_boundaries_geodesic(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                               const SurfaceGraph& graph, std::vector<char>& seam, const std::vector<double>& weights) {
-  const CutMesh cut = cut_open(V, F, graph, seam);
-  if (cut.topology.components.size() != 1) return false;
-  const auto& loops = cut.topology.components[0].boundary_loop_vertices;
-  if (loops.size() <= 1) return true;
+  const CutMesh cut = cut_open(V, F, graph, seam, false);
   const SurfaceGraph cut_graph = build_surface_graph(cut.positions, cut.faces);
+  if (face_components(cut_graph) != 1) return false;
+  const std::vector<std::vector<int>> loops = boundary_loops(cut_graph);
+  if (loops.size() <= 1) return true;
   // the cut mesh's edges carry the weights of the edges they copy
   std::vector<double> cut_weights(static_cast<size_t>(cut_graph.edge_count()));
   for (int e = 0; e < cut_graph.edge_count(); ++e) {

@@ -7,7 +7,7 @@
 namespace genusmap {
 
 CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                 const SurfaceGraph& graph, const std::vector<char>& seam) {
+                 const SurfaceGraph& graph, const std::vector<char>& seam, bool analyse) {
   // Corners are glued across every interior edge that is not a seam; each class of corners is one cut vertex.
   const int m = static_cast<int>(F.rows());
   std::vector<int> parent(static_cast<size_t>(3 * m));
@@ -46,12 +46,58 @@ CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const
   cut.vertex_origin = Eigen::Map<VectorXi>(origin.data(), static_cast<Eigen::Index>(origin.size()));
   cut.positions.resize(cut.vertex_origin.size(), 3);
   for (Eigen::Index v = 0; v < cut.vertex_origin.size(); ++v) cut.positions.row(v) = V.row(cut.vertex_origin[v]);
+  if (!analyse) return cut;
   // verification from scratch: the same building and topology code as for the user's meshes
   MeshBuildOptions build;
   build.halfedge = false;  // only the topology is needed
   const Mesh built = build_mesh(cut.positions, cut.faces, build);
   cut.topology = analyze_topology(built);
   return cut;
+}
+
+std::vector<std::vector<int>> boundary_loops(const SurfaceGraph& graph) {
+  std::vector<int> next(static_cast<size_t>(graph.vertex_count), -1);
+  for (int e = 0; e < graph.edge_count(); ++e) {
+    if (!graph.is_boundary(e)) continue;
+    const auto [a, b] = graph.edge_vertices[e];
+    if (graph.edge_faces[e][0] >= 0)
+      next[a] = b;  // the face runs a -> b
+    else
+      next[b] = a;
+  }
+  std::vector<std::vector<int>> loops;
+  std::vector<char> seen(static_cast<size_t>(graph.vertex_count), 0);
+  for (int start = 0; start < graph.vertex_count; ++start) {
+    if (next[start] < 0 || seen[start]) continue;
+    std::vector<int> loop;
+    for (int v = start; v >= 0 && !seen[v]; v = next[v]) {
+      seen[v] = 1;
+      loop.push_back(v);
+    }
+    loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+int face_components(const SurfaceGraph& graph) {
+  std::vector<char> seen(static_cast<size_t>(graph.face_count), 0);
+  int components = 0;
+  std::vector<int> queue;
+  for (int seed = 0; seed < graph.face_count; ++seed) {
+    if (seen[seed]) continue;
+    ++components;
+    seen[seed] = 1;
+    queue.assign(1, seed);
+    for (size_t q = 0; q < queue.size(); ++q)
+      for (int e : graph.face_edges[queue[q]]) {
+        const int g = graph.other_face(e, queue[q]);
+        if (g >= 0 && !seen[g]) {
+          seen[g] = 1;
+          queue.push_back(g);
+        }
+      }
+  }
+  return components;
 }
 
 }  // namespace genusmap

@@ -92,9 +92,11 @@ double point_segment_distance(const Eigen::RowVector2d& p, const Eigen::RowVecto
 bool link_boundaries_in_parameter_domain(const Eigen::Ref<const RowMatrixX3d>& V,
                                          const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
                                          std::vector<char>& seam, const std::vector<double>& weights) {
-  const CutMesh cut = cut_open(V, F, graph, seam);
-  if (cut.topology.components.size() != 1 || cut.topology.components[0].genus != 0) return false;
-  const auto& loops = cut.topology.components[0].boundary_loop_vertices;
+  const CutMesh cut = cut_open(V, F, graph, seam, false);
+  const SurfaceGraph cut_graph = build_surface_graph(cut.positions, cut.faces);
+  const std::vector<std::vector<int>> loops = boundary_loops(cut_graph);
+  const int chi = cut_graph.vertex_count - cut_graph.edge_count() + cut_graph.face_count;
+  if (face_components(cut_graph) != 1 || chi != 2 - static_cast<int>(loops.size())) return false;  // genus 0
   if (loops.size() <= 1) return true;
   size_t outer = 0;
   double longest = -1.0;
@@ -106,7 +108,6 @@ bool link_boundaries_in_parameter_domain(const Eigen::Ref<const RowMatrixX3d>& V
     }
   }
   const Eigen::MatrixX2d uv = tutte_disk(cut, loops, outer);
-  const SurfaceGraph cut_graph = build_surface_graph(cut.positions, cut.faces);
   std::vector<double> cut_weights(static_cast<size_t>(cut_graph.edge_count()), kBlocked);
   std::vector<int> original_edge(static_cast<size_t>(cut_graph.edge_count()), -1);
   double mean_uv_length = 0.0;

@@ -25,7 +25,14 @@ struct CutMesh {
 
 /// @param[in] V, F  an oriented manifold surface; graph  its SurfaceGraph
 /// @param[in] seam  per edge of graph: 1 to cut along it (boundary edges are already open)
+/// @param[in] analyse  false: leave `topology` empty (for callers that only need the cut mesh)
 CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                 const SurfaceGraph& graph, const std::vector<char>& seam);
+                 const SurfaceGraph& graph, const std::vector<char>& seam, bool analyse = true);
+
+/// The boundary loops of a manifold surface, each as its vertices in the faces' orientation.
+std::vector<std::vector<int>> boundary_loops(const SurfaceGraph& graph);
+
+/// Connected components of the faces (through shared edges).
+int face_components(const SurfaceGraph& graph);
 
 }  // namespace genusmap
