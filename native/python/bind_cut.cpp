@@ -118,6 +118,7 @@ void bind_cut(py::module_& m) {
         options.force_tree_cotree = tree_cotree;
         MeshBuildOptions build;
         build.weld = weld;
+        build.halfedge = false;  // the cut works on its own edge graph
         Mesh mesh;
         CutResult cut;
         {

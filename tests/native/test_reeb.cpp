@@ -25,6 +25,9 @@ TEST_P(ReebLoops, LoopCountMatchesGenus) {
     const SurfaceGraph g = build_surface_graph(s.positions, s.faces);
     const auto seeds = farthest_pair(g);
     const Eigen::VectorXd f = harmonic_field(s.positions, s.faces, {seeds[0], seeds[1]}, {0.0, 1.0});
+    // the edge-graph assembly gives the same field as the matrix one
+    const Eigen::VectorXd f_graph = harmonic_field(s.positions, s.faces, g, {seeds[0], seeds[1]}, {0.0, 1.0});
+    EXPECT_LT((f - f_graph).cwiseAbs().maxCoeff(), 1e-8);
     EXPECT_NEAR(f.minCoeff(), 0.0, 1e-9);
     EXPECT_NEAR(f.maxCoeff(), 1.0, 1e-9);
     const ReebGraph r = reeb_graph(g, f);

@@ -238,7 +238,7 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
         constrained.push_back(seeds[1]);
       }
       values.resize(constrained.size(), 1.0);
-      const Eigen::VectorXd f = harmonic_field(filled.positions, filled.faces, constrained, values);
+      const Eigen::VectorXd f = harmonic_field(filled.positions, filled.faces, gc, constrained, values);
       clock.lap("field");
       const ReebGraph reeb = reeb_graph(gc, f);
       cc.reeb_loops = reeb.loop_count();

@@ -15,4 +15,12 @@ namespace genusmap {
 Eigen::VectorXd harmonic_field(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                                const std::vector<int>& constrained, const std::vector<double>& values);
 
+struct SurfaceGraph;
+
+/// The same field from the surface's edge graph: the reduced system is assembled straight from the edge weights
+/// (faster on large meshes, identical result).
+Eigen::VectorXd harmonic_field(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                               const SurfaceGraph& graph, const std::vector<int>& constrained,
+                               const std::vector<double>& values);
+
 }  // namespace genusmap

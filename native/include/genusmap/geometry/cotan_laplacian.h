@@ -3,6 +3,7 @@
 /// The cotangent Laplacian, robust to obtuse and near-degenerate triangles.
 
 #include <Eigen/Sparse>
+#include <vector>
 
 #include "genusmap/common/types.h"
 
@@ -19,5 +20,12 @@ struct CotanOptions {
 /// @param[in] V  #V by 3 positions; F  #F by 3 faces
 Eigen::SparseMatrix<double> cotan_laplacian(const Eigen::Ref<const RowMatrixX3d>& V,
                                             const Eigen::Ref<const RowMatrixX3i>& F, const CotanOptions& options = {});
+
+struct SurfaceGraph;
+
+/// Per edge of `graph`: w = (cot a + cot b) / 2 over the angles opposite it (one for a boundary edge), clamped as in
+/// cotan_laplacian. The same weights without assembling a matrix.
+std::vector<double> cotan_edge_weights(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                                       const SurfaceGraph& graph, const CotanOptions& options = {});
 
 }  // namespace genusmap
