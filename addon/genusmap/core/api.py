@@ -83,10 +83,7 @@ def analyze(V, F, weld=False, weld_distance=None, tri_polygon=None, strict=False
     """
     V = arrays.positions(V)
     F = arrays.faces(F)
-    if tri_polygon is not None:
-        tri_polygon = arrays.index_array(tri_polygon, None, "tri_polygon")
-        if tri_polygon.shape[0] != F.shape[0]:
-            raise ValueError(f"tri_polygon has {tri_polygon.shape[0]} entries but F has {F.shape[0]} triangles")
+    tri_polygon = arrays.triangle_polygons(tri_polygon, F)
     distance = -1.0 if weld_distance is None else float(weld_distance)
     if weld and weld_distance is not None and not distance > 0:
         raise ValueError(f"weld_distance must be positive, got {weld_distance}")
@@ -113,10 +110,7 @@ def cut_handles(V, F, tri_polygon=None, mode="lee", join="geodesic", handles_onl
     """
     V = arrays.positions(V)
     F = arrays.faces(F)
-    if tri_polygon is not None:
-        tri_polygon = arrays.index_array(tri_polygon, None, "tri_polygon")
-        if tri_polygon.shape[0] != F.shape[0]:
-            raise ValueError(f"tri_polygon has {tri_polygon.shape[0]} entries but F has {F.shape[0]} triangles")
+    tri_polygon = arrays.triangle_polygons(tri_polygon, F)
     result = module().cut_handles(V, F, tri_polygon, str(mode), str(join), bool(handles_only), bool(smoothing),
                                   bool(weld), bool(tree_cotree))
     result["seams"] = np.ascontiguousarray(result["seams"], dtype=np.int32).reshape(-1, 2)

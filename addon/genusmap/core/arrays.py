@@ -38,3 +38,13 @@ def index_array(F, columns, name):
 
 def faces(F, name="F"):
     return index_array(F, 3, name)
+
+
+def triangle_polygons(tri_polygon, F):
+    """The optional triangle-to-polygon map as int32 (m,) matching F, or None."""
+    if tri_polygon is None:
+        return None
+    tri_polygon = index_array(tri_polygon, None, "tri_polygon")
+    if tri_polygon.shape[0] != F.shape[0]:
+        raise ValueError(f"tri_polygon has {tri_polygon.shape[0]} entries but F has {F.shape[0]} triangles")
+    return tri_polygon

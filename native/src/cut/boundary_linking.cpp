@@ -25,16 +25,7 @@ bool link_boundaries_geodesic(const Eigen::Ref<const RowMatrixX3d>& V, const Eig
   std::vector<int> loop_of(static_cast<size_t>(cut_graph.vertex_count), -1);
   for (size_t l = 0; l < loops.size(); ++l)
     for (int v : loops[l]) loop_of[v] = static_cast<int>(l);
-  // start from the longest boundary (Para-Graph's choice of the outer boundary)
-  size_t longest = 0;
-  double longest_length = -1.0;
-  for (size_t l = 0; l < loops.size(); ++l) {
-    const double length = cycle_length(cut.positions, loops[l]);
-    if (length > longest_length) {
-      longest_length = length;
-      longest = l;
-    }
-  }
+  const size_t longest = longest_loop(cut.positions, loops);  // start from the outer boundary
   std::vector<char> merged(loops.size(), 0);
   merged[longest] = 1;
   std::vector<int> sources(loops[longest].begin(), loops[longest].end());
@@ -56,6 +47,19 @@ bool link_boundaries_geodesic(const Eigen::Ref<const RowMatrixX3d>& V, const Eig
     sources.insert(sources.end(), path.begin(), path.end());
   }
   return true;
+}
+
+size_t longest_loop(const Eigen::Ref<const RowMatrixX3d>& V, const std::vector<std::vector<int>>& loops) {
+  size_t longest = 0;
+  double longest_length = -1.0;
+  for (size_t l = 0; l < loops.size(); ++l) {
+    const double length = cycle_length(V, loops[l]);
+    if (length > longest_length) {
+      longest_length = length;
+      longest = l;
+    }
+  }
+  return longest;
 }
 
 int prune_dangling_seams(const SurfaceGraph& graph, std::vector<char>& seam) {

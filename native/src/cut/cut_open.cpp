@@ -1,5 +1,7 @@
 #include "genusmap/cut/cut_open.h"
 
+#include "common/union_find.h"
+
 #include <numeric>
 
 #include "genusmap/mesh/build_mesh.h"
@@ -10,17 +12,7 @@ CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const
                  const SurfaceGraph& graph, const std::vector<char>& seam, bool analyse) {
   // Corners are glued across every interior edge that is not a seam; each class of corners is one cut vertex.
   const int m = static_cast<int>(F.rows());
-  std::vector<int> parent(static_cast<size_t>(3 * m));
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  auto unite = [&](int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  };
+  UnionFind corners(static_cast<size_t>(3 * m));
   auto corner_of = [&](int f, int v) {
     for (int k = 0; k < 3; ++k)
       if (F(f, k) == v) return 3 * f + k;
@@ -29,14 +21,14 @@ CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const
   for (int e = 0; e < graph.edge_count(); ++e) {
     if (seam[e] || graph.is_boundary(e)) continue;
     const int f = graph.edge_faces[e][0], g = graph.edge_faces[e][1];
-    for (int v : graph.edge_vertices[e]) unite(corner_of(f, v), corner_of(g, v));
+    for (int v : graph.edge_vertices[e]) corners.unite(corner_of(f, v), corner_of(g, v));
   }
   CutMesh cut;
   std::vector<int> id(static_cast<size_t>(3 * m), -1);
   std::vector<int> origin;
   cut.faces.resize(m, 3);
   for (int c = 0; c < 3 * m; ++c) {
-    const int r = find(c);
+    const int r = corners.find(c);
     if (id[r] < 0) {
       id[r] = static_cast<int>(origin.size());
       origin.push_back(F(c / 3, c % 3));

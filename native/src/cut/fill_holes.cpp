@@ -1,5 +1,7 @@
 #include "genusmap/cut/fill_holes.h"
 
+#include "common/union_find.h"
+
 #include <numeric>
 #include <vector>
 
@@ -9,17 +11,13 @@ FilledSurface fill_holes(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::R
                          const SurfaceGraph& graph) {
   const int n = graph.vertex_count;
   // boundary loops: boundary edges joined at their shared vertices
-  std::vector<int> parent(static_cast<size_t>(n));
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  UnionFind loops(static_cast<size_t>(n));
+  auto find = [&](int x) { return loops.find(x); };
   std::vector<int> boundary_edges;
   for (int e = 0; e < graph.edge_count(); ++e)
     if (graph.is_boundary(e)) {
       boundary_edges.push_back(e);
-      parent[find(graph.edge_vertices[e][0])] = find(graph.edge_vertices[e][1]);
+      loops.unite(graph.edge_vertices[e][0], graph.edge_vertices[e][1]);
     }
   std::vector<int> cone_of_root(static_cast<size_t>(n), -1);
   std::vector<Eigen::RowVector3d> centroid;

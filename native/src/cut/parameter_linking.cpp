@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "genusmap/cut/boundary_linking.h"
 #include "genusmap/cut/cut_open.h"
 #include "genusmap/cut/handle_loops.h"
 #include "genusmap/geometry/shortest_paths.h"
@@ -98,15 +99,7 @@ bool link_boundaries_in_parameter_domain(const Eigen::Ref<const RowMatrixX3d>& V
   const int chi = cut_graph.vertex_count - cut_graph.edge_count() + cut_graph.face_count;
   if (face_components(cut_graph) != 1 || chi != 2 - static_cast<int>(loops.size())) return false;  // genus 0
   if (loops.size() <= 1) return true;
-  size_t outer = 0;
-  double longest = -1.0;
-  for (size_t l = 0; l < loops.size(); ++l) {
-    const double length = cycle_length(cut.positions, loops[l]);
-    if (length > longest) {
-      longest = length;
-      outer = l;
-    }
-  }
+  const size_t outer = longest_loop(cut.positions, loops);
   const Eigen::MatrixX2d uv = tutte_disk(cut, loops, outer);
   std::vector<double> cut_weights(static_cast<size_t>(cut_graph.edge_count()), kBlocked);
   std::vector<int> original_edge(static_cast<size_t>(cut_graph.edge_count()), -1);

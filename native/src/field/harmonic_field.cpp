@@ -10,42 +10,7 @@ namespace genusmap {
 
 Eigen::VectorXd harmonic_field(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                                const std::vector<int>& constrained, const std::vector<double>& values) {
-  const Eigen::Index n = V.rows();
-  if (constrained.empty() || constrained.size() != values.size())
-    throw std::invalid_argument("harmonic_field needs one value per constrained vertex (and at least one)");
-  const Eigen::SparseMatrix<double> L = cotan_laplacian(V, F);
-  // free vertices get consecutive indices
-  std::vector<int> slot(static_cast<size_t>(n), 0);
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
-  for (size_t k = 0; k < constrained.size(); ++k) {
-    slot[constrained[k]] = -1;
-    f[constrained[k]] = values[k];
-  }
-  int free_count = 0;
-  for (Eigen::Index v = 0; v < n; ++v)
-    if (slot[v] == 0) slot[v] = ++free_count;  // 1-based for now
-  for (Eigen::Index v = 0; v < n; ++v)
-    if (slot[v] > 0) --slot[v];
-  if (free_count == 0) return f;
-  std::vector<Eigen::Triplet<double>> entries;
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(free_count);
-  for (int j = 0; j < L.outerSize(); ++j)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(L, j); it; ++it) {
-      const int r = static_cast<int>(it.row()), c = static_cast<int>(it.col());
-      if (slot[r] < 0) continue;
-      if (slot[c] >= 0)
-        entries.emplace_back(slot[r], slot[c], it.value());
-      else
-        rhs[slot[r]] -= it.value() * f[c];
-    }
-  Eigen::SparseMatrix<double> A(free_count, free_count);
-  A.setFromTriplets(entries.begin(), entries.end());
-  SparseSolver solver;
-  solver.factor(A);
-  const Eigen::VectorXd x = solver.solve(rhs);
-  for (Eigen::Index v = 0; v < n; ++v)
-    if (slot[v] >= 0) f[v] = x[slot[v]];
-  return f;
+  return harmonic_field(V, F, build_surface_graph(V, F), constrained, values);
 }
 
 Eigen::VectorXd harmonic_field(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,

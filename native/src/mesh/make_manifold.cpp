@@ -1,5 +1,7 @@
 #include "genusmap/mesh/make_manifold.h"
 
+#include "common/union_find.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <deque>
@@ -11,25 +13,6 @@
 namespace genusmap {
 namespace {
 
-class UnionFind {
- public:
-  explicit UnionFind(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  int find(int x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);  // the root is the first corner of its class
-  }
-
- private:
-  std::vector<int> parent_;
-};
 
 inline int next3(int i) { return i == 2 ? 0 : i + 1; }
 

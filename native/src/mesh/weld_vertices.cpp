@@ -1,5 +1,7 @@
 #include "genusmap/mesh/weld_vertices.h"
 
+#include "common/union_find.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,14 +12,6 @@
 
 namespace genusmap {
 namespace {
-
-int find_root(std::vector<int>& parent, int v) {
-  while (parent[v] != v) {
-    parent[v] = parent[parent[v]];
-    v = parent[v];
-  }
-  return v;
-}
 
 struct CellHash {
   size_t operator()(const std::array<std::int64_t, 3>& c) const {
@@ -45,8 +39,7 @@ VectorXi weld_vertices(const Eigen::Ref<const RowMatrixX3d>& V, double distance,
     grid[cell_of[v]].push_back(v);
   }
 
-  std::vector<int> parent(static_cast<size_t>(n));
-  std::iota(parent.begin(), parent.end(), 0);
+  UnionFind clusters(static_cast<size_t>(n));
   const double d2 = distance * distance;
   for (int v = 0; v < n; ++v) {
     const Cell& c = cell_of[v];
@@ -57,8 +50,7 @@ VectorXi weld_vertices(const Eigen::Ref<const RowMatrixX3d>& V, double distance,
           if (it == grid.end()) continue;
           for (int w : it->second) {
             if (w >= v || (V.row(v) - V.row(w)).squaredNorm() > d2) continue;
-            const int a = find_root(parent, v), b = find_root(parent, w);
-            if (a != b) parent[std::max(a, b)] = std::min(a, b);
+            clusters.unite(v, w);
           }
         }
   }
@@ -66,7 +58,7 @@ VectorXi weld_vertices(const Eigen::Ref<const RowMatrixX3d>& V, double distance,
   VectorXi remap(n);
   merged = 0;
   for (int v = 0; v < n; ++v) {
-    remap[v] = find_root(parent, v);
+    remap[v] = clusters.find(v);
     if (remap[v] != v) ++merged;
   }
   return remap;

@@ -1,5 +1,7 @@
 #include "genusmap/reeb/reeb_graph.h"
 
+#include "common/union_find.h"
+
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>
@@ -7,22 +9,6 @@
 namespace genusmap {
 namespace {
 
-class UnionFind {
- public:
-  explicit UnionFind(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  int find(int x) {
-    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<int> parent_;
-};
 
 }  // namespace
 

@@ -18,6 +18,9 @@ namespace genusmap {
 bool link_boundaries_geodesic(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                               const SurfaceGraph& graph, std::vector<char>& seam, const std::vector<double>& weights);
 
+/// Index of the longest of `loops` (vertex cycles over V); Para-Graph's choice of the outer boundary.
+size_t longest_loop(const Eigen::Ref<const RowMatrixX3d>& V, const std::vector<std::vector<int>>& loops);
+
 /// Removes seam edges that end at a vertex with no other seam or boundary edge, repeatedly.
 /// @return the number of seam edges removed
 int prune_dangling_seams(const SurfaceGraph& graph, std::vector<char>& seam);

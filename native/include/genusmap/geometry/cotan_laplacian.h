@@ -14,9 +14,9 @@ struct CotanOptions {
                              ///< (obtuse) weights a harmonic field can have spurious extrema, so they are clamped
 };
 
-/// Symmetric positive semi-definite L with L(i,j) = -w_ij, L(i,i) = sum_j w_ij, w_ij = (cot a_ij + cot b_ij) / 2.
-/// Cotangents come from edge lengths (cot = (b^2 + c^2 - a^2) / 4A) with the area floored, so zero-area faces give
-/// finite weights.
+/// Symmetric positive semi-definite L with L(i,j) = -w_ij, L(i,i) = sum_j w_ij, w_ij = (cot a_ij + cot b_ij) / 2
+/// (cotan_edge_weights). Cotangents are a.b / |a x b| with the triangle area floored, so zero-area faces give finite
+/// weights. F must be an oriented manifold.
 /// @param[in] V  #V by 3 positions; F  #F by 3 faces
 Eigen::SparseMatrix<double> cotan_laplacian(const Eigen::Ref<const RowMatrixX3d>& V,
                                             const Eigen::Ref<const RowMatrixX3i>& F, const CotanOptions& options = {});
