@@ -358,6 +358,23 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
       if (!cc.disk) cc.reason = (cc.reason.empty() ? "" : cc.reason + "; ") + "the cut did not verify as a disk";
       clock.lap("verify");
     }
+    if (cc.disk && cc.method == CutMethod::reeb_tree_cotree) {
+      // a partial Reeb cut completed by tree-cotree is kept only if it is shorter than the plain tree-cotree cut
+      const std::vector<char> plain = tree_cotree_cut(g, blocked);
+      double partial_length = 0.0, plain_length = 0.0;
+      for (int e = 0; e < g.edge_count(); ++e) {
+        partial_length += seam[e] ? g.edge_length[e] : 0.0;
+        plain_length += plain[e] ? g.edge_length[e] : 0.0;
+      }
+      if (plain_length < partial_length && verify(s, g, plain, false)) {
+        seam = plain;
+        loops.clear();
+        cc.loops = 0;
+        cc.method = CutMethod::tree_cotree;
+        cc.reason += ", but the plain tree-cotree cut graph is shorter and was used";
+      }
+      clock.lap("tree-cotree");
+    }
     if (!cc.disk && cc.genus >= 0 && !(cc.genus == 0 && cc.boundary_loops == 1)) {
       // guaranteed fallback
       seam = tree_cotree_cut(g, blocked);
