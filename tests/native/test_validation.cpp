@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 
 #include "test_support.h"
@@ -114,6 +115,54 @@ TEST(Validation, ReaderErrorsNameTheFile) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/mesh.off"), std::string::npos);
   }
   EXPECT_THROW(read_polygons(mesh_path("MANIFEST.md")), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace genusmap::test
+
+namespace genusmap::test {
+namespace {
+
+std::string read_error(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+  }
+  try {
+    read_polygons(path);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Files that make OpenMesh's own readers loop, abort or exhaust memory are refused before OpenMesh sees them.
+TEST(Reader, CorruptFilesAreRefusedWithAReason) {
+  EXPECT_NE(read_error("big.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2000000000 0 1 2\n").find("declares 2000000000"),
+            std::string::npos);
+  EXPECT_NE(read_error("short.off", "OFF\n300 100 0\n0 0 0\n").find("declares 300 vertices"), std::string::npos);
+  EXPECT_NE(read_error("bin.off", "OFF BINARY\n").find("binary OFF is not supported"), std::string::npos);
+  EXPECT_NE(read_error("bad.off", "OFF 0 0.14 0\n").find("not 'OFF #vertices"), std::string::npos);
+  EXPECT_NE(read_error("bad.ply", "ply\nformat binary_little_endian 1.0\nobj_info x element 9\nend_header\n")
+                .find("in the middle"),
+            std::string::npos);
+  EXPECT_NE(read_error("noend.ply", "ply\nformat ascii 1.0\nelement vertex 3\n").find("no end_header"),
+            std::string::npos);
+  EXPECT_NE(read_error("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2257751\n").find("refers to vertex 2257751"),
+            std::string::npos);
+  EXPECT_NE(read_error("slash.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf /1 2 3\n").find("malformed"), std::string::npos);
+}
+
+TEST(Reader, OffCountsOnTheHeaderLineAreRead) {
+  const std::string path = ::testing::TempDir() + "/inline.off";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "OFF 4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n";
+  }
+  const PolygonSoup soup = read_polygons(path);
+  EXPECT_EQ(soup.positions.rows(), 4);
+  EXPECT_EQ(soup.polygon_sizes.size(), 4);
 }
 
 }  // namespace

@@ -47,6 +47,7 @@ BoundedStream& log_buffer() {
     auto* b = new BoundedStream;  // lives as long as OpenMesh's static streams may write to it
     for (auto* s : {&omerr(), &omout(), &omlog()}) {
       s->disconnect(std::cerr);
+      s->disconnect(std::clog);
       s->disconnect(std::cout);
       s->connect(b->stream);
     }

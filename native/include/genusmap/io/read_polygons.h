@@ -16,7 +16,9 @@ struct PolygonSoup {
   VectorXi polygon_sizes;  ///< #P: how many of loop_vertices each polygon takes
 };
 
-/// Throws std::invalid_argument if the file is missing, of an unknown format, or cannot be parsed.
+/// Throws std::invalid_argument if the file is missing, of an unknown format, or cannot be parsed. OBJ face lines,
+/// ASCII OFF headers, counts and face lines, and PLY headers are checked before OpenMesh reads the file (its readers
+/// loop, abort or exhaust memory on some corrupt files, found by tests/fuzz/fuzz_read_polygons); binary OFF is refused.
 PolygonSoup read_polygons(const std::string& path);
 
 }  // namespace genusmap
