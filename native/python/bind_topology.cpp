@@ -52,7 +52,10 @@ void put_findings(const Findings& findings, py::dict& out) {
   out["repairs"] = finding_list(findings.repairs);
   out["warnings"] = finding_list(findings.warnings);
   py::dict timings;
-  for (const StageTime& t : findings.timings) timings[py::str(t.stage)] = t.seconds;
+  for (const StageTime& t : findings.timings) {  // a stage met in several steps (mesh build and cut) adds up
+    const py::str key(t.stage);
+    timings[key] = (timings.contains(key) ? timings[key].cast<double>() : 0.0) + t.seconds;
+  }
   out["timings"] = timings;
 }
 

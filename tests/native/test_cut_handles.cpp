@@ -2,6 +2,7 @@
 // disk, the Reeb path cuts exactly g non-separating loops, and every seam is an edge of the input mesh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -116,7 +117,11 @@ TEST_P(CutShared, EveryComponentOpensIntoADisk) {
     if (c.expect_reeb && cc.genus > 0) EXPECT_EQ(cc.method, CutMethod::reeb) << cc.reason;
   }
   EXPECT_EQ(static_cast<int>(cut.loops.size()), loops);
-  EXPECT_GT(cut.seam_length, a.topology.closed || a.topology.boundary_loops > 1 ? 0.0 : -1.0);
+  // seams exist exactly when some component was not already a disk
+  const bool all_disks = std::all_of(a.topology.components.begin(), a.topology.components.end(),
+                                     [](const auto& t) { return t.genus == 0 && t.boundary_loops() == 1; });
+  EXPECT_EQ(cut.seam_length > 0.0, !all_disks);
+  EXPECT_EQ(cut.seams.empty(), all_disks);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -192,6 +197,8 @@ TEST(CutGenerated, MoebiusIsSkippedWithAReason) {
   EXPECT_EQ(cut.components[0].method, CutMethod::skipped);
   EXPECT_NE(cut.components[0].reason.find("non-orientable"), std::string::npos);
   EXPECT_TRUE(cut.seams.empty());
+  ASSERT_EQ(cut.findings.warnings.size(), 1u);
+  EXPECT_EQ(cut.findings.warnings[0].kind, "component_skipped");
 }
 
 TEST(CutGenerated, SeamsAvoidPolygonDiagonals) {

@@ -30,16 +30,28 @@ def analyze_object(obj, depsgraph=None, use_modifiers=False, weld=False):
 
 
 def mesh_objects_in_context(context):
-    """The mesh objects the operator works on, deduplicated by mesh data.
+    """The mesh objects an operator works on, one object per mesh datablock (instances share their mesh).
 
     Edit mode: every mesh object in edit mode. Object mode: every selected mesh object.
     """
     if context.mode == "EDIT_MESH":
         candidates = [obj for obj in context.view_layer.objects if obj.type == "MESH" and obj.mode == "EDIT"]
-        seen, result = set(), []
-        for obj in candidates:
-            if obj.data.name_full not in seen:
-                seen.add(obj.data.name_full)
-                result.append(obj)
-        return result
-    return [obj for obj in context.selected_objects if obj.type == "MESH"]
+    else:
+        candidates = [obj for obj in context.selected_objects if obj.type == "MESH"]
+    seen, result = set(), []
+    for obj in candidates:
+        if obj.data.name_full not in seen:
+            seen.add(obj.data.name_full)
+            result.append(obj)
+    return result
+
+
+def poll_mesh_objects(operator_class, context):
+    """The shared poll of the mesh operators: object or mesh edit mode, and at least one mesh to work on."""
+    if context.mode not in {"OBJECT", "EDIT_MESH"}:
+        operator_class.poll_message_set("Needs object mode or mesh edit mode")
+        return False
+    if not mesh_objects_in_context(context):
+        operator_class.poll_message_set("Select at least one mesh object")
+        return False
+    return True

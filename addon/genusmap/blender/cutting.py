@@ -27,18 +27,6 @@ class CutPlan:
     edit_mode: bool  # the mesh is in edit mode (write through the edit BMesh)
 
 
-def objects_to_cut(context):
-    """Edit mode: the meshes in edit mode; object mode: the selected meshes. One object per mesh datablock."""
-    from .analysis import mesh_objects_in_context
-
-    seen, result = set(), []
-    for obj in mesh_objects_in_context(context):
-        if obj.data.name_full not in seen:
-            seen.add(obj.data.name_full)
-            result.append(obj)
-    return result
-
-
 def plan_cut(obj, clear_seams=True, mode="lee", join="geodesic", handles_only=False, smoothing=True, weld=False):
     """Compute the seams of ``obj`` without writing anything. Raises ValueError / RuntimeError naming the object."""
     if obj.data.library is not None:

@@ -114,10 +114,6 @@ def cut_handles(V, F, tri_polygon=None, mode="lee", join="geodesic", handles_onl
     result = module().cut_handles(V, F, tri_polygon, str(mode), str(join), bool(handles_only), bool(smoothing),
                                   bool(weld), bool(tree_cotree))
     result["seams"] = np.ascontiguousarray(result["seams"], dtype=np.int32).reshape(-1, 2)
-    for c in result["components"]:
-        if c["method"] == "skipped":
-            result["warnings"].append({"kind": "component_skipped", "count": 1, "example": c["index"],
-                                       "message": f"component {c['index']} was not cut: {c['reason']}"})
     return result
 
 

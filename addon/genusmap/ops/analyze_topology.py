@@ -28,13 +28,7 @@ class GENUSMAP_OT_analyze_topology(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        if context.mode not in {"OBJECT", "EDIT_MESH"}:
-            cls.poll_message_set("Needs object mode or mesh edit mode")
-            return False
-        if not analysis.mesh_objects_in_context(context):
-            cls.poll_message_set("Select at least one mesh object")
-            return False
-        return True
+        return analysis.poll_mesh_objects(cls, context)
 
     def execute(self, context):
         objects = analysis.mesh_objects_in_context(context)

@@ -4,7 +4,7 @@
 import bpy
 
 from .. import seams
-from ..blender import cutting
+from ..blender import analysis, cutting
 
 
 class GENUSMAP_OT_cut_handles(bpy.types.Operator):
@@ -59,16 +59,10 @@ opens each component into one disk (ready for unwrapping)"""
 
     @classmethod
     def poll(cls, context):
-        if context.mode not in {"OBJECT", "EDIT_MESH"}:
-            cls.poll_message_set("Needs object mode or mesh edit mode")
-            return False
-        if not cutting.objects_to_cut(context):
-            cls.poll_message_set("Select at least one mesh object")
-            return False
-        return True
+        return analysis.poll_mesh_objects(cls, context)
 
     def execute(self, context):
-        objects = cutting.objects_to_cut(context)
+        objects = analysis.mesh_objects_in_context(context)
         options = dict(clear_seams=self.clear_seams, mode=self.loop_style.lower(), join=self.join.lower(),
                        handles_only=self.handles_only, smoothing=self.smoothing)
         # Everything is computed before anything is written: one failure cancels the whole run.

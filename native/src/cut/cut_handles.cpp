@@ -7,6 +7,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "genusmap/common/stopwatch.h"
 #include "genusmap/cut/boundary_linking.h"
 #include "genusmap/cut/cut_open.h"
 #include "genusmap/cut/fill_holes.h"
@@ -71,26 +72,6 @@ std::string to_string(LoopKind k) {
 
 namespace {
 
-// Accumulates seconds per stage over all components.
-class StageClock {
- public:
-  void start() { last_ = std::chrono::steady_clock::now(); }
-  void lap(const std::string& stage) {
-    const auto now = std::chrono::steady_clock::now();
-    if (!seconds_.count(stage)) order_.push_back(stage);
-    seconds_[stage] += std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-  }
-  void write(std::vector<StageTime>& out) const {
-    for (const auto& s : order_) out.push_back({s, seconds_.at(s)});
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-  std::map<std::string, double> seconds_;
-  std::vector<std::string> order_;
-};
-
 // Generalized winding number of the closed surface around p (1 inside, 0 outside, sign by orientation).
 double winding_number(const RowMatrixX3d& V, const RowMatrixX3i& F, const Eigen::RowVector3d& p) {
   double total = 0.0;
@@ -127,7 +108,7 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
   if (face_polygon && face_polygon->size() != mesh.face_count())
     throw std::invalid_argument("the face-to-polygon map needs one entry per face");
   CutResult result;
-  StageClock clock;
+  Stopwatch clock(result.findings.timings);
   const TopologyReport topology = analyze_topology(mesh);
   clock.lap("topology");
 
@@ -139,11 +120,13 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
       cc.genus = -1;
       cc.reason = "non-orientable (" + std::to_string(component.crosscaps) +
                   " crosscap(s)): it has no handles to cut and cannot be cut into an orientable disk chart";
+      result.findings.warnings.push_back(
+          {"component_skipped", 1, cc.index, "component " + std::to_string(cc.index) + " was not cut: " + cc.reason});
       result.components.push_back(cc);
       continue;
     }
     cc.genus = component.genus;
-    clock.start();
+    clock.restart();
     const Submesh s = component_submesh(mesh, component.index);
     const SurfaceGraph g = build_surface_graph(s.positions, s.faces);
     std::vector<char> blocked(static_cast<size_t>(g.edge_count()), 0);
@@ -404,7 +387,6 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
            "component " + std::to_string(cc.index) + " used the tree-cotree fallback: " + cc.reason});
     result.components.push_back(cc);
   }
-  clock.write(result.findings.timings);
   return result;
 }
 

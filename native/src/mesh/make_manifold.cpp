@@ -232,7 +232,6 @@ ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const Vec
   const int surface_vertices =
       surface_class.empty() ? 0 : *std::max_element(surface_class.begin(), surface_class.end()) + 1;
   s.mate = Eigen::Map<const RowMatrixX3i>(mate.data(), m, 3);
-  s.conflict = Eigen::Map<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>>(conflict.data(), m, 3);
   s.vertex_origin.resize(build_vertices);
   s.surface_vertex_origin.resize(surface_vertices);
   s.surface_corner_vertex.resize(m, 3);

@@ -28,7 +28,6 @@ struct ManifoldSurface {
   VectorXi face_origin;      ///< per face: the input face it comes from
   Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1> face_flipped;  ///< per face: 1 if its orientation was reversed
   RowMatrixX3i mate;         ///< per face-edge (input orientation): the glued face-edge id, or -1 on the boundary
-  Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor> conflict;  ///< glued face-edges whose faces cannot be oriented consistently
   RowMatrixX3i surface_corner_vertex;  ///< per corner (input order): vertex of the true surface (conflicts glued)
   VectorXi surface_vertex_origin;      ///< per true-surface vertex: the input vertex
   VectorXi face_component;             ///< per face: connected component id, numbered by first face
