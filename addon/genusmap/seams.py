@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""bpy-free helpers for seams: vertex pairs from ``genusmap.cut_handles`` -> edge indices, and OBJ output.
+"""bpy-free helpers for seams: vertex pairs from ``genusmap.cut_handles`` -> edge indices, and OBJ output
+(with UVs for ``genusmap unwrap``).
 
 Numpy only (no per-edge Python loops), so the Blender operator and the command line share them and plain Python
 can test them.
@@ -49,17 +50,23 @@ def seam_mask(edge_count, seam_indices, keep=None):
 
 
 def write_obj(stream, parts):
-    """Write meshes with seams as Wavefront OBJ.
+    """Write meshes with seams (and optionally UVs) as Wavefront OBJ.
 
-    ``parts`` is a list of ``(name, V, loop_vertices, polygon_sizes, seam_pairs)``: positions (n, 3), the polygons'
-    vertex indices one after another, polygon sizes, and seams as (k, 2) vertex pairs (0-based, local to the part).
-    Each part becomes an ``o`` group with its ``v`` and ``f`` lines, and one ``l`` line element per seam edge
-    (``l a b``, 1-based, global indices like ``f``): OBJ's polyline element, which most importers read as loose
+    ``parts`` is a list of ``(name, V, loop_vertices, polygon_sizes, seam_pairs)`` or
+    ``(name, V, loop_vertices, polygon_sizes, seam_pairs, loop_uv)``: positions (n, 3), the polygons' vertex indices
+    one after another, polygon sizes, seams as (k, 2) vertex pairs (0-based, local to the part) and UVs (L, 2), one per
+    polygon corner (same order as ``loop_vertices``). Each part becomes an ``o`` group with its ``v`` lines, one
+    ``vt`` line per corner when it has UVs, ``f`` lines (``f v/vt ...`` with UVs), and one ``l`` line element per seam
+    edge (``l a b``, 1-based, global indices like ``f``): OBJ's polyline element, which most importers read as loose
     edges; genusmap's own reader ignores ``l`` lines.
     """
-    stream.write("# genusmap cut: seams are written as 'l' line elements (one per seam edge)\n")
-    offset = 0
-    for name, V, loop_vertices, polygon_sizes, seam_pairs in parts:
+    with_uvs = any(len(part) > 5 and part[5] is not None for part in parts)
+    stream.write("# genusmap " + ("unwrap: UVs per face corner ('vt', 'f v/vt'); " if with_uvs else "cut: ")
+                 + "seams are written as 'l' line elements (one per seam edge)\n")
+    offset = uv_offset = 0
+    for part in parts:
+        name, V, loop_vertices, polygon_sizes, seam_pairs = part[:5]
+        loop_uv = part[5] if len(part) > 5 else None
         V = np.asarray(V, dtype=np.float64).reshape(-1, 3)
         loop_vertices = np.asarray(loop_vertices, dtype=np.int64) + offset + 1
         polygon_sizes = np.asarray(polygon_sizes, dtype=np.int64)
@@ -67,10 +74,19 @@ def write_obj(stream, parts):
         stream.write(f"o {_obj_name(name)}\n")
         if len(V):
             stream.write("\n".join("v " + " ".join(repr(float(c)) for c in row) for row in V.tolist()) + "\n")
+        corners = [str(index) for index in loop_vertices.tolist()]
+        if loop_uv is not None:
+            loop_uv = np.asarray(loop_uv, dtype=np.float64).reshape(-1, 2)
+            if len(loop_uv) != len(loop_vertices):
+                raise ValueError(f"{name}: {len(loop_uv)} UVs for {len(loop_vertices)} polygon corners")
+            if len(loop_uv):
+                stream.write("\n".join(f"vt {u!r} {v!r}" for u, v in loop_uv.tolist()) + "\n")
+            texture = range(uv_offset + 1, uv_offset + 1 + len(loop_uv))
+            corners = [f"{vertex}/{uv}" for vertex, uv in zip(corners, texture)]
+            uv_offset += len(loop_uv)
         if len(polygon_sizes):
             starts = np.concatenate([[0], np.cumsum(polygon_sizes)[:-1]])
-            flat = loop_vertices.tolist()
-            lines = ("f " + " ".join(map(str, flat[s:s + k])) for s, k in zip(starts.tolist(), polygon_sizes.tolist()))
+            lines = ("f " + " ".join(corners[s:s + k]) for s, k in zip(starts.tolist(), polygon_sizes.tolist()))
             stream.write("\n".join(lines) + "\n")
         if len(seam_pairs):
             stream.write("\n".join(f"l {a} {b}" for a, b in seam_pairs.tolist()) + "\n")

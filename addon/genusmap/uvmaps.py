@@ -1,0 +1,263 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""bpy-free helpers for Unwrap (any genus), shared by the Blender operator and the command line.
+
+- the part of a mesh to unwrap (``select_region``): triangles of the chosen polygons with compact vertex indices;
+- which mesh edges lie inside that part (``interior_edges``), so seams are read and written only there;
+- per-loop UVs from ``genusmap.unwrap``'s per-corner UVs (``scatter_loop_uvs``, ``polygon_loop_uvs``);
+- ``UnwrapWorker``: the computation in a thread, with progress and cancellation (the modal operator polls it);
+- OBJ seams (``read_obj_seams``: the ``l`` lines ``genusmap cut`` writes) and the report lines.
+
+Numpy only, no per-element Python loops, and no bpy, so plain Python can test it.
+"""
+
+import threading
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import seams as seam_tools
+from .core import api
+
+METHODS = ("auto", "tutte", "mvc", "harmonic", "conformal")
+
+
+@dataclass
+class Region:
+    """The triangles to unwrap, as a mesh of their own (the dtype contract of the native module)."""
+
+    vertices: np.ndarray  # (n', 3) float64 positions of the used vertices
+    triangles: np.ndarray  # (m', 3) int32 local vertex indices
+    tri_polygon: np.ndarray  # (m',) int32 local polygon index of each triangle
+    vertex_of: np.ndarray  # (n',) int64 mesh vertex of each local vertex
+    triangle_of: np.ndarray  # (m',) int64 mesh triangle of each local triangle
+
+    def local_pairs(self, pairs, vertex_count):
+        """Mesh vertex pairs (k, 2) -> local vertex pairs. Every vertex must be one of the region's."""
+        local = np.full(vertex_count, -1, dtype=np.int64)
+        local[self.vertex_of] = np.arange(len(self.vertex_of))
+        mapped = local[np.asarray(pairs, dtype=np.int64).reshape(-1, 2)]
+        if (mapped < 0).any():
+            raise ValueError("a seam touches a vertex outside the faces being unwrapped")
+        return mapped.astype(np.int32)
+
+    def mesh_pairs(self, pairs):
+        """Local vertex pairs (k, 2) (e.g. ``unwrap(...)["seams"]``) -> mesh vertex pairs."""
+        return self.vertex_of[np.asarray(pairs, dtype=np.int64).reshape(-1, 2)]
+
+
+def select_region(V, F, tri_polygon, polygon_mask):
+    """The triangles of the polygons where ``polygon_mask`` is True, with compact vertex and polygon indices.
+
+    ``V`` (n, 3), ``F`` (m, 3) triangles, ``tri_polygon`` (m,) polygon of each triangle, ``polygon_mask`` (P,) bool.
+    """
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    tri_polygon = np.asarray(tri_polygon, dtype=np.int64)
+    triangle_of = np.flatnonzero(np.asarray(polygon_mask, dtype=bool)[tri_polygon])
+    chosen = F[triangle_of]
+    vertex_of, local = np.unique(chosen, return_inverse=True)
+    _, local_polygon = np.unique(tri_polygon[triangle_of], return_inverse=True)
+    return Region(
+        vertices=np.ascontiguousarray(np.asarray(V, dtype=np.float64)[vertex_of]),
+        triangles=local.reshape(-1, 3).astype(np.int32),
+        tri_polygon=local_polygon.reshape(-1).astype(np.int32),
+        vertex_of=vertex_of.astype(np.int64),
+        triangle_of=triangle_of.astype(np.int64),
+    )
+
+
+def triangle_edge_indices(edge_vertices, F, vertex_count):
+    """(m, 3) index into ``edge_vertices`` of each triangle side (side c runs from corner c to corner c+1),
+    -1 for sides that are no mesh edge (the diagonals that triangulate a polygon)."""
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    sides = np.stack([F, np.roll(F, -1, axis=1)], axis=2).reshape(-1, 2)
+    keys = seam_tools.edge_keys(edge_vertices, vertex_count)
+    if len(keys) == 0:
+        return np.full(F.shape, -1, dtype=np.int64)
+    order = np.argsort(keys, kind="stable")
+    wanted = seam_tools.edge_keys(sides, vertex_count)
+    position = np.minimum(np.searchsorted(keys[order], wanted), len(keys) - 1)
+    found = keys[order][position] == wanted
+    return np.where(found, order[position], -1).reshape(F.shape)
+
+
+def interior_edges(edge_vertices, F, vertex_count, triangle_mask):
+    """(E,) bool: mesh edges with at least two faces, all of them among the unwrapped triangles.
+
+    These are the edges whose seam flag belongs to the unwrap: it reads the seams there and marks its own there.
+    Each polygon side lies in exactly one of the polygon's triangles, so counting triangle sides counts polygons.
+    """
+    sides = triangle_edge_indices(edge_vertices, F, vertex_count)
+    edge_count = len(edge_vertices)
+    mask = np.broadcast_to(np.asarray(triangle_mask, dtype=bool)[:, None], sides.shape)
+    real = sides >= 0
+    total = np.bincount(sides[real], minlength=edge_count)
+    inside = np.bincount(sides[real & mask], minlength=edge_count)
+    return (total >= 2) & (inside == total)
+
+
+def seam_flags(previous, interior, seam_edges):
+    """``use_seam`` after the unwrap: inside the unwrapped faces exactly the seams used, elsewhere unchanged."""
+    flags = np.asarray(previous, dtype=bool).copy()
+    flags[np.asarray(interior, dtype=bool)] = False
+    flags[np.asarray(seam_edges, dtype=np.int64)] = True
+    return flags
+
+
+def scatter_loop_uvs(previous, tri_loops, uv):
+    """Per-loop UVs (L, 2) float32: ``previous`` with the loops of ``tri_loops`` (m', 3) set from ``uv`` (m', 3, 2).
+
+    A polygon's triangles share its loops; every triangle of a polygon lies in one chart, so they agree.
+    """
+    result = np.array(previous, dtype=np.float32, copy=True).reshape(-1, 2)
+    result[np.asarray(tri_loops, dtype=np.int64).reshape(-1)] = np.asarray(uv, dtype=np.float64).reshape(-1, 2)
+    return result
+
+
+def polygon_loop_uvs(loop_vertices, polygon_sizes, F, tri_polygon, uv):
+    """Per-loop UVs (L, 2) float64 of polygons given as ``loop_vertices`` + ``polygon_sizes`` (a file's faces),
+    from per-corner UVs ``uv`` (m, 3, 2) of their triangles ``F`` / ``tri_polygon``.
+
+    Each polygon corner takes the UV of a triangle corner of the same polygon at the same vertex (the file
+    reader's triangulation is not assumed). Returns ``(loop_uv, missing)``: ``missing`` (L,) bool marks corners no
+    triangle covers (their UV is 0).
+    """
+    loop_vertices = np.asarray(loop_vertices, dtype=np.int64)
+    sizes = np.asarray(polygon_sizes, dtype=np.int64)
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    span = np.int64(max(int(loop_vertices.max(initial=-1)), int(F.max(initial=-1))) + 1)
+    loop_keys = np.repeat(np.arange(len(sizes), dtype=np.int64), sizes) * span + loop_vertices
+    corner_keys = (np.asarray(tri_polygon, dtype=np.int64)[:, None] * span + F).reshape(-1)
+    order = np.argsort(corner_keys, kind="stable")
+    loop_uv = np.zeros((len(loop_vertices), 2), dtype=np.float64)
+    if len(order) == 0:
+        return loop_uv, np.ones(len(loop_vertices), dtype=bool)
+    position = np.minimum(np.searchsorted(corner_keys[order], loop_keys), len(order) - 1)
+    found = corner_keys[order][position] == loop_keys
+    flat_uv = np.asarray(uv, dtype=np.float64).reshape(-1, 2)
+    loop_uv[found] = flat_uv[order[position[found]]]
+    return loop_uv, ~found
+
+
+def read_obj_seams(path):
+    """Seams stored in an OBJ file as ``l`` line elements (what ``genusmap cut`` writes): (k, 2) int32 0-based
+    vertex pairs, one per consecutive pair of a line's vertices. Negative indices count back from the vertices
+    read so far, as in the OBJ format. Raises ValueError naming the line of a malformed element."""
+    pairs, vertex_count = [], 0
+    with open(path, errors="replace") as stream:
+        for number, text in enumerate(stream, start=1):
+            fields = text.split()
+            if not fields:
+                continue
+            if fields[0] == "v":
+                vertex_count += 1
+            elif fields[0] == "l":
+                try:
+                    indices = [int(field.split("/")[0]) for field in fields[1:]]
+                except ValueError:
+                    raise ValueError(f"{path}: line {number}: 'l' element with a non-integer index") from None
+                indices = [index - 1 if index > 0 else vertex_count + index for index in indices]
+                if any(index < 0 or index >= vertex_count for index in indices):
+                    raise ValueError(f"{path}: line {number}: 'l' element uses a vertex that is not defined before it")
+                pairs.extend(zip(indices[:-1], indices[1:]))
+    return np.asarray(pairs, dtype=np.int32).reshape(-1, 2)
+
+
+class UnwrapWorker(threading.Thread):
+    """Runs ``genusmap.unwrap`` for a list of requests (keyword dicts) one after another in a thread.
+
+    ``fraction`` / ``stage`` say how far it got (over all requests); ``cancel()`` makes the next progress callback
+    return False, so the native code stops and raises ``genusmap.Cancelled``. After ``join()``: ``results`` (one
+    dict per request), or ``cancelled`` True, or ``error`` (the exception, with ``failed_index`` the request it
+    came from). Nothing here touches Blender data.
+    """
+
+    def __init__(self, requests, unwrap=None):
+        super().__init__(name="genusmap-unwrap", daemon=True)
+        self.requests = list(requests)
+        self.unwrap = unwrap or api.unwrap
+        self.results = []
+        self.cancelled = False
+        self.error = None
+        self.failed_index = None
+        self.fraction = 0.0
+        self.stage = ""
+        self._cancel = threading.Event()
+        self._index = 0
+
+    def cancel(self):
+        self._cancel.set()
+
+    @property
+    def cancel_requested(self):
+        return self._cancel.is_set()
+
+    def _progress(self, fraction, stage):
+        count = max(len(self.requests), 1)
+        fraction = min(max(float(fraction), 0.0), 1.0)
+        self.fraction = (self._index + fraction) / count
+        self.stage = str(stage)
+        return not self._cancel.is_set()
+
+    def run(self):
+        for index, request in enumerate(self.requests):
+            self._index = index
+            if self._cancel.is_set():
+                self.cancelled = True
+                return
+            try:
+                self.results.append(self.unwrap(**request, progress=self._progress))
+            except api.Cancelled:
+                self.cancelled = True
+                return
+            except Exception as error:  # noqa: BLE001 (handed to the main thread, which reports it)
+                self.error = error
+                self.failed_index = index
+                return
+        self.fraction = 1.0
+
+
+def seams_text(mode):
+    return {"existing": "existing seams", "automatic": "automatic cut"}.get(mode, mode)
+
+
+def unwrap_summary_line(result, name=None, seams_mode=None):
+    """One line for the info bar / command line, e.g.
+    'eight: 1 chart, 0 flipped, quasi-conformal mean 1.12 (max 2.3), symmetric Dirichlet 4.21, 97 seam edges'."""
+    metrics = result.get("metrics", {})
+    charts = int(metrics.get("charts", len(result.get("charts", []))))
+    methods = sorted({str(chart.get("method")) for chart in result.get("charts", []) if chart.get("method")})
+    text = (f"{charts} chart{'' if charts == 1 else 's'}, {int(metrics.get('flipped', 0))} flipped, "
+            f"quasi-conformal mean {_number(metrics.get('quasi_conformal_mean'))} "
+            f"(max {_number(metrics.get('quasi_conformal_max'))}), "
+            f"symmetric Dirichlet {_number(metrics.get('symmetric_dirichlet'))}, "
+            f"{len(result.get('seams', ()))} seam edges")
+    if seams_mode:
+        text += f" ({seams_text(seams_mode)}"
+        added = len(result.get("added_seams", ()))
+        text += f", {added} added)" if seams_mode == "existing" else ")"
+    if methods:
+        text += "; method " + ", ".join(methods)
+    return f"{name}: {text}" if name else text
+
+
+def unwrap_messages(result, name):
+    """[(level, text)] beyond the summary line: flipped or overlapping charts, charts that are not disks,
+    repairs and warnings. ``level`` is "INFO" or "WARNING"."""
+    messages = []
+    for chart in result.get("charts", []):
+        where = f"{name}: chart {chart.get('index')}"
+        if int(chart.get("flipped", 0)):
+            messages.append(("WARNING", f"{where}: {chart.get('flipped')} flipped triangle(s)"))
+        if int(chart.get("overlaps", 0)):
+            messages.append(("WARNING", f"{where}: {chart.get('overlaps')} overlapping triangle pair(s)"))
+        if not chart.get("disk", True):
+            messages.append(("WARNING", f"{where}: not cut open into a disk"))
+    for repair in result.get("repairs", []):
+        messages.append(("INFO", f"{name}: repaired in the computation only: {repair.get('message', repair)}"))
+    for warning in result.get("warnings", []):
+        messages.append(("WARNING", f"{name}: {warning.get('message', warning)}"))
+    return messages
+
+
+def _number(value):
+    return "n/a" if value is None else f"{float(value):.4g}"
