@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""genusmap: topology analysis and handle cutting (later unwrapping) of any-genus meshes.
+"""genusmap: topology analysis, handle cutting and unwrapping of any-genus meshes.
 
 This file holds registration only. The numpy API (``genusmap.analyze`` ...) is re-exported from the bpy-free
 ``core`` so that plain Python can ``import genusmap``; every module that needs ``bpy`` is imported lazily inside
@@ -15,9 +15,9 @@ bl_info = {
     "version": (0, 1, 0),
     "blender": (3, 4, 0),
     "location": "View3D > Object / Mesh menu > Analyze Topology; Object / Edge / UV menu > Cut Handles; "
-    "View3D > Sidebar > genusmap",
-    "description": "Topology analysis (genus, boundaries, components, orientability) and handle cutting (seams "
-    "that open any genus into a disk) of meshes of any genus",
+    "Object / UV menu > Unwrap (any genus); View3D > Sidebar > genusmap",
+    "description": "Topology analysis (genus, boundaries, components, orientability), handle cutting (seams "
+    "that open any genus into a disk) and flip-free unwrapping of meshes of any genus",
     "category": "Mesh",
 }
 
@@ -38,7 +38,7 @@ def _classes(native):
     if not native:
         return (preferences.GENUSMAP_AddonPreferences,)
     from . import props
-    from .ops import analyze_topology, cut_handles
+    from .ops import analyze_topology, cut_handles, unwrap
     from .ui import view3d_pt_genusmap
 
     return (
@@ -47,9 +47,11 @@ def _classes(native):
         props.GENUSMAP_PG_scene,
         analyze_topology.GENUSMAP_OT_analyze_topology,
         cut_handles.GENUSMAP_OT_cut_handles,
+        unwrap.GENUSMAP_OT_unwrap,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_topology,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_components,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_cut,
+        view3d_pt_genusmap.VIEW3D_PT_genusmap_unwrap,
     )
 
 

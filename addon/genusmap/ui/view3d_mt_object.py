@@ -3,6 +3,7 @@
 
 from ..ops.analyze_topology import GENUSMAP_OT_analyze_topology
 from ..ops.cut_handles import GENUSMAP_OT_cut_handles
+from ..ops.unwrap import GENUSMAP_OT_unwrap
 
 
 def draw(self, context):
@@ -10,3 +11,4 @@ def draw(self, context):
     layout.separator()
     layout.operator(GENUSMAP_OT_analyze_topology.bl_idname, icon="MESH_TORUS")
     layout.operator(GENUSMAP_OT_cut_handles.bl_idname, icon="MOD_EDGESPLIT")
+    layout.operator(GENUSMAP_OT_unwrap.bl_idname, icon="UV")

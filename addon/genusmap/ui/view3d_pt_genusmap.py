@@ -1,12 +1,13 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The "genusmap" tab of the 3D view sidebar (N panel): last topology report per object with a button to run it,
-and a Cut Handles button."""
+a Cut Handles button and an Unwrap (any genus) button."""
 
 import bpy
 
 from .. import compat, props
 from ..ops.analyze_topology import GENUSMAP_OT_analyze_topology
 from ..ops.cut_handles import GENUSMAP_OT_cut_handles
+from ..ops.unwrap import GENUSMAP_OT_unwrap
 
 
 def _yes_no(value):
@@ -123,3 +124,17 @@ class VIEW3D_PT_genusmap_cut(bpy.types.Panel):
         layout = self.layout
         layout.operator(GENUSMAP_OT_cut_handles.bl_idname, icon="MOD_EDGESPLIT")
         layout.label(text="Marks seams; options in the Adjust Last Operation panel", icon="INFO")
+
+
+class VIEW3D_PT_genusmap_unwrap(bpy.types.Panel):
+    bl_label = "Unwrap"
+    bl_idname = "VIEW3D_PT_genusmap_unwrap"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "genusmap"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.operator(GENUSMAP_OT_unwrap.bl_idname, icon="UV")
+        text = "Selected faces" if context.mode == "EDIT_MESH" else "Selected objects"
+        layout.label(text=f"{text}; Esc cancels; options in the Adjust Last Operation panel", icon="INFO")
