@@ -6,10 +6,11 @@ A command is a module with ``NAME``, ``HELP`` (one line for the command list), `
 write the module and append it to ``COMMANDS``.
 """
 
-from . import analyze, batch, cut
+from . import analyze, batch, cut, unwrap
 
 COMMANDS = (
     analyze,
     batch,
     cut,
+    unwrap,
 )

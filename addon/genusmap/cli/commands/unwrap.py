@@ -1,0 +1,257 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""genusmap unwrap INPUT --out OUT: UVs for meshes of any genus (charts cut into disks, mapped, packed)."""
+
+import os
+
+import numpy as np
+
+from ... import jsonutil, seams, uvmaps
+from .. import inputs
+from ..errors import CommandError
+from .cut import _mesh_polygons, _save_blend
+
+NAME = "unwrap"
+HELP = "UV-unwrap a mesh file / .blend objects of any genus: write an OBJ with UVs or a .blend with a UV map"
+DESCRIPTION = (
+    "Unwrap INPUT (a mesh file .obj .off .ply .stl, or a .blend: every mesh object): cut every component into "
+    "disk-shaped charts (automatically, or along the existing seams with --use-seams), map each chart to the plane "
+    "and pack the charts into the unit square. OUT.obj gets the positions, one 'vt' per polygon corner, polygons "
+    "as 'f v/vt ...' and one 'l a b' line element per seam edge; OUT.blend gets one object per mesh with a UV map "
+    "and the seams marked. Mesh files written as OBJ are packed by genusmap's packer, everything else by "
+    "Blender's Pack Islands. Nothing is written if any mesh fails; the exit code is then non-zero with a "
+    "one-line reason."
+)
+
+OUTPUT_SUFFIXES = (".blend", ".obj")
+BULKY_KEYS = ("uv", "chart", "seams", "added_seams")  # arrays: their content is in the output file
+
+
+def add_arguments(parser):
+    parser.add_argument("path", metavar="INPUT", help="mesh file (.obj .off .ply .stl) or .blend file")
+    parser.add_argument("--out", required=True, metavar="OUT",
+                        help="output file: OUT.obj ('vt' per corner, 'f v/vt', seams as 'l' lines) or OUT.blend "
+                             "(UV map and seams)")
+    parser.add_argument("--json", action="store_true",
+                        help="print a JSON report (metrics, charts, timings) instead of a summary per mesh")
+    parser.add_argument("--method", choices=uvmaps.METHODS, default="auto",
+                        help="how charts are mapped: auto (flip-free low-distortion refinement, default), tutte, "
+                             "mvc, harmonic (fixed circular boundary), conformal (LSCM)")
+    parser.add_argument("--iterations", type=_non_negative_int, default=30, metavar="N",
+                        help="maximum refinement iterations of the auto method (default 30)")
+    parser.add_argument("--margin", type=_margin, default=0.01, metavar="M",
+                        help="gap between packed charts, as a fraction of the unit square (default 0.01)")
+    parser.add_argument("--use-seams", action="store_true",
+                        help="use the existing seams as chart boundaries (.blend: marked seams; .obj: 'l' lines "
+                             "as 'genusmap cut' writes them) and cut handles only where a chart is not a disk; "
+                             "default: ignore them and cut automatically")
+
+
+def _non_negative_int(text):
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be 0 or more, got {value}")
+    return value
+
+
+def _margin(text):
+    import argparse
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+    if not 0.0 <= value < 0.5:
+        raise argparse.ArgumentTypeError(f"must be at least 0 and below 0.5, got {value}")
+    return value
+
+
+def _unwrap_mesh_file(path, args, pack):
+    """[(name, V, loop_vertices, polygon_sizes, loop_uv, result)] for a mesh file (one entry)."""
+    from ...core import api
+
+    try:
+        V, loop_vertices, sizes = api.read_polygons(path)
+        _, F, tri_polygon = api.read_mesh(path, polygons=True)
+        seam_pairs = None
+        if args.use_seams:
+            if not path.lower().endswith(".obj"):
+                raise ValueError("--use-seams: this file type cannot store seams (use a .blend, or an OBJ with "
+                                 "'l' line elements as 'genusmap cut' writes them)")
+            seam_pairs = uvmaps.read_obj_seams(path)
+        result = api.unwrap(V, F, seams=seam_pairs, method=args.method, tri_polygon=tri_polygon,
+                            iterations=args.iterations, pack=pack, margin=args.margin)
+    except (ValueError, OSError, RuntimeError) as error:
+        raise CommandError(inputs._prefixed(path, error)) from error
+    usable = sizes >= 3  # polygons with fewer than three vertices make no face (read_mesh skipped them too)
+    if not usable.all():
+        loop_vertices, sizes = loop_vertices[np.repeat(usable, sizes)], sizes[usable]
+    loop_uv, missing = uvmaps.polygon_loop_uvs(loop_vertices, sizes, F, tri_polygon, result["uv"])
+    if missing.any():
+        raise CommandError(f"{path}: {int(missing.sum())} polygon corner(s) got no UV (first: corner "
+                           f"{int(np.flatnonzero(missing)[0])}); the file's polygons and triangles disagree")
+    name = os.path.splitext(os.path.basename(path))[0]
+    return [(name, V, loop_vertices, sizes, loop_uv, result)]
+
+
+def _blend_objects(path):
+    import bpy
+
+    inputs.open_blend(path)
+    if bpy.context.mode != "OBJECT":  # saved in edit mode: the whole mesh is unwrapped, from object mode
+        bpy.ops.object.mode_set(mode="OBJECT")
+    objects, seen = [], set()
+    for obj in sorted((obj for obj in bpy.data.objects if obj.type == "MESH"), key=lambda obj: obj.name):
+        if obj.data.name_full not in seen:
+            seen.add(obj.data.name_full)
+            objects.append(obj)
+    if not objects:
+        raise CommandError(f"{path}: no mesh objects in this .blend file")
+    return objects
+
+
+def _unwrap_blend_file(path, args):
+    """Computed plans for every mesh object of a .blend (sorted by name, one per mesh datablock), all faces;
+    nothing packed or written yet."""
+    from ...blender import unwrapping
+
+    objects = _blend_objects(path)
+    base = os.path.basename(path)
+    plans = []
+    for obj in objects:
+        try:
+            plan = unwrapping.plan_unwrap(obj, seams_mode="existing" if args.use_seams else "cut", selected_only=False)
+            unwrapping.compute(plan, method=args.method, iterations=args.iterations)
+        except (ValueError, RuntimeError) as error:
+            raise CommandError(inputs._prefixed(f"{base}:{obj.name}", error)) from error
+        plans.append(plan)
+    return plans
+
+
+def _packed_blend_parts(path, plans, margin):
+    """OBJ parts (name, V, loop_vertices, sizes, seam pairs, loop_uv) of computed plans, packed by Blender."""
+    import bpy
+
+    from ...blender import unwrapping
+
+    try:
+        packed = unwrapping.pack_with_blender(bpy.context, [unwrapping.pack_part(plan) for plan in plans],
+                                              margin=margin)
+    except RuntimeError as error:
+        raise CommandError(f"{path}: packing failed: {inputs._one_line(error)}") from error
+    parts = []
+    for plan, uv in zip(plans, packed):
+        plan.loop_uv[plan.loop_mask] = uv
+        V, loop_vertices, sizes = _mesh_polygons(plan.obj.data)
+        parts.append((plan.obj.name, V, loop_vertices, sizes, plan.data.arrays.edges[plan.use_seam], plan.loop_uv))
+    return parts
+
+
+def _new_blend_with_meshes(parts, margin):
+    """Replace Blender's main file by an empty scene with one object per part: polygons, UV map, seams; the UVs
+    packed by Blender's Pack Islands."""
+    import bpy
+
+    from ...blender import unwrapping
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    scene = bpy.context.scene
+    packed = unwrapping.pack_with_blender(
+        bpy.context, [unwrapping.PackPart(V, loops, sizes, uv) for _, V, loops, sizes, uv, _ in parts], margin=margin)
+    for (name, V, loop_vertices, sizes, _, result), uv in zip(parts, packed):
+        starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+        flat = np.asarray(loop_vertices).tolist()
+        mesh = bpy.data.meshes.new(name)
+        mesh.from_pydata(np.asarray(V).tolist(), [], [flat[s:s + k] for s, k in zip(starts.tolist(),
+                                                                                     np.asarray(sizes).tolist())])
+        edges = np.empty(len(mesh.edges) * 2, dtype=np.int32)
+        mesh.edges.foreach_get("vertices", edges)
+        try:
+            indices = seams.seam_edge_indices(edges.reshape(-1, 2), result["seams"], len(mesh.vertices))
+        except ValueError as error:
+            raise CommandError(f"{name}: {error}") from error
+        mesh.edges.foreach_set("use_seam", seams.seam_mask(len(mesh.edges), indices))
+        mesh.uv_layers.new(name=unwrapping.DEFAULT_LAYER).data.foreach_set("uv", uv.reshape(-1))
+        mesh.update()
+        scene.collection.objects.link(bpy.data.objects.new(name, mesh))
+
+
+def _write_obj(out, parts):
+    try:
+        with open(out, "w") as stream:
+            seams.write_obj(stream, parts)
+    except OSError as error:
+        raise CommandError(f"{out}: cannot write it: {error.strerror or error}") from error
+
+
+def result_record(name, path, out, result):
+    """The JSON record of one unwrapped mesh: metrics, charts, cut, repairs, warnings and timings (UVs and seams as
+    counts: they are in the output file)."""
+    result = jsonutil.to_jsonable(result)
+    record = {"name": name, "path": os.path.abspath(path), "output": os.path.abspath(out),
+              "seam_edges": len(result.get("seams", [])), "added_seam_edges": len(result.get("added_seams", []))}
+    record.update((key, value) for key, value in result.items() if key not in record and key not in BULKY_KEYS)
+    return record
+
+
+def run(args, out):
+    try:
+        inputs.check_exists(args.path)
+        kind = inputs.kind_of(args.path)
+    except inputs.InputError as error:
+        raise CommandError(str(error)) from error
+    suffix = os.path.splitext(args.out)[1].lower()
+    if suffix not in OUTPUT_SUFFIXES:
+        raise CommandError(f"{args.out}: unsupported output type '{suffix or '(none)'}' (expected .blend or .obj)")
+    if kind == "blend":
+        try:
+            plans = _unwrap_blend_file(args.path, args)
+        except inputs.InputError as error:
+            raise CommandError(str(error)) from error
+        names = [f"{os.path.basename(args.path)}:{plan.name}" for plan in plans]
+        results = [plan.result for plan in plans]
+        modes = [plan.seams_mode for plan in plans]
+    else:
+        # OBJ output of a mesh file: genusmap's packer; .blend output: Blender's (after the file is set up).
+        plans, parts = None, _unwrap_mesh_file(args.path, args, pack=suffix == ".obj")
+        names = [os.path.basename(args.path)]
+        results = [part[5] for part in parts]
+        modes = ["existing" if args.use_seams else "automatic"]
+
+    # Everything is computed; now pack (Blender's packer) and write.
+    if suffix == ".obj":
+        if plans is not None:
+            obj_parts = _packed_blend_parts(args.path, plans, args.margin)
+        else:
+            obj_parts = [(name, V, loops, sizes, result["seams"], uv) for name, V, loops, sizes, uv, result in parts]
+        _write_obj(args.out, obj_parts)
+    else:
+        import bpy
+
+        from ...blender import unwrapping
+
+        try:
+            if plans is not None:
+                unwrapping.write_plans(bpy.context, plans, margin=args.margin, mark_seams=True)
+            else:
+                _new_blend_with_meshes(parts, args.margin)
+        except RuntimeError as error:
+            raise CommandError(f"{args.path}: {inputs._one_line(error)}") from error
+        _save_blend(args.out)
+
+    if args.json:
+        records = [result_record(name, args.path, args.out, result) for name, result in zip(names, results)]
+        out.write(jsonutil.dumps(records[0] if len(records) == 1 else records, indent=2) + "\n")
+    else:
+        lines = []
+        for name, result, mode in zip(names, results, modes):
+            lines.append(uvmaps.unwrap_summary_line(result, name=name, seams_mode=mode))
+            lines.extend(f"  {level.lower()}: {message}" for level, message in uvmaps.unwrap_messages(result, name))
+        lines.append(f"wrote {args.out}")
+        out.write("\n".join(lines) + "\n")
+    return 0
+
