@@ -3,7 +3,6 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
-#include <map>
 #include <optional>
 
 #include "bindings.h"
@@ -47,22 +46,9 @@ void bind_cut(py::module_& m) {
           py::gil_scoped_release release;
           mesh = build_mesh(V, F, build);
           const SurfaceGraph graph = build_surface_graph(mesh.positions, mesh.surface.faces);
-          // input vertex pair -> the mesh edges between copies of those vertices
-          std::map<std::pair<int, int>, std::vector<int>> edges_of;
-          const VectorXi& origin = mesh.surface.vertex_origin;
-          for (int e = 0; e < graph.edge_count(); ++e) {
-            int a = origin[graph.edge_vertices[e][0]], b = origin[graph.edge_vertices[e][1]];
-            edges_of[{std::min(a, b), std::max(a, b)}].push_back(e);
-          }
-          std::vector<char> seam(static_cast<size_t>(graph.edge_count()), 0);
-          for (Eigen::Index k = 0; k < seams.rows(); ++k) {
-            const int a = seams(k, 0), b = seams(k, 1);
-            auto it = edges_of.find({std::min(a, b), std::max(a, b)});
-            if (it == edges_of.end())
-              throw std::invalid_argument("seam " + std::to_string(k) + " (" + std::to_string(a) + ", " +
-                                          std::to_string(b) + ") is not an edge of the mesh");
-            for (int e : it->second) seam[e] = 1;
-          }
+          std::vector<std::array<int, 2>> pairs(static_cast<size_t>(seams.rows()));
+          for (Eigen::Index k = 0; k < seams.rows(); ++k) pairs[k] = {seams(k, 0), seams(k, 1)};
+          const std::vector<char> seam = seam_flags(graph, mesh.surface.vertex_origin, pairs);
           cut = cut_open(mesh.positions, mesh.surface.faces, graph, seam);
         }
         VectorXi vertex_origin(cut.vertex_origin.size());

@@ -8,4 +8,5 @@ PYBIND11_MODULE(_genusmap, m) {
   genusmap::python::bind_io(m);
   genusmap::python::bind_topology(m);
   genusmap::python::bind_cut(m);
+  genusmap::python::bind_uv(m);
 }

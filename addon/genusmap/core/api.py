@@ -14,6 +14,7 @@ from .report import format_report, summary_line
 from .version import __version__
 
 __all__ = [
+    "Cancelled",
     "__version__",
     "analyze",
     "cut_handles",
@@ -24,9 +25,16 @@ __all__ = [
     "read_mesh",
     "read_polygons",
     "summary_line",
+    "unwrap",
+    "uv_metrics",
 ]
 
 MESH_EXTENSIONS = (".obj", ".off", ".ply", ".stl")
+UNWRAP_METHODS = ("auto", "tutte", "mvc", "harmonic", "conformal", "bff")
+
+
+class Cancelled(Exception):
+    """A long computation was cancelled by its progress callback (nothing was returned or changed)."""
 
 
 def read_polygons(path):
@@ -134,3 +142,82 @@ def cut_open(V, F, seams, weld=False):
     for key in ("F", "vertex_origin", "face_origin", "face_flipped"):
         result[key] = np.ascontiguousarray(result[key], dtype=np.int32)
     return result
+
+
+def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle", spacing="arc_length", iterations=30,
+           pack=True, margin=0.01, weld=False, mode="lee", join="geodesic", prevent_overlap=True, tolerance=1e-3,
+           conformal_weight=0.0, progress=None):
+    """UV-unwrap a triangle mesh of any genus into bijective disk charts.
+
+    Charts: with ``seams=None`` every component is cut into one disk by ``cut_handles`` (``mode``, ``join`` as there);
+    with ``seams`` ((k,2) input vertex pairs, mesh edges) the charts they define are used and handle cuts are added only
+    inside charts that are not yet disks. Every chart is verified to be a disk (chi = 1, one boundary loop).
+
+    Methods per chart:
+      * ``"auto"`` (default): a bijective start (cotangent, mean-value or uniform weights onto a circle) refined by
+        SLIM iterations on the symmetric Dirichlet energy with a free boundary; the line search never lets a triangle
+        flip and, with ``prevent_overlap``, never lets the boundary cross itself, so the chart stays bijective.
+        ``conformal_weight`` > 0 adds that times the conformal (MIPS) energy, trading area for angle preservation.
+      * ``"tutte"``, ``"mvc"``, ``"harmonic"``: fixed convex boundary (``boundary`` "circle" | "square", ``spacing``
+        "arc_length" | "uniform"), uniform / Floater mean-value / cotangent weights; bijective.
+      * ``"conformal"``: least-squares conformal map, free boundary; ``"bff"``: boundary first flattening with the
+        boundary lengths kept. Not guaranteed flip-free: the metrics say.
+
+    ``pack`` places the charts in the unit square (simple native shelf packer, ``margin`` gap); with ``pack=False``
+    every chart keeps UV area = 3D area (one texel density), e.g. for Blender's own packer.
+    ``progress(fraction, stage)`` is called now and then; returning False raises ``Cancelled``.
+
+    Returns a dict: ``uv`` float64 (m,3,2) per input triangle corner, ``chart`` int32 (m,) (-1: triangle dropped by the
+    repair or in a chart that could not be mapped), ``seams`` int32 (k,2) every seam used, ``added_seams`` those the
+    handle cut added, ``charts`` (per chart: ``index, faces, method, iterations, initial_energy, disk, note`` and its
+    metrics), ``metrics`` (``flipped, overlaps, overlaps_capped, quasi_conformal_mean, quasi_conformal_max,
+    symmetric_dirichlet, l2_stretch, area, charts, triangles, seam_length`` (/ sqrt(area)), ``packing_efficiency``),
+    ``cut`` (per component of the handle cut, as ``cut_handles``'s ``components``), ``repairs``, ``warnings``,
+    ``timings``. Bad input raises ValueError naming the face, vertex or seam.
+    """
+    V = arrays.positions(V)
+    F = arrays.faces(F)
+    tri_polygon = arrays.triangle_polygons(tri_polygon, F)
+    if seams is not None:
+        seams = arrays.index_array(np.asarray(seams).reshape(-1, 2), 2, "seams")
+    if method not in UNWRAP_METHODS:
+        raise ValueError(f"method must be one of {', '.join(UNWRAP_METHODS)}, got {method!r}")
+    iterations = int(iterations)
+    if iterations < 0:
+        raise ValueError(f"iterations must be >= 0, got {iterations}")
+    margin = float(margin)
+    if not 0.0 <= margin < 0.25:
+        raise ValueError(f"margin must be in [0, 0.25), got {margin}")
+    if progress is not None and not callable(progress):
+        raise ValueError("progress must be callable (fraction, stage) -> bool")
+    native = module()
+    try:
+        result = native.unwrap(V, F, seams, str(method), tri_polygon, str(boundary), str(spacing), iterations,
+                               bool(pack), margin, bool(weld), str(mode), str(join), bool(prevent_overlap),
+                               float(tolerance), float(conformal_weight), False, True, progress)
+    except native.Cancelled:
+        raise Cancelled("unwrap was cancelled") from None
+    result["uv"] = np.ascontiguousarray(result["uv"]).reshape(-1, 3, 2)
+    result["chart"] = np.ascontiguousarray(result["chart"], dtype=np.int32)
+    for key in ("seams", "added_seams"):
+        result[key] = np.ascontiguousarray(result[key], dtype=np.int32).reshape(-1, 2)
+    return result
+
+
+def uv_metrics(V, F, uv, overlaps=True):
+    """Distortion of any per-corner UV map ``uv`` (m,3,2) of triangles ``F``, with genusmap's metric (DESIGN.md).
+
+    Charts are found from shared UV corners; each chart is scaled so its UV area equals its 3D area. Returns a dict:
+    ``flipped`` (det J <= 0), ``overlaps`` (pairs of triangles of one chart whose interiors intersect; skipped with
+    ``overlaps=False``), ``overlaps_capped``, ``quasi_conformal_mean, quasi_conformal_max, symmetric_dirichlet,
+    l2_stretch`` (area-weighted over non-flipped triangles), ``area, charts, triangles``.
+    """
+    V = arrays.positions(V)
+    F = arrays.faces(F)
+    uv = np.ascontiguousarray(np.asarray(uv, dtype=np.float64))
+    if uv.size != 6 * len(F):
+        raise ValueError(f"uv must have shape ({len(F)}, 3, 2), got {uv.shape}")
+    if not np.all(np.isfinite(uv)):
+        bad = int(np.argwhere(~np.isfinite(uv.reshape(-1, 6)))[0][0])
+        raise ValueError(f"uv of triangle {bad} is not finite")
+    return module().uv_metrics(V, F, uv.reshape(-1, 6), bool(overlaps))

@@ -2,7 +2,11 @@
 
 #include "common/union_find.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 #include "genusmap/mesh/build_mesh.h"
 
@@ -45,6 +49,28 @@ CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const
   const Mesh built = build_mesh(cut.positions, cut.faces, build);
   cut.topology = analyze_topology(built);
   return cut;
+}
+
+std::vector<char> seam_flags(const SurfaceGraph& graph, const VectorXi& origin,
+                             const std::vector<std::array<int, 2>>& pairs) {
+  auto key = [](int a, int b) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b))) << 32) |
+           static_cast<std::uint32_t>(std::max(a, b));
+  };
+  std::vector<std::pair<std::uint64_t, int>> edges(static_cast<size_t>(graph.edge_count()));
+  for (int e = 0; e < graph.edge_count(); ++e)
+    edges[e] = {key(origin[graph.edge_vertices[e][0]], origin[graph.edge_vertices[e][1]]), e};
+  std::sort(edges.begin(), edges.end());
+  std::vector<char> seam(static_cast<size_t>(graph.edge_count()), 0);
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const std::uint64_t want = key(pairs[k][0], pairs[k][1]);
+    auto it = std::lower_bound(edges.begin(), edges.end(), std::make_pair(want, -1));
+    if (it == edges.end() || it->first != want)
+      throw std::invalid_argument("seam " + std::to_string(k) + " (" + std::to_string(pairs[k][0]) + ", " +
+                                  std::to_string(pairs[k][1]) + ") is not an edge of the mesh");
+    for (; it != edges.end() && it->first == want; ++it) seam[it->second] = 1;
+  }
+  return seam;
 }
 
 std::vector<std::vector<int>> boundary_loops(const SurfaceGraph& graph) {

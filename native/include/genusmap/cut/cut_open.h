@@ -3,6 +3,7 @@
 /// Cutting a surface open along seam edges (each seam vertex is split into one copy per wedge between seams), and
 /// checking what the result is.
 
+#include <array>
 #include <vector>
 
 #include "genusmap/common/types.h"
@@ -28,6 +29,13 @@ struct CutMesh {
 /// @param[in] analyse  false: leave `topology` empty (for callers that only need the cut mesh)
 CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                  const SurfaceGraph& graph, const std::vector<char>& seam, bool analyse = true);
+
+/// Seam flags per edge of `graph` from vertex pairs in another numbering (the user's): an edge is a seam when its two
+/// vertices copy the pair's two vertices, `origin` mapping graph vertices to that numbering. Every copy of the pair is
+/// flagged (a split non-manifold edge has several).
+/// Throws std::invalid_argument naming the first pair that is not an edge of the surface.
+std::vector<char> seam_flags(const SurfaceGraph& graph, const VectorXi& origin,
+                             const std::vector<std::array<int, 2>>& pairs);
 
 /// The boundary loops of a manifold surface, each as its vertices in the faces' orientation.
 std::vector<std::vector<int>> boundary_loops(const SurfaceGraph& graph);

@@ -18,6 +18,10 @@ class SparseSolver {
 
   /// Factors A (symmetric positive definite). Throws std::runtime_error if the factorization fails.
   void factor(const Eigen::SparseMatrix<double>& A);
+  /// Symbolic analysis of A's pattern once, then `refactor` for each new matrix with the same pattern (the
+  /// fill-reducing ordering and the supernode structure are reused). Throws std::runtime_error on failure.
+  void analyze_pattern(const Eigen::SparseMatrix<double>& A);
+  void refactor(const Eigen::SparseMatrix<double>& A);
   /// Solves A x = b for the factored A.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
   /// "cholmod" or "eigen-ldlt"

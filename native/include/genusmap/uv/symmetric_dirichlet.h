@@ -1,0 +1,53 @@
+#pragma once
+/// @file symmetric_dirichlet.h
+/// Flip-free minimisation of the symmetric Dirichlet energy sum_t A_t (s1^2 + s2^2 + s1^-2 + s2^-2) of a disk map
+/// with a free boundary, by SLIM's local-global iterations (Rabinovich et al. 2017): per triangle the closest
+/// rotation R and SLIM's weights W = U diag(w) U^T with w_i^2 = f'(s_i) / (2 (s_i - 1)) = (1 + s)(1 + s^2) / s^3;
+/// then one sparse solve of the reweighted proxy sum_t A_t |W (J - R)|^2 for the search direction (its pattern is
+/// analysed once; each iteration only refactors). The line search starts at 0.9 times the largest step before any
+/// triangle's orientation reverses (the smallest positive root of det J(t), a quadratic) and halves the step until
+/// the energy decreases and, with `prevent_overlap`, the boundary stays a simple polygon. Starting from a bijective
+/// map (Tutte) the result is therefore bijective: locally injective with a simple boundary.
+
+#include <string>
+#include <vector>
+
+#include "genusmap/common/findings.h"
+#include "genusmap/common/progress.h"
+#include "genusmap/common/types.h"
+#include "genusmap/geometry/surface_graph.h"
+
+namespace genusmap {
+
+struct RefineOptions {
+  int max_iterations = 30;
+  double tolerance = 1e-3;     ///< stop when an iteration lowers the energy by less than this fraction
+  bool prevent_overlap = true; ///< reject steps after which the boundary crosses itself
+  bool isotropic_proxy = false; ///< replace SLIM's W by its mean weight times the identity: one n x n solve for u and
+                               ///< v instead of 2n x 2n (several times cheaper, usually more iterations)
+  double conformal_weight = 0.0; ///< beta: minimise symmetric Dirichlet + beta (s1/s2 + s2/s1 - 2) (0: pure)
+  Progress progress;           ///< called once per iteration with the fraction of max_iterations done
+  double progress_from = 0.0, progress_to = 1.0;  ///< the range of the overall progress this refinement covers
+};
+
+struct RefineResult {
+  RowMatrixX2d uv;             ///< the refined map (scaled: UV area = 3D area at the start)
+  int iterations = 0;
+  double initial_energy = 0.0; ///< area-weighted mean symmetric Dirichlet energy (4 = isometric)
+  double energy = 0.0;
+  bool converged = false;      ///< stopped by the tolerance (not by max_iterations or a stalled line search)
+  std::string stop;            ///< why it stopped: "converged", "max_iterations", "line search stalled", ...
+  std::vector<StageTime> timings;  ///< setup, assemble, factor, line search
+};
+
+/// @param[in] V, F  a disk; graph  its SurfaceGraph; loop  its boundary loop; uv  a map with no flipped triangle
+/// Throws std::invalid_argument if `uv` has a flipped or zero-area triangle, Cancelled if `progress` says so.
+RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                                        const SurfaceGraph& graph, const std::vector<int>& loop,
+                                        const Eigen::Ref<const RowMatrixX2d>& uv, const RefineOptions& options = {});
+
+/// The area-weighted mean symmetric Dirichlet energy of a map (+infinity if a triangle is flipped or degenerate).
+double symmetric_dirichlet_energy(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                                  const Eigen::Ref<const RowMatrixX2d>& uv);
+
+}  // namespace genusmap

@@ -1,0 +1,43 @@
+#pragma once
+/// @file uv_metrics.h
+/// Distortion of a UV map, as defined in DESIGN.md and shared by tests, benchmarks and the add-on's report. Per
+/// triangle, J is the Jacobian from the triangle's own plane to UV with singular values s1 >= s2, after each chart's
+/// UVs are scaled so its UV area equals its 3D area. Area-weighted over the non-flipped triangles: quasi-conformal
+/// distortion s1/s2 (mean, max), symmetric Dirichlet s1^2 + s2^2 + s1^-2 + s2^-2 (4 for an isometry) and Sander's L2
+/// stretch of the inverse map sqrt(sum A (s1^-2 + s2^-2)/2 / sum A) (1 for an isometry); flipped triangles (det J <= 0,
+/// including zero UV area) are counted instead; overlaps are pairs of triangles of one chart whose interiors meet.
+
+#include <cstdint>
+
+#include "genusmap/common/types.h"
+#include "genusmap/uv/uv_overlaps.h"
+
+namespace genusmap {
+
+struct UVMetrics {
+  std::int64_t triangles = 0;   ///< triangles measured (with a chart and non-zero 3D area)
+  std::int64_t flipped = 0;     ///< det J <= 0
+  std::int64_t overlaps = 0;    ///< see count_uv_overlaps
+  bool overlaps_capped = false;
+  double quasi_conformal_mean = 0.0;
+  double quasi_conformal_max = 0.0;
+  double symmetric_dirichlet = 0.0;
+  double l2_stretch = 0.0;
+  double area = 0.0;            ///< 3D area measured
+  int charts = 0;
+};
+
+/// UVs of each triangle's corners from per-vertex UVs.
+CornerUV corner_uv(const Eigen::Ref<const RowMatrixX3i>& F, const Eigen::Ref<const RowMatrixX2d>& uv);
+
+/// Charts of a per-corner UV array: triangles are joined across an edge (the same two vertices of F) when both share
+/// the edge's UVs at both ends (within 1e-6 of the UV extent, for float32 UVs read from Blender).
+/// @return per triangle its chart, numbered 0.. by first triangle; `count` receives the number of charts
+VectorXi uv_charts(const Eigen::Ref<const RowMatrixX3i>& F, const Eigen::Ref<const CornerUV>& uv, int& count);
+
+/// @param[in] V, F  the triangles in 3D; uv  their corner UVs; chart  per triangle (-1: not measured)
+/// @param[in] overlaps  also count overlapping pairs (the expensive part)
+UVMetrics uv_metrics(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                     const Eigen::Ref<const CornerUV>& uv, const VectorXi& chart, bool overlaps = true);
+
+}  // namespace genusmap

@@ -1,0 +1,98 @@
+#include "genusmap/uv/pack_charts.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <vector>
+
+namespace genusmap {
+
+double pack_charts(RowMatrixX2d& uv, const Eigen::Ref<const RowMatrixX3i>& F, const VectorXi& vertex_chart,
+                   double margin) {
+  if (!(margin >= 0.0 && margin < 0.25)) throw std::invalid_argument("margin must be in [0, 0.25)");
+  int charts = 0;
+  for (Eigen::Index v = 0; v < vertex_chart.size(); ++v) charts = std::max(charts, vertex_chart[v] + 1);
+  if (charts == 0) return 0.0;
+  // Principal axes per chart.
+  std::vector<Eigen::Vector2d> mean(static_cast<size_t>(charts), Eigen::Vector2d::Zero());
+  std::vector<Eigen::Matrix2d> cov(static_cast<size_t>(charts), Eigen::Matrix2d::Zero());
+  std::vector<int> count(static_cast<size_t>(charts), 0);
+  for (Eigen::Index v = 0; v < uv.rows(); ++v) {
+    const int c = vertex_chart[v];
+    if (c < 0) continue;
+    mean[c] += uv.row(v).transpose();
+    ++count[c];
+  }
+  for (int c = 0; c < charts; ++c) mean[c] /= std::max(count[c], 1);
+  for (Eigen::Index v = 0; v < uv.rows(); ++v) {
+    const int c = vertex_chart[v];
+    if (c < 0) continue;
+    const Eigen::Vector2d p = uv.row(v).transpose() - mean[c];
+    cov[c] += p * p.transpose();
+  }
+  std::vector<Eigen::Matrix2d> turn(static_cast<size_t>(charts));
+  for (int c = 0; c < charts; ++c) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov[c]);
+    const Eigen::Vector2d major = eig.eigenvectors().col(1);  // largest eigenvalue last
+    Eigen::Matrix2d R;
+    R << major[0], major[1], -major[1], major[0];  // rotates `major` onto +x (a rotation: keeps orientation)
+    turn[c] = R;
+  }
+  const double big = std::numeric_limits<double>::infinity();
+  std::vector<Eigen::Vector2d> lo(static_cast<size_t>(charts), Eigen::Vector2d(big, big)),
+      hi(static_cast<size_t>(charts), Eigen::Vector2d(-big, -big));
+  for (Eigen::Index v = 0; v < uv.rows(); ++v) {
+    const int c = vertex_chart[v];
+    if (c < 0) continue;
+    const Eigen::Vector2d p = turn[c] * (uv.row(v).transpose() - mean[c]);
+    uv.row(v) = p.transpose();
+    lo[c] = lo[c].cwiseMin(p);
+    hi[c] = hi[c].cwiseMax(p);
+  }
+  double box_area = 0.0, max_width = 0.0;
+  for (int c = 0; c < charts; ++c) {
+    const Eigen::Vector2d size = hi[c] - lo[c];
+    box_area += size[0] * size[1];
+    max_width = std::max(max_width, size[0]);
+  }
+  // The margin is a fraction of the final square; estimate that square's side from the boxes' area.
+  const double pad = margin * std::sqrt(std::max(box_area, 1e-300)) / std::max(1.0 - 2.0 * margin, 0.5);
+  std::vector<int> order(static_cast<size_t>(charts));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return hi[a][1] - lo[a][1] > hi[b][1] - lo[b][1]; });
+  double padded_area = 0.0;
+  for (int c = 0; c < charts; ++c) padded_area += (hi[c][0] - lo[c][0] + 2 * pad) * (hi[c][1] - lo[c][1] + 2 * pad);
+  const double shelf_width = std::max(max_width + 2 * pad, std::sqrt(padded_area));
+  std::vector<Eigen::Vector2d> offset(static_cast<size_t>(charts));
+  double x = 0.0, y = 0.0, shelf_height = 0.0, width = 0.0;
+  for (int c : order) {
+    const double w = hi[c][0] - lo[c][0] + 2 * pad, h = hi[c][1] - lo[c][1] + 2 * pad;
+    if (x > 0.0 && x + w > shelf_width) {
+      y += shelf_height;
+      x = 0.0;
+      shelf_height = 0.0;
+    }
+    offset[c] = Eigen::Vector2d(x + pad, y + pad) - lo[c];
+    x += w;
+    width = std::max(width, x);
+    shelf_height = std::max(shelf_height, h);
+  }
+  const double side = std::max(width, y + shelf_height);
+  const double scale = side > 0.0 ? 1.0 / side : 1.0;
+  for (Eigen::Index v = 0; v < uv.rows(); ++v) {
+    const int c = vertex_chart[v];
+    if (c < 0) continue;
+    uv.row(v) = ((uv.row(v).transpose() + offset[c]) * scale).transpose();
+  }
+  double area = 0.0;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    if (vertex_chart[F(t, 0)] < 0) continue;
+    const auto p0 = uv.row(F(t, 0)), p1 = uv.row(F(t, 1)), p2 = uv.row(F(t, 2));
+    area += 0.5 * std::abs((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]));
+  }
+  return area;
+}
+
+}  // namespace genusmap

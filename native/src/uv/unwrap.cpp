@@ -1,0 +1,395 @@
+#include "genusmap/uv/unwrap.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "genusmap/common/stopwatch.h"
+#include "genusmap/cut/cut_open.h"
+#include "genusmap/cut/handle_loops.h"
+#include "genusmap/geometry/surface_graph.h"
+#include "genusmap/mesh/build_mesh.h"
+#include "genusmap/uv/boundary_first_flattening.h"
+#include "genusmap/uv/conformal_map.h"
+#include "genusmap/uv/fixed_boundary_map.h"
+#include "genusmap/uv/pack_charts.h"
+#include "genusmap/uv/symmetric_dirichlet.h"
+#include "genusmap/uv/uv_overlaps.h"
+
+namespace genusmap {
+
+std::string to_string(UnwrapMethod m) {
+  switch (m) {
+    case UnwrapMethod::automatic: return "auto";
+    case UnwrapMethod::tutte: return "tutte";
+    case UnwrapMethod::mean_value: return "mvc";
+    case UnwrapMethod::harmonic: return "harmonic";
+    case UnwrapMethod::conformal: return "conformal";
+    case UnwrapMethod::boundary_first: return "bff";
+  }
+  return "?";
+}
+
+namespace {
+
+// One chart of the cut mesh as its own arrays.
+struct Chart {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  std::vector<int> cut_vertex;  // per local vertex: the cut-mesh vertex
+  std::vector<int> cut_face;    // per local face: the cut-mesh face
+};
+
+int count_flips(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& uv) {
+  int flips = 0;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    const auto p0 = uv.row(F(t, 0)), p1 = uv.row(F(t, 1)), p2 = uv.row(F(t, 2));
+    if (!((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]) > 0.0)) ++flips;
+  }
+  return flips;
+}
+
+// Scales a chart's map so its UV area is its 3D area and centres it at the origin.
+void normalise(const Chart& c, RowMatrixX2d& uv) {
+  double a3 = 0.0, a2 = 0.0;
+  for (Eigen::Index t = 0; t < c.F.rows(); ++t) {
+    const Eigen::Vector3d p0 = c.V.row(c.F(t, 0)), p1 = c.V.row(c.F(t, 1)), p2 = c.V.row(c.F(t, 2));
+    a3 += 0.5 * (p1 - p0).cross(p2 - p0).norm();
+    const auto q0 = uv.row(c.F(t, 0)), q1 = uv.row(c.F(t, 1)), q2 = uv.row(c.F(t, 2));
+    a2 += 0.5 * std::abs((q1[0] - q0[0]) * (q2[1] - q0[1]) - (q1[1] - q0[1]) * (q2[0] - q0[0]));
+  }
+  const Eigen::RowVector2d centre = uv.colwise().mean();
+  const double s = a2 > 0.0 && a3 > 0.0 ? std::sqrt(a3 / a2) : 1.0;
+  uv = ((uv.rowwise() - centre) * s).eval();
+}
+
+// Maps one disk chart. Returns the UVs and fills the report's method, iterations and note.
+RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vector<int>& loop,
+                       const UnwrapOptions& options, double progress_from, double progress_to, ChartReport& report,
+                       std::vector<StageTime>& timings) {
+  auto fixed = [&](InteriorWeights w, BoundaryShape shape) {
+    const RowMatrixX2d boundary = map_boundary(c.V, loop, shape, options.spacing);
+    return fixed_boundary_map(c.V, c.F, graph, loop, boundary, w);
+  };
+  switch (options.method) {
+    case UnwrapMethod::tutte:
+      report.method = "tutte";
+      return fixed(InteriorWeights::uniform, options.boundary);
+    case UnwrapMethod::mean_value:
+      report.method = "mvc";
+      return fixed(InteriorWeights::mean_value, options.boundary);
+    case UnwrapMethod::harmonic:
+      report.method = "harmonic";
+      return fixed(InteriorWeights::cotan, options.boundary);
+    case UnwrapMethod::conformal:
+      report.method = "conformal";
+      return conformal_map(c.V, c.F, graph, loop);
+    case UnwrapMethod::boundary_first:
+      report.method = "bff";
+      return boundary_first_flattening(c.V, c.F, graph, loop);
+    case UnwrapMethod::automatic:
+      break;
+  }
+  // Automatic: a bijective start (positive-weight map onto a circle, which is strictly convex), then the flip-free
+  // refinement. In floating point a very compressed start can still hold a zero-area triangle; then the next
+  // weights are tried (uniform weights compress least).
+  RowMatrixX2d start;
+  std::string start_name;
+  int best_flips = -1;
+  if (options.conformal_weight > 0.0) {
+    RowMatrixX2d candidate = conformal_map(c.V, c.F, graph, loop);
+    if (count_flips(c.F, candidate) == 0 && !boundary_self_intersects(candidate, loop)) {
+      start = std::move(candidate);
+      start_name = "conformal";
+      best_flips = 0;
+    }
+  }
+  for (InteriorWeights w : {InteriorWeights::cotan, InteriorWeights::mean_value, InteriorWeights::uniform}) {
+    if (best_flips == 0) break;
+    RowMatrixX2d candidate = fixed(w, BoundaryShape::circle);
+    const int flips = count_flips(c.F, candidate);
+    if (best_flips < 0 || flips < best_flips) {
+      best_flips = flips;
+      start = std::move(candidate);
+      start_name = w == InteriorWeights::cotan ? "harmonic" : w == InteriorWeights::mean_value ? "mvc" : "tutte";
+    }
+    if (flips == 0) break;
+  }
+  if (best_flips > 0) {
+    report.method = start_name;
+    report.note = "every bijective start map has " + std::to_string(best_flips) +
+                  " numerically collapsed triangle(s); the refinement needs a flip-free start, so the " + start_name +
+                  " map is kept";
+    return start;
+  }
+  RefineOptions refine;
+  refine.max_iterations = options.iterations;
+  refine.tolerance = options.tolerance;
+  refine.prevent_overlap = options.prevent_overlap;
+  refine.conformal_weight = options.conformal_weight;
+  refine.isotropic_proxy = options.isotropic_proxy;
+  refine.progress = options.progress;
+  refine.progress_from = progress_from;
+  refine.progress_to = progress_to;
+  // Two phases: SLIM with its weights averaged to a scalar per triangle (one n x n factorization per iteration,
+  // u and v together) while it makes progress, then full SLIM (2n x 2n) from there. The first phase does most of
+  // the descent from the far-from-isometric start at a fraction of the cost; the second converges.
+  RefineResult r;
+  int iterations_left = options.iterations;
+  double initial_energy = -1.0;
+  if (options.two_phase && !options.isotropic_proxy && iterations_left > 0) {
+    RefineOptions fast = refine;
+    fast.isotropic_proxy = true;
+    fast.tolerance = std::max(options.tolerance, 1e-2);
+    fast.progress_to = progress_from + 0.5 * (progress_to - progress_from);
+    r = refine_symmetric_dirichlet(c.V, c.F, graph, loop, start, fast);
+    timings.insert(timings.end(), r.timings.begin(), r.timings.end());
+    initial_energy = r.initial_energy;
+    iterations_left -= r.iterations;
+    start = r.uv;
+    refine.progress_from = fast.progress_to;
+  }
+  refine.max_iterations = std::max(iterations_left, 0);
+  const int first_iterations = r.iterations;
+  r = refine_symmetric_dirichlet(c.V, c.F, graph, loop, start, refine);
+  timings.insert(timings.end(), r.timings.begin(), r.timings.end());
+  report.method = "symmetric-dirichlet";
+  report.iterations = first_iterations + r.iterations;
+  report.initial_energy = initial_energy >= 0.0 ? initial_energy : r.initial_energy;
+  if (r.stop != "converged" && r.stop != "max_iterations") report.note = "refinement stopped: " + r.stop;
+  return r.uv;
+}
+
+}  // namespace
+
+UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& input_faces, const UnwrapOptions& options,
+                    const std::vector<std::array<int, 2>>* seams, const VectorXi* tri_polygon) {
+  if (options.iterations < 0) throw std::invalid_argument("iterations must be >= 0");
+  if (!(options.margin >= 0.0 && options.margin < 0.25)) throw std::invalid_argument("margin must be in [0, 0.25)");
+  if (tri_polygon && tri_polygon->size() != input_faces.rows())
+    throw std::invalid_argument("tri_polygon needs one entry per triangle");
+  UnwrapResult result;
+  Stopwatch clock(result.findings.timings);
+  const ManifoldSurface& s = mesh.surface;
+  const SurfaceGraph graph = build_surface_graph(mesh.positions, s.faces);
+  VectorXi face_polygon;
+  if (tri_polygon) {
+    face_polygon.resize(mesh.face_count());
+    for (int f = 0; f < mesh.face_count(); ++f) face_polygon[f] = (*tri_polygon)[s.face_origin[f]];
+  }
+  report_progress(options.progress, 0.0, "cutting");
+
+  // 1. Seams: the user's, then handle cuts wherever a chart is not yet a disk.
+  std::vector<char> seam = seams ? seam_flags(graph, s.vertex_origin, *seams) : std::vector<char>(graph.edge_count(), 0);
+  std::vector<char> added(static_cast<size_t>(graph.edge_count()), 0);
+  {
+    CutMesh first = cut_open(mesh.positions, s.faces, graph, seam, /*analyse=*/true);
+    bool all_disks = true;
+    for (const ComponentTopology& c : first.topology.components)
+      all_disks = all_disks && c.euler_characteristic == 1 && c.boundary_loops() == 1;
+    clock.lap("cut open");
+    if (!all_disks) {
+      MeshBuildOptions build;
+      build.halfedge = false;
+      const Mesh charts = build_mesh(first.positions, first.faces, build);
+      VectorXi chart_polygon;
+      if (tri_polygon) {
+        chart_polygon.resize(charts.face_count());
+        for (int f = 0; f < charts.face_count(); ++f) chart_polygon[f] = face_polygon[charts.surface.face_origin[f]];
+      }
+      CutResult cut = cut_handles(charts, options.cut, tri_polygon ? &chart_polygon : nullptr);
+      for (const auto& [a, b] : cut.seams) {
+        const int ma = first.vertex_origin[charts.surface.vertex_origin[a]];
+        const int mb = first.vertex_origin[charts.surface.vertex_origin[b]];
+        const int e = find_edge(graph, ma, mb);
+        if (e < 0) throw std::logic_error("a handle cut seam is not an edge of the mesh");
+        if (!seam[e]) added[e] = 1;
+        seam[e] = 1;
+      }
+      result.cut = cut.components;
+      result.findings.warnings.insert(result.findings.warnings.end(), cut.findings.warnings.begin(),
+                                      cut.findings.warnings.end());
+      for (const StageTime& t : cut.findings.timings) result.findings.timings.push_back({"cut: " + t.stage, t.seconds});
+      clock.restart();
+    }
+  }
+  const CutMesh cut = cut_open(mesh.positions, s.faces, graph, seam, /*analyse=*/false);
+  const SurfaceGraph cut_graph = build_surface_graph(cut.positions, cut.faces);
+  clock.lap("cut open");
+
+  // 2. Charts: face components of the cut mesh.
+  const int m = mesh.face_count();
+  std::vector<int> face_chart(static_cast<size_t>(m), -1);
+  int chart_count = 0;
+  {
+    std::vector<int> queue;
+    for (int seed = 0; seed < m; ++seed) {
+      if (face_chart[seed] >= 0) continue;
+      face_chart[seed] = chart_count;
+      queue.assign(1, seed);
+      while (!queue.empty()) {
+        const int f = queue.back();
+        queue.pop_back();
+        for (int e : cut_graph.face_edges[f]) {
+          const int g = cut_graph.other_face(e, f);
+          if (g >= 0 && face_chart[g] < 0) {
+            face_chart[g] = chart_count;
+            queue.push_back(g);
+          }
+        }
+      }
+      ++chart_count;
+    }
+  }
+  std::vector<Chart> charts(static_cast<size_t>(chart_count));
+  {
+    std::vector<int> local(static_cast<size_t>(cut.positions.rows()), -1);
+    std::vector<std::vector<std::array<int, 3>>> faces(static_cast<size_t>(chart_count));
+    for (int f = 0; f < m; ++f) {
+      Chart& c = charts[face_chart[f]];
+      std::array<int, 3> tri;
+      for (int k = 0; k < 3; ++k) {
+        const int v = cut.faces(f, k);
+        if (local[v] < 0) {
+          local[v] = static_cast<int>(c.cut_vertex.size());
+          c.cut_vertex.push_back(v);
+        }
+        tri[k] = local[v];
+      }
+      faces[face_chart[f]].push_back(tri);
+      c.cut_face.push_back(f);
+    }
+    for (int i = 0; i < chart_count; ++i) {
+      Chart& c = charts[i];
+      c.V.resize(static_cast<Eigen::Index>(c.cut_vertex.size()), 3);
+      for (size_t v = 0; v < c.cut_vertex.size(); ++v) c.V.row(static_cast<Eigen::Index>(v)) = cut.positions.row(c.cut_vertex[v]);
+      c.F.resize(static_cast<Eigen::Index>(faces[i].size()), 3);
+      for (size_t f = 0; f < faces[i].size(); ++f)
+        for (int k = 0; k < 3; ++k) c.F(static_cast<Eigen::Index>(f), k) = faces[i][f][k];
+    }
+  }
+  clock.lap("charts");
+
+  // 3. Map every chart.
+  RowMatrixX2d cut_uv = RowMatrixX2d::Zero(cut.positions.rows(), 2);
+  VectorXi vertex_chart = VectorXi::Constant(cut.positions.rows(), -1);
+  std::vector<char> chart_mapped(static_cast<size_t>(chart_count), 0);
+  result.charts.resize(static_cast<size_t>(chart_count));
+  double done = 0.0;
+  for (int i = 0; i < chart_count; ++i) {
+    const Chart& c = charts[i];
+    ChartReport& report = result.charts[i];
+    report.index = i;
+    report.faces = static_cast<int>(c.F.rows());
+    const double from = 0.05 + 0.9 * done / m, to = 0.05 + 0.9 * (done + c.F.rows()) / m;
+    done += static_cast<double>(c.F.rows());
+    report_progress(options.progress, from, "mapping");
+    const SurfaceGraph g = build_surface_graph(c.V, c.F);
+    const std::vector<std::vector<int>> loops = boundary_loops(g);
+    const int chi = g.vertex_count - g.edge_count() + g.face_count;
+    report.disk = chi == 1 && loops.size() == 1;
+    if (!report.disk) {
+      report.method = "none";
+      report.note = "not a disk after cutting (chi = " + std::to_string(chi) + ", " + std::to_string(loops.size()) +
+                    " boundary loops): left unmapped";
+      result.findings.warnings.push_back({"chart_not_disk", 1, static_cast<std::int64_t>(s.face_origin[c.cut_face[0]]),
+                                          "chart " + std::to_string(i) + " (with input face " +
+                                              std::to_string(s.face_origin[c.cut_face[0]]) + ") is " + report.note});
+      continue;
+    }
+    std::vector<StageTime> refine_timings;
+    RowMatrixX2d uv = map_chart(c, g, loops[0], options, from, to, report, refine_timings);
+    for (const StageTime& t : refine_timings) {
+      auto it = std::find_if(result.findings.timings.begin(), result.findings.timings.end(),
+                             [&](const StageTime& x) { return x.stage == t.stage; });
+      if (it == result.findings.timings.end())
+        result.findings.timings.push_back(t);
+      else
+        it->seconds += t.seconds;
+    }
+    normalise(c, uv);
+    report.metrics = uv_metrics(c.V, c.F, corner_uv(c.F, uv), VectorXi::Zero(c.F.rows()));
+    for (size_t v = 0; v < c.cut_vertex.size(); ++v) {
+      cut_uv.row(c.cut_vertex[v]) = uv.row(static_cast<Eigen::Index>(v));
+      vertex_chart[c.cut_vertex[v]] = i;
+    }
+    chart_mapped[i] = 1;
+  }
+  clock.lap("map");
+
+  // 4. Pack, then measure everything together.
+  report_progress(options.progress, 0.96, "packing");
+  if (options.pack) result.packing_efficiency = pack_charts(cut_uv, cut.faces, vertex_chart, options.margin);
+  VectorXi cut_face_chart(m);
+  for (int f = 0; f < m; ++f) cut_face_chart[f] = chart_mapped[face_chart[f]] ? face_chart[f] : -1;
+  result.metrics = uv_metrics(cut.positions, cut.faces, corner_uv(cut.faces, cut_uv), cut_face_chart, false);
+  for (const ChartReport& r : result.charts) {
+    result.metrics.overlaps += r.metrics.overlaps;
+    result.metrics.overlaps_capped = result.metrics.overlaps_capped || r.metrics.overlaps_capped;
+  }
+  clock.lap("pack and measure");
+
+  // 5. Back to the user's triangles and vertices.
+  const Eigen::Index input_m = input_faces.rows();
+  result.uv = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>::Zero(input_m, 6);
+  result.chart = VectorXi::Constant(input_m, -1);
+  std::vector<int> some_copy(static_cast<size_t>(mesh.input_vertex_count), -1);  // input vertex -> a cut vertex
+  for (int f = 0; f < m; ++f) {
+    const int t = s.face_origin[f];
+    const bool flip = s.face_flipped[f] != 0;
+    result.chart[t] = cut_face_chart[f];
+    for (int k = 0; k < 3; ++k) {
+      const int corner = flip ? (3 - k) % 3 : k;  // a flipped face swaps corners 1 and 2
+      const int v = cut.faces(f, k);
+      result.uv(t, 2 * corner) = cut_uv(v, 0);
+      result.uv(t, 2 * corner + 1) = cut_uv(v, 1);
+      int& copy = some_copy[s.vertex_origin[cut.vertex_origin[v]]];
+      if (copy < 0) copy = v;
+    }
+  }
+  std::vector<char> kept(static_cast<size_t>(input_m), 0);
+  for (int f = 0; f < m; ++f) kept[s.face_origin[f]] = 1;
+  for (Eigen::Index t = 0; t < input_m; ++t) {
+    if (kept[t]) continue;
+    for (int k = 0; k < 3; ++k) {  // a dropped triangle: its corners take a UV of their vertex, if it has one
+      const int v = input_faces(t, k);
+      const int copy = v >= 0 && v < mesh.input_vertex_count ? some_copy[v] : -1;
+      if (copy >= 0) result.uv(t, 2 * k) = cut_uv(copy, 0), result.uv(t, 2 * k + 1) = cut_uv(copy, 1);
+    }
+  }
+  std::set<std::array<int, 2>> all, extra;
+  double length = 0.0;
+  for (int e = 0; e < graph.edge_count(); ++e) {
+    if (!seam[e]) continue;
+    int a = s.vertex_origin[graph.edge_vertices[e][0]], b = s.vertex_origin[graph.edge_vertices[e][1]];
+    if (a > b) std::swap(a, b);
+    all.insert({a, b});
+    if (added[e]) extra.insert({a, b});
+    if (!graph.is_boundary(e)) length += graph.edge_length[e];
+  }
+  // Edges the repair cut open (orientation conflicts of a non-orientable component, split non-manifold edges) are
+  // boundary edges of the surface twice over: the UVs are split along them too, so they are seams as well.
+  {
+    std::map<std::array<int, 2>, int> boundary_copies;
+    for (int e = 0; e < graph.edge_count(); ++e) {
+      if (!graph.is_boundary(e)) continue;
+      int a = s.vertex_origin[graph.edge_vertices[e][0]], b = s.vertex_origin[graph.edge_vertices[e][1]];
+      if (a > b) std::swap(a, b);
+      if (++boundary_copies[{a, b}] == 2) {
+        all.insert({a, b});
+        length += graph.edge_length[e];
+      }
+    }
+  }
+  result.seams.assign(all.begin(), all.end());
+  result.added_seams.assign(extra.begin(), extra.end());
+  result.seam_length = result.metrics.area > 0.0 ? length / std::sqrt(result.metrics.area) : 0.0;
+  clock.lap("output");
+  report_progress(options.progress, 1.0, "done");
+  return result;
+}
+
+}  // namespace genusmap
