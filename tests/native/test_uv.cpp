@@ -1,0 +1,335 @@
+// The uv module on real meshes: every chart a verified disk, no flipped triangle, no overlap, the distortion
+// thresholds of the Unwrap issue, and the pieces (boundary maps, metrics, overlap tests, packer) on cases with known
+// answers.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <set>
+
+#include "genusmap/cut/cut_open.h"
+#include "genusmap/geometry/surface_graph.h"
+#include "genusmap/uv/boundary_first_flattening.h"
+#include "genusmap/uv/boundary_map.h"
+#include "genusmap/uv/conformal_map.h"
+#include "genusmap/uv/fixed_boundary_map.h"
+#include "genusmap/uv/pack_charts.h"
+#include "genusmap/uv/symmetric_dirichlet.h"
+#include "genusmap/uv/unwrap.h"
+#include "genusmap/uv/uv_metrics.h"
+#include "genusmap/uv/uv_overlaps.h"
+#include "test_support.h"
+
+namespace genusmap {
+namespace {
+
+using test::analyse_file;
+
+// Signed doubled area of UV triangle t (per-vertex UVs).
+double signed_area(const RowMatrixX3i& F, const RowMatrixX2d& uv, Eigen::Index t) {
+  const Eigen::RowVector2d a = uv.row(F(t, 0)), b = uv.row(F(t, 1)), c = uv.row(F(t, 2));
+  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+int flips(const RowMatrixX3i& F, const RowMatrixX2d& uv) {
+  int n = 0;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) n += !(signed_area(F, uv, t) > 0.0);
+  return n;
+}
+
+// A width x height grid of the plane (z = 0), each cell split into two counter-clockwise triangles.
+void grid(int width, int height, RowMatrixX3d& V, RowMatrixX3i& F) {
+  V.resize((width + 1) * (height + 1), 3);
+  for (int j = 0; j <= height; ++j)
+    for (int i = 0; i <= width; ++i) V.row(j * (width + 1) + i) << double(i) / width, double(j) / height, 0.0;
+  F.resize(2 * width * height, 3);
+  int f = 0;
+  for (int j = 0; j < height; ++j)
+    for (int i = 0; i < width; ++i) {
+      const int a = j * (width + 1) + i, b = a + 1, c = a + width + 2, d = a + width + 1;
+      F.row(f++) << a, b, c;
+      F.row(f++) << a, c, d;
+    }
+}
+
+struct Disk {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  SurfaceGraph graph;
+  std::vector<int> loop;
+};
+
+Disk camelhead() {
+  const auto a = analyse_file("camelhead.off");
+  Disk d{a.mesh.positions, a.mesh.surface.faces, {}, {}};
+  d.graph = build_surface_graph(d.V, d.F);
+  d.loop = boundary_loops(d.graph).at(0);
+  return d;
+}
+
+TEST(BoundaryMap, CircleIsCounterClockwiseWithArcLengthSpacing) {
+  RowMatrixX3d V(4, 3);
+  V << 0, 0, 0, 3, 0, 0, 3, 1, 0, 0, 1, 0;  // perimeter 8
+  const RowMatrixX2d uv = map_boundary(V, {0, 1, 2, 3}, BoundaryShape::circle, BoundarySpacing::arc_length);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(uv.row(i).norm(), 1.0, 1e-12);
+  const double angle1 = std::atan2(uv(1, 1), uv(1, 0));
+  EXPECT_NEAR(angle1, 2.0 * M_PI * 3.0 / 8.0, 1e-12);  // the first edge is 3/8 of the length
+  const RowMatrixX2d square = map_boundary(V, {0, 1, 2, 3}, BoundaryShape::square, BoundarySpacing::uniform);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(square.row(i).cwiseAbs().maxCoeff(), 1.0, 1e-12);
+  EXPECT_THROW(map_boundary(V, {0, 1}, BoundaryShape::circle, BoundarySpacing::uniform), std::invalid_argument);
+}
+
+TEST(FixedBoundaryMap, TutteMeanValueAndHarmonicAreBijectiveOnCamelhead) {
+  const Disk d = camelhead();
+  const RowMatrixX2d circle = map_boundary(d.V, d.loop, BoundaryShape::circle, BoundarySpacing::arc_length);
+  for (InteriorWeights w : {InteriorWeights::uniform, InteriorWeights::mean_value, InteriorWeights::cotan}) {
+    const RowMatrixX2d uv = fixed_boundary_map(d.V, d.F, d.graph, d.loop, circle, w);
+    EXPECT_EQ(flips(d.F, uv), 0) << to_string(w);
+    EXPECT_FALSE(boundary_self_intersects(uv, d.loop)) << to_string(w);
+    EXPECT_TRUE(uv.allFinite());
+    for (size_t i = 0; i < d.loop.size(); ++i) EXPECT_NEAR(uv.row(d.loop[i]).norm(), 1.0, 1e-12);
+  }
+}
+
+TEST(ConformalMap, ReproducesADevelopableSurfaceUpToSimilarity) {
+  RowMatrixX3d P;
+  RowMatrixX3i F;
+  grid(24, 12, P, F);
+  RowMatrixX3d V(P.rows(), 3);  // roll the 1 x 1 sheet onto a cylinder of radius 1: an isometry
+  for (Eigen::Index v = 0; v < P.rows(); ++v) V.row(v) << std::cos(P(v, 0) * 2), std::sin(P(v, 0) * 2), P(v, 1);
+  const SurfaceGraph g = build_surface_graph(V, F);
+  const std::vector<int> loop = boundary_loops(g).at(0);
+  for (int method = 0; method < 2; ++method) {
+    const RowMatrixX2d uv = method == 0 ? conformal_map(V, F, g, loop) : boundary_first_flattening(V, F, g, loop);
+    const UVMetrics m = uv_metrics(V, F, corner_uv(F, uv), VectorXi::Zero(F.rows()));
+    EXPECT_EQ(m.flipped, 0);
+    EXPECT_LT(m.quasi_conformal_mean, 1.01) << method;
+    EXPECT_LT(m.symmetric_dirichlet, 4.05) << method;  // the cylinder's developed chord lengths differ slightly
+  }
+}
+
+TEST(Metrics, KnownMaps) {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  grid(4, 4, V, F);
+  RowMatrixX2d identity = V.leftCols(2);
+  UVMetrics m = uv_metrics(V, F, corner_uv(F, identity), VectorXi::Zero(F.rows()));
+  EXPECT_EQ(m.flipped, 0);
+  EXPECT_NEAR(m.quasi_conformal_mean, 1.0, 1e-12);
+  EXPECT_NEAR(m.symmetric_dirichlet, 4.0, 1e-12);
+  EXPECT_NEAR(m.l2_stretch, 1.0, 1e-12);
+  // u = 2x, v = y: after scaling to equal area s = (sqrt2, 1/sqrt2): QC 2, SD 2 + 1/2 + 1/2 + 2 = 5
+  RowMatrixX2d stretched = identity;
+  stretched.col(0) *= 2.0;
+  m = uv_metrics(V, F, corner_uv(F, stretched), VectorXi::Zero(F.rows()));
+  EXPECT_NEAR(m.quasi_conformal_mean, 2.0, 1e-12);
+  EXPECT_NEAR(m.symmetric_dirichlet, 5.0, 1e-12);
+  EXPECT_NEAR(m.l2_stretch, std::sqrt(0.5 * (0.5 + 2.0)), 1e-12);
+  // mirror: every triangle flipped
+  RowMatrixX2d mirrored = identity;
+  mirrored.col(0) *= -1.0;
+  m = uv_metrics(V, F, corner_uv(F, mirrored), VectorXi::Zero(F.rows()));
+  EXPECT_EQ(m.flipped, F.rows());
+}
+
+TEST(Overlaps, CountsIntersectingPairsNotNeighbours) {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  grid(6, 6, V, F);
+  const RowMatrixX2d uv = V.leftCols(2);
+  CornerUV corners = corner_uv(F, uv);
+  VectorXi chart = VectorXi::Zero(F.rows());
+  EXPECT_EQ(count_uv_overlaps(corners, chart).pairs, 0);
+  // move one interior vertex across its neighbours: the triangles around it fold over
+  RowMatrixX2d folded = uv;
+  const int v = 3 * 7 + 3;
+  folded(v, 0) += 0.4;
+  corners = corner_uv(F, folded);
+  EXPECT_GT(count_uv_overlaps(corners, chart).pairs, 0);
+  // the same folded triangles in two different charts do not count against each other
+  CornerUV two(2, 6);
+  two << 0, 0, 1, 0, 0, 1, 0.2, 0.2, 1.2, 0.2, 0.2, 1.2;
+  VectorXi same(2), different(2);
+  same << 0, 0;
+  different << 0, 1;
+  EXPECT_EQ(count_uv_overlaps(two, same).pairs, 1);
+  EXPECT_EQ(count_uv_overlaps(two, different).pairs, 0);
+}
+
+TEST(Overlaps, BoundarySelfIntersection) {
+  RowMatrixX2d uv(4, 2);
+  uv << 0, 0, 1, 0, 1, 1, 0, 1;
+  EXPECT_FALSE(boundary_self_intersects(uv, {0, 1, 2, 3}));
+  EXPECT_TRUE(boundary_self_intersects(uv, {0, 2, 1, 3}));  // a bow tie
+}
+
+TEST(Refine, CamelheadMeetsTheIssueThresholdsWithoutFlips) {
+  const Disk d = camelhead();
+  const RowMatrixX2d circle = map_boundary(d.V, d.loop, BoundaryShape::circle, BoundarySpacing::arc_length);
+  const RowMatrixX2d start = fixed_boundary_map(d.V, d.F, d.graph, d.loop, circle, InteriorWeights::cotan);
+  RefineOptions options;
+  const RefineResult r = refine_symmetric_dirichlet(d.V, d.F, d.graph, d.loop, start, options);
+  EXPECT_EQ(flips(d.F, r.uv), 0);
+  EXPECT_FALSE(boundary_self_intersects(r.uv, d.loop));
+  EXPECT_LT(r.energy, r.initial_energy);
+  const UVMetrics m = uv_metrics(d.V, d.F, corner_uv(d.F, r.uv), VectorXi::Zero(d.F.rows()));
+  EXPECT_EQ(m.flipped, 0);
+  EXPECT_EQ(m.overlaps, 0);
+  EXPECT_LE(m.symmetric_dirichlet, 60.0);
+  EXPECT_NEAR(m.symmetric_dirichlet, r.energy, 0.05 * r.energy);  // the metric and the optimised energy agree
+  RowMatrixX2d mirrored = start;  // every triangle flipped: not a valid start
+  mirrored.col(0) *= -1.0;
+  EXPECT_THROW(refine_symmetric_dirichlet(d.V, d.F, d.graph, d.loop, mirrored, options), std::invalid_argument);
+}
+
+TEST(Refine, CancelledByProgress) {
+  const Disk d = camelhead();
+  const RowMatrixX2d circle = map_boundary(d.V, d.loop, BoundaryShape::circle, BoundarySpacing::arc_length);
+  const RowMatrixX2d start = fixed_boundary_map(d.V, d.F, d.graph, d.loop, circle, InteriorWeights::uniform);
+  RefineOptions options;
+  int calls = 0;
+  options.progress = [&](double, const std::string&) { return ++calls < 3; };
+  EXPECT_THROW(refine_symmetric_dirichlet(d.V, d.F, d.graph, d.loop, start, options), Cancelled);
+  EXPECT_EQ(calls, 3);
+}
+
+TEST(Pack, ChartsLandInsideTheUnitSquareWithoutTouching) {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  grid(3, 3, V, F);
+  // three copies of the grid as three charts of different sizes
+  RowMatrixX2d uv(3 * V.rows(), 2);
+  RowMatrixX3i all(3 * F.rows(), 3);
+  VectorXi chart(uv.rows());
+  for (int c = 0; c < 3; ++c) {
+    uv.middleRows(c * V.rows(), V.rows()) = V.leftCols(2) * (c + 1.0);
+    all.middleRows(c * F.rows(), F.rows()) = F.array() + static_cast<int>(c * V.rows());
+    chart.segment(c * V.rows(), V.rows()).setConstant(c);
+  }
+  const double efficiency = pack_charts(uv, all, chart, 0.01);
+  EXPECT_GT(efficiency, 0.2);
+  EXPECT_LE(efficiency, 1.0);
+  EXPECT_GE(uv.minCoeff(), 0.0);
+  EXPECT_LE(uv.maxCoeff(), 1.0 + 1e-12);
+  EXPECT_EQ(flips(all, uv), 0);  // packing turns charts, never mirrors them
+  CornerUV corners = corner_uv(all, uv);
+  VectorXi one_chart = VectorXi::Zero(all.rows());  // as if a single chart: any overlap between charts shows
+  EXPECT_EQ(count_uv_overlaps(corners, one_chart).pairs, 0);
+}
+
+// Unwrap on every shared mesh: charts are verified disks, the UV triangles keep the input orientation (so the corner
+// order maps back correctly), no flip, no overlap.
+class UnwrapShared : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(UnwrapShared, EveryChartIsABijectiveDisk) {
+  MeshBuildOptions build;
+  build.weld = GetParam().find(".stl") != std::string::npos;
+  const auto a = analyse_file(GetParam(), build);
+  for (UnwrapMethod method : {UnwrapMethod::automatic, UnwrapMethod::tutte, UnwrapMethod::mean_value}) {
+    UnwrapOptions options;
+    options.method = method;
+    const UnwrapResult r = unwrap(a.mesh, a.triangles.faces, options, nullptr, &a.triangles.tri_polygon);
+    SCOPED_TRACE(GetParam() + " " + to_string(method));
+    ASSERT_FALSE(r.charts.empty());
+    for (const ChartReport& c : r.charts) {
+      EXPECT_TRUE(c.disk) << "chart " << c.index << ": " << c.note;
+      EXPECT_EQ(c.metrics.flipped, 0) << "chart " << c.index;
+      EXPECT_EQ(c.metrics.overlaps, 0) << "chart " << c.index;
+    }
+    EXPECT_EQ(r.metrics.flipped, 0);
+    EXPECT_TRUE(r.uv.allFinite());
+    EXPECT_GE(r.uv.minCoeff(), 0.0);
+    EXPECT_LE(r.uv.maxCoeff(), 1.0 + 1e-9);
+    // per input triangle kept by the repair: UV orientation agrees with the repaired orientation
+    std::vector<char> flipped(static_cast<size_t>(a.triangles.faces.rows()), 0), kept(flipped.size(), 0);
+    for (int f = 0; f < a.mesh.face_count(); ++f) {
+      kept[a.mesh.surface.face_origin[f]] = 1;
+      flipped[a.mesh.surface.face_origin[f]] = a.mesh.surface.face_flipped[f];
+    }
+    int wrong = 0;
+    for (Eigen::Index t = 0; t < r.uv.rows(); ++t) {
+      if (!kept[t]) continue;
+      EXPECT_GE(r.chart[t], 0);
+      const auto q = r.uv.row(t);
+      const double area = (q[2] - q[0]) * (q[5] - q[1]) - (q[3] - q[1]) * (q[4] - q[0]);
+      wrong += flipped[t] ? area > 0 : area < 0;
+    }
+    EXPECT_EQ(wrong, 0);
+    // a seam is a pair of input vertices; the charts' boundaries are exactly seams + the surface's own boundary
+    for (const auto& s : r.seams) EXPECT_LT(s[0], s[1]);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedMeshes, UnwrapShared,
+                         ::testing::Values("moebius.obj", "bob_small.ply", "eight.off", "couplingdown.off",
+                                           "elephant-with-holes.off", "spot.obj", "3holes.off", "holes.off",
+                                           "fertility.off", "knot2.off", "rocker-arm.obj", "camelhead.off",
+                                           "double-torus-3-holes.off", "suzanne.obj", "messy/blobby-shuffled.off",
+                                           "messy/pig.stl", "messy/polygon_mesh.off", "messy/teapot.obj"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param;
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+// A torus grid with user seams: one meridian and one longitude give one disk and need no added seam; the meridian
+// alone leaves a cylinder, which gets one added cut.
+void torus(int n, int k, RowMatrixX3d& V, RowMatrixX3i& F) {
+  V.resize(n * k, 3);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < k; ++j) {
+      const double a = 2 * M_PI * i / n, b = 2 * M_PI * j / k;
+      V.row(i * k + j) << (2 + std::cos(b)) * std::cos(a), (2 + std::cos(b)) * std::sin(a), std::sin(b);
+    }
+  F.resize(2 * n * k, 3);
+  int f = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < k; ++j) {
+      const int a = i * k + j, b = ((i + 1) % n) * k + j, c = ((i + 1) % n) * k + (j + 1) % k, d = i * k + (j + 1) % k;
+      F.row(f++) << a, b, c;
+      F.row(f++) << a, c, d;
+    }
+}
+
+TEST(Unwrap, UserSeamsDefineChartsAndHandleCutsAreAddedOnlyWhereNeeded) {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  torus(40, 20, V, F);
+  const Mesh mesh = build_mesh(V, F);
+  std::vector<std::array<int, 2>> meridian, both;
+  for (int j = 0; j < 20; ++j) meridian.push_back({j, (j + 1) % 20});          // ring i = 0
+  both = meridian;
+  for (int i = 0; i < 40; ++i) both.push_back({i * 20, ((i + 1) % 40) * 20});  // j = 0 around the big circle
+  UnwrapOptions options;
+  const UnwrapResult two = unwrap(mesh, F, options, &both);
+  ASSERT_EQ(two.charts.size(), 1u);
+  EXPECT_TRUE(two.charts[0].disk);
+  EXPECT_TRUE(two.added_seams.empty());
+  EXPECT_EQ(two.seams.size(), both.size());
+  EXPECT_EQ(two.metrics.flipped, 0);
+  EXPECT_LT(two.metrics.symmetric_dirichlet, 4.5);  // a torus cut into a square is close to developable
+  const UnwrapResult one = unwrap(mesh, F, options, &meridian);
+  ASSERT_EQ(one.charts.size(), 1u);
+  EXPECT_TRUE(one.charts[0].disk);
+  EXPECT_FALSE(one.added_seams.empty());
+  EXPECT_EQ(one.metrics.flipped, 0);
+  std::vector<std::array<int, 2>> bad = {{0, 2 * 20 + 7}};
+  EXPECT_THROW(unwrap(mesh, F, options, &bad), std::invalid_argument);
+}
+
+TEST(Unwrap, CamelheadDefaultAndConformalThresholds) {
+  const auto a = analyse_file("camelhead.off");
+  UnwrapOptions options;
+  const UnwrapResult automatic = unwrap(a.mesh, a.triangles.faces, options);
+  EXPECT_EQ(automatic.metrics.flipped, 0);
+  EXPECT_EQ(automatic.metrics.overlaps, 0);
+  EXPECT_LE(automatic.metrics.symmetric_dirichlet, 60.0);
+  options.method = UnwrapMethod::conformal;
+  const UnwrapResult conformal = unwrap(a.mesh, a.triangles.faces, options);
+  EXPECT_EQ(conformal.metrics.flipped, 0);
+  EXPECT_LE(conformal.metrics.quasi_conformal_mean, 1.15);
+}
+
+}  // namespace
+}  // namespace genusmap
