@@ -63,7 +63,7 @@ PairArray pair_array(const std::vector<std::array<int, 2>>& pairs) {
 }  // namespace
 
 void bind_uv(py::module_& m) {
-  static py::exception<Cancelled> cancelled(m, "Cancelled");
+  py::register_exception<Cancelled>(m, "Cancelled");
   m.def(
       "unwrap",
       [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F, std::optional<PairArray> seams,

@@ -1,0 +1,221 @@
+"""genusmap.unwrap through the Python API, checked with independent numpy code: UV orientation per triangle, UV
+continuity exactly across non-seam edges, each chart a disk (cut open and counted here), the metrics recomputed, polygons
+kept in one piece, user seams, progress and cancel, clear errors."""
+
+import numpy as np
+import pytest
+
+import genusmap
+from test_cut_handles import cut_open
+
+ORIENTED = ["bob_small.ply", "eight.off", "couplingdown.off", "3holes.off", "fertility.off", "knot2.off",
+            "rocker-arm.obj", "spot.obj", "holes.off", "camelhead.off", "double-torus-3-holes.off", "suzanne.obj",
+            "elephant-with-holes.off"]
+
+
+def signed_areas(uv):
+    a, b, c = uv[:, 0], uv[:, 1], uv[:, 2]
+    return 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
+
+
+def singular_values(V, F, uv):
+    """Per triangle s1 >= s2 of the map from the 3D triangle's plane to UV (numpy SVD)."""
+    P = V[F]
+    e1, e2 = P[:, 1] - P[:, 0], P[:, 2] - P[:, 0]
+    x = e1 / np.linalg.norm(e1, axis=1)[:, None]
+    n = np.cross(e1, e2)
+    y = np.cross(n / np.linalg.norm(n, axis=1)[:, None], x)
+    X = np.stack([np.stack([(e1 * x).sum(1), (e1 * y).sum(1)], 1), np.stack([(e2 * x).sum(1), (e2 * y).sum(1)], 1)], 2)
+    U = np.stack([uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]], 2)
+    J = U @ np.linalg.inv(X)
+    return np.linalg.svd(J, compute_uv=False), np.linalg.norm(n, axis=1) / 2
+
+
+def check_charts(V, F, result):
+    """UVs agree across every non-seam interior edge and differ across every seam; each chart is a disk."""
+    uv, seams = result["uv"], result["seams"]
+    seam_set = {tuple(s) for s in seams.tolist()}
+    F_cut, sides = cut_open(F, seams)
+    for (a, b), faces in sides.items():
+        if len(faces) != 2:
+            continue
+        (f, i), (g, j) = faces
+        ua = uv[f, list(F[f]).index(a)], uv[g, list(F[g]).index(a)]
+        ub = uv[f, list(F[f]).index(b)], uv[g, list(F[g]).index(b)]
+        same = np.allclose(ua[0], ua[1], atol=1e-12) and np.allclose(ub[0], ub[1], atol=1e-12)
+        assert same != ((a, b) in seam_set), f"edge ({a}, {b}): UVs {'agree' if same else 'differ'} across it"
+    # chi and boundary loops of every chart, from the numpy cut
+    charts = np.unique(result["chart"])
+    assert charts.min() >= 0
+    for c in charts:
+        faces = F_cut[result["chart"] == c]
+        edges = {tuple(sorted((int(t[k]), int(t[(k + 1) % 3])))) for t in faces for k in range(3)}
+        count = {}
+        for t in faces:
+            for k in range(3):
+                e = tuple(sorted((int(t[k]), int(t[(k + 1) % 3]))))
+                count[e] = count.get(e, 0) + 1
+        boundary = [e for e, n in count.items() if n == 1]
+        chi = len(np.unique(faces)) - len(edges) + len(faces)
+        parent = {}
+
+        def find(x):
+            while parent.setdefault(x, x) != x:
+                x = parent[x]
+            return x
+
+        for a, b in boundary:
+            parent[find(a)] = find(b)
+        loops = len({find(a) for e in boundary for a in e})
+        assert (chi, loops) == (1, 1), f"chart {c}: chi {chi}, {loops} boundary loops"
+
+
+@pytest.mark.parametrize("name", ORIENTED)
+def test_default_unwrap_is_bijective_per_chart(meshes, name):
+    V, F, tri_polygon = genusmap.read_mesh(meshes / name, polygons=True)
+    result = genusmap.unwrap(V, F, tri_polygon=tri_polygon)
+    uv = result["uv"]
+    assert uv.shape == (len(F), 3, 2) and uv.dtype == np.float64 and np.all(np.isfinite(uv))
+    assert result["chart"].shape == (len(F),) and result["chart"].dtype == np.int32
+    assert np.all(signed_areas(uv) > 0), "a UV triangle is flipped or degenerate"
+    assert uv.min() >= 0 and uv.max() <= 1
+    check_charts(V, F, result)
+    m = result["metrics"]
+    assert m["flipped"] == 0 and m["overlaps"] == 0 and not m["overlaps_capped"]
+    assert m["charts"] == len(np.unique(result["chart"])) == len(result["charts"])
+    # the metrics, recomputed with numpy's SVD after scaling each chart to its 3D area
+    sd = qc = weight = 0.0
+    for c in np.unique(result["chart"]):
+        sel = result["chart"] == c
+        s, area = singular_values(V, F[sel], uv[sel])
+        scale = np.sqrt(area.sum() / np.abs(signed_areas(uv[sel])).sum())
+        s = s * scale
+        sd += (area * (s ** 2).sum(1) + area * (s ** -2.0).sum(1)).sum()
+        qc += (area * s[:, 0] / s[:, 1]).sum()
+        weight += area.sum()
+    assert m["symmetric_dirichlet"] == pytest.approx(sd / weight, rel=1e-6)
+    assert m["quasi_conformal_mean"] == pytest.approx(qc / weight, rel=1e-6)
+    # uv_metrics finds the same charts from shared UVs and measures the same
+    again = genusmap.uv_metrics(V, F, uv)
+    assert again["charts"] == m["charts"]
+    assert again["symmetric_dirichlet"] == pytest.approx(m["symmetric_dirichlet"], rel=1e-9)
+    assert again["flipped"] == 0 and again["overlaps"] == 0
+
+
+def test_camelhead_thresholds(meshes):
+    V, F = genusmap.read_mesh(meshes / "camelhead.off")
+    auto = genusmap.unwrap(V, F)["metrics"]
+    assert auto["flipped"] == 0 and auto["symmetric_dirichlet"] <= 60
+    conformal = genusmap.unwrap(V, F, method="conformal")["metrics"]
+    assert conformal["flipped"] == 0 and conformal["quasi_conformal_mean"] <= 1.15
+    mvc = genusmap.unwrap(V, F, method="mvc")["metrics"]
+    assert mvc["flipped"] == 0 and auto["symmetric_dirichlet"] < mvc["symmetric_dirichlet"]
+
+
+@pytest.mark.parametrize("method", ["tutte", "mvc", "harmonic", "conformal", "bff"])
+def test_other_methods(meshes, method):
+    V, F = genusmap.read_mesh(meshes / "fertility.off")
+    result = genusmap.unwrap(V, F, method=method)
+    assert all(c["method"] in (method, {"mvc": "mvc"}.get(method)) for c in result["charts"])
+    if method in ("tutte", "mvc", "harmonic"):  # positive weights, convex boundary: bijective by construction
+        assert np.all(signed_areas(result["uv"]) > 0)
+    assert result["metrics"]["flipped"] == int((signed_areas(result["uv"]) <= 0).sum())
+
+
+def test_polygons_stay_in_one_chart_with_shared_uvs(meshes):
+    V, F, tri_polygon = genusmap.read_mesh(meshes / "suzanne.obj", polygons=True)
+    result = genusmap.unwrap(V, F, tri_polygon=tri_polygon)
+    uv, chart = result["uv"], result["chart"]
+    for p in np.unique(tri_polygon):
+        tris = np.flatnonzero(tri_polygon == p)
+        assert len(np.unique(chart[tris])) == 1
+        seen = {}
+        for t in tris:
+            for k in range(3):
+                v = int(F[t, k])
+                if v in seen:
+                    assert np.array_equal(seen[v], uv[t, k]), f"polygon {p} splits at vertex {v}"
+                seen[v] = uv[t, k]
+
+
+def torus(n=40, k=20):
+    i, j = np.meshgrid(np.arange(n), np.arange(k), indexing="ij")
+    a, b = 2 * np.pi * i / n, 2 * np.pi * j / k
+    V = np.stack([(2 + np.cos(b)) * np.cos(a), (2 + np.cos(b)) * np.sin(a), np.sin(b)], -1).reshape(-1, 3)
+    idx = lambda i, j: (i % n) * k + (j % k)  # noqa: E731
+    F = []
+    for ii in range(n):
+        for jj in range(k):
+            F += [[idx(ii, jj), idx(ii + 1, jj), idx(ii + 1, jj + 1)], [idx(ii, jj), idx(ii + 1, jj + 1), idx(ii, jj + 1)]]
+    return V, np.array(F, dtype=np.int32)
+
+
+def test_user_seams_define_the_charts():
+    V, F = torus()
+    meridian = [(j, (j + 1) % 20) for j in range(20)]
+    longitude = [(i * 20, ((i + 1) % 40) * 20) for i in range(40)]
+    both = genusmap.unwrap(V, F, seams=meridian + longitude)
+    assert len(both["added_seams"]) == 0 and len(both["seams"]) == 60
+    assert both["metrics"]["charts"] == 1 and both["metrics"]["flipped"] == 0
+    check_charts(V, F, both)
+    one = genusmap.unwrap(V, F, seams=meridian)  # a cylinder: the handle cut adds the rest
+    assert len(one["added_seams"]) > 0 and one["metrics"]["flipped"] == 0
+    check_charts(V, F, one)
+    with pytest.raises(ValueError, match="not an edge"):
+        genusmap.unwrap(V, F, seams=[(0, 47)])
+
+
+def test_unpacked_charts_keep_their_3d_area(meshes):
+    V, F = genusmap.read_mesh(meshes / "knot2.off")
+    result = genusmap.unwrap(V, F, pack=False)
+    assert result["metrics"]["packing_efficiency"] is None
+    _, area = singular_values(V, F, result["uv"])
+    for c in np.unique(result["chart"]):
+        sel = result["chart"] == c
+        assert np.abs(signed_areas(result["uv"][sel])).sum() == pytest.approx(area[sel].sum(), rel=1e-9)
+
+
+def test_progress_and_cancel(meshes):
+    V, F = genusmap.read_mesh(meshes / "camelhead.off")
+    seen = []
+    genusmap.unwrap(V, F, progress=lambda fraction, stage: seen.append((fraction, stage)))
+    fractions = [f for f, _ in seen]
+    assert fractions == sorted(fractions) and fractions[0] == 0.0 and fractions[-1] == 1.0
+    assert {"cutting", "mapping", "refining", "packing", "done"} <= {s for _, s in seen}
+    calls = []
+    with pytest.raises(genusmap.Cancelled):
+        genusmap.unwrap(V, F, progress=lambda fraction, stage: calls.append(stage) or len(calls) < 4)
+    assert len(calls) == 4
+
+    def broken(fraction, stage):
+        raise RuntimeError("callback failed")
+
+    with pytest.raises(RuntimeError, match="callback failed"):
+        genusmap.unwrap(V, F, progress=broken)
+
+
+def test_errors_are_clear(meshes):
+    V, F = genusmap.read_mesh(meshes / "eight.off")
+    with pytest.raises(ValueError, match="method must be one of"):
+        genusmap.unwrap(V, F, method="abf")
+    with pytest.raises(ValueError, match="margin"):
+        genusmap.unwrap(V, F, margin=0.5)
+    with pytest.raises(ValueError, match="boundary must be"):
+        genusmap.unwrap(V, F, method="tutte", boundary="hexagon")
+    bad = F.copy()
+    bad[3, 1] = 10 ** 6
+    with pytest.raises(ValueError, match="face 3"):
+        genusmap.unwrap(V, bad)
+    uv = genusmap.unwrap(V, F)["uv"]
+    uv[5, 0, 0] = np.nan
+    with pytest.raises(ValueError, match="triangle 5"):
+        genusmap.uv_metrics(V, F, uv)
+    with pytest.raises(ValueError, match="shape"):
+        genusmap.uv_metrics(V, F, uv[:-1])
+
+
+def test_non_orientable_strip_is_cut_along_its_orientation_clash(meshes):
+    V, F = genusmap.read_mesh(meshes / "moebius.obj")
+    result = genusmap.unwrap(V, F)
+    assert result["metrics"]["charts"] == 1 and result["metrics"]["flipped"] == 0
+    assert len(result["seams"]) == 4  # the four edges where the strip's orientation clashes
