@@ -352,7 +352,7 @@ def print_mesh(info):
             continue
         flipped = row.get("flipped")
         print(f"{info['mesh']:14s} {info['faces']:>9,} {row['tool']:24s} {row['seconds']:>9.3f} "
-              f"{fmt(flipped, 'd'):>8s} {fmt(row.get('overlaps'), 'd'):>8s} "
+              f"{fmt(flipped, 'd'):>8s} {fmt(row.get('overlaps'), 'd') + ('+' if row.get('overlaps_capped') else ''):>8s} "
               f"{fmt(row.get('quasi_conformal_mean'), '.4f'):>9s} {fmt(row.get('symmetric_dirichlet'), '.4f'):>9s} "
               f"{fmt(row.get('l2_stretch'), '.4f'):>9s} {fmt(row.get('x_blender_conformal'), '.1f'):>8s}x "
               f"{fmt(row.get('x_floor'), '.1f'):>7s}x" + (f"  {row['note']}" if row.get("note") else ""))
