@@ -18,9 +18,6 @@ import numpy as np
 from . import seams as seam_tools
 from .core import api
 
-METHODS = ("auto", "tutte", "mvc", "harmonic", "conformal")
-
-
 @dataclass
 class Region:
     """The triangles to unwrap, as a mesh of their own (the dtype contract of the native module)."""

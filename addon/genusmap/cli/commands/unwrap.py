@@ -27,15 +27,18 @@ BULKY_KEYS = ("uv", "chart", "seams", "added_seams")  # arrays: their content is
 
 
 def add_arguments(parser):
+    from ...core import api
+
     parser.add_argument("path", metavar="INPUT", help="mesh file (.obj .off .ply .stl) or .blend file")
     parser.add_argument("--out", required=True, metavar="OUT",
                         help="output file: OUT.obj ('vt' per corner, 'f v/vt', seams as 'l' lines) or OUT.blend "
                              "(UV map and seams)")
     parser.add_argument("--json", action="store_true",
                         help="print a JSON report (metrics, charts, timings) instead of a summary per mesh")
-    parser.add_argument("--method", choices=uvmaps.METHODS, default="auto",
+    parser.add_argument("--method", choices=api.UNWRAP_METHODS, default="auto",
                         help="how charts are mapped: auto (flip-free low-distortion refinement, default), tutte, "
-                             "mvc, harmonic (fixed circular boundary), conformal (LSCM)")
+                             "mvc, harmonic (fixed circular boundary), conformal (LSCM), bff (boundary first "
+                             "flattening)")
     parser.add_argument("--iterations", type=_non_negative_int, default=30, metavar="N",
                         help="maximum refinement iterations of the auto method (default 30)")
     parser.add_argument("--margin", type=_margin, default=0.01, metavar="M",
@@ -65,8 +68,8 @@ def _margin(text):
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
-    if not 0.0 <= value < 0.5:
-        raise argparse.ArgumentTypeError(f"must be at least 0 and below 0.5, got {value}")
+    if not 0.0 <= value < 0.25:
+        raise argparse.ArgumentTypeError(f"must be at least 0 and below 0.25, got {value}")
     return value
 
 
