@@ -275,6 +275,7 @@ class RegistrationTest(unittest.TestCase):
                 "assert Preferences.is_registered, 'preferences not registered'\n"
                 "assert not hasattr(bpy.types, 'MESH_OT_genusmap_analyze_topology')\n"
                 "assert not hasattr(bpy.types, 'MESH_OT_genusmap_cut_handles')\n"
+                "assert not hasattr(bpy.types, 'MESH_OT_genusmap_unwrap')\n"
                 "assert not hasattr(bpy.types, 'VIEW3D_PT_genusmap_topology')\n"
                 "assert not hasattr(bpy.types.Scene, 'genusmap')\n"
                 "genusmap.unregister()\n"
@@ -502,10 +503,11 @@ class UserInterfaceTest(unittest.TestCase):
 
         package = self.package()
         expected = {
-            "VIEW3D_MT_object": ["mesh.genusmap_analyze_topology", "mesh.genusmap_cut_handles"],
+            "VIEW3D_MT_object": ["mesh.genusmap_analyze_topology", "mesh.genusmap_cut_handles",
+                                 "mesh.genusmap_unwrap"],
             "VIEW3D_MT_edit_mesh": ["mesh.genusmap_analyze_topology"],
             "VIEW3D_MT_edit_mesh_edges": ["mesh.genusmap_cut_handles"],
-            "VIEW3D_MT_uv_map": ["mesh.genusmap_cut_handles"],
+            "VIEW3D_MT_uv_map": ["mesh.genusmap_unwrap", "mesh.genusmap_cut_handles"],
         }
         for menu, draw in package._registered_menus:
             layout = MockLayout()
@@ -912,6 +914,485 @@ class CutCommandLineTest(unittest.TestCase):
             self.assertIn(option, result.stdout)
 
 
+UNWRAP_SAMPLES = ("eight", "double-torus-3-holes")
+
+
+def run_unwrap(**kwargs):
+    return bpy.ops.mesh.genusmap_unwrap(**kwargs)
+
+
+def module(name):
+    import importlib
+
+    return importlib.import_module(OPTIONS.module + name)
+
+
+def without_uvs_and_seams(data):
+    return {key: value for key, value in data.items() if key not in ("use_seam", "uv_layers") and
+            not key.startswith("uv:")}
+
+
+def polygon_arrays(mesh):
+    return (grab_array(mesh.loops, "vertex_index", np.int32), grab_array(mesh.polygons, "loop_start", np.int32),
+            grab_array(mesh.polygons, "loop_total", np.int32))
+
+
+def triangle_uv_areas(mesh, uv):
+    """Signed UV area of every loop triangle (Blender's own triangulation of each polygon), with its polygon."""
+    mesh.calc_loop_triangles()
+    loops = grab_array(mesh.loop_triangles, "loops", np.int32, 3)
+    a, b, c = uv[loops[:, 0]], uv[loops[:, 1]], uv[loops[:, 2]]
+    area = 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
+    return area, grab_array(mesh.loop_triangles, "polygon_index", np.int32)
+
+
+def uv_split_and_interior(mesh, uv, polygon_mask=None):
+    """(split, interior) sets of sorted vertex pairs over the edges with exactly two polygons, both in
+    ``polygon_mask`` (default: all): ``split`` are those whose two polygons' UVs differ at either end."""
+    loop_vertex, loop_start, loop_total = polygon_arrays(mesh)
+    following = np.arange(len(loop_vertex)) + 1
+    following[loop_start + loop_total - 1] = loop_start
+    polygon_of = np.repeat(np.arange(len(loop_start)), loop_total)
+    if polygon_mask is None:
+        polygon_mask = np.ones(len(loop_start), dtype=bool)
+    sides = {}
+    for loop, (start, end) in enumerate(zip(loop_vertex.tolist(), loop_vertex[following].tolist())):
+        sides.setdefault(tuple(sorted((start, end))), []).append(loop)
+    split, interior = set(), set()
+    for key, group in sides.items():
+        if len(group) != 2 or not polygon_mask[polygon_of[group]].all():
+            continue
+        interior.add(key)
+        at = []
+        for loop in group:  # the UV of each end vertex on this side
+            at.append({int(loop_vertex[loop]): tuple(uv[loop]),
+                       int(loop_vertex[following[loop]]): tuple(uv[following[loop]])})
+        if at[0] != at[1]:
+            split.add(key)
+    return split, interior
+
+
+def layer_uvs(mesh, name=None):
+    layer = mesh.uv_layers[name] if name else mesh.uv_layers.active
+    return grab_array(layer.data, "uv", np.float32, 2)
+
+
+def library_uv_metrics(mesh, uv):
+    """genusmap.uv_metrics of the per-loop UVs ``uv`` on the mesh's loop triangles."""
+    package = module("")
+    mesh.calc_loop_triangles()
+    V = grab_array(mesh.vertices, "co", np.float32, 3).astype(np.float64)
+    F = grab_array(mesh.loop_triangles, "vertices", np.int32, 3)
+    loops = grab_array(mesh.loop_triangles, "loops", np.int32, 3)
+    return package.uv_metrics(V, F, uv[loops].astype(np.float64))
+
+
+def clear_seams(mesh):
+    mesh.edges.foreach_set("use_seam", np.zeros(len(mesh.edges), dtype=bool))
+    mesh.update()
+
+
+class UnwrapTest(unittest.TestCase):
+    """Unwrap writes one finite, flip-free, packed UV per loop, marks exactly the chart boundaries as seams (each
+    chart a disk) and changes nothing else; cancelled or failed runs change nothing at all."""
+
+    def check_unwrap(self, name, obj, before, layer=None, polygon_mask=None):
+        mesh = obj.data
+        self.assertEqual(without_uvs_and_seams(snapshot(mesh)), without_uvs_and_seams(before),
+                         f"{name}: more than UVs and seams changed")
+        uv = layer_uvs(mesh, layer)
+        self.assertEqual(len(uv), len(mesh.loops), f"{name}: one UV per loop")
+        self.assertTrue(np.isfinite(uv).all(), f"{name}: non-finite UVs")
+        area, polygon_of_triangle = triangle_uv_areas(mesh, uv.astype(np.float64))
+        chosen = np.ones(len(area), dtype=bool) if polygon_mask is None else polygon_mask[polygon_of_triangle]
+        self.assertEqual(int((area[chosen] <= 0).sum()), 0, f"{name}: flipped or degenerate UV triangles")
+        loops = np.ones(len(uv), dtype=bool) if polygon_mask is None else np.repeat(polygon_mask,
+                                                                                    polygon_arrays(mesh)[2])
+        self.assertGreaterEqual(float(uv[loops].min()), -1e-4, f"{name}: UVs not packed into the unit square")
+        self.assertLessEqual(float(uv[loops].max()), 1 + 1e-4, f"{name}: UVs not packed into the unit square")
+        split, interior = uv_split_and_interior(mesh, uv, polygon_mask)
+        self.assertEqual(split, seam_pairs(mesh) & interior, f"{name}: seams differ from the UV chart boundaries")
+        if polygon_mask is None:
+            metrics = library_uv_metrics(mesh, uv)
+            self.assertEqual(metrics["flipped"], 0, f"{name}: genusmap.uv_metrics sees flipped triangles")
+            topology = cut_open_topology(mesh)
+            self.assertEqual(topology, [(1, 1)] * len(topology), f"{name}: a chart is not a disk")
+            self.assertEqual(metrics["charts"], len(topology), f"{name}: UV charts != pieces cut along the seams")
+        return uv
+
+    def test_registered(self):
+        self.assertTrue(hasattr(bpy.types, "MESH_OT_genusmap_unwrap"))
+        self.assertEqual(bpy.types.MESH_OT_genusmap_unwrap.bl_options, {"REGISTER", "UNDO"})
+        self.assertTrue(hasattr(bpy.types, "VIEW3D_PT_genusmap_unwrap"))
+        bpy.ops.wm.read_homefile(use_empty=True)
+        self.assertFalse(bpy.ops.mesh.genusmap_unwrap.poll())
+
+    def test_object_mode_cut_automatically(self):
+        for name in UNWRAP_SAMPLES:
+            with self.subTest(sample=name):
+                obj = open_sample(name)
+                decorate(obj.data)  # a UV layer (written) and seams every 7th edge (replaced)
+                before = snapshot(obj.data)
+                self.assertEqual(run_unwrap(seams="CUT"), {"FINISHED"})
+                self.check_unwrap(name, obj, before, layer="GenusmapTestUV")
+                self.assertEqual([layer.name for layer in obj.data.uv_layers], ["GenusmapTestUV"])
+                self.assertEqual(len(bpy.data.meshes), 1, "temporary mesh left behind")
+                self.assertEqual(len(bpy.data.objects), 1, "temporary object left behind")
+                self.assertEqual(bpy.context.view_layer.objects.active, obj)
+                self.assertEqual(list(bpy.context.selected_objects), [obj])
+
+    def test_no_uv_map_creates_uvmap(self):
+        obj = open_sample("eight")
+        while obj.data.uv_layers:
+            obj.data.uv_layers.remove(obj.data.uv_layers[0])
+        clear_seams(obj.data)
+        before = snapshot(obj.data)
+        self.assertEqual(run_unwrap(), {"FINISHED"})  # no seams: AUTO cuts automatically
+        self.assertEqual([layer.name for layer in obj.data.uv_layers], ["UVMap"])
+        self.assertEqual(obj.data.uv_layers.active.name, "UVMap")
+        self.check_unwrap("eight", obj, before)
+        self.assertTrue(seam_pairs(obj.data), "the automatic cut must mark seams")
+
+    def test_auto_uses_existing_seams(self):
+        """Seams that already cut the surface into a disk are used as they are (no seam added or removed)."""
+        obj = open_sample("eight")
+        existing = as_pairs(library_cut(obj.data)["seams"])
+        edges = grab_array(obj.data.edges, "vertices", np.int32, 2)
+        obj.data.edges.foreach_set("use_seam", np.array([tuple(sorted(e)) in existing for e in edges.tolist()]))
+        before = snapshot(obj.data)
+        self.assertEqual(run_unwrap(), {"FINISHED"})
+        self.assertEqual(seam_pairs(obj.data), existing)
+        self.check_unwrap("eight", obj, before)
+
+    def test_named_uv_map(self):
+        for mode in ("OBJECT", "EDIT"):
+            with self.subTest(mode=mode):
+                obj = open_sample("eight")
+                decorate(obj.data)
+                clear_seams(obj.data)
+                original = layer_uvs(obj.data, "GenusmapTestUV").copy()
+                before = snapshot(obj.data)
+                bpy.ops.object.mode_set(mode=mode)
+                if mode == "EDIT":
+                    bpy.ops.mesh.select_all(action="SELECT")
+                self.assertEqual(run_unwrap(uv_layer="Genus UVs", mark_seams=False), {"FINISHED"})
+                bpy.ops.object.mode_set(mode="OBJECT")
+                self.assertEqual([layer.name for layer in obj.data.uv_layers], ["GenusmapTestUV", "Genus UVs"])
+                self.assertEqual(obj.data.uv_layers.active.name, "GenusmapTestUV",
+                                 "the active UV map must stay active")
+                self.assertEqual(layer_uvs(obj.data, "GenusmapTestUV").tobytes(), original.tobytes())
+                self.assertEqual(snapshot(obj.data)["use_seam"], before["use_seam"], "Mark Seams off: seams unchanged")
+                uv = layer_uvs(obj.data, "Genus UVs")
+                self.assertTrue(np.isfinite(uv).all())
+                area, _ = triangle_uv_areas(obj.data, uv.astype(np.float64))
+                self.assertEqual(int((area <= 0).sum()), 0)
+                self.assertEqual(library_uv_metrics(obj.data, uv)["flipped"], 0)
+
+    def test_edit_mode_partial_selection(self):
+        obj = open_sample("eight")
+        mesh = obj.data
+        decorate(mesh)
+        centers = grab_array(mesh.polygons, "center", np.float32, 3)
+        selected = centers[:, 0] < np.median(centers[:, 0])
+        mesh.polygons.foreach_set("select", selected)
+        loop_vertex, loop_start, loop_total = polygon_arrays(mesh)
+        selected_loops = np.repeat(selected, loop_total)
+        vertex_select = np.zeros(len(mesh.vertices), dtype=bool)
+        vertex_select[loop_vertex[selected_loops]] = True
+        mesh.vertices.foreach_set("select", vertex_select)
+        edge_select = np.zeros(len(mesh.edges), dtype=bool)
+        edge_select[grab_array(mesh.loops, "edge_index", np.int32)[selected_loops]] = True
+        mesh.edges.foreach_set("select", edge_select)
+        mesh.update()
+        bpy.ops.object.mode_set(mode="EDIT")  # the selection as edit mode sees it, in face select mode
+        bpy.context.tool_settings.mesh_select_mode = (False, False, True)
+        bpy.ops.object.mode_set(mode="OBJECT")
+        selected = grab_array(mesh.polygons, "select", bool)
+        self.assertTrue(0 < selected.sum() < len(selected))
+        before = snapshot(mesh)
+        old_uv = layer_uvs(mesh).copy()
+        old_uv_select = grab_array(mesh.uv_layers.active.data, "select", bool)
+        old_seams = grab_array(mesh.edges, "use_seam", bool)
+        bpy.ops.object.mode_set(mode="EDIT")
+        self.assertEqual(run_unwrap(seams="CUT"), {"FINISHED"})
+        bpy.ops.object.mode_set(mode="OBJECT")
+        self.assertEqual(grab_array(mesh.polygons, "select", bool).tolist(), selected.tolist(),
+                         "face selection changed")
+        self.assertEqual(grab_array(mesh.uv_layers.active.data, "select", bool).tolist(), old_uv_select.tolist(),
+                         "UV selection changed")
+        self.assertEqual(len(bpy.data.meshes), 1, "temporary mesh left behind")
+        uv = self.check_unwrap("eight", obj, before, polygon_mask=selected)
+        unselected_loops = ~np.repeat(selected, loop_total)
+        self.assertEqual(uv[unselected_loops].tobytes(), old_uv[unselected_loops].tobytes(),
+                         "UVs of unselected faces changed")
+        self.assertFalse(np.array_equal(uv[~unselected_loops], old_uv[~unselected_loops]))
+        _, interior = uv_split_and_interior(mesh, uv, selected)
+        edges = grab_array(mesh.edges, "vertices", np.int32, 2)
+        changed = grab_array(mesh.edges, "use_seam", bool) != old_seams
+        self.assertTrue(changed.any())
+        self.assertTrue(all(tuple(sorted(pair)) in interior for pair in edges[changed].tolist()),
+                        "a seam outside the selected faces changed")
+
+    def test_quads_keep_their_polygons(self):
+        bpy.ops.wm.read_homefile(use_empty=True)
+        bpy.ops.mesh.primitive_torus_add(major_segments=24, minor_segments=12)
+        obj = bpy.context.active_object
+        clear_seams(obj.data)
+        before = snapshot(obj.data)
+        self.assertEqual(set(grab_array(obj.data.polygons, "loop_total", np.int32).tolist()), {4})
+        self.assertEqual(run_unwrap(), {"FINISHED"})
+        self.assertEqual(set(grab_array(obj.data.polygons, "loop_total", np.int32).tolist()), {4})
+        self.assertEqual(len(obj.data.polygons), 24 * 12)
+        self.check_unwrap("torus", obj, before)
+        self.assertTrue(seam_pairs(obj.data), "a torus needs seams")
+
+    def test_multiple_objects(self):
+        obj = open_sample("eight")
+        with bpy.data.libraries.load(os.path.join(OPTIONS.samples, "bob_small.blend")) as (source, target):
+            target.objects = ["bob_small"]
+        bob = target.objects[0]
+        bpy.context.scene.collection.objects.link(bob)
+        bob.select_set(True)
+        befores = {candidate.name: snapshot(candidate.data) for candidate in (obj, bob)}
+        self.assertEqual(run_unwrap(seams="CUT"), {"FINISHED"})
+        for candidate in (obj, bob):
+            self.check_unwrap(candidate.name, candidate, befores[candidate.name])
+
+    def test_cancel_leaves_mesh_unchanged(self):
+        unwrapping = module(".blender.unwrapping")
+        package = module("")
+        for mode in ("OBJECT", "EDIT"):
+            with self.subTest(mode=mode):
+                obj = open_sample("eight")
+                decorate(obj.data)
+                before = snapshot(obj.data)
+                bpy.ops.object.mode_set(mode=mode)
+                if mode == "EDIT":
+                    bpy.ops.mesh.select_all(action="SELECT")
+                calls = []
+
+                def esc_pressed(fraction, stage):
+                    calls.append(stage)
+                    return False
+
+                with self.assertRaises(package.Cancelled):
+                    unwrapping.unwrap_objects(bpy.context, [obj], seams_mode="cut", progress=esc_pressed)
+                bpy.ops.object.mode_set(mode="OBJECT")
+                self.assertTrue(calls, "the progress callback was never called")
+                self.assertEqual(snapshot(obj.data), before, "a cancelled unwrap must leave the mesh byte-identical")
+                self.assertEqual(len(bpy.data.meshes), 1, "temporary mesh left behind")
+
+    def test_worker_thread_cancels(self):
+        """The modal operator's worker: Esc (cancel()) while the native code runs ends it with Cancelled."""
+        unwrapping = module(".blender.unwrapping")
+        uvmaps = module(".uvmaps")
+        package = module("")
+        obj = open_sample("eight")
+        plan = unwrapping.plan_unwrap(obj, seams_mode="cut")
+
+        def unwrap_after_esc(**request):
+            worker.cancel()  # as if Esc was pressed right after the computation started
+            return package.unwrap(**request)
+
+        worker = uvmaps.UnwrapWorker([plan.request()], unwrap=unwrap_after_esc)
+        worker.start()
+        worker.join(timeout=300)
+        self.assertFalse(worker.is_alive())
+        self.assertTrue(worker.cancelled)
+        self.assertIsNone(worker.error)
+        self.assertEqual(worker.results, [])
+
+        finished = uvmaps.UnwrapWorker([plan.request()])
+        finished.start()
+        finished.join(timeout=300)
+        self.assertFalse(finished.cancelled)
+        self.assertIsNone(finished.error)
+        self.assertEqual(len(finished.results), 1)
+        self.assertEqual(finished.fraction, 1.0)
+        self.assertEqual(finished.results[0]["uv"].shape, (len(plan.region.triangles), 3, 2))
+
+    def test_failure_leaves_mesh_unchanged(self):
+        for mode in ("OBJECT", "EDIT"):
+            with self.subTest(mode=mode):
+                obj = open_sample("bob_small")
+                decorate(obj.data)
+                co = grab_array(obj.data.vertices, "co", np.float32, 3)
+                co[17, 0] = np.nan
+                obj.data.vertices.foreach_set("co", co.reshape(-1))
+                obj.data.update()
+                before = snapshot(obj.data)
+                bpy.ops.object.mode_set(mode=mode)
+                if mode == "EDIT":
+                    bpy.ops.mesh.select_all(action="SELECT")
+                with self.assertRaises(RuntimeError) as caught:  # bpy.ops turns the ERROR report into RuntimeError
+                    run_unwrap(seams="CUT")
+                bpy.ops.object.mode_set(mode="OBJECT")
+                self.assertIn("bob_small", str(caught.exception))
+                self.assertIn("17", str(caught.exception))
+                self.assertEqual(snapshot(obj.data), before, "a failed unwrap must leave the mesh byte-identical")
+                self.assertEqual(len(bpy.data.meshes), 1, "temporary mesh left behind")
+
+    def test_non_orientable_strip(self):
+        """The Moebius strip is opened where its orientation clashes: one flip-free chart, seams marked there."""
+        obj = open_sample("moebius")
+        clear_seams(obj.data)
+        before = snapshot(obj.data)
+        self.assertEqual(run_unwrap(), {"FINISHED"})
+        self.check_unwrap("moebius", obj, before)
+        self.assertTrue(seam_pairs(obj.data), "the strip must be cut where its orientation clashes")
+
+    def test_edit_mode_without_selection_is_cancelled(self):
+        open_sample("eight")
+        bpy.ops.object.mode_set(mode="EDIT")
+        bpy.ops.mesh.select_all(action="DESELECT")
+        with self.assertRaises(RuntimeError) as caught:
+            run_unwrap()
+        bpy.ops.object.mode_set(mode="OBJECT")
+        self.assertIn("no faces selected", str(caught.exception))
+
+    def test_sidebar_and_menus(self):
+        panels = module(".ui.view3d_pt_genusmap")
+        open_sample("eight")
+        layout = MockLayout()
+        panels.VIEW3D_PT_genusmap_unwrap.draw(types.SimpleNamespace(layout=layout), bpy.context)
+        self.assertEqual([op.idname for op in layout.operators], ["mesh.genusmap_unwrap"])
+        for menu in ("view3d_mt_uv_map", "view3d_mt_object"):
+            layout = MockLayout()
+            module(".ui." + menu).draw(types.SimpleNamespace(layout=layout), bpy.context)
+            self.assertIn("mesh.genusmap_unwrap", [op.idname for op in layout.operators], menu)
+
+
+def read_obj_with_uvs(path):
+    """(V, VT, faces as [(vertex, uv)...]) of an OBJ file, 0-based."""
+    vertices, texture, faces = [], [], []
+    with open(path) as stream:
+        for text in stream:
+            fields = text.split()
+            if not fields:
+                continue
+            if fields[0] == "v":
+                vertices.append([float(value) for value in fields[1:4]])
+            elif fields[0] == "vt":
+                texture.append([float(value) for value in fields[1:3]])
+            elif fields[0] == "f":
+                corners = [value.split("/") for value in fields[1:]]
+                faces.append([(int(c[0]) - 1, int(c[1]) - 1 if len(c) > 1 and c[1] else None) for c in corners])
+    return np.array(vertices), np.array(texture), faces
+
+
+class UnwrapCommandLineTest(unittest.TestCase):
+    def test_unwrap_mesh_file_to_obj(self):
+        package = module("")
+        with tempfile.TemporaryDirectory() as folder:
+            out = os.path.join(folder, "eight.obj")
+            result = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out", out, "--json")
+            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+            report = json.loads(result.stdout)
+            V, VT, faces = read_obj_with_uvs(out)
+            V2, F2 = package.read_mesh(out)  # genusmap's own reader reads 'f v/vt' faces
+        self.assertEqual(report["name"], "eight.off")
+        self.assertEqual(report["output"], out)
+        self.assertEqual(report["metrics"]["flipped"], 0)
+        self.assertGreaterEqual(report["metrics"]["charts"], 1)
+        self.assertGreater(report["seam_edges"], 0)
+        self.assertIn("timings", report)
+        self.assertEqual(len(faces), 634)
+        self.assertEqual(len(V), 315)
+        self.assertEqual((len(V2), len(F2)), (315, 634))
+        self.assertEqual(len(VT), 634 * 3, "one 'vt' per face corner")
+        self.assertTrue(all(uv is not None for face in faces for _, uv in face), "every corner needs 'v/vt'")
+        self.assertTrue(np.isfinite(VT).all())
+        self.assertGreaterEqual(VT.min(), -1e-9)
+        self.assertLessEqual(VT.max(), 1 + 1e-9)
+        corners = np.array([[uv for _, uv in face] for face in faces])
+        a, b, c = VT[corners[:, 0]], VT[corners[:, 1]], VT[corners[:, 2]]
+        area = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+        self.assertEqual(int((area <= 0).sum()), 0, "flipped UV triangles in the OBJ")
+
+    def test_unwrap_polygon_file_keeps_polygons(self):
+        """Quads and 5-7-gons of a mesh file stay polygons in the OBJ, each corner with its own 'vt'."""
+        package = module("")
+        source = os.path.join(OPTIONS.meshes, "double-torus-3-holes.off")
+        _, loop_vertices, sizes = package.read_polygons(source)
+        with tempfile.TemporaryDirectory() as folder:
+            out = os.path.join(folder, "dt.obj")
+            result = genusmap_cli("unwrap", source, "--out", out, "--json")
+            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+            report = json.loads(result.stdout)
+            V, VT, faces = read_obj_with_uvs(out)
+        self.assertEqual([len(face) for face in faces], sizes.tolist())
+        self.assertEqual([vertex for face in faces for vertex, _ in face], loop_vertices.tolist())
+        self.assertEqual(len(VT), int(sizes.sum()))
+        self.assertEqual(report["metrics"]["flipped"], 0)
+        bpy.ops.wm.read_homefile(use_empty=True)
+        mesh = bpy.data.meshes.new("from_obj")
+        mesh.from_pydata(V.tolist(), [], [[vertex for vertex, _ in face] for face in faces])
+        uv = VT[[uv for face in faces for _, uv in face]]
+        area, _ = triangle_uv_areas(mesh, uv)
+        self.assertEqual(int((area <= 0).sum()), 0, "flipped UV triangles inside the polygons")
+
+    def test_unwrap_blend_to_blend(self):
+        with tempfile.TemporaryDirectory() as folder:
+            out = os.path.join(folder, "eight.blend")
+            result = genusmap_cli("unwrap", os.path.join(OPTIONS.samples, "eight.blend"), "--out", out, "--json")
+            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+            report = json.loads(result.stdout)
+            bpy.ops.wm.open_mainfile(filepath=out, load_ui=False)
+        self.assertEqual(report["name"], "eight.blend:eight")
+        mesh = bpy.data.objects["eight"].data
+        self.assertEqual(len(mesh.polygons), 634)
+        uv = layer_uvs(mesh)
+        self.assertTrue(np.isfinite(uv).all())
+        split, interior = uv_split_and_interior(mesh, uv)
+        self.assertEqual(split, seam_pairs(mesh) & interior)
+        self.assertEqual(len(seam_pairs(mesh)), report["seam_edges"])
+        self.assertEqual(cut_open_topology(mesh), [(1, 1)] * report["metrics"]["charts"])
+        self.assertEqual(library_uv_metrics(mesh, uv)["flipped"], 0)
+
+    def test_cut_then_unwrap_with_its_seams(self):
+        with tempfile.TemporaryDirectory() as folder:
+            cut = os.path.join(folder, "cut.obj")
+            out = os.path.join(folder, "unwrapped.obj")
+            first = genusmap_cli("cut", os.path.join(OPTIONS.meshes, "eight.off"), "--out", cut, "--json")
+            self.assertEqual(first.returncode, 0, first.stderr[-2000:])
+            second = genusmap_cli("unwrap", cut, "--out", out, "--use-seams", "--json", "--method", "tutte")
+            self.assertEqual(second.returncode, 0, second.stderr[-2000:])
+            lines = read_obj_with_lines(out)[2]
+        cut_report, report = json.loads(first.stdout), json.loads(second.stdout)
+        self.assertEqual(report["seam_edges"], cut_report["seam_edges"], "the cut's seams already make a disk")
+        self.assertEqual(report["added_seam_edges"], 0)
+        self.assertEqual(len(lines), report["seam_edges"])
+        self.assertEqual(report["metrics"]["flipped"], 0)
+
+    def test_unwrap_failure_writes_nothing(self):
+        obj = open_sample("bob_small")
+        co = grab_array(obj.data.vertices, "co", np.float32, 3)
+        co[17, 0] = np.nan
+        obj.data.vertices.foreach_set("co", co.reshape(-1))
+        with tempfile.TemporaryDirectory() as folder:
+            broken = os.path.join(folder, "broken.blend")
+            bpy.ops.wm.save_as_mainfile(filepath=broken, copy=True)
+            for out in (os.path.join(folder, "b.obj"), os.path.join(folder, "b.blend")):
+                with self.subTest(output=os.path.basename(out)):
+                    result = genusmap_cli("unwrap", broken, "--out", out, "--json")
+                    self.assertFalse(os.path.exists(out))
+                    self.assertNotEqual(result.returncode, 0)
+                    self.assertEqual(result.stdout, "")
+                    self.assertIn("genusmap: unwrap: broken.blend:bob_small: ", result.stderr)
+                    self.assertIn("vertex 17", result.stderr)
+                    self.assertEqual(len([line for line in result.stderr.splitlines()
+                                          if line.startswith("genusmap:")]), 1)
+
+    def test_unwrap_help(self):
+        result = genusmap_cli("unwrap", "--help")
+        self.assertEqual(result.returncode, 0)
+        for option in ("--out", "--json", "--method", "--iterations", "--margin", "--use-seams", "vt"):
+            self.assertIn(option, result.stdout)
+        result = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out", "x.obj",
+                              "--method", "nonsense")
+        self.assertNotEqual(result.returncode, 0)
+
+
 # ----------------------------------------------------------------------------------------------- runner
 
 def parse_arguments():
@@ -974,7 +1455,7 @@ def selected_tests(patterns):
     suite = unittest.TestSuite()
     loader = unittest.TestLoader()
     cases = (RegistrationTest, SampleTopologyTest, UserInterfaceTest, ModifierTest, InvalidInputTest, CommandLineTest,
-             CutHandlesTest, CutCommandLineTest)
+             CutHandlesTest, CutCommandLineTest, UnwrapTest, UnwrapCommandLineTest)
     for case in cases:
         for test in loader.loadTestsFromTestCase(case):
             if not patterns or any(pattern in test.id() for pattern in patterns):
