@@ -182,6 +182,9 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
         else:
             stage = f" - {worker.stage}" if worker.stage else ""
             text = f"Unwrap (any genus): {worker.fraction * 100:.0f}%{stage}    Esc: cancel"
+        if text == getattr(self, "_status_text", None):
+            return  # unchanged: no redraw
+        self._status_text = text
         if context.area is not None:
             context.area.header_text_set(text)
         if context.workspace is not None:
