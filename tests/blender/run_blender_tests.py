@@ -1147,16 +1147,31 @@ class UnwrapTest(unittest.TestCase):
         self.assertTrue(seam_pairs(obj.data), "a torus needs seams")
 
     def test_multiple_objects(self):
+        for mode in ("OBJECT", "EDIT"):
+            with self.subTest(mode=mode):
+                obj = open_sample("eight")
+                with bpy.data.libraries.load(os.path.join(OPTIONS.samples, "bob_small.blend")) as (source, target):
+                    target.objects = ["bob_small"]
+                bob = target.objects[0]
+                bpy.context.scene.collection.objects.link(bob)
+                bob.select_set(True)
+                befores = {candidate.name: snapshot(candidate.data) for candidate in (obj, bob)}
+                bpy.ops.object.mode_set(mode=mode)  # edit mode: both objects (multi-object editing)
+                if mode == "EDIT":
+                    self.assertTrue(bob.data.is_editmode)
+                    bpy.ops.mesh.select_all(action="SELECT")
+                self.assertEqual(run_unwrap(seams="CUT"), {"FINISHED"})
+                bpy.ops.object.mode_set(mode="OBJECT")
+                for candidate in (obj, bob):
+                    self.check_unwrap(candidate.name, candidate, befores[candidate.name])
+
+    def test_existing_seams_mode_without_seams_cuts_handles(self):
         obj = open_sample("eight")
-        with bpy.data.libraries.load(os.path.join(OPTIONS.samples, "bob_small.blend")) as (source, target):
-            target.objects = ["bob_small"]
-        bob = target.objects[0]
-        bpy.context.scene.collection.objects.link(bob)
-        bob.select_set(True)
-        befores = {candidate.name: snapshot(candidate.data) for candidate in (obj, bob)}
-        self.assertEqual(run_unwrap(seams="CUT"), {"FINISHED"})
-        for candidate in (obj, bob):
-            self.check_unwrap(candidate.name, candidate, befores[candidate.name])
+        clear_seams(obj.data)
+        before = snapshot(obj.data)
+        self.assertEqual(run_unwrap(seams="EXISTING"), {"FINISHED"})
+        self.check_unwrap("eight", obj, before)
+        self.assertTrue(seam_pairs(obj.data), "the handles must be cut inside the chart")
 
     def test_cancel_leaves_mesh_unchanged(self):
         unwrapping = module(".blender.unwrapping")
