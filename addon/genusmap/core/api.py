@@ -194,7 +194,7 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
     try:
         result = native.unwrap(V, F, seams, str(method), tri_polygon, str(boundary), str(spacing), iterations,
                                bool(pack), margin, bool(weld), str(mode), str(join), bool(prevent_overlap),
-                               float(tolerance), float(conformal_weight), False, True, progress)
+                               float(tolerance), float(conformal_weight), progress)
     except native.Cancelled:
         raise Cancelled("unwrap was cancelled") from None
     result["uv"] = np.ascontiguousarray(result["uv"]).reshape(-1, 3, 2)

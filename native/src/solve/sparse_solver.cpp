@@ -11,17 +11,17 @@
 namespace genusmap {
 
 namespace {
-// Measured on this project's 2-core machines (2D mesh Laplacians): CHOLMOD's simplicial factorization is 2-5x faster
-// than the supernodal one below ~250k unknowns (the supernodes are small and BLAS calls cost more than they save);
-// above, the supernodal one wins.
-constexpr Eigen::Index kSupernodalFrom = 250000;
+// Measured on this project's 2-core machines (mesh Laplacians and SLIM's 2x2-block systems): CHOLMOD's simplicial
+// factorization is 2-5x faster than the supernodal one below ~1.5M non-zeros (the supernodes are small and BLAS calls
+// cost more than they save); above, the supernodal one wins.
+constexpr Eigen::Index kSupernodalFrom = 1500000;
 }  // namespace
 
 struct SparseSolver::Impl {
 #ifdef GENUSMAP_HAVE_CHOLMOD
   Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>> solver;
   void choose(const Eigen::SparseMatrix<double>& A) {
-    solver.setMode(A.rows() < kSupernodalFrom ? Eigen::CholmodSimplicialLLt : Eigen::CholmodSupernodalLLt);
+    solver.setMode(A.nonZeros() < kSupernodalFrom ? Eigen::CholmodSimplicialLLt : Eigen::CholmodSupernodalLLt);
   }
 #else
   void choose(const Eigen::SparseMatrix<double>&) {}

@@ -10,116 +10,11 @@
 #include "genusmap/common/stopwatch.h"
 #include "genusmap/solve/sparse_solver.h"
 #include "genusmap/uv/uv_overlaps.h"
+#include "uv/map_energy.h"
 
 namespace genusmap {
-namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Per triangle: area and the coefficients of the gradient operator in the triangle's own frame, so that column c of
-// the Jacobian is J[:, c] = sum_k g[c][k] uv(F(t, k)).
-struct Frames {
-  std::vector<double> area;
-  std::vector<std::array<std::array<double, 3>, 2>> g;
-  double total_area = 0.0;
-};
-
-Frames local_frames(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
-  const Eigen::Index m = F.rows();
-  Frames fr;
-  fr.area.assign(static_cast<size_t>(m), 0.0);
-  fr.g.assign(static_cast<size_t>(m), {});
-  for (Eigen::Index t = 0; t < m; ++t) {
-    const Eigen::Vector3d p0 = V.row(F(t, 0)), e1 = Eigen::Vector3d(V.row(F(t, 1))) - p0,
-                          e2 = Eigen::Vector3d(V.row(F(t, 2))) - p0;
-    fr.area[t] = 0.5 * e1.cross(e2).norm();
-    fr.total_area += fr.area[t];
-  }
-  const double tiny = 1e-12 * fr.total_area / std::max<Eigen::Index>(m, 1);
-  for (Eigen::Index t = 0; t < m; ++t) {
-    if (!(fr.area[t] > tiny)) {
-      fr.area[t] = 0.0;  // a zero-area 3D triangle has no Jacobian: it only has to keep its orientation
-      continue;
-    }
-    const Eigen::Vector3d p0 = V.row(F(t, 0)), e1 = Eigen::Vector3d(V.row(F(t, 1))) - p0,
-                          e2 = Eigen::Vector3d(V.row(F(t, 2))) - p0;
-    const double l1 = e1.norm(), x2 = e2.dot(e1) / l1, y2 = 2.0 * fr.area[t] / l1;
-    // X = [[l1, x2], [0, y2]] holds the edge vectors in the frame; J = [uv1 - uv0, uv2 - uv0] X^-1
-    const double i00 = 1.0 / l1, i01 = -x2 / (l1 * y2), i11 = 1.0 / y2;
-    fr.g[t][0] = {-i00, i00, 0.0};
-    fr.g[t][1] = {-(i01 + i11), i01, i11};
-  }
-  return fr;
-}
-
-// Jacobian (a b; c d) of triangle t.
-inline std::array<double, 4> jacobian(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>& F,
-                                      const RowMatrixX2d& uv, Eigen::Index t) {
-  std::array<double, 4> J = {0, 0, 0, 0};
-  for (int k = 0; k < 3; ++k) {
-    const double u = uv(F(t, k), 0), v = uv(F(t, k), 1);
-    J[0] += fr.g[t][0][k] * u;
-    J[1] += fr.g[t][1][k] * u;
-    J[2] += fr.g[t][0][k] * v;
-    J[3] += fr.g[t][1][k] * v;
-  }
-  return J;
-}
-
-inline double uv_det(const Eigen::Ref<const RowMatrixX3i>& F, const Eigen::Ref<const RowMatrixX2d>& uv, Eigen::Index t) {
-  const auto p0 = uv.row(F(t, 0)), p1 = uv.row(F(t, 1)), p2 = uv.row(F(t, 2));
-  return (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]);
-}
-
-double energy_sum(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& uv, double beta) {
-  double e = 0.0;
-  for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    if (fr.area[t] == 0.0) {
-      if (!(uv_det(F, uv, t) > 0.0)) return kInf;
-      continue;
-    }
-    const auto J = jacobian(fr, F, uv, t);
-    const double det = J[0] * J[3] - J[1] * J[2];
-    if (!(det > 0.0)) return kInf;
-    const double fro = J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3];
-    e += fr.area[t] * (fro * (1.0 + 1.0 / (det * det)) + beta * (fro / det - 2.0));
-  }
-  return e;
-}
-
-// The largest t in (0, inf] such that no triangle's UV orientation reverses on uv + s d for s in [0, t).
-double max_flip_free_step(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& uv, const RowMatrixX2d& d) {
-  double best = kInf;
-  for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    const int i0 = F(t, 0), i1 = F(t, 1), i2 = F(t, 2);
-    const double ex1 = uv(i1, 0) - uv(i0, 0), ey1 = uv(i1, 1) - uv(i0, 1);
-    const double ex2 = uv(i2, 0) - uv(i0, 0), ey2 = uv(i2, 1) - uv(i0, 1);
-    const double dx1 = d(i1, 0) - d(i0, 0), dy1 = d(i1, 1) - d(i0, 1);
-    const double dx2 = d(i2, 0) - d(i0, 0), dy2 = d(i2, 1) - d(i0, 1);
-    // det(t) = c + b t + a t^2
-    const double a = dx1 * dy2 - dy1 * dx2;
-    const double b = ex1 * dy2 - ey1 * dx2 + dx1 * ey2 - dy1 * ex2;
-    const double c = ex1 * ey2 - ey1 * ex2;
-    double root = kInf;
-    if (std::abs(a) <= 1e-14 * (std::abs(b) + std::abs(c))) {
-      if (b < 0.0) root = -c / b;
-    } else {
-      const double disc = b * b - 4.0 * a * c;
-      if (disc >= 0.0) {
-        const double sq = std::sqrt(disc);
-        // numerically stable pair of roots
-        const double q = -0.5 * (b + (b >= 0.0 ? sq : -sq));
-        const double r1 = q / a, r2 = q != 0.0 ? c / q : kInf;
-        for (double r : {r1, r2})
-          if (r > 0.0) root = std::min(root, r);
-      }
-    }
-    best = std::min(best, root);
-  }
-  return best;
-}
-
-}  // namespace
+using namespace uv_internal;
 
 double symmetric_dirichlet_energy(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                                   const Eigen::Ref<const RowMatrixX2d>& uv) {
@@ -127,6 +22,59 @@ double symmetric_dirichlet_energy(const Eigen::Ref<const RowMatrixX3d>& V, const
   const RowMatrixX2d copy = uv;
   return fr.total_area > 0.0 ? energy_sum(fr, F, copy, 0.0) / fr.total_area : kInf;
 }
+
+namespace {
+
+// The proximal weight mu of mu m_i |x_i - x_i^k|^2: a millionth of the proxy's scale at an isometry (SLIM weights
+// w^2 = 4 there), per unit area. Taken from the isometric scale rather than the current proxy, whose trace a few
+// collapsed triangles (w^2 ~ s^-3) can dominate, which would freeze everything else.
+double proximal_weight(const Frames& fr) {
+  double trace = 0.0;
+  for (size_t t = 0; t < fr.area.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      trace += 2.0 * 4.0 * fr.area[t] * (fr.g[t][0][k] * fr.g[t][0][k] + fr.g[t][1][k] * fr.g[t][1][k]);
+  return 1e-6 * trace / std::max(fr.total_area, 1e-300);
+}
+
+// SLIM's per-triangle proxy: M = W^T W and the closest rotation R of the Jacobian J (a b; c d), for the energy
+// |J|^2 (1 + det^-2) + beta (|J|^2 / det - 2). Weights w_i^2 = (df/ds_i) / (2 (s_i - 1)): for symmetric Dirichlet
+// alone (1 + s)(1 + s^2) / s^3; the conformal term adds beta (s_i^2 - s_j^2) / (s_i^2 s_j) to df/ds_i and is clamped
+// where it would make the weight negative or unbounded (s_i near 1); the line search on the true energy keeps descent.
+struct Proxy {
+  double m00, m01, m11;  // M
+  double mr00, mr01, mr10, mr11;  // M R
+};
+
+inline Proxy slim_proxy(const std::array<double, 4>& J, double beta) {
+  const double a = J[0], b = J[1], c = J[2], dd = J[3];
+  const double Ee = 0.5 * (a + dd), Ff = 0.5 * (a - dd), G = 0.5 * (c + b), H = 0.5 * (c - b);
+  const double Q = std::hypot(Ee, H), R = std::hypot(Ff, G);
+  const double s1 = Q + R, s2 = std::max(Q - R, 1e-300);
+  const double ta = std::atan2(G, Ff), tb = std::atan2(H, Ee);
+  const double phi = 0.5 * (tb + ta);  // J = Rot(phi) diag(s1, s2) Rot(psi), closest rotation Rot(tb)
+  auto w2 = [beta](double si, double sj) {
+    const double sd = (1.0 + si) * (1.0 + si * si) / (si * si * si);
+    if (beta == 0.0) return sd;
+    const double denominator = 2.0 * (si - 1.0);
+    const double mips = beta * (si * si - sj * sj) / (si * si * sj);
+    const double w = std::abs(denominator) > 1e-8 ? sd + mips / denominator : sd;
+    return std::clamp(w, 1e-3 * sd, 1e3 * sd);
+  };
+  const double w1 = w2(s1, s2), w22 = w2(s2, s1);
+  const double cu = std::cos(phi), su = std::sin(phi);
+  Proxy p;
+  p.m00 = w1 * cu * cu + w22 * su * su;
+  p.m11 = w1 * su * su + w22 * cu * cu;
+  p.m01 = (w1 - w22) * cu * su;
+  const double cr = std::cos(tb), sr = std::sin(tb);  // R = [[cr, -sr], [sr, cr]]
+  p.mr00 = p.m00 * cr + p.m01 * sr;
+  p.mr01 = -p.m00 * sr + p.m01 * cr;
+  p.mr10 = p.m01 * cr + p.m11 * sr;
+  p.mr11 = -p.m01 * sr + p.m11 * cr;
+  return p;
+}
+
+}  // namespace
 
 RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                                         const SurfaceGraph& graph, const std::vector<int>& loop,
@@ -151,10 +99,9 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
   double energy = energy_sum(fr, F, uv, beta);
   out.initial_energy = energy / fr.total_area;
 
-  // Pattern of the proxy matrix: with the full SLIM weights 2n x 2n, unknowns interleaved (u_0, v_0, u_1, ...), one
-  // 2x2 block per vertex and per edge (both orientations); with the isotropic proxy n x n, solved for u and v at once.
-  // Positions of every block entry in the compressed storage are found once.
-  const int bs = options.isotropic_proxy ? 1 : 2;
+  // Pattern of the 2n x 2n proxy matrix, unknowns interleaved (u_0, v_0, u_1, ...): one 2x2 block per vertex and
+  // per edge (both orientations). Positions of every block entry in the compressed storage are found once.
+  constexpr int bs = 2;
   const int E = graph.edge_count();
   Eigen::SparseMatrix<double> A(bs * n, bs * n);
   {
@@ -201,8 +148,8 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     for (int k = 0; k < 3; ++k) vertex_area[F(t, k)] += fr.area[t] / 3.0;
 
   std::vector<std::array<double, 3>> vblock(static_cast<size_t>(n)), eblock(static_cast<size_t>(E));
-  Eigen::MatrixXd rhs(bs * n, 2 / bs);
-  auto rhs_at = [&](int v, int c) -> double& { return bs == 2 ? rhs(2 * v + c, 0) : rhs(v, c); };
+  Eigen::VectorXd rhs(bs * n);
+  auto rhs_at = [&](int v, int c) -> double& { return rhs[2 * v + c]; };
   RowMatrixX2d d(n, 2);
   out.stop = "max_iterations";
   clock.lap("refine: setup");
@@ -216,34 +163,9 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     for (Eigen::Index t = 0; t < m; ++t) {
       const double At = fr.area[t];
       if (At == 0.0) continue;
-      const auto J = jacobian(fr, F, uv, t);
-      const double a = J[0], b = J[1], c = J[2], dd = J[3];
-      const double Ee = 0.5 * (a + dd), Ff = 0.5 * (a - dd), G = 0.5 * (c + b), H = 0.5 * (c - b);
-      const double Q = std::hypot(Ee, H), R = std::hypot(Ff, G);
-      const double s1 = Q + R, s2 = std::max(Q - R, 1e-300);
-      const double ta = std::atan2(G, Ff), tb = std::atan2(H, Ee);
-      const double phi = 0.5 * (tb + ta);  // J = Rot(phi) diag(s1, s2) Rot(psi), closest rotation Rot(tb)
-      // SLIM weights w_i^2 = (df/ds_i) / (2 (s_i - 1)). Symmetric Dirichlet alone: (1 + s)(1 + s^2) / s^3. The
-      // conformal term beta (s1/s2 + s2/s1) adds beta (s_i^2 - s_j^2) / (s_i^2 s_j) to df/ds_i; where that makes the
-      // weight negative or unbounded (s_i near 1) it is clamped, the line search on the true energy keeps descent.
-      auto w2 = [beta](double si, double sj) {
-        const double sd = (1.0 + si) * (1.0 + si * si) / (si * si * si);
-        if (beta == 0.0) return sd;
-        const double denominator = 2.0 * (si - 1.0);
-        const double mips = beta * (si * si - sj * sj) / (si * si * sj);
-        const double w = std::abs(denominator) > 1e-8 ? sd + mips / denominator : sd;
-        return std::clamp(w, 1e-3 * sd, 1e3 * sd);
-      };
-      double w1 = w2(s1, s2), w22 = w2(s2, s1);
-      if (bs == 1) w1 = w22 = 0.5 * (w1 + w22);  // isotropic proxy: W = mean weight times identity
-      const double cu = std::cos(phi), su = std::sin(phi);
-      // M = W^T W = U diag(w1, w2) U^T
-      const double m00 = w1 * cu * cu + w22 * su * su, m11 = w1 * su * su + w22 * cu * cu,
-                   m01 = (w1 - w22) * cu * su;
-      const double cr = std::cos(tb), sr = std::sin(tb);  // R = [[cr, -sr], [sr, cr]]
-      // M R
-      const double mr00 = m00 * cr + m01 * sr, mr01 = -m00 * sr + m01 * cr;
-      const double mr10 = m01 * cr + m11 * sr, mr11 = -m01 * sr + m11 * cr;
+      const Proxy p = slim_proxy(jacobian(fr, F, uv, t), beta);
+      const double m00 = p.m00, m01 = p.m01, m11 = p.m11;
+      const double mr00 = p.mr00, mr01 = p.mr01, mr10 = p.mr10, mr11 = p.mr11;
       const auto& g = fr.g[t];
       for (int k = 0; k < 3; ++k) {
         const int vk = F(t, k);
@@ -267,18 +189,16 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     for (int v = 0; v < n; ++v) trace += vblock[v][0] + vblock[v][2];
     double total_vertex_area = 0.0;
     for (double x : vertex_area) total_vertex_area += x;
-    const double mu = 1e-6 * trace / std::max(total_vertex_area, 1e-300);
+    const double mu = proximal_weight(fr);
     double* val = A.valuePtr();
     for (int v = 0; v < n; ++v) {
-      const double prox = mu * vertex_area[v] + 1e-300;
-      if (bs == 2) {
-        val[vpos[4 * v + 0]] = vblock[v][0] + prox;
-        val[vpos[4 * v + 1]] = vblock[v][1];
-        val[vpos[4 * v + 2]] = vblock[v][1];
-        val[vpos[4 * v + 3]] = vblock[v][2] + prox;
-      } else {
-        val[vpos[v]] = vblock[v][0] + prox;
-      }
+      // at least 1e-12 of the vertex's own diagonal, so the factorization stays numerically definite next to
+      // collapsed triangles (weights ~ s^-3)
+      const double prox = std::max(mu * vertex_area[v], 1e-12 * (vblock[v][0] + vblock[v][2])) + 1e-300;
+      val[vpos[4 * v + 0]] = vblock[v][0] + prox;
+      val[vpos[4 * v + 1]] = vblock[v][1];
+      val[vpos[4 * v + 2]] = vblock[v][1];
+      val[vpos[4 * v + 3]] = vblock[v][2] + prox;
       rhs_at(v, 0) += prox * uv(v, 0);
       rhs_at(v, 1) += prox * uv(v, 1);
     }
@@ -292,10 +212,10 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     }
     clock.lap("refine: assemble");
     solver.refactor(A);
-    const Eigen::MatrixXd x = solver.solve(rhs);
+    const Eigen::VectorXd x = solver.solve(rhs).col(0);
     clock.lap("refine: factor and solve");
     for (int v = 0; v < n; ++v)
-      for (int c = 0; c < 2; ++c) d(v, c) = (bs == 2 ? x(2 * v + c, 0) : x(v, c)) - uv(v, c);
+      for (int c = 0; c < 2; ++c) d(v, c) = x[2 * v + c] - uv(v, c);
     if (!d.allFinite()) {
       out.stop = "the proxy solve failed";
       break;

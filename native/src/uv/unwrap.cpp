@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -66,6 +67,13 @@ void normalise(const Chart& c, RowMatrixX2d& uv) {
   uv = ((uv.rowwise() - centre) * s).eval();
 }
 
+// The map scaled so its UV area is the chart's 3D area (the symmetric Dirichlet energy is not scale invariant).
+RowMatrixX2d scaled_to_area(const Chart& c, const RowMatrixX2d& uv) {
+  RowMatrixX2d out = uv;
+  normalise(c, out);
+  return out;
+}
+
 // Maps one disk chart. Returns the UVs and fills the report's method, iterations and note.
 RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vector<int>& loop,
                        const UnwrapOptions& options, double progress_from, double progress_to, ChartReport& report,
@@ -96,69 +104,81 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
   // Automatic: a bijective start (positive-weight map onto a circle, which is strictly convex), then the flip-free
   // refinement. In floating point a very compressed start can still hold a zero-area triangle; then the next
   // weights are tried (uniform weights compress least).
+  // Candidate starts, all verified bijective: the conformal map that keeps the boundary's lengths (BFF), when it has
+  // no flipped triangle and a simple boundary polygon (then it has degree 1 everywhere), and the positive-weight maps
+  // onto a circle, bijective by Tutte's theorem (in floating point a very compressed one can still hold a
+  // zero-area triangle; then the next weights are tried). The one with the lower energy is refined: BFF is often
+  // near the optimum, the circle maps are better when many holes were linked into one long boundary.
   RowMatrixX2d start;
   std::string start_name;
-  int best_flips = -1;
-  if (options.conformal_weight > 0.0) {
-    RowMatrixX2d candidate = conformal_map(c.V, c.F, graph, loop);
+  int start_flips = -1;
+  double start_energy = std::numeric_limits<double>::infinity();
+  if (options.start_from_conformal) {
+    RowMatrixX2d candidate = boundary_first_flattening(c.V, c.F, graph, loop);
     if (count_flips(c.F, candidate) == 0 && !boundary_self_intersects(candidate, loop)) {
+      start_energy = symmetric_dirichlet_energy(c.V, c.F, scaled_to_area(c, candidate));
       start = std::move(candidate);
-      start_name = "conformal";
-      best_flips = 0;
+      start_name = "bff";
+      start_flips = 0;
     }
   }
+  RowMatrixX2d circle;
+  std::string circle_name;
+  int circle_flips = -1;
   for (InteriorWeights w : {InteriorWeights::cotan, InteriorWeights::mean_value, InteriorWeights::uniform}) {
-    if (best_flips == 0) break;
     RowMatrixX2d candidate = fixed(w, BoundaryShape::circle);
     const int flips = count_flips(c.F, candidate);
-    if (best_flips < 0 || flips < best_flips) {
-      best_flips = flips;
-      start = std::move(candidate);
-      start_name = w == InteriorWeights::cotan ? "harmonic" : w == InteriorWeights::mean_value ? "mvc" : "tutte";
+    if (circle_flips < 0 || flips < circle_flips) {
+      circle_flips = flips;
+      circle = std::move(candidate);
+      circle_name = w == InteriorWeights::cotan ? "harmonic" : w == InteriorWeights::mean_value ? "mvc" : "tutte";
     }
     if (flips == 0) break;
   }
-  if (best_flips > 0) {
-    report.method = start_name;
-    report.note = "every bijective start map has " + std::to_string(best_flips) +
-                  " numerically collapsed triangle(s); the refinement needs a flip-free start, so the " + start_name +
+  // Refine from the start with the lower energy; the other one is kept as a second chance (below).
+  RowMatrixX2d second;
+  std::string second_name;
+  if (circle_flips == 0) {
+    if (start_flips < 0 || symmetric_dirichlet_energy(c.V, c.F, scaled_to_area(c, circle)) < start_energy) {
+      std::swap(start, circle);
+      std::swap(start_name, circle_name);
+      start_flips = 0;
+    }
+    second = std::move(circle);
+    second_name = std::move(circle_name);
+  } else if (start_flips < 0) {
+    report.method = circle_name;
+    report.note = "every bijective start map has " + std::to_string(circle_flips) +
+                  " numerically collapsed triangle(s); the refinement needs a flip-free start, so the " + circle_name +
                   " map is kept";
-    return start;
+    return circle;
   }
   RefineOptions refine;
   refine.max_iterations = options.iterations;
   refine.tolerance = options.tolerance;
   refine.prevent_overlap = options.prevent_overlap;
   refine.conformal_weight = options.conformal_weight;
-  refine.isotropic_proxy = options.isotropic_proxy;
   refine.progress = options.progress;
   refine.progress_from = progress_from;
   refine.progress_to = progress_to;
-  // Two phases: SLIM with its weights averaged to a scalar per triangle (one n x n factorization per iteration,
-  // u and v together) while it makes progress, then full SLIM (2n x 2n) from there. The first phase does most of
-  // the descent from the far-from-isometric start at a fraction of the cost; the second converges.
-  RefineResult r;
-  int iterations_left = options.iterations;
-  double initial_energy = -1.0;
-  if (options.two_phase && !options.isotropic_proxy && iterations_left > 0) {
-    RefineOptions fast = refine;
-    fast.isotropic_proxy = true;
-    fast.tolerance = std::max(options.tolerance, 1e-2);
-    fast.progress_to = progress_from + 0.5 * (progress_to - progress_from);
-    r = refine_symmetric_dirichlet(c.V, c.F, graph, loop, start, fast);
-    timings.insert(timings.end(), r.timings.begin(), r.timings.end());
-    initial_energy = r.initial_energy;
-    iterations_left -= r.iterations;
-    start = r.uv;
-    refine.progress_from = fast.progress_to;
-  }
-  refine.max_iterations = std::max(iterations_left, 0);
-  const int first_iterations = r.iterations;
-  r = refine_symmetric_dirichlet(c.V, c.F, graph, loop, start, refine);
+  RefineResult r = refine_symmetric_dirichlet(c.V, c.F, graph, loop, start, refine);
   timings.insert(timings.end(), r.timings.begin(), r.timings.end());
-  report.method = "symmetric-dirichlet";
-  report.iterations = first_iterations + r.iterations;
-  report.initial_energy = initial_energy >= 0.0 ? initial_energy : r.initial_energy;
+  // A refinement that ends far from isometric (its boundary jammed against itself, e.g. many holes linked into one
+  // long boundary) is tried again from the other start; the lower energy wins.
+  constexpr double kPoorEnergy = 20.0;  // symmetric Dirichlet is 4 for an isometry
+  if (r.energy > kPoorEnergy && second.rows() == start.rows() && second_name != start_name) {
+    RefineResult other = refine_symmetric_dirichlet(c.V, c.F, graph, loop, second, refine);
+    timings.insert(timings.end(), other.timings.begin(), other.timings.end());
+    const int total = r.iterations + other.iterations;
+    if (other.energy < r.energy) {
+      r = std::move(other);
+      start_name = second_name;
+    }
+    r.iterations = total;
+  }
+  report.method = "symmetric-dirichlet from " + start_name;
+  report.iterations = r.iterations;
+  report.initial_energy = r.initial_energy;
   if (r.stop != "converged" && r.stop != "max_iterations") report.note = "refinement stopped: " + r.stop;
   return r.uv;
 }
@@ -301,7 +321,20 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       continue;
     }
     std::vector<StageTime> refine_timings;
-    RowMatrixX2d uv = map_chart(c, g, loops[0], options, from, to, report, refine_timings);
+    RowMatrixX2d uv;
+    try {
+      uv = map_chart(c, g, loops[0], options, from, to, report, refine_timings);
+    } catch (const std::runtime_error& e) {  // a failed solve (not Cancelled, which is passed on)
+      if (dynamic_cast<const Cancelled*>(&e)) throw;
+      report.note = std::string("the ") + to_string(options.method) + " map failed (" + e.what() +
+                    "); the uniform-weight map onto a circle is used";
+      report.method = "tutte";
+      report.iterations = 0;
+      const RowMatrixX2d circle = map_boundary(c.V, loops[0], BoundaryShape::circle, BoundarySpacing::arc_length);
+      uv = fixed_boundary_map(c.V, c.F, g, loops[0], circle, InteriorWeights::uniform);
+      result.findings.warnings.push_back({"chart_map_failed", 1, static_cast<std::int64_t>(s.face_origin[c.cut_face[0]]),
+                                          "chart " + std::to_string(i) + ": " + report.note});
+    }
     for (const StageTime& t : refine_timings) {
       auto it = std::find_if(result.findings.timings.begin(), result.findings.timings.end(),
                              [&](const StageTime& x) { return x.stage == t.stage; });

@@ -23,8 +23,6 @@ struct RefineOptions {
   int max_iterations = 30;
   double tolerance = 1e-3;     ///< stop when an iteration lowers the energy by less than this fraction
   bool prevent_overlap = true; ///< reject steps after which the boundary crosses itself
-  bool isotropic_proxy = false; ///< replace SLIM's W by its mean weight times the identity: one n x n solve for u and
-                               ///< v instead of 2n x 2n (several times cheaper, usually more iterations)
   double conformal_weight = 0.0; ///< beta: minimise symmetric Dirichlet + beta (s1/s2 + s2/s1 - 2) (0: pure)
   Progress progress;           ///< called once per iteration with the fraction of max_iterations done
   double progress_from = 0.0, progress_to = 1.0;  ///< the range of the overall progress this refinement covers
