@@ -152,6 +152,13 @@ TEST(Reader, CorruptFilesAreRefusedWithAReason) {
   EXPECT_NE(read_error("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2257751\n").find("refers to vertex 2257751"),
             std::string::npos);
   EXPECT_NE(read_error("slash.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf /1 2 3\n").find("malformed"), std::string::npos);
+  // non-finite coordinates: OpenMesh's OFF reader then returns uninitialised indices, its OBJ reader drops the vertex
+  EXPECT_NE(read_error("nan.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\nnan 1 0\n3 0 1 2\n3 1 3 2\n")
+                .find("vertex 3 has the coordinate 'nan'"),
+            std::string::npos);
+  EXPECT_NE(read_error("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 inf 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n")
+                .find("line 3: vertex 2 has the coordinate 'inf'"),
+            std::string::npos);
 }
 
 TEST(Reader, OffCountsOnTheHeaderLineAreRead) {

@@ -92,6 +92,25 @@ class PolygonSoupImporter : public IO::BaseImporter {
   void add_texture_information( int _id , std::string) override {}
 };
 
+// True if `words` starts with `count` numbers that are finite (OpenMesh's readers stop parsing at "nan" or "inf" and
+// then misread or drop the rest); `bad` receives the first offending token.
+bool finite_coordinates(std::istringstream& words, int count, std::string& bad) {
+  for (int k = 0; k < count; ++k) {
+    std::string token;
+    if (!(words >> token)) {
+      bad = "(missing)";
+      return false;
+    }
+    char* end = nullptr;
+    const double x = std::strtod(token.c_str(), &end);
+    if (end != token.c_str() + token.size() || !std::isfinite(x)) {
+      bad = token.substr(0, 32);
+      return false;
+    }
+  }
+  return true;
+}
+
 // OFF files written by many tools (CGAL's among them) carry '#' comment lines before the OFF keyword and between
 // sections, and blank lines before it, which OpenMesh's OFF reader rejects; those lines are removed. OpenMesh's
 // reader also trusts each face line's vertex count and grows its index list until that count is reached even when
@@ -165,6 +184,13 @@ bool clean_ascii_off(const std::string& path, std::string& text) {
     throw std::invalid_argument("it declares " + std::to_string(n_vertices) + " vertices and " +
                                 std::to_string(n_faces) + " faces but has only " + std::to_string(lines_left) +
                                 " lines after its header");
+  for (long long v = 0; v < n_vertices; ++v) {
+    std::istringstream vertex(body[static_cast<size_t>(static_cast<long long>(first_vertex_line) + v)]);
+    std::string bad;
+    if (!finite_coordinates(vertex, 3, bad))
+      throw std::invalid_argument("vertex " + std::to_string(v) + " has the coordinate '" + bad +
+                                  "', not a finite number");
+  }
   const long long first_face = static_cast<long long>(first_vertex_line) + n_vertices;
   for (long long f = 0; f < n_faces; ++f) {
     std::istringstream face(body[static_cast<size_t>(first_face + f)]);
@@ -285,7 +311,12 @@ void check_obj(const std::string& path) {
     std::istringstream words(line);
     std::string keyword;
     words >> keyword;
-    if (keyword == "v") ++counts[0];
+    if (keyword == "v") {
+      std::string bad;
+      if (!finite_coordinates(words, 3, bad))
+        fail("vertex " + std::to_string(counts[0]) + " has the coordinate '" + bad + "', not a finite number");
+      ++counts[0];
+    }
     if (keyword == "vt") ++counts[1];
     if (keyword == "vn") ++counts[2];
     if (keyword != "f") continue;
@@ -385,6 +416,11 @@ PolygonSoup read_polygons(const std::string& path) {
     throw std::invalid_argument("'" + path + "' contains no " +
                                 std::string(importer.points.empty() ? "vertices" : "faces"));
 
+  for (size_t v = 0; v < importer.points.size(); ++v)  // binary PLY and STL bodies are not checked before reading
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(importer.points[v][k]))
+        throw std::invalid_argument("cannot read '" + path + "': vertex " + std::to_string(v) +
+                                    " has a coordinate that is not a finite number");
   PolygonSoup soup;
   soup.positions.resize(static_cast<Eigen::Index>(importer.points.size()), 3);
   for (size_t v = 0; v < importer.points.size(); ++v)
