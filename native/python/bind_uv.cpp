@@ -118,6 +118,7 @@ void bind_uv(py::module_& m) {
         out["chart"] = r.chart;
         out["seams"] = pair_array(r.seams);
         out["added_seams"] = pair_array(r.added_seams);
+        out["repair_seams"] = pair_array(r.repair_seams);
         py::list charts;
         for (const ChartReport& c : r.charts) {
           py::dict d = metrics_dict(c.metrics);

@@ -219,3 +219,4 @@ def test_non_orientable_strip_is_cut_along_its_orientation_clash(meshes):
     result = genusmap.unwrap(V, F)
     assert result["metrics"]["charts"] == 1 and result["metrics"]["flipped"] == 0
     assert len(result["seams"]) == 4  # the four edges where the strip's orientation clashes
+    assert np.array_equal(result["repair_seams"], result["seams"]) and len(result["added_seams"]) == 0

@@ -168,8 +168,9 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
     ``progress(fraction, stage)`` is called now and then; returning False raises ``Cancelled``.
 
     Returns a dict: ``uv`` float64 (m,3,2) per input triangle corner, ``chart`` int32 (m,) (-1: triangle dropped by the
-    repair or in a chart that could not be mapped), ``seams`` int32 (k,2) every seam used, ``added_seams`` those the
-    handle cut added, ``charts`` (per chart: ``index, faces, method, iterations, initial_energy, disk, note`` and its
+    repair or in a chart that could not be mapped), ``seams`` int32 (k,2) every seam used: the user's, ``added_seams``
+    (those the handle cut added) and ``repair_seams`` (edges the repair cut open: where a non-orientable strip's
+    orientation clashes, split non-manifold edges), ``charts`` (per chart: ``index, faces, method, iterations, initial_energy, disk, note`` and its
     metrics), ``metrics`` (``flipped, overlaps, overlaps_capped, quasi_conformal_mean, quasi_conformal_max,
     symmetric_dirichlet, l2_stretch, area, charts, triangles, seam_length`` (/ sqrt(area)), ``packing_efficiency``),
     ``cut`` (per component of the handle cut, as ``cut_handles``'s ``components``), ``repairs``, ``warnings``,
@@ -199,7 +200,7 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
         raise Cancelled("unwrap was cancelled") from None
     result["uv"] = np.ascontiguousarray(result["uv"]).reshape(-1, 3, 2)
     result["chart"] = np.ascontiguousarray(result["chart"], dtype=np.int32)
-    for key in ("seams", "added_seams"):
+    for key in ("seams", "added_seams", "repair_seams"):
         result[key] = np.ascontiguousarray(result[key], dtype=np.int32).reshape(-1, 2)
     return result
 

@@ -299,7 +299,8 @@ ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const Vec
          std::to_string(non_orientable) + " component(s) are non-orientable (like a Moebius strip): " +
              std::to_string(s.conflict_edges) + " edge(s) cannot be oriented consistently; first: " + conflict_first +
              (build_loose_count > 0 ? " (" + std::to_string(build_loose_count) + " face(s) kept apart)" : "") +
-             ". Their genus is reported as a crosscap count; algorithms that need an orientable surface refuse them."});
+             ". Their genus is reported as a crosscap count; Cut Handles skips them, Unwrap cuts them open along the edges "
+             "where the orientation clashes."});
   }
   return s;
 }

@@ -393,7 +393,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       if (copy >= 0) result.uv(t, 2 * k) = cut_uv(copy, 0), result.uv(t, 2 * k + 1) = cut_uv(copy, 1);
     }
   }
-  std::set<std::array<int, 2>> all, extra;
+  std::set<std::array<int, 2>> all, extra, repaired;
   double length = 0.0;
   for (int e = 0; e < graph.edge_count(); ++e) {
     if (!seam[e]) continue;
@@ -413,12 +413,14 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       if (a > b) std::swap(a, b);
       if (++boundary_copies[{a, b}] == 2) {
         all.insert({a, b});
+        repaired.insert({a, b});
         length += graph.edge_length[e];
       }
     }
   }
   result.seams.assign(all.begin(), all.end());
   result.added_seams.assign(extra.begin(), extra.end());
+  result.repair_seams.assign(repaired.begin(), repaired.end());
   result.seam_length = result.metrics.area > 0.0 ? length / std::sqrt(result.metrics.area) : 0.0;
   clock.lap("output");
   report_progress(options.progress, 1.0, "done");

@@ -52,6 +52,7 @@ struct UnwrapResult {
   VectorXi chart;                             ///< per input triangle (-1: dropped by the repair, or not a disk)
   std::vector<std::array<int, 2>> seams;      ///< input vertex pairs of every seam edge used (incl. edges the repair cut)
   std::vector<std::array<int, 2>> added_seams;///< those the handle cut added
+  std::vector<std::array<int, 2>> repair_seams;///< those the repair cut (orientation clashes, split non-manifold edges)
   std::vector<ChartReport> charts;
   UVMetrics metrics;                          ///< over all charts (overlaps summed over charts)
   double seam_length = 0.0;                   ///< seam length / sqrt(surface area)
