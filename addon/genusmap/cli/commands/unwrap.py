@@ -23,7 +23,7 @@ DESCRIPTION = (
 )
 
 OUTPUT_SUFFIXES = (".blend", ".obj")
-BULKY_KEYS = ("uv", "chart", "seams", "added_seams")  # arrays: their content is in the output file
+BULKY_KEYS = ("uv", "chart", "seams", "added_seams", "repair_seams")  # arrays: their content is in the output file
 
 
 def add_arguments(parser):
