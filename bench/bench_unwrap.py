@@ -341,6 +341,10 @@ def fmt(value, spec):
     return format(value, spec)
 
 
+def times(ratio):
+    return "-" if ratio is None else f"{ratio:.1f}x"
+
+
 HEADER = (f"{'mesh':14s} {'faces':>9s} {'tool/method':24s} {'seconds':>9s} {'flipped':>8s} {'overlaps':>8s} "
           f"{'QC mean':>9s} {'sym.Dir.':>9s} {'L2 str.':>9s} {'x B.conf':>9s} {'x floor':>8s}")
 
@@ -354,8 +358,8 @@ def print_mesh(info):
         print(f"{info['mesh']:14s} {info['faces']:>9,} {row['tool']:24s} {row['seconds']:>9.3f} "
               f"{fmt(flipped, 'd'):>8s} {fmt(row.get('overlaps'), 'd') + ('+' if row.get('overlaps_capped') else ''):>8s} "
               f"{fmt(row.get('quasi_conformal_mean'), '.4f'):>9s} {fmt(row.get('symmetric_dirichlet'), '.4f'):>9s} "
-              f"{fmt(row.get('l2_stretch'), '.4f'):>9s} {fmt(row.get('x_blender_conformal'), '.1f'):>8s}x "
-              f"{fmt(row.get('x_floor'), '.1f'):>7s}x" + (f"  {row['note']}" if row.get("note") else ""))
+              f"{fmt(row.get('l2_stretch'), '.4f'):>9s} {times(row.get('x_blender_conformal')):>9s} "
+              f"{times(row.get('x_floor')):>8s}" + (f"  {row['note']}" if row.get("note") else ""))
     t = info["targets"]
     cut = (f"cut_handles {info['cut_seconds']:.3f} s ({info['cut_method']}, {info['seams']} seam edges)"
            if info["cut_seconds"] is not None else f"no cut needed ({info['seams']} given seam edges)")
