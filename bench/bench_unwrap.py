@@ -364,11 +364,11 @@ def print_mesh(info):
     cut = (f"cut_handles {info['cut_seconds']:.3f} s ({info['cut_method']}, {info['seams']} seam edges)"
            if info["cut_seconds"] is not None else f"no cut needed ({info['seams']} given seam edges)")
     print(f"  {cut}; whole cut + unwrap (auto) {fmt(t.get('whole_cut_unwrap_seconds'), '.3f')} s = "
-          f"{fmt(t.get('whole_over_floor'), '.1f')}x floor"
+          f"{times(t.get('whole_over_floor'))} floor"
           + (f"; unwrap with its own cut {t['own_cut_over_floor']:.1f}x floor" if "own_cut_over_floor" in t else ""))
     verdict = lambda key: {True: "met", False: "NOT met", None: "n/a"}[t.get(key)]  # noqa: E731
     print(f"  targets: >= 20x faster than Blender CONFORMAL at 0 flips: "
-          f"{fmt(t.get('x_faster_than_blender_conformal'), '.1f')}x, {verdict('faster_20x_at_0_flips')}; "
+          f"{times(t.get('x_faster_than_blender_conformal'))}, {verdict('faster_20x_at_0_flips')}; "
           f"sym. Dirichlet below Blender ABF: {verdict('sym_dirichlet_below_blender_abf')}; "
           f"cut + unwrap <= 4x floor: {verdict('whole_within_4x_floor')}")
     for row in info["rows"]:
