@@ -130,6 +130,7 @@ TEST(Metrics, KnownMaps) {
   mirrored.col(0) *= -1.0;
   m = uv_metrics(V, F, corner_uv(F, mirrored), VectorXi::Zero(F.rows()));
   EXPECT_EQ(m.flipped, F.rows());
+  EXPECT_NEAR(m.symmetric_dirichlet, 4.0, 1e-12);  // measured as its mirror image: flips do not hide distortion
 }
 
 TEST(Overlaps, CountsIntersectingPairsNotNeighbours) {

@@ -211,7 +211,8 @@ def uv_metrics(V, F, uv, overlaps=True):
     Charts are found from shared UV corners; each chart is scaled so its UV area equals its 3D area. Returns a dict:
     ``flipped`` (det J <= 0), ``overlaps`` (pairs of triangles of one chart whose interiors intersect; skipped with
     ``overlaps=False``), ``overlaps_capped``, ``quasi_conformal_mean, quasi_conformal_max, symmetric_dirichlet,
-    l2_stretch`` (area-weighted over non-flipped triangles), ``area, charts, triangles``.
+    l2_stretch`` (area-weighted over every triangle with a non-zero UV area, a flipped one measured as its mirror
+    image), ``area, charts, triangles``.
     """
     V = arrays.positions(V)
     F = arrays.faces(F)

@@ -345,6 +345,15 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     }
     normalise(c, uv);
     report.metrics = uv_metrics(c.V, c.F, corner_uv(c.F, uv), VectorXi::Zero(c.F.rows()));
+    if (report.metrics.flipped > 0 || report.metrics.overlaps > 0) {  // only the non-bijective methods get here
+      const std::string what = std::to_string(report.metrics.flipped) + " flipped triangle(s) and " +
+                               std::to_string(report.metrics.overlaps) + " overlapping triangle pair(s)";
+      if (report.note.empty()) report.note = "the " + report.method + " map is not bijective: " + what;
+      result.findings.warnings.push_back({"chart_not_bijective", report.metrics.flipped + report.metrics.overlaps,
+                                          static_cast<std::int64_t>(s.face_origin[c.cut_face[0]]),
+                                          "chart " + std::to_string(i) + " (" + report.method + "): " + what +
+                                              "; the auto, tutte, mvc and harmonic methods are bijective"});
+    }
     for (size_t v = 0; v < c.cut_vertex.size(); ++v) {
       cut_uv.row(c.cut_vertex[v]) = uv.row(static_cast<Eigen::Index>(v));
       vertex_chart[c.cut_vertex[v]] = i;

@@ -87,10 +87,8 @@ UVMetrics uv_metrics(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
     out.area += a3[t];
     const double s = scale[chart[t]];
     const double uv_area = det2[t] * s * s;
-    if (!(uv_area > 1e-14 * a3[t])) {  // flipped or collapsed to zero area
-      ++out.flipped;
-      continue;
-    }
+    if (!(uv_area > 1e-14 * a3[t])) ++out.flipped;  // flipped, or collapsed to zero area
+    if (!(std::abs(uv_area) > 1e-14 * a3[t])) continue;  // collapsed: no finite distortion
     // Local frame of the 3D triangle: p1 - p0 along x.
     const Eigen::Vector3d p0 = V.row(F(t, 0)), e1 = Eigen::Vector3d(V.row(F(t, 1))) - p0,
                           e2 = Eigen::Vector3d(V.row(F(t, 2))) - p0;
@@ -103,11 +101,8 @@ UVMetrics uv_metrics(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
     const double b = (u2 - a * x2) / y2, d = (v2 - c * x2) / y2;
     const double E = 0.5 * (a + d), Fh = 0.5 * (a - d), G = 0.5 * (c + b), H = 0.5 * (c - b);
     const double Q = std::hypot(E, H), R = std::hypot(Fh, G);
-    const double s1 = Q + R, s2 = Q - R;  // s2 > 0 since det J = Q^2 - R^2 > 0
-    if (!(s2 > 0.0)) {
-      ++out.flipped;
-      continue;
-    }
+    const double s1 = Q + R, s2 = std::abs(Q - R);  // |Q - R|: a flipped triangle is measured as its mirror image
+    if (!(s2 > 0.0)) continue;
     const double A = a3[t];
     weight += A;
     const double ratio = s1 / s2;

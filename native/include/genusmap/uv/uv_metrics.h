@@ -2,10 +2,12 @@
 /// @file uv_metrics.h
 /// Distortion of a UV map, as defined in DESIGN.md and shared by tests, benchmarks and the add-on's report. Per
 /// triangle, J is the Jacobian from the triangle's own plane to UV with singular values s1 >= s2, after each chart's
-/// UVs are scaled so its UV area equals its 3D area. Area-weighted over the non-flipped triangles: quasi-conformal
+/// UVs are scaled so its UV area equals its 3D area. Area-weighted over every triangle with a non-zero UV area (a
+/// flipped one with the singular values of its mirror image, so flips do not hide their distortion): quasi-conformal
 /// distortion s1/s2 (mean, max), symmetric Dirichlet s1^2 + s2^2 + s1^-2 + s2^-2 (4 for an isometry) and Sander's L2
-/// stretch of the inverse map sqrt(sum A (s1^-2 + s2^-2)/2 / sum A) (1 for an isometry); flipped triangles (det J <= 0,
-/// including zero UV area) are counted instead; overlaps are pairs of triangles of one chart whose interiors meet.
+/// stretch of the inverse map sqrt(sum A (s1^-2 + s2^-2)/2 / sum A) (1 for an isometry). Flipped triangles (det J <= 0,
+/// including zero UV area, which has no finite distortion) are counted; overlaps are pairs of triangles of one chart
+/// whose interiors meet.
 
 #include <cstdint>
 
