@@ -69,7 +69,7 @@ void bind_uv(py::module_& m) {
       [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F, std::optional<PairArray> seams,
          const std::string& method, std::optional<VectorXi> tri_polygon, const std::string& boundary,
          const std::string& spacing, int iterations, bool pack, double margin, bool weld, const std::string& mode,
-         const std::string& join, bool prevent_overlap, double tolerance, double conformal_weight, std::optional<py::function> progress) {
+         const std::string& join, bool prevent_overlap, double tolerance, double conformal_weight, bool fill_holes, std::optional<py::function> progress) {
         UnwrapOptions options;
         options.method = method_from(method);
         options.boundary = boundary_from(boundary);
@@ -80,6 +80,7 @@ void bind_uv(py::module_& m) {
         options.prevent_overlap = prevent_overlap;
         options.tolerance = tolerance;
         options.conformal_weight = conformal_weight;
+        options.fill_holes = fill_holes;
         options.cut.loop_style = mode == "lee" ? LoopStyle::lee
                                  : mode == "paragraph"
                                      ? LoopStyle::paragraph
@@ -159,7 +160,7 @@ void bind_uv(py::module_& m) {
       py::arg("V"), py::arg("F"), py::arg("seams") = py::none(), py::arg("method") = "auto",
       py::arg("tri_polygon") = py::none(), py::arg("boundary") = "circle", py::arg("spacing") = "arc_length",
       py::arg("iterations") = 30, py::arg("pack") = true, py::arg("margin") = 0.01, py::arg("weld") = false,
-      py::arg("mode") = "lee", py::arg("join") = "geodesic", py::arg("prevent_overlap") = true, py::arg("tolerance") = 1e-3, py::arg("conformal_weight") = 0.0,
+      py::arg("mode") = "lee", py::arg("join") = "geodesic", py::arg("prevent_overlap") = true, py::arg("tolerance") = 1e-3, py::arg("conformal_weight") = 0.0, py::arg("fill_holes") = true,
       py::arg("progress") = py::none(), "unwrap(V, F, ...) -> dict; see genusmap.unwrap");
 
   m.def(

@@ -31,8 +31,9 @@ def singular_values(V, F, uv):
     return np.linalg.svd(J, compute_uv=False), np.linalg.norm(n, axis=1) / 2
 
 
-def check_charts(V, F, result):
-    """UVs agree across every non-seam interior edge and differ across every seam; each chart is a disk."""
+def check_charts(V, F, result, holes_kept=True):
+    """UVs agree across every non-seam interior edge and differ across every seam; each chart is a disk (with
+    ``holes_kept``: a disk with holes, the mesh's own)."""
     uv, seams = result["uv"], result["seams"]
     seam_set = {tuple(s) for s in seams.tolist()}
     F_cut, sides = cut_open(F, seams)
@@ -44,11 +45,28 @@ def check_charts(V, F, result):
         ub = uv[f, list(F[f]).index(b)], uv[g, list(F[g]).index(b)]
         same = np.allclose(ua[0], ua[1], atol=1e-12) and np.allclose(ub[0], ub[1], atol=1e-12)
         assert same != ((a, b) in seam_set), f"edge ({a}, {b}): UVs {'agree' if same else 'differ'} across it"
-    # chi and boundary loops of every chart, from the numpy cut
-    charts = np.unique(result["chart"])
-    assert charts.min() >= 0
-    for c in charts:
-        faces = F_cut[result["chart"] == c]
+    # chi and boundary loops of every piece of the numpy cut (a chart can hold several pieces when kept holes and
+    # seams together enclose one)
+    assert result["chart"].min() >= 0
+    piece = list(range(len(F_cut)))
+
+    def root(x):
+        while piece[x] != x:
+            piece[x] = piece[piece[x]]
+            x = piece[x]
+        return x
+
+    owner = {}
+    for t, tri in enumerate(F_cut):
+        for k in range(3):
+            e = tuple(sorted((int(tri[k]), int(tri[(k + 1) % 3]))))
+            if e in owner:
+                piece[root(t)] = root(owner[e])
+            else:
+                owner[e] = t
+    pieces = np.array([root(t) for t in range(len(F_cut))])
+    for c in np.unique(pieces):
+        faces = F_cut[pieces == c]
         edges = {tuple(sorted((int(t[k]), int(t[(k + 1) % 3])))) for t in faces for k in range(3)}
         count = {}
         for t in faces:
@@ -67,7 +85,16 @@ def check_charts(V, F, result):
         for a, b in boundary:
             parent[find(a)] = find(b)
         loops = len({find(a) for e in boundary for a in e})
-        assert (chi, loops) == (1, 1), f"chart {c}: chi {chi}, {loops} boundary loops"
+        # where two holes of the input touch at a vertex their loops merge above: count them apart again
+        degree = {}
+        for a, b in boundary:
+            degree[a] = degree.get(a, 0) + 1
+            degree[b] = degree.get(b, 0) + 1
+        loops += sum(d // 2 - 1 for d in degree.values())
+        # a disk, apart from the mesh's own holes that fill_holes keeps inside the chart: genus 0, chi = 2 - loops
+        assert loops >= 1 and chi == 2 - loops, f"chart {c}: chi {chi}, {loops} boundary loops"
+        if not holes_kept:
+            assert (chi, loops) == (1, 1), f"chart {c}: chi {chi}, {loops} boundary loops"
 
 
 @pytest.mark.parametrize("name", ORIENTED)
@@ -95,10 +122,12 @@ def test_default_unwrap_is_bijective_per_chart(meshes, name):
         weight += area.sum()
     assert m["symmetric_dirichlet"] == pytest.approx(sd / weight, rel=1e-6)
     assert m["quasi_conformal_mean"] == pytest.approx(qc / weight, rel=1e-6)
-    # uv_metrics finds the same charts from shared UVs and measures the same
+    # uv_metrics finds the charts from shared UVs and measures the same (a chart can fall into several UV islands
+    # when its seams and the holes it keeps enclose a piece; each island is then scaled on its own)
     again = genusmap.uv_metrics(V, F, uv)
-    assert again["charts"] == m["charts"]
-    assert again["symmetric_dirichlet"] == pytest.approx(m["symmetric_dirichlet"], rel=1e-9)
+    assert again["charts"] >= m["charts"]
+    if again["charts"] == m["charts"]:
+        assert again["symmetric_dirichlet"] == pytest.approx(m["symmetric_dirichlet"], rel=1e-9)
     assert again["flipped"] == 0 and again["overlaps"] == 0
 
 
@@ -157,10 +186,10 @@ def test_user_seams_define_the_charts():
     both = genusmap.unwrap(V, F, seams=meridian + longitude)
     assert len(both["added_seams"]) == 0 and len(both["seams"]) == 60
     assert both["metrics"]["charts"] == 1 and both["metrics"]["flipped"] == 0
-    check_charts(V, F, both)
+    check_charts(V, F, both, holes_kept=False)
     one = genusmap.unwrap(V, F, seams=meridian)  # a cylinder: the handle cut adds the rest
     assert len(one["added_seams"]) > 0 and one["metrics"]["flipped"] == 0
-    check_charts(V, F, one)
+    check_charts(V, F, one, holes_kept=False)
     with pytest.raises(ValueError, match="not an edge"):
         genusmap.unwrap(V, F, seams=[(0, 47)])
 
@@ -220,3 +249,17 @@ def test_non_orientable_strip_is_cut_along_its_orientation_clash(meshes):
     assert result["metrics"]["charts"] == 1 and result["metrics"]["flipped"] == 0
     assert len(result["seams"]) == 4  # the four edges where the strip's orientation clashes
     assert np.array_equal(result["repair_seams"], result["seams"]) and len(result["added_seams"]) == 0
+
+
+@pytest.mark.parametrize("name", ["holes.off", "elephant-with-holes.off", "double-torus-3-holes.off"])
+def test_holes_stay_holes_or_are_linked(meshes, name):
+    V, F, tri_polygon = genusmap.read_mesh(meshes / name, polygons=True)
+    kept = genusmap.unwrap(V, F, tri_polygon=tri_polygon)
+    linked = genusmap.unwrap(V, F, tri_polygon=tri_polygon, fill_holes=False)
+    for result, holes_kept in ((kept, True), (linked, False)):
+        assert result["metrics"]["flipped"] == 0 and result["metrics"]["overlaps"] == 0
+        assert np.all(signed_areas(result["uv"]) > 0)
+        check_charts(V, F, result, holes_kept=holes_kept)
+    if name != "double-torus-3-holes.off":  # many holes: no seam to reach them, and far less distortion
+        assert kept["metrics"]["seam_length"] < linked["metrics"]["seam_length"]
+        assert kept["metrics"]["symmetric_dirichlet"] <= linked["metrics"]["symmetric_dirichlet"]

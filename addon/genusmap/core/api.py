@@ -146,12 +146,16 @@ def cut_open(V, F, seams, weld=False):
 
 def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle", spacing="arc_length", iterations=30,
            pack=True, margin=0.01, weld=False, mode="lee", join="geodesic", prevent_overlap=True, tolerance=1e-3,
-           conformal_weight=0.0, progress=None):
+           conformal_weight=0.0, fill_holes=True, progress=None):
     """UV-unwrap a triangle mesh of any genus into bijective disk charts.
 
     Charts: with ``seams=None`` every component is cut into one disk by ``cut_handles`` (``mode``, ``join`` as there);
     with ``seams`` ((k,2) input vertex pairs, mesh edges) the charts they define are used and handle cuts are added only
-    inside charts that are not yet disks. Every chart is verified to be a disk (chi = 1, one boundary loop).
+    inside charts that are not yet disks. Every chart is verified to be a disk (chi = 1, one boundary loop) — with
+    ``fill_holes`` (automatic seams only), a disk apart from the mesh's own holes: every hole but the longest of its
+    component stays a hole inside its chart (closed by a virtual cone for the cut and the map, which keeps the hole
+    from folding over the chart) instead of being linked to the others by seams; ``fill_holes=False`` links them all
+    (``join="parameter"``: Para-Graph's straight cuts in the parameter domain).
 
     Methods per chart:
       * ``"auto"`` (default): a bijective start (cotangent, mean-value or uniform weights onto a circle) refined by
@@ -195,7 +199,7 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
     try:
         result = native.unwrap(V, F, seams, str(method), tri_polygon, str(boundary), str(spacing), iterations,
                                bool(pack), margin, bool(weld), str(mode), str(join), bool(prevent_overlap),
-                               float(tolerance), float(conformal_weight), progress)
+                               float(tolerance), float(conformal_weight), bool(fill_holes), progress)
     except native.Cancelled:
         raise Cancelled("unwrap was cancelled") from None
     result["uv"] = np.ascontiguousarray(result["uv"]).reshape(-1, 3, 2)

@@ -201,12 +201,77 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     for (int f = 0; f < mesh.face_count(); ++f) face_polygon[f] = (*tri_polygon)[s.face_origin[f]];
   }
   report_progress(options.progress, 0.0, "cutting");
+  const int m = mesh.face_count();
+  const int n = mesh.vertex_count();
+
+  // 0. The working surface. With automatic seams, every hole but the longest of its component is closed by a virtual
+  //    cone (a new vertex at the hole's centroid), for the cut and the map only: the cut then needs no seam to reach
+  //    those holes, the map keeps them inside the chart, and the cone triangles, kept flip-free like all others, stop
+  //    a hole from folding over the rest. Faces 0..m-1 and vertices 0..n-1 of the working surface are the mesh's.
+  RowMatrixX3d WV = mesh.positions;
+  RowMatrixX3i WF = s.faces;
+  int filled_holes = 0;
+  if (!seams && options.fill_holes) {
+    const std::vector<std::vector<int>> holes = boundary_loops(graph);
+    std::vector<int> longest(static_cast<size_t>(s.component_count()), -1);
+    std::vector<double> length(holes.size(), 0.0);
+    std::vector<int> component(holes.size(), -1);
+    for (size_t h = 0; h < holes.size(); ++h) {
+      const std::vector<int>& loop = holes[h];
+      for (size_t i = 0; i < loop.size(); ++i) length[h] += (WV.row(loop[(i + 1) % loop.size()]) - WV.row(loop[i])).norm();
+      const int e = find_edge(graph, loop[0], loop[1 % loop.size()]);
+      const int f = e < 0 ? -1 : std::max(graph.edge_faces[e][0], graph.edge_faces[e][1]);
+      component[h] = f < 0 ? -1 : s.face_component[f];
+      if (component[h] >= 0 && (longest[component[h]] < 0 || length[h] > length[longest[component[h]]]))
+        longest[component[h]] = static_cast<int>(h);
+    }
+    std::vector<std::array<int, 3>> cone_faces;
+    std::vector<Eigen::RowVector3d> apexes;
+    for (size_t h = 0; h < holes.size(); ++h) {
+      if (component[h] < 0 || longest[component[h]] == static_cast<int>(h) || holes[h].size() < 3) continue;
+      const int apex = n + static_cast<int>(apexes.size());
+      Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
+      for (int v : holes[h]) centre += WV.row(v);
+      apexes.push_back(centre / static_cast<double>(holes[h].size()));
+      const std::vector<int>& loop = holes[h];
+      for (size_t i = 0; i < loop.size(); ++i)  // the loop runs with its faces: the cone runs against it
+        cone_faces.push_back({loop[(i + 1) % loop.size()], loop[i], apex});
+      ++filled_holes;
+    }
+    if (filled_holes > 0) {
+      WV.conservativeResize(n + static_cast<Eigen::Index>(apexes.size()), 3);
+      for (size_t a = 0; a < apexes.size(); ++a) WV.row(n + static_cast<Eigen::Index>(a)) = apexes[a];
+      WF.conservativeResize(m + static_cast<Eigen::Index>(cone_faces.size()), 3);
+      for (size_t f = 0; f < cone_faces.size(); ++f)
+        for (int k = 0; k < 3; ++k) WF(m + static_cast<Eigen::Index>(f), k) = cone_faces[f][k];
+    }
+  }
+  const int mw = static_cast<int>(WF.rows());
+  SurfaceGraph filled_graph;
+  if (filled_holes > 0) filled_graph = build_surface_graph(WV, WF);
+  const SurfaceGraph& wgraph = filled_holes > 0 ? filled_graph : graph;
+  // polygon of each working face: the user's polygons, and one per cone, so no seam runs between two cone faces
+  // (through an apex)
+  VectorXi work_polygon;
+  if (tri_polygon || filled_holes > 0) {
+    work_polygon.resize(mw);
+    int next = 0;
+    for (int f = 0; f < m; ++f) {
+      work_polygon[f] = tri_polygon ? face_polygon[f] : f;
+      next = std::max(next, work_polygon[f] + 1);
+    }
+    for (int f = m; f < mw; ++f) {
+      const int apex = WF(f, 2);
+      work_polygon[f] = next + (apex - n);
+    }
+  }
+  clock.lap("fill holes");
 
   // 1. Seams: the user's, then handle cuts wherever a chart is not yet a disk.
-  std::vector<char> seam = seams ? seam_flags(graph, s.vertex_origin, *seams) : std::vector<char>(graph.edge_count(), 0);
-  std::vector<char> added(static_cast<size_t>(graph.edge_count()), 0);
+  std::vector<char> seam = seams ? seam_flags(graph, s.vertex_origin, *seams) : std::vector<char>(wgraph.edge_count(), 0);
+  std::vector<char> added(static_cast<size_t>(wgraph.edge_count()), 0);
   {
-    CutMesh first = cut_open(mesh.positions, s.faces, graph, seam, /*analyse=*/true);
+    CutMesh first = cut_open(WV, WF, wgraph, seam, /*analyse=*/true);
     bool all_disks = true;
     for (const ComponentTopology& c : first.topology.components)
       all_disks = all_disks && c.euler_characteristic == 1 && c.boundary_loops() == 1;
@@ -216,15 +281,15 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       build.halfedge = false;
       const Mesh charts = build_mesh(first.positions, first.faces, build);
       VectorXi chart_polygon;
-      if (tri_polygon) {
+      if (work_polygon.size() > 0) {
         chart_polygon.resize(charts.face_count());
-        for (int f = 0; f < charts.face_count(); ++f) chart_polygon[f] = face_polygon[charts.surface.face_origin[f]];
+        for (int f = 0; f < charts.face_count(); ++f) chart_polygon[f] = work_polygon[charts.surface.face_origin[f]];
       }
-      CutResult cut = cut_handles(charts, options.cut, tri_polygon ? &chart_polygon : nullptr);
+      CutResult cut = cut_handles(charts, options.cut, work_polygon.size() > 0 ? &chart_polygon : nullptr);
       for (const auto& [a, b] : cut.seams) {
         const int ma = first.vertex_origin[charts.surface.vertex_origin[a]];
         const int mb = first.vertex_origin[charts.surface.vertex_origin[b]];
-        const int e = find_edge(graph, ma, mb);
+        const int e = find_edge(wgraph, ma, mb);
         if (e < 0) throw std::logic_error("a handle cut seam is not an edge of the mesh");
         if (!seam[e]) added[e] = 1;
         seam[e] = 1;
@@ -236,17 +301,16 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       clock.restart();
     }
   }
-  const CutMesh cut = cut_open(mesh.positions, s.faces, graph, seam, /*analyse=*/false);
+  const CutMesh cut = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
   const SurfaceGraph cut_graph = build_surface_graph(cut.positions, cut.faces);
   clock.lap("cut open");
 
-  // 2. Charts: face components of the cut mesh.
-  const int m = mesh.face_count();
-  std::vector<int> face_chart(static_cast<size_t>(m), -1);
+  // 2. Charts: face components of the cut working surface.
+  std::vector<int> face_chart(static_cast<size_t>(mw), -1);
   int chart_count = 0;
   {
     std::vector<int> queue;
-    for (int seed = 0; seed < m; ++seed) {
+    for (int seed = 0; seed < mw; ++seed) {
       if (face_chart[seed] >= 0) continue;
       face_chart[seed] = chart_count;
       queue.assign(1, seed);
@@ -268,7 +332,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   {
     std::vector<int> local(static_cast<size_t>(cut.positions.rows()), -1);
     std::vector<std::vector<std::array<int, 3>>> faces(static_cast<size_t>(chart_count));
-    for (int f = 0; f < m; ++f) {
+    for (int f = 0; f < mw; ++f) {
       Chart& c = charts[face_chart[f]];
       std::array<int, 3> tri;
       for (int k = 0; k < 3; ++k) {
@@ -303,8 +367,10 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     const Chart& c = charts[i];
     ChartReport& report = result.charts[i];
     report.index = i;
-    report.faces = static_cast<int>(c.F.rows());
-    const double from = 0.05 + 0.9 * done / m, to = 0.05 + 0.9 * (done + c.F.rows()) / m;
+    VectorXi real(c.F.rows());  // metrics label: 0 for the mesh's faces, -1 for cone faces
+    for (Eigen::Index f = 0; f < c.F.rows(); ++f) real[f] = c.cut_face[static_cast<size_t>(f)] < m ? 0 : -1;
+    report.faces = static_cast<int>((real.array() == 0).count());
+    const double from = 0.05 + 0.9 * done / mw, to = 0.05 + 0.9 * (done + c.F.rows()) / mw;
     done += static_cast<double>(c.F.rows());
     report_progress(options.progress, from, "mapping");
     const SurfaceGraph g = build_surface_graph(c.V, c.F);
@@ -344,7 +410,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
         it->seconds += t.seconds;
     }
     normalise(c, uv);
-    report.metrics = uv_metrics(c.V, c.F, corner_uv(c.F, uv), VectorXi::Zero(c.F.rows()));
+    report.metrics = uv_metrics(c.V, c.F, corner_uv(c.F, uv), real);
     if (report.metrics.flipped > 0 || report.metrics.overlaps > 0) {  // only the non-bijective methods get here
       const std::string what = std::to_string(report.metrics.flipped) + " flipped triangle(s) and " +
                                std::to_string(report.metrics.overlaps) + " overlapping triangle pair(s)";
@@ -364,8 +430,8 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
 
   // 4. Pack, then measure everything together.
   report_progress(options.progress, 0.96, "packing");
-  if (options.pack) result.packing_efficiency = pack_charts(cut_uv, cut.faces, vertex_chart, options.margin);
-  VectorXi cut_face_chart(m);
+  if (options.pack) result.packing_efficiency = pack_charts(cut_uv, cut.faces.topRows(m), vertex_chart, options.margin);
+  VectorXi cut_face_chart = VectorXi::Constant(mw, -1);  // cone faces are not measured
   for (int f = 0; f < m; ++f) cut_face_chart[f] = chart_mapped[face_chart[f]] ? face_chart[f] : -1;
   result.metrics = uv_metrics(cut.positions, cut.faces, corner_uv(cut.faces, cut_uv), cut_face_chart, false);
   for (const ChartReport& r : result.charts) {
@@ -404,13 +470,17 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   }
   std::set<std::array<int, 2>> all, extra, repaired;
   double length = 0.0;
-  for (int e = 0; e < graph.edge_count(); ++e) {
+  for (int e = 0; e < wgraph.edge_count(); ++e) {
     if (!seam[e]) continue;
-    int a = s.vertex_origin[graph.edge_vertices[e][0]], b = s.vertex_origin[graph.edge_vertices[e][1]];
+    const int va = wgraph.edge_vertices[e][0], vb = wgraph.edge_vertices[e][1];
+    if (va >= n || vb >= n) continue;  // an edge to a cone apex (never a seam: cone faces share one polygon)
+    const int real = find_edge(graph, va, vb);
+    if (real < 0 || graph.is_boundary(real)) continue;  // along a kept hole: the mesh's own boundary, not a seam
+    int a = s.vertex_origin[va], b = s.vertex_origin[vb];
     if (a > b) std::swap(a, b);
     all.insert({a, b});
     if (added[e]) extra.insert({a, b});
-    if (!graph.is_boundary(e)) length += graph.edge_length[e];
+    if (!wgraph.is_boundary(e)) length += wgraph.edge_length[e];
   }
   // Edges the repair cut open (orientation conflicts of a non-orientable component, split non-manifold edges) are
   // boundary edges of the surface twice over: the UVs are split along them too, so they are seams as well.

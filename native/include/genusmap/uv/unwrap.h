@@ -28,6 +28,8 @@ struct UnwrapOptions {
   int iterations = 30;           ///< most refinement iterations per chart (automatic)
   double tolerance = 1e-3;       ///< refinement stops when an iteration gains less than this fraction
   bool prevent_overlap = true;   ///< refinement keeps each chart's boundary a simple polygon
+  bool fill_holes = true;        ///< automatic seams: holes other than each component's longest stay holes inside the
+                                 ///< chart (closed by virtual cones for the cut and the map) instead of being linked
   bool start_from_conformal = true;  ///< also consider BFF (when verified bijective) as the refinement's start
   double conformal_weight = 0.0; ///< refinement energy: symmetric Dirichlet + this times the conformal (MIPS) energy
   bool pack = true;              ///< pack into the unit square (false: each chart keeps UV area = its 3D area)
