@@ -1020,6 +1020,30 @@ class UnwrapTest(unittest.TestCase):
             self.assertEqual(metrics["charts"], len(topology), f"{name}: UV charts != pieces cut along the seams")
         return uv
 
+    def test_keep_holes_and_angle_preservation(self):
+        """Keep Holes leaves holes.blend's 7 holes as holes (no seam needed: the chart is the disk around its longest
+        hole); off, seams link them. Angle Preservation lowers the quasi-conformal distortion. All flip-free."""
+        results = {}
+        for keep in (True, False):
+            obj = open_sample("holes")
+            clear_seams(obj.data)
+            self.assertEqual(run_unwrap(seams="CUT", keep_holes=keep), {"FINISHED"})
+            uv = layer_uvs(obj.data, None)
+            area, _ = triangle_uv_areas(obj.data, uv.astype(np.float64))
+            self.assertEqual(int((area <= 0).sum()), 0, f"keep_holes={keep}: flipped UV triangles")
+            results[keep] = len(seam_pairs(obj.data))
+        self.assertEqual(results[True], 0)
+        self.assertGreater(results[False], 0)
+        distortion = {}
+        for weight in (0.0, 100.0):
+            obj = open_sample("eight")
+            clear_seams(obj.data)
+            self.assertEqual(run_unwrap(seams="CUT", angle_weight=weight), {"FINISHED"})
+            metrics = library_uv_metrics(obj.data, layer_uvs(obj.data, None))
+            self.assertEqual(metrics["flipped"], 0)
+            distortion[weight] = metrics["quasi_conformal_mean"]
+        self.assertLess(distortion[100.0], distortion[0.0])
+
     def test_registered(self):
         self.assertTrue(hasattr(bpy.types, "MESH_OT_genusmap_unwrap"))
         self.assertEqual(bpy.types.MESH_OT_genusmap_unwrap.bl_options, {"REGISTER", "UNDO"})

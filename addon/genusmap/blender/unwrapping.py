@@ -71,11 +71,12 @@ class UnwrapPlan:
     def name(self):
         return self.obj.name
 
-    def request(self, method="auto", iterations=30):
+    def request(self, method="auto", iterations=30, keep_holes=True, angle_weight=0.0):
         """Keyword arguments of ``genusmap.unwrap`` for this plan (everything but ``progress``)."""
         region = self.region
         return dict(V=region.vertices, F=region.triangles, seams=self.seams, method=method,
-                    tri_polygon=region.tri_polygon, iterations=int(iterations), pack=False)
+                    tri_polygon=region.tri_polygon, iterations=int(iterations), pack=False,
+                    fill_holes=bool(keep_holes), conformal_weight=float(angle_weight))
 
 
 def _grab(collection, attribute, dtype, per_item=1):
@@ -211,11 +212,11 @@ def apply_result(plan, result):
     plan.use_seam = uvmaps.seam_flags(arrays.use_seam, plan.interior, seam_edges)
 
 
-def compute(plan, method="auto", iterations=30, progress=None):
+def compute(plan, method="auto", iterations=30, progress=None, keep_holes=True, angle_weight=0.0):
     """Run ``genusmap.unwrap`` for one plan and apply its result. Raises ``genusmap.Cancelled`` when ``progress``
     returns False, ValueError / RuntimeError naming the object on failure."""
     try:
-        result = api.unwrap(**plan.request(method, iterations), progress=progress)
+        result = api.unwrap(**plan.request(method, iterations, keep_holes, angle_weight), progress=progress)
     except ValueError as error:
         raise ValueError(f"'{plan.name}': {error}") from error
     except RuntimeError as error:

@@ -80,6 +80,20 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
         "does not exist yet is created)",
         default="",
     )
+    keep_holes: bpy.props.BoolProperty(
+        name="Keep Holes",
+        description="With automatic seams, leave the mesh's holes as holes inside the charts instead of cutting "
+        "seams to reach them (fewer seams, usually less distortion)",
+        default=True,
+    )
+    angle_weight: bpy.props.FloatProperty(
+        name="Angle Preservation",
+        description="Automatic method: weight of the conformal (angle) energy added to the symmetric Dirichlet "
+        "energy; 0 balances area and angles, larger values keep angles better at the cost of area (try 10-1000)",
+        default=0.0,
+        min=0.0,
+        soft_max=1000.0,
+    )
     mark_seams: bpy.props.BoolProperty(
         name="Mark Seams",
         description="Mark the seams the charts were cut along (and clear other seams inside the unwrapped faces)",
@@ -103,6 +117,7 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
                 progress = _main_thread_progress(window_manager, number, len(plans))
                 try:
                     unwrapping.compute(plan, method=self.method.lower(), iterations=self.iterations,
+                                       keep_holes=self.keep_holes, angle_weight=self.angle_weight,
                                        progress=progress)
                 except api.Cancelled:
                     self.report({"WARNING"}, "Unwrap cancelled; nothing was changed")
@@ -123,7 +138,8 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
             return {"CANCELLED"}
         self._plans = plans
         self._worker = uvmaps.UnwrapWorker(
-            [plan.request(self.method.lower(), self.iterations) for plan in plans]
+            [plan.request(self.method.lower(), self.iterations, self.keep_holes, self.angle_weight)
+             for plan in plans]
         )
         window_manager = context.window_manager
         self._timer = window_manager.event_timer_add(0.1, window=context.window)
@@ -247,7 +263,13 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
         row = layout.row()
         row.active = self.method == "AUTO"
         row.prop(self, "iterations")
+        row = layout.row()
+        row.active = self.method == "AUTO"
+        row.prop(self, "angle_weight")
         layout.prop(self, "seams")
+        row = layout.row()
+        row.active = self.seams != "EXISTING"
+        row.prop(self, "keep_holes")
         layout.prop(self, "mark_seams")
         layout.prop(self, "margin")
         layout.prop(self, "uv_layer", icon="GROUP_UVS")
