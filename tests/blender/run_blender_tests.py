@@ -1320,6 +1320,23 @@ def read_obj_with_uvs(path):
 
 
 class UnwrapCommandLineTest(unittest.TestCase):
+    def test_unwrap_link_holes_and_angle_weight(self):
+        seams = {}
+        with tempfile.TemporaryDirectory() as folder:
+            for flags in ((), ("--link-holes",), ("--angle-weight", "100")):
+                out = os.path.join(folder, "holes.obj")
+                result = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "holes.off"), "--out", out, "--json",
+                                      *flags)
+                self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+                report = json.loads(result.stdout)
+                self.assertEqual(report["metrics"]["flipped"], 0, flags)
+                seams[flags] = report["seam_edges"]
+            bad = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "holes.off"), "--out",
+                               os.path.join(folder, "x.obj"), "--angle-weight", "-1")
+            self.assertNotEqual(bad.returncode, 0)
+        self.assertEqual(seams[()], 0, "kept holes need no seam on holes.off")
+        self.assertGreater(seams[("--link-holes",)], 0)
+
     def test_unwrap_mesh_file_to_obj(self):
         package = module("")
         with tempfile.TemporaryDirectory() as folder:

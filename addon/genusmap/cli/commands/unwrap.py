@@ -43,10 +43,29 @@ def add_arguments(parser):
                         help="maximum refinement iterations of the auto method (default 30)")
     parser.add_argument("--margin", type=_margin, default=0.01, metavar="M",
                         help="gap between packed charts, as a fraction of the unit square (default 0.01)")
+    parser.add_argument("--angle-weight", type=_non_negative_float, default=0.0, metavar="W",
+                        help="auto method: weight of the conformal (angle) energy added to the symmetric Dirichlet "
+                             "energy; larger keeps angles better at the cost of area (default 0; try 10-1000)")
+    parser.add_argument("--link-holes", action="store_true",
+                        help="with automatic seams, cut seams to every hole of the mesh (default: holes other than "
+                             "each piece's longest stay holes inside the charts)")
     parser.add_argument("--use-seams", action="store_true",
                         help="use the existing seams as chart boundaries (.blend: marked seams; .obj: 'l' lines "
                              "as 'genusmap cut' writes them) and cut handles only where a chart is not a disk; "
                              "default: ignore them and cut automatically")
+
+
+def _non_negative_float(text):
+    import argparse
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+    if not math.isfinite(value) or value < 0:
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text}")
+    return value
 
 
 def _non_negative_int(text):
@@ -87,7 +106,8 @@ def _unwrap_mesh_file(path, args, pack):
                                  "'l' line elements as 'genusmap cut' writes them)")
             seam_pairs = uvmaps.read_obj_seams(path)
         result = api.unwrap(V, F, seams=seam_pairs, method=args.method, tri_polygon=tri_polygon,
-                            iterations=args.iterations, pack=pack, margin=args.margin)
+                            iterations=args.iterations, pack=pack, margin=args.margin,
+                            fill_holes=not args.link_holes, conformal_weight=args.angle_weight)
     except (ValueError, OSError, RuntimeError) as error:
         raise CommandError(inputs._prefixed(path, error)) from error
     usable = sizes >= 3  # polygons with fewer than three vertices make no face (read_mesh skipped them too)
@@ -128,7 +148,8 @@ def _unwrap_blend_file(path, args):
     for obj in objects:
         try:
             plan = unwrapping.plan_unwrap(obj, seams_mode="existing" if args.use_seams else "cut", selected_only=False)
-            unwrapping.compute(plan, method=args.method, iterations=args.iterations)
+            unwrapping.compute(plan, method=args.method, iterations=args.iterations,
+                               keep_holes=not args.link_holes, angle_weight=args.angle_weight)
         except (ValueError, RuntimeError) as error:
             raise CommandError(inputs._prefixed(f"{base}:{obj.name}", error)) from error
         plans.append(plan)
