@@ -17,7 +17,6 @@
 namespace py = pybind11;
 
 namespace genusmap::python {
-namespace {
 
 LoopStyle loop_style_from(const std::string& mode) {
   if (mode == "lee") return LoopStyle::lee;
@@ -31,7 +30,21 @@ JoinMethod join_from(const std::string& join) {
   throw std::invalid_argument("join must be 'geodesic' or 'parameter', got '" + join + "'");
 }
 
-}  // namespace
+pybind11::dict component_cut_dict(const ComponentCut& c) {
+  pybind11::dict d;
+  d["index"] = c.index;
+  d["genus"] = c.genus < 0 ? pybind11::object(pybind11::none()) : pybind11::object(pybind11::int_(c.genus));
+  d["boundary_loops"] = c.boundary_loops;
+  d["method"] = to_string(c.method);
+  d["loops"] = c.loops;
+  d["reeb_loops"] =
+      c.reeb_loops < 0 ? pybind11::object(pybind11::none()) : pybind11::object(pybind11::int_(c.reeb_loops));
+  d["critical_points"] =
+      c.critical_points < 0 ? pybind11::object(pybind11::none()) : pybind11::object(pybind11::int_(c.critical_points));
+  d["disk"] = c.disk;
+  d["reason"] = c.reason.empty() ? pybind11::object(pybind11::none()) : pybind11::object(pybind11::str(c.reason));
+  return d;
+}
 
 void bind_cut(py::module_& m) {
   m.def(
@@ -138,20 +151,7 @@ void bind_cut(py::module_& m) {
           loops.append(d);
         }
         py::list components;
-        for (const ComponentCut& c : cut.components) {
-          py::dict d;
-          d["index"] = c.index;
-          d["genus"] = c.genus < 0 ? py::object(py::none()) : py::object(py::int_(c.genus));
-          d["boundary_loops"] = c.boundary_loops;
-          d["method"] = to_string(c.method);
-          d["loops"] = c.loops;
-          d["reeb_loops"] = c.reeb_loops < 0 ? py::object(py::none()) : py::object(py::int_(c.reeb_loops));
-          d["critical_points"] =
-              c.critical_points < 0 ? py::object(py::none()) : py::object(py::int_(c.critical_points));
-          d["disk"] = c.disk;
-          d["reason"] = c.reason.empty() ? py::object(py::none()) : py::object(py::str(c.reason));
-          components.append(d);
-        }
+        for (const ComponentCut& c : cut.components) components.append(component_cut_dict(c));
         py::dict out;
         out["seams"] = seams;
         out["loops"] = loops;

@@ -81,14 +81,8 @@ void bind_uv(py::module_& m) {
         options.tolerance = tolerance;
         options.conformal_weight = conformal_weight;
         options.fill_holes = fill_holes;
-        options.cut.loop_style = mode == "lee" ? LoopStyle::lee
-                                 : mode == "paragraph"
-                                     ? LoopStyle::paragraph
-                                     : throw std::invalid_argument("mode must be 'lee' or 'paragraph', got '" + mode + "'");
-        options.cut.join = join == "geodesic" ? JoinMethod::geodesic
-                           : join == "parameter"
-                               ? JoinMethod::parameter
-                               : throw std::invalid_argument("join must be 'geodesic' or 'parameter', got '" + join + "'");
+        options.cut.loop_style = loop_style_from(mode);
+        options.cut.join = join_from(join);
         if (progress) {
           // The native side copies the std::function freely without the GIL, so it holds a plain pointer to the
           // Python callable, which `progress` keeps alive for the whole call.
@@ -139,17 +133,7 @@ void bind_uv(py::module_& m) {
             r.packing_efficiency < 0 ? py::object(py::none()) : py::object(py::float_(r.packing_efficiency));
         out["metrics"] = metrics;
         py::list cut;
-        for (const ComponentCut& c : r.cut) {
-          py::dict d;
-          d["index"] = c.index;
-          d["genus"] = c.genus < 0 ? py::object(py::none()) : py::object(py::int_(c.genus));
-          d["boundary_loops"] = c.boundary_loops;
-          d["method"] = to_string(c.method);
-          d["loops"] = c.loops;
-          d["disk"] = c.disk;
-          d["reason"] = c.reason.empty() ? py::object(py::none()) : py::object(py::str(c.reason));
-          cut.append(d);
-        }
+        for (const ComponentCut& c : r.cut) cut.append(component_cut_dict(c));
         out["cut"] = cut;
         Findings findings = mesh.findings;
         findings.warnings.insert(findings.warnings.end(), r.findings.warnings.begin(), r.findings.warnings.end());
