@@ -28,6 +28,18 @@ def check_exists(path):
         raise InputError(f"{path}: is a directory (use 'genusmap batch DIR' for folders)")
 
 
+def input_and_output(path, out, output_suffixes=(".blend", ".obj")):
+    """The kind of the input ("mesh" or "blend") of a command that writes ``out``; InputError if the input is missing
+    or unreadable, or ``out`` has an unsupported type."""
+    check_exists(path)
+    kind = kind_of(path)
+    suffix = os.path.splitext(out)[1].lower()
+    if suffix not in output_suffixes:
+        raise InputError(f"{out}: unsupported output type '{suffix or '(none)'}' (expected "
+                         f"{' or '.join(output_suffixes)})")
+    return kind
+
+
 def analyze_mesh_file(path, weld=False):
     """[(name, report)] for a mesh file (one entry)."""
     from ..core import api

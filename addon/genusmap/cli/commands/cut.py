@@ -161,13 +161,10 @@ def result_record(name, path, out, result):
 
 def run(args, out):
     try:
-        inputs.check_exists(args.path)
-        kind = inputs.kind_of(args.path)
+        kind = inputs.input_and_output(args.path, args.out, OUTPUT_SUFFIXES)
     except inputs.InputError as error:
         raise CommandError(str(error)) from error
     suffix = os.path.splitext(args.out)[1].lower()
-    if suffix not in OUTPUT_SUFFIXES:
-        raise CommandError(f"{args.out}: unsupported output type '{suffix or '(none)'}' (expected .blend or .obj)")
     options = _options(args)
     try:
         if kind == "blend":
