@@ -13,6 +13,7 @@
 #include "genusmap/cut/handle_loops.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/mesh/build_mesh.h"
+#include "genusmap/topology/analyze_topology.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/conformal_map.h"
 #include "genusmap/uv/fixed_boundary_map.h"
@@ -271,15 +272,17 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   std::vector<char> seam = seams ? seam_flags(graph, s.vertex_origin, *seams) : std::vector<char>(wgraph.edge_count(), 0);
   std::vector<char> added(static_cast<size_t>(wgraph.edge_count()), 0);
   {
-    CutMesh first = cut_open(WV, WF, wgraph, seam, /*analyse=*/true);
+    // The charts the seams so far make, built once: their topology says whether any needs a handle cut, and the
+    // handle cut works on the same mesh.
+    const CutMesh first = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
+    MeshBuildOptions build;
+    build.halfedge = false;
+    const Mesh charts = build_mesh(first.positions, first.faces, build);
     bool all_disks = true;
-    for (const ComponentTopology& c : first.topology.components)
+    for (const ComponentTopology& c : analyze_topology(charts).components)
       all_disks = all_disks && c.euler_characteristic == 1 && c.boundary_loops() == 1;
     clock.lap("cut open");
     if (!all_disks) {
-      MeshBuildOptions build;
-      build.halfedge = false;
-      const Mesh charts = build_mesh(first.positions, first.faces, build);
       VectorXi chart_polygon;
       if (work_polygon.size() > 0) {
         chart_polygon.resize(charts.face_count());

@@ -41,9 +41,9 @@ def add_arguments(parser):
                              "flattening)")
     parser.add_argument("--iterations", type=_non_negative_int, default=30, metavar="N",
                         help="maximum refinement iterations of the auto method (default 30)")
-    parser.add_argument("--margin", type=_margin, default=0.01, metavar="M",
+    parser.add_argument("--margin", type=_float_in(0.0, 0.25, high_included=False), default=0.01, metavar="M",
                         help="gap between packed charts, as a fraction of the unit square (default 0.01)")
-    parser.add_argument("--angle-weight", type=_non_negative_float, default=0.0, metavar="W",
+    parser.add_argument("--angle-weight", type=_float_in(0.0), default=0.0, metavar="W",
                         help="auto method: weight of the conformal (angle) energy added to the symmetric Dirichlet "
                              "energy; larger keeps angles better at the cost of area (default 0; try 10-1000)")
     parser.add_argument("--link-holes", action="store_true",
@@ -55,17 +55,23 @@ def add_arguments(parser):
                              "default: ignore them and cut automatically")
 
 
-def _non_negative_float(text):
+def _float_in(low, high=None, high_included=True):
+    """An argparse type: a finite number >= low (and <= high, or < high)."""
     import argparse
     import math
 
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
-    if not math.isfinite(value) or value < 0:
-        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text}")
-    return value
+    def parse(text):
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+        above = high is not None and (value > high if high_included else value >= high)
+        if not math.isfinite(value) or value < low or above:
+            bound = "" if high is None else f" and {'at most' if high_included else 'below'} {high}"
+            raise argparse.ArgumentTypeError(f"must be at least {low}{bound}, got {text}")
+        return value
+
+    return parse
 
 
 def _non_negative_int(text):
@@ -80,16 +86,6 @@ def _non_negative_int(text):
     return value
 
 
-def _margin(text):
-    import argparse
-
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
-    if not 0.0 <= value < 0.25:
-        raise argparse.ArgumentTypeError(f"must be at least 0 and below 0.25, got {value}")
-    return value
 
 
 def _unwrap_mesh_file(path, args, pack):
