@@ -146,7 +146,7 @@ def cut_open(V, F, seams, weld=False):
 
 def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle", spacing="arc_length", iterations=30,
            pack=True, margin=0.01, weld=False, mode="lee", join="geodesic", prevent_overlap=True, tolerance=1e-3,
-           conformal_weight=0.0, fill_holes=True, progress=None):
+           conformal_weight=0.0, fill_holes=True, max_cones=12, max_scale=4.0, progress=None):
     """UV-unwrap a triangle mesh of any genus into bijective disk charts.
 
     Charts: with ``seams=None`` every component is cut into one disk by ``cut_handles`` (``mode``, ``join`` as there);
@@ -193,18 +193,24 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
     margin = float(margin)
     if not 0.0 <= margin < 0.25:
         raise ValueError(f"margin must be in [0, 0.25), got {margin}")
+    max_cones = int(max_cones)
+    if max_cones < 0:
+        raise ValueError(f"max_cones must be >= 0, got {max_cones}")
+    max_scale = float(max_scale)
+    if not max_scale >= 1.0:
+        raise ValueError(f"max_scale must be >= 1, got {max_scale}")
     if progress is not None and not callable(progress):
         raise ValueError("progress must be callable (fraction, stage) -> bool")
     native = module()
     try:
         result = native.unwrap(V, F, seams, str(method), tri_polygon, str(boundary), str(spacing), iterations,
                                bool(pack), margin, bool(weld), str(mode), str(join), bool(prevent_overlap),
-                               float(tolerance), float(conformal_weight), bool(fill_holes), progress)
+                               float(tolerance), float(conformal_weight), bool(fill_holes), max_cones, max_scale, progress)
     except native.Cancelled:
         raise Cancelled("unwrap was cancelled") from None
     result["uv"] = np.ascontiguousarray(result["uv"]).reshape(-1, 3, 2)
     result["chart"] = np.ascontiguousarray(result["chart"], dtype=np.int32)
-    for key in ("seams", "added_seams", "repair_seams"):
+    for key in ("seams", "added_seams", "repair_seams", "cone_seams"):
         result[key] = np.ascontiguousarray(result[key], dtype=np.int32).reshape(-1, 2)
     return result
 

@@ -16,6 +16,7 @@
 #include "genusmap/topology/analyze_topology.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/conformal_map.h"
+#include "genusmap/uv/distortion_cones.h"
 #include "genusmap/uv/fixed_boundary_map.h"
 #include "genusmap/uv/pack_charts.h"
 #include "genusmap/uv/symmetric_dirichlet.h"
@@ -75,6 +76,83 @@ RowMatrixX2d scaled_to_area(const Chart& c, const RowMatrixX2d& uv) {
   return out;
 }
 
+// Charts: the face components of the cut surface, each as its own arrays. face_chart: per cut face, its chart.
+std::vector<Chart> make_charts(const CutMesh& cut, const SurfaceGraph& cut_graph, std::vector<int>& face_chart) {
+  const int mw = static_cast<int>(cut.faces.rows());
+  face_chart.assign(static_cast<size_t>(mw), -1);
+  int chart_count = 0;
+  {
+    std::vector<int> queue;
+    for (int seed = 0; seed < mw; ++seed) {
+      if (face_chart[seed] >= 0) continue;
+      face_chart[seed] = chart_count;
+      queue.assign(1, seed);
+      while (!queue.empty()) {
+        const int f = queue.back();
+        queue.pop_back();
+        for (int e : cut_graph.face_edges[f]) {
+          const int g = cut_graph.other_face(e, f);
+          if (g >= 0 && face_chart[g] < 0) {
+            face_chart[g] = chart_count;
+            queue.push_back(g);
+          }
+        }
+      }
+      ++chart_count;
+    }
+  }
+  std::vector<Chart> charts(static_cast<size_t>(chart_count));
+  {
+    std::vector<int> local(static_cast<size_t>(cut.positions.rows()), -1);
+    std::vector<std::vector<std::array<int, 3>>> faces(static_cast<size_t>(chart_count));
+    for (int f = 0; f < mw; ++f) {
+      Chart& c = charts[face_chart[f]];
+      std::array<int, 3> tri;
+      for (int k = 0; k < 3; ++k) {
+        const int v = cut.faces(f, k);
+        if (local[v] < 0) {
+          local[v] = static_cast<int>(c.cut_vertex.size());
+          c.cut_vertex.push_back(v);
+        }
+        tri[k] = local[v];
+      }
+      faces[face_chart[f]].push_back(tri);
+      c.cut_face.push_back(f);
+    }
+    for (int i = 0; i < chart_count; ++i) {
+      Chart& c = charts[i];
+      c.V.resize(static_cast<Eigen::Index>(c.cut_vertex.size()), 3);
+      for (size_t v = 0; v < c.cut_vertex.size(); ++v) c.V.row(static_cast<Eigen::Index>(v)) = cut.positions.row(c.cut_vertex[v]);
+      c.F.resize(static_cast<Eigen::Index>(faces[i].size()), 3);
+      for (size_t f = 0; f < faces[i].size(); ++f)
+        for (int k = 0; k < 3; ++k) c.F(static_cast<Eigen::Index>(f), k) = faces[i][f][k];
+    }
+  }
+  return charts;
+}
+
+// The conformal start of the automatic method: boundary first flattening with exact cotangent weights, or, where
+// obtuse triangles make that flip, with weights clamped positive; kept only if verified bijective (no flipped
+// triangle and a simple boundary polygon, so degree 1 everywhere). Empty if neither is. `name` says which.
+RowMatrixX2d bijective_conformal_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                                       const SurfaceGraph& graph, const std::vector<int>& loop,
+                                       std::string* name = nullptr) {
+  constexpr double kClamp = 1e-2;  // of the mean weight: enough to undo the flips seen on low-poly meshes (suzanne)
+  for (double clamp : {0.0, kClamp}) {
+    RowMatrixX2d uv;
+    try {
+      uv = boundary_first_flattening(V, F, graph, loop, clamp);
+    } catch (const std::runtime_error&) {
+      continue;
+    }
+    if (count_flips(F, uv) == 0 && !boundary_self_intersects(uv, loop)) {
+      if (name) *name = clamp > 0.0 ? "bff (clamped weights)" : "bff";
+      return uv;
+    }
+  }
+  return {};
+}
+
 // Maps one disk chart. Returns the UVs and fills the report's method, iterations and note.
 RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vector<int>& loop,
                        const UnwrapOptions& options, double progress_from, double progress_to, ChartReport& report,
@@ -115,11 +193,10 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
   int start_flips = -1;
   double start_energy = std::numeric_limits<double>::infinity();
   if (options.start_from_conformal) {
-    RowMatrixX2d candidate = boundary_first_flattening(c.V, c.F, graph, loop);
-    if (count_flips(c.F, candidate) == 0 && !boundary_self_intersects(candidate, loop)) {
+    RowMatrixX2d candidate = bijective_conformal_start(c.V, c.F, graph, loop, &start_name);
+    if (candidate.rows() > 0) {
       start_energy = symmetric_dirichlet_energy(c.V, c.F, scaled_to_area(c, candidate));
       start = std::move(candidate);
-      start_name = "bff";
       start_flips = 0;
     }
   }
@@ -304,61 +381,90 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       clock.restart();
     }
   }
-  const CutMesh cut = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
-  const SurfaceGraph cut_graph = build_surface_graph(cut.positions, cut.faces);
+  CutMesh cut = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
+  SurfaceGraph cut_graph = build_surface_graph(cut.positions, cut.faces);
   clock.lap("cut open");
 
   // 2. Charts: face components of the cut working surface.
-  std::vector<int> face_chart(static_cast<size_t>(mw), -1);
-  int chart_count = 0;
-  {
-    std::vector<int> queue;
-    for (int seed = 0; seed < mw; ++seed) {
-      if (face_chart[seed] >= 0) continue;
-      face_chart[seed] = chart_count;
-      queue.assign(1, seed);
-      while (!queue.empty()) {
-        const int f = queue.back();
-        queue.pop_back();
-        for (int e : cut_graph.face_edges[f]) {
-          const int g = cut_graph.other_face(e, f);
-          if (g >= 0 && face_chart[g] < 0) {
-            face_chart[g] = chart_count;
-            queue.push_back(g);
-          }
-        }
-      }
-      ++chart_count;
-    }
-  }
-  std::vector<Chart> charts(static_cast<size_t>(chart_count));
-  {
-    std::vector<int> local(static_cast<size_t>(cut.positions.rows()), -1);
-    std::vector<std::vector<std::array<int, 3>>> faces(static_cast<size_t>(chart_count));
-    for (int f = 0; f < mw; ++f) {
-      Chart& c = charts[face_chart[f]];
-      std::array<int, 3> tri;
-      for (int k = 0; k < 3; ++k) {
-        const int v = cut.faces(f, k);
-        if (local[v] < 0) {
-          local[v] = static_cast<int>(c.cut_vertex.size());
-          c.cut_vertex.push_back(v);
-        }
-        tri[k] = local[v];
-      }
-      faces[face_chart[f]].push_back(tri);
-      c.cut_face.push_back(f);
-    }
-    for (int i = 0; i < chart_count; ++i) {
-      Chart& c = charts[i];
-      c.V.resize(static_cast<Eigen::Index>(c.cut_vertex.size()), 3);
-      for (size_t v = 0; v < c.cut_vertex.size(); ++v) c.V.row(static_cast<Eigen::Index>(v)) = cut.positions.row(c.cut_vertex[v]);
-      c.F.resize(static_cast<Eigen::Index>(faces[i].size()), 3);
-      for (size_t f = 0; f < faces[i].size(); ++f)
-        for (int k = 0; k < 3; ++k) c.F(static_cast<Eigen::Index>(f), k) = faces[i][f][k];
-    }
-  }
+  std::vector<int> face_chart;
+  std::vector<Chart> charts = make_charts(cut, cut_graph, face_chart);
+  const int chart_count = static_cast<int>(charts.size());
   clock.lap("charts");
+
+  // 2b. Automatic seams: cones where a conformal map would stretch a disk chart most, cut to its boundary. A cut tree
+  //     keeps a disk one disk, so the charts and their numbering stay.
+  std::vector<char> cone_seam(static_cast<size_t>(wgraph.edge_count()), 0);
+  std::vector<int> chart_cones(static_cast<size_t>(chart_count), 0);
+  const bool free_boundary = options.method == UnwrapMethod::automatic || options.method == UnwrapMethod::conformal ||
+                             options.method == UnwrapMethod::boundary_first;
+  if (!seams && free_boundary && options.cones.max_cones > 0) {
+    bool any = false;
+    for (int i = 0; i < chart_count; ++i) {
+      const Chart& c = charts[i];
+      const SurfaceGraph g = build_surface_graph(c.V, c.F);
+      const std::vector<std::vector<int>> loops = boundary_loops(g);
+      if (g.vertex_count - g.edge_count() + g.face_count != 1 || loops.size() != 1) continue;
+      auto working_edge = [&](int a, int b) {
+        return find_edge(wgraph, cut.vertex_origin[c.cut_vertex[a]], cut.vertex_origin[c.cut_vertex[b]]);
+      };
+      // No seam through a cone apex, along a kept hole (a cone face) or across a polygon's diagonal.
+      std::vector<char> blocked(static_cast<size_t>(g.edge_count()), 0);
+      for (int e = 0; e < g.edge_count(); ++e) {
+        const int we = working_edge(g.edge_vertices[e][0], g.edge_vertices[e][1]);
+        const int f0 = wgraph.edge_faces[we][0], f1 = wgraph.edge_faces[we][1];
+        blocked[e] = f0 >= m || f1 >= m ||
+                     (work_polygon.size() > 0 && f0 >= 0 && f1 >= 0 && work_polygon[f0] == work_polygon[f1]);
+      }
+      // The cones are for the conformal map the chart starts from: they are kept only if that map of the cut chart
+      // is verified bijective (no flipped triangle, a simple boundary); otherwise fewer are tried (the greedy cones
+      // of a smaller budget are a prefix of these). Where none pass (long thin triangles, e.g. around kept holes),
+      // the chart has no cone: the refinement would start from a circle map, which a long cut boundary squeezes.
+      auto bijective_when_cut = [&](const DistortionCones& dc) {
+        std::vector<char> local_seam(static_cast<size_t>(g.edge_count()), 0);
+        for (const auto& [a, b] : dc.seams) local_seam[find_edge(g, a, b)] = 1;
+        const CutMesh coned = cut_open(c.V, c.F, g, local_seam, /*analyse=*/false);
+        const SurfaceGraph cg = build_surface_graph(coned.positions, coned.faces);
+        const std::vector<std::vector<int>> coned_loops = boundary_loops(cg);
+        if (cg.vertex_count - cg.edge_count() + cg.face_count != 1 || coned_loops.size() != 1)
+          throw std::logic_error("cone seams did not leave a disk");
+        if (options.method == UnwrapMethod::automatic)
+          return bijective_conformal_start(coned.positions, coned.faces, cg, coned_loops[0]).rows() > 0;
+        RowMatrixX2d trial;
+        try {
+          trial = options.method == UnwrapMethod::conformal
+                      ? conformal_map(coned.positions, coned.faces, cg, coned_loops[0])
+                      : boundary_first_flattening(coned.positions, coned.faces, cg, coned_loops[0]);
+        } catch (const std::runtime_error&) {
+          return false;
+        }
+        return count_flips(coned.faces, trial) == 0 && !boundary_self_intersects(trial, coned_loops[0]);
+      };
+      ConeOptions cone_options = options.cones;
+      DistortionCones dc = distortion_cones(c.V, c.F, g, loops[0], cone_options, blocked);
+      while (!dc.seams.empty() && !bijective_when_cut(dc)) {
+        cone_options.max_cones = static_cast<int>(dc.cones.size()) / 2;
+        dc = cone_options.max_cones > 0 ? distortion_cones(c.V, c.F, g, loops[0], cone_options, blocked)
+                                        : DistortionCones{};
+      }
+      for (const auto& [a, b] : dc.seams) {
+        const int we = working_edge(a, b);
+        if (we < 0 || seam[we]) throw std::logic_error("a cone seam is not a new edge of the mesh");
+        seam[we] = 1;
+        cone_seam[we] = 1;
+        any = true;
+      }
+      chart_cones[i] = static_cast<int>(dc.cones.size());
+    }
+    clock.lap("cones");
+    if (any) {
+      cut = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
+      cut_graph = build_surface_graph(cut.positions, cut.faces);
+      std::vector<int> old_chart = face_chart;
+      charts = make_charts(cut, cut_graph, face_chart);
+      if (face_chart != old_chart) throw std::logic_error("cone seams split a chart");
+      clock.lap("cut open");
+    }
+  }
 
   // 3. Map every chart.
   RowMatrixX2d cut_uv = RowMatrixX2d::Zero(cut.positions.rows(), 2);
@@ -370,6 +476,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     const Chart& c = charts[i];
     ChartReport& report = result.charts[i];
     report.index = i;
+    report.cones = chart_cones[i];
     VectorXi real(c.F.rows());  // metrics label: 0 for the mesh's faces, -1 for cone faces
     for (Eigen::Index f = 0; f < c.F.rows(); ++f) real[f] = c.cut_face[static_cast<size_t>(f)] < m ? 0 : -1;
     report.faces = static_cast<int>((real.array() == 0).count());
@@ -471,7 +578,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       if (copy >= 0) result.uv(t, 2 * k) = cut_uv(copy, 0), result.uv(t, 2 * k + 1) = cut_uv(copy, 1);
     }
   }
-  std::set<std::array<int, 2>> all, extra, repaired;
+  std::set<std::array<int, 2>> all, extra, repaired, coned;
   double length = 0.0;
   for (int e = 0; e < wgraph.edge_count(); ++e) {
     if (!seam[e]) continue;
@@ -483,6 +590,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     if (a > b) std::swap(a, b);
     all.insert({a, b});
     if (added[e]) extra.insert({a, b});
+    if (cone_seam[e]) coned.insert({a, b});
     if (!wgraph.is_boundary(e)) length += wgraph.edge_length[e];
   }
   // Edges the repair cut open (orientation conflicts of a non-orientable component, split non-manifold edges) are
@@ -503,6 +611,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   result.seams.assign(all.begin(), all.end());
   result.added_seams.assign(extra.begin(), extra.end());
   result.repair_seams.assign(repaired.begin(), repaired.end());
+  result.cone_seams.assign(coned.begin(), coned.end());
   result.seam_length = result.metrics.area > 0.0 ? length / std::sqrt(result.metrics.area) : 0.0;
   clock.lap("output");
   report_progress(options.progress, 1.0, "done");

@@ -15,9 +15,12 @@
 namespace genusmap {
 
 /// @param[in] V, F  a disk; graph  its SurfaceGraph; loop  its boundary loop in the faces' orientation
+/// @param[in] clamp  0: exact cotangent weights; > 0: weights raised to at least clamp times their mean magnitude,
+///                   which is no longer exactly conformal but avoids the flips that obtuse triangles' negative weights
+///                   cause in the harmonic extension
 /// @return #V by 2 UV positions (lengths along the boundary about as in 3D)
 /// Throws std::runtime_error if a solve fails.
 RowMatrixX2d boundary_first_flattening(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                                       const SurfaceGraph& graph, const std::vector<int>& loop);
+                                       const SurfaceGraph& graph, const std::vector<int>& loop, double clamp = 0.0);
 
 }  // namespace genusmap

@@ -13,6 +13,7 @@
 #include "genusmap/cut/cut_handles.h"
 #include "genusmap/mesh/mesh.h"
 #include "genusmap/uv/boundary_map.h"
+#include "genusmap/uv/distortion_cones.h"
 #include "genusmap/uv/uv_metrics.h"
 
 namespace genusmap {
@@ -35,6 +36,7 @@ struct UnwrapOptions {
   bool pack = true;              ///< pack into the unit square (false: each chart keeps UV area = its 3D area)
   double margin = 0.01;          ///< packing gap, fraction of the square
   CutOptions cut;                ///< how charts that are not disks are cut
+  ConeOptions cones;             ///< automatic seams: cones (cut to the boundary) where a chart would stretch most
   Progress progress;             ///< fraction done and stage; returning false cancels (Cancelled is thrown)
 };
 
@@ -42,6 +44,7 @@ struct ChartReport {
   int index = 0;
   int faces = 0;
   std::string method;        ///< the map actually used, e.g. "symmetric-dirichlet", "harmonic", "conformal"
+  int cones = 0;             ///< cones placed in it (automatic seams), each joined to the boundary by a seam
   int iterations = 0;        ///< refinement iterations
   double initial_energy = 0; ///< symmetric Dirichlet energy of the starting map (refinement only)
   bool disk = false;         ///< verified: one component, chi = 1, one boundary loop
@@ -55,6 +58,7 @@ struct UnwrapResult {
   std::vector<std::array<int, 2>> seams;      ///< input vertex pairs of every seam edge used (incl. edges the repair cut)
   std::vector<std::array<int, 2>> added_seams;///< those the handle cut added
   std::vector<std::array<int, 2>> repair_seams;///< those the repair cut (orientation clashes, split non-manifold edges)
+  std::vector<std::array<int, 2>> cone_seams; ///< those that join distortion cones to their chart's boundary
   std::vector<ChartReport> charts;
   UVMetrics metrics;                          ///< over all charts (overlaps summed over charts)
   double seam_length = 0.0;                   ///< seam length / sqrt(surface area)

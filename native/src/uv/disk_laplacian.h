@@ -1,0 +1,90 @@
+#pragma once
+// Internal to the uv module: the cotangent Laplacian of a disk split into its interior and boundary blocks, with the
+// angle sums, as used by the conformal scale-factor problems (boundary first flattening, cone placement).
+
+#include <Eigen/Geometry>
+#include <Eigen/Sparse>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "genusmap/common/types.h"
+#include "genusmap/geometry/surface_graph.h"
+
+namespace genusmap::uv_internal {
+
+struct DiskLaplacian {
+  std::vector<int> index;             // per vertex: interior unknown, or -1 on the boundary loop
+  std::vector<int> interior_vertex;   // per interior unknown: the vertex
+  std::vector<int> position_on_loop;  // per vertex: its index on the loop, or -1
+  Eigen::VectorXd angle_sum;          // per vertex: sum of its corner angles
+  std::vector<double> weight;         // per edge: (cot a + cot b) / 2, exact (the conformal structure)
+  Eigen::SparseMatrix<double> Aii;    // interior x interior block
+  Eigen::SparseMatrix<double> Aib;    // interior x loop block
+  int interior() const { return static_cast<int>(interior_vertex.size()); }
+  // Angle defect 2 pi - angle sum of every interior unknown (the discrete Gaussian curvature).
+  Eigen::VectorXd interior_curvature() const {
+    Eigen::VectorXd K(interior());
+    for (int i = 0; i < interior(); ++i) K[i] = 2.0 * M_PI - angle_sum[interior_vertex[i]];
+    return K;
+  }
+};
+
+// clamp > 0: every weight is raised to at least clamp times the mean |weight| (positive definite even on meshes with
+// many obtuse angles, at the cost of the exact conformal structure).
+inline DiskLaplacian disk_laplacian(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                                    const SurfaceGraph& graph, const std::vector<int>& loop, double clamp = 0.0) {
+  const int n = graph.vertex_count;
+  const int k = static_cast<int>(loop.size());
+  DiskLaplacian d;
+  d.weight.assign(static_cast<size_t>(graph.edge_count()), 0.0);
+  d.angle_sum = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d p[3] = {V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))};
+    const double twice_area = std::max((p[1] - p[0]).cross(p[2] - p[0]).norm(), 1e-300);
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Vector3d a = p[(c + 1) % 3] - p[c], b = p[(c + 2) % 3] - p[c];
+      d.weight[graph.face_edges[f][(c + 1) % 3]] += 0.5 * a.dot(b) / twice_area;
+      d.angle_sum[F(f, c)] += std::atan2(a.cross(b).norm(), a.dot(b));
+    }
+  }
+  if (clamp > 0.0 && !d.weight.empty()) {
+    double mean = 0.0;
+    for (double w : d.weight) mean += std::abs(w);
+    mean /= static_cast<double>(d.weight.size());
+    for (double& w : d.weight) w = std::max(w, clamp * mean);
+  }
+  d.index.assign(static_cast<size_t>(n), 0);
+  for (int v : loop) d.index[v] = -1;
+  for (int v = 0; v < n; ++v)
+    if (d.index[v] >= 0) {
+      d.index[v] = static_cast<int>(d.interior_vertex.size());
+      d.interior_vertex.push_back(v);
+    }
+  d.position_on_loop.assign(static_cast<size_t>(n), -1);
+  for (int i = 0; i < k; ++i) d.position_on_loop[loop[i]] = i;
+  std::vector<Eigen::Triplet<double>> aii, aib;
+  Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(n);
+  for (int e = 0; e < graph.edge_count(); ++e) {
+    const auto [a, b] = graph.edge_vertices[e];
+    diagonal[a] += d.weight[e];
+    diagonal[b] += d.weight[e];
+    for (int side = 0; side < 2; ++side) {
+      const int i = side ? b : a, j = side ? a : b;
+      if (d.index[i] < 0) continue;
+      if (d.index[j] >= 0)
+        aii.emplace_back(d.index[i], d.index[j], -d.weight[e]);
+      else
+        aib.emplace_back(d.index[i], d.position_on_loop[j], -d.weight[e]);
+    }
+  }
+  for (int v = 0; v < n; ++v)
+    if (d.index[v] >= 0) aii.emplace_back(d.index[v], d.index[v], diagonal[v]);
+  d.Aii.resize(d.interior(), d.interior());
+  d.Aib.resize(d.interior(), k);
+  d.Aii.setFromTriplets(aii.begin(), aii.end());
+  d.Aib.setFromTriplets(aib.begin(), aib.end());
+  return d;
+}
+
+}  // namespace genusmap::uv_internal
