@@ -5,13 +5,16 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <functional>
 #include <set>
 
 #include "genusmap/cut/cut_open.h"
+#include "genusmap/cut/handle_loops.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/boundary_map.h"
 #include "genusmap/uv/conformal_map.h"
+#include "genusmap/uv/distortion_cones.h"
 #include "genusmap/uv/fixed_boundary_map.h"
 #include "genusmap/uv/pack_charts.h"
 #include "genusmap/uv/symmetric_dirichlet.h"
@@ -326,10 +329,108 @@ TEST(Unwrap, CamelheadDefaultAndConformalThresholds) {
   EXPECT_EQ(automatic.metrics.flipped, 0);
   EXPECT_EQ(automatic.metrics.overlaps, 0);
   EXPECT_LE(automatic.metrics.symmetric_dirichlet, 60.0);
+  EXPECT_LE(automatic.metrics.quasi_conformal_mean, 1.15);
+  EXPECT_EQ(automatic.metrics.charts, 1);
+  ASSERT_EQ(automatic.charts.size(), 1u);
+  EXPECT_GT(automatic.charts[0].cones, 0);
+  EXPECT_FALSE(automatic.cone_seams.empty());
+  const std::set<std::array<int, 2>> used(automatic.seams.begin(), automatic.seams.end());
+  for (const auto& e : automatic.cone_seams) EXPECT_TRUE(used.count(e));
+  options.cones.max_cones = 0;  // without cones no map of this head is both near-conformal and near-isometric
+  const UnwrapResult uncut = unwrap(a.mesh, a.triangles.faces, options);
+  EXPECT_TRUE(uncut.cone_seams.empty());
+  EXPECT_GT(uncut.metrics.quasi_conformal_mean, 1.15);
+  options.cones = ConeOptions{};
   options.method = UnwrapMethod::conformal;
   const UnwrapResult conformal = unwrap(a.mesh, a.triangles.faces, options);
   EXPECT_EQ(conformal.metrics.flipped, 0);
   EXPECT_LE(conformal.metrics.quasi_conformal_mean, 1.15);
+}
+
+TEST(DistortionCones, AFlatDiskNeedsNone) {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  grid(12, 12, V, F);
+  const SurfaceGraph g = build_surface_graph(V, F);
+  const DistortionCones dc = distortion_cones(V, F, g, boundary_loops(g).at(0), ConeOptions{});
+  EXPECT_TRUE(dc.cones.empty());
+  EXPECT_TRUE(dc.seams.empty());
+  EXPECT_NEAR(dc.scale_before, 1.0, 1e-9);  // no curvature: u = 0
+  ConeOptions bad;
+  bad.max_cones = -1;
+  EXPECT_THROW(distortion_cones(V, F, g, boundary_loops(g).at(0), bad), std::invalid_argument);
+  bad = ConeOptions{};
+  bad.max_scale = 0.5;
+  EXPECT_THROW(distortion_cones(V, F, g, boundary_loops(g).at(0), bad), std::invalid_argument);
+}
+
+// Seam edges (disk vertex pairs) that form a forest in which every tree holds a vertex of the loop, with every cone
+// on it: cutting such seams leaves a disk.
+void expect_trees_on_the_boundary(const Disk& d, const DistortionCones& dc) {
+  std::vector<int> parent(static_cast<size_t>(d.graph.vertex_count));
+  for (size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<int>(v);
+  std::function<int(int)> root = [&](int v) { return parent[v] == v ? v : parent[v] = root(parent[v]); };
+  for (size_t i = 1; i < d.loop.size(); ++i) parent[root(d.loop[i])] = root(d.loop[0]);
+  for (const auto& [a, b] : dc.seams) {
+    ASSERT_GE(find_edge(d.graph, a, b), 0);
+    EXPECT_NE(root(a), root(b)) << "the seams close a cycle at " << a << "-" << b;
+    parent[root(a)] = root(b);
+  }
+  for (int c : dc.cones) EXPECT_EQ(root(c), root(d.loop[0])) << "cone " << c << " is not joined to the boundary";
+}
+
+TEST(DistortionCones, CamelheadConesJoinTheBoundaryAndRemoveTheAreaDistortion) {
+  const Disk d = camelhead();
+  ConeOptions options;
+  const DistortionCones dc = distortion_cones(d.V, d.F, d.graph, d.loop, options);
+  ASSERT_FALSE(dc.cones.empty());
+  EXPECT_LE(static_cast<int>(dc.cones.size()), options.max_cones);
+  EXPECT_GT(dc.scale_before, options.max_scale);
+  EXPECT_LT(dc.scale_after, dc.scale_before);
+  if (dc.note.empty()) EXPECT_LE(dc.scale_after, options.max_scale);
+  expect_trees_on_the_boundary(d, dc);
+  std::vector<char> seam(static_cast<size_t>(d.graph.edge_count()), 0);
+  for (const auto& [a, b] : dc.seams) seam[find_edge(d.graph, a, b)] = 1;
+  const CutMesh cut = cut_open(d.V, d.F, d.graph, seam);
+  ASSERT_TRUE(cut.is_disk());
+  // The conformal map keeping the boundary lengths, before and after: the cones take out the area distortion.
+  const RowMatrixX2d before = boundary_first_flattening(d.V, d.F, d.graph, d.loop);
+  const SurfaceGraph cg = build_surface_graph(cut.positions, cut.faces);
+  const std::vector<int> cut_loop = boundary_loops(cg).at(0);
+  const RowMatrixX2d after = boundary_first_flattening(cut.positions, cut.faces, cg, cut_loop);
+  EXPECT_EQ(flips(cut.faces, after), 0);
+  EXPECT_FALSE(boundary_self_intersects(after, cut_loop));
+  const UVMetrics mb = uv_metrics(d.V, d.F, corner_uv(d.F, before), VectorXi::Zero(d.F.rows()));
+  const UVMetrics ma = uv_metrics(cut.positions, cut.faces, corner_uv(cut.faces, after), VectorXi::Zero(cut.faces.rows()));
+  EXPECT_GT(mb.symmetric_dirichlet, 100.0);
+  EXPECT_LT(ma.symmetric_dirichlet, 10.0);
+  EXPECT_LT(ma.quasi_conformal_mean, 1.1);
+  // A looser scale limit needs no more cones; a budget of one gives the first greedy cone.
+  options.max_scale = 16.0;
+  EXPECT_LE(distortion_cones(d.V, d.F, d.graph, d.loop, options).cones.size(), dc.cones.size());
+  options = ConeOptions{};
+  options.max_cones = 1;
+  const DistortionCones one = distortion_cones(d.V, d.F, d.graph, d.loop, options);
+  ASSERT_EQ(one.cones.size(), 1u);
+  EXPECT_EQ(one.cones[0], dc.cones[0]);
+  EXPECT_FALSE(one.note.empty());  // the budget, not the limit, stopped it
+}
+
+TEST(DistortionCones, SeamsNeverUseBlockedEdges) {
+  const Disk d = camelhead();
+  const DistortionCones free = distortion_cones(d.V, d.F, d.graph, d.loop, ConeOptions{});
+  ASSERT_FALSE(free.seams.empty());
+  // Block every edge of the first path and all edges around the first cone: the cone moves, the seams go round.
+  std::vector<char> blocked(static_cast<size_t>(d.graph.edge_count()), 0);
+  for (const auto& [a, b] : free.seams) blocked[find_edge(d.graph, a, b)] = 1;
+  const int first = free.cones[0];
+  for (int j = d.graph.vertex_edge_start[first]; j < d.graph.vertex_edge_start[first + 1]; ++j)
+    blocked[d.graph.vertex_edges[j]] = 1;
+  const DistortionCones dc = distortion_cones(d.V, d.F, d.graph, d.loop, ConeOptions{}, blocked);
+  ASSERT_FALSE(dc.cones.empty());
+  for (int c : dc.cones) EXPECT_NE(c, first);
+  for (const auto& [a, b] : dc.seams) EXPECT_FALSE(blocked[find_edge(d.graph, a, b)]) << a << "-" << b;
+  expect_trees_on_the_boundary(d, dc);
 }
 
 }  // namespace

@@ -134,11 +134,76 @@ def test_default_unwrap_is_bijective_per_chart(meshes, name):
 def test_camelhead_thresholds(meshes):
     V, F = genusmap.read_mesh(meshes / "camelhead.off")
     auto = genusmap.unwrap(V, F)["metrics"]
-    assert auto["flipped"] == 0 and auto["symmetric_dirichlet"] <= 60
+    assert auto["flipped"] == 0 and auto["overlaps"] == 0
+    assert auto["symmetric_dirichlet"] <= 60 and auto["quasi_conformal_mean"] <= 1.15
     conformal = genusmap.unwrap(V, F, method="conformal")["metrics"]
     assert conformal["flipped"] == 0 and conformal["quasi_conformal_mean"] <= 1.15
     mvc = genusmap.unwrap(V, F, method="mvc")["metrics"]
     assert mvc["flipped"] == 0 and auto["symmetric_dirichlet"] < mvc["symmetric_dirichlet"]
+
+
+def seam_forest_components(edges):
+    """Union-find over seam edges (k,2): (root per vertex dict, True if the edges hold no cycle)."""
+    parent = {}
+
+    def root(v):
+        parent.setdefault(v, v)
+        while parent[v] != v:
+            parent[v] = parent[parent[v]]
+            v = parent[v]
+        return v
+
+    acyclic = True
+    for a, b in np.asarray(edges).reshape(-1, 2):
+        ra, rb = root(int(a)), root(int(b))
+        acyclic = acyclic and ra != rb
+        parent[ra] = rb
+    return root, acyclic
+
+
+def test_distortion_cones_cut_trees_to_the_boundary(meshes):
+    V, F = genusmap.read_mesh(meshes / "camelhead.off")
+    result = genusmap.unwrap(V, F)
+    cones = result["cone_seams"]
+    assert len(cones) > 0 and result["charts"][0]["cones"] > 0
+    used = {tuple(e) for e in result["seams"].tolist()}
+    assert {tuple(e) for e in cones.tolist()} <= used
+    # the cone seams form trees, each reaching the head's boundary (the neck): the chart stays one disk
+    edges = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    unique, count = np.unique(edges, axis=0, return_counts=True)
+    boundary = set(unique[count == 1].ravel().tolist())
+    root, acyclic = seam_forest_components(cones)
+    assert acyclic
+    trees = {}
+    for v in set(cones.ravel().tolist()):
+        trees.setdefault(root(v), set()).add(v)
+    assert all(tree & boundary for tree in trees.values())
+    assert result["metrics"]["charts"] == 1
+    check_charts(V, F, result, holes_kept=False)
+    # no cones: none of those seams; a tighter scale limit: at least as many cones
+    plain = genusmap.unwrap(V, F, max_cones=0)
+    assert len(plain["cone_seams"]) == 0 and plain["charts"][0]["cones"] == 0
+    assert plain["metrics"]["quasi_conformal_mean"] > result["metrics"]["quasi_conformal_mean"]
+    tight = genusmap.unwrap(V, F, max_scale=2.0)
+    assert tight["charts"][0]["cones"] >= result["charts"][0]["cones"]
+    assert tight["metrics"]["flipped"] == 0
+    # the user's seams are kept as they are, and fixed-boundary maps get no cones
+    given = genusmap.unwrap(V, F, seams=result["seams"])
+    assert len(given["cone_seams"]) == 0 and len(given["seams"]) == len(result["seams"])
+    assert len(genusmap.unwrap(V, F, method="mvc")["cone_seams"]) == 0
+    for bad in (dict(max_cones=-1), dict(max_scale=0.5), dict(target_energy=-1)):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            genusmap.unwrap(V, F, **bad)
+
+
+def test_target_energy_stops_the_refinement(meshes):
+    V, F = genusmap.read_mesh(meshes / "rocker-arm.obj")
+    quick = genusmap.unwrap(V, F)
+    full = genusmap.unwrap(V, F, target_energy=0)
+    assert all(c["iterations"] == 0 and c["symmetric_dirichlet"] <= 4.4 + 1e-9 for c in quick["charts"])
+    assert all(c["iterations"] > 0 for c in full["charts"])
+    assert full["metrics"]["symmetric_dirichlet"] < quick["metrics"]["symmetric_dirichlet"]
+    assert full["metrics"]["flipped"] == quick["metrics"]["flipped"] == 0
 
 
 @pytest.mark.parametrize("method", ["tutte", "mvc", "harmonic", "conformal", "bff"])
@@ -207,10 +272,11 @@ def test_unpacked_charts_keep_their_3d_area(meshes):
 def test_progress_and_cancel(meshes):
     V, F = genusmap.read_mesh(meshes / "camelhead.off")
     seen = []
-    genusmap.unwrap(V, F, progress=lambda fraction, stage: seen.append((fraction, stage)))
+    # target_energy=0: refine to convergence (the default stops at once when the coned conformal start is good)
+    genusmap.unwrap(V, F, target_energy=0, progress=lambda fraction, stage: seen.append((fraction, stage)))
     fractions = [f for f, _ in seen]
     assert fractions == sorted(fractions) and fractions[0] == 0.0 and fractions[-1] == 1.0
-    assert {"cutting", "mapping", "refining", "packing", "done"} <= {s for _, s in seen}
+    assert {"cutting", "cones", "mapping", "refining", "packing", "done"} <= {s for _, s in seen}
     calls = []
     with pytest.raises(genusmap.Cancelled):
         genusmap.unwrap(V, F, progress=lambda fraction, stage: calls.append(stage) or len(calls) < 4)

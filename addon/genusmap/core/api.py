@@ -146,7 +146,8 @@ def cut_open(V, F, seams, weld=False):
 
 def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle", spacing="arc_length", iterations=30,
            pack=True, margin=0.01, weld=False, mode="lee", join="geodesic", prevent_overlap=True, tolerance=1e-3,
-           conformal_weight=0.0, fill_holes=True, max_cones=12, max_scale=4.0, progress=None):
+           conformal_weight=0.0, fill_holes=True, max_cones=12, max_scale=4.0, target_energy=4.4,
+           progress=None):
     """UV-unwrap a triangle mesh of any genus into bijective disk charts.
 
     Charts: with ``seams=None`` every component is cut into one disk by ``cut_handles`` (``mode``, ``join`` as there);
@@ -199,13 +200,16 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
     max_scale = float(max_scale)
     if not max_scale >= 1.0:
         raise ValueError(f"max_scale must be >= 1, got {max_scale}")
+    target_energy = float(target_energy)
+    if not target_energy >= 0.0:
+        raise ValueError(f"target_energy must be >= 0, got {target_energy}")
     if progress is not None and not callable(progress):
         raise ValueError("progress must be callable (fraction, stage) -> bool")
     native = module()
     try:
         result = native.unwrap(V, F, seams, str(method), tri_polygon, str(boundary), str(spacing), iterations,
                                bool(pack), margin, bool(weld), str(mode), str(join), bool(prevent_overlap),
-                               float(tolerance), float(conformal_weight), bool(fill_holes), max_cones, max_scale, progress)
+                               float(tolerance), float(conformal_weight), bool(fill_holes), max_cones, max_scale, target_energy, progress)
     except native.Cancelled:
         raise Cancelled("unwrap was cancelled") from None
     result["uv"] = np.ascontiguousarray(result["uv"]).reshape(-1, 3, 2)

@@ -89,6 +89,7 @@ DistortionCones distortion_cones(const Eigen::Ref<const RowMatrixX3d>& V, const 
   for (int v : loop) in_tree[v] = 1;
   std::vector<int> pending;
   for (int i : cone_index) pending.push_back(d.interior_vertex[i]);
+  std::vector<char> joined(static_cast<size_t>(graph.vertex_count), 0);
   while (!pending.empty()) {
     const ShortestPaths paths = shortest_paths(graph, sources, weights);
     size_t nearest = 0;
@@ -97,7 +98,7 @@ DistortionCones distortion_cones(const Eigen::Ref<const RowMatrixX3d>& V, const 
     const int cone = pending[nearest];
     pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(nearest));
     if (in_tree[cone]) {  // already on an earlier path
-      out.cones.push_back(cone);
+      joined[cone] = 1;
       continue;
     }
     if (!std::isfinite(paths.distance[cone])) {
@@ -112,8 +113,10 @@ DistortionCones distortion_cones(const Eigen::Ref<const RowMatrixX3d>& V, const 
         sources.push_back(path[i]);
       }
     }
-    out.cones.push_back(cone);
+    joined[cone] = 1;
   }
+  for (int i : cone_index)  // in the order they were placed
+    if (joined[d.interior_vertex[i]]) out.cones.push_back(d.interior_vertex[i]);
   return out;
 }
 

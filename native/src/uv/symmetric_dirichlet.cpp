@@ -98,6 +98,13 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
   const double beta = options.conformal_weight;
   double energy = energy_sum(fr, F, uv, beta);
   out.initial_energy = energy / fr.total_area;
+  if (out.initial_energy <= options.target_energy) {  // already good enough: no factorization at all
+    out.converged = true;
+    out.stop = "target reached";
+    out.energy = out.initial_energy;
+    out.uv = std::move(uv);
+    return out;
+  }
 
   // Pattern of the 2n x 2n proxy matrix, unknowns interleaved (u_0, v_0, u_1, ...): one 2x2 block per vertex and
   // per edge (both orientations). Positions of every block entry in the compressed storage are found once.
@@ -244,6 +251,11 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     if (decrease < options.tolerance) {
       out.converged = true;
       out.stop = "converged";
+      break;
+    }
+    if (energy / fr.total_area <= options.target_energy) {
+      out.converged = true;
+      out.stop = "target reached";
       break;
     }
   }

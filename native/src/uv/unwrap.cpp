@@ -153,10 +153,22 @@ RowMatrixX2d bijective_conformal_start(const Eigen::Ref<const RowMatrixX3d>& V, 
   return {};
 }
 
+// A chart's conformal map computed ahead (when its cones were checked), per face corner: (u0 v0 u1 v1 u2 v2).
+struct ConformalStart {
+  Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> corner_uv;
+  std::string name;
+};
+
 // Maps one disk chart. Returns the UVs and fills the report's method, iterations and note.
 RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vector<int>& loop,
-                       const UnwrapOptions& options, double progress_from, double progress_to, ChartReport& report,
-                       std::vector<StageTime>& timings) {
+                       const UnwrapOptions& options, const ConformalStart& known, double progress_from,
+                       double progress_to, ChartReport& report, std::vector<StageTime>& timings) {
+  RowMatrixX2d known_uv;  // the map already computed for the chart (while its cones were checked), if any
+  if (known.corner_uv.rows() == c.F.rows()) {
+    known_uv.resize(c.V.rows(), 2);
+    for (Eigen::Index f = 0; f < c.F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) known_uv.row(c.F(f, k)) << known.corner_uv(f, 2 * k), known.corner_uv(f, 2 * k + 1);
+  }
   auto fixed = [&](InteriorWeights w, BoundaryShape shape) {
     const RowMatrixX2d boundary = map_boundary(c.V, loop, shape, options.spacing);
     return fixed_boundary_map(c.V, c.F, graph, loop, boundary, w);
@@ -173,10 +185,10 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
       return fixed(InteriorWeights::cotan, options.boundary);
     case UnwrapMethod::conformal:
       report.method = "conformal";
-      return conformal_map(c.V, c.F, graph, loop);
+      return known_uv.rows() > 0 ? known_uv : conformal_map(c.V, c.F, graph, loop);
     case UnwrapMethod::boundary_first:
       report.method = "bff";
-      return boundary_first_flattening(c.V, c.F, graph, loop);
+      return known_uv.rows() > 0 ? known_uv : boundary_first_flattening(c.V, c.F, graph, loop);
     case UnwrapMethod::automatic:
       break;
   }
@@ -193,17 +205,25 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
   int start_flips = -1;
   double start_energy = std::numeric_limits<double>::infinity();
   if (options.start_from_conformal) {
-    RowMatrixX2d candidate = bijective_conformal_start(c.V, c.F, graph, loop, &start_name);
+    RowMatrixX2d candidate = known_uv;
+    start_name = known.name;
+    if (candidate.rows() == 0) candidate = bijective_conformal_start(c.V, c.F, graph, loop, &start_name);
     if (candidate.rows() > 0) {
       start_energy = symmetric_dirichlet_energy(c.V, c.F, scaled_to_area(c, candidate));
       start = std::move(candidate);
       start_flips = 0;
     }
   }
+  // A refinement that ends far from isometric (its boundary jammed against itself, e.g. many holes linked into one
+  // long boundary) is tried again from the other start; the lower energy wins. A conformal start already below that
+  // needs no circle map at all: the refinement only lowers the energy.
+  constexpr double kPoorEnergy = 20.0;  // symmetric Dirichlet is 4 for an isometry
+  const bool want_circle = start_flips < 0 || start_energy > kPoorEnergy;
   RowMatrixX2d circle;
   std::string circle_name;
   int circle_flips = -1;
   for (InteriorWeights w : {InteriorWeights::cotan, InteriorWeights::mean_value, InteriorWeights::uniform}) {
+    if (!want_circle) break;
     RowMatrixX2d candidate = fixed(w, BoundaryShape::circle);
     const int flips = count_flips(c.F, candidate);
     if (circle_flips < 0 || flips < circle_flips) {
@@ -234,6 +254,7 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
   RefineOptions refine;
   refine.max_iterations = options.iterations;
   refine.tolerance = options.tolerance;
+  refine.target_energy = options.target_energy;
   refine.prevent_overlap = options.prevent_overlap;
   refine.conformal_weight = options.conformal_weight;
   refine.progress = options.progress;
@@ -241,9 +262,6 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
   refine.progress_to = progress_to;
   RefineResult r = refine_symmetric_dirichlet(c.V, c.F, graph, loop, start, refine);
   timings.insert(timings.end(), r.timings.begin(), r.timings.end());
-  // A refinement that ends far from isometric (its boundary jammed against itself, e.g. many holes linked into one
-  // long boundary) is tried again from the other start; the lower energy wins.
-  constexpr double kPoorEnergy = 20.0;  // symmetric Dirichlet is 4 for an isometry
   if (r.energy > kPoorEnergy && second.rows() == start.rows() && second_name != start_name) {
     RefineResult other = refine_symmetric_dirichlet(c.V, c.F, graph, loop, second, refine);
     timings.insert(timings.end(), other.timings.begin(), other.timings.end());
@@ -254,10 +272,12 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
     }
     r.iterations = total;
   }
-  report.method = "symmetric-dirichlet from " + start_name;
+  report.method = r.iterations == 0 && r.stop == "target reached"
+                      ? start_name + " (within the target energy, not refined)"
+                      : "symmetric-dirichlet from " + start_name;
   report.iterations = r.iterations;
   report.initial_energy = r.initial_energy;
-  if (r.stop != "converged" && r.stop != "max_iterations") report.note = "refinement stopped: " + r.stop;
+  if (r.stop != "converged" && r.stop != "target reached" && r.stop != "max_iterations") report.note = "refinement stopped: " + r.stop;
   return r.uv;
 }
 
@@ -266,6 +286,7 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
 UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& input_faces, const UnwrapOptions& options,
                     const std::vector<std::array<int, 2>>* seams, const VectorXi* tri_polygon) {
   if (options.iterations < 0) throw std::invalid_argument("iterations must be >= 0");
+  if (!(options.target_energy >= 0.0)) throw std::invalid_argument("target_energy must be >= 0");
   if (!(options.margin >= 0.0 && options.margin < 0.25)) throw std::invalid_argument("margin must be in [0, 0.25)");
   if (tri_polygon && tri_polygon->size() != input_faces.rows())
     throw std::invalid_argument("tri_polygon needs one entry per triangle");
@@ -395,9 +416,11 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   //     keeps a disk one disk, so the charts and their numbering stay.
   std::vector<char> cone_seam(static_cast<size_t>(wgraph.edge_count()), 0);
   std::vector<int> chart_cones(static_cast<size_t>(chart_count), 0);
+  std::vector<ConformalStart> chart_start(static_cast<size_t>(chart_count));
   const bool free_boundary = options.method == UnwrapMethod::automatic || options.method == UnwrapMethod::conformal ||
                              options.method == UnwrapMethod::boundary_first;
   if (!seams && free_boundary && options.cones.max_cones > 0) {
+    report_progress(options.progress, 0.03, "cones");
     bool any = false;
     for (int i = 0; i < chart_count; ++i) {
       const Chart& c = charts[i];
@@ -427,17 +450,30 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
         const std::vector<std::vector<int>> coned_loops = boundary_loops(cg);
         if (cg.vertex_count - cg.edge_count() + cg.face_count != 1 || coned_loops.size() != 1)
           throw std::logic_error("cone seams did not leave a disk");
-        if (options.method == UnwrapMethod::automatic)
-          return bijective_conformal_start(coned.positions, coned.faces, cg, coned_loops[0]).rows() > 0;
         RowMatrixX2d trial;
-        try {
-          trial = options.method == UnwrapMethod::conformal
-                      ? conformal_map(coned.positions, coned.faces, cg, coned_loops[0])
-                      : boundary_first_flattening(coned.positions, coned.faces, cg, coned_loops[0]);
-        } catch (const std::runtime_error&) {
-          return false;
+        std::string name = to_string(options.method);
+        if (options.method == UnwrapMethod::automatic) {
+          trial = bijective_conformal_start(coned.positions, coned.faces, cg, coned_loops[0], &name);
+          if (trial.rows() == 0) return false;
+        } else {
+          try {
+            trial = options.method == UnwrapMethod::conformal
+                        ? conformal_map(coned.positions, coned.faces, cg, coned_loops[0])
+                        : boundary_first_flattening(coned.positions, coned.faces, cg, coned_loops[0]);
+          } catch (const std::runtime_error&) {
+            return false;
+          }
+          if (count_flips(coned.faces, trial) > 0 || boundary_self_intersects(trial, coned_loops[0])) return false;
         }
-        return count_flips(coned.faces, trial) == 0 && !boundary_self_intersects(trial, coned_loops[0]);
+        // Kept per face corner: the chart is cut again with the whole mesh, which numbers its vertices anew but
+        // keeps its faces in order.
+        ConformalStart& start = chart_start[i];
+        start.name = name;
+        start.corner_uv.resize(coned.faces.rows(), 6);
+        for (Eigen::Index f = 0; f < coned.faces.rows(); ++f)
+          for (int k = 0; k < 3; ++k)
+            start.corner_uv.block<1, 2>(f, 2 * k) = trial.row(coned.faces(f, k));
+        return true;
       };
       ConeOptions cone_options = options.cones;
       DistortionCones dc = distortion_cones(c.V, c.F, g, loops[0], cone_options, blocked);
@@ -499,7 +535,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     std::vector<StageTime> refine_timings;
     RowMatrixX2d uv;
     try {
-      uv = map_chart(c, g, loops[0], options, from, to, report, refine_timings);
+      uv = map_chart(c, g, loops[0], options, chart_start[i], from, to, report, refine_timings);
     } catch (const std::runtime_error& e) {  // a failed solve (not Cancelled, which is passed on)
       if (dynamic_cast<const Cancelled*>(&e)) throw;
       report.note = std::string("the ") + to_string(options.method) + " map failed (" + e.what() +

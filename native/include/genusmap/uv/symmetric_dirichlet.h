@@ -22,6 +22,7 @@ namespace genusmap {
 struct RefineOptions {
   int max_iterations = 30;
   double tolerance = 1e-3;     ///< stop when an iteration lowers the energy by less than this fraction
+  double target_energy = 0.0;  ///< stop (or do not start) once the mean energy is at most this (4 = isometric)
   bool prevent_overlap = true; ///< reject steps after which the boundary crosses itself
   double conformal_weight = 0.0; ///< beta: minimise symmetric Dirichlet + beta (s1/s2 + s2/s1 - 2) (0: pure)
   Progress progress;           ///< called once per iteration with the fraction of max_iterations done
@@ -33,8 +34,8 @@ struct RefineResult {
   int iterations = 0;
   double initial_energy = 0.0; ///< area-weighted mean symmetric Dirichlet energy (4 = isometric)
   double energy = 0.0;
-  bool converged = false;      ///< stopped by the tolerance (not by max_iterations or a stalled line search)
-  std::string stop;            ///< why it stopped: "converged", "max_iterations", "line search stalled", ...
+  bool converged = false;      ///< stopped by the tolerance or the target (not max_iterations, a stalled line search)
+  std::string stop;            ///< why it stopped: "converged", "target reached", "max_iterations", ...
   std::vector<StageTime> timings;  ///< setup, assemble, factor, line search
 };
 

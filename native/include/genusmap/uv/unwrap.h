@@ -28,6 +28,8 @@ struct UnwrapOptions {
   BoundarySpacing spacing = BoundarySpacing::arc_length;
   int iterations = 30;           ///< most refinement iterations per chart (automatic)
   double tolerance = 1e-3;       ///< refinement stops when an iteration gains less than this fraction
+  double target_energy = 4.4;    ///< refinement stops (or is skipped) once a chart's mean energy is at most this:
+                                 ///< 4 is an isometry, 4.4 is within 10% of one; 0 refines to convergence
   bool prevent_overlap = true;   ///< refinement keeps each chart's boundary a simple polygon
   bool fill_holes = true;        ///< automatic seams: holes other than each component's longest stay holes inside the
                                  ///< chart (closed by virtual cones for the cut and the map) instead of being linked
