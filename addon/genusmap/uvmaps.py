@@ -4,6 +4,7 @@
 - the part of a mesh to unwrap (``select_region``): triangles of the chosen polygons with compact vertex indices;
 - which mesh edges lie inside that part (``interior_edges``), so seams are read and written only there;
 - per-loop UVs from ``genusmap.unwrap``'s per-corner UVs (``scatter_loop_uvs``, ``polygon_loop_uvs``);
+- ``UnwrapSettings``: the user's choices (operator redo panel, command line) as ``genusmap.unwrap`` options;
 - ``UnwrapWorker``: the computation in a thread, with progress and cancellation (the modal operator polls it);
 - OBJ seams (``read_obj_seams``: the ``l`` lines ``genusmap cut`` writes) and the report lines.
 
@@ -17,6 +18,29 @@ import numpy as np
 
 from . import seams as seam_tools
 from .core import api
+
+DEFAULT_MAX_CONES = 12  # per chart, when cone seams are on
+
+
+@dataclass
+class UnwrapSettings:
+    """What the user chose, in the operator's and the command line's terms."""
+
+    method: str = "auto"  # one of api.UNWRAP_METHODS
+    iterations: int = 30  # most refinement iterations (auto)
+    keep_holes: bool = True  # automatic seams: holes stay holes inside the charts
+    angle_weight: float = 0.0  # auto: weight of the conformal energy in the refinement
+    cone_seams: bool = True  # automatic seams: cut to the points a conformal map would stretch most
+    max_stretch: float = 4.0  # cone seams until the predicted length scale stays within [1/x, x]
+    target_distortion: float = 4.4  # auto: stop refining at this symmetric Dirichlet energy (4: isometric; 0: never)
+
+    def api_options(self):
+        """Keyword arguments of ``genusmap.unwrap`` (all but the mesh, seams, packing and progress)."""
+        return dict(method=str(self.method), iterations=int(self.iterations), fill_holes=bool(self.keep_holes),
+                    conformal_weight=float(self.angle_weight),
+                    max_cones=DEFAULT_MAX_CONES if self.cone_seams else 0, max_scale=float(self.max_stretch),
+                    target_energy=float(self.target_distortion))
+
 
 @dataclass
 class Region:
@@ -232,6 +256,9 @@ def unwrap_summary_line(result, name=None, seams_mode=None):
         text += f" ({seams_text(seams_mode)}"
         added = len(result.get("added_seams", ()))
         text += f", {added} added)" if seams_mode == "existing" else ")"
+    cones = sum(int(chart.get("cones", 0)) for chart in result.get("charts", []))
+    if cones:
+        text += f"; {cones} cone{'' if cones == 1 else 's'} cut to the boundary"
     if methods:
         text += "; method " + ", ".join(methods)
     return f"{name}: {text}" if name else text

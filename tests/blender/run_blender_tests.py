@@ -1044,6 +1044,23 @@ class UnwrapTest(unittest.TestCase):
             distortion[weight] = metrics["quasi_conformal_mean"]
         self.assertLess(distortion[100.0], distortion[0.0])
 
+    def test_cone_seams(self):
+        """Cone Seams cut from the boundary to Spot's horns, ears and muzzle: more seam, less distortion, each chart
+        still one flip-free disk whose boundary is exactly the marked seams."""
+        measured = {}
+        for cones in (False, True):
+            obj = open_sample("spot")
+            clear_seams(obj.data)
+            before = snapshot(obj.data)
+            self.assertEqual(run_unwrap(seams="CUT", cone_seams=cones), {"FINISHED"})
+            self.check_unwrap(f"spot, cone_seams={cones}", obj, before)
+            metrics = library_uv_metrics(obj.data, layer_uvs(obj.data, None))
+            measured[cones] = (len(seam_pairs(obj.data)), metrics["symmetric_dirichlet"],
+                               metrics["quasi_conformal_mean"])
+        self.assertGreater(measured[True][0], measured[False][0])
+        self.assertLess(measured[True][1], measured[False][1])
+        self.assertLess(measured[True][2], measured[False][2])
+
     def test_registered(self):
         self.assertTrue(hasattr(bpy.types, "MESH_OT_genusmap_unwrap"))
         self.assertEqual(bpy.types.MESH_OT_genusmap_unwrap.bl_options, {"REGISTER", "UNDO"})
@@ -1336,6 +1353,29 @@ class UnwrapCommandLineTest(unittest.TestCase):
             self.assertNotEqual(bad.returncode, 0)
         self.assertEqual(seams[()], 0, "kept holes need no seam on holes.off")
         self.assertGreater(seams[("--link-holes",)], 0)
+
+    def test_unwrap_cone_seams_and_target(self):
+        """spot.obj: cone seams by default (more seam edges than --no-cone-seams, lower distortion); a target of 0
+        refines further; a stretch limit below 1 is refused."""
+        reports = {}
+        with tempfile.TemporaryDirectory() as folder:
+            for flags in ((), ("--no-cone-seams",), ("--target-distortion", "0"), ("--max-stretch", "2")):
+                out = os.path.join(folder, "spot.obj")
+                result = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "spot.obj"), "--out", out, "--json",
+                                      *flags)
+                self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+                reports[flags] = json.loads(result.stdout)
+                self.assertEqual(reports[flags]["metrics"]["flipped"], 0, flags)
+            bad = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "spot.obj"), "--out",
+                               os.path.join(folder, "x.obj"), "--max-stretch", "0.5")
+            self.assertNotEqual(bad.returncode, 0)
+        default, plain = reports[()], reports[("--no-cone-seams",)]
+        self.assertGreater(default["seam_edges"], plain["seam_edges"])
+        self.assertLess(default["metrics"]["symmetric_dirichlet"], plain["metrics"]["symmetric_dirichlet"])
+        self.assertLessEqual(reports[("--target-distortion", "0")]["metrics"]["symmetric_dirichlet"],
+                             default["metrics"]["symmetric_dirichlet"])
+        self.assertLess(reports[("--max-stretch", "2")]["metrics"]["symmetric_dirichlet"],
+                        plain["metrics"]["symmetric_dirichlet"])
 
     def test_unwrap_mesh_file_to_obj(self):
         package = module("")

@@ -71,12 +71,13 @@ class UnwrapPlan:
     def name(self):
         return self.obj.name
 
-    def request(self, method="auto", iterations=30, keep_holes=True, angle_weight=0.0):
-        """Keyword arguments of ``genusmap.unwrap`` for this plan (everything but ``progress``)."""
+    def request(self, settings=None):
+        """Keyword arguments of ``genusmap.unwrap`` for this plan (everything but ``progress``) with
+        ``settings`` (a ``uvmaps.UnwrapSettings``; None: the defaults)."""
         region = self.region
-        return dict(V=region.vertices, F=region.triangles, seams=self.seams, method=method,
-                    tri_polygon=region.tri_polygon, iterations=int(iterations), pack=False,
-                    fill_holes=bool(keep_holes), conformal_weight=float(angle_weight))
+        options = (settings or uvmaps.UnwrapSettings()).api_options()
+        return dict(V=region.vertices, F=region.triangles, seams=self.seams, tri_polygon=region.tri_polygon,
+                    pack=False, **options)
 
 
 def _grab(collection, attribute, dtype, per_item=1):
@@ -212,11 +213,12 @@ def apply_result(plan, result):
     plan.use_seam = uvmaps.seam_flags(arrays.use_seam, plan.interior, seam_edges)
 
 
-def compute(plan, method="auto", iterations=30, progress=None, keep_holes=True, angle_weight=0.0):
-    """Run ``genusmap.unwrap`` for one plan and apply its result. Raises ``genusmap.Cancelled`` when ``progress``
-    returns False, ValueError / RuntimeError naming the object on failure."""
+def compute(plan, settings=None, progress=None):
+    """Run ``genusmap.unwrap`` for one plan with ``settings`` (``uvmaps.UnwrapSettings``; None: the defaults) and
+    apply its result. Raises ``genusmap.Cancelled`` when ``progress`` returns False, ValueError / RuntimeError
+    naming the object on failure."""
     try:
-        result = api.unwrap(**plan.request(method, iterations, keep_holes, angle_weight), progress=progress)
+        result = api.unwrap(**plan.request(settings), progress=progress)
     except ValueError as error:
         raise ValueError(f"'{plan.name}': {error}") from error
     except RuntimeError as error:
@@ -464,8 +466,8 @@ def plan_objects(objects, seams_mode="auto", uv_layer=""):
     return plans, failures, skipped
 
 
-def unwrap_objects(context, objects, seams_mode="auto", uv_layer="", method="auto", iterations=30, margin=0.01,
-                   mark_seams=True, progress=None):
+def unwrap_objects(context, objects, seams_mode="auto", uv_layer="", settings=None, margin=0.01, mark_seams=True,
+                   progress=None):
     """Unwrap ``objects`` synchronously: plan all, compute all, then pack and write all. Returns the plans.
 
     ``progress(fraction, stage) -> bool|None`` is called now and then (fraction over all objects); returning False
@@ -482,6 +484,6 @@ def unwrap_objects(context, objects, seams_mode="auto", uv_layer="", method="aut
         if progress is not None:
             def step(fraction, stage, number=number):
                 return progress((number + min(max(float(fraction), 0.0), 1.0)) / len(plans), stage)
-        compute(plan, method=method, iterations=iterations, progress=step)
+        compute(plan, settings, progress=step)
     write_plans(context, plans, margin=margin, mark_seams=mark_seams)
     return plans

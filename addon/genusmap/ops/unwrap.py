@@ -94,6 +94,29 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
         min=0.0,
         soft_max=1000.0,
     )
+    cone_seams: bpy.props.BoolProperty(
+        name="Cone Seams",
+        description="With automatic seams, also cut from each chart's boundary to the points where a flattening "
+        "would stretch it most (the tip of a nose, ears): more seam, far less distortion. Kept only where the "
+        "result is verified flip-free",
+        default=True,
+    )
+    max_stretch: bpy.props.FloatProperty(
+        name="Max Stretch",
+        description="Cone Seams: add cones until no part of a chart is predicted to be scaled by more than this "
+        "factor (or its inverse) in length; smaller means more seams and less area distortion",
+        default=4.0,
+        min=1.1,
+        soft_max=16.0,
+    )
+    target_distortion: bpy.props.FloatProperty(
+        name="Target Distortion",
+        description="Automatic method: refine a chart only until its symmetric Dirichlet energy is at most this "
+        "(4 is distortion-free; the default 4.4 is within 10%). 0 refines until it stops improving",
+        default=4.4,
+        min=0.0,
+        soft_max=10.0,
+    )
     mark_seams: bpy.props.BoolProperty(
         name="Mark Seams",
         description="Mark the seams the charts were cut along (and clear other seams inside the unwrapped faces)",
@@ -103,6 +126,12 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
     @classmethod
     def poll(cls, context):
         return analysis.poll_mesh_objects(cls, context)
+
+    def _settings(self):
+        return uvmaps.UnwrapSettings(method=self.method.lower(), iterations=self.iterations,
+                                     keep_holes=self.keep_holes, angle_weight=self.angle_weight,
+                                     cone_seams=self.cone_seams, max_stretch=self.max_stretch,
+                                     target_distortion=self.target_distortion)
 
     # ------------------------------------------------------------------------------------------ synchronous
 
@@ -116,9 +145,7 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
             for number, plan in enumerate(plans):
                 progress = _main_thread_progress(window_manager, number, len(plans))
                 try:
-                    unwrapping.compute(plan, method=self.method.lower(), iterations=self.iterations,
-                                       keep_holes=self.keep_holes, angle_weight=self.angle_weight,
-                                       progress=progress)
+                    unwrapping.compute(plan, self._settings(), progress=progress)
                 except api.Cancelled:
                     self.report({"WARNING"}, "Unwrap cancelled; nothing was changed")
                     return {"CANCELLED"}
@@ -138,8 +165,7 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
             return {"CANCELLED"}
         self._plans = plans
         self._worker = uvmaps.UnwrapWorker(
-            [plan.request(self.method.lower(), self.iterations, self.keep_holes, self.angle_weight)
-             for plan in plans]
+            [plan.request(self._settings()) for plan in plans]
         )
         window_manager = context.window_manager
         self._timer = window_manager.event_timer_add(0.1, window=context.window)
@@ -266,10 +292,19 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
         row = layout.row()
         row.active = self.method == "AUTO"
         row.prop(self, "angle_weight")
+        row = layout.row()
+        row.active = self.method == "AUTO"
+        row.prop(self, "target_distortion")
         layout.prop(self, "seams")
         row = layout.row()
         row.active = self.seams != "EXISTING"
         row.prop(self, "keep_holes")
+        row = layout.row()
+        row.active = self.seams != "EXISTING" and self.method in ("AUTO", "CONFORMAL", "BFF")
+        row.prop(self, "cone_seams")
+        row = layout.row()
+        row.active = self.seams != "EXISTING" and self.method in ("AUTO", "CONFORMAL", "BFF") and self.cone_seams
+        row.prop(self, "max_stretch")
         layout.prop(self, "mark_seams")
         layout.prop(self, "margin")
         layout.prop(self, "uv_layer", icon="GROUP_UVS")

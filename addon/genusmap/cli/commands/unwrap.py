@@ -23,7 +23,7 @@ DESCRIPTION = (
 )
 
 OUTPUT_SUFFIXES = (".blend", ".obj")
-BULKY_KEYS = ("uv", "chart", "seams", "added_seams", "repair_seams")  # arrays: their content is in the output file
+BULKY_KEYS = ("uv", "chart", "seams", "added_seams", "repair_seams", "cone_seams")  # arrays: their content is in the output file
 
 
 def add_arguments(parser):
@@ -46,6 +46,15 @@ def add_arguments(parser):
     parser.add_argument("--angle-weight", type=_float_in(0.0), default=0.0, metavar="W",
                         help="auto method: weight of the conformal (angle) energy added to the symmetric Dirichlet "
                              "energy; larger keeps angles better at the cost of area (default 0; try 10-1000)")
+    parser.add_argument("--target-distortion", type=_float_in(0.0), default=4.4, metavar="E",
+                        help="auto method: stop refining a chart once its symmetric Dirichlet energy is at most E "
+                             "(4 is distortion-free; default 4.4, within 10%%; 0 refines until it stops improving)")
+    parser.add_argument("--no-cone-seams", action="store_true",
+                        help="with automatic seams, do not cut to the points a flattening would stretch most "
+                             "(default: cone seams where they keep the chart flip-free)")
+    parser.add_argument("--max-stretch", type=_float_in(1.0), default=4.0, metavar="S",
+                        help="cone seams are added until no part of a chart is predicted to be scaled in length by "
+                             "more than S or less than 1/S (default 4)")
     parser.add_argument("--link-holes", action="store_true",
                         help="with automatic seams, cut seams to every hole of the mesh (default: holes other than "
                              "each piece's longest stay holes inside the charts)")
@@ -53,6 +62,12 @@ def add_arguments(parser):
                         help="use the existing seams as chart boundaries (.blend: marked seams; .obj: 'l' lines "
                              "as 'genusmap cut' writes them) and cut handles only where a chart is not a disk; "
                              "default: ignore them and cut automatically")
+
+
+def _settings(args):
+    return uvmaps.UnwrapSettings(method=args.method, iterations=args.iterations, keep_holes=not args.link_holes,
+                                 angle_weight=args.angle_weight, cone_seams=not args.no_cone_seams,
+                                 max_stretch=args.max_stretch, target_distortion=args.target_distortion)
 
 
 def _float_in(low, high=None, high_included=True):
@@ -101,9 +116,8 @@ def _unwrap_mesh_file(path, args, pack):
                 raise ValueError("--use-seams: this file type cannot store seams (use a .blend, or an OBJ with "
                                  "'l' line elements as 'genusmap cut' writes them)")
             seam_pairs = uvmaps.read_obj_seams(path)
-        result = api.unwrap(V, F, seams=seam_pairs, method=args.method, tri_polygon=tri_polygon,
-                            iterations=args.iterations, pack=pack, margin=args.margin,
-                            fill_holes=not args.link_holes, conformal_weight=args.angle_weight)
+        result = api.unwrap(V, F, seams=seam_pairs, tri_polygon=tri_polygon, pack=pack, margin=args.margin,
+                            **_settings(args).api_options())
     except (ValueError, OSError, RuntimeError) as error:
         raise CommandError(inputs._prefixed(path, error)) from error
     usable = sizes >= 3  # polygons with fewer than three vertices make no face (read_mesh skipped them too)
@@ -144,8 +158,7 @@ def _unwrap_blend_file(path, args):
     for obj in objects:
         try:
             plan = unwrapping.plan_unwrap(obj, seams_mode="existing" if args.use_seams else "cut", selected_only=False)
-            unwrapping.compute(plan, method=args.method, iterations=args.iterations,
-                               keep_holes=not args.link_holes, angle_weight=args.angle_weight)
+            unwrapping.compute(plan, _settings(args))
         except (ValueError, RuntimeError) as error:
             raise CommandError(inputs._prefixed(f"{base}:{obj.name}", error)) from error
         plans.append(plan)
