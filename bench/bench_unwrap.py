@@ -1,11 +1,12 @@
 """Benchmark: genusmap.unwrap against Blender's and CGAL's parameterizations, with one Cholesky factorization as floor.
 
-Meshes: camelhead (a disk), rocker-arm (genus 1, cut first with genusmap.cut_handles), a generated torus with
+Meshes: camelhead (a disk), rocker-arm (genus 1), a generated torus with
 131,072 faces and two seam loops (one meridian, one longitude), and rocker-arm midpoint-subdivided to >= 1M faces
-(cut with genusmap.cut_handles). Every tool gets the same seams:
+(cut by genusmap). Every tool gets the same seams:
 
-- genusmap.unwrap, method "auto" (the default) and "conformal", called with the seams; on meshes that need cutting
-  also once with seams=None (unwrap runs its own cut: the whole pipeline in one call);
+- genusmap.unwrap's default, the whole pipeline in one call: its own handle cut and cone seams (seams=None), or the
+  given seams (torus); its seams are then given to every other row. Also the default refined to convergence
+  (target_energy=0), without cones (max_cones=0) and the conformal method;
 - Blender 3.4 bpy.ops.uv.unwrap(method=ANGLE_BASED | CONFORMAL, margin=0.0), run headless by
   bench/blender_unwrap_peer.py in its own Blender process (only the operator is timed);
 - CGAL 5.5 Surface_mesh_parameterization (bench/cgal_parameterize.cpp, built on demand): mean value coordinates with
@@ -45,7 +46,6 @@ from bench_analyze import midpoint_subdivide  # noqa: E402
 MESHES = pathlib.Path(os.environ.get("GENUSMAP_MESHES", ROOT.parent / "shared" / "meshes"))
 ALL_MESHES = ("camelhead", "rocker", "torus", "big")
 METRIC_KEYS = ("flipped", "overlaps", "quasi_conformal_mean", "symmetric_dirichlet", "l2_stretch")
-NO_SEAMS = np.zeros((0, 2), dtype=np.int32)
 
 
 # ---------------------------------------------------------------------------------------------- meshes and seams
@@ -68,10 +68,10 @@ def torus(n=256, major=1.0, minor=0.4):
 
 
 def load(name, big_faces):
-    """(label, V, F, seams or None when the mesh must be cut by cut_handles)."""
+    """(label, V, F, the seams to use or None to let genusmap cut)."""
     if name == "camelhead":
         V, F = genusmap.read_mesh(MESHES / "camelhead.off")
-        return "camelhead", V, F, NO_SEAMS
+        return "camelhead", V, F, None
     if name == "rocker":
         V, F = genusmap.read_mesh(MESHES / "rocker-arm.obj")
         return "rocker-arm", V, F, None
@@ -205,17 +205,10 @@ def score(V, F, uv):
 
 
 def run_mesh(name, args, tmp, cgal):
-    label, V, F, seams = load(name, args.big_faces)
+    label, V, F, given = load(name, args.big_faces)
     info = {"mesh": label, "faces": int(len(F)), "vertices": int(len(V)), "rows": [], "notes": []}
     floor, backend = module().time_laplacian_factorization(V, F)
-    info.update(floor=floor, solver=backend, cut_seconds=None)
-    if seams is None:
-        start = time.perf_counter()
-        cut = genusmap.cut_handles(V, F)
-        info["cut_seconds"] = time.perf_counter() - start
-        seams = cut["seams"]
-        info["cut_method"] = ",".join(sorted({c["method"] for c in cut["components"]}))
-    info["seams"] = int(len(seams))
+    info.update(floor=floor, solver=backend)
 
     def add(tool, seconds, uv, note=None, extra=None):
         row = {"tool": tool, "seconds": seconds, "note": note}
@@ -228,23 +221,38 @@ def run_mesh(name, args, tmp, cgal):
         info["rows"].append(row)
         return row
 
-    # genusmap
-    ours = [("genusmap auto", {}, seams), ("genusmap conformal", {"method": "conformal"}, seams)]
-    if info["cut_seconds"] is not None:
-        ours.append(("genusmap auto, own cut", {}, None))
-    for tool, options, row_seams in ours:
+    def ours(tool, seams, **options):
         try:
             start = time.perf_counter()
-            result = genusmap.unwrap(V, F, seams=row_seams, **options)
+            result = genusmap.unwrap(V, F, seams=seams, **options)
             seconds = time.perf_counter() - start
         except Exception as error:
             add(tool, None, None, f"{type(error).__name__}: {error}")
-            continue
+            return None
         methods = sorted({c.get("method") for c in result.get("charts", [])})
         row = add(tool, seconds, result["uv"], extra={
             "charts_used": methods, "own_metrics": {k: result["metrics"].get(k) for k in METRIC_KEYS},
-            "timings": result.get("timings"), "added_seams": int(len(result.get("added_seams", [])))})
+            "timings": result.get("timings"), "added_seams": int(len(result.get("added_seams", []))),
+            "cone_seams": int(len(result.get("cone_seams", []))),
+            "cones": int(sum(c.get("cones", 0) for c in result.get("charts", [])))})
         check_own_metrics(info, tool, row)
+        return result
+
+    # genusmap's default, the whole pipeline in one call: its own handle cut and cone seams (none are added to given
+    # seams). Every other row gets the seams it used.
+    auto = ours("genusmap auto", given)
+    if auto is None:
+        raise SystemExit(f"{label}: genusmap's default unwrap failed: {info['rows'][-1]['note']}")
+    seams = auto["seams"]
+    info["seams"] = int(len(seams))
+    info["cone_seams"] = int(len(auto["cone_seams"]))
+    info["given_seams"] = given is not None
+    info["cut_seconds"] = sum(t for stage, t in auto["timings"].items() if stage.startswith("cut: "))
+    info["cut_method"] = ",".join(sorted({c["method"] for c in auto.get("cut", [])})) or "none needed"
+    ours("genusmap auto, converged", given, target_energy=0.0)
+    if given is None:
+        ours("genusmap auto, no cones", None, max_cones=0)
+    ours("genusmap conformal", seams, method="conformal")
 
     # Blender
     if not args.skip_blender:
@@ -319,14 +327,10 @@ def targets(info, reference):
         out["faster_20x_at_0_flips"] = bool(speedup >= 20 and auto.get("flipped") == 0)
     if auto.get("symmetric_dirichlet") is not None and abf.get("symmetric_dirichlet") is not None:
         out["sym_dirichlet_below_blender_abf"] = bool(auto["symmetric_dirichlet"] < abf["symmetric_dirichlet"])
-    if auto.get("seconds"):
-        whole = (info["cut_seconds"] or 0.0) + auto["seconds"]
-        out["whole_cut_unwrap_seconds"] = whole
-        out["whole_over_floor"] = whole / info["floor"]
-        out["whole_within_4x_floor"] = bool(whole / info["floor"] <= 4.0)
-    own_cut = rows.get("genusmap auto, own cut", {})
-    if own_cut.get("seconds"):
-        out["own_cut_over_floor"] = own_cut["seconds"] / info["floor"]
+    if auto.get("seconds"):  # the auto row is the whole pipeline (cut included)
+        out["whole_cut_unwrap_seconds"] = auto["seconds"]
+        out["whole_over_floor"] = auto["seconds"] / info["floor"]
+        out["whole_within_4x_floor"] = bool(auto["seconds"] / info["floor"] <= 4.0)
     return out
 
 
@@ -361,11 +365,10 @@ def print_mesh(info):
               f"{fmt(row.get('l2_stretch'), '.4f'):>9s} {times(row.get('x_blender_conformal')):>9s} "
               f"{times(row.get('x_floor')):>8s}" + (f"  {row['note']}" if row.get("note") else ""))
     t = info["targets"]
-    cut = (f"cut_handles {info['cut_seconds']:.3f} s ({info['cut_method']}, {info['seams']} seam edges)"
-           if info["cut_seconds"] is not None else f"no cut needed ({info['seams']} given seam edges)")
-    print(f"  {cut}; whole cut + unwrap (auto) {fmt(t.get('whole_cut_unwrap_seconds'), '.3f')} s = "
-          f"{times(t.get('whole_over_floor'))} floor"
-          + (f"; unwrap with its own cut {t['own_cut_over_floor']:.1f}x floor" if "own_cut_over_floor" in t else ""))
+    where = "given" if info["given_seams"] else f"genusmap's own ({info['cut_method']} handle cut, " \
+        f"{info['cut_seconds']:.3f} s inside the auto row; {info['cone_seams']} cone seam edges)"
+    print(f"  seams for every row: {info['seams']} edges, {where}; whole cut + unwrap (auto) "
+          f"{fmt(t.get('whole_cut_unwrap_seconds'), '.3f')} s = {times(t.get('whole_over_floor'))} floor")
     verdict = lambda key: {True: "met", False: "NOT met", None: "n/a"}[t.get(key)]  # noqa: E731
     print(f"  targets: >= 20x faster than Blender CONFORMAL at 0 flips: "
           f"{times(t.get('x_faster_than_blender_conformal'))}, {verdict('faster_20x_at_0_flips')}; "

@@ -192,10 +192,6 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
         eb[2] += kkl * m11;
       }
     }
-    double trace = 0.0;
-    for (int v = 0; v < n; ++v) trace += vblock[v][0] + vblock[v][2];
-    double total_vertex_area = 0.0;
-    for (double x : vertex_area) total_vertex_area += x;
     const double mu = proximal_weight(fr);
     double* val = A.valuePtr();
     for (int v = 0; v < n; ++v) {
@@ -248,9 +244,12 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     uv = std::move(candidate);
     energy = candidate_energy;
     out.iterations = it + 1;
-    if (decrease < options.tolerance) {
+    // A small gain from a full step means converged; from a step the flip barrier or the boundary cut short, the
+    // map is pressed against a collapse or against itself and the next iterations (each re-weighted) still move
+    // it, unless nothing moves at all.
+    if (decrease < options.tolerance && (step >= 0.5 || decrease < 1e-3 * options.tolerance)) {
       out.converged = true;
-      out.stop = "converged";
+      out.stop = step >= 0.5 ? "converged" : "stalled against the flip barrier or the boundary";
       break;
     }
     if (energy / fr.total_area <= options.target_energy) {

@@ -219,25 +219,30 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
   // needs no circle map at all: the refinement only lowers the energy.
   constexpr double kPoorEnergy = 20.0;  // symmetric Dirichlet is 4 for an isometry
   const bool want_circle = start_flips < 0 || start_energy > kPoorEnergy;
+  // Of the circle maps the flip-free one with the lowest energy (clamped cotangent weights can compress a region of
+  // long thin triangles a billion times more than uniform weights do), else the one with the fewest flips.
   RowMatrixX2d circle;
   std::string circle_name;
   int circle_flips = -1;
+  double circle_energy = std::numeric_limits<double>::infinity();
   for (InteriorWeights w : {InteriorWeights::cotan, InteriorWeights::mean_value, InteriorWeights::uniform}) {
     if (!want_circle) break;
     RowMatrixX2d candidate = fixed(w, BoundaryShape::circle);
     const int flips = count_flips(c.F, candidate);
-    if (circle_flips < 0 || flips < circle_flips) {
+    const double energy = flips == 0 ? symmetric_dirichlet_energy(c.V, c.F, scaled_to_area(c, candidate))
+                                     : std::numeric_limits<double>::infinity();
+    if (circle_flips < 0 || flips < circle_flips || (flips == 0 && energy < circle_energy)) {
       circle_flips = flips;
+      circle_energy = energy;
       circle = std::move(candidate);
       circle_name = w == InteriorWeights::cotan ? "harmonic" : w == InteriorWeights::mean_value ? "mvc" : "tutte";
     }
-    if (flips == 0) break;
   }
   // Refine from the start with the lower energy; the other one is kept as a second chance (below).
   RowMatrixX2d second;
   std::string second_name;
   if (circle_flips == 0) {
-    if (start_flips < 0 || symmetric_dirichlet_energy(c.V, c.F, scaled_to_area(c, circle)) < start_energy) {
+    if (start_flips < 0 || circle_energy < start_energy) {
       std::swap(start, circle);
       std::swap(start_name, circle_name);
       start_flips = 0;
@@ -277,7 +282,7 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
                       : "symmetric-dirichlet from " + start_name;
   report.iterations = r.iterations;
   report.initial_energy = r.initial_energy;
-  if (r.stop != "converged" && r.stop != "target reached" && r.stop != "max_iterations") report.note = "refinement stopped: " + r.stop;
+  if (r.stop == "the proxy solve failed") report.note = "refinement stopped: " + r.stop;
   return r.uv;
 }
 
