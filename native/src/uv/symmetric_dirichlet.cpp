@@ -43,6 +43,7 @@ double proximal_weight(const Frames& fr) {
 struct Proxy {
   double m00, m01, m11;  // M
   double mr00, mr01, mr10, mr11;  // M R
+  double cr, sr;         // R = [[cr, -sr], [sr, cr]]
 };
 
 inline Proxy slim_proxy(const std::array<double, 4>& J, double beta) {
@@ -71,6 +72,8 @@ inline Proxy slim_proxy(const std::array<double, 4>& J, double beta) {
   p.mr01 = -p.m00 * sr + p.m01 * cr;
   p.mr10 = p.m01 * cr + p.m11 * sr;
   p.mr11 = -p.m01 * sr + p.m11 * cr;
+  p.cr = cr;
+  p.sr = sr;
   return p;
 }
 
@@ -146,9 +149,16 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
         epos[2 * bb * e + bb + bs * r + c] = position(bs * vb + c, bs * va + r);
       }
   }
-  SparseSolver solver;
-  solver.analyze_pattern(A);
-
+  // The full proxy couples u and v (2n x 2n); SLIM's isotropic proxy, W = w I with w^2 the mean of the two weights,
+  // decouples them into one n x n system with the Laplacian's pattern and two right-hand sides: about a third of
+  // the cost per iteration, and as good as the full one while the map is far from the optimum. It is used first,
+  // while iterations make large gains; then the full proxy takes over. Each system's pattern is analysed once, when
+  // first needed.
+  SparseSolver solver, isotropic_solver;
+  bool analysed = false, isotropic_analysed = false;
+  bool isotropic = options.isotropic_first;
+  std::vector<Eigen::Triplet<double>> lap;
+  Eigen::SparseMatrix<double> L(n, n);
   // A small proximal term mu m_i |x_i - x_i^k|^2 removes the translations from the proxy's null space.
   std::vector<double> vertex_area(static_cast<size_t>(n), 0.0);
   for (Eigen::Index t = 0; t < m; ++t)
@@ -170,7 +180,15 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     for (Eigen::Index t = 0; t < m; ++t) {
       const double At = fr.area[t];
       if (At == 0.0) continue;
-      const Proxy p = slim_proxy(jacobian(fr, F, uv, t), beta);
+      Proxy p = slim_proxy(jacobian(fr, F, uv, t), beta);
+      if (isotropic) {
+        const double w = 0.5 * (p.m00 + p.m11);
+        p.m00 = p.m11 = w;
+        p.m01 = 0.0;
+        p.mr00 = p.mr11 = w * p.cr;
+        p.mr01 = -w * p.sr;
+        p.mr10 = w * p.sr;
+      }
       const double m00 = p.m00, m01 = p.m01, m11 = p.m11;
       const double mr00 = p.mr00, mr01 = p.mr01, mr10 = p.mr10, mr11 = p.mr11;
       const auto& g = fr.g[t];
@@ -193,32 +211,59 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
       }
     }
     const double mu = proximal_weight(fr);
-    double* val = A.valuePtr();
-    for (int v = 0; v < n; ++v) {
-      // at least 1e-12 of the vertex's own diagonal, so the factorization stays numerically definite next to
-      // collapsed triangles (weights ~ s^-3)
-      const double prox = std::max(mu * vertex_area[v], 1e-12 * (vblock[v][0] + vblock[v][2])) + 1e-300;
-      val[vpos[4 * v + 0]] = vblock[v][0] + prox;
-      val[vpos[4 * v + 1]] = vblock[v][1];
-      val[vpos[4 * v + 2]] = vblock[v][1];
-      val[vpos[4 * v + 3]] = vblock[v][2] + prox;
-      rhs_at(v, 0) += prox * uv(v, 0);
-      rhs_at(v, 1) += prox * uv(v, 1);
-    }
-    for (int e = 0; e < E; ++e) {
-      const auto& eb = eblock[e];
-      const double blk[4] = {eb[0], eb[1], eb[1], eb[2]};
-      for (int q = 0; q < bb; ++q) {
-        val[epos[2 * bb * e + q]] = blk[q];
-        val[epos[2 * bb * e + bb + q]] = blk[q];
+    // at least 1e-12 of the vertex's own diagonal, so the factorization stays numerically definite next to
+    // collapsed triangles (weights ~ s^-3)
+    auto proximal = [&](int v) {
+      return std::max(mu * vertex_area[v], 1e-12 * (vblock[v][0] + vblock[v][2])) + 1e-300;
+    };
+    if (isotropic) {
+      lap.clear();
+      Eigen::MatrixXd b(n, 2);
+      for (int v = 0; v < n; ++v) {
+        const double prox = proximal(v);
+        lap.emplace_back(v, v, vblock[v][0] + prox);
+        b(v, 0) = rhs_at(v, 0) + prox * uv(v, 0);
+        b(v, 1) = rhs_at(v, 1) + prox * uv(v, 1);
       }
+      for (int e = 0; e < E; ++e) {
+        const auto [va, vb] = graph.edge_vertices[e];
+        lap.emplace_back(va, vb, eblock[e][0]);
+        lap.emplace_back(vb, va, eblock[e][0]);
+      }
+      L.setFromTriplets(lap.begin(), lap.end());
+      clock.lap("refine: assemble");
+      if (!isotropic_analysed) isotropic_solver.analyze_pattern(L), isotropic_analysed = true;
+      isotropic_solver.refactor(L);
+      const Eigen::MatrixXd x = isotropic_solver.solve(b);
+      clock.lap("refine: factor and solve");
+      d = x - uv;
+    } else {
+      double* val = A.valuePtr();
+      for (int v = 0; v < n; ++v) {
+        const double prox = proximal(v);
+        val[vpos[4 * v + 0]] = vblock[v][0] + prox;
+        val[vpos[4 * v + 1]] = vblock[v][1];
+        val[vpos[4 * v + 2]] = vblock[v][1];
+        val[vpos[4 * v + 3]] = vblock[v][2] + prox;
+        rhs_at(v, 0) += prox * uv(v, 0);
+        rhs_at(v, 1) += prox * uv(v, 1);
+      }
+      for (int e = 0; e < E; ++e) {
+        const auto& eb = eblock[e];
+        const double blk[4] = {eb[0], eb[1], eb[1], eb[2]};
+        for (int q = 0; q < bb; ++q) {
+          val[epos[2 * bb * e + q]] = blk[q];
+          val[epos[2 * bb * e + bb + q]] = blk[q];
+        }
+      }
+      clock.lap("refine: assemble");
+      if (!analysed) solver.analyze_pattern(A), analysed = true;
+      solver.refactor(A);
+      const Eigen::VectorXd x = solver.solve(rhs).col(0);
+      clock.lap("refine: factor and solve");
+      for (int v = 0; v < n; ++v)
+        for (int c = 0; c < 2; ++c) d(v, c) = x[2 * v + c] - uv(v, c);
     }
-    clock.lap("refine: assemble");
-    solver.refactor(A);
-    const Eigen::VectorXd x = solver.solve(rhs).col(0);
-    clock.lap("refine: factor and solve");
-    for (int v = 0; v < n; ++v)
-      for (int c = 0; c < 2; ++c) d(v, c) = x[2 * v + c] - uv(v, c);
     if (!d.allFinite()) {
       out.stop = "the proxy solve failed";
       break;
@@ -236,6 +281,10 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
       break;
     }
     clock.lap("refine: line search");
+    if (!accepted && isotropic) {  // the full proxy may still find a way down
+      isotropic = false;
+      continue;
+    }
     if (!accepted) {
       out.stop = "line search stalled";
       break;
@@ -244,6 +293,20 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     uv = std::move(candidate);
     energy = candidate_energy;
     out.iterations = it + 1;
+    if (isotropic) {
+      ++out.isotropic_iterations;
+      if (energy / fr.total_area <= options.target_energy) {
+        out.converged = true;
+        out.stop = "target reached";
+        break;
+      }
+      // the isotropic proxy cannot follow strong anisotropy: once an iteration removes less than a fifth of the
+      // energy, the full proxy takes over (from a start jammed against itself, the first isotropic steps are what
+      // frees it: messy/polygon_mesh ends at 6.9 instead of 1135)
+      constexpr double kIsotropicGain = 0.2;
+      if (decrease < kIsotropicGain) isotropic = false;
+      continue;
+    }
     // A small gain from a full step means converged; from a step the flip barrier or the boundary cut short, the
     // map is pressed against a collapse or against itself and the next iterations (each re-weighted) still move
     // it, unless nothing moves at all.

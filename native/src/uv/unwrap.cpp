@@ -427,8 +427,12 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   if (!seams && free_boundary && options.cones.max_cones > 0) {
     report_progress(options.progress, 0.03, "cones");
     bool any = false;
+    double faces_done = 0.0;
     for (int i = 0; i < chart_count; ++i) {
       const Chart& c = charts[i];
+      constexpr Eigen::Index kReported = 1000;  // charts this large take long enough to report (and to cancel in)
+      if (c.F.rows() >= kReported) report_progress(options.progress, 0.03 + 0.02 * faces_done / mw, "cones");
+      faces_done += static_cast<double>(c.F.rows());
       const SurfaceGraph g = build_surface_graph(c.V, c.F);
       const std::vector<std::vector<int>> loops = boundary_loops(g);
       if (g.vertex_count - g.edge_count() + g.face_count != 1 || loops.size() != 1) continue;

@@ -24,6 +24,7 @@ struct RefineOptions {
   double tolerance = 1e-3;     ///< stop when an iteration lowers the energy by less than this fraction
   double target_energy = 0.0;  ///< stop (or do not start) once the mean energy is at most this (4 = isometric)
   bool prevent_overlap = true; ///< reject steps after which the boundary crosses itself
+  bool isotropic_first = true; ///< start with SLIM's isotropic proxy (n x n, cheaper) until its gains get small
   double conformal_weight = 0.0; ///< beta: minimise symmetric Dirichlet + beta (s1/s2 + s2/s1 - 2) (0: pure)
   Progress progress;           ///< called once per iteration with the fraction of max_iterations done
   double progress_from = 0.0, progress_to = 1.0;  ///< the range of the overall progress this refinement covers
@@ -32,6 +33,7 @@ struct RefineOptions {
 struct RefineResult {
   RowMatrixX2d uv;             ///< the refined map (scaled: UV area = 3D area at the start)
   int iterations = 0;
+  int isotropic_iterations = 0; ///< of those, iterations with the isotropic proxy
   double initial_energy = 0.0; ///< area-weighted mean symmetric Dirichlet energy (4 = isometric)
   double energy = 0.0;
   bool converged = false;      ///< stopped by the tolerance or the target (not max_iterations, a stalled line search)
