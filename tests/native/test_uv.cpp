@@ -186,6 +186,35 @@ TEST(Refine, CamelheadMeetsTheIssueThresholdsWithoutFlips) {
   EXPECT_THROW(refine_symmetric_dirichlet(d.V, d.F, d.graph, d.loop, mirrored, options), std::invalid_argument);
 }
 
+TEST(Refine, IsotropicProxyFirstEndsAtTheSameEnergy) {
+  const Disk d = camelhead();
+  const RowMatrixX2d circle = map_boundary(d.V, d.loop, BoundaryShape::circle, BoundarySpacing::arc_length);
+  const RowMatrixX2d start = fixed_boundary_map(d.V, d.F, d.graph, d.loop, circle, InteriorWeights::uniform);
+  RefineOptions options;
+  options.isotropic_first = false;
+  const RefineResult full = refine_symmetric_dirichlet(d.V, d.F, d.graph, d.loop, start, options);
+  options.isotropic_first = true;
+  const RefineResult mixed = refine_symmetric_dirichlet(d.V, d.F, d.graph, d.loop, start, options);
+  EXPECT_EQ(full.isotropic_iterations, 0);
+  EXPECT_GT(mixed.isotropic_iterations, 0);
+  EXPECT_LT(mixed.isotropic_iterations, mixed.iterations);  // the full proxy finishes
+  for (const RefineResult* r : {&full, &mixed}) {
+    EXPECT_EQ(flips(d.F, r->uv), 0);
+    EXPECT_FALSE(boundary_self_intersects(r->uv, d.loop));
+    EXPECT_LT(r->energy, 0.1 * r->initial_energy);
+  }
+  EXPECT_NEAR(mixed.energy, full.energy, 0.02 * full.energy);
+  options.target_energy = 0.5 * (mixed.initial_energy + mixed.energy);  // a target stops it early
+  const RefineResult early = refine_symmetric_dirichlet(d.V, d.F, d.graph, d.loop, start, options);
+  EXPECT_EQ(early.stop, "target reached");
+  EXPECT_LE(early.energy, options.target_energy);
+  EXPECT_LT(early.iterations, mixed.iterations);
+  options.target_energy = 2.0 * mixed.initial_energy;  // already there: nothing to do
+  const RefineResult none = refine_symmetric_dirichlet(d.V, d.F, d.graph, d.loop, start, options);
+  EXPECT_EQ(none.iterations, 0);
+  EXPECT_EQ(none.stop, "target reached");
+}
+
 TEST(Refine, CancelledByProgress) {
   const Disk d = camelhead();
   const RowMatrixX2d circle = map_boundary(d.V, d.loop, BoundaryShape::circle, BoundarySpacing::arc_length);

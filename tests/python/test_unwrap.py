@@ -196,6 +196,14 @@ def test_distortion_cones_cut_trees_to_the_boundary(meshes):
             genusmap.unwrap(V, F, **bad)
 
 
+@pytest.mark.parametrize("name", ["messy/polygon_mesh.off", "elephant-with-holes.off"])
+def test_many_kept_holes_do_not_jam_the_refinement(meshes, name):
+    # from a circle map that squeezes the kept holes, the refinement used to stall against the boundary (SD ~1000)
+    V, F, tri_polygon = genusmap.read_mesh(meshes / name, polygons=True)
+    m = genusmap.unwrap(V, F, tri_polygon=tri_polygon)["metrics"]
+    assert m["flipped"] == 0 and m["overlaps"] == 0 and m["symmetric_dirichlet"] < 20
+
+
 def test_target_energy_stops_the_refinement(meshes):
     V, F = genusmap.read_mesh(meshes / "rocker-arm.obj")
     quick = genusmap.unwrap(V, F)
