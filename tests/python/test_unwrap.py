@@ -267,6 +267,19 @@ def test_user_seams_define_the_charts():
         genusmap.unwrap(V, F, seams=[(0, 47)])
 
 
+def test_conformal_needs_no_pins_on_a_seamed_torus():
+    # LSCM pinned at the farthest boundary pair folded this chart (a rectangle with four copies of one corner) at
+    # every resolution; the spectral conformal map has no pins
+    V, F = torus(64, 32)
+    meridian = [(j, (j + 1) % 32) for j in range(32)]
+    longitude = [(i * 32, ((i + 1) % 64) * 32) for i in range(64)]
+    result = genusmap.unwrap(V, F, seams=meridian + longitude, method="conformal")
+    m = result["metrics"]
+    assert m["charts"] == 1 and m["flipped"] == 0 and m["overlaps"] == 0
+    assert m["quasi_conformal_mean"] < 1.05
+    assert np.all(signed_areas(result["uv"]) > 0)
+
+
 def test_unpacked_charts_keep_their_3d_area(meshes):
     V, F = genusmap.read_mesh(meshes / "knot2.off")
     result = genusmap.unwrap(V, F, pack=False)

@@ -165,8 +165,8 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
         ``conformal_weight`` > 0 adds that times the conformal (MIPS) energy, trading area for angle preservation.
       * ``"tutte"``, ``"mvc"``, ``"harmonic"``: fixed convex boundary (``boundary`` "circle" | "square", ``spacing``
         "arc_length" | "uniform"), uniform / Floater mean-value / cotangent weights; bijective.
-      * ``"conformal"``: least-squares conformal map, free boundary; ``"bff"``: boundary first flattening with the
-        boundary lengths kept. Not guaranteed flip-free: the metrics say.
+      * ``"conformal"``: spectral conformal map (LSCM's energy, no pins), free boundary; ``"bff"``: boundary first
+        flattening with the boundary lengths kept. Not guaranteed flip-free: the metrics say.
 
     ``pack`` places the charts in the unit square (simple native shelf packer, ``margin`` gap); with ``pack=False``
     every chart keeps UV area = 3D area (one texel density), e.g. for Blender's own packer.
@@ -209,7 +209,8 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
     try:
         result = native.unwrap(V, F, seams, str(method), tri_polygon, str(boundary), str(spacing), iterations,
                                bool(pack), margin, bool(weld), str(mode), str(join), bool(prevent_overlap),
-                               float(tolerance), float(conformal_weight), bool(fill_holes), max_cones, max_scale, target_energy, progress)
+                               float(tolerance), float(conformal_weight), bool(fill_holes), max_cones, max_scale,
+                               target_energy, progress)
     except native.Cancelled:
         raise Cancelled("unwrap was cancelled") from None
     result["uv"] = np.ascontiguousarray(result["uv"]).reshape(-1, 3, 2)

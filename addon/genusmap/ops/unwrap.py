@@ -38,8 +38,8 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
             ("TUTTE", "Tutte", "Uniform weights, boundary fixed on a circle (always flip-free, more distortion)"),
             ("MVC", "Mean Value", "Floater's mean value coordinates, boundary fixed on a circle (flip-free)"),
             ("HARMONIC", "Harmonic", "Cotangent weights, boundary fixed on a circle"),
-            ("CONFORMAL", "Conformal", "Least-squares conformal map with a free boundary (like Blender's Conformal; "
-             "not guaranteed flip-free)"),
+            ("CONFORMAL", "Conformal", "Spectral conformal map with a free boundary (the energy of Blender's "
+             "Conformal, without pins; not guaranteed flip-free)"),
             ("BFF", "Boundary First", "Boundary first flattening: conformal, free boundary keeping its lengths (not "
              "guaranteed flip-free)"),
         ),

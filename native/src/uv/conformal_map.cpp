@@ -1,8 +1,10 @@
 #include "genusmap/uv/conformal_map.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/Sparse>
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "genusmap/solve/sparse_solver.h"
@@ -13,20 +15,19 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
                            const SurfaceGraph& graph, const std::vector<int>& loop) {
   const int n = graph.vertex_count;
   if (loop.size() < 3) throw std::invalid_argument("the conformal map needs a boundary loop of at least 3 vertices");
-  // Pins: the loop vertex farthest from loop[0], then the loop vertex farthest from that one.
-  auto farthest = [&](int from) {
-    int best = loop[0];
-    double best_d = -1.0;
-    for (int v : loop) {
-      const double d = (V.row(v) - V.row(from)).squaredNorm();
-      if (d > best_d) best_d = d, best = v;
+  // B: the boundary's lumped length per loop vertex, for both coordinates (the constraint x^T B x = 1).
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(2 * n);
+  double perimeter = 0.0;
+  for (size_t s = 0; s < loop.size(); ++s) {
+    const int i = loop[s], j = loop[(s + 1) % loop.size()];
+    const double l = (V.row(i) - V.row(j)).norm();
+    perimeter += l;
+    for (int c = 0; c < 2; ++c) {
+      b[2 * i + c] += 0.5 * l;
+      b[2 * j + c] += 0.5 * l;
     }
-    return best;
-  };
-  const int pin_a = farthest(loop[0]);
-  const int pin_b = farthest(pin_a);
-  const double distance = (V.row(pin_a) - V.row(pin_b)).norm();
-  if (pin_a == pin_b || !(distance > 0.0)) throw std::invalid_argument("the boundary loop has no two distinct points");
+  }
+  if (!(perimeter > 0.0)) throw std::invalid_argument("the boundary loop has zero length");
 
   // Unknown x = (u_0, v_0, u_1, v_1, ...); E = x^T Q x with Q = 1/2 (L (x) I2) - M, M the symmetric form of the
   // boundary area 1/2 sum_{i->j} (u_i v_j - u_j v_i).
@@ -68,38 +69,57 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
   Eigen::SparseMatrix<double> Q(2 * n, 2 * n);
   Q.setFromTriplets(q.begin(), q.end());
 
-  // Pinned unknowns: pin_a at (0, 0), pin_b at (distance, 0).
-  Eigen::VectorXd pinned_value = Eigen::VectorXd::Zero(2 * n);
-  std::vector<int> index(static_cast<size_t>(2 * n), 0);
-  const int pins[4] = {2 * pin_a, 2 * pin_a + 1, 2 * pin_b, 2 * pin_b + 1};
-  for (int p : pins) index[p] = -1;
-  pinned_value[2 * pin_b] = distance;
-  int unknowns = 0;
-  for (int i = 0; i < 2 * n; ++i)
-    if (index[i] >= 0) index[i] = unknowns++;
-  std::vector<Eigen::Triplet<double>> a;
-  a.reserve(q.size());
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(unknowns);
-  for (int col = 0; col < Q.outerSize(); ++col)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(Q, col); it; ++it) {
-      const int r = index[it.row()], c = index[it.col()];
-      if (r < 0) continue;
-      if (c >= 0)
-        a.emplace_back(r, c, it.value());
-      else
-        rhs[r] -= it.value() * pinned_value[it.col()];
-    }
-  Eigen::SparseMatrix<double> A(unknowns, unknowns);
-  A.setFromTriplets(a.begin(), a.end());
+  // Q is positive semi-definite with the translations as its null space; a shift of 1e-10 of its mean diagonal
+  // makes it definite without moving the eigenvector.
+  double trace = 0.0;
+  for (int i = 0; i < 2 * n; ++i) trace += Q.coeff(i, i);
+  Eigen::SparseMatrix<double> shifted = Q;
+  for (int i = 0; i < 2 * n; ++i) shifted.coeffRef(i, i) += 1e-10 * trace / (2.0 * n);
   SparseSolver solver;
-  solver.factor(A);
-  const Eigen::VectorXd x = solver.solve(rhs);
-  RowMatrixX2d uv(n, 2);
-  for (int v = 0; v < n; ++v)
+  solver.factor(shifted);
+
+  // Inverse iteration from the projection onto the surface's best-fitting plane: each step solves once, removes the
+  // translations (B-orthogonally) and normalises; it stops when the Rayleigh quotient settles.
+  auto normalise = [&](Eigen::VectorXd& x) {
     for (int c = 0; c < 2; ++c) {
-      const int i = 2 * v + c;
-      uv(v, c) = index[i] >= 0 ? x[index[i]] : pinned_value[i];
+      double moment = 0.0, mass = 0.0;
+      for (int v = 0; v < n; ++v) moment += b[2 * v + c] * x[2 * v + c], mass += b[2 * v + c];
+      for (int v = 0; v < n; ++v) x[2 * v + c] -= moment / mass;
     }
+    const double norm = std::sqrt(x.dot(b.cwiseProduct(x)));
+    if (!(norm > 0.0) || !std::isfinite(norm)) throw std::runtime_error("the conformal map's iteration collapsed");
+    x /= norm;
+  };
+  Eigen::VectorXd x(2 * n);
+  {
+    const Eigen::RowVector3d mean = V.colwise().mean();
+    const Eigen::MatrixXd centred = V.rowwise() - mean;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(centred.transpose() * centred);
+    const Eigen::Vector3d e0 = axes.eigenvectors().col(2), e1 = axes.eigenvectors().col(1);
+    for (int v = 0; v < n; ++v) {
+      x[2 * v] = centred.row(v).dot(e0);
+      x[2 * v + 1] = centred.row(v).dot(e1);
+    }
+  }
+  normalise(x);
+  constexpr int kMaxIterations = 100;
+  constexpr double kTolerance = 1e-6;  // relative change of the eigenvalue; the map no longer changes visibly
+  double lambda = x.dot(Q * x);
+  for (int it = 0; it < kMaxIterations; ++it) {
+    Eigen::VectorXd y = solver.solve(Eigen::MatrixXd(b.cwiseProduct(x))).col(0);
+    normalise(y);
+    const double next = y.dot(Q * y);
+    x = std::move(y);
+    const bool settled = std::abs(next - lambda) <= kTolerance * std::abs(next);
+    lambda = next;
+    if (settled) break;
+  }
+  RowMatrixX2d uv(n, 2);
+  for (int v = 0; v < n; ++v) uv.row(v) << x[2 * v], x[2 * v + 1];
+  // Scale: the boundary as long as in 3D.
+  double length = 0.0;
+  for (size_t s = 0; s < loop.size(); ++s) length += (uv.row(loop[(s + 1) % loop.size()]) - uv.row(loop[s])).norm();
+  if (length > 0.0) uv *= perimeter / length;
   if (!uv.allFinite()) throw std::runtime_error("the conformal map produced non-finite coordinates");
   return uv;
 }

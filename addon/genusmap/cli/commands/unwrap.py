@@ -23,7 +23,8 @@ DESCRIPTION = (
 )
 
 OUTPUT_SUFFIXES = (".blend", ".obj")
-BULKY_KEYS = ("uv", "chart", "seams", "added_seams", "repair_seams", "cone_seams")  # arrays: their content is in the output file
+# arrays: their content is in the output file
+BULKY_KEYS = ("uv", "chart", "seams", "added_seams", "repair_seams", "cone_seams")
 
 
 def add_arguments(parser):
@@ -37,8 +38,8 @@ def add_arguments(parser):
                         help="print a JSON report (metrics, charts, timings) instead of a summary per mesh")
     parser.add_argument("--method", choices=api.UNWRAP_METHODS, default="auto",
                         help="how charts are mapped: auto (flip-free low-distortion refinement, default), tutte, "
-                             "mvc, harmonic (fixed circular boundary), conformal (LSCM), bff (boundary first "
-                             "flattening)")
+                             "mvc, harmonic (fixed circular boundary), conformal (spectral, no pins), bff (boundary "
+                             "first flattening)")
     parser.add_argument("--iterations", type=_non_negative_int, default=30, metavar="N",
                         help="maximum refinement iterations of the auto method (default 30)")
     parser.add_argument("--margin", type=_float_in(0.0, 0.25, high_included=False), default=0.01, metavar="M",

@@ -1,9 +1,12 @@
 #pragma once
 /// @file conformal_map.h
-/// Free-boundary conformal map: least-squares conformal maps (Lévy et al. 2002) in the form of Mullen et al. 2008,
-/// E_C = E_D - A: the cotangent Dirichlet energy of (u, v) minus the signed UV area enclosed by the boundary, which
-/// is zero exactly for a conformal map. Two boundary vertices far apart are pinned to remove the similarity
-/// transformations; the rest is one sparse symmetric positive definite solve. Not guaranteed flip-free.
+/// Free-boundary conformal map: the spectral conformal parameterization of Mullen, Tong, Alliez & Desbrun 2008. The
+/// conformal energy E_C = E_D - A (the cotangent Dirichlet energy of (u, v) minus the signed UV area enclosed by the
+/// boundary, zero exactly for a conformal map; least-squares conformal maps minimise the same energy) is minimised
+/// subject to x^T B x = 1 with the translations removed, B the boundary's lumped lengths: the smallest non-trivial
+/// generalized eigenvector of (E_C, B), found by inverse iteration on one factorization. Unlike LSCM it needs no
+/// pinned vertices, whose placement LSCM's result depends on (LSCM pinned at the farthest boundary pair folded a
+/// seamed torus at every resolution). Not guaranteed flip-free.
 
 #include <vector>
 
@@ -13,7 +16,8 @@
 namespace genusmap {
 
 /// @param[in] V, F  a disk; graph  its SurfaceGraph; loop  its boundary loop in the faces' orientation
-/// @return #V by 2 UV positions (the pinned pair at their 3D distance, so the scale is roughly the surface's)
+/// @return #V by 2 UV positions, scaled so the boundary is as long as in 3D
+/// Throws std::invalid_argument for a degenerate boundary, std::runtime_error if a solve fails.
 RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                            const SurfaceGraph& graph, const std::vector<int>& loop);
 
