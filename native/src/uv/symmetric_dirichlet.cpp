@@ -110,13 +110,16 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
   }
 
   // Pattern of the 2n x 2n proxy matrix, unknowns interleaved (u_0, v_0, u_1, ...): one 2x2 block per vertex and
-  // per edge (both orientations). Positions of every block entry in the compressed storage are found once.
+  // per edge (both orientations). Positions of every block entry in the compressed storage are found once, when the
+  // full proxy is first used.
   constexpr int bs = 2;
   const int E = graph.edge_count();
+  const int bb = bs * bs;
   Eigen::SparseMatrix<double> A(bs * n, bs * n);
-  {
+  std::vector<int> vpos, epos;
+  auto build_full_pattern = [&]() {
     std::vector<Eigen::Triplet<double>> pattern;
-    pattern.reserve(static_cast<size_t>(bs * bs) * (static_cast<size_t>(n) + 2 * static_cast<size_t>(E)));
+    pattern.reserve(static_cast<size_t>(bb) * (static_cast<size_t>(n) + 2 * static_cast<size_t>(E)));
     for (int v = 0; v < n; ++v)
       for (int r = 0; r < bs; ++r)
         for (int c = 0; c < bs; ++c) pattern.emplace_back(bs * v + r, bs * v + c, 1.0);
@@ -130,25 +133,25 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     }
     A.setFromTriplets(pattern.begin(), pattern.end());
     A.makeCompressed();
-  }
-  auto position = [&](int row, int col) {
-    const int* begin = A.innerIndexPtr() + A.outerIndexPtr()[col];
-    const int* end = A.innerIndexPtr() + A.outerIndexPtr()[col + 1];
-    return static_cast<int>(std::lower_bound(begin, end, row) - A.innerIndexPtr());
+    auto position = [&](int row, int col) {
+      const int* begin = A.innerIndexPtr() + A.outerIndexPtr()[col];
+      const int* end = A.innerIndexPtr() + A.outerIndexPtr()[col + 1];
+      return static_cast<int>(std::lower_bound(begin, end, row) - A.innerIndexPtr());
+    };
+    vpos.assign(static_cast<size_t>(bb) * n, 0);
+    epos.assign(2 * static_cast<size_t>(bb) * E, 0);
+    for (int v = 0; v < n; ++v)
+      for (int r = 0; r < bs; ++r)
+        for (int c = 0; c < bs; ++c) vpos[bb * v + bs * r + c] = position(bs * v + r, bs * v + c);
+    for (int e = 0; e < E; ++e) {
+      const auto [va, vb] = graph.edge_vertices[e];
+      for (int r = 0; r < bs; ++r)
+        for (int c = 0; c < bs; ++c) {
+          epos[2 * bb * e + bs * r + c] = position(bs * va + r, bs * vb + c);
+          epos[2 * bb * e + bb + bs * r + c] = position(bs * vb + c, bs * va + r);
+        }
+    }
   };
-  const int bb = bs * bs;
-  std::vector<int> vpos(static_cast<size_t>(bb) * n), epos(2 * static_cast<size_t>(bb) * E);
-  for (int v = 0; v < n; ++v)
-    for (int r = 0; r < bs; ++r)
-      for (int c = 0; c < bs; ++c) vpos[bb * v + bs * r + c] = position(bs * v + r, bs * v + c);
-  for (int e = 0; e < E; ++e) {
-    const auto [va, vb] = graph.edge_vertices[e];
-    for (int r = 0; r < bs; ++r)
-      for (int c = 0; c < bs; ++c) {
-        epos[2 * bb * e + bs * r + c] = position(bs * va + r, bs * vb + c);
-        epos[2 * bb * e + bb + bs * r + c] = position(bs * vb + c, bs * va + r);
-      }
-  }
   // The full proxy couples u and v (2n x 2n); SLIM's isotropic proxy, W = w I with w^2 the mean of the two weights,
   // decouples them into one n x n system with the Laplacian's pattern and two right-hand sides: about a third of
   // the cost per iteration, and as good as the full one while the map is far from the optimum. It is used first,
@@ -238,6 +241,7 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
       clock.lap("refine: factor and solve");
       d = x - uv;
     } else {
+      if (!analysed) build_full_pattern();
       double* val = A.valuePtr();
       for (int v = 0; v < n; ++v) {
         const double prox = proximal(v);
