@@ -1,10 +1,13 @@
 #include "genusmap/uv/conformal_map.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <Eigen/Geometry>
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 #include "genusmap/solve/sparse_solver.h"
@@ -69,51 +72,78 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
   Eigen::SparseMatrix<double> Q(2 * n, 2 * n);
   Q.setFromTriplets(q.begin(), q.end());
 
-  // Q is positive semi-definite with the translations as its null space; a shift of 1e-10 of its mean diagonal
-  // makes it definite without moving the eigenvector.
-  double trace = 0.0;
-  for (int i = 0; i < 2 * n; ++i) trace += Q.coeff(i, i);
+  // Q is positive semi-definite with the translations as its null space, on which B is definite: Q + sigma B is
+  // definite and has the same generalized eigenvectors (a shift by B, unlike one by the identity, which weighs every
+  // interior vertex and bent the result on a 1.3M-face chart). sigma is a 1e-8 of the ratio of their scales.
+  double trace_q = 0.0, trace_b = 0.0;
+  for (int i = 0; i < 2 * n; ++i) trace_q += Q.coeff(i, i), trace_b += b[i];
+  const double sigma = 1e-8 * trace_q / trace_b;
   Eigen::SparseMatrix<double> shifted = Q;
-  for (int i = 0; i < 2 * n; ++i) shifted.coeffRef(i, i) += 1e-10 * trace / (2.0 * n);
+  for (int i = 0; i < 2 * n; ++i)
+    if (b[i] > 0.0) shifted.coeffRef(i, i) += sigma * b[i];
   SparseSolver solver;
   solver.factor(shifted);
 
-  // Inverse iteration from the projection onto the surface's best-fitting plane: each step solves once, removes the
-  // translations (B-orthogonally) and normalises; it stops when the Rayleigh quotient settles.
-  auto normalise = [&](Eigen::VectorXd& x) {
-    for (int c = 0; c < 2; ++c) {
-      double moment = 0.0, mass = 0.0;
-      for (int v = 0; v < n; ++v) moment += b[2 * v + c] * x[2 * v + c], mass += b[2 * v + c];
-      for (int v = 0; v < n; ++v) x[2 * v + c] -= moment / mass;
-    }
-    const double norm = std::sqrt(x.dot(b.cwiseProduct(x)));
-    if (!(norm > 0.0) || !std::isfinite(norm)) throw std::runtime_error("the conformal map's iteration collapsed");
-    x /= norm;
+  // Subspace iteration with Rayleigh-Ritz: a block of 4 vectors, each step one 4-column solve, the translations
+  // removed, then the smallest Ritz vectors of (Q, B) in the block's span. The lowest converges at the rate
+  // lambda_1 / lambda_5 per step instead of lambda_1 / lambda_2 for plain inverse iteration, which is about 0.9 on a
+  // 320k-face chart: every holomorphic map has a near-zero conformal energy, so the low spectrum is clustered (and
+  // comes in pairs, x and x turned by 90 degrees). The block starts from the projection onto the surface's principal
+  // plane (both turns) and fixed pseudo-random vectors. Measured: 5-6 steps up to 80k faces, 25 at 320k, the cap
+  // of 100 at 1.3M (still bijective there; stopping at 30 was not).
+  constexpr int kBlock = 4;
+  auto remove_translations = [&](Eigen::MatrixXd& X) {
+    double mass[2] = {0.0, 0.0};
+    for (int v = 0; v < n; ++v) mass[0] += b[2 * v], mass[1] += b[2 * v + 1];
+    for (Eigen::Index j = 0; j < X.cols(); ++j)
+      for (int c = 0; c < 2; ++c) {
+        double moment = 0.0;
+        for (int v = 0; v < n; ++v) moment += b[2 * v + c] * X(2 * v + c, j);
+        for (int v = 0; v < n; ++v) X(2 * v + c, j) -= moment / mass[c];
+      }
   };
-  Eigen::VectorXd x(2 * n);
+  Eigen::MatrixXd X(2 * n, kBlock);
   {
     const Eigen::RowVector3d mean = V.colwise().mean();
     const Eigen::MatrixXd centred = V.rowwise() - mean;
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(centred.transpose() * centred);
     const Eigen::Vector3d e0 = axes.eigenvectors().col(2), e1 = axes.eigenvectors().col(1);
+    std::uint64_t state = 0x9e3779b97f4a7c15ull;  // splitmix64: the same start on every run
+    auto next_random = [&state]() {
+      std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+      z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+      return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53 - 0.5;
+    };
     for (int v = 0; v < n; ++v) {
-      x[2 * v] = centred.row(v).dot(e0);
-      x[2 * v + 1] = centred.row(v).dot(e1);
+      const double p = centred.row(v).dot(e0), q = centred.row(v).dot(e1);
+      X(2 * v, 0) = p, X(2 * v + 1, 0) = q;
+      X(2 * v, 1) = -q, X(2 * v + 1, 1) = p;
+      for (int j = 2; j < kBlock; ++j) X(2 * v, j) = next_random(), X(2 * v + 1, j) = next_random();
     }
   }
-  normalise(x);
   constexpr int kMaxIterations = 100;
-  constexpr double kTolerance = 1e-6;  // relative change of the eigenvalue; the map no longer changes visibly
-  double lambda = x.dot(Q * x);
+  constexpr double kTolerance = 1e-5;  // relative change of the lowest Ritz value
+  double lambda = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd x;
   for (int it = 0; it < kMaxIterations; ++it) {
-    Eigen::VectorXd y = solver.solve(Eigen::MatrixXd(b.cwiseProduct(x))).col(0);
-    normalise(y);
-    const double next = y.dot(Q * y);
-    x = std::move(y);
+    Eigen::MatrixXd Y = solver.solve(b.asDiagonal() * X);
+    remove_translations(Y);
+    const Eigen::MatrixXd Z = Eigen::HouseholderQR<Eigen::MatrixXd>(Y).householderQ() *
+                              Eigen::MatrixXd::Identity(2 * n, kBlock);
+    const Eigen::MatrixXd QZ = Q * Z;
+    const Eigen::MatrixXd Qk = Z.transpose() * QZ;
+    const Eigen::MatrixXd Bk = Z.transpose() * b.asDiagonal() * Z;
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(0.5 * (Qk + Qk.transpose()),
+                                                                         0.5 * (Bk + Bk.transpose()));
+    if (ritz.info() != Eigen::Success) throw std::runtime_error("the conformal map's Rayleigh-Ritz step failed");
+    X = Z * ritz.eigenvectors();  // ascending: column 0 is the lowest
+    const double next = ritz.eigenvalues()[0];
     const bool settled = std::abs(next - lambda) <= kTolerance * std::abs(next);
     lambda = next;
     if (settled) break;
   }
+  x = X.col(0);
   RowMatrixX2d uv(n, 2);
   for (int v = 0; v < n; ++v) uv.row(v) << x[2 * v], x[2 * v + 1];
   // Scale: the boundary as long as in 3D.
