@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <set>
@@ -443,6 +444,21 @@ TEST(DistortionCones, CamelheadConesJoinTheBoundaryAndRemoveTheAreaDistortion) {
   ASSERT_EQ(one.cones.size(), 1u);
   EXPECT_EQ(one.cones[0], dc.cones[0]);
   EXPECT_FALSE(one.note.empty());  // the budget, not the limit, stopped it
+  // place_cones alone: a smaller budget places a prefix; joining a prefix gives a forest on the boundary too
+  options.max_cones = 12;
+  const ConePlacement all = place_cones(d.V, d.F, d.graph, d.loop, options);
+  options.max_cones = 2;
+  const ConePlacement two = place_cones(d.V, d.F, d.graph, d.loop, options);
+  ASSERT_GE(all.cones.size(), 2u);
+  ASSERT_EQ(two.cones.size(), 2u);
+  EXPECT_TRUE(std::equal(two.cones.begin(), two.cones.end(), all.cones.begin()));
+  const ConeJoin joined = join_cones(d.graph, d.loop, two.cones);
+  DistortionCones prefix;
+  prefix.cones = joined.cones;
+  prefix.seams = joined.seams;
+  EXPECT_EQ(prefix.cones, two.cones);
+  expect_trees_on_the_boundary(d, prefix);
+  EXPECT_TRUE(join_cones(d.graph, d.loop, {}).seams.empty());
 }
 
 TEST(DistortionCones, SeamsNeverUseBlockedEdges) {

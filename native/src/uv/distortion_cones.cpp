@@ -12,14 +12,14 @@
 
 namespace genusmap {
 
-DistortionCones distortion_cones(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                                 const SurfaceGraph& graph, const std::vector<int>& loop, const ConeOptions& options,
-                                 const std::vector<char>& blocked) {
+ConePlacement place_cones(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                          const SurfaceGraph& graph, const std::vector<int>& loop, const ConeOptions& options,
+                          const std::vector<char>& blocked) {
   if (options.max_cones < 0) throw std::invalid_argument("max_cones must be >= 0");
   if (!(options.max_scale >= 1.0)) throw std::invalid_argument("max_scale must be >= 1");
   if (!blocked.empty() && blocked.size() != static_cast<size_t>(graph.edge_count()))
     throw std::invalid_argument("blocked needs one flag per edge");
-  DistortionCones out;
+  ConePlacement out;
   if (loop.size() < 3) return out;
   // The exact cotangent weights predict what the conformal maps will do; on a mesh with so many obtuse angles that
   // they are not positive definite, weights clamped positive still place the cones sensibly.
@@ -78,17 +78,24 @@ DistortionCones distortion_cones(const Eigen::Ref<const RowMatrixX3d>& V, const 
   out.scale_after = std::exp(std::abs(u[last]));
   if (static_cast<int>(cone_index.size()) == options.max_cones && std::abs(u[largest(true)]) > limit)
     out.note = "the cone budget (" + std::to_string(options.max_cones) + ") was reached";
-  if (cone_index.empty()) return out;
+  for (int i : cone_index) out.cones.push_back(d.interior_vertex[i]);
+  return out;
+}
 
-  // Join the cones to the boundary, nearest first: every path ends at the boundary or at a path already taken.
+ConeJoin join_cones(const SurfaceGraph& graph, const std::vector<int>& loop, const std::vector<int>& cones,
+                    const std::vector<char>& blocked) {
+  if (!blocked.empty() && blocked.size() != static_cast<size_t>(graph.edge_count()))
+    throw std::invalid_argument("blocked needs one flag per edge");
+  ConeJoin out;
+  if (cones.empty()) return out;
+  // Nearest first: every path ends at the boundary or at a path already taken.
   std::vector<double> weights = graph.edge_length;
   for (int e = 0; e < graph.edge_count(); ++e)
     if (!blocked.empty() && blocked[e]) weights[e] = kBlocked;
   std::vector<int> sources = loop;
   std::vector<char> in_tree(static_cast<size_t>(graph.vertex_count), 0);
   for (int v : loop) in_tree[v] = 1;
-  std::vector<int> pending;
-  for (int i : cone_index) pending.push_back(d.interior_vertex[i]);
+  std::vector<int> pending = cones;
   std::vector<char> joined(static_cast<size_t>(graph.vertex_count), 0);
   while (!pending.empty()) {
     const ShortestPaths paths = shortest_paths(graph, sources, weights);
@@ -102,7 +109,7 @@ DistortionCones distortion_cones(const Eigen::Ref<const RowMatrixX3d>& V, const 
       continue;
     }
     if (!std::isfinite(paths.distance[cone])) {
-      if (out.note.empty()) out.note = "a cone could not be joined to the boundary without crossing a blocked edge";
+      out.note = "a cone could not be joined to the boundary without crossing a blocked edge";
       continue;
     }
     const std::vector<int> path = paths.path_to_source(cone);
@@ -115,8 +122,22 @@ DistortionCones distortion_cones(const Eigen::Ref<const RowMatrixX3d>& V, const 
     }
     joined[cone] = 1;
   }
-  for (int i : cone_index)  // in the order they were placed
-    if (joined[d.interior_vertex[i]]) out.cones.push_back(d.interior_vertex[i]);
+  for (int c : cones)  // in the given order
+    if (joined[c]) out.cones.push_back(c);
+  return out;
+}
+
+DistortionCones distortion_cones(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                                 const SurfaceGraph& graph, const std::vector<int>& loop, const ConeOptions& options,
+                                 const std::vector<char>& blocked) {
+  const ConePlacement placed = place_cones(V, F, graph, loop, options, blocked);
+  ConeJoin joined = join_cones(graph, loop, placed.cones, blocked);
+  DistortionCones out;
+  out.cones = std::move(joined.cones);
+  out.seams = std::move(joined.seams);
+  out.scale_before = placed.scale_before;
+  out.scale_after = placed.scale_after;
+  out.note = placed.note.empty() ? joined.note : placed.note;
   return out;
 }
 

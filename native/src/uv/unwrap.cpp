@@ -451,9 +451,9 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       // is verified bijective (no flipped triangle, a simple boundary); otherwise fewer are tried (the greedy cones
       // of a smaller budget are a prefix of these). Where none pass (long thin triangles, e.g. around kept holes),
       // the chart has no cone: the refinement would start from a circle map, which a long cut boundary squeezes.
-      auto bijective_when_cut = [&](const DistortionCones& dc) {
+      auto bijective_when_cut = [&](const std::vector<std::array<int, 2>>& cone_seams) {
         std::vector<char> local_seam(static_cast<size_t>(g.edge_count()), 0);
-        for (const auto& [a, b] : dc.seams) local_seam[find_edge(g, a, b)] = 1;
+        for (const auto& [a, b] : cone_seams) local_seam[find_edge(g, a, b)] = 1;
         const CutMesh coned = cut_open(c.V, c.F, g, local_seam, /*analyse=*/false);
         const SurfaceGraph cg = build_surface_graph(coned.positions, coned.faces);
         const std::vector<std::vector<int>> coned_loops = boundary_loops(cg);
@@ -484,12 +484,12 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
             start.corner_uv.block<1, 2>(f, 2 * k) = trial.row(coned.faces(f, k));
         return true;
       };
-      ConeOptions cone_options = options.cones;
-      DistortionCones dc = distortion_cones(c.V, c.F, g, loops[0], cone_options, blocked);
-      while (!dc.seams.empty() && !bijective_when_cut(dc)) {
-        cone_options.max_cones = static_cast<int>(dc.cones.size()) / 2;
-        dc = cone_options.max_cones > 0 ? distortion_cones(c.V, c.F, g, loops[0], cone_options, blocked)
-                                        : DistortionCones{};
+      const ConePlacement placed = place_cones(c.V, c.F, g, loops[0], options.cones, blocked);
+      ConeJoin dc;
+      for (size_t k = placed.cones.size(); k > 0; k /= 2) {
+        dc = join_cones(g, loops[0], std::vector<int>(placed.cones.begin(), placed.cones.begin() + k), blocked);
+        if (!dc.seams.empty() && bijective_when_cut(dc.seams)) break;
+        dc = ConeJoin{};
       }
       for (const auto& [a, b] : dc.seams) {
         const int we = working_edge(a, b);

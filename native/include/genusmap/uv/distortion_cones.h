@@ -32,6 +32,30 @@ struct DistortionCones {
   std::string note;                         ///< why fewer cones than needed were placed; empty otherwise
 };
 
+struct ConePlacement {
+  std::vector<int> cones;    ///< disk vertices, in the order they were placed (a smaller budget gives a prefix)
+  double scale_before = 1.0; ///< largest predicted length scale factor e^|u| without cones
+  double scale_after = 1.0;  ///< with all of them
+  std::string note;          ///< the budget was reached before the limit; empty otherwise
+};
+
+struct ConeJoin {
+  std::vector<int> cones;                 ///< the cones that could be joined, in the given order
+  std::vector<std::array<int, 2>> seams;  ///< disk vertex pairs (edges) of the paths
+  std::string note;                       ///< a cone that could not be joined; empty otherwise
+};
+
+/// The greedy placement alone: one factorization and one solve per cone.
+ConePlacement place_cones(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                          const SurfaceGraph& graph, const std::vector<int>& loop, const ConeOptions& options,
+                          const std::vector<char>& blocked = {});
+
+/// Joins `cones` to the boundary, nearest first, each by a shortest path (edge lengths) that ends at the boundary or
+/// at an earlier path and uses no blocked edge: one Dijkstra per cone.
+ConeJoin join_cones(const SurfaceGraph& graph, const std::vector<int>& loop, const std::vector<int>& cones,
+                    const std::vector<char>& blocked = {});
+
+/// place_cones then join_cones.
 /// @param[in] V, F  a disk; graph  its SurfaceGraph; loop  its boundary loop
 /// @param[in] blocked  per edge of graph (or empty): edges no seam may use (polygon diagonals, virtual faces); a
 ///                     vertex with only blocked edges is never a cone
