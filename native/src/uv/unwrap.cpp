@@ -422,6 +422,11 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   std::vector<char> cone_seam(static_cast<size_t>(wgraph.edge_count()), 0);
   std::vector<int> chart_cones(static_cast<size_t>(chart_count), 0);
   std::vector<ConformalStart> chart_start(static_cast<size_t>(chart_count));
+  // Each chart's graph and boundary loops, built here once and used again by the mapping below (a chart without cone
+  // seams is the same after the cut is redone; a chart with them is rebuilt there).
+  std::vector<SurfaceGraph> chart_graph(static_cast<size_t>(chart_count));
+  std::vector<std::vector<std::vector<int>>> chart_loops(static_cast<size_t>(chart_count));
+  std::vector<char> graph_known(static_cast<size_t>(chart_count), 0);
   const bool free_boundary = options.method == UnwrapMethod::automatic || options.method == UnwrapMethod::conformal ||
                              options.method == UnwrapMethod::boundary_first;
   if (!seams && free_boundary && options.cones.max_cones > 0) {
@@ -433,8 +438,11 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       constexpr Eigen::Index kReported = 1000;  // charts this large take long enough to report (and to cancel in)
       if (c.F.rows() >= kReported) report_progress(options.progress, 0.03 + 0.02 * faces_done / mw, "cones");
       faces_done += static_cast<double>(c.F.rows());
-      const SurfaceGraph g = build_surface_graph(c.V, c.F);
-      const std::vector<std::vector<int>> loops = boundary_loops(g);
+      chart_graph[i] = build_surface_graph(c.V, c.F);
+      chart_loops[i] = boundary_loops(chart_graph[i]);
+      graph_known[i] = 1;
+      const SurfaceGraph& g = chart_graph[i];
+      const std::vector<std::vector<int>>& loops = chart_loops[i];
       if (g.vertex_count - g.edge_count() + g.face_count != 1 || loops.size() != 1) continue;
       auto working_edge = [&](int a, int b) {
         return find_edge(wgraph, cut.vertex_origin[c.cut_vertex[a]], cut.vertex_origin[c.cut_vertex[b]]);
@@ -498,6 +506,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
         cone_seam[we] = 1;
         any = true;
       }
+      if (!dc.seams.empty()) graph_known[i] = 0;  // cut further: its graph is rebuilt
       chart_cones[i] = static_cast<int>(dc.cones.size());
     }
     clock.lap("cones");
@@ -528,8 +537,12 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     const double from = 0.05 + 0.9 * done / mw, to = 0.05 + 0.9 * (done + c.F.rows()) / mw;
     done += static_cast<double>(c.F.rows());
     report_progress(options.progress, from, "mapping");
-    const SurfaceGraph g = build_surface_graph(c.V, c.F);
-    const std::vector<std::vector<int>> loops = boundary_loops(g);
+    if (!graph_known[i]) {
+      chart_graph[i] = build_surface_graph(c.V, c.F);
+      chart_loops[i] = boundary_loops(chart_graph[i]);
+    }
+    const SurfaceGraph& g = chart_graph[i];
+    const std::vector<std::vector<int>>& loops = chart_loops[i];
     const int chi = g.vertex_count - g.edge_count() + g.face_count;
     report.disk = chi == 1 && loops.size() == 1;
     if (!report.disk) {
