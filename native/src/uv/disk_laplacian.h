@@ -41,11 +41,13 @@ inline DiskLaplacian disk_laplacian(const Eigen::Ref<const RowMatrixX3d>& V, con
   d.angle_sum = Eigen::VectorXd::Zero(n);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d p[3] = {V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))};
+    // |a x b| is twice the area at every corner
     const double twice_area = std::max((p[1] - p[0]).cross(p[2] - p[0]).norm(), 1e-300);
     for (int c = 0; c < 3; ++c) {
       const Eigen::Vector3d a = p[(c + 1) % 3] - p[c], b = p[(c + 2) % 3] - p[c];
-      d.weight[graph.face_edges[f][(c + 1) % 3]] += 0.5 * a.dot(b) / twice_area;
-      d.angle_sum[F(f, c)] += std::atan2(a.cross(b).norm(), a.dot(b));
+      const double dot = a.dot(b);
+      d.weight[graph.face_edges[f][(c + 1) % 3]] += 0.5 * dot / twice_area;
+      d.angle_sum[F(f, c)] += std::atan2(twice_area, dot);
     }
   }
   if (clamp > 0.0 && !d.weight.empty()) {
@@ -63,26 +65,54 @@ inline DiskLaplacian disk_laplacian(const Eigen::Ref<const RowMatrixX3d>& V, con
     }
   d.position_on_loop.assign(static_cast<size_t>(n), -1);
   for (int i = 0; i < k; ++i) d.position_on_loop[loop[i]] = i;
-  std::vector<Eigen::Triplet<double>> aii, aib;
-  Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(n);
-  for (int e = 0; e < graph.edge_count(); ++e) {
-    const auto [a, b] = graph.edge_vertices[e];
-    diagonal[a] += d.weight[e];
-    diagonal[b] += d.weight[e];
-    for (int side = 0; side < 2; ++side) {
-      const int i = side ? b : a, j = side ? a : b;
-      if (d.index[i] < 0) continue;
-      if (d.index[j] >= 0)
-        aii.emplace_back(d.index[i], d.index[j], -d.weight[e]);
-      else
-        aib.emplace_back(d.index[i], d.position_on_loop[j], -d.weight[e]);
-    }
+  // Both blocks straight into compressed storage (no triplet sort): column i of A_II is interior vertex i, its
+  // diagonal and its interior neighbours in increasing order; A_IB's few entries go through triplets.
+  const int ni = d.interior();
+  d.Aii.resize(ni, ni);
+  d.Aib.resize(ni, k);
+  std::vector<Eigen::Triplet<double>> aib;
+  std::vector<int> starts(static_cast<size_t>(ni) + 1, 0);
+  for (int i = 0; i < ni; ++i) {
+    const int v = d.interior_vertex[i];
+    starts[i + 1] = starts[i] + 1 + (graph.vertex_edge_start[v + 1] - graph.vertex_edge_start[v]);
   }
-  for (int v = 0; v < n; ++v)
-    if (d.index[v] >= 0) aii.emplace_back(d.index[v], d.index[v], diagonal[v]);
-  d.Aii.resize(d.interior(), d.interior());
-  d.Aib.resize(d.interior(), k);
-  d.Aii.setFromTriplets(aii.begin(), aii.end());
+  std::vector<int> rows(static_cast<size_t>(starts[ni]));
+  std::vector<double> values(static_cast<size_t>(starts[ni]));
+  std::vector<std::pair<int, double>> column;
+  int written = 0;
+  for (int i = 0; i < ni; ++i) {
+    const int v = d.interior_vertex[i];
+    column.clear();
+    double diagonal = 0.0;
+    for (int j = graph.vertex_edge_start[v]; j < graph.vertex_edge_start[v + 1]; ++j) {
+      const int e = graph.vertex_edges[j];
+      const int other = graph.edge_vertices[e][0] == v ? graph.edge_vertices[e][1] : graph.edge_vertices[e][0];
+      diagonal += d.weight[e];
+      if (d.index[other] >= 0)
+        column.emplace_back(d.index[other], -d.weight[e]);
+      else
+        aib.emplace_back(i, d.position_on_loop[other], -d.weight[e]);
+    }
+    column.emplace_back(i, diagonal);
+    std::sort(column.begin(), column.end());
+    const int begin = written;
+    for (const auto& [r, w] : column) {
+      if (written > begin && rows[written - 1] == r) {  // parallel edges, if a mesh has any, add up
+        values[written - 1] += w;
+        continue;
+      }
+      rows[written] = r;
+      values[written] = w;
+      ++written;
+    }
+    starts[i + 1] = written;
+  }
+  d.Aii.reserve(written);
+  for (int i = 0; i < ni; ++i) {
+    d.Aii.startVec(i);
+    for (int j = starts[i]; j < starts[i + 1]; ++j) d.Aii.insertBack(rows[j], i) = values[j];
+  }
+  d.Aii.finalize();
   d.Aib.setFromTriplets(aib.begin(), aib.end());
   return d;
 }

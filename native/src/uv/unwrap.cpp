@@ -492,11 +492,16 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
             start.corner_uv.block<1, 2>(f, 2 * k) = trial.row(coned.faces(f, k));
         return true;
       };
+      clock.lap("cones: setup");
       const ConePlacement placed = place_cones(c.V, c.F, g, loops[0], options.cones, blocked);
+      clock.lap("cones: place");
       ConeJoin dc;
       for (size_t k = placed.cones.size(); k > 0; k /= 2) {
         dc = join_cones(g, loops[0], std::vector<int>(placed.cones.begin(), placed.cones.begin() + k), blocked);
-        if (!dc.seams.empty() && bijective_when_cut(dc.seams)) break;
+        clock.lap("cones: join");
+        const bool bijective = !dc.seams.empty() && bijective_when_cut(dc.seams);
+        clock.lap("cones: map");
+        if (bijective) break;
         dc = ConeJoin{};
       }
       for (const auto& [a, b] : dc.seams) {
@@ -509,7 +514,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       if (!dc.seams.empty()) graph_known[i] = 0;  // cut further: its graph is rebuilt
       chart_cones[i] = static_cast<int>(dc.cones.size());
     }
-    clock.lap("cones");
+    clock.lap("cones: setup");
     if (any) {
       cut = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
       cut_graph = build_surface_graph(cut.positions, cut.faces);
@@ -578,7 +583,16 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
         it->seconds += t.seconds;
     }
     normalise(c, uv);
-    report.metrics = uv_metrics(c.V, c.F, corner_uv(c.F, uv), real);
+    const CornerUV chart_corners = corner_uv(c.F, uv);
+    report.metrics = uv_metrics(c.V, c.F, chart_corners, real, /*overlaps=*/false);
+    // A map of a disk with no flipped triangle (cone faces included) and a simple boundary polygon is a bijection onto
+    // the polygon's inside (its degree is the boundary's winding number, 1, so no point is covered twice): then no
+    // two triangles overlap, proven in linear time. Otherwise every candidate pair is tested.
+    if (count_flips(c.F, uv) > 0 || boundary_self_intersects(uv, loops[0])) {
+      const OverlapCount o = count_uv_overlaps(chart_corners, real);
+      report.metrics.overlaps = o.pairs;
+      report.metrics.overlaps_capped = o.capped;
+    }
     if (report.metrics.flipped > 0 || report.metrics.overlaps > 0) {  // only the non-bijective methods get here
       const std::string what = std::to_string(report.metrics.flipped) + " flipped triangle(s) and " +
                                std::to_string(report.metrics.overlaps) + " overlapping triangle pair(s)";
