@@ -69,7 +69,8 @@ void bind_uv(py::module_& m) {
       [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F, std::optional<PairArray> seams,
          const std::string& method, std::optional<VectorXi> tri_polygon, const std::string& boundary,
          const std::string& spacing, int iterations, bool pack, double margin, bool weld, const std::string& mode,
-         const std::string& join, bool prevent_overlap, double tolerance, double conformal_weight, bool fill_holes, int max_cones, double max_scale, double target_energy, std::optional<py::function> progress) {
+         const std::string& join, bool prevent_overlap, double tolerance, double conformal_weight, bool fill_holes, int max_cones, double max_scale, double target_energy, int balance_steps,
+         std::optional<py::function> progress) {
         UnwrapOptions options;
         options.method = method_from(method);
         options.boundary = boundary_from(boundary);
@@ -84,6 +85,7 @@ void bind_uv(py::module_& m) {
         options.cones.max_cones = max_cones;
         options.cones.max_scale = max_scale;
         options.target_energy = target_energy;
+        options.balance_steps = balance_steps;
         options.cut.loop_style = loop_style_from(mode);
         options.cut.join = join_from(join);
         if (progress) {
@@ -150,7 +152,8 @@ void bind_uv(py::module_& m) {
       py::arg("tri_polygon") = py::none(), py::arg("boundary") = "circle", py::arg("spacing") = "arc_length",
       py::arg("iterations") = 30, py::arg("pack") = true, py::arg("margin") = 0.01, py::arg("weld") = false,
       py::arg("mode") = "lee", py::arg("join") = "geodesic", py::arg("prevent_overlap") = true, py::arg("tolerance") = 1e-3, py::arg("conformal_weight") = 0.0, py::arg("fill_holes") = true,
-      py::arg("max_cones") = 12, py::arg("max_scale") = 4.0, py::arg("target_energy") = 4.4, py::arg("progress") = py::none(), "unwrap(V, F, ...) -> dict; see genusmap.unwrap");
+      py::arg("max_cones") = 12, py::arg("max_scale") = 4.0, py::arg("target_energy") = 4.4, py::arg("balance_steps") = 3,
+      py::arg("progress") = py::none(), "unwrap(V, F, ...) -> dict; see genusmap.unwrap");
 
   m.def(
       "uv_metrics",

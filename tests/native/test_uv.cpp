@@ -360,6 +360,9 @@ TEST(Unwrap, CamelheadDefaultAndConformalThresholds) {
   EXPECT_EQ(automatic.metrics.overlaps, 0);
   EXPECT_LE(automatic.metrics.symmetric_dirichlet, 60.0);
   EXPECT_LE(automatic.metrics.quasi_conformal_mean, 1.15);
+  // the benchmark's Blender ABF with the same seams: 4.271 (QC 1.025); ours, measured 4.178 (QC 1.024)
+  EXPECT_LE(automatic.metrics.symmetric_dirichlet, 4.25);
+  EXPECT_LE(automatic.metrics.quasi_conformal_mean, 1.05);
   EXPECT_EQ(automatic.metrics.charts, 1);
   ASSERT_EQ(automatic.charts.size(), 1u);
   EXPECT_GT(automatic.charts[0].cones, 0);
@@ -459,6 +462,67 @@ TEST(DistortionCones, CamelheadConesJoinTheBoundaryAndRemoveTheAreaDistortion) {
   EXPECT_EQ(prefix.cones, two.cones);
   expect_trees_on_the_boundary(d, prefix);
   EXPECT_TRUE(join_cones(d.graph, d.loop, {}).seams.empty());
+}
+
+// Area-weighted variance of the log area scale of a map, measured from the triangles (3D area vs UV area, after
+// the global rescale): what the area-balanced boundary scale lowers.
+double log_scale_variance(const RowMatrixX3d& V, const RowMatrixX3i& F, const RowMatrixX2d& uv) {
+  std::vector<double> area(static_cast<size_t>(F.rows())), scale(static_cast<size_t>(F.rows()));
+  double total = 0.0, mean = 0.0;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    const Eigen::Vector3d p0 = V.row(F(t, 0)), p1 = V.row(F(t, 1)), p2 = V.row(F(t, 2));
+    area[t] = 0.5 * (p1 - p0).cross(p2 - p0).norm();
+    scale[t] = 0.5 * std::log(0.5 * signed_area(F, uv, t) / area[t]);  // log of the linear scale
+    total += area[t];
+    mean += area[t] * scale[t];
+  }
+  mean /= total;
+  double variance = 0.0;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) variance += area[t] * (scale[t] - mean) * (scale[t] - mean);
+  return variance / total;
+}
+
+TEST(BoundaryFirstFlattening, AreaBalancedBoundaryLowersTheAreaDistortionOfTheConedRockerArm) {
+  // rocker-arm cut into a disk and coned as the default unwrap does it
+  const auto a = analyse_file("rocker-arm.obj");
+  UnwrapOptions options;
+  options.balance_steps = 0;
+  const UnwrapResult plain = unwrap(a.mesh, a.triangles.faces, options);
+  ASSERT_EQ(plain.charts.size(), 1u);
+  ASSERT_GT(plain.charts[0].cones, 0);
+  std::vector<char> seam;
+  const SurfaceGraph g0 = build_surface_graph(a.mesh.positions, a.mesh.surface.faces);
+  seam.assign(static_cast<size_t>(g0.edge_count()), 0);
+  std::vector<int> local(static_cast<size_t>(a.mesh.input_vertex_count), -1);
+  for (int v = 0; v < a.mesh.vertex_count(); ++v) local[a.mesh.surface.vertex_origin[v]] = v;
+  for (const auto& [u, w] : plain.seams) seam[find_edge(g0, local[u], local[w])] = 1;
+  const CutMesh cut = cut_open(a.mesh.positions, a.mesh.surface.faces, g0, seam);
+  ASSERT_TRUE(cut.is_disk());
+  const SurfaceGraph g = build_surface_graph(cut.positions, cut.faces);
+  const std::vector<int> loop = boundary_loops(g).at(0);
+
+  const BoundaryFirstFlattening bff(cut.positions, cut.faces, g, loop);
+  EXPECT_TRUE(bff.area_balanced_scale(0).isZero(0.0));
+  const RowMatrixX2d kept = bff.flatten();
+  EXPECT_TRUE(kept.isApprox(boundary_first_flattening(cut.positions, cut.faces, g, loop), 1e-9));
+  const Eigen::VectorXd scale = bff.area_balanced_scale(3);
+  ASSERT_EQ(scale.size(), static_cast<Eigen::Index>(loop.size()));
+  EXPECT_GT(scale.cwiseAbs().maxCoeff(), 1e-3);
+  const RowMatrixX2d balanced = bff.flatten(scale);
+  EXPECT_EQ(flips(cut.faces, balanced), 0);
+  EXPECT_FALSE(boundary_self_intersects(balanced, loop));
+  // kept lengths: boundary edges as in 3D (up to the closing); balanced: scaled by e^u
+  const double v_kept = log_scale_variance(cut.positions, cut.faces, kept);
+  const double v_balanced = log_scale_variance(cut.positions, cut.faces, balanced);
+  EXPECT_LT(v_balanced, 0.7 * v_kept) << v_kept << " -> " << v_balanced;
+  const VectorXi one = VectorXi::Zero(cut.faces.rows());
+  const UVMetrics mk = uv_metrics(cut.positions, cut.faces, corner_uv(cut.faces, kept), one);
+  const UVMetrics mb = uv_metrics(cut.positions, cut.faces, corner_uv(cut.faces, balanced), one);
+  EXPECT_LT(mb.symmetric_dirichlet, mk.symmetric_dirichlet - 0.1);
+  EXPECT_LT(mb.quasi_conformal_mean, 1.06);  // still conformal
+  // more steps do not undo it
+  EXPECT_LT(log_scale_variance(cut.positions, cut.faces, bff.flatten(bff.area_balanced_scale(10))), 0.7 * v_kept);
+  EXPECT_THROW(bff.flatten(Eigen::VectorXd::Zero(3)), std::invalid_argument);
 }
 
 TEST(DistortionCones, SeamsNeverUseBlockedEdges) {

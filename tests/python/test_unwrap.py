@@ -214,6 +214,36 @@ def test_target_energy_stops_the_refinement(meshes):
     assert full["metrics"]["flipped"] == quick["metrics"]["flipped"] == 0
 
 
+def log_area_scale_variance(V, F, uv):
+    """Area-weighted variance over triangles of log(UV area / 3D area) (scale-free: a global rescale cancels)."""
+    e1, e2 = V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]
+    area3 = 0.5 * np.linalg.norm(np.cross(e1, e2), axis=1)
+    area2 = 0.5 * signed_areas(uv)
+    keep = (area3 > 0) & (area2 > 0)
+    w, x = area3[keep], np.log(area2[keep] / area3[keep])
+    mean = np.sum(w * x) / np.sum(w)
+    return float(np.sum(w * (x - mean) ** 2) / np.sum(w))
+
+
+def test_area_balanced_boundary_lowers_the_distortion(meshes):
+    V, F = genusmap.read_mesh(meshes / "camelhead.off")
+    balanced = genusmap.unwrap(V, F)
+    kept = genusmap.unwrap(V, F, balance_steps=0)
+    for result in (balanced, kept):
+        measured = genusmap.uv_metrics(V, F, result["uv"])  # all-pairs overlap test, independent of unwrap's proof
+        assert measured["flipped"] == 0 and measured["overlaps"] == 0
+        assert int((signed_areas(result["uv"]) <= 0).sum()) == 0
+    assert "balanced" in balanced["charts"][0]["method"]
+    assert "balanced" not in kept["charts"][0]["method"]
+    # the same seams (cones are placed before the map), less area distortion, the same angle distortion
+    assert np.array_equal(balanced["seams"], kept["seams"])
+    assert log_area_scale_variance(V, F, balanced["uv"]) < 0.8 * log_area_scale_variance(V, F, kept["uv"])
+    assert balanced["metrics"]["symmetric_dirichlet"] < kept["metrics"]["symmetric_dirichlet"] - 0.05
+    assert balanced["metrics"]["quasi_conformal_mean"] <= kept["metrics"]["quasi_conformal_mean"] + 0.02
+    with pytest.raises(ValueError, match="balance_steps"):
+        genusmap.unwrap(V, F, balance_steps=-1)
+
+
 @pytest.mark.parametrize("method", ["tutte", "mvc", "harmonic", "conformal", "bff"])
 def test_other_methods(meshes, method):
     V, F = genusmap.read_mesh(meshes / "fertility.off")

@@ -147,7 +147,7 @@ def cut_open(V, F, seams, weld=False):
 def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle", spacing="arc_length", iterations=30,
            pack=True, margin=0.01, weld=False, mode="lee", join="geodesic", prevent_overlap=True, tolerance=1e-3,
            conformal_weight=0.0, fill_holes=True, max_cones=12, max_scale=4.0, target_energy=4.4,
-           progress=None):
+           balance_steps=3, progress=None):
     """UV-unwrap a triangle mesh of any genus into bijective disk charts.
 
     Charts: with ``seams=None`` every component is cut into one disk by ``cut_handles`` (``mode``, ``join`` as there);
@@ -159,10 +159,16 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
     (``join="parameter"``: Para-Graph's straight cuts in the parameter domain).
 
     Methods per chart:
-      * ``"auto"`` (default): a bijective start (cotangent, mean-value or uniform weights onto a circle) refined by
-        SLIM iterations on the symmetric Dirichlet energy with a free boundary; the line search never lets a triangle
-        flip and, with ``prevent_overlap``, never lets the boundary cross itself, so the chart stays bijective.
-        ``conformal_weight`` > 0 adds that times the conformal (MIPS) energy, trading area for angle preservation.
+      * ``"auto"`` (default): a verified bijective start refined by SLIM iterations on the symmetric Dirichlet
+        energy with a free boundary; the line search never lets a triangle flip and, with ``prevent_overlap``, never
+        lets the boundary cross itself, so the chart stays bijective. With automatic seams, up to ``max_cones``
+        distortion cones are first placed where the conformal map would scale area by more than ``max_scale`` and
+        cut to the chart's boundary (``cone_seams``), kept only if the cut chart's conformal map is bijective. The
+        start is boundary first flattening whose boundary scale is chosen by ``balance_steps`` conjugate-gradient
+        steps to even out the area scale (0: the boundary lengths kept), or a map onto a circle when that is lower
+        in energy or BFF folds. The refinement stops once a chart's energy is at most ``target_energy`` (4 is an
+        isometry; 0 refines to convergence, at most ``iterations``). ``conformal_weight`` > 0 adds that times the
+        conformal (MIPS) energy, trading area for angle preservation.
       * ``"tutte"``, ``"mvc"``, ``"harmonic"``: fixed convex boundary (``boundary`` "circle" | "square", ``spacing``
         "arc_length" | "uniform"), uniform / Floater mean-value / cotangent weights; bijective.
       * ``"conformal"``: spectral conformal map (LSCM's energy, no pins), free boundary; ``"bff"``: boundary first
@@ -203,6 +209,9 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
     target_energy = float(target_energy)
     if not target_energy >= 0.0:
         raise ValueError(f"target_energy must be >= 0, got {target_energy}")
+    balance_steps = int(balance_steps)
+    if balance_steps < 0:
+        raise ValueError(f"balance_steps must be >= 0, got {balance_steps}")
     if progress is not None and not callable(progress):
         raise ValueError("progress must be callable (fraction, stage) -> bool")
     native = module()
@@ -210,7 +219,7 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
         result = native.unwrap(V, F, seams, str(method), tri_polygon, str(boundary), str(spacing), iterations,
                                bool(pack), margin, bool(weld), str(mode), str(join), bool(prevent_overlap),
                                float(tolerance), float(conformal_weight), bool(fill_holes), max_cones, max_scale,
-                               target_energy, progress)
+                               target_energy, balance_steps, progress)
     except native.Cancelled:
         raise Cancelled("unwrap was cancelled") from None
     result["uv"] = np.ascontiguousarray(result["uv"]).reshape(-1, 3, 2)

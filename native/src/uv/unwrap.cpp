@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 #include <stdexcept>
 
@@ -135,19 +136,36 @@ std::vector<Chart> make_charts(const CutMesh& cut, const SurfaceGraph& cut_graph
 // obtuse triangles make that flip, with weights clamped positive; kept only if verified bijective (no flipped
 // triangle and a simple boundary polygon, so degree 1 everywhere). Empty if neither is. `name` says which.
 RowMatrixX2d bijective_conformal_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                                       const SurfaceGraph& graph, const std::vector<int>& loop,
+                                       const SurfaceGraph& graph, const std::vector<int>& loop, int balance_steps,
                                        std::string* name = nullptr) {
   constexpr double kClamp = 1e-2;  // of the mean weight: enough to undo the flips seen on low-poly meshes (suzanne)
   for (double clamp : {0.0, kClamp}) {
-    RowMatrixX2d uv;
+    std::unique_ptr<BoundaryFirstFlattening> bff;
     try {
-      uv = boundary_first_flattening(V, F, graph, loop, clamp);
+      bff = std::make_unique<BoundaryFirstFlattening>(V, F, graph, loop, clamp);
     } catch (const std::runtime_error&) {
       continue;
     }
-    if (count_flips(F, uv) == 0 && !boundary_self_intersects(uv, loop)) {
-      if (name) *name = clamp > 0.0 ? "bff (clamped weights)" : "bff";
-      return uv;
+    // The area-balanced boundary scale lowers the distortion; where it folds the map (a steep scale change along
+    // the boundary), half of it, then BFF's own u_B = 0, are tried: each costs two solves, no factorization.
+    const Eigen::VectorXd g = bff->area_balanced_scale(balance_steps);
+    const bool balanced = !g.isZero(0.0);
+    for (double share : {1.0, 0.5, 0.0}) {
+      if (share > 0.0 && !balanced) continue;
+      RowMatrixX2d uv;
+      try {
+        uv = bff->flatten(share * g);
+      } catch (const std::runtime_error&) {
+        continue;
+      }
+      if (count_flips(F, uv) == 0 && !boundary_self_intersects(uv, loop)) {
+        if (name) {
+          *name = clamp > 0.0 ? "bff with clamped weights" : "bff";
+          if (share == 1.0) *name += ", area-balanced boundary";
+          else if (share > 0.0) *name += ", half-balanced boundary";
+        }
+        return uv;
+      }
     }
   }
   return {};
@@ -207,7 +225,7 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
   if (options.start_from_conformal) {
     RowMatrixX2d candidate = known_uv;
     start_name = known.name;
-    if (candidate.rows() == 0) candidate = bijective_conformal_start(c.V, c.F, graph, loop, &start_name);
+    if (candidate.rows() == 0) candidate = bijective_conformal_start(c.V, c.F, graph, loop, options.balance_steps, &start_name);
     if (candidate.rows() > 0) {
       start_energy = symmetric_dirichlet_energy(c.V, c.F, scaled_to_area(c, candidate));
       start = std::move(candidate);
@@ -291,6 +309,7 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
 UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& input_faces, const UnwrapOptions& options,
                     const std::vector<std::array<int, 2>>* seams, const VectorXi* tri_polygon) {
   if (options.iterations < 0) throw std::invalid_argument("iterations must be >= 0");
+  if (options.balance_steps < 0) throw std::invalid_argument("balance_steps must be >= 0");
   if (!(options.target_energy >= 0.0)) throw std::invalid_argument("target_energy must be >= 0");
   if (!(options.margin >= 0.0 && options.margin < 0.25)) throw std::invalid_argument("margin must be in [0, 0.25)");
   if (tri_polygon && tri_polygon->size() != input_faces.rows())
@@ -470,7 +489,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
         RowMatrixX2d trial;
         std::string name = to_string(options.method);
         if (options.method == UnwrapMethod::automatic) {
-          trial = bijective_conformal_start(coned.positions, coned.faces, cg, coned_loops[0], &name);
+          trial = bijective_conformal_start(coned.positions, coned.faces, cg, coned_loops[0], options.balance_steps, &name);
           if (trial.rows() == 0) return false;
         } else {
           try {

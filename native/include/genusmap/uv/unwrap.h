@@ -34,6 +34,8 @@ struct UnwrapOptions {
   bool fill_holes = true;        ///< automatic seams: holes other than each component's longest stay holes inside the
                                  ///< chart (closed by virtual cones for the cut and the map) instead of being linked
   bool start_from_conformal = true;  ///< also consider BFF (when verified bijective) as the refinement's start
+  int balance_steps = 3;         ///< automatic: conjugate-gradient steps choosing BFF's boundary scale for less area
+                                 ///< distortion (see BoundaryFirstFlattening::area_balanced_scale); 0: u_B = 0
   double conformal_weight = 0.0; ///< refinement energy: symmetric Dirichlet + this times the conformal (MIPS) energy
   bool pack = true;              ///< pack into the unit square (false: each chart keeps UV area = its 3D area)
   double margin = 0.01;          ///< packing gap, fraction of the square
