@@ -15,6 +15,7 @@ Meshes: camelhead (a disk), rocker-arm (genus 1), a generated torus with
 - the floor: one factorization of the same mesh's cotangent Laplacian (CHOLMOD when built with it).
 
 Every UV result is scored by genusmap.uv_metrics(V, F, uv) on the input triangles, so all rows share one metric.
+Times are the best of up to 3 runs that add up to less than 5 s (genusmap, the floor and Blender alike; CGAL once).
 "x B.conf" = Blender CONFORMAL's seconds / the row's seconds (how many times faster); "x floor" = the row's seconds /
 the floor. Targets are reported, not asserted: >= 20x faster than Blender CONFORMAL at 0 flips, lower symmetric
 Dirichlet than Blender ABF, whole cut + unwrap <= 4x the floor.
@@ -197,6 +198,21 @@ def cgal_peer(binary, off_path, method, tmp, timeout):
 # ---------------------------------------------------------------------------------------------- one mesh
 
 
+REPEATS, BUDGET = 3, 5.0
+
+
+def best_of(timed, repeats=REPEATS, budget=BUDGET):
+    """The least of up to `repeats` calls of timed() -> seconds, stopping once they add up to `budget` seconds (so a
+    big mesh runs once). Every tool is timed this way (Blender's peer in its own process), against machine noise."""
+    best, spent = float("inf"), 0.0
+    for _ in range(repeats):
+        seconds = timed()
+        best, spent = min(best, seconds), spent + seconds
+        if spent >= budget:
+            break
+    return best
+
+
 def score(V, F, uv):
     """uv_metrics on the input triangles plus an independent numpy count of non-positive UV areas."""
     metrics = dict(genusmap.uv_metrics(V, F, uv))
@@ -207,7 +223,8 @@ def score(V, F, uv):
 def run_mesh(name, args, tmp, cgal):
     label, V, F, given = load(name, args.big_faces)
     info = {"mesh": label, "faces": int(len(F)), "vertices": int(len(V)), "rows": [], "notes": []}
-    floor, backend = module().time_laplacian_factorization(V, F)
+    backend = module().time_laplacian_factorization(V, F)[1]
+    floor = best_of(lambda: module().time_laplacian_factorization(V, F)[0])
     info.update(floor=floor, solver=backend)
 
     def add(tool, seconds, uv, note=None, extra=None):
@@ -223,9 +240,14 @@ def run_mesh(name, args, tmp, cgal):
 
     def ours(tool, seams, **options):
         try:
-            start = time.perf_counter()
-            result = genusmap.unwrap(V, F, seams=seams, **options)
-            seconds = time.perf_counter() - start
+            runs = []
+
+            def run():
+                start = time.perf_counter()
+                runs.append(genusmap.unwrap(V, F, seams=seams, **options))
+                return time.perf_counter() - start
+            seconds = best_of(run)
+            result = runs[-1]
         except Exception as error:
             add(tool, None, None, f"{type(error).__name__}: {error}")
             return None

@@ -6,7 +6,7 @@
 IN.npz holds ``V`` (n,3) float64, ``F`` (m,3) int triangles and ``seams`` (k,2) vertex pairs (mesh edges).
 The mesh is built with one polygon per triangle (loop 3*i + j is corner j of triangle i), the seams are marked,
 everything is selected in Edit Mode and only ``bpy.ops.uv.unwrap(method=METHOD, margin=0.0)`` is timed
-(time.perf_counter); METHOD is ANGLE_BASED or CONFORMAL, all other options are Blender's defaults.
+(time.perf_counter; the best of up to 3 runs that add up to less than 5 s); METHOD is ANGLE_BASED or CONFORMAL, all other options are Blender's defaults.
 OUT.npz receives ``uv`` (m,3,2) float64 per triangle corner, ``seconds``, ``method``, ``seams_marked`` and
 ``blender_version``. Errors raise (exit code 1 with --python-exit-code 1).
 """
@@ -16,6 +16,9 @@ import time
 
 import bpy
 import numpy as np
+
+
+REPEATS, BUDGET = 3, 5.0
 
 
 def arguments():
@@ -81,12 +84,19 @@ def main():
     bpy.ops.object.mode_set(mode="EDIT")
     bpy.ops.mesh.select_mode(type="FACE")
     bpy.ops.mesh.select_all(action="SELECT")
-    start = time.perf_counter()
-    status = bpy.ops.uv.unwrap(method=method, margin=0.0)
-    seconds = time.perf_counter() - start
+    # Best of up to REPEATS runs while they add up to less than BUDGET seconds (as the benchmark times genusmap):
+    # the same unwrap of the same selection each time.
+    seconds, spent = float("inf"), 0.0
+    for _ in range(REPEATS):
+        start = time.perf_counter()
+        status = bpy.ops.uv.unwrap(method=method, margin=0.0)
+        took = time.perf_counter() - start
+        if "FINISHED" not in status:
+            raise RuntimeError(f"bpy.ops.uv.unwrap returned {status}")
+        seconds, spent = min(seconds, took), spent + took
+        if spent >= BUDGET:
+            break
     bpy.ops.object.mode_set(mode="OBJECT")
-    if "FINISHED" not in status:
-        raise RuntimeError(f"bpy.ops.uv.unwrap returned {status}")
 
     uv = np.empty(2 * len(mesh.loops), dtype=np.float32)
     mesh.uv_layers.active.data.foreach_get("uv", uv)

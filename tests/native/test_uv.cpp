@@ -12,6 +12,7 @@
 #include "genusmap/cut/cut_open.h"
 #include "genusmap/cut/handle_loops.h"
 #include "genusmap/geometry/surface_graph.h"
+#include "genusmap/geometry/shortest_paths.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/boundary_map.h"
 #include "genusmap/uv/conformal_map.h"
@@ -523,6 +524,34 @@ TEST(BoundaryFirstFlattening, AreaBalancedBoundaryLowersTheAreaDistortionOfTheCo
   // more steps do not undo it
   EXPECT_LT(log_scale_variance(cut.positions, cut.faces, bff.flatten(bff.area_balanced_scale(10))), 0.7 * v_kept);
   EXPECT_THROW(bff.flatten(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
+
+TEST(ShortestPaths, GrowingSourcesEqualOneSearchFromThemAll) {
+  const Disk d = camelhead();
+  std::vector<double> weights = d.graph.edge_length;
+  for (int e = 0; e < d.graph.edge_count(); e += 7) weights[e] = kBlocked;  // some blocked edges too
+  GrowingShortestPaths growing(d.graph, weights);
+  std::vector<int> all;
+  const std::vector<std::vector<int>> batches = {{d.loop[0], d.loop[d.loop.size() / 2]}, {100, 2000}, {d.loop[0]}, {5000}};
+  for (const std::vector<int>& batch : batches) {
+    growing.add_sources(batch);
+    all.insert(all.end(), batch.begin(), batch.end());
+    const ShortestPaths once = shortest_paths(d.graph, all, weights);
+    const ShortestPaths& grown = growing.paths();
+    int reached = 0;
+    for (int v = 0; v < d.graph.vertex_count; ++v) {
+      ASSERT_EQ(std::isfinite(grown.distance[v]), std::isfinite(once.distance[v])) << v;
+      if (!std::isfinite(once.distance[v])) continue;
+      ++reached;
+      EXPECT_NEAR(grown.distance[v], once.distance[v], 1e-12 * (1.0 + once.distance[v])) << v;
+      // the predecessor chain is a shortest path ending at a source
+      const std::vector<int> path = grown.path_to_source(v);
+      EXPECT_NE(std::find(all.begin(), all.end(), path.back()), all.end());
+      EXPECT_NEAR(grown.distance[path.back()], 0.0, 0.0);
+    }
+    EXPECT_GT(reached, d.graph.vertex_count / 2);
+  }
+  EXPECT_THROW(growing.add_sources({-1}), std::out_of_range);
 }
 
 TEST(DistortionCones, SeamsNeverUseBlockedEdges) {

@@ -26,13 +26,13 @@ std::vector<int> ShortestPaths::path_to_source(int v) const {
   return path;
 }
 
-ShortestPaths shortest_paths(const SurfaceGraph& graph, const std::vector<int>& sources,
-                             const std::vector<double>& weights) {
+namespace {
+
+CsrGraph edge_graph(const SurfaceGraph& graph, const std::vector<double>& w) {
   std::vector<std::pair<int, int>> arcs;
   std::vector<Arc> arc_props;
   arcs.reserve(2 * static_cast<size_t>(graph.edge_count()));
   arc_props.reserve(arcs.capacity());
-  const std::vector<double>& w = weights.empty() ? graph.edge_length : weights;
   for (int e = 0; e < graph.edge_count(); ++e) {
     if (!(w[e] < kBlocked)) continue;
     const auto [a, b] = graph.edge_vertices[e];
@@ -41,8 +41,16 @@ ShortestPaths shortest_paths(const SurfaceGraph& graph, const std::vector<int>& 
     arcs.push_back({b, a});
     arc_props.push_back({e});
   }
-  CsrGraph g(boost::edges_are_unsorted_multi_pass, arcs.begin(), arcs.end(), arc_props.begin(),
-             static_cast<size_t>(graph.vertex_count));
+  return CsrGraph(boost::edges_are_unsorted_multi_pass, arcs.begin(), arcs.end(), arc_props.begin(),
+                  static_cast<size_t>(graph.vertex_count));
+}
+
+}  // namespace
+
+ShortestPaths shortest_paths(const SurfaceGraph& graph, const std::vector<int>& sources,
+                             const std::vector<double>& weights) {
+  const std::vector<double>& w = weights.empty() ? graph.edge_length : weights;
+  const CsrGraph g = edge_graph(graph, w);
   auto weight_map = boost::make_function_property_map<CsrGraph::edge_descriptor, double>(
       [&](const CsrGraph::edge_descriptor& d) { return w[g[d].edge]; });
 
@@ -58,6 +66,54 @@ ShortestPaths shortest_paths(const SurfaceGraph& graph, const std::vector<int>& 
       boost::make_iterator_property_map(result.distance.begin(), index), weight_map, index, std::less<double>(),
       boost::closed_plus<double>(kBlocked), kBlocked, 0.0, boost::default_dijkstra_visitor());
   return result;
+}
+
+struct GrowingShortestPaths::Impl {
+  std::vector<double> weights;
+  CsrGraph graph;
+  ShortestPaths paths;
+  std::vector<boost::default_color_type> color;
+};
+
+GrowingShortestPaths::GrowingShortestPaths(const SurfaceGraph& graph, const std::vector<double>& weights)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->weights = weights.empty() ? graph.edge_length : weights;
+  if (impl_->weights.size() != static_cast<size_t>(graph.edge_count()))
+    throw std::invalid_argument("weights needs one value per edge");
+  impl_->graph = edge_graph(graph, impl_->weights);
+  impl_->paths.distance.assign(static_cast<size_t>(graph.vertex_count), kBlocked);
+  impl_->paths.predecessor.resize(static_cast<size_t>(graph.vertex_count));
+  for (int v = 0; v < graph.vertex_count; ++v) impl_->paths.predecessor[v] = v;
+  impl_->color.resize(static_cast<size_t>(graph.vertex_count));
+}
+
+GrowingShortestPaths::~GrowingShortestPaths() = default;
+
+const ShortestPaths& GrowingShortestPaths::paths() const { return impl_->paths; }
+
+void GrowingShortestPaths::add_sources(const std::vector<int>& sources) {
+  Impl& s = *impl_;
+  const CsrGraph& g = s.graph;
+  std::vector<int> fresh;
+  for (int v : sources) {
+    if (v < 0 || v >= static_cast<int>(s.paths.distance.size())) throw std::out_of_range("source vertex out of range");
+    if (s.paths.distance[v] == 0.0 && s.paths.predecessor[v] == v) continue;  // already a source
+    s.paths.distance[v] = 0.0;
+    s.paths.predecessor[v] = v;
+    fresh.push_back(v);
+  }
+  if (fresh.empty()) return;
+  // Boost's no-init Dijkstra keeps the current distances as upper bounds: only vertices the new sources bring closer
+  // are relaxed again.
+  std::fill(s.color.begin(), s.color.end(), boost::white_color);
+  auto index = boost::get(boost::vertex_index, g);
+  auto weight_map = boost::make_function_property_map<CsrGraph::edge_descriptor, double>(
+      [&](const CsrGraph::edge_descriptor& d) { return s.weights[g[d].edge]; });
+  boost::dijkstra_shortest_paths_no_init(
+      g, fresh.begin(), fresh.end(), boost::make_iterator_property_map(s.paths.predecessor.begin(), index),
+      boost::make_iterator_property_map(s.paths.distance.begin(), index), weight_map, index, std::less<double>(),
+      boost::closed_plus<double>(kBlocked), 0.0, boost::default_dijkstra_visitor(),
+      boost::make_iterator_property_map(s.color.begin(), index));
 }
 
 std::array<int, 2> farthest_pair(const SurfaceGraph& graph, int start) {

@@ -88,17 +88,19 @@ ConeJoin join_cones(const SurfaceGraph& graph, const std::vector<int>& loop, con
     throw std::invalid_argument("blocked needs one flag per edge");
   ConeJoin out;
   if (cones.empty()) return out;
-  // Nearest first: every path ends at the boundary or at a path already taken.
   std::vector<double> weights = graph.edge_length;
   for (int e = 0; e < graph.edge_count(); ++e)
     if (!blocked.empty() && blocked[e]) weights[e] = kBlocked;
-  std::vector<int> sources = loop;
+  // Nearest first: every path ends at the boundary or at a path already taken. Each path's vertices become sources
+  // of the search, which only revisits the vertices they bring closer.
+  GrowingShortestPaths search(graph, weights);
+  search.add_sources(loop);
   std::vector<char> in_tree(static_cast<size_t>(graph.vertex_count), 0);
   for (int v : loop) in_tree[v] = 1;
   std::vector<int> pending = cones;
   std::vector<char> joined(static_cast<size_t>(graph.vertex_count), 0);
   while (!pending.empty()) {
-    const ShortestPaths paths = shortest_paths(graph, sources, weights);
+    const ShortestPaths& paths = search.paths();
     size_t nearest = 0;
     for (size_t i = 1; i < pending.size(); ++i)
       if (paths.distance[pending[i]] < paths.distance[pending[nearest]]) nearest = i;
@@ -113,13 +115,15 @@ ConeJoin join_cones(const SurfaceGraph& graph, const std::vector<int>& loop, con
       continue;
     }
     const std::vector<int> path = paths.path_to_source(cone);
+    std::vector<int> fresh;
     for (size_t i = 0; i + 1 < path.size(); ++i) {
       out.seams.push_back({std::min(path[i], path[i + 1]), std::max(path[i], path[i + 1])});
       if (!in_tree[path[i]]) {
         in_tree[path[i]] = 1;
-        sources.push_back(path[i]);
+        fresh.push_back(path[i]);
       }
     }
+    search.add_sources(fresh);
     joined[cone] = 1;
   }
   for (int c : cones)  // in the given order

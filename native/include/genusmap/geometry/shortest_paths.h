@@ -3,6 +3,7 @@
 /// Dijkstra over mesh edges (Boost Graph), multi-source, with per-edge weights (infinite weight: edge blocked).
 
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "genusmap/geometry/surface_graph.h"
@@ -21,6 +22,24 @@ struct ShortestPaths {
 /// @param[in] weights  per edge (SurfaceGraph edge ids); kBlocked excludes an edge; empty: edge lengths
 ShortestPaths shortest_paths(const SurfaceGraph& graph, const std::vector<int>& sources,
                              const std::vector<double>& weights = {});
+
+/// Multi-source shortest paths to which sources are added over time (e.g. each new seam path becomes a source):
+/// the edge graph is built once, and adding sources only revisits the vertices whose distance they shorten, so the
+/// result always equals shortest_paths from all sources added so far.
+class GrowingShortestPaths {
+ public:
+  /// @param[in] weights  per edge, as for shortest_paths (kBlocked excludes an edge; empty: edge lengths)
+  GrowingShortestPaths(const SurfaceGraph& graph, const std::vector<double>& weights = {});
+  ~GrowingShortestPaths();
+  GrowingShortestPaths(const GrowingShortestPaths&) = delete;
+  GrowingShortestPaths& operator=(const GrowingShortestPaths&) = delete;
+  void add_sources(const std::vector<int>& sources);
+  const ShortestPaths& paths() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// Two vertices approximately farthest apart along edges: the farthest vertex from `start`, then the farthest vertex
 /// from that one (double sweep).
