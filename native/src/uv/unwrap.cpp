@@ -14,7 +14,6 @@
 #include "genusmap/cut/handle_loops.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/mesh/build_mesh.h"
-#include "genusmap/topology/analyze_topology.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/conformal_map.h"
 #include "genusmap/uv/distortion_cones.h"
@@ -78,6 +77,50 @@ RowMatrixX2d scaled_to_area(const Chart& c, const RowMatrixX2d& uv) {
 }
 
 // Charts: the face components of the cut surface, each as its own arrays. face_chart: per cut face, its chart.
+// Whether every face component of a surface is a disk (chi = 1, one boundary loop), from its edge graph alone.
+bool every_component_is_a_disk(const SurfaceGraph& g) {
+  std::vector<int> component(static_cast<size_t>(g.face_count), -1);
+  int count = 0;
+  std::vector<int> queue;
+  for (int seed = 0; seed < g.face_count; ++seed) {
+    if (component[seed] >= 0) continue;
+    component[seed] = count;
+    queue.assign(1, seed);
+    while (!queue.empty()) {
+      const int f = queue.back();
+      queue.pop_back();
+      for (int e : g.face_edges[f]) {
+        const int h = g.other_face(e, f);
+        if (h >= 0 && component[h] < 0) component[h] = count, queue.push_back(h);
+      }
+    }
+    ++count;
+  }
+  std::vector<long long> chi(static_cast<size_t>(count), 0);
+  std::vector<int> loops(static_cast<size_t>(count), 0);
+  for (int f = 0; f < g.face_count; ++f) ++chi[component[f]];
+  for (int e = 0; e < g.edge_count(); ++e)
+    --chi[component[std::max(g.edge_faces[e][0], g.edge_faces[e][1])]];
+  for (int v = 0; v < g.vertex_count; ++v) {
+    int c = -1;
+    for (int j = g.vertex_edge_start[v]; j < g.vertex_edge_start[v + 1]; ++j) {
+      const auto& faces = g.edge_faces[g.vertex_edges[j]];
+      const int here = component[std::max(faces[0], faces[1])];
+      if (c >= 0 && here != c) return false;  // a vertex shared by two components
+      c = here;
+    }
+    if (c >= 0) ++chi[c];
+  }
+  for (const std::vector<int>& loop : boundary_loops(g)) {
+    const int e = find_edge(g, loop[0], loop[1 % loop.size()]);
+    if (e < 0) return false;
+    ++loops[component[std::max(g.edge_faces[e][0], g.edge_faces[e][1])]];
+  }
+  for (int c = 0; c < count; ++c)
+    if (chi[c] != 1 || loops[c] != 1) return false;
+  return true;
+}
+
 std::vector<Chart> make_charts(const CutMesh& cut, const SurfaceGraph& cut_graph, std::vector<int>& face_chart) {
   const int mw = static_cast<int>(cut.faces.rows());
   face_chart.assign(static_cast<size_t>(mw), -1);
@@ -393,42 +436,40 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   // 1. Seams: the user's, then handle cuts wherever a chart is not yet a disk.
   std::vector<char> seam = seams ? seam_flags(graph, s.vertex_origin, *seams) : std::vector<char>(wgraph.edge_count(), 0);
   std::vector<char> added(static_cast<size_t>(wgraph.edge_count()), 0);
-  {
-    // The charts the seams so far make, built once: their topology says whether any needs a handle cut, and the
-    // handle cut works on the same mesh.
-    const CutMesh first = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
-    MeshBuildOptions build;
-    build.halfedge = false;
-    const Mesh charts = build_mesh(first.positions, first.faces, build);
-    bool all_disks = true;
-    for (const ComponentTopology& c : analyze_topology(charts).components)
-      all_disks = all_disks && c.euler_characteristic == 1 && c.boundary_loops() == 1;
-    clock.lap("cut open");
-    if (!all_disks) {
-      VectorXi chart_polygon;
-      if (work_polygon.size() > 0) {
-        chart_polygon.resize(charts.face_count());
-        for (int f = 0; f < charts.face_count(); ++f) chart_polygon[f] = work_polygon[charts.surface.face_origin[f]];
-      }
-      CutResult cut = cut_handles(charts, options.cut, work_polygon.size() > 0 ? &chart_polygon : nullptr);
-      for (const auto& [a, b] : cut.seams) {
-        const int ma = first.vertex_origin[charts.surface.vertex_origin[a]];
-        const int mb = first.vertex_origin[charts.surface.vertex_origin[b]];
-        const int e = find_edge(wgraph, ma, mb);
-        if (e < 0) throw std::logic_error("a handle cut seam is not an edge of the mesh");
-        if (!seam[e]) added[e] = 1;
-        seam[e] = 1;
-      }
-      result.cut = cut.components;
-      result.findings.warnings.insert(result.findings.warnings.end(), cut.findings.warnings.begin(),
-                                      cut.findings.warnings.end());
-      for (const StageTime& t : cut.findings.timings) result.findings.timings.push_back({"cut: " + t.stage, t.seconds});
-      clock.restart();
-    }
-  }
+  // The charts the seams so far make: if any is not a disk, the handle cut works on them (as a Mesh) and the surface
+  // is cut again with its seams too; otherwise they are the charts.
   CutMesh cut = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
   SurfaceGraph cut_graph = build_surface_graph(cut.positions, cut.faces);
   clock.lap("cut open");
+  if (!every_component_is_a_disk(cut_graph)) {
+    MeshBuildOptions build;
+    build.halfedge = false;
+    const Mesh charts = build_mesh(cut.positions, cut.faces, build);
+    VectorXi chart_polygon;
+    if (work_polygon.size() > 0) {
+      chart_polygon.resize(charts.face_count());
+      for (int f = 0; f < charts.face_count(); ++f) chart_polygon[f] = work_polygon[charts.surface.face_origin[f]];
+    }
+    clock.lap("cut open");
+    CutResult handle_cut = cut_handles(charts, options.cut, work_polygon.size() > 0 ? &chart_polygon : nullptr);
+    for (const auto& [a, b] : handle_cut.seams) {
+      const int ma = cut.vertex_origin[charts.surface.vertex_origin[a]];
+      const int mb = cut.vertex_origin[charts.surface.vertex_origin[b]];
+      const int e = find_edge(wgraph, ma, mb);
+      if (e < 0) throw std::logic_error("a handle cut seam is not an edge of the mesh");
+      if (!seam[e]) added[e] = 1;
+      seam[e] = 1;
+    }
+    result.cut = handle_cut.components;
+    result.findings.warnings.insert(result.findings.warnings.end(), handle_cut.findings.warnings.begin(),
+                                    handle_cut.findings.warnings.end());
+    for (const StageTime& t : handle_cut.findings.timings)
+      result.findings.timings.push_back({"cut: " + t.stage, t.seconds});
+    clock.restart();
+    cut = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
+    cut_graph = build_surface_graph(cut.positions, cut.faces);
+    clock.lap("cut open");
+  }
 
   // 2. Charts: face components of the cut working surface.
   std::vector<int> face_chart;
