@@ -442,19 +442,27 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   SurfaceGraph cut_graph = build_surface_graph(cut.positions, cut.faces);
   clock.lap("cut open");
   if (!every_component_is_a_disk(cut_graph)) {
-    MeshBuildOptions build;
-    build.halfedge = false;
-    const Mesh charts = build_mesh(cut.positions, cut.faces, build);
+    // Without seams and filled holes the charts are the mesh itself, already built; otherwise they are built here.
+    const bool the_mesh = !seams && filled_holes == 0;
+    Mesh rebuilt;
+    if (!the_mesh) {
+      MeshBuildOptions build;
+      build.halfedge = false;
+      rebuilt = build_mesh(cut.positions, cut.faces, build);
+    }
+    const Mesh& charts = the_mesh ? mesh : rebuilt;
     VectorXi chart_polygon;
     if (work_polygon.size() > 0) {
       chart_polygon.resize(charts.face_count());
-      for (int f = 0; f < charts.face_count(); ++f) chart_polygon[f] = work_polygon[charts.surface.face_origin[f]];
+      for (int f = 0; f < charts.face_count(); ++f)
+        chart_polygon[f] = work_polygon[the_mesh ? f : charts.surface.face_origin[f]];
     }
     clock.lap("cut open");
     CutResult handle_cut = cut_handles(charts, options.cut, work_polygon.size() > 0 ? &chart_polygon : nullptr);
     for (const auto& [a, b] : handle_cut.seams) {
-      const int ma = cut.vertex_origin[charts.surface.vertex_origin[a]];
-      const int mb = cut.vertex_origin[charts.surface.vertex_origin[b]];
+      // a Mesh vertex: of the working surface itself, or of the rebuilt charts (a cut vertex)
+      const int ma = the_mesh ? a : cut.vertex_origin[charts.surface.vertex_origin[a]];
+      const int mb = the_mesh ? b : cut.vertex_origin[charts.surface.vertex_origin[b]];
       const int e = find_edge(wgraph, ma, mb);
       if (e < 0) throw std::logic_error("a handle cut seam is not an edge of the mesh");
       if (!seam[e]) added[e] = 1;
