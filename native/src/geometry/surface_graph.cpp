@@ -23,7 +23,10 @@ SurfaceGraph build_surface_graph(const Eigen::Ref<const RowMatrixX3d>& V, const 
     for (int side = 0; side < sides; ++side) keyed[fill[low(side)]++] = {high(side), side};
   }
   g.face_edges.assign(static_cast<size_t>(g.face_count), {-1, -1, -1});
-  g.edge_vertices.reserve(static_cast<size_t>(sides) / 2 + 1);
+  // a closed surface has sides / 2 edges, a surface with boundary a few more
+  g.edge_vertices.reserve(static_cast<size_t>(sides) / 2 + static_cast<size_t>(g.vertex_count) / 8 + 16);
+  g.edge_faces.reserve(g.edge_vertices.capacity());
+  g.edge_length.reserve(g.edge_vertices.capacity());
   for (int a = 0; a < g.vertex_count; ++a) {
     auto first = keyed.begin() + start[a], last = keyed.begin() + start[a + 1];
     std::sort(first, last);
