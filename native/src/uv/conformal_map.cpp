@@ -11,6 +11,8 @@
 #include <stdexcept>
 
 #include "genusmap/solve/sparse_solver.h"
+#include "genusmap/uv/boundary_first_flattening.h"
+#include "genusmap/uv/uv_overlaps.h"
 
 namespace genusmap {
 
@@ -86,11 +88,14 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
 
   // Subspace iteration with Rayleigh-Ritz: a block of 4 vectors, each step one 4-column solve, the translations
   // removed, then the smallest Ritz vectors of (Q, B) in the block's span. The lowest converges at the rate
-  // lambda_1 / lambda_5 per step instead of lambda_1 / lambda_2 for plain inverse iteration, which is about 0.9 on a
-  // 320k-face chart: every holomorphic map has a near-zero conformal energy, so the low spectrum is clustered (and
-  // comes in pairs, x and x turned by 90 degrees). The block starts from the projection onto the surface's principal
-  // plane (both turns) and fixed pseudo-random vectors. Measured: 5-6 steps up to 80k faces, 25 at 320k, the cap
-  // of 100 at 1.3M (still bijective there; stopping at 30 was not).
+  // lambda_1 / lambda_5 per step instead of lambda_1 / lambda_2 for plain inverse iteration, but the low spectrum is
+  // clustered (every holomorphic map has a near-zero conformal energy, and they come in pairs, x and x turned by 90
+  // degrees), so from a generic start it is slow: 46 steps on the 131k-face torus, the cap of 100 at 1.3M faces.
+  // The block therefore starts from boundary first flattening (one factorization of the interior Laplacian, half the
+  // size of this one), a conformal map already within about 2% of the lowest energy on that torus, and both its
+  // 90-degree turns, plus the projection onto the surface's principal plane (both turns). It stops once the lowest
+  // Ritz value changes by < 1e-3 and its map is verified flip-free with a simple boundary (the torus: 6 steps), or
+  // changes by < 1e-5 (the old criterion), or after 100 steps.
   constexpr int kBlock = 4;
   auto remove_translations = [&](Eigen::MatrixXd& X) {
     double mass[2] = {0.0, 0.0};
@@ -115,16 +120,39 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
       z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
       return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53 - 0.5;
     };
+    RowMatrixX2d start;
+    try {
+      start = boundary_first_flattening(V, F, graph, loop);
+    } catch (const std::runtime_error&) {  // e.g. an indefinite interior block: the generic start
+    }
+    const bool from_bff = start.rows() == n && start.allFinite();
     for (int v = 0; v < n; ++v) {
       const double p = centred.row(v).dot(e0), q = centred.row(v).dot(e1);
       X(2 * v, 0) = p, X(2 * v + 1, 0) = q;
       X(2 * v, 1) = -q, X(2 * v + 1, 1) = p;
-      for (int j = 2; j < kBlock; ++j) X(2 * v, j) = next_random(), X(2 * v + 1, j) = next_random();
+      if (from_bff) {
+        X(2 * v, 2) = start(v, 0), X(2 * v + 1, 2) = start(v, 1);
+        X(2 * v, 3) = -start(v, 1), X(2 * v + 1, 3) = start(v, 0);
+      } else {
+        for (int j = 2; j < kBlock; ++j) X(2 * v, j) = next_random(), X(2 * v + 1, j) = next_random();
+      }
     }
   }
   constexpr int kMaxIterations = 100;
-  constexpr double kTolerance = 1e-5;  // relative change of the lowest Ritz value
+  constexpr double kTolerance = 1e-5;       // relative change of the lowest Ritz value: converged
+  constexpr double kBijectiveTolerance = 1e-3;  // ... and enough once its map is verified bijective
   double lambda = std::numeric_limits<double>::infinity();
+  // The map of x has no flipped triangle and a simple boundary, so it is a bijection onto the boundary polygon's
+  // inside. (x and -x, a half turn, are equally good; a mirror image would have a large conformal energy.)
+  RowMatrixX2d trial(n, 2);
+  auto bijective = [&](const Eigen::VectorXd& x) {
+    for (int v = 0; v < n; ++v) trial.row(v) << x[2 * v], x[2 * v + 1];
+    for (Eigen::Index t = 0; t < F.rows(); ++t) {
+      const auto p0 = trial.row(F(t, 0)), p1 = trial.row(F(t, 1)), p2 = trial.row(F(t, 2));
+      if (!((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]) > 0.0)) return false;
+    }
+    return !boundary_self_intersects(trial, loop);
+  };
   Eigen::VectorXd x;
   for (int it = 0; it < kMaxIterations; ++it) {
     Eigen::MatrixXd Y = solver.solve(b.asDiagonal() * X);
@@ -139,9 +167,10 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
     if (ritz.info() != Eigen::Success) throw std::runtime_error("the conformal map's Rayleigh-Ritz step failed");
     X = Z * ritz.eigenvectors();  // ascending: column 0 is the lowest
     const double next = ritz.eigenvalues()[0];
-    const bool settled = std::abs(next - lambda) <= kTolerance * std::abs(next);
+    const double change = std::abs(next - lambda);
     lambda = next;
-    if (settled) break;
+    if (change <= kTolerance * std::abs(next)) break;
+    if (change <= kBijectiveTolerance * std::abs(next) && bijective(X.col(0))) break;
   }
   x = X.col(0);
   RowMatrixX2d uv(n, 2);
