@@ -76,7 +76,6 @@ RowMatrixX2d scaled_to_area(const Chart& c, const RowMatrixX2d& uv) {
   return out;
 }
 
-// Charts: the face components of the cut surface, each as its own arrays. face_chart: per cut face, its chart.
 // Whether every face component of a surface is a disk (chi = 1, one boundary loop), from its edge graph alone.
 bool every_component_is_a_disk(const SurfaceGraph& g) {
   std::vector<int> component(static_cast<size_t>(g.face_count), -1);
@@ -121,6 +120,7 @@ bool every_component_is_a_disk(const SurfaceGraph& g) {
   return true;
 }
 
+// Charts: the face components of the cut surface, each as its own arrays. face_chart: per cut face, its chart.
 std::vector<Chart> make_charts(const CutMesh& cut, const SurfaceGraph& cut_graph, std::vector<int>& face_chart) {
   const int mw = static_cast<int>(cut.faces.rows());
   face_chart.assign(static_cast<size_t>(mw), -1);
@@ -176,8 +176,9 @@ std::vector<Chart> make_charts(const CutMesh& cut, const SurfaceGraph& cut_graph
 }
 
 // The conformal start of the automatic method: boundary first flattening with exact cotangent weights, or, where
-// obtuse triangles make that flip, with weights clamped positive; kept only if verified bijective (no flipped
-// triangle and a simple boundary polygon, so degree 1 everywhere). Empty if neither is. `name` says which.
+// obtuse triangles make that flip, with weights clamped positive, each with the area-balanced boundary scale of
+// `balance_steps` conjugate-gradient steps (then half of it, then none); kept only if verified bijective (no flipped
+// triangle and a simple boundary polygon, so degree 1 everywhere). Empty if none is. `name` says which.
 RowMatrixX2d bijective_conformal_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                                        const SurfaceGraph& graph, const std::vector<int>& loop, int balance_steps,
                                        std::string* name = nullptr) {
@@ -268,7 +269,8 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
   if (options.start_from_conformal) {
     RowMatrixX2d candidate = known_uv;
     start_name = known.name;
-    if (candidate.rows() == 0) candidate = bijective_conformal_start(c.V, c.F, graph, loop, options.balance_steps, &start_name);
+    if (candidate.rows() == 0)
+      candidate = bijective_conformal_start(c.V, c.F, graph, loop, options.balance_steps, &start_name);
     if (candidate.rows() > 0) {
       start_energy = symmetric_dirichlet_energy(c.V, c.F, scaled_to_area(c, candidate));
       start = std::move(candidate);
