@@ -28,20 +28,22 @@ std::vector<int> ShortestPaths::path_to_source(int v) const {
 
 namespace {
 
+// Both directions of every edge that is not blocked, in the order of the graph's own vertex-edge lists, which are
+// grouped by vertex: the arcs come sorted by source, so Boost builds the CSR graph without sorting.
 CsrGraph edge_graph(const SurfaceGraph& graph, const std::vector<double>& w) {
   std::vector<std::pair<int, int>> arcs;
   std::vector<Arc> arc_props;
-  arcs.reserve(2 * static_cast<size_t>(graph.edge_count()));
-  arc_props.reserve(arcs.capacity());
-  for (int e = 0; e < graph.edge_count(); ++e) {
-    if (!(w[e] < kBlocked)) continue;
-    const auto [a, b] = graph.edge_vertices[e];
-    arcs.push_back({a, b});
-    arc_props.push_back({e});
-    arcs.push_back({b, a});
-    arc_props.push_back({e});
-  }
-  return CsrGraph(boost::edges_are_unsorted_multi_pass, arcs.begin(), arcs.end(), arc_props.begin(),
+  arcs.reserve(graph.vertex_edges.size());
+  arc_props.reserve(graph.vertex_edges.size());
+  for (int a = 0; a < graph.vertex_count; ++a)
+    for (int j = graph.vertex_edge_start[a]; j < graph.vertex_edge_start[a + 1]; ++j) {
+      const int e = graph.vertex_edges[j];
+      if (!(w[e] < kBlocked)) continue;
+      const auto [p, q] = graph.edge_vertices[e];
+      arcs.push_back({a, p == a ? q : p});
+      arc_props.push_back({e});
+    }
+  return CsrGraph(boost::edges_are_sorted, arcs.begin(), arcs.end(), arc_props.begin(),
                   static_cast<size_t>(graph.vertex_count));
 }
 
