@@ -10,6 +10,7 @@
 #include "genusmap/cut/cut_open.h"
 #include "genusmap/cut/handle_loops.h"
 #include "genusmap/mesh/component_submesh.h"
+#include "genusmap/topology/graph_components.h"
 #include "test_support.h"
 
 namespace genusmap::test {
@@ -140,6 +141,44 @@ INSTANTIATE_TEST_SUITE_P(
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
       return name + "_" + to_string(std::get<1>(info.param));
     });
+
+TEST(GraphComponents, EulerCharacteristicAndLoopsFromTheEdgeGraph) {
+  // two triangles of a square, a closed tetrahedron, and two triangles touching at one vertex
+  RowMatrixX3d V(4, 3);
+  V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 1;
+  RowMatrixX3i square(2, 3), tetrahedron(4, 3), bowtie(2, 3);
+  square << 0, 1, 2, 0, 2, 3;
+  tetrahedron << 0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2;
+  GraphComponents c = graph_components(build_surface_graph(V, square));
+  ASSERT_EQ(c.components.size(), 1u);
+  EXPECT_EQ(c.components[0].euler_characteristic, 1);
+  EXPECT_EQ(c.components[0].boundary_loops, 1);
+  EXPECT_TRUE(c.one_disk());
+  c = graph_components(build_surface_graph(V, tetrahedron));
+  ASSERT_EQ(c.components.size(), 1u);
+  EXPECT_EQ(c.components[0].euler_characteristic, 2);
+  EXPECT_EQ(c.components[0].boundary_loops, 0);
+  EXPECT_FALSE(c.all_disks());
+  RowMatrixX3d W(5, 3);
+  W << 0, 0, 0, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0;
+  bowtie << 0, 1, 2, 0, 3, 4;
+  c = graph_components(build_surface_graph(W, bowtie));
+  ASSERT_EQ(c.components.size(), 2u);
+  EXPECT_TRUE(c.shared_vertex);
+  EXPECT_TRUE(c.components[0].disk() && c.components[1].disk());  // each counts the shared vertex
+  EXPECT_FALSE(c.all_disks());
+  EXPECT_NE(c.face_component[0], c.face_component[1]);
+  // a real mesh cut by cut_handles: one disk, as analyze_topology says
+  const auto a = analyse_file("rocker-arm.obj");
+  const CutResult cut = cut_handles(a.mesh);
+  const SurfaceGraph g = build_surface_graph(a.mesh.positions, a.mesh.surface.faces);
+  std::vector<char> seam(static_cast<size_t>(g.edge_count()), 0);
+  for (const auto& [p, q] : cut.seams) seam[find_edge(g, p, q)] = 1;
+  EXPECT_FALSE(graph_components(g).all_disks());  // genus 1 before the cut
+  const CutMesh open = cut_open(a.mesh.positions, a.mesh.surface.faces, g, seam);
+  EXPECT_TRUE(open.is_disk());
+  EXPECT_TRUE(graph_components(build_surface_graph(open.positions, open.faces)).one_disk());
+}
 
 TEST(CutGenerated, PlatesWithOneToFiveHoles) {
   for (int holes = 1; holes <= 5; ++holes) {

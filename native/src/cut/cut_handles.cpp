@@ -20,6 +20,7 @@
 #include "genusmap/mesh/component_submesh.h"
 #include "genusmap/reeb/reeb_graph.h"
 #include "genusmap/topology/analyze_topology.h"
+#include "genusmap/topology/graph_components.h"
 
 namespace genusmap {
 
@@ -96,10 +97,14 @@ LoopKind classify_loop(const RowMatrixX3d& V, const RowMatrixX3i& F, const std::
   return std::abs(winding_number(V, F, centroid)) > 0.5 ? LoopKind::handle : LoopKind::tunnel;
 }
 
+// The component cut along `seam` is one disk (handles_only: one genus-0 surface, chi + loops = 2), read from the cut
+// surface's edge graph.
 bool verify(const Submesh& s, const SurfaceGraph& g, const std::vector<char>& seam, bool handles_only) {
-  const CutMesh cut = cut_open(s.positions, s.faces, g, seam);
-  if (!handles_only) return cut.is_disk();
-  return cut.topology.components.size() == 1 && cut.topology.components[0].genus == 0;
+  const CutMesh cut = cut_open(s.positions, s.faces, g, seam, /*analyse=*/false);
+  const GraphComponents c = graph_components(build_surface_graph(cut.positions, cut.faces));
+  if (!handles_only) return c.one_disk();
+  return !c.shared_vertex && c.components.size() == 1 &&
+         c.components[0].euler_characteristic + c.components[0].boundary_loops == 2;
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "genusmap/cut/handle_loops.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/mesh/build_mesh.h"
+#include "genusmap/topology/graph_components.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/conformal_map.h"
 #include "genusmap/uv/distortion_cones.h"
@@ -74,50 +75,6 @@ RowMatrixX2d scaled_to_area(const Chart& c, const RowMatrixX2d& uv) {
   RowMatrixX2d out = uv;
   normalise(c, out);
   return out;
-}
-
-// Whether every face component of a surface is a disk (chi = 1, one boundary loop), from its edge graph alone.
-bool every_component_is_a_disk(const SurfaceGraph& g) {
-  std::vector<int> component(static_cast<size_t>(g.face_count), -1);
-  int count = 0;
-  std::vector<int> queue;
-  for (int seed = 0; seed < g.face_count; ++seed) {
-    if (component[seed] >= 0) continue;
-    component[seed] = count;
-    queue.assign(1, seed);
-    while (!queue.empty()) {
-      const int f = queue.back();
-      queue.pop_back();
-      for (int e : g.face_edges[f]) {
-        const int h = g.other_face(e, f);
-        if (h >= 0 && component[h] < 0) component[h] = count, queue.push_back(h);
-      }
-    }
-    ++count;
-  }
-  std::vector<long long> chi(static_cast<size_t>(count), 0);
-  std::vector<int> loops(static_cast<size_t>(count), 0);
-  for (int f = 0; f < g.face_count; ++f) ++chi[component[f]];
-  for (int e = 0; e < g.edge_count(); ++e)
-    --chi[component[std::max(g.edge_faces[e][0], g.edge_faces[e][1])]];
-  for (int v = 0; v < g.vertex_count; ++v) {
-    int c = -1;
-    for (int j = g.vertex_edge_start[v]; j < g.vertex_edge_start[v + 1]; ++j) {
-      const auto& faces = g.edge_faces[g.vertex_edges[j]];
-      const int here = component[std::max(faces[0], faces[1])];
-      if (c >= 0 && here != c) return false;  // a vertex shared by two components
-      c = here;
-    }
-    if (c >= 0) ++chi[c];
-  }
-  for (const std::vector<int>& loop : boundary_loops(g)) {
-    const int e = find_edge(g, loop[0], loop[1 % loop.size()]);
-    if (e < 0) return false;
-    ++loops[component[std::max(g.edge_faces[e][0], g.edge_faces[e][1])]];
-  }
-  for (int c = 0; c < count; ++c)
-    if (chi[c] != 1 || loops[c] != 1) return false;
-  return true;
 }
 
 // Charts: the face components of the cut surface, each as its own arrays. face_chart: per cut face, its chart.
@@ -443,7 +400,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   CutMesh cut = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
   SurfaceGraph cut_graph = build_surface_graph(cut.positions, cut.faces);
   clock.lap("cut open");
-  if (!every_component_is_a_disk(cut_graph)) {
+  if (!graph_components(cut_graph).all_disks()) {
     // Without seams and filled holes the charts are the mesh itself, already built; otherwise they are built here.
     const bool the_mesh = !seams && filled_holes == 0;
     Mesh rebuilt;

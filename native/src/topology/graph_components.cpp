@@ -1,0 +1,66 @@
+#include "genusmap/topology/graph_components.h"
+
+#include <algorithm>
+
+#include "genusmap/cut/cut_open.h"  // boundary_loops
+
+namespace genusmap {
+
+bool GraphComponents::all_disks() const {
+  if (shared_vertex) return false;
+  for (const GraphComponent& c : components)
+    if (!c.disk()) return false;
+  return true;
+}
+
+GraphComponents graph_components(const SurfaceGraph& g) {
+  GraphComponents out;
+  out.face_component.assign(static_cast<size_t>(g.face_count), -1);
+  std::vector<int>& component = out.face_component;
+  int count = 0;
+  std::vector<int> queue;
+  for (int seed = 0; seed < g.face_count; ++seed) {
+    if (component[seed] >= 0) continue;
+    component[seed] = count;
+    queue.assign(1, seed);
+    while (!queue.empty()) {
+      const int f = queue.back();
+      queue.pop_back();
+      for (int e : g.face_edges[f]) {
+        const int h = g.other_face(e, f);
+        if (h >= 0 && component[h] < 0) component[h] = count, queue.push_back(h);
+      }
+    }
+    ++count;
+  }
+  out.components.assign(static_cast<size_t>(count), GraphComponent{});
+  auto of_edge = [&](int e) { return component[std::max(g.edge_faces[e][0], g.edge_faces[e][1])]; };
+  for (int f = 0; f < g.face_count; ++f) {
+    ++out.components[component[f]].faces;
+    ++out.components[component[f]].euler_characteristic;
+  }
+  for (int e = 0; e < g.edge_count(); ++e) --out.components[of_edge(e)].euler_characteristic;
+  std::vector<int> seen;  // the components around one vertex
+  for (int v = 0; v < g.vertex_count; ++v) {
+    seen.clear();
+    for (int j = g.vertex_edge_start[v]; j < g.vertex_edge_start[v + 1]; ++j) {
+      const int here = of_edge(g.vertex_edges[j]);
+      if (std::find(seen.begin(), seen.end(), here) == seen.end()) seen.push_back(here);
+    }
+    for (int c : seen) ++out.components[c].euler_characteristic;  // a shared vertex counts in each component
+    out.shared_vertex = out.shared_vertex || seen.size() > 1;
+  }
+  for (const std::vector<int>& loop : boundary_loops(g)) {
+    const int a = loop[0], b = loop[1 % loop.size()];
+    for (int j = g.vertex_edge_start[a]; j < g.vertex_edge_start[a + 1]; ++j) {
+      const int e = g.vertex_edges[j];
+      if (g.edge_vertices[e][0] + g.edge_vertices[e][1] - a == b && g.is_boundary(e)) {
+        ++out.components[of_edge(e)].boundary_loops;
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace genusmap
