@@ -397,19 +397,34 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   std::vector<char> added(static_cast<size_t>(wgraph.edge_count()), 0);
   // The charts the seams so far make: if any is not a disk, the handle cut works on them (as a Mesh) and the surface
   // is cut again with its seams too; otherwise they are the charts.
-  CutMesh cut = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
-  SurfaceGraph cut_graph = build_surface_graph(cut.positions, cut.faces);
+  // Without any seam yet the working surface is its own chart set: its graph answers, and it is cut open only once
+  // the handle cut's seams are known.
+  const bool any_seam = std::find(seam.begin(), seam.end(), 1) != seam.end();
+  CutMesh cut;
+  SurfaceGraph cut_graph;
+  auto open = [&]() {
+    cut = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
+    cut_graph = build_surface_graph(cut.positions, cut.faces);
+  };
+  if (any_seam) open();
+  const bool all_disks = graph_components(any_seam ? cut_graph : wgraph).all_disks();
   clock.lap("cut open");
-  if (!graph_components(cut_graph).all_disks()) {
-    // Without seams and filled holes the charts are the mesh itself, already built; otherwise they are built here.
-    const bool the_mesh = !seams && filled_holes == 0;
+  if (!all_disks) {
+    // The charts as a Mesh for the handle cut: the mesh itself (no seams, no filled holes: already built), else
+    // built from the working surface (no seams) or from its cut.
+    const bool the_mesh = !any_seam && filled_holes == 0;
     Mesh rebuilt;
     if (!the_mesh) {
       MeshBuildOptions build;
       build.halfedge = false;
-      rebuilt = build_mesh(cut.positions, cut.faces, build);
+      rebuilt = any_seam ? build_mesh(cut.positions, cut.faces, build) : build_mesh(WV, WF, build);
     }
     const Mesh& charts = the_mesh ? mesh : rebuilt;
+    auto working_vertex = [&](int v) {  // a vertex of `charts` -> the working surface's
+      if (the_mesh) return v;
+      const int built = charts.surface.vertex_origin[v];
+      return any_seam ? static_cast<int>(cut.vertex_origin[built]) : built;
+    };
     VectorXi chart_polygon;
     if (work_polygon.size() > 0) {
       chart_polygon.resize(charts.face_count());
@@ -419,9 +434,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     clock.lap("cut open");
     CutResult handle_cut = cut_handles(charts, options.cut, work_polygon.size() > 0 ? &chart_polygon : nullptr);
     for (const auto& [a, b] : handle_cut.seams) {
-      // a Mesh vertex: of the working surface itself, or of the rebuilt charts (a cut vertex)
-      const int ma = the_mesh ? a : cut.vertex_origin[charts.surface.vertex_origin[a]];
-      const int mb = the_mesh ? b : cut.vertex_origin[charts.surface.vertex_origin[b]];
+      const int ma = working_vertex(a), mb = working_vertex(b);
       const int e = find_edge(wgraph, ma, mb);
       if (e < 0) throw std::logic_error("a handle cut seam is not an edge of the mesh");
       if (!seam[e]) added[e] = 1;
@@ -433,8 +446,10 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     for (const StageTime& t : handle_cut.findings.timings)
       result.findings.timings.push_back({"cut: " + t.stage, t.seconds});
     clock.restart();
-    cut = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
-    cut_graph = build_surface_graph(cut.positions, cut.faces);
+    open();
+    clock.lap("cut open");
+  } else if (!any_seam) {
+    open();
     clock.lap("cut open");
   }
 
