@@ -13,10 +13,8 @@ bool GraphComponents::all_disks() const {
   return true;
 }
 
-GraphComponents graph_components(const SurfaceGraph& g) {
-  GraphComponents out;
-  out.face_component.assign(static_cast<size_t>(g.face_count), -1);
-  std::vector<int>& component = out.face_component;
+int face_components(const SurfaceGraph& g, std::vector<int>& component) {
+  component.assign(static_cast<size_t>(g.face_count), -1);
   int count = 0;
   std::vector<int> queue;
   for (int seed = 0; seed < g.face_count; ++seed) {
@@ -33,6 +31,13 @@ GraphComponents graph_components(const SurfaceGraph& g) {
     }
     ++count;
   }
+  return count;
+}
+
+GraphComponents graph_components(const SurfaceGraph& g) {
+  GraphComponents out;
+  const int count = face_components(g, out.face_component);
+  const std::vector<int>& component = out.face_component;
   out.components.assign(static_cast<size_t>(count), GraphComponent{});
   auto of_edge = [&](int e) { return component[std::max(g.edge_faces[e][0], g.edge_faces[e][1])]; };
   for (int f = 0; f < g.face_count; ++f) {

@@ -80,28 +80,7 @@ RowMatrixX2d scaled_to_area(const Chart& c, const RowMatrixX2d& uv) {
 // Charts: the face components of the cut surface, each as its own arrays. face_chart: per cut face, its chart.
 std::vector<Chart> make_charts(const CutMesh& cut, const SurfaceGraph& cut_graph, std::vector<int>& face_chart) {
   const int mw = static_cast<int>(cut.faces.rows());
-  face_chart.assign(static_cast<size_t>(mw), -1);
-  int chart_count = 0;
-  {
-    std::vector<int> queue;
-    for (int seed = 0; seed < mw; ++seed) {
-      if (face_chart[seed] >= 0) continue;
-      face_chart[seed] = chart_count;
-      queue.assign(1, seed);
-      while (!queue.empty()) {
-        const int f = queue.back();
-        queue.pop_back();
-        for (int e : cut_graph.face_edges[f]) {
-          const int g = cut_graph.other_face(e, f);
-          if (g >= 0 && face_chart[g] < 0) {
-            face_chart[g] = chart_count;
-            queue.push_back(g);
-          }
-        }
-      }
-      ++chart_count;
-    }
-  }
+  const int chart_count = face_components(cut_graph, face_chart);
   std::vector<Chart> charts(static_cast<size_t>(chart_count));
   {
     std::vector<int> local(static_cast<size_t>(cut.positions.rows()), -1);

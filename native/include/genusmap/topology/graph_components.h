@@ -30,4 +30,8 @@ struct GraphComponents {
 /// @param[in] graph  a SurfaceGraph (build_surface_graph), e.g. of a surface cut open by cut_open
 GraphComponents graph_components(const SurfaceGraph& graph);
 
+/// Faces joined across edges, numbered from 0 in the order of their first face: fills face_component (per face) and
+/// returns how many there are.
+int face_components(const SurfaceGraph& graph, std::vector<int>& face_component);
+
 }  // namespace genusmap
