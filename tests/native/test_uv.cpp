@@ -169,6 +169,30 @@ TEST(Overlaps, BoundarySelfIntersection) {
   EXPECT_TRUE(boundary_self_intersects(uv, {0, 2, 1, 3}));  // a bow tie
 }
 
+TEST(Overlaps, BijectiveDiskMapCertificateAgreesWithThePairTest) {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  grid(8, 8, V, F);
+  const std::vector<int> loop = boundary_loops(build_surface_graph(V, F)).at(0);
+  RowMatrixX2d uv = V.leftCols(2);
+  const VectorXi one = VectorXi::Zero(F.rows());
+  EXPECT_TRUE(is_bijective_disk_map(F, uv, loop));
+  EXPECT_EQ(count_uv_overlaps(corner_uv(F, uv), one).pairs, 0);
+  // a mirror image: every triangle flipped
+  RowMatrixX2d mirrored = uv;
+  mirrored.col(0) *= -1.0;
+  EXPECT_FALSE(is_bijective_disk_map(F, mirrored, loop));
+  // one interior vertex pushed across its neighbours: flipped triangles, and the pair test finds overlaps
+  RowMatrixX2d folded = uv;
+  folded.row(4 * 9 + 4) << 0.9, 0.9;
+  EXPECT_FALSE(is_bijective_disk_map(F, folded, loop));
+  EXPECT_GT(count_uv_overlaps(corner_uv(F, folded), one).pairs, 0);
+  // a collapsed triangle is not a bijection either
+  RowMatrixX2d collapsed = uv;
+  collapsed.row(F(0, 2)) = collapsed.row(F(0, 0));
+  EXPECT_FALSE(is_bijective_disk_map(F, collapsed, loop));
+}
+
 TEST(Refine, CamelheadMeetsTheIssueThresholdsWithoutFlips) {
   const Disk d = camelhead();
   const RowMatrixX2d circle = map_boundary(d.V, d.loop, BoundaryShape::circle, BoundarySpacing::arc_length);

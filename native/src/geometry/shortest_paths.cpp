@@ -49,27 +49,6 @@ CsrGraph edge_graph(const SurfaceGraph& graph, const std::vector<double>& w) {
 
 }  // namespace
 
-ShortestPaths shortest_paths(const SurfaceGraph& graph, const std::vector<int>& sources,
-                             const std::vector<double>& weights) {
-  const std::vector<double>& w = weights.empty() ? graph.edge_length : weights;
-  const CsrGraph g = edge_graph(graph, w);
-  auto weight_map = boost::make_function_property_map<CsrGraph::edge_descriptor, double>(
-      [&](const CsrGraph::edge_descriptor& d) { return w[g[d].edge]; });
-
-  ShortestPaths result;
-  result.distance.assign(static_cast<size_t>(graph.vertex_count), kBlocked);
-  result.predecessor.resize(static_cast<size_t>(graph.vertex_count));
-  for (int v = 0; v < graph.vertex_count; ++v) result.predecessor[v] = v;
-  if (sources.empty()) return result;
-  auto index = boost::get(boost::vertex_index, g);
-  boost::dijkstra_shortest_paths(
-      g, sources.begin(), sources.end(),
-      boost::make_iterator_property_map(result.predecessor.begin(), index),
-      boost::make_iterator_property_map(result.distance.begin(), index), weight_map, index, std::less<double>(),
-      boost::closed_plus<double>(kBlocked), kBlocked, 0.0, boost::default_dijkstra_visitor());
-  return result;
-}
-
 struct GrowingShortestPaths::Impl {
   std::vector<double> weights;
   CsrGraph graph;
@@ -92,6 +71,8 @@ GrowingShortestPaths::GrowingShortestPaths(const SurfaceGraph& graph, const std:
 GrowingShortestPaths::~GrowingShortestPaths() = default;
 
 const ShortestPaths& GrowingShortestPaths::paths() const { return impl_->paths; }
+
+ShortestPaths GrowingShortestPaths::release() { return std::move(impl_->paths); }
 
 void GrowingShortestPaths::add_sources(const std::vector<int>& sources) {
   Impl& s = *impl_;
@@ -116,6 +97,13 @@ void GrowingShortestPaths::add_sources(const std::vector<int>& sources) {
       boost::make_iterator_property_map(s.paths.distance.begin(), index), weight_map, index, std::less<double>(),
       boost::closed_plus<double>(kBlocked), 0.0, boost::default_dijkstra_visitor(),
       boost::make_iterator_property_map(s.color.begin(), index));
+}
+
+ShortestPaths shortest_paths(const SurfaceGraph& graph, const std::vector<int>& sources,
+                             const std::vector<double>& weights) {
+  GrowingShortestPaths search(graph, weights);
+  search.add_sources(sources);
+  return search.release();
 }
 
 std::array<int, 2> farthest_pair(const SurfaceGraph& graph, int start) {

@@ -112,9 +112,9 @@ Eigen::VectorXd BoundaryFirstFlattening::area_balanced_scale(int iterations) con
 RowMatrixX2d BoundaryFirstFlattening::flatten(const Eigen::VectorXd& boundary_scale) const {
   const Data& d = *d_;
   const int k = d.k(), interior = d.interior();
-  const Eigen::VectorXd g = boundary_scale.size() == k ? boundary_scale : Eigen::VectorXd::Zero(k);
   if (boundary_scale.size() != 0 && boundary_scale.size() != k)
     throw std::invalid_argument("boundary_scale needs one value per boundary vertex");
+  const Eigen::VectorXd g = boundary_scale.size() == k ? boundary_scale : Eigen::VectorXd::Zero(k);
   const bool zero = g.isZero(0.0);
   // u = u0 + H g, then (A u)_B from the edge weights.
   Eigen::VectorXd u_interior = d.u0;

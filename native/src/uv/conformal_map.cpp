@@ -142,18 +142,13 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
   constexpr double kTolerance = 1e-5;       // relative change of the lowest Ritz value: converged
   constexpr double kBijectiveTolerance = 1e-3;  // ... and enough once its map is verified bijective
   double lambda = std::numeric_limits<double>::infinity();
-  // The map of x has no flipped triangle and a simple boundary, so it is a bijection onto the boundary polygon's
-  // inside. (x and -x, a half turn, are equally good; a mirror image would have a large conformal energy.)
+  // The map of x, verified bijective (is_bijective_disk_map). (x and -x, a half turn, are equally good; a mirror
+  // image would have a large conformal energy.)
   RowMatrixX2d trial(n, 2);
   auto bijective = [&](const Eigen::VectorXd& x) {
     for (int v = 0; v < n; ++v) trial.row(v) << x[2 * v], x[2 * v + 1];
-    for (Eigen::Index t = 0; t < F.rows(); ++t) {
-      const auto p0 = trial.row(F(t, 0)), p1 = trial.row(F(t, 1)), p2 = trial.row(F(t, 2));
-      if (!((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]) > 0.0)) return false;
-    }
-    return !boundary_self_intersects(trial, loop);
+    return is_bijective_disk_map(F, trial, loop);
   };
-  Eigen::VectorXd x;
   for (int it = 0; it < kMaxIterations; ++it) {
     Eigen::MatrixXd Y = solver.solve(b.asDiagonal() * X);
     remove_translations(Y);
@@ -172,7 +167,7 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
     if (change <= kTolerance * std::abs(next)) break;
     if (change <= kBijectiveTolerance * std::abs(next) && bijective(X.col(0))) break;
   }
-  x = X.col(0);
+  const Eigen::VectorXd x = X.col(0);
   RowMatrixX2d uv(n, 2);
   for (int v = 0; v < n; ++v) uv.row(v) << x[2 * v], x[2 * v + 1];
   // Scale: the boundary as long as in 3D.

@@ -138,7 +138,7 @@ RowMatrixX2d bijective_conformal_start(const Eigen::Ref<const RowMatrixX3d>& V, 
       } catch (const std::runtime_error&) {
         continue;
       }
-      if (count_flips(F, uv) == 0 && !boundary_self_intersects(uv, loop)) {
+      if (is_bijective_disk_map(F, uv, loop)) {
         if (name) {
           *name = clamp > 0.0 ? "bff with clamped weights" : "bff";
           if (share == 1.0) *name += ", area-balanced boundary";
@@ -375,9 +375,8 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   std::vector<char> seam = seams ? seam_flags(graph, s.vertex_origin, *seams) : std::vector<char>(wgraph.edge_count(), 0);
   std::vector<char> added(static_cast<size_t>(wgraph.edge_count()), 0);
   // The charts the seams so far make: if any is not a disk, the handle cut works on them (as a Mesh) and the surface
-  // is cut again with its seams too; otherwise they are the charts.
-  // Without any seam yet the working surface is its own chart set: its graph answers, and it is cut open only once
-  // the handle cut's seams are known.
+  // is cut again with its seams too; otherwise they are the charts. Without any seam yet the working surface is its
+  // own chart set: its graph answers, and it is cut open only once, after the handle cut.
   const bool any_seam = std::find(seam.begin(), seam.end(), 1) != seam.end();
   CutMesh cut;
   SurfaceGraph cut_graph;
@@ -501,7 +500,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
           } catch (const std::runtime_error&) {
             return false;
           }
-          if (count_flips(coned.faces, trial) > 0 || boundary_self_intersects(trial, coned_loops[0])) return false;
+          if (!is_bijective_disk_map(coned.faces, trial, coned_loops[0])) return false;
         }
         // Kept per face corner: the chart is cut again with the whole mesh, which numbers its vertices anew but
         // keeps its faces in order.
@@ -606,10 +605,9 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     normalise(c, uv);
     const CornerUV chart_corners = corner_uv(c.F, uv);
     report.metrics = uv_metrics(c.V, c.F, chart_corners, real, /*overlaps=*/false);
-    // A map of a disk with no flipped triangle (cone faces included) and a simple boundary polygon is a bijection onto
-    // the polygon's inside (its degree is the boundary's winding number, 1, so no point is covered twice): then no
-    // two triangles overlap, proven in linear time. Otherwise every candidate pair is tested.
-    if (count_flips(c.F, uv) > 0 || boundary_self_intersects(uv, loops[0])) {
+    // No two triangles overlap when the map is proven bijective (cone faces included; is_bijective_disk_map);
+    // otherwise every candidate pair is tested.
+    if (!is_bijective_disk_map(c.F, uv, loops[0])) {
       const OverlapCount o = count_uv_overlaps(chart_corners, real);
       report.metrics.overlaps = o.pairs;
       report.metrics.overlaps_capped = o.capped;

@@ -188,4 +188,13 @@ bool boundary_self_intersects(const Eigen::Ref<const RowMatrixX2d>& uv, const st
   return hit;
 }
 
+bool is_bijective_disk_map(const Eigen::Ref<const RowMatrixX3i>& F, const Eigen::Ref<const RowMatrixX2d>& uv,
+                           const std::vector<int>& loop) {
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    const auto p0 = uv.row(F(t, 0)), p1 = uv.row(F(t, 1)), p2 = uv.row(F(t, 2));
+    if (!((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]) > 0.0)) return false;
+  }
+  return !boundary_self_intersects(uv, loop);
+}
+
 }  // namespace genusmap

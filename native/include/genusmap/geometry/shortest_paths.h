@@ -35,6 +35,8 @@ class GrowingShortestPaths {
   GrowingShortestPaths& operator=(const GrowingShortestPaths&) = delete;
   void add_sources(const std::vector<int>& sources);
   const ShortestPaths& paths() const;
+  /// The paths, moved out (the search is empty after).
+  ShortestPaths release();
 
  private:
   struct Impl;

@@ -30,5 +30,11 @@ OverlapCount count_uv_overlaps(const Eigen::Ref<const CornerUV>& uv, const Vecto
 /// @return true if two edges of the loop that share no vertex intersect, or two edges sharing one vertex overlap
 ///         along a segment
 bool boundary_self_intersects(const Eigen::Ref<const RowMatrixX2d>& uv, const std::vector<int>& loop);
+/// @param[in] F  a disk's triangles; uv  per-vertex UVs; loop  its boundary loop
+/// @return true if no triangle is flipped or collapsed (strictly positive UV area) and the boundary polygon is
+///         simple: then the map is a bijection onto the polygon's inside (its degree is the boundary's winding
+///         number, 1, so no point is covered twice) and no two triangles overlap. Linear time.
+bool is_bijective_disk_map(const Eigen::Ref<const RowMatrixX3i>& F, const Eigen::Ref<const RowMatrixX2d>& uv,
+                           const std::vector<int>& loop);
 
 }  // namespace genusmap
