@@ -39,12 +39,13 @@ std::string to_string(UnwrapMethod m) {
 
 namespace {
 
-// One chart of the cut mesh as its own arrays.
+// One chart of the cut working surface as its own arrays. Cutting keeps the faces in order, so a chart's faces are
+// working faces; its vertices are copies of working vertices (a seam vertex has one copy per side).
 struct Chart {
   RowMatrixX3d V;
   RowMatrixX3i F;
-  std::vector<int> cut_vertex;  // per local vertex: the cut-mesh vertex
-  std::vector<int> cut_face;    // per local face: the cut-mesh face
+  std::vector<int> work_vertex;  // per local vertex: the working surface's vertex
+  std::vector<int> cut_face;     // per local face: the working (and cut) face
 };
 
 int count_flips(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& uv) {
@@ -91,8 +92,8 @@ std::vector<Chart> make_charts(const CutMesh& cut, const SurfaceGraph& cut_graph
       for (int k = 0; k < 3; ++k) {
         const int v = cut.faces(f, k);
         if (local[v] < 0) {
-          local[v] = static_cast<int>(c.cut_vertex.size());
-          c.cut_vertex.push_back(v);
+          local[v] = static_cast<int>(c.work_vertex.size());
+          c.work_vertex.push_back(v);
         }
         tri[k] = local[v];
       }
@@ -101,8 +102,11 @@ std::vector<Chart> make_charts(const CutMesh& cut, const SurfaceGraph& cut_graph
     }
     for (int i = 0; i < chart_count; ++i) {
       Chart& c = charts[i];
-      c.V.resize(static_cast<Eigen::Index>(c.cut_vertex.size()), 3);
-      for (size_t v = 0; v < c.cut_vertex.size(); ++v) c.V.row(static_cast<Eigen::Index>(v)) = cut.positions.row(c.cut_vertex[v]);
+      c.V.resize(static_cast<Eigen::Index>(c.work_vertex.size()), 3);
+      for (size_t v = 0; v < c.work_vertex.size(); ++v) {
+        c.V.row(static_cast<Eigen::Index>(v)) = cut.positions.row(c.work_vertex[v]);
+        c.work_vertex[v] = cut.vertex_origin[c.work_vertex[v]];
+      }
       c.F.resize(static_cast<Eigen::Index>(faces[i].size()), 3);
       for (size_t f = 0; f < faces[i].size(); ++f)
         for (int k = 0; k < 3; ++k) c.F(static_cast<Eigen::Index>(f), k) = faces[i][f][k];
@@ -151,9 +155,9 @@ RowMatrixX2d bijective_conformal_start(const Eigen::Ref<const RowMatrixX3d>& V, 
   return {};
 }
 
-// A chart's conformal map computed ahead (when its cones were checked), per face corner: (u0 v0 u1 v1 u2 v2).
+// A chart's conformal map computed ahead (when its cones were checked), per chart vertex.
 struct ConformalStart {
-  Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> corner_uv;
+  RowMatrixX2d uv;
   std::string name;
 };
 
@@ -161,12 +165,8 @@ struct ConformalStart {
 RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vector<int>& loop,
                        const UnwrapOptions& options, const ConformalStart& known, double progress_from,
                        double progress_to, ChartReport& report, std::vector<StageTime>& timings) {
-  RowMatrixX2d known_uv;  // the map already computed for the chart (while its cones were checked), if any
-  if (known.corner_uv.rows() == c.F.rows()) {
-    known_uv.resize(c.V.rows(), 2);
-    for (Eigen::Index f = 0; f < c.F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) known_uv.row(c.F(f, k)) << known.corner_uv(f, 2 * k), known.corner_uv(f, 2 * k + 1);
-  }
+  // the map already computed for the chart (while its cones were checked), if any
+  const RowMatrixX2d known_uv = known.uv.rows() == c.V.rows() ? known.uv : RowMatrixX2d();
   auto fixed = [&](InteriorWeights w, BoundaryShape shape) {
     const RowMatrixX2d boundary = map_boundary(c.V, loop, shape, options.spacing);
     return fixed_boundary_map(c.V, c.F, graph, loop, boundary, w);
@@ -435,37 +435,47 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   std::vector<int> face_chart;
   std::vector<Chart> charts = make_charts(cut, cut_graph, face_chart);
   const int chart_count = static_cast<int>(charts.size());
-  clock.lap("charts");
-
-  // 2b. Automatic seams: cones where a conformal map would stretch a disk chart most, cut to its boundary. A cut tree
-  //     keeps a disk one disk, so the charts and their numbering stay.
-  std::vector<char> cone_seam(static_cast<size_t>(wgraph.edge_count()), 0);
-  std::vector<int> chart_cones(static_cast<size_t>(chart_count), 0);
-  std::vector<ConformalStart> chart_start(static_cast<size_t>(chart_count));
-  // Each chart's graph and boundary loops, built here once and used again by the mapping below (a chart without cone
-  // seams is the same after the cut is redone; a chart with them is rebuilt there).
+  // Each chart's graph and boundary loops, built once. A chart that is the whole cut surface has its numbering (both
+  // number vertices by first use, face by face): the cut's graph is its graph.
   std::vector<SurfaceGraph> chart_graph(static_cast<size_t>(chart_count));
   std::vector<std::vector<std::vector<int>>> chart_loops(static_cast<size_t>(chart_count));
   std::vector<char> graph_known(static_cast<size_t>(chart_count), 0);
+  if (chart_count == 1 && charts[0].F == cut.faces) {
+    chart_graph[0] = std::move(cut_graph);
+    chart_loops[0] = boundary_loops(chart_graph[0]);
+    graph_known[0] = 1;
+  }
+  auto know_graph = [&](int i) {
+    if (graph_known[i]) return;
+    chart_graph[i] = build_surface_graph(charts[i].V, charts[i].F);
+    chart_loops[i] = boundary_loops(chart_graph[i]);
+    graph_known[i] = 1;
+  };
+  cut = CutMesh();  // the charts hold what the rest needs
+  cut_graph = SurfaceGraph();
+  clock.lap("charts");
+
+  // 2b. Automatic seams: cones where a conformal map would stretch a disk chart most, cut to its boundary. A cut tree
+  //     keeps a disk one disk, so the charts and their numbering stay; a coned chart is replaced by its own cut.
+  std::vector<char> cone_seam(static_cast<size_t>(wgraph.edge_count()), 0);
+  std::vector<int> chart_cones(static_cast<size_t>(chart_count), 0);
+  std::vector<ConformalStart> chart_start(static_cast<size_t>(chart_count));
   const bool free_boundary = options.method == UnwrapMethod::automatic || options.method == UnwrapMethod::conformal ||
                              options.method == UnwrapMethod::boundary_first;
   if (!seams && free_boundary && options.cones.max_cones > 0) {
     report_progress(options.progress, 0.03, "cones");
-    bool any = false;
     double faces_done = 0.0;
     for (int i = 0; i < chart_count; ++i) {
       const Chart& c = charts[i];
       constexpr Eigen::Index kReported = 1000;  // charts this large take long enough to report (and to cancel in)
       if (c.F.rows() >= kReported) report_progress(options.progress, 0.03 + 0.02 * faces_done / mw, "cones");
       faces_done += static_cast<double>(c.F.rows());
-      chart_graph[i] = build_surface_graph(c.V, c.F);
-      chart_loops[i] = boundary_loops(chart_graph[i]);
-      graph_known[i] = 1;
+      know_graph(i);
       const SurfaceGraph& g = chart_graph[i];
       const std::vector<std::vector<int>>& loops = chart_loops[i];
       if (g.vertex_count - g.edge_count() + g.face_count != 1 || loops.size() != 1) continue;
       auto working_edge = [&](int a, int b) {
-        return find_edge(wgraph, cut.vertex_origin[c.cut_vertex[a]], cut.vertex_origin[c.cut_vertex[b]]);
+        return find_edge(wgraph, c.work_vertex[a], c.work_vertex[b]);
       };
       // No seam through a cone apex, along a kept hole (a cone face) or across a polygon's diagonal.
       std::vector<char> blocked(static_cast<size_t>(g.edge_count()), 0);
@@ -479,12 +489,16 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       // is verified bijective (no flipped triangle, a simple boundary); otherwise fewer are tried (the greedy cones
       // of a smaller budget are a prefix of these). Where none pass (long thin triangles, e.g. around kept holes),
       // the chart has no cone: the refinement would start from a circle map, which a long cut boundary squeezes.
+      // The coned chart that passes, with its graph and loop: it replaces the chart.
+      CutMesh coned;
+      SurfaceGraph cg;
+      std::vector<std::vector<int>> coned_loops;
       auto bijective_when_cut = [&](const std::vector<std::array<int, 2>>& cone_seams) {
         std::vector<char> local_seam(static_cast<size_t>(g.edge_count()), 0);
         for (const auto& [a, b] : cone_seams) local_seam[find_edge(g, a, b)] = 1;
-        const CutMesh coned = cut_open(c.V, c.F, g, local_seam, /*analyse=*/false);
-        const SurfaceGraph cg = build_surface_graph(coned.positions, coned.faces);
-        const std::vector<std::vector<int>> coned_loops = boundary_loops(cg);
+        coned = cut_open(c.V, c.F, g, local_seam, /*analyse=*/false);
+        cg = build_surface_graph(coned.positions, coned.faces);
+        coned_loops = boundary_loops(cg);
         if (cg.vertex_count - cg.edge_count() + cg.face_count != 1 || coned_loops.size() != 1)
           throw std::logic_error("cone seams did not leave a disk");
         RowMatrixX2d trial;
@@ -502,14 +516,9 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
           }
           if (!is_bijective_disk_map(coned.faces, trial, coned_loops[0])) return false;
         }
-        // Kept per face corner: the chart is cut again with the whole mesh, which numbers its vertices anew but
-        // keeps its faces in order.
         ConformalStart& start = chart_start[i];
         start.name = name;
-        start.corner_uv.resize(coned.faces.rows(), 6);
-        for (Eigen::Index f = 0; f < coned.faces.rows(); ++f)
-          for (int k = 0; k < 3; ++k)
-            start.corner_uv.block<1, 2>(f, 2 * k) = trial.row(coned.faces(f, k));
+        start.uv = std::move(trial);
         return true;
       };
       clock.lap("cones: setup");
@@ -529,25 +538,30 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
         if (we < 0 || seam[we]) throw std::logic_error("a cone seam is not a new edge of the mesh");
         seam[we] = 1;
         cone_seam[we] = 1;
-        any = true;
       }
-      if (!dc.seams.empty()) graph_known[i] = 0;  // cut further: its graph is rebuilt
       chart_cones[i] = static_cast<int>(dc.cones.size());
+      if (dc.seams.empty()) continue;
+      // The chart becomes its cut along the cone seams (the same faces, in order; a seam vertex has two copies).
+      Chart opened;
+      opened.V = std::move(coned.positions);
+      opened.F = std::move(coned.faces);
+      opened.work_vertex.resize(static_cast<size_t>(coned.vertex_origin.size()));
+      for (Eigen::Index v = 0; v < coned.vertex_origin.size(); ++v)
+        opened.work_vertex[v] = c.work_vertex[coned.vertex_origin[v]];
+      opened.cut_face = c.cut_face;
+      charts[i] = std::move(opened);
+      chart_graph[i] = std::move(cg);
+      chart_loops[i] = std::move(coned_loops);
     }
     clock.lap("cones: setup");
-    if (any) {
-      cut = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
-      cut_graph = build_surface_graph(cut.positions, cut.faces);
-      std::vector<int> old_chart = face_chart;
-      charts = make_charts(cut, cut_graph, face_chart);
-      if (face_chart != old_chart) throw std::logic_error("cone seams split a chart");
-      clock.lap("cut open");
-    }
   }
 
-  // 3. Map every chart.
-  RowMatrixX2d cut_uv = RowMatrixX2d::Zero(cut.positions.rows(), 2);
-  VectorXi vertex_chart = VectorXi::Constant(cut.positions.rows(), -1);
+  // 3. Map every chart. The charts side by side are the cut surface the UVs live on: chart i's vertices are
+  //    first_vertex[i] ... first_vertex[i + 1] - 1 of it.
+  std::vector<int> first_vertex(static_cast<size_t>(chart_count) + 1, 0);
+  for (int i = 0; i < chart_count; ++i) first_vertex[i + 1] = first_vertex[i] + static_cast<int>(charts[i].V.rows());
+  const Eigen::Index cut_n = first_vertex[chart_count];
+  RowMatrixX2d cut_uv = RowMatrixX2d::Zero(cut_n, 2);
   std::vector<char> chart_mapped(static_cast<size_t>(chart_count), 0);
   result.charts.resize(static_cast<size_t>(chart_count));
   double done = 0.0;
@@ -562,10 +576,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     const double from = 0.05 + 0.9 * done / mw, to = 0.05 + 0.9 * (done + c.F.rows()) / mw;
     done += static_cast<double>(c.F.rows());
     report_progress(options.progress, from, "mapping");
-    if (!graph_known[i]) {
-      chart_graph[i] = build_surface_graph(c.V, c.F);
-      chart_loops[i] = boundary_loops(chart_graph[i]);
-    }
+    know_graph(i);
     const SurfaceGraph& g = chart_graph[i];
     const std::vector<std::vector<int>>& loops = chart_loops[i];
     const int chi = g.vertex_count - g.edge_count() + g.face_count;
@@ -621,20 +632,33 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
                                           "chart " + std::to_string(i) + " (" + report.method + "): " + what +
                                               "; the auto, tutte, mvc and harmonic methods are bijective"});
     }
-    for (size_t v = 0; v < c.cut_vertex.size(); ++v) {
-      cut_uv.row(c.cut_vertex[v]) = uv.row(static_cast<Eigen::Index>(v));
-      vertex_chart[c.cut_vertex[v]] = i;
-    }
+    cut_uv.middleRows(first_vertex[i], c.V.rows()) = uv;
     chart_mapped[i] = 1;
   }
   clock.lap("map");
 
+  // The cut surface: per vertex its position, chart and working vertex; the faces over its vertices, in the
+  // working surface's order.
+  RowMatrixX3d cut_positions(cut_n, 3);
+  RowMatrixX3i cut_faces(mw, 3);
+  VectorXi vertex_chart(cut_n);
+  std::vector<int> cut_origin(static_cast<size_t>(cut_n));
+  for (int i = 0; i < chart_count; ++i) {
+    const Chart& c = charts[i];
+    const int first = first_vertex[i];
+    cut_positions.middleRows(first, c.V.rows()) = c.V;
+    vertex_chart.segment(first, c.V.rows()).setConstant(i);
+    for (size_t v = 0; v < c.work_vertex.size(); ++v) cut_origin[first + v] = c.work_vertex[v];
+    for (Eigen::Index f = 0; f < c.F.rows(); ++f)
+      cut_faces.row(c.cut_face[static_cast<size_t>(f)]) = c.F.row(f).array() + first;
+  }
+
   // 4. Pack, then measure everything together.
   report_progress(options.progress, 0.96, "packing");
-  if (options.pack) result.packing_efficiency = pack_charts(cut_uv, cut.faces.topRows(m), vertex_chart, options.margin);
+  if (options.pack) result.packing_efficiency = pack_charts(cut_uv, cut_faces.topRows(m), vertex_chart, options.margin);
   VectorXi cut_face_chart = VectorXi::Constant(mw, -1);  // cone faces are not measured
   for (int f = 0; f < m; ++f) cut_face_chart[f] = chart_mapped[face_chart[f]] ? face_chart[f] : -1;
-  result.metrics = uv_metrics(cut.positions, cut.faces, corner_uv(cut.faces, cut_uv), cut_face_chart, false);
+  result.metrics = uv_metrics(cut_positions, cut_faces, corner_uv(cut_faces, cut_uv), cut_face_chart, false);
   for (const ChartReport& r : result.charts) {
     result.metrics.overlaps += r.metrics.overlaps;
     result.metrics.overlaps_capped = result.metrics.overlaps_capped || r.metrics.overlaps_capped;
@@ -652,10 +676,10 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     result.chart[t] = cut_face_chart[f];
     for (int k = 0; k < 3; ++k) {
       const int corner = flip ? (3 - k) % 3 : k;  // a flipped face swaps corners 1 and 2
-      const int v = cut.faces(f, k);
+      const int v = cut_faces(f, k);
       result.uv(t, 2 * corner) = cut_uv(v, 0);
       result.uv(t, 2 * corner + 1) = cut_uv(v, 1);
-      int& copy = some_copy[s.vertex_origin[cut.vertex_origin[v]]];
+      int& copy = some_copy[s.vertex_origin[cut_origin[v]]];
       if (copy < 0) copy = v;
     }
   }
