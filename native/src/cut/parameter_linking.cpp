@@ -9,6 +9,7 @@
 #include "genusmap/cut/handle_loops.h"
 #include "genusmap/geometry/shortest_paths.h"
 #include "genusmap/solve/sparse_solver.h"
+#include "genusmap/topology/graph_components.h"
 
 namespace genusmap {
 namespace {
@@ -96,7 +97,7 @@ bool link_boundaries_in_parameter_domain(const Eigen::Ref<const RowMatrixX3d>& V
   const CutMesh cut = cut_open(V, F, graph, seam, false);
   const SurfaceGraph cut_graph = build_surface_graph(cut.positions, cut.faces);
   const std::vector<std::vector<int>> loops = boundary_loops(cut_graph);
-  const int chi = cut_graph.vertex_count - cut_graph.edge_count() + cut_graph.face_count;
+  const int chi = euler_characteristic(cut_graph);
   if (face_components(cut_graph) != 1 || chi != 2 - static_cast<int>(loops.size())) return false;  // genus 0
   if (loops.size() <= 1) return true;
   const size_t outer = longest_loop(cut.positions, loops);

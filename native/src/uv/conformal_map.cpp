@@ -10,6 +10,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "disk_laplacian.h"
 #include "genusmap/solve/sparse_solver.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/uv_overlaps.h"
@@ -38,15 +39,7 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
   // boundary area 1/2 sum_{i->j} (u_i v_j - u_j v_i).
   // Exact cotangent weights: E_C is a sum of per-triangle conformal energies, each >= 0, so Q stays positive
   // semi-definite with obtuse (negative) weights. Clamping them, as the harmonic fields do, would change the energy.
-  std::vector<double> w(static_cast<size_t>(graph.edge_count()), 0.0);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d p[3] = {V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))};
-    const double twice_area = std::max((p[1] - p[0]).cross(p[2] - p[0]).norm(), 1e-300);
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d a = p[(k + 1) % 3] - p[k], b = p[(k + 2) % 3] - p[k];
-      w[graph.face_edges[f][(k + 1) % 3]] += 0.5 * a.dot(b) / twice_area;
-    }
-  }
+  const std::vector<double> w = uv_internal::cotan_edge_weights(V, F, graph);
   std::vector<Eigen::Triplet<double>> q;
   q.reserve(8 * w.size() + 2 * static_cast<size_t>(n) + 4 * loop.size());
   std::vector<double> diagonal(static_cast<size_t>(n), 0.0);

@@ -30,15 +30,13 @@ struct DiskLaplacian {
   }
 };
 
-// clamp > 0: every weight is raised to at least clamp times the mean |weight| (positive definite even on meshes with
-// many obtuse angles, at the cost of the exact conformal structure).
-inline DiskLaplacian disk_laplacian(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                                    const SurfaceGraph& graph, const std::vector<int>& loop, double clamp = 0.0) {
-  const int n = graph.vertex_count;
-  const int k = static_cast<int>(loop.size());
-  DiskLaplacian d;
-  d.weight.assign(static_cast<size_t>(graph.edge_count()), 0.0);
-  d.angle_sum = Eigen::VectorXd::Zero(n);
+// Per edge of graph: (cot a + cot b) / 2 over its faces' opposite corners, exact (negative where obtuse angles make
+// it so). If angle_sum is given it receives every vertex's sum of corner angles.
+inline std::vector<double> cotan_edge_weights(const Eigen::Ref<const RowMatrixX3d>& V,
+                                              const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
+                                              Eigen::VectorXd* angle_sum = nullptr) {
+  std::vector<double> weight(static_cast<size_t>(graph.edge_count()), 0.0);
+  if (angle_sum) *angle_sum = Eigen::VectorXd::Zero(graph.vertex_count);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d p[3] = {V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))};
     // |a x b| is twice the area at every corner
@@ -46,10 +44,21 @@ inline DiskLaplacian disk_laplacian(const Eigen::Ref<const RowMatrixX3d>& V, con
     for (int c = 0; c < 3; ++c) {
       const Eigen::Vector3d a = p[(c + 1) % 3] - p[c], b = p[(c + 2) % 3] - p[c];
       const double dot = a.dot(b);
-      d.weight[graph.face_edges[f][(c + 1) % 3]] += 0.5 * dot / twice_area;
-      d.angle_sum[F(f, c)] += std::atan2(twice_area, dot);
+      weight[graph.face_edges[f][(c + 1) % 3]] += 0.5 * dot / twice_area;
+      if (angle_sum) (*angle_sum)[F(f, c)] += std::atan2(twice_area, dot);
     }
   }
+  return weight;
+}
+
+// clamp > 0: every weight is raised to at least clamp times the mean |weight| (positive definite even on meshes with
+// many obtuse angles, at the cost of the exact conformal structure).
+inline DiskLaplacian disk_laplacian(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                                    const SurfaceGraph& graph, const std::vector<int>& loop, double clamp = 0.0) {
+  const int n = graph.vertex_count;
+  const int k = static_cast<int>(loop.size());
+  DiskLaplacian d;
+  d.weight = cotan_edge_weights(V, F, graph, &d.angle_sum);
   if (clamp > 0.0 && !d.weight.empty()) {
     double mean = 0.0;
     for (double w : d.weight) mean += std::abs(w);

@@ -473,7 +473,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       know_graph(i);
       const SurfaceGraph& g = chart_graph[i];
       const std::vector<std::vector<int>>& loops = chart_loops[i];
-      if (g.vertex_count - g.edge_count() + g.face_count != 1 || loops.size() != 1) continue;
+      if (euler_characteristic(g) != 1 || loops.size() != 1) continue;
       auto working_edge = [&](int a, int b) {
         return find_edge(wgraph, c.work_vertex[a], c.work_vertex[b]);
       };
@@ -499,7 +499,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
         coned = cut_open(c.V, c.F, g, local_seam, /*analyse=*/false);
         cg = build_surface_graph(coned.positions, coned.faces);
         coned_loops = boundary_loops(cg);
-        if (cg.vertex_count - cg.edge_count() + cg.face_count != 1 || coned_loops.size() != 1)
+        if (euler_characteristic(cg) != 1 || coned_loops.size() != 1)
           throw std::logic_error("cone seams did not leave a disk");
         RowMatrixX2d trial;
         std::string name = to_string(options.method);
@@ -579,7 +579,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     know_graph(i);
     const SurfaceGraph& g = chart_graph[i];
     const std::vector<std::vector<int>>& loops = chart_loops[i];
-    const int chi = g.vertex_count - g.edge_count() + g.face_count;
+    const int chi = euler_characteristic(g);
     report.disk = chi == 1 && loops.size() == 1;
     if (!report.disk) {
       report.method = "none";

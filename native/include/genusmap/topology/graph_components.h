@@ -27,6 +27,11 @@ struct GraphComponents {
   bool all_disks() const;
 };
 
+/// V - E + F of the whole graph (all its components together)
+inline int euler_characteristic(const SurfaceGraph& graph) {
+  return graph.vertex_count - graph.edge_count() + graph.face_count;
+}
+
 /// @param[in] graph  a SurfaceGraph (build_surface_graph), e.g. of a surface cut open by cut_open
 GraphComponents graph_components(const SurfaceGraph& graph);
 
