@@ -19,7 +19,7 @@ struct DiskLaplacian {
   std::vector<int> position_on_loop;  // per vertex: its index on the loop, or -1
   Eigen::VectorXd angle_sum;          // per vertex: sum of its corner angles
   std::vector<double> weight;         // per edge: (cot a + cot b) / 2, exact (the conformal structure)
-  Eigen::SparseMatrix<double> Aii;    // interior x interior block
+  Eigen::SparseMatrix<double> Aii;    // interior x interior block: its lower triangle only
   Eigen::SparseMatrix<double> Aib;    // interior x loop block
   int interior() const { return static_cast<int>(interior_vertex.size()); }
   // Angle defect 2 pi - angle sum of every interior unknown (the discrete Gaussian curvature).
@@ -74,19 +74,22 @@ inline DiskLaplacian disk_laplacian(const Eigen::Ref<const RowMatrixX3d>& V, con
     }
   d.position_on_loop.assign(static_cast<size_t>(n), -1);
   for (int i = 0; i < k; ++i) d.position_on_loop[loop[i]] = i;
-  // Both blocks straight into compressed storage (no triplet sort): column i of A_II is interior vertex i, its
-  // diagonal and its interior neighbours in increasing order; A_IB's few entries go through triplets.
+  // A_II's lower triangle only (the sparse solvers read no more), straight into its compressed storage: column i
+  // is interior vertex i, its diagonal, then its interior neighbours of higher index, increasing. A_IB's few
+  // entries go through triplets.
   const int ni = d.interior();
   d.Aii.resize(ni, ni);
   d.Aib.resize(ni, k);
   std::vector<Eigen::Triplet<double>> aib;
-  std::vector<int> starts(static_cast<size_t>(ni) + 1, 0);
+  Eigen::Index bound = 0;  // the diagonal and every edge once
   for (int i = 0; i < ni; ++i) {
     const int v = d.interior_vertex[i];
-    starts[i + 1] = starts[i] + 1 + (graph.vertex_edge_start[v + 1] - graph.vertex_edge_start[v]);
+    bound += 1 + (graph.vertex_edge_start[v + 1] - graph.vertex_edge_start[v]);
   }
-  std::vector<int> rows(static_cast<size_t>(starts[ni]));
-  std::vector<double> values(static_cast<size_t>(starts[ni]));
+  d.Aii.resizeNonZeros(std::min<Eigen::Index>(bound, ni + graph.edge_count()));
+  int* outer = d.Aii.outerIndexPtr();
+  int* inner = d.Aii.innerIndexPtr();
+  double* value = d.Aii.valuePtr();
   std::vector<std::pair<int, double>> column;
   int written = 0;
   for (int i = 0; i < ni; ++i) {
@@ -97,31 +100,26 @@ inline DiskLaplacian disk_laplacian(const Eigen::Ref<const RowMatrixX3d>& V, con
       const int e = graph.vertex_edges[j];
       const int other = graph.edge_vertices[e][0] == v ? graph.edge_vertices[e][1] : graph.edge_vertices[e][0];
       diagonal += d.weight[e];
-      if (d.index[other] >= 0)
+      if (d.index[other] > i)
         column.emplace_back(d.index[other], -d.weight[e]);
-      else
+      else if (d.index[other] < 0)
         aib.emplace_back(i, d.position_on_loop[other], -d.weight[e]);
     }
-    column.emplace_back(i, diagonal);
     std::sort(column.begin(), column.end());
-    const int begin = written;
+    outer[i] = written;
+    inner[written] = i;
+    value[written++] = diagonal;
     for (const auto& [r, w] : column) {
-      if (written > begin && rows[written - 1] == r) {  // parallel edges, if a mesh has any, add up
-        values[written - 1] += w;
+      if (inner[written - 1] == r) {  // parallel edges, if a mesh has any, add up
+        value[written - 1] += w;
         continue;
       }
-      rows[written] = r;
-      values[written] = w;
-      ++written;
+      inner[written] = r;
+      value[written++] = w;
     }
-    starts[i + 1] = written;
   }
-  d.Aii.reserve(written);
-  for (int i = 0; i < ni; ++i) {
-    d.Aii.startVec(i);
-    for (int j = starts[i]; j < starts[i + 1]; ++j) d.Aii.insertBack(rows[j], i) = values[j];
-  }
-  d.Aii.finalize();
+  outer[ni] = written;
+  d.Aii.data().resize(written);
   d.Aib.setFromTriplets(aib.begin(), aib.end());
   return d;
 }

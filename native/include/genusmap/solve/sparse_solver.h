@@ -16,7 +16,8 @@ class SparseSolver {
   SparseSolver(const SparseSolver&) = delete;
   SparseSolver& operator=(const SparseSolver&) = delete;
 
-  /// Factors A (symmetric positive definite). Throws std::runtime_error if the factorization fails.
+  /// Factors A (symmetric positive definite). Only A's lower triangle (diagonal included) is read, so a matrix
+  /// may store just that. Throws std::runtime_error if the factorization fails.
   void factor(const Eigen::SparseMatrix<double>& A);
   /// Symbolic analysis of A's pattern once, then `refactor` for each new matrix with the same pattern (the
   /// fill-reducing ordering and the supernode structure are reused). Throws std::runtime_error on failure.
