@@ -578,6 +578,43 @@ TEST(ShortestPaths, GrowingSourcesEqualOneSearchFromThemAll) {
   EXPECT_THROW(growing.add_sources({-1}), std::out_of_range);
 }
 
+TEST(ShortestPaths, GrowingWithTargetsIsExactForTheTargets) {
+  // Sources added in rounds, each search allowed to stop once its targets are final: the targets' distances and
+  // paths must equal one full search from all sources so far, every other distance must be an upper bound with a
+  // real path, and the early stop must have left some vertex short of its distance (else it tests nothing).
+  const Disk d = camelhead();
+  const std::vector<double>& length = d.graph.edge_length;
+  GrowingShortestPaths growing(d.graph);
+  std::vector<int> all, targets = {100, 2000, 5000, 9000, d.loop[3]};
+  const std::vector<std::vector<int>> batches = {{d.loop.begin(), d.loop.end()}, {1500, 1501}, {7000}};
+  bool stopped_early = false;
+  for (const std::vector<int>& batch : batches) {
+    growing.add_sources(batch, targets);
+    all.insert(all.end(), batch.begin(), batch.end());
+    const ShortestPaths once = shortest_paths(d.graph, all);
+    const ShortestPaths& grown = growing.paths();
+    for (int t : targets) {
+      EXPECT_NEAR(grown.distance[t], once.distance[t], 1e-12 * (1.0 + once.distance[t])) << t;
+      const std::vector<int> path = grown.path_to_source(t);
+      double along = 0.0;
+      for (size_t i = 0; i + 1 < path.size(); ++i) along += length[find_edge(d.graph, path[i], path[i + 1])];
+      EXPECT_NEAR(along, once.distance[t], 1e-9 * (1.0 + once.distance[t])) << t;
+      EXPECT_NE(std::find(all.begin(), all.end(), path.back()), all.end());
+    }
+    for (int v = 0; v < d.graph.vertex_count; ++v) {
+      ASSERT_GE(grown.distance[v], once.distance[v] - 1e-12 * (1.0 + once.distance[v])) << v;
+      if (grown.distance[v] > once.distance[v] + 1e-9) stopped_early = true;
+      if (!std::isfinite(grown.distance[v])) continue;
+      double along = 0.0;
+      const std::vector<int> path = grown.path_to_source(v);
+      for (size_t i = 0; i + 1 < path.size(); ++i) along += length[find_edge(d.graph, path[i], path[i + 1])];
+      EXPECT_NEAR(along, grown.distance[v], 1e-9 * (1.0 + along)) << v;
+    }
+  }
+  EXPECT_TRUE(stopped_early);
+  EXPECT_THROW(growing.add_sources({5}, {-3}), std::out_of_range);
+}
+
 TEST(DistortionCones, SeamsNeverUseBlockedEdges) {
   const Disk d = camelhead();
   const DistortionCones free = distortion_cones(d.V, d.F, d.graph, d.loop, ConeOptions{});

@@ -3,6 +3,8 @@
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <boost/property_map/function_property_map.hpp>
+#include <cstddef>
+#include <iterator>
 #include <stdexcept>
 #include <utility>
 
@@ -12,7 +14,8 @@ namespace {
 struct Arc {
   int edge;
 };
-using CsrGraph = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, Arc>;
+// int vertices and arc indices: half the memory of the default size_t ones, which fresh pages make count.
+using CsrGraph = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, Arc, boost::no_property, int, int>;
 
 }  // namespace
 
@@ -29,22 +32,75 @@ std::vector<int> ShortestPaths::path_to_source(int v) const {
 namespace {
 
 // Both directions of every edge that is not blocked, in the order of the graph's own vertex-edge lists, which are
-// grouped by vertex: the arcs come sorted by source, so Boost builds the CSR graph without sorting.
+// grouped by vertex: the arcs come sorted by source, so Boost builds the CSR graph without sorting. They are read
+// straight from those lists (no arc arrays in between); the same walk gives each arc's edge.
+class ArcWalk {
+ public:
+  using iterator_category = std::input_iterator_tag;
+  using value_type = std::pair<int, int>;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const value_type*;
+  using reference = const value_type&;
+  ArcWalk(const SurfaceGraph& graph, const std::vector<double>& w, bool end)
+      : g_(&graph), w_(&w), j_(end ? static_cast<int>(graph.vertex_edges.size()) : 0) {
+    settle();
+  }
+  bool operator!=(const ArcWalk& o) const { return j_ != o.j_; }
+  bool operator==(const ArcWalk& o) const { return j_ == o.j_; }
+  ArcWalk& operator++() {
+    ++j_;
+    settle();
+    return *this;
+  }
+  const std::pair<int, int>* operator->() const { return &arc_; }
+  const std::pair<int, int>& operator*() const { return arc_; }
+  int edge() const { return g_->vertex_edges[j_]; }
+
+ private:
+  void settle() {  // to the next unblocked arc, and its source vertex
+    const int size = static_cast<int>(g_->vertex_edges.size());
+    while (j_ < size && !((*w_)[g_->vertex_edges[j_]] < kBlocked)) ++j_;
+    if (j_ >= size) return;
+    while (g_->vertex_edge_start[a_ + 1] <= j_) ++a_;
+    const auto [p, q] = g_->edge_vertices[g_->vertex_edges[j_]];
+    arc_ = {a_, p == a_ ? q : p};
+  }
+  const SurfaceGraph* g_;
+  const std::vector<double>* w_;
+  int j_ = 0, a_ = 0;
+  std::pair<int, int> arc_{0, 0};
+};
+
+// The arcs' edge properties, walked in step with the arcs.
+class ArcEdges {
+ public:
+  using iterator_category = std::input_iterator_tag;
+  using value_type = Arc;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const Arc*;
+  using reference = Arc;
+  explicit ArcEdges(ArcWalk walk) : walk_(walk) {}
+  Arc operator*() const { return {walk_.edge()}; }
+  ArcEdges& operator++() {
+    ++walk_;
+    return *this;
+  }
+  ArcEdges operator++(int) {
+    ArcEdges before = *this;
+    ++walk_;
+    return before;
+  }
+
+ private:
+  ArcWalk walk_;
+};
+
 CsrGraph edge_graph(const SurfaceGraph& graph, const std::vector<double>& w) {
-  std::vector<std::pair<int, int>> arcs;
-  std::vector<Arc> arc_props;
-  arcs.reserve(graph.vertex_edges.size());
-  arc_props.reserve(graph.vertex_edges.size());
-  for (int a = 0; a < graph.vertex_count; ++a)
-    for (int j = graph.vertex_edge_start[a]; j < graph.vertex_edge_start[a + 1]; ++j) {
-      const int e = graph.vertex_edges[j];
-      if (!(w[e] < kBlocked)) continue;
-      const auto [p, q] = graph.edge_vertices[e];
-      arcs.push_back({a, p == a ? q : p});
-      arc_props.push_back({e});
-    }
-  return CsrGraph(boost::edges_are_sorted, arcs.begin(), arcs.end(), arc_props.begin(),
-                  static_cast<size_t>(graph.vertex_count));
+  int arcs = 0;
+  for (int e = 0; e < graph.edge_count(); ++e)
+    if (w[e] < kBlocked) arcs += 2;
+  const ArcWalk begin(graph, w, false), end(graph, w, true);
+  return CsrGraph(boost::edges_are_sorted, begin, end, ArcEdges(begin), graph.vertex_count, arcs);
 }
 
 }  // namespace
@@ -74,7 +130,30 @@ const ShortestPaths& GrowingShortestPaths::paths() const { return impl_->paths; 
 
 ShortestPaths GrowingShortestPaths::release() { return std::move(impl_->paths); }
 
-void GrowingShortestPaths::add_sources(const std::vector<int>& sources) {
+namespace {
+struct TargetsFinal {};  // thrown to stop the search
+
+// Stops the search once the vertex taken next is no nearer than every target: no target can come closer after.
+class StopAtTargets : public boost::default_dijkstra_visitor {
+ public:
+  StopAtTargets(const std::vector<double>& distance, const std::vector<int>& targets)
+      : distance_(&distance), targets_(&targets) {}
+  template <class Vertex, class Graph>
+  void examine_vertex(Vertex u, const Graph&) const {
+    if (targets_->empty()) return;
+    const double reached = (*distance_)[u];
+    for (int t : *targets_)
+      if ((*distance_)[t] > reached) return;
+    throw TargetsFinal{};
+  }
+
+ private:
+  const std::vector<double>* distance_;
+  const std::vector<int>* targets_;
+};
+}  // namespace
+
+void GrowingShortestPaths::add_sources(const std::vector<int>& sources, const std::vector<int>& targets) {
   Impl& s = *impl_;
   const CsrGraph& g = s.graph;
   std::vector<int> fresh;
@@ -92,11 +171,18 @@ void GrowingShortestPaths::add_sources(const std::vector<int>& sources) {
   auto index = boost::get(boost::vertex_index, g);
   auto weight_map = boost::make_function_property_map<CsrGraph::edge_descriptor, double>(
       [&](const CsrGraph::edge_descriptor& d) { return s.weights[g[d].edge]; });
-  boost::dijkstra_shortest_paths_no_init(
-      g, fresh.begin(), fresh.end(), boost::make_iterator_property_map(s.paths.predecessor.begin(), index),
-      boost::make_iterator_property_map(s.paths.distance.begin(), index), weight_map, index, std::less<double>(),
-      boost::closed_plus<double>(kBlocked), 0.0, boost::default_dijkstra_visitor(),
-      boost::make_iterator_property_map(s.color.begin(), index));
+  for (int t : targets)
+    if (t < 0 || t >= static_cast<int>(s.paths.distance.size())) throw std::out_of_range("target vertex out of range");
+  try {
+    boost::dijkstra_shortest_paths_no_init(
+        g, fresh.begin(), fresh.end(), boost::make_iterator_property_map(s.paths.predecessor.begin(), index),
+        boost::make_iterator_property_map(s.paths.distance.begin(), index), weight_map, index, std::less<double>(),
+        boost::closed_plus<double>(kBlocked), 0.0, StopAtTargets(s.paths.distance, targets),
+        boost::make_iterator_property_map(s.color.begin(), index));
+  } catch (const TargetsFinal&) {
+    // Every target is final. The vertices still queued keep distances that are upper bounds; a later search that
+    // brings them closer queues them again, and one that does not cannot bring a target closer through them.
+  }
 }
 
 ShortestPaths shortest_paths(const SurfaceGraph& graph, const std::vector<int>& sources,

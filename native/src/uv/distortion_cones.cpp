@@ -94,7 +94,7 @@ ConeJoin join_cones(const SurfaceGraph& graph, const std::vector<int>& loop, con
   // Nearest first: every path ends at the boundary or at a path already taken. Each path's vertices become sources
   // of the search, which only revisits the vertices they bring closer.
   GrowingShortestPaths search(graph, weights);
-  search.add_sources(loop);
+  search.add_sources(loop, cones);
   std::vector<char> in_tree(static_cast<size_t>(graph.vertex_count), 0);
   for (int v : loop) in_tree[v] = 1;
   std::vector<int> pending = cones;
@@ -123,7 +123,7 @@ ConeJoin join_cones(const SurfaceGraph& graph, const std::vector<int>& loop, con
         fresh.push_back(path[i]);
       }
     }
-    search.add_sources(fresh);
+    search.add_sources(fresh, pending);
     joined[cone] = 1;
   }
   for (int c : cones)  // in the given order

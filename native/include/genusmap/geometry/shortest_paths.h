@@ -33,7 +33,10 @@ class GrowingShortestPaths {
   ~GrowingShortestPaths();
   GrowingShortestPaths(const GrowingShortestPaths&) = delete;
   GrowingShortestPaths& operator=(const GrowingShortestPaths&) = delete;
-  void add_sources(const std::vector<int>& sources);
+  /// @param[in] targets  if given, the search may stop as soon as every target's distance is final: the targets'
+  ///                     distances and paths are then exact, other vertices' distances upper bounds (each with a
+  ///                     real path to a source), and later calls stay exact for their targets too. Empty: all exact.
+  void add_sources(const std::vector<int>& sources, const std::vector<int>& targets = {});
   const ShortestPaths& paths() const;
   /// The paths, moved out (the search is empty after).
   ShortestPaths release();
