@@ -92,7 +92,7 @@ ConeJoin join_cones(const SurfaceGraph& graph, const std::vector<int>& loop, con
   for (int e = 0; e < graph.edge_count(); ++e)
     if (!blocked.empty() && blocked[e]) weights[e] = kBlocked;
   // Nearest first: every path ends at the boundary or at a path already taken. Each path's vertices become sources
-  // of the search, which only revisits the vertices they bring closer.
+  // of the search, which stops once the cones still to join have their final distances.
   GrowingShortestPaths search(graph, weights);
   search.add_sources(loop, cones);
   std::vector<char> in_tree(static_cast<size_t>(graph.vertex_count), 0);
