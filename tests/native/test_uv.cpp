@@ -13,6 +13,7 @@
 #include "genusmap/cut/handle_loops.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/geometry/shortest_paths.h"
+#include "genusmap/solve/sparse_solver.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/boundary_map.h"
 #include "genusmap/uv/conformal_map.h"
@@ -613,6 +614,51 @@ TEST(ShortestPaths, GrowingWithTargetsIsExactForTheTargets) {
   }
   EXPECT_TRUE(stopped_early);
   EXPECT_THROW(growing.add_sources({5}, {-3}), std::out_of_range);
+}
+
+TEST(SparseSolver, GivenOrderSolvesTheSameSystem) {
+  // The cone prediction's elimination order, restricted to the disk cut along its cone seams, orders that disk's
+  // factorization: the same solution as CHOLMOD's own order, and BFF's map of the cut disk is the same.
+  const Disk d = camelhead();
+  const ConePlacement placed = place_cones(d.V, d.F, d.graph, d.loop, ConeOptions{});
+  ASSERT_FALSE(placed.cones.empty());
+  ASSERT_EQ(placed.elimination_rank.size(), static_cast<size_t>(d.graph.vertex_count));
+  std::set<int> ranks;
+  for (int v = 0; v < d.graph.vertex_count; ++v)
+    if (placed.elimination_rank[v] >= 0) ranks.insert(placed.elimination_rank[v]);
+  EXPECT_EQ(ranks.size() + d.loop.size(), static_cast<size_t>(d.graph.vertex_count));  // every interior vertex once
+  const ConeJoin joined = join_cones(d.graph, d.loop, placed.cones);
+  std::vector<char> seam(static_cast<size_t>(d.graph.edge_count()), 0);
+  for (const auto& [a, b] : joined.seams) seam[find_edge(d.graph, a, b)] = 1;
+  const CutMesh cut = cut_open(d.V, d.F, d.graph, seam, /*analyse=*/false);
+  const SurfaceGraph cg = build_surface_graph(cut.positions, cut.faces);
+  const std::vector<int> loop = boundary_loops(cg).at(0);
+  std::vector<int> rank(static_cast<size_t>(cut.vertex_origin.size()));
+  for (Eigen::Index v = 0; v < cut.vertex_origin.size(); ++v) rank[v] = placed.elimination_rank[cut.vertex_origin[v]];
+  const RowMatrixX2d own = BoundaryFirstFlattening(cut.positions, cut.faces, cg, loop).flatten();
+  const RowMatrixX2d given = BoundaryFirstFlattening(cut.positions, cut.faces, cg, loop, 0.0, rank).flatten();
+  ASSERT_EQ(own.rows(), given.rows());
+  EXPECT_LT((own - given).cwiseAbs().maxCoeff(), 1e-9 * own.cwiseAbs().maxCoeff());
+
+  // SparseSolver directly: a given order, the order it reports, and refusals.
+  Eigen::SparseMatrix<double> A(4, 4);
+  std::vector<Eigen::Triplet<double>> t = {{0, 0, 4}, {1, 1, 5}, {2, 2, 6}, {3, 3, 7}, {1, 0, -1}, {0, 1, -1},
+                                           {3, 2, -2}, {2, 3, -2}, {3, 0, -1}, {0, 3, -1}};
+  A.setFromTriplets(t.begin(), t.end());
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Random(4, 2);
+  SparseSolver plain, ordered;
+  plain.factor(A);
+  ordered.factor(A, {3, 1, 0, 2});
+  EXPECT_LT((plain.solve(b) - ordered.solve(b)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((A * ordered.solve(b) - b).cwiseAbs().maxCoeff(), 1e-12);
+  std::vector<int> reported = ordered.ordering();
+  if (!reported.empty()) {  // the CHOLMOD backend reports it (postordered, so maybe not as given)
+    std::sort(reported.begin(), reported.end());
+    EXPECT_EQ(reported, (std::vector<int>{0, 1, 2, 3}));
+  }
+  EXPECT_THROW(ordered.factor(A, {0, 1, 2}), std::invalid_argument);
+  EXPECT_THROW(ordered.factor(A, {0, 1, 1, 2}), std::invalid_argument);
+  EXPECT_THROW(ordered.factor(A, {0, 1, 2, 4}), std::invalid_argument);
 }
 
 TEST(DistortionCones, SeamsNeverUseBlockedEdges) {

@@ -15,14 +15,57 @@ namespace {
 // factorization is 2-5x faster than the supernodal one below ~1.5M non-zeros (the supernodes are small and BLAS calls
 // cost more than they save); above, the supernodal one wins.
 constexpr Eigen::Index kSupernodalFrom = 1500000;
+
+#ifdef GENUSMAP_HAVE_CHOLMOD
+// Eigen's CHOLMOD wrapper, plus a symbolic analysis with a given fill-reducing order (CHOLMOD_GIVEN) and access to
+// the order a factorization used. Only the lower triangle of a matrix is read (stype -1).
+class Cholmod : public Eigen::CholmodBase<Eigen::SparseMatrix<double>, Eigen::Lower, Cholmod> {
+  using Base = Eigen::CholmodBase<Eigen::SparseMatrix<double>, Eigen::Lower, Cholmod>;
+
+ public:
+  void choose(const Eigen::SparseMatrix<double>& A) {
+    const bool simplicial = A.nonZeros() < kSupernodalFrom;
+    m_cholmod.final_asis = simplicial ? 0 : 1;
+    m_cholmod.supernodal = simplicial ? CHOLMOD_SIMPLICIAL : CHOLMOD_SUPERNODAL;
+    m_cholmod.final_ll = simplicial ? 1 : 0;
+  }
+  // CHOLMOD's own choice of order (AMD, or METIS where it fills less), as Eigen's analyzePattern.
+  void analyze(const Eigen::SparseMatrix<double>& A) { Base::analyzePattern(A); }
+  void analyze(const Eigen::SparseMatrix<double>& A, std::vector<int> order) {
+    free_factor();
+    cholmod_sparse a = Eigen::viewAsCholmod(Eigen::Ref<Eigen::SparseMatrix<double>>(
+        const_cast<Eigen::SparseMatrix<double>&>(A)));
+    a.stype = -1;
+    const int methods = m_cholmod.nmethods, ordering = m_cholmod.method[0].ordering;
+    m_cholmod.nmethods = 1;
+    m_cholmod.method[0].ordering = CHOLMOD_GIVEN;
+    m_cholmodFactor = cholmod_analyze_p(&a, order.data(), nullptr, 0, &m_cholmod);
+    m_cholmod.nmethods = methods;
+    m_cholmod.method[0].ordering = ordering;
+    this->m_isInitialized = true;
+    this->m_info = m_cholmodFactor ? Eigen::Success : Eigen::NumericalIssue;
+    m_analysisIsOk = m_cholmodFactor != nullptr;
+    m_factorizationIsOk = false;
+  }
+  std::vector<int> order() const {
+    if (!m_cholmodFactor || !m_cholmodFactor->Perm) return {};
+    const int* p = static_cast<const int*>(m_cholmodFactor->Perm);
+    return std::vector<int>(p, p + m_cholmodFactor->n);
+  }
+
+ private:
+  void free_factor() {
+    if (m_cholmodFactor) cholmod_free_factor(&m_cholmodFactor, &m_cholmod);
+    m_cholmodFactor = nullptr;
+  }
+};
+#endif
 }  // namespace
 
 struct SparseSolver::Impl {
 #ifdef GENUSMAP_HAVE_CHOLMOD
-  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>> solver;
-  void choose(const Eigen::SparseMatrix<double>& A) {
-    solver.setMode(A.nonZeros() < kSupernodalFrom ? Eigen::CholmodSimplicialLLt : Eigen::CholmodSupernodalLLt);
-  }
+  Cholmod solver;
+  void choose(const Eigen::SparseMatrix<double>& A) { solver.choose(A); }
 #else
   void choose(const Eigen::SparseMatrix<double>&) {}
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
@@ -39,9 +82,42 @@ void SparseSolver::factor(const Eigen::SparseMatrix<double>& A) {
     throw std::runtime_error("sparse factorization failed (" + backend() + "): the matrix is not positive definite");
 }
 
+void SparseSolver::factor(const Eigen::SparseMatrix<double>& A, const std::vector<int>& order) {
+  if (order.size() != static_cast<size_t>(A.rows())) throw std::invalid_argument("the order needs one entry per row");
+  std::vector<char> seen(order.size(), 0);
+  for (int r : order) {
+    if (r < 0 || r >= static_cast<int>(order.size()) || seen[r]) throw std::invalid_argument("the order is not a permutation");
+    seen[r] = 1;
+  }
+#ifdef GENUSMAP_HAVE_CHOLMOD
+  impl_->choose(A);
+  impl_->solver.analyze(A, order);
+  if (impl_->solver.info() == Eigen::Success) impl_->solver.factorize(A);
+#else
+  impl_->solver.compute(A);  // Eigen's LDL^T orders the matrix itself
+#endif
+  if (impl_->solver.info() != Eigen::Success)
+    throw std::runtime_error("sparse factorization failed (" + backend() + "): the matrix is not positive definite");
+}
+
+std::vector<int> SparseSolver::ordering() const {
+#ifdef GENUSMAP_HAVE_CHOLMOD
+  return impl_->solver.order();
+#else
+  const auto& p = impl_->solver.permutationP().indices();  // row i of A goes to p[i]
+  std::vector<int> order(static_cast<size_t>(p.size()));
+  for (Eigen::Index i = 0; i < p.size(); ++i) order[p[i]] = static_cast<int>(i);
+  return order;
+#endif
+}
+
 void SparseSolver::analyze_pattern(const Eigen::SparseMatrix<double>& A) {
   impl_->choose(A);
+#ifdef GENUSMAP_HAVE_CHOLMOD
+  impl_->solver.analyze(A);
+#else
   impl_->solver.analyzePattern(A);
+#endif
   if (impl_->solver.info() != Eigen::Success) throw std::runtime_error("sparse symbolic analysis failed (" + backend() + ")");
 }
 

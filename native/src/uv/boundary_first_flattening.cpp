@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <Eigen/Sparse>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -48,7 +49,8 @@ struct BoundaryFirstFlattening::Data {
 
 BoundaryFirstFlattening::BoundaryFirstFlattening(const Eigen::Ref<const RowMatrixX3d>& V,
                                                  const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
-                                                 const std::vector<int>& loop, double clamp)
+                                                 const std::vector<int>& loop, double clamp,
+                                                 const std::vector<int>& vertex_rank)
     : d_(std::make_unique<Data>()) {
   const int k = static_cast<int>(loop.size());
   if (k < 3) throw std::invalid_argument("boundary first flattening needs a boundary loop of at least 3 vertices");
@@ -69,7 +71,21 @@ BoundaryFirstFlattening::BoundaryFirstFlattening(const Eigen::Ref<const RowMatri
   // Scale factor inside for u_B = 0: A_II u_I = -K_I.
   d.u0 = Eigen::VectorXd::Zero(d.interior());
   if (d.interior() > 0) {
-    d.solver.factor(d.lap.Aii);
+    std::vector<int> order;  // interior unknowns by rank, if every one has a rank
+    if (vertex_rank.size() == static_cast<size_t>(d.n)) {
+      std::vector<std::pair<int, int>> ranked;
+      ranked.reserve(static_cast<size_t>(d.interior()));
+      for (int i = 0; i < d.interior(); ++i) ranked.push_back({vertex_rank[d.lap.interior_vertex[i]], i});
+      std::sort(ranked.begin(), ranked.end());
+      bool distinct = !ranked.empty() && ranked[0].first >= 0;
+      for (size_t j = 1; j < ranked.size() && distinct; ++j) distinct = ranked[j].first != ranked[j - 1].first;
+      if (distinct)
+        for (const auto& r : ranked) order.push_back(r.second);
+    }
+    if (order.empty())
+      d.solver.factor(d.lap.Aii);
+    else
+      d.solver.factor(d.lap.Aii, order);
     d.u0 = d.solver.solve(-d.lap.interior_curvature()).col(0);
   }
 }

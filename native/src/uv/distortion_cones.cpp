@@ -33,6 +33,13 @@ ConePlacement place_cones(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::
     d = uv_internal::disk_laplacian(V, F, graph, loop, 1e-8);
     solver.factor(d.Aii);
   }
+  {
+    const std::vector<int> order = solver.ordering();
+    if (order.size() == static_cast<size_t>(interior)) {
+      out.elimination_rank.assign(static_cast<size_t>(graph.vertex_count), -1);
+      for (int step = 0; step < interior; ++step) out.elimination_rank[d.interior_vertex[order[step]]] = step;
+    }
+  }
   const Eigen::VectorXd u0 = solver.solve(-d.interior_curvature()).col(0);
   if (!u0.allFinite()) throw std::runtime_error("the scale factor solve produced non-finite values");
 

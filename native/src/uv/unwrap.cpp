@@ -121,12 +121,12 @@ std::vector<Chart> make_charts(const CutMesh& cut, const SurfaceGraph& cut_graph
 // triangle and a simple boundary polygon, so degree 1 everywhere). Empty if none is. `name` says which.
 RowMatrixX2d bijective_conformal_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                                        const SurfaceGraph& graph, const std::vector<int>& loop, int balance_steps,
-                                       std::string* name = nullptr) {
+                                       std::string* name = nullptr, const std::vector<int>& vertex_rank = {}) {
   constexpr double kClamp = 1e-2;  // of the mean weight: enough to undo the flips seen on low-poly meshes (suzanne)
   for (double clamp : {0.0, kClamp}) {
     std::unique_ptr<BoundaryFirstFlattening> bff;
     try {
-      bff = std::make_unique<BoundaryFirstFlattening>(V, F, graph, loop, clamp);
+      bff = std::make_unique<BoundaryFirstFlattening>(V, F, graph, loop, clamp, vertex_rank);
     } catch (const std::runtime_error&) {
       continue;
     }
@@ -493,7 +493,8 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       CutMesh coned;
       SurfaceGraph cg;
       std::vector<std::vector<int>> coned_loops;
-      auto bijective_when_cut = [&](const std::vector<std::array<int, 2>>& cone_seams) {
+      // rank: per chart vertex, the cone prediction's elimination order, which orders the cut chart's factorization.
+      auto bijective_when_cut = [&](const std::vector<std::array<int, 2>>& cone_seams, const std::vector<int>& rank) {
         std::vector<char> local_seam(static_cast<size_t>(g.edge_count()), 0);
         for (const auto& [a, b] : cone_seams) local_seam[find_edge(g, a, b)] = 1;
         coned = cut_open(c.V, c.F, g, local_seam, /*analyse=*/false);
@@ -504,7 +505,13 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
         RowMatrixX2d trial;
         std::string name = to_string(options.method);
         if (options.method == UnwrapMethod::automatic) {
-          trial = bijective_conformal_start(coned.positions, coned.faces, cg, coned_loops[0], options.balance_steps, &name);
+          std::vector<int> coned_rank;
+          if (rank.size() == static_cast<size_t>(c.V.rows())) {
+            coned_rank.resize(static_cast<size_t>(coned.vertex_origin.size()));
+            for (Eigen::Index v = 0; v < coned.vertex_origin.size(); ++v) coned_rank[v] = rank[coned.vertex_origin[v]];
+          }
+          trial = bijective_conformal_start(coned.positions, coned.faces, cg, coned_loops[0], options.balance_steps,
+                                            &name, coned_rank);
           if (trial.rows() == 0) return false;
         } else {
           try {
@@ -528,7 +535,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       for (size_t k = placed.cones.size(); k > 0; k /= 2) {
         dc = join_cones(g, loops[0], std::vector<int>(placed.cones.begin(), placed.cones.begin() + k), blocked);
         clock.lap("cones: join");
-        const bool bijective = !dc.seams.empty() && bijective_when_cut(dc.seams);
+        const bool bijective = !dc.seams.empty() && bijective_when_cut(dc.seams, placed.elimination_rank);
         clock.lap("cones: map");
         if (bijective) break;
         dc = ConeJoin{};

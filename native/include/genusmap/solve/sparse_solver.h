@@ -6,6 +6,7 @@
 #include <Eigen/Sparse>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace genusmap {
 
@@ -19,6 +20,12 @@ class SparseSolver {
   /// Factors A (symmetric positive definite). Only A's lower triangle (diagonal included) is read, so a matrix
   /// may store just that. Throws std::runtime_error if the factorization fails.
   void factor(const Eigen::SparseMatrix<double>& A);
+  /// Factors A eliminating its rows in the given order (a permutation of 0..n-1: order[i] is the row eliminated i-th),
+  /// e.g. the ordering() of a matrix A is part of, restricted to A's rows: no fill-reducing ordering is computed.
+  /// The Eigen backend orders A itself. Throws std::invalid_argument if order is not a permutation of A's rows.
+  void factor(const Eigen::SparseMatrix<double>& A, const std::vector<int>& order);
+  /// The elimination order of the last factorization (see factor above); empty if the backend does not say.
+  std::vector<int> ordering() const;
   /// Symbolic analysis of A's pattern once, then `refactor` for each new matrix with the same pattern (the
   /// fill-reducing ordering and the supernode structure are reused). Throws std::runtime_error on failure.
   void analyze_pattern(const Eigen::SparseMatrix<double>& A);

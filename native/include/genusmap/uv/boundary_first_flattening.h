@@ -31,8 +31,12 @@ class BoundaryFirstFlattening {
   ///                   which is no longer exactly conformal but avoids the flips that obtuse triangles' negative
   ///                   weights cause in the harmonic extension
   /// Throws std::invalid_argument for a loop of < 3 vertices, std::runtime_error if the factorization fails.
+  /// @param[in] vertex_rank  optional, per vertex: a fill-reducing elimination order for the interior (ranks
+  ///                   distinct on interior vertices, e.g. ConePlacement::elimination_rank of the uncut disk); its
+  ///                   factorization then computes none. Empty: it orders itself.
   BoundaryFirstFlattening(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                          const SurfaceGraph& graph, const std::vector<int>& loop, double clamp = 0.0);
+                          const SurfaceGraph& graph, const std::vector<int>& loop, double clamp = 0.0,
+                          const std::vector<int>& vertex_rank = {});
   ~BoundaryFirstFlattening();
   BoundaryFirstFlattening(const BoundaryFirstFlattening&) = delete;
   BoundaryFirstFlattening& operator=(const BoundaryFirstFlattening&) = delete;

@@ -37,6 +37,9 @@ struct ConePlacement {
   double scale_before = 1.0; ///< largest predicted length scale factor e^|u| without cones
   double scale_after = 1.0;  ///< with all of them
   std::string note;          ///< the budget was reached before the limit; empty otherwise
+  /// per disk vertex: its step in the elimination order of the factorization the cones were predicted with (-1 on
+  /// the boundary). A fill-reducing order for the disk cut along the cone seams too (BoundaryFirstFlattening).
+  std::vector<int> elimination_rank;
 };
 
 struct ConeJoin {
