@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "disk_laplacian.h"
 #include "genusmap/solve/sparse_solver.h"
@@ -79,16 +80,15 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
   SparseSolver solver;
   solver.factor(shifted);
 
-  // Subspace iteration with Rayleigh-Ritz: a block of 4 vectors, each step one 4-column solve, the translations
-  // removed, then the smallest Ritz vectors of (Q, B) in the block's span. The lowest converges at the rate
-  // lambda_1 / lambda_5 per step instead of lambda_1 / lambda_2 for plain inverse iteration, but the low spectrum is
-  // clustered (every holomorphic map has a near-zero conformal energy, and they come in pairs, x and x turned by 90
-  // degrees), so from a generic start it is slow: 46 steps on the 131k-face torus, the cap of 100 at 1.3M faces.
-  // The block therefore starts from boundary first flattening (one factorization of the interior Laplacian, half the
-  // size of this one), a conformal map already within about 2% of the lowest energy on that torus, and both its
-  // 90-degree turns, plus the projection onto the surface's principal plane (both turns). It stops once the lowest
-  // Ritz value changes by < 1e-3 and its map is verified flip-free with a simple boundary (the torus: 6 steps), or
-  // changes by < 1e-5 (the old criterion), or after 100 steps.
+  // Block inverse iteration with Rayleigh-Ritz: a block of 4 vectors, each step one 4-column solve, the translations
+  // removed, then the smallest Ritz vectors of (Q, B) in the span of the new block, the current one and the previous
+  // one (below). The low spectrum is clustered (every holomorphic map has a near-zero conformal energy, and they come
+  // in pairs, x and x turned by 90 degrees), so plain subspace iteration from a generic start is slow: 46 steps on
+  // the 131k-face torus, the cap of 100 at 1.3M faces. The block therefore starts from boundary first flattening
+  // (one factorization of the interior Laplacian, half the size of this one), a conformal map already within a few
+  // percent of the lowest energy, and both its 90-degree turns, plus the projection onto the surface's principal
+  // plane (both turns). It stops once the lowest Ritz value changes by < 1e-3 and its map is verified flip-free with
+  // a simple boundary, or changes by < 1e-5, or after 100 steps.
   constexpr int kBlock = 4;
   auto remove_translations = [&](Eigen::MatrixXd& X) {
     double mass[2] = {0.0, 0.0};
@@ -130,6 +130,7 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
         for (int j = 2; j < kBlock; ++j) X(2 * v, j) = next_random(), X(2 * v + 1, j) = next_random();
       }
     }
+    remove_translations(X);  // X enters the Ritz space too, where a translation would be a zero-energy map
   }
   constexpr int kMaxIterations = 100;
   constexpr double kTolerance = 1e-5;       // relative change of the lowest Ritz value: converged
@@ -142,18 +143,65 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
     for (int v = 0; v < n; ++v) trial.row(v) << x[2 * v], x[2 * v + 1];
     return is_bijective_disk_map(F, trial, loop);
   };
+  // Rayleigh-Ritz over the new block Y = (Q + sigma B)^-1 B X, the current block X and the previous one (the
+  // momentum of LOBPCG: the three blocks converge in far fewer steps than Y's alone where the spectrum is clustered;
+  // 1.3M faces: 27 steps -> 8). The small pencil is built from the blocks directly (B only has boundary entries, and
+  // Q times a Ritz block is the same combination of Q times the blocks, so only Q Y is a new product); columns are
+  // scaled to unit B-norm and directions of ~zero boundary mass (B is zero inside: an unbounded energy ratio, never
+  // the minimum; or a block that has become dependent on the others) are dropped.
+  std::vector<int> boundary_dof;
+  for (int i = 0; i < 2 * n; ++i)
+    if (b[i] > 0.0) boundary_dof.push_back(i);
+  Eigen::MatrixXd QX = Q * X, P, QP;
   for (int it = 0; it < kMaxIterations; ++it) {
     Eigen::MatrixXd Y = solver.solve(b.asDiagonal() * X);
     remove_translations(Y);
-    const Eigen::MatrixXd Z = Eigen::HouseholderQR<Eigen::MatrixXd>(Y).householderQ() *
-                              Eigen::MatrixXd::Identity(2 * n, kBlock);
-    const Eigen::MatrixXd QZ = Q * Z;
-    const Eigen::MatrixXd Qk = Z.transpose() * QZ;
-    const Eigen::MatrixXd Bk = Z.transpose() * b.asDiagonal() * Z;
-    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(0.5 * (Qk + Qk.transpose()),
-                                                                         0.5 * (Bk + Bk.transpose()));
+    const Eigen::MatrixXd QY = Q * Y;
+    std::vector<const Eigen::MatrixXd*> blocks{&Y, &X}, q_blocks{&QY, &QX};
+    if (P.cols() > 0) blocks.push_back(&P), q_blocks.push_back(&QP);
+    const Eigen::Index size = kBlock * static_cast<Eigen::Index>(blocks.size());
+    Eigen::MatrixXd Bk = Eigen::MatrixXd::Zero(size, size), Qk(size, size);
+    Eigen::MatrixXd rows(static_cast<Eigen::Index>(boundary_dof.size()), size);  // the blocks' boundary rows
+    for (size_t a = 0; a < blocks.size(); ++a)
+      for (size_t r = 0; r < boundary_dof.size(); ++r)
+        rows.block(static_cast<Eigen::Index>(r), kBlock * static_cast<Eigen::Index>(a), 1, kBlock) =
+            blocks[a]->row(boundary_dof[r]);
+    Eigen::VectorXd weight(static_cast<Eigen::Index>(boundary_dof.size()));
+    for (size_t r = 0; r < boundary_dof.size(); ++r) weight[static_cast<Eigen::Index>(r)] = b[boundary_dof[r]];
+    Bk = rows.transpose() * weight.asDiagonal() * rows;
+    for (size_t a = 0; a < blocks.size(); ++a)
+      for (size_t c = 0; c < blocks.size(); ++c)
+        Qk.block(kBlock * static_cast<Eigen::Index>(a), kBlock * static_cast<Eigen::Index>(c), kBlock, kBlock) =
+            blocks[a]->transpose() * *q_blocks[c];
+    Eigen::VectorXd scale = Bk.diagonal().cwiseMax(0.0).cwiseSqrt();
+    for (Eigen::Index j = 0; j < size; ++j) scale[j] = scale[j] > 0.0 ? 1.0 / scale[j] : 0.0;
+    Bk = scale.asDiagonal() * Bk * scale.asDiagonal();
+    Qk = scale.asDiagonal() * Qk * scale.asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> mass(0.5 * (Bk + Bk.transpose()));
+    if (mass.info() != Eigen::Success) throw std::runtime_error("the conformal map's Rayleigh-Ritz step failed");
+    const double largest = mass.eigenvalues().maxCoeff();
+    std::vector<Eigen::Index> kept;
+    for (Eigen::Index j = 0; j < size; ++j)
+      if (mass.eigenvalues()[j] > 1e-10 * largest) kept.push_back(j);
+    if (static_cast<int>(kept.size()) < kBlock) throw std::runtime_error("the conformal map's Ritz space collapsed");
+    Eigen::MatrixXd T(size, static_cast<Eigen::Index>(kept.size()));  // B-orthonormal basis of the kept directions
+    for (size_t j = 0; j < kept.size(); ++j)
+      T.col(static_cast<Eigen::Index>(j)) = mass.eigenvectors().col(kept[j]) / std::sqrt(mass.eigenvalues()[kept[j]]);
+    const Eigen::MatrixXd reduced = T.transpose() * Qk * T;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ritz(0.5 * (reduced + reduced.transpose()));
     if (ritz.info() != Eigen::Success) throw std::runtime_error("the conformal map's Rayleigh-Ritz step failed");
-    X = Z * ritz.eigenvectors();  // ascending: column 0 is the lowest
+    // ascending: column 0 is the lowest
+    const Eigen::MatrixXd coefficients = scale.asDiagonal() * T * ritz.eigenvectors().leftCols(kBlock);
+    Eigen::MatrixXd next_X = Eigen::MatrixXd::Zero(2 * n, kBlock), next_QX = Eigen::MatrixXd::Zero(2 * n, kBlock);
+    for (size_t a = 0; a < blocks.size(); ++a) {
+      const auto c = coefficients.middleRows(kBlock * static_cast<Eigen::Index>(a), kBlock);
+      next_X.noalias() += *blocks[a] * c;
+      next_QX.noalias() += *q_blocks[a] * c;
+    }
+    P = std::move(X);
+    QP = std::move(QX);
+    X = std::move(next_X);
+    QX = std::move(next_QX);
     const double next = ritz.eigenvalues()[0];
     const double change = std::abs(next - lambda);
     lambda = next;
