@@ -41,42 +41,75 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
   // Exact cotangent weights: E_C is a sum of per-triangle conformal energies, each >= 0, so Q stays positive
   // semi-definite with obtuse (negative) weights. Clamping them, as the harmonic fields do, would change the energy.
   const std::vector<double> w = uv_internal::cotan_edge_weights(V, F, graph);
-  std::vector<Eigen::Triplet<double>> q;
-  q.reserve(8 * w.size() + 2 * static_cast<size_t>(n) + 4 * loop.size());
   std::vector<double> diagonal(static_cast<size_t>(n), 0.0);
   for (int e = 0; e < graph.edge_count(); ++e) {
-    const auto [a, b] = graph.edge_vertices[e];
-    const double h = 0.5 * w[e];
-    for (int c = 0; c < 2; ++c) {
-      q.emplace_back(2 * a + c, 2 * b + c, -h);
-      q.emplace_back(2 * b + c, 2 * a + c, -h);
-    }
-    diagonal[a] += h;
-    diagonal[b] += h;
+    const auto [a, c] = graph.edge_vertices[e];
+    diagonal[a] += 0.5 * w[e];
+    diagonal[c] += 0.5 * w[e];
   }
-  for (int v = 0; v < n; ++v)
-    for (int c = 0; c < 2; ++c) q.emplace_back(2 * v + c, 2 * v + c, diagonal[v]);
-  const size_t k = loop.size();
-  for (size_t s = 0; s < k; ++s) {
-    const int i = loop[s], j = loop[(s + 1) % k];
-    // -1/2 (u_i v_j - u_j v_i) as a symmetric form: entries of 1/4
-    q.emplace_back(2 * i, 2 * j + 1, -0.25);
-    q.emplace_back(2 * j + 1, 2 * i, -0.25);
-    q.emplace_back(2 * j, 2 * i + 1, 0.25);
-    q.emplace_back(2 * i + 1, 2 * j, 0.25);
+  const int k = static_cast<int>(loop.size());
+  std::vector<int> next_on_loop(static_cast<size_t>(n), -1), previous_on_loop(static_cast<size_t>(n), -1);
+  for (int i = 0; i < k; ++i) {
+    next_on_loop[loop[i]] = loop[(i + 1) % k];
+    previous_on_loop[loop[(i + 1) % k]] = loop[i];
   }
-  Eigen::SparseMatrix<double> Q(2 * n, 2 * n);
-  Q.setFromTriplets(q.begin(), q.end());
 
   // Q is positive semi-definite with the translations as its null space, on which B is definite: Q + sigma B is
   // definite and has the same generalized eigenvectors (a shift by B, unlike one by the identity, which weighs every
-  // interior vertex and bent the result on a 1.3M-face chart). sigma is a 1e-8 of the ratio of their scales.
+  // interior vertex and bent the result on a 1.3M-face chart). sigma is a 1e-8 of the ratio of their scales. Only
+  // Q + sigma B is stored (Q x is recovered as (Q + sigma B) x - sigma B x), straight into compressed columns: per
+  // vertex v, column 2v + c has 1/2 (L (x) I2) in rows 2w + c of its neighbours w and the diagonal, and the boundary
+  // area form -1/2 sum_{i->j} (u_i v_j - u_j v_i) puts -1/4 at (2 next(v) + 1, 2v) and +1/4 at (2 prev(v) + 1, 2v)
+  // (c = 0), -1/4 at (2 prev(v), 2v + 1) and +1/4 at (2 next(v), 2v + 1) (c = 1).
   double trace_q = 0.0, trace_b = 0.0;
-  for (int i = 0; i < 2 * n; ++i) trace_q += Q.coeff(i, i), trace_b += b[i];
+  for (int v = 0; v < n; ++v) trace_q += 2.0 * diagonal[v];
+  for (int i = 0; i < 2 * n; ++i) trace_b += b[i];
   const double sigma = 1e-8 * trace_q / trace_b;
-  Eigen::SparseMatrix<double> shifted = Q;
-  for (int i = 0; i < 2 * n; ++i)
-    if (b[i] > 0.0) shifted.coeffRef(i, i) += sigma * b[i];
+  Eigen::SparseMatrix<double> shifted(2 * n, 2 * n);
+  shifted.resizeNonZeros(2 * (static_cast<Eigen::Index>(graph.vertex_edges.size()) + 3 * n));
+  {
+    int* outer = shifted.outerIndexPtr();
+    int* inner = shifted.innerIndexPtr();
+    double* value = shifted.valuePtr();
+    std::vector<std::pair<int, double>> column;
+    int written = 0;
+    for (int v = 0; v < n; ++v)
+      for (int c = 0; c < 2; ++c) {
+        const int col = 2 * v + c;
+        column.clear();
+        column.emplace_back(col, diagonal[v] + sigma * b[col]);
+        for (int j = graph.vertex_edge_start[v]; j < graph.vertex_edge_start[v + 1]; ++j) {
+          const int e = graph.vertex_edges[j];
+          column.emplace_back(2 * graph.other_vertex(e, v) + c, -0.5 * w[e]);
+        }
+        if (next_on_loop[v] >= 0) {
+          if (c == 0) {
+            column.emplace_back(2 * next_on_loop[v] + 1, -0.25);
+            column.emplace_back(2 * previous_on_loop[v] + 1, 0.25);
+          } else {
+            column.emplace_back(2 * previous_on_loop[v], -0.25);
+            column.emplace_back(2 * next_on_loop[v], 0.25);
+          }
+        }
+        std::sort(column.begin(), column.end());
+        outer[col] = written;
+        for (const auto& [r, x] : column) {
+          if (written > outer[col] && inner[written - 1] == r) {  // parallel edges add up
+            value[written - 1] += x;
+            continue;
+          }
+          inner[written] = r;
+          value[written++] = x;
+        }
+      }
+    outer[2 * n] = written;
+    shifted.data().resize(written);
+  }
+  auto apply_Q = [&](const Eigen::MatrixXd& X) -> Eigen::MatrixXd {
+    Eigen::MatrixXd out = shifted * X;
+    out.noalias() -= sigma * (b.asDiagonal() * X);
+    return out;
+  };
   SparseSolver solver;
   solver.factor(shifted);
 
@@ -152,11 +185,11 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
   std::vector<int> boundary_dof;
   for (int i = 0; i < 2 * n; ++i)
     if (b[i] > 0.0) boundary_dof.push_back(i);
-  Eigen::MatrixXd QX = Q * X, P, QP;
+  Eigen::MatrixXd QX = apply_Q(X), P, QP;
   for (int it = 0; it < kMaxIterations; ++it) {
     Eigen::MatrixXd Y = solver.solve(b.asDiagonal() * X);
     remove_translations(Y);
-    const Eigen::MatrixXd QY = Q * Y;
+    const Eigen::MatrixXd QY = apply_Q(Y);
     std::vector<const Eigen::MatrixXd*> blocks{&Y, &X}, q_blocks{&QY, &QX};
     if (P.cols() > 0) blocks.push_back(&P), q_blocks.push_back(&QP);
     const Eigen::Index size = kBlock * static_cast<Eigen::Index>(blocks.size());
