@@ -613,6 +613,16 @@ TEST(ShortestPaths, GrowingWithTargetsIsExactForTheTargets) {
     }
   }
   EXPECT_TRUE(stopped_early);
+  // Then a target nearer the new source than the earlier targets, then no targets at all: the search left off by
+  // the early stops resumes, so these are exact too (the first for its target, the last everywhere).
+  growing.add_sources({42}, {43});
+  all.push_back(42);
+  EXPECT_NEAR(growing.paths().distance[43], shortest_paths(d.graph, all).distance[43], 1e-12);
+  growing.add_sources({4000});
+  all.push_back(4000);
+  const ShortestPaths once = shortest_paths(d.graph, all);
+  for (int v = 0; v < d.graph.vertex_count; ++v)
+    ASSERT_NEAR(growing.paths().distance[v], once.distance[v], 1e-12 * (1.0 + once.distance[v])) << v;
   EXPECT_THROW(growing.add_sources({5}, {-3}), std::out_of_range);
 }
 

@@ -1,5 +1,6 @@
 #include "genusmap/geometry/shortest_paths.h"
 
+#include <algorithm>
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <boost/property_map/function_property_map.hpp>
@@ -110,6 +111,7 @@ struct GrowingShortestPaths::Impl {
   CsrGraph graph;
   ShortestPaths paths;
   std::vector<boost::default_color_type> color;
+  std::vector<int> unfinished;  // still queued when a search stopped at its targets: the next search resumes them
 };
 
 GrowingShortestPaths::GrowingShortestPaths(const SurfaceGraph& graph, const std::vector<double>& weights)
@@ -156,32 +158,39 @@ class StopAtTargets : public boost::default_dijkstra_visitor {
 void GrowingShortestPaths::add_sources(const std::vector<int>& sources, const std::vector<int>& targets) {
   Impl& s = *impl_;
   const CsrGraph& g = s.graph;
+  for (int t : targets)
+    if (t < 0 || t >= static_cast<int>(s.paths.distance.size())) throw std::out_of_range("target vertex out of range");
+  for (int v : sources)
+    if (v < 0 || v >= static_cast<int>(s.paths.distance.size())) throw std::out_of_range("source vertex out of range");
   std::vector<int> fresh;
   for (int v : sources) {
-    if (v < 0 || v >= static_cast<int>(s.paths.distance.size())) throw std::out_of_range("source vertex out of range");
-    if (s.paths.distance[v] == 0.0 && s.paths.predecessor[v] == v) continue;  // already a source
+    if (s.paths.distance[v] == 0.0 && s.paths.predecessor[v] == v) continue;  // already a source (or listed twice)
     s.paths.distance[v] = 0.0;
     s.paths.predecessor[v] = v;
     fresh.push_back(v);
   }
-  if (fresh.empty()) return;
-  // Boost's no-init Dijkstra keeps the current distances as upper bounds: only vertices the new sources bring closer
-  // are relaxed again.
+  // Boost's no-init Dijkstra keeps the current distances as upper bounds. It starts from the new sources and from
+  // the vertices an earlier search left queued (each once), so that search goes on where it stopped.
+  std::vector<int> starts = fresh;
+  for (int v : s.unfinished)
+    if (std::find(fresh.begin(), fresh.end(), v) == fresh.end()) starts.push_back(v);
+  s.unfinished.clear();
+  if (starts.empty()) return;
   std::fill(s.color.begin(), s.color.end(), boost::white_color);
   auto index = boost::get(boost::vertex_index, g);
   auto weight_map = boost::make_function_property_map<CsrGraph::edge_descriptor, double>(
       [&](const CsrGraph::edge_descriptor& d) { return s.weights[g[d].edge]; });
-  for (int t : targets)
-    if (t < 0 || t >= static_cast<int>(s.paths.distance.size())) throw std::out_of_range("target vertex out of range");
   try {
     boost::dijkstra_shortest_paths_no_init(
-        g, fresh.begin(), fresh.end(), boost::make_iterator_property_map(s.paths.predecessor.begin(), index),
+        g, starts.begin(), starts.end(), boost::make_iterator_property_map(s.paths.predecessor.begin(), index),
         boost::make_iterator_property_map(s.paths.distance.begin(), index), weight_map, index, std::less<double>(),
         boost::closed_plus<double>(kBlocked), 0.0, StopAtTargets(s.paths.distance, targets),
         boost::make_iterator_property_map(s.color.begin(), index));
   } catch (const TargetsFinal&) {
-    // Every target is final. The vertices still queued keep distances that are upper bounds; a later search that
-    // brings them closer queues them again, and one that does not cannot bring a target closer through them.
+    // Every target is final. The vertices still queued (gray, the one just taken among them) keep upper bounds;
+    // they are where the next search resumes.
+    for (int v = 0; v < static_cast<int>(s.color.size()); ++v)
+      if (s.color[v] == boost::gray_color) s.unfinished.push_back(v);
   }
 }
 

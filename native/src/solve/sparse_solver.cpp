@@ -16,6 +16,18 @@ namespace {
 // cost more than they save); above, the supernodal one wins.
 constexpr Eigen::Index kSupernodalFrom = 1500000;
 
+// Non-zeros of A as a full symmetric matrix (the measure above): a matrix that stores only its lower triangle counts
+// its off-diagonal entries twice.
+Eigen::Index symmetric_nonzeros(const Eigen::SparseMatrix<double>& A) {
+  Eigen::Index upper = 0, diagonal = 0;
+  for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it) {
+      if (it.row() < j) ++upper;
+      if (it.row() == j) ++diagonal;
+    }
+  return upper > 0 ? A.nonZeros() : 2 * A.nonZeros() - diagonal;
+}
+
 #ifdef GENUSMAP_HAVE_CHOLMOD
 // Eigen's CHOLMOD wrapper, plus a symbolic analysis with a given fill-reducing order (CHOLMOD_GIVEN) and access to
 // the order a factorization used. Only the lower triangle of a matrix is read (stype -1).
@@ -24,7 +36,7 @@ class Cholmod : public Eigen::CholmodBase<Eigen::SparseMatrix<double>, Eigen::Lo
 
  public:
   void choose(const Eigen::SparseMatrix<double>& A) {
-    const bool simplicial = A.nonZeros() < kSupernodalFrom;
+    const bool simplicial = symmetric_nonzeros(A) < kSupernodalFrom;
     m_cholmod.final_asis = simplicial ? 0 : 1;
     m_cholmod.supernodal = simplicial ? CHOLMOD_SIMPLICIAL : CHOLMOD_SUPERNODAL;
     m_cholmod.final_ll = simplicial ? 1 : 0;
@@ -92,7 +104,9 @@ void SparseSolver::factor(const Eigen::SparseMatrix<double>& A, const std::vecto
 #ifdef GENUSMAP_HAVE_CHOLMOD
   impl_->choose(A);
   impl_->solver.analyze(A, order);
-  if (impl_->solver.info() == Eigen::Success) impl_->solver.factorize(A);
+  if (impl_->solver.info() != Eigen::Success)
+    throw std::runtime_error("sparse symbolic analysis failed (" + backend() + ") for the given order");
+  impl_->solver.factorize(A);
 #else
   impl_->solver.compute(A);  // Eigen's LDL^T orders the matrix itself
 #endif

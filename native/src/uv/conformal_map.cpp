@@ -114,7 +114,7 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
   solver.factor(shifted);
 
   // Block inverse iteration with Rayleigh-Ritz: a block of 4 vectors, each step one 4-column solve, the translations
-  // removed, then the smallest Ritz vectors of (Q, B) in the span of the new block, the current one and the previous
+  // removed, then the smallest Ritz vectors of (Q, B) in the span of the new block, the current one and a momentum
   // one (below). The low spectrum is clustered (every holomorphic map has a near-zero conformal energy, and they come
   // in pairs, x and x turned by 90 degrees), so plain subspace iteration from a generic start is slow: 46 steps on
   // the 131k-face torus, the cap of 100 at 1.3M faces. The block therefore starts from boundary first flattening
@@ -176,9 +176,9 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
     for (int v = 0; v < n; ++v) trial.row(v) << x[2 * v], x[2 * v + 1];
     return is_bijective_disk_map(F, trial, loop);
   };
-  // Rayleigh-Ritz over the new block Y = (Q + sigma B)^-1 B X, the current block X and the previous one (the
-  // momentum of LOBPCG: the three blocks converge in far fewer steps than Y's alone where the spectrum is clustered;
-  // 1.3M faces: 27 steps -> 8). The small pencil is built from the blocks directly (B only has boundary entries, and
+  // Rayleigh-Ritz over the new block Y = (Q + sigma B)^-1 B X, the current block X and the momentum P (LOBPCG: the
+  // last step's change of X along Y and the older P; the three blocks converge in far fewer steps than Y's alone
+  // where the spectrum is clustered; 1.3M faces: 27 steps -> 8). The small pencil is built from the blocks directly (B only has boundary entries, and
   // Q times a Ritz block is the same combination of Q times the blocks, so only Q Y is a new product); columns are
   // scaled to unit B-norm and directions of ~zero boundary mass (B is zero inside: an unbounded energy ratio, never
   // the minimum; or a block that has become dependent on the others) are dropped.
@@ -215,7 +215,7 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
     const double largest = mass.eigenvalues().maxCoeff();
     std::vector<Eigen::Index> kept;
     for (Eigen::Index j = 0; j < size; ++j)
-      if (mass.eigenvalues()[j] > 1e-10 * largest) kept.push_back(j);
+      if (mass.eigenvalues()[j] > 1e-8 * largest) kept.push_back(j);
     if (static_cast<int>(kept.size()) < kBlock) throw std::runtime_error("the conformal map's Ritz space collapsed");
     Eigen::MatrixXd T(size, static_cast<Eigen::Index>(kept.size()));  // B-orthonormal basis of the kept directions
     for (size_t j = 0; j < kept.size(); ++j)
@@ -225,16 +225,20 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
     if (ritz.info() != Eigen::Success) throw std::runtime_error("the conformal map's Rayleigh-Ritz step failed");
     // ascending: column 0 is the lowest
     const Eigen::MatrixXd coefficients = scale.asDiagonal() * T * ritz.eigenvectors().leftCols(kBlock);
-    Eigen::MatrixXd next_X = Eigen::MatrixXd::Zero(2 * n, kBlock), next_QX = Eigen::MatrixXd::Zero(2 * n, kBlock);
+    // The new X, and the new momentum P: its parts along Y and the old P only (LOBPCG's direction, nearly
+    // orthogonal to X, which keeps the next pencil well conditioned).
+    Eigen::MatrixXd next_P = Eigen::MatrixXd::Zero(2 * n, kBlock), next_QP = Eigen::MatrixXd::Zero(2 * n, kBlock);
     for (size_t a = 0; a < blocks.size(); ++a) {
+      if (a == 1) continue;  // X's part
       const auto c = coefficients.middleRows(kBlock * static_cast<Eigen::Index>(a), kBlock);
-      next_X.noalias() += *blocks[a] * c;
-      next_QX.noalias() += *q_blocks[a] * c;
+      next_P.noalias() += *blocks[a] * c;
+      next_QP.noalias() += *q_blocks[a] * c;
     }
-    P = std::move(X);
-    QP = std::move(QX);
-    X = std::move(next_X);
-    QX = std::move(next_QX);
+    const auto cx = coefficients.middleRows(kBlock, kBlock);
+    X = X * cx + next_P;
+    QX = QX * cx + next_QP;
+    P = std::move(next_P);
+    QP = std::move(next_QP);
     const double next = ritz.eigenvalues()[0];
     const double change = std::abs(next - lambda);
     lambda = next;

@@ -166,7 +166,8 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
                        const UnwrapOptions& options, const ConformalStart& known, double progress_from,
                        double progress_to, ChartReport& report, std::vector<StageTime>& timings) {
   // the map already computed for the chart (while its cones were checked), if any
-  const RowMatrixX2d known_uv = known.uv.rows() == c.V.rows() ? known.uv : RowMatrixX2d();
+  static const RowMatrixX2d none;
+  const RowMatrixX2d& known_uv = known.uv.rows() == c.V.rows() ? known.uv : none;
   auto fixed = [&](InteriorWeights w, BoundaryShape shape) {
     const RowMatrixX2d boundary = map_boundary(c.V, loop, shape, options.spacing);
     return fixed_boundary_map(c.V, c.F, graph, loop, boundary, w);
@@ -654,7 +655,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     const Chart& c = charts[i];
     const int first = first_vertex[i];
     cut_positions.middleRows(first, c.V.rows()) = c.V;
-    vertex_chart.segment(first, c.V.rows()).setConstant(i);
+    vertex_chart.segment(first, c.V.rows()).setConstant(chart_mapped[i] ? i : -1);  // -1: not packed
     for (size_t v = 0; v < c.work_vertex.size(); ++v) cut_origin[first + v] = c.work_vertex[v];
     for (Eigen::Index f = 0; f < c.F.rows(); ++f)
       cut_faces.row(c.cut_face[static_cast<size_t>(f)]) = c.F.row(f).array() + first;

@@ -36,7 +36,8 @@ class GrowingShortestPaths {
   GrowingShortestPaths& operator=(const GrowingShortestPaths&) = delete;
   /// @param[in] targets  if given, the search may stop as soon as every target's distance is final: the targets'
   ///                     distances and paths are then exact, other vertices' distances upper bounds (each with a
-  ///                     real path to a source), and later calls stay exact for their targets too. Empty: all exact.
+  ///                     real path to a source). The next call resumes what was left, so every call is exact for its
+  ///                     own targets, and with no targets for every vertex.
   void add_sources(const std::vector<int>& sources, const std::vector<int>& targets = {});
   const ShortestPaths& paths() const;
   /// The paths, moved out (the search is empty after).
