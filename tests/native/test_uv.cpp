@@ -658,14 +658,20 @@ TEST(SparseSolver, GivenOrderSolvesTheSameSystem) {
   const Eigen::MatrixXd b = Eigen::MatrixXd::Random(4, 2);
   SparseSolver plain, ordered;
   plain.factor(A);
-  ordered.factor(A, {3, 1, 0, 2});
+  ordered.factor(A, {1, 3, 0, 2});
   EXPECT_LT((plain.solve(b) - ordered.solve(b)).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((A * ordered.solve(b) - b).cwiseAbs().maxCoeff(), 1e-12);
   std::vector<int> reported = ordered.ordering();
-  if (!reported.empty()) {  // the CHOLMOD backend reports it (postordered, so maybe not as given)
-    std::sort(reported.begin(), reported.end());
-    EXPECT_EQ(reported, (std::vector<int>{0, 1, 2, 3}));
+  if (SparseSolver::backend() == "cholmod") {
+    // the order given is the order used: 1, 3, 0, 2 is already a postorder of its elimination tree (1 and 3 are
+    // children of 0, 0 of 2), so CHOLMOD's postordering keeps it; its own order for A is another (2, 3, 1, 0)
+    EXPECT_EQ(reported, (std::vector<int>{1, 3, 0, 2}));
+    plain.factor(A);
+    const std::vector<int> own = plain.ordering();
+    EXPECT_NE(own, reported);  // its own order differs, so the test tells them apart
   }
+  std::sort(reported.begin(), reported.end());
+  if (!reported.empty()) EXPECT_EQ(reported, (std::vector<int>{0, 1, 2, 3}));
   EXPECT_THROW(ordered.factor(A, {0, 1, 2}), std::invalid_argument);
   EXPECT_THROW(ordered.factor(A, {0, 1, 1, 2}), std::invalid_argument);
   EXPECT_THROW(ordered.factor(A, {0, 1, 2, 4}), std::invalid_argument);

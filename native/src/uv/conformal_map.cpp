@@ -91,16 +91,8 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
             column.emplace_back(2 * next_on_loop[v], 0.25);
           }
         }
-        std::sort(column.begin(), column.end());
         outer[col] = written;
-        for (const auto& [r, x] : column) {
-          if (written > outer[col] && inner[written - 1] == r) {  // parallel edges add up
-            value[written - 1] += x;
-            continue;
-          }
-          inner[written] = r;
-          value[written++] = x;
-        }
+        uv_internal::append_column(column, inner, value, written);
       }
     outer[2 * n] = written;
     shifted.data().resize(written);

@@ -6,6 +6,7 @@
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "genusmap/common/types.h"
@@ -49,6 +50,21 @@ inline std::vector<double> cotan_edge_weights(const Eigen::Ref<const RowMatrixX3
     }
   }
   return weight;
+}
+
+// Appends one column of a compressed sparse matrix: its (row, value) entries sorted by row, entries of the same row
+// (parallel edges, if a mesh has any) added up. written: the entries so far, advanced.
+inline void append_column(std::vector<std::pair<int, double>>& column, int* inner, double* value, int& written) {
+  std::sort(column.begin(), column.end());
+  const int begin = written;
+  for (const auto& [r, x] : column) {
+    if (written > begin && inner[written - 1] == r) {
+      value[written - 1] += x;
+      continue;
+    }
+    inner[written] = r;
+    value[written++] = x;
+  }
 }
 
 // clamp > 0: every weight is raised to at least clamp times the mean |weight| (positive definite even on meshes with
@@ -105,18 +121,9 @@ inline DiskLaplacian disk_laplacian(const Eigen::Ref<const RowMatrixX3d>& V, con
       else if (d.index[other] < 0)
         aib.emplace_back(i, d.position_on_loop[other], -d.weight[e]);
     }
-    std::sort(column.begin(), column.end());
+    column.emplace_back(i, diagonal);  // the lowest row: first
     outer[i] = written;
-    inner[written] = i;
-    value[written++] = diagonal;
-    for (const auto& [r, w] : column) {
-      if (inner[written - 1] == r) {  // parallel edges, if a mesh has any, add up
-        value[written - 1] += w;
-        continue;
-      }
-      inner[written] = r;
-      value[written++] = w;
-    }
+    append_column(column, inner, value, written);
   }
   outer[ni] = written;
   d.Aii.data().resize(written);
