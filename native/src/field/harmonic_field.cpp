@@ -19,41 +19,17 @@ Eigen::VectorXd harmonic_field(const Eigen::Ref<const RowMatrixX3d>& V, const Ei
   const int n = graph.vertex_count;
   if (constrained.empty() || constrained.size() != values.size())
     throw std::invalid_argument("harmonic_field needs one value per constrained vertex (and at least one)");
-  const std::vector<double> w = cotan_edge_weights(V, F, graph);
-  std::vector<int> slot(static_cast<size_t>(n), 0);
+  // Dirichlet conditions at the constrained vertices: A_ff f_f = -A_fx values.
+  const DirichletLaplacian d = dirichlet_laplacian(graph, cotan_edge_weights(V, F, graph), constrained);
   Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
-  for (size_t k = 0; k < constrained.size(); ++k) {
-    slot[constrained[k]] = -1;
-    f[constrained[k]] = values[k];
-  }
-  int free_count = 0;
-  for (int v = 0; v < n; ++v) slot[v] = slot[v] < 0 ? -1 : free_count++;
-  if (free_count == 0) return f;
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(static_cast<size_t>(graph.edge_count()) * 2 + static_cast<size_t>(free_count));
-  Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(free_count), rhs = Eigen::VectorXd::Zero(free_count);
-  for (int e = 0; e < graph.edge_count(); ++e) {
-    const auto [a, b] = graph.edge_vertices[e];
-    const int sa = slot[a], sb = slot[b];
-    if (sa >= 0) diagonal[sa] += w[e];
-    if (sb >= 0) diagonal[sb] += w[e];
-    if (sa >= 0 && sb >= 0) {
-      entries.emplace_back(sa, sb, -w[e]);
-      entries.emplace_back(sb, sa, -w[e]);
-    } else if (sa >= 0) {
-      rhs[sa] += w[e] * f[b];
-    } else if (sb >= 0) {
-      rhs[sb] += w[e] * f[a];
-    }
-  }
-  for (int i = 0; i < free_count; ++i) entries.emplace_back(i, i, diagonal[i]);
-  Eigen::SparseMatrix<double> A(free_count, free_count);
-  A.setFromTriplets(entries.begin(), entries.end());
+  for (size_t k = 0; k < constrained.size(); ++k) f[constrained[k]] = values[k];
+  if (d.free_count() == 0) return f;
+  Eigen::VectorXd g(static_cast<Eigen::Index>(values.size()));
+  for (size_t k = 0; k < values.size(); ++k) g[static_cast<Eigen::Index>(k)] = values[k];
   SparseSolver solver;
-  solver.factor(A);
-  const Eigen::VectorXd x = solver.solve(rhs);
-  for (int v = 0; v < n; ++v)
-    if (slot[v] >= 0) f[v] = x[slot[v]];
+  solver.factor(d.Aff);
+  const Eigen::VectorXd x = solver.solve(-(d.Afx * g));
+  for (int i = 0; i < d.free_count(); ++i) f[d.free_vertex[i]] = x[i];
   return f;
 }
 

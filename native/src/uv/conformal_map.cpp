@@ -11,7 +11,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "disk_laplacian.h"
+#include "common/compressed_columns.h"
+#include "genusmap/geometry/cotan_laplacian.h"
 #include "genusmap/solve/sparse_solver.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/uv_overlaps.h"
@@ -40,7 +41,9 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
   // boundary area 1/2 sum_{i->j} (u_i v_j - u_j v_i).
   // Exact cotangent weights: E_C is a sum of per-triangle conformal energies, each >= 0, so Q stays positive
   // semi-definite with obtuse (negative) weights. Clamping them, as the harmonic fields do, would change the energy.
-  const std::vector<double> w = uv_internal::cotan_edge_weights(V, F, graph);
+  CotanOptions exact;
+  exact.exact = true;
+  const std::vector<double> w = cotan_edge_weights(V, F, graph, exact);
   std::vector<double> diagonal(static_cast<size_t>(n), 0.0);
   for (int e = 0; e < graph.edge_count(); ++e) {
     const auto [a, c] = graph.edge_vertices[e];
@@ -92,7 +95,7 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
           }
         }
         outer[col] = written;
-        uv_internal::append_column(column, inner, value, written);
+        append_column(column, inner, value, written);
       }
     outer[2 * n] = written;
     shifted.data().resize(written);
