@@ -171,12 +171,17 @@ void GrowingShortestPaths::add_sources(const std::vector<int>& sources, const st
   }
   // Boost's no-init Dijkstra keeps the current distances as upper bounds. It starts from the new sources and from
   // the vertices an earlier search left queued (each once), so that search goes on where it stopped.
+  // (The colours mark the starts while they are gathered, then every vertex is white again.)
   std::vector<int> starts = fresh;
+  for (int v : fresh) s.color[v] = boost::black_color;
   for (int v : s.unfinished)
-    if (std::find(fresh.begin(), fresh.end(), v) == fresh.end()) starts.push_back(v);
+    if (s.color[v] != boost::black_color) {
+      s.color[v] = boost::black_color;
+      starts.push_back(v);
+    }
   s.unfinished.clear();
-  if (starts.empty()) return;
   std::fill(s.color.begin(), s.color.end(), boost::white_color);
+  if (starts.empty()) return;
   auto index = boost::get(boost::vertex_index, g);
   auto weight_map = boost::make_function_property_map<CsrGraph::edge_descriptor, double>(
       [&](const CsrGraph::edge_descriptor& d) { return s.weights[g[d].edge]; });
