@@ -55,8 +55,10 @@ OPTIONS = argparse.Namespace(zip=None, samples=None, summary=None, meshes=None, 
 
 # ----------------------------------------------------------------------------------------------- helpers
 
-def snapshot(mesh):
-    """Raw bytes of everything the add-on must never change: positions, polygons, edges, seams, UV layers."""
+def snapshot(mesh, selection=False):
+    """Raw bytes of everything the add-on must never change: positions, polygons, edges, seams, UV layers (their
+    UVs, select and pin flags, which one is active), hide flags, materials, smooth shading, generic attributes; with
+    ``selection`` also the vertex, edge and face selection (tests that select in edit mode select first)."""
     def grab(collection, attribute, dtype, per_item=1):
         buffer = np.empty(len(collection) * per_item, dtype=dtype)
         collection.foreach_get(attribute, buffer)
@@ -70,10 +72,34 @@ def snapshot(mesh):
         "edge_vertices": grab(mesh.edges, "vertices", np.int32, 2),
         "use_seam": grab(mesh.edges, "use_seam", bool),
         "uv_layers": tuple(layer.name for layer in mesh.uv_layers),
+        "uv_active": mesh.uv_layers.active_index,
+        "hide": tuple(grab(items, "hide", bool) for items in (mesh.vertices, mesh.edges, mesh.polygons)),
+        "material_index": grab(mesh.polygons, "material_index", np.int32),
+        "use_smooth": grab(mesh.polygons, "use_smooth", bool),
     }
+    if selection:
+        data["select"] = tuple(grab(items, "select", bool) for items in (mesh.vertices, mesh.edges, mesh.polygons))
     for layer in mesh.uv_layers:
         data["uv:" + layer.name] = grab(layer.data, "uv", np.float32, 2)
+        data["uv_flags:" + layer.name] = tuple(grab(layer.data, flag, bool) for flag in ("select", "pin_uv"))
+    fields = {"FLOAT": ("value", np.float32, 1), "INT": ("value", np.int32, 1), "BOOLEAN": ("value", bool, 1),
+              "INT8": ("value", np.int8, 1), "FLOAT_VECTOR": ("vector", np.float32, 3),
+              "FLOAT2": ("vector", np.float32, 2), "FLOAT_COLOR": ("color", np.float32, 4),
+              "BYTE_COLOR": ("color", np.float32, 4)}
+    for attribute in mesh.attributes:
+        if attribute.name.startswith(".select_"):
+            continue  # the selection, stored as attributes since Blender 3.4: compared only with ``selection``
+        field = fields.get(attribute.data_type)
+        value = grab(attribute.data, *field) if field else None
+        data["attribute:" + attribute.name] = (attribute.domain, attribute.data_type, value)
     return data
+
+
+def select_everything(mesh):
+    """Select every vertex, edge and face (object mode), as edit mode's Select All would."""
+    for items in (mesh.vertices, mesh.edges, mesh.polygons):
+        items.foreach_set("select", np.ones(len(items), dtype=bool))
+    mesh.update()
 
 
 def decorate(mesh):
@@ -431,6 +457,7 @@ class MockLayout:
     def __init__(self, texts=None):
         self.texts = texts if texts is not None else []
         self.operators = []
+        self.props = []  # (data, property name) of every prop() drawn
 
     def __getattr__(self, name):
         def method(*args, **kwargs):
@@ -440,8 +467,11 @@ class MockLayout:
                 properties = types.SimpleNamespace(idname=args[0])
                 self.operators.append(properties)
                 return properties
+            if name == "prop":
+                self.props.append((args[0], args[1]))
             child = MockLayout(self.texts)
             child.operators = self.operators
+            child.props = self.props
             return child
         return method
 
@@ -928,8 +958,7 @@ def module(name):
 
 
 def without_uvs_and_seams(data):
-    return {key: value for key, value in data.items() if key not in ("use_seam", "uv_layers") and
-            not key.startswith("uv:")}
+    return {key: value for key, value in data.items() if key != "use_seam" and not key.startswith("uv")}
 
 
 def polygon_arrays(mesh):
@@ -998,7 +1027,8 @@ class UnwrapTest(unittest.TestCase):
 
     def check_unwrap(self, name, obj, before, layer=None, polygon_mask=None):
         mesh = obj.data
-        self.assertEqual(without_uvs_and_seams(snapshot(mesh)), without_uvs_and_seams(before),
+        self.assertEqual(without_uvs_and_seams(snapshot(mesh, selection="select" in before)),
+                         without_uvs_and_seams(before),
                          f"{name}: more than UVs and seams changed")
         uv = layer_uvs(mesh, layer)
         self.assertEqual(len(uv), len(mesh.loops), f"{name}: one UV per loop")
@@ -1221,10 +1251,9 @@ class UnwrapTest(unittest.TestCase):
             with self.subTest(mode=mode):
                 obj = open_sample("eight")
                 decorate(obj.data)
-                before = snapshot(obj.data)
+                select_everything(obj.data)
+                before = snapshot(obj.data, selection=True)
                 bpy.ops.object.mode_set(mode=mode)
-                if mode == "EDIT":
-                    bpy.ops.mesh.select_all(action="SELECT")
                 calls = []
 
                 def esc_pressed(fraction, stage):
@@ -1235,7 +1264,8 @@ class UnwrapTest(unittest.TestCase):
                     unwrapping.unwrap_objects(bpy.context, [obj], seams_mode="cut", progress=esc_pressed)
                 bpy.ops.object.mode_set(mode="OBJECT")
                 self.assertTrue(calls, "the progress callback was never called")
-                self.assertEqual(snapshot(obj.data), before, "a cancelled unwrap must leave the mesh byte-identical")
+                self.assertEqual(snapshot(obj.data, selection=True), before,
+                                 "a cancelled unwrap must leave the mesh byte-identical")
                 self.assertEqual(len(bpy.data.meshes), 1, "temporary mesh left behind")
 
     def test_worker_thread_cancels(self):
@@ -1276,17 +1306,156 @@ class UnwrapTest(unittest.TestCase):
                 co[17, 0] = np.nan
                 obj.data.vertices.foreach_set("co", co.reshape(-1))
                 obj.data.update()
-                before = snapshot(obj.data)
+                select_everything(obj.data)
+                before = snapshot(obj.data, selection=True)
                 bpy.ops.object.mode_set(mode=mode)
-                if mode == "EDIT":
-                    bpy.ops.mesh.select_all(action="SELECT")
                 with self.assertRaises(RuntimeError) as caught:  # bpy.ops turns the ERROR report into RuntimeError
                     run_unwrap(seams="CUT")
                 bpy.ops.object.mode_set(mode="OBJECT")
                 self.assertIn("bob_small", str(caught.exception))
                 self.assertIn("17", str(caught.exception))
-                self.assertEqual(snapshot(obj.data), before, "a failed unwrap must leave the mesh byte-identical")
+                self.assertEqual(snapshot(obj.data, selection=True), before,
+                                 "a failed unwrap must leave the mesh byte-identical")
                 self.assertEqual(len(bpy.data.meshes), 1, "temporary mesh left behind")
+
+    def operator_stub(self, **properties):
+        """The operator's own methods on a stand-in instance (an operator cannot be created outside a run), with
+        its properties' defaults and a list of its reports: drives the interactive path headless."""
+        operator = module(".ops.unwrap").GENUSMAP_OT_unwrap
+        values = {prop.identifier: prop.default for prop in bpy.ops.mesh.genusmap_unwrap.get_rna_type().properties
+                  if prop.identifier != "rna_type"}
+        values.update(properties)
+        stub = types.SimpleNamespace(reports=[], _timer=None, **values)
+        stub.report = lambda level, text: stub.reports.append((set(level), text))
+        for name in ("_plan", "_fail", "_write_and_report", "_finish", "_clean_up", "_show_status", "_settings",
+                     "modal", "draw"):
+            setattr(stub, name, types.MethodType(getattr(operator, name), stub))
+        return stub
+
+    def test_modal_run_writes_at_the_end_unless_escaped(self):
+        """The interactive path (worker thread, then modal timer ticks): Esc pressed after the computation ended but
+        before the next tick still writes nothing; without Esc the tick writes the UVs and reports the result."""
+        uvmaps = module(".uvmaps")
+        for mode in ("OBJECT", "EDIT"):
+            for escape in (True, False):
+                with self.subTest(mode=mode, escape=escape):
+                    obj = open_sample("eight")
+                    decorate(obj.data)
+                    select_everything(obj.data)
+                    before = snapshot(obj.data, selection=True)
+                    bpy.ops.object.mode_set(mode=mode)
+                    stub = self.operator_stub(seams="CUT")
+                    stub._plans = stub._plan(bpy.context)
+                    self.assertIsNotNone(stub._plans, stub.reports)
+                    stub._worker = uvmaps.UnwrapWorker([plan.request(stub._settings()) for plan in stub._plans])
+                    stub._worker.start()
+                    stub._worker.join(timeout=300)  # computed; the next timer tick has not come yet
+                    self.assertFalse(stub._worker.cancelled)
+                    if escape:
+                        esc = types.SimpleNamespace(type="ESC", value="PRESS")
+                        self.assertEqual(stub.modal(bpy.context, esc), {"RUNNING_MODAL"})
+                    outcome = stub.modal(bpy.context, types.SimpleNamespace(type="TIMER", value="NOTHING"))
+                    bpy.ops.object.mode_set(mode="OBJECT")
+                    if escape:
+                        self.assertEqual(outcome, {"CANCELLED"})
+                        self.assertTrue(any("cancelled" in text for _, text in stub.reports), stub.reports)
+                        self.assertEqual(snapshot(obj.data, selection=True), before,
+                                         "Esc must leave the mesh byte-identical")
+                        continue
+                    self.assertEqual(outcome, {"FINISHED"}, stub.reports)
+                    summary = [text for level, text in stub.reports if "INFO" in level and text.startswith("eight:")]
+                    self.assertTrue(summary and "0 flipped" in summary[0] and "symmetric Dirichlet" in summary[0],
+                                    stub.reports)
+                    self.check_unwrap("eight", obj, before, layer="GenusmapTestUV")
+
+    def test_pack_failure_leaves_mesh_unchanged(self):
+        """Blender's Pack Islands failing (edit mode has already written the UVs into the edit mesh then): the
+        previous UVs, UV selection and active UV map come back, a UV map created for the run is removed."""
+        unwrapping = module(".blender.unwrapping")
+        real_bpy = unwrapping.bpy
+
+        class FailingUV:
+            def pack_islands(self, **_):
+                return {"CANCELLED"}
+
+            def __getattr__(self, name):
+                return getattr(real_bpy.ops.uv, name)
+
+        class Ops:
+            uv = FailingUV()
+
+            def __getattr__(self, name):
+                return getattr(real_bpy.ops, name)
+
+        class Bpy:
+            ops = Ops()
+
+            def __getattr__(self, name):
+                return getattr(real_bpy, name)
+
+        for mode in ("OBJECT", "EDIT"):
+            for layer in ("", "Fresh UVs"):
+                with self.subTest(mode=mode, layer=layer):
+                    obj = open_sample("eight")
+                    decorate(obj.data)
+                    select_everything(obj.data)
+                    before = snapshot(obj.data, selection=True)
+                    bpy.ops.object.mode_set(mode=mode)
+                    unwrapping.bpy = Bpy()
+                    try:
+                        with self.assertRaises(RuntimeError) as caught:
+                            run_unwrap(seams="CUT", uv_layer=layer)
+                    finally:
+                        unwrapping.bpy = real_bpy
+                    bpy.ops.object.mode_set(mode="OBJECT")
+                    self.assertIn("Pack Islands", str(caught.exception))
+                    self.assertEqual(snapshot(obj.data, selection=True), before,
+                                     "a failed pack must leave the mesh byte-identical")
+                    self.assertEqual((len(bpy.data.meshes), len(bpy.data.objects)), (1, 1), "temporaries left")
+
+    def test_redo_panel_shows_every_option(self):
+        stub = self.operator_stub()
+        stub.layout = MockLayout()
+        stub.draw(bpy.context)
+        drawn = [name for data, name in stub.layout.props if data is stub]
+        properties = [prop.identifier for prop in bpy.ops.mesh.genusmap_unwrap.get_rna_type().properties
+                      if prop.identifier != "rna_type"]
+        self.assertEqual(sorted(drawn), sorted(properties))
+        for name in ("method", "seams", "iterations", "margin", "uv_layer"):  # what the issue asks for
+            self.assertIn(name, drawn)
+
+    def test_method_iterations_and_margin_take_effect(self):
+        """The redo panel's choices reach the computation: Tutte and Mean Value (circle boundary) are flip-free with
+        more distortion than Automatic, no refinement leaves more, a wider margin packs the same chart smaller."""
+        measured = {}
+        for options in ((), (("method", "TUTTE"),), (("method", "MVC"),), (("iterations", 0),),
+                        (("margin", 0.2),)):
+            obj = open_sample("eight")
+            clear_seams(obj.data)
+            before = snapshot(obj.data)
+            self.assertEqual(run_unwrap(seams="CUT", **dict(options)), {"FINISHED"})
+            uv = self.check_unwrap(f"eight {dict(options)}", obj, before)
+            area, _ = triangle_uv_areas(obj.data, uv.astype(np.float64))
+            measured[options] = (library_uv_metrics(obj.data, uv)["symmetric_dirichlet"], float(area.sum()))
+        automatic = measured[()]
+        for options in ((("method", "TUTTE"),), (("method", "MVC"),), (("iterations", 0),)):
+            self.assertGreater(measured[options][0], automatic[0] * 1.01, options)
+        self.assertAlmostEqual(measured[(("margin", 0.2),)][0], automatic[0], places=6)
+        self.assertLess(measured[(("margin", 0.2),)][1], 0.99 * automatic[1])
+
+    def test_ngons_keep_their_polygons(self):
+        """A cylinder with 16-gon caps: the caps stay 16-gons and each of their corners gets its own flip-free UV."""
+        bpy.ops.wm.read_homefile(use_empty=True)
+        bpy.ops.mesh.primitive_cylinder_add(vertices=16, end_fill_type="NGON")
+        obj = bpy.context.active_object
+        clear_seams(obj.data)
+        sizes = grab_array(obj.data.polygons, "loop_total", np.int32).tolist()
+        self.assertEqual(sorted(set(sizes)), [4, 16])
+        before = snapshot(obj.data)
+        self.assertEqual(run_unwrap(), {"FINISHED"})
+        self.assertEqual(grab_array(obj.data.polygons, "loop_total", np.int32).tolist(), sizes)
+        self.check_unwrap("cylinder", obj, before)
+        self.assertTrue(seam_pairs(obj.data), "a closed cylinder needs a seam")
 
     def test_non_orientable_strip(self):
         """The Moebius strip is opened where its orientation clashes: one flip-free chart, seams marked there."""
@@ -1336,6 +1505,13 @@ def read_obj_with_uvs(path):
     return np.array(vertices), np.array(texture), faces
 
 
+def obj_uv_areas(VT, faces):
+    """Signed 'vt' area of every triangle of an OBJ read by read_obj_with_uvs (fan-triangulated polygons)."""
+    corners = np.array([[face[0][1], face[k][1], face[k + 1][1]] for face in faces for k in range(1, len(face) - 1)])
+    a, b, c = VT[corners[:, 0]], VT[corners[:, 1]], VT[corners[:, 2]]
+    return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+
+
 class UnwrapCommandLineTest(unittest.TestCase):
     def test_unwrap_link_holes_and_angle_weight(self):
         seams = {}
@@ -1347,6 +1523,7 @@ class UnwrapCommandLineTest(unittest.TestCase):
                 self.assertEqual(result.returncode, 0, result.stderr[-2000:])
                 report = json.loads(result.stdout)
                 self.assertEqual(report["metrics"]["flipped"], 0, flags)
+                self.assertEqual(int((obj_uv_areas(*read_obj_with_uvs(out)[1:]) <= 0).sum()), 0, flags)
                 seams[flags] = report["seam_edges"]
             bad = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "holes.off"), "--out",
                                os.path.join(folder, "x.obj"), "--angle-weight", "-1")
@@ -1366,6 +1543,7 @@ class UnwrapCommandLineTest(unittest.TestCase):
                 self.assertEqual(result.returncode, 0, result.stderr[-2000:])
                 reports[flags] = json.loads(result.stdout)
                 self.assertEqual(reports[flags]["metrics"]["flipped"], 0, flags)
+                self.assertEqual(int((obj_uv_areas(*read_obj_with_uvs(out)[1:]) <= 0).sum()), 0, flags)
             bad = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "spot.obj"), "--out",
                                os.path.join(folder, "x.obj"), "--max-stretch", "0.5")
             self.assertNotEqual(bad.returncode, 0)
@@ -1444,6 +1622,66 @@ class UnwrapCommandLineTest(unittest.TestCase):
         self.assertEqual(len(seam_pairs(mesh)), report["seam_edges"])
         self.assertEqual(cut_open_topology(mesh), [(1, 1)] * report["metrics"]["charts"])
         self.assertEqual(library_uv_metrics(mesh, uv)["flipped"], 0)
+
+    def test_unwrap_mesh_file_to_blend(self):
+        """A mesh file unwrapped into a new .blend: one mesh object with a flip-free UV map whose islands are the
+        marked seams' charts, each a disk."""
+        with tempfile.TemporaryDirectory() as folder:
+            out = os.path.join(folder, "eight.blend")
+            result = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out", out, "--json")
+            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+            report = json.loads(result.stdout)
+            bpy.ops.wm.open_mainfile(filepath=out, load_ui=False)
+        meshes = [obj.data for obj in bpy.data.objects if obj.type == "MESH"]
+        self.assertEqual(len(meshes), 1)
+        mesh = meshes[0]
+        self.assertEqual((len(mesh.vertices), len(mesh.polygons)), (315, 634))
+        uv = layer_uvs(mesh)
+        self.assertTrue(np.isfinite(uv).all())
+        area, _ = triangle_uv_areas(mesh, uv.astype(np.float64))
+        self.assertEqual(int((area <= 0).sum()), 0)
+        split, interior = uv_split_and_interior(mesh, uv)
+        self.assertEqual(split, seam_pairs(mesh) & interior)
+        self.assertEqual(len(seam_pairs(mesh)), report["seam_edges"])
+        self.assertEqual(cut_open_topology(mesh), [(1, 1)] * report["metrics"]["charts"])
+
+    def test_unwrap_blend_to_obj(self):
+        """A .blend object unwrapped into an OBJ: its polygons with one 'vt' per corner, flip-free, in [0, 1]."""
+        with tempfile.TemporaryDirectory() as folder:
+            out = os.path.join(folder, "eight.obj")
+            result = genusmap_cli("unwrap", os.path.join(OPTIONS.samples, "eight.blend"), "--out", out, "--json")
+            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+            report = json.loads(result.stdout)
+            V, VT, faces = read_obj_with_uvs(out)
+        self.assertEqual(report["name"], "eight.blend:eight")
+        self.assertEqual((len(V), len(faces)), (315, 634))
+        self.assertEqual(len(VT), sum(len(face) for face in faces), "one 'vt' per face corner")
+        self.assertTrue(all(uv is not None for face in faces for _, uv in face))
+        self.assertGreaterEqual(VT.min(), -1e-9)
+        self.assertLessEqual(VT.max(), 1 + 1e-9)
+        self.assertEqual(int((obj_uv_areas(VT, faces) <= 0).sum()), 0, "flipped UV triangles in the OBJ")
+
+    def test_unwrap_iterations_margin_and_text_report(self):
+        """--iterations 0 leaves more distortion, --margin 0.2 packs the chart smaller; without --json the summary
+        line says how many triangles flipped and the distortion."""
+        measured = {}
+        with tempfile.TemporaryDirectory() as folder:
+            for flags in ((), ("--iterations", "0"), ("--margin", "0.2")):
+                out = os.path.join(folder, "eight.obj")
+                result = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out", out, "--json",
+                                      *flags)
+                self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+                report = json.loads(result.stdout)
+                area = obj_uv_areas(*read_obj_with_uvs(out)[1:])
+                self.assertEqual(int((area <= 0).sum()), 0, flags)
+                measured[flags] = (report["metrics"]["symmetric_dirichlet"], float(area.sum()))
+            text = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out",
+                                os.path.join(folder, "text.obj"))
+        self.assertGreater(measured[("--iterations", "0")][0], measured[()][0] * 1.01)
+        self.assertLess(measured[("--margin", "0.2")][1], 0.9 * measured[()][1])
+        self.assertEqual(text.returncode, 0, text.stderr[-2000:])
+        self.assertIn("0 flipped", text.stdout)
+        self.assertIn(f"symmetric Dirichlet {measured[()][0]:.4g}", text.stdout)
 
     def test_cut_then_unwrap_with_its_seams(self):
         with tempfile.TemporaryDirectory() as folder:

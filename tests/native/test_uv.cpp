@@ -5,9 +5,12 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <set>
+#include <utility>
 
 #include "genusmap/cut/cut_open.h"
 #include "genusmap/cut/handle_loops.h"
@@ -277,6 +280,76 @@ TEST(Pack, ChartsLandInsideTheUnitSquareWithoutTouching) {
   EXPECT_EQ(count_uv_overlaps(corners, one_chart).pairs, 0);
 }
 
+// Each chart's topology as its output UVs show it, not as its report says: within a chart, corners with the same UV
+// are one vertex (a bijective map gives distinct vertices distinct UVs), so the seams and the mesh's holes are the
+// boundary. Counted here, without the library: per piece (faces joined across edges; a chart that keeps holes can
+// fall into pieces that touch at single vertices), chi = V - E + F and the boundary loops, where a boundary vertex
+// of degree 2k (the boundary touching itself, enclosing a hole) adds k - 1 loops. Every piece is genus 0
+// (chi = 2 - loops, loops >= 1); unless holes are kept inside the charts, a chart is one piece with one loop.
+void expect_uv_charts_genus_zero(const UnwrapResult& r, const std::vector<char>& kept, bool holes_kept) {
+  std::map<int, std::vector<Eigen::Index>> by_chart;
+  for (Eigen::Index t = 0; t < r.uv.rows(); ++t)
+    if (kept[t] && r.chart[t] >= 0) by_chart[r.chart[t]].push_back(t);
+  for (const auto& [chart, triangles] : by_chart) {
+    std::map<std::pair<double, double>, int> vertex_of_uv;
+    std::vector<std::array<int, 3>> faces;
+    for (Eigen::Index t : triangles) {
+      const auto q = r.uv.row(t);
+      std::array<int, 3> face{};
+      for (int k = 0; k < 3; ++k)
+        face[k] = vertex_of_uv.emplace(std::make_pair(q[2 * k], q[2 * k + 1]), static_cast<int>(vertex_of_uv.size()))
+                      .first->second;
+      faces.push_back(face);
+    }
+    std::map<std::pair<int, int>, std::vector<int>> edge_faces;
+    for (size_t f = 0; f < faces.size(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int a = faces[f][k], b = faces[f][(k + 1) % 3];
+        edge_faces[{std::min(a, b), std::max(a, b)}].push_back(static_cast<int>(f));
+      }
+    std::vector<int> piece(faces.size());
+    for (size_t f = 0; f < faces.size(); ++f) piece[f] = static_cast<int>(f);
+    std::function<int(int)> root = [&](int f) { return piece[f] == f ? f : piece[f] = root(piece[f]); };
+    for (const auto& [edge, incident] : edge_faces) {
+      ASSERT_LE(incident.size(), 2u) << "chart " << chart << ": an edge with more than two triangles";
+      if (incident.size() == 2) piece[root(incident[0])] = root(incident[1]);
+    }
+    std::map<int, std::set<int>> vertices;
+    std::map<int, int> face_count, edge_count;
+    std::map<int, std::vector<std::pair<int, int>>> boundary;
+    for (size_t f = 0; f < faces.size(); ++f) {
+      ++face_count[root(static_cast<int>(f))];
+      for (int v : faces[f]) vertices[root(static_cast<int>(f))].insert(v);
+    }
+    for (const auto& [edge, incident] : edge_faces) {
+      ++edge_count[root(incident[0])];
+      if (incident.size() == 1) boundary[root(incident[0])].push_back(edge);
+    }
+    for (const auto& [p, count] : face_count) {
+      const int chi = static_cast<int>(vertices[p].size()) - edge_count[p] + count;
+      std::map<int, int> degree, link;
+      std::function<int(int)> find = [&](int v) { return link.emplace(v, v).first->second == v ? v : link[v] = find(link[v]); };
+      for (const auto& [a, b] : boundary[p]) {
+        ++degree[a];
+        ++degree[b];
+        link[find(a)] = find(b);
+      }
+      std::set<int> loop_roots;
+      for (const auto& [a, b] : boundary[p]) loop_roots.insert(find(a));
+      int loops = static_cast<int>(loop_roots.size());
+      for (const auto& [v, d] : degree) loops += d / 2 - 1;
+      EXPECT_GE(loops, 1) << "chart " << chart;
+      EXPECT_EQ(chi, 2 - loops) << "chart " << chart << " (a piece of " << count << " triangles) is not genus 0";
+    }
+    if (!holes_kept) {
+      EXPECT_EQ(face_count.size(), 1u) << "chart " << chart << " falls apart";
+      const auto only = face_count.begin()->first;
+      EXPECT_EQ(static_cast<int>(vertices[only].size()) - edge_count[only] + face_count[only], 1)
+          << "chart " << chart << " is not a disk";
+    }
+  }
+}
+
 // Unwrap on every shared mesh: charts are verified disks, the UV triangles keep the input orientation (so the corner
 // order maps back correctly), no flip, no overlap.
 class UnwrapShared : public ::testing::TestWithParam<std::string> {};
@@ -285,11 +358,15 @@ TEST_P(UnwrapShared, EveryChartIsABijectiveDisk) {
   MeshBuildOptions build;
   build.weld = GetParam().find(".stl") != std::string::npos;
   const auto a = analyse_file(GetParam(), build);
-  for (UnwrapMethod method : {UnwrapMethod::automatic, UnwrapMethod::tutte, UnwrapMethod::mean_value}) {
+  for (int run = 0; run < 4; ++run) {
+    // the three methods with the mesh's holes kept inside the charts (the default), then automatic with them linked
+    const UnwrapMethod method = run == 1 ? UnwrapMethod::tutte : run == 2 ? UnwrapMethod::mean_value
+                                                                          : UnwrapMethod::automatic;
     UnwrapOptions options;
     options.method = method;
+    options.fill_holes = run < 3;
     const UnwrapResult r = unwrap(a.mesh, a.triangles.faces, options, nullptr, &a.triangles.tri_polygon);
-    SCOPED_TRACE(GetParam() + " " + to_string(method));
+    SCOPED_TRACE(GetParam() + " " + to_string(method) + (options.fill_holes ? "" : ", holes linked"));
     ASSERT_FALSE(r.charts.empty());
     for (const ChartReport& c : r.charts) {
       EXPECT_TRUE(c.disk) << "chart " << c.index << ": " << c.note;
@@ -315,6 +392,7 @@ TEST_P(UnwrapShared, EveryChartIsABijectiveDisk) {
       wrong += flipped[t] ? area > 0 : area < 0;
     }
     EXPECT_EQ(wrong, 0);
+    expect_uv_charts_genus_zero(r, kept, options.fill_holes);
     // a seam is a pair of input vertices; the charts' boundaries are exactly seams + the surface's own boundary
     for (const auto& s : r.seams) EXPECT_LT(s[0], s[1]);
   }

@@ -380,3 +380,56 @@ def test_holes_stay_holes_or_are_linked(meshes, name):
     if name != "double-torus-3-holes.off":  # many holes: no seam to reach them, and far less distortion
         assert kept["metrics"]["seam_length"] < linked["metrics"]["seam_length"]
         assert kept["metrics"]["symmetric_dirichlet"] <= linked["metrics"]["symmetric_dirichlet"]
+
+
+def test_overlap_prevention_keeps_each_chart_from_folding_over_itself(meshes):
+    """Without the boundary check the refinement lets spot's chart fold over itself (reported, and found by
+    uv_metrics' all-pairs test); with it, the default, no two triangles of a chart overlap."""
+    V, F = genusmap.read_mesh(meshes / "spot.obj")
+    folded = genusmap.unwrap(V, F, prevent_overlap=False)
+    kept = genusmap.unwrap(V, F)
+    assert folded["metrics"]["flipped"] == 0 and kept["metrics"]["flipped"] == 0
+    assert genusmap.uv_metrics(V, F, folded["uv"])["overlaps"] > 0
+    assert folded["metrics"]["overlaps"] > 0
+    assert genusmap.uv_metrics(V, F, kept["uv"])["overlaps"] == 0 and kept["metrics"]["overlaps"] == 0
+
+
+@pytest.mark.parametrize("name", ["double-torus-3-holes.off", "holes.off"])
+def test_parameter_domain_linking_gives_one_bijective_disk(meshes, name):
+    """Para-Graph: genus 0 with k boundaries, linked by straight cuts in the parameter domain, then mapped."""
+    V, F, tri_polygon = genusmap.read_mesh(meshes / name, polygons=True)
+    result = genusmap.unwrap(V, F, tri_polygon=tri_polygon, join="parameter", fill_holes=False)
+    assert result["metrics"]["flipped"] == 0 and result["metrics"]["overlaps"] == 0
+    assert np.all(signed_areas(result["uv"]) > 0)
+    assert len(result["seams"]) > 0
+    check_charts(V, F, result, holes_kept=False)
+    assert genusmap.uv_metrics(V, F, result["uv"])["overlaps"] == 0
+
+
+def test_report_lines_say_what_the_unwrap_did(meshes):
+    """The operator's and the command line's summary line and warnings, from a result."""
+    from genusmap import uvmaps
+
+    V, F = genusmap.read_mesh(meshes / "spot.obj")
+    good = genusmap.unwrap(V, F)
+    m = good["metrics"]
+    line = uvmaps.unwrap_summary_line(good, name="spot", seams_mode="automatic")
+    assert line.startswith(f"spot: {m['charts']} chart{'' if m['charts'] == 1 else 's'}, 0 flipped, ")
+    assert f"quasi-conformal mean {m['quasi_conformal_mean']:.4g} (max {m['quasi_conformal_max']:.4g})" in line
+    assert f"symmetric Dirichlet {m['symmetric_dirichlet']:.4g}" in line
+    assert f"{len(good['seams'])} seam edges (automatic cut)" in line
+    cones = sum(chart["cones"] for chart in good["charts"])
+    assert cones > 0 and f"{cones} cones cut to the boundary" in line
+    assert not [level for level, _ in uvmaps.unwrap_messages(good, "spot") if level == "WARNING"]
+    folded = genusmap.unwrap(V, F, prevent_overlap=False)
+    overlaps = folded["charts"][0]["overlaps"]
+    assert overlaps > 0
+    assert ("WARNING", f"spot: chart 0: {overlaps} overlapping triangle pair(s)") in uvmaps.unwrap_messages(folded,
+                                                                                                          "spot")
+    V, F = genusmap.read_mesh(meshes / "elephant-with-holes.off")
+    conformal = genusmap.unwrap(V, F, method="conformal")  # not flip-free there: the warning says how many
+    flipped = conformal["charts"][0]["flipped"]
+    assert flipped > 0
+    messages = uvmaps.unwrap_messages(conformal, "elephant")
+    assert ("WARNING", f"elephant: chart 0: {flipped} flipped triangle(s)") in messages
+    assert f"{conformal['metrics']['flipped']} flipped" in uvmaps.unwrap_summary_line(conformal)

@@ -204,7 +204,9 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
         worker.join()
         self._clean_up(context)
         plans = self._plans
-        if worker.cancelled:
+        # Esc counts even if it came after the computation had ended but before this timer tick ("cancelling..."
+        # was shown): nothing is written.
+        if worker.cancelled or worker.cancel_requested:
             self.report({"WARNING"}, "Unwrap cancelled (Esc); nothing was changed")
             return {"CANCELLED"}
         if worker.error is not None:
