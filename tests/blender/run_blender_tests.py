@@ -1426,7 +1426,8 @@ class UnwrapTest(unittest.TestCase):
 
     def test_method_iterations_and_margin_take_effect(self):
         """The redo panel's choices reach the computation: Tutte and Mean Value (circle boundary) are flip-free with
-        more distortion than Automatic, no refinement leaves more, a wider margin packs the same chart smaller."""
+        more distortion than Automatic, no refinement leaves more, a wider margin packs the same chart smaller
+        (Blender 3.4's Pack Islands scales the margin with the islands: 0.2 shrinks eight's one chart by about 4%)."""
         measured = {}
         for options in ((), (("method", "TUTTE"),), (("method", "MVC"),), (("iterations", 0),),
                         (("margin", 0.2),)):
