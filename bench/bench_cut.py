@@ -1,8 +1,9 @@
-"""Benchmark: Cut Handles per mesh, against the tree-cotree cut graph and one Cholesky factorization (the floor).
+"""Benchmark: Cut Handles per mesh, against the tree-cotree cut graph and one Cholesky solve (the floor).
 
 For each mesh: time per stage (field, Reeb graph, loops, smoothing, joining, verification), seam length divided by
 sqrt(surface area) for Reeb + min-cut (Lee loops and Para-Graph meridians) and for the tree-cotree cut graph, and
-the time of one factorization of the same mesh's cotangent Laplacian (CHOLMOD when built with it) in the same run.
+the time of one Cholesky solve (analysis, factorization, one solve) of the same mesh's cotangent Laplacian (CHOLMOD
+when built with it) in the same run.
 Boundaries are linked by geodesic paths (default) and, for comparison, in Para-Graph's parameter domain.
 Includes a >= 1M-face mesh (rocker-arm, genus 1, midpoint-subdivided).
 
@@ -35,7 +36,7 @@ def area(V, F):
 
 def run(name, V, F):
     scale = np.sqrt(area(V, F))
-    floor, backend = module().time_laplacian_factorization(V, F)
+    floor, backend = module().time_laplacian_solve(V, F)
     rows = {}
     for label, kwargs in (("lee", {"mode": "lee"}), ("paragraph", {"mode": "paragraph"}),
                           ("param-join", {"mode": "lee", "join": "parameter"}), ("tree-cotree", {"tree_cotree": True})):
@@ -61,7 +62,7 @@ def main():
     args = parser.parse_args()
     print("seam length / sqrt(area): Reeb + min-cut with Lee loops, with Para-Graph meridians, Lee loops with")
     print("Para-Graph's parameter-domain linking (p-join), and the tree-cotree cut graph;")
-    print("time of the default cut (Lee) against one Laplacian factorization of the same mesh (the floor)\n")
+    print("time of the default cut (Lee) against one Laplacian Cholesky solve of the same mesh (the floor)\n")
     print(f"{'mesh':26s} {'faces':>9s} {'method':>12s} {'lee':>8s} {'paragr.':>8s} {'p-join':>8s} {'cotree':>8s} "
           f"{'cut s':>8s} {'floor s':>8s} {'ratio':>8s}  stages (s)")
     backend = None

@@ -1,4 +1,4 @@
-"""Benchmark: genusmap.unwrap against Blender's and CGAL's parameterizations, with one Cholesky factorization as floor.
+"""Benchmark: genusmap.unwrap against Blender's and CGAL's parameterizations, with one Cholesky solve as floor.
 
 Meshes: camelhead (a disk), rocker-arm (genus 1), a generated torus with
 131,072 faces and two seam loops (one meridian, one longitude), and rocker-arm midpoint-subdivided to >= 1M faces
@@ -12,7 +12,8 @@ Meshes: camelhead (a disk), rocker-arm (genus 1), a generated torus with
 - CGAL 5.5 Surface_mesh_parameterization (bench/cgal_parameterize.cpp, built on demand): mean value coordinates with
   a circular border, and LSCM, on the disk genusmap.cut_open(V, F, seams) makes (only parameterize() is timed; only
   when the cut mesh is one disk);
-- the floor: one factorization of the same mesh's cotangent Laplacian (CHOLMOD when built with it).
+- the floor: one Cholesky solve of the same mesh's cotangent Laplacian (analysis, factorization and one solve;
+  CHOLMOD when built with it).
 
 Every UV result is scored by genusmap.uv_metrics(V, F, uv) on the input triangles, so all rows share one metric.
 Times are the best of up to 3 runs that add up to less than 5 s (genusmap, the floor and Blender alike; CGAL once).
@@ -223,8 +224,8 @@ def score(V, F, uv):
 def run_mesh(name, args, tmp, cgal):
     label, V, F, given = load(name, args.big_faces)
     info = {"mesh": label, "faces": int(len(F)), "vertices": int(len(V)), "rows": [], "notes": []}
-    backend = module().time_laplacian_factorization(V, F)[1]
-    floor = best_of(lambda: module().time_laplacian_factorization(V, F)[0])
+    backend = module().time_laplacian_solve(V, F)[1]
+    floor = best_of(lambda: module().time_laplacian_solve(V, F)[0])
     info.update(floor=floor, solver=backend)
 
     def add(tool, seconds, uv, note=None, extra=None):
@@ -303,7 +304,7 @@ def run_mesh(name, args, tmp, cgal):
         s, bconf = row["seconds"], reference.get("blender CONFORMAL")
         row["x_blender_conformal"] = bconf / s if s and bconf else None
         row["x_floor"] = s / floor if s else None
-    info["rows"].append({"tool": f"floor ({backend} factor)", "seconds": floor, "x_floor": 1.0,
+    info["rows"].append({"tool": f"floor ({backend} solve)", "seconds": floor, "x_floor": 1.0,
                          "x_blender_conformal": reference["blender CONFORMAL"] / floor
                          if reference.get("blender CONFORMAL") else None})
     info["targets"] = targets(info, reference)
@@ -423,7 +424,7 @@ def main():
     cgal = (None, "CGAL skipped (--skip-cgal)") if args.skip_cgal else cgal_binary(args.cgal_binary)
     print("UV unwrap: genusmap against Blender and CGAL with the same seams; all rows scored by genusmap.uv_metrics")
     print("x B.conf = Blender CONFORMAL seconds / row seconds (times faster); x floor = row seconds / one Laplacian "
-          "factorization\n")
+          "Cholesky solve\n")
     print(HEADER)
     report = []
     with tempfile.TemporaryDirectory(prefix="bench_unwrap_") as tmp:

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <optional>
+#include <stdexcept>
 
 #include "bindings.h"
 #include "genusmap/common/stopwatch.h"
@@ -88,21 +89,25 @@ void bind_cut(py::module_& m) {
       "cut_open(V, F, seams (k,2) input vertex pairs) -> dict; see genusmap.cut_open");
 
   m.def(
-      "time_laplacian_factorization",
+      "time_laplacian_solve",
       [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
         py::gil_scoped_release release;
         Eigen::SparseMatrix<double> L = cotan_laplacian(V, F);
         Eigen::SparseMatrix<double> I(L.rows(), L.cols());
         I.setIdentity();
         L += 1e-8 * I;  // the Laplacian is singular; a tiny shift makes it definite without changing the work
+        const Eigen::MatrixXd b = Eigen::MatrixXd::Ones(L.rows(), 1);
         const auto start = std::chrono::steady_clock::now();
         SparseSolver solver;
         solver.factor(L);
+        const Eigen::MatrixXd x = solver.solve(b);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (!x.allFinite()) throw std::runtime_error("the floor's solve produced non-finite values");
         return std::make_pair(seconds, SparseSolver::backend());
       },
       py::arg("V"), py::arg("F"),
-      "Benchmarks' floor: seconds to factor the cotangent Laplacian of (V, F) once, and the solver backend.");
+      "Benchmarks' floor: seconds for one Cholesky solve of the cotangent Laplacian of (V, F) (symbolic analysis, "
+      "numeric factorization and one solve), and the solver backend.");
 
   m.def(
       "cut_handles",
