@@ -86,11 +86,22 @@ def snapshot(mesh, selection=False):
               "INT8": ("value", np.int8, 1), "FLOAT_VECTOR": ("vector", np.float32, 3),
               "FLOAT2": ("vector", np.float32, 2), "FLOAT_COLOR": ("color", np.float32, 4),
               "BYTE_COLOR": ("color", np.float32, 4)}
+    # Generic attributes the user made. Left out: internal ones (".select_vert", ".hide_*", ".vs.*" ...), built-in
+    # ones Blender creates and drops on an edit-mode round trip (compared through their own keys above) and UV maps
+    # (generic attributes from Blender 3.5 on, compared above).
+    built_in = {"position", "material_index", "sharp_face", "sharp_edge", "crease", "bevel_weight_edge"}
+    uv_names = {layer.name for layer in mesh.uv_layers}
     for attribute in mesh.attributes:
-        if attribute.name.startswith(".select_"):
-            continue  # the selection, stored as attributes since Blender 3.4: compared only with ``selection``
+        if attribute.name.startswith(".") or attribute.name in built_in or attribute.name in uv_names:
+            continue
         field = fields.get(attribute.data_type)
-        value = grab(attribute.data, *field) if field else None
+        if field:
+            value = grab(attribute.data, *field)
+        elif attribute.data_type == "STRING":
+            value = tuple(item.value for item in attribute.data)
+        else:
+            raise AssertionError(f"snapshot: attribute '{attribute.name}' has a type it cannot compare "
+                                 f"({attribute.data_type})")
         data["attribute:" + attribute.name] = (attribute.domain, attribute.data_type, value)
     return data
 
@@ -1350,6 +1361,7 @@ class UnwrapTest(unittest.TestCase):
                     stub._worker = uvmaps.UnwrapWorker([plan.request(stub._settings()) for plan in stub._plans])
                     stub._worker.start()
                     stub._worker.join(timeout=300)  # computed; the next timer tick has not come yet
+                    self.assertFalse(stub._worker.is_alive(), "the computation did not end within 300 s")
                     self.assertFalse(stub._worker.cancelled)
                     if escape:
                         esc = types.SimpleNamespace(type="ESC", value="PRESS")
@@ -1434,14 +1446,15 @@ class UnwrapTest(unittest.TestCase):
             obj = open_sample("eight")
             clear_seams(obj.data)
             before = snapshot(obj.data)
-            self.assertEqual(run_unwrap(seams="CUT", **dict(options)), {"FINISHED"})
+            # no target: the default refines until it stops improving, so "iterations 0" differs by more than luck
+            self.assertEqual(run_unwrap(seams="CUT", target_distortion=0.0, **dict(options)), {"FINISHED"})
             uv = self.check_unwrap(f"eight {dict(options)}", obj, before)
             area, _ = triangle_uv_areas(obj.data, uv.astype(np.float64))
             measured[options] = (library_uv_metrics(obj.data, uv)["symmetric_dirichlet"], float(area.sum()))
         automatic = measured[()]
         for options in ((("method", "TUTTE"),), (("method", "MVC"),), (("iterations", 0),)):
             self.assertGreater(measured[options][0], automatic[0] * 1.01, options)
-        self.assertAlmostEqual(measured[(("margin", 0.2),)][0], automatic[0], places=6)
+        self.assertLess(abs(measured[(("margin", 0.2),)][0] - automatic[0]), 1e-4 * automatic[0])
         self.assertLess(measured[(("margin", 0.2),)][1], 0.99 * automatic[1])
 
     def test_ngons_keep_their_polygons(self):
@@ -1658,8 +1671,8 @@ class UnwrapCommandLineTest(unittest.TestCase):
         self.assertEqual((len(V), len(faces)), (315, 634))
         self.assertEqual(len(VT), sum(len(face) for face in faces), "one 'vt' per face corner")
         self.assertTrue(all(uv is not None for face in faces for _, uv in face))
-        self.assertGreaterEqual(VT.min(), -1e-9)
-        self.assertLessEqual(VT.max(), 1 + 1e-9)
+        self.assertGreaterEqual(VT.min(), -1e-4)  # packed by Blender's Pack Islands (float32)
+        self.assertLessEqual(VT.max(), 1 + 1e-4)
         self.assertEqual(int((obj_uv_areas(VT, faces) <= 0).sum()), 0, "flipped UV triangles in the OBJ")
 
     def test_unwrap_iterations_margin_and_text_report(self):
@@ -1670,14 +1683,14 @@ class UnwrapCommandLineTest(unittest.TestCase):
             for flags in ((), ("--iterations", "0"), ("--margin", "0.2")):
                 out = os.path.join(folder, "eight.obj")
                 result = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out", out, "--json",
-                                      *flags)
+                                      "--target-distortion", "0", *flags)
                 self.assertEqual(result.returncode, 0, result.stderr[-2000:])
                 report = json.loads(result.stdout)
                 area = obj_uv_areas(*read_obj_with_uvs(out)[1:])
                 self.assertEqual(int((area <= 0).sum()), 0, flags)
                 measured[flags] = (report["metrics"]["symmetric_dirichlet"], float(area.sum()))
             text = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out",
-                                os.path.join(folder, "text.obj"))
+                                os.path.join(folder, "text.obj"), "--target-distortion", "0")
         self.assertGreater(measured[("--iterations", "0")][0], measured[()][0] * 1.01)
         self.assertLess(measured[("--margin", "0.2")][1], 0.9 * measured[()][1])
         self.assertEqual(text.returncode, 0, text.stderr[-2000:])

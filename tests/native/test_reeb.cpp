@@ -29,10 +29,7 @@ TEST_P(ReebLoops, LoopCountMatchesGenus) {
     const Submesh s = component_submesh(a.mesh, c.index);
     const SurfaceGraph g = build_surface_graph(s.positions, s.faces);
     const auto seeds = farthest_pair(g);
-    const Eigen::VectorXd f = harmonic_field(s.positions, s.faces, {seeds[0], seeds[1]}, {0.0, 1.0});
-    // the edge-graph assembly gives the same field as the matrix one
-    const Eigen::VectorXd f_graph = harmonic_field(s.positions, s.faces, g, {seeds[0], seeds[1]}, {0.0, 1.0});
-    EXPECT_LT((f - f_graph).cwiseAbs().maxCoeff(), 1e-8);
+    const Eigen::VectorXd f = harmonic_field(s.positions, s.faces, g, {seeds[0], seeds[1]}, {0.0, 1.0});
     // harmonic: L f = 0 at every free vertex, with L assembled independently (triplets, both triangles)
     const Eigen::VectorXd residual = cotan_laplacian(s.positions, s.faces) * f;
     double worst = 0.0, scale = 0.0;
@@ -111,6 +108,7 @@ TEST(DirichletLaplacian, BlocksOfTheCotanLaplacianOnCamelhead) {
   EXPECT_LT((d.Afx - Lfx).norm(), 1e-12 * L.norm());
   EXPECT_GT(d.Afx.nonZeros(), 0);
   EXPECT_THROW(dirichlet_laplacian(g, w, {n}), std::invalid_argument);
+  EXPECT_THROW(dirichlet_laplacian(g, w, {-1}), std::invalid_argument);
   EXPECT_THROW(dirichlet_laplacian(g, std::vector<double>(3, 1.0), fixed), std::invalid_argument);
 
   // exact weights: negative somewhere (camelhead has obtuse angles), the clamped ones never are; angle sums obey

@@ -396,7 +396,8 @@ def test_overlap_prevention_keeps_each_chart_from_folding_over_itself(meshes):
 
 @pytest.mark.parametrize("name", ["double-torus-3-holes.off", "holes.off"])
 def test_parameter_domain_linking_gives_one_bijective_disk(meshes, name):
-    """Para-Graph: genus 0 with k boundaries, linked by straight cuts in the parameter domain, then mapped."""
+    """Para-Graph's boundary linking (straight cuts in the parameter domain of the handle-cut genus-0 surface with
+    its k boundaries) through unwrap: one bijective disk per component."""
     V, F, tri_polygon = genusmap.read_mesh(meshes / name, polygons=True)
     result = genusmap.unwrap(V, F, tri_polygon=tri_polygon, join="parameter", fill_holes=False)
     assert result["metrics"]["flipped"] == 0 and result["metrics"]["overlaps"] == 0
@@ -419,17 +420,19 @@ def test_report_lines_say_what_the_unwrap_did(meshes):
     assert f"symmetric Dirichlet {m['symmetric_dirichlet']:.4g}" in line
     assert f"{len(good['seams'])} seam edges (automatic cut)" in line
     cones = sum(chart["cones"] for chart in good["charts"])
-    assert cones > 0 and f"{cones} cones cut to the boundary" in line
+    assert cones > 0 and f"{cones} cone{'' if cones == 1 else 's'} cut to the boundary" in line
     assert not [level for level, _ in uvmaps.unwrap_messages(good, "spot") if level == "WARNING"]
     folded = genusmap.unwrap(V, F, prevent_overlap=False)
-    overlaps = folded["charts"][0]["overlaps"]
-    assert overlaps > 0
-    assert ("WARNING", f"spot: chart 0: {overlaps} overlapping triangle pair(s)") in uvmaps.unwrap_messages(folded,
-                                                                                                          "spot")
+    messages = uvmaps.unwrap_messages(folded, "spot")
+    folding = [chart for chart in folded["charts"] if chart["overlaps"] > 0]
+    assert folding
+    for chart in folding:
+        assert ("WARNING", f"spot: chart {chart['index']}: {chart['overlaps']} overlapping triangle pair(s)") in messages
     V, F = genusmap.read_mesh(meshes / "elephant-with-holes.off")
     conformal = genusmap.unwrap(V, F, method="conformal")  # not flip-free there: the warning says how many
-    flipped = conformal["charts"][0]["flipped"]
-    assert flipped > 0
     messages = uvmaps.unwrap_messages(conformal, "elephant")
-    assert ("WARNING", f"elephant: chart 0: {flipped} flipped triangle(s)") in messages
+    flipping = [chart for chart in conformal["charts"] if chart["flipped"] > 0]
+    assert flipping
+    for chart in flipping:
+        assert ("WARNING", f"elephant: chart {chart['index']}: {chart['flipped']} flipped triangle(s)") in messages
     assert f"{conformal['metrics']['flipped']} flipped" in uvmaps.unwrap_summary_line(conformal)

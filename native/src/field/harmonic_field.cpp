@@ -19,7 +19,9 @@ Eigen::VectorXd harmonic_field(const Eigen::Ref<const RowMatrixX3d>& V, const Ei
   const int n = graph.vertex_count;
   if (constrained.empty() || constrained.size() != values.size())
     throw std::invalid_argument("harmonic_field needs one value per constrained vertex (and at least one)");
-  // Dirichlet conditions at the constrained vertices: A_ff f_f = -A_fx values.
+  // Dirichlet conditions at the constrained vertices: A_ff f_f = -A_fx values. (A free vertex's right-hand side sums
+  // its constrained neighbours in the order they are listed; only with three or more such neighbours can rounding
+  // differ from a sum in vertex order.)
   const DirichletLaplacian d = dirichlet_laplacian(graph, cotan_edge_weights(V, F, graph), constrained);
   Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
   for (size_t k = 0; k < constrained.size(); ++k) f[constrained[k]] = values[k];

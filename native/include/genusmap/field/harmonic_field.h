@@ -17,8 +17,8 @@ Eigen::VectorXd harmonic_field(const Eigen::Ref<const RowMatrixX3d>& V, const Ei
 
 struct SurfaceGraph;
 
-/// The same field from the surface's edge graph: the reduced system is assembled straight from the edge weights
-/// (faster on large meshes, identical result).
+/// The same field, given the surface's edge graph (the overload above builds it): callers that already have the
+/// graph save building it again.
 Eigen::VectorXd harmonic_field(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                                const SurfaceGraph& graph, const std::vector<int>& constrained,
                                const std::vector<double>& values);

@@ -18,7 +18,7 @@ struct CotanOptions {
 
 /// Symmetric positive semi-definite L with L(i,j) = -w_ij, L(i,i) = sum_j w_ij, w_ij = (cot a_ij + cot b_ij) / 2
 /// (cotan_edge_weights). Cotangents are a.b / |a x b| with the triangle area floored, so zero-area faces give finite
-/// weights. F must be an oriented manifold.
+/// weights (with options.exact only |a x b| >= 1e-300 is kept). F must be an oriented manifold.
 /// @param[in] V  #V by 3 positions; F  #F by 3 faces
 Eigen::SparseMatrix<double> cotan_laplacian(const Eigen::Ref<const RowMatrixX3d>& V,
                                             const Eigen::Ref<const RowMatrixX3i>& F, const CotanOptions& options = {});
