@@ -16,7 +16,7 @@ Meshes: camelhead (a disk), rocker-arm (genus 1), a generated torus with
   CHOLMOD when built with it).
 
 Every UV result is scored by genusmap.uv_metrics(V, F, uv) on the input triangles, so all rows share one metric.
-Times are the best of up to 3 runs that add up to less than 5 s (genusmap, the floor and Blender alike; CGAL once).
+Times are the best of up to 7 runs that add up to less than 5 s (genusmap, the floor and Blender alike; CGAL once).
 "x B.conf" = Blender CONFORMAL's seconds / the row's seconds (how many times faster); "x floor" = the row's seconds /
 the floor. Targets are reported, not asserted: >= 20x faster than Blender CONFORMAL at 0 flips, lower symmetric
 Dirichlet than Blender ABF, whole cut + unwrap <= 4x the floor.
@@ -199,7 +199,7 @@ def cgal_peer(binary, off_path, method, tmp, timeout):
 # ---------------------------------------------------------------------------------------------- one mesh
 
 
-REPEATS, BUDGET = 3, 5.0
+REPEATS, BUDGET = 7, 5.0
 
 
 def best_of(timed, repeats=REPEATS, budget=BUDGET):
