@@ -154,6 +154,13 @@ def genusmap_cli(*args, env=None):
     )
 
 
+def genusmap_cli_report(test, *args):
+    """Run the command line (with --json among args), require success, return its JSON report."""
+    result = genusmap_cli(*args)
+    test.assertEqual(result.returncode, 0, result.stderr[-2000:])
+    return json.loads(result.stdout)
+
+
 def grab_array(collection, attribute, dtype, per_item=1):
     buffer = np.empty(len(collection) * per_item, dtype=dtype)
     collection.foreach_get(attribute, buffer)
@@ -1532,10 +1539,8 @@ class UnwrapCommandLineTest(unittest.TestCase):
         with tempfile.TemporaryDirectory() as folder:
             for flags in ((), ("--link-holes",), ("--angle-weight", "100")):
                 out = os.path.join(folder, "holes.obj")
-                result = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "holes.off"), "--out", out, "--json",
-                                      *flags)
-                self.assertEqual(result.returncode, 0, result.stderr[-2000:])
-                report = json.loads(result.stdout)
+                report = genusmap_cli_report(self, "unwrap", os.path.join(OPTIONS.meshes, "holes.off"), "--out", out,
+                                             "--json", *flags)
                 self.assertEqual(report["metrics"]["flipped"], 0, flags)
                 self.assertEqual(int((obj_uv_areas(*read_obj_with_uvs(out)[1:]) <= 0).sum()), 0, flags)
                 seams[flags] = report["seam_edges"]
@@ -1552,10 +1557,8 @@ class UnwrapCommandLineTest(unittest.TestCase):
         with tempfile.TemporaryDirectory() as folder:
             for flags in ((), ("--no-cone-seams",), ("--target-distortion", "0"), ("--max-stretch", "2")):
                 out = os.path.join(folder, "spot.obj")
-                result = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "spot.obj"), "--out", out, "--json",
-                                      *flags)
-                self.assertEqual(result.returncode, 0, result.stderr[-2000:])
-                reports[flags] = json.loads(result.stdout)
+                reports[flags] = genusmap_cli_report(self, "unwrap", os.path.join(OPTIONS.meshes, "spot.obj"), "--out",
+                                                     out, "--json", *flags)
                 self.assertEqual(reports[flags]["metrics"]["flipped"], 0, flags)
                 self.assertEqual(int((obj_uv_areas(*read_obj_with_uvs(out)[1:]) <= 0).sum()), 0, flags)
             bad = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "spot.obj"), "--out",
@@ -1573,9 +1576,8 @@ class UnwrapCommandLineTest(unittest.TestCase):
         package = module("")
         with tempfile.TemporaryDirectory() as folder:
             out = os.path.join(folder, "eight.obj")
-            result = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out", out, "--json")
-            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
-            report = json.loads(result.stdout)
+            report = genusmap_cli_report(self, "unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out", out,
+                                         "--json")
             V, VT, faces = read_obj_with_uvs(out)
             V2, F2 = package.read_mesh(out)  # genusmap's own reader reads 'f v/vt' faces
         self.assertEqual(report["name"], "eight.off")
@@ -1604,9 +1606,7 @@ class UnwrapCommandLineTest(unittest.TestCase):
         _, loop_vertices, sizes = package.read_polygons(source)
         with tempfile.TemporaryDirectory() as folder:
             out = os.path.join(folder, "dt.obj")
-            result = genusmap_cli("unwrap", source, "--out", out, "--json")
-            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
-            report = json.loads(result.stdout)
+            report = genusmap_cli_report(self, "unwrap", source, "--out", out, "--json")
             V, VT, faces = read_obj_with_uvs(out)
         self.assertEqual([len(face) for face in faces], sizes.tolist())
         self.assertEqual([vertex for face in faces for vertex, _ in face], loop_vertices.tolist())
@@ -1622,9 +1622,8 @@ class UnwrapCommandLineTest(unittest.TestCase):
     def test_unwrap_blend_to_blend(self):
         with tempfile.TemporaryDirectory() as folder:
             out = os.path.join(folder, "eight.blend")
-            result = genusmap_cli("unwrap", os.path.join(OPTIONS.samples, "eight.blend"), "--out", out, "--json")
-            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
-            report = json.loads(result.stdout)
+            report = genusmap_cli_report(self, "unwrap", os.path.join(OPTIONS.samples, "eight.blend"), "--out", out,
+                                         "--json")
             bpy.ops.wm.open_mainfile(filepath=out, load_ui=False)
         self.assertEqual(report["name"], "eight.blend:eight")
         mesh = bpy.data.objects["eight"].data
@@ -1642,9 +1641,8 @@ class UnwrapCommandLineTest(unittest.TestCase):
         marked seams' charts, each a disk."""
         with tempfile.TemporaryDirectory() as folder:
             out = os.path.join(folder, "eight.blend")
-            result = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out", out, "--json")
-            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
-            report = json.loads(result.stdout)
+            report = genusmap_cli_report(self, "unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out", out,
+                                         "--json")
             bpy.ops.wm.open_mainfile(filepath=out, load_ui=False)
         meshes = [obj.data for obj in bpy.data.objects if obj.type == "MESH"]
         self.assertEqual(len(meshes), 1)
@@ -1663,9 +1661,8 @@ class UnwrapCommandLineTest(unittest.TestCase):
         """A .blend object unwrapped into an OBJ: its polygons with one 'vt' per corner, flip-free, in [0, 1]."""
         with tempfile.TemporaryDirectory() as folder:
             out = os.path.join(folder, "eight.obj")
-            result = genusmap_cli("unwrap", os.path.join(OPTIONS.samples, "eight.blend"), "--out", out, "--json")
-            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
-            report = json.loads(result.stdout)
+            report = genusmap_cli_report(self, "unwrap", os.path.join(OPTIONS.samples, "eight.blend"), "--out", out,
+                                         "--json")
             V, VT, faces = read_obj_with_uvs(out)
         self.assertEqual(report["name"], "eight.blend:eight")
         self.assertEqual((len(V), len(faces)), (315, 634))
@@ -1682,10 +1679,8 @@ class UnwrapCommandLineTest(unittest.TestCase):
         with tempfile.TemporaryDirectory() as folder:
             for flags in ((), ("--iterations", "0"), ("--margin", "0.2")):
                 out = os.path.join(folder, "eight.obj")
-                result = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out", out, "--json",
-                                      "--target-distortion", "0", *flags)
-                self.assertEqual(result.returncode, 0, result.stderr[-2000:])
-                report = json.loads(result.stdout)
+                report = genusmap_cli_report(self, "unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out", out,
+                                             "--json", "--target-distortion", "0", *flags)
                 area = obj_uv_areas(*read_obj_with_uvs(out)[1:])
                 self.assertEqual(int((area <= 0).sum()), 0, flags)
                 measured[flags] = (report["metrics"]["symmetric_dirichlet"], float(area.sum()))
