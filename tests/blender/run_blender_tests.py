@@ -135,6 +135,19 @@ def open_sample(name):
     return obj
 
 
+def open_selected_in_mode(name, mode, prepare=None):
+    """(obj, before): sample `name` with a UV layer and seams (decorate), `prepare(mesh)` applied if given, everything
+    selected, its snapshot with the selection taken, then `mode` entered: for runs that must change nothing."""
+    obj = open_sample(name)
+    decorate(obj.data)
+    if prepare is not None:
+        prepare(obj.data)
+    select_everything(obj.data)
+    before = snapshot(obj.data, selection=True)
+    bpy.ops.object.mode_set(mode=mode)
+    return obj, before
+
+
 def run_operator(**kwargs):
     return bpy.ops.mesh.genusmap_analyze_topology(**kwargs)
 
@@ -1267,11 +1280,7 @@ class UnwrapTest(unittest.TestCase):
         package = module("")
         for mode in ("OBJECT", "EDIT"):
             with self.subTest(mode=mode):
-                obj = open_sample("eight")
-                decorate(obj.data)
-                select_everything(obj.data)
-                before = snapshot(obj.data, selection=True)
-                bpy.ops.object.mode_set(mode=mode)
+                obj, before = open_selected_in_mode("eight", mode)
                 calls = []
 
                 def esc_pressed(fraction, stage):
@@ -1318,15 +1327,13 @@ class UnwrapTest(unittest.TestCase):
     def test_failure_leaves_mesh_unchanged(self):
         for mode in ("OBJECT", "EDIT"):
             with self.subTest(mode=mode):
-                obj = open_sample("bob_small")
-                decorate(obj.data)
-                co = grab_array(obj.data.vertices, "co", np.float32, 3)
-                co[17, 0] = np.nan
-                obj.data.vertices.foreach_set("co", co.reshape(-1))
-                obj.data.update()
-                select_everything(obj.data)
-                before = snapshot(obj.data, selection=True)
-                bpy.ops.object.mode_set(mode=mode)
+                def break_vertex_17(mesh):
+                    co = grab_array(mesh.vertices, "co", np.float32, 3)
+                    co[17, 0] = np.nan
+                    mesh.vertices.foreach_set("co", co.reshape(-1))
+                    mesh.update()
+
+                obj, before = open_selected_in_mode("bob_small", mode, prepare=break_vertex_17)
                 with self.assertRaises(RuntimeError) as caught:  # bpy.ops turns the ERROR report into RuntimeError
                     run_unwrap(seams="CUT")
                 bpy.ops.object.mode_set(mode="OBJECT")
@@ -1357,11 +1364,7 @@ class UnwrapTest(unittest.TestCase):
         for mode in ("OBJECT", "EDIT"):
             for escape in (True, False):
                 with self.subTest(mode=mode, escape=escape):
-                    obj = open_sample("eight")
-                    decorate(obj.data)
-                    select_everything(obj.data)
-                    before = snapshot(obj.data, selection=True)
-                    bpy.ops.object.mode_set(mode=mode)
+                    obj, before = open_selected_in_mode("eight", mode)
                     stub = self.operator_stub(seams="CUT")
                     stub._plans = stub._plan(bpy.context)
                     self.assertIsNotNone(stub._plans, stub.reports)
@@ -1415,11 +1418,7 @@ class UnwrapTest(unittest.TestCase):
         for mode in ("OBJECT", "EDIT"):
             for layer in ("", "Fresh UVs"):
                 with self.subTest(mode=mode, layer=layer):
-                    obj = open_sample("eight")
-                    decorate(obj.data)
-                    select_everything(obj.data)
-                    before = snapshot(obj.data, selection=True)
-                    bpy.ops.object.mode_set(mode=mode)
+                    obj, before = open_selected_in_mode("eight", mode)
                     unwrapping.bpy = Bpy()
                     try:
                         with self.assertRaises(RuntimeError) as caught:
