@@ -31,6 +31,16 @@ __all__ = [
 
 MESH_EXTENSIONS = (".obj", ".off", ".ply", ".stl")
 UNWRAP_METHODS = ("auto", "tutte", "mvc", "harmonic", "conformal", "bff")
+CUT_MODES = ("lee", "paragraph")
+JOIN_METHODS = ("geodesic", "parameter")
+BOUNDARY_SHAPES = ("circle", "square")
+BOUNDARY_SPACINGS = ("arc_length", "uniform")
+# Ranges of the numeric options (the command line checks its options against the same numbers).
+ITERATIONS_MAX = 100_000  # refinement iterations per chart
+MAX_CONES_MAX = 10_000  # distortion cones per chart
+BALANCE_STEPS_MAX = 1_000  # conjugate-gradient steps of the boundary scale
+MARGIN_MAX = 0.25  # packing gap, a fraction of the unit square (below this)
+CONFORMAL_WEIGHT_MAX = 1e6  # weight of the conformal energy (the add-on suggests 10-1000)
 
 
 class Cancelled(Exception):
@@ -91,11 +101,13 @@ def analyze(V, F, weld=False, weld_distance=None, tri_polygon=None, strict=False
     """
     V = arrays.positions(V)
     F = arrays.faces(F)
-    tri_polygon = arrays.triangle_polygons(tri_polygon, F)
-    distance = -1.0 if weld_distance is None else float(weld_distance)
-    if weld and weld_distance is not None and not distance > 0:
-        raise ValueError(f"weld_distance must be positive, got {weld_distance}")
-    return module().analyze(V, F, bool(weld), distance, bool(strict), float(zero_area_tolerance), tri_polygon)
+    tri_polygon = arrays.triangle_polygons(tri_polygon, F, len(V))
+    weld = arrays.bool_option("weld", weld)
+    strict = arrays.bool_option("strict", strict)
+    distance = -1.0 if weld_distance is None else arrays.float_option("weld_distance", weld_distance, lo=0.0,
+                                                                        lo_open=True)
+    zero_area_tolerance = arrays.float_option("zero_area_tolerance", zero_area_tolerance, lo=0.0, hi=1.0)
+    return module().analyze(V, F, weld, distance, strict, zero_area_tolerance, tri_polygon)
 
 
 def cut_handles(V, F, tri_polygon=None, mode="lee", join="geodesic", handles_only=False, smoothing=True, weld=False,
@@ -118,9 +130,12 @@ def cut_handles(V, F, tri_polygon=None, mode="lee", join="geodesic", handles_onl
     """
     V = arrays.positions(V)
     F = arrays.faces(F)
-    tri_polygon = arrays.triangle_polygons(tri_polygon, F)
-    result = module().cut_handles(V, F, tri_polygon, str(mode), str(join), bool(handles_only), bool(smoothing),
-                                  bool(weld), bool(tree_cotree))
+    tri_polygon = arrays.triangle_polygons(tri_polygon, F, len(V))
+    mode = arrays.choice_option("mode", mode, CUT_MODES)
+    join = arrays.choice_option("join", join, JOIN_METHODS)
+    flags = [arrays.bool_option(name, value) for name, value in (
+        ("handles_only", handles_only), ("smoothing", smoothing), ("weld", weld), ("tree_cotree", tree_cotree))]
+    result = module().cut_handles(V, F, tri_polygon, mode, join, *flags)
     result["seams"] = np.ascontiguousarray(result["seams"], dtype=np.int32).reshape(-1, 2)
     return result
 
@@ -137,8 +152,8 @@ def cut_open(V, F, seams, weld=False):
     """
     V = arrays.positions(V)
     F = arrays.faces(F)
-    seams = arrays.index_array(np.asarray(seams).reshape(-1, 2), 2, "seams")
-    result = module().cut_open(V, F, seams, bool(weld))
+    seams = arrays.vertex_pairs(seams, len(V), "seams")
+    result = module().cut_open(V, F, seams, arrays.bool_option("weld", weld))
     for key in ("F", "vertex_origin", "face_origin", "face_flipped"):
         result[key] = np.ascontiguousarray(result[key], dtype=np.int32)
     return result
@@ -189,37 +204,31 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
     """
     V = arrays.positions(V)
     F = arrays.faces(F)
-    tri_polygon = arrays.triangle_polygons(tri_polygon, F)
-    if seams is not None:
-        seams = arrays.index_array(np.asarray(seams).reshape(-1, 2), 2, "seams")
-    if method not in UNWRAP_METHODS:
-        raise ValueError(f"method must be one of {', '.join(UNWRAP_METHODS)}, got {method!r}")
-    iterations = int(iterations)
-    if iterations < 0:
-        raise ValueError(f"iterations must be >= 0, got {iterations}")
-    margin = float(margin)
-    if not 0.0 <= margin < 0.25:
-        raise ValueError(f"margin must be in [0, 0.25), got {margin}")
-    max_cones = int(max_cones)
-    if max_cones < 0:
-        raise ValueError(f"max_cones must be >= 0, got {max_cones}")
-    max_scale = float(max_scale)
-    if not max_scale >= 1.0:
-        raise ValueError(f"max_scale must be >= 1, got {max_scale}")
-    target_energy = float(target_energy)
-    if not target_energy >= 0.0:
-        raise ValueError(f"target_energy must be >= 0, got {target_energy}")
-    balance_steps = int(balance_steps)
-    if balance_steps < 0:
-        raise ValueError(f"balance_steps must be >= 0, got {balance_steps}")
+    tri_polygon = arrays.triangle_polygons(tri_polygon, F, len(V))
+    if seams is not None:  # None: automatic seams
+        seams = arrays.vertex_pairs(seams, len(V), "seams")
+    method = arrays.choice_option("method", method, UNWRAP_METHODS)
+    boundary = arrays.choice_option("boundary", boundary, BOUNDARY_SHAPES)
+    spacing = arrays.choice_option("spacing", spacing, BOUNDARY_SPACINGS)
+    mode = arrays.choice_option("mode", mode, CUT_MODES)
+    join = arrays.choice_option("join", join, JOIN_METHODS)
+    iterations = arrays.int_option("iterations", iterations, 0, ITERATIONS_MAX)
+    max_cones = arrays.int_option("max_cones", max_cones, 0, MAX_CONES_MAX)
+    balance_steps = arrays.int_option("balance_steps", balance_steps, 0, BALANCE_STEPS_MAX)
+    margin = arrays.float_option("margin", margin, 0.0, MARGIN_MAX, hi_open=True)
+    tolerance = arrays.float_option("tolerance", tolerance, 0.0, 1.0)
+    conformal_weight = arrays.float_option("conformal_weight", conformal_weight, 0.0, CONFORMAL_WEIGHT_MAX)
+    max_scale = arrays.float_option("max_scale", max_scale, lo=1.0)
+    target_energy = arrays.float_option("target_energy", target_energy, lo=0.0)
+    pack, weld, prevent_overlap, fill_holes = (arrays.bool_option(name, value) for name, value in (
+        ("pack", pack), ("weld", weld), ("prevent_overlap", prevent_overlap), ("fill_holes", fill_holes)))
     if progress is not None and not callable(progress):
         raise ValueError("progress must be callable (fraction, stage) -> bool")
     native = module()
     try:
-        result = native.unwrap(V, F, seams, str(method), tri_polygon, str(boundary), str(spacing), iterations,
-                               bool(pack), margin, bool(weld), str(mode), str(join), bool(prevent_overlap),
-                               float(tolerance), float(conformal_weight), bool(fill_holes), max_cones, max_scale,
-                               target_energy, balance_steps, progress)
+        result = native.unwrap(V, F, seams, method, tri_polygon, boundary, spacing, iterations, pack, margin, weld,
+                               mode, join, prevent_overlap, tolerance, conformal_weight, fill_holes, max_cones,
+                               max_scale, target_energy, balance_steps, progress)
     except native.Cancelled:
         raise Cancelled("unwrap was cancelled") from None
     result["uv"] = np.ascontiguousarray(result["uv"]).reshape(-1, 3, 2)
@@ -240,10 +249,11 @@ def uv_metrics(V, F, uv, overlaps=True):
     """
     V = arrays.positions(V)
     F = arrays.faces(F)
+    overlaps = arrays.bool_option("overlaps", overlaps)
     uv = np.ascontiguousarray(np.asarray(uv, dtype=np.float64))
     if uv.size != 6 * len(F):
         raise ValueError(f"uv must have shape ({len(F)}, 3, 2), got {uv.shape}")
     if not np.all(np.isfinite(uv)):
         bad = int(np.argwhere(~np.isfinite(uv.reshape(-1, 6)))[0][0])
         raise ValueError(f"uv of triangle {bad} is not finite")
-    return module().uv_metrics(V, F, uv.reshape(-1, 6), bool(overlaps))
+    return module().uv_metrics(V, F, uv.reshape(-1, 6), overlaps)
