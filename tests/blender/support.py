@@ -315,3 +315,38 @@ def read_obj_with_lines(path):
 
 
 UNWRAP_SAMPLES = ("eight", "double-torus-3-holes")
+
+
+def genusmap_cli_in(folder, *args, file_size_limit=None):
+    """Run the command line with ``folder`` as the working directory (relative paths in ``args`` are relative to it).
+    With ``file_size_limit`` (bytes), no file the run writes may grow beyond it (RLIMIT_FSIZE, as ``ulimit -f``): a
+    write past it fails as on a full disk."""
+    import resource
+
+    def limit():
+        if file_size_limit is not None:
+            resource.setrlimit(resource.RLIMIT_FSIZE, (file_size_limit, file_size_limit))
+
+    environment = dict(os.environ)
+    environment["GENUSMAP_BUILD"] = OPTIONS.build
+    return subprocess.run(
+        [os.path.join(REPO, "bin", "genusmap"), *args],
+        capture_output=True, text=True, env=environment, timeout=600, cwd=folder, preexec_fn=limit,
+    )
+
+
+def write_torus_obj(path, rings=24, sides=12):
+    """A quad torus (genus 1, rings x sides vertices and quads) as an OBJ file, for command-line tests."""
+    lines = []
+    for i in range(rings):
+        for j in range(sides):
+            u, v = 2 * np.pi * i / rings, 2 * np.pi * j / sides
+            lines.append(f"v {(1 + 0.4 * np.cos(v)) * np.cos(u):.9f} {(1 + 0.4 * np.cos(v)) * np.sin(u):.9f} "
+                         f"{0.4 * np.sin(v):.9f}")
+    for i in range(rings):
+        for j in range(sides):
+            a, b = i * sides + j, ((i + 1) % rings) * sides + j
+            c, d = ((i + 1) % rings) * sides + (j + 1) % sides, i * sides + (j + 1) % sides
+            lines.append(f"f {a + 1} {b + 1} {c + 1} {d + 1}")
+    with open(path, "w") as stream:
+        stream.write("\n".join(lines) + "\n")

@@ -1,17 +1,25 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """bin/genusmap: argument parsing, output stream and the command table.
 
-Runs inside ``blender --background``. The launcher sends Blender's own output to stderr and passes the real
-stdout as file descriptor ``$GENUSMAP_OUT_FD``; everything this module prints goes there, so
-``bin/genusmap analyze x.off --json | python3 -m json.tool`` sees clean JSON.
+Runs inside ``blender --background``. The launcher sends Blender's own output (its file descriptor 1) to stderr
+and passes the real stdout as file descriptor ``$GENUSMAP_OUT_FD``. Only the command's report (and ``--help``) is
+written there, through the stream ``run(args, out)`` gets; ``sys.stdout`` stays Blender's fd 1, because Blender
+prints operator reports ("Error: File format is not supported ...", "Info: Saved ...") through Python's
+``sys.stdout``, and those belong on stderr. So ``bin/genusmap analyze x.off --json | python3 -m json.tool`` sees
+clean JSON, failures included: with ``--json`` a failure prints ``{"command": ..., "error": ..., "exit_code": ...}``
+there, and its one-line reason ``genusmap: <command>: <reason>`` on stderr.
 """
 
 import argparse
+import contextlib
 import os
+import signal
 import sys
+import traceback
 
+from .. import jsonutil
 from .commands import COMMANDS
-from .errors import CommandError
+from .errors import CommandError, UsageError
 
 
 def _open_output():
@@ -24,8 +32,20 @@ def _open_output():
     return sys.stdout
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse whose usage errors are one line, ``--iterations: must be ...`` (UsageError, exit code 2), instead of
+    the usage text and "error: argument --iterations: ..." on two lines."""
+
+    def error(self, message):
+        if message.startswith("argument "):
+            message = message[len("argument "):]
+        command = self.prog.split(" ", 1)[1] if " " in self.prog else None
+        hint = f"genusmap {command} --help" if command else "genusmap --help"
+        raise UsageError(f"{message} (see {hint})", command=command)
+
+
 def build_parser():
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="genusmap",
         description="genusmap command line: runs headless Blender with the genusmap add-on. "
         "Mesh files: .obj .off .ply .stl; .blend files: every mesh object.",
@@ -55,20 +75,46 @@ def check_native():
         raise CommandError(f"native module not loaded ({reason}); rebuild: cmake --build build (or bin/quickstart)")
 
 
+def _fail(out, wants_json, command, message, code):
+    """Report a failure: one line on stderr and, with --json, a JSON document on stdout (nothing else is there)."""
+    sys.stderr.write(f"genusmap: {command}: {message}\n" if command else f"genusmap: {message}\n")
+    sys.stderr.flush()
+    if wants_json:
+        out.write(jsonutil.dumps({"command": command, "error": message, "exit_code": code}) + "\n")
+    return code
+
+
 def main(argv):
     out = _open_output()
-    sys.stdout = out  # argparse help and any print() go to the real stdout
+    # A write beyond the file-size limit (ulimit -f) must fail with an OSError (EFBIG), which the output writer turns
+    # into a clean failure with its temporary file removed, rather than kill Blender with SIGXFSZ half-way. Python
+    # ignores SIGXFSZ when it installs its signal handlers; made explicit here, since Blender embeds Python.
+    if hasattr(signal, "SIGXFSZ"):
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
     parser = build_parser()
+    wants_json = "--json" in argv
     try:
-        args = parser.parse_args(argv)
+        with contextlib.redirect_stdout(out):  # --help goes to the real stdout
+            args = parser.parse_args(argv)
     except SystemExit as exit_:
         out.flush()
         return exit_.code if isinstance(exit_.code, int) else 2
+    except UsageError as error:
+        code = _fail(out, wants_json, error.command, str(error), error.exit_code)
+        out.flush()
+        return code
+    wants_json = bool(getattr(args, "json", False))
     try:
         check_native()
         code = args.run(args, out)
     except CommandError as error:
-        sys.stderr.write(f"genusmap: {args.command}: {error}\n")
-        code = 1
+        code = _fail(out, wants_json, args.command, str(error), error.exit_code)
+    except Exception as error:  # noqa: BLE001 (a bug: still one line, and JSON on stdout; traceback on request)
+        if os.environ.get("GENUSMAP_TRACEBACK"):
+            traceback.print_exc()
+        text = " ".join(str(error).split())
+        text = text if len(text) <= 300 else text[:300] + " ..."
+        code = _fail(out, wants_json, args.command, f"internal error: {type(error).__name__}: {text} (set "
+                     "GENUSMAP_TRACEBACK=1 for the traceback)", 1)
     out.flush()
     return code

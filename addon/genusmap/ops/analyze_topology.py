@@ -55,3 +55,9 @@ class GENUSMAP_OT_analyze_topology(bpy.types.Operator):
             for warning in report.get("warnings", []):
                 self.report({"WARNING"}, f"{name}: {warning.get('message', warning)}")
         return {"FINISHED"}
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.prop(self, "use_modifiers")
+        layout.prop(self, "weld")

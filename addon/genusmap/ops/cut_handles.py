@@ -103,6 +103,9 @@ opens each component into one disk (ready for unwrapping)"""
         layout.use_property_split = True
         layout.prop(self, "loop_style")
         layout.prop(self, "handles_only")
+        row = layout.row()
+        row.active = not self.handles_only  # only the full cut graph links the boundaries
+        row.prop(self, "join")
         layout.prop(self, "smoothing")
         layout.prop(self, "clear_seams")
         layout.prop(self, "select_seams")

@@ -8,7 +8,7 @@ import sys
 import numpy as np
 
 from ... import jsonutil, seams
-from .. import inputs
+from .. import inputs, outputs
 from ..errors import CommandError
 
 NAME = "cut"
@@ -139,12 +139,8 @@ def _save_blend(out):
 
 
 def _write_obj(out, parts):
-    try:
-        with open(out, "w") as stream:
-            seams.write_obj(stream, [(name, V, loops, sizes, result["seams"])
-                                     for name, V, loops, sizes, result in parts])
-    except OSError as error:
-        raise CommandError(f"{out}: cannot write it: {error.strerror or error}") from error
+    objects = [(name, V, loops, sizes, result["seams"]) for name, V, loops, sizes, result in parts]
+    outputs.write_text(out, lambda stream: seams.write_obj(stream, objects))
 
 
 def result_record(name, path, out, result):
@@ -160,6 +156,7 @@ def result_record(name, path, out, result):
 
 
 def run(args, out):
+    outputs.check_outputs([args.out], [args.path])  # first: whatever else is wrong, the input is never written
     try:
         kind = inputs.input_and_output(args.path, args.out, OUTPUT_SUFFIXES)
     except inputs.InputError as error:

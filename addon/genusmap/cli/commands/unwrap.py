@@ -6,7 +6,7 @@ import os
 import numpy as np
 
 from ... import jsonutil, seams, uvmaps
-from .. import inputs
+from .. import inputs, options, outputs
 from ..errors import CommandError
 from .cut import _mesh_polygons, _save_blend
 
@@ -40,20 +40,20 @@ def add_arguments(parser):
                         help="how charts are mapped: auto (flip-free low-distortion refinement, default), tutte, "
                              "mvc, harmonic (fixed circular boundary), conformal (spectral, no pins), bff (boundary "
                              "first flattening)")
-    parser.add_argument("--iterations", type=_non_negative_int, default=30, metavar="N",
+    parser.add_argument("--iterations", type=options.whole_number(0, api.ITERATIONS_MAX), default=30, metavar="N",
                         help="maximum refinement iterations of the auto method (default 30)")
-    parser.add_argument("--margin", type=_float_in(0.0, 0.25, high_included=False), default=0.01, metavar="M",
+    parser.add_argument("--margin", type=options.number(0.0, api.MARGIN_MAX, hi_open=True), default=0.01, metavar="M",
                         help="gap between packed charts, as a fraction of the unit square (default 0.01)")
-    parser.add_argument("--angle-weight", type=_float_in(0.0), default=0.0, metavar="W",
+    parser.add_argument("--angle-weight", type=options.number(0.0, api.CONFORMAL_WEIGHT_MAX), default=0.0, metavar="W",
                         help="auto method: weight of the conformal (angle) energy added to the symmetric Dirichlet "
                              "energy; larger keeps angles better at the cost of area (default 0; try 10-1000)")
-    parser.add_argument("--target-distortion", type=_float_in(0.0), default=4.4, metavar="E",
+    parser.add_argument("--target-distortion", type=options.number(0.0), default=4.4, metavar="E",
                         help="auto method: stop refining a chart once its symmetric Dirichlet energy is at most E "
                              "(4 is distortion-free; default 4.4, within 10%%; 0 refines until it stops improving)")
     parser.add_argument("--no-cone-seams", action="store_true",
                         help="with automatic seams, do not cut to the points a flattening would stretch most "
                              "(default: cone seams where they keep the chart flip-free)")
-    parser.add_argument("--max-stretch", type=_float_in(1.0), default=4.0, metavar="S",
+    parser.add_argument("--max-stretch", type=options.number(1.0), default=4.0, metavar="S",
                         help="cone seams are added until no part of a chart is predicted to be scaled in length by "
                              "more than S or less than 1/S (default 4)")
     parser.add_argument("--link-holes", action="store_true",
@@ -69,39 +69,6 @@ def _settings(args):
     return uvmaps.UnwrapSettings(method=args.method, iterations=args.iterations, keep_holes=not args.link_holes,
                                  angle_weight=args.angle_weight, cone_seams=not args.no_cone_seams,
                                  max_stretch=args.max_stretch, target_distortion=args.target_distortion)
-
-
-def _float_in(low, high=None, high_included=True):
-    """An argparse type: a finite number >= low (and <= high, or < high)."""
-    import argparse
-    import math
-
-    def parse(text):
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
-        above = high is not None and (value > high if high_included else value >= high)
-        if not math.isfinite(value) or value < low or above:
-            bound = "" if high is None else f" and {'at most' if high_included else 'below'} {high}"
-            raise argparse.ArgumentTypeError(f"must be at least {low}{bound}, got {text}")
-        return value
-
-    return parse
-
-
-def _non_negative_int(text):
-    import argparse
-
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be 0 or more, got {value}")
-    return value
-
-
 
 
 def _unwrap_mesh_file(path, args, pack):
@@ -215,11 +182,7 @@ def _new_blend_with_meshes(parts, margin):
 
 
 def _write_obj(out, parts):
-    try:
-        with open(out, "w") as stream:
-            seams.write_obj(stream, parts)
-    except OSError as error:
-        raise CommandError(f"{out}: cannot write it: {error.strerror or error}") from error
+    outputs.write_text(out, lambda stream: seams.write_obj(stream, parts))
 
 
 def result_record(name, path, out, result):
@@ -233,6 +196,7 @@ def result_record(name, path, out, result):
 
 
 def run(args, out):
+    outputs.check_outputs([args.out], [args.path])  # first: whatever else is wrong, the input is never written
     try:
         kind = inputs.input_and_output(args.path, args.out, OUTPUT_SUFFIXES)
     except inputs.InputError as error:
