@@ -21,8 +21,8 @@ void bind_io(py::module_& m) {
         return py::make_tuple(soup.positions, soup.loop_vertices, soup.polygon_sizes);
       },
       py::arg("path"),
-      "read_polygons(path) -> (V float64 (n,3), loop_vertices int32 (L,), polygon_sizes int32 (P,)); "
-      "ValueError if the file cannot be read.");
+      "read_polygons(path) -> (V float64 (n,3), loop_vertices int32 (L,), polygon_sizes int32 (P,)); positions "
+      "exactly as stored in the file; ValueError naming the file and the line or element if it cannot be read.");
 
   m.def(
       "triangulate_polygons",
