@@ -52,10 +52,13 @@ def read_polygons(path):
 
     Returns ``(V, loop_vertices, polygon_sizes)``: float64 (n,3) positions, int32 (L,) vertex indices of all polygons
     one after another, int32 (P,) polygon sizes. Non-manifold or misoriented faces are kept (``analyze`` repairs and
-    reports them). Raises FileNotFoundError for a missing file and ValueError for an unreadable one.
+    reports them). Positions are the file's coordinates exactly, as float64. Raises FileNotFoundError for a missing
+    file and ValueError for a directory or an unreadable file (the message names the file and the line or element).
     """
     path = os.fspath(path)
-    if not os.path.isfile(path):
+    if os.path.isdir(path):
+        raise ValueError(f"'{path}' is a directory, not a mesh file")
+    if not os.path.exists(path):
         raise FileNotFoundError(f"no such mesh file: '{path}'")
     if not path.lower().endswith(MESH_EXTENSIONS):
         raise ValueError(f"'{path}' is not a mesh format genusmap reads ({' '.join(MESH_EXTENSIONS)})")
