@@ -420,6 +420,9 @@ TEST(Readers, ObjFeaturesArtistsFilesHold) {
   EXPECT_EQ(error_of("vt.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt\nvt a b\nf 1/1 2/2 3/1\n"), "");
   EXPECT_TRUE(has(error_of("corner.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2 3\n"),
                   "face corner '1/1' refers to texture coordinate 1 but only 0 are defined before it"));
+  // a UTF-8 byte order mark does not hide the first vertex
+  EXPECT_EQ(read_polygons(write_file("bom.obj", "\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")).positions.rows(),
+            3);
   EXPECT_TRUE(has(error_of("two.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n"), "line 3: a face needs at least three corners"));
   EXPECT_TRUE(has(error_of("short.obj", "v 0 0\n"), "line 1: vertex 0 has 2 coordinates, not 3"));
 }
@@ -439,6 +442,11 @@ TEST(Readers, OffVariantsAndPlyExtrasAreRead) {
       "vertex2\nend_header\nnan 0 0 0 255\n0 1 0 0 255\n0 0 1 0 255\n0 0 0 1 255\n7 3 0 2 1\n7 3 "
       "0 1 3\n7 3 1 2 3\n7 3 0 3 2\n0 1\n";
   expect_exact(read_polygons(write_file("extra.ply", ply)), m, "PLY with extras");
+  EXPECT_TRUE(has(error_of("more.ply",
+                           "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float "
+                           "y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                           "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 255\n"),
+                  "line 13: face 0 holds more values than the header declares for it"));
   EXPECT_TRUE(has(error_of("strips.ply",
                            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float "
                            "y\nproperty float z\nelement tristrips 1\nproperty list int int "

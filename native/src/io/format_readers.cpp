@@ -97,17 +97,24 @@ std::string coordinate_error(const std::string& subject, std::string_view token,
   return head;
 }
 
-void read_coordinates(Tokens& tokens, int count, long long vertex, const std::string& path, const std::string& where,
+std::string line_name(long long line) { return "line " + std::to_string(line); }
+
+std::string_view without_bom(std::string_view text) {
+  return text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text;
+}
+
+void read_coordinates(Tokens& tokens, int count, long long vertex, const std::string& path, long long line,
                       std::vector<double>& out) {
+  const auto where = [line] { return line_name(line); };
   for (int k = 0; k < count; ++k) {
     std::string_view token;
     if (!tokens.next(token))
-      refuse(path, where + ": vertex " + std::to_string(vertex) + " has " + std::to_string(k) + " coordinate" +
+      refuse(path, where() + ": vertex " + std::to_string(vertex) + " has " + std::to_string(k) + " coordinate" +
                        (k == 1 ? "" : "s") + ", not " + std::to_string(count));
     double x = 0.0;
     const NumberStatus status = parse_double(token, x);
     if (status != NumberStatus::ok)
-      refuse(path, where + ": " + coordinate_error("vertex " + std::to_string(vertex), token, status));
+      refuse(path, where() + ": " + coordinate_error("vertex " + std::to_string(vertex), token, status));
     out.push_back(x);
   }
 }

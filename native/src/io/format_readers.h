@@ -76,10 +76,16 @@ NumberStatus parse_double(std::string_view token, double& value);
 /// Parses a whole token as a (signed) decimal integer; false if it is not one or does not fit.
 bool parse_integer(std::string_view token, long long& value);
 
-/// Reads `count` coordinates of vertex `vertex` from `tokens` into `out`; refuses with `where` (e.g. "line 12") a
-/// missing, malformed, non-finite or out-of-range coordinate.
-void read_coordinates(Tokens& tokens, int count, long long vertex, const std::string& path, const std::string& where,
+/// Reads `count` coordinates of vertex `vertex` from `tokens` (line `line` of the file) into `out`; refuses a missing,
+/// malformed, non-finite or out-of-range coordinate, naming the line and the vertex.
+void read_coordinates(Tokens& tokens, int count, long long vertex, const std::string& path, long long line,
                       std::vector<double>& out);
+
+/// "line N".
+std::string line_name(long long line);
+
+/// A text starting with a UTF-8 byte order mark, without it.
+std::string_view without_bom(std::string_view text);
 
 /// The message for a coordinate of `subject` (e.g. "vertex 3") that parse_double did not accept.
 std::string coordinate_error(const std::string& subject, std::string_view token, NumberStatus status);

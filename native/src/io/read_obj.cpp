@@ -12,9 +12,9 @@ namespace {
 const char* const kinds[3] = {"vertex", "texture coordinate", "normal"};
 
 // The vertex index of one face corner, 0-based; `defined` counts the v, vt, vn lines before the face.
-int corner_vertex(std::string_view corner, const long long defined[3], const std::string& path,
-                  const std::string& where) {
-  auto malformed = [&](const char* why) { refuse(path, where + ": face corner " + quoted(corner) + " is " + why); };
+int corner_vertex(std::string_view corner, const long long defined[3], const std::string& path, long long line) {
+  const auto where = [line] { return line_name(line); };  // built only for a message
+  auto malformed = [&](const char* why) { refuse(path, where() + ": face corner " + quoted(corner) + " is " + why); };
   std::string_view parts[3];
   int n = 0;
   std::size_t start = 0;
@@ -35,8 +35,8 @@ int corner_vertex(std::string_view corner, const long long defined[3], const std
     if (!parse_integer(parts[k], index)) malformed("not made of indices");
     const long long resolved = index < 0 ? defined[k] + index : index - 1;
     if (index == 0 || resolved < 0 || resolved >= defined[k])
-      refuse(path, where + ": face corner " + quoted(corner) + " refers to " + kinds[k] + " " + std::string(parts[k]) +
-                       " but only " + std::to_string(defined[k]) + " are defined before it");
+      refuse(path, where() + ": face corner " + quoted(corner) + " refers to " + kinds[k] + " " +
+                       std::string(parts[k]) + " but only " + std::to_string(defined[k]) + " are defined before it");
     if (k == 0) vertex = static_cast<int>(resolved);
   }
   return vertex;
@@ -48,7 +48,7 @@ PolygonLists read_obj(const std::string& path, std::string_view text) {
   PolygonLists out;
   out.coordinates.reserve(3 * capped_reserve(text.size() / 64, 1, text.size()));
   long long defined[3] = {0, 0, 0};  // v, vt, vn lines so far
-  Lines lines(text);
+  Lines lines(without_bom(text));
   std::string_view raw;
   std::string joined;  // a line continued with '\'
   while (lines.next(raw)) {
@@ -62,13 +62,11 @@ PolygonLists read_obj(const std::string& path, std::string_view text) {
       joined = std::move(longer);
       line = joined;
     }
-    const std::string where = "line " + std::to_string(first_number) +
-                              (lines.number() != first_number ? "-" + std::to_string(lines.number()) : std::string());
     Tokens tokens(line);
     std::string_view keyword;
     if (!tokens.next(keyword)) continue;
     if (keyword == "v") {
-      read_coordinates(tokens, 3, defined[0], path, where, out.coordinates);
+      read_coordinates(tokens, 3, defined[0], path, first_number, out.coordinates);
       ++defined[0];
     } else if (keyword == "vt") {
       ++defined[1];
@@ -77,12 +75,13 @@ PolygonLists read_obj(const std::string& path, std::string_view text) {
     } else if (keyword == "f") {
       int corners = 0;
       for (std::string_view corner; tokens.next(corner); ++corners)
-        out.loop_vertices.push_back(corner_vertex(corner, defined, path, where));
+        out.loop_vertices.push_back(corner_vertex(corner, defined, path, first_number));
       if (corners < 3)
-        refuse(path, where + ": a face needs at least three corners, this one has " + std::to_string(corners));
+        refuse(path, line_name(first_number) + ": a face needs at least three corners, this one has " +
+                         std::to_string(corners));
       out.polygon_sizes.push_back(corners);
     }
-    if (defined[0] > (1LL << 31) - 1) refuse(path, where + ": more vertices than genusmap can index");
+    if (defined[0] > (1LL << 31) - 1) refuse(path, line_name(first_number) + ": more vertices than genusmap can index");
     joined.clear();
   }
   if (defined[0] == 0) refuse(path, "it contains no vertices ('v' lines)");

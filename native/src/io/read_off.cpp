@@ -31,7 +31,7 @@ bool parse_counts(Tokens& tokens, long long& vertices, long long& faces) {
 }  // namespace
 
 PolygonLists read_off(const std::string& path, std::string_view text) {
-  Lines lines(text);
+  Lines lines(without_bom(text));
   std::string_view line;
   if (!next_content(lines, line)) refuse(path, "the file holds no OFF header (it is empty or only comments)");
   Tokens header(line);
@@ -75,7 +75,7 @@ PolygonLists read_off(const std::string& path, std::string_view text) {
   for (long long v = 0; v < n_vertices; ++v) {
     if (!next_content(lines, line)) ended(std::to_string(v) + " vertex lines");
     Tokens tokens(line);
-    read_coordinates(tokens, 3, v, path, lines.where(), out.coordinates);
+    read_coordinates(tokens, 3, v, path, lines.number(), out.coordinates);
   }
   out.polygon_sizes.reserve(capped_reserve(n_faces, 6, text.size()));
   out.loop_vertices.reserve(3 * capped_reserve(n_faces, 6, text.size()));

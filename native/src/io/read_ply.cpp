@@ -168,6 +168,13 @@ Header read_header(const std::string& path, std::string_view bytes) {
   return header;
 }
 
+// One element of the body, e.g. vertex 3, named only when a message needs it.
+struct Item {
+  const std::string& element;
+  long long index;
+  std::string name() const { return element + " " + std::to_string(index); }
+};
+
 // Values of an ascii body: blank-separated numbers, any number per line.
 class AsciiValues {
  public:
@@ -177,24 +184,31 @@ class AsciiValues {
   }
   // Reads one value of `type` for `what` (e.g. "vertex 3"); integer types must hold whole numbers, floating-point
   // ones may be anything parse_double accepts, `token` is kept for messages.
-  NumberStatus next(Type type, const std::string& what, double& value) {
+  NumberStatus next(Type type, const Item& what, double& value) {
     for (;;) {
       if (tokens_.next(token_)) break;
       std::string_view line;
-      if (!lines_.next(line)) refuse(path_, "the file ends inside " + what);
+      if (!lines_.next(line)) refuse(path_, "the file ends inside " + what.name());
       tokens_ = Tokens(line);
     }
     if (!is_float(type)) {
       long long n = 0;
       if (!parse_integer(token_, n))
-        refuse(path_, where() + ": " + what + " holds " + quoted(token_) + ", not a whole number");
+        refuse(path_, where() + ": " + what.name() + " holds " + quoted(token_) + ", not a whole number");
       value = static_cast<double>(n);
       return NumberStatus::ok;
     }
     return parse_double(token_, value);
   }
-  std::string value_error(const std::string& what) const {
-    return where() + ": " + what + " holds " + quoted(token_) + ", not a number in the range of a double";
+  std::string value_error(const Item& what) const {
+    return where() + ": " + what.name() + " holds " + quoted(token_) + ", not a number in the range of a double";
+  }
+  // Each element is one line (its values may continue on the next lines): values left over mean the line does not
+  // follow the header.
+  void end_item(const Item& what) {
+    if (!tokens_.at_end())
+      refuse(path_, where() + ": " + what.name() + " holds more values than the header declares for it");
+    tokens_ = Tokens(std::string_view());
   }
   std::string where() const { return lines_.where(); }
   std::string at() const { return where() + ": "; }  ///< prefix of a message about the value just read
@@ -219,9 +233,9 @@ class BinaryValues {
     std::memcpy(&first, &one, 1);
     swap_ = (first == 1) != (header.format == Format::binary_little_endian);
   }
-  NumberStatus next(Type type, const std::string& what, double& value) {
+  NumberStatus next(Type type, const Item& what, double& value) {
     const std::size_t n = size_of(type);
-    if (bytes_.size() - position_ < n) refuse(path_, "the file ends inside " + what);
+    if (bytes_.size() - position_ < n) refuse(path_, "the file ends inside " + what.name());
     unsigned char raw[8];
     std::memcpy(raw, bytes_.data() + position_, n);
     position_ += n;
@@ -256,7 +270,8 @@ class BinaryValues {
     return std::isfinite(value) ? NumberStatus::ok : NumberStatus::not_finite;
   }
   std::string at() const { return ""; }
-  std::string value_error(const std::string& what) const { return what + " holds a value that is not a number"; }
+  void end_item(const Item&) {}
+  std::string value_error(const Item& what) const { return what.name() + " holds a value that is not a number"; }
   std::string coordinate_error(long long vertex, NumberStatus) const {
     return "vertex " + std::to_string(vertex) + " has a coordinate that is not a finite number";
   }
@@ -313,7 +328,7 @@ PolygonLists read_body(const std::string& path, const Header& header, Values& va
       faces_seen = true;
     }
     for (long long i = 0; i < element.count; ++i) {
-      const std::string what = element.name + " " + std::to_string(i);
+      const Item what{element.name, i};
       for (std::size_t k = 0; k < element.properties.size(); ++k) {
         const Property& p = element.properties[k];
         double value = 0.0;
@@ -331,8 +346,8 @@ PolygonLists read_body(const std::string& path, const Header& header, Values& va
         double count = 0.0;
         values.next(p.count_type, what, count);  // an integer type: refused there unless a whole number
         if (count < 0 || count > INT_MAX)
-          refuse(path,
-                 values.at() + what + " has a list of " + std::to_string(static_cast<long long>(count)) + " items");
+          refuse(path, values.at() + what.name() + " has a list of " + std::to_string(static_cast<long long>(count)) +
+                           " items");
         const bool keep = is_face && static_cast<int>(k) == indices;
         for (long long j = 0; j < static_cast<long long>(count); ++j) {
           const NumberStatus status = values.next(p.type, what, value);
@@ -349,6 +364,7 @@ PolygonLists read_body(const std::string& path, const Header& header, Values& va
         }
         if (keep) out.polygon_sizes.push_back(static_cast<int>(count));
       }
+      values.end_item(what);
     }
   }
   if (n_vertices > (1LL << 31) - 1) refuse(path, "more vertices than genusmap can index");
