@@ -420,6 +420,13 @@ TEST(Readers, ObjFeaturesArtistsFilesHold) {
   EXPECT_EQ(error_of("vt.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt\nvt a b\nf 1/1 2/2 3/1\n"), "");
   EXPECT_TRUE(has(error_of("corner.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2 3\n"),
                   "face corner '1/1' refers to texture coordinate 1 but only 0 are defined before it"));
+  // a face continued over three lines
+  const PolygonSoup continued =
+      read_polygons(write_file("continued.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 3 \\\n 1 \\\n2\nv 1 1 1\n"));
+  ASSERT_EQ(continued.loop_vertices.size(), 3);
+  EXPECT_EQ(continued.loop_vertices[0], 2);
+  EXPECT_EQ(continued.loop_vertices[2], 1);
+  EXPECT_EQ(continued.positions.rows(), 4);
   // a UTF-8 byte order mark does not hide the first vertex
   EXPECT_EQ(read_polygons(write_file("bom.obj", "\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")).positions.rows(),
             3);

@@ -54,12 +54,15 @@ PolygonLists read_obj(const std::string& path, std::string_view text) {
   while (lines.next(raw)) {
     std::string_view line = strip_comment(raw);
     const long long first_number = lines.number();
-    while (!line.empty() && line.back() == '\\') {
-      std::string longer(line.substr(0, line.size() - 1));
-      longer += ' ';
-      std::string_view more;
-      if (lines.next(more)) longer += strip_comment(more);
-      joined = std::move(longer);
+    if (!line.empty() && line.back() == '\\') {  // continued: append the next lines (in place, linear time)
+      joined.assign(line.substr(0, line.size() - 1));
+      for (std::string_view more; lines.next(more);) {
+        more = strip_comment(more);
+        joined += ' ';
+        const bool continues = !more.empty() && more.back() == '\\';
+        joined.append(more.substr(0, more.size() - (continues ? 1 : 0)));
+        if (!continues) break;
+      }
       line = joined;
     }
     Tokens tokens(line);
