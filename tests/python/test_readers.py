@@ -152,7 +152,8 @@ def test_binary_stl_is_widened_exactly_and_welded(tmp_path):
     (b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n", r"ends inside facet 0 \(line 2"),
     (b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\n"
      b"endfacet\nendsolid t\n", "line 7: facet 0 .line 2. has more than 3 vertices"),
-])
+], ids=["zero", "too-many", "too-few", "max-count", "trailing", "truncated", "nan", "no-endsolid", "cut-facet",
+        "quad-facet"])
 def test_broken_stl_files_say_what_is_wrong(tmp_path, content, message):
     with pytest.raises(ValueError, match="broken.stl': .*" + message):
         genusmap.read_mesh(write(tmp_path, "broken.stl", content))
@@ -178,7 +179,7 @@ def test_empty_files_and_directories_are_named(tmp_path, fmt):
     ("ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
             "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n",
      "the file ends inside face 0"),
-])
+], ids=["obj-comments", "off-comments", "off-face-count", "off-vertex-count", "ply-face-count"])
 def test_comment_only_and_lying_files_are_refused(tmp_path, fmt, content, message):
     with pytest.raises(ValueError, match=message):
         genusmap.read_mesh(write(tmp_path, "lie." + fmt, content))
