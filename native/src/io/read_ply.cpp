@@ -295,6 +295,7 @@ PolygonLists read_body(const std::string& path, const Header& header, Values& va
   long long n_vertices = -1;
   for (const Element& e : header.elements)
     if (e.name == "vertex") n_vertices = e.count;
+  if (n_vertices > INT_MAX) refuse(path, "it declares more vertices than genusmap can index");
   bool vertices_seen = false, faces_seen = false;
   for (const Element& element : header.elements) {
     const bool is_vertex = element.name == "vertex";
@@ -367,7 +368,6 @@ PolygonLists read_body(const std::string& path, const Header& header, Values& va
       values.end_item(what);
     }
   }
-  if (n_vertices > (1LL << 31) - 1) refuse(path, "more vertices than genusmap can index");
   if (n_vertices <= 0) refuse(path, "it contains no vertices");
   if (out.polygon_sizes.empty()) {
     for (const Element& e : header.elements)
