@@ -159,6 +159,136 @@ def polygon_loop_uvs(loop_vertices, polygon_sizes, F, tri_polygon, uv):
     return loop_uv, ~found
 
 
+def loop_corner_uvs(tri_loops, loop_uv):
+    """Per-corner UVs (m, 3, 2) float64 of triangles whose corners are the loops ``tri_loops`` (m, 3), read from
+    per-loop UVs ``loop_uv`` (L, 2) (e.g. a Blender UV layer read back with ``foreach_get``)."""
+    loop_uv = np.asarray(loop_uv).reshape(-1, 2)
+    return loop_uv[np.asarray(tri_loops, dtype=np.int64).reshape(-1, 3)].astype(np.float64)
+
+
+def polygon_corner_uvs(loop_vertices, polygon_sizes, F, tri_polygon, loop_uv):
+    """Per-corner UVs (m, 3, 2) float64 of the triangles ``F`` / ``tri_polygon`` of polygons given as
+    ``loop_vertices`` + ``polygon_sizes``, from the polygons' per-loop UVs ``loop_uv`` (L, 2) (what an OBJ's ``vt``
+    lines hold): each triangle corner takes the UV of its polygon's loop at the same vertex (the inverse of
+    ``polygon_loop_uvs``). Raises ValueError if a triangle corner is no corner of its polygon."""
+    loop_vertices = np.asarray(loop_vertices, dtype=np.int64)
+    sizes = np.asarray(polygon_sizes, dtype=np.int64)
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    span = np.int64(max(int(loop_vertices.max(initial=-1)), int(F.max(initial=-1))) + 1)
+    loop_keys = np.repeat(np.arange(len(sizes), dtype=np.int64), sizes) * span + loop_vertices
+    corner_keys = (np.asarray(tri_polygon, dtype=np.int64)[:, None] * span + F).reshape(-1)
+    order = np.argsort(loop_keys, kind="stable")
+    if len(order) == 0:
+        if len(corner_keys):
+            raise ValueError("the triangles have corners but the polygons have no loops")
+        return np.zeros((0, 3, 2), dtype=np.float64)
+    position = np.minimum(np.searchsorted(loop_keys[order], corner_keys), len(order) - 1)
+    found = loop_keys[order][position] == corner_keys
+    if not found.all():
+        first = int(np.flatnonzero(~found)[0])
+        raise ValueError(f"corner {first % 3} of triangle {first // 3} is no corner of its polygon")
+    uv = np.asarray(loop_uv).reshape(-1, 2)[order[position]]
+    return uv.astype(np.float64).reshape(-1, 3, 2)
+
+
+def folded_triangles(V, F, uv, chart):
+    """(m,) bool: triangles of a chart (``chart`` >= 0) with a 3D area whose UV triangle is flipped or collapsed,
+    by ``uv_metrics``'s rule: signed UV area, each chart scaled to its 3D area, at most 1e-14 times the 3D area."""
+    V = np.asarray(V, dtype=np.float64)
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    uv = np.asarray(uv, dtype=np.float64).reshape(-1, 3, 2)
+    chart = np.asarray(chart, dtype=np.int64).reshape(-1)
+    p = V[F]
+    area3 = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+    e1, e2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+    signed = 0.5 * (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+    signed = np.where(np.isfinite(signed), signed, 0.0)
+    used = (chart >= 0) & (area3 > 0.0)
+    count = int(chart.max(initial=-1)) + 1
+    chart3 = np.bincount(chart[used], weights=area3[used], minlength=count)
+    chart2 = np.bincount(chart[used], weights=np.abs(signed[used]), minlength=count)
+    scale2 = np.divide(chart3, chart2, out=np.ones(count), where=chart2 > 0.0)
+    scaled = signed * scale2[np.maximum(chart, 0)]
+    return used & ~(scaled > 1e-14 * area3)
+
+
+STORAGE_FINDING = "folded_by_storage"
+MEASURED_KEYS = ("triangles", "flipped", "quasi_conformal_mean", "quasi_conformal_max", "symmetric_dirichlet",
+                 "l2_stretch", "area")
+
+
+def measure_stored_uvs(result, V, F, stored_uv, polygon_of=None):
+    """``genusmap.unwrap``'s ``result`` re-measured on the UVs as they were finally stored (after packing, at the
+    stored precision, e.g. float32 in Blender): a new dict, the input left as it was.
+
+    ``V`` (n, 3), ``F`` (m, 3) the mesh ``result`` was computed for; ``stored_uv`` (m, 3, 2) the stored UV of each
+    corner (``loop_corner_uvs`` / ``polygon_corner_uvs``); ``polygon_of`` (m,) optional: the user's polygon of each
+    triangle, to name it in the warning.
+
+    ``metrics``: flipped (flipped or collapsed, as ``uv_metrics`` counts them) and the distortion terms measured
+    with ``uv_metrics`` on the stored UVs; overlaps, charts, seam length and packing efficiency stay as computed.
+    ``computed_metrics``: the metrics the computation returned. Each chart's ``flipped`` is recounted on the stored
+    UVs. Triangles that were fine as computed but are flipped or collapsed as stored add a ``folded_by_storage``
+    warning ("N triangles flipped or collapsed by packing/float32 storage").
+    """
+    stored_uv = np.asarray(stored_uv, dtype=np.float64).reshape(-1, 3, 2)
+    F = np.asarray(F, dtype=np.int32).reshape(-1, 3)
+    if stored_uv.shape[0] != len(F):
+        raise ValueError(f"stored UVs for {stored_uv.shape[0]} triangles, but the mesh has {len(F)}")
+    if not np.isfinite(stored_uv).all():
+        bad = int(np.flatnonzero(~np.isfinite(stored_uv).reshape(len(F), -1).all(axis=1))[0])
+        raise ValueError(f"the stored UV of triangle {bad} is not finite")
+    chart = np.asarray(result["chart"], dtype=np.int64).reshape(-1)
+    computed_uv = np.asarray(result["uv"], dtype=np.float64).reshape(-1, 3, 2)
+    # The map is of the surface as the repair oriented it: input triangles it reversed (misoriented faces, one side
+    # of a non-orientable strip's clash) run clockwise in UV and are measured reversed, as the computation did.
+    orientation = reversed_triangles(V, F) if (_signed_areas(computed_uv) < 0.0).any() else np.zeros(len(F), bool)
+    oriented = F.copy()
+    oriented[orientation] = F[orientation][:, [0, 2, 1]]
+    stored_oriented = stored_uv.copy()
+    stored_oriented[orientation] = stored_uv[orientation][:, [0, 2, 1]]
+    computed_oriented = computed_uv.copy()
+    computed_oriented[orientation] = computed_uv[orientation][:, [0, 2, 1]]
+    mapped = chart >= 0
+
+    measured = api.uv_metrics(V, oriented[mapped], stored_oriented[mapped], overlaps=False)
+    folded_stored = folded_triangles(V, oriented, stored_oriented, chart)
+    folded_computed = folded_triangles(V, oriented, computed_oriented, chart)
+    new = dict(result)
+    new["computed_metrics"] = dict(result.get("metrics", {}))
+    metrics = dict(result.get("metrics", {}))
+    metrics.update((key, measured[key]) for key in MEASURED_KEYS)
+    new["metrics"] = metrics
+    per_chart = np.bincount(chart[folded_stored], minlength=len(result.get("charts", [])))
+    new["charts"] = [dict(c, flipped=int(per_chart[c["index"]]) if 0 <= c["index"] < len(per_chart) else
+                          c.get("flipped", 0)) for c in result.get("charts", [])]
+    by_storage = np.flatnonzero(folded_stored & ~folded_computed)
+    warnings = [w for w in result.get("warnings", []) if w.get("kind") != STORAGE_FINDING]
+    if len(by_storage):
+        first = int(by_storage[0])
+        where = (f"polygon {int(np.asarray(polygon_of)[first])}" if polygon_of is not None else f"triangle {first}")
+        count = len(by_storage)
+        warnings.append({"kind": STORAGE_FINDING, "count": count, "example": first,
+                         "message": f"{count} triangle{'' if count == 1 else 's'} flipped or collapsed by "
+                                    f"packing/float32 storage; first: {where}"})
+    new["warnings"] = warnings
+    return new
+
+
+def reversed_triangles(V, F):
+    """(m,) bool: input triangles whose orientation the mesh repair reverses to orient each component consistently
+    (``cut_open``'s ``face_flipped``; triangles the repair drops are False)."""
+    opened = api.cut_open(V, F, np.zeros((0, 2), dtype=np.int32))
+    flipped = np.zeros(len(F), dtype=bool)
+    flipped[np.asarray(opened["face_origin"], dtype=np.int64)] = np.asarray(opened["face_flipped"]) != 0
+    return flipped
+
+
+def _signed_areas(uv):
+    e1, e2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+    return 0.5 * (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+
+
 def read_obj_seams(path):
     """Seams stored in an OBJ file as ``l`` line elements (what ``genusmap cut`` writes): (k, 2) int32 0-based
     vertex pairs, one per consecutive pair of a line's vertices. Negative indices count back from the vertices

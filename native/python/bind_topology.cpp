@@ -2,12 +2,16 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstdint>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 #include "bindings.h"
 #include "genusmap/common/stopwatch.h"
 #include "genusmap/mesh/build_mesh.h"
 #include "genusmap/topology/analyze_topology.h"
+#include "genusmap/topology/polygon_numbering.h"
 
 namespace py = pybind11;
 
@@ -36,6 +40,7 @@ py::dict component_dict(const ComponentTopology& c) {
   d["edges"] = c.edges;
   d["faces"] = c.faces;
   if (c.polygons >= 0) d["polygons"] = c.polygons;
+  if (c.polygon_edges >= 0) d["polygon_edges"] = c.polygon_edges;
   d["euler_characteristic"] = c.euler_characteristic;
   d["boundary_loops"] = c.boundary_loops();
   d["boundary_loop_vertices"] = c.boundary_loop_vertices;
@@ -73,16 +78,23 @@ void bind_topology(py::module_& m) {
         TopologyReport report;
         {
           py::gil_scoped_release release;
-          mesh = build_mesh(V, F, options);
-          Stopwatch clock(mesh.findings.timings);
-          report = analyze_topology(mesh, tri_polygon ? &*tri_polygon : nullptr);
-          clock.lap("topology");
+          try {
+            mesh = build_mesh(V, F, options);
+            Stopwatch clock(mesh.findings.timings);
+            report = analyze_topology(mesh, tri_polygon ? &*tri_polygon : nullptr);
+            clock.lap("topology");
+          } catch (const std::invalid_argument& error) {  // name the user's polygon, not a triangle of it
+            if (!tri_polygon) throw;
+            throw std::invalid_argument(polygon_wording(error.what(), *tri_polygon));
+          }
+          if (tri_polygon) number_findings_by_polygon(mesh.findings, *tri_polygon);
         }
         py::dict d;
         d["vertices"] = report.vertices;
         d["edges"] = report.edges;
         d["faces"] = report.faces;
         if (report.polygons >= 0) d["polygons"] = report.polygons;
+        if (report.polygon_edges >= 0) d["polygon_edges"] = report.polygon_edges;
         d["euler_characteristic"] = report.euler_characteristic;
         d["genus"] = report.genus;
         d["boundary_loops"] = report.boundary_loops;
@@ -94,9 +106,30 @@ void bind_topology(py::module_& m) {
         put_findings(mesh.findings, d);
         return d;
       },
-      py::arg("V"), py::arg("F"), py::arg("weld") = false, py::arg("weld_distance") = -1.0,
-      py::arg("strict") = false, py::arg("zero_area_tolerance") = 1e-14, py::arg("tri_polygon") = py::none(),
+      py::arg("V"), py::arg("F"), py::arg("weld") = false, py::arg("weld_distance") = -1.0, py::arg("strict") = false,
+      py::arg("zero_area_tolerance") = 1e-14, py::arg("tri_polygon") = py::none(),
       "analyze(V float64 (n,3), F int32 (m,3), ...) -> dict; see genusmap.analyze");
+  m.def(
+      "polygon_wording",
+      [](const std::string& message, const VectorXi& tri_polygon) { return polygon_wording(message, tri_polygon); },
+      py::arg("message"), py::arg("tri_polygon"),
+      "polygon_wording(message, tri_polygon int32 (m,)) -> str: 'face <t>' (an input triangle) read as "
+      "'polygon <tri_polygon[t]>'");
+  m.def(
+      "findings_by_polygon",
+      [](const py::list& items, const VectorXi& tri_polygon) {
+        Findings findings;
+        for (const py::handle& item : items) {
+          const py::dict d = py::reinterpret_borrow<py::dict>(item);
+          findings.warnings.push_back({d["kind"].cast<std::string>(), d["count"].cast<std::int64_t>(),
+                                       d["example"].cast<std::int64_t>(), d["message"].cast<std::string>()});
+        }
+        number_findings_by_polygon(findings, tri_polygon);
+        return finding_list(findings.warnings);
+      },
+      py::arg("findings"), py::arg("tri_polygon"),
+      "findings_by_polygon(list of {kind, count, example, message}, tri_polygon int32 (m,)) -> the same findings "
+      "naming the user's polygons (example and message) instead of input triangles");
 }
 
 }  // namespace genusmap::python

@@ -2,6 +2,7 @@
 """Analyze Blender mesh objects: read with mesh_io, run the bpy-free core, return its report. Never writes."""
 
 from ..core import api
+from ..core import report as reporting
 from . import mesh_io
 
 
@@ -17,8 +18,8 @@ def analyze_object(obj, depsgraph=None, use_modifiers=False, weld=False):
         )
     try:
         report = api.analyze(arrays.vertices, arrays.triangles, weld=weld, tri_polygon=arrays.tri_polygon)
-    except ValueError as error:
-        raise ValueError(f"'{obj.name}': {error}") from error
+    except ValueError as error:  # the native analysis names polygons; the array checks before it name triangles
+        raise ValueError(f"'{obj.name}': {reporting.polygon_message(error, arrays.tri_polygon)}") from error
     except RuntimeError as error:
         raise RuntimeError(f"'{obj.name}': {error}") from error
     report = dict(report)

@@ -14,6 +14,7 @@ import numpy as np
 
 from .. import seams
 from ..core import api
+from ..core import report as reporting
 from . import mesh_io
 
 
@@ -42,12 +43,13 @@ def plan_cut(obj, clear_seams=True, mode="lee", join="geodesic", handles_only=Fa
             arrays.vertices, arrays.triangles, tri_polygon=arrays.tri_polygon, mode=mode, join=join,
             handles_only=handles_only, smoothing=smoothing, weld=weld,
         )
+        result = reporting.polygon_findings(result, arrays.tri_polygon)
         seams.require_every_component_cut(result)
         seam_edges = seams.seam_edge_indices(arrays.edges, result["seams"], len(arrays.vertices))
     except ValueError as error:
-        raise ValueError(f"'{obj.name}': {error}") from error
+        raise ValueError(f"'{obj.name}': {reporting.polygon_message(error, arrays.tri_polygon)}") from error
     except RuntimeError as error:
-        raise RuntimeError(f"'{obj.name}': {error}") from error
+        raise RuntimeError(f"'{obj.name}': {reporting.polygon_message(error, arrays.tri_polygon)}") from error
     keep = None if clear_seams else arrays.use_seam
     return CutPlan(
         obj=obj,

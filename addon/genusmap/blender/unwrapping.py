@@ -22,6 +22,7 @@ import numpy as np
 
 from .. import seams, uvmaps
 from ..core import api
+from ..core import report as reporting
 from . import mesh_io
 
 SEAMS_MODES = ("auto", "existing", "cut")
@@ -71,12 +72,17 @@ class UnwrapPlan:
     def name(self):
         return self.obj.name
 
+    @property
+    def polygon_of(self):
+        """(m',) int32: the mesh polygon of each of the region's triangles (messages name these)."""
+        return np.ascontiguousarray(self.data.arrays.tri_polygon[self.region.triangle_of], dtype=np.int32)
+
     def request(self, settings=None):
         """Keyword arguments of ``genusmap.unwrap`` for this plan (everything but ``progress``) with
         ``settings`` (a ``uvmaps.UnwrapSettings``; None: the defaults)."""
         region = self.region
         options = (settings or uvmaps.UnwrapSettings()).api_options()
-        return dict(V=region.vertices, F=region.triangles, seams=self.seams, tri_polygon=region.tri_polygon,
+        return dict(V=region.vertices, F=region.triangles, seams=self.seams, tri_polygon=self.polygon_of,
                     pack=False, **options)
 
 
@@ -208,7 +214,7 @@ def apply_result(plan, result):
                                              len(arrays.vertices))
     except ValueError as error:
         raise ValueError(f"'{plan.name}': {error}") from error
-    plan.result = result
+    plan.result = reporting.polygon_findings(result, plan.polygon_of)
     plan.loop_uv = uvmaps.scatter_loop_uvs(plan.previous_uv, plan.tri_loops, uv)
     plan.use_seam = uvmaps.seam_flags(arrays.use_seam, plan.interior, seam_edges)
 
@@ -220,11 +226,11 @@ def compute(plan, settings=None, progress=None):
     try:
         result = api.unwrap(**plan.request(settings), progress=progress)
     except ValueError as error:
-        raise ValueError(f"'{plan.name}': {error}") from error
+        raise ValueError(f"'{plan.name}': {reporting.polygon_message(error, plan.polygon_of)}") from error
     except RuntimeError as error:
-        raise RuntimeError(f"'{plan.name}': {error}") from error
+        raise RuntimeError(f"'{plan.name}': {reporting.polygon_message(error, plan.polygon_of)}") from error
     apply_result(plan, result)
-    return result
+    return plan.result
 
 
 # ----------------------------------------------------------------------------------------------- writing
@@ -259,6 +265,32 @@ def write_plans(context, plans, margin=0.01, mark_seams=True):
         _write_object_mode(context, object_plans, margin, mark_seams)
     if edit_plans:
         _write_edit_mode(edit_plans, margin, mark_seams)
+    for plan in plans:
+        measure_stored(plan, stored_loop_uvs(plan))
+
+
+def stored_loop_uvs(plan):
+    """(L, 2) float32: the UVs of the plan's UV layer as Blender stores them (read back with ``foreach_get``; edit
+    mode from a temporary copy of the edit BMesh, removed again)."""
+    mesh = plan.obj.data
+    if not plan.edit_mode:
+        return _grab(mesh.uv_layers[plan.layer_name].data, "uv", np.float32, 2)
+    temporary = bpy.data.meshes.new(f".genusmap_read_{mesh.name}")
+    try:
+        bmesh.from_edit_mesh(mesh).to_mesh(temporary)
+        return _grab(temporary.uv_layers[plan.layer_name].data, "uv", np.float32, 2)
+    finally:
+        bpy.data.meshes.remove(temporary)
+
+
+def measure_stored(plan, loop_uv):
+    """Replace the plan's result by its measurement on ``loop_uv`` (L, 2), the per-loop UVs as finally stored
+    (packed, in Blender's float32): metrics, per-chart flips and a warning for triangles that packing or float32
+    storage flipped or collapsed (``uvmaps.measure_stored_uvs``). Reports and the command line read plan.result."""
+    region = plan.region
+    plan.result = uvmaps.measure_stored_uvs(plan.result, region.vertices, region.triangles,
+                                            uvmaps.loop_corner_uvs(plan.tri_loops, loop_uv),
+                                            polygon_of=plan.polygon_of)
 
 
 def _write_object_mode(context, plans, margin, mark_seams):

@@ -5,13 +5,34 @@ a Cut Handles button and an Unwrap (any genus) button."""
 import bpy
 
 from .. import compat, props
+from ..core import report as reporting
 from ..ops.analyze_topology import GENUSMAP_OT_analyze_topology
 from ..ops.cut_handles import GENUSMAP_OT_cut_handles
 from ..ops.unwrap import GENUSMAP_OT_unwrap
 
 
+LABEL_WIDTH = 44  # characters per label line when the sidebar's width is not known
+
+
 def _yes_no(value):
     return "yes" if value else "no"
+
+
+def label_width(context):
+    """Characters that fit in one label of the sidebar region (its width over an average glyph width)."""
+    region = getattr(context, "region", None)
+    if region is None or region.width <= 0:
+        return LABEL_WIDTH
+    scale = context.preferences.system.ui_scale if context.preferences is not None else 1.0
+    return max(20, int(region.width / (7.0 * scale)) - 6)
+
+
+def draw_wrapped(layout, text, icon, width=LABEL_WIDTH):
+    """``text`` as several labels of at most ``width`` characters (Blender cuts a long label off), the icon on the
+    first, the others indented to match."""
+    column = layout.column(align=True)
+    for number, line in enumerate(reporting.wrap_text(text, width)):
+        column.label(text=line, icon=icon if number == 0 else "BLANK1")
 
 
 def _objects_to_show(context):
@@ -51,21 +72,31 @@ class VIEW3D_PT_genusmap_topology(bpy.types.Panel):
             if report is None:
                 box.label(text="Not analyzed yet")
                 continue
-            self.draw_report(box, report)
+            self.draw_report(box, report, label_width(context))
 
     @staticmethod
-    def draw_report(layout, report):
+    def draw_report(layout, report, width=LABEL_WIDTH):
+        """The report as label pairs (counts of the user's polygons and edges) and wrapped messages of at most
+        ``width`` characters per line."""
         grid = layout.grid_flow(row_major=True, columns=2, even_columns=True, align=True)
-        orientable = report.get("orientable")
-        rows = (
-            ("Genus", str(report.get("genus")) if orientable else f"{report.get('genus')} (orientable parts)"),
+        components = report.get("components", [])
+        non_orientable = [c for c in components if not c.get("orientable")]
+        vertices, edges, faces, face_word = reporting.user_counts(report)
+        rows = []
+        if len(non_orientable) < len(components):  # a genus only where there are orientable components
+            rows.append(("Genus", str(report.get("genus")) + (" (orientable parts)" if non_orientable else "")))
+        if non_orientable:
+            rows.append(("Crosscaps", " + ".join(str(c.get("crosscaps")) for c in non_orientable)))
+        rows += [
             ("Boundary loops", str(report.get("boundary_loops"))),
-            ("Components", str(len(report.get("components", [])))),
-            ("Orientable", _yes_no(orientable)),
+            ("Components", str(len(components))),
+            ("Orientable", _yes_no(report.get("orientable"))),
             ("Closed", _yes_no(report.get("closed"))),
             ("Euler characteristic", str(report.get("euler_characteristic"))),
-            ("Vertices / edges / faces", f"{report.get('vertices')} / {report.get('edges')} / {report.get('faces')}"),
-        )
+            (f"Vertices / edges / {face_word}", f"{vertices} / {edges} / {faces}"),
+        ]
+        if face_word == "polygons":
+            rows.append(("Triangles", str(report.get("faces"))))
         for label, value in rows:
             grid.label(text=label)
             grid.label(text=value)
@@ -73,9 +104,9 @@ class VIEW3D_PT_genusmap_topology(bpy.types.Panel):
         flags = [source] + (["welded"] if report.get("weld") else [])
         layout.label(text="Read from: " + ", ".join(flags))
         for repair in report.get("repairs", []):
-            layout.label(text=f"Repaired: {repair.get('message', repair.get('kind'))}", icon="MODIFIER")
+            draw_wrapped(layout, f"Repaired: {repair.get('message', repair.get('kind'))}", "MODIFIER", width)
         for warning in report.get("warnings", []):
-            layout.label(text=warning.get("message", warning.get("kind", "")), icon="ERROR")
+            draw_wrapped(layout, warning.get("message", warning.get("kind", "")), "ERROR", width)
 
 
 class VIEW3D_PT_genusmap_components(bpy.types.Panel):
@@ -100,15 +131,17 @@ class VIEW3D_PT_genusmap_components(bpy.types.Panel):
         limit = preferences.max_components_shown if preferences is not None else 10
         components = report.get("components", [])
         column = layout.column(align=True)
+        width = label_width(context)
         for component in components[:limit]:
             if component.get("orientable"):
                 kind = f"genus {component.get('genus')}"
             else:
-                kind = f"non-orientable, {component.get('crosscaps')} crosscap(s)"
-            column.label(
-                text=f"#{component.get('index')}: {kind}, {component.get('boundary_loops')} boundary loop(s), "
-                f"{component.get('faces')} faces"
-            )
+                kind = f"non-orientable, {reporting.plural(component.get('crosscaps'), 'crosscap')}"
+            vertices, edges, faces, face_word = reporting.user_counts(component)
+            loops = reporting.plural(component.get("boundary_loops"), "boundary loop")
+            text = f"#{component.get('index')}: {kind}, {loops}, {reporting.plural(faces, face_word[:-1], face_word)}"
+            for number, line in enumerate(reporting.wrap_text(text, width)):
+                column.label(text=line if number == 0 else "    " + line)
         if len(components) > limit:
             column.label(text=f"... and {len(components) - limit} more (see Preferences to show more)")
 

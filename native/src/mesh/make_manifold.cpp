@@ -296,11 +296,11 @@ ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const Vec
         std::count(s.component_orientable.begin(), s.component_orientable.end(), std::uint8_t{0});
     findings.warnings.push_back(
         {"non_orientable", static_cast<std::int64_t>(non_orientable), conflict_example,
-         std::to_string(non_orientable) + " component(s) are non-orientable (like a Moebius strip): " +
+         std::to_string(non_orientable) + " component(s) are non-orientable (each contains a Moebius strip): " +
              std::to_string(s.conflict_edges) + " edge(s) cannot be oriented consistently; first: " + conflict_first +
              (build_loose_count > 0 ? " (" + std::to_string(build_loose_count) + " face(s) kept apart)" : "") +
-             ". Their genus is reported as a crosscap count; Cut Handles skips them, Unwrap cuts them open along the edges "
-             "where the orientation clashes."});
+             ". A non-orientable surface has no genus: it is counted in crosscaps. Cut Handles skips such components, "
+             "Unwrap cuts them open along the edges where the orientation clashes."});
   }
   return s;
 }

@@ -100,10 +100,19 @@ TopologyReport analyze_topology(const Mesh& mesh, const VectorXi* tri_polygon) {
     for (int f = 0; f < m; ++f) polygon_of[f] = {s.face_component[f], (*tri_polygon)[s.face_origin[f]]};
     std::sort(polygon_of.begin(), polygon_of.end());
     polygon_of.erase(std::unique(polygon_of.begin(), polygon_of.end()), polygon_of.end());
-    for (auto& c : report.components) c.polygons = 0;
+    for (auto& c : report.components) c.polygons = c.polygon_edges = 0;
     for (const auto& [c, p] : polygon_of) ++report.components[c].polygons;
     report.polygons = static_cast<int>(polygon_of.size());
+    report.polygon_edges = 0;
   }
+  // Diagonals: glued face-edges whose two triangles come from the same polygon (each counted from its lower side).
+  std::vector<int> diagonals(static_cast<size_t>(c_count), 0);
+  if (tri_polygon)
+    for (int x = 0; x < 3 * m; ++x) {
+      const int y = s.mate(x / 3, x % 3);
+      if (y > x && (*tri_polygon)[s.face_origin[x / 3]] == (*tri_polygon)[s.face_origin[y / 3]])
+        ++diagonals[s.face_component[x / 3]];
+    }
 
   collect_boundary_loops(s, report.components);
 
@@ -111,6 +120,7 @@ TopologyReport analyze_topology(const Mesh& mesh, const VectorXi* tri_polygon) {
     ComponentTopology& t = report.components[c];
     t.edges = (3 * t.faces + boundary_sides[c]) / 2;
     t.euler_characteristic = t.vertices - t.edges + t.faces;
+    if (tri_polygon) t.polygon_edges = t.edges - diagonals[c];
     t.closed = t.boundary_loop_vertices.empty();
     const int defect = 2 - t.euler_characteristic - t.boundary_loops();
     if (t.orientable) {
@@ -125,6 +135,7 @@ TopologyReport analyze_topology(const Mesh& mesh, const VectorXi* tri_polygon) {
     report.vertices += t.vertices;
     report.edges += t.edges;
     report.faces += t.faces;
+    if (tri_polygon) report.polygon_edges += t.polygon_edges;
     report.euler_characteristic += t.euler_characteristic;
     report.boundary_loops += t.boundary_loops();
     if (t.orientable) report.genus += t.genus;
@@ -136,12 +147,12 @@ TopologyReport analyze_topology(const Mesh& mesh, const VectorXi* tri_polygon) {
   if (!mesh.halfedge) return report;
   const OpenMeshTriMesh& om = mesh.halfedge->mesh;
   const auto expected_edges = static_cast<size_t>(s.halfedge_edges);
-  if (om.n_faces() != static_cast<size_t>(report.faces) || om.n_vertices() != static_cast<size_t>(mesh.vertex_count()) ||
-      om.n_edges() != expected_edges) {
+  if (om.n_faces() != static_cast<size_t>(report.faces) ||
+      om.n_vertices() != static_cast<size_t>(mesh.vertex_count()) || om.n_edges() != expected_edges) {
     std::ostringstream t;
     t << "internal error: half-edge mesh (V=" << om.n_vertices() << ", E=" << om.n_edges() << ", F=" << om.n_faces()
-      << ") disagrees with the surface (V=" << mesh.vertex_count() << ", E=" << expected_edges
-      << ", F=" << report.faces << ")";
+      << ") disagrees with the surface (V=" << mesh.vertex_count() << ", E=" << expected_edges << ", F=" << report.faces
+      << ")";
     throw std::logic_error(t.str());
   }
   return report;

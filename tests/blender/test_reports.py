@@ -1,0 +1,281 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""What is reported is what was written: the info bar's and the sidebar's counts are the user's vertices, edges and
+polygons, messages name Blender polygons, non-orientable surfaces are worded truthfully and long sidebar text is
+wrapped, and Unwrap's metrics are measured on the UVs as stored in the UV layer after packing."""
+
+import math
+import types
+import unittest
+
+import bpy
+import numpy as np
+
+from support import OPTIONS, MockLayout, grab_array, open_sample
+
+
+def module(name):
+    import importlib
+
+    return importlib.import_module(OPTIONS.module + name)
+
+
+# ----------------------------------------------------------------------------------------------- generated meshes
+
+def plate_with_holes():
+    """A 7 x 3 plate of unit cubes with three square holes (quads): closed, genus 3."""
+    holes = {(1, 1), (3, 1), (5, 1)}
+    cells = {(x, y, 0) for x in range(7) for y in range(3) if (x, y) not in holes}
+    index, V, quads = {}, [], []
+    for x, y, z in sorted(cells):
+        for axis in range(3):
+            for side in (0, 1):
+                step = [0, 0, 0]
+                step[axis] = 1 if side else -1
+                if (x + step[0], y + step[1], z + step[2]) in cells:
+                    continue
+                u, w = [a for a in range(3) if a != axis]
+                corners = []
+                for du, dw in ((0, 0), (1, 0), (1, 1), (0, 1)):
+                    p = [x, y, z]
+                    p[axis] += side
+                    p[u] += du
+                    p[w] += dw
+                    corners.append(index.setdefault(tuple(p), len(index)))
+                if ((axis - u) % 3 == 1) != bool(side):
+                    corners.reverse()
+                quads.append(corners)
+    V = [None] * len(index)
+    for p, i in index.items():
+        V[i] = p
+    return V, quads
+
+
+def moebius_strip(around=24, across=3):
+    V, index = [], {}
+    for i in range(around):
+        angle = 2 * math.pi * i / around
+        for j in range(across + 1):
+            s = j / across - 0.5
+            V.append(((1 + s * math.cos(angle / 2)) * math.cos(angle), (1 + s * math.cos(angle / 2)) * math.sin(angle),
+                      s * math.sin(angle / 2)))
+            index[i, j] = len(V) - 1
+
+    def at(i, j):
+        return index[i, j] if i < around else index[0, across - j]
+
+    return V, [[at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)] for i in range(around) for j in range(across)]
+
+
+def klein_bottle(around=16, across=12):
+    def point(i, j):
+        u, v = 2 * math.pi * i / around, 2 * math.pi * j / across
+        r = 2 + math.cos(u / 2) * math.sin(v) - math.sin(u / 2) * math.sin(2 * v)
+        return (r * math.cos(u), r * math.sin(u), math.sin(u / 2) * math.sin(v) + math.cos(u / 2) * math.sin(2 * v))
+
+    def at(i, j):
+        if i == around:
+            i, j = 0, -j
+        return i * across + j % across
+
+    V = [point(i, j) for i in range(around) for j in range(across)]
+    return V, [[at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)] for i in range(around) for j in range(across)]
+
+
+def new_object(name, V, polygons):
+    """A new scene holding only a mesh object ``name`` made of ``polygons``, selected and active."""
+    bpy.ops.wm.read_homefile(use_empty=True)
+    mesh = bpy.data.meshes.new(name)
+    mesh.from_pydata(V, [], polygons)
+    mesh.update()
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    obj.select_set(True)
+    bpy.context.view_layer.objects.active = obj
+    return obj
+
+
+def operator_stub(operator_module, class_name, idname, methods, **properties):
+    """An operator's own methods on a stand-in instance with its properties' defaults, recording its reports."""
+    operator = getattr(module(operator_module), class_name)
+    rna = getattr(bpy.ops.mesh, idname).get_rna_type()
+    values = {prop.identifier: prop.default for prop in rna.properties if prop.identifier != "rna_type"}
+    values.update(properties)
+    stub = types.SimpleNamespace(reports=[], **values)
+    stub.report = lambda level, text: stub.reports.append((set(level), text))
+    for name in methods:
+        setattr(stub, name, types.MethodType(getattr(operator, name), stub))
+    return stub
+
+
+def analyze_with_reports(context):
+    stub = operator_stub(".ops.analyze_topology", "GENUSMAP_OT_analyze_topology", "genusmap_analyze_topology",
+                         ("execute",))
+    return stub.execute(context), stub.reports
+
+
+def sidebar_texts(context):
+    panels = module(".ui.view3d_pt_genusmap")
+    layout = MockLayout()
+    panel = types.SimpleNamespace(layout=layout, draw_report=panels.VIEW3D_PT_genusmap_topology.draw_report)
+    panels.VIEW3D_PT_genusmap_topology.draw(panel, context)
+    components = MockLayout()
+    panels.VIEW3D_PT_genusmap_components.draw(types.SimpleNamespace(layout=components), context)
+    return layout.texts, components.texts
+
+
+class ReportCountsTest(unittest.TestCase):
+    """Counts of the user's polygons, in the sidebar, the info bar and the stored report."""
+
+    def test_quad_meshes_report_blender_counts(self):
+        for name, make in (("plate", plate_with_holes), ("strip", moebius_strip), ("klein", klein_bottle)):
+            with self.subTest(mesh=name):
+                obj = new_object(name, *make())
+                mesh = obj.data
+                counts = (len(mesh.vertices), len(mesh.edges), len(mesh.polygons))
+                outcome, reports = analyze_with_reports(bpy.context)
+                self.assertEqual(outcome, {"FINISHED"}, reports)
+                stored = module(".props").stored_report(bpy.context.scene, name)
+                self.assertEqual((stored["vertices"], stored["polygon_edges"], stored["polygons"]), counts)
+                mesh.calc_loop_triangles()
+                self.assertEqual(stored["faces"], len(mesh.loop_triangles))
+                self.assertEqual(counts[0] - counts[1] + counts[2], stored["euler_characteristic"])
+                texts, rows = sidebar_texts(bpy.context)
+                self.assertEqual(texts[texts.index("Vertices / edges / polygons") + 1], "%d / %d / %d" % counts)
+                self.assertEqual(texts[texts.index("Triangles") + 1], str(len(mesh.loop_triangles)))
+                self.assertTrue(" ".join(line.strip() for line in rows).endswith(f", {counts[2]} polygons"), rows)
+                info = [text for level, text in reports if "INFO" in level and text.startswith(f"{name}: ")]
+                self.assertIn("%d vertices, %d edges, %d polygons" % counts, info[0])
+                if name == "plate":
+                    self.assertEqual(stored["genus"], 3)
+                    self.assertEqual(texts[texts.index("Genus") + 1], "3")
+
+    def test_messages_name_blender_polygons(self):
+        """The strip's orientation clash and re-oriented faces are named by polygon (each quad is two triangles,
+        so a triangle index would point at another polygon)."""
+        V, quads = moebius_strip()
+        obj = new_object("strip", V, quads)
+        outcome, reports = analyze_with_reports(bpy.context)
+        self.assertEqual(outcome, {"FINISHED"}, reports)
+        stored = module(".props").stored_report(bpy.context.scene, "strip")
+        (warning,) = [w for w in stored["warnings"] if w["kind"] == "non_orientable"]
+        polygon = obj.data.polygons[warning["example"]]
+        edge = warning["message"].split("first: edge (")[1].split(")")[0]
+        a, b = (int(text) for text in edge.split(", "))
+        self.assertIn(f"of polygon {warning['example']}", warning["message"])
+        self.assertTrue({a, b} <= set(polygon.vertices), (warning["message"], list(polygon.vertices)))
+        for finding in stored["repairs"] + stored["warnings"]:
+            self.assertNotRegex(finding["message"], r"\bface \d")
+        messages = [text for _, text in reports]
+        self.assertTrue(any(f"of polygon {warning['example']}" in text for text in messages), messages)
+
+
+class NonOrientableWordingTest(unittest.TestCase):
+    def test_klein_bottle_and_moebius_in_the_sidebar(self):
+        for name, make, crosscaps, loops in (("klein", klein_bottle, "2", "0"), ("strip", moebius_strip, "1", "1")):
+            with self.subTest(mesh=name):
+                new_object(name, *make())
+                outcome, reports = analyze_with_reports(bpy.context)
+                self.assertEqual(outcome, {"FINISHED"}, reports)
+                texts, rows = sidebar_texts(bpy.context)
+                self.assertNotIn("Genus", texts, "a surface without orientable parts has no genus")
+                self.assertEqual(texts[texts.index("Crosscaps") + 1], crosscaps)
+                self.assertEqual(texts[texts.index("Orientable") + 1], "no")
+                self.assertEqual(texts[texts.index("Boundary loops") + 1], loops)
+                self.assertFalse([text for text in texts if "orientable parts" in text or "like a Moebius" in text])
+                plural = "" if crosscaps == "1" else "s"
+                self.assertTrue(" ".join(line.strip() for line in rows).startswith(
+                    f"#0: non-orientable, {crosscaps} crosscap{plural}, {loops} boundary loop"), rows)
+                info = [text for level, text in reports if "INFO" in level and text.startswith(f"{name}: ")]
+                self.assertTrue(info[0].startswith(f"{name}: non-orientable, {crosscaps} crosscap{plural}, "), info)
+                # the warning: several labels, none longer than the sidebar's line, together the whole message
+                stored = module(".props").stored_report(bpy.context.scene, name)
+                (warning,) = [w["message"] for w in stored["warnings"] if w["kind"] == "non_orientable"]
+                self.assertIn("contains a Moebius strip", warning)
+                width = module(".ui.view3d_pt_genusmap").LABEL_WIDTH
+                first = next(i for i, text in enumerate(texts) if len(text) > 20 and warning.startswith(text))
+                lines = texts[first:first + len(texts)]
+                joined, used = "", 0
+                for line in lines:
+                    if len(joined) >= len(warning):
+                        break
+                    joined = (joined + " " + line).strip()
+                    used += 1
+                self.assertEqual(joined, warning)
+                self.assertGreater(used, 3)
+                self.assertTrue(all(len(line) <= width for line in lines[:used]), lines[:used])
+
+
+class StoredUVMetricsTest(unittest.TestCase):
+    """Unwrap's report is measured on the UV layer as Blender stores it after Pack Islands (float32)."""
+
+    def stored_metrics(self, obj, layer):
+        api = module(".core.api")
+        mesh = obj.data
+        mesh.calc_loop_triangles()
+        V = grab_array(mesh.vertices, "co", np.float32, 3).astype(np.float64)
+        F = grab_array(mesh.loop_triangles, "vertices", np.int32, 3)
+        loops = grab_array(mesh.loop_triangles, "loops", np.int32, 3)
+        uv = grab_array(mesh.uv_layers[layer].data, "uv", np.float32, 2).astype(np.float64)[loops]
+        return api.uv_metrics(V, F, uv, overlaps=False), uv
+
+    def test_report_is_measured_on_the_stored_uvs(self):
+        unwrapping = module(".blender.unwrapping")
+        uvmaps = module(".uvmaps")
+        # elephant-with-holes: harmonic weights map its trunk's tiny triangles flip-free in float64, but packed and
+        # stored in float32 some of them fold; the others stay flip-free when stored.
+        for sample, method in (("elephant-with-holes", "harmonic"), ("elephant-with-holes", "mvc"),
+                               ("elephant-with-holes", "tutte"), ("eight", "mvc"), ("spot", "harmonic")):
+            with self.subTest(sample=sample, method=method):
+                obj = open_sample(sample)
+                (plan,) = unwrapping.unwrap_objects(bpy.context, [obj], seams_mode="cut",
+                                                    settings=uvmaps.UnwrapSettings(method=method))
+                measured, uv = self.stored_metrics(obj, plan.layer_name)
+                metrics = plan.result["metrics"]
+                self.assertEqual(metrics["flipped"], measured["flipped"])
+                self.assertAlmostEqual(metrics["symmetric_dirichlet"], measured["symmetric_dirichlet"], places=6)
+                self.assertIn("computed_metrics", plan.result)
+                folded = [w for w in plan.result["warnings"] if w["kind"] == "folded_by_storage"]
+                newly = measured["flipped"] - plan.result["computed_metrics"]["flipped"]
+                if newly > 0:
+                    self.assertEqual(len(folded), 1)
+                    self.assertTrue(folded[0]["message"].startswith(
+                        f"{folded[0]['count']} triangle{'' if folded[0]['count'] == 1 else 's'} flipped or "
+                        "collapsed by packing/float32 storage; first: polygon "), folded[0])
+                    self.assertGreaterEqual(folded[0]["count"], newly)
+                else:
+                    self.assertFalse(folded)
+                line = uvmaps.unwrap_summary_line(plan.result)
+                self.assertIn(f", {measured['flipped']} flipped,", line)
+                if (sample, method) == ("elephant-with-holes", "harmonic"):
+                    self.assertEqual(plan.result["computed_metrics"]["flipped"], 0)
+                    self.assertGreater(measured["flipped"], 0, "the case that folds in float32 no longer does")
+
+    def test_info_bar_says_what_is_stored(self):
+        """Through the operator (synchronous path): the info bar's flip count is that of the stored UV layer."""
+        obj = open_sample("elephant-with-holes")
+        stub = operator_stub(".ops.unwrap", "GENUSMAP_OT_unwrap", "genusmap_unwrap",
+                             ("execute", "_plan", "_fail", "_write_and_report", "_settings"), method="HARMONIC",
+                             seams="CUT")
+        self.assertEqual(stub.execute(bpy.context), {"FINISHED"}, stub.reports)
+        measured, _ = self.stored_metrics(obj, obj.data.uv_layers.active.name)
+        self.assertGreater(measured["flipped"], 0)
+        summary = [text for level, text in stub.reports if "INFO" in level and text.startswith(f"{obj.name}: ")]
+        self.assertIn(f", {measured['flipped']} flipped,", summary[0])
+        folded = [text for level, text in stub.reports if "WARNING" in level and "by packing/float32 storage" in text]
+        self.assertEqual(len(folded), 1, stub.reports)
+        self.assertIn(f"{obj.name}: {measured['flipped']} triangle", folded[0])
+
+    def test_edit_mode_reads_the_edit_mesh(self):
+        unwrapping = module(".blender.unwrapping")
+        uvmaps = module(".uvmaps")
+        obj = open_sample("elephant-with-holes")
+        bpy.ops.object.mode_set(mode="EDIT")
+        bpy.ops.mesh.select_all(action="SELECT")
+        try:
+            (plan,) = unwrapping.unwrap_objects(bpy.context, [obj], seams_mode="cut",
+                                                settings=uvmaps.UnwrapSettings(method="harmonic"))
+        finally:
+            bpy.ops.object.mode_set(mode="OBJECT")
+        measured, _ = self.stored_metrics(obj, plan.layer_name)
+        self.assertGreater(measured["flipped"], 0)
+        self.assertEqual(plan.result["metrics"]["flipped"], measured["flipped"])
