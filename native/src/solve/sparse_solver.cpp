@@ -35,6 +35,12 @@ class Cholmod : public Eigen::CholmodBase<Eigen::SparseMatrix<double>, Eigen::Lo
   using Base = Eigen::CholmodBase<Eigen::SparseMatrix<double>, Eigen::Lower, Cholmod>;
 
  public:
+  // Library code never prints: CHOLMOD's own messages (print level 3 by default, warnings such as "not positive
+  // definite" included) are switched off; its failures reach the caller as exceptions through info().
+  Cholmod() {
+    m_cholmod.print = 0;
+    m_cholmod.error_handler = nullptr;
+  }
   void choose(const Eigen::SparseMatrix<double>& A) {
     const bool simplicial = symmetric_nonzeros(A) < kSupernodalFrom;
     m_cholmod.final_asis = simplicial ? 0 : 1;
