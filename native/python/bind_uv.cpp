@@ -43,6 +43,7 @@ py::dict metrics_dict(const UVMetrics& m) {
   py::dict d;
   d["triangles"] = m.triangles;
   d["flipped"] = m.flipped;
+  d["degenerate"] = m.degenerate;
   d["overlaps"] = m.overlaps;
   d["overlaps_capped"] = m.overlaps_capped;
   d["quasi_conformal_mean"] = m.quasi_conformal_mean;
@@ -160,6 +161,12 @@ void bind_uv(py::module_& m) {
       [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
          const Eigen::Ref<const CornerUV>& uv, bool overlaps) {
         if (uv.rows() != F.rows()) throw std::invalid_argument("uv needs one row of 3 corners per triangle");
+        for (Eigen::Index t = 0; t < uv.rows(); ++t)
+          if (!uv.row(t).allFinite())
+            throw std::invalid_argument("uv of triangle " + std::to_string(t) + " is not finite");
+        for (Eigen::Index v = 0; v < V.rows(); ++v)
+          if (!V.row(v).allFinite())
+            throw std::invalid_argument("vertex " + std::to_string(v) + " has a non-finite coordinate");
         for (Eigen::Index t = 0; t < F.rows(); ++t)
           for (int k = 0; k < 3; ++k)
             if (F(t, k) < 0 || F(t, k) >= V.rows())

@@ -2,7 +2,9 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 
 #include "common/union_find.h"
@@ -57,6 +59,22 @@ VectorXi uv_charts(const Eigen::Ref<const RowMatrixX3i>& F, const Eigen::Ref<con
   return chart;
 }
 
+namespace {
+
+// Centre and half of the largest side of a bounding box, computed so that nothing overflows for finite input.
+struct Box {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  void add(const Eigen::Vector3d& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  Eigen::Vector3d centre() const { return 0.5 * lo + 0.5 * hi; }
+  double half_size() const { return lo[0] <= hi[0] ? (0.5 * hi - 0.5 * lo).maxCoeff() : 0.0; }
+};
+
+}  // namespace
+
 UVMetrics uv_metrics(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                      const Eigen::Ref<const CornerUV>& uv, const VectorXi& chart, bool overlaps) {
   const Eigen::Index m = F.rows();
@@ -64,14 +82,36 @@ UVMetrics uv_metrics(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
   int charts = 0;
   for (Eigen::Index t = 0; t < m; ++t) charts = std::max(charts, chart[t] + 1);
   out.charts = charts;
+  // Every quantity below is scale invariant, so both sides are first brought to a unit frame: the 3D triangles by
+  // their bounding box, each chart's UVs by the chart's bounding box. Determinants of UVs at 1e300 or 1e-300 would
+  // otherwise overflow or underflow (every triangle "flipped" or "collapsed").
+  Box box3;
+  std::vector<Box> box2(static_cast<size_t>(charts));
+  for (Eigen::Index t = 0; t < m; ++t) {
+    if (chart[t] < 0) continue;
+    for (int k = 0; k < 3; ++k) {
+      box3.add(V.row(F(t, k)).transpose());
+      box2[chart[t]].add(Eigen::Vector3d(uv(t, 2 * k), uv(t, 2 * k + 1), 0.0));
+    }
+  }
+  const double h3 = box3.half_size();
+  const Eigen::Vector3d c3 = box3.centre();
+  auto point = [&](Eigen::Index t, int k) -> Eigen::Vector3d {
+    return h3 > 0.0 ? Eigen::Vector3d((0.5 * V.row(F(t, k)).transpose() - 0.5 * c3) / h3) : Eigen::Vector3d::Zero();
+  };
   // per chart: 3D area and unsigned UV area, for the scale that makes them equal
   std::vector<double> area3(static_cast<size_t>(charts), 0.0), area2(static_cast<size_t>(charts), 0.0);
   std::vector<double> a3(static_cast<size_t>(m), 0.0), det2(static_cast<size_t>(m), 0.0);
+  std::vector<std::array<double, 6>> q2(static_cast<size_t>(m));  // the chart's UVs in its unit frame
   for (Eigen::Index t = 0; t < m; ++t) {
     if (chart[t] < 0) continue;
-    const Eigen::Vector3d p0 = V.row(F(t, 0)), p1 = V.row(F(t, 1)), p2 = V.row(F(t, 2));
+    const Eigen::Vector3d p0 = point(t, 0), p1 = point(t, 1), p2 = point(t, 2);
     a3[t] = 0.5 * (p1 - p0).cross(p2 - p0).norm();
-    const double* q = uv.row(t).data();
+    const Box& b = box2[chart[t]];
+    const double h2 = b.half_size();
+    const Eigen::Vector3d c2 = b.centre();
+    std::array<double, 6>& q = q2[t];
+    for (int k = 0; k < 6; ++k) q[k] = h2 > 0.0 ? (0.5 * uv(t, k) - 0.5 * c2[k % 2]) / h2 : 0.0;
     det2[t] = 0.5 * ((q[2] - q[0]) * (q[5] - q[1]) - (q[3] - q[1]) * (q[4] - q[0]));
     if (!std::isfinite(det2[t])) det2[t] = 0.0;
     area3[chart[t]] += a3[t];
@@ -80,29 +120,38 @@ UVMetrics uv_metrics(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
   std::vector<double> scale(static_cast<size_t>(charts), 1.0);
   for (int c = 0; c < charts; ++c) scale[c] = area2[c] > 0.0 ? std::sqrt(area3[c] / area2[c]) : 1.0;
 
-  double weight = 0.0, qc = 0.0, sd = 0.0, l2 = 0.0;
+  double weight = 0.0, qc = 0.0, sd = 0.0, l2 = 0.0, area = 0.0;
   for (Eigen::Index t = 0; t < m; ++t) {
     if (chart[t] < 0 || !(a3[t] > 0.0)) continue;
     ++out.triangles;
-    out.area += a3[t];
+    area += a3[t];
     const double s = scale[chart[t]];
     const double uv_area = det2[t] * s * s;
-    if (!(uv_area > 1e-14 * a3[t])) ++out.flipped;  // flipped, or collapsed to zero area
-    if (!(std::abs(uv_area) > 1e-14 * a3[t])) continue;  // collapsed: no finite distortion
+    // Collapsed to (numerically) zero UV area, relative to the triangle's 3D area: no finite distortion. Such a
+    // triangle is degenerate, counted as flipped too (det J <= 0), and makes the distortion infinite.
+    const bool collapsed = !(std::abs(uv_area) > 1e-14 * a3[t]);
+    if (collapsed || !(uv_area > 0.0)) ++out.flipped;
+    if (collapsed) {
+      ++out.degenerate;
+      continue;
+    }
     // Local frame of the 3D triangle: p1 - p0 along x.
-    const Eigen::Vector3d p0 = V.row(F(t, 0)), e1 = Eigen::Vector3d(V.row(F(t, 1))) - p0,
-                          e2 = Eigen::Vector3d(V.row(F(t, 2))) - p0;
+    const Eigen::Vector3d p0 = point(t, 0), e1 = point(t, 1) - p0, e2 = point(t, 2) - p0;
     const double l1 = e1.norm();
     const double x2 = e2.dot(e1) / l1, y2 = 2.0 * a3[t] / l1;
     // X = [[l1, x2], [0, y2]]; J = Ue X^-1 with Ue the UV edge vectors as columns
-    const double* q = uv.row(t).data();
+    const std::array<double, 6>& q = q2[t];
     const double u1 = s * (q[2] - q[0]), v1 = s * (q[3] - q[1]), u2 = s * (q[4] - q[0]), v2 = s * (q[5] - q[1]);
     const double a = u1 / l1, c = v1 / l1;
     const double b = (u2 - a * x2) / y2, d = (v2 - c * x2) / y2;
     const double E = 0.5 * (a + d), Fh = 0.5 * (a - d), G = 0.5 * (c + b), H = 0.5 * (c - b);
     const double Q = std::hypot(E, H), R = std::hypot(Fh, G);
     const double s1 = Q + R, s2 = std::abs(Q - R);  // |Q - R|: a flipped triangle is measured as its mirror image
-    if (!(s2 > 0.0)) continue;
+    if (!(s2 > 0.0)) {
+      ++out.degenerate;
+      if (uv_area > 0.0) ++out.flipped;
+      continue;
+    }
     const double A = a3[t];
     weight += A;
     const double ratio = s1 / s2;
@@ -111,13 +160,21 @@ UVMetrics uv_metrics(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
     sd += A * (s1 * s1 + s2 * s2 + 1.0 / (s1 * s1) + 1.0 / (s2 * s2));
     l2 += A * 0.5 * (1.0 / (s1 * s1) + 1.0 / (s2 * s2));
   }
-  if (weight > 0.0) {
+  if (out.degenerate > 0) {  // a collapsed triangle is infinitely distorted, and so is the map
+    const double inf = std::numeric_limits<double>::infinity();
+    out.quasi_conformal_mean = out.quasi_conformal_max = out.symmetric_dirichlet = out.l2_stretch = inf;
+  } else if (weight > 0.0) {
     out.quasi_conformal_mean = qc / weight;
     out.symmetric_dirichlet = sd / weight;
     out.l2_stretch = std::sqrt(l2 / weight);
   }
+  // back to V's units: the unit frame's areas times (2 h)^2
+  out.area = area * h3 * h3 * 4.0;
   if (overlaps) {
-    const OverlapCount o = count_uv_overlaps(uv, chart);
+    CornerUV unit(m, 6);  // the charts in their unit frames: overlaps within a chart do not depend on its scale
+    for (Eigen::Index t = 0; t < m; ++t)
+      for (int k = 0; k < 6; ++k) unit(t, k) = chart[t] < 0 ? uv(t, k) : q2[t][k];
+    const OverlapCount o = count_uv_overlaps(unit, chart);
     out.overlaps = o.pairs;
     out.overlaps_capped = o.capped;
   }

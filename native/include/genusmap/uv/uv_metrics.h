@@ -5,9 +5,13 @@
 /// UVs are scaled so its UV area equals its 3D area. Area-weighted over every triangle with a non-zero UV area (a
 /// flipped one with the singular values of its mirror image, so flips do not hide their distortion): quasi-conformal
 /// distortion s1/s2 (mean, max), symmetric Dirichlet s1^2 + s2^2 + s1^-2 + s2^-2 (4 for an isometry) and Sander's L2
-/// stretch of the inverse map sqrt(sum A (s1^-2 + s2^-2)/2 / sum A) (1 for an isometry). Flipped triangles (det J <= 0,
-/// including zero UV area, which has no finite distortion) are counted; overlaps are pairs of triangles of one chart
-/// whose interiors meet.
+/// stretch of the inverse map sqrt(sum A (s1^-2 + s2^-2)/2 / sum A) (1 for an isometry). Flipped triangles (det J <= 0)
+/// are counted; overlaps are pairs of triangles of one chart whose interiors meet.
+/// A degenerate triangle (UV area <= 1e-14 times its 3D area after the chart's scaling: collapsed to a point or a
+/// segment) has no finite distortion: it is counted in `degenerate` and in `flipped` (det J <= 0), and any degenerate
+/// triangle makes quasi_conformal_mean/max, symmetric_dirichlet and l2_stretch infinite, so a collapsed map never
+/// reads as a good one. All metrics are invariant under scaling the UVs or the 3D positions (both are brought to a
+/// unit frame before any determinant is taken); `area` is in the units of V.
 
 #include <cstdint>
 
@@ -18,14 +22,15 @@ namespace genusmap {
 
 struct UVMetrics {
   std::int64_t triangles = 0;   ///< triangles measured (with a chart and non-zero 3D area)
-  std::int64_t flipped = 0;     ///< det J <= 0
+  std::int64_t flipped = 0;     ///< det J <= 0 (degenerate triangles included)
+  std::int64_t degenerate = 0;  ///< UV area numerically zero: infinitely distorted (also counted in flipped)
   std::int64_t overlaps = 0;    ///< see count_uv_overlaps
   bool overlaps_capped = false;
   double quasi_conformal_mean = 0.0;
   double quasi_conformal_max = 0.0;
   double symmetric_dirichlet = 0.0;
   double l2_stretch = 0.0;
-  double area = 0.0;            ///< 3D area measured
+  double area = 0.0;  ///< 3D area measured, in the units of V
   int charts = 0;
 };
 
