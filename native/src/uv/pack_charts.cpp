@@ -3,7 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <numeric>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -26,6 +26,9 @@ double pack_charts(RowMatrixX2d& uv, const Eigen::Ref<const RowMatrixX3i>& F, co
     ++count[c];
   }
   for (int c = 0; c < charts; ++c) mean[c] /= std::max(count[c], 1);
+  // Chart numbers without a vertex (a chart left unmapped is numbered but not packed) take no place: an empty box
+  // would have infinite bounds and turn every offset into NaN.
+  auto packed = [&](int c) { return count[c] > 0; };
   for (Eigen::Index v = 0; v < uv.rows(); ++v) {
     const int c = vertex_chart[v];
     if (c < 0) continue;
@@ -34,6 +37,7 @@ double pack_charts(RowMatrixX2d& uv, const Eigen::Ref<const RowMatrixX3i>& F, co
   }
   std::vector<Eigen::Matrix2d> turn(static_cast<size_t>(charts));
   for (int c = 0; c < charts; ++c) {
+    if (!packed(c)) continue;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov[c]);
     const Eigen::Vector2d major = eig.eigenvectors().col(1);  // largest eigenvalue last
     Eigen::Matrix2d R;
@@ -53,17 +57,19 @@ double pack_charts(RowMatrixX2d& uv, const Eigen::Ref<const RowMatrixX3i>& F, co
   }
   double box_area = 0.0, max_width = 0.0;
   for (int c = 0; c < charts; ++c) {
+    if (!packed(c)) continue;
     const Eigen::Vector2d size = hi[c] - lo[c];
     box_area += size[0] * size[1];
     max_width = std::max(max_width, size[0]);
   }
   // The margin is a fraction of the final square; estimate that square's side from the boxes' area.
   const double pad = margin * std::sqrt(std::max(box_area, 1e-300)) / std::max(1.0 - 2.0 * margin, 0.5);
-  std::vector<int> order(static_cast<size_t>(charts));
-  std::iota(order.begin(), order.end(), 0);
+  std::vector<int> order;
+  for (int c = 0; c < charts; ++c)
+    if (packed(c)) order.push_back(c);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return hi[a][1] - lo[a][1] > hi[b][1] - lo[b][1]; });
   double padded_area = 0.0;
-  for (int c = 0; c < charts; ++c) padded_area += (hi[c][0] - lo[c][0] + 2 * pad) * (hi[c][1] - lo[c][1] + 2 * pad);
+  for (int c : order) padded_area += (hi[c][0] - lo[c][0] + 2 * pad) * (hi[c][1] - lo[c][1] + 2 * pad);
   const double shelf_width = std::max(max_width + 2 * pad, std::sqrt(padded_area));
   std::vector<Eigen::Vector2d> offset(static_cast<size_t>(charts));
   double x = 0.0, y = 0.0, shelf_height = 0.0, width = 0.0;
