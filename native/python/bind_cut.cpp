@@ -77,7 +77,10 @@ void bind_cut(py::module_& m) {
           components.append(d);
         }
         py::dict out;
-        out["V"] = cut.positions;
+        // the input's own positions (the library works in a normalised frame): each cut vertex copies its origin's
+        RowMatrixX3d positions(vertex_origin.size(), 3);
+        for (Eigen::Index v = 0; v < vertex_origin.size(); ++v) positions.row(v) = V.row(vertex_origin[v]);
+        out["V"] = positions;
         out["F"] = cut.faces;
         out["vertex_origin"] = vertex_origin;
         out["face_origin"] = mesh.surface.face_origin;

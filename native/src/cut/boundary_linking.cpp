@@ -50,11 +50,15 @@ bool link_boundaries_geodesic(const Eigen::Ref<const RowMatrixX3d>& V, const Eig
 }
 
 size_t longest_loop(const Eigen::Ref<const RowMatrixX3d>& V, const std::vector<std::vector<int>>& loops) {
+  // Loops of equal length (the two sides of one cut loop, mirror images on a symmetric mesh) differ only by the
+  // rounding of their sums: a loop must be longer by more than that to win, so the first of equal loops is taken
+  // whatever the input's scale or offset.
+  constexpr double kEqual = 1e-9;  // relative
   size_t longest = 0;
   double longest_length = -1.0;
   for (size_t l = 0; l < loops.size(); ++l) {
     const double length = cycle_length(V, loops[l]);
-    if (length > longest_length) {
+    if (length > longest_length * (1.0 + kEqual)) {
       longest_length = length;
       longest = l;
     }

@@ -18,6 +18,7 @@
 #include "genusmap/field/harmonic_field.h"
 #include "genusmap/geometry/shortest_paths.h"
 #include "genusmap/mesh/component_submesh.h"
+#include "genusmap/mesh/validate_mesh.h"
 #include "genusmap/reeb/reeb_graph.h"
 #include "genusmap/topology/analyze_topology.h"
 #include "genusmap/topology/graph_components.h"
@@ -133,6 +134,15 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
     cc.genus = component.genus;
     clock.restart();
     const Submesh s = component_submesh(mesh, component.index);
+    if (zero_area_surface(s.positions, s.faces)) {
+      // no surface to cut (collinear or coincident vertices): no field, path or disk is defined on it
+      cc.reason = "it has zero area: its " + std::to_string(s.faces.rows()) + " face(s) (first: input face " +
+                  std::to_string(mesh.surface.face_origin[s.mesh_face[0]]) + ") have collinear or coincident vertices";
+      result.findings.warnings.push_back(
+          {"component_skipped", 1, cc.index, "component " + std::to_string(cc.index) + " was not cut: " + cc.reason});
+      result.components.push_back(cc);
+      continue;
+    }
     const SurfaceGraph g = build_surface_graph(s.positions, s.faces);
     std::vector<char> blocked(static_cast<size_t>(g.edge_count()), 0);
     if (face_polygon)
@@ -163,8 +173,24 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
         const auto ends = farthest_pair(g);
         const ShortestPaths sp = shortest_paths(g, {ends[0]}, weights);
         if (sp.distance[ends[1]] < kBlocked) {
-          const std::vector<int> path = sp.path_to_source(ends[1]);
-          for (size_t i = 0; i + 1 < path.size(); ++i) seam[find_edge(g, path[i], path[i + 1])] = 1;
+          std::vector<int> path = sp.path_to_source(ends[1]);
+          // A cut along one edge would leave a two-edge boundary (both copies of the edge join the same two
+          // vertices), which is no triangle mesh: on small meshes, where the farthest vertices are neighbours, the
+          // path goes on over one more edge (to the neighbour of its end farthest from its start).
+          if (path.size() == 2) {
+            int next = -1;
+            double best = -1.0;
+            for (int k = g.vertex_edge_start[path[1]]; k < g.vertex_edge_start[path[1] + 1]; ++k) {
+              const int e = g.vertex_edges[k];
+              const int w = g.other_vertex(e, path[1]);
+              if (w == path[0] || blocked[e]) continue;
+              const double d = (s.positions.row(w) - s.positions.row(path[0])).norm();
+              if (d > best) best = d, next = w;
+            }
+            if (next >= 0) path.push_back(next);
+          }
+          if (path.size() >= 3)
+            for (size_t i = 0; i + 1 < path.size(); ++i) seam[find_edge(g, path[i], path[i + 1])] = 1;
         }
       }
       cc.method = CutMethod::single_cut;
@@ -297,7 +323,7 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
               seam_c[e] = 1;
               seam[edge_in_component[e]] = 1;
             }
-            loop.length = cycle_length(s.positions, loop.vertices);
+            loop.length = mesh.frame.length(cycle_length(s.positions, loop.vertices));  // in input units
             loop.kind = classify_loop(filled.positions, filled.faces, loop.vertices);
             loop.component = component.index;
             loops.push_back(std::move(loop));
@@ -376,7 +402,7 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
     for (int e = 0; e < g.edge_count(); ++e) {
       if (!seam[e]) continue;
       result.seams.push_back({s.mesh_vertex[g.edge_vertices[e][0]], s.mesh_vertex[g.edge_vertices[e][1]]});
-      result.seam_length += g.edge_length[e];
+      result.seam_length += mesh.frame.length(g.edge_length[e]);  // in input units
     }
     for (CutLoop& loop : loops) {
       for (int& v : loop.vertices) v = s.mesh_vertex[v];

@@ -1,5 +1,6 @@
 #include "genusmap/cut/tree_cotree.h"
 
+#include <algorithm>
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/kruskal_min_spanning_tree.hpp>
 
@@ -26,7 +27,26 @@ std::vector<char> tree_cotree_cut(const SurfaceGraph& graph, const std::vector<c
   for (const auto& d : tree) crossed[index[d]] = 1;
   std::vector<char> seam(static_cast<size_t>(graph.edge_count()), 0);
   for (int e = 0; e < graph.edge_count(); ++e) seam[e] = !graph.is_boundary(e) && !crossed[e];
+  const std::vector<char> uncrossed = seam;  // the primal tree plus one edge per handle (the cotree)
   prune_dangling_seams(graph, seam);
+  // A closed genus-0 surface has no cotree edge, so the pruned cut graph is empty, yet it still needs a cut to open
+  // into a disk: any simple path does, and two edges of the primal tree at one vertex are the shortest one that
+  // leaves a triangle mesh (a single cut edge would leave a two-edge boundary).
+  bool closed = true;
+  for (int e = 0; e < graph.edge_count() && closed; ++e) closed = !graph.is_boundary(e);
+  if (closed && std::find(seam.begin(), seam.end(), 1) == seam.end()) {
+    for (int v = 0; v < graph.vertex_count; ++v) {
+      std::vector<int> ends;
+      for (int k = graph.vertex_edge_start[v]; k < graph.vertex_edge_start[v + 1] && ends.size() < 2; ++k) {
+        const int e = graph.vertex_edges[k];
+        if (uncrossed[e] && !blocked[e]) ends.push_back(e);
+      }
+      if (ends.size() == 2) {
+        seam[ends[0]] = seam[ends[1]] = 1;
+        break;
+      }
+    }
+  }
   return seam;
 }
 

@@ -1,5 +1,6 @@
 #include "genusmap/mesh/build_mesh.h"
 
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -31,6 +32,34 @@ std::shared_ptr<const HalfedgeMesh> make_halfedge_mesh(const RowMatrixX3d& posit
   return result;
 }
 
+Frame bounding_box_frame(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
+  const double big = std::numeric_limits<double>::infinity();
+  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(big), hi = Eigen::RowVector3d::Constant(-big);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      lo = lo.cwiseMin(V.row(F(f, k)));
+      hi = hi.cwiseMax(V.row(F(f, k)));
+    }
+  // Halves first: hi - lo and hi + lo can overflow, their halves cannot.
+  const Eigen::RowVector3d half = 0.5 * hi - 0.5 * lo;
+  const double largest = half.maxCoeff();
+  if (!(largest > 0.0)) {
+    std::ostringstream s;
+    s << "the mesh has no extent: every vertex its faces use is at the same point (" << lo[0] << ", " << lo[1] << ", "
+      << lo[2] << ")";
+    throw std::invalid_argument(s.str());
+  }
+  Frame frame;
+  frame.centre = 0.5 * lo + 0.5 * hi;
+  frame.half_diagonal = largest * (half / largest).norm();
+  return frame;
+}
+
+RowMatrixX3d to_frame(const Eigen::Ref<const RowMatrixX3d>& V, const Frame& frame) {
+  // (V - centre) / (2 h) = (V/2 - centre/2) / h: every intermediate stays finite.
+  return ((0.5 * V).rowwise() - 0.5 * frame.centre) / frame.half_diagonal;
+}
+
 Mesh build_mesh(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                 const MeshBuildOptions& options) {
   Mesh mesh;
@@ -60,7 +89,18 @@ Mesh build_mesh(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const 
     clock.lap("weld");
   }
 
-  const VectorXi kept = select_valid_faces(V, faces, F, options.validation, mesh.findings);
+  // Validation and everything after it work in the normalised frame.
+  mesh.frame = bounding_box_frame(V, F);
+  const RowMatrixX3d normalised = to_frame(V, mesh.frame);
+  const VectorXi kept = select_valid_faces(normalised, faces, F, options.validation, mesh.findings);
+  for (const Finding& w : mesh.findings.warnings) {
+    if (w.kind == "zero_area_face" && w.count == kept.size()) {
+      std::ostringstream s;
+      s << "the mesh has no surface: all " << w.count
+        << " face(s) have zero area (their vertices are collinear or coincide); first: face " << w.example;
+      throw std::invalid_argument(s.str());
+    }
+  }
   RowMatrixX3i valid(kept.size(), 3);
   for (Eigen::Index i = 0; i < kept.size(); ++i) valid.row(i) = faces.row(kept[i]);
   clock.lap("validate");
@@ -68,7 +108,7 @@ Mesh build_mesh(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const 
   mesh.surface = make_manifold(valid, kept, mesh.findings);
   mesh.positions.resize(mesh.surface.vertex_origin.size(), 3);
   for (Eigen::Index v = 0; v < mesh.surface.vertex_origin.size(); ++v)
-    mesh.positions.row(v) = V.row(mesh.surface.vertex_origin[v]);
+    mesh.positions.row(v) = normalised.row(mesh.surface.vertex_origin[v]);
   clock.lap("manifold");
 
   if (options.halfedge) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -35,6 +36,26 @@ struct Tally {
 double bounding_box_diagonal(const Eigen::Ref<const RowMatrixX3d>& V) {
   if (V.rows() == 0) return 0.0;
   return (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+}
+
+bool zero_area_surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                       double tolerance) {
+  const double big = std::numeric_limits<double>::infinity();
+  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(big), hi = Eigen::RowVector3d::Constant(-big);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) lo = lo.cwiseMin(V.row(F(f, k))), hi = hi.cwiseMax(V.row(F(f, k)));
+  const double half = F.rows() > 0 ? (0.5 * hi - 0.5 * lo).maxCoeff() : 0.0;
+  if (!(half > 0.0)) return true;
+  // in the unit frame of the faces' bounding box (largest half side 1), so no product over- or underflows
+  const Eigen::RowVector3d centre = 0.5 * lo + 0.5 * hi;
+  auto point = [&](int v) -> Eigen::Vector3d { return ((0.5 * V.row(v) - 0.5 * centre) / half).transpose(); };
+  double area = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = point(F(f, 0));
+    area += 0.5 * (point(F(f, 1)) - a).cross(point(F(f, 2)) - a).norm();
+  }
+  const double diagonal = (0.5 * hi - 0.5 * lo).norm() / half * 2.0;
+  return !(area > tolerance * diagonal * diagonal);
 }
 
 void check_mesh_arrays(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {

@@ -14,6 +14,7 @@
 #include "genusmap/cut/handle_loops.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/mesh/build_mesh.h"
+#include "genusmap/mesh/validate_mesh.h"
 #include "genusmap/topology/graph_components.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/conformal_map.h"
@@ -474,7 +475,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       know_graph(i);
       const SurfaceGraph& g = chart_graph[i];
       const std::vector<std::vector<int>>& loops = chart_loops[i];
-      if (euler_characteristic(g) != 1 || loops.size() != 1) continue;
+      if (euler_characteristic(g) != 1 || loops.size() != 1 || zero_area_surface(c.V, c.F)) continue;
       auto working_edge = [&](int a, int b) {
         return find_edge(wgraph, c.work_vertex[a], c.work_vertex[b]);
       };
@@ -589,6 +590,25 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     const std::vector<std::vector<int>>& loops = chart_loops[i];
     const int chi = euler_characteristic(g);
     report.disk = chi == 1 && loops.size() == 1;
+    const int first_face = s.face_origin[c.cut_face[0]];  // cone faces come after the mesh's, so this is one of them
+    if (zero_area_surface(c.V, c.F)) {
+      // A component with no surface (collinear or coincident vertices) has no map; it is left out, named, and the
+      // other charts are mapped as usual.
+      std::string faces;
+      int listed = 0;
+      for (Eigen::Index f = 0; f < c.F.rows() && listed < 5; ++f) {
+        if (c.cut_face[static_cast<size_t>(f)] >= m) continue;
+        faces += (listed++ ? ", " : "") + std::to_string(s.face_origin[c.cut_face[static_cast<size_t>(f)]]);
+      }
+      if (report.faces > listed) faces += ", ...";
+      report.method = "none";
+      report.note = "zero area (the vertices of its " + std::to_string(report.faces) +
+                    " face(s) are collinear or coincide): left unmapped, its triangles have chart -1";
+      result.findings.warnings.push_back({"chart_zero_area", report.faces, static_cast<std::int64_t>(first_face),
+                                          "component " + std::to_string(s.face_component[c.cut_face[0]]) +
+                                              " (input face(s) " + faces + ") has " + report.note});
+      continue;
+    }
     if (!report.disk) {
       report.method = "none";
       report.note = "not a disk after cutting (chi = " + std::to_string(chi) + ", " + std::to_string(loops.size()) +
@@ -612,6 +632,26 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       uv = fixed_boundary_map(c.V, c.F, g, loops[0], circle, InteriorWeights::uniform);
       result.findings.warnings.push_back({"chart_map_failed", 1, static_cast<std::int64_t>(s.face_origin[c.cut_face[0]]),
                                           "chart " + std::to_string(i) + ": " + report.note});
+    }
+    if (!uv.allFinite()) {
+      // Never pass on a non-finite UV: the uniform-weight map onto a circle (a convex combination of finite boundary
+      // points) is the fallback; if even that fails the chart is left unmapped.
+      const RowMatrixX2d circle = map_boundary(c.V, loops[0], BoundaryShape::circle, BoundarySpacing::arc_length);
+      try {
+        uv = fixed_boundary_map(c.V, c.F, g, loops[0], circle, InteriorWeights::uniform);
+      } catch (const std::runtime_error& e) {
+        if (dynamic_cast<const Cancelled*>(&e)) throw;
+        uv.resize(0, 2);
+      }
+      const bool finite = uv.rows() == c.V.rows() && uv.allFinite();
+      report.note = "the " + report.method + " map has non-finite UVs; " +
+                    (finite ? std::string("the uniform-weight map onto a circle is used")
+                            : std::string("so has the uniform-weight map onto a circle: left unmapped"));
+      report.method = finite ? "tutte" : "none";
+      report.iterations = 0;
+      result.findings.warnings.push_back({"chart_map_failed", 1, static_cast<std::int64_t>(first_face),
+                                          "chart " + std::to_string(i) + ": " + report.note});
+      if (!finite) continue;
     }
     for (const StageTime& t : refine_timings) {
       auto it = std::find_if(result.findings.timings.begin(), result.findings.timings.end(),
@@ -672,6 +712,15 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     result.metrics.overlaps_capped = result.metrics.overlaps_capped || r.metrics.overlaps_capped;
   }
   clock.lap("pack and measure");
+
+  // Unpacked charts keep UV area = 3D area in the input's units (the maps were made in the normalised frame).
+  if (!options.pack) {
+    cut_uv *= mesh.frame.half_diagonal;
+    cut_uv *= 2.0;
+    if (!cut_uv.allFinite())
+      throw std::invalid_argument(
+          "unpacked UVs keep the mesh's 3D size, which is beyond float64's range for this mesh; pack the charts");
+  }
 
   // 5. Back to the user's triangles and vertices.
   const Eigen::Index input_m = input_faces.rows();
@@ -736,6 +785,14 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   result.repair_seams.assign(repaired.begin(), repaired.end());
   result.cone_seams.assign(coned.begin(), coned.end());
   result.seam_length = result.metrics.area > 0.0 ? length / std::sqrt(result.metrics.area) : 0.0;
+  // Areas were measured in the mesh's normalised frame: reported in the input's units.
+  result.metrics.area = mesh.frame.area(result.metrics.area);
+  for (ChartReport& r : result.charts) r.metrics.area = mesh.frame.area(r.metrics.area);
+  // Last guard: every stage above keeps UVs finite; a non-finite one is a defect and is never returned.
+  for (Eigen::Index t = 0; t < input_m; ++t)
+    if (!result.uv.row(t).allFinite())
+      throw std::logic_error("internal error: unwrap computed a non-finite UV for input triangle " + std::to_string(t) +
+                             " (chart " + std::to_string(result.chart[t]) + ")");
   clock.lap("output");
   report_progress(options.progress, 1.0, "done");
   return result;

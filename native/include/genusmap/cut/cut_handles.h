@@ -35,7 +35,7 @@ struct CutOptions {
 struct CutLoop {
   std::vector<int> vertices;  ///< Mesh vertices of the closed loop
   LoopKind kind = LoopKind::unknown;
-  double length = 0.0;
+  double length = 0.0;  ///< in the input's units (not the mesh's normalised frame)
   int component = 0;
   bool smoothed = false;
 };
@@ -56,7 +56,7 @@ struct CutResult {
   std::vector<std::array<int, 2>> seams;  ///< Mesh vertex pairs, each a mesh edge
   std::vector<CutLoop> loops;
   std::vector<ComponentCut> components;
-  double seam_length = 0.0;
+  double seam_length = 0.0;  ///< total seam length, in the input's units
   Findings findings;  ///< warnings and timings per stage
 };
 

@@ -33,6 +33,12 @@ VectorXi select_valid_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen
                             const Eigen::Ref<const RowMatrixX3i>& unreferenced_F, const ValidationOptions& options,
                             Findings& findings);
 
+/// True when the triangles F have no surface: their total area is at most `tolerance` times the squared diagonal of
+/// the bounding box of the vertices they use (collinear or coincident vertices), at any scale.
+/// @param[in] V  #V by 3 finite positions; F  #F by 3 indices into V
+bool zero_area_surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                       double tolerance = 1e-14);
+
 /// Length of the diagonal of the axis-aligned bounding box of V (0 for a single point).
 double bounding_box_diagonal(const Eigen::Ref<const RowMatrixX3d>& V);
 
