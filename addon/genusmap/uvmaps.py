@@ -240,15 +240,9 @@ def measure_stored_uvs(result, V, F, stored_uv, polygon_of=None):
         raise ValueError(f"the stored UV of triangle {bad} is not finite")
     chart = np.asarray(result["chart"], dtype=np.int64).reshape(-1)
     computed_uv = np.asarray(result["uv"], dtype=np.float64).reshape(-1, 3, 2)
-    # The map is of the surface as the repair oriented it: input triangles it reversed (misoriented faces, one side
-    # of a non-orientable strip's clash) run clockwise in UV and are measured reversed, as the computation did.
-    orientation = reversed_triangles(V, F) if (_signed_areas(computed_uv) < 0.0).any() else np.zeros(len(F), bool)
-    oriented = F.copy()
-    oriented[orientation] = F[orientation][:, [0, 2, 1]]
-    stored_oriented = stored_uv.copy()
-    stored_oriented[orientation] = stored_uv[orientation][:, [0, 2, 1]]
-    computed_oriented = computed_uv.copy()
-    computed_oriented[orientation] = computed_uv[orientation][:, [0, 2, 1]]
+    orientation = _computed_orientation(result, V, F, computed_uv, chart)
+    oriented, stored_oriented, computed_oriented = (_reversed_where(orientation, a)
+                                                    for a in (F, stored_uv, computed_uv))
     mapped = chart >= 0
 
     measured = api.uv_metrics(V, oriented[mapped], stored_oriented[mapped], overlaps=False)
@@ -273,6 +267,30 @@ def measure_stored_uvs(result, V, F, stored_uv, polygon_of=None):
                                     f"packing/float32 storage; first: {where}"})
     new["warnings"] = warnings
     return new
+
+
+def _reversed_where(mask, corners):
+    """A copy of the per-triangle corner array ``corners`` (m, 3, ...) with the triangles of ``mask`` reversed."""
+    out = np.array(corners, copy=True)
+    out[mask] = out[mask][:, [0, 2, 1]]
+    return out
+
+
+def _computed_orientation(result, V, F, computed_uv, chart):
+    """(m,) bool: the input triangles the computed map runs clockwise by design, so that measuring them reversed
+    reproduces the computation's own flip count. The map is of the surface as the repair oriented it, so these are
+    the triangles the repair reversed (misoriented faces); should that not reproduce the count (a surface cut along
+    an orientation clash and oriented piece by piece), the computed map's own clockwise triangles."""
+    clockwise = _signed_areas(computed_uv) < 0.0
+    if not clockwise.any():
+        return clockwise
+    expected = int(result.get("metrics", {}).get("flipped", 0))
+    repaired = reversed_triangles(V, F)
+    for orientation in (repaired, clockwise):
+        folded = folded_triangles(V, _reversed_where(orientation, F), _reversed_where(orientation, computed_uv), chart)
+        if int(folded.sum()) == expected:
+            return orientation
+    return repaired
 
 
 def reversed_triangles(V, F):

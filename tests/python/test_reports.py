@@ -294,3 +294,21 @@ def test_float32_storage_measured_per_polygon_loop():
     assert warning["count"] >= 2 and warning["message"].endswith("first: polygon 9")
     with pytest.raises(ValueError, match="no corner of its polygon"):
         uvmaps.polygon_corner_uvs(quads.reshape(-1)[::-1], np.full(len(quads), 4), F, tri_polygon, loop_uv)
+
+
+def test_stored_uvs_of_misoriented_faces(meshes):
+    """Faces the repair re-orients run clockwise in UV by design: measured as the computation measured them, and
+    one collapsed by storage is still caught."""
+    V, F = genusmap.read_mesh(meshes / "eight.off")
+    F = F.copy()
+    F[::7] = F[::7, ::-1]
+    result = genusmap.unwrap(V, F, method="mvc")
+    assert (signed_areas(result["uv"]) < 0).sum() == len(F[::7]) and result["metrics"]["flipped"] == 0
+    same = uvmaps.measure_stored_uvs(result, V, F, result["uv"].astype(np.float32))
+    assert same["metrics"]["flipped"] == 0 and not [w for w in same["warnings"] if w["kind"] == "folded_by_storage"]
+    stored = result["uv"].copy()
+    stored[14] = stored[14, 0]  # a re-oriented triangle collapsed
+    measured = uvmaps.measure_stored_uvs(result, V, F, stored)
+    assert measured["metrics"]["flipped"] == 1
+    (warning,) = [w for w in measured["warnings"] if w["kind"] == "folded_by_storage"]
+    assert warning["message"] == "1 triangle flipped or collapsed by packing/float32 storage; first: triangle 14"
