@@ -128,8 +128,9 @@ def cut_handles(V, F, tri_polygon=None, mode="lee", join="geodesic", handles_onl
     Returns a dict: ``seams`` int32 (k,2) input vertex pairs (mesh edges), ``loops`` (list of dicts ``vertices,
     kind`` ("handle" | "tunnel" | "unknown"), ``length, component, smoothed``), ``components`` (list of dicts ``index,
     genus, boundary_loops, method`` ("reeb" | "reeb+tree-cotree" | "tree-cotree" | "already-disk" | "single-cut" | "skipped"), ``loops,
-    reeb_loops, critical_points, disk, reason``), ``seam_length``, ``repairs``, ``warnings``, ``timings``.
-    Non-orientable components are skipped (method "skipped", reason given, and a warning).
+    reeb_loops, critical_points, disk, reason``), ``seam_length``, ``repairs``, ``warnings``, ``timings``. Lengths are
+    in the units of V. Non-orientable components and components of zero area (collinear or coincident vertices) are
+    skipped (method "skipped", reason given, and a warning).
     """
     V = arrays.positions(V)
     F = arrays.faces(F)
@@ -193,17 +194,21 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
         flattening with the boundary lengths kept. Not guaranteed flip-free: the metrics say.
 
     ``pack`` places the charts in the unit square (simple native shelf packer, ``margin`` gap); with ``pack=False``
-    every chart keeps UV area = 3D area (one texel density), e.g. for Blender's own packer.
+    every chart keeps UV area = 3D area in the units of V (one texel density), e.g. for Blender's own packer.
     ``progress(fraction, stage)`` is called now and then; returning False raises ``Cancelled``.
 
     Returns a dict: ``uv`` float64 (m,3,2) per input triangle corner, ``chart`` int32 (m,) (-1: triangle dropped by the
     repair or in a chart that could not be mapped), ``seams`` int32 (k,2) every seam used: the user's, ``added_seams``
     (those the handle cut added) and ``repair_seams`` (edges the repair cut open: where a non-orientable strip's
     orientation clashes, split non-manifold edges), ``charts`` (per chart: ``index, faces, method, iterations, initial_energy, disk, note`` and its
-    metrics), ``metrics`` (``flipped, overlaps, overlaps_capped, quasi_conformal_mean, quasi_conformal_max,
-    symmetric_dirichlet, l2_stretch, area, charts, triangles, seam_length`` (/ sqrt(area)), ``packing_efficiency``),
-    ``cut`` (per component of the handle cut, as ``cut_handles``'s ``components``), ``repairs``, ``warnings``,
-    ``timings``. Bad input raises ValueError naming the face, vertex or seam.
+    metrics), ``metrics`` (``flipped, degenerate, overlaps, overlaps_capped, quasi_conformal_mean,
+    quasi_conformal_max, symmetric_dirichlet, l2_stretch, area`` (in the units of V), ``charts, triangles,
+    seam_length`` (/ sqrt(area)), ``packing_efficiency``; as ``uv_metrics``), ``cut`` (per component of the handle
+    cut, as ``cut_handles``'s ``components``), ``repairs``, ``warnings``, ``timings``. Bad input raises ValueError
+    naming the face, vertex or seam; so does a mesh with no surface (every vertex at one point, every face of zero
+    area). A component of zero area beside others is left unmapped (chart -1) with a ``chart_zero_area`` warning
+    naming it and its faces. The result never holds a non-finite UV, and does not depend on the mesh's scale or
+    position: the computation runs on the mesh moved and scaled to a unit bounding-box diagonal.
     """
     V = arrays.positions(V)
     F = arrays.faces(F)
@@ -245,10 +250,14 @@ def uv_metrics(V, F, uv, overlaps=True):
     """Distortion of any per-corner UV map ``uv`` (m,3,2) of triangles ``F``, with genusmap's metric (DESIGN.md).
 
     Charts are found from shared UV corners; each chart is scaled so its UV area equals its 3D area. Returns a dict:
-    ``flipped`` (det J <= 0), ``overlaps`` (pairs of triangles of one chart whose interiors intersect; skipped with
-    ``overlaps=False``), ``overlaps_capped``, ``quasi_conformal_mean, quasi_conformal_max, symmetric_dirichlet,
-    l2_stretch`` (area-weighted over every triangle with a non-zero UV area, a flipped one measured as its mirror
-    image), ``area, charts, triangles``.
+    ``flipped`` (det J <= 0, degenerate triangles included), ``degenerate`` (triangles whose UV area is at most 1e-14
+    of their 3D area after that scaling: collapsed to a point or a segment), ``overlaps`` (pairs of triangles of one
+    chart whose interiors intersect; skipped with ``overlaps=False``), ``overlaps_capped``, ``quasi_conformal_mean,
+    quasi_conformal_max, symmetric_dirichlet, l2_stretch`` (area-weighted, a flipped triangle measured as its mirror
+    image; a degenerate triangle is infinitely distorted, so any degenerate triangle makes all four ``inf``),
+    ``area`` (3D, in the units of V), ``charts, triangles``. Nothing depends on the scale of the UVs or of V (both
+    are brought to a unit frame first): UVs times 1e300 or 1e-300 measure as the originals. Non-finite UVs raise
+    ValueError.
     """
     V = arrays.positions(V)
     F = arrays.faces(F)
