@@ -411,3 +411,14 @@ def test_unpacked_charts_keep_their_area_in_the_input_units(eight_at_unit_scale,
     area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1).sum() * scale ** 2
     assert r["metrics"]["area"] == pytest.approx(area, rel=1e-9)
     assert uv_area == pytest.approx(area, rel=1e-9)
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e200])
+def test_welding_works_at_any_scale(eight_at_unit_scale, scale):
+    V, F, analysis, _, _ = eight_at_unit_scale
+    # every triangle with its own vertices, as in an STL file: welding must join them back at any scale
+    W = (V * scale)[F.reshape(-1)]
+    G = np.arange(3 * len(F), dtype=np.int32).reshape(-1, 3)
+    r = genusmap.analyze(W, G, weld=True)
+    assert r["genus"] == 2 and r["vertices"] == analysis["vertices"]
+    assert [x["count"] for x in r["repairs"] if x["kind"] == "welded_vertex"] == [3 * len(F) - len(V)]

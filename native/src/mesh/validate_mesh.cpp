@@ -35,7 +35,11 @@ struct Tally {
 
 double bounding_box_diagonal(const Eigen::Ref<const RowMatrixX3d>& V) {
   if (V.rows() == 0) return 0.0;
-  return (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+  // through the largest half side, so the squares neither overflow (sides of 1e200) nor underflow (1e-300)
+  const Eigen::RowVector3d half = 0.5 * V.colwise().maxCoeff() - 0.5 * V.colwise().minCoeff();
+  const double largest = half.maxCoeff();
+  if (!(largest > 0.0)) return 0.0;
+  return 2.0 * largest * (half / largest).norm();
 }
 
 bool zero_area_surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,

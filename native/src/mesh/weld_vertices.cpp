@@ -40,7 +40,6 @@ VectorXi weld_vertices(const Eigen::Ref<const RowMatrixX3d>& V, double distance,
   }
 
   UnionFind clusters(static_cast<size_t>(n));
-  const double d2 = distance * distance;
   for (int v = 0; v < n; ++v) {
     const Cell& c = cell_of[v];
     for (std::int64_t dx = -1; dx <= 1; ++dx)
@@ -49,7 +48,8 @@ VectorXi weld_vertices(const Eigen::Ref<const RowMatrixX3d>& V, double distance,
           auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
           if (it == grid.end()) continue;
           for (int w : it->second) {
-            if (w >= v || (V.row(v) - V.row(w)).squaredNorm() > d2) continue;
+            // in units of the distance: its square would underflow for a mesh at 1e-300 (or overflow at 1e200)
+            if (w >= v || ((V.row(v) - V.row(w)) / distance).squaredNorm() > 1.0) continue;
             clusters.unite(v, w);
           }
         }
