@@ -227,7 +227,8 @@ def measure_stored_uvs(result, V, F, stored_uv, polygon_of=None):
 
     ``metrics``: flipped (flipped or collapsed, as ``uv_metrics`` counts them) and the distortion terms measured
     with ``uv_metrics`` on the stored UVs; overlaps, charts, seam length and packing efficiency stay as computed.
-    ``computed_metrics``: the metrics the computation returned. Each chart's ``flipped`` is recounted on the stored
+    ``computed_metrics``: the metrics the computation returned (kept when ``result`` was measured before, so
+    measuring again gives the same). Each chart's ``flipped`` is recounted on the stored
     UVs. Triangles that were fine as computed but are flipped or collapsed as stored add a ``folded_by_storage``
     warning ("N triangles flipped or collapsed by packing/float32 storage").
     """
@@ -248,9 +249,10 @@ def measure_stored_uvs(result, V, F, stored_uv, polygon_of=None):
     measured = api.uv_metrics(V, oriented[mapped], stored_oriented[mapped], overlaps=False)
     folded_stored = folded_triangles(V, oriented, stored_oriented, chart)
     folded_computed = folded_triangles(V, oriented, computed_oriented, chart)
+    computed = dict(result.get("computed_metrics", result.get("metrics", {})))  # measuring again: the same
     new = dict(result)
-    new["computed_metrics"] = dict(result.get("metrics", {}))
-    metrics = dict(result.get("metrics", {}))
+    new["computed_metrics"] = computed
+    metrics = dict(computed)
     metrics.update((key, measured[key]) for key in MEASURED_KEYS)
     new["metrics"] = metrics
     per_chart = np.bincount(chart[folded_stored], minlength=len(result.get("charts", [])))
@@ -284,7 +286,7 @@ def _computed_orientation(result, V, F, computed_uv, chart):
     clockwise = _signed_areas(computed_uv) < 0.0
     if not clockwise.any():
         return clockwise
-    expected = int(result.get("metrics", {}).get("flipped", 0))
+    expected = int(result.get("computed_metrics", result.get("metrics", {})).get("flipped", 0))
     repaired = reversed_triangles(V, F)
     for orientation in (repaired, clockwise):
         folded = folded_triangles(V, _reversed_where(orientation, F), _reversed_where(orientation, computed_uv), chart)

@@ -3,14 +3,17 @@
 polygons, messages name Blender polygons, non-orientable surfaces are worded truthfully and long sidebar text is
 wrapped, and Unwrap's metrics are measured on the UVs as stored in the UV layer after packing."""
 
+import json
 import math
+import os
+import tempfile
 import types
 import unittest
 
 import bpy
 import numpy as np
 
-from support import OPTIONS, MockLayout, grab_array, open_sample
+from support import OPTIONS, MockLayout, genusmap_cli_report, grab_array, open_sample
 
 
 def module(name):
@@ -279,3 +282,18 @@ class StoredUVMetricsTest(unittest.TestCase):
         measured, _ = self.stored_metrics(obj, plan.layer_name)
         self.assertGreater(measured["flipped"], 0)
         self.assertEqual(plan.result["metrics"]["flipped"], measured["flipped"])
+
+    def test_command_line_blend_report_is_measured_on_the_saved_uvs(self):
+        """unwrap .blend -> .blend --json: the report's metrics are those of the UV layer in the saved file."""
+        with tempfile.TemporaryDirectory() as folder:
+            out = os.path.join(folder, "out.blend")
+            record = genusmap_cli_report(self, "unwrap", os.path.join(OPTIONS.samples, "elephant-with-holes.blend"),
+                                         "--out", out, "--method", "harmonic", "--json")
+            bpy.ops.wm.open_mainfile(filepath=out, load_ui=False)
+            obj = bpy.data.objects["elephant-with-holes"]
+            measured, _ = self.stored_metrics(obj, obj.data.uv_layers.active.name)
+        self.assertGreater(measured["flipped"], 0)
+        self.assertEqual(record["metrics"]["flipped"], measured["flipped"], json.dumps(record["metrics"]))
+        self.assertEqual(record["computed_metrics"]["flipped"], 0)
+        self.assertEqual([w["count"] for w in record["warnings"] if w["kind"] == "folded_by_storage"],
+                         [measured["flipped"]])

@@ -263,6 +263,9 @@ def test_metrics_measured_on_stored_uvs(meshes):
     assert f"{bad} flipped" in uvmaps.unwrap_summary_line(measured)
     assert any(warning["message"] in text for _, text in uvmaps.unwrap_messages(measured, "eight"))
     assert result["metrics"]["flipped"] == 0 and not [w for w in result["warnings"] if w["kind"] == "folded_by_storage"]
+    again = uvmaps.measure_stored_uvs(measured, V, F, stored)  # measuring a measured result changes nothing
+    assert again["metrics"] == measured["metrics"] and again["computed_metrics"] == result["metrics"]
+    assert again["warnings"] == measured["warnings"]
     # stored exactly as computed: nothing changes and nothing is reported
     same = uvmaps.measure_stored_uvs(result, V, F, result["uv"])
     assert same["metrics"]["flipped"] == 0 and not [w for w in same["warnings"] if w["kind"] == "folded_by_storage"]

@@ -284,13 +284,14 @@ def stored_loop_uvs(plan):
 
 
 def measure_stored(plan, loop_uv):
-    """Replace the plan's result by its measurement on ``loop_uv`` (L, 2), the per-loop UVs as finally stored
-    (packed, in Blender's float32): metrics, per-chart flips and a warning for triangles that packing or float32
-    storage flipped or collapsed (``uvmaps.measure_stored_uvs``). Reports and the command line read plan.result."""
+    """Update the plan's result in place (so every holder of it sees the change) with its measurement on
+    ``loop_uv`` (L, 2), the per-loop UVs as finally stored (packed, in Blender's float32): metrics, per-chart
+    flips and a warning for triangles that packing or float32 storage flipped or collapsed
+    (``uvmaps.measure_stored_uvs``). The info bar and the command line report plan.result."""
     region = plan.region
-    plan.result = uvmaps.measure_stored_uvs(plan.result, region.vertices, region.triangles,
-                                            uvmaps.loop_corner_uvs(plan.tri_loops, loop_uv),
-                                            polygon_of=plan.polygon_of)
+    plan.result.update(uvmaps.measure_stored_uvs(plan.result, region.vertices, region.triangles,
+                                                 uvmaps.loop_corner_uvs(plan.tri_loops, loop_uv),
+                                                 polygon_of=plan.polygon_of))
 
 
 def _write_object_mode(context, plans, margin, mark_seams):
