@@ -172,6 +172,26 @@ class ReportCountsTest(unittest.TestCase):
         self.assertTrue(any(f"of polygon {warning['example']}" in text for text in messages), messages)
 
 
+    def test_cut_and_unwrap_messages_name_blender_polygons(self):
+        """A polygon repeating another: Analyze, Cut Handles and Unwrap (its own triangle numbering is that of the
+        faces it unwraps) all name it by its Blender polygon index."""
+        V, quads = plate_with_holes()
+        duplicate = len(quads)
+        new_object("plate", V, quads + [quads[7]])
+        analysis = module(".blender.analysis")
+        cutting = module(".blender.cutting")
+        unwrapping = module(".blender.unwrapping")
+        obj = bpy.data.objects["plate"]
+        reports = {"analyze": analysis.analyze_object(obj), "cut": cutting.plan_cut(obj).result}
+        (plan,) = unwrapping.unwrap_objects(bpy.context, [obj], seams_mode="cut")
+        reports["unwrap"] = plan.result
+        for tool, result in reports.items():
+            (repair,) = [r for r in result["repairs"] if r["kind"] == "duplicate_face"]
+            self.assertEqual(repair["example"], duplicate, tool)
+            self.assertIn(f"first: polygon {duplicate} (triangle ", repair["message"], tool)
+            self.assertNotRegex(repair["message"], r"\bface \d", tool)
+
+
 class NonOrientableWordingTest(unittest.TestCase):
     def test_klein_bottle_and_moebius_in_the_sidebar(self):
         for name, make, crosscaps, loops in (("klein", klein_bottle, "2", "0"), ("strip", moebius_strip, "1", "1")):
