@@ -228,6 +228,24 @@ class NonOrientableWordingTest(unittest.TestCase):
                 self.assertTrue(all(len(line) <= width for line in lines[:used]), lines[:used])
 
 
+    def test_every_sidebar_label_fits(self):
+        """No label of the genusmap sidebar is longer than a sidebar line (Blender would cut it off)."""
+        panels = module(".ui.view3d_pt_genusmap")
+        width = panels.LABEL_WIDTH
+        new_object("klein", *klein_bottle())
+        outcome, reports = analyze_with_reports(bpy.context)
+        self.assertEqual(outcome, {"FINISHED"}, reports)
+        texts = []
+        for panel in (panels.VIEW3D_PT_genusmap_topology, panels.VIEW3D_PT_genusmap_components,
+                      panels.VIEW3D_PT_genusmap_cut, panels.VIEW3D_PT_genusmap_unwrap):
+            layout = MockLayout()
+            panel.draw(types.SimpleNamespace(layout=layout, draw_report=panels.VIEW3D_PT_genusmap_topology.draw_report),
+                       bpy.context)
+            texts += layout.texts
+        self.assertTrue(any("Adjust Last" in text for text in texts), texts)
+        self.assertEqual([text for text in texts if len(text) > width], [])
+
+
 class StoredUVMetricsTest(unittest.TestCase):
     """Unwrap's report is measured on the UV layer as Blender stores it after Pack Islands (float32)."""
 

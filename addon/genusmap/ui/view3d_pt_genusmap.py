@@ -156,7 +156,7 @@ class VIEW3D_PT_genusmap_cut(bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         layout.operator(GENUSMAP_OT_cut_handles.bl_idname, icon="MOD_EDGESPLIT")
-        layout.label(text="Marks seams; options in the Adjust Last Operation panel", icon="INFO")
+        draw_wrapped(layout, "Marks seams; options in the Adjust Last Operation panel", "INFO", label_width(context))
 
 
 class VIEW3D_PT_genusmap_unwrap(bpy.types.Panel):
@@ -170,4 +170,5 @@ class VIEW3D_PT_genusmap_unwrap(bpy.types.Panel):
         layout = self.layout
         layout.operator(GENUSMAP_OT_unwrap.bl_idname, icon="UV")
         text = "Selected faces" if context.mode == "EDIT_MESH" else "Selected objects"
-        layout.label(text=f"{text}; Esc cancels; options in the Adjust Last Operation panel", icon="INFO")
+        draw_wrapped(layout, f"{text}; Esc cancels; options in the Adjust Last Operation panel", "INFO",
+                     label_width(context))
