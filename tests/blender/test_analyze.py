@@ -423,7 +423,7 @@ class CommandLineTest(unittest.TestCase):
     def test_analyze_missing_file_fails_with_one_line(self):
         result = genusmap_cli("analyze", "/nonexistent/x.off", "--json")
         self.assertNotEqual(result.returncode, 0)
-        self.assertEqual(result.stdout, "")
+        self.assertEqual(json.loads(result.stdout)["exit_code"], result.returncode)
         self.assertIn("genusmap: analyze: /nonexistent/x.off: no such file", result.stderr)
 
     def test_missing_build_says_build_first(self):

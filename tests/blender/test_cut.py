@@ -227,7 +227,7 @@ class CutCommandLineTest(unittest.TestCase):
             result = genusmap_cli("cut", os.path.join(OPTIONS.meshes, "moebius.obj"), "--out", out, "--json")
             self.assertFalse(os.path.exists(out))
         self.assertNotEqual(result.returncode, 0)
-        self.assertEqual(result.stdout, "")
+        self.assertEqual(json.loads(result.stdout)["exit_code"], result.returncode)
         self.assertRegex(result.stderr, r"genusmap: cut: \S*moebius\.obj: ")
         self.assertEqual(len([line for line in result.stderr.splitlines() if line.startswith("genusmap:")]), 1)
         self.assertIn("orientable", result.stderr)

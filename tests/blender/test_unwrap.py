@@ -770,7 +770,7 @@ class UnwrapCommandLineTest(unittest.TestCase):
                     result = genusmap_cli("unwrap", broken, "--out", out, "--json")
                     self.assertFalse(os.path.exists(out))
                     self.assertNotEqual(result.returncode, 0)
-                    self.assertEqual(result.stdout, "")
+                    self.assertEqual(json.loads(result.stdout)["exit_code"], result.returncode)
                     self.assertIn("genusmap: unwrap: broken.blend:bob_small: ", result.stderr)
                     self.assertIn("vertex 17", result.stderr)
                     self.assertEqual(len([line for line in result.stderr.splitlines()
