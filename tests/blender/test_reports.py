@@ -335,3 +335,49 @@ class StoredUVMetricsTest(unittest.TestCase):
         self.assertEqual(record["computed_metrics"]["flipped"], 0)
         self.assertEqual([w["count"] for w in record["warnings"] if w["kind"] == "folded_by_storage"],
                          [measured["flipped"]])
+
+    def test_command_line_reports_are_measured_on_what_is_written(self):
+        """unwrap mesh file -> .blend, .blend -> OBJ and mesh file -> OBJ (--json): each report's flip count and
+        distortion are those of the UVs in the written file (Blender's float32 layer, or the OBJ's 'vt' lines)."""
+        api = module(".core.api")
+        elephant_off = os.path.join(OPTIONS.meshes, "elephant-with-holes.off")
+        elephant_blend = os.path.join(OPTIONS.samples, "elephant-with-holes.blend")
+        with tempfile.TemporaryDirectory() as folder:
+            for source, suffix in ((elephant_off, ".blend"), (elephant_blend, ".obj"), (elephant_off, ".obj")):
+                with self.subTest(source=os.path.basename(source), output=suffix):
+                    out = os.path.join(folder, "out" + suffix)
+                    record = genusmap_cli_report(self, "unwrap", source, "--out", out, "--method", "harmonic",
+                                                 "--json")
+                    if suffix == ".blend":
+                        bpy.ops.wm.open_mainfile(filepath=out, load_ui=False)
+                        obj = next(obj for obj in bpy.data.objects if obj.type == "MESH")
+                        measured, _ = self.stored_metrics(obj, obj.data.uv_layers.active.name)
+                    else:
+                        measured = obj_file_metrics(api, out)
+                    self.assertIn("computed_metrics", record)
+                    self.assertEqual(record["metrics"]["flipped"], measured["flipped"], json.dumps(record["metrics"]))
+                    reported, written = record["metrics"]["symmetric_dirichlet"], measured["symmetric_dirichlet"]
+                    self.assertLessEqual(abs(reported - written), 1e-6 * max(1.0, abs(written)), (reported, written))
+                    newly = measured["flipped"] - record["computed_metrics"]["flipped"]
+                    folded = [w["count"] for w in record["warnings"] if w["kind"] == "folded_by_storage"]
+                    self.assertEqual(len(folded), 1 if newly > 0 else 0, record["warnings"])
+
+
+def obj_file_metrics(api, path):
+    """genusmap's uv_metrics of an OBJ file's polygons (fan-triangulated) with their 'vt' corners."""
+    vertices, texture, triangles, corner_uvs = [], [], [], []
+    with open(path) as stream:
+        for text in stream:
+            fields = text.split()
+            if fields and fields[0] == "v":
+                vertices.append([float(value) for value in fields[1:4]])
+            elif fields and fields[0] == "vt":
+                texture.append([float(value) for value in fields[1:3]])
+            elif fields and fields[0] == "f":
+                corners = [[int(part) - 1 for part in value.split("/")[:2]] for value in fields[1:]]
+                for k in range(1, len(corners) - 1):
+                    fan = (corners[0], corners[k], corners[k + 1])
+                    triangles.append([corner[0] for corner in fan])
+                    corner_uvs.append([corner[1] for corner in fan])
+    uv = np.asarray(texture, dtype=np.float64)[np.asarray(corner_uvs)]
+    return api.uv_metrics(np.asarray(vertices), np.asarray(triangles, dtype=np.int32), uv, overlaps=False)

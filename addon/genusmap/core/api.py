@@ -95,9 +95,12 @@ def analyze(V, F, weld=False, weld_distance=None, tri_polygon=None, strict=False
         and unreferenced vertices.
     zero_area_tolerance : a face is zero-area when its area < tolerance * (bounding-box diagonal)^2.
 
-    Returns a dict: ``vertices, edges, faces, [polygons], euler_characteristic, genus`` (sum over orientable
+    Returns a dict: ``vertices, edges, faces`` (of the triangles), with ``tri_polygon`` also ``polygons`` and
+    ``polygon_edges`` (the user's polygons and their edges, leaving out the diagonals inside a polygon; vertices -
+    polygon_edges + polygons is the same Euler characteristic), ``euler_characteristic, genus`` (sum over orientable
     components), ``boundary_loops, orientable, closed, components`` (list of dicts with ``index, vertices, edges,
-    faces, [polygons], euler_characteristic, boundary_loops, boundary_loop_vertices`` (input vertex indices),
+    faces, [polygons, polygon_edges], euler_characteristic, boundary_loops, boundary_loop_vertices`` (input vertex
+    indices),
     ``genus`` (None if non-orientable), ``crosscaps`` (None if orientable), ``orientable, closed``), ``repairs`` and
     ``warnings`` (lists of dicts with ``kind, count, example, message``) and ``timings`` (stage -> seconds).
     The input arrays are never modified. Bad input raises ValueError naming the first offending vertex or face.

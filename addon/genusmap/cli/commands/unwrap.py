@@ -2,6 +2,7 @@
 """genusmap unwrap INPUT --out OUT: UVs for meshes of any genus (charts cut into disks, mapped, packed)."""
 
 import os
+from collections import namedtuple
 
 import numpy as np
 
@@ -25,6 +26,11 @@ DESCRIPTION = (
 OUTPUT_SUFFIXES = (".blend", ".obj")
 # arrays: their content is in the output file
 BULKY_KEYS = ("uv", "chart", "seams", "added_seams", "repair_seams", "cone_seams")
+
+# One unwrapped mesh file: its polygons (``loops``/``sizes``, those with fewer than three corners left out), their
+# per-loop UVs, the result, and the triangles it was computed on with each one's polygon (``polygon``: in ``sizes``'
+# numbering; ``file_polygon``: the file's, for messages).
+MeshPart = namedtuple("MeshPart", "name V loops sizes loop_uv result F polygon file_polygon")
 
 
 def add_arguments(parser):
@@ -72,7 +78,7 @@ def _settings(args):
 
 
 def _unwrap_mesh_file(path, args, pack):
-    """[(name, V, loop_vertices, polygon_sizes, loop_uv, result)] for a mesh file (one entry)."""
+    """[MeshPart] for a mesh file (one entry)."""
     from ...core import api
 
     try:
@@ -89,14 +95,22 @@ def _unwrap_mesh_file(path, args, pack):
     except (ValueError, OSError, RuntimeError) as error:
         raise CommandError(inputs._prefixed(path, error)) from error
     usable = sizes >= 3  # polygons with fewer than three vertices make no face (read_mesh skipped them too)
+    polygon = tri_polygon
     if not usable.all():
         loop_vertices, sizes = loop_vertices[np.repeat(usable, sizes)], sizes[usable]
-    loop_uv, missing = uvmaps.polygon_loop_uvs(loop_vertices, sizes, F, tri_polygon, result["uv"])
+        polygon = (np.cumsum(usable) - 1)[tri_polygon].astype(np.int32)  # renumbered without the skipped ones
+    loop_uv, missing = uvmaps.polygon_loop_uvs(loop_vertices, sizes, F, polygon, result["uv"])
     if missing.any():
         raise CommandError(f"{path}: {int(missing.sum())} polygon corner(s) got no UV (first: corner "
                            f"{int(np.flatnonzero(missing)[0])}); the file's polygons and triangles disagree")
     name = os.path.splitext(os.path.basename(path))[0]
-    return [(name, V, loop_vertices, sizes, loop_uv, result)]
+    return [MeshPart(name, V, loop_vertices, sizes, loop_uv, result, F, polygon, tri_polygon)]
+
+
+def _measure_stored(part, loop_uv):
+    """Re-measure ``part.result`` in place on ``loop_uv`` (L, 2), the per-loop UVs exactly as written."""
+    stored = uvmaps.polygon_corner_uvs(part.loops, part.sizes, part.F, part.polygon, loop_uv)
+    part.result.update(uvmaps.measure_stored_uvs(part.result, part.V, part.F, stored, polygon_of=part.file_polygon))
 
 
 def _blend_objects(path):
@@ -147,14 +161,15 @@ def _packed_blend_parts(path, plans, margin):
     parts = []
     for plan, uv in zip(plans, packed):
         plan.loop_uv[plan.loop_mask] = uv
+        unwrapping.measure_stored(plan, plan.loop_uv)  # the OBJ holds these values exactly
         V, loop_vertices, sizes = _mesh_polygons(plan.obj.data)
         parts.append((plan.obj.name, V, loop_vertices, sizes, plan.data.arrays.edges[plan.use_seam], plan.loop_uv))
     return parts
 
 
 def _new_blend_with_meshes(parts, margin):
-    """Replace Blender's main file by an empty scene with one object per part: polygons, UV map, seams; the UVs
-    packed by Blender's Pack Islands."""
+    """Replace Blender's main file by an empty scene with one object per MeshPart: polygons, UV map, seams; the UVs
+    packed by Blender's Pack Islands, and each result re-measured on its UV map as stored."""
     import bpy
 
     from ...blender import unwrapping
@@ -162,8 +177,10 @@ def _new_blend_with_meshes(parts, margin):
     bpy.ops.wm.read_homefile(use_empty=True)
     scene = bpy.context.scene
     packed = unwrapping.pack_with_blender(
-        bpy.context, [unwrapping.PackPart(V, loops, sizes, uv) for _, V, loops, sizes, uv, _ in parts], margin=margin)
-    for (name, V, loop_vertices, sizes, _, result), uv in zip(parts, packed):
+        bpy.context, [unwrapping.PackPart(part.V, part.loops, part.sizes, part.loop_uv) for part in parts],
+        margin=margin)
+    for part, uv in zip(parts, packed):
+        name, V, loop_vertices, sizes, result = part.name, part.V, part.loops, part.sizes, part.result
         starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
         flat = np.asarray(loop_vertices).tolist()
         mesh = bpy.data.meshes.new(name)
@@ -176,8 +193,12 @@ def _new_blend_with_meshes(parts, margin):
         except ValueError as error:
             raise CommandError(f"{name}: {error}") from error
         mesh.edges.foreach_set("use_seam", seams.seam_mask(len(mesh.edges), indices))
-        mesh.uv_layers.new(name=unwrapping.DEFAULT_LAYER).data.foreach_set("uv", uv.reshape(-1))
+        layer = mesh.uv_layers.new(name=unwrapping.DEFAULT_LAYER)
+        layer.data.foreach_set("uv", uv.reshape(-1))
         mesh.update()
+        stored = np.empty(len(layer.data) * 2, dtype=np.float32)
+        layer.data.foreach_get("uv", stored)
+        _measure_stored(part, stored.reshape(-1, 2))
         scene.collection.objects.link(bpy.data.objects.new(name, mesh))
 
 
@@ -214,7 +235,7 @@ def run(args, out):
         # OBJ output of a mesh file: genusmap's packer; .blend output: Blender's (after the file is set up).
         plans, parts = None, _unwrap_mesh_file(args.path, args, pack=suffix == ".obj")
         names = [os.path.basename(args.path)]
-        results = [part[5] for part in parts]
+        results = [part.result for part in parts]
         modes = ["existing" if args.use_seams else "automatic"]
 
     # Everything is computed; now pack (Blender's packer) and write.
@@ -222,7 +243,9 @@ def run(args, out):
         if plans is not None:
             obj_parts = _packed_blend_parts(args.path, plans, args.margin)
         else:
-            obj_parts = [(name, V, loops, sizes, result["seams"], uv) for name, V, loops, sizes, uv, result in parts]
+            for part in parts:
+                _measure_stored(part, part.loop_uv)  # the OBJ writer writes these values exactly (repr)
+            obj_parts = [(p.name, p.V, p.loops, p.sizes, p.result["seams"], p.loop_uv) for p in parts]
         _write_obj(args.out, obj_parts)
     else:
         import bpy
