@@ -6,6 +6,7 @@ import argparse
 import json
 import os
 import subprocess
+import sys
 import types
 
 import bpy
@@ -13,6 +14,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.dirname(HERE))  # tests/shapes.py: the generated test meshes
 
 # Expected topology of every sample, copied from ../shared/meshes/MANIFEST.md
 # (genus = sum over orientable components; crosscaps for the non-orientable Moebius strip).

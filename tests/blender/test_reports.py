@@ -4,7 +4,6 @@ polygons, messages name Blender polygons, non-orientable surfaces are worded tru
 wrapped, and Unwrap's metrics are measured on the UVs as stored in the UV layer after packing."""
 
 import json
-import math
 import os
 import tempfile
 import types
@@ -13,6 +12,7 @@ import unittest
 import bpy
 import numpy as np
 
+from shapes import genus3_plate_quads, klein_quads, moebius_quads
 from support import OPTIONS, MockLayout, genusmap_cli_report, grab_array, open_sample
 
 
@@ -24,71 +24,11 @@ def module(name):
 
 # ----------------------------------------------------------------------------------------------- generated meshes
 
-def plate_with_holes():
-    """A 7 x 3 plate of unit cubes with three square holes (quads): closed, genus 3."""
-    holes = {(1, 1), (3, 1), (5, 1)}
-    cells = {(x, y, 0) for x in range(7) for y in range(3) if (x, y) not in holes}
-    index, V, quads = {}, [], []
-    for x, y, z in sorted(cells):
-        for axis in range(3):
-            for side in (0, 1):
-                step = [0, 0, 0]
-                step[axis] = 1 if side else -1
-                if (x + step[0], y + step[1], z + step[2]) in cells:
-                    continue
-                u, w = [a for a in range(3) if a != axis]
-                corners = []
-                for du, dw in ((0, 0), (1, 0), (1, 1), (0, 1)):
-                    p = [x, y, z]
-                    p[axis] += side
-                    p[u] += du
-                    p[w] += dw
-                    corners.append(index.setdefault(tuple(p), len(index)))
-                if ((axis - u) % 3 == 1) != bool(side):
-                    corners.reverse()
-                quads.append(corners)
-    V = [None] * len(index)
-    for p, i in index.items():
-        V[i] = p
-    return V, quads
-
-
-def moebius_strip(around=24, across=3):
-    V, index = [], {}
-    for i in range(around):
-        angle = 2 * math.pi * i / around
-        for j in range(across + 1):
-            s = j / across - 0.5
-            V.append(((1 + s * math.cos(angle / 2)) * math.cos(angle), (1 + s * math.cos(angle / 2)) * math.sin(angle),
-                      s * math.sin(angle / 2)))
-            index[i, j] = len(V) - 1
-
-    def at(i, j):
-        return index[i, j] if i < around else index[0, across - j]
-
-    return V, [[at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)] for i in range(around) for j in range(across)]
-
-
-def klein_bottle(around=16, across=12):
-    def point(i, j):
-        u, v = 2 * math.pi * i / around, 2 * math.pi * j / across
-        r = 2 + math.cos(u / 2) * math.sin(v) - math.sin(u / 2) * math.sin(2 * v)
-        return (r * math.cos(u), r * math.sin(u), math.sin(u / 2) * math.sin(v) + math.cos(u / 2) * math.sin(2 * v))
-
-    def at(i, j):
-        if i == around:
-            i, j = 0, -j
-        return i * across + j % across
-
-    V = [point(i, j) for i in range(around) for j in range(across)]
-    return V, [[at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)] for i in range(around) for j in range(across)]
-
-
 def new_object(name, V, polygons):
     """A new scene holding only a mesh object ``name`` made of ``polygons``, selected and active."""
     bpy.ops.wm.read_homefile(use_empty=True)
     mesh = bpy.data.meshes.new(name)
-    mesh.from_pydata(V, [], polygons)
+    mesh.from_pydata(np.asarray(V).tolist(), [], np.asarray(polygons).tolist())
     mesh.update()
     obj = bpy.data.objects.new(name, mesh)
     bpy.context.scene.collection.objects.link(obj)
@@ -130,7 +70,7 @@ class ReportCountsTest(unittest.TestCase):
     """Counts of the user's polygons, in the sidebar, the info bar and the stored report."""
 
     def test_quad_meshes_report_blender_counts(self):
-        for name, make in (("plate", plate_with_holes), ("strip", moebius_strip), ("klein", klein_bottle)):
+        for name, make in (("plate", genus3_plate_quads), ("strip", moebius_quads), ("klein", klein_quads)):
             with self.subTest(mesh=name):
                 obj = new_object(name, *make())
                 mesh = obj.data
@@ -155,7 +95,7 @@ class ReportCountsTest(unittest.TestCase):
     def test_messages_name_blender_polygons(self):
         """The strip's orientation clash and re-oriented faces are named by polygon (each quad is two triangles,
         so a triangle index would point at another polygon)."""
-        V, quads = moebius_strip()
+        V, quads = moebius_quads()
         obj = new_object("strip", V, quads)
         outcome, reports = analyze_with_reports(bpy.context)
         self.assertEqual(outcome, {"FINISHED"}, reports)
@@ -175,9 +115,9 @@ class ReportCountsTest(unittest.TestCase):
     def test_cut_and_unwrap_messages_name_blender_polygons(self):
         """A polygon repeating another: Analyze, Cut Handles and Unwrap (its own triangle numbering is that of the
         faces it unwraps) all name it by its Blender polygon index."""
-        V, quads = plate_with_holes()
+        V, quads = genus3_plate_quads()
         duplicate = len(quads)
-        new_object("plate", V, quads + [quads[7]])
+        new_object("plate", V, np.vstack([quads, quads[7:8]]))
         analysis = module(".blender.analysis")
         cutting = module(".blender.cutting")
         unwrapping = module(".blender.unwrapping")
@@ -194,7 +134,7 @@ class ReportCountsTest(unittest.TestCase):
 
 class NonOrientableWordingTest(unittest.TestCase):
     def test_klein_bottle_and_moebius_in_the_sidebar(self):
-        for name, make, crosscaps, loops in (("klein", klein_bottle, "2", "0"), ("strip", moebius_strip, "1", "1")):
+        for name, make, crosscaps, loops in (("klein", klein_quads, "2", "0"), ("strip", moebius_quads, "1", "1")):
             with self.subTest(mesh=name):
                 new_object(name, *make())
                 outcome, reports = analyze_with_reports(bpy.context)
@@ -232,7 +172,7 @@ class NonOrientableWordingTest(unittest.TestCase):
         """No label of the genusmap sidebar is longer than a sidebar line (Blender would cut it off)."""
         panels = module(".ui.view3d_pt_genusmap")
         width = panels.LABEL_WIDTH
-        new_object("klein", *klein_bottle())
+        new_object("klein", *klein_quads())
         outcome, reports = analyze_with_reports(bpy.context)
         self.assertEqual(outcome, {"FINISHED"}, reports)
         texts = []

@@ -7,6 +7,7 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("GENUSMAP_BUILD", ROOT / "build"))
 sys.path.insert(0, str(BUILD / "python"))
+sys.path.insert(0, str(ROOT / "tests"))  # shapes.py: the generated test meshes
 MESHES = pathlib.Path(os.environ.get("GENUSMAP_MESHES", ROOT.parent / "shared" / "meshes"))
 
 

@@ -2,7 +2,6 @@
 wording of non-orientable surfaces, wrapped sidebar text, and UV metrics measured on the UVs as finally stored.
 Every mesh is generated here."""
 
-import math
 import re
 
 import numpy as np
@@ -11,92 +10,10 @@ import pytest
 import genusmap
 from genusmap import uvmaps
 from genusmap.core import report as reporting
+from shapes import genus3_plate_quads, klein_quads, moebius_quads, triangulate_quads
 
 
 # ----------------------------------------------------------------------------------------------- generated meshes
-
-def voxel_surface(cells):
-    """Boundary quads (outward, counter-clockwise) of a union of unit cubes at integer ``cells`` (x, y, z)."""
-    cells = set(map(tuple, cells))
-    index, V, quads = {}, [], []
-
-    def vertex(p):
-        if p not in index:
-            index[p] = len(V)
-            V.append(p)
-        return index[p]
-
-    for x, y, z in sorted(cells):
-        for axis in range(3):
-            for side in (0, 1):
-                step = [0, 0, 0]
-                step[axis] = 1 if side else -1
-                if (x + step[0], y + step[1], z + step[2]) in cells:
-                    continue
-                u, w = [a for a in range(3) if a != axis]
-                base = [x, y, z]
-                base[axis] += side
-                corners = []
-                for du, dw in ((0, 0), (1, 0), (1, 1), (0, 1)):
-                    p = list(base)
-                    p[u] += du
-                    p[w] += dw
-                    corners.append(vertex(tuple(p)))
-                # (u, w, axis) is right-handed when axis - u = 1 (mod 3); face outward along +axis when side = 1
-                if ((axis - u) % 3 == 1) != bool(side):
-                    corners.reverse()
-                quads.append(corners)
-    return np.asarray(V, dtype=np.float64), np.asarray(quads, dtype=np.int32)
-
-
-def genus3_quads():
-    """A 7 x 3 plate of cubes with three square holes: a closed genus-3 surface of quads."""
-    holes = {(1, 1), (3, 1), (5, 1)}
-    return voxel_surface([(x, y, 0) for x in range(7) for y in range(3) if (x, y) not in holes])
-
-
-def moebius_quads(around=24, across=3):
-    """A Moebius strip of ``around`` x ``across`` quads (one half twist)."""
-    V, index = [], {}
-    for i in range(around):
-        angle = 2 * math.pi * i / around
-        for j in range(across + 1):
-            s = j / across - 0.5
-            V.append([(1 + s * math.cos(angle / 2)) * math.cos(angle), (1 + s * math.cos(angle / 2)) * math.sin(angle),
-                      s * math.sin(angle / 2)])
-            index[i, j] = len(V) - 1
-
-    def at(i, j):
-        return index[i, j] if i < around else index[0, across - j]  # the half twist glues j to across - j
-
-    quads = [[at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)] for i in range(around) for j in range(across)]
-    return np.asarray(V), np.asarray(quads, dtype=np.int32)
-
-
-def klein_quads(around=16, across=12):
-    """A closed Klein bottle (figure-8 immersion) of quads: the seam at u = 2 pi glues v to -v."""
-    def point(i, j):
-        u, v = 2 * math.pi * i / around, 2 * math.pi * j / across
-        r = 2 + math.cos(u / 2) * math.sin(v) - math.sin(u / 2) * math.sin(2 * v)
-        return [r * math.cos(u), r * math.sin(u), math.sin(u / 2) * math.sin(v) + math.cos(u / 2) * math.sin(2 * v)]
-
-    V = [point(i, j) for i in range(around) for j in range(across)]
-
-    def at(i, j):
-        if i == around:
-            i, j = 0, -j
-        return i * across + j % across
-
-    quads = [[at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)] for i in range(around) for j in range(across)]
-    return np.asarray(V), np.asarray(quads, dtype=np.int32)
-
-
-def triangulate(quads):
-    """Fan triangles of the quads and the quad of each triangle."""
-    quads = np.asarray(quads)
-    F = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]], axis=1).reshape(-1, 3).astype(np.int32)
-    return F, np.repeat(np.arange(len(quads), dtype=np.int32), 2)
-
 
 def distinct_edges(polygons):
     return {tuple(sorted((p[k], p[(k + 1) % len(p)]))) for p in np.asarray(polygons).tolist() for k in range(len(p))}
@@ -104,10 +21,10 @@ def distinct_edges(polygons):
 
 # ----------------------------------------------------------------------------------------------- counts
 
-@pytest.mark.parametrize("make", [genus3_quads, moebius_quads, klein_quads])
+@pytest.mark.parametrize("make", [genus3_plate_quads, moebius_quads, klein_quads])
 def test_counts_are_the_users_polygons_and_edges(make):
     V, quads = make()
-    F, tri_polygon = triangulate(quads)
+    F, tri_polygon = triangulate_quads(quads)
     report = genusmap.analyze(V, F, tri_polygon=tri_polygon)
     edges = len(distinct_edges(quads))
     assert (report["vertices"], report["polygon_edges"], report["polygons"]) == (len(V), edges, len(quads))
@@ -130,9 +47,9 @@ def test_counts_are_the_users_polygons_and_edges(make):
     assert f"{len(V)} vertices, {edges + len(quads)} edges, {len(F)} faces" in genusmap.summary_line(plain)
 
 
-def test_genus3_quads_topology():
-    V, quads = genus3_quads()
-    report = genusmap.analyze(V, *[triangulate(quads)[0]], tri_polygon=triangulate(quads)[1])
+def test_genus3_plate_quads_topology():
+    V, quads = genus3_plate_quads()
+    report = genusmap.analyze(V, *[triangulate_quads(quads)[0]], tri_polygon=triangulate_quads(quads)[1])
     assert report["genus"] == 3 and report["closed"] and report["orientable"]
     assert report["euler_characteristic"] == -4
 
@@ -140,10 +57,10 @@ def test_genus3_quads_topology():
 # ----------------------------------------------------------------------------------------------- polygon numbering
 
 def test_messages_name_the_users_polygon():
-    V, quads = genus3_quads()
+    V, quads = genus3_plate_quads()
     duplicate = len(quads)
     quads = np.concatenate([quads, quads[[7]]])  # the last polygon repeats polygon 7
-    F, tri_polygon = triangulate(quads)
+    F, tri_polygon = triangulate_quads(quads)
     report = genusmap.analyze(V, F, tri_polygon=tri_polygon)
     (repair,) = [r for r in report["repairs"] if r["kind"] == "duplicate_face"]
     assert repair["example"] == duplicate
@@ -163,7 +80,7 @@ def test_messages_name_the_users_polygon():
 
 def test_orientation_findings_name_polygons():
     V, quads = moebius_quads()
-    F, tri_polygon = triangulate(quads)
+    F, tri_polygon = triangulate_quads(quads)
     report = genusmap.analyze(V, F, tri_polygon=tri_polygon)
     for finding in report["repairs"] + report["warnings"]:
         assert not re.search(r"\bface \d", finding["message"]), finding
@@ -193,7 +110,7 @@ def test_polygon_wording():
 
 def test_klein_bottle_wording():
     V, quads = klein_quads()
-    F, tri_polygon = triangulate(quads)
+    F, tri_polygon = triangulate_quads(quads)
     report = genusmap.analyze(V, F, tri_polygon=tri_polygon)
     (component,) = report["components"]
     assert not component["orientable"] and component["closed"] and component["crosscaps"] == 2
@@ -209,19 +126,19 @@ def test_klein_bottle_wording():
 
 def test_moebius_and_mixed_wording():
     V, quads = moebius_quads()
-    F, tri_polygon = triangulate(quads)
+    F, tri_polygon = triangulate_quads(quads)
     report = genusmap.analyze(V, F, tri_polygon=tri_polygon)
     assert genusmap.summary_line(report).startswith("non-orientable, 1 crosscap, 1 boundary loop, 1 component")
     # a torus of quads beside the strip: genus of the orientable part, crosscaps of the other
-    TV, tquads = genus3_quads()
+    TV, tquads = genus3_plate_quads()
     both_V = np.concatenate([V, TV])
     both_quads = np.concatenate([quads, tquads + len(V)])
-    F, tri_polygon = triangulate(both_quads)
+    F, tri_polygon = triangulate_quads(both_quads)
     mixed = genusmap.analyze(both_V, F, tri_polygon=tri_polygon)
     line = genusmap.summary_line(mixed)
     assert line.startswith("genus 3 (1 orientable component), 1 non-orientable component (1 crosscap), "
                            "1 boundary loop, 2 components"), line
-    two = genusmap.analyze(np.concatenate([V, V + 5]), triangulate(np.concatenate([quads, quads + len(V)]))[0])
+    two = genusmap.analyze(np.concatenate([V, V + 5]), triangulate_quads(np.concatenate([quads, quads + len(V)]))[0])
     assert genusmap.summary_line(two).startswith("2 non-orientable components, 1 + 1 crosscaps")
 
 
@@ -275,8 +192,8 @@ def test_metrics_measured_on_stored_uvs(meshes):
 
 def test_float32_storage_measured_per_polygon_loop():
     """The per-loop path of a file's polygons: UVs of the loops as written back to triangle corners."""
-    V, quads = genus3_quads()
-    F, tri_polygon = triangulate(quads)
+    V, quads = genus3_plate_quads()
+    F, tri_polygon = triangulate_quads(quads)
     result = genusmap.unwrap(V, F, tri_polygon=tri_polygon, method="tutte")
     loop_uv, missing = uvmaps.polygon_loop_uvs(quads.reshape(-1), np.full(len(quads), 4), F, tri_polygon, result["uv"])
     assert not missing.any()

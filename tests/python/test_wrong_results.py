@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import genusmap
+from shapes import plate_cells, voxel_triangles
 
 
 # ---------------------------------------------------------------------------------------------------------------------
@@ -75,44 +76,6 @@ def torus(n, m, R=2.0, r=0.7):
             c, d = ((i + 1) % n) * m + (j + 1) % m, i * m + (j + 1) % m
             F += [[a, b, c], [a, c, d]]
     return np.array(V, dtype=np.float64), np.array(F, dtype=np.int32)
-
-
-def voxel_surface(cells):
-    """The closed surface of a set of unit cubes (x, y, z) given as a set; faces between a cube and empty space,
-    each square as two triangles, outward. The sets used here touch only face to face (manifold)."""
-    index, V, F = {}, [], []
-
-    def vertex(p):
-        if p not in index:
-            index[p] = len(V)
-            V.append(p)
-        return index[p]
-
-    for (x, y, z) in sorted(cells):
-        for axis in range(3):
-            for side in (0, 1):
-                step = [0, 0, 0]
-                step[axis] = 1 if side else -1
-                if (x + step[0], y + step[1], z + step[2]) in cells:
-                    continue
-                u, w = [a for a in range(3) if a != axis]
-                corners = []
-                for du, dw in ((0, 0), (1, 0), (1, 1), (0, 1)):
-                    p = [x, y, z]
-                    p[axis] += side
-                    p[u] += du
-                    p[w] += dw
-                    corners.append(vertex(tuple(p)))
-                a, b, c, d = corners
-                # (u, w, axis) is a right-handed frame for axis 0 and 2 but not for 1: orient outward
-                outward = (side == 1) != (axis == 1)
-                F += [[a, b, c], [a, c, d]] if outward else [[a, c, b], [a, d, c]]
-    return np.array(V, dtype=np.float64), np.array(F, dtype=np.int32)
-
-
-def slab_with_holes(width, height, holes):
-    cells = {(x, y, 0) for x in range(width) for y in range(height) if (x, y) not in holes}
-    return voxel_surface(cells)
 
 
 def eight(meshes):
@@ -190,9 +153,9 @@ def test_closed_genus_0_meshes_of_4_to_40_faces_are_cut_into_disks_and_unwrapped
 
 
 CLOSED_HIGHER_GENUS = [(f"torus{n}x{m}", torus(n, m), 1) for n, m in ((3, 3), (3, 4), (4, 4), (3, 8), (5, 7), (12, 16))]
-CLOSED_HIGHER_GENUS += [("voxel ring", slab_with_holes(3, 3, {(1, 1)}), 1),
-                        ("voxel slab with 2 holes", slab_with_holes(5, 3, {(1, 1), (3, 1)}), 2),
-                        ("voxel slab with 3 holes", slab_with_holes(7, 3, {(1, 1), (3, 1), (5, 1)}), 3)]
+CLOSED_HIGHER_GENUS += [("voxel ring", voxel_triangles(plate_cells(3, 3, {(1, 1)})), 1),
+                        ("voxel slab with 2 holes", voxel_triangles(plate_cells(5, 3, {(1, 1), (3, 1)})), 2),
+                        ("voxel slab with 3 holes", voxel_triangles(plate_cells(7, 3, {(1, 1), (3, 1), (5, 1)})), 3)]
 
 
 @pytest.mark.parametrize("name,mesh,genus", CLOSED_HIGHER_GENUS, ids=[n for n, _, _ in CLOSED_HIGHER_GENUS])

@@ -1,0 +1,105 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Meshes generated for the tests (numpy only, no bpy): used by tests/python and tests/blender alike.
+
+Every generator returns ``(V, polygons)``: float64 (n,3) positions and int32 (k,3) triangles or (k,4) quads,
+consistently oriented (outward on closed orientable surfaces).
+"""
+
+import math
+
+import numpy as np
+
+
+def voxel_quads(cells):
+    """The boundary quads of a union of unit cubes at the integer ``cells`` (x, y, z), outward and counter-clockwise
+    seen from outside. Cells that touch only along an edge or a corner make a non-manifold surface."""
+    cells = set(map(tuple, cells))
+    index, V, quads = {}, [], []
+
+    def vertex(p):
+        if p not in index:
+            index[p] = len(V)
+            V.append(p)
+        return index[p]
+
+    for x, y, z in sorted(cells):
+        for axis in range(3):
+            for side in (0, 1):
+                step = [0, 0, 0]
+                step[axis] = 1 if side else -1
+                if (x + step[0], y + step[1], z + step[2]) in cells:
+                    continue
+                u, w = [a for a in range(3) if a != axis]
+                corners = []
+                for du, dw in ((0, 0), (1, 0), (1, 1), (0, 1)):
+                    p = [x, y, z]
+                    p[axis] += side
+                    p[u] += du
+                    p[w] += dw
+                    corners.append(vertex(tuple(p)))
+                # (u, w, axis) is right-handed when axis - u = 1 (mod 3); the face looks along +axis when side = 1.
+                # Reversed as a, d, c, b so that the diagonal a-c of triangulate_quads stays the same either way.
+                if ((axis - u) % 3 == 1) != bool(side):
+                    corners = [corners[0], corners[3], corners[2], corners[1]]
+                quads.append(corners)
+    return np.asarray(V, dtype=np.float64), np.asarray(quads, dtype=np.int32)
+
+
+def voxel_triangles(cells):
+    """``voxel_quads`` with each quad split into two triangles."""
+    V, quads = voxel_quads(cells)
+    return V, triangulate_quads(quads)[0]
+
+
+def plate_cells(width, height, holes):
+    """The cells of a one-cube-thick ``width`` x ``height`` plate without the ``holes`` (x, y): each hole inside the
+    plate is a through hole, so the plate's surface has genus len(holes)."""
+    return {(x, y, 0) for x in range(width) for y in range(height) if (x, y) not in set(holes)}
+
+
+def genus3_plate_quads():
+    """A 7 x 3 plate of cubes with three square through holes: a closed genus-3 surface of 68 quads."""
+    return voxel_quads(plate_cells(7, 3, {(1, 1), (3, 1), (5, 1)}))
+
+
+def triangulate_quads(quads):
+    """Triangles (0,1,2), (0,2,3) of each quad, and the quad of each triangle."""
+    quads = np.asarray(quads)
+    F = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]], axis=1).reshape(-1, 3).astype(np.int32)
+    return F, np.repeat(np.arange(len(quads), dtype=np.int32), 2)
+
+
+def moebius_quads(around=24, across=3):
+    """A Moebius strip of ``around`` x ``across`` quads (one half twist): one boundary loop, non-orientable."""
+    V, index = [], {}
+    for i in range(around):
+        angle = 2 * math.pi * i / around
+        for j in range(across + 1):
+            s = j / across - 0.5
+            V.append([(1 + s * math.cos(angle / 2)) * math.cos(angle), (1 + s * math.cos(angle / 2)) * math.sin(angle),
+                      s * math.sin(angle / 2)])
+            index[i, j] = len(V) - 1
+
+    def at(i, j):
+        return index[i, j] if i < around else index[0, across - j]  # the half twist glues j to across - j
+
+    quads = [[at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)] for i in range(around) for j in range(across)]
+    return np.asarray(V, dtype=np.float64), np.asarray(quads, dtype=np.int32)
+
+
+def klein_quads(around=16, across=12):
+    """A closed Klein bottle (figure-8 immersion) of quads: the seam at u = 2 pi glues v to -v (2 crosscaps)."""
+    def point(i, j):
+        u, v = 2 * math.pi * i / around, 2 * math.pi * j / across
+        r = 2 + math.cos(u / 2) * math.sin(v) - math.sin(u / 2) * math.sin(2 * v)
+        return [r * math.cos(u), r * math.sin(u), math.sin(u / 2) * math.sin(v) + math.cos(u / 2) * math.sin(2 * v)]
+
+    V = [point(i, j) for i in range(around) for j in range(across)]
+
+    def at(i, j):
+        if i == around:
+            i, j = 0, -j
+        return i * across + j % across
+
+    quads = [[at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)] for i in range(around) for j in range(across)]
+    return np.asarray(V, dtype=np.float64), np.asarray(quads, dtype=np.int32)
