@@ -18,7 +18,8 @@ bool link_boundaries_geodesic(const Eigen::Ref<const RowMatrixX3d>& V, const Eig
   // the cut mesh's edges carry the weights of the edges they copy
   std::vector<double> cut_weights(static_cast<size_t>(cut_graph.edge_count()));
   for (int e = 0; e < cut_graph.edge_count(); ++e) {
-    const int a = cut.vertex_origin[cut_graph.edge_vertices[e][0]], b = cut.vertex_origin[cut_graph.edge_vertices[e][1]];
+    const int a = cut.vertex_origin[cut_graph.edge_vertices[e][0]],
+              b = cut.vertex_origin[cut_graph.edge_vertices[e][1]];
     const int original = find_edge(graph, a, b);
     cut_weights[e] = original >= 0 ? weights[original] : kBlocked;
   }
@@ -68,9 +69,8 @@ size_t longest_loop(const Eigen::Ref<const RowMatrixX3d>& V, const std::vector<s
 
 int prune_dangling_seams(const SurfaceGraph& graph, std::vector<char>& seam) {
   std::vector<int> degree(static_cast<size_t>(graph.vertex_count), 0);
-  std::vector<char> on_boundary(static_cast<size_t>(graph.vertex_count), 0);
+  const std::vector<char> on_boundary = boundary_vertices(graph);
   for (int e = 0; e < graph.edge_count(); ++e) {
-    if (graph.is_boundary(e)) on_boundary[graph.edge_vertices[e][0]] = on_boundary[graph.edge_vertices[e][1]] = 1;
     if (seam[e])
       for (int v : graph.edge_vertices[e]) ++degree[v];
   }

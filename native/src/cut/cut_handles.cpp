@@ -221,9 +221,8 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
       }
       // Loops keep off boundary vertices: through a boundary vertex a loop would pinch the surface against the hole,
       // and on meshes with many small holes that cuts off slivers between holes.
-      std::vector<char> on_boundary(static_cast<size_t>(gc.vertex_count), 0);
-      for (int e = 0; e < g.edge_count(); ++e)
-        if (g.is_boundary(e)) on_boundary[g.edge_vertices[e][0]] = on_boundary[g.edge_vertices[e][1]] = 1;
+      std::vector<char> on_boundary = boundary_vertices(g);  // the cone vertices after them are not
+      on_boundary.resize(static_cast<size_t>(gc.vertex_count), 0);
       for (int e = 0; e < gc.edge_count(); ++e)
         if (on_boundary[gc.edge_vertices[e][0]] || on_boundary[gc.edge_vertices[e][1]]) {
           loop_weights[e] = kBlocked;

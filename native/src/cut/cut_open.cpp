@@ -1,13 +1,12 @@
 #include "genusmap/cut/cut_open.h"
 
-#include "common/union_find.h"
-
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 
+#include "common/union_find.h"
 #include "genusmap/mesh/build_mesh.h"
 
 namespace genusmap {
@@ -71,51 +70,6 @@ std::vector<char> seam_flags(const SurfaceGraph& graph, const VectorXi& origin,
     for (; it != edges.end() && it->first == want; ++it) seam[it->second] = 1;
   }
   return seam;
-}
-
-std::vector<std::vector<int>> boundary_loops(const SurfaceGraph& graph) {
-  std::vector<int> next(static_cast<size_t>(graph.vertex_count), -1);
-  for (int e = 0; e < graph.edge_count(); ++e) {
-    if (!graph.is_boundary(e)) continue;
-    const auto [a, b] = graph.edge_vertices[e];
-    if (graph.edge_faces[e][0] >= 0)
-      next[a] = b;  // the face runs a -> b
-    else
-      next[b] = a;
-  }
-  std::vector<std::vector<int>> loops;
-  std::vector<char> seen(static_cast<size_t>(graph.vertex_count), 0);
-  for (int start = 0; start < graph.vertex_count; ++start) {
-    if (next[start] < 0 || seen[start]) continue;
-    std::vector<int> loop;
-    for (int v = start; v >= 0 && !seen[v]; v = next[v]) {
-      seen[v] = 1;
-      loop.push_back(v);
-    }
-    loops.push_back(std::move(loop));
-  }
-  return loops;
-}
-
-int face_components(const SurfaceGraph& graph) {
-  std::vector<char> seen(static_cast<size_t>(graph.face_count), 0);
-  int components = 0;
-  std::vector<int> queue;
-  for (int seed = 0; seed < graph.face_count; ++seed) {
-    if (seen[seed]) continue;
-    ++components;
-    seen[seed] = 1;
-    queue.assign(1, seed);
-    for (size_t q = 0; q < queue.size(); ++q)
-      for (int e : graph.face_edges[queue[q]]) {
-        const int g = graph.other_face(e, queue[q]);
-        if (g >= 0 && !seen[g]) {
-          seen[g] = 1;
-          queue.push_back(g);
-        }
-      }
-  }
-  return components;
 }
 
 }  // namespace genusmap

@@ -1,19 +1,11 @@
 #include "genusmap/cut/handle_loops.h"
 
 #include <algorithm>
-#include <utility>
 #include <stdexcept>
 #include <unordered_map>
+#include <utility>
 
 namespace genusmap {
-
-int find_edge(const SurfaceGraph& graph, int a, int b) {
-  for (int k = graph.vertex_edge_start[a]; k < graph.vertex_edge_start[a + 1]; ++k) {
-    const int e = graph.vertex_edges[k];
-    if (graph.other_vertex(e, a) == b) return e;
-  }
-  return -1;
-}
 
 std::vector<int> cycle_edges(const SurfaceGraph& graph, const std::vector<int>& cycle) {
   std::vector<int> edges;
@@ -169,7 +161,8 @@ std::vector<int> lee_loop_walk(const SurfaceGraph& graph, const Eigen::Ref<const
     std::fill(region.begin(), region.end(), 0);
     for (int e : reeb.arcs[cycle.arcs[arc]].contour_edges)
       for (int v : graph.edge_vertices[e]) region[v] = 1;
-    const std::vector<int> crossing = path_within(graph, region, inside[i].back(), inside[(i + 1) % L].front(), weights);
+    const std::vector<int> crossing =
+        path_within(graph, region, inside[i].back(), inside[(i + 1) % L].front(), weights);
     if (crossing.empty()) return {};
     walk.insert(walk.end(), crossing.begin(), crossing.end() - 1);
   }
@@ -190,36 +183,6 @@ std::vector<int> meridian_walk(const SurfaceGraph& graph, const ReebGraph& reeb,
   for (size_t i = 0; i < walk.size(); ++i)
     if (find_edge(graph, walk[i], walk[(i + 1) % walk.size()]) < 0) return {};
   return walk;
-}
-
-std::vector<int> crossing_loop(const SurfaceGraph& graph, const Eigen::Ref<const RowMatrixX3d>& V,
-                               const ReebArc& arc, const std::vector<double>& weights) {
-  std::vector<double> w = weights;
-  for (int e : arc.contour_edges) w[e] = kBlocked;
-  // try the crossed edges nearest the contour's centroid
-  Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
-  for (int e : arc.contour_edges) centroid += 0.5 * (V.row(graph.edge_vertices[e][0]) + V.row(graph.edge_vertices[e][1]));
-  centroid /= static_cast<double>(std::max<size_t>(arc.contour_edges.size(), 1));
-  std::vector<std::pair<double, int>> by_distance;
-  for (int e : arc.contour_edges)
-    if (weights[e] < kBlocked)
-      by_distance.push_back(
-          {(0.5 * (V.row(graph.edge_vertices[e][0]) + V.row(graph.edge_vertices[e][1])) - centroid).squaredNorm(), e});
-  std::sort(by_distance.begin(), by_distance.end());
-  std::vector<int> best;
-  double best_length = kBlocked;
-  for (size_t k = 0; k < std::min<size_t>(by_distance.size(), 4); ++k) {
-    const int e = by_distance[k].second;
-    const int u = graph.edge_vertices[e][0], v = graph.edge_vertices[e][1];
-    const ShortestPaths sp = shortest_paths(graph, {u}, w);
-    if (!(sp.distance[v] < kBlocked)) continue;
-    const double length = sp.distance[v] + graph.edge_length[e];
-    if (length < best_length) {
-      best_length = length;
-      best = sp.path_to_source(v);  // v ... u; the edge u-v closes it
-    }
-  }
-  return best;
 }
 
 double cycle_length(const Eigen::Ref<const RowMatrixX3d>& V, const std::vector<int>& cycle) {

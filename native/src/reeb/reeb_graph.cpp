@@ -1,16 +1,13 @@
 #include "genusmap/reeb/reeb_graph.h"
 
-#include "common/union_find.h"
-
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>
 
+#include "common/union_find.h"
+#include "genusmap/geometry/graph_primitives.h"
+
 namespace genusmap {
-namespace {
-
-
-}  // namespace
 
 int ReebGraph::loop_count() const {
   UnionFind uf(static_cast<size_t>(node_count()));
@@ -90,9 +87,7 @@ ReebGraph reeb_graph(const SurfaceGraph& graph, const Eigen::VectorXd& f) {
 
   // 2. critical vertices: sign changes around the link, counted per incident face (the link edge opposite v)
   std::vector<int> changes(static_cast<size_t>(n), 0);
-  std::vector<char> on_boundary(static_cast<size_t>(n), 0);
-  for (int e = 0; e < graph.edge_count(); ++e)
-    if (graph.is_boundary(e)) on_boundary[graph.edge_vertices[e][0]] = on_boundary[graph.edge_vertices[e][1]] = 1;
+  const std::vector<char> on_boundary = boundary_vertices(graph);
   for (int face = 0; face < graph.face_count; ++face) {
     // the face's vertices from its edges
     int v[3];

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include "genusmap/cut/cut_open.h"  // boundary_loops
-
 namespace genusmap {
 
 bool GraphComponents::all_disks() const {
@@ -11,27 +9,6 @@ bool GraphComponents::all_disks() const {
   for (const GraphComponent& c : components)
     if (!c.disk()) return false;
   return true;
-}
-
-int face_components(const SurfaceGraph& g, std::vector<int>& component) {
-  component.assign(static_cast<size_t>(g.face_count), -1);
-  int count = 0;
-  std::vector<int> queue;
-  for (int seed = 0; seed < g.face_count; ++seed) {
-    if (component[seed] >= 0) continue;
-    component[seed] = count;
-    queue.assign(1, seed);
-    while (!queue.empty()) {
-      const int f = queue.back();
-      queue.pop_back();
-      for (int e : g.face_edges[f]) {
-        const int h = g.other_face(e, f);
-        if (h >= 0 && component[h] < 0) component[h] = count, queue.push_back(h);
-      }
-    }
-    ++count;
-  }
-  return count;
 }
 
 GraphComponents graph_components(const SurfaceGraph& g) {

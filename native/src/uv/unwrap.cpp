@@ -11,7 +11,7 @@
 
 #include "genusmap/common/stopwatch.h"
 #include "genusmap/cut/cut_open.h"
-#include "genusmap/cut/handle_loops.h"
+#include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/mesh/build_mesh.h"
 #include "genusmap/mesh/validate_mesh.h"

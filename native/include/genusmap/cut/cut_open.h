@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "genusmap/common/types.h"
+#include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/topology/analyze_topology.h"
 
@@ -36,11 +37,5 @@ CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const
 /// Throws std::invalid_argument naming the first pair that is not an edge of the surface.
 std::vector<char> seam_flags(const SurfaceGraph& graph, const VectorXi& origin,
                              const std::vector<std::array<int, 2>>& pairs);
-
-/// The boundary loops of a manifold surface, each as its vertices in the faces' orientation.
-std::vector<std::vector<int>> boundary_loops(const SurfaceGraph& graph);
-
-/// Connected components of the faces (through shared edges).
-int face_components(const SurfaceGraph& graph);
 
 }  // namespace genusmap

@@ -15,13 +15,11 @@
 #include <vector>
 
 #include "genusmap/common/types.h"
+#include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/shortest_paths.h"
 #include "genusmap/reeb/reeb_graph.h"
 
 namespace genusmap {
-
-/// The mesh edge joining a and b, or -1.
-int find_edge(const SurfaceGraph& graph, int a, int b);
 
 /// Edge ids of a closed vertex cycle (v0 v1 ... vk-1, back to v0); throws std::logic_error if two consecutive
 /// vertices are not joined by an edge.
@@ -44,13 +42,6 @@ std::vector<int> lee_loop_walk(const SurfaceGraph& graph, const Eigen::Ref<const
 
 /// Para-Graph's meridian: the contour of `arc`, snapped to the edges on its lower side. Empty if the contour is open.
 std::vector<int> meridian_walk(const SurfaceGraph& graph, const ReebGraph& reeb, const ReebArc& arc);
-
-/// The shortest loop that crosses the contour of `arc` exactly once: one crossed edge (u, v) (the allowed one with the
-/// shortest loop, among a few near the contour's centre) plus the shortest path from v back to u that crosses no
-/// other edge of the contour. Its intersection number with the contour is one, so if the contour does not separate
-/// the surface (the arc closes a Reeb cycle), neither does the loop. Empty if there is none.
-std::vector<int> crossing_loop(const SurfaceGraph& graph, const Eigen::Ref<const RowMatrixX3d>& V,
-                               const ReebArc& arc, const std::vector<double>& weights);
 
 /// Length of a closed vertex cycle.
 double cycle_length(const Eigen::Ref<const RowMatrixX3d>& V, const std::vector<int>& cycle);

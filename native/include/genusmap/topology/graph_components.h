@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/surface_graph.h"
 
 namespace genusmap {
@@ -27,16 +28,7 @@ struct GraphComponents {
   bool all_disks() const;
 };
 
-/// V - E + F of the whole graph (all its components together)
-inline int euler_characteristic(const SurfaceGraph& graph) {
-  return graph.vertex_count - graph.edge_count() + graph.face_count;
-}
-
 /// @param[in] graph  a SurfaceGraph (build_surface_graph), e.g. of a surface cut open by cut_open
 GraphComponents graph_components(const SurfaceGraph& graph);
-
-/// Faces joined across edges, numbered from 0 in the order of their first face: fills face_component (per face) and
-/// returns how many there are.
-int face_components(const SurfaceGraph& graph, std::vector<int>& face_component);
 
 }  // namespace genusmap

@@ -1,0 +1,144 @@
+// Graph primitives on generated surfaces: a grid disk, an annulus, a torus and two separate disks.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include "genusmap/geometry/graph_primitives.h"
+#include "genusmap/geometry/surface_graph.h"
+
+namespace genusmap {
+namespace {
+
+struct Grid {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+};
+
+// nu x nv quads, each split into two triangles, on a (u, v) parameter grid; a wrapped direction joins its last row
+// of vertices to its first. No wrap: a disk; wrap u: an annulus (u around, v radial); both: a torus.
+Grid grid(int nu, int nv, bool wrap_u, bool wrap_v) {
+  const int cu = wrap_u ? nu : nu + 1, cv = wrap_v ? nv : nv + 1;
+  Grid g;
+  g.V.resize(cu * cv, 3);
+  const double pi = std::acos(-1.0);
+  for (int j = 0; j < cv; ++j)
+    for (int i = 0; i < cu; ++i) {
+      const double s = 2.0 * pi * i / nu, t = 2.0 * pi * j / nv;
+      if (wrap_u && wrap_v)
+        g.V.row(j * cu + i) << (2.0 + std::cos(t)) * std::cos(s), (2.0 + std::cos(t)) * std::sin(s), std::sin(t);
+      else if (wrap_u)
+        g.V.row(j * cu + i) << (1.0 + j) * std::cos(s), (1.0 + j) * std::sin(s), 0.0;
+      else
+        g.V.row(j * cu + i) << i, j, 0.0;
+    }
+  auto id = [&](int i, int j) { return (j % cv) * cu + (i % cu); };
+  g.F.resize(2 * nu * nv, 3);
+  int f = 0;
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      g.F.row(f++) << id(i, j), id(i + 1, j), id(i + 1, j + 1);
+      g.F.row(f++) << id(i, j), id(i + 1, j + 1), id(i, j + 1);
+    }
+  return g;
+}
+
+// Every step of a loop is a boundary edge that its face runs in the loop's direction.
+void expect_oriented_boundary_loop(const SurfaceGraph& g, const Grid& m, const std::vector<int>& loop) {
+  for (size_t k = 0; k < loop.size(); ++k) {
+    const int a = loop[k], b = loop[(k + 1) % loop.size()];
+    const int e = find_edge(g, a, b);
+    ASSERT_GE(e, 0) << a << "-" << b;
+    ASSERT_TRUE(g.is_boundary(e));
+    const int f = std::max(g.edge_faces[e][0], g.edge_faces[e][1]);
+    bool runs_a_to_b = false;
+    for (int c = 0; c < 3; ++c) runs_a_to_b = runs_a_to_b || (m.F(f, c) == a && m.F(f, (c + 1) % 3) == b);
+    EXPECT_TRUE(runs_a_to_b) << "face " << f << " does not run " << a << "->" << b;
+  }
+}
+
+TEST(GraphPrimitives, BoundaryLoopOfADisk) {
+  const Grid m = grid(4, 3, false, false);
+  const SurfaceGraph g = build_surface_graph(m.V, m.F);
+  const std::vector<std::vector<int>> loops = boundary_loops(g);
+  ASSERT_EQ(loops.size(), 1u);
+  EXPECT_EQ(loops[0].size(), 14u);  // 2 * (4 + 3) boundary vertices
+  expect_oriented_boundary_loop(g, m, loops[0]);
+}
+
+TEST(GraphPrimitives, BoundaryLoopsOfAnAnnulus) {
+  const Grid m = grid(8, 2, true, false);
+  const SurfaceGraph g = build_surface_graph(m.V, m.F);
+  const std::vector<std::vector<int>> loops = boundary_loops(g);
+  ASSERT_EQ(loops.size(), 2u);
+  const std::set<int> inner(loops[0].begin(), loops[0].end()), outer(loops[1].begin(), loops[1].end());
+  EXPECT_EQ(inner, (std::set<int>{0, 1, 2, 3, 4, 5, 6, 7}));  // ordered by their lowest vertex
+  EXPECT_EQ(outer, (std::set<int>{16, 17, 18, 19, 20, 21, 22, 23}));
+  for (const std::vector<int>& loop : loops) expect_oriented_boundary_loop(g, m, loop);
+}
+
+TEST(GraphPrimitives, ClosedSurfaceHasNoBoundary) {
+  const Grid m = grid(6, 4, true, true);
+  const SurfaceGraph g = build_surface_graph(m.V, m.F);
+  EXPECT_TRUE(boundary_loops(g).empty());
+  const std::vector<char> flags = boundary_vertices(g);
+  EXPECT_EQ(std::count(flags.begin(), flags.end(), 1), 0);
+}
+
+TEST(GraphPrimitives, FaceComponentsOfTwoPieces) {
+  const Grid a = grid(3, 2, false, false);
+  Grid both;
+  both.V.resize(2 * a.V.rows(), 3);
+  both.V << a.V, a.V.rowwise() + Eigen::RowVector3d(10.0, 0.0, 0.0);
+  both.F.resize(2 * a.F.rows(), 3);
+  both.F << a.F, a.F.array() + static_cast<int>(a.V.rows());
+  const SurfaceGraph g = build_surface_graph(both.V, both.F);
+  std::vector<int> component;
+  EXPECT_EQ(face_components(g, component), 2);
+  EXPECT_EQ(face_components(g), 2);
+  ASSERT_EQ(component.size(), static_cast<size_t>(both.F.rows()));
+  for (int f = 0; f < both.F.rows(); ++f) EXPECT_EQ(component[f], f < a.F.rows() ? 0 : 1) << "face " << f;
+  EXPECT_EQ(boundary_loops(g).size(), 2u);
+  EXPECT_EQ(face_components(build_surface_graph(a.V, a.F)), 1);
+}
+
+TEST(GraphPrimitives, FindEdgeHitAndMiss) {
+  const Grid m = grid(2, 2, false, false);  // vertices (i, j) -> j * 3 + i
+  const SurfaceGraph g = build_surface_graph(m.V, m.F);
+  const int e = find_edge(g, 0, 1);
+  ASSERT_GE(e, 0);
+  EXPECT_EQ(g.edge_vertices[e], (std::array<int, 2>{0, 1}));
+  EXPECT_EQ(find_edge(g, 1, 0), e);
+  const int diagonal = find_edge(g, 4, 0);  // the quads are split along (i, j) - (i + 1, j + 1)
+  ASSERT_GE(diagonal, 0);
+  EXPECT_EQ(g.edge_vertices[diagonal], (std::array<int, 2>{0, 4}));
+  EXPECT_EQ(find_edge(g, 1, 3), -1);  // the other diagonal
+  EXPECT_EQ(find_edge(g, 0, 8), -1);
+  EXPECT_EQ(find_edge(g, 0, 0), -1);
+}
+
+TEST(GraphPrimitives, EulerCharacteristicOfATorusAndADisk) {
+  const Grid torus = grid(6, 4, true, true);
+  EXPECT_EQ(euler_characteristic(build_surface_graph(torus.V, torus.F)), 0);
+  const Grid disk = grid(5, 3, false, false);
+  EXPECT_EQ(euler_characteristic(build_surface_graph(disk.V, disk.F)), 1);
+  const Grid annulus = grid(8, 2, true, false);
+  EXPECT_EQ(euler_characteristic(build_surface_graph(annulus.V, annulus.F)), 0);
+}
+
+TEST(GraphPrimitives, BoundaryVertexFlags) {
+  const Grid m = grid(3, 3, false, false);  // 4 x 4 vertices: the inner 2 x 2 are not on the boundary
+  const SurfaceGraph g = build_surface_graph(m.V, m.F);
+  const std::vector<char> flags = boundary_vertices(g);
+  ASSERT_EQ(flags.size(), 16u);
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) {
+      const bool border = i == 0 || j == 0 || i == 3 || j == 3;
+      EXPECT_EQ(flags[j * 4 + i], border ? 1 : 0) << "vertex (" << i << ", " << j << ")";
+    }
+}
+
+}  // namespace
+}  // namespace genusmap
