@@ -1,11 +1,13 @@
-// Graph primitives on generated surfaces: a grid disk, an annulus, a torus and two separate disks.
+// Graph primitives and the hole caps on generated surfaces: a grid disk, an annulus, a torus and two separate disks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 #include <vector>
 
+#include "genusmap/cut/fill_holes.h"
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/surface_graph.h"
 
@@ -138,6 +140,58 @@ TEST(GraphPrimitives, BoundaryVertexFlags) {
       const bool border = i == 0 || j == 0 || i == 3 || j == 3;
       EXPECT_EQ(flags[j * 4 + i], border ? 1 : 0) << "vertex (" << i << ", " << j << ")";
     }
+}
+
+// Closing both holes of an annulus gives a sphere, closing one a disk; the cones keep the orientation (the graph of
+// the closed surface builds, which it does not when two faces run an edge the same way) and sit at the loops' centres.
+TEST(CapHoles, ConesCloseTheChosenLoops) {
+  const Grid m = grid(8, 2, true, false);
+  const SurfaceGraph g = build_surface_graph(m.V, m.F);
+  const std::vector<std::vector<int>> loops = boundary_loops(g);
+  ASSERT_EQ(loops.size(), 2u);
+
+  const FilledSurface both = fill_holes(m.V, m.F, g);
+  EXPECT_EQ(both.original_vertices, 24);
+  EXPECT_EQ(both.cones, 2);
+  ASSERT_EQ(both.positions.rows(), 26);
+  ASSERT_EQ(both.faces.rows(), m.F.rows() + 16);
+  EXPECT_TRUE(both.positions.topRows(24).isApprox(m.V));
+  EXPECT_TRUE(both.faces.topRows(m.F.rows()) == m.F);
+  EXPECT_LT(both.positions.row(24).norm(), 1e-12);  // the inner circle's centre
+  EXPECT_LT(both.positions.row(25).norm(), 1e-12);
+  const SurfaceGraph closed = build_surface_graph(both.positions, both.faces);
+  EXPECT_TRUE(boundary_loops(closed).empty());
+  EXPECT_EQ(euler_characteristic(closed), 2);
+  EXPECT_EQ(face_components(closed), 1);
+  for (Eigen::Index f = m.F.rows(); f < both.faces.rows(); ++f)
+    EXPECT_EQ(both.faces(f, 2), f < m.F.rows() + 8 ? 24 : 25) << "cone face " << f;
+
+  const FilledSurface one = cap_holes(m.V, m.F, {loops[1]});
+  EXPECT_EQ(one.cones, 1);
+  const SurfaceGraph disk = build_surface_graph(one.positions, one.faces);
+  ASSERT_EQ(boundary_loops(disk).size(), 1u);
+  EXPECT_EQ(boundary_loops(disk)[0], loops[0]);
+  EXPECT_EQ(euler_characteristic(disk), 1);
+
+  const FilledSurface none = cap_holes(m.V, m.F, {});
+  EXPECT_EQ(none.cones, 0);
+  EXPECT_TRUE(none.faces == m.F);
+}
+
+TEST(CapHoles, RejectsLoopsThatAreNotHoles) {
+  const Grid m = grid(2, 2, false, false);
+  try {
+    cap_holes(m.V, m.F, {{0, 1}});
+    ADD_FAILURE() << "a two-vertex loop was capped";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "cap_holes: loop 0 has 2 vertices (a hole needs at least 3)");
+  }
+  try {
+    cap_holes(m.V, m.F, {{0, 1, 2}, {0, 1, 9}});
+    ADD_FAILURE() << "a loop with a vertex out of range was capped";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "cap_holes: loop 1 has vertex 9, not one of the surface's 9");
+  }
 }
 
 }  // namespace

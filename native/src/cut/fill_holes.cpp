@@ -1,57 +1,49 @@
 #include "genusmap/cut/fill_holes.h"
 
-#include "common/union_find.h"
+#include <stdexcept>
+#include <string>
 
-#include <numeric>
-#include <vector>
+#include "genusmap/geometry/graph_primitives.h"
 
 namespace genusmap {
 
-FilledSurface fill_holes(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                         const SurfaceGraph& graph) {
-  const int n = graph.vertex_count;
-  // boundary loops: boundary edges joined at their shared vertices
-  UnionFind loops(static_cast<size_t>(n));
-  auto find = [&](int x) { return loops.find(x); };
-  std::vector<int> boundary_edges;
-  for (int e = 0; e < graph.edge_count(); ++e)
-    if (graph.is_boundary(e)) {
-      boundary_edges.push_back(e);
-      loops.unite(graph.edge_vertices[e][0], graph.edge_vertices[e][1]);
-    }
-  std::vector<int> cone_of_root(static_cast<size_t>(n), -1);
-  std::vector<Eigen::RowVector3d> centroid;
-  std::vector<int> members;
-  for (int e : boundary_edges) {
-    const int r = find(graph.edge_vertices[e][0]);
-    if (cone_of_root[r] < 0) {
-      cone_of_root[r] = static_cast<int>(centroid.size());
-      centroid.push_back(Eigen::RowVector3d::Zero());
-      members.push_back(0);
-    }
-    // each boundary vertex has two boundary edges: add half of each endpoint per edge
-    centroid[cone_of_root[r]] += 0.5 * (V.row(graph.edge_vertices[e][0]) + V.row(graph.edge_vertices[e][1]));
-    ++members[cone_of_root[r]];
+FilledSurface cap_holes(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                        const std::vector<std::vector<int>>& loops) {
+  const Eigen::Index n = V.rows();
+  Eigen::Index cone_faces = 0;
+  for (size_t h = 0; h < loops.size(); ++h) {
+    if (loops[h].size() < 3)
+      throw std::invalid_argument("cap_holes: loop " + std::to_string(h) + " has " + std::to_string(loops[h].size()) +
+                                  " vertices (a hole needs at least 3)");
+    for (int v : loops[h])
+      if (v < 0 || v >= n)
+        throw std::invalid_argument("cap_holes: loop " + std::to_string(h) + " has vertex " + std::to_string(v) +
+                                    ", not one of the surface's " + std::to_string(n));
+    cone_faces += static_cast<Eigen::Index>(loops[h].size());
   }
   FilledSurface out;
-  out.original_vertices = n;
-  out.cones = static_cast<int>(centroid.size());
+  out.original_vertices = static_cast<int>(n);
+  out.cones = static_cast<int>(loops.size());
   out.positions.resize(n + out.cones, 3);
   out.positions.topRows(n) = V;
-  for (int c = 0; c < out.cones; ++c) out.positions.row(n + c) = centroid[c] / members[c];
-  out.faces.resize(F.rows() + static_cast<Eigen::Index>(boundary_edges.size()), 3);
+  out.faces.resize(F.rows() + cone_faces, 3);
   out.faces.topRows(F.rows()) = F;
   Eigen::Index row = F.rows();
-  for (int e : boundary_edges) {
-    const int a = graph.edge_vertices[e][0], b = graph.edge_vertices[e][1];
-    const int cone = n + cone_of_root[find(a)];
-    // the existing face runs a->b (slot 0) or b->a (slot 1); the cone face runs the edge the other way
-    if (graph.edge_faces[e][0] >= 0)
-      out.faces.row(row++) << b, a, cone;
-    else
-      out.faces.row(row++) << a, b, cone;
+  for (size_t h = 0; h < loops.size(); ++h) {
+    const std::vector<int>& loop = loops[h];
+    const int apex = static_cast<int>(n + static_cast<Eigen::Index>(h));
+    Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
+    for (int v : loop) centre += V.row(v);
+    out.positions.row(apex) = centre / static_cast<double>(loop.size());
+    for (size_t i = 0; i < loop.size(); ++i)  // the loop runs with its faces: the cone runs against it
+      out.faces.row(row++) << loop[(i + 1) % loop.size()], loop[i], apex;
   }
   return out;
+}
+
+FilledSurface fill_holes(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                         const SurfaceGraph& graph) {
+  return cap_holes(V, F, boundary_loops(graph));
 }
 
 }  // namespace genusmap

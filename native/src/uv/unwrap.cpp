@@ -11,6 +11,7 @@
 
 #include "genusmap/common/stopwatch.h"
 #include "genusmap/cut/cut_open.h"
+#include "genusmap/cut/fill_holes.h"
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/mesh/build_mesh.h"
@@ -331,25 +332,15 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       if (component[h] >= 0 && (longest[component[h]] < 0 || length[h] > length[longest[component[h]]]))
         longest[component[h]] = static_cast<int>(h);
     }
-    std::vector<std::array<int, 3>> cone_faces;
-    std::vector<Eigen::RowVector3d> apexes;
-    for (size_t h = 0; h < holes.size(); ++h) {
-      if (component[h] < 0 || longest[component[h]] == static_cast<int>(h) || holes[h].size() < 3) continue;
-      const int apex = n + static_cast<int>(apexes.size());
-      Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
-      for (int v : holes[h]) centre += WV.row(v);
-      apexes.push_back(centre / static_cast<double>(holes[h].size()));
-      const std::vector<int>& loop = holes[h];
-      for (size_t i = 0; i < loop.size(); ++i)  // the loop runs with its faces: the cone runs against it
-        cone_faces.push_back({loop[(i + 1) % loop.size()], loop[i], apex});
-      ++filled_holes;
-    }
+    std::vector<std::vector<int>> capped;
+    for (size_t h = 0; h < holes.size(); ++h)
+      if (component[h] >= 0 && longest[component[h]] != static_cast<int>(h) && holes[h].size() >= 3)
+        capped.push_back(holes[h]);
+    filled_holes = static_cast<int>(capped.size());
     if (filled_holes > 0) {
-      WV.conservativeResize(n + static_cast<Eigen::Index>(apexes.size()), 3);
-      for (size_t a = 0; a < apexes.size(); ++a) WV.row(n + static_cast<Eigen::Index>(a)) = apexes[a];
-      WF.conservativeResize(m + static_cast<Eigen::Index>(cone_faces.size()), 3);
-      for (size_t f = 0; f < cone_faces.size(); ++f)
-        for (int k = 0; k < 3; ++k) WF(m + static_cast<Eigen::Index>(f), k) = cone_faces[f][k];
+      FilledSurface filled = cap_holes(WV, WF, capped);
+      WV = std::move(filled.positions);
+      WF = std::move(filled.faces);
     }
   }
   const int mw = static_cast<int>(WF.rows());
