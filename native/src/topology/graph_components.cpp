@@ -33,14 +33,8 @@ GraphComponents graph_components(const SurfaceGraph& g) {
     out.shared_vertex = out.shared_vertex || seen.size() > 1;
   }
   for (const std::vector<int>& loop : boundary_loops(g)) {
-    const int a = loop[0], b = loop[1 % loop.size()];
-    for (int j = g.vertex_edge_start[a]; j < g.vertex_edge_start[a + 1]; ++j) {
-      const int e = g.vertex_edges[j];
-      if (g.edge_vertices[e][0] + g.edge_vertices[e][1] - a == b && g.is_boundary(e)) {
-        ++out.components[of_edge(e)].boundary_loops;
-        break;
-      }
-    }
+    const int e = find_edge(g, loop[0], loop[1 % loop.size()]);
+    if (e >= 0 && g.is_boundary(e)) ++out.components[of_edge(e)].boundary_loops;
   }
   return out;
 }
