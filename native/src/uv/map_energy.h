@@ -10,16 +10,17 @@
 #include <vector>
 
 #include "genusmap/common/types.h"
+#include "genusmap/geometry/triangle_kernels.h"
 
 namespace genusmap::uv_internal {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Per triangle: area and the coefficients of the gradient operator in the triangle's own frame, so that column c of
-// the Jacobian is J[:, c] = sum_k g[c][k] uv(F(t, k)).
+// the Jacobian is J[:, c] = sum_k g[c][k] uv(F(t, k)) (a zero-area triangle keeps zero coefficients).
 struct Frames {
   std::vector<double> area;
-  std::vector<std::array<std::array<double, 3>, 2>> g;
+  std::vector<GradientOperator> g;
   double total_area = 0.0;
 };
 
@@ -29,9 +30,7 @@ inline Frames local_frames(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
   fr.area.assign(static_cast<size_t>(m), 0.0);
   fr.g.assign(static_cast<size_t>(m), {});
   for (Eigen::Index t = 0; t < m; ++t) {
-    const Eigen::Vector3d p0 = V.row(F(t, 0)), e1 = Eigen::Vector3d(V.row(F(t, 1))) - p0,
-                          e2 = Eigen::Vector3d(V.row(F(t, 2))) - p0;
-    fr.area[t] = 0.5 * e1.cross(e2).norm();
+    fr.area[t] = triangle_area(V.row(F(t, 0)), V.row(F(t, 1)), V.row(F(t, 2)));
     fr.total_area += fr.area[t];
   }
   const double tiny = 1e-12 * fr.total_area / std::max<Eigen::Index>(m, 1);
@@ -40,37 +39,25 @@ inline Frames local_frames(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
       fr.area[t] = 0.0;  // a zero-area 3D triangle has no Jacobian: it only has to keep its orientation
       continue;
     }
-    const Eigen::Vector3d p0 = V.row(F(t, 0)), e1 = Eigen::Vector3d(V.row(F(t, 1))) - p0,
-                          e2 = Eigen::Vector3d(V.row(F(t, 2))) - p0;
-    const double l1 = e1.norm(), x2 = e2.dot(e1) / l1, y2 = 2.0 * fr.area[t] / l1;
-    // X = [[l1, x2], [0, y2]] holds the edge vectors in the frame; J = [uv1 - uv0, uv2 - uv0] X^-1
-    const double i00 = 1.0 / l1, i01 = -x2 / (l1 * y2), i11 = 1.0 / y2;
-    fr.g[t][0] = {-i00, i00, 0.0};
-    fr.g[t][1] = {-(i01 + i11), i01, i11};
+    fr.g[t] = gradient_operator(triangle_frame(V.row(F(t, 0)), V.row(F(t, 1)), V.row(F(t, 2)), fr.area[t]));
   }
   return fr;
 }
 
 // Jacobian (a b; c d) of triangle t.
-inline std::array<double, 4> jacobian(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>& F,
-                                      const RowMatrixX2d& uv, Eigen::Index t) {
-  std::array<double, 4> J = {0, 0, 0, 0};
-  for (int k = 0; k < 3; ++k) {
-    const double u = uv(F(t, k), 0), v = uv(F(t, k), 1);
-    J[0] += fr.g[t][0][k] * u;
-    J[1] += fr.g[t][1][k] * u;
-    J[2] += fr.g[t][0][k] * v;
-    J[3] += fr.g[t][1][k] * v;
-  }
-  return J;
+inline std::array<double, 4> jacobian(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& uv,
+                                      Eigen::Index t) {
+  return genusmap::jacobian(fr.g[t], {uv(F(t, 0), 0), uv(F(t, 1), 0), uv(F(t, 2), 0)},
+                            {uv(F(t, 0), 1), uv(F(t, 1), 1), uv(F(t, 2), 1)});
 }
 
-inline double uv_det(const Eigen::Ref<const RowMatrixX3i>& F, const Eigen::Ref<const RowMatrixX2d>& uv, Eigen::Index t) {
-  const auto p0 = uv.row(F(t, 0)), p1 = uv.row(F(t, 1)), p2 = uv.row(F(t, 2));
-  return (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]);
+inline double uv_det(const Eigen::Ref<const RowMatrixX3i>& F, const Eigen::Ref<const RowMatrixX2d>& uv,
+                     Eigen::Index t) {
+  return doubled_signed_area(uv.row(F(t, 0)), uv.row(F(t, 1)), uv.row(F(t, 2)));
 }
 
-inline double energy_sum(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& uv, double beta) {
+inline double energy_sum(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& uv,
+                         double beta) {
   double e = 0.0;
   for (Eigen::Index t = 0; t < F.rows(); ++t) {
     if (fr.area[t] == 0.0) {
@@ -78,16 +65,17 @@ inline double energy_sum(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>&
       continue;
     }
     const auto J = jacobian(fr, F, uv, t);
-    const double det = J[0] * J[3] - J[1] * J[2];
+    const double det = determinant(J);
     if (!(det > 0.0)) return kInf;
-    const double fro = J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3];
+    const double fro = frobenius_squared(J);
     e += fr.area[t] * (fro * (1.0 + 1.0 / (det * det)) + beta * (fro / det - 2.0));
   }
   return e;
 }
 
 // The largest t in (0, inf] such that no triangle's UV orientation reverses on uv + s d for s in [0, t).
-inline double max_flip_free_step(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& uv, const RowMatrixX2d& d) {
+inline double max_flip_free_step(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& uv,
+                                 const RowMatrixX2d& d) {
   double best = kInf;
   for (Eigen::Index t = 0; t < F.rows(); ++t) {
     const int i0 = F(t, 0), i1 = F(t, 1), i2 = F(t, 2);
@@ -98,7 +86,7 @@ inline double max_flip_free_step(const Eigen::Ref<const RowMatrixX3i>& F, const 
     // det(t) = c + b t + a t^2
     const double a = dx1 * dy2 - dy1 * dx2;
     const double b = ex1 * dy2 - ey1 * dx2 + dx1 * ey2 - dy1 * ex2;
-    const double c = ex1 * ey2 - ey1 * ex2;
+    const double c = ex1 * ey2 - ey1 * ex2;  // doubled_signed_area of the current triangle
     double root = kInf;
     if (std::abs(a) <= 1e-14 * (std::abs(b) + std::abs(c))) {
       if (b < 0.0) root = -c / b;
@@ -117,6 +105,5 @@ inline double max_flip_free_step(const Eigen::Ref<const RowMatrixX3i>& F, const 
   }
   return best;
 }
-
 
 }  // namespace genusmap::uv_internal

@@ -41,18 +41,15 @@ double proximal_weight(const Frames& fr) {
 // alone (1 + s)(1 + s^2) / s^3; the conformal term adds beta (s_i^2 - s_j^2) / (s_i^2 s_j) to df/ds_i and is clamped
 // where it would make the weight negative or unbounded (s_i near 1); the line search on the true energy keeps descent.
 struct Proxy {
-  double m00, m01, m11;  // M
+  double m00, m01, m11;           // M
   double mr00, mr01, mr10, mr11;  // M R
-  double cr, sr;         // R = [[cr, -sr], [sr, cr]]
+  double cr, sr;                  // R = [[cr, -sr], [sr, cr]]
 };
 
 inline Proxy slim_proxy(const std::array<double, 4>& J, double beta) {
-  const double a = J[0], b = J[1], c = J[2], dd = J[3];
-  const double Ee = 0.5 * (a + dd), Ff = 0.5 * (a - dd), G = 0.5 * (c + b), H = 0.5 * (c - b);
-  const double Q = std::hypot(Ee, H), R = std::hypot(Ff, G);
-  const double s1 = Q + R, s2 = std::max(Q - R, 1e-300);
-  const double ta = std::atan2(G, Ff), tb = std::atan2(H, Ee);
-  const double phi = 0.5 * (tb + ta);  // J = Rot(phi) diag(s1, s2) Rot(psi), closest rotation Rot(tb)
+  const SignedSvd2 svd = signed_svd(J);  // J = Rot(phi) diag(s1, s2) Rot(tb - phi); Rot(tb) is the closest rotation
+  const double s1 = svd.sigma1, s2 = std::max(svd.sigma2, 1e-300);
+  const double phi = svd.phi, tb = svd.rotation;
   auto w2 = [beta](double si, double sj) {
     const double sd = (1.0 + si) * (1.0 + si * si) / (si * si * si);
     if (beta == 0.0) return sd;
@@ -79,9 +76,10 @@ inline Proxy slim_proxy(const std::array<double, 4>& J, double beta) {
 
 }  // namespace
 
-RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                                        const SurfaceGraph& graph, const std::vector<int>& loop,
-                                        const Eigen::Ref<const RowMatrixX2d>& uv_in, const RefineOptions& options) {
+RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
+                                        const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
+                                        const std::vector<int>& loop, const Eigen::Ref<const RowMatrixX2d>& uv_in,
+                                        const RefineOptions& options) {
   const int n = graph.vertex_count;
   const Eigen::Index m = F.rows();
   const Frames fr = local_frames(V, F);

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "common/union_find.h"
+#include "genusmap/geometry/triangle_kernels.h"
 
 namespace genusmap {
 
@@ -38,7 +39,8 @@ VectorXi uv_charts(const Eigen::Ref<const RowMatrixX3i>& F, const Eigen::Ref<con
   for (Eigen::Index t = 0; t < m; ++t)
     for (int k = 0; k < 3; ++k) {
       const int a = F(t, k), b = F(t, (k + 1) % 3);
-      const std::uint64_t key = (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
+      const std::uint64_t key =
+          (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
       auto& list = seen[key];
       for (const auto& [s, side] : list) {
         // corners of a and b in triangle s
@@ -106,13 +108,13 @@ UVMetrics uv_metrics(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
   for (Eigen::Index t = 0; t < m; ++t) {
     if (chart[t] < 0) continue;
     const Eigen::Vector3d p0 = point(t, 0), p1 = point(t, 1), p2 = point(t, 2);
-    a3[t] = 0.5 * (p1 - p0).cross(p2 - p0).norm();
+    a3[t] = triangle_area(p0, p1, p2);
     const Box& b = box2[chart[t]];
     const double h2 = b.half_size();
     const Eigen::Vector3d c2 = b.centre();
     std::array<double, 6>& q = q2[t];
     for (int k = 0; k < 6; ++k) q[k] = h2 > 0.0 ? (0.5 * uv(t, k) - 0.5 * c2[k % 2]) / h2 : 0.0;
-    det2[t] = 0.5 * ((q[2] - q[0]) * (q[5] - q[1]) - (q[3] - q[1]) * (q[4] - q[0]));
+    det2[t] = signed_area(q.data(), q.data() + 2, q.data() + 4);
     if (!std::isfinite(det2[t])) det2[t] = 0.0;
     area3[chart[t]] += a3[t];
     area2[chart[t]] += std::abs(det2[t]);
@@ -135,18 +137,12 @@ UVMetrics uv_metrics(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
       ++out.degenerate;
       continue;
     }
-    // Local frame of the 3D triangle: p1 - p0 along x.
-    const Eigen::Vector3d p0 = point(t, 0), e1 = point(t, 1) - p0, e2 = point(t, 2) - p0;
-    const double l1 = e1.norm();
-    const double x2 = e2.dot(e1) / l1, y2 = 2.0 * a3[t] / l1;
-    // X = [[l1, x2], [0, y2]]; J = Ue X^-1 with Ue the UV edge vectors as columns
+    // The Jacobian from the 3D triangle's own frame to its (scaled) UV triangle, and its singular values.
+    const TriangleFrame frame = triangle_frame(point(t, 0), point(t, 1), point(t, 2), a3[t]);
     const std::array<double, 6>& q = q2[t];
     const double u1 = s * (q[2] - q[0]), v1 = s * (q[3] - q[1]), u2 = s * (q[4] - q[0]), v2 = s * (q[5] - q[1]);
-    const double a = u1 / l1, c = v1 / l1;
-    const double b = (u2 - a * x2) / y2, d = (v2 - c * x2) / y2;
-    const double E = 0.5 * (a + d), Fh = 0.5 * (a - d), G = 0.5 * (c + b), H = 0.5 * (c - b);
-    const double Q = std::hypot(E, H), R = std::hypot(Fh, G);
-    const double s1 = Q + R, s2 = std::abs(Q - R);  // |Q - R|: a flipped triangle is measured as its mirror image
+    const SignedSvd2 sv = singular_values(jacobian(frame, u1, v1, u2, v2));
+    const double s1 = sv.sigma1, s2 = std::abs(sv.sigma2);  // |sigma2|: a flipped triangle is measured as its mirror
     if (!(s2 > 0.0)) {
       ++out.degenerate;
       if (uv_area > 0.0) ++out.flipped;
