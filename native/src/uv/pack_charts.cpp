@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "genusmap/geometry/triangle_kernels.h"
+
 namespace genusmap {
 
 double pack_charts(RowMatrixX2d& uv, const Eigen::Ref<const RowMatrixX3i>& F, const VectorXi& vertex_chart,
@@ -95,8 +97,7 @@ double pack_charts(RowMatrixX2d& uv, const Eigen::Ref<const RowMatrixX3i>& F, co
   double area = 0.0;
   for (Eigen::Index t = 0; t < F.rows(); ++t) {
     if (vertex_chart[F(t, 0)] < 0) continue;
-    const auto p0 = uv.row(F(t, 0)), p1 = uv.row(F(t, 1)), p2 = uv.row(F(t, 2));
-    area += 0.5 * std::abs((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]));
+    area += 0.5 * std::abs(doubled_signed_area(uv.row(F(t, 0)), uv.row(F(t, 1)), uv.row(F(t, 2))));
   }
   return area;
 }

@@ -14,6 +14,7 @@
 #include "genusmap/cut/fill_holes.h"
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/surface_graph.h"
+#include "genusmap/geometry/triangle_kernels.h"
 #include "genusmap/mesh/build_mesh.h"
 #include "genusmap/mesh/validate_mesh.h"
 #include "genusmap/topology/graph_components.h"
@@ -53,8 +54,7 @@ struct Chart {
 int count_flips(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& uv) {
   int flips = 0;
   for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    const auto p0 = uv.row(F(t, 0)), p1 = uv.row(F(t, 1)), p2 = uv.row(F(t, 2));
-    if (!((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]) > 0.0)) ++flips;
+    if (!(doubled_signed_area(uv.row(F(t, 0)), uv.row(F(t, 1)), uv.row(F(t, 2))) > 0.0)) ++flips;
   }
   return flips;
 }
@@ -63,10 +63,8 @@ int count_flips(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& uv)
 void normalise(const Chart& c, RowMatrixX2d& uv) {
   double a3 = 0.0, a2 = 0.0;
   for (Eigen::Index t = 0; t < c.F.rows(); ++t) {
-    const Eigen::Vector3d p0 = c.V.row(c.F(t, 0)), p1 = c.V.row(c.F(t, 1)), p2 = c.V.row(c.F(t, 2));
-    a3 += 0.5 * (p1 - p0).cross(p2 - p0).norm();
-    const auto q0 = uv.row(c.F(t, 0)), q1 = uv.row(c.F(t, 1)), q2 = uv.row(c.F(t, 2));
-    a2 += 0.5 * std::abs((q1[0] - q0[0]) * (q2[1] - q0[1]) - (q1[1] - q0[1]) * (q2[0] - q0[0]));
+    a3 += triangle_area(c.V.row(c.F(t, 0)), c.V.row(c.F(t, 1)), c.V.row(c.F(t, 2)));
+    a2 += 0.5 * std::abs(doubled_signed_area(uv.row(c.F(t, 0)), uv.row(c.F(t, 1)), uv.row(c.F(t, 2))));
   }
   const Eigen::RowVector2d centre = uv.colwise().mean();
   const double s = a2 > 0.0 && a3 > 0.0 ? std::sqrt(a3 / a2) : 1.0;

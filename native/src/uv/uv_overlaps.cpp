@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "genusmap/geometry/triangle_kernels.h"
+
 namespace genusmap {
 namespace {
 
@@ -80,8 +82,6 @@ bool for_each_candidate_pair(const std::vector<Box>& boxes, const std::vector<in
   return true;
 }
 
-double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
-
 // Interiors of two triangles (counter-clockwise or not) intersect: no edge normal separates them by more than `tol`.
 bool triangles_overlap(const double* p, const double* q, double tol) {
   const double* tri[2] = {p, q};
@@ -107,10 +107,9 @@ bool triangles_overlap(const double* p, const double* q, double tol) {
 
 // Segments ab and cd cross (proper crossing, or touching when they share no endpoint).
 bool segments_intersect(const double* a, const double* b, const double* c, const double* d, bool share_vertex) {
-  const double d1 = cross(b[0] - a[0], b[1] - a[1], c[0] - a[0], c[1] - a[1]);
-  const double d2 = cross(b[0] - a[0], b[1] - a[1], d[0] - a[0], d[1] - a[1]);
-  const double d3 = cross(d[0] - c[0], d[1] - c[1], a[0] - c[0], a[1] - c[1]);
-  const double d4 = cross(d[0] - c[0], d[1] - c[1], b[0] - c[0], b[1] - c[1]);
+  // orientation of c and d against a -> b, and of a and b against c -> d
+  const double d1 = doubled_signed_area(a, b, c), d2 = doubled_signed_area(a, b, d);
+  const double d3 = doubled_signed_area(c, d, a), d4 = doubled_signed_area(c, d, b);
   if (share_vertex) {
     // adjacent edges a-b and b-d (b == c): they overlap only if collinear and pointing the same way
     return d2 == 0.0 && ((d[0] - b[0]) * (a[0] - b[0]) + (d[1] - b[1]) * (a[1] - b[1])) > 0.0;
@@ -138,7 +137,7 @@ OverlapCount count_uv_overlaps(const Eigen::Ref<const CornerUV>& uv, const Vecto
     Box b{std::min({p[0], p[2], p[4]}), std::min({p[1], p[3], p[5]}), std::max({p[0], p[2], p[4]}),
           std::max({p[1], p[3], p[5]})};
     boxes[t] = b;
-    const double area = 0.5 * std::abs(cross(p[2] - p[0], p[3] - p[1], p[4] - p[0], p[5] - p[1]));
+    const double area = 0.5 * std::abs(doubled_signed_area(p, p + 2, p + 4));
     const double size = std::max(b.x1 - b.x0, b.y1 - b.y0);
     if (!std::isfinite(area) || !(area > 1e-14 * size * size) || chart[t] < 0) continue;
     group[t] = chart[t];
@@ -150,8 +149,8 @@ OverlapCount count_uv_overlaps(const Eigen::Ref<const CornerUV>& uv, const Vecto
   if (used < 2) return out;
   const double cell = std::max(2.0 * std::sqrt(total_area / used), 1e-300);
   out.capped = !for_each_candidate_pair(boxes, group, cell, max_pair_tests, [&](int a, int b) {
-    const double size = std::max({boxes[a].x1 - boxes[a].x0, boxes[a].y1 - boxes[a].y0, boxes[b].x1 - boxes[b].x0,
-                                  boxes[b].y1 - boxes[b].y0});
+    const double size = std::max(
+        {boxes[a].x1 - boxes[a].x0, boxes[a].y1 - boxes[a].y0, boxes[b].x1 - boxes[b].x0, boxes[b].y1 - boxes[b].y0});
     if (triangles_overlap(uv.row(a).data(), uv.row(b).data(), 1e-9 * size)) ++out.pairs;
   });
   return out;
@@ -191,8 +190,7 @@ bool boundary_self_intersects(const Eigen::Ref<const RowMatrixX2d>& uv, const st
 bool is_bijective_disk_map(const Eigen::Ref<const RowMatrixX3i>& F, const Eigen::Ref<const RowMatrixX2d>& uv,
                            const std::vector<int>& loop) {
   for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    const auto p0 = uv.row(F(t, 0)), p1 = uv.row(F(t, 1)), p2 = uv.row(F(t, 2));
-    if (!((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]) > 0.0)) return false;
+    if (!(doubled_signed_area(uv.row(F(t, 0)), uv.row(F(t, 1)), uv.row(F(t, 2))) > 0.0)) return false;
   }
   return !boundary_self_intersects(uv, loop);
 }
