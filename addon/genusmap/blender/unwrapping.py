@@ -259,6 +259,8 @@ def write_plans(context, plans, margin=0.01, mark_seams=True):
         check_unchanged(plan)
         if plan.loop_uv is None:
             raise RuntimeError(f"'{plan.name}': not computed yet")
+    for plan, uv in zip(plans, uvmaps.unit_scaled_uvs([plan.loop_uv[plan.loop_mask] for plan in plans])):
+        plan.loop_uv[plan.loop_mask] = uv
     object_plans = [plan for plan in plans if not plan.edit_mode]
     edit_plans = [plan for plan in plans if plan.edit_mode]
     if object_plans:
@@ -383,9 +385,14 @@ def _packing_mesh(part):
     sizes = np.asarray(part.polygon_sizes, dtype=np.int64)
     starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
     flat = np.asarray(part.loop_vertex).tolist()
+    # the packer reads only UVs: positions go in a unit frame, so that float32 can hold any mesh's
+    V = np.asarray(part.vertices, dtype=np.float64).reshape(-1, 3)
+    if len(V):
+        low, high = V.min(axis=0), V.max(axis=0)
+        half = 0.5 * high - 0.5 * low
+        V = (V - (0.5 * low + 0.5 * high)) / max(float(half.max()), np.finfo(np.float64).tiny)
     mesh = bpy.data.meshes.new(".genusmap_pack")
-    mesh.from_pydata(np.asarray(part.vertices).tolist(), [], [flat[s:s + k] for s, k in zip(starts.tolist(),
-                                                                                         sizes.tolist())])
+    mesh.from_pydata(V.tolist(), [], [flat[s:s + k] for s, k in zip(starts.tolist(), sizes.tolist())])
     layer = mesh.uv_layers.new(name="pack")
     layer.data.foreach_set("uv", np.asarray(part.loop_uv, dtype=np.float32).reshape(-1))
     return mesh

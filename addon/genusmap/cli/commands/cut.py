@@ -109,23 +109,14 @@ def _new_blend_with_meshes(parts):
     """Replace Blender's main file by an empty scene holding one object per part, seams marked."""
     import bpy
 
+    from ...blender import new_objects
+
     bpy.ops.wm.read_homefile(use_empty=True)
-    scene = bpy.context.scene
     for name, V, loop_vertices, sizes, result in parts:
-        starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
-        flat = np.asarray(loop_vertices).tolist()
-        faces = [flat[s:s + k] for s, k in zip(starts.tolist(), np.asarray(sizes).tolist())]
-        mesh = bpy.data.meshes.new(name)
-        mesh.from_pydata(np.asarray(V).tolist(), [], faces)
-        edges = np.empty(len(mesh.edges) * 2, dtype=np.int32)
-        mesh.edges.foreach_get("vertices", edges)
         try:
-            indices = seams.seam_edge_indices(edges.reshape(-1, 2), result["seams"], len(mesh.vertices))
+            new_objects.new_mesh_object(bpy.context.scene, name, V, loop_vertices, sizes, seam_pairs=result["seams"])
         except ValueError as error:
-            raise CommandError(f"{name}: {error}") from error
-        mesh.edges.foreach_set("use_seam", seams.seam_mask(len(mesh.edges), indices))
-        mesh.update()
-        scene.collection.objects.link(bpy.data.objects.new(name, mesh))
+            raise CommandError(str(error)) from error
 
 
 def _save_blend(out):

@@ -172,34 +172,24 @@ def _new_blend_with_meshes(parts, margin):
     packed by Blender's Pack Islands, and each result re-measured on its UV map as stored."""
     import bpy
 
-    from ...blender import unwrapping
+    from ...blender import new_objects, unwrapping
 
     bpy.ops.wm.read_homefile(use_empty=True)
-    scene = bpy.context.scene
+    unit_uvs = uvmaps.unit_scaled_uvs([part.loop_uv for part in parts])
     packed = unwrapping.pack_with_blender(
-        bpy.context, [unwrapping.PackPart(part.V, part.loops, part.sizes, part.loop_uv) for part in parts],
+        bpy.context, [unwrapping.PackPart(part.V, part.loops, part.sizes, uv) for part, uv in zip(parts, unit_uvs)],
         margin=margin)
     for part, uv in zip(parts, packed):
-        name, V, loop_vertices, sizes, result = part.name, part.V, part.loops, part.sizes, part.result
-        starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
-        flat = np.asarray(loop_vertices).tolist()
-        mesh = bpy.data.meshes.new(name)
-        mesh.from_pydata(np.asarray(V).tolist(), [], [flat[s:s + k] for s, k in zip(starts.tolist(),
-                                                                                     np.asarray(sizes).tolist())])
-        edges = np.empty(len(mesh.edges) * 2, dtype=np.int32)
-        mesh.edges.foreach_get("vertices", edges)
         try:
-            indices = seams.seam_edge_indices(edges.reshape(-1, 2), result["seams"], len(mesh.vertices))
+            obj = new_objects.new_mesh_object(bpy.context.scene, part.name, part.V, part.loops, part.sizes,
+                                              seam_pairs=part.result["seams"], loop_uv=uv,
+                                              uv_name=unwrapping.DEFAULT_LAYER)
         except ValueError as error:
-            raise CommandError(f"{name}: {error}") from error
-        mesh.edges.foreach_set("use_seam", seams.seam_mask(len(mesh.edges), indices))
-        layer = mesh.uv_layers.new(name=unwrapping.DEFAULT_LAYER)
-        layer.data.foreach_set("uv", uv.reshape(-1))
-        mesh.update()
+            raise CommandError(str(error)) from error
+        layer = obj.data.uv_layers[unwrapping.DEFAULT_LAYER]
         stored = np.empty(len(layer.data) * 2, dtype=np.float32)
         layer.data.foreach_get("uv", stored)
         _measure_stored(part, stored.reshape(-1, 2))
-        scene.collection.objects.link(bpy.data.objects.new(name, mesh))
 
 
 def _write_obj(out, parts):
