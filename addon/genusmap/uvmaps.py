@@ -213,8 +213,8 @@ def folded_triangles(V, F, uv, chart):
 
 
 STORAGE_FINDING = "folded_by_storage"
-MEASURED_KEYS = ("triangles", "flipped", "quasi_conformal_mean", "quasi_conformal_max", "symmetric_dirichlet",
-                 "l2_stretch", "area")
+MEASURED_KEYS = ("triangles", "flipped", "degenerate", "quasi_conformal_mean", "quasi_conformal_max",
+                 "symmetric_dirichlet", "l2_stretch", "area")
 
 
 def measure_stored_uvs(result, V, F, stored_uv, polygon_of=None):
@@ -435,3 +435,18 @@ def unwrap_messages(result, name):
 
 def _number(value):
     return "n/a" if value is None else f"{float(value):.4g}"
+
+
+def unit_scaled_uvs(loop_uvs):
+    """Per-loop UV arrays of charts that are packed together, divided by one common factor so that the largest
+    |coordinate| among them is 1 (a new list; arrays without finite non-zero values are returned as they are).
+
+    Unpacked charts are in the units of the mesh (UV area = 3D area); Blender stores UVs in float32 and its packer
+    rescales them anyway, so a mesh of 1e80 or 1e-45 units would overflow or vanish in float32 before packing.
+    One factor for all keeps the charts' relative sizes (one texel density)."""
+    arrays = [np.asarray(uv, dtype=np.float64) for uv in loop_uvs]
+    finite = [np.abs(uv[np.isfinite(uv)]) for uv in arrays]
+    extent = max((float(values.max()) for values in finite if values.size), default=0.0)
+    if not extent > 0.0 or not np.isfinite(extent):
+        return arrays
+    return [uv / extent for uv in arrays]

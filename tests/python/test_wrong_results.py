@@ -385,3 +385,43 @@ def test_welding_works_at_any_scale(eight_at_unit_scale, scale):
     r = genusmap.analyze(W, G, weld=True)
     assert r["genus"] == 2 and r["vertices"] == analysis["vertices"]
     assert [x["count"] for x in r["repairs"] if x["kind"] == "welded_vertex"] == [3 * len(F) - len(V)]
+
+
+@pytest.mark.parametrize("name,V", [("all at one point", np.zeros((4, 3))),
+                                    ("collinear", np.array([[0, 0, 0], [1, 1, 1], [2, 2, 2], [3, 3, 3.0]]))])
+def test_metrics_of_a_mesh_without_surface_are_refused(name, V):
+    F = tetrahedron()[1]
+    uv = np.random.default_rng(1).random((len(F), 3, 2))
+    with pytest.raises(ValueError, match="non-zero area in 3D"):
+        genusmap.uv_metrics(V, F, uv)
+
+
+def test_uv_of_another_shape_is_refused_even_with_as_many_values(eight_uv):
+    V, F, uv, _ = eight_uv
+    with pytest.raises(ValueError, match=r"uv must have shape"):
+        genusmap.uv_metrics(V, F, np.ascontiguousarray(uv.transpose(1, 0, 2)))
+    assert genusmap.uv_metrics(V, F, uv.reshape(-1, 6))["flipped"] == 0  # (m, 6) is the same layout
+
+
+@pytest.mark.parametrize("scale", [1e-45, 1e-30, 1.0, 1e30, 1e80, 1e300])
+def test_charts_packed_together_are_scaled_to_one_common_unit_frame(scale):
+    from genusmap import uvmaps
+
+    first, second = np.array([[0.0, 0.0], [2.0, 0.0], [0.0, 1.0]]), np.array([[5.0, -4.0], [1.0, 1.0]])
+    scaled = uvmaps.unit_scaled_uvs([first * scale, second * scale])
+    assert max(np.abs(a).max() for a in scaled) == pytest.approx(1.0)
+    assert np.allclose(scaled[0], first / 5.0) and np.allclose(scaled[1], second / 5.0)  # relative sizes kept
+    assert all(np.isfinite(np.float32(a)).all() for a in scaled)
+
+
+def test_stored_measurement_reports_collapsed_triangles_as_degenerate(eight_uv):
+    from genusmap import uvmaps
+
+    V, F, uv, _ = eight_uv
+    result = genusmap.unwrap(V, F)
+    stored = np.array(result["uv"])
+    stored[5] = stored[5, 0]  # one triangle collapsed to a point when stored
+    measured = uvmaps.measure_stored_uvs(result, V, F, stored)
+    assert measured["metrics"]["degenerate"] == 1
+    assert measured["metrics"]["flipped"] >= 1
+    assert measured["computed_metrics"]["degenerate"] == 0

@@ -266,9 +266,14 @@ def uv_metrics(V, F, uv, overlaps=True):
     F = arrays.faces(F)
     overlaps = arrays.bool_option("overlaps", overlaps)
     uv = np.ascontiguousarray(np.asarray(uv, dtype=np.float64))
-    if uv.size != 6 * len(F):
+    if uv.shape not in ((len(F), 3, 2), (len(F), 6)):
         raise ValueError(f"uv must have shape ({len(F)}, 3, 2), got {uv.shape}")
     if not np.all(np.isfinite(uv)):
         bad = int(np.argwhere(~np.isfinite(uv.reshape(-1, 6)))[0][0])
         raise ValueError(f"uv of triangle {bad} is not finite")
-    return module().uv_metrics(V, F, uv.reshape(-1, 6), overlaps)
+    metrics = module().uv_metrics(V, F, uv.reshape(-1, 6), overlaps)
+    if len(F) and metrics["triangles"] == 0:
+        # every triangle has zero area in 3D: there is no surface to measure a map of
+        raise ValueError(f"none of the {len(F)} triangles has a non-zero area in 3D (their vertices are collinear or "
+                         "coincide), so no map of them can be measured")
+    return metrics
