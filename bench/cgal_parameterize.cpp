@@ -10,6 +10,8 @@
 // little-endian float64 pairs (u0 v0 u1 v1 ...). One JSON line on stdout reports status and seconds; the exit code is
 // 0 on success, 1 when CGAL reports an error, 2 for bad arguments or input.
 
+#include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_parameterization/Circular_border_parameterizer_3.h>
@@ -17,8 +19,6 @@
 #include <CGAL/Surface_mesh_parameterization/LSCM_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/Mean_value_coordinates_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/parameterize.h>
-#include <CGAL/Polygon_mesh_processing/border.h>
-#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/boost/graph/IO/OFF.h>
 
 #include <chrono>
@@ -99,8 +99,8 @@ int main(int argc, char** argv) {
   std::fclose(file);
   if (written != out.size()) return fail("short write of the UV file", 2);
 
-  std::cout << "{\"status\": \"" << SMP::get_error_message(result.first) << "\", \"ok\": "
-            << (result.first == SMP::OK ? "true" : "false") << ", \"seconds\": " << result.second
+  std::cout << "{\"status\": \"" << SMP::get_error_message(result.first)
+            << "\", \"ok\": " << (result.first == SMP::OK ? "true" : "false") << ", \"seconds\": " << result.second
             << ", \"vertices\": " << mesh.number_of_vertices() << ", \"faces\": " << mesh.number_of_faces()
             << ", \"border_cycles\": " << borders.size() << "}" << std::endl;
   return result.first == SMP::OK ? 0 : 1;

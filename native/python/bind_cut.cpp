@@ -10,8 +10,8 @@
 #include "genusmap/common/stopwatch.h"
 #include "genusmap/cut/cut_handles.h"
 #include "genusmap/cut/cut_open.h"
-#include "genusmap/geometry/surface_graph.h"
 #include "genusmap/geometry/cotan_laplacian.h"
+#include "genusmap/geometry/surface_graph.h"
 #include "genusmap/mesh/build_mesh.h"
 #include "genusmap/solve/sparse_solver.h"
 
@@ -173,7 +173,8 @@ void bind_cut(py::module_& m) {
       },
       py::arg("V"), py::arg("F"), py::arg("tri_polygon") = py::none(), py::arg("mode") = "lee",
       py::arg("join") = "geodesic", py::arg("handles_only") = false, py::arg("smoothing") = true,
-      py::arg("weld") = false, py::arg("tree_cotree") = false, "cut_handles(V, F, ...) -> dict; see genusmap.cut_handles");
+      py::arg("weld") = false, py::arg("tree_cotree") = false,
+      "cut_handles(V, F, ...) -> dict; see genusmap.cut_handles");
 }
 
 }  // namespace genusmap::python

@@ -24,7 +24,8 @@ UnwrapMethod method_from(const std::string& method) {
   if (method == "harmonic") return UnwrapMethod::harmonic;
   if (method == "conformal") return UnwrapMethod::conformal;
   if (method == "bff") return UnwrapMethod::boundary_first;
-  throw std::invalid_argument("method must be 'auto', 'tutte', 'mvc', 'harmonic', 'conformal' or 'bff', got '" + method + "'");
+  throw std::invalid_argument("method must be 'auto', 'tutte', 'mvc', 'harmonic', 'conformal' or 'bff', got '" +
+                              method + "'");
 }
 
 BoundaryShape boundary_from(const std::string& boundary) {
@@ -67,11 +68,12 @@ void bind_uv(py::module_& m) {
   py::register_exception<Cancelled>(m, "Cancelled");
   m.def(
       "unwrap",
-      [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F, std::optional<PairArray> seams,
-         const std::string& method, std::optional<VectorXi> tri_polygon, const std::string& boundary,
-         const std::string& spacing, int iterations, bool pack, double margin, bool weld, const std::string& mode,
-         const std::string& join, bool prevent_overlap, double tolerance, double conformal_weight, bool fill_holes, int max_cones, double max_scale, double target_energy, int balance_steps,
-         std::optional<py::function> progress) {
+      [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+         std::optional<PairArray> seams, const std::string& method, std::optional<VectorXi> tri_polygon,
+         const std::string& boundary, const std::string& spacing, int iterations, bool pack, double margin, bool weld,
+         const std::string& mode, const std::string& join, bool prevent_overlap, double tolerance,
+         double conformal_weight, bool fill_holes, int max_cones, double max_scale, double target_energy,
+         int balance_steps, std::optional<py::function> progress) {
         UnwrapOptions options;
         options.method = method_from(method);
         options.boundary = boundary_from(boundary);
@@ -152,9 +154,10 @@ void bind_uv(py::module_& m) {
       py::arg("V"), py::arg("F"), py::arg("seams") = py::none(), py::arg("method") = "auto",
       py::arg("tri_polygon") = py::none(), py::arg("boundary") = "circle", py::arg("spacing") = "arc_length",
       py::arg("iterations") = 30, py::arg("pack") = true, py::arg("margin") = 0.01, py::arg("weld") = false,
-      py::arg("mode") = "lee", py::arg("join") = "geodesic", py::arg("prevent_overlap") = true, py::arg("tolerance") = 1e-3, py::arg("conformal_weight") = 0.0, py::arg("fill_holes") = true,
-      py::arg("max_cones") = 12, py::arg("max_scale") = 4.0, py::arg("target_energy") = 4.4, py::arg("balance_steps") = 3,
-      py::arg("progress") = py::none(), "unwrap(V, F, ...) -> dict; see genusmap.unwrap");
+      py::arg("mode") = "lee", py::arg("join") = "geodesic", py::arg("prevent_overlap") = true,
+      py::arg("tolerance") = 1e-3, py::arg("conformal_weight") = 0.0, py::arg("fill_holes") = true,
+      py::arg("max_cones") = 12, py::arg("max_scale") = 4.0, py::arg("target_energy") = 4.4,
+      py::arg("balance_steps") = 3, py::arg("progress") = py::none(), "unwrap(V, F, ...) -> dict; see genusmap.unwrap");
 
   m.def(
       "uv_metrics",

@@ -52,7 +52,8 @@ std::pair<RowMatrixX3d, RowMatrixX3i> holed_plate(int holes, int res) {
         if (!solid(x, y, z + 1)) quad({x, y, z + 1}, {x + 1, y, z + 1}, {x + 1, y + 1, z + 1}, {x, y + 1, z + 1});
       }
   RowMatrixX3d V(static_cast<Eigen::Index>(points.size()), 3);
-  for (size_t i = 0; i < points.size(); ++i) V.row(static_cast<Eigen::Index>(i)) << points[i][0], points[i][1], points[i][2];
+  for (size_t i = 0; i < points.size(); ++i)
+    V.row(static_cast<Eigen::Index>(i)) << points[i][0], points[i][1], points[i][2];
   RowMatrixX3i F(static_cast<Eigen::Index>(tris.size()), 3);
   for (size_t i = 0; i < tris.size(); ++i) F.row(static_cast<Eigen::Index>(i)) << tris[i][0], tris[i][1], tris[i][2];
   return {V, F};
@@ -243,7 +244,8 @@ TEST(CutGenerated, MoebiusIsSkippedWithAReason) {
 TEST(CutGenerated, SeamsAvoidPolygonDiagonals) {
   const Analysed a = analyse_file("double-torus-3-holes.off");
   VectorXi face_polygon(a.mesh.face_count());
-  for (int f = 0; f < a.mesh.face_count(); ++f) face_polygon[f] = a.triangles.tri_polygon[a.mesh.surface.face_origin[f]];
+  for (int f = 0; f < a.mesh.face_count(); ++f)
+    face_polygon[f] = a.triangles.tri_polygon[a.mesh.surface.face_origin[f]];
   const CutResult cut = cut_handles(a.mesh, {}, &face_polygon);
   expect_cut_is_disks(a.mesh, cut, a.topology);
   // every seam is an edge of one of the file's polygons

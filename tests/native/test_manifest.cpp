@@ -86,7 +86,8 @@ TEST_P(Manifest, TopologyPerComponentMatches) {
 INSTANTIATE_TEST_SUITE_P(SharedMeshes, Manifest, ::testing::ValuesIn(manifest()),
                          [](const ::testing::TestParamInfo<ManifestRow>& info) {
                            std::string name = info.param.file;
-                           std::replace_if(name.begin(), name.end(), [](char c) { return !std::isalnum(c); }, '_');
+                           std::replace_if(
+                               name.begin(), name.end(), [](char c) { return !std::isalnum(c); }, '_');
                            return name;
                          });
 

@@ -46,8 +46,8 @@ TEST(Messy, PigNonManifoldVerticesAreSplit) {
 }
 
 TEST(Messy, PolygonMeshAndTeapot) {
-  for (const auto& [name, nm_vertices] : std::vector<std::pair<std::string, int>>{{"messy/polygon_mesh.off", 2},
-                                                                                   {"messy/teapot.obj", 38}}) {
+  for (const auto& [name, nm_vertices] :
+       std::vector<std::pair<std::string, int>>{{"messy/polygon_mesh.off", 2}, {"messy/teapot.obj", 38}}) {
     SCOPED_TRACE(name);
     const Analysed a = analyse_file(name);
     const Finding* split = find_kind(a.mesh.findings.repairs, "nonmanifold_vertex");

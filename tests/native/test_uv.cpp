@@ -14,8 +14,8 @@
 
 #include "genusmap/cut/cut_open.h"
 #include "genusmap/cut/handle_loops.h"
-#include "genusmap/geometry/surface_graph.h"
 #include "genusmap/geometry/shortest_paths.h"
+#include "genusmap/geometry/surface_graph.h"
 #include "genusmap/solve/sparse_solver.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/boundary_map.h"
@@ -211,7 +211,7 @@ TEST(Refine, CamelheadMeetsTheIssueThresholdsWithoutFlips) {
   EXPECT_EQ(m.overlaps, 0);
   EXPECT_LE(m.symmetric_dirichlet, 60.0);
   EXPECT_NEAR(m.symmetric_dirichlet, r.energy, 0.05 * r.energy);  // the metric and the optimised energy agree
-  RowMatrixX2d mirrored = start;  // every triangle flipped: not a valid start
+  RowMatrixX2d mirrored = start;                                  // every triangle flipped: not a valid start
   mirrored.col(0) *= -1.0;
   EXPECT_THROW(refine_symmetric_dirichlet(d.V, d.F, d.graph, d.loop, mirrored, options), std::invalid_argument);
 }
@@ -328,7 +328,9 @@ void expect_uv_charts_genus_zero(const UnwrapResult& r, const std::vector<char>&
     for (const auto& [p, count] : face_count) {
       const int chi = static_cast<int>(vertices[p].size()) - edge_count[p] + count;
       std::map<int, int> degree, link;
-      std::function<int(int)> find = [&](int v) { return link.emplace(v, v).first->second == v ? v : link[v] = find(link[v]); };
+      std::function<int(int)> find = [&](int v) {
+        return link.emplace(v, v).first->second == v ? v : link[v] = find(link[v]);
+      };
       for (const auto& [a, b] : boundary[p]) {
         ++degree[a];
         ++degree[b];
@@ -360,8 +362,9 @@ TEST_P(UnwrapShared, EveryChartIsABijectiveDisk) {
   const auto a = analyse_file(GetParam(), build);
   for (int run = 0; run < 4; ++run) {
     // the three methods with the mesh's holes kept inside the charts (the default), then automatic with them linked
-    const UnwrapMethod method = run == 1 ? UnwrapMethod::tutte : run == 2 ? UnwrapMethod::mean_value
-                                                                          : UnwrapMethod::automatic;
+    const UnwrapMethod method = run == 1   ? UnwrapMethod::tutte
+                                : run == 2 ? UnwrapMethod::mean_value
+                                           : UnwrapMethod::automatic;
     UnwrapOptions options;
     options.method = method;
     options.fill_holes = run < 3;
@@ -436,7 +439,7 @@ TEST(Unwrap, UserSeamsDefineChartsAndHandleCutsAreAddedOnlyWhereNeeded) {
   torus(40, 20, V, F);
   const Mesh mesh = build_mesh(V, F);
   std::vector<std::array<int, 2>> meridian, both;
-  for (int j = 0; j < 20; ++j) meridian.push_back({j, (j + 1) % 20});          // ring i = 0
+  for (int j = 0; j < 20; ++j) meridian.push_back({j, (j + 1) % 20});  // ring i = 0
   both = meridian;
   for (int i = 0; i < 40; ++i) both.push_back({i * 20, ((i + 1) % 40) * 20});  // j = 0 around the big circle
   UnwrapOptions options;
@@ -538,7 +541,8 @@ TEST(DistortionCones, CamelheadConesJoinTheBoundaryAndRemoveTheAreaDistortion) {
   EXPECT_EQ(flips(cut.faces, after), 0);
   EXPECT_FALSE(boundary_self_intersects(after, cut_loop));
   const UVMetrics mb = uv_metrics(d.V, d.F, corner_uv(d.F, before), VectorXi::Zero(d.F.rows()));
-  const UVMetrics ma = uv_metrics(cut.positions, cut.faces, corner_uv(cut.faces, after), VectorXi::Zero(cut.faces.rows()));
+  const UVMetrics ma =
+      uv_metrics(cut.positions, cut.faces, corner_uv(cut.faces, after), VectorXi::Zero(cut.faces.rows()));
   EXPECT_GT(mb.symmetric_dirichlet, 100.0);
   EXPECT_LT(ma.symmetric_dirichlet, 10.0);
   EXPECT_LT(ma.quasi_conformal_mean, 1.1);
@@ -635,7 +639,8 @@ TEST(ShortestPaths, GrowingSourcesEqualOneSearchFromThemAll) {
   for (int e = 0; e < d.graph.edge_count(); e += 7) weights[e] = kBlocked;  // some blocked edges too
   GrowingShortestPaths growing(d.graph, weights);
   std::vector<int> all;
-  const std::vector<std::vector<int>> batches = {{d.loop[0], d.loop[d.loop.size() / 2]}, {100, 2000}, {d.loop[0]}, {5000}};
+  const std::vector<std::vector<int>> batches = {
+      {d.loop[0], d.loop[d.loop.size() / 2]}, {100, 2000}, {d.loop[0]}, {5000}};
   for (const std::vector<int>& batch : batches) {
     growing.add_sources(batch);
     all.insert(all.end(), batch.begin(), batch.end());
@@ -730,8 +735,8 @@ TEST(SparseSolver, GivenOrderSolvesTheSameSystem) {
 
   // SparseSolver directly: a given order, the order it reports, and refusals.
   Eigen::SparseMatrix<double> A(4, 4);
-  std::vector<Eigen::Triplet<double>> t = {{0, 0, 4}, {1, 1, 5}, {2, 2, 6}, {3, 3, 7}, {1, 0, -1}, {0, 1, -1},
-                                           {3, 2, -2}, {2, 3, -2}, {3, 0, -1}, {0, 3, -1}};
+  std::vector<Eigen::Triplet<double>> t = {{0, 0, 4},  {1, 1, 5},  {2, 2, 6},  {3, 3, 7},  {1, 0, -1},
+                                           {0, 1, -1}, {3, 2, -2}, {2, 3, -2}, {3, 0, -1}, {0, 3, -1}};
   A.setFromTriplets(t.begin(), t.end());
   const Eigen::MatrixXd b = Eigen::MatrixXd::Random(4, 2);
   SparseSolver plain, ordered;

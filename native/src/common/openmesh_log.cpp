@@ -1,8 +1,8 @@
 #include "common/openmesh_log.h"
 
 #include <OpenMesh/Core/System/omstream.hh>
-#include <iostream>
 #include <algorithm>
+#include <iostream>
 #include <ostream>
 #include <streambuf>
 
@@ -58,9 +58,7 @@ BoundedStream& log_buffer() {
 
 }  // namespace
 
-OpenMeshLogCapture::OpenMeshLogCapture() : lock_(log_mutex()) {
-  log_buffer().buffer.clear();
-}
+OpenMeshLogCapture::OpenMeshLogCapture() : lock_(log_mutex()) { log_buffer().buffer.clear(); }
 
 std::string OpenMeshLogCapture::text() const {
   for (auto* s : {&omerr(), &omout(), &omlog()}) s->flush();

@@ -14,11 +14,11 @@ namespace {
 using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
 using FlowGraph = boost::adjacency_list<
     boost::vecS, boost::vecS, boost::directedS,
-    boost::property<boost::vertex_index_t, long,
-                    boost::property<boost::vertex_color_t, boost::default_color_type,
-                                    boost::property<boost::vertex_distance_t, long,
-                                                    boost::property<boost::vertex_predecessor_t,
-                                                                    Traits::edge_descriptor>>>>,
+    boost::property<
+        boost::vertex_index_t, long,
+        boost::property<boost::vertex_color_t, boost::default_color_type,
+                        boost::property<boost::vertex_distance_t, long,
+                                        boost::property<boost::vertex_predecessor_t, Traits::edge_descriptor>>>>,
     boost::property<boost::edge_capacity_t, double,
                     boost::property<boost::edge_residual_capacity_t, double,
                                     boost::property<boost::edge_reverse_t, Traits::edge_descriptor>>>>;
@@ -127,8 +127,8 @@ std::vector<int> min_cut_smoothing(const SurfaceGraph& graph, const Eigen::Ref<c
         const Eigen::Vector3d n0 = normal(f0), n1 = normal(f1);
         const double denom = n0.norm() * n1.norm();
         const double cosine = denom > 0 ? n0.dot(n1) / denom : 1.0;
-        const double c = blocked[e] ? infinite
-                                    : options.dihedral_weight * 0.5 * (1.0 + cosine) + graph.edge_length[e] / mean_length;
+        const double c =
+            blocked[e] ? infinite : options.dihedral_weight * 0.5 * (1.0 + cosine) + graph.edge_length[e] / mean_length;
         add_arc_pair(g, node[f0], node[f1], c);
       } else if (in0 != in1) {
         // an outer edge of the strip: its face is a terminal of its side

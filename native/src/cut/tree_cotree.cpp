@@ -9,8 +9,9 @@
 namespace genusmap {
 
 std::vector<char> tree_cotree_cut(const SurfaceGraph& graph, const std::vector<char>& blocked) {
-  using Dual = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
-                                     boost::property<boost::edge_weight_t, double, boost::property<boost::edge_index_t, int>>>;
+  using Dual =
+      boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
+                            boost::property<boost::edge_weight_t, double, boost::property<boost::edge_index_t, int>>>;
   Dual dual(static_cast<size_t>(graph.face_count));
   double longest = 0.0;
   for (double l : graph.edge_length) longest = std::max(longest, l);

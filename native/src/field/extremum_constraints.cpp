@@ -35,9 +35,11 @@ ExtremumConstraints protrusion_extrema(const SurfaceGraph& graph, int source, do
     for (int w = 0; w < graph.vertex_count; ++w)
       if (around.distance[w] <= radius) suppressed[w] = 1;
   }
-  if (c.maxima.empty()) c.maxima.push_back(static_cast<int>(std::max_element(d.begin(), d.end(), [](double x, double y) {
-                         return (x < kBlocked ? x : -1.0) < (y < kBlocked ? y : -1.0);
-                       }) - d.begin()));
+  if (c.maxima.empty())
+    c.maxima.push_back(static_cast<int>(
+        std::max_element(d.begin(), d.end(),
+                         [](double x, double y) { return (x < kBlocked ? x : -1.0) < (y < kBlocked ? y : -1.0); }) -
+        d.begin()));
   return c;
 }
 

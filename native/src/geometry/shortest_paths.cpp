@@ -16,7 +16,8 @@ struct Arc {
   int edge;
 };
 // int vertices and arc indices: half the memory of the default size_t ones, which fresh pages make count.
-using CsrGraph = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, Arc, boost::no_property, int, int>;
+using CsrGraph =
+    boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, Arc, boost::no_property, int, int>;
 
 }  // namespace
 

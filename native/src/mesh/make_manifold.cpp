@@ -1,7 +1,5 @@
 #include "genusmap/mesh/make_manifold.h"
 
-#include "common/union_find.h"
-
 #include <algorithm>
 #include <cstdint>
 #include <deque>
@@ -10,9 +8,10 @@
 #include <utility>
 #include <vector>
 
+#include "common/union_find.h"
+
 namespace genusmap {
 namespace {
-
 
 inline int next3(int i) { return i == 2 ? 0 : i + 1; }
 
@@ -123,7 +122,8 @@ std::int64_t close_gluing(const Eigen::Ref<const RowMatrixX3i>& F, bool may_glue
 
 }  // namespace
 
-ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const VectorXi& face_origin, Findings& findings) {
+ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const VectorXi& face_origin,
+                              Findings& findings) {
   const int m = static_cast<int>(F.rows());
   const int corner_count = 3 * m;
   ManifoldSurface s;
@@ -145,8 +145,7 @@ ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const Vec
           const int x = b[0].second;
           nm_example = face_origin[x / 3];
           std::ostringstream t;
-          t << "edge (" << F(x / 3, x % 3) << ", " << F(x / 3, next3(x % 3)) << ") shared by " << (e - b)
-            << " faces";
+          t << "edge (" << F(x / 3, x % 3) << ", " << F(x / 3, next3(x % 3)) << ") shared by " << (e - b) << " faces";
           nm_first = t.str();
         }
       });
@@ -255,10 +254,10 @@ ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const Vec
 
   // 7. Findings, in the order the repairs happened.
   if (s.nonmanifold_edges > 0)
-    findings.repairs.push_back({"nonmanifold_edge", s.nonmanifold_edges, nm_example,
-                                "split " + std::to_string(s.nonmanifold_edges) +
-                                    " non-manifold edge(s) so that each of their faces has its own copy; first: " +
-                                    nm_first});
+    findings.repairs.push_back(
+        {"nonmanifold_edge", s.nonmanifold_edges, nm_example,
+         "split " + std::to_string(s.nonmanifold_edges) +
+             " non-manifold edge(s) so that each of their faces has its own copy; first: " + nm_first});
   {
     const int max_vertex = F.maxCoeff();
     std::vector<int> fans_per_vertex(static_cast<size_t>(max_vertex + 1), 0);

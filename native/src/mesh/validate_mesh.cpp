@@ -68,8 +68,7 @@ void check_mesh_arrays(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref
   for (Eigen::Index v = 0; v < V.rows(); ++v) {
     if (!V.row(v).allFinite()) {
       std::ostringstream s;
-      s << "vertex " << v << " has a non-finite coordinate (" << V(v, 0) << ", " << V(v, 1) << ", " << V(v, 2)
-        << ")";
+      s << "vertex " << v << " has a non-finite coordinate (" << V(v, 0) << ", " << V(v, 1) << ", " << V(v, 2) << ")";
       throw std::invalid_argument(s.str());
     }
   }
@@ -157,21 +156,22 @@ VectorXi select_valid_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen
   }
 
   if (repeated.count > 0)
-    findings.repairs.push_back({"degenerate_face", repeated.count, repeated.example,
-                                "removed " + std::to_string(repeated.count) +
-                                    " face(s) that repeat a vertex; first: " + repeated.first});
+    findings.repairs.push_back(
+        {"degenerate_face", repeated.count, repeated.example,
+         "removed " + std::to_string(repeated.count) + " face(s) that repeat a vertex; first: " + repeated.first});
   if (duplicate.count > 0)
-    findings.repairs.push_back({"duplicate_face", duplicate.count, duplicate.example,
-                                "removed " + std::to_string(duplicate.count) +
-                                    " duplicate face(s) (same vertices as an earlier face); first: " + duplicate.first});
+    findings.repairs.push_back(
+        {"duplicate_face", duplicate.count, duplicate.example,
+         "removed " + std::to_string(duplicate.count) +
+             " duplicate face(s) (same vertices as an earlier face); first: " + duplicate.first});
   if (zero_area.count > 0)
-    findings.warnings.push_back({"zero_area_face", zero_area.count, zero_area.example,
-                                 std::to_string(zero_area.count) + " face(s) have zero area; first: " +
-                                     zero_area.first});
+    findings.warnings.push_back(
+        {"zero_area_face", zero_area.count, zero_area.example,
+         std::to_string(zero_area.count) + " face(s) have zero area; first: " + zero_area.first});
   if (unreferenced.count > 0)
-    findings.warnings.push_back({"unreferenced_vertex", unreferenced.count, unreferenced.example,
-                                 std::to_string(unreferenced.count) + " vertex/vertices are used by no face; first: " +
-                                     unreferenced.first});
+    findings.warnings.push_back(
+        {"unreferenced_vertex", unreferenced.count, unreferenced.example,
+         std::to_string(unreferenced.count) + " vertex/vertices are used by no face; first: " + unreferenced.first});
 
   std::vector<int> kept;
   kept.reserve(static_cast<size_t>(m));

@@ -1,7 +1,5 @@
 #include "genusmap/mesh/weld_vertices.h"
 
-#include "common/union_find.h"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,6 +7,8 @@
 #include <stdexcept>
 #include <unordered_map>
 #include <vector>
+
+#include "common/union_find.h"
 
 namespace genusmap {
 namespace {

@@ -51,8 +51,8 @@ class Cholmod : public Eigen::CholmodBase<Eigen::SparseMatrix<double>, Eigen::Lo
   void analyze(const Eigen::SparseMatrix<double>& A) { Base::analyzePattern(A); }
   void analyze(const Eigen::SparseMatrix<double>& A, std::vector<int> order) {
     free_factor();
-    cholmod_sparse a = Eigen::viewAsCholmod(Eigen::Ref<Eigen::SparseMatrix<double>>(
-        const_cast<Eigen::SparseMatrix<double>&>(A)));
+    cholmod_sparse a =
+        Eigen::viewAsCholmod(Eigen::Ref<Eigen::SparseMatrix<double>>(const_cast<Eigen::SparseMatrix<double>&>(A)));
     a.stype = -1;
     const int methods = m_cholmod.nmethods, ordering = m_cholmod.method[0].ordering;
     m_cholmod.nmethods = 1;
@@ -104,7 +104,8 @@ void SparseSolver::factor(const Eigen::SparseMatrix<double>& A, const std::vecto
   if (order.size() != static_cast<size_t>(A.rows())) throw std::invalid_argument("the order needs one entry per row");
   std::vector<char> seen(order.size(), 0);
   for (int r : order) {
-    if (r < 0 || r >= static_cast<int>(order.size()) || seen[r]) throw std::invalid_argument("the order is not a permutation");
+    if (r < 0 || r >= static_cast<int>(order.size()) || seen[r])
+      throw std::invalid_argument("the order is not a permutation");
     seen[r] = 1;
   }
 #ifdef GENUSMAP_HAVE_CHOLMOD
@@ -114,7 +115,7 @@ void SparseSolver::factor(const Eigen::SparseMatrix<double>& A, const std::vecto
     throw std::runtime_error("sparse symbolic analysis failed (" + backend() + ") for the given order");
   impl_->solver.factorize(A);
 #else
-  impl_->solver.compute(A);  // Eigen's LDL^T orders the matrix itself
+  impl_->solver.compute(A);                                // Eigen's LDL^T orders the matrix itself
 #endif
   if (impl_->solver.info() != Eigen::Success)
     throw std::runtime_error("sparse factorization failed (" + backend() + "): the matrix is not positive definite");
@@ -138,7 +139,8 @@ void SparseSolver::analyze_pattern(const Eigen::SparseMatrix<double>& A) {
 #else
   impl_->solver.analyzePattern(A);
 #endif
-  if (impl_->solver.info() != Eigen::Success) throw std::runtime_error("sparse symbolic analysis failed (" + backend() + ")");
+  if (impl_->solver.info() != Eigen::Success)
+    throw std::runtime_error("sparse symbolic analysis failed (" + backend() + ")");
 }
 
 void SparseSolver::refactor(const Eigen::SparseMatrix<double>& A) {

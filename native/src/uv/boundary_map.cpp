@@ -7,16 +7,20 @@ namespace genusmap {
 
 std::string to_string(BoundaryShape s) {
   switch (s) {
-    case BoundaryShape::circle: return "circle";
-    case BoundaryShape::square: return "square";
+    case BoundaryShape::circle:
+      return "circle";
+    case BoundaryShape::square:
+      return "square";
   }
   return "?";
 }
 
 std::string to_string(BoundarySpacing s) {
   switch (s) {
-    case BoundarySpacing::arc_length: return "arc_length";
-    case BoundarySpacing::uniform: return "uniform";
+    case BoundarySpacing::arc_length:
+      return "arc_length";
+    case BoundarySpacing::uniform:
+      return "uniform";
   }
   return "?";
 }
@@ -29,10 +33,14 @@ Eigen::RowVector2d on_square(double t) {
   const int side = std::min(3, static_cast<int>(s));
   const double f = 2.0 * (s - side) - 1.0;
   switch (side) {
-    case 0: return {f, -1.0};
-    case 1: return {1.0, f};
-    case 2: return {-f, 1.0};
-    default: return {-1.0, -f};
+    case 0:
+      return {f, -1.0};
+    case 1:
+      return {1.0, f};
+    case 2:
+      return {-f, 1.0};
+    default:
+      return {-1.0, -f};
   }
 }
 

@@ -1,8 +1,8 @@
 #include "genusmap/uv/conformal_map.h"
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/QR>
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
@@ -161,7 +161,7 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
     remove_translations(X);  // X enters the Ritz space too, where a translation would be a zero-energy map
   }
   constexpr int kMaxIterations = 100;
-  constexpr double kTolerance = 1e-5;       // relative change of the lowest Ritz value: converged
+  constexpr double kTolerance = 1e-5;           // relative change of the lowest Ritz value: converged
   constexpr double kBijectiveTolerance = 1e-3;  // ... and enough once its map is verified bijective
   double lambda = std::numeric_limits<double>::infinity();
   // The map of x, verified bijective (is_bijective_disk_map). (x and -x, a half turn, are equally good; a mirror
@@ -173,10 +173,10 @@ RowMatrixX2d conformal_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
   };
   // Rayleigh-Ritz over the new block Y = (Q + sigma B)^-1 B X, the current block X and the momentum P (LOBPCG: the
   // last step's change of X along Y and the older P; the three blocks converge in far fewer steps than Y's alone
-  // where the spectrum is clustered; 1.3M faces: 27 steps -> 8). The small pencil is built from the blocks directly (B only has boundary entries, and
-  // Q times a Ritz block is the same combination of Q times the blocks, so only Q Y is a new product); columns are
-  // scaled to unit B-norm and directions of ~zero boundary mass (B is zero inside: an unbounded energy ratio, never
-  // the minimum; or a block that has become dependent on the others) are dropped.
+  // where the spectrum is clustered; 1.3M faces: 27 steps -> 8). The small pencil is built from the blocks directly (B
+  // only has boundary entries, and Q times a Ritz block is the same combination of Q times the blocks, so only Q Y is a
+  // new product); columns are scaled to unit B-norm and directions of ~zero boundary mass (B is zero inside: an
+  // unbounded energy ratio, never the minimum; or a block that has become dependent on the others) are dropped.
   std::vector<int> boundary_dof;
   for (int i = 0; i < 2 * n; ++i)
     if (b[i] > 0.0) boundary_dof.push_back(i);

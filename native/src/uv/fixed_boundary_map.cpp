@@ -13,9 +13,12 @@ namespace genusmap {
 
 std::string to_string(InteriorWeights w) {
   switch (w) {
-    case InteriorWeights::uniform: return "uniform";
-    case InteriorWeights::mean_value: return "mean_value";
-    case InteriorWeights::cotan: return "cotan";
+    case InteriorWeights::uniform:
+      return "uniform";
+    case InteriorWeights::mean_value:
+      return "mean_value";
+    case InteriorWeights::cotan:
+      return "cotan";
   }
   return "?";
 }

@@ -30,12 +30,18 @@ namespace genusmap {
 
 std::string to_string(UnwrapMethod m) {
   switch (m) {
-    case UnwrapMethod::automatic: return "auto";
-    case UnwrapMethod::tutte: return "tutte";
-    case UnwrapMethod::mean_value: return "mvc";
-    case UnwrapMethod::harmonic: return "harmonic";
-    case UnwrapMethod::conformal: return "conformal";
-    case UnwrapMethod::boundary_first: return "bff";
+    case UnwrapMethod::automatic:
+      return "auto";
+    case UnwrapMethod::tutte:
+      return "tutte";
+    case UnwrapMethod::mean_value:
+      return "mvc";
+    case UnwrapMethod::harmonic:
+      return "harmonic";
+    case UnwrapMethod::conformal:
+      return "conformal";
+    case UnwrapMethod::boundary_first:
+      return "bff";
   }
   return "?";
 }
@@ -145,8 +151,10 @@ RowMatrixX2d bijective_conformal_start(const Eigen::Ref<const RowMatrixX3d>& V, 
       if (is_bijective_disk_map(F, uv, loop)) {
         if (name) {
           *name = clamp > 0.0 ? "bff with clamped weights" : "bff";
-          if (share == 1.0) *name += ", area-balanced boundary";
-          else if (share > 0.0) *name += ", half-balanced boundary";
+          if (share == 1.0)
+            *name += ", area-balanced boundary";
+          else if (share > 0.0)
+            *name += ", half-balanced boundary";
         }
         return uv;
       }
@@ -323,7 +331,8 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
     std::vector<int> component(holes.size(), -1);
     for (size_t h = 0; h < holes.size(); ++h) {
       const std::vector<int>& loop = holes[h];
-      for (size_t i = 0; i < loop.size(); ++i) length[h] += (WV.row(loop[(i + 1) % loop.size()]) - WV.row(loop[i])).norm();
+      for (size_t i = 0; i < loop.size(); ++i)
+        length[h] += (WV.row(loop[(i + 1) % loop.size()]) - WV.row(loop[i])).norm();
       const int e = find_edge(graph, loop[0], loop[1 % loop.size()]);
       const int f = e < 0 ? -1 : std::max(graph.edge_faces[e][0], graph.edge_faces[e][1]);
       component[h] = f < 0 ? -1 : s.face_component[f];
@@ -363,7 +372,8 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   clock.lap("fill holes");
 
   // 1. Seams: the user's, then handle cuts wherever a chart is not yet a disk.
-  std::vector<char> seam = seams ? seam_flags(graph, s.vertex_origin, *seams) : std::vector<char>(wgraph.edge_count(), 0);
+  std::vector<char> seam =
+      seams ? seam_flags(graph, s.vertex_origin, *seams) : std::vector<char>(wgraph.edge_count(), 0);
   std::vector<char> added(static_cast<size_t>(wgraph.edge_count()), 0);
   // The charts the seams so far make: if any is not a disk, the handle cut works on them (as a Mesh) and the surface
   // is cut again with its seams too; otherwise they are the charts. Without any seam yet the working surface is its
@@ -465,9 +475,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       const SurfaceGraph& g = chart_graph[i];
       const std::vector<std::vector<int>>& loops = chart_loops[i];
       if (euler_characteristic(g) != 1 || loops.size() != 1 || zero_area_surface(c.V, c.F)) continue;
-      auto working_edge = [&](int a, int b) {
-        return find_edge(wgraph, c.work_vertex[a], c.work_vertex[b]);
-      };
+      auto working_edge = [&](int a, int b) { return find_edge(wgraph, c.work_vertex[a], c.work_vertex[b]); };
       // No seam through a cone apex, along a kept hole (a cone face) or across a polygon's diagonal.
       std::vector<char> blocked(static_cast<size_t>(g.edge_count()), 0);
       for (int e = 0; e < g.edge_count(); ++e) {
@@ -619,7 +627,8 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
       report.iterations = 0;
       const RowMatrixX2d circle = map_boundary(c.V, loops[0], BoundaryShape::circle, BoundarySpacing::arc_length);
       uv = fixed_boundary_map(c.V, c.F, g, loops[0], circle, InteriorWeights::uniform);
-      result.findings.warnings.push_back({"chart_map_failed", 1, static_cast<std::int64_t>(s.face_origin[c.cut_face[0]]),
+      result.findings.warnings.push_back({"chart_map_failed", 1,
+                                          static_cast<std::int64_t>(s.face_origin[c.cut_face[0]]),
                                           "chart " + std::to_string(i) + ": " + report.note});
     }
     if (!uv.allFinite()) {

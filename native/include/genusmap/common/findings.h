@@ -11,10 +11,10 @@ namespace genusmap {
 
 /// One kind of problem found in the input, aggregated over all its occurrences.
 struct Finding {
-  std::string kind;     ///< machine-readable kind, e.g. "nonmanifold_vertex", "degenerate_face"
-  std::int64_t count;   ///< how many occurrences
-  std::int64_t example; ///< index (in the user's input numbering) of the first occurrence; -1 if none
-  std::string message;  ///< a sentence a user can act on, naming the first occurrence
+  std::string kind;      ///< machine-readable kind, e.g. "nonmanifold_vertex", "degenerate_face"
+  std::int64_t count;    ///< how many occurrences
+  std::int64_t example;  ///< index (in the user's input numbering) of the first occurrence; -1 if none
+  std::string message;   ///< a sentence a user can act on, naming the first occurrence
 };
 
 /// Time spent in one named stage, in seconds.
@@ -25,8 +25,8 @@ struct StageTime {
 
 /// Repairs made and warnings raised while building or analysing a mesh, plus stage timings.
 struct Findings {
-  std::vector<Finding> repairs;  ///< changes made so the mesh can be processed (the input arrays are never modified)
-  std::vector<Finding> warnings; ///< things kept as they are that the user should know about
+  std::vector<Finding> repairs;   ///< changes made so the mesh can be processed (the input arrays are never modified)
+  std::vector<Finding> warnings;  ///< things kept as they are that the user should know about
   std::vector<StageTime> timings;
 };
 

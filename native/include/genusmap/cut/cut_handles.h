@@ -24,12 +24,12 @@ std::string to_string(CutMethod m);
 std::string to_string(LoopKind k);
 
 struct CutOptions {
-  LoopStyle loop_style = LoopStyle::lee;    ///< Lee et al.'s Reeb-cycle paths, or Para-Graph's meridians
-  JoinMethod join = JoinMethod::geodesic;   ///< how boundaries are linked into one
-  bool handles_only = false;                ///< cut the g handle loops only; do not join boundaries into a disk
-  bool smoothing = true;                    ///< min-cut smoothing of every loop (Lee eq. 1)
-  SmoothingOptions smoothing_options;       ///< strip width and crease weight
-  bool force_tree_cotree = false;           ///< skip the Reeb path (for comparisons)
+  LoopStyle loop_style = LoopStyle::lee;   ///< Lee et al.'s Reeb-cycle paths, or Para-Graph's meridians
+  JoinMethod join = JoinMethod::geodesic;  ///< how boundaries are linked into one
+  bool handles_only = false;               ///< cut the g handle loops only; do not join boundaries into a disk
+  bool smoothing = true;                   ///< min-cut smoothing of every loop (Lee eq. 1)
+  SmoothingOptions smoothing_options;      ///< strip width and crease weight
+  bool force_tree_cotree = false;          ///< skip the Reeb path (for comparisons)
 };
 
 struct CutLoop {
@@ -44,12 +44,12 @@ struct ComponentCut {
   int index = 0;
   int genus = 0;
   int boundary_loops = 0;
-  int reeb_loops = -1;        ///< loops of the Reeb graph (-1: not computed)
-  int critical_points = -1;   ///< critical vertices of the field
+  int reeb_loops = -1;       ///< loops of the Reeb graph (-1: not computed)
+  int critical_points = -1;  ///< critical vertices of the field
   CutMethod method = CutMethod::skipped;
-  int loops = 0;              ///< handle loops cut
-  bool disk = false;          ///< verified: the cut-open component is one disk (or, handles only: genus 0, connected)
-  std::string reason;         ///< why the fallback was used or the component skipped; empty otherwise
+  int loops = 0;       ///< handle loops cut
+  bool disk = false;   ///< verified: the cut-open component is one disk (or, handles only: genus 0, connected)
+  std::string reason;  ///< why the fallback was used or the component skipped; empty otherwise
 };
 
 struct CutResult {
@@ -57,7 +57,7 @@ struct CutResult {
   std::vector<CutLoop> loops;
   std::vector<ComponentCut> components;
   double seam_length = 0.0;  ///< total seam length, in the input's units
-  Findings findings;  ///< warnings and timings per stage
+  Findings findings;         ///< warnings and timings per stage
 };
 
 /// @param[in] mesh  from build_mesh; non-orientable components are skipped with a reason

@@ -13,8 +13,8 @@ namespace genusmap {
 constexpr double kBlocked = std::numeric_limits<double>::infinity();
 
 struct ShortestPaths {
-  std::vector<double> distance;     ///< per vertex; infinity if unreachable
-  std::vector<int> predecessor;     ///< per vertex: previous vertex on a shortest path (itself for sources)
+  std::vector<double> distance;  ///< per vertex; infinity if unreachable
+  std::vector<int> predecessor;  ///< per vertex: previous vertex on a shortest path (itself for sources)
   /// vertices from `v` back to its source, v first
   std::vector<int> path_to_source(int v) const;
 };

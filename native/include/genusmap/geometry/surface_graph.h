@@ -14,10 +14,10 @@ struct SurfaceGraph {
   int vertex_count = 0;
   int face_count = 0;
   std::vector<std::array<int, 2>> edge_vertices;  ///< per edge: (a, b) with a < b
-  std::vector<std::array<int, 2>> edge_faces;     ///< per edge: the face running a->b and the face running b->a (-1: none)
-  std::vector<std::array<int, 3>> face_edges;     ///< per face: edge of side i (corner i -> corner i+1)
-  std::vector<int> vertex_edge_start;             ///< CSR offsets (#V + 1) into vertex_edges
-  std::vector<int> vertex_edges;                  ///< edges around each vertex
+  std::vector<std::array<int, 2>> edge_faces;  ///< per edge: the face running a->b and the face running b->a (-1: none)
+  std::vector<std::array<int, 3>> face_edges;  ///< per face: edge of side i (corner i -> corner i+1)
+  std::vector<int> vertex_edge_start;          ///< CSR offsets (#V + 1) into vertex_edges
+  std::vector<int> vertex_edges;               ///< edges around each vertex
   std::vector<double> edge_length;
 
   int edge_count() const { return static_cast<int>(edge_vertices.size()); }

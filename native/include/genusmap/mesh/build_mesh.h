@@ -11,10 +11,10 @@
 namespace genusmap {
 
 struct MeshBuildOptions {
-  bool weld = false;            ///< merge coincident vertices before anything else
-  double weld_distance = -1.0;  ///< merge radius; <= 0: 1e-6 times the bounding-box diagonal
-  ValidationOptions validation; ///< strictness and zero-area tolerance
-  bool halfedge = true;         ///< also build the OpenMesh half-edge mesh (internal checks of a cut skip it)
+  bool weld = false;             ///< merge coincident vertices before anything else
+  double weld_distance = -1.0;   ///< merge radius; <= 0: 1e-6 times the bounding-box diagonal
+  ValidationOptions validation;  ///< strictness and zero-area tolerance
+  bool halfedge = true;          ///< also build the OpenMesh half-edge mesh (internal checks of a cut skip it)
 };
 
 /// The frame that centres the bounding box of the vertices F uses at the origin and scales its diagonal to 1.

@@ -23,21 +23,21 @@ namespace genusmap {
 /// Edge `i` of face `f` runs from corner (f, i) to corner (f, (i+1) % 3) in the *input* orientation.
 /// Face-edge ids and corner ids are 3 * f + i.
 struct ManifoldSurface {
-  RowMatrixX3i faces;        ///< #F by 3: oriented faces over the split vertices (cut along orientation conflicts)
-  VectorXi vertex_origin;    ///< per split vertex: the input vertex it copies
-  VectorXi face_origin;      ///< per face: the input face it comes from
+  RowMatrixX3i faces;      ///< #F by 3: oriented faces over the split vertices (cut along orientation conflicts)
+  VectorXi vertex_origin;  ///< per split vertex: the input vertex it copies
+  VectorXi face_origin;    ///< per face: the input face it comes from
   Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1> face_flipped;  ///< per face: 1 if its orientation was reversed
-  RowMatrixX3i mate;         ///< per face-edge (input orientation): the glued face-edge id, or -1 on the boundary
+  RowMatrixX3i mate;  ///< per face-edge (input orientation): the glued face-edge id, or -1 on the boundary
   RowMatrixX3i surface_corner_vertex;  ///< per corner (input order): vertex of the true surface (conflicts glued)
   VectorXi surface_vertex_origin;      ///< per true-surface vertex: the input vertex
   VectorXi face_component;             ///< per face: connected component id, numbered by first face
   std::vector<std::uint8_t> component_orientable;  ///< per component
-  std::int64_t nonmanifold_edges = 0;     ///< input edges with more than two faces
-  std::int64_t nonmanifold_vertices = 0;  ///< input vertices whose faces form more than one fan
-  std::int64_t conflict_edges = 0;        ///< glued edges with an orientation conflict (non-orientable components)
+  std::int64_t nonmanifold_edges = 0;              ///< input edges with more than two faces
+  std::int64_t nonmanifold_vertices = 0;           ///< input vertices whose faces form more than one fan
+  std::int64_t conflict_edges = 0;  ///< glued edges with an orientation conflict (non-orientable components)
   std::int64_t flipped_faces = 0;
-  std::int64_t isolated_faces = 0;        ///< faces cut loose from all neighbours (edges that stay non-manifold)
-  std::int64_t halfedge_edges = 0;        ///< edges of the half-edge mesh (the surface cut along conflicts)
+  std::int64_t isolated_faces = 0;  ///< faces cut loose from all neighbours (edges that stay non-manifold)
+  std::int64_t halfedge_edges = 0;  ///< edges of the half-edge mesh (the surface cut along conflicts)
 
   int component_count() const { return static_cast<int>(component_orientable.size()); }
   int surface_vertex_count() const { return static_cast<int>(surface_vertex_origin.size()); }

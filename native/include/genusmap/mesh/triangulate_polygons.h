@@ -9,9 +9,9 @@
 namespace genusmap {
 
 struct Triangulation {
-  RowMatrixX3i faces;          ///< #T by 3
-  VectorXi tri_polygon;        ///< #T: polygon index of each triangle
-  std::int64_t skipped = 0;    ///< polygons with fewer than three vertices (no triangle made)
+  RowMatrixX3i faces;        ///< #T by 3
+  VectorXi tri_polygon;      ///< #T: polygon index of each triangle
+  std::int64_t skipped = 0;  ///< polygons with fewer than three vertices (no triangle made)
   std::int64_t first_skipped = -1;
 };
 

@@ -19,9 +19,9 @@
 namespace genusmap {
 
 struct ReebArc {
-  int lower = -1;                ///< node below the contour
-  int upper = -1;                ///< node above
-  int level = -1;                ///< index of the cut level
+  int lower = -1;                  ///< node below the contour
+  int upper = -1;                  ///< node above
+  int level = -1;                  ///< index of the cut level
   std::vector<int> contour_edges;  ///< the mesh edges the contour crosses, in order around it
 };
 
@@ -33,11 +33,11 @@ struct ReebCycle {
 };
 
 struct ReebGraph {
-  std::vector<int> vertex_rank;           ///< per vertex: position in the (value, index) order
-  std::vector<int> critical_vertices;     ///< in increasing order of value
-  std::vector<int> vertex_node;           ///< per vertex: the node (piece) containing it
+  std::vector<int> vertex_rank;                 ///< per vertex: position in the (value, index) order
+  std::vector<int> critical_vertices;           ///< in increasing order of value
+  std::vector<int> vertex_node;                 ///< per vertex: the node (piece) containing it
   std::vector<std::vector<int>> node_vertices;  ///< per node; empty for thin pieces that contain no vertex
-  std::vector<int> node_band;             ///< per node: index of its piece between cut levels
+  std::vector<int> node_band;                   ///< per node: index of its piece between cut levels
   std::vector<ReebArc> arcs;
 
   int node_count() const { return static_cast<int>(node_band.size()); }

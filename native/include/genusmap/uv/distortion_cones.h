@@ -25,18 +25,18 @@ struct ConeOptions {
 };
 
 struct DistortionCones {
-  std::vector<int> cones;                   ///< disk vertices, in the order they were placed
-  std::vector<std::array<int, 2>> seams;    ///< disk vertex pairs (edges) of the paths that join them to the boundary
-  double scale_before = 1.0;                ///< largest predicted length scale factor e^|u| without cones
-  double scale_after = 1.0;                 ///< with the cones (the cut paths lower it further)
-  std::string note;                         ///< why fewer cones than needed were placed; empty otherwise
+  std::vector<int> cones;                 ///< disk vertices, in the order they were placed
+  std::vector<std::array<int, 2>> seams;  ///< disk vertex pairs (edges) of the paths that join them to the boundary
+  double scale_before = 1.0;              ///< largest predicted length scale factor e^|u| without cones
+  double scale_after = 1.0;               ///< with the cones (the cut paths lower it further)
+  std::string note;                       ///< why fewer cones than needed were placed; empty otherwise
 };
 
 struct ConePlacement {
-  std::vector<int> cones;    ///< disk vertices, in the order they were placed (a smaller budget gives a prefix)
-  double scale_before = 1.0; ///< largest predicted length scale factor e^|u| without cones
-  double scale_after = 1.0;  ///< with all of them
-  std::string note;          ///< the budget was reached before the limit; empty otherwise
+  std::vector<int> cones;     ///< disk vertices, in the order they were placed (a smaller budget gives a prefix)
+  double scale_before = 1.0;  ///< largest predicted length scale factor e^|u| without cones
+  double scale_after = 1.0;   ///< with all of them
+  std::string note;           ///< the budget was reached before the limit; empty otherwise
   /// per disk vertex: its step in the elimination order of the factorization the cones were predicted with (-1 on
   /// the boundary). A fill-reducing order for the disk cut along the cone seams too (BoundaryFirstFlattening).
   std::vector<int> elimination_rank;

@@ -21,31 +21,32 @@ namespace genusmap {
 
 struct RefineOptions {
   int max_iterations = 30;
-  double tolerance = 1e-3;     ///< stop when an iteration lowers the energy by less than this fraction
-  double target_energy = 0.0;  ///< stop (or do not start) once the mean energy is at most this (4 = isometric)
-  bool prevent_overlap = true; ///< reject steps after which the boundary crosses itself
-  bool isotropic_first = true; ///< start with SLIM's isotropic proxy (n x n, cheaper) until its gains get small
-  double conformal_weight = 0.0; ///< beta: minimise symmetric Dirichlet + beta (s1/s2 + s2/s1 - 2) (0: pure)
-  Progress progress;           ///< called once per iteration with the fraction of max_iterations done
+  double tolerance = 1e-3;        ///< stop when an iteration lowers the energy by less than this fraction
+  double target_energy = 0.0;     ///< stop (or do not start) once the mean energy is at most this (4 = isometric)
+  bool prevent_overlap = true;    ///< reject steps after which the boundary crosses itself
+  bool isotropic_first = true;    ///< start with SLIM's isotropic proxy (n x n, cheaper) until its gains get small
+  double conformal_weight = 0.0;  ///< beta: minimise symmetric Dirichlet + beta (s1/s2 + s2/s1 - 2) (0: pure)
+  Progress progress;              ///< called once per iteration with the fraction of max_iterations done
   double progress_from = 0.0, progress_to = 1.0;  ///< the range of the overall progress this refinement covers
 };
 
 struct RefineResult {
-  RowMatrixX2d uv;             ///< the refined map (scaled: UV area = 3D area at the start)
+  RowMatrixX2d uv;  ///< the refined map (scaled: UV area = 3D area at the start)
   int iterations = 0;
-  int isotropic_iterations = 0; ///< of those, iterations with the isotropic proxy
-  double initial_energy = 0.0; ///< area-weighted mean symmetric Dirichlet energy (4 = isometric)
+  int isotropic_iterations = 0;  ///< of those, iterations with the isotropic proxy
+  double initial_energy = 0.0;   ///< area-weighted mean symmetric Dirichlet energy (4 = isometric)
   double energy = 0.0;
-  bool converged = false;      ///< stopped by the tolerance or the target (not max_iterations, a stalled line search)
-  std::string stop;            ///< why it stopped: "converged", "target reached", "max_iterations", ...
+  bool converged = false;  ///< stopped by the tolerance or the target (not max_iterations, a stalled line search)
+  std::string stop;        ///< why it stopped: "converged", "target reached", "max_iterations", ...
   std::vector<StageTime> timings;  ///< setup, assemble, factor, line search
 };
 
 /// @param[in] V, F  a disk; graph  its SurfaceGraph; loop  its boundary loop; uv  a map with no flipped triangle
 /// Throws std::invalid_argument if `uv` has a flipped or zero-area triangle, Cancelled if `progress` says so.
-RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                                        const SurfaceGraph& graph, const std::vector<int>& loop,
-                                        const Eigen::Ref<const RowMatrixX2d>& uv, const RefineOptions& options = {});
+RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
+                                        const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
+                                        const std::vector<int>& loop, const Eigen::Ref<const RowMatrixX2d>& uv,
+                                        const RefineOptions& options = {});
 
 /// The area-weighted mean symmetric Dirichlet energy of a map (+infinity if a triangle is flipped or degenerate).
 double symmetric_dirichlet_energy(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,

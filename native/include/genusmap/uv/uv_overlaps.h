@@ -16,8 +16,8 @@ namespace genusmap {
 using CornerUV = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
 
 struct OverlapCount {
-  std::int64_t pairs = 0;   ///< pairs of triangles of the same chart whose interiors intersect
-  bool capped = false;      ///< the pair-test budget ran out (a collapsed chart): `pairs` is a lower bound
+  std::int64_t pairs = 0;  ///< pairs of triangles of the same chart whose interiors intersect
+  bool capped = false;     ///< the pair-test budget ran out (a collapsed chart): `pairs` is a lower bound
 };
 
 /// @param[in] uv  per-corner UVs; chart  per triangle: its chart (-1: ignored)
