@@ -134,6 +134,18 @@ def scatter_loop_uvs(previous, tri_loops, uv):
     return result
 
 
+def _polygon_corner_keys(loop_vertices, polygon_sizes, F, tri_polygon):
+    """One int64 key per (polygon, vertex) pair: ``(loop_keys (L,), corner_keys (3m,))`` for the polygons' loops and
+    for the triangles' corners, equal where a triangle corner is that polygon's loop at that vertex."""
+    loop_vertices = np.asarray(loop_vertices, dtype=np.int64)
+    sizes = np.asarray(polygon_sizes, dtype=np.int64)
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    span = np.int64(max(int(loop_vertices.max(initial=-1)), int(F.max(initial=-1))) + 1)
+    loop_keys = np.repeat(np.arange(len(sizes), dtype=np.int64), sizes) * span + loop_vertices
+    corner_keys = (np.asarray(tri_polygon, dtype=np.int64)[:, None] * span + F).reshape(-1)
+    return loop_keys, corner_keys
+
+
 def polygon_loop_uvs(loop_vertices, polygon_sizes, F, tri_polygon, uv):
     """Per-loop UVs (L, 2) float64 of polygons given as ``loop_vertices`` + ``polygon_sizes`` (a file's faces),
     from per-corner UVs ``uv`` (m, 3, 2) of their triangles ``F`` / ``tri_polygon``.
@@ -142,16 +154,11 @@ def polygon_loop_uvs(loop_vertices, polygon_sizes, F, tri_polygon, uv):
     reader's triangulation is not assumed). Returns ``(loop_uv, missing)``: ``missing`` (L,) bool marks corners no
     triangle covers (their UV is 0).
     """
-    loop_vertices = np.asarray(loop_vertices, dtype=np.int64)
-    sizes = np.asarray(polygon_sizes, dtype=np.int64)
-    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
-    span = np.int64(max(int(loop_vertices.max(initial=-1)), int(F.max(initial=-1))) + 1)
-    loop_keys = np.repeat(np.arange(len(sizes), dtype=np.int64), sizes) * span + loop_vertices
-    corner_keys = (np.asarray(tri_polygon, dtype=np.int64)[:, None] * span + F).reshape(-1)
+    loop_keys, corner_keys = _polygon_corner_keys(loop_vertices, polygon_sizes, F, tri_polygon)
     order = np.argsort(corner_keys, kind="stable")
-    loop_uv = np.zeros((len(loop_vertices), 2), dtype=np.float64)
+    loop_uv = np.zeros((len(loop_keys), 2), dtype=np.float64)
     if len(order) == 0:
-        return loop_uv, np.ones(len(loop_vertices), dtype=bool)
+        return loop_uv, np.ones(len(loop_keys), dtype=bool)
     position = np.minimum(np.searchsorted(corner_keys[order], loop_keys), len(order) - 1)
     found = corner_keys[order][position] == loop_keys
     flat_uv = np.asarray(uv, dtype=np.float64).reshape(-1, 2)
@@ -171,12 +178,7 @@ def polygon_corner_uvs(loop_vertices, polygon_sizes, F, tri_polygon, loop_uv):
     ``loop_vertices`` + ``polygon_sizes``, from the polygons' per-loop UVs ``loop_uv`` (L, 2) (what an OBJ's ``vt``
     lines hold): each triangle corner takes the UV of its polygon's loop at the same vertex (the inverse of
     ``polygon_loop_uvs``). Raises ValueError if a triangle corner is no corner of its polygon."""
-    loop_vertices = np.asarray(loop_vertices, dtype=np.int64)
-    sizes = np.asarray(polygon_sizes, dtype=np.int64)
-    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
-    span = np.int64(max(int(loop_vertices.max(initial=-1)), int(F.max(initial=-1))) + 1)
-    loop_keys = np.repeat(np.arange(len(sizes), dtype=np.int64), sizes) * span + loop_vertices
-    corner_keys = (np.asarray(tri_polygon, dtype=np.int64)[:, None] * span + F).reshape(-1)
+    loop_keys, corner_keys = _polygon_corner_keys(loop_vertices, polygon_sizes, F, tri_polygon)
     order = np.argsort(loop_keys, kind="stable")
     if len(order) == 0:
         if len(corner_keys):
