@@ -352,3 +352,19 @@ def write_torus_obj(path, rings=24, sides=12):
             lines.append(f"f {a + 1} {b + 1} {c + 1} {d + 1}")
     with open(path, "w") as stream:
         stream.write("\n".join(lines) + "\n")
+
+
+def stored_uv_metrics(obj, layer=None):
+    """genusmap's metrics of a UV layer (default the active one) as Blender stores it (float32, per loop):
+    ``(metrics, uv, positions)`` with the per-triangle-corner UVs (m, 3, 2) and the object-space positions."""
+    import importlib
+
+    api = importlib.import_module(OPTIONS.module + ".core.api")
+    mesh = obj.data
+    mesh.calc_loop_triangles()
+    V = grab_array(mesh.vertices, "co", np.float32, 3).astype(np.float64)
+    F = grab_array(mesh.loop_triangles, "vertices", np.int32, 3)
+    loops = grab_array(mesh.loop_triangles, "loops", np.int32, 3)
+    data = (mesh.uv_layers[layer] if layer else mesh.uv_layers.active).data
+    uv = grab_array(data, "uv", np.float32, 2).astype(np.float64)[loops]
+    return api.uv_metrics(V, F, uv, overlaps=False), uv, V

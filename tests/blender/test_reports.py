@@ -13,7 +13,7 @@ import bpy
 import numpy as np
 
 from shapes import genus3_plate_quads, klein_quads, moebius_quads
-from support import OPTIONS, MockLayout, genusmap_cli_report, grab_array, open_sample
+from support import OPTIONS, MockLayout, genusmap_cli_report, open_sample, stored_uv_metrics
 
 
 def module(name):
@@ -189,16 +189,6 @@ class NonOrientableWordingTest(unittest.TestCase):
 class StoredUVMetricsTest(unittest.TestCase):
     """Unwrap's report is measured on the UV layer as Blender stores it after Pack Islands (float32)."""
 
-    def stored_metrics(self, obj, layer):
-        api = module(".core.api")
-        mesh = obj.data
-        mesh.calc_loop_triangles()
-        V = grab_array(mesh.vertices, "co", np.float32, 3).astype(np.float64)
-        F = grab_array(mesh.loop_triangles, "vertices", np.int32, 3)
-        loops = grab_array(mesh.loop_triangles, "loops", np.int32, 3)
-        uv = grab_array(mesh.uv_layers[layer].data, "uv", np.float32, 2).astype(np.float64)[loops]
-        return api.uv_metrics(V, F, uv, overlaps=False), uv
-
     def test_report_is_measured_on_the_stored_uvs(self):
         unwrapping = module(".blender.unwrapping")
         uvmaps = module(".uvmaps")
@@ -210,7 +200,7 @@ class StoredUVMetricsTest(unittest.TestCase):
                 obj = open_sample(sample)
                 (plan,) = unwrapping.unwrap_objects(bpy.context, [obj], seams_mode="cut",
                                                     settings=uvmaps.UnwrapSettings(method=method))
-                measured, uv = self.stored_metrics(obj, plan.layer_name)
+                measured, uv, _ = stored_uv_metrics(obj, plan.layer_name)
                 metrics = plan.result["metrics"]
                 self.assertEqual(metrics["flipped"], measured["flipped"])
                 self.assertAlmostEqual(metrics["symmetric_dirichlet"], measured["symmetric_dirichlet"], places=6)
@@ -238,7 +228,7 @@ class StoredUVMetricsTest(unittest.TestCase):
                              ("execute", "_plan", "_fail", "_write_and_report", "_settings"), method="HARMONIC",
                              seams="CUT")
         self.assertEqual(stub.execute(bpy.context), {"FINISHED"}, stub.reports)
-        measured, _ = self.stored_metrics(obj, obj.data.uv_layers.active.name)
+        measured, _, _ = stored_uv_metrics(obj)
         self.assertGreater(measured["flipped"], 0)
         summary = [text for level, text in stub.reports if "INFO" in level and text.startswith(f"{obj.name}: ")]
         self.assertIn(f", {measured['flipped']} flipped,", summary[0])
@@ -257,7 +247,7 @@ class StoredUVMetricsTest(unittest.TestCase):
                                                 settings=uvmaps.UnwrapSettings(method="harmonic"))
         finally:
             bpy.ops.object.mode_set(mode="OBJECT")
-        measured, _ = self.stored_metrics(obj, plan.layer_name)
+        measured, _, _ = stored_uv_metrics(obj, plan.layer_name)
         self.assertGreater(measured["flipped"], 0)
         self.assertEqual(plan.result["metrics"]["flipped"], measured["flipped"])
 
@@ -269,7 +259,7 @@ class StoredUVMetricsTest(unittest.TestCase):
                                          "--out", out, "--method", "harmonic", "--json")
             bpy.ops.wm.open_mainfile(filepath=out, load_ui=False)
             obj = bpy.data.objects["elephant-with-holes"]
-            measured, _ = self.stored_metrics(obj, obj.data.uv_layers.active.name)
+            measured, _, _ = stored_uv_metrics(obj)
         self.assertGreater(measured["flipped"], 0)
         self.assertEqual(record["metrics"]["flipped"], measured["flipped"], json.dumps(record["metrics"]))
         self.assertEqual(record["computed_metrics"]["flipped"], 0)
@@ -291,7 +281,7 @@ class StoredUVMetricsTest(unittest.TestCase):
                     if suffix == ".blend":
                         bpy.ops.wm.open_mainfile(filepath=out, load_ui=False)
                         obj = next(obj for obj in bpy.data.objects if obj.type == "MESH")
-                        measured, _ = self.stored_metrics(obj, obj.data.uv_layers.active.name)
+                        measured, _, _ = stored_uv_metrics(obj)
                     else:
                         measured = obj_file_metrics(api, out)
                     self.assertIn("computed_metrics", record)

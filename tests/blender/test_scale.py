@@ -9,7 +9,7 @@ import unittest
 import bpy
 import numpy as np
 
-from support import OPTIONS, genusmap_cli, genusmap_cli_report, grab_array, open_sample
+from support import OPTIONS, genusmap_cli, genusmap_cli_report, grab_array, open_sample, stored_uv_metrics
 
 
 def module(name):
@@ -27,19 +27,6 @@ def write_off(path, V, F):
 
 def eight():
     return module(".core.api").read_mesh(os.path.join(OPTIONS.meshes, "eight.off"))
-
-
-def stored_uv_metrics(obj):
-    """genusmap's metrics of the object's active UV layer as Blender stores it, and its world-space positions."""
-    api = module(".core.api")
-    mesh = obj.data
-    mesh.calc_loop_triangles()
-    local = grab_array(mesh.vertices, "co", np.float32, 3).astype(np.float64)
-    F = grab_array(mesh.loop_triangles, "vertices", np.int32, 3)
-    loops = grab_array(mesh.loop_triangles, "loops", np.int32, 3)
-    uv = grab_array(mesh.uv_layers.active.data, "uv", np.float32, 2).astype(np.float64)[loops]
-    world = local + np.asarray(obj.location, dtype=np.float64)
-    return api.uv_metrics(local, F, uv, overlaps=False), local, world
 
 
 class ExtremeScaleTest(unittest.TestCase):
