@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <deque>
-#include <numeric>
 #include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -120,21 +120,20 @@ std::int64_t close_gluing(const Eigen::Ref<const RowMatrixX3i>& F, bool may_glue
   return cut;
 }
 
-}  // namespace
+// The first instance of a kind of repair, for its finding: an input face (or vertex) and a description.
+struct FirstCase {
+  std::int64_t index = -1;
+  std::string text;
+};
 
-ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const VectorXi& face_origin,
-                              Findings& findings) {
-  const int m = static_cast<int>(F.rows());
-  const int corner_count = 3 * m;
-  ManifoldSurface s;
-  s.face_origin = face_origin;
-
-  // 1. Glue face-edges that share an input edge with exactly one other face-edge; an edge with more is split.
+// 1. Glues face-edges that share an input edge with exactly one other face-edge; an edge with more is split (its
+//    face-edges stay loose). Counts those edges in s.nonmanifold_edges. Returns the gluing: per face-edge its mate.
+std::vector<int> glue_input_edges(const Eigen::Ref<const RowMatrixX3i>& F, const VectorXi& face_origin,
+                                  ManifoldSurface& s, FirstCase& first) {
+  const int corner_count = 3 * static_cast<int>(F.rows());
   std::vector<int> mate(static_cast<size_t>(corner_count), -1);
   std::vector<int> input_vertex(static_cast<size_t>(corner_count));
   for (int c = 0; c < corner_count; ++c) input_vertex[c] = corner_vertex(F, c);
-  std::int64_t nm_example = -1;
-  std::string nm_first;
   for_each_edge_run(
       corner_count, input_vertex, [](int) { return true; },
       [&](const std::pair<std::uint64_t, int>* b, const std::pair<std::uint64_t, int>* e) {
@@ -143,20 +142,22 @@ ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const Vec
           mate[b[1].second] = b[0].second;
         } else if (e - b > 2 && s.nonmanifold_edges++ == 0) {
           const int x = b[0].second;
-          nm_example = face_origin[x / 3];
+          first.index = face_origin[x / 3];
           std::ostringstream t;
           t << "edge (" << F(x / 3, x % 3) << ", " << F(x / 3, next3(x % 3)) << ") shared by " << (e - b) << " faces";
-          nm_first = t.str();
+          first.text = t.str();
         }
       });
+  return mate;
+}
 
-  // 2. The true surface: splitting vertices into fans can leave two loose face-edges on the same two vertices.
-  std::vector<int> surface_class;
-  std::vector<std::uint8_t> isolated(static_cast<size_t>(m), 0);
-  s.isolated_faces = close_gluing(F, true, mate, isolated, surface_class);
-
-  // 3. Components and orientation: a 0-1 breadth-first search (edges that keep the neighbour's input orientation
-  //    first), so flips are confined to faces that disagree with their surroundings.
+// 3. Components and orientation: a 0-1 breadth-first search (edges that keep the neighbour's input orientation
+//    first), so flips are confined to faces that disagree with their surroundings; a component most of whose faces
+//    came out reversed is reversed as a whole. Fills s.face_component and adds each component as orientable.
+//    Returns per face +1 (kept) or -1 (flipped).
+std::vector<signed char> orient_components(const Eigen::Ref<const RowMatrixX3i>& F, const std::vector<int>& mate,
+                                           ManifoldSurface& s) {
+  const int m = static_cast<int>(F.rows());
   std::vector<signed char> orient(static_cast<size_t>(m), 0);
   s.face_component = VectorXi::Constant(m, -1);
   std::deque<std::pair<int, signed char>> frontier;
@@ -189,12 +190,16 @@ ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const Vec
     if (2 * reversed > static_cast<std::int64_t>(members.size()))
       for (int f : members) orient[f] = static_cast<signed char>(-orient[f]);
   }
+  return orient;
+}
 
-  // 4. Orientation conflicts: glued pairs whose faces, as oriented, run the edge the same way.
-  std::vector<std::uint8_t> conflict(static_cast<size_t>(corner_count), 0);
-  std::int64_t conflict_example = -1;
-  std::string conflict_first;
-  for (int x = 0; x < corner_count; ++x) {
+// 4. Orientation conflicts: glued pairs whose faces, as oriented, run the edge the same way. Marks their components
+//    non-orientable and counts them in s.conflict_edges. Returns per face-edge 1 where it is on a conflict.
+std::vector<std::uint8_t> find_conflicts(const Eigen::Ref<const RowMatrixX3i>& F, const VectorXi& face_origin,
+                                         const std::vector<int>& mate, const std::vector<signed char>& orient,
+                                         ManifoldSurface& s, FirstCase& first) {
+  std::vector<std::uint8_t> conflict(mate.size(), 0);
+  for (int x = 0; x < static_cast<int>(mate.size()); ++x) {
     const int y = mate[x];
     if (y < x) continue;
     const int f = x / 3, g = y / 3;
@@ -203,38 +208,60 @@ ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const Vec
       conflict[x] = conflict[y] = 1;
       s.component_orientable[s.face_component[f]] = 0;
       if (s.conflict_edges++ == 0) {
-        conflict_example = face_origin[f];
+        first.index = face_origin[f];
         std::ostringstream t;
         t << "edge (" << F(f, x % 3) << ", " << F(f, next3(x % 3)) << ") of face " << face_origin[f];
-        conflict_first = t.str();
+        first.text = t.str();
       }
     }
   }
+  return conflict;
+}
 
-  // 5. The half-edge mesh: the surface cut along conflicts. Where that leaves loose face-edges on the same two
-  //    vertices, those faces are cut loose in the half-edge mesh only (the topology keeps the true surface).
+// The vertices of the half-edge mesh: per corner its vertex class, and the faces cut loose there only.
+struct HalfedgeVertices {
+  std::vector<int> corner_class;
+  std::int64_t loose_faces = 0;
+};
+
+// 5. The half-edge mesh: the surface cut along conflicts. Where that leaves loose face-edges on the same two
+//    vertices, those faces are cut loose in the half-edge mesh only (the topology keeps the true surface). Sets
+//    s.halfedge_edges.
+HalfedgeVertices halfedge_vertices(const Eigen::Ref<const RowMatrixX3i>& F, const std::vector<int>& mate,
+                                   const std::vector<std::uint8_t>& conflict, const std::vector<int>& surface_class,
+                                   ManifoldSurface& s) {
+  const int corner_count = static_cast<int>(mate.size());
   std::vector<int> build_mate = mate;
-  std::vector<int> build_class = surface_class;  // the same when nothing is cut
-  std::int64_t build_loose_count = 0;
+  HalfedgeVertices h;
+  h.corner_class = surface_class;  // the same when nothing is cut
   if (s.conflict_edges > 0) {
     for (int x = 0; x < corner_count; ++x)
       if (conflict[x]) build_mate[x] = -1;
-    std::vector<std::uint8_t> build_loose(static_cast<size_t>(m), 0);
-    build_loose_count = close_gluing(F, false, build_mate, build_loose, build_class);
+    std::vector<std::uint8_t> build_loose(static_cast<size_t>(F.rows()), 0);
+    h.loose_faces = close_gluing(F, false, build_mate, build_loose, h.corner_class);
   }
-  const int build_vertices = build_class.empty() ? 0 : *std::max_element(build_class.begin(), build_class.end()) + 1;
   std::int64_t build_glued_pairs = 0;
   for (int x = 0; x < corner_count; ++x) build_glued_pairs += build_mate[x] > x;
   s.halfedge_edges = corner_count - build_glued_pairs;
+  return h;
+}
 
-  // 6. Outputs.
-  const int surface_vertices =
-      surface_class.empty() ? 0 : *std::max_element(surface_class.begin(), surface_class.end()) + 1;
+inline int class_count(const std::vector<int>& corner_class) {
+  return corner_class.empty() ? 0 : *std::max_element(corner_class.begin(), corner_class.end()) + 1;
+}
+
+// 6. The outputs: the gluing, the vertices of both meshes, and the oriented faces over the half-edge mesh's vertices.
+//    Returns the input face of the first flipped face (-1 if none).
+std::int64_t write_surface(const Eigen::Ref<const RowMatrixX3i>& F, const VectorXi& face_origin,
+                           const std::vector<int>& mate, const std::vector<int>& surface_class,
+                           const std::vector<int>& build_class, const std::vector<signed char>& orient,
+                           ManifoldSurface& s) {
+  const int m = static_cast<int>(F.rows());
   s.mate = Eigen::Map<const RowMatrixX3i>(mate.data(), m, 3);
-  s.vertex_origin.resize(build_vertices);
-  s.surface_vertex_origin.resize(surface_vertices);
+  s.vertex_origin.resize(class_count(build_class));
+  s.surface_vertex_origin.resize(class_count(surface_class));
   s.surface_corner_vertex.resize(m, 3);
-  for (int c = 0; c < corner_count; ++c) {
+  for (int c = 0; c < 3 * m; ++c) {
     const int v = corner_vertex(F, c);
     s.vertex_origin[build_class[c]] = v;
     s.surface_vertex_origin[surface_class[c]] = v;
@@ -251,30 +278,53 @@ ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const Vec
     s.faces(f, 2) = build_class[3 * f + (flip ? 1 : 2)];
     if (flip && s.flipped_faces++ == 0) flip_example = face_origin[f];
   }
+  return flip_example;
+}
+
+// Counts in s.nonmanifold_vertices the input vertices the true surface splits into several fans; the repair for them.
+void report_split_vertices(const Eigen::Ref<const RowMatrixX3i>& F, ManifoldSurface& s, Findings& findings) {
+  const int max_vertex = F.maxCoeff();
+  std::vector<int> fans_per_vertex(static_cast<size_t>(max_vertex + 1), 0);
+  for (int u = 0; u < s.surface_vertex_count(); ++u) ++fans_per_vertex[s.surface_vertex_origin[u]];
+  std::int64_t example = -1, added = 0;
+  for (int v = 0; v <= max_vertex; ++v) {
+    if (fans_per_vertex[v] <= 1) continue;
+    added += fans_per_vertex[v] - 1;
+    if (s.nonmanifold_vertices++ == 0) example = v;
+  }
+  if (s.nonmanifold_vertices > 0)
+    findings.repairs.push_back({"nonmanifold_vertex", s.nonmanifold_vertices, example,
+                                "split " + std::to_string(s.nonmanifold_vertices) +
+                                    " non-manifold vertex/vertices (their faces form several fans) into one vertex "
+                                    "per fan, adding " +
+                                    std::to_string(added) + " vertices; first: vertex " + std::to_string(example)});
+}
+
+}  // namespace
+
+ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const VectorXi& face_origin,
+                              Findings& findings) {
+  const int m = static_cast<int>(F.rows());
+  ManifoldSurface s;
+  s.face_origin = face_origin;
+  FirstCase first_nonmanifold, first_conflict;
+  std::vector<int> mate = glue_input_edges(F, face_origin, s, first_nonmanifold);
+  // 2. The true surface: splitting vertices into fans can leave two loose face-edges on the same two vertices.
+  std::vector<int> surface_class;
+  std::vector<std::uint8_t> isolated(static_cast<size_t>(m), 0);
+  s.isolated_faces = close_gluing(F, true, mate, isolated, surface_class);
+  const std::vector<signed char> orient = orient_components(F, mate, s);
+  const std::vector<std::uint8_t> conflict = find_conflicts(F, face_origin, mate, orient, s, first_conflict);
+  const HalfedgeVertices halfedge = halfedge_vertices(F, mate, conflict, surface_class, s);
+  const std::int64_t first_flip = write_surface(F, face_origin, mate, surface_class, halfedge.corner_class, orient, s);
 
   // 7. Findings, in the order the repairs happened.
   if (s.nonmanifold_edges > 0)
     findings.repairs.push_back(
-        {"nonmanifold_edge", s.nonmanifold_edges, nm_example,
+        {"nonmanifold_edge", s.nonmanifold_edges, first_nonmanifold.index,
          "split " + std::to_string(s.nonmanifold_edges) +
-             " non-manifold edge(s) so that each of their faces has its own copy; first: " + nm_first});
-  {
-    const int max_vertex = F.maxCoeff();
-    std::vector<int> fans_per_vertex(static_cast<size_t>(max_vertex + 1), 0);
-    for (int u = 0; u < surface_vertices; ++u) ++fans_per_vertex[s.surface_vertex_origin[u]];
-    std::int64_t example = -1, added = 0;
-    for (int v = 0; v <= max_vertex; ++v) {
-      if (fans_per_vertex[v] <= 1) continue;
-      added += fans_per_vertex[v] - 1;
-      if (s.nonmanifold_vertices++ == 0) example = v;
-    }
-    if (s.nonmanifold_vertices > 0)
-      findings.repairs.push_back({"nonmanifold_vertex", s.nonmanifold_vertices, example,
-                                  "split " + std::to_string(s.nonmanifold_vertices) +
-                                      " non-manifold vertex/vertices (their faces form several fans) into one vertex "
-                                      "per fan, adding " +
-                                      std::to_string(added) + " vertices; first: vertex " + std::to_string(example)});
-  }
+             " non-manifold edge(s) so that each of their faces has its own copy; first: " + first_nonmanifold.text});
+  report_split_vertices(F, s, findings);
   if (s.isolated_faces > 0) {
     std::int64_t example = -1;
     for (int f = 0; f < m && example < 0; ++f)
@@ -286,18 +336,19 @@ ManifoldSurface make_manifold(const Eigen::Ref<const RowMatrixX3i>& F, const Vec
                                     std::to_string(example)});
   }
   if (s.flipped_faces > 0)
-    findings.repairs.push_back({"flipped_face", s.flipped_faces, flip_example,
+    findings.repairs.push_back({"flipped_face", s.flipped_faces, first_flip,
                                 "flipped " + std::to_string(s.flipped_faces) +
                                     " face(s) so that each component is oriented consistently; first: face " +
-                                    std::to_string(flip_example)});
+                                    std::to_string(first_flip)});
   if (s.conflict_edges > 0) {
     const auto non_orientable =
         std::count(s.component_orientable.begin(), s.component_orientable.end(), std::uint8_t{0});
     findings.warnings.push_back(
-        {"non_orientable", static_cast<std::int64_t>(non_orientable), conflict_example,
-         std::to_string(non_orientable) + " component(s) are non-orientable (each contains a Moebius strip): " +
-             std::to_string(s.conflict_edges) + " edge(s) cannot be oriented consistently; first: " + conflict_first +
-             (build_loose_count > 0 ? " (" + std::to_string(build_loose_count) + " face(s) kept apart)" : "") +
+        {"non_orientable", static_cast<std::int64_t>(non_orientable), first_conflict.index,
+         std::to_string(non_orientable) +
+             " component(s) are non-orientable (each contains a Moebius strip): " + std::to_string(s.conflict_edges) +
+             " edge(s) cannot be oriented consistently; first: " + first_conflict.text +
+             (halfedge.loose_faces > 0 ? " (" + std::to_string(halfedge.loose_faces) + " face(s) kept apart)" : "") +
              ". A non-orientable surface has no genus: it is counted in crosscaps. Cut Handles skips such components, "
              "Unwrap cuts them open along the edges where the orientation clashes."});
   }
