@@ -1,25 +1,17 @@
 #include "genusmap/cut/cut_handles.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <map>
 #include <stdexcept>
 
 #include "genusmap/common/stopwatch.h"
 #include "genusmap/cut/boundary_linking.h"
 #include "genusmap/cut/cut_open.h"
-#include "genusmap/cut/fill_holes.h"
 #include "genusmap/cut/handle_loops.h"
 #include "genusmap/cut/parameter_linking.h"
 #include "genusmap/cut/tree_cotree.h"
-#include "genusmap/field/extremum_constraints.h"
-#include "genusmap/field/harmonic_field.h"
 #include "genusmap/geometry/shortest_paths.h"
 #include "genusmap/mesh/component_submesh.h"
 #include "genusmap/mesh/validate_mesh.h"
-#include "genusmap/reeb/reeb_graph.h"
 #include "genusmap/topology/analyze_topology.h"
 #include "genusmap/topology/graph_components.h"
 
@@ -74,28 +66,15 @@ std::string to_string(LoopKind k) {
 
 namespace {
 
-// Generalized winding number of the closed surface around p (1 inside, 0 outside, sign by orientation).
-double winding_number(const RowMatrixX3d& V, const RowMatrixX3i& F, const Eigen::RowVector3d& p) {
-  double total = 0.0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = (V.row(F(f, 0)) - p).transpose(), b = (V.row(F(f, 1)) - p).transpose(),
-                          c = (V.row(F(f, 2)) - p).transpose();
-    const double la = a.norm(), lb = b.norm(), lc = c.norm();
-    const double numerator = a.dot(b.cross(c));
-    const double denominator = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
-    total += 2.0 * std::atan2(numerator, denominator);
+// Adds each stage's time to the stage of that name in `out`.
+void add_timings(std::vector<StageTime>& out, const std::vector<StageTime>& stages) {
+  for (const StageTime& t : stages) {
+    auto it = std::find_if(out.begin(), out.end(), [&](const StageTime& o) { return o.stage == t.stage; });
+    if (it == out.end())
+      out.push_back(t);
+    else
+      it->seconds += t.seconds;
   }
-  return total / (4.0 * M_PI);
-}
-
-// A handle loop bounds a disk inside the solid, a tunnel loop one outside: tell by whether the loop's centroid lies
-// inside the closed surface.
-// (For a bordered component, the surface with its holes closed by cones.)
-LoopKind classify_loop(const RowMatrixX3d& V, const RowMatrixX3i& F, const std::vector<int>& loop) {
-  Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
-  for (int v : loop) centroid += V.row(v);
-  centroid /= static_cast<double>(loop.size());
-  return std::abs(winding_number(V, F, centroid)) > 0.5 ? LoopKind::handle : LoopKind::tunnel;
 }
 
 // The component cut along `seam` is one disk (handles_only: one genus-0 surface, chi + loops = 2), read from the cut
@@ -108,6 +87,226 @@ bool verify(const Submesh& s, const SurfaceGraph& g, const std::vector<char>& se
          c.components[0].euler_characteristic + c.components[0].boundary_loops == 2;
 }
 
+// One component while it is cut: its arrays, which edges may not be seams, and the cut so far.
+struct ComponentWork {
+  ComponentWork(const Mesh& m, const CutOptions& o) : mesh(m), options(o) {}
+  const Mesh& mesh;
+  const CutOptions& options;
+  Submesh s;
+  SurfaceGraph g;
+  std::vector<char> blocked;    // per edge: a triangulation diagonal (both faces from one user polygon)
+  std::vector<double> weights;  // per edge: its length, kBlocked where blocked
+  std::vector<char> seam;       // per edge: cut
+  std::vector<CutLoop> loops;
+  ComponentCut cc;
+  bool done = false;  // a cut was made that is to be verified
+};
+
+// Why the component cannot be cut (empty: it can): it is non-orientable, or has no area. Builds its arrays if it can.
+std::string prepare(ComponentWork& w, const ComponentTopology& component, const VectorXi* face_polygon) {
+  if (!component.orientable)
+    return "non-orientable (" + std::to_string(component.crosscaps) +
+           " crosscap(s)): it has no handles to cut and cannot be cut into an orientable disk chart";
+  w.s = component_submesh(w.mesh, component.index);
+  if (zero_area_surface(w.s.positions, w.s.faces))
+    // no surface to cut (collinear or coincident vertices): no field, path or disk is defined on it
+    return "it has zero area: its " + std::to_string(w.s.faces.rows()) + " face(s) (first: input face " +
+           std::to_string(w.mesh.surface.face_origin[w.s.mesh_face[0]]) + ") have collinear or coincident vertices";
+  w.g = build_surface_graph(w.s.positions, w.s.faces);
+  const SurfaceGraph& g = w.g;
+  w.blocked.assign(static_cast<size_t>(g.edge_count()), 0);
+  if (face_polygon)
+    for (int e = 0; e < g.edge_count(); ++e) {
+      const int f0 = g.edge_faces[e][0], f1 = g.edge_faces[e][1];
+      w.blocked[e] = f0 >= 0 && f1 >= 0 && (*face_polygon)[w.s.mesh_face[f0]] == (*face_polygon)[w.s.mesh_face[f1]];
+    }
+  w.weights = g.edge_length;
+  for (int e = 0; e < g.edge_count(); ++e)
+    if (w.blocked[e]) w.weights[e] = kBlocked;
+  w.seam.assign(static_cast<size_t>(g.edge_count()), 0);
+  return {};
+}
+
+// Joins every boundary of the component cut along w.seam into one.
+bool link(ComponentWork& w) {
+  return w.options.join == JoinMethod::parameter
+             ? link_boundaries_in_parameter_domain(w.s.positions, w.s.faces, w.g, w.seam, w.weights)
+             : link_boundaries_geodesic(w.s.positions, w.s.faces, w.g, w.seam, w.weights);
+}
+
+// A closed genus-0 component opens into a disk along one path; the path between the two farthest vertices is where
+// Lee's field has its source and sink.
+void single_cut(ComponentWork& w) {
+  const SurfaceGraph& g = w.g;
+  const auto ends = farthest_pair(g);
+  const ShortestPaths sp = shortest_paths(g, {ends[0]}, w.weights);
+  if (!(sp.distance[ends[1]] < kBlocked)) return;
+  std::vector<int> path = sp.path_to_source(ends[1]);
+  // A cut along one edge would leave a two-edge boundary (both copies of the edge join the same two vertices), which
+  // is no triangle mesh: on small meshes, where the farthest vertices are neighbours, the path goes on over one more
+  // edge (to the neighbour of its end farthest from its start).
+  if (path.size() == 2) {
+    int next = -1;
+    double best = -1.0;
+    for (int k = g.vertex_edge_start[path[1]]; k < g.vertex_edge_start[path[1] + 1]; ++k) {
+      const int e = g.vertex_edges[k];
+      const int v = g.other_vertex(e, path[1]);
+      if (v == path[0] || w.blocked[e]) continue;
+      const double d = (w.s.positions.row(v) - w.s.positions.row(path[0])).norm();
+      if (d > best) best = d, next = v;
+    }
+    if (next >= 0) path.push_back(next);
+  }
+  if (path.size() >= 3)
+    for (size_t i = 0; i + 1 < path.size(); ++i) w.seam[find_edge(g, path[i], path[i + 1])] = 1;
+}
+
+// Keeps the Reeb loops cut so far; the tree-cotree cut graph of the surface cut along them does the rest.
+void complete_with_tree_cotree(ComponentWork& w) {
+  const SurfaceGraph& g = w.g;
+  const CutMesh partial = cut_open(w.s.positions, w.s.faces, g, w.seam);
+  const SurfaceGraph pg = build_surface_graph(partial.positions, partial.faces);
+  std::vector<int> original(static_cast<size_t>(pg.edge_count()));
+  std::vector<char> partial_blocked(static_cast<size_t>(pg.edge_count()), 0);
+  for (int e = 0; e < pg.edge_count(); ++e) {
+    original[e] =
+        find_edge(g, partial.vertex_origin[pg.edge_vertices[e][0]], partial.vertex_origin[pg.edge_vertices[e][1]]);
+    partial_blocked[e] = original[e] < 0 || w.blocked[original[e]];
+  }
+  const std::vector<char> rest = tree_cotree_cut(pg, partial_blocked);
+  for (int e = 0; e < pg.edge_count(); ++e)
+    if (rest[e] && original[e] >= 0) w.seam[original[e]] = 1;
+  prune_dangling_seams(g, w.seam);
+}
+
+// Genus > 0 by the Reeb graph: the handle loops, then the boundaries linked into one (or, when some handle got no
+// loop, the rest cut by tree-cotree).
+void cut_reeb_loops(ComponentWork& w, const ComponentTopology& component, Findings& findings, Stopwatch& clock) {
+  ComponentCut& cc = w.cc;
+  HandleLoopOptions loop_options;
+  loop_options.style = w.options.loop_style;
+  loop_options.smoothing = w.options.smoothing;
+  loop_options.smoothing_options = w.options.smoothing_options;
+  HandleLoops found = handle_loops(w.s.positions, w.s.faces, w.g, loop_options, w.blocked);
+  add_timings(findings.timings, found.timings);
+  clock.restart();
+  cc.reeb_loops = found.reeb_loops;
+  cc.critical_points = found.critical_points;
+  cc.loops = static_cast<int>(found.loops.size());
+  for (HandleLoop& h : found.loops) {
+    CutLoop loop;
+    for (int e : cycle_edges(w.g, h.vertices)) w.seam[e] = 1;
+    loop.length = w.mesh.frame.length(cycle_length(w.s.positions, h.vertices));  // in input units
+    loop.vertices = std::move(h.vertices);
+    loop.kind = h.kind;
+    loop.component = component.index;
+    loop.smoothed = h.smoothed;
+    w.loops.push_back(std::move(loop));
+  }
+  if (cc.loops < cc.genus) {
+    cc.reason = "the Reeb graph (" + std::to_string(cc.reeb_loops) + " loops) gave " + std::to_string(cc.loops) +
+                " of " + std::to_string(cc.genus) + " independent non-separating loops";
+    if (cc.loops > 0 && !w.options.handles_only) {
+      complete_with_tree_cotree(w);
+      cc.method = CutMethod::reeb_tree_cotree;
+      cc.reason += "; the remaining handles were cut by the tree-cotree cut graph";
+      w.done = true;
+      clock.lap("tree-cotree");
+    }
+    return;
+  }
+  cc.method = CutMethod::reeb;
+  w.done = w.options.handles_only || link(w);
+  if (!w.done) cc.reason = "linking the boundaries of the cut surface failed";
+  if (w.done && !w.options.handles_only) prune_dangling_seams(w.g, w.seam);
+  clock.lap("joining");
+}
+
+double seam_length(const SurfaceGraph& g, const std::vector<char>& seam) {
+  double length = 0.0;
+  for (int e = 0; e < g.edge_count(); ++e) length += seam[e] ? g.edge_length[e] : 0.0;
+  return length;
+}
+
+// A partial Reeb cut completed by tree-cotree is kept only if it is shorter than the plain tree-cotree cut.
+void prefer_shorter_tree_cotree(ComponentWork& w) {
+  const std::vector<char> plain = tree_cotree_cut(w.g, w.blocked);
+  if (seam_length(w.g, plain) < seam_length(w.g, w.seam) && verify(w.s, w.g, plain, false)) {
+    w.seam = plain;
+    w.loops.clear();
+    w.cc.loops = 0;
+    w.cc.method = CutMethod::tree_cotree;
+    w.cc.reason += ", but the plain tree-cotree cut graph is shorter and was used";
+  }
+}
+
+// The component's seams and loops in Mesh numbering, and the warning its cut calls for.
+void emit(ComponentWork& w, CutResult& result) {
+  const SurfaceGraph& g = w.g;
+  for (int e = 0; e < g.edge_count(); ++e) {
+    if (!w.seam[e]) continue;
+    result.seams.push_back({w.s.mesh_vertex[g.edge_vertices[e][0]], w.s.mesh_vertex[g.edge_vertices[e][1]]});
+    result.seam_length += w.mesh.frame.length(g.edge_length[e]);  // in input units
+  }
+  for (CutLoop& loop : w.loops) {
+    for (int& v : loop.vertices) v = w.s.mesh_vertex[v];
+    result.loops.push_back(std::move(loop));
+  }
+  const ComponentCut& cc = w.cc;
+  if (!cc.disk)
+    result.findings.warnings.push_back(
+        {"cut_not_verified", 1, cc.index,
+         "component " + std::to_string(cc.index) + " could not be cut into a verified disk: " + cc.reason});
+  else if ((cc.method == CutMethod::tree_cotree || cc.method == CutMethod::reeb_tree_cotree) && !cc.reason.empty())
+    result.findings.warnings.push_back(
+        {"cut_fallback", 1, cc.index,
+         "component " + std::to_string(cc.index) + " used the tree-cotree fallback: " + cc.reason});
+}
+
+// Cuts one orientable component with an area: the cut its topology calls for, verified, with the tree-cotree cut
+// graph as the guaranteed fallback.
+void cut_component(ComponentWork& w, const ComponentTopology& component, Findings& findings, Stopwatch& clock) {
+  ComponentCut& cc = w.cc;
+  const bool handles_only = w.options.handles_only;
+  if (cc.genus == 0 && cc.boundary_loops == 1) {
+    cc.method = CutMethod::already_disk;
+    w.done = true;
+  } else if (cc.genus == 0 && cc.boundary_loops == 0) {
+    if (!handles_only) single_cut(w);
+    cc.method = CutMethod::single_cut;
+    w.done = true;
+    clock.lap("joining");
+  } else if (cc.genus == 0) {
+    cc.method = CutMethod::reeb;  // no handle: only the boundaries are linked
+    w.done = handles_only || link(w);
+    if (w.done) prune_dangling_seams(w.g, w.seam);
+    clock.lap("joining");
+  } else if (!w.options.force_tree_cotree) {
+    cut_reeb_loops(w, component, findings, clock);
+  } else {
+    cc.reason = "tree-cotree requested";
+  }
+  if (w.done) {
+    cc.disk = verify(w.s, w.g, w.seam, handles_only);
+    if (!cc.disk) cc.reason = (cc.reason.empty() ? "" : cc.reason + "; ") + "the cut did not verify as a disk";
+    clock.lap("verify");
+  }
+  if (cc.disk && cc.method == CutMethod::reeb_tree_cotree) {
+    prefer_shorter_tree_cotree(w);
+    clock.lap("tree-cotree");
+  }
+  if (!cc.disk && !(cc.genus == 0 && cc.boundary_loops == 1)) {
+    // guaranteed fallback
+    w.seam = tree_cotree_cut(w.g, w.blocked);
+    w.loops.clear();
+    cc.loops = 0;
+    cc.method = CutMethod::tree_cotree;
+    clock.lap("tree-cotree");
+    cc.disk = verify(w.s, w.g, w.seam, false);
+    clock.lap("verify");
+  }
+}
+
 }  // namespace
 
 CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorXi* face_polygon) {
@@ -117,304 +316,23 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
   Stopwatch clock(result.findings.timings);
   const TopologyReport topology = analyze_topology(mesh);
   clock.lap("topology");
-
   for (const ComponentTopology& component : topology.components) {
-    ComponentCut cc;
+    ComponentWork w(mesh, options);
+    ComponentCut& cc = w.cc;
     cc.index = component.index;
     cc.boundary_loops = component.boundary_loops();
-    if (!component.orientable) {
-      cc.genus = -1;
-      cc.reason = "non-orientable (" + std::to_string(component.crosscaps) +
-                  " crosscap(s)): it has no handles to cut and cannot be cut into an orientable disk chart";
-      result.findings.warnings.push_back(
-          {"component_skipped", 1, cc.index, "component " + std::to_string(cc.index) + " was not cut: " + cc.reason});
-      result.components.push_back(cc);
-      continue;
-    }
-    cc.genus = component.genus;
+    cc.genus = component.orientable ? component.genus : -1;
     clock.restart();
-    const Submesh s = component_submesh(mesh, component.index);
-    if (zero_area_surface(s.positions, s.faces)) {
-      // no surface to cut (collinear or coincident vertices): no field, path or disk is defined on it
-      cc.reason = "it has zero area: its " + std::to_string(s.faces.rows()) + " face(s) (first: input face " +
-                  std::to_string(mesh.surface.face_origin[s.mesh_face[0]]) + ") have collinear or coincident vertices";
+    cc.reason = prepare(w, component, face_polygon);
+    if (!cc.reason.empty()) {
       result.findings.warnings.push_back(
           {"component_skipped", 1, cc.index, "component " + std::to_string(cc.index) + " was not cut: " + cc.reason});
       result.components.push_back(cc);
       continue;
     }
-    const SurfaceGraph g = build_surface_graph(s.positions, s.faces);
-    std::vector<char> blocked(static_cast<size_t>(g.edge_count()), 0);
-    if (face_polygon)
-      for (int e = 0; e < g.edge_count(); ++e) {
-        const int f0 = g.edge_faces[e][0], f1 = g.edge_faces[e][1];
-        blocked[e] = f0 >= 0 && f1 >= 0 && (*face_polygon)[s.mesh_face[f0]] == (*face_polygon)[s.mesh_face[f1]];
-      }
-    std::vector<double> weights(g.edge_length);
-    for (int e = 0; e < g.edge_count(); ++e)
-      if (blocked[e]) weights[e] = kBlocked;
-    std::vector<char> seam(static_cast<size_t>(g.edge_count()), 0);
-    std::vector<CutLoop> loops;
-    auto link = [&](std::vector<char>& cuts) {
-      return options.join == JoinMethod::parameter
-                 ? link_boundaries_in_parameter_domain(s.positions, s.faces, g, cuts, weights)
-                 : link_boundaries_geodesic(s.positions, s.faces, g, cuts, weights);
-    };
-    bool done = false;
     clock.lap("setup");
-
-    if (cc.genus == 0 && cc.boundary_loops == 1) {
-      cc.method = CutMethod::already_disk;
-      done = true;
-    } else if (cc.genus == 0 && cc.boundary_loops == 0) {
-      // a closed genus-0 component opens into a disk along one path; the path between the two farthest vertices is
-      // where Lee's field has its source and sink
-      if (!options.handles_only) {
-        const auto ends = farthest_pair(g);
-        const ShortestPaths sp = shortest_paths(g, {ends[0]}, weights);
-        if (sp.distance[ends[1]] < kBlocked) {
-          std::vector<int> path = sp.path_to_source(ends[1]);
-          // A cut along one edge would leave a two-edge boundary (both copies of the edge join the same two
-          // vertices), which is no triangle mesh: on small meshes, where the farthest vertices are neighbours, the
-          // path goes on over one more edge (to the neighbour of its end farthest from its start).
-          if (path.size() == 2) {
-            int next = -1;
-            double best = -1.0;
-            for (int k = g.vertex_edge_start[path[1]]; k < g.vertex_edge_start[path[1] + 1]; ++k) {
-              const int e = g.vertex_edges[k];
-              const int w = g.other_vertex(e, path[1]);
-              if (w == path[0] || blocked[e]) continue;
-              const double d = (s.positions.row(w) - s.positions.row(path[0])).norm();
-              if (d > best) best = d, next = w;
-            }
-            if (next >= 0) path.push_back(next);
-          }
-          if (path.size() >= 3)
-            for (size_t i = 0; i + 1 < path.size(); ++i) seam[find_edge(g, path[i], path[i + 1])] = 1;
-        }
-      }
-      cc.method = CutMethod::single_cut;
-      done = true;
-      clock.lap("joining");
-    } else if (cc.genus == 0) {
-      cc.method = CutMethod::reeb;  // no handle: only the boundaries are linked
-      done = options.handles_only || link(seam);
-      if (done) prune_dangling_seams(g, seam);
-      clock.lap("joining");
-    } else if (!options.force_tree_cotree) {
-      // The Reeb analysis runs on the component with its holes closed by cones, so holes add no Reeb loops. Handle
-      // loops use only the component's own edges, never a boundary edge (cutting there would cut nothing: the loop
-      // would act as an arc between boundary points) and never a blocked one.
-      const FilledSurface filled = fill_holes(s.positions, s.faces, g);
-      const SurfaceGraph gc = filled.cones > 0 ? build_surface_graph(filled.positions, filled.faces) : g;
-      std::vector<int> edge_in_component(static_cast<size_t>(gc.edge_count()), -1);
-      std::vector<double> loop_weights(static_cast<size_t>(gc.edge_count()), kBlocked);
-      std::vector<char> loop_blocked(static_cast<size_t>(gc.edge_count()), 1);
-      for (int e = 0; e < gc.edge_count(); ++e) {
-        const auto [a, b] = gc.edge_vertices[e];
-        if (a >= filled.original_vertices || b >= filled.original_vertices) continue;
-        const int original = filled.cones > 0 ? find_edge(g, a, b) : e;
-        edge_in_component[e] = original;
-        if (original < 0 || g.is_boundary(original) || !(weights[original] < kBlocked)) continue;
-        loop_weights[e] = gc.edge_length[e];
-        loop_blocked[e] = 0;
-      }
-      // Loops keep off boundary vertices: through a boundary vertex a loop would pinch the surface against the hole,
-      // and on meshes with many small holes that cuts off slivers between holes.
-      std::vector<char> on_boundary = boundary_vertices(g);  // the cone vertices after them are not
-      on_boundary.resize(static_cast<size_t>(gc.vertex_count), 0);
-      for (int e = 0; e < gc.edge_count(); ++e)
-        if (on_boundary[gc.edge_vertices[e][0]] || on_boundary[gc.edge_vertices[e][1]]) {
-          loop_weights[e] = kBlocked;
-          loop_blocked[e] = 1;
-        }
-      std::vector<char> usable(static_cast<size_t>(gc.vertex_count), 0);  // has an edge a loop may use
-      for (int e = 0; e < gc.edge_count(); ++e)
-        if (!loop_blocked[e]) usable[gc.edge_vertices[e][0]] = usable[gc.edge_vertices[e][1]] = 1;
-      for (int v = 0; v < gc.vertex_count; ++v) usable[v] = usable[v] && !on_boundary[v];
-      std::vector<char> seam_c(static_cast<size_t>(gc.edge_count()), 0);
-      auto allowed = [&](const std::vector<int>& cycle) {
-        for (int e : cycle_edges(gc, cycle))
-          if (loop_blocked[e]) return false;
-        return true;
-      };
-      // Lee: f = 0 at a source, 1 at a sink, the farthest pair. Para-Graph: f = 0 at the source and 1 at the tip of
-      // every protrusion (constrained extrema with equal values).
-      const auto seeds = farthest_pair(gc);
-      clock.lap("seeds");
-      std::vector<int> constrained{seeds[0]};
-      std::vector<double> values{0.0};
-      if (options.loop_style == LoopStyle::paragraph) {
-        for (int tip : protrusion_extrema(gc, seeds[0]).maxima)
-          if (tip != seeds[0]) constrained.push_back(tip);
-      } else {
-        constrained.push_back(seeds[1]);
-      }
-      values.resize(constrained.size(), 1.0);
-      const Eigen::VectorXd f = harmonic_field(filled.positions, filled.faces, gc, constrained, values);
-      clock.lap("field");
-      const ReebGraph reeb = reeb_graph(gc, f);
-      cc.reeb_loops = reeb.loop_count();
-      cc.critical_points = static_cast<int>(reeb.critical_vertices.size());
-      clock.lap("reeb");
-      const std::vector<ReebCycle> reeb_cycles = reeb.cycle_basis();
-      // Two passes: the chosen style first; if its loops leave some handle uncut (an early loop can make a later
-      // cycle's loops dependent), everything is redone with the other style first.
-      for (int pass = 0; pass < 2 && cc.loops < cc.genus; ++pass) {
-        const bool lee_first = (options.loop_style == LoopStyle::lee) == (pass == 0);
-        if (pass == 1) {
-          std::fill(seam_c.begin(), seam_c.end(), 0);
-          std::fill(seam.begin(), seam.end(), 0);
-          loops.clear();
-          cc.loops = 0;
-        }
-        for (const ReebCycle& reeb_cycle : reeb_cycles) {
-          if (cc.loops == cc.genus) break;
-          // Lee: one walk around the cycle. Para-Graph: the meridian on the closing arc, else on another of its arcs.
-          // When the chosen style's loop is not independent of the loops already cut (Lee's loops share tree paths of
-          // the Reeb graph), the other style's loop of the same Reeb cycle is tried.
-          std::vector<std::vector<int>> candidates;
-          auto add_lee = [&] {
-            candidates.push_back(lee_loop_walk(gc, filled.positions, reeb, reeb_cycle, loop_weights));
-          };
-          auto add_meridians = [&] {
-            for (auto it = reeb_cycle.arcs.rbegin(); it != reeb_cycle.arcs.rend(); ++it)
-              candidates.push_back(meridian_walk(gc, reeb, reeb.arcs[*it]));
-          };
-          if (lee_first) {
-            add_lee();
-            add_meridians();
-          } else {
-            add_meridians();
-            add_lee();
-          }
-          std::vector<std::vector<int>> cycles;
-          for (std::vector<int>& walk : candidates) {
-            // a contour can cross a closed hole: leave out the vertices no loop may use (cones, boundary corners with
-            // only boundary edges) and route around them instead
-            walk.erase(std::remove_if(walk.begin(), walk.end(), [&](int v) { return !usable[v]; }), walk.end());
-            if (walk.size() < 3) continue;
-            walk = route_on_allowed_edges(gc, walk, loop_weights);
-            for (std::vector<int>& c : simple_cycles(walk)) cycles.push_back(std::move(c));
-          }
-          for (const std::vector<int>& cycle : cycles) {
-            // independent: the closed surface stays connected; and the surface itself too (through a hole's cone two
-            // parts could still meet)
-            auto independent = [&](const std::vector<int>& c) {
-              return allowed(c) && keeps_connected(gc, seam_c, c) && (filled.cones == 0 || keeps_connected(g, seam, c));
-            };
-            if (!independent(cycle)) continue;
-            CutLoop loop;
-            loop.vertices = cycle;
-            clock.lap("loops");
-            if (options.smoothing) {
-              std::vector<char> fixed = loop_blocked;
-              for (int e = 0; e < gc.edge_count(); ++e) fixed[e] = fixed[e] || seam_c[e];
-              std::vector<int> smooth =
-                  min_cut_smoothing(gc, filled.positions, filled.faces, cycle, fixed, options.smoothing_options);
-              if (smooth != cycle && independent(smooth)) {
-                loop.vertices = std::move(smooth);
-                loop.smoothed = true;
-              }
-              clock.lap("smoothing");
-            }
-            for (int e : cycle_edges(gc, loop.vertices)) {
-              seam_c[e] = 1;
-              seam[edge_in_component[e]] = 1;
-            }
-            loop.length = mesh.frame.length(cycle_length(s.positions, loop.vertices));  // in input units
-            loop.kind = classify_loop(filled.positions, filled.faces, loop.vertices);
-            loop.component = component.index;
-            loops.push_back(std::move(loop));
-            ++cc.loops;
-            break;
-          }
-          clock.lap("loops");
-        }
-      }
-      if (cc.loops < cc.genus) {
-        cc.reason = "the Reeb graph (" + std::to_string(cc.reeb_loops) + " loops) gave " + std::to_string(cc.loops) +
-                    " of " + std::to_string(cc.genus) + " independent non-separating loops";
-        if (cc.loops > 0 && !options.handles_only) {
-          // keep the Reeb loops; the tree-cotree cut graph of the surface cut along them does the rest
-          const CutMesh partial = cut_open(s.positions, s.faces, g, seam);
-          const SurfaceGraph pg = build_surface_graph(partial.positions, partial.faces);
-          std::vector<int> original(static_cast<size_t>(pg.edge_count()));
-          std::vector<char> partial_blocked(static_cast<size_t>(pg.edge_count()), 0);
-          for (int e = 0; e < pg.edge_count(); ++e) {
-            original[e] = find_edge(g, partial.vertex_origin[pg.edge_vertices[e][0]],
-                                    partial.vertex_origin[pg.edge_vertices[e][1]]);
-            partial_blocked[e] = original[e] < 0 || blocked[original[e]];
-          }
-          const std::vector<char> rest = tree_cotree_cut(pg, partial_blocked);
-          for (int e = 0; e < pg.edge_count(); ++e)
-            if (rest[e] && original[e] >= 0) seam[original[e]] = 1;
-          prune_dangling_seams(g, seam);
-          cc.method = CutMethod::reeb_tree_cotree;
-          cc.reason += "; the remaining handles were cut by the tree-cotree cut graph";
-          done = true;
-          clock.lap("tree-cotree");
-        }
-      } else {
-        cc.method = CutMethod::reeb;
-        done = options.handles_only || link(seam);
-        if (!done) cc.reason = "linking the boundaries of the cut surface failed";
-        if (done && !options.handles_only) prune_dangling_seams(g, seam);
-        clock.lap("joining");
-      }
-    } else {
-      cc.reason = "tree-cotree requested";
-    }
-
-    if (done) {
-      cc.disk = verify(s, g, seam, options.handles_only);
-      if (!cc.disk) cc.reason = (cc.reason.empty() ? "" : cc.reason + "; ") + "the cut did not verify as a disk";
-      clock.lap("verify");
-    }
-    if (cc.disk && cc.method == CutMethod::reeb_tree_cotree) {
-      // a partial Reeb cut completed by tree-cotree is kept only if it is shorter than the plain tree-cotree cut
-      const std::vector<char> plain = tree_cotree_cut(g, blocked);
-      double partial_length = 0.0, plain_length = 0.0;
-      for (int e = 0; e < g.edge_count(); ++e) {
-        partial_length += seam[e] ? g.edge_length[e] : 0.0;
-        plain_length += plain[e] ? g.edge_length[e] : 0.0;
-      }
-      if (plain_length < partial_length && verify(s, g, plain, false)) {
-        seam = plain;
-        loops.clear();
-        cc.loops = 0;
-        cc.method = CutMethod::tree_cotree;
-        cc.reason += ", but the plain tree-cotree cut graph is shorter and was used";
-      }
-      clock.lap("tree-cotree");
-    }
-    if (!cc.disk && cc.genus >= 0 && !(cc.genus == 0 && cc.boundary_loops == 1)) {
-      // guaranteed fallback
-      seam = tree_cotree_cut(g, blocked);
-      loops.clear();
-      cc.loops = 0;
-      cc.method = CutMethod::tree_cotree;
-      clock.lap("tree-cotree");
-      cc.disk = verify(s, g, seam, false);
-      clock.lap("verify");
-    }
-    for (int e = 0; e < g.edge_count(); ++e) {
-      if (!seam[e]) continue;
-      result.seams.push_back({s.mesh_vertex[g.edge_vertices[e][0]], s.mesh_vertex[g.edge_vertices[e][1]]});
-      result.seam_length += mesh.frame.length(g.edge_length[e]);  // in input units
-    }
-    for (CutLoop& loop : loops) {
-      for (int& v : loop.vertices) v = s.mesh_vertex[v];
-      result.loops.push_back(std::move(loop));
-    }
-    if (!cc.disk)
-      result.findings.warnings.push_back(
-          {"cut_not_verified", 1, cc.index,
-           "component " + std::to_string(cc.index) + " could not be cut into a verified disk: " + cc.reason});
-    else if ((cc.method == CutMethod::tree_cotree || cc.method == CutMethod::reeb_tree_cotree) && !cc.reason.empty())
-      result.findings.warnings.push_back(
-          {"cut_fallback", 1, cc.index,
-           "component " + std::to_string(cc.index) + " used the tree-cotree fallback: " + cc.reason});
+    cut_component(w, component, result.findings, clock);
+    emit(w, result);
     result.components.push_back(cc);
   }
   return result;

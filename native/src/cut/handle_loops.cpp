@@ -1,9 +1,17 @@
 #include "genusmap/cut/handle_loops.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
+
+#include "genusmap/common/stopwatch.h"
+#include "genusmap/cut/fill_holes.h"
+#include "genusmap/cut/min_cut_smoothing.h"
+#include "genusmap/field/extremum_constraints.h"
+#include "genusmap/field/harmonic_field.h"
 
 namespace genusmap {
 
@@ -18,6 +26,35 @@ std::vector<int> cycle_edges(const SurfaceGraph& graph, const std::vector<int>& 
   return edges;
 }
 
+bool keeps_connected(const SurfaceGraph& graph, const std::vector<char>& seam, const std::vector<int>& cycle) {
+  std::vector<char> cut = seam;
+  for (int e : cycle_edges(graph, cycle)) cut[e] = 1;
+  std::vector<char> seen(static_cast<size_t>(graph.face_count), 0);
+  std::vector<int> queue{0};
+  seen[0] = 1;
+  for (size_t q = 0; q < queue.size(); ++q) {
+    const int f = queue[q];
+    for (int e : graph.face_edges[f]) {
+      if (cut[e]) continue;
+      const int g = graph.other_face(e, f);
+      if (g >= 0 && !seen[g]) {
+        seen[g] = 1;
+        queue.push_back(g);
+      }
+    }
+  }
+  return static_cast<int>(queue.size()) == graph.face_count;
+}
+
+double cycle_length(const Eigen::Ref<const RowMatrixX3d>& V, const std::vector<int>& cycle) {
+  double length = 0.0;
+  for (size_t i = 0; i < cycle.size(); ++i) length += (V.row(cycle[i]) - V.row(cycle[(i + 1) % cycle.size()])).norm();
+  return length;
+}
+
+namespace {
+
+// Splits a closed walk (v0 ... vk-1, back to v0; consecutive vertices adjacent) into simple cycles, longest first.
 std::vector<std::vector<int>> simple_cycles(const std::vector<int>& closed_walk) {
   std::vector<std::vector<int>> cycles;
   std::vector<int> stack;
@@ -41,6 +78,8 @@ std::vector<std::vector<int>> simple_cycles(const std::vector<int>& closed_walk)
   return cycles;
 }
 
+// Replaces every step of the closed walk that is not an allowed edge (weights[e] == kBlocked, or no edge) by a
+// shortest allowed path. Returns an empty walk if some step cannot be routed.
 std::vector<int> route_on_allowed_edges(const SurfaceGraph& graph, const std::vector<int>& closed_walk,
                                         const std::vector<double>& weights) {
   std::vector<int> out;
@@ -61,28 +100,6 @@ std::vector<int> route_on_allowed_edges(const SurfaceGraph& graph, const std::ve
   return out;
 }
 
-bool keeps_connected(const SurfaceGraph& graph, const std::vector<char>& seam, const std::vector<int>& cycle) {
-  std::vector<char> cut = seam;
-  for (int e : cycle_edges(graph, cycle)) cut[e] = 1;
-  std::vector<char> seen(static_cast<size_t>(graph.face_count), 0);
-  std::vector<int> queue{0};
-  seen[0] = 1;
-  for (size_t q = 0; q < queue.size(); ++q) {
-    const int f = queue[q];
-    for (int e : graph.face_edges[f]) {
-      if (cut[e]) continue;
-      const int g = graph.other_face(e, f);
-      if (g >= 0 && !seen[g]) {
-        seen[g] = 1;
-        queue.push_back(g);
-      }
-    }
-  }
-  return static_cast<int>(queue.size()) == graph.face_count;
-}
-
-namespace {
-
 // Shortest path from `from` to `to` (from first, to last) using only edges between vertices marked in `region`;
 // through the whole surface if the region does not connect them. Empty if unreachable.
 std::vector<int> path_within(const SurfaceGraph& graph, const std::vector<char>& region, int from, int to,
@@ -97,8 +114,7 @@ std::vector<int> path_within(const SurfaceGraph& graph, const std::vector<char>&
   return sp.path_to_source(from);
 }
 
-}  // namespace
-
+// Lee et al.'s closed walk for a Reeb cycle (see the file comment of handle_loops.h).
 std::vector<int> lee_loop_walk(const SurfaceGraph& graph, const Eigen::Ref<const RowMatrixX3d>& V,
                                const ReebGraph& reeb, const ReebCycle& cycle, const std::vector<double>& weights) {
   // the handle's centroid: mean of the vertices on the cycle's contours
@@ -169,6 +185,7 @@ std::vector<int> lee_loop_walk(const SurfaceGraph& graph, const Eigen::Ref<const
   return walk;
 }
 
+// Para-Graph's meridian: the contour of `arc`, snapped to the edges on its lower side. Empty if the contour is open.
 std::vector<int> meridian_walk(const SurfaceGraph& graph, const ReebGraph& reeb, const ReebArc& arc) {
   // consecutive contour edges share a face; their lower endpoints are equal or joined by that face's third edge
   std::vector<int> walk;
@@ -185,10 +202,250 @@ std::vector<int> meridian_walk(const SurfaceGraph& graph, const ReebGraph& reeb,
   return walk;
 }
 
-double cycle_length(const Eigen::Ref<const RowMatrixX3d>& V, const std::vector<int>& cycle) {
-  double length = 0.0;
-  for (size_t i = 0; i < cycle.size(); ++i) length += (V.row(cycle[i]) - V.row(cycle[(i + 1) % cycle.size()])).norm();
-  return length;
+// Generalized winding number of the closed surface around p (1 inside, 0 outside, sign by orientation).
+double winding_number(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                      const Eigen::RowVector3d& p) {
+  double total = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = (V.row(F(f, 0)) - p).transpose(), b = (V.row(F(f, 1)) - p).transpose(),
+                          c = (V.row(F(f, 2)) - p).transpose();
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    const double numerator = a.dot(b.cross(c));
+    const double denominator = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+    total += 2.0 * std::atan2(numerator, denominator);
+  }
+  return total / (4.0 * M_PI);
+}
+
+// The surface loops are looked for on: the component with its holes closed by cones, so holes add no Reeb loops.
+// Loops use only the component's own edges, never a boundary edge (cutting there would cut nothing: the loop would
+// act as an arc between boundary points) and never a blocked one; and they keep off boundary vertices: through a
+// boundary vertex a loop would pinch the surface against the hole, and on meshes with many small holes that cuts off
+// slivers between holes.
+struct LoopSurface {
+  FilledSurface filled;
+  SurfaceGraph graph;                  // of the closed surface
+  std::vector<int> edge_in_component;  // per closed-surface edge: the component's edge (-1: a cone edge)
+  std::vector<double> weights;         // per closed-surface edge: its length, kBlocked where no loop may go
+  std::vector<char> blocked;           // per closed-surface edge: 1 where no loop may go
+  std::vector<char> usable;            // per closed-surface vertex: off the boundary, with an edge a loop may use
+};
+
+LoopSurface loop_surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                         const SurfaceGraph& g, const std::vector<double>& weights) {
+  LoopSurface s;
+  s.filled = fill_holes(V, F, g);
+  const FilledSurface& filled = s.filled;
+  s.graph = filled.cones > 0 ? build_surface_graph(filled.positions, filled.faces) : g;
+  const SurfaceGraph& gc = s.graph;
+  s.edge_in_component.assign(static_cast<size_t>(gc.edge_count()), -1);
+  s.weights.assign(static_cast<size_t>(gc.edge_count()), kBlocked);
+  s.blocked.assign(static_cast<size_t>(gc.edge_count()), 1);
+  for (int e = 0; e < gc.edge_count(); ++e) {
+    const auto [a, b] = gc.edge_vertices[e];
+    if (a >= filled.original_vertices || b >= filled.original_vertices) continue;
+    const int original = filled.cones > 0 ? find_edge(g, a, b) : e;
+    s.edge_in_component[e] = original;
+    if (original < 0 || g.is_boundary(original) || !(weights[original] < kBlocked)) continue;
+    s.weights[e] = gc.edge_length[e];
+    s.blocked[e] = 0;
+  }
+  std::vector<char> on_boundary = boundary_vertices(g);  // the cone vertices after them are not
+  on_boundary.resize(static_cast<size_t>(gc.vertex_count), 0);
+  for (int e = 0; e < gc.edge_count(); ++e)
+    if (on_boundary[gc.edge_vertices[e][0]] || on_boundary[gc.edge_vertices[e][1]]) {
+      s.weights[e] = kBlocked;
+      s.blocked[e] = 1;
+    }
+  s.usable.assign(static_cast<size_t>(gc.vertex_count), 0);
+  for (int e = 0; e < gc.edge_count(); ++e)
+    if (!s.blocked[e]) s.usable[gc.edge_vertices[e][0]] = s.usable[gc.edge_vertices[e][1]] = 1;
+  for (int v = 0; v < gc.vertex_count; ++v) s.usable[v] = s.usable[v] && !on_boundary[v];
+  return s;
+}
+
+// Lee: f = 0 at a source, 1 at a sink, the farthest pair. Para-Graph: f = 0 at the source and 1 at the tip of every
+// protrusion (constrained extrema with equal values).
+Eigen::VectorXd loop_field(const LoopSurface& s, LoopStyle style, Stopwatch& clock) {
+  const auto seeds = farthest_pair(s.graph);
+  clock.lap("seeds");
+  std::vector<int> constrained{seeds[0]};
+  std::vector<double> values{0.0};
+  if (style == LoopStyle::paragraph) {
+    for (int tip : protrusion_extrema(s.graph, seeds[0]).maxima)
+      if (tip != seeds[0]) constrained.push_back(tip);
+  } else {
+    constrained.push_back(seeds[1]);
+  }
+  values.resize(constrained.size(), 1.0);
+  Eigen::VectorXd f = harmonic_field(s.filled.positions, s.filled.faces, s.graph, constrained, values);
+  clock.lap("field");
+  return f;
+}
+
+// A loop drawn for a Reeb cycle, before the checks.
+struct Candidate {
+  std::vector<int> vertices;
+  LoopSource source;
+};
+
+// The simple cycles of a Reeb cycle's loops, in the order they are tried. Lee: one walk around the cycle.
+// Para-Graph: the meridian on the closing arc, else on another of its arcs. The chosen style's loops come first; the
+// other style's loops of the same Reeb cycle follow, for when the first are not independent of the loops already cut
+// (Lee's loops share tree paths of the Reeb graph).
+std::vector<Candidate> candidate_cycles(const LoopSurface& s, const ReebGraph& reeb, const ReebCycle& cycle,
+                                        bool lee_first) {
+  std::vector<Candidate> walks;
+  auto add_lee = [&] {
+    walks.push_back({lee_loop_walk(s.graph, s.filled.positions, reeb, cycle, s.weights), LoopSource::lee_walk});
+  };
+  auto add_meridians = [&] {
+    for (auto it = cycle.arcs.rbegin(); it != cycle.arcs.rend(); ++it)
+      walks.push_back({meridian_walk(s.graph, reeb, reeb.arcs[*it]), LoopSource::meridian});
+  };
+  if (lee_first) {
+    add_lee();
+    add_meridians();
+  } else {
+    add_meridians();
+    add_lee();
+  }
+  std::vector<Candidate> cycles;
+  for (Candidate& walk : walks) {
+    // a contour can cross a closed hole: leave out the vertices no loop may use (cones, boundary corners with only
+    // boundary edges) and route around them instead
+    std::vector<int>& w = walk.vertices;
+    w.erase(std::remove_if(w.begin(), w.end(), [&](int v) { return !s.usable[v]; }), w.end());
+    if (w.size() < 3) continue;
+    w = route_on_allowed_edges(s.graph, w, s.weights);
+    for (std::vector<int>& c : simple_cycles(w)) cycles.push_back({std::move(c), walk.source});
+  }
+  return cycles;
+}
+
+// The loops found so far, as cuts of the closed surface and of the component.
+class LoopSet {
+ public:
+  LoopSet(const SurfaceGraph& component, const LoopSurface& surface)
+      : component_(component),
+        surface_(surface),
+        seam_closed_(static_cast<size_t>(surface.graph.edge_count()), 0),
+        seam_(static_cast<size_t>(component.edge_count()), 0) {}
+
+  // Uses allowed edges only and is independent of the loops so far: the closed surface cut along all of them stays
+  // connected; and the component itself too (through a hole's cone two parts could still meet).
+  bool independent(const std::vector<int>& cycle) const {
+    for (int e : cycle_edges(surface_.graph, cycle))
+      if (surface_.blocked[e]) return false;
+    return keeps_connected(surface_.graph, seam_closed_, cycle) &&
+           (surface_.filled.cones == 0 || keeps_connected(component_, seam_, cycle));
+  }
+
+  // What a smoothed loop may not cross: the edges no loop may use, and the loops so far.
+  std::vector<char> fixed_edges() const {
+    std::vector<char> fixed = surface_.blocked;
+    for (size_t e = 0; e < fixed.size(); ++e) fixed[e] = fixed[e] || seam_closed_[e];
+    return fixed;
+  }
+
+  void add(HandleLoop loop) {
+    for (int e : cycle_edges(surface_.graph, loop.vertices)) {
+      seam_closed_[e] = 1;
+      seam_[surface_.edge_in_component[e]] = 1;
+    }
+    loops.push_back(std::move(loop));
+  }
+
+  void clear() {
+    std::fill(seam_closed_.begin(), seam_closed_.end(), 0);
+    std::fill(seam_.begin(), seam_.end(), 0);
+    loops.clear();
+  }
+
+  std::vector<HandleLoop> loops;
+
+ private:
+  const SurfaceGraph& component_;
+  const LoopSurface& surface_;
+  std::vector<char> seam_closed_, seam_;
+};
+
+// Adds the first candidate that passes the checks, smoothed when its smoothing passes them too. False if none does.
+bool take_loop(LoopSet& set, const LoopSurface& s, std::vector<Candidate>& cycles, int reeb_cycle,
+               const HandleLoopOptions& options, Stopwatch& clock) {
+  for (Candidate& cycle : cycles) {
+    if (!set.independent(cycle.vertices)) continue;
+    HandleLoop loop;
+    loop.vertices = cycle.vertices;
+    loop.source = cycle.source;
+    loop.reeb_cycle = reeb_cycle;
+    clock.lap("loops");
+    if (options.smoothing) {
+      std::vector<int> smooth = min_cut_smoothing(s.graph, s.filled.positions, s.filled.faces, cycle.vertices,
+                                                  set.fixed_edges(), options.smoothing_options);
+      if (smooth != cycle.vertices && set.independent(smooth)) {
+        loop.vertices = std::move(smooth);
+        loop.smoothed = true;
+      }
+      clock.lap("smoothing");
+    }
+    loop.kind = classify_loop(s.filled.positions, s.filled.faces, loop.vertices);
+    set.add(std::move(loop));
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+LoopKind classify_loop(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                       const std::vector<int>& loop) {
+  Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
+  for (int v : loop) centroid += V.row(v);
+  centroid /= static_cast<double>(loop.size());
+  return std::abs(winding_number(V, F, centroid)) > 0.5 ? LoopKind::handle : LoopKind::tunnel;
+}
+
+HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                         const SurfaceGraph& graph, const HandleLoopOptions& options,
+                         const std::vector<char>& blocked) {
+  if (!blocked.empty() && blocked.size() != static_cast<size_t>(graph.edge_count()))
+    throw std::invalid_argument("handle_loops: blocked has " + std::to_string(blocked.size()) +
+                                " entries but the surface has " + std::to_string(graph.edge_count()) + " edges");
+  HandleLoops result;
+  Stopwatch clock(result.timings);
+  result.boundary_loops = static_cast<int>(boundary_loops(graph).size());
+  result.genus = (2 - euler_characteristic(graph) - result.boundary_loops) / 2;
+  if (result.genus <= 0) return result;
+  std::vector<double> weights(graph.edge_length);
+  for (size_t e = 0; e < blocked.size(); ++e)
+    if (blocked[e]) weights[e] = kBlocked;
+  const LoopSurface surface = loop_surface(V, F, graph, weights);
+  const Eigen::VectorXd f = loop_field(surface, options.style, clock);
+  const ReebGraph reeb = reeb_graph(surface.graph, f);
+  result.reeb_loops = reeb.loop_count();
+  result.critical_points = static_cast<int>(reeb.critical_vertices.size());
+  clock.lap("reeb");
+  const std::vector<ReebCycle> reeb_cycles = reeb.cycle_basis();
+  // Two passes: the chosen style first; if its loops leave some handle uncut (an early loop can make a later cycle's
+  // loops dependent), everything is redone with the other style first.
+  LoopSet set(graph, surface);
+  for (int pass = 0; pass < 2 && static_cast<int>(set.loops.size()) < result.genus; ++pass) {
+    const bool lee_first = (options.style == LoopStyle::lee) == (pass == 0);
+    set.clear();
+    for (size_t c = 0; c < reeb_cycles.size() && static_cast<int>(set.loops.size()) < result.genus; ++c) {
+      std::vector<Candidate> cycles = candidate_cycles(surface, reeb, reeb_cycles[c], lee_first);
+      take_loop(set, surface, cycles, static_cast<int>(c), options, clock);
+      clock.lap("loops");
+    }
+  }
+  result.loops = std::move(set.loops);
+  return result;
+}
+
+HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                         const HandleLoopOptions& options) {
+  return handle_loops(V, F, build_surface_graph(V, F), options);
 }
 
 }  // namespace genusmap

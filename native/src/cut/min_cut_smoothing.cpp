@@ -60,6 +60,129 @@ std::vector<char> strip_faces(const SurfaceGraph& graph, const Eigen::Ref<const 
   return in_strip;
 }
 
+// Left / right sides of the loop inside the strip: the faces that run each loop edge forward (+1) / backward (-1),
+// flooded inside the strip without crossing the loop. Empty when the strip is not two-sided (a flood meets the other
+// side).
+std::vector<signed char> strip_sides(const SurfaceGraph& graph, const std::vector<char>& in_strip,
+                                     const std::vector<int>& loop, const std::vector<int>& loop_edges,
+                                     const std::vector<char>& on_loop) {
+  std::vector<signed char> side(static_cast<size_t>(graph.face_count), 0);
+  std::vector<int> queue;
+  for (size_t i = 0; i < loop.size(); ++i) {
+    const int e = loop_edges[i];
+    const bool forward = graph.edge_vertices[e][0] == loop[i];  // the loop runs a->b on this edge
+    const int left = graph.edge_faces[e][forward ? 0 : 1], right = graph.edge_faces[e][forward ? 1 : 0];
+    for (auto [f, s] : {std::pair<int, signed char>{left, 1}, {right, -1}}) {
+      if (f < 0 || !in_strip[f]) continue;
+      if (side[f] == -s) return {};
+      if (side[f] == 0) {
+        side[f] = s;
+        queue.push_back(f);
+      }
+    }
+  }
+  for (size_t q = 0; q < queue.size(); ++q) {
+    const int f = queue[q];
+    for (int e : graph.face_edges[f]) {
+      if (on_loop[e]) continue;
+      const int g = graph.other_face(e, f);
+      if (g < 0 || !in_strip[g]) continue;
+      if (side[g] == 0) {
+        side[g] = side[f];
+        queue.push_back(g);
+      } else if (side[g] != side[f]) {
+        return {};
+      }
+    }
+  }
+  return side;
+}
+
+// The source side of the minimum cut of the strip's dual graph (a node per sided face, `node` numbering them; the
+// source joined to the left side's outer faces, the sink to the right side's): per node, 1 if on the source side.
+// Empty when one side has no outer face.
+std::vector<char> min_cut_source_side(const SurfaceGraph& graph, const Eigen::Ref<const RowMatrixX3d>& V,
+                                      const Eigen::Ref<const RowMatrixX3i>& F, const std::vector<signed char>& side,
+                                      const std::vector<long>& node, long count, const std::vector<char>& blocked,
+                                      double mean_length, const SmoothingOptions& options) {
+  const long source = count, sink = count + 1;
+  FlowGraph g(static_cast<size_t>(count + 2));
+  const double infinite = 1e30;
+  bool has_source = false, has_sink = false;
+  auto normal = [&](int f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    return Eigen::Vector3d((b - a).cross(c - a));
+  };
+  for (int e = 0; e < graph.edge_count(); ++e) {
+    const int f0 = graph.edge_faces[e][0], f1 = graph.edge_faces[e][1];
+    const bool in0 = f0 >= 0 && node[f0] >= 0, in1 = f1 >= 0 && node[f1] >= 0;
+    if (in0 && in1) {
+      const Eigen::Vector3d n0 = normal(f0), n1 = normal(f1);
+      const double denom = n0.norm() * n1.norm();
+      const double cosine = denom > 0 ? n0.dot(n1) / denom : 1.0;
+      const double c =
+          blocked[e] ? infinite : options.dihedral_weight * 0.5 * (1.0 + cosine) + graph.edge_length[e] / mean_length;
+      add_arc_pair(g, node[f0], node[f1], c);
+    } else if (in0 != in1) {
+      // an outer edge of the strip: its face is a terminal of its side
+      const int f = in0 ? f0 : f1;
+      if (side[f] > 0) {
+        add_arc_pair(g, source, node[f], infinite);
+        has_source = true;
+      } else {
+        add_arc_pair(g, node[f], sink, infinite);
+        has_sink = true;
+      }
+    }
+  }
+  if (!has_source || !has_sink) return {};
+  boost::boykov_kolmogorov_max_flow(g, source, sink);
+  // reachable from the source through unsaturated arcs
+  auto residual = boost::get(boost::edge_residual_capacity, g);
+  std::vector<char> reach(static_cast<size_t>(count + 2), 0);
+  std::vector<long> stack{source};
+  reach[source] = 1;
+  while (!stack.empty()) {
+    const long u = stack.back();
+    stack.pop_back();
+    for (auto [it, end] = boost::out_edges(u, g); it != end; ++it) {
+      const long v = static_cast<long>(boost::target(*it, g));
+      if (!reach[v] && residual[*it] > 1e-12) {
+        reach[v] = 1;
+        stack.push_back(v);
+      }
+    }
+  }
+  return reach;
+}
+
+// The cut edges between the two sides, oriented with the source side on their left, as one simple cycle; empty if
+// they do not form one.
+std::vector<int> cut_cycle(const SurfaceGraph& graph, const std::vector<long>& node, const std::vector<char>& reach) {
+  std::map<int, int> next;
+  for (int e = 0; e < graph.edge_count(); ++e) {
+    const int f0 = graph.edge_faces[e][0], f1 = graph.edge_faces[e][1];
+    if (f0 < 0 || f1 < 0 || node[f0] < 0 || node[f1] < 0) continue;
+    if (reach[node[f0]] == reach[node[f1]]) continue;
+    // face 0 runs a->b; with face 0 on the source side the cycle runs a->b
+    int a = graph.edge_vertices[e][0], b = graph.edge_vertices[e][1];
+    if (!reach[node[f0]]) std::swap(a, b);
+    if (next.count(a)) return {};
+    next[a] = b;
+  }
+  if (next.size() < 3) return {};
+  std::vector<int> cycle{next.begin()->first};
+  while (true) {
+    auto it = next.find(cycle.back());
+    if (it == next.end()) return {};
+    if (it->second == cycle.front()) break;
+    cycle.push_back(it->second);
+    if (cycle.size() > next.size()) return {};
+  }
+  if (cycle.size() != next.size()) return {};
+  return cycle;
+}
+
 }  // namespace
 
 std::vector<int> min_cut_smoothing(const SurfaceGraph& graph, const Eigen::Ref<const RowMatrixX3d>& V,
@@ -74,122 +197,17 @@ std::vector<int> min_cut_smoothing(const SurfaceGraph& graph, const Eigen::Ref<c
 
   for (int rings = options.rings; rings >= 1; rings /= 2) {
     const std::vector<char> in_strip = strip_faces(graph, F, loop, rings);
-    // left / right sides: the faces that run each loop edge forward / backward, flooded inside the strip
-    std::vector<signed char> side(static_cast<size_t>(graph.face_count), 0);
-    std::vector<int> queue;
-    bool two_sided = true;
-    for (size_t i = 0; i < loop.size(); ++i) {
-      const int e = loop_edges[i];
-      const bool forward = graph.edge_vertices[e][0] == loop[i];  // the loop runs a->b on this edge
-      const int left = graph.edge_faces[e][forward ? 0 : 1], right = graph.edge_faces[e][forward ? 1 : 0];
-      for (auto [f, s] : {std::pair<int, signed char>{left, 1}, {right, -1}}) {
-        if (f < 0 || !in_strip[f]) continue;
-        if (side[f] == -s) two_sided = false;
-        if (side[f] == 0) {
-          side[f] = s;
-          queue.push_back(f);
-        }
-      }
-    }
-    for (size_t q = 0; q < queue.size() && two_sided; ++q) {
-      const int f = queue[q];
-      for (int e : graph.face_edges[f]) {
-        if (on_loop[e]) continue;
-        const int g = graph.other_face(e, f);
-        if (g < 0 || !in_strip[g]) continue;
-        if (side[g] == 0) {
-          side[g] = side[f];
-          queue.push_back(g);
-        } else if (side[g] != side[f]) {
-          two_sided = false;
-        }
-      }
-    }
-    if (!two_sided) continue;
-
+    const std::vector<signed char> side = strip_sides(graph, in_strip, loop, loop_edges, on_loop);
+    if (side.empty()) continue;
     // dual graph of the strip: node per strip face, plus source (left outer side) and sink (right outer side)
     std::vector<long> node(static_cast<size_t>(graph.face_count), -1);
     long count = 0;
     for (int f = 0; f < graph.face_count; ++f)
       if (in_strip[f] && side[f] != 0) node[f] = count++;
-    const long source = count, sink = count + 1;
-    FlowGraph g(static_cast<size_t>(count + 2));
-    const double infinite = 1e30;
-    bool has_source = false, has_sink = false;
-    auto normal = [&](int f) {
-      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-      return Eigen::Vector3d((b - a).cross(c - a));
-    };
-    for (int e = 0; e < graph.edge_count(); ++e) {
-      const int f0 = graph.edge_faces[e][0], f1 = graph.edge_faces[e][1];
-      const bool in0 = f0 >= 0 && node[f0] >= 0, in1 = f1 >= 0 && node[f1] >= 0;
-      if (in0 && in1) {
-        const Eigen::Vector3d n0 = normal(f0), n1 = normal(f1);
-        const double denom = n0.norm() * n1.norm();
-        const double cosine = denom > 0 ? n0.dot(n1) / denom : 1.0;
-        const double c =
-            blocked[e] ? infinite : options.dihedral_weight * 0.5 * (1.0 + cosine) + graph.edge_length[e] / mean_length;
-        add_arc_pair(g, node[f0], node[f1], c);
-      } else if (in0 != in1) {
-        // an outer edge of the strip: its face is a terminal of its side
-        const int f = in0 ? f0 : f1;
-        if (side[f] > 0) {
-          add_arc_pair(g, source, node[f], infinite);
-          has_source = true;
-        } else {
-          add_arc_pair(g, node[f], sink, infinite);
-          has_sink = true;
-        }
-      }
-    }
-    if (!has_source || !has_sink) continue;
-    boost::boykov_kolmogorov_max_flow(g, source, sink);
-    // source side of the minimum cut: reachable from the source through unsaturated arcs
-    auto residual = boost::get(boost::edge_residual_capacity, g);
-    std::vector<char> reach(static_cast<size_t>(count + 2), 0);
-    std::vector<long> stack{source};
-    reach[source] = 1;
-    while (!stack.empty()) {
-      const long u = stack.back();
-      stack.pop_back();
-      for (auto [it, end] = boost::out_edges(u, g); it != end; ++it) {
-        const long v = static_cast<long>(boost::target(*it, g));
-        if (!reach[v] && residual[*it] > 1e-12) {
-          reach[v] = 1;
-          stack.push_back(v);
-        }
-      }
-    }
-    // cut edges, oriented with the source side on their left, must form one simple cycle
-    std::map<int, int> next;
-    bool simple = true;
-    for (int e = 0; e < graph.edge_count(); ++e) {
-      const int f0 = graph.edge_faces[e][0], f1 = graph.edge_faces[e][1];
-      if (f0 < 0 || f1 < 0 || node[f0] < 0 || node[f1] < 0) continue;
-      if (reach[node[f0]] == reach[node[f1]]) continue;
-      // face 0 runs a->b; with face 0 on the source side the cycle runs a->b
-      int a = graph.edge_vertices[e][0], b = graph.edge_vertices[e][1];
-      if (!reach[node[f0]]) std::swap(a, b);
-      if (next.count(a)) simple = false;
-      next[a] = b;
-    }
-    if (!simple || next.size() < 3) continue;
-    std::vector<int> cycle{next.begin()->first};
-    while (true) {
-      auto it = next.find(cycle.back());
-      if (it == next.end()) {
-        simple = false;
-        break;
-      }
-      if (it->second == cycle.front()) break;
-      cycle.push_back(it->second);
-      if (cycle.size() > next.size()) {
-        simple = false;
-        break;
-      }
-    }
-    if (!simple || cycle.size() != next.size()) continue;
-    return cycle;
+    const std::vector<char> reach = min_cut_source_side(graph, V, F, side, node, count, blocked, mean_length, options);
+    if (reach.empty()) continue;
+    std::vector<int> cycle = cut_cycle(graph, node, reach);
+    if (!cycle.empty()) return cycle;
   }
   return loop;
 }

@@ -1,6 +1,9 @@
 #pragma once
 /// @file handle_loops.h
-/// One closed loop per Reeb-graph cycle, on mesh edges:
+/// The handle loops of one connected orientable surface: g independent non-separating closed loops on mesh edges,
+/// one per handle, each classed as a handle loop (it spans a disk inside the solid) or a tunnel loop (a disk outside).
+/// They are found on the surface with its holes closed by cones (so holes add no loops), from the Reeb graph of a
+/// harmonic field, one loop per cycle of the graph's cycle basis:
 /// - Lee et al.: a representative vertex per step of the cycle (the one nearest the handle's centroid), joined to
 ///   the next one by a shortest path inside the node between them (Dijkstra). Deviation: the representatives are
 ///   taken on the cycle's arcs (contours) rather than inside its nodes, because with an exact Reeb graph two arcs
@@ -9,39 +12,82 @@
 ///   the handle and down the other;
 /// - Para-Graph: the meridian, an iso-contour of the field on the arc that closes the cycle, snapped to the edges just
 ///   below it.
-/// and the checks every loop must pass: it is a simple cycle of mesh edges and cutting it (with the loops already
-/// cut) keeps the surface connected.
+/// Every loop passes the checks: it is a simple cycle of mesh edges, uses no blocked or boundary edge and no boundary
+/// vertex, and cutting it with the loops already found keeps the surface connected. Each is then optionally smoothed
+/// by a minimum cut (min_cut_smoothing), and kept smoothed only if the smoothed loop passes the same checks.
+/// Nothing is cut: the loops are returned in the surface's own vertex numbering.
 
+#include <array>
 #include <vector>
 
+#include "genusmap/common/enum_names.h"
+#include "genusmap/common/findings.h"
 #include "genusmap/common/types.h"
+#include "genusmap/cut/cut_handles.h"
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/shortest_paths.h"
 #include "genusmap/reeb/reeb_graph.h"
 
 namespace genusmap {
 
+/// What drew a handle loop (HandleLoop::source).
+enum class LoopSource { lee_walk, meridian };
+template <>
+struct EnumNames<LoopSource> {
+  static constexpr const char* option = "loop source";
+  static constexpr std::array<EnumName<LoopSource>, 2> names{
+      {{LoopSource::lee_walk, "lee-walk"}, {LoopSource::meridian, "meridian"}}};
+};
+
+struct HandleLoopOptions {
+  LoopStyle style = LoopStyle::lee;    ///< the loop tried first for each Reeb cycle: Lee's walk or the meridian
+  bool smoothing = true;               ///< min-cut smoothing of every loop (Lee eq. 1)
+  SmoothingOptions smoothing_options;  ///< strip width and crease weight
+};
+
+struct HandleLoop {
+  std::vector<int> vertices;  ///< the closed loop: vertices of the surface, consecutive ones (and last, first) joined
+  LoopKind kind = LoopKind::unknown;
+  LoopSource source = LoopSource::lee_walk;
+  int reeb_cycle = -1;    ///< the cycle of the Reeb graph's cycle basis it was drawn for
+  bool smoothed = false;  ///< replaced by its min-cut smoothing
+};
+
+struct HandleLoops {
+  int genus = 0;                   ///< (2 - chi - boundary loops) / 2
+  int boundary_loops = 0;          ///< holes of the surface (closed by cones for the search)
+  int reeb_loops = -1;             ///< independent loops of the Reeb graph (-1: not computed, genus 0)
+  int critical_points = -1;        ///< critical vertices of the field
+  std::vector<HandleLoop> loops;   ///< independent and non-separating, at most `genus` of them
+  std::vector<StageTime> timings;  ///< seeds, field, reeb, loops, smoothing
+};
+
+/// @param[in] V  #V by 3 positions of one connected, orientable, manifold surface (closed, or with any number of
+///               boundary loops)
+/// @param[in] F  #F by 3 faces, consistently oriented
+/// @param[in] graph  build_surface_graph(V, F)
+/// @param[in] blocked  per edge of `graph`: 1 if no loop may use it (e.g. polygon diagonals); empty: none
+/// @return the loops found; fewer than the genus when some handle got no loop that passes the checks
+HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                         const SurfaceGraph& graph, const HandleLoopOptions& options = {},
+                         const std::vector<char>& blocked = {});
+
+/// The same, building the edge graph itself.
+HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                         const HandleLoopOptions& options = {});
+
+/// Whether a closed loop on a closed surface spans a disk inside it (handle) or outside it (tunnel), told by the
+/// winding number of the surface around the loop's vertex centroid.
+/// @param[in] V, F  a closed oriented surface (a bordered one with its holes closed, e.g. by fill_holes)
+LoopKind classify_loop(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                       const std::vector<int>& loop);
+
 /// Edge ids of a closed vertex cycle (v0 v1 ... vk-1, back to v0); throws std::logic_error if two consecutive
 /// vertices are not joined by an edge.
 std::vector<int> cycle_edges(const SurfaceGraph& graph, const std::vector<int>& cycle);
 
-/// Splits a closed walk (v0 ... vk-1, back to v0; consecutive vertices adjacent) into simple cycles, longest first.
-std::vector<std::vector<int>> simple_cycles(const std::vector<int>& closed_walk);
-
-/// Replaces every step of the closed walk that is not an allowed edge (weights[e] == kBlocked, or no edge) by a
-/// shortest allowed path. Returns an empty walk if some step cannot be routed.
-std::vector<int> route_on_allowed_edges(const SurfaceGraph& graph, const std::vector<int>& closed_walk,
-                                        const std::vector<double>& weights);
-
 /// True if cutting along `seam` (per edge) plus the edges of `cycle` leaves the faces connected.
 bool keeps_connected(const SurfaceGraph& graph, const std::vector<char>& seam, const std::vector<int>& cycle);
-
-/// Lee et al.'s closed walk for a Reeb cycle.
-std::vector<int> lee_loop_walk(const SurfaceGraph& graph, const Eigen::Ref<const RowMatrixX3d>& V,
-                               const ReebGraph& reeb, const ReebCycle& cycle, const std::vector<double>& weights);
-
-/// Para-Graph's meridian: the contour of `arc`, snapped to the edges on its lower side. Empty if the contour is open.
-std::vector<int> meridian_walk(const SurfaceGraph& graph, const ReebGraph& reeb, const ReebArc& arc);
 
 /// Length of a closed vertex cycle.
 double cycle_length(const Eigen::Ref<const RowMatrixX3d>& V, const std::vector<int>& cycle);
