@@ -8,6 +8,8 @@ can test them.
 
 import numpy as np
 
+from .core import report as reporting
+
 
 def edge_keys(pairs, vertex_count):
     """One int64 key per undirected vertex pair: ``min * vertex_count + max``. ``pairs`` is (k, 2)."""
@@ -130,21 +132,23 @@ def cut_summary_line(result, name=None):
     return f"{name}: {text}" if name else text
 
 
-def cut_messages(result, name, handles_only=False):
-    """[(level, text)] beyond the summary line: fallbacks, cuts that are not one disk,
-    repairs and warnings of the mesh stage. ``level`` is "INFO" or "WARNING"."""
-    messages = []
+def cut_details(result, name, handles_only=False):
+    """[(level, text)] of Cut Handles' own findings: fallbacks and cuts that are not one disk."""
+    details = []
     for component in result.get("components", []):
         where = f"{name}: component {component.get('index')}"
         reason = component.get("reason")
         suffix = f" ({reason})" if reason else ""
         method = component.get("method")
         if method in FALLBACK_METHODS:
-            messages.append(("WARNING", f"{where}: fell back to {method} loops{suffix}"))
+            details.append(("WARNING", f"{where}: fell back to {method} loops{suffix}"))
         elif not handles_only and not component.get("disk", False):
-            messages.append(("WARNING", f"{where}: the cut-open component is not one disk{suffix}"))
-    for repair in result.get("repairs", []):
-        messages.append(("INFO", f"{name}: repaired in the computation only: {repair.get('message', repair)}"))
-    for warning in result.get("warnings", []):
-        messages.append(("WARNING", f"{name}: {warning.get('message', warning)}"))
-    return messages
+            details.append(("WARNING", f"{where}: the cut-open component is not one disk{suffix}"))
+    return details
+
+
+def cut_report_lines(result, name, handles_only=False):
+    """The report of one cut mesh (``core.report.report_lines``): the summary line, the fallbacks and cuts that are
+    not one disk, the repairs and warnings of the mesh stage."""
+    return reporting.report_lines(cut_summary_line(result, name=name), result, name,
+                                  cut_details(result, name, handles_only=handles_only))

@@ -5,19 +5,18 @@
 - which mesh edges lie inside that part (``interior_edges``), so seams are read and written only there;
 - per-loop UVs from ``genusmap.unwrap``'s per-corner UVs (``scatter_loop_uvs``, ``polygon_loop_uvs``);
 - ``UnwrapSettings``: the user's choices (operator redo panel, command line) as ``genusmap.unwrap`` options;
-- ``UnwrapWorker``: the computation in a thread, with progress and cancellation (the modal operator polls it);
 - OBJ seams (``read_obj_seams``: the ``l`` lines ``genusmap cut`` writes) and the report lines.
 
 Numpy only, no per-element Python loops, and no bpy, so plain Python can test it.
 """
 
-import threading
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import seams as seam_tools
 from .core import api
+from .core import report as reporting
 
 DEFAULT_MAX_CONES = 12  # per chart, when cone seams are on
 
@@ -335,60 +334,6 @@ def read_obj_seams(path):
     return np.asarray(pairs, dtype=np.int32).reshape(-1, 2)
 
 
-class UnwrapWorker(threading.Thread):
-    """Runs ``genusmap.unwrap`` for a list of requests (keyword dicts) one after another in a thread.
-
-    ``fraction`` / ``stage`` say how far it got (over all requests); ``cancel()`` makes the next progress callback
-    return False, so the native code stops and raises ``genusmap.Cancelled``. After ``join()``: ``results`` (one
-    dict per request), or ``cancelled`` True, or ``error`` (the exception, with ``failed_index`` the request it
-    came from). Nothing here touches Blender data.
-    """
-
-    def __init__(self, requests, unwrap=None):
-        super().__init__(name="genusmap-unwrap", daemon=True)
-        self.requests = list(requests)
-        self.unwrap = unwrap or api.unwrap
-        self.results = []
-        self.cancelled = False
-        self.error = None
-        self.failed_index = None
-        self.fraction = 0.0
-        self.stage = ""
-        self._cancel = threading.Event()
-        self._index = 0
-
-    def cancel(self):
-        self._cancel.set()
-
-    @property
-    def cancel_requested(self):
-        return self._cancel.is_set()
-
-    def _progress(self, fraction, stage):
-        count = max(len(self.requests), 1)
-        fraction = min(max(float(fraction), 0.0), 1.0)
-        self.fraction = (self._index + fraction) / count
-        self.stage = str(stage)
-        return not self._cancel.is_set()
-
-    def run(self):
-        for index, request in enumerate(self.requests):
-            self._index = index
-            if self._cancel.is_set():
-                self.cancelled = True
-                return
-            try:
-                self.results.append(self.unwrap(**request, progress=self._progress))
-            except api.Cancelled:
-                self.cancelled = True
-                return
-            except Exception as error:  # noqa: BLE001 (handed to the main thread, which reports it)
-                self.error = error
-                self.failed_index = index
-                return
-        self.fraction = 1.0
-
-
 def seams_text(mode):
     return {"existing": "existing seams", "automatic": "automatic cut"}.get(mode, mode)
 
@@ -416,23 +361,30 @@ def unwrap_summary_line(result, name=None, seams_mode=None):
     return f"{name}: {text}" if name else text
 
 
-def unwrap_messages(result, name):
-    """[(level, text)] beyond the summary line: flipped or overlapping charts, charts that are not disks,
-    repairs and warnings. ``level`` is "INFO" or "WARNING"."""
-    messages = []
+def unwrap_details(result, name):
+    """[(level, text)] of Unwrap's own findings: flipped or overlapping charts and charts that are not disks."""
+    details = []
     for chart in result.get("charts", []):
         where = f"{name}: chart {chart.get('index')}"
         if int(chart.get("flipped", 0)):
-            messages.append(("WARNING", f"{where}: {chart.get('flipped')} flipped triangle(s)"))
+            details.append(("WARNING", f"{where}: {chart.get('flipped')} flipped triangle(s)"))
         if int(chart.get("overlaps", 0)):
-            messages.append(("WARNING", f"{where}: {chart.get('overlaps')} overlapping triangle pair(s)"))
+            details.append(("WARNING", f"{where}: {chart.get('overlaps')} overlapping triangle pair(s)"))
         if not chart.get("disk", True):
-            messages.append(("WARNING", f"{where}: not cut open into a disk"))
-    for repair in result.get("repairs", []):
-        messages.append(("INFO", f"{name}: repaired in the computation only: {repair.get('message', repair)}"))
-    for warning in result.get("warnings", []):
-        messages.append(("WARNING", f"{name}: {warning.get('message', warning)}"))
-    return messages
+            details.append(("WARNING", f"{where}: not cut open into a disk"))
+    return details
+
+
+def unwrap_report_lines(result, name, seams_mode=None):
+    """The report of one unwrapped mesh (``core.report.report_lines``): the summary line, the chart findings, the
+    repairs and warnings."""
+    return reporting.report_lines(unwrap_summary_line(result, name=name, seams_mode=seams_mode), result, name,
+                                  unwrap_details(result, name))
+
+
+def unwrap_messages(result, name):
+    """``unwrap_report_lines`` without the summary line: [(level, text)] of the findings only."""
+    return unwrap_report_lines(result, name)[1:]
 
 
 def _number(value):

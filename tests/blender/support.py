@@ -271,6 +271,29 @@ def cut_open_topology(mesh):
     return sorted(result)
 
 
+def operator_stub(operator_class, **properties):
+    """A stand-in instance of a registered operator class (a real one cannot be made outside a run) with every
+    method and class setting of the class and its mixins, its properties' defaults (overridden by
+    ``properties``) and a ``reports`` list of ``(level set, text)`` that ``report`` appends to: drives the
+    operator's own code (execute, modal, draw ...) headless."""
+    namespace = {}
+    for klass in reversed(operator_class.__mro__):
+        if klass.__module__.startswith(("bpy", "builtins")):
+            continue
+        namespace.update((key, value) for key, value in vars(klass).items() if not key.startswith("__"))
+    stub = type(operator_class.__name__ + "Stub", (), namespace)()
+    category, name = operator_class.bl_idname.split(".")
+    rna = getattr(getattr(bpy.ops, category), name).get_rna_type()
+    for prop in rna.properties:
+        if prop.identifier != "rna_type":
+            setattr(stub, prop.identifier, prop.default)
+    for key, value in properties.items():
+        setattr(stub, key, value)
+    stub.reports = []
+    stub.report = lambda level, text: stub.reports.append((set(level), text))
+    return stub
+
+
 class MockLayout:
     """Stands in for bpy.types.UILayout (panels cannot draw in background mode): records every label text."""
 
@@ -299,9 +322,38 @@ class MockLayout:
 CUT_SAMPLES = ("eight", "double-torus-3-holes", "knot2")
 
 
-def read_obj_with_lines(path):
-    """(V, faces, line pairs) of an OBJ file, 0-based (a tiny reader for the CLI test)."""
-    vertices, faces, lines = [], [], []
+class ObjFile:
+    """The elements of an OBJ file, 0-based (what genusmap's OBJ writer produces): ``v`` (n, 3) float64 positions,
+    ``vt`` (t, 2) float64 texture coordinates, ``f`` one list per face of ``(vertex, vt)`` corners (``vt`` None for a
+    corner without one), ``l`` one vertex list per line element."""
+
+    def __init__(self, v, vt, f, l):  # noqa: E741 (the OBJ element's name)
+        self.v, self.vt, self.f, self.l = v, vt, f, l
+
+    @property
+    def faces(self):
+        """The faces as vertex lists."""
+        return [[vertex for vertex, _ in face] for face in self.f]
+
+    def fan_triangles(self):
+        """``(T, TU)``: (k, 3) int32 vertex indices and (k, 3) int32 ``vt`` indices of the faces fan-triangulated
+        from their first corner (a corner without ``vt`` gets -1)."""
+        fans = [(face[0], face[k], face[k + 1]) for face in self.f for k in range(1, len(face) - 1)]
+        T = np.array([[vertex for vertex, _ in fan] for fan in fans], dtype=np.int32).reshape(-1, 3)
+        TU = np.array([[-1 if uv is None else uv for _, uv in fan] for fan in fans], dtype=np.int32).reshape(-1, 3)
+        return T, TU
+
+    def uv_areas(self):
+        """Signed 'vt' area (twice the area) of every fan triangle (``fan_triangles``)."""
+        _, TU = self.fan_triangles()
+        a, b, c = self.vt[TU[:, 0]], self.vt[TU[:, 1]], self.vt[TU[:, 2]]
+        return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+
+
+def read_obj(path):
+    """The ``v``, ``vt``, ``f`` and ``l`` elements of an OBJ file as an ``ObjFile`` (1-based indices made 0-based;
+    other elements are skipped). A tiny reader for checking what the command line wrote."""
+    vertices, texture, faces, lines = [], [], [], []
     with open(path) as stream:
         for text in stream:
             fields = text.split()
@@ -309,11 +361,15 @@ def read_obj_with_lines(path):
                 continue
             if fields[0] == "v":
                 vertices.append([float(value) for value in fields[1:4]])
+            elif fields[0] == "vt":
+                texture.append([float(value) for value in fields[1:3]])
             elif fields[0] == "f":
-                faces.append([int(value.split("/")[0]) - 1 for value in fields[1:]])
+                corners = [value.split("/") for value in fields[1:]]
+                faces.append([(int(c[0]) - 1, int(c[1]) - 1 if len(c) > 1 and c[1] else None) for c in corners])
             elif fields[0] == "l":
-                lines.append([int(value) - 1 for value in fields[1:]])
-    return vertices, faces, lines
+                lines.append([int(value.split("/")[0]) - 1 for value in fields[1:]])
+    return ObjFile(np.array(vertices, dtype=np.float64).reshape(-1, 3), np.array(texture, dtype=np.float64).reshape(-1, 2),
+                   faces, lines)
 
 
 UNWRAP_SAMPLES = ("eight", "double-torus-3-holes")

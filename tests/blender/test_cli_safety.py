@@ -12,13 +12,12 @@ import types
 import unittest
 
 import bpy
-import numpy as np
 
 from support import (
     OPTIONS,
     MockLayout,
     genusmap_cli_in,
-    read_obj_with_lines,
+    read_obj,
     write_torus_obj,
 )
 
@@ -48,11 +47,11 @@ def _torus_blend(path):
     folder = os.path.dirname(path)
     obj_path = os.path.join(folder, "torus-source.obj")
     write_torus_obj(obj_path)
-    vertices, faces, _ = read_obj_with_lines(obj_path)
+    written = read_obj(obj_path)
     os.remove(obj_path)
     bpy.ops.wm.read_homefile(use_empty=True)
     mesh = bpy.data.meshes.new("torus")
-    mesh.from_pydata(vertices, [], faces)
+    mesh.from_pydata(written.v.tolist(), [], written.faces)
     bpy.context.scene.collection.objects.link(bpy.data.objects.new("torus", mesh))
     bpy.ops.wm.save_as_mainfile(filepath=path, copy=True)
 
@@ -132,8 +131,8 @@ class AtomicOutputCommandLineTest(unittest.TestCase):
                 with self.subTest(out=out):
                     result = genusmap_cli_in(folder, "unwrap", "torus.obj", "--out", out, "--json")
                     self.assertEqual(result.returncode, 0, result.stderr[-2000:])
-                    vertices, faces, _ = read_obj_with_lines(os.path.join(folder, written))
-                    self.assertEqual((len(vertices), len(faces)), (TORUS_VERTICES, TORUS_QUADS))
+                    obj = read_obj(os.path.join(folder, written))
+                    self.assertEqual((len(obj.v), len(obj.f)), (TORUS_VERTICES, TORUS_QUADS))
                     with open(os.path.join(folder, written), "rb") as stream:
                         self.assertNotIn(b"previous output", stream.read())
                     self.assertEqual(_listing(folder), files)

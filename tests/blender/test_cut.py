@@ -22,7 +22,7 @@ from support import (
     grab_array,
     library_cut,
     open_sample,
-    read_obj_with_lines,
+    read_obj,
     seam_pairs,
     selected_pairs,
     snapshot,
@@ -206,7 +206,8 @@ class CutCommandLineTest(unittest.TestCase):
             result = genusmap_cli("cut", os.path.join(OPTIONS.samples, "knot2.blend"), "--out", out, "--json")
             self.assertEqual(result.returncode, 0, result.stderr[-2000:])
             report = json.loads(result.stdout)
-            vertices, faces, lines = read_obj_with_lines(out)
+            written = read_obj(out)
+            vertices, faces, lines = written.v.tolist(), written.faces, written.l
             V, F = package.read_mesh(out)  # genusmap's own reader skips the 'l' lines
         self.assertEqual(report["name"], "knot2.blend:knot2")
         self.assertEqual(len(report["components"]), 2)

@@ -13,7 +13,7 @@ import bpy
 import numpy as np
 
 from shapes import genus3_plate_quads, klein_quads, moebius_quads
-from support import OPTIONS, MockLayout, genusmap_cli_report, open_sample, stored_uv_metrics
+from support import OPTIONS, MockLayout, genusmap_cli_report, open_sample, operator_stub, read_obj, stored_uv_metrics
 
 
 def module(name):
@@ -37,22 +37,8 @@ def new_object(name, V, polygons):
     return obj
 
 
-def operator_stub(operator_module, class_name, idname, methods, **properties):
-    """An operator's own methods on a stand-in instance with its properties' defaults, recording its reports."""
-    operator = getattr(module(operator_module), class_name)
-    rna = getattr(bpy.ops.mesh, idname).get_rna_type()
-    values = {prop.identifier: prop.default for prop in rna.properties if prop.identifier != "rna_type"}
-    values.update(properties)
-    stub = types.SimpleNamespace(reports=[], **values)
-    stub.report = lambda level, text: stub.reports.append((set(level), text))
-    for name in methods:
-        setattr(stub, name, types.MethodType(getattr(operator, name), stub))
-    return stub
-
-
 def analyze_with_reports(context):
-    stub = operator_stub(".ops.analyze_topology", "GENUSMAP_OT_analyze_topology", "genusmap_analyze_topology",
-                         ("execute",))
+    stub = operator_stub(module(".ops.analyze_topology").GENUSMAP_OT_analyze_topology)
     return stub.execute(context), stub.reports
 
 
@@ -224,9 +210,7 @@ class StoredUVMetricsTest(unittest.TestCase):
     def test_info_bar_says_what_is_stored(self):
         """Through the operator (synchronous path): the info bar's flip count is that of the stored UV layer."""
         obj = open_sample("elephant-with-holes")
-        stub = operator_stub(".ops.unwrap", "GENUSMAP_OT_unwrap", "genusmap_unwrap",
-                             ("execute", "_plan", "_fail", "_write_and_report", "_settings"), method="HARMONIC",
-                             seams="CUT")
+        stub = operator_stub(module(".ops.unwrap").GENUSMAP_OT_unwrap, method="HARMONIC", seams="CUT")
         self.assertEqual(stub.execute(bpy.context), {"FINISHED"}, stub.reports)
         measured, _, _ = stored_uv_metrics(obj)
         self.assertGreater(measured["flipped"], 0)
@@ -295,19 +279,6 @@ class StoredUVMetricsTest(unittest.TestCase):
 
 def obj_file_metrics(api, path):
     """genusmap's uv_metrics of an OBJ file's polygons (fan-triangulated) with their 'vt' corners."""
-    vertices, texture, triangles, corner_uvs = [], [], [], []
-    with open(path) as stream:
-        for text in stream:
-            fields = text.split()
-            if fields and fields[0] == "v":
-                vertices.append([float(value) for value in fields[1:4]])
-            elif fields and fields[0] == "vt":
-                texture.append([float(value) for value in fields[1:3]])
-            elif fields and fields[0] == "f":
-                corners = [[int(part) - 1 for part in value.split("/")[:2]] for value in fields[1:]]
-                for k in range(1, len(corners) - 1):
-                    fan = (corners[0], corners[k], corners[k + 1])
-                    triangles.append([corner[0] for corner in fan])
-                    corner_uvs.append([corner[1] for corner in fan])
-    uv = np.asarray(texture, dtype=np.float64)[np.asarray(corner_uvs)]
-    return api.uv_metrics(np.asarray(vertices), np.asarray(triangles, dtype=np.int32), uv, overlaps=False)
+    written = read_obj(path)
+    T, TU = written.fan_triangles()
+    return api.uv_metrics(written.v, T, written.vt[TU], overlaps=False)

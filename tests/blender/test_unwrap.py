@@ -23,7 +23,8 @@ from support import (
     library_cut,
     open_sample,
     open_selected_in_mode,
-    read_obj_with_lines,
+    operator_stub,
+    read_obj,
     seam_pairs,
     snapshot,
 )
@@ -347,33 +348,33 @@ class UnwrapTest(unittest.TestCase):
                 self.assertEqual(len(bpy.data.meshes), 1, "temporary mesh left behind")
 
     def test_worker_thread_cancels(self):
-        """The modal operator's worker: Esc (cancel()) while the native code runs ends it with Cancelled."""
+        """The modal operator's worker: Esc (cancel()) while the native code runs ends it with Cancelled and no
+        result; without Esc it computes the plan."""
         unwrapping = module(".blender.unwrapping")
-        uvmaps = module(".uvmaps")
-        package = module("")
+        workers = module(".worker")
         obj = open_sample("eight")
         plan = unwrapping.plan_unwrap(obj, seams_mode="cut")
 
-        def unwrap_after_esc(**request):
+        def unwrap_after_esc(progress):
             worker.cancel()  # as if Esc was pressed right after the computation started
-            return package.unwrap(**request)
+            return unwrapping.compute(plan, progress=progress)
 
-        worker = uvmaps.UnwrapWorker([plan.request()], unwrap=unwrap_after_esc)
+        worker = workers.Worker([unwrap_after_esc])
         worker.start()
         worker.join(timeout=300)
         self.assertFalse(worker.is_alive())
         self.assertTrue(worker.cancelled)
-        self.assertIsNone(worker.error)
-        self.assertEqual(worker.results, [])
+        self.assertEqual(worker.failures, [])
+        self.assertIsNone(plan.result)
 
-        finished = uvmaps.UnwrapWorker([plan.request()])
+        finished = workers.Worker([lambda progress: unwrapping.compute(plan, progress=progress)])
         finished.start()
         finished.join(timeout=300)
         self.assertFalse(finished.cancelled)
-        self.assertIsNone(finished.error)
-        self.assertEqual(len(finished.results), 1)
+        self.assertEqual(finished.failures, [])
         self.assertEqual(finished.fraction, 1.0)
         self.assertEqual(finished.results[0]["uv"].shape, (len(plan.region.triangles), 3, 2))
+        self.assertEqual(plan.loop_uv.shape, (len(obj.data.loops), 2))
 
     def test_failure_leaves_mesh_unchanged(self):
         for mode in ("OBJECT", "EDIT"):
@@ -395,31 +396,19 @@ class UnwrapTest(unittest.TestCase):
                 self.assertEqual(len(bpy.data.meshes), 1, "temporary mesh left behind")
 
     def operator_stub(self, **properties):
-        """The operator's own methods on a stand-in instance (an operator cannot be created outside a run), with
-        its properties' defaults and a list of its reports: drives the interactive path headless."""
-        operator = module(".ops.unwrap").GENUSMAP_OT_unwrap
-        values = {prop.identifier: prop.default for prop in bpy.ops.mesh.genusmap_unwrap.get_rna_type().properties
-                  if prop.identifier != "rna_type"}
-        values.update(properties)
-        stub = types.SimpleNamespace(reports=[], _timer=None, **values)
-        stub.report = lambda level, text: stub.reports.append((set(level), text))
-        for name in ("_plan", "_fail", "_write_and_report", "_finish", "_clean_up", "_show_status", "_settings",
-                     "modal", "draw"):
-            setattr(stub, name, types.MethodType(getattr(operator, name), stub))
-        return stub
+        return operator_stub(module(".ops.unwrap").GENUSMAP_OT_unwrap, **properties)
 
     def test_modal_run_writes_at_the_end_unless_escaped(self):
         """The interactive path (worker thread, then modal timer ticks): Esc pressed after the computation ended but
         before the next tick still writes nothing; without Esc the tick writes the UVs and reports the result."""
-        uvmaps = module(".uvmaps")
         for mode in ("OBJECT", "EDIT"):
             for escape in (True, False):
                 with self.subTest(mode=mode, escape=escape):
                     obj, before = open_selected_in_mode("eight", mode)
                     stub = self.operator_stub(seams="CUT")
-                    stub._plans = stub._plan(bpy.context)
+                    stub._plans = stub._begin(bpy.context)
                     self.assertIsNotNone(stub._plans, stub.reports)
-                    stub._worker = uvmaps.UnwrapWorker([plan.request(stub._settings()) for plan in stub._plans])
+                    stub._worker = stub._new_worker(stub._plans)
                     stub._worker.start()
                     stub._worker.join(timeout=300)  # computed; the next timer tick has not come yet
                     self.assertFalse(stub._worker.is_alive(), "the computation did not end within 300 s")
@@ -558,31 +547,6 @@ class UnwrapTest(unittest.TestCase):
             self.assertIn("mesh.genusmap_unwrap", [op.idname for op in layout.operators], menu)
 
 
-def read_obj_with_uvs(path):
-    """(V, VT, faces as [(vertex, uv)...]) of an OBJ file, 0-based."""
-    vertices, texture, faces = [], [], []
-    with open(path) as stream:
-        for text in stream:
-            fields = text.split()
-            if not fields:
-                continue
-            if fields[0] == "v":
-                vertices.append([float(value) for value in fields[1:4]])
-            elif fields[0] == "vt":
-                texture.append([float(value) for value in fields[1:3]])
-            elif fields[0] == "f":
-                corners = [value.split("/") for value in fields[1:]]
-                faces.append([(int(c[0]) - 1, int(c[1]) - 1 if len(c) > 1 and c[1] else None) for c in corners])
-    return np.array(vertices), np.array(texture), faces
-
-
-def obj_uv_areas(VT, faces):
-    """Signed 'vt' area of every triangle of an OBJ read by read_obj_with_uvs (fan-triangulated polygons)."""
-    corners = np.array([[face[0][1], face[k][1], face[k + 1][1]] for face in faces for k in range(1, len(face) - 1)])
-    a, b, c = VT[corners[:, 0]], VT[corners[:, 1]], VT[corners[:, 2]]
-    return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
-
-
 class UnwrapCommandLineTest(unittest.TestCase):
     def test_unwrap_link_holes_and_angle_weight(self):
         seams = {}
@@ -592,7 +556,7 @@ class UnwrapCommandLineTest(unittest.TestCase):
                 report = genusmap_cli_report(self, "unwrap", os.path.join(OPTIONS.meshes, "holes.off"), "--out", out,
                                              "--json", *flags)
                 self.assertEqual(report["metrics"]["flipped"], 0, flags)
-                self.assertEqual(int((obj_uv_areas(*read_obj_with_uvs(out)[1:]) <= 0).sum()), 0, flags)
+                self.assertEqual(int((read_obj(out).uv_areas() <= 0).sum()), 0, flags)
                 seams[flags] = report["seam_edges"]
             bad = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "holes.off"), "--out",
                                os.path.join(folder, "x.obj"), "--angle-weight", "-1")
@@ -610,7 +574,7 @@ class UnwrapCommandLineTest(unittest.TestCase):
                 reports[flags] = genusmap_cli_report(self, "unwrap", os.path.join(OPTIONS.meshes, "spot.obj"), "--out",
                                                      out, "--json", *flags)
                 self.assertEqual(reports[flags]["metrics"]["flipped"], 0, flags)
-                self.assertEqual(int((obj_uv_areas(*read_obj_with_uvs(out)[1:]) <= 0).sum()), 0, flags)
+                self.assertEqual(int((read_obj(out).uv_areas() <= 0).sum()), 0, flags)
             bad = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "spot.obj"), "--out",
                                os.path.join(folder, "x.obj"), "--max-stretch", "0.5")
             self.assertNotEqual(bad.returncode, 0)
@@ -628,7 +592,8 @@ class UnwrapCommandLineTest(unittest.TestCase):
             out = os.path.join(folder, "eight.obj")
             report = genusmap_cli_report(self, "unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out", out,
                                          "--json")
-            V, VT, faces = read_obj_with_uvs(out)
+            written = read_obj(out)
+            V, VT, faces = written.v, written.vt, written.f
             V2, F2 = package.read_mesh(out)  # genusmap's own reader reads 'f v/vt' faces
         self.assertEqual(report["name"], "eight.off")
         self.assertEqual(report["output"], out)
@@ -657,7 +622,8 @@ class UnwrapCommandLineTest(unittest.TestCase):
         with tempfile.TemporaryDirectory() as folder:
             out = os.path.join(folder, "dt.obj")
             report = genusmap_cli_report(self, "unwrap", source, "--out", out, "--json")
-            V, VT, faces = read_obj_with_uvs(out)
+            written = read_obj(out)
+            V, VT, faces = written.v, written.vt, written.f
         self.assertEqual([len(face) for face in faces], sizes.tolist())
         self.assertEqual([vertex for face in faces for vertex, _ in face], loop_vertices.tolist())
         self.assertEqual(len(VT), int(sizes.sum()))
@@ -713,14 +679,15 @@ class UnwrapCommandLineTest(unittest.TestCase):
             out = os.path.join(folder, "eight.obj")
             report = genusmap_cli_report(self, "unwrap", os.path.join(OPTIONS.samples, "eight.blend"), "--out", out,
                                          "--json")
-            V, VT, faces = read_obj_with_uvs(out)
+            written = read_obj(out)
+            V, VT, faces = written.v, written.vt, written.f
         self.assertEqual(report["name"], "eight.blend:eight")
         self.assertEqual((len(V), len(faces)), (315, 634))
         self.assertEqual(len(VT), sum(len(face) for face in faces), "one 'vt' per face corner")
         self.assertTrue(all(uv is not None for face in faces for _, uv in face))
         self.assertGreaterEqual(VT.min(), -1e-4)  # packed by Blender's Pack Islands (float32)
         self.assertLessEqual(VT.max(), 1 + 1e-4)
-        self.assertEqual(int((obj_uv_areas(VT, faces) <= 0).sum()), 0, "flipped UV triangles in the OBJ")
+        self.assertEqual(int((written.uv_areas() <= 0).sum()), 0, "flipped UV triangles in the OBJ")
 
     def test_unwrap_iterations_margin_and_text_report(self):
         """--iterations 0 leaves more distortion, --margin 0.2 packs the chart smaller; without --json the summary
@@ -731,7 +698,7 @@ class UnwrapCommandLineTest(unittest.TestCase):
                 out = os.path.join(folder, "eight.obj")
                 report = genusmap_cli_report(self, "unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out", out,
                                              "--json", "--target-distortion", "0", *flags)
-                area = obj_uv_areas(*read_obj_with_uvs(out)[1:])
+                area = read_obj(out).uv_areas()
                 self.assertEqual(int((area <= 0).sum()), 0, flags)
                 measured[flags] = (report["metrics"]["symmetric_dirichlet"], float(area.sum()))
             text = genusmap_cli("unwrap", os.path.join(OPTIONS.meshes, "eight.off"), "--out",
@@ -750,7 +717,7 @@ class UnwrapCommandLineTest(unittest.TestCase):
             self.assertEqual(first.returncode, 0, first.stderr[-2000:])
             second = genusmap_cli("unwrap", cut, "--out", out, "--use-seams", "--json", "--method", "tutte")
             self.assertEqual(second.returncode, 0, second.stderr[-2000:])
-            lines = read_obj_with_lines(out)[2]
+            lines = read_obj(out).l
         cut_report, report = json.loads(first.stdout), json.loads(second.stdout)
         self.assertEqual(report["seam_edges"], cut_report["seam_edges"], "the cut's seams already make a disk")
         self.assertEqual(report["added_seam_edges"], 0)

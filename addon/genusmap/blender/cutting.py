@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Cut Handles on Blender mesh objects: plan (read + compute, never writes), then write the seams in one step.
+"""Cut Handles on Blender mesh objects: read, compute (never writes), then write the seams in one step.
 
-``plan_cut`` reads the mesh with mesh_io, runs ``genusmap.cut_handles`` with the triangle -> polygon map (so the
-seams are polygon edges, i.e. real Blender edges) and maps the seam vertex pairs to edge indices. ``write_seams``
+``read_cut`` reads the mesh with mesh_io (main thread); ``compute_cut`` (bpy-free, any thread) runs
+``genusmap.cut_handles`` with the triangle -> polygon map (so the seams are polygon edges, i.e. real Blender edges)
+and maps the seam vertex pairs to edge indices; ``plan_cut`` does both. ``write_seams``
 applies a plan: one ``foreach_set`` of ``use_seam`` in object mode, the changed edges of the edit BMesh in edit
 mode (so edit-mode undo records it like any edit).
 """
@@ -21,15 +22,21 @@ from . import mesh_io
 @dataclass
 class CutPlan:
     obj: object  # the bpy.types.Object
-    result: dict  # the genusmap.cut_handles result
-    seam_edges: np.ndarray  # (k,) int64 indices of the mesh edges the cut marks
+    name: str  # the object's name (messages name it; the computation never touches obj)
+    arrays: mesh_io.MeshArrays  # the mesh as read
+    options: dict  # genusmap.cut_handles options (mode, join, handles_only, smoothing, weld)
+    clear_seams: bool  # replace the existing seams (else add to them)
     previous: np.ndarray  # (e,) bool use_seam before the cut
-    use_seam: np.ndarray  # (e,) bool use_seam after the cut
     edit_mode: bool  # the mesh is in edit mode (write through the edit BMesh)
+    counts: tuple  # (vertices, edges, polygons) when read: the write checks the mesh still has them
+    result: dict = None  # the genusmap.cut_handles result, once computed
+    seam_edges: np.ndarray = None  # (k,) int64 indices of the mesh edges the cut marks
+    use_seam: np.ndarray = None  # (e,) bool use_seam after the cut
 
 
-def plan_cut(obj, clear_seams=True, mode="lee", join="geodesic", handles_only=False, smoothing=True, weld=False):
-    """Compute the seams of ``obj`` without writing anything. Raises ValueError / RuntimeError naming the object."""
+def read_cut(obj, clear_seams=True, mode="lee", join="geodesic", handles_only=False, smoothing=True, weld=False):
+    """Read ``obj`` for a cut (main thread, writes nothing). Raises ValueError naming the object if its mesh is
+    linked from a library or has no faces."""
     if obj.data.library is not None:
         raise ValueError(f"'{obj.name}': its mesh is linked from the library '{obj.data.library.filepath}' "
                          "and cannot be changed")
@@ -38,27 +45,73 @@ def plan_cut(obj, clear_seams=True, mode="lee", join="geodesic", handles_only=Fa
         raise ValueError(
             f"'{obj.name}' has no faces to cut ({len(arrays.vertices)} vertices, {arrays.polygon_count} faces)"
         )
+    return CutPlan(
+        obj=obj,
+        name=obj.name,
+        arrays=arrays,
+        options=dict(mode=mode, join=join, handles_only=handles_only, smoothing=smoothing, weld=weld),
+        clear_seams=bool(clear_seams),
+        previous=arrays.use_seam,
+        edit_mode=arrays.source == "edit-mesh",
+        counts=(len(arrays.vertices), len(arrays.edges), arrays.polygon_count),
+    )
+
+
+def compute_cut(plan, progress=None):
+    """Run ``genusmap.cut_handles`` on a plan (bpy-free) and store the result, the seam edge indices and the
+    ``use_seam`` flags to write in the plan. ``progress`` is not called (the cut reports no stages). Raises
+    ValueError / RuntimeError naming the object."""
+    arrays = plan.arrays
     try:
-        result = api.cut_handles(
-            arrays.vertices, arrays.triangles, tri_polygon=arrays.tri_polygon, mode=mode, join=join,
-            handles_only=handles_only, smoothing=smoothing, weld=weld,
-        )
+        result = api.cut_handles(arrays.vertices, arrays.triangles, tri_polygon=arrays.tri_polygon, **plan.options)
         result = reporting.polygon_findings(result, arrays.tri_polygon)
         seams.require_every_component_cut(result)
         seam_edges = seams.seam_edge_indices(arrays.edges, result["seams"], len(arrays.vertices))
     except ValueError as error:
-        raise ValueError(f"'{obj.name}': {reporting.polygon_message(error, arrays.tri_polygon)}") from error
+        raise ValueError(f"'{plan.name}': {reporting.polygon_message(error, arrays.tri_polygon)}") from error
     except RuntimeError as error:
-        raise RuntimeError(f"'{obj.name}': {reporting.polygon_message(error, arrays.tri_polygon)}") from error
-    keep = None if clear_seams else arrays.use_seam
-    return CutPlan(
-        obj=obj,
-        result=result,
-        seam_edges=seam_edges,
-        previous=arrays.use_seam,
-        use_seam=seams.seam_mask(len(arrays.edges), seam_edges, keep=keep),
-        edit_mode=arrays.source == "edit-mesh",
-    )
+        raise RuntimeError(f"'{plan.name}': {reporting.polygon_message(error, arrays.tri_polygon)}") from error
+    plan.result = result
+    plan.seam_edges = seam_edges
+    plan.use_seam = seams.seam_mask(len(arrays.edges), seam_edges, keep=None if plan.clear_seams else arrays.use_seam)
+    return result
+
+
+def plan_cut(obj, clear_seams=True, mode="lee", join="geodesic", handles_only=False, smoothing=True, weld=False):
+    """Compute the seams of ``obj`` without writing anything (``read_cut`` and ``compute_cut`` in one call). Raises
+    ValueError / RuntimeError naming the object."""
+    plan = read_cut(obj, clear_seams=clear_seams, mode=mode, join=join, handles_only=handles_only,
+                    smoothing=smoothing, weld=weld)
+    compute_cut(plan)
+    return plan
+
+
+def check_unchanged(plan):
+    """RuntimeError if the object or its mesh changed since it was read (e.g. during a modal cut)."""
+    try:
+        mesh = plan.obj.data
+    except ReferenceError:
+        raise RuntimeError(f"'{plan.name}' was deleted while cutting") from None
+    if mesh.is_editmode != plan.edit_mode:
+        raise RuntimeError(f"'{plan.name}': edit mode was entered or left while cutting")
+    if plan.edit_mode:
+        edit = bmesh.from_edit_mesh(mesh)
+        counts = (len(edit.verts), len(edit.edges), len(edit.faces))
+    else:
+        counts = (len(mesh.vertices), len(mesh.edges), len(mesh.polygons))
+    if counts != plan.counts:
+        raise RuntimeError(f"'{plan.name}': the mesh changed while cutting")
+
+
+def write_all(plans, select=False):
+    """Write every computed plan (``write_seams``), after checking that none of the meshes changed since it was
+    read, so that either all are written or none (RuntimeError)."""
+    for plan in plans:
+        check_unchanged(plan)
+        if plan.use_seam is None:
+            raise RuntimeError(f"'{plan.name}': not computed yet")
+    for plan in plans:
+        write_seams(plan, select=select)
 
 
 def write_seams(plan, select=False):
@@ -68,7 +121,7 @@ def write_seams(plan, select=False):
         edit = bmesh.from_edit_mesh(mesh)
         edit.edges.ensure_lookup_table()
         if len(edit.edges) != len(plan.use_seam):
-            raise RuntimeError(f"'{plan.obj.name}': the edit mesh changed while cutting")
+            raise RuntimeError(f"'{plan.name}': the edit mesh changed while cutting")
         for index in np.flatnonzero(plan.use_seam != plan.previous).tolist():
             edit.edges[index].seam = bool(plan.use_seam[index])
         if select:

@@ -9,6 +9,7 @@ same as after leaving edit mode, and as the order of ``bm.verts`` / ``bm.edges``
 ``use_modifiers`` they index the evaluated mesh (modifiers may add elements).
 """
 
+import contextlib
 from dataclasses import dataclass
 
 import bmesh
@@ -82,11 +83,18 @@ def read_object(obj, depsgraph=None, use_modifiers=False):
         finally:
             evaluated.to_mesh_clear()
     if in_edit_mode:
-        edit_bmesh = bmesh.from_edit_mesh(mesh)
-        temporary = bpy.data.meshes.new(f".genusmap_read_{mesh.name}")
-        try:
-            edit_bmesh.to_mesh(temporary)
+        with edit_mesh_copy(mesh) as temporary:
             return read_mesh_datablock(temporary, "edit-mesh")
-        finally:
-            bpy.data.meshes.remove(temporary)
     return read_mesh_datablock(mesh, "mesh")
+
+
+@contextlib.contextmanager
+def edit_mesh_copy(mesh):
+    """``with edit_mesh_copy(mesh) as copy:`` a temporary mesh datablock holding the edit BMesh of ``mesh`` (in edit
+    mode), removed again afterwards: edit-mode data read with ``foreach_get`` without flushing the edit mesh."""
+    temporary = bpy.data.meshes.new(f".genusmap_read_{mesh.name}")
+    try:
+        bmesh.from_edit_mesh(mesh).to_mesh(temporary)
+        yield temporary
+    finally:
+        bpy.data.meshes.remove(temporary)

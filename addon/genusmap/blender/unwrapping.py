@@ -20,12 +20,12 @@ import bmesh
 import bpy
 import numpy as np
 
-from .. import seams, uvmaps
+from .. import choices, seams, uvmaps
 from ..core import api
 from ..core import report as reporting
-from . import mesh_io
+from . import mesh_io, new_objects
 
-SEAMS_MODES = ("auto", "existing", "cut")
+SEAMS_MODES = choices.SEAMS_MODES
 DEFAULT_LAYER = "UVMap"
 MAX_UV_LAYERS = 8  # Blender's limit of UV maps per mesh
 
@@ -52,6 +52,7 @@ class MeshData:
 @dataclass
 class UnwrapPlan:
     obj: object  # the bpy.types.Object
+    name: str  # the object's name (messages name it; the computation never touches obj)
     edit_mode: bool  # the mesh is in edit mode (write through the edit BMesh)
     data: MeshData
     region: uvmaps.Region  # the triangles to unwrap
@@ -67,10 +68,7 @@ class UnwrapPlan:
     result: dict = None  # the genusmap.unwrap result
     loop_uv: np.ndarray = None  # (L, 2) float32 UVs to write (unpacked until write_plans packs them)
     use_seam: np.ndarray = None  # (E,) bool seam flags to write
-
-    @property
-    def name(self):
-        return self.obj.name
+    settings: object = None  # uvmaps.UnwrapSettings of the computation (None: the defaults)
 
     @property
     def polygon_of(self):
@@ -117,13 +115,8 @@ def read_mesh_data(obj, layer_name=""):
     edit BMesh (removed again), so nothing is flushed or changed. ``layer_name`` "" means the active layer."""
     mesh = obj.data
     if mesh.is_editmode:
-        edit = bmesh.from_edit_mesh(mesh)
-        temporary = bpy.data.meshes.new(f".genusmap_read_{mesh.name}")
-        try:
-            edit.to_mesh(temporary)
+        with mesh_io.edit_mesh_copy(mesh) as temporary:
             return _read_datablock(temporary, "edit-mesh", layer_name)
-        finally:
-            bpy.data.meshes.remove(temporary)
     return _read_datablock(mesh, "mesh", layer_name)
 
 
@@ -182,6 +175,7 @@ def plan_unwrap(obj, seams_mode="auto", uv_layer="", selected_only=None):
         raise ValueError(f"'{obj.name}': {error}") from error
     return UnwrapPlan(
         obj=obj,
+        name=obj.name,
         edit_mode=edit_mode,
         data=data,
         region=region,
@@ -220,11 +214,11 @@ def apply_result(plan, result):
 
 
 def compute(plan, settings=None, progress=None):
-    """Run ``genusmap.unwrap`` for one plan with ``settings`` (``uvmaps.UnwrapSettings``; None: the defaults) and
-    apply its result. Raises ``genusmap.Cancelled`` when ``progress`` returns False, ValueError / RuntimeError
-    naming the object on failure."""
+    """Run ``genusmap.unwrap`` for one plan with ``settings`` (``uvmaps.UnwrapSettings``; None: the plan's own, else
+    the defaults) and apply its result. bpy-free (the modal operator runs it in a thread). Raises
+    ``genusmap.Cancelled`` when ``progress`` returns False, ValueError / RuntimeError naming the object on failure."""
     try:
-        result = api.unwrap(**plan.request(settings), progress=progress)
+        result = api.unwrap(**plan.request(settings or plan.settings), progress=progress)
     except ValueError as error:
         raise ValueError(f"'{plan.name}': {reporting.polygon_message(error, plan.polygon_of)}") from error
     except RuntimeError as error:
@@ -277,12 +271,8 @@ def stored_loop_uvs(plan):
     mesh = plan.obj.data
     if not plan.edit_mode:
         return _grab(mesh.uv_layers[plan.layer_name].data, "uv", np.float32, 2)
-    temporary = bpy.data.meshes.new(f".genusmap_read_{mesh.name}")
-    try:
-        bmesh.from_edit_mesh(mesh).to_mesh(temporary)
+    with mesh_io.edit_mesh_copy(mesh) as temporary:
         return _grab(temporary.uv_layers[plan.layer_name].data, "uv", np.float32, 2)
-    finally:
-        bpy.data.meshes.remove(temporary)
 
 
 def measure_stored(plan, loop_uv):
@@ -352,10 +342,7 @@ def pack_with_blender(context, parts, margin=0.01):
     temporaries = []
     try:
         for part in parts:
-            mesh = _packing_mesh(part)
-            obj = bpy.data.objects.new(".genusmap_pack", mesh)
-            temporaries.append(obj)
-            context.scene.collection.objects.link(obj)
+            temporaries.append(new_objects.new_object(context.scene, ".genusmap_pack", _packing_mesh(part)))
         for obj in selected:
             obj.select_set(False)
         for obj in temporaries:
@@ -373,29 +360,22 @@ def pack_with_blender(context, parts, margin=0.01):
         return [_grab(obj.data.uv_layers[0].data, "uv", np.float32, 2) for obj in temporaries]
     finally:
         for obj in temporaries:
-            mesh = obj.data
-            bpy.data.objects.remove(obj)
-            bpy.data.meshes.remove(mesh)
+            new_objects.remove_object(obj)
         for obj in selected:
             obj.select_set(True)
         view_layer.objects.active = active
 
 
 def _packing_mesh(part):
-    sizes = np.asarray(part.polygon_sizes, dtype=np.int64)
-    starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
-    flat = np.asarray(part.loop_vertex).tolist()
-    # the packer reads only UVs: positions go in a unit frame, so that float32 can hold any mesh's
+    """The packer's temporary mesh of a PackPart. The packer reads only UVs: positions go in a unit frame, so that
+    float32 can hold any mesh's."""
     V = np.asarray(part.vertices, dtype=np.float64).reshape(-1, 3)
     if len(V):
         low, high = V.min(axis=0), V.max(axis=0)
         half = 0.5 * high - 0.5 * low
         V = (V - (0.5 * low + 0.5 * high)) / max(float(half.max()), np.finfo(np.float64).tiny)
-    mesh = bpy.data.meshes.new(".genusmap_pack")
-    mesh.from_pydata(V.tolist(), [], [flat[s:s + k] for s, k in zip(starts.tolist(), sizes.tolist())])
-    layer = mesh.uv_layers.new(name="pack")
-    layer.data.foreach_set("uv", np.asarray(part.loop_uv, dtype=np.float32).reshape(-1))
-    return mesh
+    return new_objects.new_mesh(".genusmap_pack", V, part.loop_vertex, part.polygon_sizes, loop_uv=part.loop_uv,
+                                uv_name="pack")
 
 
 def _write_edit_mode(plans, margin, mark_seams):

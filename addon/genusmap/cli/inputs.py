@@ -48,7 +48,7 @@ def analyze_mesh_file(path, weld=False):
         vertices, triangles, tri_polygon = api.read_mesh(path, polygons=True)
         report = api.analyze(vertices, triangles, weld=weld, tri_polygon=tri_polygon)
     except (ValueError, OSError, RuntimeError) as error:
-        raise InputError(_prefixed(path, error)) from error
+        raise InputError(prefixed(path, error)) from error
     report = dict(report)
     report["weld"] = bool(weld)
     return [(os.path.basename(path), report)]
@@ -61,7 +61,7 @@ def open_blend(path):
     try:
         bpy.ops.wm.open_mainfile(filepath=os.path.abspath(path), load_ui=False)
     except RuntimeError as error:
-        raise InputError(f"{path}: Blender cannot open it: {_one_line(error)}") from error
+        raise InputError(f"{path}: Blender cannot open it: {one_line(error)}") from error
 
 
 def analyze_blend_file(path, weld=False, use_modifiers=False):
@@ -82,9 +82,43 @@ def analyze_blend_file(path, weld=False, use_modifiers=False):
         try:
             report = analysis.analyze_object(obj, depsgraph=depsgraph, use_modifiers=use_modifiers, weld=weld)
         except (ValueError, RuntimeError) as error:
-            raise InputError(_prefixed(name, error)) from error
+            raise InputError(prefixed(name, error)) from error
         results.append((name, report))
     return results
+
+
+def blend_mesh_objects(path, object_mode=False):
+    """Open the .blend ``path`` (``open_blend``) and return its mesh objects, sorted by name, one per mesh datablock
+    (instances share their mesh). ``object_mode``: leave edit mode first if the file was saved in it. InputError if
+    the file has no mesh object."""
+    import bpy
+
+    open_blend(path)
+    if object_mode and bpy.context.mode != "OBJECT":
+        bpy.ops.object.mode_set(mode="OBJECT")
+    objects, seen = [], set()
+    for obj in sorted((obj for obj in bpy.data.objects if obj.type == "MESH"), key=lambda obj: obj.name):
+        if obj.data.name_full not in seen:
+            seen.add(obj.data.name_full)
+            objects.append(obj)
+    if not objects:
+        raise InputError(f"{path}: no mesh objects in this .blend file")
+    return objects
+
+
+def mesh_polygons(mesh):
+    """``(V, loop_vertices, polygon_sizes)`` of a Blender mesh datablock: float64 (n, 3) object-space positions,
+    int32 loop vertex indices and int32 polygon sizes (what the OBJ writer and new objects take)."""
+    import numpy as np
+
+    n = len(mesh.vertices)
+    co = np.empty(n * 3, dtype=np.float32)
+    mesh.vertices.foreach_get("co", co)
+    loop_vertices = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", loop_vertices)
+    sizes = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", sizes)
+    return co.reshape(n, 3).astype(np.float64), loop_vertices, sizes
 
 
 def analyze_path(path, weld=False, use_modifiers=False):
@@ -95,15 +129,16 @@ def analyze_path(path, weld=False, use_modifiers=False):
     return analyze_mesh_file(path, weld=weld)
 
 
-def _prefixed(where, error):
+def prefixed(where, error):
     """One line "<where>: <message>", without repeating <where> if the message already starts with it."""
-    message = _one_line(error)
+    message = one_line(error)
     for prefix in (where, os.path.basename(where), f"'{where}'"):
         if message.startswith(prefix + ":") or message.startswith(prefix + " "):
             return message
     return f"{where}: {message}"
 
 
-def _one_line(error):
+def one_line(error):
+    """The error's message on one line (its type's name if it has none)."""
     text = str(error).strip() or type(error).__name__
     return " ".join(text.split())

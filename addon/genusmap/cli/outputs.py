@@ -9,6 +9,7 @@ written by Blender, which does the same (it writes ``OUT@`` and renames it; on a
 
 import contextlib
 import os
+import sys
 import tempfile
 
 from .errors import CommandError, UsageError
@@ -79,3 +80,25 @@ def write_text(path, write):
             write(stream)
     except OSError as error:
         raise CommandError(f"{path}: cannot write it: {error.strerror or error} (nothing was changed)") from error
+
+
+def save_blend(out):
+    """Save Blender's main file as ``out`` (Blender writes ``OUT@`` and renames it); CommandError with a one-line
+    reason if Blender cannot. Blender's "Info: Saved" goes to stderr, not to the report on stdout."""
+    import bpy
+
+    from .inputs import one_line
+
+    try:
+        with contextlib.redirect_stdout(sys.stderr):  # Blender prints the operator's "Info: Saved" to sys.stdout
+            bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(out), check_existing=False)
+    except RuntimeError as error:
+        raise CommandError(f"{out}: Blender cannot write it: {one_line(error)}") from error
+
+
+def write_obj(out, parts):
+    """Write ``parts`` (``seams.write_obj``'s parts: name, positions, polygons, seam pairs, optional UVs) to the
+    OBJ file ``out`` atomically (``write_text``)."""
+    from .. import seams
+
+    write_text(out, lambda stream: seams.write_obj(stream, parts))

@@ -62,6 +62,36 @@ def summary_line(report, name=None):
     return f"{name}: {text}" if name else text
 
 
+REPAIRED_IN_COMPUTATION = "repaired in the computation only"
+REPAIRED_IN_ANALYSIS = "repaired in the analysis only"
+
+
+def report_lines(summary, result, name, details=(), repaired=REPAIRED_IN_COMPUTATION):
+    """The report of one mesh as ``[(level, text)]``, for the info bar (``operator.report({level}, text)``) and the
+    command line (``console_lines``): ``("INFO", summary)`` first, then ``details`` (the tool's own
+    ``(level, text)`` findings), then one line per repair of ``result`` (INFO, "<name>: <repaired>: <message>") and
+    per warning (WARNING, "<name>: <message>"). ``level`` is "INFO", "WARNING" or "ERROR"."""
+    lines = [("INFO", summary)]
+    lines.extend(details)
+    for repair in result.get("repairs", []):
+        lines.append(("INFO", f"{name}: {repaired}: {repair.get('message', repair)}"))
+    for warning in result.get("warnings", []):
+        lines.append(("WARNING", f"{name}: {warning.get('message', warning)}"))
+    return lines
+
+
+def analyze_report_lines(report, name):
+    """The report of one analyzed mesh (``report_lines``): the summary line, what the analysis repaired (in the
+    analysis only) and its warnings."""
+    return report_lines(summary_line(report, name=name), report, name, repaired=REPAIRED_IN_ANALYSIS)
+
+
+def console_lines(lines):
+    """``report_lines``' lines as the command line prints them: the summary as it is, each other line indented
+    with its level ("  warning: ...")."""
+    return [text if number == 0 else f"  {level.lower()}: {text}" for number, (level, text) in enumerate(lines)]
+
+
 def wrap_text(text, width=48):
     """``text`` as lines of at most ``width`` characters, broken at spaces (longer words are split), for UI labels
     that would otherwise be cut off (a Blender label shows one line and truncates the rest)."""

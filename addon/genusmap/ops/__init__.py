@@ -1,2 +1,2 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Operators, one file per tool."""
+"""Operators, one file per tool; ``job`` holds the plan -> compute -> apply -> report pattern they share."""

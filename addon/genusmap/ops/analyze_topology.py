@@ -5,10 +5,11 @@ import bpy
 
 from .. import props
 from ..blender import analysis
-from ..core import api
+from ..core import report as reporting
+from . import job
 
 
-class GENUSMAP_OT_analyze_topology(bpy.types.Operator):
+class GENUSMAP_OT_analyze_topology(job.JobOperator, bpy.types.Operator):
     """Report genus, boundary loops, components and orientability of the selected meshes (the mesh is not changed)"""
 
     bl_idname = "mesh.genusmap_analyze_topology"
@@ -26,35 +27,33 @@ class GENUSMAP_OT_analyze_topology(bpy.types.Operator):
         default=False,
     )
 
+    all_or_nothing = False  # nothing is written to the meshes: every mesh that can be analyzed is reported
+
     @classmethod
     def poll(cls, context):
         return analysis.poll_mesh_objects(cls, context)
 
-    def execute(self, context):
+    def plan_run(self, context):
         objects = analysis.mesh_objects_in_context(context)
         depsgraph = context.evaluated_depsgraph_get() if self.use_modifiers else None
-        reports, failures = {}, []
+        planning = job.Planning(plans=[], objects=len(objects))
         for obj in objects:
             try:
-                reports[obj.name] = analysis.analyze_object(
-                    obj, depsgraph=depsgraph, use_modifiers=self.use_modifiers, weld=self.weld
-                )
+                planning.plans.append(analysis.plan_analysis(obj, depsgraph=depsgraph,
+                                                             use_modifiers=self.use_modifiers, weld=self.weld))
             except (ValueError, RuntimeError) as error:
-                failures.append(str(error))
+                planning.failures.append(str(error))
+        return planning
 
-        for message in failures:
-            self.report({"ERROR"}, message)
-        if not reports:
-            return {"CANCELLED"}
+    @staticmethod
+    def compute_plan(plan, progress):
+        analysis.compute_analysis(plan, progress)
 
-        props.store_reports(context.scene, reports)
-        for name, report in reports.items():
-            self.report({"INFO"}, api.summary_line(report, name=name))
-            for repair in report.get("repairs", []):
-                self.report({"INFO"}, f"{name}: repaired in the analysis only: {repair.get('message', repair)}")
-            for warning in report.get("warnings", []):
-                self.report({"WARNING"}, f"{name}: {warning.get('message', warning)}")
-        return {"FINISHED"}
+    def apply_plans(self, context, plans):
+        props.store_reports(context.scene, {plan.name: plan.report for plan in plans})
+
+    def report_lines(self, plan):
+        return reporting.analyze_report_lines(plan.report, plan.name)
 
     def draw(self, context):
         layout = self.layout

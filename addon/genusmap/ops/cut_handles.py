@@ -3,11 +3,13 @@
 
 import bpy
 
-from .. import seams
+from .. import choices, seams
 from ..blender import analysis, cutting
+from ..core import api
+from . import job
 
 
-class GENUSMAP_OT_cut_handles(bpy.types.Operator):
+class GENUSMAP_OT_cut_handles(job.JobOperator, bpy.types.Operator):
     """Mark seams along loops that cut the handles of the selected / edited meshes, joined into a cut graph that \
 opens each component into one disk (ready for unwrapping)"""
 
@@ -28,22 +30,13 @@ opens each component into one disk (ready for unwrapping)"""
     loop_style: bpy.props.EnumProperty(
         name="Loop Style",
         description="How the handle loops are found",
-        items=(
-            ("LEE", "Lee", "Reeb graph of a harmonic field between far-apart seeds, cut paths smoothed by "
-             "min-cut (Lee et al. 2006)"),
-            ("PARAGRAPH", "Para-Graph", "Meridians (iso-contours of a harmonic field with a minimum and equal maxima at "
-             "the protrusion tips) around each handle, smoothed by min-cut (Patanè et al.)"),
-        ),
+        items=choices.enum_items(api.CUT_MODES, choices.CUT_MODE_TEXT),
         default="LEE",
     )
     join: bpy.props.EnumProperty(
         name="Join Boundaries",
         description="How the cut loops and holes are linked into one boundary",
-        items=(
-            ("GEODESIC", "Shortest Paths", "Link each boundary to the nearest one by a shortest path on the surface"),
-            ("PARAMETER", "Parameter Domain", "Para-Graph: straight cuts in a disk map of the surface, mapped back "
-             "(independent of the mesh's irregularities, usually longer)"),
-        ),
+        items=choices.enum_items(api.JOIN_METHODS, choices.JOIN_METHOD_TEXT),
         default="GEODESIC",
     )
     smoothing: bpy.props.BoolProperty(
@@ -57,46 +50,38 @@ opens each component into one disk (ready for unwrapping)"""
         default=False,
     )
 
+    others_verb = "cut"
+
     @classmethod
     def poll(cls, context):
         return analysis.poll_mesh_objects(cls, context)
 
-    def execute(self, context):
+    def plan_run(self, context):
         objects = analysis.mesh_objects_in_context(context)
         options = dict(clear_seams=self.clear_seams, mode=self.loop_style.lower(), join=self.join.lower(),
                        handles_only=self.handles_only, smoothing=self.smoothing)
-        # Everything is computed before anything is written: one failure cancels the whole run.
-        plans, failures = [], []
-        window_manager = context.window_manager
-        window_manager.progress_begin(0, len(objects))
-        try:
-            for number, obj in enumerate(objects):
-                try:
-                    plans.append(cutting.plan_cut(obj, **options))
-                except (ValueError, RuntimeError) as error:
-                    failures.append(str(error))
-                window_manager.progress_update(number + 1)
-        finally:
-            window_manager.progress_end()
-        if failures:
-            for message in failures:
-                self.report({"ERROR"}, message)
-            if plans:
-                self.report({"ERROR"}, "nothing was changed (the other meshes are cut only when all can be)")
-            return {"CANCELLED"}
+        planning = job.Planning(plans=[], objects=len(objects))
+        for obj in objects:
+            try:
+                planning.plans.append(cutting.read_cut(obj, **options))
+            except (ValueError, RuntimeError) as error:
+                planning.failures.append(str(error))
+        return planning
 
+    @staticmethod
+    def compute_plan(plan, progress):
+        cutting.compute_cut(plan, progress)
+
+    def apply_plans(self, context, plans):
+        for plan in plans:
+            cutting.check_unchanged(plan)
         if self.select_seams and context.mode == "EDIT_MESH":
             # Edge select mode: in vertex mode every edge between two selected vertices would count as selected.
             context.tool_settings.mesh_select_mode = (False, True, False)
-        for plan in plans:
-            cutting.write_seams(plan, select=self.select_seams)
+        cutting.write_all(plans, select=self.select_seams)
 
-        for plan in plans:
-            name = plan.obj.name
-            self.report({"INFO"}, seams.cut_summary_line(plan.result, name=name))
-            for level, message in seams.cut_messages(plan.result, name, handles_only=self.handles_only):
-                self.report({level}, message)
-        return {"FINISHED"}
+    def report_lines(self, plan):
+        return seams.cut_report_lines(plan.result, plan.name, handles_only=self.handles_only)
 
     def draw(self, context):
         layout = self.layout

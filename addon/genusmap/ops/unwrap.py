@@ -1,28 +1,21 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """Unwrap (any genus): UVs for meshes of any genus, cut into disks along existing or automatic seams.
 
-Interactive runs (menus, F3) compute in a thread while a modal handler shows the progress and listens for Esc;
-scripts, background mode and the redo panel run ``execute`` synchronously. Either way everything is computed first
-and written in one step at the end, so a cancelled or failed run leaves the meshes exactly as they were.
+Follows ``job.JobOperator``: interactive runs (menus, F3) compute in a thread while a modal handler shows the
+progress and listens for Esc; scripts, background mode and the redo panel compute synchronously. Either way
+everything is computed first and written in one step at the end, so a cancelled or failed run leaves the meshes
+exactly as they were.
 """
-
-import threading
 
 import bpy
 
-from .. import uvmaps
+from .. import choices, uvmaps
 from ..blender import analysis, unwrapping
 from ..core import api
-
-PROGRESS_STEPS = 1000
-# Events the modal handler lets through while the unwrap runs (view navigation); everything else is swallowed so
-# the mesh cannot be edited under the computation.
-PASS_THROUGH_EVENTS = {"MIDDLEMOUSE", "WHEELUPMOUSE", "WHEELDOWNMOUSE", "WHEELINMOUSE", "WHEELOUTMOUSE",
-                       "TRACKPADPAN", "TRACKPADZOOM", "MOUSEROTATE", "MOUSEMOVE", "INBETWEEN_MOUSEMOVE",
-                       "NDOF_MOTION", "WINDOW_DEACTIVATE"}
+from . import job
 
 
-class GENUSMAP_OT_unwrap(bpy.types.Operator):
+class GENUSMAP_OT_unwrap(job.JobOperator, bpy.types.Operator):
     """UV-unwrap meshes of any genus: cut the handles (or use the existing seams) so that every chart is a disk, \
 map each chart flip-free with low distortion, mark the seams and pack the charts (edit mode: the selected faces)"""
 
@@ -33,29 +26,13 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
     method: bpy.props.EnumProperty(
         name="Method",
         description="How each chart is mapped to the plane",
-        items=(
-            ("AUTO", "Automatic", "Free boundary, flip-free symmetric-Dirichlet refinement (lowest distortion)"),
-            ("TUTTE", "Tutte", "Uniform weights, boundary fixed on a circle (always flip-free, more distortion)"),
-            ("MVC", "Mean Value", "Floater's mean value coordinates, boundary fixed on a circle (flip-free)"),
-            ("HARMONIC", "Harmonic", "Cotangent weights, boundary fixed on a circle"),
-            ("CONFORMAL", "Conformal", "Spectral conformal map with a free boundary (the energy of Blender's "
-             "Conformal, without pins; not guaranteed flip-free)"),
-            ("BFF", "Boundary First", "Boundary first flattening: conformal, free boundary keeping its lengths (not "
-             "guaranteed flip-free)"),
-        ),
+        items=choices.enum_items(api.UNWRAP_METHODS, choices.UNWRAP_METHOD_TEXT),
         default="AUTO",
     )
     seams: bpy.props.EnumProperty(
         name="Seams",
         description="Where the charts are cut",
-        items=(
-            ("AUTO", "Automatic", "Use the seams marked on the unwrapped faces if there are any, otherwise cut the "
-             "handles automatically"),
-            ("EXISTING", "Existing Seams", "The marked seams define the charts; handles are cut only inside charts "
-             "that are not yet disks"),
-            ("CUT", "Cut Automatically", "Ignore the marked seams (they are replaced when Mark Seams is on) and cut "
-             "the handles automatically"),
-        ),
+        items=choices.enum_items(choices.SEAMS_MODES, choices.SEAMS_MODE_TEXT),
         default="AUTO",
     )
     iterations: bpy.props.IntProperty(
@@ -123,6 +100,9 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
         default=True,
     )
 
+    run_name = "Unwrap"
+    others_verb = "unwrapped"
+
     @classmethod
     def poll(cls, context):
         return analysis.poll_mesh_objects(cls, context)
@@ -133,156 +113,27 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
                                      cone_seams=self.cone_seams, max_stretch=self.max_stretch,
                                      target_distortion=self.target_distortion)
 
-    # ------------------------------------------------------------------------------------------ synchronous
-
-    def execute(self, context):
-        plans = self._plan(context)
-        if plans is None:
-            return {"CANCELLED"}
-        window_manager = context.window_manager
-        window_manager.progress_begin(0, PROGRESS_STEPS)
-        try:
-            for number, plan in enumerate(plans):
-                progress = _main_thread_progress(window_manager, number, len(plans))
-                try:
-                    unwrapping.compute(plan, self._settings(), progress=progress)
-                except api.Cancelled:
-                    self.report({"WARNING"}, "Unwrap cancelled; nothing was changed")
-                    return {"CANCELLED"}
-                except (ValueError, RuntimeError) as error:
-                    return self._fail([str(error)], len(plans))
-        finally:
-            window_manager.progress_end()
-        return self._write_and_report(context, plans)
-
-    # ------------------------------------------------------------------------------------------ interactive
-
-    def invoke(self, context, event):
-        if bpy.app.background or context.window is None:
-            return self.execute(context)
-        plans = self._plan(context)
-        if plans is None:
-            return {"CANCELLED"}
-        self._plans = plans
-        self._worker = uvmaps.UnwrapWorker(
-            [plan.request(self._settings()) for plan in plans]
-        )
-        window_manager = context.window_manager
-        self._timer = window_manager.event_timer_add(0.1, window=context.window)
-        window_manager.progress_begin(0, PROGRESS_STEPS)
-        window_manager.modal_handler_add(self)
-        self._worker.start()
-        self._show_status(context)
-        return {"RUNNING_MODAL"}
-
-    def modal(self, context, event):
-        worker = self._worker
-        if event.type == "ESC" and event.value == "PRESS" and not worker.cancel_requested:
-            worker.cancel()
-            self._show_status(context)
-            return {"RUNNING_MODAL"}
-        if event.type == "TIMER":
-            context.window_manager.progress_update(int(worker.fraction * PROGRESS_STEPS))
-            if worker.is_alive():
-                self._show_status(context)
-                return {"RUNNING_MODAL"}
-            return self._finish(context)
-        if event.type in PASS_THROUGH_EVENTS:
-            return {"PASS_THROUGH"}
-        return {"RUNNING_MODAL"}
-
-    def cancel(self, context):
-        """Blender ends the modal run (e.g. a file is loaded): stop the computation, write nothing."""
-        worker = getattr(self, "_worker", None)
-        if worker is not None:
-            worker.cancel()
-            worker.join(timeout=5.0)
-        self._clean_up(context)
-
-    def _finish(self, context):
-        worker = self._worker
-        worker.join()
-        self._clean_up(context)
-        plans = self._plans
-        # Esc counts even if it came after the computation had ended but before this timer tick ("cancelling..."
-        # was shown): nothing is written.
-        if worker.cancelled or worker.cancel_requested:
-            self.report({"WARNING"}, "Unwrap cancelled (Esc); nothing was changed")
-            return {"CANCELLED"}
-        if worker.error is not None:
-            name = plans[worker.failed_index].name
-            return self._fail([f"'{name}': {worker.error}"], len(plans))
-        try:
-            for plan, result in zip(plans, worker.results):
-                unwrapping.apply_result(plan, result)
-        except (ValueError, RuntimeError) as error:
-            return self._fail([str(error)], len(plans))
-        return self._write_and_report(context, plans)
-
-    def _show_status(self, context):
-        worker = self._worker
-        if worker.cancel_requested:
-            text = "Unwrap (any genus): cancelling..."
-        else:
-            stage = f" - {worker.stage}" if worker.stage else ""
-            text = f"Unwrap (any genus): {worker.fraction * 100:.0f}%{stage}    Esc: cancel"
-        if text == getattr(self, "_status_text", None):
-            return  # unchanged: no redraw
-        self._status_text = text
-        if context.area is not None:
-            context.area.header_text_set(text)
-        if context.workspace is not None:
-            context.workspace.status_text_set(text)
-
-    def _clean_up(self, context):
-        window_manager = context.window_manager
-        timer = getattr(self, "_timer", None)
-        if timer is not None:
-            window_manager.event_timer_remove(timer)
-            self._timer = None
-        window_manager.progress_end()
-        if context.area is not None:
-            context.area.header_text_set(None)
-        if context.workspace is not None:
-            context.workspace.status_text_set(None)
-
-    # ------------------------------------------------------------------------------------------ shared
-
-    def _plan(self, context):
-        """The plans of every object to unwrap, or None after reporting why there are none / what failed."""
+    def plan_run(self, context):
         objects = analysis.mesh_objects_in_context(context)
         plans, failures, skipped = unwrapping.plan_objects(objects, seams_mode=self.seams.lower(),
                                                            uv_layer=self.uv_layer)
-        if failures:
-            self._fail(failures, len(objects))
-            return None
-        if not plans:
-            for _, message in skipped:
-                self.report({"ERROR"}, message)
-            return None
-        for name, _ in skipped:
-            self.report({"INFO"}, f"'{name}': no faces selected, skipped")
-        return plans
-
-    def _fail(self, messages, object_count):
-        for message in messages:
-            self.report({"ERROR"}, message)
-        if object_count > 1:
-            self.report({"ERROR"}, "nothing was changed (the other meshes are unwrapped only when all can be)")
-        return {"CANCELLED"}
-
-    def _write_and_report(self, context, plans):
-        try:
-            unwrapping.write_plans(context, plans, margin=self.margin, mark_seams=self.mark_seams)
-        except (ValueError, RuntimeError) as error:
-            self.report({"ERROR"}, f"{error}; nothing was changed")
-            return {"CANCELLED"}
+        if not plans and not failures:  # every object was skipped: nothing to unwrap
+            failures = [message for _, message in skipped]
+        settings = self._settings()
         for plan in plans:
-            self.report({"INFO"}, uvmaps.unwrap_summary_line(plan.result, name=plan.name,
-                                                             seams_mode=plan.seams_mode))
-            for level, message in uvmaps.unwrap_messages(plan.result, plan.name):
-                self.report({level}, message)
-        return {"FINISHED"}
+            plan.settings = settings
+        notes = [("INFO", f"'{name}': no faces selected, skipped") for name, _ in skipped] if plans else []
+        return job.Planning(plans=plans, failures=failures, notes=notes, objects=len(objects))
+
+    @staticmethod
+    def compute_plan(plan, progress):
+        unwrapping.compute(plan, progress=progress)
+
+    def apply_plans(self, context, plans):
+        unwrapping.write_plans(context, plans, margin=self.margin, mark_seams=self.mark_seams)
+
+    def report_lines(self, plan):
+        return uvmaps.unwrap_report_lines(plan.result, plan.name, seams_mode=plan.seams_mode)
 
     def draw(self, context):
         layout = self.layout
@@ -311,13 +162,3 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
         layout.prop(self, "margin")
         layout.prop(self, "uv_layer", icon="GROUP_UVS")
 
-
-def _main_thread_progress(window_manager, number, count):
-    """Progress callback of the synchronous run: shows the progress bar (only from Blender's main thread) and
-    never cancels."""
-    def progress(fraction, stage):
-        if threading.current_thread() is threading.main_thread():
-            fraction = min(max(float(fraction), 0.0), 1.0)
-            window_manager.progress_update(int((number + fraction) / count * PROGRESS_STEPS))
-        return True
-    return progress

@@ -1,13 +1,13 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """genusmap cut INPUT --out OUT: mark the seams that cut the handles (by default: open every component into a disk)."""
 
-import contextlib
 import os
-import sys
 
 import numpy as np
 
 from ... import jsonutil, seams
+from ...core import api
+from ...core import report as reporting
 from .. import inputs, outputs
 from ..errors import CommandError
 
@@ -32,9 +32,9 @@ def add_arguments(parser):
     parser.add_argument("--json", action="store_true", help="print a JSON report instead of a summary per mesh")
     parser.add_argument("--handles-only", action="store_true",
                         help="cut only one loop per handle instead of the full cut graph to a disk")
-    parser.add_argument("--mode", choices=("lee", "paragraph"), default="lee",
+    parser.add_argument("--mode", choices=api.CUT_MODES, default="lee",
                         help="how handle loops are found: Lee et al. (default) or Para-Graph")
-    parser.add_argument("--join", choices=("geodesic", "parameter"), default="geodesic",
+    parser.add_argument("--join", choices=api.JOIN_METHODS, default="geodesic",
                         help="how boundaries are linked into one: shortest paths on the surface (default) or "
                              "Para-Graph's straight cuts in the parameter domain")
     parser.add_argument("--no-smoothing", action="store_true", help="do not straighten the loops by min-cut")
@@ -51,15 +51,13 @@ def _options(args):
 
 def _cut_mesh_file(path, options):
     """[(name, V, loop_vertices, polygon_sizes, result)] for a mesh file (one entry)."""
-    from ...core import api
-
     try:
         V, loop_vertices, sizes = api.read_polygons(path)
         _, F, tri_polygon = api.read_mesh(path, polygons=True)
         result = api.cut_handles(V, F, tri_polygon=tri_polygon, **options)
         seams.require_every_component_cut(result)
     except (ValueError, OSError, RuntimeError) as error:
-        raise CommandError(inputs._prefixed(path, error)) from error
+        raise CommandError(inputs.prefixed(path, error)) from error
     # Polygons with fewer than three vertices make no face (read_mesh skipped them too).
     usable = sizes >= 3
     if not usable.all():
@@ -68,40 +66,20 @@ def _cut_mesh_file(path, options):
     return [(name, V, loop_vertices, sizes, result)]
 
 
-def _mesh_polygons(mesh):
-    n = len(mesh.vertices)
-    co = np.empty(n * 3, dtype=np.float32)
-    mesh.vertices.foreach_get("co", co)
-    loop_vertices = np.empty(len(mesh.loops), dtype=np.int32)
-    mesh.loops.foreach_get("vertex_index", loop_vertices)
-    sizes = np.empty(len(mesh.polygons), dtype=np.int32)
-    mesh.polygons.foreach_get("loop_total", sizes)
-    return co.reshape(n, 3).astype(np.float64), loop_vertices, sizes
-
-
 def _cut_blend_file(path, options, keep_seams):
     """(plans, parts) for every mesh object of a .blend (sorted by name, one per mesh datablock); nothing written."""
-    import bpy
-
     from ...blender import cutting
 
-    inputs.open_blend(path)
-    objects, seen = [], set()
-    for obj in sorted((obj for obj in bpy.data.objects if obj.type == "MESH"), key=lambda obj: obj.name):
-        if obj.data.name_full not in seen:
-            seen.add(obj.data.name_full)
-            objects.append(obj)
-    if not objects:
-        raise CommandError(f"{path}: no mesh objects in this .blend file")
+    objects = inputs.blend_mesh_objects(path)
     plans, parts = [], []
     base = os.path.basename(path)
     for obj in objects:
         try:
             plan = cutting.plan_cut(obj, clear_seams=not keep_seams, **options)
         except (ValueError, RuntimeError) as error:
-            raise CommandError(inputs._prefixed(f"{base}:{obj.name}", error)) from error
+            raise CommandError(inputs.prefixed(f"{base}:{obj.name}", error)) from error
         plans.append(plan)
-        parts.append((obj.name, *_mesh_polygons(obj.data), plan.result))
+        parts.append((obj.name, *inputs.mesh_polygons(obj.data), plan.result))
     return plans, parts
 
 
@@ -119,19 +97,8 @@ def _new_blend_with_meshes(parts):
             raise CommandError(str(error)) from error
 
 
-def _save_blend(out):
-    import bpy
-
-    try:
-        with contextlib.redirect_stdout(sys.stderr):  # Blender prints the operator's "Info: Saved" to sys.stdout
-            bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(out), check_existing=False)
-    except RuntimeError as error:
-        raise CommandError(f"{out}: Blender cannot write it: {inputs._one_line(error)}") from error
-
-
 def _write_obj(out, parts):
-    objects = [(name, V, loops, sizes, result["seams"]) for name, V, loops, sizes, result in parts]
-    outputs.write_text(out, lambda stream: seams.write_obj(stream, objects))
+    outputs.write_obj(out, [(name, V, loops, sizes, result["seams"]) for name, V, loops, sizes, result in parts])
 
 
 def result_record(name, path, out, result):
@@ -171,11 +138,10 @@ def run(args, out):
         if plans is not None:
             from ...blender import cutting
 
-            for plan in plans:
-                cutting.write_seams(plan)
+            cutting.write_all(plans)
         else:
             _new_blend_with_meshes(parts)
-        _save_blend(args.out)
+        outputs.save_blend(args.out)
 
     results = [(name, part[-1]) for name, part in zip(names, parts)]
     if args.json:
@@ -184,9 +150,7 @@ def run(args, out):
     else:
         lines = []
         for name, result in results:
-            lines.append(seams.cut_summary_line(result, name=name))
-            lines.extend(f"  {level.lower()}: {message}"
-                         for level, message in seams.cut_messages(result, name, handles_only=args.handles_only))
+            lines.extend(reporting.console_lines(seams.cut_report_lines(result, name, handles_only=args.handles_only)))
         lines.append(f"wrote {args.out}")
         out.write("\n".join(lines) + "\n")
     return 0

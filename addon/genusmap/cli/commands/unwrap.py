@@ -6,10 +6,10 @@ from collections import namedtuple
 
 import numpy as np
 
-from ... import jsonutil, seams, uvmaps
+from ... import jsonutil, uvmaps
+from ...core import report as reporting
 from .. import inputs, options, outputs
 from ..errors import CommandError
-from .cut import _mesh_polygons, _save_blend
 
 NAME = "unwrap"
 HELP = "UV-unwrap a mesh file / .blend objects of any genus: write an OBJ with UVs or a .blend with a UV map"
@@ -93,7 +93,7 @@ def _unwrap_mesh_file(path, args, pack):
         result = api.unwrap(V, F, seams=seam_pairs, tri_polygon=tri_polygon, pack=pack, margin=args.margin,
                             **_settings(args).api_options())
     except (ValueError, OSError, RuntimeError) as error:
-        raise CommandError(inputs._prefixed(path, error)) from error
+        raise CommandError(inputs.prefixed(path, error)) from error
     usable = sizes >= 3  # polygons with fewer than three vertices make no face (read_mesh skipped them too)
     polygon = tri_polygon
     if not usable.all():
@@ -113,28 +113,12 @@ def _measure_stored(part, loop_uv):
     part.result.update(uvmaps.measure_stored_uvs(part.result, part.V, part.F, stored, polygon_of=part.file_polygon))
 
 
-def _blend_objects(path):
-    import bpy
-
-    inputs.open_blend(path)
-    if bpy.context.mode != "OBJECT":  # saved in edit mode: the whole mesh is unwrapped, from object mode
-        bpy.ops.object.mode_set(mode="OBJECT")
-    objects, seen = [], set()
-    for obj in sorted((obj for obj in bpy.data.objects if obj.type == "MESH"), key=lambda obj: obj.name):
-        if obj.data.name_full not in seen:
-            seen.add(obj.data.name_full)
-            objects.append(obj)
-    if not objects:
-        raise CommandError(f"{path}: no mesh objects in this .blend file")
-    return objects
-
-
 def _unwrap_blend_file(path, args):
     """Computed plans for every mesh object of a .blend (sorted by name, one per mesh datablock), all faces;
     nothing packed or written yet."""
     from ...blender import unwrapping
 
-    objects = _blend_objects(path)
+    objects = inputs.blend_mesh_objects(path, object_mode=True)  # saved in edit mode: unwrap the whole mesh
     base = os.path.basename(path)
     plans = []
     for obj in objects:
@@ -142,7 +126,7 @@ def _unwrap_blend_file(path, args):
             plan = unwrapping.plan_unwrap(obj, seams_mode="existing" if args.use_seams else "cut", selected_only=False)
             unwrapping.compute(plan, _settings(args))
         except (ValueError, RuntimeError) as error:
-            raise CommandError(inputs._prefixed(f"{base}:{obj.name}", error)) from error
+            raise CommandError(inputs.prefixed(f"{base}:{obj.name}", error)) from error
         plans.append(plan)
     return plans
 
@@ -157,12 +141,12 @@ def _packed_blend_parts(path, plans, margin):
         packed = unwrapping.pack_with_blender(bpy.context, [unwrapping.pack_part(plan) for plan in plans],
                                               margin=margin)
     except RuntimeError as error:
-        raise CommandError(f"{path}: packing failed: {inputs._one_line(error)}") from error
+        raise CommandError(f"{path}: packing failed: {inputs.one_line(error)}") from error
     parts = []
     for plan, uv in zip(plans, packed):
         plan.loop_uv[plan.loop_mask] = uv
         unwrapping.measure_stored(plan, plan.loop_uv)  # the OBJ holds these values exactly
-        V, loop_vertices, sizes = _mesh_polygons(plan.obj.data)
+        V, loop_vertices, sizes = inputs.mesh_polygons(plan.obj.data)
         parts.append((plan.obj.name, V, loop_vertices, sizes, plan.data.arrays.edges[plan.use_seam], plan.loop_uv))
     return parts
 
@@ -190,10 +174,6 @@ def _new_blend_with_meshes(parts, margin):
         stored = np.empty(len(layer.data) * 2, dtype=np.float32)
         layer.data.foreach_get("uv", stored)
         _measure_stored(part, stored.reshape(-1, 2))
-
-
-def _write_obj(out, parts):
-    outputs.write_text(out, lambda stream: seams.write_obj(stream, parts))
 
 
 def result_record(name, path, out, result):
@@ -236,7 +216,7 @@ def run(args, out):
             for part in parts:
                 _measure_stored(part, part.loop_uv)  # the OBJ writer writes these values exactly (repr)
             obj_parts = [(p.name, p.V, p.loops, p.sizes, p.result["seams"], p.loop_uv) for p in parts]
-        _write_obj(args.out, obj_parts)
+        outputs.write_obj(args.out, obj_parts)
     else:
         import bpy
 
@@ -248,8 +228,8 @@ def run(args, out):
             else:
                 _new_blend_with_meshes(parts, args.margin)
         except RuntimeError as error:
-            raise CommandError(f"{args.path}: {inputs._one_line(error)}") from error
-        _save_blend(args.out)
+            raise CommandError(f"{args.path}: {inputs.one_line(error)}") from error
+        outputs.save_blend(args.out)
 
     if args.json:
         records = [result_record(name, args.path, args.out, result) for name, result in zip(names, results)]
@@ -257,8 +237,7 @@ def run(args, out):
     else:
         lines = []
         for name, result, mode in zip(names, results, modes):
-            lines.append(uvmaps.unwrap_summary_line(result, name=name, seams_mode=mode))
-            lines.extend(f"  {level.lower()}: {message}" for level, message in uvmaps.unwrap_messages(result, name))
+            lines.extend(reporting.console_lines(uvmaps.unwrap_report_lines(result, name, seams_mode=mode)))
         lines.append(f"wrote {args.out}")
         out.write("\n".join(lines) + "\n")
     return 0
