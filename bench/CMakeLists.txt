@@ -1,5 +1,10 @@
-# Benchmark peers. Nothing here is part of the normal build or CI: the targets are EXCLUDE_FROM_ALL and
-# bench/bench_unwrap.py builds them on demand (cmake --build build --target cgal_parameterize).
+# Benchmark peers and the floor. Nothing here is part of the normal build or CI: the targets are EXCLUDE_FROM_ALL and
+# the bench/ scripts build them on demand (cmake --build build --target cgal_parameterize laplacian_solve).
+
+# The floor of bench_cut.py and bench_unwrap.py: one Cholesky solve of a mesh's cotangent Laplacian.
+add_executable(laplacian_solve EXCLUDE_FROM_ALL laplacian_solve.cpp)
+target_link_libraries(laplacian_solve PRIVATE genusmap_native)
+set_target_properties(laplacian_solve PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
 
 find_package(CGAL QUIET)
 if(CGAL_FOUND)

@@ -22,8 +22,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(pathlib.Path(os.environ.get("GENUSMAP_BUILD", ROOT / "build")) / "python"))
 sys.path.insert(0, str(ROOT / "bench"))
 import genusmap  # noqa: E402
-from genusmap.core.native import module  # noqa: E402
 from bench_analyze import midpoint_subdivide  # noqa: E402
+from floor import laplacian_solve  # noqa: E402
 
 MESHES = pathlib.Path(os.environ.get("GENUSMAP_MESHES", ROOT.parent / "shared" / "meshes"))
 NAMES = ["bob_small.ply", "eight.off", "couplingdown.off", "3holes.off", "fertility.off", "knot2.off",
@@ -36,7 +36,7 @@ def area(V, F):
 
 def run(name, V, F):
     scale = np.sqrt(area(V, F))
-    floor, backend = module().time_laplacian_solve(V, F)
+    floor, backend = laplacian_solve(V, F)
     rows = {}
     for label, kwargs in (("lee", {"mode": "lee"}), ("paragraph", {"mode": "paragraph"}),
                           ("param-join", {"mode": "lee", "join": "parameter"}), ("tree-cotree", {"tree_cotree": True})):

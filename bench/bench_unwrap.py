@@ -42,8 +42,8 @@ BUILD = pathlib.Path(os.environ.get("GENUSMAP_BUILD", ROOT / "build"))
 sys.path.insert(0, str(BUILD / "python"))
 sys.path.insert(0, str(ROOT / "bench"))
 import genusmap  # noqa: E402
-from genusmap.core.native import module  # noqa: E402
 from bench_analyze import midpoint_subdivide  # noqa: E402
+from floor import laplacian_solve, write_off  # noqa: E402
 
 MESHES = pathlib.Path(os.environ.get("GENUSMAP_MESHES", ROOT.parent / "shared" / "meshes"))
 ALL_MESHES = ("camelhead", "rocker", "torus", "big")
@@ -137,13 +137,6 @@ def numpy_metrics(V, F, uv):
                 "l2_stretch": float(np.sqrt((weight * (s1 ** -2.0 + s2 ** -2.0) / 2).sum()))}
 
 
-def write_off(path, V, F):
-    with open(path, "w") as out:
-        out.write(f"OFF\n{len(V)} {len(F)} 0\n")
-        np.savetxt(out, V, fmt="%.17g")
-        np.savetxt(out, F, fmt="3 %d %d %d")
-
-
 # ---------------------------------------------------------------------------------------------- the peers
 
 
@@ -224,8 +217,7 @@ def score(V, F, uv):
 def run_mesh(name, args, tmp, cgal):
     label, V, F, given = load(name, args.big_faces)
     info = {"mesh": label, "faces": int(len(F)), "vertices": int(len(V)), "rows": [], "notes": []}
-    backend = module().time_laplacian_solve(V, F)[1]
-    floor = best_of(lambda: module().time_laplacian_solve(V, F)[0])
+    floor, backend = laplacian_solve(V, F, REPEATS, BUDGET)  # best_of's rule, inside the timing executable
     info.update(floor=floor, solver=backend)
 
     def add(tool, seconds, uv, note=None, extra=None):

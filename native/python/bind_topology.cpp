@@ -64,6 +64,25 @@ void put_findings(const Findings& findings, py::dict& out) {
   out["timings"] = timings;
 }
 
+void put_findings(const Findings& build, const Findings& computation, py::dict& out) {
+  Findings findings = build;
+  findings.warnings.insert(findings.warnings.end(), computation.warnings.begin(), computation.warnings.end());
+  findings.timings.insert(findings.timings.end(), computation.timings.begin(), computation.timings.end());
+  put_findings(findings, out);
+}
+
+PairArray pair_array(const std::vector<std::array<int, 2>>& pairs) {
+  PairArray out(static_cast<Eigen::Index>(pairs.size()), 2);
+  for (size_t i = 0; i < pairs.size(); ++i) out.row(static_cast<Eigen::Index>(i)) << pairs[i][0], pairs[i][1];
+  return out;
+}
+
+std::vector<std::array<int, 2>> pair_vector(const Eigen::Ref<const PairArray>& pairs) {
+  std::vector<std::array<int, 2>> out(static_cast<size_t>(pairs.rows()));
+  for (Eigen::Index k = 0; k < pairs.rows(); ++k) out[static_cast<size_t>(k)] = {pairs(k, 0), pairs(k, 1)};
+  return out;
+}
+
 void bind_topology(py::module_& m) {
   m.def(
       "analyze",

@@ -15,31 +15,6 @@ namespace py = pybind11;
 namespace genusmap::python {
 namespace {
 
-using PairArray = Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor>;
-
-UnwrapMethod method_from(const std::string& method) {
-  if (method == "auto") return UnwrapMethod::automatic;
-  if (method == "tutte") return UnwrapMethod::tutte;
-  if (method == "mvc") return UnwrapMethod::mean_value;
-  if (method == "harmonic") return UnwrapMethod::harmonic;
-  if (method == "conformal") return UnwrapMethod::conformal;
-  if (method == "bff") return UnwrapMethod::boundary_first;
-  throw std::invalid_argument("method must be 'auto', 'tutte', 'mvc', 'harmonic', 'conformal' or 'bff', got '" +
-                              method + "'");
-}
-
-BoundaryShape boundary_from(const std::string& boundary) {
-  if (boundary == "circle") return BoundaryShape::circle;
-  if (boundary == "square") return BoundaryShape::square;
-  throw std::invalid_argument("boundary must be 'circle' or 'square', got '" + boundary + "'");
-}
-
-BoundarySpacing spacing_from(const std::string& spacing) {
-  if (spacing == "arc_length") return BoundarySpacing::arc_length;
-  if (spacing == "uniform") return BoundarySpacing::uniform;
-  throw std::invalid_argument("spacing must be 'arc_length' or 'uniform', got '" + spacing + "'");
-}
-
 py::dict metrics_dict(const UVMetrics& m) {
   py::dict d;
   d["triangles"] = m.triangles;
@@ -56,9 +31,72 @@ py::dict metrics_dict(const UVMetrics& m) {
   return d;
 }
 
-PairArray pair_array(const std::vector<std::array<int, 2>>& pairs) {
-  PairArray out(static_cast<Eigen::Index>(pairs.size()), 2);
-  for (size_t i = 0; i < pairs.size(); ++i) out.row(static_cast<Eigen::Index>(i)) << pairs[i][0], pairs[i][1];
+// The keyword options of unwrap, each set into its UnwrapOptions field.
+const OptionFields<UnwrapOptions>& unwrap_fields() {
+  static const OptionFields<UnwrapOptions> fields = {
+      {"method", field(&UnwrapOptions::method)},
+      {"boundary", field(&UnwrapOptions::boundary)},
+      {"spacing", field(&UnwrapOptions::spacing)},
+      {"iterations", field(&UnwrapOptions::iterations)},
+      {"pack", field(&UnwrapOptions::pack)},
+      {"margin", field(&UnwrapOptions::margin)},
+      {"prevent_overlap", field(&UnwrapOptions::prevent_overlap)},
+      {"tolerance", field(&UnwrapOptions::tolerance)},
+      {"conformal_weight", field(&UnwrapOptions::conformal_weight)},
+      {"fill_holes", field(&UnwrapOptions::fill_holes)},
+      {"max_cones", field(&UnwrapOptions::cones, &ConeOptions::max_cones)},
+      {"max_scale", field(&UnwrapOptions::cones, &ConeOptions::max_scale)},
+      {"target_energy", field(&UnwrapOptions::target_energy)},
+      {"balance_steps", field(&UnwrapOptions::balance_steps)},
+      {"mode", field(&UnwrapOptions::cut, &CutOptions::loop_style)},
+      {"join", field(&UnwrapOptions::cut, &CutOptions::join)},
+  };
+  return fields;
+}
+
+// The native progress callback calling a Python one. The native side copies the std::function freely without the
+// GIL, so it holds a plain pointer to the Python callable, which the caller keeps alive for the whole call.
+Progress python_progress(const py::function* callback) {
+  return [callback](double fraction, const std::string& stage) {
+    py::gil_scoped_acquire gil;
+    py::object answer = (*callback)(fraction, stage);
+    return answer.is_none() || answer.cast<bool>();
+  };
+}
+
+py::dict chart_dict(const ChartReport& c) {
+  py::dict d = metrics_dict(c.metrics);
+  d["index"] = c.index;
+  d["faces"] = c.faces;
+  d["method"] = c.method;
+  d["iterations"] = c.iterations;
+  d["cones"] = c.cones;
+  d["initial_energy"] = c.initial_energy;
+  d["disk"] = c.disk;
+  d["note"] = c.note.empty() ? py::object(py::none()) : py::object(py::str(c.note));
+  return d;
+}
+
+// An unwrap result (input numbering) as the dict genusmap.unwrap returns.
+py::dict unwrap_dict(const UnwrapResult& r, const Findings& build) {
+  py::dict out;
+  out["uv"] = r.uv;
+  out["chart"] = r.chart;
+  out["seams"] = pair_array(r.seams);
+  out["added_seams"] = pair_array(r.added_seams);
+  out["repair_seams"] = pair_array(r.repair_seams);
+  out["cone_seams"] = pair_array(r.cone_seams);
+  py::list charts, cut;
+  for (const ChartReport& c : r.charts) charts.append(chart_dict(c));
+  for (const ComponentCut& c : r.cut) cut.append(component_cut_dict(c));
+  out["charts"] = charts;
+  py::dict metrics = metrics_dict(r.metrics);
+  metrics["seam_length"] = r.seam_length;
+  metrics["packing_efficiency"] =
+      r.packing_efficiency < 0 ? py::object(py::none()) : py::object(py::float_(r.packing_efficiency));
+  out["metrics"] = metrics;
+  out["cut"] = cut;
+  put_findings(build, r.findings, out);
   return out;
 }
 
@@ -69,43 +107,11 @@ void bind_uv(py::module_& m) {
   m.def(
       "unwrap",
       [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-         std::optional<PairArray> seams, const std::string& method, std::optional<VectorXi> tri_polygon,
-         const std::string& boundary, const std::string& spacing, int iterations, bool pack, double margin, bool weld,
-         const std::string& mode, const std::string& join, bool prevent_overlap, double tolerance,
-         double conformal_weight, bool fill_holes, int max_cones, double max_scale, double target_energy,
-         int balance_steps, std::optional<py::function> progress) {
-        UnwrapOptions options;
-        options.method = method_from(method);
-        options.boundary = boundary_from(boundary);
-        options.spacing = spacing_from(spacing);
-        options.iterations = iterations;
-        options.pack = pack;
-        options.margin = margin;
-        options.prevent_overlap = prevent_overlap;
-        options.tolerance = tolerance;
-        options.conformal_weight = conformal_weight;
-        options.fill_holes = fill_holes;
-        options.cones.max_cones = max_cones;
-        options.cones.max_scale = max_scale;
-        options.target_energy = target_energy;
-        options.balance_steps = balance_steps;
-        options.cut.loop_style = loop_style_from(mode);
-        options.cut.join = join_from(join);
-        if (progress) {
-          // The native side copies the std::function freely without the GIL, so it holds a plain pointer to the
-          // Python callable, which `progress` keeps alive for the whole call.
-          const py::function* callback = &*progress;
-          options.progress = [callback](double fraction, const std::string& stage) {
-            py::gil_scoped_acquire gil;
-            py::object answer = (*callback)(fraction, stage);
-            return answer.is_none() || answer.cast<bool>();
-          };
-        }
-        std::vector<std::array<int, 2>> pairs;
-        if (seams) {
-          pairs.resize(static_cast<size_t>(seams->rows()));
-          for (Eigen::Index k = 0; k < seams->rows(); ++k) pairs[k] = {(*seams)(k, 0), (*seams)(k, 1)};
-        }
+         std::optional<PairArray> seams, std::optional<VectorXi> tri_polygon, bool weld,
+         std::optional<py::function> progress, const py::kwargs& kwargs) {
+        UnwrapOptions options = options_from(kwargs, unwrap_fields(), "unwrap");
+        if (progress) options.progress = python_progress(&*progress);
+        const std::vector<std::array<int, 2>> pairs = seams ? pair_vector(*seams) : std::vector<std::array<int, 2>>{};
         MeshBuildOptions build;
         build.weld = weld;
         build.halfedge = false;
@@ -116,48 +122,13 @@ void bind_uv(py::module_& m) {
           mesh = build_mesh(V, F, build);
           r = unwrap(mesh, F, options, seams ? &pairs : nullptr, tri_polygon ? &*tri_polygon : nullptr);
         }
-        py::dict out;
-        out["uv"] = r.uv;
-        out["chart"] = r.chart;
-        out["seams"] = pair_array(r.seams);
-        out["added_seams"] = pair_array(r.added_seams);
-        out["repair_seams"] = pair_array(r.repair_seams);
-        out["cone_seams"] = pair_array(r.cone_seams);
-        py::list charts;
-        for (const ChartReport& c : r.charts) {
-          py::dict d = metrics_dict(c.metrics);
-          d["index"] = c.index;
-          d["faces"] = c.faces;
-          d["method"] = c.method;
-          d["iterations"] = c.iterations;
-          d["cones"] = c.cones;
-          d["initial_energy"] = c.initial_energy;
-          d["disk"] = c.disk;
-          d["note"] = c.note.empty() ? py::object(py::none()) : py::object(py::str(c.note));
-          charts.append(d);
-        }
-        out["charts"] = charts;
-        py::dict metrics = metrics_dict(r.metrics);
-        metrics["seam_length"] = r.seam_length;
-        metrics["packing_efficiency"] =
-            r.packing_efficiency < 0 ? py::object(py::none()) : py::object(py::float_(r.packing_efficiency));
-        out["metrics"] = metrics;
-        py::list cut;
-        for (const ComponentCut& c : r.cut) cut.append(component_cut_dict(c));
-        out["cut"] = cut;
-        Findings findings = mesh.findings;
-        findings.warnings.insert(findings.warnings.end(), r.findings.warnings.begin(), r.findings.warnings.end());
-        findings.timings.insert(findings.timings.end(), r.findings.timings.begin(), r.findings.timings.end());
-        put_findings(findings, out);
-        return out;
+        return unwrap_dict(r, mesh.findings);
       },
-      py::arg("V"), py::arg("F"), py::arg("seams") = py::none(), py::arg("method") = "auto",
-      py::arg("tri_polygon") = py::none(), py::arg("boundary") = "circle", py::arg("spacing") = "arc_length",
-      py::arg("iterations") = 30, py::arg("pack") = true, py::arg("margin") = 0.01, py::arg("weld") = false,
-      py::arg("mode") = "lee", py::arg("join") = "geodesic", py::arg("prevent_overlap") = true,
-      py::arg("tolerance") = 1e-3, py::arg("conformal_weight") = 0.0, py::arg("fill_holes") = true,
-      py::arg("max_cones") = 12, py::arg("max_scale") = 4.0, py::arg("target_energy") = 4.4,
-      py::arg("balance_steps") = 3, py::arg("progress") = py::none(), "unwrap(V, F, ...) -> dict; see genusmap.unwrap");
+      py::arg("V"), py::arg("F"), py::arg("seams") = py::none(), py::arg("tri_polygon") = py::none(),
+      py::arg("weld") = false, py::arg("progress") = py::none(),
+      "unwrap(V, F, seams=None, tri_polygon=None, weld=False, progress=None, **options) -> dict; options method, "
+      "boundary, spacing, iterations, pack, margin, prevent_overlap, tolerance, conformal_weight, fill_holes, "
+      "max_cones, max_scale, target_energy, balance_steps, mode, join (defaults: UnwrapOptions); see genusmap.unwrap");
 
   m.def(
       "uv_metrics",

@@ -9,4 +9,5 @@ PYBIND11_MODULE(_genusmap, m) {
   genusmap::python::bind_topology(m);
   genusmap::python::bind_cut(m);
   genusmap::python::bind_uv(m);
+  genusmap::python::bind_names(m);
 }

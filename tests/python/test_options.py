@@ -82,7 +82,9 @@ def test_numeric_options_are_range_checked(function, option, value):
 @pytest.mark.parametrize("function,option,value", list(_cases(CHOICES, BAD_CHOICES)))
 def test_unknown_choices_are_refused(function, option, value):
     message = _refused(function, option, value)
-    assert "must be" in message
+    accepted = {"mode": core_api.CUT_MODES, "join": core_api.JOIN_METHODS, "method": core_api.UNWRAP_METHODS,
+                "boundary": core_api.BOUNDARY_SHAPES, "spacing": core_api.BOUNDARY_SPACINGS}[option]
+    assert "must be" in message and accepted and all(f"'{name}'" in message for name in accepted), message
 
 
 @pytest.mark.parametrize("function,option,value", list(_cases(BOOLS, BAD_BOOLS)))

@@ -30,11 +30,14 @@ __all__ = [
 ]
 
 MESH_EXTENSIONS = (".obj", ".off", ".ply", ".stl")
-UNWRAP_METHODS = ("auto", "tutte", "mvc", "harmonic", "conformal", "bff")
-CUT_MODES = ("lee", "paragraph")
-JOIN_METHODS = ("geodesic", "parameter")
-BOUNDARY_SHAPES = ("circle", "square")
-BOUNDARY_SPACINGS = ("arc_length", "uniform")
+# The names each choice option accepts, read from the library's tables (native option_names()); empty when the native
+# module did not load, in which case no operator or command that reads them is registered or run.
+_OPTION_NAMES = module().option_names() if native_available() else {}
+UNWRAP_METHODS = _OPTION_NAMES.get("method", ())
+CUT_MODES = _OPTION_NAMES.get("mode", ())
+JOIN_METHODS = _OPTION_NAMES.get("join", ())
+BOUNDARY_SHAPES = _OPTION_NAMES.get("boundary", ())
+BOUNDARY_SPACINGS = _OPTION_NAMES.get("spacing", ())
 # Ranges of the numeric options (the command line checks its options against the same numbers).
 ITERATIONS_MAX = 100_000  # refinement iterations per chart
 MAX_CONES_MAX = 10_000  # distortion cones per chart
@@ -140,9 +143,10 @@ def cut_handles(V, F, tri_polygon=None, mode="lee", join="geodesic", handles_onl
     tri_polygon = arrays.triangle_polygons(tri_polygon, F, len(V))
     mode = arrays.choice_option("mode", mode, CUT_MODES)
     join = arrays.choice_option("join", join, JOIN_METHODS)
-    flags = [arrays.bool_option(name, value) for name, value in (
-        ("handles_only", handles_only), ("smoothing", smoothing), ("weld", weld), ("tree_cotree", tree_cotree))]
-    result = module().cut_handles(V, F, tri_polygon, mode, join, *flags)
+    handles_only, smoothing, weld, tree_cotree = (arrays.bool_option(name, value) for name, value in (
+        ("handles_only", handles_only), ("smoothing", smoothing), ("weld", weld), ("tree_cotree", tree_cotree)))
+    result = module().cut_handles(V, F, tri_polygon, weld, mode=mode, join=join, handles_only=handles_only,
+                                  smoothing=smoothing, tree_cotree=tree_cotree)
     result["seams"] = np.ascontiguousarray(result["seams"], dtype=np.int32).reshape(-1, 2)
     return result
 
@@ -237,9 +241,11 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
         raise ValueError("progress must be callable (fraction, stage) -> bool")
     native = module()
     try:
-        result = native.unwrap(V, F, seams, method, tri_polygon, boundary, spacing, iterations, pack, margin, weld,
-                               mode, join, prevent_overlap, tolerance, conformal_weight, fill_holes, max_cones,
-                               max_scale, target_energy, balance_steps, progress)
+        result = native.unwrap(V, F, seams, tri_polygon, weld, progress, method=method, boundary=boundary,
+                               spacing=spacing, iterations=iterations, pack=pack, margin=margin, mode=mode, join=join,
+                               prevent_overlap=prevent_overlap, tolerance=tolerance,
+                               conformal_weight=conformal_weight, fill_holes=fill_holes, max_cones=max_cones,
+                               max_scale=max_scale, target_energy=target_energy, balance_steps=balance_steps)
     except native.Cancelled:
         raise Cancelled("unwrap was cancelled") from None
     result["uv"] = np.ascontiguousarray(result["uv"]).reshape(-1, 3, 2)

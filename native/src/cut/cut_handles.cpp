@@ -17,53 +17,6 @@
 
 namespace genusmap {
 
-std::string to_string(LoopStyle s) {
-  switch (s) {
-    case LoopStyle::lee:
-      return "lee";
-    case LoopStyle::paragraph:
-      return "paragraph";
-  }
-  return "?";
-}
-std::string to_string(JoinMethod j) {
-  switch (j) {
-    case JoinMethod::geodesic:
-      return "geodesic";
-    case JoinMethod::parameter:
-      return "parameter";
-  }
-  return "?";
-}
-std::string to_string(CutMethod m) {
-  switch (m) {
-    case CutMethod::reeb:
-      return "reeb";
-    case CutMethod::reeb_tree_cotree:
-      return "reeb+tree-cotree";
-    case CutMethod::tree_cotree:
-      return "tree-cotree";
-    case CutMethod::already_disk:
-      return "already-disk";
-    case CutMethod::single_cut:
-      return "single-cut";
-    case CutMethod::skipped:
-      return "skipped";
-  }
-  return "?";
-}
-std::string to_string(LoopKind k) {
-  switch (k) {
-    case LoopKind::handle:
-      return "handle";
-    case LoopKind::tunnel:
-      return "tunnel";
-    case LoopKind::unknown:
-      return "unknown";
-  }
-  return "?";
-}
-
 namespace {
 
 // Adds each stage's time to the stage of that name in `out`.

@@ -5,26 +5,6 @@
 
 namespace genusmap {
 
-std::string to_string(BoundaryShape s) {
-  switch (s) {
-    case BoundaryShape::circle:
-      return "circle";
-    case BoundaryShape::square:
-      return "square";
-  }
-  return "?";
-}
-
-std::string to_string(BoundarySpacing s) {
-  switch (s) {
-    case BoundarySpacing::arc_length:
-      return "arc_length";
-    case BoundarySpacing::uniform:
-      return "uniform";
-  }
-  return "?";
-}
-
 namespace {
 
 // A point at fraction t in [0, 1) of the perimeter of the square [-1, 1]^2, counter-clockwise from (-1, -1).

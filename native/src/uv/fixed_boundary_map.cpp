@@ -11,18 +11,6 @@
 
 namespace genusmap {
 
-std::string to_string(InteriorWeights w) {
-  switch (w) {
-    case InteriorWeights::uniform:
-      return "uniform";
-    case InteriorWeights::mean_value:
-      return "mean_value";
-    case InteriorWeights::cotan:
-      return "cotan";
-  }
-  return "?";
-}
-
 std::vector<std::array<double, 2>> interior_weights(const Eigen::Ref<const RowMatrixX3d>& V,
                                                     const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
                                                     InteriorWeights weights) {

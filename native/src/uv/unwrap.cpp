@@ -28,24 +28,6 @@
 
 namespace genusmap {
 
-std::string to_string(UnwrapMethod m) {
-  switch (m) {
-    case UnwrapMethod::automatic:
-      return "auto";
-    case UnwrapMethod::tutte:
-      return "tutte";
-    case UnwrapMethod::mean_value:
-      return "mvc";
-    case UnwrapMethod::harmonic:
-      return "harmonic";
-    case UnwrapMethod::conformal:
-      return "conformal";
-    case UnwrapMethod::boundary_first:
-      return "bff";
-  }
-  return "?";
-}
-
 namespace {
 
 // One chart of the cut working surface as its own arrays. Cutting keeps the faces in order, so a chart's faces are

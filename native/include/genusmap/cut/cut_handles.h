@@ -4,24 +4,56 @@
 /// one smooth non-separating loop, then join all boundaries into one so the surface opens into a disk; verify it; fall
 /// back to the tree-cotree cut graph when the Reeb path does not verify.
 
+#include <array>
 #include <string>
 #include <vector>
 
+#include "genusmap/common/enum_names.h"
 #include "genusmap/common/findings.h"
 #include "genusmap/cut/min_cut_smoothing.h"
 #include "genusmap/mesh/mesh.h"
 
 namespace genusmap {
 
+/// How each handle's loop is drawn (option "mode").
 enum class LoopStyle { lee, paragraph };
-enum class JoinMethod { geodesic, parameter };
-enum class CutMethod { reeb, reeb_tree_cotree, tree_cotree, already_disk, single_cut, skipped };
-enum class LoopKind { handle, tunnel, unknown };
+template <>
+struct EnumNames<LoopStyle> {
+  static constexpr const char* option = "mode";
+  static constexpr std::array<EnumName<LoopStyle>, 2> names{
+      {{LoopStyle::lee, "lee"}, {LoopStyle::paragraph, "paragraph"}}};
+};
 
-std::string to_string(LoopStyle s);
-std::string to_string(JoinMethod j);
-std::string to_string(CutMethod m);
-std::string to_string(LoopKind k);
+/// How the boundaries are linked into one (option "join").
+enum class JoinMethod { geodesic, parameter };
+template <>
+struct EnumNames<JoinMethod> {
+  static constexpr const char* option = "join";
+  static constexpr std::array<EnumName<JoinMethod>, 2> names{
+      {{JoinMethod::geodesic, "geodesic"}, {JoinMethod::parameter, "parameter"}}};
+};
+
+/// How a component was cut (ComponentCut::method).
+enum class CutMethod { reeb, reeb_tree_cotree, tree_cotree, already_disk, single_cut, skipped };
+template <>
+struct EnumNames<CutMethod> {
+  static constexpr const char* option = "cut method";
+  static constexpr std::array<EnumName<CutMethod>, 6> names{{{CutMethod::reeb, "reeb"},
+                                                             {CutMethod::reeb_tree_cotree, "reeb+tree-cotree"},
+                                                             {CutMethod::tree_cotree, "tree-cotree"},
+                                                             {CutMethod::already_disk, "already-disk"},
+                                                             {CutMethod::single_cut, "single-cut"},
+                                                             {CutMethod::skipped, "skipped"}}};
+};
+
+/// What a loop cuts (CutLoop::kind): a handle loop spans a disk inside the solid, a tunnel loop one outside it.
+enum class LoopKind { handle, tunnel, unknown };
+template <>
+struct EnumNames<LoopKind> {
+  static constexpr const char* option = "loop kind";
+  static constexpr std::array<EnumName<LoopKind>, 3> names{
+      {{LoopKind::handle, "handle"}, {LoopKind::tunnel, "tunnel"}, {LoopKind::unknown, "unknown"}}};
+};
 
 struct CutOptions {
   LoopStyle loop_style = LoopStyle::lee;   ///< Lee et al.'s Reeb-cycle paths, or Para-Graph's meridians
@@ -33,7 +65,7 @@ struct CutOptions {
 };
 
 struct CutLoop {
-  std::vector<int> vertices;  ///< Mesh vertices of the closed loop
+  std::vector<int> vertices;  ///< vertices of the closed loop, in order
   LoopKind kind = LoopKind::unknown;
   double length = 0.0;  ///< in the input's units (not the mesh's normalised frame)
   int component = 0;
@@ -52,8 +84,10 @@ struct ComponentCut {
   std::string reason;  ///< why the fallback was used or the component skipped; empty otherwise
 };
 
+/// A handle cut. cut_handles numbers its vertices by the Mesh (split vertices of the repaired surface);
+/// to_input_numbering gives the same cut in the input's vertex numbering, as every result handed to a user is.
 struct CutResult {
-  std::vector<std::array<int, 2>> seams;  ///< Mesh vertex pairs, each a mesh edge
+  std::vector<std::array<int, 2>> seams;  ///< vertex pairs, each a mesh edge
   std::vector<CutLoop> loops;
   std::vector<ComponentCut> components;
   double seam_length = 0.0;  ///< total seam length, in the input's units
@@ -64,6 +98,13 @@ struct CutResult {
 /// @param[in] face_polygon  optional, per Mesh face: the user's polygon it belongs to. An edge between two faces of
 ///            the same polygon (a triangulation diagonal) never becomes a seam, so seams land on the user's own edges.
 /// Throws std::invalid_argument for an unsupported option.
+/// @return the cut in the Mesh's vertex numbering (pass it to to_input_numbering for the input's)
 CutResult cut_handles(const Mesh& mesh, const CutOptions& options = {}, const VectorXi* face_polygon = nullptr);
+
+/// The cut `cut` (Mesh vertex numbering, from cut_handles(mesh, ...)) in the input's vertex numbering: every seam
+/// vertex and loop vertex v becomes mesh.surface.vertex_origin[v]; everything else is copied. Welded or split
+/// vertices therefore name the input vertex they came from, the numbering of the V given to build_mesh.
+/// Throws std::invalid_argument for a vertex outside the mesh.
+CutResult to_input_numbering(const CutResult& cut, const Mesh& mesh);
 
 }  // namespace genusmap

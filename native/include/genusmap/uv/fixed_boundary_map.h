@@ -10,14 +10,20 @@
 #include <string>
 #include <vector>
 
+#include "genusmap/common/enum_names.h"
 #include "genusmap/common/types.h"
 #include "genusmap/geometry/surface_graph.h"
 
 namespace genusmap {
 
 enum class InteriorWeights { uniform, mean_value, cotan };
-
-std::string to_string(InteriorWeights w);
+template <>
+struct EnumNames<InteriorWeights> {
+  static constexpr const char* option = "weights";
+  static constexpr std::array<EnumName<InteriorWeights>, 3> names{{{InteriorWeights::uniform, "uniform"},
+                                                                   {InteriorWeights::mean_value, "mean_value"},
+                                                                   {InteriorWeights::cotan, "cotan"}}};
+};
 
 /// Per edge of `graph`, the weight w_ij for the row of vertex i = edge_vertices[e][0] (entry 0) and for the row of
 /// vertex j (entry 1). Uniform and cotan weights are symmetric; mean-value weights are not.

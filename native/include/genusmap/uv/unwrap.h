@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "genusmap/common/enum_names.h"
 #include "genusmap/common/findings.h"
 #include "genusmap/common/progress.h"
 #include "genusmap/cut/cut_handles.h"
@@ -18,9 +19,18 @@
 
 namespace genusmap {
 
+/// The map of each chart (option "method"); the names are what the user types.
 enum class UnwrapMethod { automatic, tutte, mean_value, harmonic, conformal, boundary_first };
-
-std::string to_string(UnwrapMethod m);
+template <>
+struct EnumNames<UnwrapMethod> {
+  static constexpr const char* option = "method";
+  static constexpr std::array<EnumName<UnwrapMethod>, 6> names{{{UnwrapMethod::automatic, "auto"},
+                                                                {UnwrapMethod::tutte, "tutte"},
+                                                                {UnwrapMethod::mean_value, "mvc"},
+                                                                {UnwrapMethod::harmonic, "harmonic"},
+                                                                {UnwrapMethod::conformal, "conformal"},
+                                                                {UnwrapMethod::boundary_first, "bff"}}};
+};
 
 struct UnwrapOptions {
   UnwrapMethod method =
