@@ -5,16 +5,17 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <memory>
 #include <set>
 #include <stdexcept>
 
+#include "bijective_conformal_start.h"
+#include "chart.h"
+#include "chart_cones.h"
 #include "genusmap/common/stopwatch.h"
 #include "genusmap/cut/cut_open.h"
 #include "genusmap/cut/fill_holes.h"
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/surface_graph.h"
-#include "genusmap/geometry/triangle_kernels.h"
 #include "genusmap/mesh/build_mesh.h"
 #include "genusmap/mesh/validate_mesh.h"
 #include "genusmap/topology/graph_components.h"
@@ -30,41 +31,12 @@ namespace genusmap {
 
 namespace {
 
-// One chart of the cut working surface as its own arrays. Cutting keeps the faces in order, so a chart's faces are
-// working faces; its vertices are copies of working vertices (a seam vertex has one copy per side).
-struct Chart {
-  RowMatrixX3d V;
-  RowMatrixX3i F;
-  std::vector<int> work_vertex;  // per local vertex: the working surface's vertex
-  std::vector<int> cut_face;     // per local face: the working (and cut) face
-};
-
-int count_flips(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& uv) {
-  int flips = 0;
-  for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    if (!(doubled_signed_area(uv.row(F(t, 0)), uv.row(F(t, 1)), uv.row(F(t, 2))) > 0.0)) ++flips;
-  }
-  return flips;
-}
-
-// Scales a chart's map so its UV area is its 3D area and centres it at the origin.
-void normalise(const Chart& c, RowMatrixX2d& uv) {
-  double a3 = 0.0, a2 = 0.0;
-  for (Eigen::Index t = 0; t < c.F.rows(); ++t) {
-    a3 += triangle_area(c.V.row(c.F(t, 0)), c.V.row(c.F(t, 1)), c.V.row(c.F(t, 2)));
-    a2 += 0.5 * std::abs(doubled_signed_area(uv.row(c.F(t, 0)), uv.row(c.F(t, 1)), uv.row(c.F(t, 2))));
-  }
-  const Eigen::RowVector2d centre = uv.colwise().mean();
-  const double s = a2 > 0.0 && a3 > 0.0 ? std::sqrt(a3 / a2) : 1.0;
-  uv = ((uv.rowwise() - centre) * s).eval();
-}
-
-// The map scaled so its UV area is the chart's 3D area (the symmetric Dirichlet energy is not scale invariant).
-RowMatrixX2d scaled_to_area(const Chart& c, const RowMatrixX2d& uv) {
-  RowMatrixX2d out = uv;
-  normalise(c, out);
-  return out;
-}
+using uv_internal::bijective_conformal_start;
+using uv_internal::Chart;
+using uv_internal::ConedChart;
+using uv_internal::count_flips;
+using uv_internal::normalise;
+using uv_internal::scaled_to_area;
 
 // Charts: the face components of the cut surface, each as its own arrays. face_chart: per cut face, its chart.
 std::vector<Chart> make_charts(const CutMesh& cut, const SurfaceGraph& cut_graph, std::vector<int>& face_chart) {
@@ -103,53 +75,97 @@ std::vector<Chart> make_charts(const CutMesh& cut, const SurfaceGraph& cut_graph
   return charts;
 }
 
-// The conformal start of the automatic method: boundary first flattening with exact cotangent weights, or, where
-// obtuse triangles make that flip, with weights clamped positive, each with the area-balanced boundary scale of
-// `balance_steps` conjugate-gradient steps (then half of it, then none); kept only if verified bijective (no flipped
-// triangle and a simple boundary polygon, so degree 1 everywhere). Empty if none is. `name` says which.
-RowMatrixX2d bijective_conformal_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                                       const SurfaceGraph& graph, const std::vector<int>& loop, int balance_steps,
-                                       std::string* name = nullptr, const std::vector<int>& vertex_rank = {}) {
-  constexpr double kClamp = 1e-2;  // of the mean weight: enough to undo the flips seen on low-poly meshes (suzanne)
-  for (double clamp : {0.0, kClamp}) {
-    std::unique_ptr<BoundaryFirstFlattening> bff;
-    try {
-      bff = std::make_unique<BoundaryFirstFlattening>(V, F, graph, loop, clamp, vertex_rank);
-    } catch (const std::runtime_error&) {
-      continue;
-    }
-    // The area-balanced boundary scale lowers the distortion; where it folds the map (a steep scale change along
-    // the boundary), half of it, then BFF's own u_B = 0, are tried: each costs two solves, no factorization.
-    const Eigen::VectorXd g = bff->area_balanced_scale(balance_steps);
-    const bool balanced = !g.isZero(0.0);
-    for (double share : {1.0, 0.5, 0.0}) {
-      if (share > 0.0 && !balanced) continue;
-      RowMatrixX2d uv;
-      try {
-        uv = bff->flatten(share * g);
-      } catch (const std::runtime_error&) {
-        continue;
-      }
-      if (is_bijective_disk_map(F, uv, loop)) {
-        if (name) {
-          *name = clamp > 0.0 ? "bff with clamped weights" : "bff";
-          if (share == 1.0)
-            *name += ", area-balanced boundary";
-          else if (share > 0.0)
-            *name += ", half-balanced boundary";
-        }
-        return uv;
-      }
-    }
-  }
-  return {};
-}
-
 // A chart's conformal map computed ahead (when its cones were checked), per chart vertex.
 struct ConformalStart {
   RowMatrixX2d uv;
   std::string name;
 };
+
+// A start map for the refinement: its UVs and name, its flipped triangles (-1: there is none) and its energy.
+struct StartMap {
+  RowMatrixX2d uv;
+  std::string name;
+  int flips = -1;
+  double energy = std::numeric_limits<double>::infinity();
+};
+
+// The chart mapped with interior weights `w` onto a fixed boundary of the given shape.
+RowMatrixX2d fixed_map(const Chart& c, const SurfaceGraph& graph, const std::vector<int>& loop, InteriorWeights w,
+                       BoundaryShape shape, BoundarySpacing spacing) {
+  const RowMatrixX2d boundary = map_boundary(c.V, loop, shape, spacing);
+  return fixed_boundary_map(c.V, c.F, graph, loop, boundary, w);
+}
+
+// The methods that map in one step (a fixed boundary, conformal, BFF): sets `uv` and the report's method and returns
+// true; false for the automatic method. `known_uv`: the conformal map computed with the chart's cones, or empty.
+bool map_in_one_step(const Chart& c, const SurfaceGraph& graph, const std::vector<int>& loop,
+                     const UnwrapOptions& options, const RowMatrixX2d& known_uv, ChartReport& report,
+                     RowMatrixX2d& uv) {
+  switch (options.method) {
+    case UnwrapMethod::tutte:
+      report.method = "tutte";
+      uv = fixed_map(c, graph, loop, InteriorWeights::uniform, options.boundary, options.spacing);
+      return true;
+    case UnwrapMethod::mean_value:
+      report.method = "mvc";
+      uv = fixed_map(c, graph, loop, InteriorWeights::mean_value, options.boundary, options.spacing);
+      return true;
+    case UnwrapMethod::harmonic:
+      report.method = "harmonic";
+      uv = fixed_map(c, graph, loop, InteriorWeights::cotan, options.boundary, options.spacing);
+      return true;
+    case UnwrapMethod::conformal:
+      report.method = "conformal";
+      uv = known_uv.rows() > 0 ? known_uv : conformal_map(c.V, c.F, graph, loop);
+      return true;
+    case UnwrapMethod::boundary_first:
+      report.method = "bff";
+      uv = known_uv.rows() > 0 ? known_uv : boundary_first_flattening(c.V, c.F, graph, loop);
+      return true;
+    case UnwrapMethod::automatic:
+      return false;
+  }
+  return false;
+}
+
+// The conformal map that keeps the boundary's lengths (BFF) as a start: the one computed with the chart's cones, else
+// one verified bijective now (no flipped triangle and a simple boundary polygon, so degree 1 everywhere); flips -1
+// when there is none.
+StartMap conformal_start(const Chart& c, const SurfaceGraph& graph, const std::vector<int>& loop,
+                         const UnwrapOptions& options, const RowMatrixX2d& known_uv, const std::string& known_name) {
+  StartMap start;
+  start.uv = known_uv;
+  start.name = known_name;
+  if (start.uv.rows() == 0)
+    start.uv = bijective_conformal_start(c.V, c.F, graph, loop, options.balance_steps, &start.name);
+  if (start.uv.rows() > 0) {
+    start.energy = symmetric_dirichlet_energy(c.V, c.F, scaled_to_area(c, start.uv));
+    start.flips = 0;
+  }
+  return start;
+}
+
+// The positive-weight maps onto a circle, bijective by Tutte's theorem (in floating point a very compressed one can
+// still hold a zero-area triangle). Of these the flip-free one with the lowest energy (clamped cotangent weights can
+// compress a region of long thin triangles a billion times more than uniform weights do), else the one with the
+// fewest flips.
+StartMap circle_start(const Chart& c, const SurfaceGraph& graph, const std::vector<int>& loop,
+                      const UnwrapOptions& options) {
+  StartMap best;
+  for (InteriorWeights w : {InteriorWeights::cotan, InteriorWeights::mean_value, InteriorWeights::uniform}) {
+    RowMatrixX2d candidate = fixed_map(c, graph, loop, w, BoundaryShape::circle, options.spacing);
+    const int flips = count_flips(c.F, candidate);
+    const double energy = flips == 0 ? symmetric_dirichlet_energy(c.V, c.F, scaled_to_area(c, candidate))
+                                     : std::numeric_limits<double>::infinity();
+    if (best.flips < 0 || flips < best.flips || (flips == 0 && energy < best.energy)) {
+      best.flips = flips;
+      best.energy = energy;
+      best.uv = std::move(candidate);
+      best.name = w == InteriorWeights::cotan ? "harmonic" : w == InteriorWeights::mean_value ? "mvc" : "tutte";
+    }
+  }
+  return best;
+}
 
 // Maps one disk chart. Returns the UVs and fills the report's method, iterations and note.
 RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vector<int>& loop,
@@ -158,94 +174,34 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
   // the map already computed for the chart (while its cones were checked), if any
   static const RowMatrixX2d none;
   const RowMatrixX2d& known_uv = known.uv.rows() == c.V.rows() ? known.uv : none;
-  auto fixed = [&](InteriorWeights w, BoundaryShape shape) {
-    const RowMatrixX2d boundary = map_boundary(c.V, loop, shape, options.spacing);
-    return fixed_boundary_map(c.V, c.F, graph, loop, boundary, w);
-  };
-  switch (options.method) {
-    case UnwrapMethod::tutte:
-      report.method = "tutte";
-      return fixed(InteriorWeights::uniform, options.boundary);
-    case UnwrapMethod::mean_value:
-      report.method = "mvc";
-      return fixed(InteriorWeights::mean_value, options.boundary);
-    case UnwrapMethod::harmonic:
-      report.method = "harmonic";
-      return fixed(InteriorWeights::cotan, options.boundary);
-    case UnwrapMethod::conformal:
-      report.method = "conformal";
-      return known_uv.rows() > 0 ? known_uv : conformal_map(c.V, c.F, graph, loop);
-    case UnwrapMethod::boundary_first:
-      report.method = "bff";
-      return known_uv.rows() > 0 ? known_uv : boundary_first_flattening(c.V, c.F, graph, loop);
-    case UnwrapMethod::automatic:
-      break;
+  {
+    RowMatrixX2d uv;
+    if (map_in_one_step(c, graph, loop, options, known_uv, report, uv)) return uv;
   }
-  // Automatic: a bijective start (positive-weight map onto a circle, which is strictly convex), then the flip-free
-  // refinement. In floating point a very compressed start can still hold a zero-area triangle; then the next
-  // weights are tried (uniform weights compress least).
-  // Candidate starts, all verified bijective: the conformal map that keeps the boundary's lengths (BFF), when it has
-  // no flipped triangle and a simple boundary polygon (then it has degree 1 everywhere), and the positive-weight maps
-  // onto a circle, bijective by Tutte's theorem (in floating point a very compressed one can still hold a
-  // zero-area triangle; then the next weights are tried). The one with the lower energy is refined: BFF is often
-  // near the optimum, the circle maps are better when many holes were linked into one long boundary.
-  RowMatrixX2d start;
-  std::string start_name;
-  int start_flips = -1;
-  double start_energy = std::numeric_limits<double>::infinity();
-  if (options.start_from_conformal) {
-    RowMatrixX2d candidate = known_uv;
-    start_name = known.name;
-    if (candidate.rows() == 0)
-      candidate = bijective_conformal_start(c.V, c.F, graph, loop, options.balance_steps, &start_name);
-    if (candidate.rows() > 0) {
-      start_energy = symmetric_dirichlet_energy(c.V, c.F, scaled_to_area(c, candidate));
-      start = std::move(candidate);
-      start_flips = 0;
-    }
-  }
+  // Automatic: a bijective start, then the flip-free refinement. The candidate starts are the conformal map (BFF)
+  // and the circle maps; the one with the lower energy is refined: BFF is often near the optimum, the circle maps are
+  // better when many holes were linked into one long boundary.
+  StartMap first =
+      options.start_from_conformal ? conformal_start(c, graph, loop, options, known_uv, known.name) : StartMap{};
   // A refinement that ends far from isometric (its boundary jammed against itself, e.g. many holes linked into one
   // long boundary) is tried again from the other start; the lower energy wins. A conformal start already below that
   // needs no circle map at all: the refinement only lowers the energy.
   constexpr double kPoorEnergy = 20.0;  // symmetric Dirichlet is 4 for an isometry
-  const bool want_circle = start_flips < 0 || start_energy > kPoorEnergy;
-  // Of the circle maps the flip-free one with the lowest energy (clamped cotangent weights can compress a region of
-  // long thin triangles a billion times more than uniform weights do), else the one with the fewest flips.
-  RowMatrixX2d circle;
-  std::string circle_name;
-  int circle_flips = -1;
-  double circle_energy = std::numeric_limits<double>::infinity();
-  for (InteriorWeights w : {InteriorWeights::cotan, InteriorWeights::mean_value, InteriorWeights::uniform}) {
-    if (!want_circle) break;
-    RowMatrixX2d candidate = fixed(w, BoundaryShape::circle);
-    const int flips = count_flips(c.F, candidate);
-    const double energy = flips == 0 ? symmetric_dirichlet_energy(c.V, c.F, scaled_to_area(c, candidate))
-                                     : std::numeric_limits<double>::infinity();
-    if (circle_flips < 0 || flips < circle_flips || (flips == 0 && energy < circle_energy)) {
-      circle_flips = flips;
-      circle_energy = energy;
-      circle = std::move(candidate);
-      circle_name = w == InteriorWeights::cotan ? "harmonic" : w == InteriorWeights::mean_value ? "mvc" : "tutte";
-    }
-  }
-  // Refine from the start with the lower energy; the other one is kept as a second chance (below).
-  RowMatrixX2d second;
-  std::string second_name;
-  if (circle_flips == 0) {
-    if (start_flips < 0 || circle_energy < start_energy) {
-      std::swap(start, circle);
-      std::swap(start_name, circle_name);
-      start_flips = 0;
-    }
+  StartMap circle = first.flips < 0 || first.energy > kPoorEnergy ? circle_start(c, graph, loop, options) : StartMap{};
+  // Refine from the start with the lower energy; the other one, if flip-free, is kept as a second chance (below).
+  StartMap second;
+  if (circle.flips == 0) {
+    if (first.flips < 0 || circle.energy < first.energy) std::swap(first, circle);
     second = std::move(circle);
-    second_name = std::move(circle_name);
-  } else if (start_flips < 0) {
-    report.method = circle_name;
-    report.note = "every bijective start map has " + std::to_string(circle_flips) +
-                  " numerically collapsed triangle(s); the refinement needs a flip-free start, so the " + circle_name +
+  } else if (first.flips < 0) {
+    report.method = circle.name;
+    report.note = "every bijective start map has " + std::to_string(circle.flips) +
+                  " numerically collapsed triangle(s); the refinement needs a flip-free start, so the " + circle.name +
                   " map is kept";
-    return circle;
+    return circle.uv;
   }
+  const RowMatrixX2d start = std::move(first.uv);
+  std::string start_name = std::move(first.name);
   RefineOptions refine;
   refine.max_iterations = options.iterations;
   refine.tolerance = options.tolerance;
@@ -257,13 +213,13 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
   refine.progress_to = progress_to;
   RefineResult r = refine_symmetric_dirichlet(c.V, c.F, graph, loop, start, refine);
   timings.insert(timings.end(), r.timings.begin(), r.timings.end());
-  if (r.energy > kPoorEnergy && second.rows() == start.rows() && second_name != start_name) {
-    RefineResult other = refine_symmetric_dirichlet(c.V, c.F, graph, loop, second, refine);
+  if (r.energy > kPoorEnergy && second.uv.rows() == start.rows() && second.name != start_name) {
+    RefineResult other = refine_symmetric_dirichlet(c.V, c.F, graph, loop, second.uv, refine);
     timings.insert(timings.end(), other.timings.begin(), other.timings.end());
     const int total = r.iterations + other.iterations;
     if (other.energy < r.energy) {
       r = std::move(other);
-      start_name = second_name;
+      start_name = second.name;
     }
     r.iterations = total;
   }
@@ -276,433 +232,498 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
   return r.uv;
 }
 
-}  // namespace
-
-UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& input_faces, const UnwrapOptions& options,
-                    const std::vector<std::array<int, 2>>* seams, const VectorXi* tri_polygon) {
+// Refuses option values no stage can use.
+void check_options(const UnwrapOptions& options, Eigen::Index triangles, const VectorXi* tri_polygon) {
   if (options.iterations < 0) throw std::invalid_argument("iterations must be >= 0");
   if (options.balance_steps < 0) throw std::invalid_argument("balance_steps must be >= 0");
   if (!(options.target_energy >= 0.0)) throw std::invalid_argument("target_energy must be >= 0");
   if (!(options.margin >= 0.0 && options.margin < 0.25)) throw std::invalid_argument("margin must be in [0, 0.25)");
-  if (tri_polygon && tri_polygon->size() != input_faces.rows())
+  if (tri_polygon && tri_polygon->size() != triangles)
     throw std::invalid_argument("tri_polygon needs one entry per triangle");
-  UnwrapResult result;
-  Stopwatch clock(result.findings.timings);
-  const ManifoldSurface& s = mesh.surface;
-  const SurfaceGraph graph = build_surface_graph(mesh.positions, s.faces);
-  VectorXi face_polygon;
-  if (tri_polygon) {
-    face_polygon.resize(mesh.face_count());
-    for (int f = 0; f < mesh.face_count(); ++f) face_polygon[f] = (*tri_polygon)[s.face_origin[f]];
-  }
-  report_progress(options.progress, 0.0, "cutting");
-  const int m = mesh.face_count();
-  const int n = mesh.vertex_count();
+}
 
-  // 0. The working surface. With automatic seams, every hole but the longest of its component is closed by a virtual
-  //    cone (a new vertex at the hole's centroid), for the cut and the map only: the cut then needs no seam to reach
-  //    those holes, the map keeps them inside the chart, and the cone triangles, kept flip-free like all others, stop
-  //    a hole from folding over the rest. Faces 0..m-1 and vertices 0..n-1 of the working surface are the mesh's.
-  RowMatrixX3d WV = mesh.positions;
-  RowMatrixX3i WF = s.faces;
-  int filled_holes = 0;
-  if (!seams && options.fill_holes) {
-    const std::vector<std::vector<int>> holes = boundary_loops(graph);
-    std::vector<int> longest(static_cast<size_t>(s.component_count()), -1);
-    std::vector<double> length(holes.size(), 0.0);
-    std::vector<int> component(holes.size(), -1);
-    for (size_t h = 0; h < holes.size(); ++h) {
-      const std::vector<int>& loop = holes[h];
-      for (size_t i = 0; i < loop.size(); ++i)
-        length[h] += (WV.row(loop[(i + 1) % loop.size()]) - WV.row(loop[i])).norm();
-      const int e = find_edge(graph, loop[0], loop[1 % loop.size()]);
-      const int f = e < 0 ? -1 : std::max(graph.edge_faces[e][0], graph.edge_faces[e][1]);
-      component[h] = f < 0 ? -1 : s.face_component[f];
-      if (component[h] >= 0 && (longest[component[h]] < 0 || length[h] > length[longest[component[h]]]))
-        longest[component[h]] = static_cast<int>(h);
-    }
-    std::vector<std::vector<int>> capped;
-    for (size_t h = 0; h < holes.size(); ++h)
-      if (component[h] >= 0 && longest[component[h]] != static_cast<int>(h) && holes[h].size() >= 3)
-        capped.push_back(holes[h]);
-    filled_holes = static_cast<int>(capped.size());
-    if (filled_holes > 0) {
-      FilledSurface filled = cap_holes(WV, WF, capped);
-      WV = std::move(filled.positions);
-      WF = std::move(filled.faces);
-    }
-  }
-  const int mw = static_cast<int>(WF.rows());
-  SurfaceGraph filled_graph;
-  if (filled_holes > 0) filled_graph = build_surface_graph(WV, WF);
-  const SurfaceGraph& wgraph = filled_holes > 0 ? filled_graph : graph;
-  // polygon of each working face: the user's polygons, and one per cone, so no seam runs between two cone faces
-  // (through an apex)
-  VectorXi work_polygon;
-  if (tri_polygon || filled_holes > 0) {
-    work_polygon.resize(mw);
-    int next = 0;
-    for (int f = 0; f < m; ++f) {
-      work_polygon[f] = tri_polygon ? face_polygon[f] : f;
-      next = std::max(next, work_polygon[f] + 1);
-    }
-    for (int f = m; f < mw; ++f) {
-      const int apex = WF(f, 2);
-      work_polygon[f] = next + (apex - n);
-    }
-  }
-  clock.lap("fill holes");
+// The surface the cut and the maps work on: the mesh, and with automatic seams a virtual cone (a new vertex at the
+// hole's centroid) closing every hole but the longest of its component, for the cut and the map only: the cut then
+// needs no seam to reach those holes, the map keeps them inside the chart, and the cone triangles, kept flip-free
+// like all others, stop a hole from folding over the rest. Faces 0..m-1 and vertices 0..n-1 are the mesh's.
+struct WorkingSurface {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  int m = 0, n = 0;      // the mesh's face and vertex counts
+  int filled_holes = 0;  // holes closed by a cone
+  VectorXi polygon;      // per face: the user's polygon, one more per cone (empty: each face is its own polygon)
+  SurfaceGraph filled;   // the graph of V, F when holes were closed
+  const SurfaceGraph* mesh_graph = nullptr;  // the mesh's graph otherwise
+  const SurfaceGraph& graph() const { return filled_holes > 0 ? filled : *mesh_graph; }
+  int face_count() const { return static_cast<int>(F.rows()); }
+};
 
-  // 1. Seams: the user's, then handle cuts wherever a chart is not yet a disk.
-  std::vector<char> seam =
-      seams ? seam_flags(graph, s.vertex_origin, *seams) : std::vector<char>(wgraph.edge_count(), 0);
-  std::vector<char> added(static_cast<size_t>(wgraph.edge_count()), 0);
-  // The charts the seams so far make: if any is not a disk, the handle cut works on them (as a Mesh) and the surface
-  // is cut again with its seams too; otherwise they are the charts. Without any seam yet the working surface is its
-  // own chart set: its graph answers, and it is cut open only once, after the handle cut.
-  const bool any_seam = std::find(seam.begin(), seam.end(), 1) != seam.end();
-  CutMesh cut;
-  SurfaceGraph cut_graph;
-  auto open = [&]() {
-    cut = cut_open(WV, WF, wgraph, seam, /*analyse=*/false);
-    cut_graph = build_surface_graph(cut.positions, cut.faces);
+// The holes the working surface closes: every boundary loop of three or more vertices but the longest of its
+// component.
+std::vector<std::vector<int>> holes_to_close(const ManifoldSurface& s, const SurfaceGraph& graph,
+                                             const RowMatrixX3d& V) {
+  const std::vector<std::vector<int>> holes = boundary_loops(graph);
+  std::vector<int> longest(static_cast<size_t>(s.component_count()), -1);
+  std::vector<double> length(holes.size(), 0.0);
+  std::vector<int> component(holes.size(), -1);
+  for (size_t h = 0; h < holes.size(); ++h) {
+    const std::vector<int>& loop = holes[h];
+    for (size_t i = 0; i < loop.size(); ++i) length[h] += (V.row(loop[(i + 1) % loop.size()]) - V.row(loop[i])).norm();
+    const int e = find_edge(graph, loop[0], loop[1 % loop.size()]);
+    const int f = e < 0 ? -1 : std::max(graph.edge_faces[e][0], graph.edge_faces[e][1]);
+    component[h] = f < 0 ? -1 : s.face_component[f];
+    if (component[h] >= 0 && (longest[component[h]] < 0 || length[h] > length[longest[component[h]]]))
+      longest[component[h]] = static_cast<int>(h);
+  }
+  std::vector<std::vector<int>> closed;
+  for (size_t h = 0; h < holes.size(); ++h)
+    if (component[h] >= 0 && longest[component[h]] != static_cast<int>(h) && holes[h].size() >= 3)
+      closed.push_back(holes[h]);
+  return closed;
+}
+
+// Polygon of each working face: the user's polygons, and one per cone, so no seam runs between two cone faces
+// (through an apex). Empty when each face is its own polygon.
+VectorXi working_polygons(const Mesh& mesh, const WorkingSurface& w, const VectorXi* tri_polygon) {
+  VectorXi polygon;
+  if (!tri_polygon && w.filled_holes == 0) return polygon;
+  polygon.resize(w.face_count());
+  int next = 0;
+  for (int f = 0; f < w.m; ++f) {
+    polygon[f] = tri_polygon ? (*tri_polygon)[mesh.surface.face_origin[f]] : f;
+    next = std::max(next, polygon[f] + 1);
+  }
+  for (int f = w.m; f < w.face_count(); ++f) polygon[f] = next + (w.F(f, 2) - w.n);  // corner 2: the cone's apex
+  return polygon;
+}
+
+// 0. The working surface (holes closed only with automatic seams and options.fill_holes).
+WorkingSurface working_surface(const Mesh& mesh, const SurfaceGraph& graph, const UnwrapOptions& options,
+                               bool user_seams, const VectorXi* tri_polygon) {
+  WorkingSurface w;
+  w.V = mesh.positions;
+  w.F = mesh.surface.faces;
+  w.m = mesh.face_count();
+  w.n = mesh.vertex_count();
+  w.mesh_graph = &graph;
+  if (!user_seams && options.fill_holes) {
+    const std::vector<std::vector<int>> closed = holes_to_close(mesh.surface, graph, w.V);
+    w.filled_holes = static_cast<int>(closed.size());
+    if (w.filled_holes > 0) {
+      FilledSurface filled = cap_holes(w.V, w.F, closed);
+      w.V = std::move(filled.positions);
+      w.F = std::move(filled.faces);
+      w.filled = build_surface_graph(w.V, w.F);
+    }
+  }
+  w.polygon = working_polygons(mesh, w, tri_polygon);
+  return w;
+}
+
+// Per working edge: which edges are seams, and which stage made them.
+struct SeamFlags {
+  std::vector<char> seam;   // cut along it: the user's, the handle cut's and the cones' seams
+  std::vector<char> added;  // made by the handle cut
+  std::vector<char> cone;   // joins a distortion cone to its chart's boundary
+};
+
+// The working surface cut open along seams, with its graph.
+struct CutSurface {
+  CutMesh mesh;
+  SurfaceGraph graph;
+};
+
+CutSurface cut_along(const WorkingSurface& w, const std::vector<char>& seam) {
+  CutSurface cut;
+  cut.mesh = cut_open(w.V, w.F, w.graph(), seam, /*analyse=*/false);
+  cut.graph = build_surface_graph(cut.mesh.positions, cut.mesh.faces);
+  return cut;
+}
+
+// Cut Handles on the charts the seams so far make: `cut`, or the working surface itself when null. Its seams are
+// flagged in `flags`; its per-component cut, warnings and timings go to `result`.
+void add_handle_cut(const Mesh& mesh, const WorkingSurface& w, const CutSurface* cut, const UnwrapOptions& options,
+                    SeamFlags& flags, UnwrapResult& result, Stopwatch& clock) {
+  // The charts as a Mesh for the handle cut: the mesh itself (no seams, no filled holes: already built), else built
+  // from the working surface (no seams) or from its cut.
+  const bool the_mesh = !cut && w.filled_holes == 0;
+  Mesh rebuilt;
+  if (!the_mesh) {
+    MeshBuildOptions build;
+    build.halfedge = false;
+    rebuilt = cut ? build_mesh(cut->mesh.positions, cut->mesh.faces, build) : build_mesh(w.V, w.F, build);
+  }
+  const Mesh& charts = the_mesh ? mesh : rebuilt;
+  auto working_vertex = [&](int v) {  // a vertex of `charts` -> the working surface's
+    if (the_mesh) return v;
+    const int built = charts.surface.vertex_origin[v];
+    return cut ? static_cast<int>(cut->mesh.vertex_origin[built]) : built;
   };
-  if (any_seam) open();
-  const bool all_disks = graph_components(any_seam ? cut_graph : wgraph).all_disks();
+  VectorXi chart_polygon;
+  if (w.polygon.size() > 0) {
+    chart_polygon.resize(charts.face_count());
+    for (int f = 0; f < charts.face_count(); ++f)
+      chart_polygon[f] = w.polygon[the_mesh ? f : charts.surface.face_origin[f]];
+  }
+  clock.lap("cut open");
+  const CutResult handle_cut = cut_handles(charts, options.cut, w.polygon.size() > 0 ? &chart_polygon : nullptr);
+  for (const auto& [a, b] : handle_cut.seams) {
+    const int e = find_edge(w.graph(), working_vertex(a), working_vertex(b));
+    if (e < 0) throw std::logic_error("a handle cut seam is not an edge of the mesh");
+    if (!flags.seam[e]) flags.added[e] = 1;
+    flags.seam[e] = 1;
+  }
+  result.cut = handle_cut.components;
+  result.findings.warnings.insert(result.findings.warnings.end(), handle_cut.findings.warnings.begin(),
+                                  handle_cut.findings.warnings.end());
+  for (const StageTime& t : handle_cut.findings.timings)
+    result.findings.timings.push_back({"cut: " + t.stage, t.seconds});
+  clock.restart();
+}
+
+// 1. Seams: the user's, then handle cuts wherever a chart is not yet a disk. Returns the working surface cut open
+//    along them. Without any seam yet the working surface is its own chart set: its graph answers, and it is cut open
+//    only once, after the handle cut.
+CutSurface cut_into_disks(const Mesh& mesh, const WorkingSurface& w, const UnwrapOptions& options,
+                          const std::vector<std::array<int, 2>>* seams, SeamFlags& flags, UnwrapResult& result,
+                          Stopwatch& clock) {
+  const size_t edges = static_cast<size_t>(w.graph().edge_count());
+  // user seams leave every hole open, so the working graph is the mesh's
+  flags.seam = seams ? seam_flags(*w.mesh_graph, mesh.surface.vertex_origin, *seams) : std::vector<char>(edges, 0);
+  flags.added.assign(edges, 0);
+  flags.cone.assign(edges, 0);
+  const bool any_seam = std::find(flags.seam.begin(), flags.seam.end(), 1) != flags.seam.end();
+  CutSurface cut;
+  if (any_seam) cut = cut_along(w, flags.seam);
+  const bool all_disks = graph_components(any_seam ? cut.graph : w.graph()).all_disks();
   clock.lap("cut open");
   if (!all_disks) {
-    // The charts as a Mesh for the handle cut: the mesh itself (no seams, no filled holes: already built), else
-    // built from the working surface (no seams) or from its cut.
-    const bool the_mesh = !any_seam && filled_holes == 0;
-    Mesh rebuilt;
-    if (!the_mesh) {
-      MeshBuildOptions build;
-      build.halfedge = false;
-      rebuilt = any_seam ? build_mesh(cut.positions, cut.faces, build) : build_mesh(WV, WF, build);
-    }
-    const Mesh& charts = the_mesh ? mesh : rebuilt;
-    auto working_vertex = [&](int v) {  // a vertex of `charts` -> the working surface's
-      if (the_mesh) return v;
-      const int built = charts.surface.vertex_origin[v];
-      return any_seam ? static_cast<int>(cut.vertex_origin[built]) : built;
-    };
-    VectorXi chart_polygon;
-    if (work_polygon.size() > 0) {
-      chart_polygon.resize(charts.face_count());
-      for (int f = 0; f < charts.face_count(); ++f)
-        chart_polygon[f] = work_polygon[the_mesh ? f : charts.surface.face_origin[f]];
-    }
-    clock.lap("cut open");
-    CutResult handle_cut = cut_handles(charts, options.cut, work_polygon.size() > 0 ? &chart_polygon : nullptr);
-    for (const auto& [a, b] : handle_cut.seams) {
-      const int ma = working_vertex(a), mb = working_vertex(b);
-      const int e = find_edge(wgraph, ma, mb);
-      if (e < 0) throw std::logic_error("a handle cut seam is not an edge of the mesh");
-      if (!seam[e]) added[e] = 1;
-      seam[e] = 1;
-    }
-    result.cut = handle_cut.components;
-    result.findings.warnings.insert(result.findings.warnings.end(), handle_cut.findings.warnings.begin(),
-                                    handle_cut.findings.warnings.end());
-    for (const StageTime& t : handle_cut.findings.timings)
-      result.findings.timings.push_back({"cut: " + t.stage, t.seconds});
-    clock.restart();
-    open();
+    add_handle_cut(mesh, w, any_seam ? &cut : nullptr, options, flags, result, clock);
+    cut = cut_along(w, flags.seam);
     clock.lap("cut open");
   } else if (!any_seam) {
-    open();
+    cut = cut_along(w, flags.seam);
     clock.lap("cut open");
   }
+  return cut;
+}
 
-  // 2. Charts: face components of the cut working surface.
-  std::vector<int> face_chart;
-  std::vector<Chart> charts = make_charts(cut, cut_graph, face_chart);
-  const int chart_count = static_cast<int>(charts.size());
-  // Each chart's graph and boundary loops, built once. A chart that is the whole cut surface has its numbering (both
-  // number vertices by first use, face by face): the cut's graph is its graph.
-  std::vector<SurfaceGraph> chart_graph(static_cast<size_t>(chart_count));
-  std::vector<std::vector<std::vector<int>>> chart_loops(static_cast<size_t>(chart_count));
-  std::vector<char> graph_known(static_cast<size_t>(chart_count), 0);
-  if (chart_count == 1 && charts[0].F == cut.faces) {
-    chart_graph[0] = std::move(cut_graph);
-    chart_loops[0] = boundary_loops(chart_graph[0]);
-    graph_known[0] = 1;
+// The charts with what the stages learn about each.
+struct ChartSet {
+  std::vector<Chart> charts;
+  std::vector<int> face_chart;                       // per working face: its chart
+  std::vector<SurfaceGraph> graph;                   // per chart, once known
+  std::vector<std::vector<std::vector<int>>> loops;  // per chart: its boundary loops, once known
+  std::vector<char> known;                           // per chart: graph and loops are built
+  std::vector<int> cones;                            // per chart: cones placed in it
+  std::vector<ConformalStart> start;                 // per chart: the conformal map its cones were checked with
+  int count() const { return static_cast<int>(charts.size()); }
+  // Builds chart i's graph and loops, once.
+  void know(int i) {
+    if (known[i]) return;
+    graph[i] = build_surface_graph(charts[i].V, charts[i].F);
+    loops[i] = boundary_loops(graph[i]);
+    known[i] = 1;
   }
-  auto know_graph = [&](int i) {
-    if (graph_known[i]) return;
-    chart_graph[i] = build_surface_graph(charts[i].V, charts[i].F);
-    chart_loops[i] = boundary_loops(chart_graph[i]);
-    graph_known[i] = 1;
-  };
-  cut = CutMesh();  // the charts hold what the rest needs
-  cut_graph = SurfaceGraph();
-  clock.lap("charts");
+};
 
-  // 2b. Automatic seams: cones where a conformal map would stretch a disk chart most, cut to its boundary. A cut tree
-  //     keeps a disk one disk, so the charts and their numbering stay; a coned chart is replaced by its own cut.
-  std::vector<char> cone_seam(static_cast<size_t>(wgraph.edge_count()), 0);
-  std::vector<int> chart_cones(static_cast<size_t>(chart_count), 0);
-  std::vector<ConformalStart> chart_start(static_cast<size_t>(chart_count));
-  const bool free_boundary = options.method == UnwrapMethod::automatic || options.method == UnwrapMethod::conformal ||
-                             options.method == UnwrapMethod::boundary_first;
-  if (!seams && free_boundary && options.cones.max_cones > 0) {
-    report_progress(options.progress, 0.03, "cones");
-    double faces_done = 0.0;
-    for (int i = 0; i < chart_count; ++i) {
-      const Chart& c = charts[i];
-      constexpr Eigen::Index kReported = 1000;  // charts this large take long enough to report (and to cancel in)
-      if (c.F.rows() >= kReported) report_progress(options.progress, 0.03 + 0.02 * faces_done / mw, "cones");
-      faces_done += static_cast<double>(c.F.rows());
-      know_graph(i);
-      const SurfaceGraph& g = chart_graph[i];
-      const std::vector<std::vector<int>>& loops = chart_loops[i];
-      if (euler_characteristic(g) != 1 || loops.size() != 1 || zero_area_surface(c.V, c.F)) continue;
-      auto working_edge = [&](int a, int b) { return find_edge(wgraph, c.work_vertex[a], c.work_vertex[b]); };
-      // No seam through a cone apex, along a kept hole (a cone face) or across a polygon's diagonal.
-      std::vector<char> blocked(static_cast<size_t>(g.edge_count()), 0);
-      for (int e = 0; e < g.edge_count(); ++e) {
-        const int we = working_edge(g.edge_vertices[e][0], g.edge_vertices[e][1]);
-        const int f0 = wgraph.edge_faces[we][0], f1 = wgraph.edge_faces[we][1];
-        blocked[e] = f0 >= m || f1 >= m ||
-                     (work_polygon.size() > 0 && f0 >= 0 && f1 >= 0 && work_polygon[f0] == work_polygon[f1]);
-      }
-      // The cones are for the conformal map the chart starts from: they are kept only if that map of the cut chart
-      // is verified bijective (no flipped triangle, a simple boundary); otherwise fewer are tried (the greedy cones
-      // of a smaller budget are a prefix of these). Where none pass (long thin triangles, e.g. around kept holes),
-      // the chart has no cone: the refinement would start from a circle map, which a long cut boundary squeezes.
-      // The coned chart that passes, with its graph and loop: it replaces the chart.
-      CutMesh coned;
-      SurfaceGraph cg;
-      std::vector<std::vector<int>> coned_loops;
-      // rank: per chart vertex, the cone prediction's elimination order, which orders the cut chart's factorization.
-      auto bijective_when_cut = [&](const std::vector<std::array<int, 2>>& cone_seams, const std::vector<int>& rank) {
-        std::vector<char> local_seam(static_cast<size_t>(g.edge_count()), 0);
-        for (const auto& [a, b] : cone_seams) local_seam[find_edge(g, a, b)] = 1;
-        coned = cut_open(c.V, c.F, g, local_seam, /*analyse=*/false);
-        cg = build_surface_graph(coned.positions, coned.faces);
-        coned_loops = boundary_loops(cg);
-        if (euler_characteristic(cg) != 1 || coned_loops.size() != 1)
-          throw std::logic_error("cone seams did not leave a disk");
-        RowMatrixX2d trial;
-        std::string name = to_string(options.method);
-        if (options.method == UnwrapMethod::automatic) {
-          std::vector<int> coned_rank;
-          if (rank.size() == static_cast<size_t>(c.V.rows())) {
-            coned_rank.resize(static_cast<size_t>(coned.vertex_origin.size()));
-            for (Eigen::Index v = 0; v < coned.vertex_origin.size(); ++v) coned_rank[v] = rank[coned.vertex_origin[v]];
-          }
-          trial = bijective_conformal_start(coned.positions, coned.faces, cg, coned_loops[0], options.balance_steps,
-                                            &name, coned_rank);
-          if (trial.rows() == 0) return false;
-        } else {
-          try {
-            trial = options.method == UnwrapMethod::conformal
-                        ? conformal_map(coned.positions, coned.faces, cg, coned_loops[0])
-                        : boundary_first_flattening(coned.positions, coned.faces, cg, coned_loops[0]);
-          } catch (const std::runtime_error&) {
-            return false;
-          }
-          if (!is_bijective_disk_map(coned.faces, trial, coned_loops[0])) return false;
-        }
-        ConformalStart& start = chart_start[i];
-        start.name = name;
-        start.uv = std::move(trial);
-        return true;
-      };
-      clock.lap("cones: setup");
-      const ConePlacement placed = place_cones(c.V, c.F, g, loops[0], options.cones, blocked);
-      clock.lap("cones: place");
-      ConeJoin dc;
-      for (size_t k = placed.cones.size(); k > 0; k /= 2) {
-        dc = join_cones(g, loops[0], std::vector<int>(placed.cones.begin(), placed.cones.begin() + k), blocked);
-        clock.lap("cones: join");
-        const bool bijective = !dc.seams.empty() && bijective_when_cut(dc.seams, placed.elimination_rank);
-        clock.lap("cones: map");
-        if (bijective) break;
-        dc = ConeJoin{};
-      }
-      for (const auto& [a, b] : dc.seams) {
-        const int we = working_edge(a, b);
-        if (we < 0 || seam[we]) throw std::logic_error("a cone seam is not a new edge of the mesh");
-        seam[we] = 1;
-        cone_seam[we] = 1;
-      }
-      chart_cones[i] = static_cast<int>(dc.cones.size());
-      if (dc.seams.empty()) continue;
-      // The chart becomes its cut along the cone seams (the same faces, in order; a seam vertex has two copies).
-      Chart opened;
-      opened.V = std::move(coned.positions);
-      opened.F = std::move(coned.faces);
-      opened.work_vertex.resize(static_cast<size_t>(coned.vertex_origin.size()));
-      for (Eigen::Index v = 0; v < coned.vertex_origin.size(); ++v)
-        opened.work_vertex[v] = c.work_vertex[coned.vertex_origin[v]];
-      opened.cut_face = c.cut_face;
-      charts[i] = std::move(opened);
-      chart_graph[i] = std::move(cg);
-      chart_loops[i] = std::move(coned_loops);
-    }
+// 2. Charts: the face components of the cut working surface. A chart that is the whole cut surface has its numbering
+//    (both number vertices by first use, face by face): the cut's graph is its graph.
+ChartSet chart_set(CutSurface cut) {
+  ChartSet cs;
+  cs.charts = make_charts(cut.mesh, cut.graph, cs.face_chart);
+  const size_t count = cs.charts.size();
+  cs.graph.resize(count);
+  cs.loops.resize(count);
+  cs.known.assign(count, 0);
+  cs.cones.assign(count, 0);
+  cs.start.resize(count);
+  if (count == 1 && cs.charts[0].F == cut.mesh.faces) {
+    cs.graph[0] = std::move(cut.graph);
+    cs.loops[0] = boundary_loops(cs.graph[0]);
+    cs.known[0] = 1;
+  }
+  return cs;
+}
+
+// Per edge of a chart's graph: no seam may use it (an edge to a cone apex, along a kept hole, i.e. of a cone face,
+// or a polygon's diagonal).
+std::vector<char> blocked_edges(const WorkingSurface& w, const Chart& c, const SurfaceGraph& g) {
+  const SurfaceGraph& wgraph = w.graph();
+  std::vector<char> blocked(static_cast<size_t>(g.edge_count()), 0);
+  for (int e = 0; e < g.edge_count(); ++e) {
+    const int we = find_edge(wgraph, c.work_vertex[g.edge_vertices[e][0]], c.work_vertex[g.edge_vertices[e][1]]);
+    const int f0 = wgraph.edge_faces[we][0], f1 = wgraph.edge_faces[we][1];
+    blocked[e] =
+        f0 >= w.m || f1 >= w.m || (w.polygon.size() > 0 && f0 >= 0 && f1 >= 0 && w.polygon[f0] == w.polygon[f1]);
+  }
+  return blocked;
+}
+
+// Chart i becomes its cut along its cone seams (the same faces, in order; a seam vertex has two copies), with the
+// conformal map the cones were checked with.
+void replace_by_cut(ChartSet& cs, int i, ConedChart&& coned) {
+  const Chart& c = cs.charts[i];
+  Chart opened;
+  opened.V = std::move(coned.cut.positions);
+  opened.F = std::move(coned.cut.faces);
+  opened.work_vertex.resize(static_cast<size_t>(coned.cut.vertex_origin.size()));
+  for (Eigen::Index v = 0; v < coned.cut.vertex_origin.size(); ++v)
+    opened.work_vertex[v] = c.work_vertex[coned.cut.vertex_origin[v]];
+  opened.cut_face = c.cut_face;
+  cs.charts[i] = std::move(opened);
+  cs.graph[i] = std::move(coned.graph);
+  cs.loops[i] = std::move(coned.loops);
+  cs.start[i] = {std::move(coned.start_uv), std::move(coned.start_name)};
+}
+
+// 2b. Automatic seams: cones where a conformal map would stretch a disk chart most, cut to its boundary (see
+//     chart_cones.h). A cut tree keeps a disk one disk, so the charts and their numbering stay; a coned chart is
+//     replaced by its own cut.
+void add_cones(const WorkingSurface& w, const UnwrapOptions& options, ChartSet& cs, SeamFlags& flags,
+               Stopwatch& clock) {
+  report_progress(options.progress, 0.03, "cones");
+  double faces_done = 0.0;
+  for (int i = 0; i < cs.count(); ++i) {
+    const Chart& c = cs.charts[i];
+    constexpr Eigen::Index kReported = 1000;  // charts this large take long enough to report (and to cancel in)
+    if (c.F.rows() >= kReported) report_progress(options.progress, 0.03 + 0.02 * faces_done / w.face_count(), "cones");
+    faces_done += static_cast<double>(c.F.rows());
+    cs.know(i);
+    const SurfaceGraph& g = cs.graph[i];
+    const std::vector<std::vector<int>>& loops = cs.loops[i];
+    if (euler_characteristic(g) != 1 || loops.size() != 1 || zero_area_surface(c.V, c.F)) continue;
+    const std::vector<char> blocked = blocked_edges(w, c, g);
     clock.lap("cones: setup");
+    ConedChart coned = uv_internal::cone_chart(c, g, loops[0], blocked, options, clock);
+    for (const auto& [a, b] : coned.seams) {
+      const int we = find_edge(w.graph(), c.work_vertex[a], c.work_vertex[b]);
+      if (we < 0 || flags.seam[we]) throw std::logic_error("a cone seam is not a new edge of the mesh");
+      flags.seam[we] = 1;
+      flags.cone[we] = 1;
+    }
+    cs.cones[i] = static_cast<int>(coned.cones.size());
+    if (!coned.seams.empty()) replace_by_cut(cs, i, std::move(coned));
   }
+  clock.lap("cones: setup");
+}
 
-  // 3. Map every chart. The charts side by side are the cut surface the UVs live on: chart i's vertices are
-  //    first_vertex[i] ... first_vertex[i + 1] - 1 of it.
-  std::vector<int> first_vertex(static_cast<size_t>(chart_count) + 1, 0);
-  for (int i = 0; i < chart_count; ++i) first_vertex[i + 1] = first_vertex[i] + static_cast<int>(charts[i].V.rows());
-  const Eigen::Index cut_n = first_vertex[chart_count];
-  RowMatrixX2d cut_uv = RowMatrixX2d::Zero(cut_n, 2);
-  std::vector<char> chart_mapped(static_cast<size_t>(chart_count), 0);
+// Sets report.disk. False, with the report's note and a warning, for a chart that cannot be mapped: no surface, or
+// not a disk. i: the chart; first_face: an input face of it, to name it.
+bool mappable(const ManifoldSurface& s, int m, int i, int first_face, const Chart& c, const SurfaceGraph& g,
+              const std::vector<std::vector<int>>& loops, ChartReport& report, Findings& findings) {
+  const int chi = euler_characteristic(g);
+  report.disk = chi == 1 && loops.size() == 1;
+  if (zero_area_surface(c.V, c.F)) {
+    // A component with no surface (collinear or coincident vertices) has no map; it is left out, named, and the
+    // other charts are mapped as usual.
+    std::string faces;
+    int listed = 0;
+    for (Eigen::Index f = 0; f < c.F.rows() && listed < 5; ++f) {
+      if (c.cut_face[static_cast<size_t>(f)] >= m) continue;
+      faces += (listed++ ? ", " : "") + std::to_string(s.face_origin[c.cut_face[static_cast<size_t>(f)]]);
+    }
+    if (report.faces > listed) faces += ", ...";
+    report.method = "none";
+    report.note = "zero area (the vertices of its " + std::to_string(report.faces) +
+                  " face(s) are collinear or coincide): left unmapped, its triangles have chart -1";
+    findings.warnings.push_back({"chart_zero_area", report.faces, static_cast<std::int64_t>(first_face),
+                                 "component " + std::to_string(s.face_component[c.cut_face[0]]) + " (input face(s) " +
+                                     faces + ") has " + report.note});
+    return false;
+  }
+  if (!report.disk) {
+    report.method = "none";
+    report.note = "not a disk after cutting (chi = " + std::to_string(chi) + ", " + std::to_string(loops.size()) +
+                  " boundary loops): left unmapped";
+    findings.warnings.push_back(
+        {"chart_not_disk", 1, static_cast<std::int64_t>(first_face),
+         "chart " + std::to_string(i) + " (with input face " + std::to_string(first_face) + ") is " + report.note});
+    return false;
+  }
+  return true;
+}
+
+// The uniform-weight map onto a circle: the fallback where a chart's map fails (a convex combination of finite
+// boundary points, so finite whenever its solve succeeds).
+RowMatrixX2d fallback_map(const Chart& c, const SurfaceGraph& g, const std::vector<int>& loop) {
+  const RowMatrixX2d circle = map_boundary(c.V, loop, BoundaryShape::circle, BoundarySpacing::arc_length);
+  return fixed_boundary_map(c.V, c.F, g, loop, circle, InteriorWeights::uniform);
+}
+
+// The chart's map (map_chart), or, with a warning, the fallback map where its solve fails or it has a non-finite UV;
+// empty (report.method "none") when even the fallback has no finite map. Never a non-finite UV.
+RowMatrixX2d map_or_fall_back(const Chart& c, const SurfaceGraph& g, const std::vector<int>& loop,
+                              const UnwrapOptions& options, const ConformalStart& start, double from, double to, int i,
+                              int first_face, ChartReport& report, std::vector<StageTime>& timings,
+                              Findings& findings) {
+  RowMatrixX2d uv;
+  try {
+    uv = map_chart(c, g, loop, options, start, from, to, report, timings);
+  } catch (const std::runtime_error& e) {  // a failed solve (not Cancelled, which is passed on)
+    if (dynamic_cast<const Cancelled*>(&e)) throw;
+    report.note = std::string("the ") + to_string(options.method) + " map failed (" + e.what() +
+                  "); the uniform-weight map onto a circle is used";
+    report.method = "tutte";
+    report.iterations = 0;
+    uv = fallback_map(c, g, loop);
+    findings.warnings.push_back({"chart_map_failed", 1, static_cast<std::int64_t>(first_face),
+                                 "chart " + std::to_string(i) + ": " + report.note});
+  }
+  if (uv.allFinite()) return uv;
+  try {
+    uv = fallback_map(c, g, loop);
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const Cancelled*>(&e)) throw;
+    uv.resize(0, 2);
+  }
+  const bool finite = uv.rows() == c.V.rows() && uv.allFinite();
+  report.note = "the " + report.method + " map has non-finite UVs; " +
+                (finite ? std::string("the uniform-weight map onto a circle is used")
+                        : std::string("so has the uniform-weight map onto a circle: left unmapped"));
+  report.method = finite ? "tutte" : "none";
+  report.iterations = 0;
+  findings.warnings.push_back({"chart_map_failed", 1, static_cast<std::int64_t>(first_face),
+                               "chart " + std::to_string(i) + ": " + report.note});
+  if (!finite) uv.resize(0, 2);
+  return uv;
+}
+
+// Adds each stage's time to the stage of that name in `timings` (or appends it).
+void add_timings(std::vector<StageTime>& timings, const std::vector<StageTime>& more) {
+  for (const StageTime& t : more) {
+    auto it = std::find_if(timings.begin(), timings.end(), [&](const StageTime& x) { return x.stage == t.stage; });
+    if (it == timings.end())
+      timings.push_back(t);
+    else
+      it->seconds += t.seconds;
+  }
+}
+
+// Scales the chart's map to its 3D area and measures it into report.metrics; `real` labels the mesh's faces 0 and
+// cone faces -1. A map that is not bijective gets a warning.
+void measure_chart(const Chart& c, const std::vector<int>& loop, const VectorXi& real, int i, int first_face,
+                   RowMatrixX2d& uv, ChartReport& report, Findings& findings) {
+  normalise(c, uv);
+  const CornerUV chart_corners = corner_uv(c.F, uv);
+  report.metrics = uv_metrics(c.V, c.F, chart_corners, real, /*overlaps=*/false);
+  // No two triangles overlap when the map is proven bijective (cone faces included; is_bijective_disk_map);
+  // otherwise every candidate pair is tested.
+  if (!is_bijective_disk_map(c.F, uv, loop)) {
+    const OverlapCount o = count_uv_overlaps(chart_corners, real);
+    report.metrics.overlaps = o.pairs;
+    report.metrics.overlaps_capped = o.capped;
+  }
+  if (report.metrics.flipped > 0 || report.metrics.overlaps > 0) {  // only the non-bijective methods get here
+    const std::string what = std::to_string(report.metrics.flipped) + " flipped triangle(s) and " +
+                             std::to_string(report.metrics.overlaps) + " overlapping triangle pair(s)";
+    if (report.note.empty()) report.note = "the " + report.method + " map is not bijective: " + what;
+    findings.warnings.push_back({"chart_not_bijective", report.metrics.flipped + report.metrics.overlaps,
+                                 static_cast<std::int64_t>(first_face),
+                                 "chart " + std::to_string(i) + " (" + report.method + "): " + what +
+                                     "; the auto, tutte, mvc and harmonic methods are bijective"});
+  }
+}
+
+// The charts side by side are the cut surface the UVs live on: chart i's vertices are first_vertex[i] ...
+// first_vertex[i + 1] - 1 of it.
+struct MappedCharts {
+  std::vector<int> first_vertex;
+  RowMatrixX2d uv;           // per cut-surface vertex
+  std::vector<char> mapped;  // per chart: it has a map (else it is neither packed nor measured)
+};
+
+// 3. Maps every chart, measures it and reports it in result.charts.
+MappedCharts map_charts(const Mesh& mesh, const WorkingSurface& w, ChartSet& cs, const UnwrapOptions& options,
+                        UnwrapResult& result) {
+  const ManifoldSurface& s = mesh.surface;
+  const int chart_count = cs.count();
+  MappedCharts out;
+  out.first_vertex.assign(static_cast<size_t>(chart_count) + 1, 0);
+  for (int i = 0; i < chart_count; ++i)
+    out.first_vertex[i + 1] = out.first_vertex[i] + static_cast<int>(cs.charts[i].V.rows());
+  out.uv = RowMatrixX2d::Zero(out.first_vertex[chart_count], 2);
+  out.mapped.assign(static_cast<size_t>(chart_count), 0);
   result.charts.resize(static_cast<size_t>(chart_count));
+  const int mw = w.face_count();
   double done = 0.0;
   for (int i = 0; i < chart_count; ++i) {
-    const Chart& c = charts[i];
+    const Chart& c = cs.charts[i];
     ChartReport& report = result.charts[i];
     report.index = i;
-    report.cones = chart_cones[i];
+    report.cones = cs.cones[i];
     VectorXi real(c.F.rows());  // metrics label: 0 for the mesh's faces, -1 for cone faces
-    for (Eigen::Index f = 0; f < c.F.rows(); ++f) real[f] = c.cut_face[static_cast<size_t>(f)] < m ? 0 : -1;
+    for (Eigen::Index f = 0; f < c.F.rows(); ++f) real[f] = c.cut_face[static_cast<size_t>(f)] < w.m ? 0 : -1;
     report.faces = static_cast<int>((real.array() == 0).count());
     const double from = 0.05 + 0.9 * done / mw, to = 0.05 + 0.9 * (done + c.F.rows()) / mw;
     done += static_cast<double>(c.F.rows());
     report_progress(options.progress, from, "mapping");
-    know_graph(i);
-    const SurfaceGraph& g = chart_graph[i];
-    const std::vector<std::vector<int>>& loops = chart_loops[i];
-    const int chi = euler_characteristic(g);
-    report.disk = chi == 1 && loops.size() == 1;
+    cs.know(i);
     const int first_face = s.face_origin[c.cut_face[0]];  // cone faces come after the mesh's, so this is one of them
-    if (zero_area_surface(c.V, c.F)) {
-      // A component with no surface (collinear or coincident vertices) has no map; it is left out, named, and the
-      // other charts are mapped as usual.
-      std::string faces;
-      int listed = 0;
-      for (Eigen::Index f = 0; f < c.F.rows() && listed < 5; ++f) {
-        if (c.cut_face[static_cast<size_t>(f)] >= m) continue;
-        faces += (listed++ ? ", " : "") + std::to_string(s.face_origin[c.cut_face[static_cast<size_t>(f)]]);
-      }
-      if (report.faces > listed) faces += ", ...";
-      report.method = "none";
-      report.note = "zero area (the vertices of its " + std::to_string(report.faces) +
-                    " face(s) are collinear or coincide): left unmapped, its triangles have chart -1";
-      result.findings.warnings.push_back({"chart_zero_area", report.faces, static_cast<std::int64_t>(first_face),
-                                          "component " + std::to_string(s.face_component[c.cut_face[0]]) +
-                                              " (input face(s) " + faces + ") has " + report.note});
-      continue;
-    }
-    if (!report.disk) {
-      report.method = "none";
-      report.note = "not a disk after cutting (chi = " + std::to_string(chi) + ", " + std::to_string(loops.size()) +
-                    " boundary loops): left unmapped";
-      result.findings.warnings.push_back({"chart_not_disk", 1, static_cast<std::int64_t>(s.face_origin[c.cut_face[0]]),
-                                          "chart " + std::to_string(i) + " (with input face " +
-                                              std::to_string(s.face_origin[c.cut_face[0]]) + ") is " + report.note});
-      continue;
-    }
+    if (!mappable(s, w.m, i, first_face, c, cs.graph[i], cs.loops[i], report, result.findings)) continue;
+    const std::vector<int>& loop = cs.loops[i][0];
     std::vector<StageTime> refine_timings;
-    RowMatrixX2d uv;
-    try {
-      uv = map_chart(c, g, loops[0], options, chart_start[i], from, to, report, refine_timings);
-    } catch (const std::runtime_error& e) {  // a failed solve (not Cancelled, which is passed on)
-      if (dynamic_cast<const Cancelled*>(&e)) throw;
-      report.note = std::string("the ") + to_string(options.method) + " map failed (" + e.what() +
-                    "); the uniform-weight map onto a circle is used";
-      report.method = "tutte";
-      report.iterations = 0;
-      const RowMatrixX2d circle = map_boundary(c.V, loops[0], BoundaryShape::circle, BoundarySpacing::arc_length);
-      uv = fixed_boundary_map(c.V, c.F, g, loops[0], circle, InteriorWeights::uniform);
-      result.findings.warnings.push_back({"chart_map_failed", 1,
-                                          static_cast<std::int64_t>(s.face_origin[c.cut_face[0]]),
-                                          "chart " + std::to_string(i) + ": " + report.note});
-    }
-    if (!uv.allFinite()) {
-      // Never pass on a non-finite UV: the uniform-weight map onto a circle (a convex combination of finite boundary
-      // points) is the fallback; if even that fails the chart is left unmapped.
-      const RowMatrixX2d circle = map_boundary(c.V, loops[0], BoundaryShape::circle, BoundarySpacing::arc_length);
-      try {
-        uv = fixed_boundary_map(c.V, c.F, g, loops[0], circle, InteriorWeights::uniform);
-      } catch (const std::runtime_error& e) {
-        if (dynamic_cast<const Cancelled*>(&e)) throw;
-        uv.resize(0, 2);
-      }
-      const bool finite = uv.rows() == c.V.rows() && uv.allFinite();
-      report.note = "the " + report.method + " map has non-finite UVs; " +
-                    (finite ? std::string("the uniform-weight map onto a circle is used")
-                            : std::string("so has the uniform-weight map onto a circle: left unmapped"));
-      report.method = finite ? "tutte" : "none";
-      report.iterations = 0;
-      result.findings.warnings.push_back({"chart_map_failed", 1, static_cast<std::int64_t>(first_face),
-                                          "chart " + std::to_string(i) + ": " + report.note});
-      if (!finite) continue;
-    }
-    for (const StageTime& t : refine_timings) {
-      auto it = std::find_if(result.findings.timings.begin(), result.findings.timings.end(),
-                             [&](const StageTime& x) { return x.stage == t.stage; });
-      if (it == result.findings.timings.end())
-        result.findings.timings.push_back(t);
-      else
-        it->seconds += t.seconds;
-    }
-    normalise(c, uv);
-    const CornerUV chart_corners = corner_uv(c.F, uv);
-    report.metrics = uv_metrics(c.V, c.F, chart_corners, real, /*overlaps=*/false);
-    // No two triangles overlap when the map is proven bijective (cone faces included; is_bijective_disk_map);
-    // otherwise every candidate pair is tested.
-    if (!is_bijective_disk_map(c.F, uv, loops[0])) {
-      const OverlapCount o = count_uv_overlaps(chart_corners, real);
-      report.metrics.overlaps = o.pairs;
-      report.metrics.overlaps_capped = o.capped;
-    }
-    if (report.metrics.flipped > 0 || report.metrics.overlaps > 0) {  // only the non-bijective methods get here
-      const std::string what = std::to_string(report.metrics.flipped) + " flipped triangle(s) and " +
-                               std::to_string(report.metrics.overlaps) + " overlapping triangle pair(s)";
-      if (report.note.empty()) report.note = "the " + report.method + " map is not bijective: " + what;
-      result.findings.warnings.push_back({"chart_not_bijective", report.metrics.flipped + report.metrics.overlaps,
-                                          static_cast<std::int64_t>(s.face_origin[c.cut_face[0]]),
-                                          "chart " + std::to_string(i) + " (" + report.method + "): " + what +
-                                              "; the auto, tutte, mvc and harmonic methods are bijective"});
-    }
-    cut_uv.middleRows(first_vertex[i], c.V.rows()) = uv;
-    chart_mapped[i] = 1;
+    RowMatrixX2d uv = map_or_fall_back(c, cs.graph[i], loop, options, cs.start[i], from, to, i, first_face, report,
+                                       refine_timings, result.findings);
+    if (uv.rows() == 0) continue;
+    add_timings(result.findings.timings, refine_timings);
+    measure_chart(c, loop, real, i, first_face, uv, report, result.findings);
+    out.uv.middleRows(out.first_vertex[i], c.V.rows()) = uv;
+    out.mapped[i] = 1;
   }
-  clock.lap("map");
+  return out;
+}
 
-  // The cut surface: per vertex its position, chart and working vertex; the faces over its vertices, in the
-  // working surface's order.
-  RowMatrixX3d cut_positions(cut_n, 3);
-  RowMatrixX3i cut_faces(mw, 3);
-  VectorXi vertex_chart(cut_n);
-  std::vector<int> cut_origin(static_cast<size_t>(cut_n));
-  for (int i = 0; i < chart_count; ++i) {
-    const Chart& c = charts[i];
-    const int first = first_vertex[i];
-    cut_positions.middleRows(first, c.V.rows()) = c.V;
-    vertex_chart.segment(first, c.V.rows()).setConstant(chart_mapped[i] ? i : -1);  // -1: not packed
-    for (size_t v = 0; v < c.work_vertex.size(); ++v) cut_origin[first + v] = c.work_vertex[v];
+// The cut surface the charts make side by side: per vertex its position, chart (-1: not mapped, so not packed) and
+// working vertex; the faces over its vertices, in the working surface's order.
+struct CutArrays {
+  RowMatrixX3d positions;
+  RowMatrixX3i faces;
+  VectorXi vertex_chart;
+  std::vector<int> origin;
+};
+
+CutArrays cut_arrays(const ChartSet& cs, const MappedCharts& mapped, int mw) {
+  const Eigen::Index cut_n = mapped.uv.rows();
+  CutArrays cut;
+  cut.positions.resize(cut_n, 3);
+  cut.faces.resize(mw, 3);
+  cut.vertex_chart.resize(cut_n);
+  cut.origin.resize(static_cast<size_t>(cut_n));
+  for (int i = 0; i < cs.count(); ++i) {
+    const Chart& c = cs.charts[i];
+    const int first = mapped.first_vertex[i];
+    cut.positions.middleRows(first, c.V.rows()) = c.V;
+    cut.vertex_chart.segment(first, c.V.rows()).setConstant(mapped.mapped[i] ? i : -1);
+    for (size_t v = 0; v < c.work_vertex.size(); ++v) cut.origin[first + v] = c.work_vertex[v];
     for (Eigen::Index f = 0; f < c.F.rows(); ++f)
-      cut_faces.row(c.cut_face[static_cast<size_t>(f)]) = c.F.row(f).array() + first;
+      cut.faces.row(c.cut_face[static_cast<size_t>(f)]) = c.F.row(f).array() + first;
   }
+  return cut;
+}
 
-  // 4. Pack, then measure everything together.
-  report_progress(options.progress, 0.96, "packing");
-  if (options.pack) result.packing_efficiency = pack_charts(cut_uv, cut_faces.topRows(m), vertex_chart, options.margin);
-  VectorXi cut_face_chart = VectorXi::Constant(mw, -1);  // cone faces are not measured
-  for (int f = 0; f < m; ++f) cut_face_chart[f] = chart_mapped[face_chart[f]] ? face_chart[f] : -1;
-  result.metrics = uv_metrics(cut_positions, cut_faces, corner_uv(cut_faces, cut_uv), cut_face_chart, false);
+// 4. Packs the mapped charts (options.pack), then measures everything together: result.metrics, with the charts'
+//    overlaps summed. Returns per working face its measured chart (-1: a cone face, or its chart is unmapped).
+VectorXi pack_and_measure(const WorkingSurface& w, const ChartSet& cs, const CutArrays& cut,
+                          const UnwrapOptions& options, MappedCharts& mapped, UnwrapResult& result) {
+  if (options.pack)
+    result.packing_efficiency = pack_charts(mapped.uv, cut.faces.topRows(w.m), cut.vertex_chart, options.margin);
+  VectorXi face_chart = VectorXi::Constant(w.face_count(), -1);
+  for (int f = 0; f < w.m; ++f) face_chart[f] = mapped.mapped[cs.face_chart[f]] ? cs.face_chart[f] : -1;
+  result.metrics = uv_metrics(cut.positions, cut.faces, corner_uv(cut.faces, mapped.uv), face_chart, false);
   for (const ChartReport& r : result.charts) {
     result.metrics.overlaps += r.metrics.overlaps;
     result.metrics.overlaps_capped = result.metrics.overlaps_capped || r.metrics.overlaps_capped;
   }
-  clock.lap("pack and measure");
+  return face_chart;
+}
 
-  // Unpacked charts keep UV area = 3D area in the input's units (the maps were made in the normalised frame).
-  if (!options.pack) {
-    cut_uv *= mesh.frame.half_diagonal;
-    cut_uv *= 2.0;
-    if (!cut_uv.allFinite())
-      throw std::invalid_argument(
-          "unpacked UVs keep the mesh's 3D size, which is beyond float64's range for this mesh; pack the charts");
-  }
-
-  // 5. Back to the user's triangles and vertices.
+// 5. The UVs and charts per input triangle. A triangle the repair dropped takes, per corner, a UV of its vertex if
+//    it has one.
+void write_input_uvs(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& input_faces, const CutArrays& cut,
+                     const RowMatrixX2d& uv, const VectorXi& face_chart, UnwrapResult& result) {
+  const ManifoldSurface& s = mesh.surface;
+  const int m = mesh.face_count();
   const Eigen::Index input_m = input_faces.rows();
   result.uv = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>::Zero(input_m, 6);
   result.chart = VectorXi::Constant(input_m, -1);
@@ -710,13 +731,13 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   for (int f = 0; f < m; ++f) {
     const int t = s.face_origin[f];
     const bool flip = s.face_flipped[f] != 0;
-    result.chart[t] = cut_face_chart[f];
+    result.chart[t] = face_chart[f];
     for (int k = 0; k < 3; ++k) {
       const int corner = flip ? (3 - k) % 3 : k;  // a flipped face swaps corners 1 and 2
-      const int v = cut_faces(f, k);
-      result.uv(t, 2 * corner) = cut_uv(v, 0);
-      result.uv(t, 2 * corner + 1) = cut_uv(v, 1);
-      int& copy = some_copy[s.vertex_origin[cut_origin[v]]];
+      const int v = cut.faces(f, k);
+      result.uv(t, 2 * corner) = uv(v, 0);
+      result.uv(t, 2 * corner + 1) = uv(v, 1);
+      int& copy = some_copy[s.vertex_origin[cut.origin[v]]];
       if (copy < 0) copy = v;
     }
   }
@@ -724,52 +745,113 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   for (int f = 0; f < m; ++f) kept[s.face_origin[f]] = 1;
   for (Eigen::Index t = 0; t < input_m; ++t) {
     if (kept[t]) continue;
-    for (int k = 0; k < 3; ++k) {  // a dropped triangle: its corners take a UV of their vertex, if it has one
+    for (int k = 0; k < 3; ++k) {
       const int v = input_faces(t, k);
       const int copy = v >= 0 && v < mesh.input_vertex_count ? some_copy[v] : -1;
-      if (copy >= 0) result.uv(t, 2 * k) = cut_uv(copy, 0), result.uv(t, 2 * k + 1) = cut_uv(copy, 1);
+      if (copy >= 0) result.uv(t, 2 * k) = uv(copy, 0), result.uv(t, 2 * k + 1) = uv(copy, 1);
     }
   }
+}
+
+// Edges the repair cut open (orientation conflicts of a non-orientable component, split non-manifold edges) are
+// boundary edges of the surface twice over: the UVs are split along them too, so they are seams as well. Adds them to
+// `all` and `repaired` (input vertex pairs) and returns their length.
+double repair_seams(const ManifoldSurface& s, const SurfaceGraph& graph, std::set<std::array<int, 2>>& all,
+                    std::set<std::array<int, 2>>& repaired) {
+  double length = 0.0;
+  std::map<std::array<int, 2>, int> boundary_copies;
+  for (int e = 0; e < graph.edge_count(); ++e) {
+    if (!graph.is_boundary(e)) continue;
+    int a = s.vertex_origin[graph.edge_vertices[e][0]], b = s.vertex_origin[graph.edge_vertices[e][1]];
+    if (a > b) std::swap(a, b);
+    if (++boundary_copies[{a, b}] == 2) {
+      all.insert({a, b});
+      repaired.insert({a, b});
+      length += graph.edge_length[e];
+    }
+  }
+  return length;
+}
+
+// The seams as input vertex pairs (all, the handle cut's, the repair's, the cones') and their length relative to the
+// surface's size (needs result.metrics.area in the normalised frame).
+void collect_seams(const Mesh& mesh, const SurfaceGraph& graph, const WorkingSurface& w, const SeamFlags& flags,
+                   UnwrapResult& result) {
+  const ManifoldSurface& s = mesh.surface;
+  const SurfaceGraph& wgraph = w.graph();
   std::set<std::array<int, 2>> all, extra, repaired, coned;
   double length = 0.0;
   for (int e = 0; e < wgraph.edge_count(); ++e) {
-    if (!seam[e]) continue;
+    if (!flags.seam[e]) continue;
     const int va = wgraph.edge_vertices[e][0], vb = wgraph.edge_vertices[e][1];
-    if (va >= n || vb >= n) continue;  // an edge to a cone apex (never a seam: cone faces share one polygon)
+    if (va >= w.n || vb >= w.n) continue;  // an edge to a cone apex (never a seam: cone faces share one polygon)
     const int real = find_edge(graph, va, vb);
     if (real < 0 || graph.is_boundary(real)) continue;  // along a kept hole: the mesh's own boundary, not a seam
     int a = s.vertex_origin[va], b = s.vertex_origin[vb];
     if (a > b) std::swap(a, b);
     all.insert({a, b});
-    if (added[e]) extra.insert({a, b});
-    if (cone_seam[e]) coned.insert({a, b});
+    if (flags.added[e]) extra.insert({a, b});
+    if (flags.cone[e]) coned.insert({a, b});
     if (!wgraph.is_boundary(e)) length += wgraph.edge_length[e];
   }
-  // Edges the repair cut open (orientation conflicts of a non-orientable component, split non-manifold edges) are
-  // boundary edges of the surface twice over: the UVs are split along them too, so they are seams as well.
-  {
-    std::map<std::array<int, 2>, int> boundary_copies;
-    for (int e = 0; e < graph.edge_count(); ++e) {
-      if (!graph.is_boundary(e)) continue;
-      int a = s.vertex_origin[graph.edge_vertices[e][0]], b = s.vertex_origin[graph.edge_vertices[e][1]];
-      if (a > b) std::swap(a, b);
-      if (++boundary_copies[{a, b}] == 2) {
-        all.insert({a, b});
-        repaired.insert({a, b});
-        length += graph.edge_length[e];
-      }
-    }
-  }
+  length += repair_seams(s, graph, all, repaired);
   result.seams.assign(all.begin(), all.end());
   result.added_seams.assign(extra.begin(), extra.end());
   result.repair_seams.assign(repaired.begin(), repaired.end());
   result.cone_seams.assign(coned.begin(), coned.end());
   result.seam_length = result.metrics.area > 0.0 ? length / std::sqrt(result.metrics.area) : 0.0;
+}
+
+}  // namespace
+
+UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& input_faces, const UnwrapOptions& options,
+                    const std::vector<std::array<int, 2>>* seams, const VectorXi* tri_polygon) {
+  check_options(options, input_faces.rows(), tri_polygon);
+  UnwrapResult result;
+  Stopwatch clock(result.findings.timings);
+  const SurfaceGraph graph = build_surface_graph(mesh.positions, mesh.surface.faces);
+  report_progress(options.progress, 0.0, "cutting");
+
+  // 0. The working surface: the mesh, with holes closed by virtual cones (automatic seams).
+  const WorkingSurface w = working_surface(mesh, graph, options, seams != nullptr, tri_polygon);
+  clock.lap("fill holes");
+
+  // 1. Seams: the user's, then handle cuts wherever a chart is not yet a disk; 2. the charts they make.
+  SeamFlags flags;
+  ChartSet cs = chart_set(cut_into_disks(mesh, w, options, seams, flags, result, clock));
+  clock.lap("charts");
+
+  // 2b. Automatic seams: distortion cones in the disk charts, for the methods with a free boundary.
+  const bool free_boundary = options.method == UnwrapMethod::automatic || options.method == UnwrapMethod::conformal ||
+                             options.method == UnwrapMethod::boundary_first;
+  if (!seams && free_boundary && options.cones.max_cones > 0) add_cones(w, options, cs, flags, clock);
+
+  // 3. Map every chart.
+  MappedCharts mapped = map_charts(mesh, w, cs, options, result);
+  clock.lap("map");
+
+  // 4. Pack, then measure everything together.
+  const CutArrays cut = cut_arrays(cs, mapped, w.face_count());
+  report_progress(options.progress, 0.96, "packing");
+  const VectorXi face_chart = pack_and_measure(w, cs, cut, options, mapped, result);
+  clock.lap("pack and measure");
+  // Unpacked charts keep UV area = 3D area in the input's units (the maps were made in the normalised frame).
+  if (!options.pack) {
+    mapped.uv *= mesh.frame.half_diagonal;
+    mapped.uv *= 2.0;
+    if (!mapped.uv.allFinite())
+      throw std::invalid_argument(
+          "unpacked UVs keep the mesh's 3D size, which is beyond float64's range for this mesh; pack the charts");
+  }
+
+  // 5. Back to the user's triangles and vertices.
+  write_input_uvs(mesh, input_faces, cut, mapped.uv, face_chart, result);
+  collect_seams(mesh, graph, w, flags, result);
   // Areas were measured in the mesh's normalised frame: reported in the input's units.
   result.metrics.area = mesh.frame.area(result.metrics.area);
   for (ChartReport& r : result.charts) r.metrics.area = mesh.frame.area(r.metrics.area);
   // Last guard: every stage above keeps UVs finite; a non-finite one is a defect and is never returned.
-  for (Eigen::Index t = 0; t < input_m; ++t)
+  for (Eigen::Index t = 0; t < input_faces.rows(); ++t)
     if (!result.uv.row(t).allFinite())
       throw std::logic_error("internal error: unwrap computed a non-finite UV for input triangle " + std::to_string(t) +
                              " (chart " + std::to_string(result.chart[t]) + ")");

@@ -1,0 +1,35 @@
+#pragma once
+// Internal to the uv module: unwrap's cone stage for one disk chart. Distortion cones (distortion_cones.h) are placed
+// where a conformal map of the chart would stretch most and joined to its boundary; the seams are kept only if the
+// chart cut along them has a conformal map verified bijective, the map the refinement then starts from.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "chart.h"
+#include "genusmap/common/stopwatch.h"
+#include "genusmap/cut/cut_open.h"
+#include "genusmap/geometry/surface_graph.h"
+#include "genusmap/uv/unwrap.h"
+
+namespace genusmap::uv_internal {
+
+struct ConedChart {
+  std::vector<int> cones;                 // chart vertices that are cones (empty: the chart keeps no cone)
+  std::vector<std::array<int, 2>> seams;  // chart vertex pairs of the paths joining them to the boundary
+  CutMesh cut;                            // the chart cut along the seams (the same faces, in order)
+  SurfaceGraph graph;                     // of `cut`
+  std::vector<std::vector<int>> loops;    // of `cut`: one loop
+  RowMatrixX2d start_uv;                  // the verified bijective map of `cut` for the options' method
+  std::string start_name;                 // which map that is (automatic method)
+};
+
+// @param[in] c  a disk chart; g  its graph; loop  its boundary loop
+// @param[in] blocked  per edge of g: no seam may use it (cone faces, polygon diagonals)
+// The greedy cones of a smaller budget are a prefix of the larger one's: when the full set does not map
+// bijectively, half of it is tried, and so on. Laps "cones: place", "cones: join" and "cones: map" on `clock`.
+ConedChart cone_chart(const Chart& c, const SurfaceGraph& g, const std::vector<int>& loop,
+                      const std::vector<char>& blocked, const UnwrapOptions& options, Stopwatch& clock);
+
+}  // namespace genusmap::uv_internal
