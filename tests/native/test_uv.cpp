@@ -236,13 +236,13 @@ TEST(Refine, IsotropicProxyFirstEndsAtTheSameEnergy) {
   EXPECT_NEAR(mixed.energy, full.energy, 0.02 * full.energy);
   options.target_energy = 0.5 * (mixed.initial_energy + mixed.energy);  // a target stops it early
   const RefineResult early = refine_symmetric_dirichlet(d.V, d.F, d.graph, d.loop, start, options);
-  EXPECT_EQ(early.stop, "target reached");
+  EXPECT_EQ(early.stop, RefineStop::target_reached);
   EXPECT_LE(early.energy, options.target_energy);
   EXPECT_LT(early.iterations, mixed.iterations);
   options.target_energy = 2.0 * mixed.initial_energy;  // already there: nothing to do
   const RefineResult none = refine_symmetric_dirichlet(d.V, d.F, d.graph, d.loop, start, options);
   EXPECT_EQ(none.iterations, 0);
-  EXPECT_EQ(none.stop, "target reached");
+  EXPECT_EQ(none.stop, RefineStop::target_reached);
 }
 
 TEST(Refine, CancelledByProgress) {

@@ -3,8 +3,10 @@
 #include <Eigen/Geometry>
 #include <Eigen/Sparse>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "genusmap/common/stopwatch.h"
@@ -74,252 +76,304 @@ inline Proxy slim_proxy(const std::array<double, 4>& J, double beta) {
   return p;
 }
 
+// The starting map scaled so that UV area = 3D area (the symmetric Dirichlet energy is not scale invariant).
+RowMatrixX2d area_scaled(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>& F,
+                         const Eigen::Ref<const RowMatrixX2d>& uv) {
+  double uv_area = 0.0;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    const double d = uv_det(F, uv, t);
+    if (!(d > 0.0))
+      throw std::invalid_argument("the initial map flips triangle " + std::to_string(t) + " of the chart");
+    uv_area += 0.5 * d;
+  }
+  return uv * std::sqrt(fr.total_area / uv_area);
+}
+
+// The proxy sum_t A_t |W (J - R)|^2 gathered per vertex and per edge: the symmetric 2x2 blocks (m00, m01, m11) of its
+// matrix, one per vertex and one per edge, and its right-hand side (u_0, v_0, u_1, ...).
+struct ProxyBlocks {
+  std::vector<std::array<double, 3>> vertex, edge;
+  Eigen::VectorXd rhs;
+};
+
+// Gathers the proxy of the map uv; with `isotropic`, SLIM's isotropic proxy W = w I (w^2 the mean of the two weights).
+void assemble_proxy(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
+                    const RowMatrixX2d& uv, double beta, bool isotropic, ProxyBlocks& blocks) {
+  blocks.vertex.assign(static_cast<size_t>(graph.vertex_count), {0, 0, 0});
+  blocks.edge.assign(static_cast<size_t>(graph.edge_count()), {0, 0, 0});
+  blocks.rhs.setZero(2 * graph.vertex_count);
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    const double At = fr.area[t];
+    if (At == 0.0) continue;
+    Proxy p = slim_proxy(jacobian(fr, F, uv, t), beta);
+    if (isotropic) {
+      const double w = 0.5 * (p.m00 + p.m11);
+      p.m00 = p.m11 = w;
+      p.m01 = 0.0;
+      p.mr00 = p.mr11 = w * p.cr;
+      p.mr01 = -w * p.sr;
+      p.mr10 = w * p.sr;
+    }
+    const auto& g = fr.g[t];
+    for (int k = 0; k < 3; ++k) {
+      const int vk = F(t, k);
+      const double gk0 = g[0][k], gk1 = g[1][k];
+      blocks.rhs[2 * vk] += At * (p.mr00 * gk0 + p.mr01 * gk1);
+      blocks.rhs[2 * vk + 1] += At * (p.mr10 * gk0 + p.mr11 * gk1);
+      const double kkk = At * (gk0 * gk0 + gk1 * gk1);
+      auto& vb = blocks.vertex[vk];
+      vb[0] += kkk * p.m00;
+      vb[1] += kkk * p.m01;
+      vb[2] += kkk * p.m11;
+      // side k joins corners k and k+1
+      const int l = (k + 1) % 3;
+      const double kkl = At * (gk0 * g[0][l] + gk1 * g[1][l]);
+      auto& eb = blocks.edge[graph.face_edges[t][k]];
+      eb[0] += kkl * p.m00;
+      eb[1] += kkl * p.m01;
+      eb[2] += kkl * p.m11;
+    }
+  }
+}
+
+// Solves the proxy plus a small proximal term mu m_i |x_i - x_i^k|^2 (it removes the translations from the proxy's
+// null space) for the next map x, and returns the search direction x - uv. The full proxy couples u and v (2n x 2n,
+// unknowns interleaved: one 2x2 block per vertex and per edge, both orientations); the isotropic proxy decouples them
+// into one n x n system with the Laplacian's pattern and two right-hand sides, about a third of the cost per
+// iteration. Each system's pattern is analysed once, when first needed, and later iterations only refactor it.
+class ProxySolver {
+ public:
+  ProxySolver(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph)
+      : graph_(graph), mu_(proximal_weight(fr)), vertex_area_(static_cast<size_t>(graph.vertex_count), 0.0) {
+    for (Eigen::Index t = 0; t < F.rows(); ++t)
+      for (int k = 0; k < 3; ++k) vertex_area_[F(t, k)] += fr.area[t] / 3.0;
+  }
+
+  /// Non-finite where the solve failed. Records the "refine: assemble" and "refine: factor and solve" laps.
+  RowMatrixX2d direction(const ProxyBlocks& blocks, const RowMatrixX2d& uv, bool isotropic, Stopwatch& clock) {
+    return isotropic ? isotropic_direction(blocks, uv, clock) : full_direction(blocks, uv, clock);
+  }
+
+ private:
+  // at least 1e-12 of the vertex's own diagonal, so the factorization stays numerically definite next to collapsed
+  // triangles (weights ~ s^-3)
+  double proximal(const ProxyBlocks& blocks, int v) const {
+    return std::max(mu_ * vertex_area_[v], 1e-12 * (blocks.vertex[v][0] + blocks.vertex[v][2])) + 1e-300;
+  }
+
+  RowMatrixX2d isotropic_direction(const ProxyBlocks& blocks, const RowMatrixX2d& uv, Stopwatch& clock) {
+    const int n = graph_.vertex_count;
+    std::vector<Eigen::Triplet<double>> entries;
+    Eigen::MatrixXd b(n, 2);
+    for (int v = 0; v < n; ++v) {
+      const double prox = proximal(blocks, v);
+      entries.emplace_back(v, v, blocks.vertex[v][0] + prox);
+      b(v, 0) = blocks.rhs[2 * v] + prox * uv(v, 0);
+      b(v, 1) = blocks.rhs[2 * v + 1] + prox * uv(v, 1);
+    }
+    for (int e = 0; e < graph_.edge_count(); ++e) {
+      const auto [va, vb] = graph_.edge_vertices[e];
+      entries.emplace_back(va, vb, blocks.edge[e][0]);
+      entries.emplace_back(vb, va, blocks.edge[e][0]);
+    }
+    Eigen::SparseMatrix<double> L(n, n);
+    L.setFromTriplets(entries.begin(), entries.end());
+    clock.lap("refine: assemble");
+    if (!isotropic_analysed_) isotropic_solver_.analyze_pattern(L), isotropic_analysed_ = true;
+    isotropic_solver_.refactor(L);
+    const Eigen::MatrixXd x = isotropic_solver_.solve(b);
+    clock.lap("refine: factor and solve");
+    return x - uv;
+  }
+
+  RowMatrixX2d full_direction(const ProxyBlocks& blocks, const RowMatrixX2d& uv, Stopwatch& clock) {
+    const int n = graph_.vertex_count;
+    if (!analysed_) build_full_pattern();
+    double* val = A_.valuePtr();
+    Eigen::VectorXd rhs = blocks.rhs;
+    for (int v = 0; v < n; ++v) {
+      const double prox = proximal(blocks, v);
+      const auto& vb = blocks.vertex[v];
+      val[vpos_[4 * v + 0]] = vb[0] + prox;
+      val[vpos_[4 * v + 1]] = vb[1];
+      val[vpos_[4 * v + 2]] = vb[1];
+      val[vpos_[4 * v + 3]] = vb[2] + prox;
+      rhs[2 * v] += prox * uv(v, 0);
+      rhs[2 * v + 1] += prox * uv(v, 1);
+    }
+    for (int e = 0; e < graph_.edge_count(); ++e) {
+      const auto& eb = blocks.edge[e];
+      const double blk[4] = {eb[0], eb[1], eb[1], eb[2]};
+      for (int q = 0; q < 4; ++q) {
+        val[epos_[8 * e + q]] = blk[q];
+        val[epos_[8 * e + 4 + q]] = blk[q];
+      }
+    }
+    clock.lap("refine: assemble");
+    if (!analysed_) solver_.analyze_pattern(A_), analysed_ = true;
+    solver_.refactor(A_);
+    const Eigen::VectorXd x = solver_.solve(rhs).col(0);
+    clock.lap("refine: factor and solve");
+    RowMatrixX2d d(n, 2);
+    for (int v = 0; v < n; ++v)
+      for (int c = 0; c < 2; ++c) d(v, c) = x[2 * v + c] - uv(v, c);
+    return d;
+  }
+
+  // The pattern of the 2n x 2n matrix, and the position in its compressed storage of every entry of every vertex
+  // block (vpos_, 4 per vertex) and edge block (epos_, 4 for (a, b) then 4 for (b, a) per edge).
+  void build_full_pattern() {
+    const int n = graph_.vertex_count, edges = graph_.edge_count();
+    std::vector<Eigen::Triplet<double>> pattern;
+    pattern.reserve(4 * (static_cast<size_t>(n) + 2 * static_cast<size_t>(edges)));
+    for (int v = 0; v < n; ++v)
+      for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 2; ++c) pattern.emplace_back(2 * v + r, 2 * v + c, 1.0);
+    for (int e = 0; e < edges; ++e) {
+      const auto [va, vb] = graph_.edge_vertices[e];
+      for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 2; ++c) {
+          pattern.emplace_back(2 * va + r, 2 * vb + c, 1.0);
+          pattern.emplace_back(2 * vb + c, 2 * va + r, 1.0);
+        }
+    }
+    A_.resize(2 * n, 2 * n);
+    A_.setFromTriplets(pattern.begin(), pattern.end());
+    A_.makeCompressed();
+    auto position = [&](int row, int col) {
+      const int* begin = A_.innerIndexPtr() + A_.outerIndexPtr()[col];
+      const int* end = A_.innerIndexPtr() + A_.outerIndexPtr()[col + 1];
+      return static_cast<int>(std::lower_bound(begin, end, row) - A_.innerIndexPtr());
+    };
+    vpos_.assign(4 * static_cast<size_t>(n), 0);
+    epos_.assign(8 * static_cast<size_t>(edges), 0);
+    for (int v = 0; v < n; ++v)
+      for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 2; ++c) vpos_[4 * v + 2 * r + c] = position(2 * v + r, 2 * v + c);
+    for (int e = 0; e < edges; ++e) {
+      const auto [va, vb] = graph_.edge_vertices[e];
+      for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 2; ++c) {
+          epos_[8 * e + 2 * r + c] = position(2 * va + r, 2 * vb + c);
+          epos_[8 * e + 4 + 2 * r + c] = position(2 * vb + c, 2 * va + r);
+        }
+    }
+  }
+
+  const SurfaceGraph& graph_;
+  const double mu_;                  // the proximal weight per unit vertex area
+  std::vector<double> vertex_area_;  // a third of the 3D area of each adjacent triangle
+  SparseSolver solver_, isotropic_solver_;
+  bool analysed_ = false, isotropic_analysed_ = false;
+  Eigen::SparseMatrix<double> A_;  // the full proxy, its pattern built once
+  std::vector<int> vpos_, epos_;
+};
+
+// The outcome of a backtracking line search along d.
+struct LineStep {
+  bool accepted = false;
+  double length = 0.0;  // the step taken (a fraction of d)
+  double energy = 0.0;  // the energy sum at uv + length d
+  RowMatrixX2d uv;
+};
+
+// Starts at 0.9 times the largest step before any triangle's orientation reverses (at most a full step) and halves
+// it until the energy decreases and, with prevent_overlap, the boundary stays a simple polygon.
+LineStep line_search(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>& F, const std::vector<int>& loop,
+                     const RowMatrixX2d& uv, const RowMatrixX2d& d, double energy, double beta, bool prevent_overlap) {
+  LineStep s;
+  s.energy = energy;
+  double step = std::min(1.0, 0.9 * max_flip_free_step(F, uv, d));
+  for (int halving = 0; halving < 40 && step > 1e-12; ++halving, step *= 0.5) {
+    s.uv = uv + step * d;
+    s.energy = energy_sum(fr, F, s.uv, beta);
+    if (!(s.energy < energy)) continue;
+    if (prevent_overlap && boundary_self_intersects(s.uv, loop)) continue;
+    s.accepted = true;
+    break;
+  }
+  s.length = step;
+  return s;
+}
+
+// After an accepted step that lowered the energy by the fraction `decrease` to the mean `mean_energy`, with a step of
+// `step_length` times the proxy's direction: why the refinement stops, if it does.
+std::optional<RefineStop> stop_after_step(double decrease, double mean_energy, double step_length, bool& isotropic,
+                                          const RefineOptions& options) {
+  if (isotropic) {
+    if (mean_energy <= options.target_energy) return RefineStop::target_reached;
+    // the isotropic proxy cannot follow strong anisotropy: once an iteration removes less than a fifth of the
+    // energy, the full proxy takes over (from a start jammed against itself, the first isotropic steps are what
+    // free it)
+    constexpr double kIsotropicGain = 0.2;
+    if (decrease < kIsotropicGain) isotropic = false;
+    return std::nullopt;
+  }
+  // A small gain from a full step means converged; from a step the flip barrier or the boundary cut short, the map
+  // is pressed against a collapse or against itself and the next iterations (each re-weighted) still move it, unless
+  // nothing moves at all.
+  if (decrease < options.tolerance && (step_length >= 0.5 || decrease < 1e-3 * options.tolerance))
+    return step_length >= 0.5 ? RefineStop::converged : RefineStop::stalled_against_barrier;
+  if (mean_energy <= options.target_energy) return RefineStop::target_reached;
+  return std::nullopt;
+}
+
 }  // namespace
 
 RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
                                         const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
                                         const std::vector<int>& loop, const Eigen::Ref<const RowMatrixX2d>& uv_in,
                                         const RefineOptions& options) {
-  const int n = graph.vertex_count;
-  const Eigen::Index m = F.rows();
   const Frames fr = local_frames(V, F);
   if (!(fr.total_area > 0.0)) throw std::invalid_argument("the chart has zero area");
 
   RefineResult out;
   Stopwatch clock(out.timings);
-  // Start at the scale where UV area = 3D area (the symmetric Dirichlet energy is not scale invariant).
-  double uv_area = 0.0;
-  for (Eigen::Index t = 0; t < m; ++t) {
-    const double d = uv_det(F, uv_in, t);
-    if (!(d > 0.0))
-      throw std::invalid_argument("the initial map flips triangle " + std::to_string(t) + " of the chart");
-    uv_area += 0.5 * d;
-  }
-  RowMatrixX2d uv = uv_in * std::sqrt(fr.total_area / uv_area);
+  RowMatrixX2d uv = area_scaled(fr, F, uv_in);
   const double beta = options.conformal_weight;
   double energy = energy_sum(fr, F, uv, beta);
   out.initial_energy = energy / fr.total_area;
   if (out.initial_energy <= options.target_energy) {  // already good enough: no factorization at all
-    out.converged = true;
-    out.stop = "target reached";
+    out.stop = RefineStop::target_reached;
     out.energy = out.initial_energy;
     out.uv = std::move(uv);
     return out;
   }
 
-  // Pattern of the 2n x 2n proxy matrix, unknowns interleaved (u_0, v_0, u_1, ...): one 2x2 block per vertex and
-  // per edge (both orientations). Positions of every block entry in the compressed storage are found once, when the
-  // full proxy is first used.
-  constexpr int bs = 2;
-  const int E = graph.edge_count();
-  const int bb = bs * bs;
-  Eigen::SparseMatrix<double> A(bs * n, bs * n);
-  std::vector<int> vpos, epos;
-  auto build_full_pattern = [&]() {
-    std::vector<Eigen::Triplet<double>> pattern;
-    pattern.reserve(static_cast<size_t>(bb) * (static_cast<size_t>(n) + 2 * static_cast<size_t>(E)));
-    for (int v = 0; v < n; ++v)
-      for (int r = 0; r < bs; ++r)
-        for (int c = 0; c < bs; ++c) pattern.emplace_back(bs * v + r, bs * v + c, 1.0);
-    for (int e = 0; e < E; ++e) {
-      const auto [va, vb] = graph.edge_vertices[e];
-      for (int r = 0; r < bs; ++r)
-        for (int c = 0; c < bs; ++c) {
-          pattern.emplace_back(bs * va + r, bs * vb + c, 1.0);
-          pattern.emplace_back(bs * vb + c, bs * va + r, 1.0);
-        }
-    }
-    A.setFromTriplets(pattern.begin(), pattern.end());
-    A.makeCompressed();
-    auto position = [&](int row, int col) {
-      const int* begin = A.innerIndexPtr() + A.outerIndexPtr()[col];
-      const int* end = A.innerIndexPtr() + A.outerIndexPtr()[col + 1];
-      return static_cast<int>(std::lower_bound(begin, end, row) - A.innerIndexPtr());
-    };
-    vpos.assign(static_cast<size_t>(bb) * n, 0);
-    epos.assign(2 * static_cast<size_t>(bb) * E, 0);
-    for (int v = 0; v < n; ++v)
-      for (int r = 0; r < bs; ++r)
-        for (int c = 0; c < bs; ++c) vpos[bb * v + bs * r + c] = position(bs * v + r, bs * v + c);
-    for (int e = 0; e < E; ++e) {
-      const auto [va, vb] = graph.edge_vertices[e];
-      for (int r = 0; r < bs; ++r)
-        for (int c = 0; c < bs; ++c) {
-          epos[2 * bb * e + bs * r + c] = position(bs * va + r, bs * vb + c);
-          epos[2 * bb * e + bb + bs * r + c] = position(bs * vb + c, bs * va + r);
-        }
-    }
-  };
-  // The full proxy couples u and v (2n x 2n); SLIM's isotropic proxy, W = w I with w^2 the mean of the two weights,
-  // decouples them into one n x n system with the Laplacian's pattern and two right-hand sides: about a third of
-  // the cost per iteration, and as good as the full one while the map is far from the optimum. It is used first,
-  // while iterations make large gains; then the full proxy takes over. Each system's pattern is analysed once, when
-  // first needed.
-  SparseSolver solver, isotropic_solver;
-  bool analysed = false, isotropic_analysed = false;
+  // SLIM's isotropic proxy is used first, while iterations make large gains (it is as good as the full one while the
+  // map is far from the optimum); then the full proxy takes over.
+  ProxySolver solver(fr, F, graph);
+  ProxyBlocks blocks;
   bool isotropic = options.isotropic_first;
-  std::vector<Eigen::Triplet<double>> lap;
-  Eigen::SparseMatrix<double> L(n, n);
-  // A small proximal term mu m_i |x_i - x_i^k|^2 removes the translations from the proxy's null space.
-  std::vector<double> vertex_area(static_cast<size_t>(n), 0.0);
-  for (Eigen::Index t = 0; t < m; ++t)
-    for (int k = 0; k < 3; ++k) vertex_area[F(t, k)] += fr.area[t] / 3.0;
-
-  std::vector<std::array<double, 3>> vblock(static_cast<size_t>(n)), eblock(static_cast<size_t>(E));
-  Eigen::VectorXd rhs(bs * n);
-  auto rhs_at = [&](int v, int c) -> double& { return rhs[2 * v + c]; };
-  RowMatrixX2d d(n, 2);
-  out.stop = "max_iterations";
+  out.stop = RefineStop::max_iterations;
   clock.lap("refine: setup");
   for (int it = 0; it < options.max_iterations; ++it) {
     const double span = options.progress_to - options.progress_from;
     report_progress(options.progress, options.progress_from + span * it / std::max(options.max_iterations, 1),
                     "refining");
-    std::fill(vblock.begin(), vblock.end(), std::array<double, 3>{0, 0, 0});
-    std::fill(eblock.begin(), eblock.end(), std::array<double, 3>{0, 0, 0});
-    rhs.setZero();
-    for (Eigen::Index t = 0; t < m; ++t) {
-      const double At = fr.area[t];
-      if (At == 0.0) continue;
-      Proxy p = slim_proxy(jacobian(fr, F, uv, t), beta);
-      if (isotropic) {
-        const double w = 0.5 * (p.m00 + p.m11);
-        p.m00 = p.m11 = w;
-        p.m01 = 0.0;
-        p.mr00 = p.mr11 = w * p.cr;
-        p.mr01 = -w * p.sr;
-        p.mr10 = w * p.sr;
-      }
-      const double m00 = p.m00, m01 = p.m01, m11 = p.m11;
-      const double mr00 = p.mr00, mr01 = p.mr01, mr10 = p.mr10, mr11 = p.mr11;
-      const auto& g = fr.g[t];
-      for (int k = 0; k < 3; ++k) {
-        const int vk = F(t, k);
-        const double gk0 = g[0][k], gk1 = g[1][k];
-        rhs_at(vk, 0) += At * (mr00 * gk0 + mr01 * gk1);
-        rhs_at(vk, 1) += At * (mr10 * gk0 + mr11 * gk1);
-        const double kkk = At * (gk0 * gk0 + gk1 * gk1);
-        vblock[vk][0] += kkk * m00;
-        vblock[vk][1] += kkk * m01;
-        vblock[vk][2] += kkk * m11;
-        // side k joins corners k and k+1
-        const int l = (k + 1) % 3;
-        const double kkl = At * (gk0 * g[0][l] + gk1 * g[1][l]);
-        auto& eb = eblock[graph.face_edges[t][k]];
-        eb[0] += kkl * m00;
-        eb[1] += kkl * m01;
-        eb[2] += kkl * m11;
-      }
-    }
-    const double mu = proximal_weight(fr);
-    // at least 1e-12 of the vertex's own diagonal, so the factorization stays numerically definite next to
-    // collapsed triangles (weights ~ s^-3)
-    auto proximal = [&](int v) {
-      return std::max(mu * vertex_area[v], 1e-12 * (vblock[v][0] + vblock[v][2])) + 1e-300;
-    };
-    if (isotropic) {
-      lap.clear();
-      Eigen::MatrixXd b(n, 2);
-      for (int v = 0; v < n; ++v) {
-        const double prox = proximal(v);
-        lap.emplace_back(v, v, vblock[v][0] + prox);
-        b(v, 0) = rhs_at(v, 0) + prox * uv(v, 0);
-        b(v, 1) = rhs_at(v, 1) + prox * uv(v, 1);
-      }
-      for (int e = 0; e < E; ++e) {
-        const auto [va, vb] = graph.edge_vertices[e];
-        lap.emplace_back(va, vb, eblock[e][0]);
-        lap.emplace_back(vb, va, eblock[e][0]);
-      }
-      L.setFromTriplets(lap.begin(), lap.end());
-      clock.lap("refine: assemble");
-      if (!isotropic_analysed) isotropic_solver.analyze_pattern(L), isotropic_analysed = true;
-      isotropic_solver.refactor(L);
-      const Eigen::MatrixXd x = isotropic_solver.solve(b);
-      clock.lap("refine: factor and solve");
-      d = x - uv;
-    } else {
-      if (!analysed) build_full_pattern();
-      double* val = A.valuePtr();
-      for (int v = 0; v < n; ++v) {
-        const double prox = proximal(v);
-        val[vpos[4 * v + 0]] = vblock[v][0] + prox;
-        val[vpos[4 * v + 1]] = vblock[v][1];
-        val[vpos[4 * v + 2]] = vblock[v][1];
-        val[vpos[4 * v + 3]] = vblock[v][2] + prox;
-        rhs_at(v, 0) += prox * uv(v, 0);
-        rhs_at(v, 1) += prox * uv(v, 1);
-      }
-      for (int e = 0; e < E; ++e) {
-        const auto& eb = eblock[e];
-        const double blk[4] = {eb[0], eb[1], eb[1], eb[2]};
-        for (int q = 0; q < bb; ++q) {
-          val[epos[2 * bb * e + q]] = blk[q];
-          val[epos[2 * bb * e + bb + q]] = blk[q];
-        }
-      }
-      clock.lap("refine: assemble");
-      if (!analysed) solver.analyze_pattern(A), analysed = true;
-      solver.refactor(A);
-      const Eigen::VectorXd x = solver.solve(rhs).col(0);
-      clock.lap("refine: factor and solve");
-      for (int v = 0; v < n; ++v)
-        for (int c = 0; c < 2; ++c) d(v, c) = x[2 * v + c] - uv(v, c);
-    }
+    assemble_proxy(fr, F, graph, uv, beta, isotropic, blocks);
+    const RowMatrixX2d d = solver.direction(blocks, uv, isotropic, clock);
     if (!d.allFinite()) {
-      out.stop = "the proxy solve failed";
+      out.stop = RefineStop::proxy_solve_failed;
       break;
     }
-    double step = std::min(1.0, 0.9 * max_flip_free_step(F, uv, d));
-    bool accepted = false;
-    double candidate_energy = energy;
-    RowMatrixX2d candidate;
-    for (int halving = 0; halving < 40 && step > 1e-12; ++halving, step *= 0.5) {
-      candidate = uv + step * d;
-      candidate_energy = energy_sum(fr, F, candidate, beta);
-      if (!(candidate_energy < energy)) continue;
-      if (options.prevent_overlap && boundary_self_intersects(candidate, loop)) continue;
-      accepted = true;
-      break;
-    }
+    LineStep step = line_search(fr, F, loop, uv, d, energy, beta, options.prevent_overlap);
     clock.lap("refine: line search");
-    if (!accepted && isotropic) {  // the full proxy may still find a way down
+    if (!step.accepted && isotropic) {  // the full proxy may still find a way down
       isotropic = false;
       continue;
     }
-    if (!accepted) {
-      out.stop = "line search stalled";
+    if (!step.accepted) {
+      out.stop = RefineStop::line_search_stalled;
       break;
     }
-    const double decrease = (energy - candidate_energy) / energy;
-    uv = std::move(candidate);
-    energy = candidate_energy;
+    const double decrease = (energy - step.energy) / energy;
+    uv = std::move(step.uv);
+    energy = step.energy;
     out.iterations = it + 1;
-    if (isotropic) {
-      ++out.isotropic_iterations;
-      if (energy / fr.total_area <= options.target_energy) {
-        out.converged = true;
-        out.stop = "target reached";
-        break;
-      }
-      // the isotropic proxy cannot follow strong anisotropy: once an iteration removes less than a fifth of the
-      // energy, the full proxy takes over (from a start jammed against itself, the first isotropic steps are what
-      // frees it: messy/polygon_mesh ends at 6.9 instead of 1135)
-      constexpr double kIsotropicGain = 0.2;
-      if (decrease < kIsotropicGain) isotropic = false;
-      continue;
-    }
-    // A small gain from a full step means converged; from a step the flip barrier or the boundary cut short, the
-    // map is pressed against a collapse or against itself and the next iterations (each re-weighted) still move
-    // it, unless nothing moves at all.
-    if (decrease < options.tolerance && (step >= 0.5 || decrease < 1e-3 * options.tolerance)) {
-      out.converged = true;
-      out.stop = step >= 0.5 ? "converged" : "stalled against the flip barrier or the boundary";
-      break;
-    }
-    if (energy / fr.total_area <= options.target_energy) {
-      out.converged = true;
-      out.stop = "target reached";
+    if (isotropic) ++out.isotropic_iterations;
+    if (const auto stop = stop_after_step(decrease, energy / fr.total_area, step.length, isotropic, options)) {
+      out.stop = *stop;
       break;
     }
   }

@@ -223,12 +223,12 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
     }
     r.iterations = total;
   }
-  report.method = r.iterations == 0 && r.stop == "target reached"
+  report.method = r.iterations == 0 && r.stop == RefineStop::target_reached
                       ? start_name + " (within the target energy, not refined)"
                       : "symmetric-dirichlet from " + start_name;
   report.iterations = r.iterations;
   report.initial_energy = r.initial_energy;
-  if (r.stop == "the proxy solve failed") report.note = "refinement stopped: " + r.stop;
+  if (r.stop == RefineStop::proxy_solve_failed) report.note = "refinement stopped: " + to_string(r.stop);
   return r.uv;
 }
 

@@ -9,9 +9,10 @@
 /// the energy decreases and, with `prevent_overlap`, the boundary stays a simple polygon. Starting from a bijective
 /// map (Tutte) the result is therefore bijective: locally injective with a simple boundary.
 
-#include <string>
+#include <array>
 #include <vector>
 
+#include "genusmap/common/enum_names.h"
 #include "genusmap/common/findings.h"
 #include "genusmap/common/progress.h"
 #include "genusmap/common/types.h"
@@ -30,15 +31,35 @@ struct RefineOptions {
   double progress_from = 0.0, progress_to = 1.0;  ///< the range of the overall progress this refinement covers
 };
 
+/// Why a refinement stopped. Converged: target_reached, converged and stalled_against_barrier.
+enum class RefineStop {
+  target_reached,           ///< the mean energy is at most target_energy (possibly from the start: no iteration)
+  converged,                ///< a full step lowered the energy by less than `tolerance`
+  stalled_against_barrier,  ///< a step the flip barrier or the boundary cut short moved the energy by almost nothing
+  max_iterations,           ///< max_iterations done without stopping otherwise
+  line_search_stalled,      ///< no step along the full proxy's direction lowered the energy
+  proxy_solve_failed,       ///< the proxy's solve gave non-finite values
+};
+template <>
+struct EnumNames<RefineStop> {
+  static constexpr const char* option = "refinement stop";
+  static constexpr std::array<EnumName<RefineStop>, 6> names{
+      {{RefineStop::target_reached, "target reached"},
+       {RefineStop::converged, "converged"},
+       {RefineStop::stalled_against_barrier, "stalled against the flip barrier or the boundary"},
+       {RefineStop::max_iterations, "max_iterations"},
+       {RefineStop::line_search_stalled, "line search stalled"},
+       {RefineStop::proxy_solve_failed, "the proxy solve failed"}}};
+};
+
 struct RefineResult {
   RowMatrixX2d uv;  ///< the refined map (scaled: UV area = 3D area at the start)
   int iterations = 0;
   int isotropic_iterations = 0;  ///< of those, iterations with the isotropic proxy
   double initial_energy = 0.0;   ///< area-weighted mean symmetric Dirichlet energy (4 = isometric)
   double energy = 0.0;
-  bool converged = false;  ///< stopped by the tolerance or the target (not max_iterations, a stalled line search)
-  std::string stop;        ///< why it stopped: "converged", "target reached", "max_iterations", ...
-  std::vector<StageTime> timings;  ///< setup, assemble, factor, line search
+  RefineStop stop = RefineStop::max_iterations;  ///< why it stopped (to_string gives its text)
+  std::vector<StageTime> timings;                ///< setup, assemble, factor, line search
 };
 
 /// @param[in] V, F  a disk; graph  its SurfaceGraph; loop  its boundary loop; uv  a map with no flipped triangle
