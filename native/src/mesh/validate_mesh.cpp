@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace genusmap {
@@ -30,6 +32,81 @@ struct Tally {
     }
   }
 };
+
+[[noreturn]] void refuse(const std::string& what) {
+  throw std::invalid_argument(what + " (strict validation; analyse without strict to repair)");
+}
+
+// Faces that repeat a vertex: dropped from `keep`.
+Tally drop_repeated_vertices(const Eigen::Ref<const RowMatrixX3i>& F, bool strict, std::vector<char>& keep) {
+  Tally repeated;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    if (F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 0) == F(f, 2)) {
+      keep[f] = 0;
+      repeated.add(f, face_text(F, f));
+      if (strict) refuse(face_text(F, f) + " repeats a vertex");
+    }
+  }
+  return repeated;
+}
+
+// Kept faces that duplicate an earlier one (same vertex set, either orientation): dropped from `keep`.
+Tally drop_duplicates(const Eigen::Ref<const RowMatrixX3i>& F, bool strict, std::vector<char>& keep) {
+  std::vector<std::pair<std::array<int, 3>, Eigen::Index>> keyed;
+  keyed.reserve(static_cast<size_t>(F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    if (!keep[f]) continue;
+    std::array<int, 3> key{F(f, 0), F(f, 1), F(f, 2)};
+    std::sort(key.begin(), key.end());
+    keyed.push_back({key, f});
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<Eigen::Index> duplicates;
+  for (size_t i = 1; i < keyed.size(); ++i) {
+    if (keyed[i].first == keyed[i - 1].first) duplicates.push_back(keyed[i].second);  // sorted: later face index
+  }
+  std::sort(duplicates.begin(), duplicates.end());
+  Tally duplicate;
+  for (Eigen::Index f : duplicates) {
+    keep[f] = 0;
+    duplicate.add(f, face_text(F, f));
+    if (strict) refuse(face_text(F, f) + " duplicates an earlier face with the same vertices");
+  }
+  return duplicate;
+}
+
+// Kept faces with an area below min_area (or exactly zero): kept, since their topology is sound, but reported.
+Tally zero_area_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                      const std::vector<char>& keep, double min_area, bool strict) {
+  Tally zero_area;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    if (!keep[f]) continue;
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const double area = 0.5 * (b - a).cross(c - a).norm();
+    if (!(area >= min_area) || area == 0.0) {
+      zero_area.add(f, face_text(F, f));
+      if (strict) refuse(face_text(F, f) + " has zero area");
+    }
+  }
+  return zero_area;
+}
+
+// Vertices no face of the user's uses.
+Tally unreferenced_vertices(Eigen::Index vertex_count, const Eigen::Ref<const RowMatrixX3i>& user_faces, bool strict) {
+  std::vector<char> used(static_cast<size_t>(vertex_count), 0);
+  for (Eigen::Index f = 0; f < user_faces.rows(); ++f)
+    for (int k = 0; k < 3; ++k) used[user_faces(f, k)] = 1;
+  Tally unreferenced;
+  for (Eigen::Index v = 0; v < vertex_count; ++v) {
+    if (!used[v]) {
+      std::ostringstream s;
+      s << "vertex " << v;
+      unreferenced.add(v, s.str());
+      if (strict) refuse("vertex " + std::to_string(v) + " is not used by any face");
+    }
+  }
+  return unreferenced;
+}
 
 }  // namespace
 
@@ -90,70 +167,12 @@ VectorXi select_valid_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen
                             Findings& findings) {
   const Eigen::Index m = F.rows();
   const double diag = bounding_box_diagonal(V);
-  const double min_area = options.zero_area_tolerance * diag * diag;
-
-  auto refuse = [&](const std::string& what) {
-    throw std::invalid_argument(what + " (strict validation; analyse without strict to repair)");
-  };
-
-  // 1. faces that repeat a vertex
-  Tally repeated;
   std::vector<char> keep(static_cast<size_t>(m), 1);
-  for (Eigen::Index f = 0; f < m; ++f) {
-    if (F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 0) == F(f, 2)) {
-      keep[f] = 0;
-      repeated.add(f, face_text(F, f));
-      if (options.strict) refuse(face_text(F, f) + " repeats a vertex");
-    }
-  }
-
-  // 2. duplicates of an earlier face (same vertex set, either orientation)
-  std::vector<std::pair<std::array<int, 3>, Eigen::Index>> keyed;
-  keyed.reserve(static_cast<size_t>(m));
-  for (Eigen::Index f = 0; f < m; ++f) {
-    if (!keep[f]) continue;
-    std::array<int, 3> key{F(f, 0), F(f, 1), F(f, 2)};
-    std::sort(key.begin(), key.end());
-    keyed.push_back({key, f});
-  }
-  std::sort(keyed.begin(), keyed.end());
-  Tally duplicate;
-  std::vector<Eigen::Index> duplicates;
-  for (size_t i = 1; i < keyed.size(); ++i) {
-    if (keyed[i].first == keyed[i - 1].first) duplicates.push_back(keyed[i].second);  // sorted: later face index
-  }
-  std::sort(duplicates.begin(), duplicates.end());
-  for (Eigen::Index f : duplicates) {
-    keep[f] = 0;
-    duplicate.add(f, face_text(F, f));
-    if (options.strict) refuse(face_text(F, f) + " duplicates an earlier face with the same vertices");
-  }
-
-  // 3. zero-area faces: kept (their topology is sound) but reported
-  Tally zero_area;
-  for (Eigen::Index f = 0; f < m; ++f) {
-    if (!keep[f]) continue;
-    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const double area = 0.5 * (b - a).cross(c - a).norm();
-    if (!(area >= min_area) || area == 0.0) {
-      zero_area.add(f, face_text(F, f));
-      if (options.strict) refuse(face_text(F, f) + " has zero area");
-    }
-  }
-
-  // 4. vertices no face of the user's uses
-  std::vector<char> used(static_cast<size_t>(V.rows()), 0);
-  for (Eigen::Index f = 0; f < unreferenced_F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) used[unreferenced_F(f, k)] = 1;
-  Tally unreferenced;
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
-    if (!used[v]) {
-      std::ostringstream s;
-      s << "vertex " << v;
-      unreferenced.add(v, s.str());
-      if (options.strict) refuse("vertex " + std::to_string(v) + " is not used by any face");
-    }
-  }
+  // In this order, so strict validation refuses the first problem of the first kind.
+  const Tally repeated = drop_repeated_vertices(F, options.strict, keep);
+  const Tally duplicate = drop_duplicates(F, options.strict, keep);
+  const Tally zero_area = zero_area_faces(V, F, keep, options.zero_area_tolerance * diag * diag, options.strict);
+  const Tally unreferenced = unreferenced_vertices(V.rows(), unreferenced_F, options.strict);
 
   if (repeated.count > 0)
     findings.repairs.push_back(
