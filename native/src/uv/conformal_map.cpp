@@ -227,10 +227,9 @@ RitzPairs rayleigh_ritz(const std::vector<const Eigen::MatrixXd*>& blocks,
 // block X: each step one kBlock-column solve, the translations removed, then the lowest Ritz vectors in the span of
 // the new block Y = (Q + sigma B)^-1 B X, the current block X and the momentum P (LOBPCG: the last step's change of X
 // along Y and the older P). The low spectrum is clustered (every holomorphic map has a near-zero conformal energy, and
-// they come in pairs, x and x turned by 90 degrees), so Y's span alone converges slowly from a generic start (46
-// steps on a 131k-face torus, the cap of 100 at 1.3M faces; with X and P, 8 at 1.3M faces). It stops once the lowest
-// Ritz value changes by < 1e-3 and its map is verified flip-free with a simple boundary, or changes by < 1e-5, or
-// after 100 steps.
+// they come in pairs, x and x turned by 90 degrees), so Y's span alone converges slowly from a generic start; with X
+// and P, and X started near the answer, a few steps suffice. It stops once the lowest Ritz value changes by < 1e-3
+// and its map is verified flip-free with a simple boundary, or changes by < 1e-5, or after 100 steps.
 Eigen::VectorXd lowest_mode(const Eigen::Ref<const RowMatrixX3i>& F, const std::vector<int>& loop,
                             const ShiftedEnergy& q, const Eigen::VectorXd& b, const SparseSolver& solver,
                             Eigen::MatrixXd X) {

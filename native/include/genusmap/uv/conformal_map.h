@@ -6,9 +6,8 @@
 /// subject to x^T B x = 1 with the translations removed, B the boundary's lumped lengths: the smallest non-trivial
 /// generalized eigenvector of (E_C, B), found by subspace iteration on one factorization, started from boundary first
 /// flattening's map (already nearly conformal) and stopped early once the energy has settled to 1e-3 and the map is
-/// verified bijective (131k-face torus: 6 steps instead of 46; 1.29M faces: 80 s instead of 187). Unlike LSCM it needs
-/// no pinned vertices, whose placement LSCM's result depends on (LSCM pinned at the farthest boundary pair folded a
-/// seamed torus at every resolution). Not guaranteed flip-free.
+/// verified bijective. Unlike LSCM it needs no pinned vertices, whose placement LSCM's result depends on (pinned at
+/// the farthest boundary pair, LSCM folds a seamed torus). Not guaranteed flip-free.
 
 #include <vector>
 
