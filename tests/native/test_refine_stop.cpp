@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,10 @@
 #include "genusmap/uv/uv_overlaps.h"
 
 namespace genusmap {
+
+// gtest prints a stop reason by its name.
+void PrintTo(RefineStop stop, std::ostream* out) { *out << to_string(stop); }
+
 namespace {
 
 struct BumpDisk {
