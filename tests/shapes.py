@@ -103,3 +103,38 @@ def klein_quads(around=16, across=12):
 
     quads = [[at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)] for i in range(around) for j in range(across)]
     return np.asarray(V, dtype=np.float64), np.asarray(quads, dtype=np.int32)
+
+
+def refined_cells(cells, factor):
+    """Each cell split into ``factor``^3 cells: the same solid, its surface with ``factor``^2 times as many faces."""
+    return {(factor * x + i, factor * y + j, factor * z + k) for x, y, z in cells for i in range(factor)
+            for j in range(factor) for k in range(factor)}
+
+
+def hole_grid_cells(columns, rows, thickness=1, factor=1):
+    """A plate of ``thickness`` cubes with a ``columns`` x ``rows`` grid of square through holes, one cube wide and one
+    cube apart, each cell refined by ``factor``: a closed surface of genus columns * rows."""
+    holes = {(2 * i + 1, 2 * j + 1) for i in range(columns) for j in range(rows)}
+    cells = {(x, y, z) for x in range(2 * columns + 1) for y in range(2 * rows + 1) for z in range(thickness)
+             if (x, y) not in holes}
+    return refined_cells(cells, factor)
+
+
+def opened_quads(V, quads, size=1):
+    """``quads`` without those of the lowest z plane that lie in the square [0, size) x [0, size): on a closed
+    surface whose lowest plane covers that square (a ``hole_grid_cells`` plate) this opens one window, so the surface
+    keeps its genus and gains one boundary loop."""
+    V, quads = np.asarray(V), np.asarray(quads)
+    corners = V[quads]
+    low = V[:, 2].min()
+    centre = corners.mean(axis=1)
+    drop = np.all(corners[:, :, 2] == low, axis=1) & (centre[:, 0] < size) & (centre[:, 1] < size)
+    return quads[~drop]
+
+
+def lattice_cells(n, factor=1):
+    """A 3D grid of bars: n x n x n unit cubes' edges as bars one cell thick (cells with at least two even
+    coordinates in a (2n+1)^3 block), each cell refined by ``factor``. Genus 3n(n+1)^2 - (n+1)^3 + 1."""
+    cells = {(x, y, z) for x in range(2 * n + 1) for y in range(2 * n + 1) for z in range(2 * n + 1)
+             if (x % 2 == 0) + (y % 2 == 0) + (z % 2 == 0) >= 2}
+    return refined_cells(cells, factor)

@@ -3,15 +3,19 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
 
+#include "common/union_find.h"
 #include "genusmap/common/stopwatch.h"
+#include "genusmap/cut/cut_open.h"
 #include "genusmap/cut/fill_holes.h"
 #include "genusmap/cut/min_cut_smoothing.h"
 #include "genusmap/field/extremum_constraints.h"
 #include "genusmap/field/harmonic_field.h"
+#include "genusmap/topology/graph_components.h"
 
 namespace genusmap {
 
@@ -79,7 +83,8 @@ std::vector<std::vector<int>> simple_cycles(const std::vector<int>& closed_walk)
 }
 
 // Replaces every step of the closed walk that is not an allowed edge (weights[e] == kBlocked, or no edge) by a
-// shortest allowed path. Returns an empty walk if some step cannot be routed.
+// shortest allowed path (the search stops once it reaches the step's start). Returns an empty walk if some step
+// cannot be routed.
 std::vector<int> route_on_allowed_edges(const SurfaceGraph& graph, const std::vector<int>& closed_walk,
                                         const std::vector<double>& weights) {
   std::vector<int> out;
@@ -92,29 +97,31 @@ std::vector<int> route_on_allowed_edges(const SurfaceGraph& graph, const std::ve
     }
     const int e = find_edge(graph, a, b);
     if (e >= 0 && weights[e] < kBlocked) continue;
-    const ShortestPaths sp = shortest_paths(graph, {b}, weights);
+    GrowingShortestPaths search(graph, weights);
+    search.add_sources({b}, {a});
+    const ShortestPaths& sp = search.paths();
     if (!(sp.distance[a] < kBlocked)) return {};
-    std::vector<int> path = sp.path_to_source(a);  // a ... b
+    const std::vector<int> path = sp.path_to_source(a);  // a ... b
     out.insert(out.end(), path.begin() + 1, path.end() - 1);
   }
   return out;
 }
 
-// Shortest path from `from` to `to` (from first, to last) using only edges between vertices marked in `region`;
-// through the whole surface if the region does not connect them. Empty if unreachable.
-std::vector<int> path_within(const SurfaceGraph& graph, const std::vector<char>& region, int from, int to,
+// Shortest path from `from` to `to` (from first, to last) using only edges between vertices of `region`; through the
+// whole surface if the region does not connect them. Empty if unreachable.
+std::vector<int> path_within(const SurfaceGraph& graph, const std::vector<int>& region, int from, int to,
                              const std::vector<double>& weights) {
   if (from == to) return {from};
-  std::vector<double> restricted = weights;
-  for (int e = 0; e < graph.edge_count(); ++e)
-    if (!region[graph.edge_vertices[e][0]] || !region[graph.edge_vertices[e][1]]) restricted[e] = kBlocked;
-  ShortestPaths sp = shortest_paths(graph, {to}, restricted);
-  if (!(sp.distance[from] < kBlocked)) sp = shortest_paths(graph, {to}, weights);
-  if (!(sp.distance[from] < kBlocked)) return {};
-  return sp.path_to_source(from);
+  std::vector<int> path = shortest_path_within(graph, region, from, to, weights);
+  if (!path.empty()) return path;
+  GrowingShortestPaths search(graph, weights);
+  search.add_sources({to}, {from});
+  if (!(search.paths().distance[from] < kBlocked)) return {};
+  return search.paths().path_to_source(from);
 }
 
-// Lee et al.'s closed walk for a Reeb cycle (see the file comment of handle_loops.h).
+// Lee et al.'s closed walk for a Reeb cycle (see the file comment of handle_loops.h). Each path is searched inside
+// its node or contour band only, so a walk takes time in proportion to the part of the surface its cycle covers.
 std::vector<int> lee_loop_walk(const SurfaceGraph& graph, const Eigen::Ref<const RowMatrixX3d>& V,
                                const ReebGraph& reeb, const ReebCycle& cycle, const std::vector<double>& weights) {
   // the handle's centroid: mean of the vertices on the cycle's contours
@@ -134,14 +141,25 @@ std::vector<int> lee_loop_walk(const SurfaceGraph& graph, const Eigen::Ref<const
   for (int e = 0; e < graph.edge_count(); ++e)
     if (weights[e] < kBlocked) reachable[graph.edge_vertices[e][0]] = reachable[graph.edge_vertices[e][1]] = 1;
   const size_t L = cycle.arcs.size();
-  std::vector<char> region(static_cast<size_t>(graph.vertex_count), 0);
+  // the region: a list of vertices, and their stamp (region[v] == stamp) for membership
+  std::vector<int> region_list, region(static_cast<size_t>(graph.vertex_count), -1);
+  int stamp = 0;
+  auto mark_contours = [&](std::initializer_list<size_t> arcs) {
+    for (size_t k : arcs)
+      for (int e : reeb.arcs[cycle.arcs[k]].contour_edges)
+        for (int v : graph.edge_vertices[e])
+          if (region[v] != stamp) {
+            region[v] = stamp;
+            region_list.push_back(v);
+          }
+  };
   auto mark_node = [&](int node, size_t in_arc, size_t out_arc) {
-    std::fill(region.begin(), region.end(), 0);
-    for (int v : reeb.node_vertices[node]) region[v] = 1;
-    if (reeb.node_vertices[node].empty())  // a thin piece with no vertex: the contours around it share its edges
-      for (size_t k : {in_arc, out_arc})
-        for (int e : reeb.arcs[cycle.arcs[k]].contour_edges)
-          for (int v : graph.edge_vertices[e]) region[v] = 1;
+    ++stamp;
+    region_list = reeb.node_vertices[node];
+    for (int v : region_list) region[v] = stamp;
+    if (region_list.empty())
+      mark_contours({in_arc, out_arc});  // a thin piece with no vertex: the contours around
+                                         // it share its edges
   };
   // the vertex of arc k's contour inside the marked region nearest the centroid (critical vertices last: a saddle
   // where a contour splits is an endpoint of both contours)
@@ -150,7 +168,7 @@ std::vector<int> lee_loop_walk(const SurfaceGraph& graph, const Eigen::Ref<const
     double best_d = kBlocked;
     for (int e : reeb.arcs[cycle.arcs[k]].contour_edges)
       for (int v : graph.edge_vertices[e]) {
-        if (!region[v] || !reachable[v]) continue;
+        if (region[v] != stamp || !reachable[v]) continue;
         const double d = (V.row(v) - centroid).squaredNorm() + (critical[v] ? 1e300 : 0.0);
         if (d < best_d) {
           best_d = d;
@@ -166,19 +184,18 @@ std::vector<int> lee_loop_walk(const SurfaceGraph& graph, const Eigen::Ref<const
     mark_node(cycle.nodes[(i + 1) % L], in_arc, out_arc);
     const int enter = representative(in_arc), leave = representative(out_arc);
     if (enter < 0 || leave < 0) return {};
-    inside[i] = path_within(graph, region, enter, leave, weights);
+    inside[i] = path_within(graph, region_list, enter, leave, weights);
     if (inside[i].empty()) return {};
   }
   // Between node i+1 and node i+2 the walk crosses arc i+1's contour, within the band of edges the contour crosses.
   std::vector<int> walk;
   for (size_t i = 0; i < L; ++i) {
     walk.insert(walk.end(), inside[i].begin(), inside[i].end() - 1);
-    const size_t arc = (i + 1) % L;
-    std::fill(region.begin(), region.end(), 0);
-    for (int e : reeb.arcs[cycle.arcs[arc]].contour_edges)
-      for (int v : graph.edge_vertices[e]) region[v] = 1;
+    ++stamp;
+    region_list.clear();
+    mark_contours({(i + 1) % L});
     const std::vector<int> crossing =
-        path_within(graph, region, inside[i].back(), inside[(i + 1) % L].front(), weights);
+        path_within(graph, region_list, inside[i].back(), inside[(i + 1) % L].front(), weights);
     if (crossing.empty()) return {};
     walk.insert(walk.end(), crossing.begin(), crossing.end() - 1);
   }
@@ -283,21 +300,96 @@ Eigen::VectorXd loop_field(const LoopSurface& s, LoopStyle style, Stopwatch& clo
   return f;
 }
 
-// A loop drawn for a Reeb cycle, before the checks.
+// A loop drawn for a Reeb cycle (or a cotree edge), before the checks.
 struct Candidate {
   std::vector<int> vertices;
   LoopSource source;
 };
 
+// The loops found so far, as cuts of the closed surface and of the component. Each new loop must cut exactly one more
+// handle: the closed surface cut along all the loops stays connected and its genus drops by one per loop. For a loop
+// that shares no vertex with the others, connectivity says so. A loop through a vertex of another can keep the
+// surface connected and cut no handle (it crosses the other loop there and, inside the cut surface, is an arc
+// between two of its boundaries), so for such a loop the genus of the cut surface is counted.
+class LoopSet {
+ public:
+  LoopSet(const SurfaceGraph& component, const LoopSurface& surface, int genus)
+      : component_(component), surface_(surface), genus_(genus) {
+    clear();
+  }
+
+  bool independent(const std::vector<int>& cycle) const {
+    bool touches = false;
+    for (int v : cycle) touches = touches || on_loop_[v];
+    for (int e : cycle_edges(surface_.graph, cycle))
+      if (surface_.blocked[e] || seam_closed_[e]) return false;
+    if (!keeps_connected(surface_.graph, seam_closed_, cycle)) return false;
+    // through a hole's cone two parts of the component could still meet
+    if (surface_.filled.cones > 0 && !keeps_connected(component_, seam_, cycle)) return false;
+    return !touches || cut_genus(cycle) == genus_ - static_cast<int>(loops.size()) - 1;
+  }
+
+  // Per closed-surface edge: its length, kBlocked where no loop may go or on a loop so far.
+  const std::vector<double>& weights() const { return weights_; }
+  // Per closed-surface edge: 1 on a loop so far.
+  const std::vector<char>& seam() const { return seam_closed_; }
+  // Per closed-surface vertex: a loop may pass through it.
+  const std::vector<char>& usable() const { return surface_.usable; }
+
+  // What a smoothed loop may not cross: the edges no loop may use, and the loops so far.
+  std::vector<char> fixed_edges() const {
+    std::vector<char> fixed = surface_.blocked;
+    for (size_t e = 0; e < fixed.size(); ++e) fixed[e] = fixed[e] || seam_closed_[e];
+    return fixed;
+  }
+
+  void add(HandleLoop loop) {
+    for (int e : cycle_edges(surface_.graph, loop.vertices)) {
+      seam_closed_[e] = 1;
+      seam_[surface_.edge_in_component[e]] = 1;
+      weights_[e] = kBlocked;
+    }
+    for (int v : loop.vertices) on_loop_[v] = 1;
+    loops.push_back(std::move(loop));
+  }
+
+  void clear() {
+    seam_closed_.assign(static_cast<size_t>(surface_.graph.edge_count()), 0);
+    seam_.assign(static_cast<size_t>(component_.edge_count()), 0);
+    on_loop_.assign(static_cast<size_t>(surface_.graph.vertex_count), 0);
+    weights_ = surface_.weights;
+    loops.clear();
+  }
+
+  std::vector<HandleLoop> loops;
+
+ private:
+  // genus of the closed surface cut along the loops and `cycle` (one component assumed)
+  int cut_genus(const std::vector<int>& cycle) const {
+    std::vector<char> seam = seam_closed_;
+    for (int e : cycle_edges(surface_.graph, cycle)) seam[e] = 1;
+    const CutMesh cut = cut_open(surface_.filled.positions, surface_.filled.faces, surface_.graph, seam, false);
+    const GraphComponents c = graph_components(build_surface_graph(cut.positions, cut.faces));
+    if (c.components.size() != 1) return -1;
+    return (2 - c.components[0].euler_characteristic - c.components[0].boundary_loops) / 2;
+  }
+
+  const SurfaceGraph& component_;
+  const LoopSurface& surface_;
+  int genus_;
+  std::vector<char> seam_closed_, seam_, on_loop_;
+  std::vector<double> weights_;
+};
+
 // The simple cycles of a Reeb cycle's loops, in the order they are tried. Lee: one walk around the cycle.
 // Para-Graph: the meridian on the closing arc, else on another of its arcs. The chosen style's loops come first; the
 // other style's loops of the same Reeb cycle follow, for when the first are not independent of the loops already cut
-// (Lee's loops share tree paths of the Reeb graph).
-std::vector<Candidate> candidate_cycles(const LoopSurface& s, const ReebGraph& reeb, const ReebCycle& cycle,
-                                        bool lee_first) {
+// (Lee's loops share tree paths of the Reeb graph). No path runs along an edge of the loops already found.
+std::vector<Candidate> candidate_cycles(const LoopSurface& s, const LoopSet& set, const ReebGraph& reeb,
+                                        const ReebCycle& cycle, bool lee_first) {
   std::vector<Candidate> walks;
   auto add_lee = [&] {
-    walks.push_back({lee_loop_walk(s.graph, s.filled.positions, reeb, cycle, s.weights), LoopSource::lee_walk});
+    walks.push_back({lee_loop_walk(s.graph, s.filled.positions, reeb, cycle, set.weights()), LoopSource::lee_walk});
   };
   auto add_meridians = [&] {
     for (auto it = cycle.arcs.rbegin(); it != cycle.arcs.rend(); ++it)
@@ -315,60 +407,13 @@ std::vector<Candidate> candidate_cycles(const LoopSurface& s, const ReebGraph& r
     // a contour can cross a closed hole: leave out the vertices no loop may use (cones, boundary corners with only
     // boundary edges) and route around them instead
     std::vector<int>& w = walk.vertices;
-    w.erase(std::remove_if(w.begin(), w.end(), [&](int v) { return !s.usable[v]; }), w.end());
+    w.erase(std::remove_if(w.begin(), w.end(), [&](int v) { return !set.usable()[v]; }), w.end());
     if (w.size() < 3) continue;
-    w = route_on_allowed_edges(s.graph, w, s.weights);
+    w = route_on_allowed_edges(s.graph, w, set.weights());
     for (std::vector<int>& c : simple_cycles(w)) cycles.push_back({std::move(c), walk.source});
   }
   return cycles;
 }
-
-// The loops found so far, as cuts of the closed surface and of the component.
-class LoopSet {
- public:
-  LoopSet(const SurfaceGraph& component, const LoopSurface& surface)
-      : component_(component),
-        surface_(surface),
-        seam_closed_(static_cast<size_t>(surface.graph.edge_count()), 0),
-        seam_(static_cast<size_t>(component.edge_count()), 0) {}
-
-  // Uses allowed edges only and is independent of the loops so far: the closed surface cut along all of them stays
-  // connected; and the component itself too (through a hole's cone two parts could still meet).
-  bool independent(const std::vector<int>& cycle) const {
-    for (int e : cycle_edges(surface_.graph, cycle))
-      if (surface_.blocked[e]) return false;
-    return keeps_connected(surface_.graph, seam_closed_, cycle) &&
-           (surface_.filled.cones == 0 || keeps_connected(component_, seam_, cycle));
-  }
-
-  // What a smoothed loop may not cross: the edges no loop may use, and the loops so far.
-  std::vector<char> fixed_edges() const {
-    std::vector<char> fixed = surface_.blocked;
-    for (size_t e = 0; e < fixed.size(); ++e) fixed[e] = fixed[e] || seam_closed_[e];
-    return fixed;
-  }
-
-  void add(HandleLoop loop) {
-    for (int e : cycle_edges(surface_.graph, loop.vertices)) {
-      seam_closed_[e] = 1;
-      seam_[surface_.edge_in_component[e]] = 1;
-    }
-    loops.push_back(std::move(loop));
-  }
-
-  void clear() {
-    std::fill(seam_closed_.begin(), seam_closed_.end(), 0);
-    std::fill(seam_.begin(), seam_.end(), 0);
-    loops.clear();
-  }
-
-  std::vector<HandleLoop> loops;
-
- private:
-  const SurfaceGraph& component_;
-  const LoopSurface& surface_;
-  std::vector<char> seam_closed_, seam_;
-};
 
 // Adds the first candidate that passes the checks, smoothed when its smoothing passes them too. False if none does.
 bool take_loop(LoopSet& set, const LoopSurface& s, std::vector<Candidate>& cycles, int reeb_cycle,
@@ -394,6 +439,101 @@ bool take_loop(LoopSet& set, const LoopSurface& s, std::vector<Candidate>& cycle
     return true;
   }
   return false;
+}
+
+// Loops of a tree-cotree decomposition of the closed surface cut open along the loops so far (so that no loop of it
+// crosses them; it may touch them from one side): a shortest-path tree over the cut surface's edges a loop may use,
+// a spanning tree of the dual graph (with a node for the outside) crossing every other edge first, and for each edge in
+// neither tree the cycle it closes in the primal tree. These cycles generate the first homology of the cut surface,
+// so while it has a handle, some of them cut it. Their simple cycles in the closed surface's numbering, shortest first.
+std::vector<Candidate> cotree_cycles(const LoopSurface& s, const LoopSet& set, bool keep_inside) {
+  const CutMesh cut = cut_open(s.filled.positions, s.filled.faces, s.graph, set.seam(), false);
+  const SurfaceGraph g = build_surface_graph(cut.positions, cut.faces);
+  // The tree may run along the cut's boundary (else it could not span the surface), but only where it must: a
+  // boundary edge (keep_inside: any edge at a boundary vertex) weighs more than all interior edges together. Kept
+  // inside, the tree's paths and the loops pass each vertex once (a boundary vertex of the cut surface is one of the
+  // copies of a loop's vertex); on a coarse surface the interior alone may hold no loop. The loops close over
+  // interior edges only.
+  double total = 0.0;
+  for (double l : g.edge_length) total += l;
+  const std::vector<char> rim = boundary_vertices(g);
+  std::vector<double> w(static_cast<size_t>(g.edge_count()), kBlocked);
+  for (int e = 0; e < g.edge_count(); ++e) {
+    if (keep_inside ? rim[g.edge_vertices[e][0]] || rim[g.edge_vertices[e][1]] : g.is_boundary(e)) {
+      w[e] = total + g.edge_length[e];
+      continue;
+    }
+    const int original =
+        find_edge(s.graph, cut.vertex_origin[g.edge_vertices[e][0]], cut.vertex_origin[g.edge_vertices[e][1]]);
+    if (original >= 0 && set.usable()[s.graph.edge_vertices[original][0]] &&
+        set.usable()[s.graph.edge_vertices[original][1]])
+      w[e] = set.weights()[original];
+  }
+  int root = -1;
+  for (int e = 0; e < g.edge_count() && root < 0; ++e)
+    if (w[e] < total) root = g.edge_vertices[e][0];
+  if (root < 0) return {};
+  const ShortestPaths tree = shortest_paths(g, {root}, w);
+  auto in_tree = [&](int e) {
+    const auto [a, b] = g.edge_vertices[e];
+    return (tree.predecessor[a] == b && a != root) || (tree.predecessor[b] == a && b != root);
+  };
+  // the dual graph: a node per face and one for the outside, which every boundary edge joins to its face
+  const int outside = g.face_count;
+  UnionFind dual(static_cast<size_t>(g.face_count) + 1);
+  std::vector<int> rest;
+  for (int e = 0; e < g.edge_count(); ++e) {
+    if (in_tree(e)) continue;
+    if (g.is_boundary(e)) {
+      dual.unite(std::max(g.edge_faces[e][0], g.edge_faces[e][1]), outside);
+      continue;
+    }
+    const auto [a, b] = g.edge_vertices[e];
+    if (w[e] < total && tree.distance[a] < kBlocked && tree.distance[b] < kBlocked)
+      rest.push_back(e);
+    else
+      dual.unite(g.edge_faces[e][0], g.edge_faces[e][1]);
+  }
+  std::vector<std::pair<double, std::vector<int>>> loops;
+  for (int e : rest) {
+    const int f0 = g.edge_faces[e][0], f1 = g.edge_faces[e][1];
+    if (dual.find(f0) != dual.find(f1)) {
+      dual.unite(f0, f1);
+      continue;
+    }
+    // the tree paths of both ends up to their common ancestor, closed by e
+    std::vector<int> up_a = tree.path_to_source(g.edge_vertices[e][0]);
+    std::vector<int> up_b = tree.path_to_source(g.edge_vertices[e][1]);
+    while (up_a.size() > 1 && up_b.size() > 1 && up_a[up_a.size() - 2] == up_b[up_b.size() - 2]) {
+      up_a.pop_back();
+      up_b.pop_back();
+    }
+    std::vector<int> cycle(up_a.begin(), up_a.end());
+    cycle.insert(cycle.end(), up_b.rbegin() + 1, up_b.rend());  // ... ancestor, then down to b
+    // two copies of a loop's vertex make the cycle pass that vertex twice: each of its simple cycles is a candidate
+    for (int& v : cycle) v = cut.vertex_origin[v];
+    for (std::vector<int>& c : simple_cycles(cycle)) {
+      const double length = cycle_length(s.filled.positions, c);
+      loops.push_back({length, std::move(c)});
+    }
+  }
+  std::stable_sort(loops.begin(), loops.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<Candidate> out;
+  for (auto& [length, cycle] : loops) out.push_back({std::move(cycle), LoopSource::cotree});
+  return out;
+}
+
+// Completes the loops when some handle got none from its Reeb cycle: one cotree loop at a time, each on the surface
+// cut along all loops so far.
+void complete_with_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleLoopOptions& options,
+                                Stopwatch& clock) {
+  while (static_cast<int>(set.loops.size()) < genus) {
+    std::vector<Candidate> cycles = cotree_cycles(s, set, true);
+    std::vector<Candidate> more = cotree_cycles(s, set, false);
+    cycles.insert(cycles.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+    if (cycles.empty() || !take_loop(set, s, cycles, -1, options, clock)) return;
+    clock.lap("loops");
+  }
 }
 
 }  // namespace
@@ -428,17 +568,24 @@ HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::R
   clock.lap("reeb");
   const std::vector<ReebCycle> reeb_cycles = reeb.cycle_basis();
   // Two passes: the chosen style first; if its loops leave some handle uncut (an early loop can make a later cycle's
-  // loops dependent), everything is redone with the other style first.
-  LoopSet set(graph, surface);
+  // loops dependent), everything is redone with the other style first, and the pass with more loops is kept.
+  LoopSet set(graph, surface, result.genus);
+  std::vector<HandleLoop> first_pass;
   for (int pass = 0; pass < 2 && static_cast<int>(set.loops.size()) < result.genus; ++pass) {
     const bool lee_first = (options.style == LoopStyle::lee) == (pass == 0);
+    first_pass = std::move(set.loops);
     set.clear();
     for (size_t c = 0; c < reeb_cycles.size() && static_cast<int>(set.loops.size()) < result.genus; ++c) {
-      std::vector<Candidate> cycles = candidate_cycles(surface, reeb, reeb_cycles[c], lee_first);
+      std::vector<Candidate> cycles = candidate_cycles(surface, set, reeb, reeb_cycles[c], lee_first);
       take_loop(set, surface, cycles, static_cast<int>(c), options, clock);
       clock.lap("loops");
     }
   }
+  if (first_pass.size() > set.loops.size()) {
+    set.clear();
+    for (HandleLoop& loop : first_pass) set.add(std::move(loop));
+  }
+  complete_with_cotree_loops(set, surface, result.genus, options, clock);
   result.loops = std::move(set.loops);
   return result;
 }

@@ -1,12 +1,14 @@
 #include "genusmap/geometry/shortest_paths.h"
 
 #include <algorithm>
+#include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <boost/property_map/function_property_map.hpp>
 #include <cstddef>
 #include <iterator>
 #include <stdexcept>
+#include <unordered_map>
 #include <utility>
 
 namespace genusmap {
@@ -205,6 +207,40 @@ ShortestPaths shortest_paths(const SurfaceGraph& graph, const std::vector<int>& 
   GrowingShortestPaths search(graph, weights);
   search.add_sources(sources);
   return search.release();
+}
+
+std::vector<int> shortest_path_within(const SurfaceGraph& graph, const std::vector<int>& region, int from, int to,
+                                      const std::vector<double>& weights) {
+  using Local = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
+                                      boost::property<boost::edge_weight_t, double>>;
+  std::unordered_map<int, int> local;  // region vertex -> local id
+  std::vector<int> global;             // local id -> vertex
+  local.reserve(region.size());
+  for (int v : region)
+    if (local.emplace(v, static_cast<int>(global.size())).second) global.push_back(v);
+  const auto a = local.find(from), b = local.find(to);
+  if (a == local.end() || b == local.end()) return {};
+  Local g(local.size());
+  for (int v : global)
+    for (int k = graph.vertex_edge_start[v]; k < graph.vertex_edge_start[v + 1]; ++k) {
+      const int e = graph.vertex_edges[k];
+      const int w = graph.other_vertex(e, v);
+      if (w < v || !(weights[e] < kBlocked)) continue;  // each edge once, from its lower end
+      const auto it = local.find(w);
+      if (it != local.end()) boost::add_edge(local.at(v), it->second, weights[e], g);
+    }
+  std::vector<Local::vertex_descriptor> predecessor(local.size());
+  std::vector<double> distance(local.size(), kBlocked);
+  const auto index = boost::get(boost::vertex_index, g);
+  boost::dijkstra_shortest_paths(g, static_cast<Local::vertex_descriptor>(b->second),
+                                 boost::predecessor_map(boost::make_iterator_property_map(predecessor.begin(), index))
+                                     .distance_map(boost::make_iterator_property_map(distance.begin(), index))
+                                     .distance_inf(kBlocked));
+  if (!(distance[a->second] < kBlocked)) return {};
+  std::vector<int> path{a->second};
+  while (path.back() != b->second) path.push_back(static_cast<int>(predecessor[path.back()]));
+  for (int& v : path) v = global[v];
+  return path;
 }
 
 std::array<int, 2> farthest_pair(const SurfaceGraph& graph, int start) {

@@ -12,9 +12,13 @@
 ///   the handle and down the other;
 /// - Para-Graph: the meridian, an iso-contour of the field on the arc that closes the cycle, snapped to the edges just
 ///   below it.
-/// Every loop passes the checks: it is a simple cycle of mesh edges, uses no blocked or boundary edge and no boundary
-/// vertex, and cutting it with the loops already found keeps the surface connected. Each is then optionally smoothed
-/// by a minimum cut (min_cut_smoothing), and kept smoothed only if the smoothed loop passes the same checks.
+/// Every loop passes the checks: it is a simple cycle of mesh edges, uses no blocked or boundary edge, no boundary
+/// vertex and no edge of an earlier loop, and cuts exactly one more handle: the surface cut along it and the earlier
+/// loops stays connected (and, where it shares a vertex with an earlier loop, the cut surface's genus is one less
+/// than before; a loop that crosses another at a vertex can keep the surface connected and cut no handle). Each is
+/// then optionally smoothed by a minimum cut (min_cut_smoothing), and kept smoothed only if the smoothed loop passes
+/// the same checks. Handles whose Reeb cycle gives no such loop get one from a tree-cotree decomposition of the
+/// surface cut open along the loops found so far (one at a time: each new loop changes that surface).
 /// Nothing is cut: the loops are returned in the surface's own vertex numbering.
 
 #include <array>
@@ -30,13 +34,14 @@
 
 namespace genusmap {
 
-/// What drew a handle loop (HandleLoop::source).
-enum class LoopSource { lee_walk, meridian };
+/// What drew a handle loop (HandleLoop::source): Lee's walk or the meridian of a Reeb cycle, or, for a handle whose
+/// Reeb cycle gave no loop that passes the checks, the cycle of a cotree edge of the surface the other loops leave.
+enum class LoopSource { lee_walk, meridian, cotree };
 template <>
 struct EnumNames<LoopSource> {
   static constexpr const char* option = "loop source";
-  static constexpr std::array<EnumName<LoopSource>, 2> names{
-      {{LoopSource::lee_walk, "lee-walk"}, {LoopSource::meridian, "meridian"}}};
+  static constexpr std::array<EnumName<LoopSource>, 3> names{
+      {{LoopSource::lee_walk, "lee-walk"}, {LoopSource::meridian, "meridian"}, {LoopSource::cotree, "cotree"}}};
 };
 
 struct HandleLoopOptions {
@@ -49,7 +54,7 @@ struct HandleLoop {
   std::vector<int> vertices;  ///< the closed loop: vertices of the surface, consecutive ones (and last, first) joined
   LoopKind kind = LoopKind::unknown;
   LoopSource source = LoopSource::lee_walk;
-  int reeb_cycle = -1;    ///< the cycle of the Reeb graph's cycle basis it was drawn for
+  int reeb_cycle = -1;    ///< the cycle of the Reeb graph's cycle basis it was drawn for (-1: a cotree loop)
   bool smoothed = false;  ///< replaced by its min-cut smoothing
 };
 

@@ -48,6 +48,13 @@ class GrowingShortestPaths {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Shortest path from `from` to `to` over the edges whose two ends are both in `region` (vertex ids, each listed
+/// once) and whose weight is not kBlocked: the vertices from `from` to `to`, or empty if the region does not join
+/// them. It takes time in proportion to the region's edges, not to the whole graph.
+/// @param[in] weights  per edge of `graph`
+std::vector<int> shortest_path_within(const SurfaceGraph& graph, const std::vector<int>& region, int from, int to,
+                                      const std::vector<double>& weights);
+
 /// Two vertices approximately farthest apart along edges: the farthest vertex from `start`, then the farthest vertex
 /// from that one (double sweep).
 std::array<int, 2> farthest_pair(const SurfaceGraph& graph, int start = 0);

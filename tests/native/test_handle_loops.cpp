@@ -1,0 +1,211 @@
+// handle_loops on generated surfaces of genus 1 to over 100 (plates with a grid of through holes, closed and with one
+// border, a coarse genus-3 plate, a lattice of bars): exactly g loops, each a simple cycle of mesh edges, classed
+// handle or tunnel, drawn from a Reeb cycle (or a cotree edge where a Reeb cycle gave none), no two sharing an edge,
+// and the surface cut along all of them is one connected genus-0 surface (each loop cuts exactly one handle).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "genusmap/cut/cut_open.h"
+#include "genusmap/cut/handle_loops.h"
+#include "genusmap/topology/graph_components.h"
+
+namespace genusmap::test {
+namespace {
+
+using Cell = std::array<int, 3>;
+
+// The boundary of a union of unit cubes, outward, each quad split into two triangles; `open` drops the quads of the
+// lowest z plane inside [0, open) x [0, open), which opens one window in it.
+std::pair<RowMatrixX3d, RowMatrixX3i> voxel_surface(const std::set<Cell>& cells, int open = 0) {
+  std::map<Cell, int> index;
+  std::vector<Cell> points;
+  std::vector<std::array<int, 3>> tris;
+  int low = 1 << 30;
+  for (const Cell& c : cells) low = std::min(low, c[2]);
+  auto vertex = [&](const Cell& p) {
+    auto [it, fresh] = index.insert({p, static_cast<int>(points.size())});
+    if (fresh) points.push_back(p);
+    return it->second;
+  };
+  for (const Cell& c : cells)
+    for (int axis = 0; axis < 3; ++axis)
+      for (int side = 0; side < 2; ++side) {
+        Cell n = c;
+        n[axis] += side ? 1 : -1;
+        if (cells.count(n)) continue;
+        const int u = (axis + 1) % 3, w = (axis + 2) % 3;  // (u, w, axis) right-handed
+        if (open > 0 && axis == 2 && side == 0 && c[2] == low && c[0] < open && c[1] < open) continue;
+        std::array<int, 4> q;
+        const int du[4] = {0, 1, 1, 0}, dw[4] = {0, 0, 1, 1};
+        for (int k = 0; k < 4; ++k) {
+          Cell p = c;
+          p[axis] += side;
+          p[u] += du[k];
+          p[w] += dw[k];
+          q[k] = vertex(p);
+        }
+        if (!side) std::swap(q[1], q[3]);  // face looks along -axis
+        tris.push_back({q[0], q[1], q[2]});
+        tris.push_back({q[0], q[2], q[3]});
+      }
+  RowMatrixX3d V(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i)
+    V.row(static_cast<Eigen::Index>(i)) << points[i][0], points[i][1], points[i][2];
+  RowMatrixX3i F(static_cast<Eigen::Index>(tris.size()), 3);
+  for (size_t i = 0; i < tris.size(); ++i) F.row(static_cast<Eigen::Index>(i)) << tris[i][0], tris[i][1], tris[i][2];
+  return {V, F};
+}
+
+std::set<Cell> refined(const std::set<Cell>& cells, int factor) {
+  std::set<Cell> out;
+  for (const Cell& c : cells)
+    for (int i = 0; i < factor; ++i)
+      for (int j = 0; j < factor; ++j)
+        for (int k = 0; k < factor; ++k) out.insert({factor * c[0] + i, factor * c[1] + j, factor * c[2] + k});
+  return out;
+}
+
+// A plate `thickness` cubes thick with a columns x rows grid of through holes one cube wide and one cube apart.
+std::set<Cell> hole_grid(int columns, int rows, int thickness = 1) {
+  std::set<Cell> cells;
+  for (int x = 0; x < 2 * columns + 1; ++x)
+    for (int y = 0; y < 2 * rows + 1; ++y)
+      if (x % 2 == 0 || y % 2 == 0)
+        for (int z = 0; z < thickness; ++z) cells.insert({x, y, z});
+  return cells;
+}
+
+// The bars along the edges of an n x n x n grid of cubes: genus 3n(n+1)^2 - (n+1)^3 + 1.
+std::set<Cell> lattice(int n) {
+  std::set<Cell> cells;
+  for (int x = 0; x <= 2 * n; ++x)
+    for (int y = 0; y <= 2 * n; ++y)
+      for (int z = 0; z <= 2 * n; ++z)
+        if ((x % 2 == 0) + (y % 2 == 0) + (z % 2 == 0) >= 2) cells.insert({x, y, z});
+  return cells;
+}
+
+struct Generated {
+  const char* name;
+  std::set<Cell> cells;
+  int open;
+  int genus;
+};
+
+std::vector<Generated> generated() {
+  return {
+      {"genus3_plate", hole_grid(3, 1), 0, 3},         {"genus3_plate_x2", refined(hole_grid(3, 1), 2), 0, 3},
+      {"grid_10x10", hole_grid(10, 10), 0, 100},       {"grid_6x6_x2", refined(hole_grid(6, 6), 2), 0, 36},
+      {"open_grid_10x10", hole_grid(10, 10), 1, 100},  {"open_grid_6x5_x2", refined(hole_grid(6, 5), 2), 2, 30},
+      {"lattice_2_x2", refined(lattice(2), 2), 0, 28},
+  };
+}
+
+// The surface cut along the loops (graph edges marked in `seam`): components, genus and boundary loops.
+std::tuple<int, int, int> cut_topology(const RowMatrixX3d& V, const RowMatrixX3i& F, const SurfaceGraph& g,
+                                       const std::vector<char>& seam) {
+  const CutMesh cut = cut_open(V, F, g, seam);
+  const GraphComponents c = graph_components(build_surface_graph(cut.positions, cut.faces));
+  if (c.components.size() != 1) return {static_cast<int>(c.components.size()), -1, -1};
+  const int chi = c.components[0].euler_characteristic, b = c.components[0].boundary_loops;
+  return {1, (2 - chi - b) / 2, b};
+}
+
+class HandleLoopsGenerated : public ::testing::TestWithParam<std::tuple<int, LoopStyle>> {};
+
+TEST_P(HandleLoopsGenerated, OneNonSeparatingLoopPerHandle) {
+  const auto [which, style] = GetParam();
+  const Generated shape = generated()[which];
+  const auto [V, F] = voxel_surface(shape.cells, shape.open);
+  const SurfaceGraph g = build_surface_graph(V, F);
+  const int holes = static_cast<int>(boundary_loops(g).size());
+  ASSERT_EQ(holes, shape.open > 0 ? 1 : 0);
+  ASSERT_EQ(2 - euler_characteristic(g) - holes, 2 * shape.genus) << "the generator's genus";
+  HandleLoopOptions options;
+  options.style = style;
+  const HandleLoops found = handle_loops(V, F, g, options);
+  EXPECT_EQ(found.genus, shape.genus);
+  EXPECT_EQ(found.boundary_loops, holes);
+  ASSERT_EQ(static_cast<int>(found.loops.size()), shape.genus) << "Reeb graph loops: " << found.reeb_loops;
+  std::vector<char> seam(static_cast<size_t>(g.edge_count()), 0);
+  for (const HandleLoop& loop : found.loops) {
+    ASSERT_GE(loop.vertices.size(), 3u);
+    EXPECT_NE(loop.kind, LoopKind::unknown);
+    EXPECT_EQ(loop.reeb_cycle >= 0, loop.source != LoopSource::cotree);
+    EXPECT_EQ(std::set<int>(loop.vertices.begin(), loop.vertices.end()).size(), loop.vertices.size()) << "not simple";
+    for (int e : cycle_edges(g, loop.vertices)) {  // throws if a step is not an edge
+      EXPECT_FALSE(g.is_boundary(e));
+      EXPECT_FALSE(seam[e]) << "two loops share edge " << e;
+      seam[e] = 1;
+    }
+  }
+  const auto [components, genus, boundaries] = cut_topology(V, F, g, seam);
+  EXPECT_EQ(components, 1);
+  EXPECT_EQ(genus, 0);
+  EXPECT_GE(boundaries, holes + 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, HandleLoopsGenerated,
+                         ::testing::Combine(::testing::Range(0, static_cast<int>(generated().size())),
+                                            ::testing::Values(LoopStyle::lee, LoopStyle::paragraph)),
+                         [](const auto& info) {
+                           return std::string(generated()[std::get<0>(info.param)].name) + "_" +
+                                  to_string(std::get<1>(info.param));
+                         });
+
+TEST(HandleLoops, KindsOnATorusPlate) {
+  // a ring of 8 cubes around one hole: Lee's walk goes around the hole (a tunnel loop: it spans a disk outside the
+  // solid), the meridian around the ring's bar (a handle loop: a disk inside)
+  const auto [V, F] = voxel_surface(refined(hole_grid(1, 1), 3));
+  HandleLoopOptions lee, meridian;
+  meridian.style = LoopStyle::paragraph;
+  lee.smoothing = meridian.smoothing = false;
+  const HandleLoops a = handle_loops(V, F, lee), b = handle_loops(V, F, meridian);
+  ASSERT_EQ(a.loops.size(), 1u);
+  ASSERT_EQ(b.loops.size(), 1u);
+  EXPECT_EQ(a.loops[0].source, LoopSource::lee_walk);
+  EXPECT_EQ(a.loops[0].kind, LoopKind::tunnel);
+  EXPECT_EQ(b.loops[0].source, LoopSource::meridian);
+  EXPECT_EQ(b.loops[0].kind, LoopKind::handle);
+  EXPECT_EQ(classify_loop(V, F, a.loops[0].vertices), LoopKind::tunnel);
+}
+
+TEST(HandleLoops, BlockedEdgesAreNeverUsed) {
+  const auto [V, F] = voxel_surface(refined(hole_grid(2, 1), 2));
+  const SurfaceGraph g = build_surface_graph(V, F);
+  // block every quad diagonal (edges whose ends differ in two coordinates)
+  std::vector<char> blocked(static_cast<size_t>(g.edge_count()), 0);
+  for (int e = 0; e < g.edge_count(); ++e) {
+    const Eigen::RowVector3d d = V.row(g.edge_vertices[e][0]) - V.row(g.edge_vertices[e][1]);
+    blocked[e] = (d.array() != 0.0).count() > 1;
+  }
+  const HandleLoops found = handle_loops(V, F, g, {}, blocked);
+  ASSERT_EQ(found.loops.size(), 2u);
+  for (const HandleLoop& loop : found.loops)
+    for (int e : cycle_edges(g, loop.vertices)) EXPECT_FALSE(blocked[e]) << "loop on a blocked edge " << e;
+}
+
+TEST(HandleLoops, GenusZeroHasNoLoopsAndBadBlockedIsRefused) {
+  const auto [V, F] = voxel_surface(refined({{0, 0, 0}}, 2));
+  const HandleLoops none = handle_loops(V, F);
+  EXPECT_EQ(none.genus, 0);
+  EXPECT_TRUE(none.loops.empty());
+  EXPECT_EQ(none.reeb_loops, -1);
+  const SurfaceGraph g = build_surface_graph(V, F);
+  try {
+    handle_loops(V, F, g, {}, std::vector<char>(3, 0));
+    FAIL() << "a blocked list of the wrong size was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what())
+                  .find("blocked has 3 entries but the surface has " + std::to_string(g.edge_count()) + " edges"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace genusmap::test
