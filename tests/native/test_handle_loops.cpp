@@ -207,5 +207,21 @@ TEST(HandleLoops, GenusZeroHasNoLoopsAndBadBlockedIsRefused) {
   }
 }
 
+TEST(ShortestPathsReuse, ClearedSearchEqualsAFreshOne) {
+  // route_on_allowed_edges reuses one search for every detour of a walk: after clear() a search from a new source
+  // must give exactly what a fresh search gives, at its target and on the whole path
+  const auto [V, F] = voxel_surface(refined(hole_grid(2, 2), 2));
+  const SurfaceGraph g = build_surface_graph(V, F);
+  GrowingShortestPaths reused(g);
+  for (auto [source, target] : {std::pair{0, g.vertex_count - 1}, {5, 17}, {g.vertex_count / 2, 3}, {17, 5}}) {
+    reused.clear();
+    reused.add_sources({source}, {target});
+    const ShortestPaths fresh = shortest_paths(g, {source});
+    EXPECT_DOUBLE_EQ(reused.paths().distance[target], fresh.distance[target]);
+    EXPECT_EQ(reused.paths().path_to_source(target), fresh.path_to_source(target));
+    for (int v = 0; v < g.vertex_count; ++v) EXPECT_GE(reused.paths().distance[v], fresh.distance[v]) << v;
+  }
+}
+
 }  // namespace
 }  // namespace genusmap::test

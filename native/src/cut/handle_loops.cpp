@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <memory>
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
@@ -88,6 +89,7 @@ std::vector<std::vector<int>> simple_cycles(const std::vector<int>& closed_walk)
 std::vector<int> route_on_allowed_edges(const SurfaceGraph& graph, const std::vector<int>& closed_walk,
                                         const std::vector<double>& weights) {
   std::vector<int> out;
+  std::unique_ptr<GrowingShortestPaths> search;  // built on the first detour, then cleared for each
   for (size_t i = 0; i < closed_walk.size(); ++i) {
     const int a = closed_walk[i], b = closed_walk[(i + 1) % closed_walk.size()];
     out.push_back(a);
@@ -97,9 +99,12 @@ std::vector<int> route_on_allowed_edges(const SurfaceGraph& graph, const std::ve
     }
     const int e = find_edge(graph, a, b);
     if (e >= 0 && weights[e] < kBlocked) continue;
-    GrowingShortestPaths search(graph, weights);
-    search.add_sources({b}, {a});
-    const ShortestPaths& sp = search.paths();
+    if (search)
+      search->clear();
+    else
+      search = std::make_unique<GrowingShortestPaths>(graph, weights);
+    search->add_sources({b}, {a});
+    const ShortestPaths& sp = search->paths();
     if (!(sp.distance[a] < kBlocked)) return {};
     const std::vector<int> path = sp.path_to_source(a);  // a ... b
     out.insert(out.end(), path.begin() + 1, path.end() - 1);

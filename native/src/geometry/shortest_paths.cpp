@@ -115,6 +115,7 @@ struct GrowingShortestPaths::Impl {
   ShortestPaths paths;
   std::vector<boost::default_color_type> color;
   std::vector<int> unfinished;  // still queued when a search stopped at its targets: the next search resumes them
+  std::vector<int> reached;     // every vertex a search gave a distance, for clear()
 };
 
 GrowingShortestPaths::GrowingShortestPaths(const SurfaceGraph& graph, const std::vector<double>& weights)
@@ -141,8 +142,12 @@ struct TargetsFinal {};  // thrown to stop the search
 // Stops the search once the vertex taken next is no nearer than every target: no target can come closer after.
 class StopAtTargets : public boost::default_dijkstra_visitor {
  public:
-  StopAtTargets(const std::vector<double>& distance, const std::vector<int>& targets)
-      : distance_(&distance), targets_(&targets) {}
+  StopAtTargets(const std::vector<double>& distance, const std::vector<int>& targets, std::vector<int>& reached)
+      : distance_(&distance), targets_(&targets), reached_(&reached) {}
+  template <class Vertex, class Graph>
+  void discover_vertex(Vertex u, const Graph&) const {
+    reached_->push_back(static_cast<int>(u));
+  }
   template <class Vertex, class Graph>
   void examine_vertex(Vertex u, const Graph&) const {
     if (targets_->empty()) return;
@@ -155,6 +160,7 @@ class StopAtTargets : public boost::default_dijkstra_visitor {
  private:
   const std::vector<double>* distance_;
   const std::vector<int>* targets_;
+  std::vector<int>* reached_;
 };
 }  // namespace
 
@@ -171,6 +177,7 @@ void GrowingShortestPaths::add_sources(const std::vector<int>& sources, const st
     s.paths.distance[v] = 0.0;
     s.paths.predecessor[v] = v;
     fresh.push_back(v);
+    s.reached.push_back(v);
   }
   // Boost's no-init Dijkstra keeps the current distances as upper bounds. It starts from the new sources and from
   // the vertices an earlier search left queued (each once), so that search goes on where it stopped.
@@ -192,7 +199,7 @@ void GrowingShortestPaths::add_sources(const std::vector<int>& sources, const st
     boost::dijkstra_shortest_paths_no_init(
         g, starts.begin(), starts.end(), boost::make_iterator_property_map(s.paths.predecessor.begin(), index),
         boost::make_iterator_property_map(s.paths.distance.begin(), index), weight_map, index, std::less<double>(),
-        boost::closed_plus<double>(kBlocked), 0.0, StopAtTargets(s.paths.distance, targets),
+        boost::closed_plus<double>(kBlocked), 0.0, StopAtTargets(s.paths.distance, targets, s.reached),
         boost::make_iterator_property_map(s.color.begin(), index));
   } catch (const TargetsFinal&) {
     // Every target is final. The vertices still queued (gray, the one just taken among them) keep upper bounds;
@@ -200,6 +207,16 @@ void GrowingShortestPaths::add_sources(const std::vector<int>& sources, const st
     for (int v = 0; v < static_cast<int>(s.color.size()); ++v)
       if (s.color[v] == boost::gray_color) s.unfinished.push_back(v);
   }
+}
+
+void GrowingShortestPaths::clear() {
+  Impl& s = *impl_;
+  for (int v : s.reached) {
+    s.paths.distance[v] = kBlocked;
+    s.paths.predecessor[v] = v;
+  }
+  s.reached.clear();
+  s.unfinished.clear();
 }
 
 ShortestPaths shortest_paths(const SurfaceGraph& graph, const std::vector<int>& sources,

@@ -40,6 +40,9 @@ class GrowingShortestPaths {
   ///                     own targets, and with no targets for every vertex.
   void add_sources(const std::vector<int>& sources, const std::vector<int>& targets = {});
   const ShortestPaths& paths() const;
+  /// Forgets every source and distance, keeping the edge graph, so that one object serves many separate searches; it
+  /// takes time in proportion to the vertices the searches reached.
+  void clear();
   /// The paths, moved out (the search is empty after).
   ShortestPaths release();
 
