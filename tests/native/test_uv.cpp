@@ -777,5 +777,60 @@ TEST(DistortionCones, SeamsNeverUseBlockedEdges) {
   expect_trees_on_the_boundary(d, dc);
 }
 
+TEST(DistortionCones, PlacerResumesFromAnyConesAndSkipsExcludedVertices) {
+  const Disk d = camelhead();
+  ConeOptions options;
+  const ConePlacement placed = place_cones(d.V, d.F, d.graph, d.loop, options);
+  ASSERT_GE(placed.cones.size(), 3u);
+  ConePlacer placer(d.V, d.F, d.graph, d.loop);
+  EXPECT_EQ(placer.extend({}, options.max_cones, options.max_scale), placed.cones);
+  // resumed after the first two: the rest of the same greedy sequence
+  const std::vector<int> first(placed.cones.begin(), placed.cones.begin() + 2);
+  const std::vector<int> rest = placer.extend(first, options.max_cones - 2, options.max_scale);
+  EXPECT_TRUE(std::equal(rest.begin(), rest.end(), placed.cones.begin() + 2));
+  EXPECT_EQ(rest.size(), placed.cones.size() - 2);
+  // an excluded vertex is replaced by the next candidate; the prediction with it is not
+  std::vector<char> excluded(static_cast<size_t>(d.V.rows()), 0);
+  excluded[placed.cones[0]] = 1;
+  const std::vector<int> other = placer.extend({}, options.max_cones, options.max_scale, excluded);
+  ASSERT_FALSE(other.empty());
+  EXPECT_EQ(std::count(other.begin(), other.end(), placed.cones[0]), 0);
+  EXPECT_NEAR(placer.scale({}), placed.scale_before, 1e-9 * placed.scale_before);
+  EXPECT_NEAR(placer.scale(placed.cones), placed.scale_after, 1e-9 * placed.scale_after);
+  EXPECT_LT(placer.scale(first), placer.scale({}));
+  EXPECT_THROW(placer.extend({d.loop[0]}, 1, 4.0), std::invalid_argument);  // a boundary vertex is no cone
+}
+
+TEST(Unwrap, ConesAreAddedOnTopOfUserSeamsUnlessUserSeamsOnly) {
+  const auto a = analyse_file("camelhead.off");  // a disk: no seam is needed, the cones lower the distortion
+  const std::vector<std::array<int, 2>> none;    // the user's seams: none
+  UnwrapOptions options;
+  const UnwrapResult coned = unwrap(a.mesh, a.triangles.faces, options, &none);
+  ASSERT_EQ(coned.charts.size(), 1u);
+  EXPECT_GT(coned.charts[0].cones, 0);
+  EXPECT_FALSE(coned.cone_seams.empty());
+  EXPECT_EQ(coned.seams, coned.cone_seams);
+  EXPECT_EQ(coned.metrics.flipped, 0);
+  EXPECT_EQ(coned.metrics.overlaps, 0);
+  EXPECT_LE(coned.metrics.quasi_conformal_mean, 1.05);
+  EXPECT_LE(coned.metrics.symmetric_dirichlet, 4.4);
+  options.cones.user_seams_only = true;
+  const UnwrapResult only = unwrap(a.mesh, a.triangles.faces, options, &none);
+  EXPECT_TRUE(only.seams.empty());
+  EXPECT_TRUE(only.cone_seams.empty());
+  EXPECT_EQ(only.charts[0].cones, 0);
+  EXPECT_EQ(only.metrics.flipped, 0);
+  EXPECT_GT(only.metrics.quasi_conformal_mean, 1.15);
+  // the flag is about the user's seams: automatic seams still get cones
+  const UnwrapResult automatic = unwrap(a.mesh, a.triangles.faces, options);
+  EXPECT_GT(automatic.charts[0].cones, 0);
+  // the chart that stays far from isometric without cones says so, with its energy and the target
+  const Finding* above = test::find_kind(only.findings.warnings, "above_target_energy");
+  ASSERT_NE(above, nullptr);
+  EXPECT_EQ(above->count, 1);
+  EXPECT_NE(above->message.find("the target 4.4"), std::string::npos) << above->message;
+  EXPECT_EQ(test::find_kind(coned.findings.warnings, "above_target_energy"), nullptr);
+}
+
 }  // namespace
 }  // namespace genusmap

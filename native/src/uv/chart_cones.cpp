@@ -52,30 +52,65 @@ RowMatrixX2d verified_map(const Chart& c, const ConedChart& coned, const std::ve
   return trial;
 }
 
+// The chart cut along the paths joining `cones` to its boundary, with its verified map; start_uv is empty when the
+// cut chart has none (or no cone could be joined), and `cones` holds only the joined ones.
+ConedChart try_cones(const Chart& c, const SurfaceGraph& g, const std::vector<int>& loop,
+                     const std::vector<char>& blocked, const std::vector<int>& cones, const std::vector<int>& rank,
+                     const UnwrapOptions& options, Stopwatch& clock) {
+  ConeJoin joined = join_cones(g, loop, cones, blocked);
+  clock.lap("cones: join");
+  ConedChart out;
+  if (!joined.seams.empty()) {
+    cut_chart(c, g, joined.seams, out);
+    out.start_uv = verified_map(c, out, rank, options, out.start_name);
+  }
+  clock.lap("cones: map");
+  out.cones = std::move(joined.cones);
+  out.seams = std::move(joined.seams);
+  return out;
+}
+
 }  // namespace
 
 ConedChart cone_chart(const Chart& c, const SurfaceGraph& g, const std::vector<int>& loop,
                       const std::vector<char>& blocked, const UnwrapOptions& options, Stopwatch& clock) {
-  const ConePlacement placed = place_cones(c.V, c.F, g, loop, options.cones, blocked);
+  const ConeOptions& co = options.cones;
+  ConePlacer placer(c.V, c.F, g, loop, blocked);
   clock.lap("cones: place");
-  // Where no budget passes (long thin triangles, e.g. around kept holes), the chart has no cone: the refinement then
-  // starts from a circle map, which a long cut boundary squeezes.
-  for (size_t k = placed.cones.size(); k > 0; k /= 2) {
-    ConeJoin joined = join_cones(g, loop, std::vector<int>(placed.cones.begin(), placed.cones.begin() + k), blocked);
-    clock.lap("cones: join");
-    ConedChart out;
-    if (!joined.seams.empty()) {
-      cut_chart(c, g, joined.seams, out);
-      out.start_uv = verified_map(c, out, placed.elimination_rank, options, out.start_name);
+  // Rounds: the greedy cones after the accepted ones (all of them at first: one check when they pass), then half of
+  // them, and so on, until the cut chart maps bijectively; the longest prefix that does is accepted. When not even
+  // the first new cone passes, it is excluded and the next candidate takes its place in the following round. Where
+  // none passes (long thin triangles, e.g. around kept holes), the chart has no cone: the refinement then starts from
+  // a circle map, which a long cut boundary squeezes.
+  ConedChart best;
+  std::vector<int> accepted;
+  std::vector<char> excluded(static_cast<size_t>(c.V.rows()), 0);
+  int rejected = 0;
+  while (static_cast<int>(accepted.size()) < co.max_cones && rejected <= co.max_rejected) {
+    const std::vector<int> batch =
+        placer.extend(accepted, co.max_cones - static_cast<int>(accepted.size()), co.max_scale, excluded);
+    clock.lap("cones: place");
+    if (batch.empty()) break;
+    bool extended = false;
+    for (size_t k = batch.size(); k > 0 && !extended; k /= 2) {
+      std::vector<int> trial = accepted;
+      trial.insert(trial.end(), batch.begin(), batch.begin() + static_cast<std::ptrdiff_t>(k));
+      ConedChart out = try_cones(c, g, loop, blocked, trial, placer.elimination_rank(), options, clock);
+      // a cone no path could reach is never tried again
+      std::vector<char> joined(static_cast<size_t>(c.V.rows()), 0);
+      for (int v : out.cones) joined[v] = 1;
+      for (int v : trial)
+        if (!joined[v]) excluded[v] = 1;
+      if (out.start_uv.rows() == 0) continue;
+      accepted = out.cones;
+      best = std::move(out);
+      extended = true;
     }
-    clock.lap("cones: map");
-    if (out.start_uv.rows() > 0) {
-      out.cones = std::move(joined.cones);
-      out.seams = std::move(joined.seams);
-      return out;
-    }
+    if (extended) continue;
+    excluded[batch[0]] = 1;
+    ++rejected;
   }
-  return {};
+  return best;
 }
 
 }  // namespace genusmap::uv_internal

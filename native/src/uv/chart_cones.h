@@ -27,8 +27,9 @@ struct ConedChart {
 
 // @param[in] c  a disk chart; g  its graph; loop  its boundary loop
 // @param[in] blocked  per edge of g: no seam may use it (cone faces, polygon diagonals)
-// The greedy cones of a smaller budget are a prefix of the larger one's: when the full set does not map
-// bijectively, half of it is tried, and so on. Laps "cones: place", "cones: join" and "cones: map" on `clock`.
+// Cones are added (ConePlacer) until the predicted scale is within options.cones.max_scale or the budget max_cones
+// is used; a candidate whose cut chart does not map bijectively is replaced by the next candidate (at most
+// max_rejected times). Laps "cones: place", "cones: join" and "cones: map" on `clock`.
 ConedChart cone_chart(const Chart& c, const SurfaceGraph& g, const std::vector<int>& loop,
                       const std::vector<char>& blocked, const UnwrapOptions& options, Stopwatch& clock);
 

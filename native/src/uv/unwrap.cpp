@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <set>
@@ -240,6 +241,9 @@ void check_options(const UnwrapOptions& options, Eigen::Index triangles, const V
   if (!(options.margin >= 0.0 && options.margin < 0.25)) throw std::invalid_argument("margin must be in [0, 0.25)");
   if (tri_polygon && tri_polygon->size() != triangles)
     throw std::invalid_argument("tri_polygon needs one entry per triangle");
+  if (options.cones.max_cones < 0) throw std::invalid_argument("max_cones must be >= 0");
+  if (!(options.cones.max_scale >= 1.0)) throw std::invalid_argument("max_scale must be >= 1");
+  if (options.cones.max_rejected < 0) throw std::invalid_argument("max_rejected must be >= 0");
 }
 
 // The surface the cut and the maps work on: the mesh, and with automatic seams a virtual cone (a new vertex at the
@@ -633,6 +637,40 @@ struct MappedCharts {
   std::vector<char> mapped;  // per chart: it has a map (else it is neither packed nor measured)
 };
 
+// "%.3g" of x: the few digits a message needs.
+std::string short_number(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", x);
+  return text;
+}
+
+// The automatic method refines each chart towards options.target_energy: one warning for the charts whose measured
+// symmetric Dirichlet energy stays above it, with the worst one's value. first_face: per chart, an input face of it.
+void warn_above_target(const UnwrapOptions& options, const std::vector<int>& first_face, UnwrapResult& result) {
+  if (options.method != UnwrapMethod::automatic || !(options.target_energy > 0.0)) return;
+  int count = 0, worst = -1;
+  for (const ChartReport& r : result.charts) {
+    if (r.method == "none" || r.faces == 0 || !(r.metrics.symmetric_dirichlet > options.target_energy)) continue;
+    ++count;
+    if (worst < 0 || r.metrics.symmetric_dirichlet > result.charts[worst].metrics.symmetric_dirichlet) worst = r.index;
+  }
+  if (count == 0) return;
+  const ChartReport& r = result.charts[worst];
+  const std::string which =
+      "chart " + std::to_string(worst) + " (with input face " + std::to_string(first_face[worst]) + ")";
+  const std::string reached = "symmetric Dirichlet energy " + short_number(r.metrics.symmetric_dirichlet) +
+                              " (quasi-conformal max " + short_number(r.metrics.quasi_conformal_max) + ") after " +
+                              std::to_string(r.iterations) + " refinement iteration(s)";
+  const std::string target = "the target " + short_number(options.target_energy);
+  const std::string message =
+      (count == 1
+           ? which + " stays at " + reached + ", above " + target
+           : std::to_string(count) + " charts stay above " + target + "; the worst, " + which + ", at " + reached) +
+      " (4 is an isometry); more iterations, more cones (max_cones), a lower stretch limit (max_scale) or more "
+      "seams lower it";
+  result.findings.warnings.push_back({"above_target_energy", count, first_face[worst], message});
+}
+
 // 3. Maps every chart, measures it and reports it in result.charts.
 MappedCharts map_charts(const Mesh& mesh, const WorkingSurface& w, ChartSet& cs, const UnwrapOptions& options,
                         UnwrapResult& result) {
@@ -646,6 +684,7 @@ MappedCharts map_charts(const Mesh& mesh, const WorkingSurface& w, ChartSet& cs,
   out.mapped.assign(static_cast<size_t>(chart_count), 0);
   result.charts.resize(static_cast<size_t>(chart_count));
   const int mw = w.face_count();
+  std::vector<int> first_face(static_cast<size_t>(chart_count), -1);  // per chart: an input face of it
   double done = 0.0;
   for (int i = 0; i < chart_count; ++i) {
     const Chart& c = cs.charts[i];
@@ -659,18 +698,19 @@ MappedCharts map_charts(const Mesh& mesh, const WorkingSurface& w, ChartSet& cs,
     done += static_cast<double>(c.F.rows());
     report_progress(options.progress, from, "mapping");
     cs.know(i);
-    const int first_face = s.face_origin[c.cut_face[0]];  // cone faces come after the mesh's, so this is one of them
-    if (!mappable(s, w.m, i, first_face, c, cs.graph[i], cs.loops[i], report, result.findings)) continue;
+    first_face[i] = s.face_origin[c.cut_face[0]];  // cone faces come after the mesh's, so this is one of them
+    if (!mappable(s, w.m, i, first_face[i], c, cs.graph[i], cs.loops[i], report, result.findings)) continue;
     const std::vector<int>& loop = cs.loops[i][0];
     std::vector<StageTime> refine_timings;
-    RowMatrixX2d uv = map_or_fall_back(c, cs.graph[i], loop, options, cs.start[i], from, to, i, first_face, report,
+    RowMatrixX2d uv = map_or_fall_back(c, cs.graph[i], loop, options, cs.start[i], from, to, i, first_face[i], report,
                                        refine_timings, result.findings);
     if (uv.rows() == 0) continue;
     add_timings(result.findings.timings, refine_timings);
-    measure_chart(c, loop, real, i, first_face, uv, report, result.findings);
+    measure_chart(c, loop, real, i, first_face[i], uv, report, result.findings);
     out.uv.middleRows(out.first_vertex[i], c.V.rows()) = uv;
     out.mapped[i] = 1;
   }
+  warn_above_target(options, first_face, result);
   return out;
 }
 
@@ -821,10 +861,12 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   ChartSet cs = chart_set(cut_into_disks(mesh, w, options, seams, flags, result, clock));
   clock.lap("charts");
 
-  // 2b. Automatic seams: distortion cones in the disk charts, for the methods with a free boundary.
+  // 2b. Distortion cones in the disk charts, for the methods with a free boundary: with automatic seams, and on top
+  //     of the user's (e.g. Cut Handles') unless options.cones.user_seams_only.
   const bool free_boundary = options.method == UnwrapMethod::automatic || options.method == UnwrapMethod::conformal ||
                              options.method == UnwrapMethod::boundary_first;
-  if (!seams && free_boundary && options.cones.max_cones > 0) add_cones(w, options, cs, flags, clock);
+  if ((!seams || !options.cones.user_seams_only) && free_boundary && options.cones.max_cones > 0)
+    add_cones(w, options, cs, flags, clock);
 
   // 3. Map every chart.
   MappedCharts mapped = map_charts(mesh, w, cs, options, result);

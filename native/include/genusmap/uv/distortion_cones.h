@@ -11,6 +11,7 @@
 /// a disk whose boundary passes through every cone.
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,8 +21,12 @@
 namespace genusmap {
 
 struct ConeOptions {
-  int max_cones = 12;      ///< most cones per disk (0: none)
-  double max_scale = 4.0;  ///< stop once the predicted length scale factor stays within [1/max_scale, max_scale]
+  int max_cones = 12;            ///< most cones per disk (0: none)
+  double max_scale = 4.0;        ///< stop once the predicted length scale factor stays within [1/max_scale, max_scale]
+  bool user_seams_only = false;  ///< unwrap with seams given: no cones (the charts are the seams' and handle cuts');
+                                 ///< false: cones are added in those charts too, as with automatic seams
+  int max_rejected = 12;  ///< unwrap: candidates whose cut disk does not map bijectively, each replaced by the next
+                          ///< candidate, before the search stops (each costs a few conformal maps of the disk)
 };
 
 struct DistortionCones {
@@ -46,6 +51,36 @@ struct ConeJoin {
   std::vector<int> cones;                 ///< the cones that could be joined, in the given order
   std::vector<std::array<int, 2>> seams;  ///< disk vertex pairs (edges) of the paths
   std::string note;                       ///< a cone that could not be joined; empty otherwise
+};
+
+/// Greedy cone placement that can be resumed: the factorization of the disk's interior Laplacian and each cone's
+/// Green's function are kept, so the placement continues from any set of cones and skips excluded vertices without
+/// refactoring (unwrap replaces a cone whose cut disk does not map bijectively by the next candidate this way).
+class ConePlacer {
+ public:
+  /// @param[in] V, F, graph, loop, blocked  as place_cones. Throws std::runtime_error if the scale factor solve fails.
+  ConePlacer(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+             const SurfaceGraph& graph, const std::vector<int>& loop, const std::vector<char>& blocked = {});
+  ~ConePlacer();
+  ConePlacer(const ConePlacer&) = delete;
+  ConePlacer& operator=(const ConePlacer&) = delete;
+
+  /// Continues the greedy placement after `cones` (interior disk vertices, e.g. an earlier result): adds at most
+  /// `budget` cones, each at the candidate vertex (not in `excluded`, per disk vertex or empty) of largest predicted
+  /// |u| given the cones so far, while that |u| exceeds log(max_scale). Returns the added cones, in order.
+  /// Throws std::invalid_argument for a cone that is not an interior vertex.
+  std::vector<int> extend(const std::vector<int>& cones, int budget, double max_scale,
+                          const std::vector<char>& excluded = {});
+  /// Largest predicted length scale factor e^|u| over the interior given `cones` (empty: the disk's own).
+  double scale(const std::vector<int>& cones);
+  /// Largest predicted scale factor over the vertices a cone may still be placed at (not `excluded`, not blocked).
+  double candidate_scale(const std::vector<int>& cones, const std::vector<char>& excluded = {});
+  /// per disk vertex: its step in the factorization's elimination order (-1 on the boundary); see ConePlacement.
+  const std::vector<int>& elimination_rank() const;
+
+ private:
+  struct Data;
+  std::unique_ptr<Data> d_;
 };
 
 /// The greedy placement alone: one factorization and one solve per cone.
