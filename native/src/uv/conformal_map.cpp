@@ -137,6 +137,33 @@ void remove_translations(const Eigen::VectorXd& b, Eigen::MatrixXd& X) {
     }
 }
 
+// The Ritz step needs kBlock directions that are independent on the boundary (B is zero inside). On a nearly flat
+// chart BFF is the principal-plane projection up to a similarity, so the start's columns span only two directions;
+// each column that is (numerically) a combination of the ones before it, in the B inner product, is replaced by a
+// fixed pseudo-random vector. Independent columns are left as they are.
+template <class Random>
+void replace_dependent_columns(const Eigen::VectorXd& b, Eigen::MatrixXd& X, Random& next_random) {
+  constexpr double kDependent = 1e-3;  // relative B-norm left after projecting out the earlier columns
+  Eigen::MatrixXd basis(X.rows(), 0);  // B-orthonormal basis of the columns kept so far
+  for (Eigen::Index j = 0; j < X.cols(); ++j) {
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      Eigen::VectorXd r = X.col(j);
+      const double norm = std::sqrt(r.dot(b.asDiagonal() * r));
+      if (basis.cols() > 0) r -= basis * (basis.transpose() * (b.asDiagonal() * r));
+      const double left = std::sqrt(std::max(0.0, r.dot(b.asDiagonal() * r)));
+      if (norm > 0.0 && left > kDependent * norm) {
+        basis.conservativeResize(Eigen::NoChange, basis.cols() + 1);
+        basis.col(basis.cols() - 1) = r / left;
+        break;
+      }
+      for (Eigen::Index i = 0; i < X.rows(); ++i) X(i, j) = next_random();
+      Eigen::MatrixXd column = X.col(j);
+      remove_translations(b, column);
+      X.col(j) = column;
+    }
+  }
+}
+
 // The starting block: boundary first flattening (one factorization of the interior Laplacian, half the size of the
 // conformal system), a conformal map already within a few percent of the lowest energy, and both its 90-degree turns,
 // plus the projection onto the surface's principal plane (both turns). Where BFF fails (e.g. an indefinite interior
@@ -174,6 +201,7 @@ Eigen::MatrixXd starting_block(const Eigen::Ref<const RowMatrixX3d>& V, const Ei
     }
   }
   remove_translations(b, X);  // X enters the Ritz space too, where a translation would be a zero-energy map
+  replace_dependent_columns(b, X, next_random);
   return X;
 }
 
