@@ -29,7 +29,7 @@ class UnwrapSettings:
     iterations: int = 30  # most refinement iterations (auto)
     keep_holes: bool = True  # automatic seams: holes stay holes inside the charts
     angle_weight: float = 0.0  # auto: weight of the conformal energy in the refinement
-    cone_seams: bool = True  # automatic seams: cut to the points a conformal map would stretch most
+    cone_seams: bool = True  # cut to the points a conformal map would stretch most (also on top of given seams)
     max_stretch: float = 4.0  # cone seams until the predicted length scale stays within [1/x, x]
     target_distortion: float = 4.4  # auto: stop refining at this symmetric Dirichlet energy (4: isometric; 0: never)
 
@@ -37,7 +37,8 @@ class UnwrapSettings:
         """Keyword arguments of ``genusmap.unwrap`` (all but the mesh, seams, packing and progress)."""
         return dict(method=str(self.method), iterations=int(self.iterations), fill_holes=bool(self.keep_holes),
                     conformal_weight=float(self.angle_weight),
-                    max_cones=DEFAULT_MAX_CONES if self.cone_seams else 0, max_scale=float(self.max_stretch),
+                    max_cones=DEFAULT_MAX_CONES if self.cone_seams else 0, user_seams_only=not self.cone_seams,
+                    max_scale=float(self.max_stretch),
                     target_energy=float(self.target_distortion))
 
 

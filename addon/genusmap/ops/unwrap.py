@@ -73,9 +73,9 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
     )
     cone_seams: bpy.props.BoolProperty(
         name="Cone Seams",
-        description="With automatic seams, also cut from each chart's boundary to the points where a flattening "
-        "would stretch it most (the tip of a nose, ears): more seam, far less distortion. Kept only where the "
-        "result is verified flip-free",
+        description="Also cut from each chart's boundary to the points where a flattening would stretch it most "
+        "(the tip of a nose, ears), with automatic seams and on top of existing ones (off: the charts are exactly "
+        "your seams): more seam, far less distortion. Kept only where the result is verified flip-free",
         default=True,
     )
     max_stretch: bpy.props.FloatProperty(
@@ -153,10 +153,10 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
         row.active = self.seams != "EXISTING"
         row.prop(self, "keep_holes")
         row = layout.row()
-        row.active = self.seams != "EXISTING" and self.method in ("AUTO", "CONFORMAL", "BFF")
+        row.active = self.method in ("AUTO", "CONFORMAL", "BFF")
         row.prop(self, "cone_seams")
         row = layout.row()
-        row.active = self.seams != "EXISTING" and self.method in ("AUTO", "CONFORMAL", "BFF") and self.cone_seams
+        row.active = self.method in ("AUTO", "CONFORMAL", "BFF") and self.cone_seams
         row.prop(self, "max_stretch")
         layout.prop(self, "mark_seams")
         layout.prop(self, "margin")

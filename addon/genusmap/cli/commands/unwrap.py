@@ -57,8 +57,9 @@ def add_arguments(parser):
                         help="auto method: stop refining a chart once its symmetric Dirichlet energy is at most E "
                              "(4 is distortion-free; default 4.4, within 10%%; 0 refines until it stops improving)")
     parser.add_argument("--no-cone-seams", action="store_true",
-                        help="with automatic seams, do not cut to the points a flattening would stretch most "
-                             "(default: cone seams where they keep the chart flip-free)")
+                        help="do not cut to the points a flattening would stretch most, with automatic seams or on "
+                             "top of --use-seams (default: cone seams where they keep the chart flip-free; off, the "
+                             "charts are exactly the seams)")
     parser.add_argument("--max-stretch", type=options.number(1.0), default=4.0, metavar="S",
                         help="cone seams are added until no part of a chart is predicted to be scaled in length by "
                              "more than S or less than 1/S (default 4)")
