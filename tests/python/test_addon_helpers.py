@@ -272,3 +272,26 @@ def test_worker_cancel_stops_the_running_task_and_skips_the_rest():
     assert not worker.is_alive()
     assert worker.cancelled and worker.cancel_requested
     assert worker.results == [None, None] and worker.failures == [] and ran == []
+
+
+def test_command_line_without_the_native_module_says_why_before_parsing_choices(tmp_path):
+    """The command line's choice options are the library's names, so without the native module an explicit
+    --method must fail with the module's reason, not as an invalid choice."""
+    import json
+    import pathlib
+    import shutil
+    import subprocess
+    import sys
+
+    package = pathlib.Path(genusmap.__file__).parent
+    copy = tmp_path / "genusmap"
+    shutil.copytree(package, copy, ignore=shutil.ignore_patterns("_genusmap*.so", "__pycache__"))
+    code = ("import sys; sys.path.insert(0, sys.argv[1]); from genusmap.cli import main; "
+            "sys.exit(main.main(sys.argv[2:]))")
+    run = subprocess.run([sys.executable, "-c", code, str(tmp_path), "unwrap", "x.obj", "--method", "auto", "--out",
+                          str(tmp_path / "y.obj"), "--json"], capture_output=True, text=True, cwd=tmp_path)
+    assert run.returncode == 1
+    report = json.loads(run.stdout)
+    assert report["command"] == "unwrap" and "native module not loaded" in report["error"]
+    assert "invalid choice" not in run.stderr and "native module not loaded" in run.stderr
+    assert not (tmp_path / "y.obj").exists()

@@ -91,8 +91,18 @@ def main(argv):
     # ignores SIGXFSZ when it installs its signal handlers; made explicit here, since Blender embeds Python.
     if hasattr(signal, "SIGXFSZ"):
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
-    parser = build_parser()
     wants_json = "--json" in argv
+    if not {"-h", "--help"} & set(argv):
+        # Before the parser: its choices (methods, modes, ...) are the native library's names, so without the module
+        # an explicit --method would otherwise be refused as an invalid choice instead of saying why.
+        try:
+            check_native()
+        except CommandError as error:
+            command = next((a for a in argv if not a.startswith("-")), None)
+            code = _fail(out, wants_json, command, str(error), error.exit_code)
+            out.flush()
+            return code
+    parser = build_parser()
     try:
         with contextlib.redirect_stdout(out):  # --help goes to the real stdout
             args = parser.parse_args(argv)
@@ -105,7 +115,6 @@ def main(argv):
         return code
     wants_json = bool(getattr(args, "json", False))
     try:
-        check_native()
         code = args.run(args, out)
     except CommandError as error:
         code = _fail(out, wants_json, args.command, str(error), error.exit_code)
