@@ -30,6 +30,10 @@ SHAPES = {
     "10x10 hole grid, one border": (lambda: triangles(hole_grid_cells(10, 10), window=1), 100, 1),
     "9x8 hole grid refined, one border": (lambda: triangles(hole_grid_cells(9, 8, factor=2), window=2), 72, 1),
     "lattice 2 refined": (lambda: triangles(lattice_cells(2, factor=2)), 28, 0),
+    # coarse: the loops of the Reeb graph use up most vertices, so the last handles need loops re-drawn
+    "thick 12x11 hole grid": (lambda: triangles(hole_grid_cells(12, 11, thickness=2)), 132, 0),
+    "lattice 2": (lambda: triangles(lattice_cells(2)), 28, 0),
+    "lattice 3": (lambda: triangles(lattice_cells(3)), 81, 0),
 }
 
 
@@ -63,7 +67,7 @@ def test_every_handle_gets_one_loop_and_the_cut_is_a_disk(name, mode):
 
 
 @pytest.mark.parametrize("name", ["genus3 plate (136 faces)", "10x10 hole grid", "10x10 hole grid, one border",
-                                  "lattice 2 refined"])
+                                  "lattice 2 refined", "thick 12x11 hole grid", "lattice 2", "lattice 3"])
 def test_handles_only_leaves_one_connected_genus_zero_surface(name):
     make, genus, holes = SHAPES[name]
     V, F = make()

@@ -334,6 +334,17 @@ class LoopSet {
     return !touches || cut_genus(cycle) == genus_ - static_cast<int>(loops.size()) - 1;
   }
 
+  // Whether the closed surface cut along the loops so far is connected with its genus lowered by one per loop (true
+  // for loops added by `independent` checks; a subset of them can fall short where loops cross at vertices).
+  bool each_cuts_a_handle() const { return cut_genus({}) == genus_ - static_cast<int>(loops.size()); }
+
+  // How many vertices of `cycle` lie on the loops so far.
+  int touched(const std::vector<int>& cycle) const {
+    int n = 0;
+    for (int v : cycle) n += on_loop_[v];
+    return n;
+  }
+
   // Per closed-surface edge: its length, kBlocked where no loop may go or on a loop so far.
   const std::vector<double>& weights() const { return weights_; }
   // Per closed-surface edge: 1 on a loop so far.
@@ -450,7 +461,8 @@ bool take_loop(LoopSet& set, const LoopSurface& s, std::vector<Candidate>& cycle
 // crosses them; it may touch them from one side): a shortest-path tree over the cut surface's edges a loop may use,
 // a spanning tree of the dual graph (with a node for the outside) crossing every other edge first, and for each edge in
 // neither tree the cycle it closes in the primal tree. These cycles generate the first homology of the cut surface,
-// so while it has a handle, some of them cut it. Their simple cycles in the closed surface's numbering, shortest first.
+// so while it has a handle, some of them cut it. Their simple cycles in the closed surface's numbering, those with the
+// fewest vertices on the loops so far first (they leave the most room for the next loops), then shortest first.
 std::vector<Candidate> cotree_cycles(const LoopSurface& s, const LoopSet& set, bool keep_inside) {
   const CutMesh cut = cut_open(s.filled.positions, s.filled.faces, s.graph, set.seam(), false);
   const SurfaceGraph g = build_surface_graph(cut.positions, cut.faces);
@@ -499,7 +511,7 @@ std::vector<Candidate> cotree_cycles(const LoopSurface& s, const LoopSet& set, b
     else
       dual.unite(g.edge_faces[e][0], g.edge_faces[e][1]);
   }
-  std::vector<std::pair<double, std::vector<int>>> loops;
+  std::vector<std::pair<std::pair<int, double>, std::vector<int>>> loops;
   for (int e : rest) {
     const int f0 = g.edge_faces[e][0], f1 = g.edge_faces[e][1];
     if (dual.find(f0) != dual.find(f1)) {
@@ -519,7 +531,7 @@ std::vector<Candidate> cotree_cycles(const LoopSurface& s, const LoopSet& set, b
     for (int& v : cycle) v = cut.vertex_origin[v];
     for (std::vector<int>& c : simple_cycles(cycle)) {
       const double length = cycle_length(s.filled.positions, c);
-      loops.push_back({length, std::move(c)});
+      loops.push_back({{set.touched(c), length}, std::move(c)});
     }
   }
   std::stable_sort(loops.begin(), loops.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
@@ -528,16 +540,62 @@ std::vector<Candidate> cotree_cycles(const LoopSurface& s, const LoopSet& set, b
   return out;
 }
 
-// Completes the loops when some handle got none from its Reeb cycle: one cotree loop at a time, each on the surface
-// cut along all loops so far.
-void complete_with_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleLoopOptions& options,
-                                Stopwatch& clock) {
+// Adds cotree loops one at a time, each on the surface cut along all loops so far, until there are `genus` loops or
+// no cotree loop passes the checks.
+void add_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleLoopOptions& options,
+                      Stopwatch& clock) {
   while (static_cast<int>(set.loops.size()) < genus) {
     std::vector<Candidate> cycles = cotree_cycles(s, set, true);
     std::vector<Candidate> more = cotree_cycles(s, set, false);
     cycles.insert(cycles.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
     if (cycles.empty() || !take_loop(set, s, cycles, -1, options, clock)) return;
     clock.lap("loops");
+  }
+}
+
+// Completes the loops when some handle got none from its Reeb cycle. Cotree loops first; the cut surface always has
+// a non-separating cycle while its genus is above zero, but on a coarse mesh the loops so far can cover so many of
+// its vertices that every such cycle runs along a loop's edge or through two copies of one vertex. Then one loop is
+// taken out and the cotree loops are drawn again on the surface cut along the others (if those still cut one handle
+// each); the first removal that ends with more loops than before is kept, and this repeats while it helps.
+void complete_with_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleLoopOptions& options,
+                                Stopwatch& clock) {
+  add_cotree_loops(set, s, genus, options, clock);
+  while (static_cast<int>(set.loops.size()) < genus) {
+    const std::vector<HandleLoop> before = set.loops;
+    // First the loops that the rejected cotree cycles run along (without that loop, such a cycle may cut its
+    // handle), most often hit first, then the others, latest first.
+    std::vector<int> owner(static_cast<size_t>(s.graph.edge_count()), -1);
+    for (size_t k = 0; k < before.size(); ++k)
+      for (int e : cycle_edges(s.graph, before[k].vertices)) owner[e] = static_cast<int>(k);
+    std::vector<int> hits(before.size(), 0);
+    for (bool keep_inside : {true, false})
+      for (const Candidate& c : cotree_cycles(s, set, keep_inside)) {
+        std::vector<int> hit;
+        for (int e : cycle_edges(s.graph, c.vertices))
+          if (owner[e] >= 0) hit.push_back(owner[e]);
+        std::sort(hit.begin(), hit.end());
+        hit.erase(std::unique(hit.begin(), hit.end()), hit.end());
+        for (int k : hit) ++hits[k];
+      }
+    std::vector<std::pair<int, size_t>> order;
+    for (size_t k = 0; k < before.size(); ++k) order.push_back({-hits[k], before.size() - 1 - k});
+    std::sort(order.begin(), order.end());
+    bool improved = false;
+    for (size_t i = 0; i < order.size() && !improved; ++i) {
+      const size_t out = before.size() - 1 - order[i].second;
+      set.clear();
+      for (size_t k = 0; k < before.size(); ++k)
+        if (k != out) set.add(before[k]);
+      if (!set.each_cuts_a_handle()) continue;
+      add_cotree_loops(set, s, genus, options, clock);
+      improved = set.loops.size() > before.size();
+    }
+    if (!improved) {
+      set.clear();
+      for (const HandleLoop& loop : before) set.add(loop);
+      return;
+    }
   }
 }
 
@@ -591,6 +649,17 @@ HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::R
     for (HandleLoop& loop : first_pass) set.add(std::move(loop));
   }
   complete_with_cotree_loops(set, surface, result.genus, options, clock);
+  if (static_cast<int>(set.loops.size()) < result.genus) {
+    // The Reeb loops can sit so that no completion of them exists (on a coarse lattice they use up the vertices of
+    // the bars' joints); then cotree loops alone are tried, and kept if they are more.
+    std::vector<HandleLoop> reeb_route = std::move(set.loops);
+    set.clear();
+    complete_with_cotree_loops(set, surface, result.genus, options, clock);
+    if (set.loops.size() <= reeb_route.size()) {
+      set.clear();
+      for (HandleLoop& loop : reeb_route) set.add(std::move(loop));
+    }
+  }
   result.loops = std::move(set.loops);
   return result;
 }

@@ -18,7 +18,10 @@
 /// than before; a loop that crosses another at a vertex can keep the surface connected and cut no handle). Each is
 /// then optionally smoothed by a minimum cut (min_cut_smoothing), and kept smoothed only if the smoothed loop passes
 /// the same checks. Handles whose Reeb cycle gives no such loop get one from a tree-cotree decomposition of the
-/// surface cut open along the loops found so far (one at a time: each new loop changes that surface).
+/// surface cut open along the loops found so far (one at a time: each new loop changes that surface). Where no such
+/// loop passes the checks (on a coarse mesh the loops so far can cover nearly every vertex), one earlier loop is taken
+/// out and the rest redrawn from the cotree; and if the Reeb loops cannot be completed at all, cotree loops alone are
+/// used when they cut more handles.
 /// Nothing is cut: the loops are returned in the surface's own vertex numbering.
 
 #include <array>
