@@ -22,6 +22,7 @@ pybind11::dict component_cut_dict(const ComponentCut& c) {
   d["boundary_loops"] = c.boundary_loops;
   d["method"] = to_string(c.method);
   d["loops"] = c.loops;
+  d["cotree_loops"] = c.cotree_loops;
   d["reeb_loops"] =
       c.reeb_loops < 0 ? pybind11::object(pybind11::none()) : pybind11::object(pybind11::int_(c.reeb_loops));
   d["critical_points"] =

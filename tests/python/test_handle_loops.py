@@ -49,6 +49,7 @@ def test_every_handle_gets_one_loop_and_the_cut_is_a_disk(name, mode):
     assert c["method"] == "reeb", c["reason"]
     assert not c["reason"]
     assert (c["loops"], len(result["loops"])) == (genus, genus)
+    assert 0 <= c["cotree_loops"] <= genus
     assert c["disk"] is True
     assert not any(w["kind"] in ("cut_fallback", "cut_not_verified") for w in result["warnings"])
     seen = set()
@@ -78,3 +79,13 @@ def test_handles_only_leaves_one_connected_genus_zero_surface(name):
     V_cut[F_cut.reshape(-1)] = V[F.reshape(-1)]
     (after,) = genusmap.analyze(V_cut, F_cut)["components"]
     assert after["genus"] == 0 and after["boundary_loops"] > holes
+
+
+def test_loops_the_reeb_cycles_do_not_give_are_counted(meshes):
+    """eight's two Reeb cycles give both loops; on the unrefined n=3 lattice most come from the cotree completion."""
+    V, F = genusmap.read_mesh(meshes / "eight.off")
+    (c,) = genusmap.cut_handles(V, F)["components"]
+    assert (c["method"], c["loops"], c["cotree_loops"]) == ("reeb", 2, 0)
+    V, F = SHAPES["lattice 3"][0]()
+    (c,) = genusmap.cut_handles(V, F)["components"]
+    assert c["loops"] == 81 and c["cotree_loops"] > 0

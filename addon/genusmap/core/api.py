@@ -134,7 +134,7 @@ def cut_handles(V, F, tri_polygon=None, mode="lee", join="geodesic", handles_onl
     Returns a dict: ``seams`` int32 (k,2) input vertex pairs (mesh edges), ``loops`` (list of dicts ``vertices,
     kind`` ("handle" | "tunnel" | "unknown"), ``length, component, smoothed``), ``components`` (list of dicts ``index,
     genus, boundary_loops, method`` ("reeb" | "reeb+tree-cotree" | "tree-cotree" | "already-disk" | "single-cut" | "skipped"), ``loops,
-    reeb_loops, critical_points, disk, reason``), ``seam_length``, ``repairs``, ``warnings``, ``timings``. Lengths are
+    reeb_loops, cotree_loops`` (loops the Reeb cycles did not give, drawn from a tree-cotree decomposition), ``critical_points, disk, reason``), ``seam_length``, ``repairs``, ``warnings``, ``timings``. Lengths are
     in the units of V. Non-orientable components and components of zero area (collinear or coincident vertices) are
     skipped (method "skipped", reason given, and a warning).
     """

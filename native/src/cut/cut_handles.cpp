@@ -147,6 +147,7 @@ void cut_reeb_loops(ComponentWork& w, const ComponentTopology& component, Findin
   cc.critical_points = found.critical_points;
   cc.loops = static_cast<int>(found.loops.size());
   for (HandleLoop& h : found.loops) {
+    if (h.source == LoopSource::cotree) ++cc.cotree_loops;
     CutLoop loop;
     for (int e : cycle_edges(w.g, h.vertices)) w.seam[e] = 1;
     loop.length = w.mesh.frame.length(cycle_length(w.s.positions, h.vertices));  // in input units
@@ -188,6 +189,7 @@ void prefer_shorter_tree_cotree(ComponentWork& w) {
     w.seam = plain;
     w.loops.clear();
     w.cc.loops = 0;
+    w.cc.cotree_loops = 0;
     w.cc.method = CutMethod::tree_cotree;
     w.cc.reason += ", but the plain tree-cotree cut graph is shorter and was used";
   }
@@ -253,6 +255,7 @@ void cut_component(ComponentWork& w, const ComponentTopology& component, Finding
     w.seam = tree_cotree_cut(w.g, w.blocked);
     w.loops.clear();
     cc.loops = 0;
+    cc.cotree_loops = 0;
     cc.method = CutMethod::tree_cotree;
     clock.lap("tree-cotree");
     cc.disk = verify(w.s, w.g, w.seam, false);

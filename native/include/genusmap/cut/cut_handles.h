@@ -79,9 +79,10 @@ struct ComponentCut {
   int reeb_loops = -1;       ///< loops of the Reeb graph (-1: not computed)
   int critical_points = -1;  ///< critical vertices of the field
   CutMethod method = CutMethod::skipped;
-  int loops = 0;       ///< handle loops cut
-  bool disk = false;   ///< verified: the cut-open component is one disk (or, handles only: genus 0, connected)
-  std::string reason;  ///< why the fallback was used or the component skipped; empty otherwise
+  int loops = 0;         ///< handle loops cut
+  int cotree_loops = 0;  ///< of those, loops the Reeb cycles did not give, drawn from a tree-cotree decomposition
+  bool disk = false;     ///< verified: the cut-open component is one disk (or, handles only: genus 0, connected)
+  std::string reason;    ///< why the fallback was used or the component skipped; empty otherwise
 };
 
 /// A handle cut. cut_handles numbers its vertices by the Mesh (split vertices of the repaired surface);
