@@ -20,43 +20,12 @@ namespace {
 // surface of genus k. Quads split into two triangles.
 std::pair<RowMatrixX3d, RowMatrixX3i> holed_plate(int holes, int res) {
   const int nx = (2 * holes + 1) * res, ny = 3 * res, nz = res;
-  auto solid = [&](int x, int y, int z) {
-    if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) return false;
-    const int cx = x / res, cy = y / res;
-    return !(cy == 1 && cx % 2 == 1);
-  };
-  std::map<std::array<int, 3>, int> index;
-  std::vector<std::array<double, 3>> points;
-  std::vector<std::array<int, 3>> tris;
-  auto vertex = [&](int x, int y, int z) {
-    auto [it, fresh] = index.insert({{x, y, z}, static_cast<int>(points.size())});
-    if (fresh) points.push_back({double(x), double(y), double(z)});
-    return it->second;
-  };
-  auto quad = [&](std::array<int, 3> a, std::array<int, 3> b, std::array<int, 3> c, std::array<int, 3> d) {
-    const int va = vertex(a[0], a[1], a[2]), vb = vertex(b[0], b[1], b[2]), vc = vertex(c[0], c[1], c[2]),
-              vd = vertex(d[0], d[1], d[2]);
-    tris.push_back({va, vb, vc});
-    tris.push_back({va, vc, vd});
-  };
+  std::set<Cell> cells;
   for (int x = 0; x < nx; ++x)
     for (int y = 0; y < ny; ++y)
-      for (int z = 0; z < nz; ++z) {
-        if (!solid(x, y, z)) continue;
-        // outward faces, counter-clockwise seen from outside
-        if (!solid(x - 1, y, z)) quad({x, y, z}, {x, y, z + 1}, {x, y + 1, z + 1}, {x, y + 1, z});
-        if (!solid(x + 1, y, z)) quad({x + 1, y, z}, {x + 1, y + 1, z}, {x + 1, y + 1, z + 1}, {x + 1, y, z + 1});
-        if (!solid(x, y - 1, z)) quad({x, y, z}, {x + 1, y, z}, {x + 1, y, z + 1}, {x, y, z + 1});
-        if (!solid(x, y + 1, z)) quad({x, y + 1, z}, {x, y + 1, z + 1}, {x + 1, y + 1, z + 1}, {x + 1, y + 1, z});
-        if (!solid(x, y, z - 1)) quad({x, y, z}, {x, y + 1, z}, {x + 1, y + 1, z}, {x + 1, y, z});
-        if (!solid(x, y, z + 1)) quad({x, y, z + 1}, {x + 1, y, z + 1}, {x + 1, y + 1, z + 1}, {x, y + 1, z + 1});
-      }
-  RowMatrixX3d V(static_cast<Eigen::Index>(points.size()), 3);
-  for (size_t i = 0; i < points.size(); ++i)
-    V.row(static_cast<Eigen::Index>(i)) << points[i][0], points[i][1], points[i][2];
-  RowMatrixX3i F(static_cast<Eigen::Index>(tris.size()), 3);
-  for (size_t i = 0; i < tris.size(); ++i) F.row(static_cast<Eigen::Index>(i)) << tris[i][0], tris[i][1], tris[i][2];
-  return {V, F};
+      for (int z = 0; z < nz; ++z)
+        if (!(y / res == 1 && (x / res) % 2 == 1)) cells.insert({x, y, z});
+  return voxel_surface(cells);
 }
 
 // Independent of the cut code's own verification: cut the whole mesh along the seams and analyse the result.
