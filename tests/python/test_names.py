@@ -8,6 +8,7 @@ import pytest
 import genusmap
 from genusmap.core import api
 from genusmap.core.native import module
+from test_cut_handles import cut_open
 
 # option -> the API tuple built from the native table
 API_TUPLES = {
@@ -103,6 +104,21 @@ def test_every_unwrap_method_name_selects_that_map(method):
     assert result["metrics"]["flipped"] == 0
 
 
+def test_the_method_names_give_different_maps():
+    """Each name selects its own map, not a label on a shared one: on the cap over an ellipse (unequal edges, so the
+    weights of every method differ) no two methods give the same shape of UV layout."""
+    V, F = disk()
+    layouts = {}
+    for method in api.UNWRAP_METHODS:
+        uv = genusmap.unwrap(V, F, method=method, pack=False, target_energy=0.0)["uv"].reshape(-1, 2)
+        uv = uv - uv.mean(axis=0)
+        layouts[method] = np.sort(np.linalg.norm(uv, axis=1) / np.linalg.norm(uv, axis=1).max())
+    names = list(layouts)
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            assert np.abs(layouts[a] - layouts[b]).max() > 1e-6, (a, b)
+
+
 def test_auto_selects_the_refined_map():
     V, F = disk()
     charts = genusmap.unwrap(V, F, method="auto", target_energy=0.0)["charts"]
@@ -145,6 +161,11 @@ def test_every_cut_mode_and_join_name_is_accepted(mode, join):
         components = result["components"] if "components" in result else result["cut"]
         assert [c["disk"] for c in components] == [True]
         assert pairs(result["seams"]) <= input_edges(F)
+        F_cut, _ = cut_open(F, result["seams"])  # checked here, not by the library's own flag
+        V_cut = np.zeros((F_cut.max() + 1, 3))
+        V_cut[F_cut.reshape(-1)] = V[F.reshape(-1)]
+        (opened,) = genusmap.analyze(V_cut, F_cut)["components"]
+        assert (opened["euler_characteristic"], opened["boundary_loops"]) == (1, 1)
 
 
 # -------------------------------------------------------------------------------------- wrong names and keys
