@@ -21,10 +21,7 @@ class AnalysisPlan:
 def plan_analysis(obj, depsgraph=None, use_modifiers=False, weld=False):
     """Read ``obj`` for the analysis (main thread). Raises ValueError naming the object if it has no faces."""
     arrays = mesh_io.read_object(obj, depsgraph=depsgraph, use_modifiers=use_modifiers)
-    if len(arrays.triangles) == 0:
-        raise ValueError(
-            f"'{obj.name}' has no faces to analyze ({len(arrays.vertices)} vertices, {arrays.polygon_count} faces)"
-        )
+    mesh_io.require_faces(obj, arrays, "analyze")
     return AnalysisPlan(name=obj.name, arrays=arrays, use_modifiers=bool(use_modifiers), weld=bool(weld))
 
 

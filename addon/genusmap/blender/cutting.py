@@ -37,14 +37,9 @@ class CutPlan:
 def read_cut(obj, clear_seams=True, mode="lee", join="geodesic", handles_only=False, smoothing=True, weld=False):
     """Read ``obj`` for a cut (main thread, writes nothing). Raises ValueError naming the object if its mesh is
     linked from a library or has no faces."""
-    if obj.data.library is not None:
-        raise ValueError(f"'{obj.name}': its mesh is linked from the library '{obj.data.library.filepath}' "
-                         "and cannot be changed")
+    mesh_io.writable_mesh(obj)
     arrays = mesh_io.read_object(obj)
-    if len(arrays.triangles) == 0:
-        raise ValueError(
-            f"'{obj.name}' has no faces to cut ({len(arrays.vertices)} vertices, {arrays.polygon_count} faces)"
-        )
+    mesh_io.require_faces(obj, arrays, "cut")
     return CutPlan(
         obj=obj,
         name=obj.name,

@@ -63,6 +63,24 @@ def read_mesh_datablock(mesh, source="mesh"):
     )
 
 
+def writable_mesh(obj):
+    """The mesh of ``obj`` after checking it may be changed. Raises ValueError naming the object when ``obj`` is no
+    mesh or its mesh is linked from a library."""
+    if obj.type != "MESH":
+        raise ValueError(f"object '{obj.name}' is a {obj.type.lower()}, not a mesh")
+    if obj.data.library is not None:
+        raise ValueError(f"'{obj.name}': its mesh is linked from the library '{obj.data.library.filepath}' "
+                         "and cannot be changed")
+    return obj.data
+
+
+def require_faces(obj, arrays, task):
+    """Raises ValueError naming ``obj`` when its arrays have no triangles: there is nothing to ``task``."""
+    if len(arrays.triangles) == 0:
+        raise ValueError(f"'{obj.name}' has no faces to {task} ({len(arrays.vertices)} vertices, "
+                         f"{arrays.polygon_count} faces)")
+
+
 def read_object(obj, depsgraph=None, use_modifiers=False):
     """Arrays of the mesh object ``obj`` as the user sees it (object or edit mode).
 

@@ -11,6 +11,7 @@ import bpy
 import numpy as np
 
 from .. import seams
+from . import mesh_io
 
 FLOAT32_MAX = float(np.finfo(np.float32).max)
 
@@ -102,12 +103,7 @@ def add_shape_key(obj, name, positions):
     Raises ValueError, with the object unchanged, when ``obj`` is no mesh, is in edit mode (leaving it would drop
     the key), its mesh is linked from a library, or ``positions`` has another shape or values float32 cannot hold.
     """
-    if obj.type != "MESH":
-        raise ValueError(f"'{obj.name}' is a {obj.type.lower()}, not a mesh: it cannot take a shape key")
-    mesh = obj.data
-    if mesh.library is not None:
-        raise ValueError(f"'{obj.name}': its mesh is linked from the library '{mesh.library.filepath}' and cannot be "
-                         "changed")
+    mesh = mesh_io.writable_mesh(obj)
     if mesh.is_editmode:
         raise ValueError(f"'{obj.name}' is in edit mode: shape keys are added in object mode")
     try:

@@ -131,19 +131,10 @@ def plan_unwrap(obj, seams_mode="auto", uv_layer="", selected_only=None):
     """
     if seams_mode not in SEAMS_MODES:
         raise ValueError(f"seams mode must be one of {', '.join(SEAMS_MODES)}, got '{seams_mode}'")
-    if obj.type != "MESH":
-        raise ValueError(f"object '{obj.name}' is a {obj.type.lower()}, not a mesh")
-    mesh = obj.data
-    if mesh.library is not None:
-        raise ValueError(f"'{obj.name}': its mesh is linked from the library '{mesh.library.filepath}' "
-                         "and cannot be changed")
-    edit_mode = mesh.is_editmode
+    edit_mode = mesh_io.writable_mesh(obj).is_editmode
     data, previous_uv = read_mesh_data(obj, uv_layer)
     arrays = data.arrays
-    if len(arrays.triangles) == 0:
-        raise ValueError(
-            f"'{obj.name}' has no faces to unwrap ({len(arrays.vertices)} vertices, {arrays.polygon_count} faces)"
-        )
+    mesh_io.require_faces(obj, arrays, "unwrap")
     if selected_only is None:
         selected_only = edit_mode
     if selected_only:

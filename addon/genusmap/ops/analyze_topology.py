@@ -36,14 +36,8 @@ class GENUSMAP_OT_analyze_topology(job.JobOperator, bpy.types.Operator):
     def plan_run(self, context):
         objects = analysis.mesh_objects_in_context(context)
         depsgraph = context.evaluated_depsgraph_get() if self.use_modifiers else None
-        planning = job.Planning(plans=[], objects=len(objects))
-        for obj in objects:
-            try:
-                planning.plans.append(analysis.plan_analysis(obj, depsgraph=depsgraph,
-                                                             use_modifiers=self.use_modifiers, weld=self.weld))
-            except (ValueError, RuntimeError) as error:
-                planning.failures.append(str(error))
-        return planning
+        return job.Planning.of_each(objects, lambda obj: analysis.plan_analysis(
+            obj, depsgraph=depsgraph, use_modifiers=self.use_modifiers, weld=self.weld))
 
     @staticmethod
     def compute_plan(plan, progress):

@@ -60,13 +60,7 @@ opens each component into one disk (ready for unwrapping)"""
         objects = analysis.mesh_objects_in_context(context)
         options = dict(clear_seams=self.clear_seams, mode=self.loop_style.lower(), join=self.join.lower(),
                        handles_only=self.handles_only, smoothing=self.smoothing)
-        planning = job.Planning(plans=[], objects=len(objects))
-        for obj in objects:
-            try:
-                planning.plans.append(cutting.read_cut(obj, **options))
-            except (ValueError, RuntimeError) as error:
-                planning.failures.append(str(error))
-        return planning
+        return job.Planning.of_each(objects, lambda obj: cutting.read_cut(obj, **options))
 
     @staticmethod
     def compute_plan(plan, progress):

@@ -41,6 +41,18 @@ class Planning:
     notes: list = field(default_factory=list)  # (level, text)
     objects: int = 0
 
+    @classmethod
+    def of_each(cls, objects, plan_one):
+        """The plans of ``plan_one(obj)`` for every object; an object it refuses (ValueError or RuntimeError) adds its
+        message to the failures instead."""
+        planning = cls(plans=[], objects=len(objects))
+        for obj in objects:
+            try:
+                planning.plans.append(plan_one(obj))
+            except (ValueError, RuntimeError) as error:
+                planning.failures.append(str(error))
+        return planning
+
 
 class JobOperator:
     """Mixin of the genusmap operators (listed before ``bpy.types.Operator``). See the module docstring."""
