@@ -19,17 +19,6 @@ namespace genusmap {
 
 namespace {
 
-// Adds each stage's time to the stage of that name in `out`.
-void add_timings(std::vector<StageTime>& out, const std::vector<StageTime>& stages) {
-  for (const StageTime& t : stages) {
-    auto it = std::find_if(out.begin(), out.end(), [&](const StageTime& o) { return o.stage == t.stage; });
-    if (it == out.end())
-      out.push_back(t);
-    else
-      it->seconds += t.seconds;
-  }
-}
-
 // The component cut along `seam` is one disk (handles_only: one genus-0 surface, chi + loops = 2), read from the cut
 // surface's edge graph.
 bool verify(const Submesh& s, const SurfaceGraph& g, const std::vector<char>& seam, bool handles_only) {

@@ -593,17 +593,6 @@ RowMatrixX2d map_or_fall_back(const Chart& c, const SurfaceGraph& g, const std::
   return uv;
 }
 
-// Adds each stage's time to the stage of that name in `timings` (or appends it).
-void add_timings(std::vector<StageTime>& timings, const std::vector<StageTime>& more) {
-  for (const StageTime& t : more) {
-    auto it = std::find_if(timings.begin(), timings.end(), [&](const StageTime& x) { return x.stage == t.stage; });
-    if (it == timings.end())
-      timings.push_back(t);
-    else
-      it->seconds += t.seconds;
-  }
-}
-
 // Scales the chart's map to its 3D area and measures it into report.metrics; `real` labels the mesh's faces 0 and
 // cone faces -1. A map that is not bijective gets a warning.
 void measure_chart(const Chart& c, const std::vector<int>& loop, const VectorXi& real, int i, int first_face,

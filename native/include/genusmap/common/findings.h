@@ -3,6 +3,7 @@
 /// What a stage of the library found or changed in the user's data: repairs it made and warnings it raises.
 /// Every algorithm reports through these instead of printing.
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,6 +23,17 @@ struct StageTime {
   std::string stage;
   double seconds;
 };
+
+/// Adds each stage's time of `more` to the stage of that name in `timings`, or appends it.
+inline void add_timings(std::vector<StageTime>& timings, const std::vector<StageTime>& more) {
+  for (const StageTime& t : more) {
+    auto it = std::find_if(timings.begin(), timings.end(), [&](const StageTime& x) { return x.stage == t.stage; });
+    if (it == timings.end())
+      timings.push_back(t);
+    else
+      it->seconds += t.seconds;
+  }
+}
 
 /// Repairs made and warnings raised while building or analysing a mesh, plus stage timings.
 struct Findings {
