@@ -37,8 +37,7 @@ class UnwrapSettings:
         """Keyword arguments of ``genusmap.unwrap`` (all but the mesh, seams, packing and progress)."""
         return dict(method=str(self.method), iterations=int(self.iterations), fill_holes=bool(self.keep_holes),
                     conformal_weight=float(self.angle_weight),
-                    max_cones=DEFAULT_MAX_CONES if self.cone_seams else 0, user_seams_only=not self.cone_seams,
-                    max_scale=float(self.max_stretch),
+                    max_cones=DEFAULT_MAX_CONES if self.cone_seams else 0, max_scale=float(self.max_stretch),
                     target_energy=float(self.target_distortion))
 
 

@@ -46,7 +46,6 @@ const OptionFields<UnwrapOptions>& unwrap_fields() {
       {"fill_holes", field(&UnwrapOptions::fill_holes)},
       {"max_cones", field(&UnwrapOptions::cones, &ConeOptions::max_cones)},
       {"max_scale", field(&UnwrapOptions::cones, &ConeOptions::max_scale)},
-      {"user_seams_only", field(&UnwrapOptions::cones, &ConeOptions::user_seams_only)},
       {"target_energy", field(&UnwrapOptions::target_energy)},
       {"balance_steps", field(&UnwrapOptions::balance_steps)},
       {"mode", field(&UnwrapOptions::cut, &CutOptions::loop_style)},

@@ -801,7 +801,7 @@ TEST(DistortionCones, PlacerResumesFromAnyConesAndSkipsExcludedVertices) {
   EXPECT_THROW(placer.extend({d.loop[0]}, 1, 4.0), std::invalid_argument);  // a boundary vertex is no cone
 }
 
-TEST(Unwrap, ConesAreAddedOnTopOfUserSeamsUnlessUserSeamsOnly) {
+TEST(Unwrap, ConesAreAddedOnTopOfUserSeamsUnlessMaxConesIsZero) {
   const auto a = analyse_file("camelhead.off");  // a disk: no seam is needed, the cones lower the distortion
   const std::vector<std::array<int, 2>> none;    // the user's seams: none
   UnwrapOptions options;
@@ -814,16 +814,13 @@ TEST(Unwrap, ConesAreAddedOnTopOfUserSeamsUnlessUserSeamsOnly) {
   EXPECT_EQ(coned.metrics.overlaps, 0);
   EXPECT_LE(coned.metrics.quasi_conformal_mean, 1.05);
   EXPECT_LE(coned.metrics.symmetric_dirichlet, 4.4);
-  options.cones.user_seams_only = true;
+  options.cones.max_cones = 0;
   const UnwrapResult only = unwrap(a.mesh, a.triangles.faces, options, &none);
   EXPECT_TRUE(only.seams.empty());
   EXPECT_TRUE(only.cone_seams.empty());
   EXPECT_EQ(only.charts[0].cones, 0);
   EXPECT_EQ(only.metrics.flipped, 0);
   EXPECT_GT(only.metrics.quasi_conformal_mean, 1.15);
-  // the flag is about the user's seams: automatic seams still get cones
-  const UnwrapResult automatic = unwrap(a.mesh, a.triangles.faces, options);
-  EXPECT_GT(automatic.charts[0].cones, 0);
   // the chart that stays far from isometric without cones says so, with its energy and the target
   const Finding* above = test::find_kind(only.findings.warnings, "above_target_energy");
   ASSERT_NE(above, nullptr);

@@ -119,23 +119,11 @@ def test_cones_on_top_of_seams_lower_the_energy_of_a_long_limbed_shape():
     cut = genusmap.cut_handles(V, F)
     plain = genusmap.unwrap(V, F, seams=cut["seams"], max_cones=0)
     coned = genusmap.unwrap(V, F, seams=cut["seams"])
-    assert len(plain["cone_seams"]) == 0
+    assert len(plain["cone_seams"]) == 0  # max_cones=0: the charts are exactly the cut's
+    assert {tuple(sorted(e)) for e in plain["seams"].tolist()} == {tuple(sorted(e)) for e in cut["seams"].tolist()}
     assert sum(c["cones"] for c in coned["charts"]) >= 4
     assert coned["metrics"]["symmetric_dirichlet"] < 0.5 * plain["metrics"]["symmetric_dirichlet"]
     assert coned["metrics"]["quasi_conformal_max"] < plain["metrics"]["quasi_conformal_max"]
-
-
-def test_user_seams_only_keeps_the_charts_exactly_as_the_seams_make_them():
-    V, F, _ = generated("animal")
-    cut = genusmap.cut_handles(V, F)
-    given = {tuple(sorted(e)) for e in cut["seams"].tolist()}
-    only = genusmap.unwrap(V, F, seams=cut["seams"], user_seams_only=True)
-    assert len(only["cone_seams"]) == 0 and all(c["cones"] == 0 for c in only["charts"])
-    assert {tuple(sorted(e)) for e in only["seams"].tolist()} == given
-    coned = genusmap.unwrap(V, F, seams=cut["seams"])
-    assert len(coned["cone_seams"]) > 0
-    with pytest.raises(ValueError, match="user_seams_only"):
-        genusmap.unwrap(V, F, seams=cut["seams"], user_seams_only="yes")
 
 
 def test_max_scale_changes_the_result():

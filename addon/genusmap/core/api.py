@@ -173,7 +173,7 @@ def cut_open(V, F, seams, weld=False):
 def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle", spacing="arc_length", iterations=30,
            pack=True, margin=0.01, weld=False, mode="lee", join="geodesic", prevent_overlap=True, tolerance=1e-3,
            conformal_weight=0.0, fill_holes=True, max_cones=12, max_scale=4.0, target_energy=4.4,
-           balance_steps=3, user_seams_only=False, progress=None):
+           balance_steps=3, progress=None):
     """UV-unwrap a triangle mesh of any genus into bijective disk charts.
 
     Charts: with ``seams=None`` every component is cut into one disk by ``cut_handles`` (``mode``, ``join`` as there);
@@ -191,8 +191,8 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
         conformal map would scale lengths by more than ``max_scale`` and cut to the chart's boundary
         (``cone_seams``), until no part is predicted beyond it (at most ``max_cones`` per chart); a cone set is kept
         only if the cut chart's conformal map is bijective, else the next candidate is tried. Cones are added on top
-        of given ``seams`` too (e.g. those of ``cut_handles``); ``user_seams_only=True`` keeps the charts exactly as
-        the seams (and any handle cuts) make them. A chart that stays above ``target_energy`` is named in a
+        of given ``seams`` too (e.g. those of ``cut_handles``); ``max_cones=0`` keeps the charts exactly as the
+        seams (and any handle cuts) make them. A chart that stays above ``target_energy`` is named in a
         ``above_target_energy`` warning with the value it reached. The
         start is boundary first flattening whose boundary scale is chosen by ``balance_steps`` conjugate-gradient
         steps to even out the area scale (0: the boundary lengths kept), or a map onto a circle when that is lower
@@ -239,9 +239,8 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
     conformal_weight = arrays.float_option("conformal_weight", conformal_weight, 0.0, CONFORMAL_WEIGHT_MAX)
     max_scale = arrays.float_option("max_scale", max_scale, lo=1.0)
     target_energy = arrays.float_option("target_energy", target_energy, lo=0.0)
-    pack, weld, prevent_overlap, fill_holes, user_seams_only = (arrays.bool_option(name, value) for name, value in (
-        ("pack", pack), ("weld", weld), ("prevent_overlap", prevent_overlap), ("fill_holes", fill_holes),
-        ("user_seams_only", user_seams_only)))
+    pack, weld, prevent_overlap, fill_holes = (arrays.bool_option(name, value) for name, value in (
+        ("pack", pack), ("weld", weld), ("prevent_overlap", prevent_overlap), ("fill_holes", fill_holes)))
     if progress is not None and not callable(progress):
         raise ValueError("progress must be callable (fraction, stage) -> bool")
     native = module()
@@ -250,8 +249,7 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
                                spacing=spacing, iterations=iterations, pack=pack, margin=margin, mode=mode, join=join,
                                prevent_overlap=prevent_overlap, tolerance=tolerance,
                                conformal_weight=conformal_weight, fill_holes=fill_holes, max_cones=max_cones,
-                               max_scale=max_scale, target_energy=target_energy, balance_steps=balance_steps,
-                               user_seams_only=user_seams_only)
+                               max_scale=max_scale, target_energy=target_energy, balance_steps=balance_steps)
     except native.Cancelled:
         raise Cancelled("unwrap was cancelled") from None
     result["uv"] = np.ascontiguousarray(result["uv"]).reshape(-1, 3, 2)

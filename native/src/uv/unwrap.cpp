@@ -850,12 +850,11 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   ChartSet cs = chart_set(cut_into_disks(mesh, w, options, seams, flags, result, clock));
   clock.lap("charts");
 
-  // 2b. Distortion cones in the disk charts, for the methods with a free boundary: with automatic seams, and on top
-  //     of the user's (e.g. Cut Handles') unless options.cones.user_seams_only.
+  // 2b. Distortion cones in the disk charts, for the methods with a free boundary: with automatic seams and on top of
+  //     the user's (e.g. Cut Handles'); max_cones = 0 keeps the charts exactly as the seams make them.
   const bool free_boundary = options.method == UnwrapMethod::automatic || options.method == UnwrapMethod::conformal ||
                              options.method == UnwrapMethod::boundary_first;
-  if ((!seams || !options.cones.user_seams_only) && free_boundary && options.cones.max_cones > 0)
-    add_cones(w, options, cs, flags, clock);
+  if (free_boundary && options.cones.max_cones > 0) add_cones(w, options, cs, flags, clock);
 
   // 3. Map every chart.
   MappedCharts mapped = map_charts(mesh, w, cs, options, result);

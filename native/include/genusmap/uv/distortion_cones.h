@@ -21,12 +21,10 @@
 namespace genusmap {
 
 struct ConeOptions {
-  int max_cones = 12;            ///< most cones per disk (0: none)
-  double max_scale = 4.0;        ///< stop once the predicted length scale factor stays within [1/max_scale, max_scale]
-  bool user_seams_only = false;  ///< unwrap with seams given: no cones (the charts are the seams' and handle cuts');
-                                 ///< false: cones are added in those charts too, as with automatic seams
-  int max_rejected = 12;  ///< unwrap: candidates whose cut disk does not map bijectively, each replaced by the next
-                          ///< candidate, before the search stops (each costs a few conformal maps of the disk)
+  int max_cones = 12;      ///< most cones per disk (0: none)
+  double max_scale = 4.0;  ///< stop once the predicted length scale factor stays within [1/max_scale, max_scale]
+  int max_rejected = 12;   ///< unwrap: candidates whose cut disk does not map bijectively, each replaced by the next
+                           ///< candidate, before the search stops (each costs a few conformal maps of the disk)
 };
 
 struct DistortionCones {
