@@ -760,6 +760,53 @@ TEST(SparseSolver, GivenOrderSolvesTheSameSystem) {
   EXPECT_THROW(ordered.factor(A, {0, 1, 2, 4}), std::invalid_argument);
 }
 
+TEST(ConePlacer, LendsItsFactorizationToTheDiskCutAlongTheConeSeams) {
+  // BFF of the cut disk solving with the cone prediction's factorization (its interior block restricted in place)
+  // gives the map of BFF's own factorization; afterwards the placer predicts as a fresh one does.
+  const Disk d = camelhead();
+  ConeOptions options;
+  ConePlacer placer(d.V, d.F, d.graph, d.loop);
+  const std::vector<int> cones = placer.extend({}, options.max_cones, options.max_scale);
+  ASSERT_GE(cones.size(), 2u);
+  const ConeJoin joined = join_cones(d.graph, d.loop, cones);
+  std::vector<char> seam(static_cast<size_t>(d.graph.edge_count()), 0);
+  for (const auto& [a, b] : joined.seams) seam[find_edge(d.graph, a, b)] = 1;
+  const CutMesh cut = cut_open(d.V, d.F, d.graph, seam, /*analyse=*/false);
+  const SurfaceGraph cg = build_surface_graph(cut.positions, cut.faces);
+  const std::vector<int> loop = boundary_loops(cg).at(0);
+  const Eigen::Index n = cut.vertex_origin.size();
+  std::vector<char> inside(static_cast<size_t>(n), 1), kept(static_cast<size_t>(d.V.rows()), 0);
+  for (int v : loop) inside[v] = 0;
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (inside[v]) kept[cut.vertex_origin[v]] = 1;
+  LentFactor lent = placer.lend_factor(kept);
+  ASSERT_NE(lent.solver, nullptr);
+  std::vector<int> row(static_cast<size_t>(n), -1);
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (inside[v]) row[v] = lent.row[cut.vertex_origin[v]];
+  lent.row = row;
+  const BoundaryFirstFlattening own(cut.positions, cut.faces, cg, loop);
+  const BoundaryFirstFlattening borrowed(cut.positions, cut.faces, cg, loop, 0.0, {}, &lent);
+  const Eigen::VectorXd g_own = own.area_balanced_scale(3), g_borrowed = borrowed.area_balanced_scale(3);
+  EXPECT_LT((g_own - g_borrowed).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + g_own.cwiseAbs().maxCoeff()));
+  const RowMatrixX2d a = own.flatten(g_own), b = borrowed.flatten(g_own);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-9 * a.cwiseAbs().maxCoeff());
+  // a lent factor that misses an interior vertex is ignored (BFF factors its own): the same map
+  LentFactor partial = lent;
+  partial.row[std::find(inside.begin(), inside.end(), 1) - inside.begin()] = -1;
+  const RowMatrixX2d c = BoundaryFirstFlattening(cut.positions, cut.faces, cg, loop, 0.0, {}, &partial).flatten();
+  EXPECT_LT((own.flatten() - c).cwiseAbs().maxCoeff(), 1e-9 * a.cwiseAbs().maxCoeff());
+  // The placer after lending: a prediction that needs new Green's functions (the first cone excluded) restores the
+  // full block, so it matches a fresh placer's.
+  std::vector<char> excluded(static_cast<size_t>(d.V.rows()), 0);
+  excluded[cones[0]] = 1;
+  ConePlacer fresh(d.V, d.F, d.graph, d.loop);
+  const std::vector<int> other = placer.extend({}, options.max_cones, options.max_scale, excluded);
+  EXPECT_EQ(other, fresh.extend({}, options.max_cones, options.max_scale, excluded));
+  EXPECT_NEAR(placer.scale(other), fresh.scale(other), 1e-9 * fresh.scale(other));
+  EXPECT_EQ(placer.lend_factor({}).solver, nullptr);  // one flag per disk vertex, or nothing is lent
+}
+
 TEST(DistortionCones, SeamsNeverUseBlockedEdges) {
   const Disk d = camelhead();
   const DistortionCones free = distortion_cones(d.V, d.F, d.graph, d.loop, ConeOptions{});

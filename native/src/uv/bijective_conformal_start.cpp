@@ -10,12 +10,13 @@ namespace genusmap::uv_internal {
 
 RowMatrixX2d bijective_conformal_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                                        const SurfaceGraph& graph, const std::vector<int>& loop, int balance_steps,
-                                       std::string* name, const std::vector<int>& vertex_rank) {
+                                       std::string* name, const std::vector<int>& vertex_rank, const LentFactor* lent) {
   constexpr double kClamp = 1e-2;  // of the mean weight: enough to undo the flips seen on low-poly meshes (suzanne)
   for (double clamp : {0.0, kClamp}) {
     std::unique_ptr<BoundaryFirstFlattening> bff;
     try {
-      bff = std::make_unique<BoundaryFirstFlattening>(V, F, graph, loop, clamp, vertex_rank);
+      bff = std::make_unique<BoundaryFirstFlattening>(V, F, graph, loop, clamp, vertex_rank,
+                                                      clamp == 0.0 ? lent : nullptr);
     } catch (const std::runtime_error&) {
       continue;
     }

@@ -18,8 +18,53 @@ struct BoundaryFirstFlattening::Data {
   Eigen::VectorXd length;                 // 3D length of boundary edge i: loop[i] -> loop[i + 1]
   Eigen::VectorXd area;                   // per vertex: a third of its triangles' areas
   Eigen::VectorXd u0;                     // interior log scale for u_B = 0
-  SparseSolver solver;
+  SparseSolver own;
+  const LentFactor* lent = nullptr;  // if set, interior unknown i is row lent_row[i] of its factorization
+  std::vector<int> lent_row;
   int n = 0;
+
+  // Solves A_II x = b (one column per right-hand side).
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const {
+    if (!lent) return own.solve(b);
+    Eigen::MatrixXd placed = Eigen::MatrixXd::Zero(lent->rows, b.cols());
+    for (int i = 0; i < interior(); ++i) placed.row(lent_row[i]) = b.row(i);
+    const Eigen::MatrixXd x = lent->solver->solve(placed);
+    Eigen::MatrixXd out(interior(), b.cols());
+    for (int i = 0; i < interior(); ++i) out.row(i) = x.row(lent_row[i]);
+    return out;
+  }
+  // Uses `factor` if it has a distinct row for every interior unknown.
+  bool borrow(const LentFactor& factor) {
+    if (!factor.solver || factor.row.size() != static_cast<size_t>(n)) return false;
+    std::vector<char> used(static_cast<size_t>(factor.rows), 0);
+    lent_row.resize(static_cast<size_t>(interior()));
+    for (int i = 0; i < interior(); ++i) {
+      const int r = factor.row[lap.interior_vertex[i]];
+      if (r < 0 || r >= factor.rows || used[r]) return false;
+      used[r] = 1;
+      lent_row[i] = r;
+    }
+    lent = &factor;
+    return true;
+  }
+  // Factors A_II, in the order of `vertex_rank` where it ranks every interior unknown distinctly.
+  void factor(const std::vector<int>& vertex_rank) {
+    std::vector<int> order;  // interior unknowns by rank
+    if (vertex_rank.size() == static_cast<size_t>(n)) {
+      std::vector<std::pair<int, int>> ranked;
+      ranked.reserve(static_cast<size_t>(interior()));
+      for (int i = 0; i < interior(); ++i) ranked.push_back({vertex_rank[lap.interior_vertex[i]], i});
+      std::sort(ranked.begin(), ranked.end());
+      bool distinct = !ranked.empty() && ranked[0].first >= 0;
+      for (size_t j = 1; j < ranked.size() && distinct; ++j) distinct = ranked[j].first != ranked[j - 1].first;
+      if (distinct)
+        for (const auto& r : ranked) order.push_back(r.second);
+    }
+    if (order.empty())
+      own.factor(lap.Aii);
+    else
+      own.factor(lap.Aii, order);
+  }
 
   int interior() const { return lap.interior(); }
   int k() const { return static_cast<int>(loop.size()); }
@@ -33,7 +78,7 @@ struct BoundaryFirstFlattening::Data {
   // Harmonic extension of boundary values g, interior part: A_II h = -A_IB g.
   Eigen::VectorXd extend(const Eigen::VectorXd& g) const {
     if (interior() == 0) return Eigen::VectorXd();
-    return solver.solve(-(lap.Aib * g)).col(0);
+    return solve(-(lap.Aib * g)).col(0);
   }
   // H^T y for the operator g -> full u of the harmonic extension: y_B - A_BI A_II^-1 y_I.
   Eigen::VectorXd extend_transposed(const Eigen::VectorXd& y) const {
@@ -42,7 +87,7 @@ struct BoundaryFirstFlattening::Data {
     if (interior() == 0) return out;
     Eigen::VectorXd yi(interior());
     for (int i = 0; i < interior(); ++i) yi[i] = y[lap.interior_vertex[i]];
-    out -= lap.Aib.transpose() * solver.solve(yi).col(0);
+    out -= lap.Aib.transpose() * solve(yi).col(0);
     return out;
   }
 };
@@ -50,7 +95,7 @@ struct BoundaryFirstFlattening::Data {
 BoundaryFirstFlattening::BoundaryFirstFlattening(const Eigen::Ref<const RowMatrixX3d>& V,
                                                  const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
                                                  const std::vector<int>& loop, double clamp,
-                                                 const std::vector<int>& vertex_rank)
+                                                 const std::vector<int>& vertex_rank, const LentFactor* lent)
     : d_(std::make_unique<Data>()) {
   const int k = static_cast<int>(loop.size());
   if (k < 3) throw std::invalid_argument("boundary first flattening needs a boundary loop of at least 3 vertices");
@@ -71,22 +116,8 @@ BoundaryFirstFlattening::BoundaryFirstFlattening(const Eigen::Ref<const RowMatri
   // Scale factor inside for u_B = 0: A_II u_I = -K_I.
   d.u0 = Eigen::VectorXd::Zero(d.interior());
   if (d.interior() > 0) {
-    std::vector<int> order;  // interior unknowns by rank, if every one has a rank
-    if (vertex_rank.size() == static_cast<size_t>(d.n)) {
-      std::vector<std::pair<int, int>> ranked;
-      ranked.reserve(static_cast<size_t>(d.interior()));
-      for (int i = 0; i < d.interior(); ++i) ranked.push_back({vertex_rank[d.lap.interior_vertex[i]], i});
-      std::sort(ranked.begin(), ranked.end());
-      bool distinct = !ranked.empty() && ranked[0].first >= 0;
-      for (size_t j = 1; j < ranked.size() && distinct; ++j) distinct = ranked[j].first != ranked[j - 1].first;
-      if (distinct)
-        for (const auto& r : ranked) order.push_back(r.second);
-    }
-    if (order.empty())
-      d.solver.factor(d.lap.Aii);
-    else
-      d.solver.factor(d.lap.Aii, order);
-    d.u0 = d.solver.solve(-d.lap.interior_curvature()).col(0);
+    if (!lent || !d.borrow(*lent)) d.factor(vertex_rank);
+    d.u0 = d.solve(-d.lap.interior_curvature()).col(0);
   }
 }
 
@@ -170,7 +201,7 @@ RowMatrixX2d BoundaryFirstFlattening::flatten(const Eigen::VectorXd& boundary_sc
   RowMatrixX2d uv(d.n, 2);
   for (int i = 0; i < k; ++i) uv.row(d.loop[i]) = boundary.row(i);
   if (interior > 0) {
-    const Eigen::MatrixXd x = d.solver.solve(-(d.lap.Aib * boundary));
+    const Eigen::MatrixXd x = d.solve(-(d.lap.Aib * boundary));
     for (int i = 0; i < interior; ++i) uv.row(d.lap.interior_vertex[i]) = x.row(i);
   }
   if (!uv.allFinite()) throw std::runtime_error("boundary first flattening produced non-finite coordinates");

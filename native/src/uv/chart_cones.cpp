@@ -25,20 +25,35 @@ void cut_chart(const Chart& c, const SurfaceGraph& g, const std::vector<std::arr
     throw std::logic_error("cone seams did not leave a disk");
 }
 
-// The map of the cut chart the options' method starts from, if verified bijective; empty otherwise. `rank`: per
-// chart vertex, the cone prediction's elimination order, which orders the cut chart's factorization.
-RowMatrixX2d verified_map(const Chart& c, const ConedChart& coned, const std::vector<int>& rank,
-                          const UnwrapOptions& options, std::string& name) {
+// The map of the cut chart the options' method starts from, if verified bijective; empty otherwise. The automatic
+// method's map solves with the cone prediction's factorization (lent for the cut's interior) and, where that does
+// not serve, orders its own factorization by the prediction's elimination order.
+RowMatrixX2d verified_map(const Chart& c, const ConedChart& coned, ConePlacer& placer, const UnwrapOptions& options,
+                          std::string& name) {
   const CutMesh& cut = coned.cut;
   const std::vector<int>& loop = coned.loops[0];
   if (options.method == UnwrapMethod::automatic) {
+    const Eigen::Index n = cut.vertex_origin.size();
+    std::vector<char> inside(static_cast<size_t>(n), 1);
+    for (int v : loop) inside[v] = 0;
+    std::vector<char> kept(static_cast<size_t>(c.V.rows()), 0);  // chart vertices inside the cut
+    for (Eigen::Index v = 0; v < n; ++v)
+      if (inside[v]) kept[cut.vertex_origin[v]] = 1;
+    LentFactor lent = placer.lend_factor(kept);
+    if (lent.solver) {  // per cut vertex
+      std::vector<int> row(static_cast<size_t>(n), -1);
+      for (Eigen::Index v = 0; v < n; ++v)
+        if (inside[v]) row[v] = lent.row[cut.vertex_origin[v]];
+      lent.row = std::move(row);
+    }
+    const std::vector<int>& rank = placer.elimination_rank();
     std::vector<int> cut_rank;
     if (rank.size() == static_cast<size_t>(c.V.rows())) {
-      cut_rank.resize(static_cast<size_t>(cut.vertex_origin.size()));
-      for (Eigen::Index v = 0; v < cut.vertex_origin.size(); ++v) cut_rank[v] = rank[cut.vertex_origin[v]];
+      cut_rank.resize(static_cast<size_t>(n));
+      for (Eigen::Index v = 0; v < n; ++v) cut_rank[v] = rank[cut.vertex_origin[v]];
     }
     return bijective_conformal_start(cut.positions, cut.faces, coned.graph, loop, options.balance_steps, &name,
-                                     cut_rank);
+                                     cut_rank, lent.solver ? &lent : nullptr);
   }
   RowMatrixX2d trial;
   try {
@@ -55,14 +70,14 @@ RowMatrixX2d verified_map(const Chart& c, const ConedChart& coned, const std::ve
 // The chart cut along the paths joining `cones` to its boundary, with its verified map; start_uv is empty when the
 // cut chart has none (or no cone could be joined), and `cones` holds only the joined ones.
 ConedChart try_cones(const Chart& c, const SurfaceGraph& g, const std::vector<int>& loop,
-                     const std::vector<char>& blocked, const std::vector<int>& cones, const std::vector<int>& rank,
+                     const std::vector<char>& blocked, const std::vector<int>& cones, ConePlacer& placer,
                      const UnwrapOptions& options, Stopwatch& clock) {
   ConeJoin joined = join_cones(g, loop, cones, blocked);
   clock.lap("cones: join");
   ConedChart out;
   if (!joined.seams.empty()) {
     cut_chart(c, g, joined.seams, out);
-    out.start_uv = verified_map(c, out, rank, options, out.start_name);
+    out.start_uv = verified_map(c, out, placer, options, out.start_name);
   }
   clock.lap("cones: map");
   out.cones = std::move(joined.cones);
@@ -95,7 +110,7 @@ ConedChart cone_chart(const Chart& c, const SurfaceGraph& g, const std::vector<i
     for (size_t k = batch.size(); k > 0 && !extended; k /= 2) {
       std::vector<int> trial = accepted;
       trial.insert(trial.end(), batch.begin(), batch.begin() + static_cast<std::ptrdiff_t>(k));
-      ConedChart out = try_cones(c, g, loop, blocked, trial, placer.elimination_rank(), options, clock);
+      ConedChart out = try_cones(c, g, loop, blocked, trial, placer, options, clock);
       // a cone no path could reach is never tried again
       std::vector<char> joined(static_cast<size_t>(c.V.rows()), 0);
       for (int v : out.cones) joined[v] = 1;

@@ -20,10 +20,16 @@ struct ConePlacer::Data {
   std::vector<char> candidate;           // per interior unknown: a cone may sit there (an edge a seam may use)
   std::vector<int> rank;                 // per disk vertex: elimination step
   std::map<int, Eigen::VectorXd> green;  // per interior unknown used as a cone: g solving Aii g = e_cone
+  bool exact = true;                     // d holds the exact cotangent weights
+  bool lent = false;                     // the solver holds a restricted block (lend_factor), not Aii
 
   const Eigen::VectorXd& green_of(int i) {
     auto it = green.find(i);
     if (it != green.end()) return it->second;
+    if (lent) {
+      solver.refactor(d.Aii);
+      lent = false;
+    }
     Eigen::MatrixXd e = Eigen::MatrixXd::Zero(d.interior(), 1);
     e(i, 0) = 1.0;
     return green.emplace(i, solver.solve(e).col(0)).first->second;
@@ -82,6 +88,7 @@ ConePlacer::ConePlacer(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref
     D.solver.factor(D.d.Aii);
   } catch (const std::runtime_error&) {
     D.d = uv_internal::disk_laplacian(V, F, graph, loop, 1e-8);
+    D.exact = false;
     D.solver.factor(D.d.Aii);
   }
   const std::vector<int> order = D.solver.ordering();
@@ -142,6 +149,32 @@ double ConePlacer::candidate_scale(const std::vector<int>& cones, const std::vec
 }
 
 const std::vector<int>& ConePlacer::elimination_rank() const { return d_->rank; }
+
+LentFactor ConePlacer::lend_factor(const std::vector<char>& kept) {
+  Data& D = *d_;
+  LentFactor out;
+  const int interior = D.d.interior();
+  if (!D.exact || interior == 0 || kept.size() != D.d.index.size()) return out;
+  std::vector<char> dropped(static_cast<size_t>(interior));
+  for (int i = 0; i < interior; ++i) dropped[i] = !kept[D.d.interior_vertex[i]];
+  // The same pattern (dropped entries become explicit zeros), so the symbolic factorization is reused.
+  Eigen::SparseMatrix<double> block = D.d.Aii;
+  for (Eigen::Index j = 0; j < block.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(block, j); it; ++it)
+      if (dropped[it.row()] || dropped[j]) it.valueRef() = it.row() == j ? 1.0 : 0.0;
+  D.lent = true;
+  try {
+    D.solver.refactor(block);
+  } catch (const std::runtime_error&) {
+    return out;  // the next Green's function restores Aii
+  }
+  out.solver = &D.solver;
+  out.rows = interior;
+  out.row.assign(D.d.index.size(), -1);
+  for (size_t v = 0; v < kept.size(); ++v)
+    if (kept[v] && D.d.index[v] >= 0) out.row[v] = D.d.index[v];
+  return out;
+}
 
 ConePlacement place_cones(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                           const SurfaceGraph& graph, const std::vector<int>& loop, const ConeOptions& options,

@@ -40,4 +40,14 @@ class SparseSolver {
   std::unique_ptr<Impl> impl_;
 };
 
+/// A factorization lent to a smaller system: `solver` has factored a matrix whose principal submatrix on the rows
+/// `row[i]` (one per unknown i of the smaller system, distinct) is the smaller system's matrix, every other row and
+/// column being the identity's. Solving it with right-hand sides placed at those rows (zero elsewhere) solves the
+/// smaller system, with no factorization of its own. Valid while the lender keeps that factorization.
+struct LentFactor {
+  const SparseSolver* solver = nullptr;
+  Eigen::Index rows = 0;  ///< of the factored matrix
+  std::vector<int> row;   ///< per vertex of the borrower (the lender says which vertices): its row, or -1
+};
+
 }  // namespace genusmap

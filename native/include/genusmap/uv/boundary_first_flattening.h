@@ -4,8 +4,8 @@
 /// factor. Steps: the log scale factor u solves A u = -K inside (cotangent Laplacian A, angle defects K) with the
 /// prescribed values on the boundary; the boundary's new turning angles are k + (A u)_B; the boundary curve is
 /// integrated from them with its edge lengths scaled by e^u, minimally changed so it closes; the interior is its
-/// harmonic extension. One Cholesky factorization of the interior block, then solves. Not guaranteed flip-free: the
-/// caller checks.
+/// harmonic extension. One Cholesky factorization of the interior block (or a lent one), then solves. Not guaranteed
+/// flip-free: the caller checks.
 ///
 /// Boundary scale u_B = 0 keeps the boundary's lengths (BFF's default). `area_balanced_scale` chooses u_B to lower the
 /// area distortion instead: a conformal map with log scale u has symmetric Dirichlet energy 4 cosh 2u per unit area,
@@ -34,9 +34,13 @@ class BoundaryFirstFlattening {
   /// @param[in] vertex_rank  optional, per vertex: a fill-reducing elimination order for the interior (ranks
   ///                   distinct on interior vertices, e.g. ConePlacement::elimination_rank of the uncut disk); its
   ///                   factorization then computes none. Empty: it orders itself.
+  /// @param[in] lent  optional: a factorization of this disk's interior block (LentFactor::row per vertex of the
+  ///                   disk, e.g. ConePlacer::lend_factor of the uncut disk, mapped to this cut); used instead of a
+  ///                   factorization of its own, and it must outlive this object. Ignored unless it has a distinct
+  ///                   row for every interior vertex.
   BoundaryFirstFlattening(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                           const SurfaceGraph& graph, const std::vector<int>& loop, double clamp = 0.0,
-                          const std::vector<int>& vertex_rank = {});
+                          const std::vector<int>& vertex_rank = {}, const LentFactor* lent = nullptr);
   ~BoundaryFirstFlattening();
   BoundaryFirstFlattening(const BoundaryFirstFlattening&) = delete;
   BoundaryFirstFlattening& operator=(const BoundaryFirstFlattening&) = delete;

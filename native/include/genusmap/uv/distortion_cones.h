@@ -17,6 +17,7 @@
 
 #include "genusmap/common/types.h"
 #include "genusmap/geometry/surface_graph.h"
+#include "genusmap/solve/sparse_solver.h"
 
 namespace genusmap {
 
@@ -75,6 +76,13 @@ class ConePlacer {
   double candidate_scale(const std::vector<int>& cones, const std::vector<char>& excluded = {});
   /// per disk vertex: its step in the factorization's elimination order (-1 on the boundary); see ConePlacement.
   const std::vector<int>& elimination_rank() const;
+  /// Lends the factorization to a cut of the disk: refactors, in place and with the same elimination order, the
+  /// interior block with the rows of every interior vertex not `kept` (per disk vertex) replaced by the identity's.
+  /// The disk cut along seams through the dropped vertices has exactly the kept block as its interior block (the
+  /// cut changes no cotangent weight), so its map needs no factorization of its own. LentFactor::row is per disk
+  /// vertex. Empty (no solver) where the prediction does not use the exact cotangent weights. The next call of
+  /// extend(), scale() or candidate_scale() that needs a new cone's Green's function restores the full block first.
+  LentFactor lend_factor(const std::vector<char>& kept);
 
  private:
   struct Data;
