@@ -1,12 +1,12 @@
 #include "genusmap/geometry/shortest_paths.h"
 
 #include <algorithm>
-#include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <boost/property_map/function_property_map.hpp>
 #include <cstddef>
 #include <iterator>
+#include <queue>
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
@@ -113,7 +113,6 @@ struct GrowingShortestPaths::Impl {
   std::vector<double> weights;
   CsrGraph graph;
   ShortestPaths paths;
-  std::vector<boost::default_color_type> color;
   std::vector<int> unfinished;  // still queued when a search stopped at its targets: the next search resumes them
   std::vector<int> reached;     // every vertex a search gave a distance, for clear()
 };
@@ -127,7 +126,6 @@ GrowingShortestPaths::GrowingShortestPaths(const SurfaceGraph& graph, const std:
   impl_->paths.distance.assign(static_cast<size_t>(graph.vertex_count), kBlocked);
   impl_->paths.predecessor.resize(static_cast<size_t>(graph.vertex_count));
   for (int v = 0; v < graph.vertex_count; ++v) impl_->paths.predecessor[v] = v;
-  impl_->color.resize(static_cast<size_t>(graph.vertex_count));
 }
 
 GrowingShortestPaths::~GrowingShortestPaths() = default;
@@ -136,77 +134,58 @@ const ShortestPaths& GrowingShortestPaths::paths() const { return impl_->paths; 
 
 ShortestPaths GrowingShortestPaths::release() { return std::move(impl_->paths); }
 
-namespace {
-struct TargetsFinal {};  // thrown to stop the search
-
-// Stops the search once the vertex taken next is no nearer than every target: no target can come closer after.
-class StopAtTargets : public boost::default_dijkstra_visitor {
- public:
-  StopAtTargets(const std::vector<double>& distance, const std::vector<int>& targets, std::vector<int>& reached)
-      : distance_(&distance), targets_(&targets), reached_(&reached) {}
-  template <class Vertex, class Graph>
-  void discover_vertex(Vertex u, const Graph&) const {
-    reached_->push_back(static_cast<int>(u));
-  }
-  template <class Vertex, class Graph>
-  void examine_vertex(Vertex u, const Graph&) const {
-    if (targets_->empty()) return;
-    const double reached = (*distance_)[u];
-    for (int t : *targets_)
-      if ((*distance_)[t] > reached) return;
-    throw TargetsFinal{};
-  }
-
- private:
-  const std::vector<double>* distance_;
-  const std::vector<int>* targets_;
-  std::vector<int>* reached_;
-};
-}  // namespace
-
+// Boost's no-init Dijkstra cannot serve add_sources: its breadth-first colouring queues every white neighbour of
+// a vertex it takes, improved or not, so each new source would take every vertex within the targets' distance again
+// (the cone paths of a 10k-vertex chart: ~10k vertices per path where ~2k get nearer). The update below queues a
+// vertex only when its distance drops, over the same Boost CSR graph.
 void GrowingShortestPaths::add_sources(const std::vector<int>& sources, const std::vector<int>& targets) {
   Impl& s = *impl_;
   const CsrGraph& g = s.graph;
+  std::vector<double>& distance = s.paths.distance;
   for (int t : targets)
-    if (t < 0 || t >= static_cast<int>(s.paths.distance.size())) throw std::out_of_range("target vertex out of range");
+    if (t < 0 || t >= static_cast<int>(distance.size())) throw std::out_of_range("target vertex out of range");
   for (int v : sources)
-    if (v < 0 || v >= static_cast<int>(s.paths.distance.size())) throw std::out_of_range("source vertex out of range");
-  std::vector<int> fresh;
+    if (v < 0 || v >= static_cast<int>(distance.size())) throw std::out_of_range("source vertex out of range");
+  using Item = std::pair<double, int>;  // (distance when queued, vertex); an item is stale once the vertex got nearer
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
   for (int v : sources) {
-    if (s.paths.distance[v] == 0.0 && s.paths.predecessor[v] == v) continue;  // already a source (or listed twice)
-    s.paths.distance[v] = 0.0;
+    if (distance[v] == 0.0 && s.paths.predecessor[v] == v) continue;  // already a source (or listed twice)
+    if (!(distance[v] < kBlocked)) s.reached.push_back(v);
+    distance[v] = 0.0;
     s.paths.predecessor[v] = v;
-    fresh.push_back(v);
-    s.reached.push_back(v);
+    queue.push({0.0, v});
   }
-  // Boost's no-init Dijkstra keeps the current distances as upper bounds. It starts from the new sources and from
-  // the vertices an earlier search left queued (each once), so that search goes on where it stopped.
-  // (The colours mark the starts while they are gathered, then every vertex is white again.)
-  std::vector<int> starts = fresh;
-  for (int v : fresh) s.color[v] = boost::black_color;
-  for (int v : s.unfinished)
-    if (s.color[v] != boost::black_color) {
-      s.color[v] = boost::black_color;
-      starts.push_back(v);
-    }
+  // what an earlier search left queued when it stopped at its targets resumes here
+  for (int v : s.unfinished) queue.push({distance[v], v});
   s.unfinished.clear();
-  std::fill(s.color.begin(), s.color.end(), boost::white_color);
-  if (starts.empty()) return;
-  auto index = boost::get(boost::vertex_index, g);
-  auto weight_map = boost::make_function_property_map<CsrGraph::edge_descriptor, double>(
-      [&](const CsrGraph::edge_descriptor& d) { return s.weights[g[d].edge]; });
-  try {
-    boost::dijkstra_shortest_paths_no_init(
-        g, starts.begin(), starts.end(), boost::make_iterator_property_map(s.paths.predecessor.begin(), index),
-        boost::make_iterator_property_map(s.paths.distance.begin(), index), weight_map, index, std::less<double>(),
-        boost::closed_plus<double>(kBlocked), 0.0, StopAtTargets(s.paths.distance, targets, s.reached),
-        boost::make_iterator_property_map(s.color.begin(), index));
-  } catch (const TargetsFinal&) {
-    // Every target is final. The vertices still queued (gray, the one just taken among them) keep upper bounds;
-    // they are where the next search resumes.
-    for (int v = 0; v < static_cast<int>(s.color.size()); ++v)
-      if (s.color[v] == boost::gray_color) s.unfinished.push_back(v);
+  auto targets_final = [&](double reached) {
+    for (int t : targets)
+      if (distance[t] > reached) return false;
+    return true;
+  };
+  while (!queue.empty()) {
+    const auto [d, u] = queue.top();
+    if (d > distance[u]) {
+      queue.pop();
+      continue;
+    }
+    if (!targets.empty() && targets_final(d)) break;
+    queue.pop();
+    const auto [first, last] = boost::out_edges(u, g);
+    for (auto it = first; it != last; ++it) {
+      const auto arc = *it;
+      const int v = static_cast<int>(boost::target(arc, g));
+      const double nearer = d + s.weights[g[arc].edge];
+      if (!(nearer < distance[v])) continue;
+      if (!(distance[v] < kBlocked)) s.reached.push_back(v);
+      distance[v] = nearer;
+      s.paths.predecessor[v] = u;
+      queue.push({nearer, v});
+    }
   }
+  // Every target is final (or everything is); the vertices still queued keep upper bounds and resume next time.
+  for (; !queue.empty(); queue.pop())
+    if (!(queue.top().first > distance[queue.top().second])) s.unfinished.push_back(queue.top().second);
 }
 
 void GrowingShortestPaths::clear() {
@@ -226,10 +205,24 @@ ShortestPaths shortest_paths(const SurfaceGraph& graph, const std::vector<int>& 
   return search.release();
 }
 
+namespace {
+struct Reached {};  // thrown to stop a search at its target
+
+class StopAt : public boost::default_dijkstra_visitor {
+ public:
+  explicit StopAt(int target) : target_(target) {}
+  template <class Vertex, class Graph>
+  void examine_vertex(Vertex u, const Graph&) const {
+    if (static_cast<int>(u) == target_) throw Reached{};
+  }
+
+ private:
+  int target_;
+};
+}  // namespace
+
 std::vector<int> shortest_path_within(const SurfaceGraph& graph, const std::vector<int>& region, int from, int to,
                                       const std::vector<double>& weights) {
-  using Local = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
-                                      boost::property<boost::edge_weight_t, double>>;
   std::unordered_map<int, int> local;  // region vertex -> local id
   std::vector<int> global;             // local id -> vertex
   local.reserve(region.size());
@@ -237,25 +230,39 @@ std::vector<int> shortest_path_within(const SurfaceGraph& graph, const std::vect
     if (local.emplace(v, static_cast<int>(global.size())).second) global.push_back(v);
   const auto a = local.find(from), b = local.find(to);
   if (a == local.end() || b == local.end()) return {};
-  Local g(local.size());
-  for (int v : global)
+  // both directions of the region's unblocked edges, sorted by their local source
+  std::vector<std::pair<int, int>> arcs;
+  std::vector<Arc> arc_edges;
+  for (int lv = 0; lv < static_cast<int>(global.size()); ++lv) {
+    const int v = global[lv];
     for (int k = graph.vertex_edge_start[v]; k < graph.vertex_edge_start[v + 1]; ++k) {
       const int e = graph.vertex_edges[k];
-      const int w = graph.other_vertex(e, v);
-      if (w < v || !(weights[e] < kBlocked)) continue;  // each edge once, from its lower end
-      const auto it = local.find(w);
-      if (it != local.end()) boost::add_edge(local.at(v), it->second, weights[e], g);
+      if (!(weights[e] < kBlocked)) continue;
+      const auto it = local.find(graph.other_vertex(e, v));
+      if (it == local.end()) continue;
+      arcs.push_back({lv, it->second});
+      arc_edges.push_back({e});
     }
-  std::vector<Local::vertex_descriptor> predecessor(local.size());
-  std::vector<double> distance(local.size(), kBlocked);
+  }
+  const int n = static_cast<int>(global.size());
+  const CsrGraph g(boost::edges_are_sorted, arcs.begin(), arcs.end(), arc_edges.begin(), n);
+  std::vector<int> predecessor(static_cast<size_t>(n));
+  std::vector<double> distance(static_cast<size_t>(n), kBlocked);
   const auto index = boost::get(boost::vertex_index, g);
-  boost::dijkstra_shortest_paths(g, static_cast<Local::vertex_descriptor>(b->second),
-                                 boost::predecessor_map(boost::make_iterator_property_map(predecessor.begin(), index))
-                                     .distance_map(boost::make_iterator_property_map(distance.begin(), index))
-                                     .distance_inf(kBlocked));
+  const auto weight_map = boost::make_function_property_map<CsrGraph::edge_descriptor, double>(
+      [&](const CsrGraph::edge_descriptor& d) { return weights[g[d].edge]; });
+  try {  // from `to`, until `from` is final
+    boost::dijkstra_shortest_paths(g, b->second,
+                                   boost::predecessor_map(boost::make_iterator_property_map(predecessor.begin(), index))
+                                       .distance_map(boost::make_iterator_property_map(distance.begin(), index))
+                                       .weight_map(weight_map)
+                                       .distance_inf(kBlocked)
+                                       .visitor(StopAt(a->second)));
+  } catch (const Reached&) {
+  }
   if (!(distance[a->second] < kBlocked)) return {};
   std::vector<int> path{a->second};
-  while (path.back() != b->second) path.push_back(static_cast<int>(predecessor[path.back()]));
+  while (path.back() != b->second) path.push_back(predecessor[path.back()]);
   for (int& v : path) v = global[v];
   return path;
 }

@@ -24,9 +24,9 @@ ShortestPaths shortest_paths(const SurfaceGraph& graph, const std::vector<int>& 
                              const std::vector<double>& weights = {});
 
 /// Multi-source shortest paths to which sources are added over time (e.g. each new seam path becomes a source):
-/// the edge graph is built once and the distances so far are kept as upper bounds (Boost's no-init Dijkstra), so the
-/// result equals shortest_paths from all sources added so far. Boost's search still takes every vertex it reaches;
-/// with targets it stops once they are final.
+/// the edge graph is built once and the distances so far are kept, so the result equals shortest_paths from all
+/// sources added so far. A new source's search takes only the vertices it brings nearer (a decrease-only Dijkstra
+/// update), and with targets it stops once they are final.
 class GrowingShortestPaths {
  public:
   /// @param[in] weights  per edge, as for shortest_paths (kBlocked excludes an edge; empty: edge lengths)
