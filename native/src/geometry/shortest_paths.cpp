@@ -6,7 +6,6 @@
 #include <boost/property_map/function_property_map.hpp>
 #include <cstddef>
 #include <iterator>
-#include <queue>
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
@@ -115,6 +114,7 @@ struct GrowingShortestPaths::Impl {
   ShortestPaths paths;
   std::vector<int> unfinished;  // still queued when a search stopped at its targets: the next search resumes them
   std::vector<int> reached;     // every vertex a search gave a distance, for clear()
+  std::vector<std::pair<double, int>> heap;  // the search queue, kept to reuse its memory
 };
 
 GrowingShortestPaths::GrowingShortestPaths(const SurfaceGraph& graph, const std::vector<double>& weights)
@@ -134,43 +134,114 @@ const ShortestPaths& GrowingShortestPaths::paths() const { return impl_->paths; 
 
 ShortestPaths GrowingShortestPaths::release() { return std::move(impl_->paths); }
 
-// Boost's no-init Dijkstra cannot serve add_sources: its breadth-first colouring queues every white neighbour of
-// a vertex it takes, improved or not, so each new source would take every vertex within the targets' distance again
-// (the cone paths of a 10k-vertex chart: ~10k vertices per path where ~2k get nearer). The update below queues a
-// vertex only when its distance drops, over the same Boost CSR graph.
+namespace {
+struct TargetsFinal {};  // thrown to stop the search
+
+// Stops the search once the vertex taken next is no nearer than every target: no target can come closer after.
+class StopAtTargets : public boost::default_dijkstra_visitor {
+ public:
+  StopAtTargets(const std::vector<double>& distance, const std::vector<int>& targets, std::vector<int>& reached)
+      : distance_(&distance), targets_(&targets), reached_(&reached) {}
+  template <class Vertex, class Graph>
+  void discover_vertex(Vertex u, const Graph&) const {
+    reached_->push_back(static_cast<int>(u));
+  }
+  template <class Vertex, class Graph>
+  void examine_vertex(Vertex u, const Graph&) const {
+    if (targets_->empty()) return;
+    const double reached = (*distance_)[u];
+    for (int t : *targets_)
+      if ((*distance_)[t] > reached) return;
+    throw TargetsFinal{};
+  }
+
+ private:
+  const std::vector<double>* distance_;
+  const std::vector<int>* targets_;
+  std::vector<int>* reached_;
+};
+}  // namespace
+
+// The first search from empty distances is Boost's Dijkstra. Later sources are a decrease-only update instead:
+// Boost's no-init Dijkstra would serve (the distances so far are upper bounds) but its breadth-first colouring queues
+// every white neighbour of a vertex it takes, improved or not, so each new source would take every vertex within
+// the targets' distance again (the cone paths of a 10k-vertex chart: ~10k vertices per path where ~2k get nearer).
+// The update queues a vertex only when its distance drops, over the same CSR graph.
 void GrowingShortestPaths::add_sources(const std::vector<int>& sources, const std::vector<int>& targets) {
   Impl& s = *impl_;
+  for (int t : targets)
+    if (t < 0 || t >= static_cast<int>(s.paths.distance.size())) throw std::out_of_range("target vertex out of range");
+  for (int v : sources)
+    if (v < 0 || v >= static_cast<int>(s.paths.distance.size())) throw std::out_of_range("source vertex out of range");
+  if (s.reached.empty())
+    first_search(s, sources, targets);
+  else
+    nearer_search(s, sources, targets);
+}
+
+void GrowingShortestPaths::first_search(Impl& s, const std::vector<int>& sources, const std::vector<int>& targets) {
+  const CsrGraph& g = s.graph;
+  std::vector<int> starts;
+  for (int v : sources) {
+    if (s.paths.distance[v] == 0.0) continue;  // listed twice
+    s.paths.distance[v] = 0.0;
+    s.paths.predecessor[v] = v;
+    starts.push_back(v);
+    s.reached.push_back(v);
+  }
+  if (starts.empty()) return;
+  std::vector<boost::default_color_type> color(s.paths.distance.size(), boost::white_color);
+  auto index = boost::get(boost::vertex_index, g);
+  auto weight_map = boost::make_function_property_map<CsrGraph::edge_descriptor, double>(
+      [&](const CsrGraph::edge_descriptor& d) { return s.weights[g[d].edge]; });
+  try {
+    boost::dijkstra_shortest_paths_no_init(
+        g, starts.begin(), starts.end(), boost::make_iterator_property_map(s.paths.predecessor.begin(), index),
+        boost::make_iterator_property_map(s.paths.distance.begin(), index), weight_map, index, std::less<double>(),
+        boost::closed_plus<double>(kBlocked), 0.0, StopAtTargets(s.paths.distance, targets, s.reached),
+        boost::make_iterator_property_map(color.begin(), index));
+  } catch (const TargetsFinal&) {
+    // Every target is final. The vertices still queued (gray) keep upper bounds; the next search resumes them.
+    for (int v = 0; v < static_cast<int>(color.size()); ++v)
+      if (color[v] == boost::gray_color) s.unfinished.push_back(v);
+  }
+}
+
+void GrowingShortestPaths::nearer_search(Impl& s, const std::vector<int>& sources, const std::vector<int>& targets) {
   const CsrGraph& g = s.graph;
   std::vector<double>& distance = s.paths.distance;
-  for (int t : targets)
-    if (t < 0 || t >= static_cast<int>(distance.size())) throw std::out_of_range("target vertex out of range");
-  for (int v : sources)
-    if (v < 0 || v >= static_cast<int>(distance.size())) throw std::out_of_range("source vertex out of range");
   using Item = std::pair<double, int>;  // (distance when queued, vertex); an item is stale once the vertex got nearer
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  std::vector<Item>& heap = s.heap;     // a min-heap (std::greater)
+  heap.clear();
+  auto push = [&](double d, int v) {
+    heap.push_back({d, v});
+    std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+  };
   for (int v : sources) {
     if (distance[v] == 0.0 && s.paths.predecessor[v] == v) continue;  // already a source (or listed twice)
     if (!(distance[v] < kBlocked)) s.reached.push_back(v);
     distance[v] = 0.0;
     s.paths.predecessor[v] = v;
-    queue.push({0.0, v});
+    push(0.0, v);
   }
   // what an earlier search left queued when it stopped at its targets resumes here
-  for (int v : s.unfinished) queue.push({distance[v], v});
+  for (int v : s.unfinished) push(distance[v], v);
   s.unfinished.clear();
   auto targets_final = [&](double reached) {
     for (int t : targets)
       if (distance[t] > reached) return false;
     return true;
   };
-  while (!queue.empty()) {
-    const auto [d, u] = queue.top();
+  while (!heap.empty()) {
+    const auto [d, u] = heap.front();
     if (d > distance[u]) {
-      queue.pop();
+      std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
+      heap.pop_back();
       continue;
     }
     if (!targets.empty() && targets_final(d)) break;
-    queue.pop();
+    std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
+    heap.pop_back();
     const auto [first, last] = boost::out_edges(u, g);
     for (auto it = first; it != last; ++it) {
       const auto arc = *it;
@@ -180,12 +251,12 @@ void GrowingShortestPaths::add_sources(const std::vector<int>& sources, const st
       if (!(distance[v] < kBlocked)) s.reached.push_back(v);
       distance[v] = nearer;
       s.paths.predecessor[v] = u;
-      queue.push({nearer, v});
+      push(nearer, v);
     }
   }
   // Every target is final (or everything is); the vertices still queued keep upper bounds and resume next time.
-  for (; !queue.empty(); queue.pop())
-    if (!(queue.top().first > distance[queue.top().second])) s.unfinished.push_back(queue.top().second);
+  for (const auto& [d, v] : heap)
+    if (!(d > distance[v])) s.unfinished.push_back(v);
 }
 
 void GrowingShortestPaths::clear() {
@@ -230,19 +301,33 @@ std::vector<int> shortest_path_within(const SurfaceGraph& graph, const std::vect
     if (local.emplace(v, static_cast<int>(global.size())).second) global.push_back(v);
   const auto a = local.find(from), b = local.find(to);
   if (a == local.end() || b == local.end()) return {};
-  // both directions of the region's unblocked edges, sorted by their local source
-  std::vector<std::pair<int, int>> arcs;
-  std::vector<Arc> arc_edges;
+  // Both directions of the region's unblocked edges, each edge taken once from its lower end in region order and
+  // stably sorted by source: every vertex's arcs in the order an adjacency list built that way has them (the order
+  // in which equally short paths are preferred).
+  struct Added {
+    int from, to, edge;
+  };
+  std::vector<Added> added;
   for (int lv = 0; lv < static_cast<int>(global.size()); ++lv) {
     const int v = global[lv];
     for (int k = graph.vertex_edge_start[v]; k < graph.vertex_edge_start[v + 1]; ++k) {
       const int e = graph.vertex_edges[k];
-      if (!(weights[e] < kBlocked)) continue;
-      const auto it = local.find(graph.other_vertex(e, v));
+      const int w = graph.other_vertex(e, v);
+      if (w < v || !(weights[e] < kBlocked)) continue;
+      const auto it = local.find(w);
       if (it == local.end()) continue;
-      arcs.push_back({lv, it->second});
-      arc_edges.push_back({e});
+      added.push_back({lv, it->second, e});
+      added.push_back({it->second, lv, e});
     }
+  }
+  std::stable_sort(added.begin(), added.end(), [](const Added& x, const Added& y) { return x.from < y.from; });
+  std::vector<std::pair<int, int>> arcs;
+  std::vector<Arc> arc_edges;
+  arcs.reserve(added.size());
+  arc_edges.reserve(added.size());
+  for (const Added& a : added) {
+    arcs.push_back({a.from, a.to});
+    arc_edges.push_back({a.edge});
   }
   const int n = static_cast<int>(global.size());
   const CsrGraph g(boost::edges_are_sorted, arcs.begin(), arcs.end(), arc_edges.begin(), n);
