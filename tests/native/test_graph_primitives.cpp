@@ -1,4 +1,5 @@
-// Graph primitives and the hole caps on generated surfaces: a grid disk, an annulus, a torus and two separate disks.
+// Graph primitives, the hole caps and edge homology on generated surfaces: a grid disk, an annulus, a torus and two
+// separate disks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,8 +9,10 @@
 #include <vector>
 
 #include "genusmap/cut/fill_holes.h"
+#include "genusmap/cut/handle_loops.h"
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/surface_graph.h"
+#include "genusmap/topology/edge_homology.h"
 
 namespace genusmap {
 namespace {
@@ -192,6 +195,74 @@ TEST(CapHoles, RejectsLoopsThatAreNotHoles) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "cap_holes: loop 1 has vertex 9, not one of the surface's 9");
   }
+}
+
+// The edges of a closed path of grid vertices (i, j).
+std::vector<int> path_edges(const SurfaceGraph& g, const std::vector<int>& vertices) {
+  std::vector<int> edges;
+  for (size_t k = 0; k < vertices.size(); ++k) {
+    edges.push_back(find_edge(g, vertices[k], vertices[(k + 1) % vertices.size()]));
+    EXPECT_GE(edges.back(), 0);
+  }
+  return edges;
+}
+
+TEST(EdgeHomology, ClassesOfLoopsOnATorus) {
+  const int nu = 6, nv = 4;
+  const Grid torus = grid(nu, nv, true, true);
+  const SurfaceGraph g = build_surface_graph(torus.V, torus.F);
+  const EdgeHomology h = edge_homology(g);
+  ASSERT_EQ(h.genus, 1);
+  ASSERT_EQ(h.words, 1);
+  auto cls = [&](const std::vector<int>& edges) {
+    uint64_t c = 0;
+    for (int e : edges) c ^= h.of(e)[0];
+    return c;
+  };
+  for (int f = 0; f < g.face_count; ++f)  // every face bounds
+    EXPECT_EQ(cls({g.face_edges[f][0], g.face_edges[f][1], g.face_edges[f][2]}), 0u) << f;
+  auto meridian = [&](int i) {  // around the tube
+    std::vector<int> v;
+    for (int j = 0; j < nv; ++j) v.push_back(j * nu + i);
+    return path_edges(g, v);
+  };
+  auto longitude = [&](int j) {  // around the hole
+    std::vector<int> v;
+    for (int i = 0; i < nu; ++i) v.push_back(j * nu + i);
+    return path_edges(g, v);
+  };
+  EXPECT_NE(cls(meridian(0)), 0u);
+  EXPECT_NE(cls(longitude(0)), 0u);
+  EXPECT_NE(cls(meridian(0)), cls(longitude(0)));
+  EXPECT_EQ(cls(meridian(0)), cls(meridian(3)));  // parallel loops are homologous
+  EXPECT_EQ(cls(longitude(1)), cls(longitude(2)));
+
+  // The span of the loops cut so far, against an independent search of the cut surface: a loop disjoint from them
+  // keeps the surface connected exactly when its class is not in the span.
+  HomologySpan span(g, h);
+  EXPECT_FALSE(span.spans(meridian(0)));
+  EXPECT_TRUE(keeps_connected(g, std::vector<char>(static_cast<size_t>(g.edge_count()), 0), {0, nu, 2 * nu, 3 * nu}));
+  span.add(meridian(0));
+  EXPECT_EQ(span.rank(), 1);
+  std::vector<char> cut(static_cast<size_t>(g.edge_count()), 0);
+  for (int e : meridian(0)) cut[e] = 1;
+  EXPECT_TRUE(span.spans(meridian(3)));
+  EXPECT_FALSE(keeps_connected(g, cut, {3, nu + 3, 2 * nu + 3, 3 * nu + 3}));
+  EXPECT_FALSE(span.spans(longitude(2)));  // it crosses the meridian, so only the class says anything here
+  // a loop through a vertex of the others closes more cycles of their union: meridian 0 and longitude 0 share
+  // vertex 0, and their union's cycles span everything
+  span.add(longitude(0));
+  EXPECT_EQ(span.rank(), 2);
+  EXPECT_TRUE(span.spans(longitude(2)));
+  span.clear();
+  EXPECT_EQ(span.rank(), 0);
+  EXPECT_FALSE(span.spans(meridian(3)));
+}
+
+TEST(EdgeHomology, RefusesSurfacesThatAreNotClosed) {
+  const Grid disk = grid(4, 3, false, false), annulus = grid(6, 2, true, false);
+  EXPECT_THROW(edge_homology(build_surface_graph(disk.V, disk.F)), std::invalid_argument);
+  EXPECT_THROW(edge_homology(build_surface_graph(annulus.V, annulus.F)), std::invalid_argument);
 }
 
 }  // namespace

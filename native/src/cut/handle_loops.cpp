@@ -16,6 +16,7 @@
 #include "genusmap/cut/min_cut_smoothing.h"
 #include "genusmap/field/extremum_constraints.h"
 #include "genusmap/field/harmonic_field.h"
+#include "genusmap/topology/edge_homology.h"
 #include "genusmap/topology/graph_components.h"
 
 namespace genusmap {
@@ -313,22 +314,35 @@ struct Candidate {
 
 // The loops found so far, as cuts of the closed surface and of the component. Each new loop must cut exactly one more
 // handle: the closed surface cut along all the loops stays connected and its genus drops by one per loop. For a loop
-// that shares no vertex with the others, connectivity says so. A loop through a vertex of another can keep the
-// surface connected and cut no handle (it crosses the other loop there and, inside the cut surface, is an arc
-// between two of its boundaries), so for such a loop the genus of the cut surface is counted.
+// that shares no vertex with the others, connectivity says so, and it is read from Z2 homology in time proportional
+// to the loop (edge_homology.h: the loop keeps the cut surface connected exactly when its class is not in the span of
+// the cycles of the loops so far). A loop through a vertex of another can keep the surface connected and cut no
+// handle (it crosses the other loop there and, inside the cut surface, is an arc between two of its boundaries), so
+// for such a loop the cut surface is searched and its genus counted.
 class LoopSet {
  public:
   LoopSet(const SurfaceGraph& component, const LoopSurface& surface, int genus)
       : component_(component), surface_(surface), genus_(genus) {
+    try {
+      homology_ = std::make_unique<EdgeHomology>(edge_homology(surface.graph));
+      span_ = std::make_unique<HomologySpan>(surface.graph, *homology_);
+    } catch (const std::invalid_argument&) {  // not one closed orientable surface: every loop is searched
+      homology_.reset();
+    }
     clear();
   }
 
   bool independent(const std::vector<int>& cycle) const {
     bool touches = false;
     for (int v : cycle) touches = touches || on_loop_[v];
-    for (int e : cycle_edges(surface_.graph, cycle))
+    const std::vector<int> edges = cycle_edges(surface_.graph, cycle);
+    for (int e : edges)
       if (surface_.blocked[e] || seam_closed_[e]) return false;
-    if (!keeps_connected(surface_.graph, seam_closed_, cycle)) return false;
+    if (!touches && span_) {
+      if (span_->spans(edges)) return false;
+    } else if (!keeps_connected(surface_.graph, seam_closed_, cycle)) {
+      return false;
+    }
     // through a hole's cone two parts of the component could still meet
     if (surface_.filled.cones > 0 && !keeps_connected(component_, seam_, cycle)) return false;
     return !touches || cut_genus(cycle) == genus_ - static_cast<int>(loops.size()) - 1;
@@ -360,11 +374,13 @@ class LoopSet {
   }
 
   void add(HandleLoop loop) {
-    for (int e : cycle_edges(surface_.graph, loop.vertices)) {
+    const std::vector<int> edges = cycle_edges(surface_.graph, loop.vertices);
+    for (int e : edges) {
       seam_closed_[e] = 1;
       seam_[surface_.edge_in_component[e]] = 1;
       weights_[e] = kBlocked;
     }
+    if (span_) span_->add(edges);
     for (int v : loop.vertices) on_loop_[v] = 1;
     loops.push_back(std::move(loop));
   }
@@ -374,6 +390,7 @@ class LoopSet {
     seam_.assign(static_cast<size_t>(component_.edge_count()), 0);
     on_loop_.assign(static_cast<size_t>(surface_.graph.vertex_count), 0);
     weights_ = surface_.weights;
+    if (span_) span_->clear();
     loops.clear();
   }
 
@@ -393,6 +410,8 @@ class LoopSet {
   const SurfaceGraph& component_;
   const LoopSurface& surface_;
   int genus_;
+  std::unique_ptr<EdgeHomology> homology_;  // of the closed surface
+  std::unique_ptr<HomologySpan> span_;      // of the loops so far
   std::vector<char> seam_closed_, seam_, on_loop_;
   std::vector<double> weights_;
 };

@@ -1,0 +1,61 @@
+#pragma once
+/// @file edge_homology.h
+/// Z2 homology of closed edge paths on a closed connected surface, in time proportional to the path. Each edge gets
+/// 2g bits from a tree-cotree split (a spanning tree of the vertices, a spanning tree of the faces across the other
+/// edges; the 2g edges in neither are the generators, Eppstein 2003): a generator has its own unit vector, a tree edge
+/// none, and a dual-tree edge the sum of its face's other edges, from the leaves of the face tree up, so that every
+/// face's boundary sums to zero. The XOR of a cycle's edges is then its homology class: zero exactly when the cycle
+/// bounds.
+///
+/// HomologySpan keeps the span of the classes of every cycle of a growing graph of loops L. A closed curve disjoint
+/// from L cuts the surface cut along L into two parts exactly when its class lies in that span (the curve bounds
+/// relative to the boundary of S cut along L, and H1(S cut along L, boundary) is H1(S, L)).
+
+#include <cstdint>
+#include <vector>
+
+#include "genusmap/geometry/surface_graph.h"
+
+namespace genusmap {
+
+struct EdgeHomology {
+  int genus = 0;
+  int words = 0;               ///< 64-bit words per class (2 * genus bits)
+  std::vector<uint64_t> bits;  ///< edge e: words words from e * words
+  const uint64_t* of(int e) const { return bits.data() + static_cast<size_t>(e) * static_cast<size_t>(words); }
+};
+
+/// Throws std::invalid_argument unless the graph is a closed connected surface.
+EdgeHomology edge_homology(const SurfaceGraph& graph);
+
+class HomologySpan {
+ public:
+  /// @param[in] graph, homology  the surface's graph and its edge_homology; both must outlive this object
+  HomologySpan(const SurfaceGraph& graph, const EdgeHomology& homology);
+  /// Adds the edges (of the surface's graph) of a loop to L; a loop through vertices of L closes more cycles of L,
+  /// whose classes join the span too.
+  void add(const std::vector<int>& edges);
+  /// Whether the class of the closed path `edges` lies in the span of L's cycles.
+  bool spans(const std::vector<int>& edges) const;
+  /// Dimension of the span.
+  int rank() const { return static_cast<int>(pivot_.size()); }
+  void clear();
+
+ private:
+  bool reduce(std::vector<uint64_t>& v) const;  // v minus its part in the span; true if that leaves nothing
+  void insert(std::vector<uint64_t> v);
+  void join(int a, int b, int edge);  // adds edge a-b of a loop to the forest, or its cycle's class to the span
+  uint64_t* potential(int v) { return potential_.data() + static_cast<size_t>(v) * static_cast<size_t>(h_->words); }
+
+  const SurfaceGraph* g_;
+  const EdgeHomology* h_;
+  std::vector<std::vector<uint64_t>> basis_;  // reduced: basis_[i] has bit pivot_[i], which no other has
+  std::vector<int> pivot_;
+  // L as a forest of vertices: per vertex its component's root (-1: not in L), the class of the forest path from the
+  // root, and per root its vertices
+  std::vector<int> parent_;
+  std::vector<uint64_t> potential_;
+  std::vector<std::vector<int>> members_;
+};
+
+}  // namespace genusmap

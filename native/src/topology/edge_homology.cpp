@@ -1,0 +1,158 @@
+#include "genusmap/topology/edge_homology.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace genusmap {
+
+namespace {
+
+// Breadth-first spanning tree of the vertices: per edge 1 if it is a tree edge.
+std::vector<char> vertex_tree(const SurfaceGraph& g) {
+  std::vector<char> tree(static_cast<size_t>(g.edge_count()), 0), seen(static_cast<size_t>(g.vertex_count), 0);
+  std::vector<int> queue{0};
+  seen[0] = 1;
+  for (size_t q = 0; q < queue.size(); ++q) {
+    const int v = queue[q];
+    for (int k = g.vertex_edge_start[v]; k < g.vertex_edge_start[v + 1]; ++k) {
+      const int e = g.vertex_edges[k], w = g.other_vertex(e, v);
+      if (seen[w]) continue;
+      seen[w] = 1;
+      tree[e] = 1;
+      queue.push_back(w);
+    }
+  }
+  if (static_cast<int>(queue.size()) != g.vertex_count)
+    throw std::invalid_argument("edge homology needs a connected surface");
+  return tree;
+}
+
+}  // namespace
+
+EdgeHomology edge_homology(const SurfaceGraph& g) {
+  if (g.vertex_count == 0 || g.face_count == 0) throw std::invalid_argument("edge homology needs a surface");
+  for (int e = 0; e < g.edge_count(); ++e)
+    if (g.is_boundary(e)) throw std::invalid_argument("edge homology needs a closed surface");
+  const std::vector<char> tree = vertex_tree(g);
+  // the face tree across the other edges, breadth first from face 0: per face the edge to its parent
+  std::vector<int> parent_edge(static_cast<size_t>(g.face_count), -1), order{0};
+  std::vector<char> seen(static_cast<size_t>(g.face_count), 0), dual(static_cast<size_t>(g.edge_count()), 0);
+  seen[0] = 1;
+  for (size_t q = 0; q < order.size(); ++q) {
+    const int f = order[q];
+    for (int e : g.face_edges[f]) {
+      const int h = g.other_face(e, f);
+      if (tree[e] || seen[h]) continue;
+      seen[h] = 1;
+      dual[e] = 1;
+      parent_edge[h] = e;
+      order.push_back(h);
+    }
+  }
+  EdgeHomology out;
+  std::vector<int> generators;
+  for (int e = 0; e < g.edge_count(); ++e)
+    if (!tree[e] && !dual[e]) generators.push_back(e);
+  if (generators.size() % 2 != 0 || static_cast<int>(order.size()) != g.face_count)
+    throw std::invalid_argument("edge homology needs a connected orientable surface");
+  out.genus = static_cast<int>(generators.size()) / 2;
+  out.words = std::max(1, (2 * out.genus + 63) / 64);
+  const size_t w = static_cast<size_t>(out.words);
+  out.bits.assign(static_cast<size_t>(g.edge_count()) * w, 0);
+  for (size_t i = 0; i < generators.size(); ++i)
+    out.bits[static_cast<size_t>(generators[i]) * w + i / 64] |= uint64_t{1} << (i % 64);
+  for (size_t q = order.size(); q-- > 1;) {  // leaves first: the face's other edges are known
+    const int f = order[q], up = parent_edge[f];
+    uint64_t* target = out.bits.data() + static_cast<size_t>(up) * w;
+    for (int e : g.face_edges[f]) {
+      if (e == up) continue;
+      const uint64_t* source = out.of(e);
+      for (size_t k = 0; k < w; ++k) target[k] ^= source[k];
+    }
+  }
+  return out;
+}
+
+HomologySpan::HomologySpan(const SurfaceGraph& graph, const EdgeHomology& homology) : g_(&graph), h_(&homology) {
+  if (homology.bits.size() != static_cast<size_t>(graph.edge_count()) * static_cast<size_t>(homology.words))
+    throw std::invalid_argument("the edge homology is not the graph's");
+  clear();
+}
+
+void HomologySpan::clear() {
+  basis_.clear();
+  pivot_.clear();
+  parent_.assign(static_cast<size_t>(g_->vertex_count), -1);
+  potential_.assign(static_cast<size_t>(g_->vertex_count) * static_cast<size_t>(h_->words), 0);
+  members_.assign(static_cast<size_t>(g_->vertex_count), {});
+}
+
+bool HomologySpan::reduce(std::vector<uint64_t>& v) const {
+  for (size_t i = 0; i < basis_.size(); ++i) {
+    const int p = pivot_[i];
+    if (!((v[static_cast<size_t>(p / 64)] >> (p % 64)) & 1)) continue;
+    for (size_t k = 0; k < v.size(); ++k) v[k] ^= basis_[i][k];
+  }
+  return std::all_of(v.begin(), v.end(), [](uint64_t x) { return x == 0; });
+}
+
+void HomologySpan::insert(std::vector<uint64_t> v) {
+  if (reduce(v)) return;
+  size_t word = 0;
+  while (v[word] == 0) ++word;
+  const int p = static_cast<int>(word * 64) + __builtin_ctzll(v[word]);
+  for (std::vector<uint64_t>& b : basis_)  // keep the basis reduced: no other vector has the new pivot
+    if ((b[word] >> (p % 64)) & 1)
+      for (size_t k = 0; k < v.size(); ++k) b[k] ^= v[k];
+  basis_.push_back(std::move(v));
+  pivot_.push_back(p);
+}
+
+void HomologySpan::join(int a, int b, int edge) {
+  const size_t w = static_cast<size_t>(h_->words);
+  for (int v : {a, b})
+    if (parent_[v] < 0) {
+      parent_[v] = v;
+      members_[v] = {v};
+    }
+  int ra = parent_[a], rb = parent_[b];
+  const uint64_t* e = h_->of(edge);
+  if (ra == rb) {  // the edge closes a cycle of L: root -> a, the edge, b -> root
+    std::vector<uint64_t> cycle(w);
+    const uint64_t *pa = potential(a), *pb = potential(b);
+    for (size_t k = 0; k < w; ++k) cycle[k] = pa[k] ^ e[k] ^ pb[k];
+    insert(std::move(cycle));
+    return;
+  }
+  // The smaller tree hangs from the larger one by the edge: its vertices' paths now start at the larger root.
+  if (members_[ra].size() < members_[rb].size()) {
+    std::swap(a, b);
+    std::swap(ra, rb);
+  }
+  std::vector<uint64_t> shift(w);
+  const uint64_t *pa = potential(a), *pb = potential(b);
+  for (size_t k = 0; k < w; ++k) shift[k] = pa[k] ^ e[k] ^ pb[k];
+  for (int v : members_[rb]) {
+    uint64_t* pv = potential(v);
+    for (size_t k = 0; k < w; ++k) pv[k] ^= shift[k];
+    parent_[v] = ra;
+  }
+  members_[ra].insert(members_[ra].end(), members_[rb].begin(), members_[rb].end());
+  members_[rb].clear();
+  members_[rb].shrink_to_fit();
+}
+
+void HomologySpan::add(const std::vector<int>& edges) {
+  for (int e : edges) join(g_->edge_vertices[e][0], g_->edge_vertices[e][1], e);
+}
+
+bool HomologySpan::spans(const std::vector<int>& edges) const {
+  std::vector<uint64_t> v(static_cast<size_t>(h_->words), 0);
+  for (int e : edges) {
+    const uint64_t* c = h_->of(e);
+    for (size_t k = 0; k < v.size(); ++k) v[k] ^= c[k];
+  }
+  return reduce(v);
+}
+
+}  // namespace genusmap
