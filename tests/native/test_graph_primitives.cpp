@@ -257,6 +257,31 @@ TEST(EdgeHomology, ClassesOfLoopsOnATorus) {
   span.clear();
   EXPECT_EQ(span.rank(), 0);
   EXPECT_FALSE(span.spans(meridian(3)));
+
+  // Paths through vertices of L, against the search of the cut surface: the longitude through the meridian's vertex
+  // 0 crosses it, and the cut along both is one disk; a second meridian through the longitude's vertex 3 then cuts
+  // that disk in two.
+  auto vertices_of = [&](const std::vector<int>& edges, int first) {
+    std::vector<int> v{first};
+    for (size_t k = 0; k + 1 < edges.size(); ++k) v.push_back(g.other_vertex(edges[k], v.back()));
+    return v;
+  };
+  std::vector<char> seam(static_cast<size_t>(g.edge_count()), 0);
+  auto agree = [&](const std::vector<int>& edges, int first, bool expected) {
+    const std::vector<int> path = vertices_of(edges, first);
+    EXPECT_EQ(span.keeps_parts(path, edges), expected);
+    EXPECT_EQ(keeps_connected(g, seam, path), expected);
+  };
+  span.add(meridian(0));
+  for (int e : meridian(0)) seam[e] = 1;
+  EXPECT_TRUE(span.connected());
+  agree(longitude(0), 0, true);
+  agree(meridian(3), 3, false);  // disjoint and parallel
+  span.add(longitude(0));
+  for (int e : longitude(0)) seam[e] = 1;
+  EXPECT_TRUE(span.connected());
+  agree(meridian(3), 3, false);
+  agree(longitude(2), 2 * nu, false);  // through the meridian's vertex at j = 2
 }
 
 TEST(EdgeHomology, RefusesSurfacesThatAreNotClosed) {

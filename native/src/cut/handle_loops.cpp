@@ -314,11 +314,12 @@ struct Candidate {
 
 // The loops found so far, as cuts of the closed surface and of the component. Each new loop must cut exactly one more
 // handle: the closed surface cut along all the loops stays connected and its genus drops by one per loop. For a loop
-// that shares no vertex with the others, connectivity says so, and it is read from Z2 homology in time proportional
-// to the loop (edge_homology.h: the loop keeps the cut surface connected exactly when its class is not in the span of
-// the cycles of the loops so far). A loop through a vertex of another can keep the surface connected and cut no
-// handle (it crosses the other loop there and, inside the cut surface, is an arc between two of its boundaries), so
-// for such a loop the cut surface is searched and its genus counted.
+// that shares no vertex with the others, connectivity says so. A loop through a vertex of another can keep the
+// surface connected and cut no handle (it crosses the other loop there and, inside the cut surface, is an arc
+// between two of its boundaries), so for such a loop the genus of the cut surface is counted too. Both are local:
+// connectivity from Z2 homology (edge_homology.h: the new cycles the loop closes must have classes independent of
+// the loops' cycles), the genus from the Euler characteristic and the boundary walks through the shared vertices,
+// in time proportional to the loop and those walks rather than to the surface.
 class LoopSet {
  public:
   LoopSet(const SurfaceGraph& component, const LoopSurface& surface, int genus)
@@ -338,19 +339,22 @@ class LoopSet {
     const std::vector<int> edges = cycle_edges(surface_.graph, cycle);
     for (int e : edges)
       if (surface_.blocked[e] || seam_closed_[e]) return false;
-    if (!touches && span_) {
-      if (span_->spans(edges)) return false;
+    if (span_ && span_->connected()) {
+      if (!span_->keeps_parts(cycle, edges)) return false;
     } else if (!keeps_connected(surface_.graph, seam_closed_, cycle)) {
       return false;
     }
     // through a hole's cone two parts of the component could still meet
     if (surface_.filled.cones > 0 && !keeps_connected(component_, seam_, cycle)) return false;
-    return !touches || cut_genus(cycle) == genus_ - static_cast<int>(loops.size()) - 1;
+    return !touches || cut_genus(cycle, edges) == genus_ - static_cast<int>(loops.size()) - 1;
   }
 
   // Whether the closed surface cut along the loops so far is connected with its genus lowered by one per loop (true
   // for loops added by `independent` checks; a subset of them can fall short where loops cross at vertices).
-  bool each_cuts_a_handle() const { return cut_genus({}) == genus_ - static_cast<int>(loops.size()); }
+  bool each_cuts_a_handle() const {
+    return keeps_connected(surface_.graph, seam_closed_, {}) &&
+           cut_genus({}, {}) == genus_ - static_cast<int>(loops.size());
+  }
 
   // How many vertices of `cycle` lie on the loops so far.
   int touched(const std::vector<int>& cycle) const {
@@ -375,6 +379,9 @@ class LoopSet {
 
   void add(HandleLoop loop) {
     const std::vector<int> edges = cycle_edges(surface_.graph, loop.vertices);
+    cut_boundaries_ = boundaries_with(loop.vertices, edges);
+    loop_vertices_ += static_cast<int>(loop.vertices.size()) - touched(loop.vertices);
+    loop_edges_ += static_cast<int>(edges.size());
     for (int e : edges) {
       seam_closed_[e] = 1;
       seam_[surface_.edge_in_component[e]] = 1;
@@ -391,20 +398,74 @@ class LoopSet {
     on_loop_.assign(static_cast<size_t>(surface_.graph.vertex_count), 0);
     weights_ = surface_.weights;
     if (span_) span_->clear();
+    edge_mark_.assign(static_cast<size_t>(surface_.graph.edge_count()), 0);
+    dart_mark_.assign(2 * static_cast<size_t>(surface_.graph.edge_count()), 0);
+    cut_boundaries_ = loop_vertices_ = loop_edges_ = 0;
     loops.clear();
   }
 
   std::vector<HandleLoop> loops;
 
  private:
-  // genus of the closed surface cut along the loops and `cycle` (one component assumed)
-  int cut_genus(const std::vector<int>& cycle) const {
-    std::vector<char> seam = seam_closed_;
-    for (int e : cycle_edges(surface_.graph, cycle)) seam[e] = 1;
-    const CutMesh cut = cut_open(surface_.filled.positions, surface_.filled.faces, surface_.graph, seam, false);
-    const GraphComponents c = graph_components(build_surface_graph(cut.positions, cut.faces));
-    if (c.components.size() != 1) return -1;
-    return (2 - c.components[0].euler_characteristic - c.components[0].boundary_loops) / 2;
+  // Genus of the closed surface cut along the loops and `cycle` (whose `edges` no loop uses), assumed connected:
+  // from its Euler characteristic (the surface's minus the loops' graph's) and its boundary count.
+  int cut_genus(const std::vector<int>& cycle, const std::vector<int>& edges) const {
+    const int graph_chi =
+        loop_vertices_ + static_cast<int>(cycle.size()) - touched(cycle) - loop_edges_ - static_cast<int>(edges.size());
+    const int chi = 2 - 2 * genus_ - graph_chi;
+    return (2 - chi - boundaries_with(cycle, edges)) / 2;
+  }
+
+  // Boundary loops of the closed surface cut along the loops and `cycle`. A cycle through no loop vertex adds its two
+  // sides. Otherwise only the boundary walks through the shared vertices change: those of the loops alone are
+  // replaced by those with the cycle, each traced around the loops' edges (time in proportion to their length).
+  int boundaries_with(const std::vector<int>& cycle, const std::vector<int>& edges) const {
+    if (cycle.empty()) return cut_boundaries_;
+    std::vector<int> shared;
+    for (int v : cycle)
+      if (on_loop_[v]) shared.push_back(v);
+    if (shared.empty()) return cut_boundaries_ + 2;
+    const int mark = ++stamp_;
+    for (int e : edges) edge_mark_[e] = mark;
+    const int before = walks_through(shared, [&](int e) { return seam_closed_[e] != 0; });
+    const int after = walks_through(shared, [&](int e) { return seam_closed_[e] || edge_mark_[e] == mark; });
+    return cut_boundaries_ - before + after;
+  }
+
+  // Boundary walks of the cut along the edges `seam` accepts that pass through `vertices`: orbits of the darts
+  // (an edge with a direction) under "go along the edge, then turn around its end to the next seam edge".
+  template <class Seam>
+  int walks_through(const std::vector<int>& vertices, const Seam& seam) const {
+    const SurfaceGraph& g = surface_.graph;
+    const RowMatrixX3i& F = surface_.filled.faces;
+    const int mark = ++stamp_;
+    auto dart = [&](int e, int from) { return 2 * e + (g.edge_vertices[e][0] == from ? 0 : 1); };
+    // the seam edge after e (which arrives at v) turning around v through the faces
+    auto turn = [&](int e, int v) {
+      int f = g.edge_vertices[e][0] == v ? g.edge_faces[e][0] : g.edge_faces[e][1];  // e leaves v in f
+      for (int step = 0; step <= g.vertex_edge_start[v + 1] - g.vertex_edge_start[v]; ++step) {
+        const int c = F(f, 0) == v ? 0 : F(f, 1) == v ? 1 : 2;
+        const int next = g.face_edges[f][(c + 2) % 3];  // enters v in f, leaves v in the face across it
+        if (seam(next)) return next;
+        f = g.other_face(next, f);
+      }
+      throw std::logic_error("internal error: a loop vertex without its loop's edges");
+    };
+    int walks = 0;
+    for (int v : vertices)
+      for (int k = g.vertex_edge_start[v]; k < g.vertex_edge_start[v + 1]; ++k) {
+        const int first = g.vertex_edges[k];
+        if (!seam(first) || dart_mark_[dart(first, v)] == mark) continue;
+        ++walks;
+        int e = first, from = v;
+        do {
+          dart_mark_[dart(e, from)] = mark;
+          const int to = g.other_vertex(e, from);
+          e = turn(e, to);
+          from = to;
+        } while (!(e == first && from == v));
+      }
+    return walks;
   }
 
   const SurfaceGraph& component_;
@@ -414,6 +475,9 @@ class LoopSet {
   std::unique_ptr<HomologySpan> span_;      // of the loops so far
   std::vector<char> seam_closed_, seam_, on_loop_;
   std::vector<double> weights_;
+  int cut_boundaries_ = 0, loop_vertices_ = 0, loop_edges_ = 0;  // of the closed surface cut along the loops
+  mutable std::vector<int> edge_mark_, dart_mark_;               // scratch of boundaries_with, by stamp
+  mutable int stamp_ = 0;
 };
 
 // The simple cycles of a Reeb cycle's loops, in the order they are tried. Lee: one walk around the cycle.

@@ -85,6 +85,7 @@ void HomologySpan::clear() {
   parent_.assign(static_cast<size_t>(g_->vertex_count), -1);
   potential_.assign(static_cast<size_t>(g_->vertex_count) * static_cast<size_t>(h_->words), 0);
   members_.assign(static_cast<size_t>(g_->vertex_count), {});
+  cycles_ = 0;
 }
 
 bool HomologySpan::reduce(std::vector<uint64_t>& v) const {
@@ -122,6 +123,7 @@ void HomologySpan::join(int a, int b, int edge) {
     const uint64_t *pa = potential(a), *pb = potential(b);
     for (size_t k = 0; k < w; ++k) cycle[k] = pa[k] ^ e[k] ^ pb[k];
     insert(std::move(cycle));
+    ++cycles_;
     return;
   }
   // The smaller tree hangs from the larger one by the edge: its vertices' paths now start at the larger root.
@@ -153,6 +155,78 @@ bool HomologySpan::spans(const std::vector<int>& edges) const {
     for (size_t k = 0; k < v.size(); ++k) v[k] ^= c[k];
   }
   return reduce(v);
+}
+
+bool HomologySpan::keeps_parts(const std::vector<int>& cycle, const std::vector<int>& edges) const {
+  const size_t w = static_cast<size_t>(h_->words);
+  size_t start = cycle.size();
+  for (size_t i = 0; i < cycle.size() && start == cycle.size(); ++i)
+    if (parent_[cycle[i]] >= 0) start = i;
+  if (start == cycle.size()) return !spans(edges);
+  // The L trees the path reaches, joined by its arcs as it goes: per tree root its representative and the class of
+  // the path from the representative's root to its own.
+  std::vector<int> roots;
+  std::vector<int> rep;
+  std::vector<std::vector<uint64_t>> offset;
+  auto local = [&](int root) {
+    const size_t i = static_cast<size_t>(std::find(roots.begin(), roots.end(), root) - roots.begin());
+    if (i == roots.size()) {
+      roots.push_back(root);
+      rep.push_back(static_cast<int>(i));
+      offset.emplace_back(w, 0);
+    }
+    return static_cast<int>(i);
+  };
+  // the class of the path from vertex v's representative root to v, and that representative
+  auto reach = [&](int v, std::vector<uint64_t>& cls) {
+    int i = local(parent_[v]);
+    const uint64_t* p = potential_.data() + static_cast<size_t>(v) * w;
+    for (size_t k = 0; k < w; ++k) cls[k] = p[k];
+    while (rep[i] != i) {
+      for (size_t k = 0; k < w; ++k) cls[k] ^= offset[i][k];
+      i = rep[i];
+    }
+    return i;
+  };
+  std::vector<std::vector<uint64_t>> closed;  // classes of the cycles closed so far, reduced, with their pivots
+  std::vector<int> closed_pivot;
+  std::vector<uint64_t> arc(w, 0), from(w), to(w);
+  int at = cycle[start];
+  const size_t n = cycle.size();
+  for (size_t step = 0; step < n; ++step) {
+    const size_t i = (start + step) % n;
+    const uint64_t* c = h_->of(edges[i]);
+    for (size_t k = 0; k < w; ++k) arc[k] ^= c[k];
+    const int next = cycle[(i + 1) % n];
+    if (parent_[next] < 0) continue;  // the arc goes on through vertices off L
+    const int a = reach(at, from), b = reach(next, to);
+    std::vector<uint64_t> through(w);  // a's representative -> at, the arc, next -> b's representative
+    for (size_t k = 0; k < w; ++k) through[k] = from[k] ^ arc[k] ^ to[k];
+    if (a != b) {
+      rep[b] = a;
+      offset[b] = std::move(through);
+    } else {
+      if (reduce(through)) return false;
+      auto has = [](const std::vector<uint64_t>& v, int bit) {
+        return (v[static_cast<size_t>(bit / 64)] >> (bit % 64)) & 1;
+      };
+      for (size_t j = 0; j < closed.size(); ++j)  // and not in the span of the other new cycles (kept reduced)
+        if (has(through, closed_pivot[j]))
+          for (size_t k = 0; k < w; ++k) through[k] ^= closed[j][k];
+      size_t word = 0;
+      while (word < w && through[word] == 0) ++word;
+      if (word == w) return false;
+      const int p = static_cast<int>(word * 64) + __builtin_ctzll(through[word]);
+      for (std::vector<uint64_t>& earlier : closed)
+        if (has(earlier, p))
+          for (size_t k = 0; k < w; ++k) earlier[k] ^= through[k];
+      closed.push_back(std::move(through));
+      closed_pivot.push_back(p);
+    }
+    std::fill(arc.begin(), arc.end(), 0);
+    at = next;
+  }
+  return true;
 }
 
 }  // namespace genusmap

@@ -37,6 +37,13 @@ class HomologySpan {
   void add(const std::vector<int>& edges);
   /// Whether the class of the closed path `edges` lies in the span of L's cycles.
   bool spans(const std::vector<int>& edges) const;
+  /// Whether the surface cut along L and the simple closed path `cycle` (its vertices; edges[i] joins cycle[i] to
+  /// the next) has no more parts than cut along L alone: every cycle the path closes in the union graph (the whole
+  /// path, or its arcs between the vertices it shares with L) has a class independent of L's and of each other's. A
+  /// cut surface has 1 + dim ker(H1(graph) -> H1(surface)) parts. The path may share vertices with L, not edges.
+  bool keeps_parts(const std::vector<int>& cycle, const std::vector<int>& edges) const;
+  /// Whether the surface cut along L is connected (L's cycles have independent classes).
+  bool connected() const { return cycles_ == rank(); }
   /// Dimension of the span.
   int rank() const { return static_cast<int>(pivot_.size()); }
   void clear();
@@ -56,6 +63,7 @@ class HomologySpan {
   std::vector<int> parent_;
   std::vector<uint64_t> potential_;
   std::vector<std::vector<int>> members_;
+  int cycles_ = 0;  // cycles L's edges closed: the dimension of L's cycle space
 };
 
 }  // namespace genusmap
