@@ -178,6 +178,28 @@ TEST(ShortestPathsReuse, ClearedSearchEqualsAFreshOne) {
     EXPECT_EQ(reused.paths().path_to_source(target), fresh.path_to_source(target));
     for (int v = 0; v < g.vertex_count; ++v) EXPECT_GE(reused.paths().distance[v], fresh.distance[v]) << v;
   }
+  // The loops' search blocks each new loop's edges on the one edge graph (set_weight): the same distances and the
+  // same paths (ties included) as a search built with those weights, and the same again once they are given back.
+  std::vector<double> weights = g.edge_length;
+  for (int e = 0; e < g.edge_count(); e += 3) {
+    weights[e] = kBlocked;
+    reused.set_weight(e, kBlocked);
+  }
+  for (auto [source, target] : {std::pair{0, g.vertex_count - 1}, {g.vertex_count / 2, 3}}) {
+    reused.clear();
+    reused.add_sources({source}, {target});
+    const ShortestPaths fresh = shortest_paths(g, {source}, weights);
+    EXPECT_DOUBLE_EQ(reused.paths().distance[target], fresh.distance[target]);
+    EXPECT_EQ(reused.paths().path_to_source(target), fresh.path_to_source(target));
+  }
+  for (int e = 0; e < g.edge_count(); e += 3) reused.set_weight(e, g.edge_length[e]);
+  reused.clear();
+  reused.add_sources({0}, {g.vertex_count - 1});
+  EXPECT_EQ(reused.paths().path_to_source(g.vertex_count - 1),
+            shortest_paths(g, {0}).path_to_source(g.vertex_count - 1));
+  GrowingShortestPaths sparse(g, weights);  // an edge blocked at construction has no arcs to give a weight to
+  EXPECT_THROW(sparse.set_weight(0, 1.0), std::invalid_argument);
+  EXPECT_THROW(sparse.set_weight(-1, kBlocked), std::out_of_range);
 }
 
 }  // namespace

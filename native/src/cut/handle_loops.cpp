@@ -85,12 +85,11 @@ std::vector<std::vector<int>> simple_cycles(const std::vector<int>& closed_walk)
 }
 
 // Replaces every step of the closed walk that is not an allowed edge (weights[e] == kBlocked, or no edge) by a
-// shortest allowed path (the search stops once it reaches the step's start). Returns an empty walk if some step
-// cannot be routed.
+// shortest allowed path (the search stops once it reaches the step's start). `search` has the same weights; it is
+// cleared for each detour. Returns an empty walk if some step cannot be routed.
 std::vector<int> route_on_allowed_edges(const SurfaceGraph& graph, const std::vector<int>& closed_walk,
-                                        const std::vector<double>& weights) {
+                                        const std::vector<double>& weights, GrowingShortestPaths& search) {
   std::vector<int> out;
-  std::unique_ptr<GrowingShortestPaths> search;  // built on the first detour, then cleared for each
   for (size_t i = 0; i < closed_walk.size(); ++i) {
     const int a = closed_walk[i], b = closed_walk[(i + 1) % closed_walk.size()];
     out.push_back(a);
@@ -100,12 +99,9 @@ std::vector<int> route_on_allowed_edges(const SurfaceGraph& graph, const std::ve
     }
     const int e = find_edge(graph, a, b);
     if (e >= 0 && weights[e] < kBlocked) continue;
-    if (search)
-      search->clear();
-    else
-      search = std::make_unique<GrowingShortestPaths>(graph, weights);
-    search->add_sources({b}, {a});
-    const ShortestPaths& sp = search->paths();
+    search.clear();
+    search.add_sources({b}, {a});
+    const ShortestPaths& sp = search.paths();
     if (!(sp.distance[a] < kBlocked)) return {};
     const std::vector<int> path = sp.path_to_source(a);  // a ... b
     out.insert(out.end(), path.begin() + 1, path.end() - 1);
@@ -114,13 +110,13 @@ std::vector<int> route_on_allowed_edges(const SurfaceGraph& graph, const std::ve
 }
 
 // Shortest path from `from` to `to` (from first, to last) using only edges between vertices of `region`; through the
-// whole surface if the region does not connect them. Empty if unreachable.
+// whole surface (by `search`, which has the same weights) if the region does not connect them. Empty if unreachable.
 std::vector<int> path_within(const SurfaceGraph& graph, const std::vector<int>& region, int from, int to,
-                             const std::vector<double>& weights) {
+                             const std::vector<double>& weights, GrowingShortestPaths& search) {
   if (from == to) return {from};
   std::vector<int> path = shortest_path_within(graph, region, from, to, weights);
   if (!path.empty()) return path;
-  GrowingShortestPaths search(graph, weights);
+  search.clear();
   search.add_sources({to}, {from});
   if (!(search.paths().distance[from] < kBlocked)) return {};
   return search.paths().path_to_source(from);
@@ -129,7 +125,8 @@ std::vector<int> path_within(const SurfaceGraph& graph, const std::vector<int>& 
 // Lee et al.'s closed walk for a Reeb cycle (see the file comment of handle_loops.h). Each path is searched inside
 // its node or contour band only, so a walk takes time in proportion to the part of the surface its cycle covers.
 std::vector<int> lee_loop_walk(const SurfaceGraph& graph, const Eigen::Ref<const RowMatrixX3d>& V,
-                               const ReebGraph& reeb, const ReebCycle& cycle, const std::vector<double>& weights) {
+                               const ReebGraph& reeb, const ReebCycle& cycle, const std::vector<double>& weights,
+                               GrowingShortestPaths& search) {
   // the handle's centroid: mean of the vertices on the cycle's contours
   Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
   size_t count = 0;
@@ -190,7 +187,7 @@ std::vector<int> lee_loop_walk(const SurfaceGraph& graph, const Eigen::Ref<const
     mark_node(cycle.nodes[(i + 1) % L], in_arc, out_arc);
     const int enter = representative(in_arc), leave = representative(out_arc);
     if (enter < 0 || leave < 0) return {};
-    inside[i] = path_within(graph, region_list, enter, leave, weights);
+    inside[i] = path_within(graph, region_list, enter, leave, weights, search);
     if (inside[i].empty()) return {};
   }
   // Between node i+1 and node i+2 the walk crosses arc i+1's contour, within the band of edges the contour crosses.
@@ -201,7 +198,7 @@ std::vector<int> lee_loop_walk(const SurfaceGraph& graph, const Eigen::Ref<const
     region_list.clear();
     mark_contours({(i + 1) % L});
     const std::vector<int> crossing =
-        path_within(graph, region_list, inside[i].back(), inside[(i + 1) % L].front(), weights);
+        path_within(graph, region_list, inside[i].back(), inside[(i + 1) % L].front(), weights, search);
     if (crossing.empty()) return {};
     walk.insert(walk.end(), crossing.begin(), crossing.end() - 1);
   }
@@ -323,7 +320,7 @@ struct Candidate {
 class LoopSet {
  public:
   LoopSet(const SurfaceGraph& component, const LoopSurface& surface, int genus)
-      : component_(component), surface_(surface), genus_(genus) {
+      : component_(component), surface_(surface), genus_(genus), search_(surface.graph, surface.weights) {
     try {
       homology_ = std::make_unique<EdgeHomology>(edge_homology(surface.graph));
       span_ = std::make_unique<HomologySpan>(surface.graph, *homology_);
@@ -365,6 +362,8 @@ class LoopSet {
 
   // Per closed-surface edge: its length, kBlocked where no loop may go or on a loop so far.
   const std::vector<double>& weights() const { return weights_; }
+  // A search over the closed surface with those weights (one edge graph for every walk; cleared before each use).
+  GrowingShortestPaths& search() const { return search_; }
   // Per closed-surface edge: 1 on a loop so far.
   const std::vector<char>& seam() const { return seam_closed_; }
   // Per closed-surface vertex: a loop may pass through it.
@@ -386,6 +385,8 @@ class LoopSet {
       seam_closed_[e] = 1;
       seam_[surface_.edge_in_component[e]] = 1;
       weights_[e] = kBlocked;
+      search_.set_weight(e, kBlocked);
+      search_blocked_.push_back(e);
     }
     if (span_) span_->add(edges);
     for (int v : loop.vertices) on_loop_[v] = 1;
@@ -396,6 +397,8 @@ class LoopSet {
     seam_closed_.assign(static_cast<size_t>(surface_.graph.edge_count()), 0);
     seam_.assign(static_cast<size_t>(component_.edge_count()), 0);
     on_loop_.assign(static_cast<size_t>(surface_.graph.vertex_count), 0);
+    for (int e : search_blocked_) search_.set_weight(e, surface_.weights[e]);  // the loops may have been moved out
+    search_blocked_.clear();
     weights_ = surface_.weights;
     if (span_) span_->clear();
     edge_mark_.assign(static_cast<size_t>(surface_.graph.edge_count()), 0);
@@ -471,6 +474,8 @@ class LoopSet {
   const SurfaceGraph& component_;
   const LoopSurface& surface_;
   int genus_;
+  mutable GrowingShortestPaths search_;     // see search()
+  std::vector<int> search_blocked_;         // the loops' edges, blocked in search_
   std::unique_ptr<EdgeHomology> homology_;  // of the closed surface
   std::unique_ptr<HomologySpan> span_;      // of the loops so far
   std::vector<char> seam_closed_, seam_, on_loop_;
@@ -488,7 +493,8 @@ std::vector<Candidate> candidate_cycles(const LoopSurface& s, const LoopSet& set
                                         const ReebCycle& cycle, bool lee_first) {
   std::vector<Candidate> walks;
   auto add_lee = [&] {
-    walks.push_back({lee_loop_walk(s.graph, s.filled.positions, reeb, cycle, set.weights()), LoopSource::lee_walk});
+    walks.push_back(
+        {lee_loop_walk(s.graph, s.filled.positions, reeb, cycle, set.weights(), set.search()), LoopSource::lee_walk});
   };
   auto add_meridians = [&] {
     for (auto it = cycle.arcs.rbegin(); it != cycle.arcs.rend(); ++it)
@@ -508,7 +514,7 @@ std::vector<Candidate> candidate_cycles(const LoopSurface& s, const LoopSet& set
     std::vector<int>& w = walk.vertices;
     w.erase(std::remove_if(w.begin(), w.end(), [&](int v) { return !set.usable()[v]; }), w.end());
     if (w.size() < 3) continue;
-    w = route_on_allowed_edges(s.graph, w, set.weights());
+    w = route_on_allowed_edges(s.graph, w, set.weights(), set.search());
     for (std::vector<int>& c : simple_cycles(w)) cycles.push_back({std::move(c), walk.source});
   }
   return cycles;

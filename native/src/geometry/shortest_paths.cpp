@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
+#include <boost/graph/filtered_graph.hpp>
 #include <boost/property_map/function_property_map.hpp>
 #include <cstddef>
 #include <iterator>
@@ -110,6 +111,7 @@ CsrGraph edge_graph(const SurfaceGraph& graph, const std::vector<double>& w) {
 
 struct GrowingShortestPaths::Impl {
   std::vector<double> weights;
+  std::vector<char> in_graph;  // per edge: its arcs are in `graph` (a finite weight at construction)
   CsrGraph graph;
   ShortestPaths paths;
   std::vector<int> unfinished;  // still queued when a search stopped at its targets: the next search resumes them
@@ -123,6 +125,8 @@ GrowingShortestPaths::GrowingShortestPaths(const SurfaceGraph& graph, const std:
   if (impl_->weights.size() != static_cast<size_t>(graph.edge_count()))
     throw std::invalid_argument("weights needs one value per edge");
   impl_->graph = edge_graph(graph, impl_->weights);
+  impl_->in_graph.resize(impl_->weights.size());
+  for (size_t e = 0; e < impl_->weights.size(); ++e) impl_->in_graph[e] = impl_->weights[e] < kBlocked;
   impl_->paths.distance.assign(static_cast<size_t>(graph.vertex_count), kBlocked);
   impl_->paths.predecessor.resize(static_cast<size_t>(graph.vertex_count));
   for (int v = 0; v < graph.vertex_count; ++v) impl_->paths.predecessor[v] = v;
@@ -135,6 +139,13 @@ const ShortestPaths& GrowingShortestPaths::paths() const { return impl_->paths; 
 ShortestPaths GrowingShortestPaths::release() { return std::move(impl_->paths); }
 
 namespace {
+// Boost's filtered_graph predicate: arcs whose edge is not blocked.
+struct OpenArcs {
+  const CsrGraph* graph = nullptr;
+  const std::vector<double>* weights = nullptr;
+  bool operator()(const CsrGraph::edge_descriptor& d) const { return (*weights)[(*graph)[d].edge] < kBlocked; }
+};
+
 struct TargetsFinal {};  // thrown to stop the search
 
 // Stops the search once the vertex taken next is no nearer than every target: no target can come closer after.
@@ -194,9 +205,11 @@ void GrowingShortestPaths::first_search(Impl& s, const std::vector<int>& sources
   auto index = boost::get(boost::vertex_index, g);
   auto weight_map = boost::make_function_property_map<CsrGraph::edge_descriptor, double>(
       [&](const CsrGraph::edge_descriptor& d) { return s.weights[g[d].edge]; });
+  // the edges blocked since construction are hidden (not merely infinitely long: Boost would still queue their ends)
+  const boost::filtered_graph<CsrGraph, OpenArcs> view(g, OpenArcs{&g, &s.weights});
   try {
     boost::dijkstra_shortest_paths_no_init(
-        g, starts.begin(), starts.end(), boost::make_iterator_property_map(s.paths.predecessor.begin(), index),
+        view, starts.begin(), starts.end(), boost::make_iterator_property_map(s.paths.predecessor.begin(), index),
         boost::make_iterator_property_map(s.paths.distance.begin(), index), weight_map, index, std::less<double>(),
         boost::closed_plus<double>(kBlocked), 0.0, StopAtTargets(s.paths.distance, targets, s.reached),
         boost::make_iterator_property_map(color.begin(), index));
@@ -257,6 +270,14 @@ void GrowingShortestPaths::nearer_search(Impl& s, const std::vector<int>& source
   // Every target is final (or everything is); the vertices still queued keep upper bounds and resume next time.
   for (const auto& [d, v] : heap)
     if (!(d > distance[v])) s.unfinished.push_back(v);
+}
+
+void GrowingShortestPaths::set_weight(int edge, double weight) {
+  Impl& s = *impl_;
+  if (edge < 0 || edge >= static_cast<int>(s.weights.size())) throw std::out_of_range("edge out of range");
+  if (weight < kBlocked && !s.in_graph[edge])
+    throw std::invalid_argument("only an edge with a finite weight at construction can have one again");
+  s.weights[edge] = weight;
 }
 
 void GrowingShortestPaths::clear() {

@@ -43,6 +43,10 @@ class GrowingShortestPaths {
   /// Forgets every source and distance, keeping the edge graph, so that one object serves many separate searches; it
   /// takes time in proportion to the vertices the searches reached.
   void clear();
+  /// Changes an edge's weight for the searches after the next clear(): kBlocked takes the edge out, and any weight
+  /// may be given back to an edge that had a finite one at construction (only those are in the edge graph).
+  /// Throws std::invalid_argument for a finite weight on another edge, std::out_of_range for an edge out of range.
+  void set_weight(int edge, double weight);
   /// The paths, moved out (the search is empty after).
   ShortestPaths release();
 
