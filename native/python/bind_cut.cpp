@@ -42,6 +42,7 @@ const OptionFields<CutOptions>& cut_fields() {
       {"handles_only", field(&CutOptions::handles_only)},
       {"smoothing", field(&CutOptions::smoothing)},
       {"tree_cotree", field(&CutOptions::force_tree_cotree)},
+      {"prefer_tunnels", field(&CutOptions::prefer_tunnels)},
   };
   return fields;
 }
@@ -143,7 +144,7 @@ void bind_cut(py::module_& m) {
       },
       py::arg("V"), py::arg("F"), py::arg("tri_polygon") = py::none(), py::arg("weld") = false,
       "cut_handles(V, F, tri_polygon=None, weld=False, **options) -> dict; options mode, join, handles_only, "
-      "smoothing, tree_cotree (defaults: CutOptions); see genusmap.cut_handles");
+      "smoothing, tree_cotree, prefer_tunnels (defaults: CutOptions); see genusmap.cut_handles");
 }
 
 }  // namespace genusmap::python

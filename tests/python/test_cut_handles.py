@@ -146,3 +146,61 @@ def test_cut_open_api_matches_the_independent_check(meshes):
     assert F_check.max() + 1 == opened["V"].shape[0]
     with pytest.raises(ValueError, match="is not an edge of the mesh"):
         genusmap.cut_open(V, F, [[0, int(F.max())]])
+
+
+def winding_number(V, F, p):
+    """Generalized winding number of point p w.r.t. the closed triangle mesh (solid angles, Van Oosterom-Strackee)."""
+    a, b, c = V[F[:, 0]] - p, V[F[:, 1]] - p, V[F[:, 2]] - p
+    la, lb, lc = (np.linalg.norm(x, axis=1) for x in (a, b, c))
+    det = np.einsum("ij,ij->i", a, np.cross(b, c))
+    den = la * lb * lc + np.einsum("ij,ij->i", a, b) * lc + np.einsum("ij,ij->i", b, c) * la \
+        + np.einsum("ij,ij->i", c, a) * lb
+    return np.arctan2(det, den).sum() * 2 / (4 * np.pi)
+
+
+def component_faces(F, vertex):
+    """Indices of the faces connected (through shared vertices) to the faces at `vertex`."""
+    at = {}
+    for f, tri in enumerate(F.tolist()):
+        for v in tri:
+            at.setdefault(v, []).append(f)
+    seen, todo = {vertex}, [vertex]
+    faces = set()
+    while todo:
+        for f in at[todo.pop()]:
+            if f in faces:
+                continue
+            faces.add(f)
+            for v in F[f].tolist():
+                if v not in seen:
+                    seen.add(v)
+                    todo.append(v)
+    return np.array(sorted(faces))
+
+
+@pytest.mark.parametrize("mode", ["lee", "paragraph"])
+def test_prefer_tunnels_draws_tunnel_loops_first(meshes, mode):
+    # Tunnel loops (around a hole through the solid: their centre lies outside it) are what handle removal caps, so
+    # with prefer_tunnels every Reeb cycle tries them first: never fewer of them, more on these meshes, the cut still
+    # one disk, and each loop's kind agrees with the winding number of its centre computed here.
+    gained = 0
+    for name in ("eight.off", "knot2.off", "fertility.off", "3holes.off", "couplingdown.off"):
+        V, F = genusmap.read_mesh(meshes / name)
+        plain = genusmap.cut_handles(V, F, mode=mode)
+        tunnels = genusmap.cut_handles(V, F, mode=mode, prefer_tunnels=True)
+        count = lambda r: sum(loop["kind"] == "tunnel" for loop in r["loops"])  # noqa: E731
+        assert count(tunnels) >= count(plain), name
+        gained += count(tunnels) - count(plain)
+        assert len(tunnels["loops"]) == len(plain["loops"])
+        for loop in tunnels["loops"]:
+            own = F[component_faces(F, loop["vertices"][0])]  # the kind is about the loop's own component
+            w = winding_number(V, own, V[loop["vertices"]].mean(axis=0))
+            assert (abs(w) < 0.5) == (loop["kind"] == "tunnel"), (name, w, loop["kind"])
+        F_cut, _ = cut_open(F, tunnels["seams"])
+        V_cut = np.zeros((F_cut.max() + 1, 3))
+        V_cut[F_cut.reshape(-1)] = V[F.reshape(-1)]
+        for c in genusmap.analyze(V_cut, F_cut)["components"]:  # knot2 has two
+            assert c["genus"] == 0 and c["boundary_loops"] == 1, name
+    assert gained >= 3
+    with pytest.raises(ValueError, match="prefer_tunnels"):
+        genusmap.cut_handles(V, F, prefer_tunnels="yes")

@@ -120,14 +120,16 @@ def analyze(V, F, weld=False, weld_distance=None, tri_polygon=None, strict=False
 
 
 def cut_handles(V, F, tri_polygon=None, mode="lee", join="geodesic", handles_only=False, smoothing=True, weld=False,
-                tree_cotree=False):
+                tree_cotree=False, prefer_tunnels=False):
     """Find and cut the handles of every component, then open it into one disk.
 
     Per component: a harmonic field between the two farthest vertices (Lee et al.), its exact Reeb graph, one loop per
     Reeb cycle (``mode="lee"``: Lee's node-to-node shortest paths; ``"paragraph"``: Para-Graph's meridian contours),
     min-cut smoothing of each loop (``smoothing``), then the boundaries are linked into one (``join="geodesic"``).
     The cut-open component is verified to be a disk (chi = 1, one boundary); if not, the tree-cotree cut graph is
-    used instead (``tree_cotree=True`` forces it). ``handles_only`` cuts only the g loops.
+    used instead (``tree_cotree=True`` forces it). ``handles_only`` cuts only the g loops. ``prefer_tunnels`` tries,
+    per Reeb cycle, the tunnel loops (around a hole through the solid, whose cap closes the hole) before the
+    handle-type ones (around the solid part).
 
     ``tri_polygon`` (m,) maps triangles to the user's polygons: seams then never use triangulation diagonals.
 
@@ -143,10 +145,11 @@ def cut_handles(V, F, tri_polygon=None, mode="lee", join="geodesic", handles_onl
     tri_polygon = arrays.triangle_polygons(tri_polygon, F, len(V))
     mode = arrays.choice_option("mode", mode, CUT_MODES)
     join = arrays.choice_option("join", join, JOIN_METHODS)
-    handles_only, smoothing, weld, tree_cotree = (arrays.bool_option(name, value) for name, value in (
-        ("handles_only", handles_only), ("smoothing", smoothing), ("weld", weld), ("tree_cotree", tree_cotree)))
+    handles_only, smoothing, weld, tree_cotree, prefer_tunnels = (arrays.bool_option(name, value) for name, value in (
+        ("handles_only", handles_only), ("smoothing", smoothing), ("weld", weld), ("tree_cotree", tree_cotree),
+        ("prefer_tunnels", prefer_tunnels)))
     result = module().cut_handles(V, F, tri_polygon, weld, mode=mode, join=join, handles_only=handles_only,
-                                  smoothing=smoothing, tree_cotree=tree_cotree)
+                                  smoothing=smoothing, tree_cotree=tree_cotree, prefer_tunnels=prefer_tunnels)
     result["seams"] = np.ascontiguousarray(result["seams"], dtype=np.int32).reshape(-1, 2)
     return result
 

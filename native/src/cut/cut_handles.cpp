@@ -129,6 +129,7 @@ void cut_reeb_loops(ComponentWork& w, const ComponentTopology& component, Findin
   loop_options.style = w.options.loop_style;
   loop_options.smoothing = w.options.smoothing;
   loop_options.smoothing_options = w.options.smoothing_options;
+  loop_options.prefer_tunnels = w.options.prefer_tunnels;
   HandleLoops found = handle_loops(w.s.positions, w.s.faces, w.g, loop_options, w.blocked);
   add_timings(findings.timings, found.timings);
   clock.restart();

@@ -523,6 +523,10 @@ std::vector<Candidate> candidate_cycles(const LoopSurface& s, const LoopSet& set
 // Adds the first candidate that passes the checks, smoothed when its smoothing passes them too. False if none does.
 bool take_loop(LoopSet& set, const LoopSurface& s, std::vector<Candidate>& cycles, int reeb_cycle,
                const HandleLoopOptions& options, Stopwatch& clock) {
+  if (options.prefer_tunnels)
+    std::stable_partition(cycles.begin(), cycles.end(), [&](const Candidate& c) {
+      return classify_loop(s.filled.positions, s.filled.faces, c.vertices) == LoopKind::tunnel;
+    });
   for (Candidate& cycle : cycles) {
     if (!set.independent(cycle.vertices)) continue;
     HandleLoop loop;

@@ -62,6 +62,7 @@ struct CutOptions {
   bool smoothing = true;                   ///< min-cut smoothing of every loop (Lee eq. 1)
   SmoothingOptions smoothing_options;      ///< strip width and crease weight
   bool force_tree_cotree = false;          ///< skip the Reeb path (for comparisons)
+  bool prefer_tunnels = false;             ///< HandleLoopOptions::prefer_tunnels
 };
 
 struct CutLoop {

@@ -51,6 +51,10 @@ struct HandleLoopOptions {
   LoopStyle style = LoopStyle::lee;    ///< the loop tried first for each Reeb cycle: Lee's walk or the meridian
   bool smoothing = true;               ///< min-cut smoothing of every loop (Lee eq. 1)
   SmoothingOptions smoothing_options;  ///< strip width and crease weight
+  /// per Reeb cycle, the candidates that are tunnel loops (classify_loop: they span a disk outside the solid, so a
+  /// cap over them closes the hole) before the handle-type ones; each candidate is then classified (one winding
+  /// number, time in proportion to the faces)
+  bool prefer_tunnels = false;
 };
 
 struct HandleLoop {
