@@ -65,20 +65,10 @@ void collect_boundary_loops(const ManifoldSurface& s, std::vector<ComponentTopol
   }
 }
 
-}  // namespace
-
-TopologyReport analyze_topology(const Mesh& mesh, const VectorXi* tri_polygon) {
-  const ManifoldSurface& s = mesh.surface;
+// Per component: its index, orientability, face and vertex counts; per component its boundary face sides.
+std::vector<int> count_elements(const ManifoldSurface& s, TopologyReport& report) {
   const int m = static_cast<int>(s.faces.rows());
   const int c_count = s.component_count();
-  if (tri_polygon && tri_polygon->size() != mesh.input_face_count) {
-    std::ostringstream t;
-    t << "the triangle-to-polygon map has " << tri_polygon->size() << " entries but the mesh has "
-      << mesh.input_face_count << " triangles";
-    throw std::invalid_argument(t.str());
-  }
-
-  TopologyReport report;
   report.components.resize(static_cast<size_t>(c_count));
   std::vector<int> boundary_sides(static_cast<size_t>(c_count), 0);
   for (int c = 0; c < c_count; ++c) {
@@ -94,33 +84,38 @@ TopologyReport analyze_topology(const Mesh& mesh, const VectorXi* tri_polygon) {
   for (int f = 0; f < m; ++f)
     for (int i = 0; i < 3; ++i) vertex_component[s.surface_corner_vertex(f, i)] = s.face_component[f];
   for (int c : vertex_component) ++report.components[c].vertices;
+  return boundary_sides;
+}
 
-  if (tri_polygon) {
-    std::vector<std::pair<int, int>> polygon_of(static_cast<size_t>(m));  // (component, polygon)
-    for (int f = 0; f < m; ++f) polygon_of[f] = {s.face_component[f], (*tri_polygon)[s.face_origin[f]]};
-    std::sort(polygon_of.begin(), polygon_of.end());
-    polygon_of.erase(std::unique(polygon_of.begin(), polygon_of.end()), polygon_of.end());
-    for (auto& c : report.components) c.polygons = c.polygon_edges = 0;
-    for (const auto& [c, p] : polygon_of) ++report.components[c].polygons;
-    report.polygons = static_cast<int>(polygon_of.size());
-    report.polygon_edges = 0;
+// The user's polygons per component; returns per component its triangulation diagonals: glued face-edges whose two
+// triangles come from the same polygon (each counted from its lower side).
+std::vector<int> count_polygons(const ManifoldSurface& s, const VectorXi& tri_polygon, TopologyReport& report) {
+  const int m = static_cast<int>(s.faces.rows());
+  std::vector<std::pair<int, int>> polygon_of(static_cast<size_t>(m));  // (component, polygon)
+  for (int f = 0; f < m; ++f) polygon_of[f] = {s.face_component[f], tri_polygon[s.face_origin[f]]};
+  std::sort(polygon_of.begin(), polygon_of.end());
+  polygon_of.erase(std::unique(polygon_of.begin(), polygon_of.end()), polygon_of.end());
+  for (auto& c : report.components) c.polygons = c.polygon_edges = 0;
+  for (const auto& [c, p] : polygon_of) ++report.components[c].polygons;
+  report.polygons = static_cast<int>(polygon_of.size());
+  report.polygon_edges = 0;
+  std::vector<int> diagonals(static_cast<size_t>(s.component_count()), 0);
+  for (int x = 0; x < 3 * m; ++x) {
+    const int y = s.mate(x / 3, x % 3);
+    if (y > x && tri_polygon[s.face_origin[x / 3]] == tri_polygon[s.face_origin[y / 3]])
+      ++diagonals[s.face_component[x / 3]];
   }
-  // Diagonals: glued face-edges whose two triangles come from the same polygon (each counted from its lower side).
-  std::vector<int> diagonals(static_cast<size_t>(c_count), 0);
-  if (tri_polygon)
-    for (int x = 0; x < 3 * m; ++x) {
-      const int y = s.mate(x / 3, x % 3);
-      if (y > x && (*tri_polygon)[s.face_origin[x / 3]] == (*tri_polygon)[s.face_origin[y / 3]])
-        ++diagonals[s.face_component[x / 3]];
-    }
+  return diagonals;
+}
 
-  collect_boundary_loops(s, report.components);
-
-  for (int c = 0; c < c_count; ++c) {
+// Edges, Euler characteristic, genus or crosscaps per component, and the totals.
+void classify_components(const std::vector<int>& boundary_sides, const std::vector<int>* diagonals,
+                         TopologyReport& report) {
+  for (size_t c = 0; c < report.components.size(); ++c) {
     ComponentTopology& t = report.components[c];
     t.edges = (3 * t.faces + boundary_sides[c]) / 2;
     t.euler_characteristic = t.vertices - t.edges + t.faces;
-    if (tri_polygon) t.polygon_edges = t.edges - diagonals[c];
+    if (diagonals) t.polygon_edges = t.edges - (*diagonals)[c];
     t.closed = t.boundary_loop_vertices.empty();
     const int defect = 2 - t.euler_characteristic - t.boundary_loops();
     if (t.orientable) {
@@ -135,18 +130,20 @@ TopologyReport analyze_topology(const Mesh& mesh, const VectorXi* tri_polygon) {
     report.vertices += t.vertices;
     report.edges += t.edges;
     report.faces += t.faces;
-    if (tri_polygon) report.polygon_edges += t.polygon_edges;
+    if (diagonals) report.polygon_edges += t.polygon_edges;
     report.euler_characteristic += t.euler_characteristic;
     report.boundary_loops += t.boundary_loops();
     if (t.orientable) report.genus += t.genus;
     report.orientable = report.orientable && t.orientable;
     report.closed = report.closed && t.closed;
   }
+}
 
-  // Cross-check with the half-edge mesh, which is the true surface cut along orientation conflicts.
-  if (!mesh.halfedge) return report;
+// The half-edge mesh is the true surface cut along orientation conflicts: its counts must match the report's.
+void cross_check(const Mesh& mesh, const TopologyReport& report) {
+  if (!mesh.halfedge) return;
   const OpenMeshTriMesh& om = mesh.halfedge->mesh;
-  const auto expected_edges = static_cast<size_t>(s.halfedge_edges);
+  const auto expected_edges = static_cast<size_t>(mesh.surface.halfedge_edges);
   if (om.n_faces() != static_cast<size_t>(report.faces) ||
       om.n_vertices() != static_cast<size_t>(mesh.vertex_count()) || om.n_edges() != expected_edges) {
     std::ostringstream t;
@@ -155,6 +152,25 @@ TopologyReport analyze_topology(const Mesh& mesh, const VectorXi* tri_polygon) {
       << ")";
     throw std::logic_error(t.str());
   }
+}
+
+}  // namespace
+
+TopologyReport analyze_topology(const Mesh& mesh, const VectorXi* tri_polygon) {
+  const ManifoldSurface& s = mesh.surface;
+  if (tri_polygon && tri_polygon->size() != mesh.input_face_count) {
+    std::ostringstream t;
+    t << "the triangle-to-polygon map has " << tri_polygon->size() << " entries but the mesh has "
+      << mesh.input_face_count << " triangles";
+    throw std::invalid_argument(t.str());
+  }
+  TopologyReport report;
+  const std::vector<int> boundary_sides = count_elements(s, report);
+  std::vector<int> diagonals;
+  if (tri_polygon) diagonals = count_polygons(s, *tri_polygon, report);
+  collect_boundary_loops(s, report.components);
+  classify_components(boundary_sides, tri_polygon ? &diagonals : nullptr, report);
+  cross_check(mesh, report);
   return report;
 }
 

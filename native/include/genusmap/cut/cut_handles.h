@@ -10,19 +10,11 @@
 
 #include "genusmap/common/enum_names.h"
 #include "genusmap/common/findings.h"
+#include "genusmap/cut/handle_loops.h"
 #include "genusmap/cut/min_cut_smoothing.h"
 #include "genusmap/mesh/mesh.h"
 
 namespace genusmap {
-
-/// How each handle's loop is drawn (option "mode").
-enum class LoopStyle { lee, paragraph };
-template <>
-struct EnumNames<LoopStyle> {
-  static constexpr const char* option = "mode";
-  static constexpr std::array<EnumName<LoopStyle>, 2> names{
-      {{LoopStyle::lee, "lee"}, {LoopStyle::paragraph, "paragraph"}}};
-};
 
 /// How the boundaries are linked into one (option "join").
 enum class JoinMethod { geodesic, parameter };
@@ -44,15 +36,6 @@ struct EnumNames<CutMethod> {
                                                              {CutMethod::already_disk, "already-disk"},
                                                              {CutMethod::single_cut, "single-cut"},
                                                              {CutMethod::skipped, "skipped"}}};
-};
-
-/// What a loop cuts (CutLoop::kind): a handle loop spans a disk inside the solid, a tunnel loop one outside it.
-enum class LoopKind { handle, tunnel, unknown };
-template <>
-struct EnumNames<LoopKind> {
-  static constexpr const char* option = "loop kind";
-  static constexpr std::array<EnumName<LoopKind>, 3> names{
-      {{LoopKind::handle, "handle"}, {LoopKind::tunnel, "tunnel"}, {LoopKind::unknown, "unknown"}}};
 };
 
 struct CutOptions {

@@ -30,12 +30,31 @@
 #include "genusmap/common/enum_names.h"
 #include "genusmap/common/findings.h"
 #include "genusmap/common/types.h"
-#include "genusmap/cut/cut_handles.h"
+#include "genusmap/cut/min_cut_smoothing.h"
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/shortest_paths.h"
 #include "genusmap/reeb/reeb_graph.h"
 
 namespace genusmap {
+
+/// How each handle's loop is drawn (option "mode").
+enum class LoopStyle { lee, paragraph };
+template <>
+struct EnumNames<LoopStyle> {
+  static constexpr const char* option = "mode";
+  static constexpr std::array<EnumName<LoopStyle>, 2> names{
+      {{LoopStyle::lee, "lee"}, {LoopStyle::paragraph, "paragraph"}}};
+};
+
+/// What a loop cuts (HandleLoop::kind, CutLoop::kind): a handle loop spans a disk inside the solid, a tunnel loop one
+/// outside it.
+enum class LoopKind { handle, tunnel, unknown };
+template <>
+struct EnumNames<LoopKind> {
+  static constexpr const char* option = "loop kind";
+  static constexpr std::array<EnumName<LoopKind>, 3> names{
+      {{LoopKind::handle, "handle"}, {LoopKind::tunnel, "tunnel"}, {LoopKind::unknown, "unknown"}}};
+};
 
 /// What drew a handle loop (HandleLoop::source): Lee's walk or the meridian of a Reeb cycle, or, for a handle whose
 /// Reeb cycle gave no loop that passes the checks, the cycle of a cotree edge of the surface the other loops leave.
