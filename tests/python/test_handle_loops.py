@@ -26,6 +26,7 @@ SHAPES = {
     "genus3 plate refined (544 faces)": (lambda: triangles(refined_cells(plate_cells(7, 3, {(1, 1), (3, 1), (5, 1)}),
                                                                          2)), 3, 0),
     "10x10 hole grid": (lambda: triangles(hole_grid_cells(10, 10)), 100, 0),
+    "14x14 hole grid": (lambda: triangles(hole_grid_cells(14, 14)), 196, 0),
     "7x19 hole grid refined": (lambda: triangles(hole_grid_cells(7, 19, factor=2)), 133, 0),
     "10x10 hole grid, one border": (lambda: triangles(hole_grid_cells(10, 10), window=1), 100, 1),
     "9x8 hole grid refined, one border": (lambda: triangles(hole_grid_cells(9, 8, factor=2), window=2), 72, 1),
@@ -89,3 +90,12 @@ def test_loops_the_reeb_cycles_do_not_give_are_counted(meshes):
     V, F = SHAPES["lattice 3"][0]()
     (c,) = genusmap.cut_handles(V, F)["components"]
     assert c["loops"] == 81 and c["cotree_loops"] > 0
+
+
+@pytest.mark.xfail(strict=True, reason="on the one-cell-thick bars of the n=4 lattice the Reeb loops use up the "
+                   "joints' vertices: 170 of 176 loops, and the cotree completion finds no more (tree-cotree cut)")
+def test_every_handle_of_the_coarse_n4_lattice_gets_a_loop():
+    V, F = triangles(lattice_cells(4))
+    (c,) = genusmap.cut_handles(V, F)["components"]
+    assert c["genus"] == 176 and c["disk"] is True
+    assert (c["method"], c["loops"]) == ("reeb", 176), c["reason"]
