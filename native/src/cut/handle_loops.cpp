@@ -378,7 +378,7 @@ class LoopSet {
 
   void add(HandleLoop loop) {
     const std::vector<int> edges = cycle_edges(surface_.graph, loop.vertices);
-    cut_boundaries_ = boundaries_with(loop.vertices, edges);
+    if (span_) cut_boundaries_ = boundaries_with(loop.vertices, edges);
     loop_vertices_ += static_cast<int>(loop.vertices.size()) - touched(loop.vertices);
     loop_edges_ += static_cast<int>(edges.size());
     for (int e : edges) {
@@ -411,8 +411,17 @@ class LoopSet {
 
  private:
   // Genus of the closed surface cut along the loops and `cycle` (whose `edges` no loop uses), assumed connected:
-  // from its Euler characteristic (the surface's minus the loops' graph's) and its boundary count.
+  // from its Euler characteristic (the surface's minus the loops' graph's) and its boundary count. Where the surface
+  // is not one closed orientable surface (no homology, so no local counts), the surface is cut open and counted.
   int cut_genus(const std::vector<int>& cycle, const std::vector<int>& edges) const {
+    if (!span_) {
+      std::vector<char> seam = seam_closed_;
+      for (int e : edges) seam[e] = 1;
+      const CutMesh cut = cut_open(surface_.filled.positions, surface_.filled.faces, surface_.graph, seam, false);
+      const GraphComponents c = graph_components(build_surface_graph(cut.positions, cut.faces));
+      if (c.components.size() != 1) return -1;
+      return (2 - c.components[0].euler_characteristic - c.components[0].boundary_loops) / 2;
+    }
     const int graph_chi =
         loop_vertices_ + static_cast<int>(cycle.size()) - touched(cycle) - loop_edges_ - static_cast<int>(edges.size());
     const int chi = 2 - 2 * genus_ - graph_chi;
