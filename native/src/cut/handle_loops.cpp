@@ -565,9 +565,28 @@ bool take_loop(LoopSet& set, const LoopSurface& s, std::vector<Candidate>& cycle
 // neither tree the cycle it closes in the primal tree. These cycles generate the first homology of the cut surface,
 // so while it has a handle, some of them cut it. Their simple cycles in the closed surface's numbering, those with the
 // fewest vertices on the loops so far first (they leave the most room for the next loops), then shortest first.
-std::vector<Candidate> cotree_cycles(const LoopSurface& s, const LoopSet& set, bool keep_inside) {
-  const CutMesh cut = cut_open(s.filled.positions, s.filled.faces, s.graph, set.seam(), false);
-  const SurfaceGraph g = build_surface_graph(cut.positions, cut.faces);
+struct LoopCut {
+  CutMesh cut;                // the closed surface cut open along the loops so far
+  SurfaceGraph g;             // of `cut`
+  std::vector<char> rim;      // per cut vertex: on the cut's boundary
+  std::vector<int> original;  // per cut edge: the closed surface's edge
+};
+
+LoopCut loop_cut(const LoopSurface& s, const LoopSet& set) {
+  LoopCut lc;
+  lc.cut = cut_open(s.filled.positions, s.filled.faces, s.graph, set.seam(), false);
+  lc.g = build_surface_graph(lc.cut.positions, lc.cut.faces);
+  lc.rim = boundary_vertices(lc.g);
+  lc.original.resize(static_cast<size_t>(lc.g.edge_count()));
+  for (int e = 0; e < lc.g.edge_count(); ++e)
+    lc.original[e] = find_edge(s.graph, lc.cut.vertex_origin[lc.g.edge_vertices[e][0]],
+                               lc.cut.vertex_origin[lc.g.edge_vertices[e][1]]);
+  return lc;
+}
+
+std::vector<Candidate> cotree_cycles(const LoopSurface& s, const LoopSet& set, bool keep_inside, const LoopCut& lc) {
+  const CutMesh& cut = lc.cut;
+  const SurfaceGraph& g = lc.g;
   // The tree may run along the cut's boundary (else it could not span the surface), but only where it must: a
   // boundary edge (keep_inside: any edge at a boundary vertex) weighs more than all interior edges together. Kept
   // inside, the tree's paths and the loops pass each vertex once (a boundary vertex of the cut surface is one of the
@@ -575,15 +594,14 @@ std::vector<Candidate> cotree_cycles(const LoopSurface& s, const LoopSet& set, b
   // interior edges only.
   double total = 0.0;
   for (double l : g.edge_length) total += l;
-  const std::vector<char> rim = boundary_vertices(g);
+  const std::vector<char>& rim = lc.rim;
   std::vector<double> w(static_cast<size_t>(g.edge_count()), kBlocked);
   for (int e = 0; e < g.edge_count(); ++e) {
     if (keep_inside ? rim[g.edge_vertices[e][0]] || rim[g.edge_vertices[e][1]] : g.is_boundary(e)) {
       w[e] = total + g.edge_length[e];
       continue;
     }
-    const int original =
-        find_edge(s.graph, cut.vertex_origin[g.edge_vertices[e][0]], cut.vertex_origin[g.edge_vertices[e][1]]);
+    const int original = lc.original[e];
     if (original >= 0 && set.usable()[s.graph.edge_vertices[original][0]] &&
         set.usable()[s.graph.edge_vertices[original][1]])
       w[e] = set.weights()[original];
@@ -647,10 +665,20 @@ std::vector<Candidate> cotree_cycles(const LoopSurface& s, const LoopSet& set, b
 void add_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleLoopOptions& options,
                       Stopwatch& clock) {
   while (static_cast<int>(set.loops.size()) < genus) {
-    std::vector<Candidate> cycles = cotree_cycles(s, set, true);
-    std::vector<Candidate> more = cotree_cycles(s, set, false);
-    cycles.insert(cycles.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
-    if (cycles.empty() || !take_loop(set, s, cycles, -1, options, clock)) return;
+    const LoopCut lc = loop_cut(s, set);
+    std::vector<Candidate> cycles = cotree_cycles(s, set, true, lc);
+    // the loops that may run along the cut's boundary are drawn only if none kept inside passes (unless tunnels are
+    // preferred: then all are ordered together)
+    bool taken = !options.prefer_tunnels && !cycles.empty() && take_loop(set, s, cycles, -1, options, clock);
+    if (!taken) {
+      std::vector<Candidate> more = cotree_cycles(s, set, false, lc);
+      if (options.prefer_tunnels)
+        cycles.insert(cycles.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+      else
+        cycles = std::move(more);
+      taken = !cycles.empty() && take_loop(set, s, cycles, -1, options, clock);
+    }
+    if (!taken) return;
     clock.lap("loops");
   }
 }
@@ -671,8 +699,9 @@ void complete_with_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, c
     for (size_t k = 0; k < before.size(); ++k)
       for (int e : cycle_edges(s.graph, before[k].vertices)) owner[e] = static_cast<int>(k);
     std::vector<int> hits(before.size(), 0);
+    const LoopCut lc = loop_cut(s, set);
     for (bool keep_inside : {true, false})
-      for (const Candidate& c : cotree_cycles(s, set, keep_inside)) {
+      for (const Candidate& c : cotree_cycles(s, set, keep_inside, lc)) {
         std::vector<int> hit;
         for (int e : cycle_edges(s.graph, c.vertices))
           if (owner[e] >= 0) hit.push_back(owner[e]);
