@@ -139,6 +139,21 @@ class CutHandlesTest(unittest.TestCase):
                 self.assertEqual(run_cut(loop_style="PARAGRAPH"), {"FINISHED"})
                 self.check_cut(name, obj, before, as_pairs(result["seams"]))
 
+    def test_prefer_tunnel_loops(self):
+        """The operator's Prefer Tunnel Loops writes the library's prefer_tunnels seams (Para-Graph style, where it
+        changes the loops of eight and knot2) and still cuts every part to a disk."""
+        changed = 0
+        for name in CUT_SAMPLES:
+            with self.subTest(sample=name):
+                obj = open_sample(name)
+                before = snapshot(obj.data)
+                result = library_cut(obj.data, mode="paragraph", prefer_tunnels=True)
+                plain = library_cut(obj.data, mode="paragraph")
+                changed += as_pairs(result["seams"]) != as_pairs(plain["seams"])
+                self.assertEqual(run_cut(loop_style="PARAGRAPH", prefer_tunnels=True), {"FINISHED"})
+                self.check_cut(name, obj, before, as_pairs(result["seams"]))
+        self.assertGreater(changed, 0, "prefer_tunnels changed no sample's seams: the test tells nothing apart")
+
     def test_non_orientable_is_cancelled(self):
         for mode in ("OBJECT", "EDIT"):
             with self.subTest(mode=mode):

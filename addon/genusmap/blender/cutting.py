@@ -24,7 +24,7 @@ class CutPlan:
     obj: object  # the bpy.types.Object
     name: str  # the object's name (messages name it; the computation never touches obj)
     arrays: mesh_io.MeshArrays  # the mesh as read
-    options: dict  # genusmap.cut_handles options (mode, join, handles_only, smoothing, weld)
+    options: dict  # genusmap.cut_handles options (mode, join, handles_only, smoothing, weld, prefer_tunnels)
     clear_seams: bool  # replace the existing seams (else add to them)
     previous: np.ndarray  # (e,) bool use_seam before the cut
     edit_mode: bool  # the mesh is in edit mode (write through the edit BMesh)
@@ -34,7 +34,8 @@ class CutPlan:
     use_seam: np.ndarray = None  # (e,) bool use_seam after the cut
 
 
-def read_cut(obj, clear_seams=True, mode="lee", join="geodesic", handles_only=False, smoothing=True, weld=False):
+def read_cut(obj, clear_seams=True, mode="lee", join="geodesic", handles_only=False, smoothing=True, weld=False,
+             prefer_tunnels=False):
     """Read ``obj`` for a cut (main thread, writes nothing). Raises ValueError naming the object if its mesh is
     linked from a library or has no faces."""
     mesh_io.writable_mesh(obj)
@@ -44,7 +45,8 @@ def read_cut(obj, clear_seams=True, mode="lee", join="geodesic", handles_only=Fa
         obj=obj,
         name=obj.name,
         arrays=arrays,
-        options=dict(mode=mode, join=join, handles_only=handles_only, smoothing=smoothing, weld=weld),
+        options=dict(mode=mode, join=join, handles_only=handles_only, smoothing=smoothing, weld=weld,
+                     prefer_tunnels=prefer_tunnels),
         clear_seams=bool(clear_seams),
         previous=arrays.use_seam,
         edit_mode=arrays.source == "edit-mesh",
@@ -72,11 +74,12 @@ def compute_cut(plan, progress=None):
     return result
 
 
-def plan_cut(obj, clear_seams=True, mode="lee", join="geodesic", handles_only=False, smoothing=True, weld=False):
+def plan_cut(obj, clear_seams=True, mode="lee", join="geodesic", handles_only=False, smoothing=True, weld=False,
+             prefer_tunnels=False):
     """Compute the seams of ``obj`` without writing anything (``read_cut`` and ``compute_cut`` in one call). Raises
     ValueError / RuntimeError naming the object."""
     plan = read_cut(obj, clear_seams=clear_seams, mode=mode, join=join, handles_only=handles_only,
-                    smoothing=smoothing, weld=weld)
+                    smoothing=smoothing, weld=weld, prefer_tunnels=prefer_tunnels)
     compute_cut(plan)
     return plan
 

@@ -39,6 +39,12 @@ opens each component into one disk (ready for unwrapping)"""
         items=choices.enum_items(api.JOIN_METHODS, choices.JOIN_METHOD_TEXT),
         default="GEODESIC",
     )
+    prefer_tunnels: bpy.props.BoolProperty(
+        name="Prefer Tunnel Loops",
+        description="For each handle, try first the loops around the hole through the solid (a cap over such a loop "
+                    "closes the hole) before the loops around the solid part",
+        default=False,
+    )
     smoothing: bpy.props.BoolProperty(
         name="Smoothing",
         description="Straighten the loops with a min-cut on a strip around them (shorter, smoother seams)",
@@ -59,7 +65,7 @@ opens each component into one disk (ready for unwrapping)"""
     def plan_run(self, context):
         objects = analysis.mesh_objects_in_context(context)
         options = dict(clear_seams=self.clear_seams, mode=self.loop_style.lower(), join=self.join.lower(),
-                       handles_only=self.handles_only, smoothing=self.smoothing)
+                       handles_only=self.handles_only, smoothing=self.smoothing, prefer_tunnels=self.prefer_tunnels)
         return job.Planning.of_each(objects, lambda obj: cutting.read_cut(obj, **options))
 
     @staticmethod
@@ -85,6 +91,7 @@ opens each component into one disk (ready for unwrapping)"""
         row = layout.row()
         row.active = not self.handles_only  # only the full cut graph links the boundaries
         row.prop(self, "join")
+        layout.prop(self, "prefer_tunnels")
         layout.prop(self, "smoothing")
         layout.prop(self, "clear_seams")
         layout.prop(self, "select_seams")

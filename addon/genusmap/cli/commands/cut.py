@@ -38,6 +38,8 @@ def add_arguments(parser):
                         help="how boundaries are linked into one: shortest paths on the surface (default) or "
                              "Para-Graph's straight cuts in the parameter domain")
     parser.add_argument("--no-smoothing", action="store_true", help="do not straighten the loops by min-cut")
+    parser.add_argument("--prefer-tunnels", action="store_true",
+                        help="for each handle, try the loops around the hole through the solid first")
     parser.add_argument("--weld", action="store_true",
                         help="merge coincident vertices inside the computation (the output keeps the input's vertices)")
     parser.add_argument("--keep-seams", action="store_true",
@@ -46,7 +48,7 @@ def add_arguments(parser):
 
 def _options(args):
     return dict(mode=args.mode, join=args.join, handles_only=args.handles_only, smoothing=not args.no_smoothing,
-                weld=args.weld)
+                weld=args.weld, prefer_tunnels=args.prefer_tunnels)
 
 
 def _cut_mesh_file(path, options):
