@@ -233,6 +233,31 @@ def test_a_translated_mesh_gives_the_same_unwrap(eight_at_unit_scale, offset, ca
     assert capfd.readouterr().err == ""
 
 
+@pytest.mark.parametrize("far", [1e6, 1e30])
+def test_a_stray_vertex_far_away_makes_no_face_zero_area(eight_at_unit_scale, far):
+    # One vertex far from the model, unused (or, a million units away, in a stray triangle of its own): the other
+    # faces keep their area (the zero-area test is each triangle's own shape), so the model is analysed, cut and
+    # unwrapped as without it.
+    V, F, analysis, cut, unwrapped = eight_at_unit_scale
+    unused = np.vstack([V, [[far, -far, far]]])
+    report = genusmap.analyze(unused, F)
+    assert report["genus"] == 2
+    assert not [w for w in report["warnings"] if w["kind"] == "zero_area_face"]
+    assert [w["count"] for w in report["warnings"] if w["kind"] == "unreferenced_vertex"] == [1]
+    r = genusmap.unwrap(unused, F)
+    assert r["metrics"]["flipped"] == 0
+    assert r["metrics"]["symmetric_dirichlet"] == pytest.approx(unwrapped["metrics"]["symmetric_dirichlet"], rel=1e-9)
+    if far > 1e6:
+        return  # a triangle 1e30 away leaves the model below the precision of any one frame of doubles around both
+    n = len(V)
+    stray = np.vstack([V, [[far, 0, 0], [far, far * 1e-3, 0], [far, 0, far * 1e-3]]])
+    with_triangle = np.vstack([F, [[n, n + 1, n + 2]]]).astype(np.int32)
+    report = genusmap.analyze(stray, with_triangle)
+    assert sorted(c["genus"] for c in report["components"]) == [0, 2]
+    assert not [w for w in report["warnings"] if w["kind"] == "zero_area_face"]
+    assert seam_set(genusmap.cut_handles(stray, with_triangle)["seams"]) >= seam_set(cut["seams"])
+
+
 DEGENERATE = [
     ("all vertices identical", np.full((4, 3), 2.5), tetrahedron()[1], "no extent"),
     ("all vertices at the origin", np.zeros((4, 3)), tetrahedron()[1], "no extent"),

@@ -96,7 +96,8 @@ def analyze(V, F, weld=False, weld_distance=None, tri_polygon=None, strict=False
     tri_polygon : optional (m,) polygon index of each triangle, to count the user's polygons per component.
     strict : refuse (ValueError) instead of repairing faces that repeat a vertex, duplicate faces, zero-area faces
         and unreferenced vertices.
-    zero_area_tolerance : a face is zero-area when its area < tolerance * (bounding-box diagonal)^2.
+    zero_area_tolerance : a face is zero-area when its area < tolerance * (its longest edge)^2 (collinear or
+        coincident vertices; a vertex far from the rest changes no other face's test).
 
     Returns a dict: ``vertices, edges, faces`` (of the triangles), with ``tri_polygon`` also ``polygons`` and
     ``polygon_edges`` (the user's polygons and their edges, leaving out the diagonals inside a polygon; vertices -

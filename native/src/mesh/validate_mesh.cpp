@@ -75,15 +75,18 @@ Tally drop_duplicates(const Eigen::Ref<const RowMatrixX3i>& F, bool strict, std:
   return duplicate;
 }
 
-// Kept faces with an area below min_area (or exactly zero): kept, since their topology is sound, but reported.
+// Kept faces whose area is below `tolerance` times their longest edge squared (or exactly zero: collinear or
+// coincident vertices): kept, since their topology is sound, but reported. The test is the triangle's own shape, so a
+// vertex far from the rest (stretching the bounding box) makes no other face "zero area".
 Tally zero_area_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                      const std::vector<char>& keep, double min_area, bool strict) {
+                      const std::vector<char>& keep, double tolerance, bool strict) {
   Tally zero_area;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     if (!keep[f]) continue;
     const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
     const double area = 0.5 * (b - a).cross(c - a).norm();
-    if (!(area >= min_area) || area == 0.0) {
+    const double longest = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    if (!(area >= tolerance * longest) || area == 0.0) {
       zero_area.add(f, face_text(F, f));
       if (strict) refuse(face_text(F, f) + " has zero area");
     }
@@ -166,12 +169,11 @@ VectorXi select_valid_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen
                             const Eigen::Ref<const RowMatrixX3i>& unreferenced_F, const ValidationOptions& options,
                             Findings& findings) {
   const Eigen::Index m = F.rows();
-  const double diag = bounding_box_diagonal(V);
   std::vector<char> keep(static_cast<size_t>(m), 1);
   // In this order, so strict validation refuses the first problem of the first kind.
   const Tally repeated = drop_repeated_vertices(F, options.strict, keep);
   const Tally duplicate = drop_duplicates(F, options.strict, keep);
-  const Tally zero_area = zero_area_faces(V, F, keep, options.zero_area_tolerance * diag * diag, options.strict);
+  const Tally zero_area = zero_area_faces(V, F, keep, options.zero_area_tolerance, options.strict);
   const Tally unreferenced = unreferenced_vertices(V.rows(), unreferenced_F, options.strict);
 
   if (repeated.count > 0)

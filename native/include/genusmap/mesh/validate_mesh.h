@@ -13,7 +13,7 @@ namespace genusmap {
 
 struct ValidationOptions {
   bool strict = false;                 ///< true: every per-face problem throws instead of being repaired/reported
-  double zero_area_tolerance = 1e-14;  ///< zero-area face: area < tolerance * (bounding-box diagonal)^2
+  double zero_area_tolerance = 1e-14;  ///< zero-area face: area < tolerance * (its longest edge)^2
 };
 
 /// Throws std::invalid_argument naming the first problem: no vertices, no faces, a non-finite coordinate, or a face
