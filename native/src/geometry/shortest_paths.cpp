@@ -176,8 +176,8 @@ class StopAtTargets : public boost::default_dijkstra_visitor {
 // The first search from empty distances is Boost's Dijkstra. Later sources are a decrease-only update instead:
 // Boost's no-init Dijkstra would serve (the distances so far are upper bounds) but its breadth-first colouring queues
 // every white neighbour of a vertex it takes, improved or not, so each new source would take every vertex within
-// the targets' distance again (the cone paths of a 10k-vertex chart: ~10k vertices per path where ~2k get nearer).
-// The update queues a vertex only when its distance drops, over the same CSR graph.
+// the targets' distance again, not only those it brings nearer. The update queues a vertex only when its distance
+// drops, over the same CSR graph.
 void GrowingShortestPaths::add_sources(const std::vector<int>& sources, const std::vector<int>& targets) {
   Impl& s = *impl_;
   for (int t : targets)

@@ -97,8 +97,7 @@ Mesh build_mesh(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const 
     if (w.kind == "zero_area_face" && w.count == kept.size()) {
       std::ostringstream s;
       s << "the mesh has no surface: all " << w.count
-        << " face(s) have zero area (their vertices are collinear or coincide); first: face "
-        << w.example;
+        << " face(s) have zero area (their vertices are collinear or coincide); first: face " << w.example;
       throw std::invalid_argument(s.str());
     }
   }
