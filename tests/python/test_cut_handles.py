@@ -44,6 +44,14 @@ def cut_open(F, seams):
     return new_ids.reshape(m, 3).astype(np.int32), sides
 
 
+def cut_components(V, F, seams):
+    """The components of the mesh cut open along ``seams`` (by cut_open here), analysed from scratch."""
+    F_cut, _ = cut_open(F, seams)
+    V_cut = np.zeros((F_cut.max() + 1, 3))
+    V_cut[F_cut.reshape(-1)] = V[np.asarray(F).reshape(-1)]
+    return genusmap.analyze(V_cut, F_cut)["components"]
+
+
 @pytest.mark.parametrize("name", SHARED)
 @pytest.mark.parametrize("mode,join", [("lee", "geodesic"), ("paragraph", "geodesic"), ("lee", "parameter")])
 def test_cut_opens_every_component_into_a_disk(meshes, name, mode, join):
@@ -98,10 +106,7 @@ def test_handles_only_cuts_g_loops(meshes):
     V, F = genusmap.read_mesh(meshes / "fertility.off")
     result = genusmap.cut_handles(V, F, handles_only=True)
     assert len(result["loops"]) == 4
-    F_cut, _ = cut_open(F, result["seams"])
-    V_cut = np.zeros((F_cut.max() + 1, 3))
-    V_cut[F_cut.reshape(-1)] = V[F.reshape(-1)]
-    (c,) = genusmap.analyze(V_cut, F_cut)["components"]
+    (c,) = cut_components(V, F, result["seams"])
     assert c["genus"] == 0 and c["boundary_loops"] == 8
 
 
@@ -196,10 +201,7 @@ def test_prefer_tunnels_draws_tunnel_loops_first(meshes, mode):
             own = F[component_faces(F, loop["vertices"][0])]  # the kind is about the loop's own component
             w = winding_number(V, own, V[loop["vertices"]].mean(axis=0))
             assert (abs(w) < 0.5) == (loop["kind"] == "tunnel"), (name, w, loop["kind"])
-        F_cut, _ = cut_open(F, tunnels["seams"])
-        V_cut = np.zeros((F_cut.max() + 1, 3))
-        V_cut[F_cut.reshape(-1)] = V[F.reshape(-1)]
-        for c in genusmap.analyze(V_cut, F_cut)["components"]:  # knot2 has two
+        for c in cut_components(V, F, tunnels["seams"]):  # knot2 has two
             assert c["genus"] == 0 and c["boundary_loops"] == 1, name
     assert gained >= 3
     with pytest.raises(ValueError, match="prefer_tunnels"):

@@ -9,7 +9,7 @@ import pytest
 import genusmap
 from shapes import (genus3_plate_quads, hole_grid_cells, lattice_cells, opened_quads, plate_cells, refined_cells,
                     triangulate_quads, voxel_quads)
-from test_cut_handles import cut_open
+from test_cut_handles import cut_components
 
 
 def triangles(cells, window=0):
@@ -61,10 +61,7 @@ def test_every_handle_gets_one_loop_and_the_cut_is_a_disk(name, mode):
         edges = {tuple(sorted(pair)) for pair in zip(vertices, vertices[1:] + vertices[:1])}
         assert not edges & seen, "two loops share an edge"
         seen |= edges
-    F_cut, _ = cut_open(F, result["seams"])
-    V_cut = np.zeros((F_cut.max() + 1, 3))
-    V_cut[F_cut.reshape(-1)] = V[F.reshape(-1)]
-    (after,) = genusmap.analyze(V_cut, F_cut)["components"]
+    (after,) = cut_components(V, F, result["seams"])
     assert (after["euler_characteristic"], after["boundary_loops"]) == (1, 1)
 
 
@@ -75,10 +72,7 @@ def test_handles_only_leaves_one_connected_genus_zero_surface(name):
     V, F = make()
     result = genusmap.cut_handles(V, F, handles_only=True)
     assert len(result["loops"]) == genus
-    F_cut, _ = cut_open(F, result["seams"])
-    V_cut = np.zeros((F_cut.max() + 1, 3))
-    V_cut[F_cut.reshape(-1)] = V[F.reshape(-1)]
-    (after,) = genusmap.analyze(V_cut, F_cut)["components"]
+    (after,) = cut_components(V, F, result["seams"])
     assert after["genus"] == 0 and after["boundary_loops"] > holes
 
 

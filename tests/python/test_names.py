@@ -8,7 +8,7 @@ import pytest
 import genusmap
 from genusmap.core import api
 from genusmap.core.native import module
-from test_cut_handles import cut_open
+from test_cut_handles import cut_components
 
 # option -> the API tuple built from the native table
 API_TUPLES = {
@@ -161,10 +161,7 @@ def test_every_cut_mode_and_join_name_is_accepted(mode, join):
         components = result["components"] if "components" in result else result["cut"]
         assert [c["disk"] for c in components] == [True]
         assert pairs(result["seams"]) <= input_edges(F)
-        F_cut, _ = cut_open(F, result["seams"])  # checked here, not by the library's own flag
-        V_cut = np.zeros((F_cut.max() + 1, 3))
-        V_cut[F_cut.reshape(-1)] = V[F.reshape(-1)]
-        (opened,) = genusmap.analyze(V_cut, F_cut)["components"]
+        (opened,) = cut_components(V, F, result["seams"])  # checked here, not by the library's own flag
         assert (opened["euler_characteristic"], opened["boundary_loops"]) == (1, 1)
 
 
