@@ -80,33 +80,33 @@ HomologySpan::HomologySpan(const SurfaceGraph& graph, const EdgeHomology& homolo
 }
 
 void HomologySpan::clear() {
-  basis_.clear();
-  pivot_.clear();
+  span_ = Z2Basis();
   parent_.assign(static_cast<size_t>(g_->vertex_count), -1);
   potential_.assign(static_cast<size_t>(g_->vertex_count) * static_cast<size_t>(h_->words), 0);
   members_.assign(static_cast<size_t>(g_->vertex_count), {});
   cycles_ = 0;
 }
 
-bool HomologySpan::reduce(std::vector<uint64_t>& v) const {
-  for (size_t i = 0; i < basis_.size(); ++i) {
-    const int p = pivot_[i];
+bool HomologySpan::Z2Basis::reduce(std::vector<uint64_t>& v) const {
+  for (size_t i = 0; i < vectors.size(); ++i) {
+    const int p = pivots[i];
     if (!((v[static_cast<size_t>(p / 64)] >> (p % 64)) & 1)) continue;
-    for (size_t k = 0; k < v.size(); ++k) v[k] ^= basis_[i][k];
+    for (size_t k = 0; k < v.size(); ++k) v[k] ^= vectors[i][k];
   }
   return std::all_of(v.begin(), v.end(), [](uint64_t x) { return x == 0; });
 }
 
-void HomologySpan::insert(std::vector<uint64_t> v) {
-  if (reduce(v)) return;
+bool HomologySpan::Z2Basis::insert(std::vector<uint64_t> v) {
+  if (reduce(v)) return false;
   size_t word = 0;
   while (v[word] == 0) ++word;
   const int p = static_cast<int>(word * 64) + __builtin_ctzll(v[word]);
-  for (std::vector<uint64_t>& b : basis_)  // keep the basis reduced: no other vector has the new pivot
+  for (std::vector<uint64_t>& b : vectors)  // keep the basis reduced: no other vector has the new pivot
     if ((b[word] >> (p % 64)) & 1)
       for (size_t k = 0; k < v.size(); ++k) b[k] ^= v[k];
-  basis_.push_back(std::move(v));
-  pivot_.push_back(p);
+  vectors.push_back(std::move(v));
+  pivots.push_back(p);
+  return true;
 }
 
 void HomologySpan::join(int a, int b, int edge) {
@@ -122,7 +122,7 @@ void HomologySpan::join(int a, int b, int edge) {
     std::vector<uint64_t> cycle(w);
     const uint64_t *pa = potential(a), *pb = potential(b);
     for (size_t k = 0; k < w; ++k) cycle[k] = pa[k] ^ e[k] ^ pb[k];
-    insert(std::move(cycle));
+    span_.insert(std::move(cycle));
     ++cycles_;
     return;
   }
@@ -154,7 +154,7 @@ bool HomologySpan::spans(const std::vector<int>& edges) const {
     const uint64_t* c = h_->of(e);
     for (size_t k = 0; k < v.size(); ++k) v[k] ^= c[k];
   }
-  return reduce(v);
+  return span_.reduce(v);
 }
 
 bool HomologySpan::keeps_parts(const std::vector<int>& cycle, const std::vector<int>& edges) const {
@@ -188,8 +188,7 @@ bool HomologySpan::keeps_parts(const std::vector<int>& cycle, const std::vector<
     }
     return i;
   };
-  std::vector<std::vector<uint64_t>> closed;  // classes of the cycles closed so far, reduced, with their pivots
-  std::vector<int> closed_pivot;
+  Z2Basis closed;  // the classes of the cycles closed so far, reduced against the span
   std::vector<uint64_t> arc(w, 0), from(w), to(w);
   int at = cycle[start];
   const size_t n = cycle.size();
@@ -206,22 +205,8 @@ bool HomologySpan::keeps_parts(const std::vector<int>& cycle, const std::vector<
       rep[b] = a;
       offset[b] = std::move(through);
     } else {
-      if (reduce(through)) return false;
-      auto has = [](const std::vector<uint64_t>& v, int bit) {
-        return (v[static_cast<size_t>(bit / 64)] >> (bit % 64)) & 1;
-      };
-      for (size_t j = 0; j < closed.size(); ++j)  // and not in the span of the other new cycles (kept reduced)
-        if (has(through, closed_pivot[j]))
-          for (size_t k = 0; k < w; ++k) through[k] ^= closed[j][k];
-      size_t word = 0;
-      while (word < w && through[word] == 0) ++word;
-      if (word == w) return false;
-      const int p = static_cast<int>(word * 64) + __builtin_ctzll(through[word]);
-      for (std::vector<uint64_t>& earlier : closed)
-        if (has(earlier, p))
-          for (size_t k = 0; k < w; ++k) earlier[k] ^= through[k];
-      closed.push_back(std::move(through));
-      closed_pivot.push_back(p);
+      // independent of L's cycles and of the other new ones (closed's vectors have no pivot of the span's)
+      if (span_.reduce(through) || !closed.insert(std::move(through))) return false;
     }
     std::fill(arc.begin(), arc.end(), 0);
     at = next;

@@ -45,19 +45,23 @@ class HomologySpan {
   /// Whether the surface cut along L is connected (L's cycles have independent classes).
   bool connected() const { return cycles_ == rank(); }
   /// Dimension of the span.
-  int rank() const { return static_cast<int>(pivot_.size()); }
+  int rank() const { return static_cast<int>(span_.pivots.size()); }
   void clear();
 
  private:
-  bool reduce(std::vector<uint64_t>& v) const;  // v minus its part in the span; true if that leaves nothing
-  void insert(std::vector<uint64_t> v);
+  // Reduced row echelon vectors over Z2: vectors[i] has bit pivots[i], which no other vector has.
+  struct Z2Basis {
+    std::vector<std::vector<uint64_t>> vectors;
+    std::vector<int> pivots;
+    bool reduce(std::vector<uint64_t>& v) const;  // v minus its part in the span; true if that leaves nothing
+    bool insert(std::vector<uint64_t> v);         // false if v is in the span already
+  };
   void join(int a, int b, int edge);  // adds edge a-b of a loop to the forest, or its cycle's class to the span
   uint64_t* potential(int v) { return potential_.data() + static_cast<size_t>(v) * static_cast<size_t>(h_->words); }
 
   const SurfaceGraph* g_;
   const EdgeHomology* h_;
-  std::vector<std::vector<uint64_t>> basis_;  // reduced: basis_[i] has bit pivot_[i], which no other has
-  std::vector<int> pivot_;
+  Z2Basis span_;  // of the classes of L's cycles
   // L as a forest of vertices: per vertex its component's root (-1: not in L), the class of the forest path from the
   // root, and per root its vertices
   std::vector<int> parent_;
