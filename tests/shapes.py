@@ -138,3 +138,72 @@ def lattice_cells(n, factor=1):
     cells = {(x, y, z) for x in range(2 * n + 1) for y in range(2 * n + 1) for z in range(2 * n + 1)
              if (x % 2 == 0) + (y % 2 == 0) + (z % 2 == 0) >= 2}
     return refined_cells(cells, factor)
+
+
+def icosphere(level=2):
+    """A unit icosahedron subdivided ``level`` times (each triangle into four), vertices pushed onto the sphere."""
+    t = (1.0 + math.sqrt(5.0)) / 2.0
+    V = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t), (0, 1, -t),
+         (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
+    V = [np.asarray(v, dtype=np.float64) / np.linalg.norm(v) for v in V]
+    F = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2), (10, 7, 6),
+         (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10),
+         (8, 6, 7), (9, 8, 1)]
+    for _ in range(level):
+        middle, refined = {}, []
+
+        def mid(a, b):
+            key = (min(a, b), max(a, b))
+            if key not in middle:
+                p = V[a] + V[b]
+                middle[key] = len(V)
+                V.append(p / np.linalg.norm(p))
+            return middle[key]
+
+        for a, b, c in F:
+            ab, bc, ca = mid(a, b), mid(b, c), mid(c, a)
+            refined += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
+        F = refined
+    return np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int32)
+
+
+def needle_sphere(level=2, splits=8):
+    """An icosphere whose first triangle is split at its centroid ``splits`` times over (each time the newest three
+    triangles): needle triangles and a range of triangle areas of about 3**splits : 1."""
+    V, F = icosphere(level)
+    V, F = list(V), [tuple(f) for f in F]
+    newest = [0]
+    for _ in range(splits):
+        fresh = []
+        for t in newest:
+            a, b, c = F[t]
+            centre = len(V)
+            V.append((V[a] + V[b] + V[c]) / 3.0)
+            F[t] = (a, b, centre)
+            F.append((b, c, centre))
+            F.append((c, a, centre))
+            fresh += [t, len(F) - 2, len(F) - 1]
+        newest = fresh
+    return np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int32)
+
+
+def capsule(length=20.0, radius=1.0, around=16, along=80):
+    """A closed tube of ``length`` and ``radius`` (``along`` rings of ``around`` vertices) closed by a cone vertex
+    at each end: a long thin genus-0 limb."""
+    V = [(0.0, 0.0, -radius)]
+    for i in range(along):
+        z = length * i / (along - 1)
+        for j in range(around):
+            a = 2.0 * math.pi * j / around
+            V.append((radius * math.cos(a), radius * math.sin(a), z))
+    V.append((0.0, 0.0, length + radius))
+    F = []
+    ring = lambda i, j: 1 + i * around + (j % around)  # noqa: E731
+    for j in range(around):
+        F.append((0, ring(0, j + 1), ring(0, j)))
+        F.append((len(V) - 1, ring(along - 1, j), ring(along - 1, j + 1)))
+    for i in range(along - 1):
+        for j in range(around):
+            a, b, c, d = ring(i, j), ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j)
+            F += [(a, b, c), (a, c, d)]
+    return np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int32)

@@ -4,6 +4,7 @@
 #include "bindings.h"
 #include "genusmap/common/enum_names.h"
 #include "genusmap/cut/cut_handles.h"
+#include "genusmap/sphere/spherical_embedding.h"
 #include "genusmap/uv/boundary_map.h"
 #include "genusmap/uv/unwrap.h"
 
@@ -31,9 +32,11 @@ void bind_names(py::module_& m) {
         add_names<JoinMethod>(out);
         add_names<BoundaryShape>(out);
         add_names<BoundarySpacing>(out);
+        add_names<SphereMode>(out);
+        add_names<SphereHoles>(out);
         return out;
       },
-      "option_names() -> dict option -> tuple of the names it accepts (method, mode, join, boundary, spacing), in "
+      "option_names() -> dict option -> tuple of the names it accepts (method, mode, join, boundary, spacing, sphere_mode, holes), in "
       "the library's order; the first is not necessarily the default");
   m.def(
       "result_names",

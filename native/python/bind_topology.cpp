@@ -66,9 +66,20 @@ void put_findings(const Findings& findings, py::dict& out) {
 
 void put_findings(const Findings& build, const Findings& computation, py::dict& out) {
   Findings findings = build;
+  findings.repairs.insert(findings.repairs.end(), computation.repairs.begin(), computation.repairs.end());
   findings.warnings.insert(findings.warnings.end(), computation.warnings.begin(), computation.warnings.end());
   findings.timings.insert(findings.timings.end(), computation.timings.begin(), computation.timings.end());
   put_findings(findings, out);
+}
+
+// The native progress callback calling a Python one. The native side copies the std::function freely without the
+// GIL, so it holds a plain pointer to the Python callable, which the caller keeps alive for the whole call.
+Progress python_progress(const py::function* callback) {
+  return [callback](double fraction, const std::string& stage) {
+    py::gil_scoped_acquire gil;
+    py::object answer = (*callback)(fraction, stage);
+    return answer.is_none() || answer.cast<bool>();
+  };
 }
 
 PairArray pair_array(const std::vector<std::array<int, 2>>& pairs) {

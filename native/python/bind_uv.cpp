@@ -54,16 +54,6 @@ const OptionFields<UnwrapOptions>& unwrap_fields() {
   return fields;
 }
 
-// The native progress callback calling a Python one. The native side copies the std::function freely without the
-// GIL, so it holds a plain pointer to the Python callable, which the caller keeps alive for the whole call.
-Progress python_progress(const py::function* callback) {
-  return [callback](double fraction, const std::string& stage) {
-    py::gil_scoped_acquire gil;
-    py::object answer = (*callback)(fraction, stage);
-    return answer.is_none() || answer.cast<bool>();
-  };
-}
-
 py::dict chart_dict(const ChartReport& c) {
   py::dict d = metrics_dict(c.metrics);
   d["index"] = c.index;

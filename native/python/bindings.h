@@ -11,6 +11,7 @@
 
 #include "genusmap/common/enum_names.h"
 #include "genusmap/common/findings.h"
+#include "genusmap/common/progress.h"
 #include "genusmap/cut/cut_handles.h"
 
 namespace genusmap::python {
@@ -20,9 +21,14 @@ void bind_topology(pybind11::module_& m);
 void bind_cut(pybind11::module_& m);
 void bind_uv(pybind11::module_& m);
 void bind_names(pybind11::module_& m);
+void bind_sphere(pybind11::module_& m);
 
 /// One component of a handle cut as a plain dict (index, genus, method, loops, disk, reason, ...).
 pybind11::dict component_cut_dict(const ComponentCut& c);
+
+/// The native progress callback calling the Python callable `callback` (fraction, stage) -> bool or None; it takes
+/// the GIL for each call. The caller keeps the callable alive for the whole computation.
+Progress python_progress(const pybind11::function* callback);
 
 /// Repairs, warnings and timings as plain Python values (lists of dicts; dict stage -> seconds).
 void put_findings(const Findings& findings, pybind11::dict& out);

@@ -9,5 +9,6 @@ PYBIND11_MODULE(_genusmap, m) {
   genusmap::python::bind_topology(m);
   genusmap::python::bind_cut(m);
   genusmap::python::bind_uv(m);
+  genusmap::python::bind_sphere(m);
   genusmap::python::bind_names(m);
 }

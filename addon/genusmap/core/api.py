@@ -24,6 +24,7 @@ __all__ = [
     "native_error",
     "read_mesh",
     "read_polygons",
+    "spherical_embedding",
     "summary_line",
     "unwrap",
     "uv_metrics",
@@ -38,12 +39,15 @@ CUT_MODES = _OPTION_NAMES.get("mode", ())
 JOIN_METHODS = _OPTION_NAMES.get("join", ())
 BOUNDARY_SHAPES = _OPTION_NAMES.get("boundary", ())
 BOUNDARY_SPACINGS = _OPTION_NAMES.get("spacing", ())
+SPHERE_MODES = _OPTION_NAMES.get("sphere_mode", ())
+SPHERE_HOLES = _OPTION_NAMES.get("holes", ())
 # Ranges of the numeric options (the command line checks its options against the same numbers).
 ITERATIONS_MAX = 100_000  # refinement iterations per chart
 MAX_CONES_MAX = 10_000  # distortion cones per chart
 BALANCE_STEPS_MAX = 1_000  # conjugate-gradient steps of the boundary scale
 MARGIN_MAX = 0.25  # packing gap, a fraction of the unit square (below this)
 CONFORMAL_WEIGHT_MAX = 1e6  # weight of the conformal energy (the add-on suggests 10-1000)
+SPHERE_SWEEPS_MAX = 100_000  # refinement sweeps of a sphere map
 
 
 class Cancelled(Exception):
@@ -291,3 +295,58 @@ def uv_metrics(V, F, uv, overlaps=True):
         raise ValueError(f"none of the {len(F)} triangles has a non-zero area in 3D (their vertices are collinear or "
                          "coincide), so no map of them can be measured")
     return metrics
+
+
+def spherical_embedding(V, F, mode="conformal", holes="fill", iterations=None, tolerance=1e-4, weld=False,
+                        progress=None):
+    """Map every component of a genus-0 mesh onto its own unit sphere, bijectively, with a certificate.
+
+    Per component: holes closed by a cone for the map (``holes="fill"``, reported under ``repairs``) or the call
+    refused (``holes="refuse"``); a start that cannot fold in the plane (the mesh punctured at one vertex star, mapped
+    harmonically onto a disk and wrapped onto the sphere by inverse stereographic projection; for a long shape whose
+    ends that conformal start would crowd below double precision, an annulus between its two farthest vertices mapped
+    onto a cylinder and spread over the sphere by equal-area latitudes); the Mobius normalisation that puts the
+    surface's area centre at the sphere's centre; then a refinement that never lets a triangle flip, on the
+    conformal energy (``mode="conformal"``) or the symmetric Dirichlet energy (``mode="area_balanced"``: angle traded
+    for area). ``iterations`` caps the refinement's sweeps over the vertices (None: 10 conformal, 300 area-balanced;
+    0: the start as it is); a sweep that lowers the energy by less than ``tolerance`` ends it.
+
+    Every result is certified: every chordal triangle (the flat triangle through a face's three sphere points) is
+    positively oriented against the outward normal and the signed spherical areas sum to 4 pi, so the map is a
+    bijection; ``bijective`` says whether that holds for every component, and a component where it does not is
+    named in a ``sphere_not_bijective`` warning. Orientation follows the faces (as repaired: ``faces``).
+
+    Returns a dict: ``positions`` float64 (n,3) on the unit sphere, one row per vertex of ``faces``; ``faces`` int32
+    (m,3), the triangles the positions belong to; ``vertex_origin`` (n,) and ``face_origin`` (m,) the input vertex
+    and triangle of each row; ``input_numbering``: True when the repaired mesh has each input vertex exactly once
+    (nothing split, welded or unused), and then ``positions`` rows are ``V``'s rows and ``faces`` is ``F`` (less
+    dropped faces, any misoriented face turned); ``bijective``;
+    ``metrics`` (``triangles, flipped, quasi_conformal_mean, quasi_conformal_max, symmetric_dirichlet, l2_stretch,
+    area_distortion``: DESIGN.md's terms on the chordal triangles scaled to the surface's area; area distortion is
+    the area-weighted mean of max(s, 1/s), s a triangle's share of the sphere over its share of the surface);
+    ``components`` (per component ``index, vertices, faces, capped_holes, puncture`` (input vertex), ``sweeps,
+    initial_energy, energy, mobius_iterations, bijective, area_sum, min_det, radius_error, metrics``); ``repairs``,
+    ``warnings``, ``timings``. ``progress(fraction, stage)`` is called now and then; returning False raises
+    ``Cancelled``. Raises ValueError for bad arrays and for a component that is not genus 0 (its genus named), not
+    orientable, of zero area, or with holes when ``holes="refuse"``.
+    """
+    V = arrays.positions(V)
+    F = arrays.faces(F)
+    mode = arrays.choice_option("mode", mode, SPHERE_MODES)
+    holes = arrays.choice_option("holes", holes, SPHERE_HOLES)
+    iterations = -1 if iterations is None else arrays.int_option("iterations", iterations, 0, SPHERE_SWEEPS_MAX)
+    tolerance = arrays.float_option("tolerance", tolerance, 0.0, 1.0)
+    weld = arrays.bool_option("weld", weld)
+    if progress is not None and not callable(progress):
+        raise ValueError("progress must be callable (fraction, stage) -> bool")
+    native = module()
+    try:
+        result = native.spherical_embedding(V, F, weld, progress, mode=mode, holes=holes, iterations=iterations,
+                                            tolerance=tolerance)
+    except native.Cancelled:
+        raise Cancelled("spherical_embedding was cancelled") from None
+    result["positions"] = np.ascontiguousarray(result["positions"]).reshape(-1, 3)
+    for key in ("faces", "vertex_origin", "face_origin"):
+        result[key] = np.ascontiguousarray(result[key], dtype=np.int32)
+    result["faces"] = result["faces"].reshape(-1, 3)
+    return result

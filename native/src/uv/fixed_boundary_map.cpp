@@ -11,6 +11,13 @@
 
 namespace genusmap {
 
+namespace {
+
+// A vertex whose negative cotangent weights exceed this share of its positive ones gets mean-value weights.
+constexpr double kClampedShare = 0.25;
+
+}  // namespace
+
 std::vector<std::array<double, 2>> interior_weights(const Eigen::Ref<const RowMatrixX3d>& V,
                                                     const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
                                                     InteriorWeights weights) {
@@ -50,9 +57,39 @@ std::vector<std::array<double, 2>> interior_weights(const Eigen::Ref<const RowMa
   return w;
 }
 
+std::vector<std::array<double, 2>> positive_harmonic_weights(const Eigen::Ref<const RowMatrixX3d>& V,
+                                                             const Eigen::Ref<const RowMatrixX3i>& F,
+                                                             const SurfaceGraph& graph, bool& symmetric) {
+  CotanOptions exact;
+  exact.exact = true;
+  const std::vector<double> cotan = cotan_edge_weights(V, F, graph, exact);
+  const std::vector<double> clamped = cotan_edge_weights(V, F, graph);
+  std::vector<double> positive(static_cast<size_t>(graph.vertex_count), 0.0), negative(positive.size(), 0.0);
+  for (int e = 0; e < graph.edge_count(); ++e)
+    for (int v : graph.edge_vertices[e]) (cotan[e] > 0.0 ? positive[v] : negative[v]) += std::abs(cotan[e]);
+  std::vector<std::array<double, 2>> w(cotan.size());
+  for (int e = 0; e < graph.edge_count(); ++e) w[e] = {clamped[e], clamped[e]};
+  std::vector<char> mean_value(positive.size(), 0);
+  for (size_t v = 0; v < positive.size(); ++v) mean_value[v] = negative[v] > kClampedShare * positive[v] ? 1 : 0;
+  symmetric = std::find(mean_value.begin(), mean_value.end(), 1) == mean_value.end();
+  if (symmetric) return w;
+  const std::vector<std::array<double, 2>> mvc = interior_weights(V, F, graph, InteriorWeights::mean_value);
+  for (int e = 0; e < graph.edge_count(); ++e)
+    for (int side = 0; side < 2; ++side)
+      if (mean_value[graph.edge_vertices[e][side]]) w[e][side] = mvc[e][side];
+  return w;
+}
+
 RowMatrixX2d fixed_boundary_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                                 const SurfaceGraph& graph, const std::vector<int>& loop,
                                 const Eigen::Ref<const RowMatrixX2d>& loop_uv, InteriorWeights weights) {
+  return fixed_boundary_map(graph, loop, loop_uv, interior_weights(V, F, graph, weights),
+                            weights != InteriorWeights::mean_value);
+}
+
+RowMatrixX2d fixed_boundary_map(const SurfaceGraph& graph, const std::vector<int>& loop,
+                                const Eigen::Ref<const RowMatrixX2d>& loop_uv,
+                                const std::vector<std::array<double, 2>>& w, bool symmetric) {
   const int n = graph.vertex_count;
   RowMatrixX2d uv = RowMatrixX2d::Zero(n, 2);
   std::vector<int> index(static_cast<size_t>(n), -1);  // interior unknown of each vertex; -1 on the boundary
@@ -67,7 +104,6 @@ RowMatrixX2d fixed_boundary_map(const Eigen::Ref<const RowMatrixX3d>& V, const E
     if (index[v] == -2) index[v] = -1;
   if (unknowns == 0) return uv;
 
-  const std::vector<std::array<double, 2>> w = interior_weights(V, F, graph, weights);
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(4 * w.size());
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 2);
@@ -90,11 +126,11 @@ RowMatrixX2d fixed_boundary_map(const Eigen::Ref<const RowMatrixX3d>& V, const E
   A.setFromTriplets(entries.begin(), entries.end());
 
   Eigen::MatrixXd x;
-  if (weights == InteriorWeights::mean_value) {
+  if (!symmetric) {
     Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
     lu.compute(A);
     if (lu.info() != Eigen::Success)
-      throw std::runtime_error("the mean-value system is singular: some vertex is not connected to the boundary");
+      throw std::runtime_error("the fixed-boundary system is singular: some vertex is not connected to the boundary");
     x = lu.solve(rhs);
   } else {
     SparseSolver solver;  // symmetric weights: the interior block is symmetric positive definite

@@ -39,4 +39,21 @@ RowMatrixX2d fixed_boundary_map(const Eigen::Ref<const RowMatrixX3d>& V, const E
                                 const SurfaceGraph& graph, const std::vector<int>& loop,
                                 const Eigen::Ref<const RowMatrixX2d>& loop_uv, InteriorWeights weights);
 
+/// Positive weights as close to the cotangent (harmonic) ones as a bijection allows: per edge and side, the weight in
+/// the row of that side's vertex is the cotangent weight clamped positive, except in the rows of vertices whose
+/// negative cotangent weights exceed a quarter of their positive ones (a fan of needles), which take Floater's
+/// mean-value weights. Clamping such a row pulls the vertex onto a few neighbours and collapses a fan of needles to
+/// nearly zero area; mean-value weights are positive too and keep a flat fan affine. `symmetric` is set to whether no
+/// row took mean-value weights.
+std::vector<std::array<double, 2>> positive_harmonic_weights(const Eigen::Ref<const RowMatrixX3d>& V,
+                                                             const Eigen::Ref<const RowMatrixX3i>& F,
+                                                             const SurfaceGraph& graph, bool& symmetric);
+
+/// The same map with the weights given per edge and side (as interior_weights returns them). Any positive weights
+/// make it a bijection onto a convex boundary (Floater). `symmetric`: w[e][0] == w[e][1] for every edge, so the
+/// system is solved by Cholesky instead of LU.
+RowMatrixX2d fixed_boundary_map(const SurfaceGraph& graph, const std::vector<int>& loop,
+                                const Eigen::Ref<const RowMatrixX2d>& loop_uv,
+                                const std::vector<std::array<double, 2>>& weights, bool symmetric);
+
 }  // namespace genusmap

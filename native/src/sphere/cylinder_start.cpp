@@ -1,0 +1,193 @@
+#include "genusmap/sphere/cylinder_start.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/SparseLU>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <vector>
+
+#include "genusmap/geometry/graph_primitives.h"
+#include "genusmap/geometry/shortest_paths.h"
+#include "genusmap/geometry/triangle_kernels.h"
+#include "genusmap/solve/sparse_solver.h"
+#include "genusmap/sphere/punctured_surface.h"
+#include "genusmap/uv/fixed_boundary_map.h"
+
+namespace genusmap {
+
+namespace {
+
+// The face on the left of the directed edge from -> to (the face that runs from -> to), or -1.
+int left_face(const SurfaceGraph& graph, int from, int to) {
+  const int e = find_edge(graph, from, to);
+  if (e < 0) return -1;
+  return graph.edge_faces[e][graph.edge_vertices[e][0] == from ? 0 : 1];
+}
+
+int third_vertex(const Eigen::Ref<const RowMatrixX3i>& F, int f, int a, int b) {
+  for (int k = 0; k < 3; ++k)
+    if (F(f, k) != a && F(f, k) != b) return F(f, k);
+  return -1;
+}
+
+// Per face and corner, 1 where the corner lies on the path and the face on the path's right: on the surface cut
+// open along the path those corners use the far copy of the vertex, whose angle is 2 pi more. Around each inner path
+// vertex the faces from the outgoing edge counter-clockwise to the incoming one are on the left; the rest of its
+// star on the right.
+std::vector<std::array<char, 3>> right_side_corners(const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
+                                                    const std::vector<int>& path) {
+  std::vector<std::array<char, 3>> offset(static_cast<size_t>(F.rows()), {0, 0, 0});
+  std::vector<char> left(static_cast<size_t>(F.rows()), 0);
+  for (size_t k = 1; k + 1 < path.size(); ++k) {
+    const int g = path[k], next = path[k + 1], previous = path[k - 1];
+    std::vector<int> left_faces;
+    for (int out = next, guard = 0; out != previous && guard <= graph.vertex_count; ++guard) {
+      const int f = left_face(graph, g, out);
+      if (f < 0) throw std::invalid_argument("the pole-to-pole path runs along a hole");
+      left_faces.push_back(f);
+      out = third_vertex(F, f, g, out);
+    }
+    for (int f : left_faces) left[f] = 1;
+    for (int s = graph.vertex_edge_start[g]; s < graph.vertex_edge_start[g + 1]; ++s) {
+      const int e = graph.vertex_edges[s];
+      for (int f : graph.edge_faces[e]) {
+        if (f < 0 || left[f]) continue;
+        for (int c = 0; c < 3; ++c)
+          if (F(f, c) == g) offset[f][c] = 1;
+      }
+    }
+    for (int f : left_faces) left[f] = 0;
+  }
+  return offset;
+}
+
+// The angle around the annulus: per vertex i, sum_j w_ij (theta_i - theta_j) = sum_j w_ij c_ij with c_ij the jump of
+// 2 pi across the path from i to j (theta on the surface cut open along the path is single-valued), natural
+// conditions on the links, theta pinned to 0 at vertex 0.
+Eigen::VectorXd annulus_angle(const PuncturedSurface& annulus, const SurfaceGraph& graph,
+                              const std::vector<std::array<char, 3>>& offset,
+                              const std::vector<std::array<double, 2>>& weight, bool symmetric) {
+  // Per edge, the jump of theta from its first to its second vertex, read from a face on it.
+  std::vector<double> jump(static_cast<size_t>(graph.edge_count()), 0.0);
+  for (Eigen::Index f = 0; f < annulus.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int e = graph.face_edges[f][k];
+      const double d = 2.0 * M_PI * (offset[f][(k + 1) % 3] - offset[f][k]);
+      jump[e] = graph.edge_vertices[e][0] == annulus.F(f, k) ? d : -d;
+    }
+  const int n = graph.vertex_count - 1;  // unknowns: every vertex but the pinned vertex 0, as vertex - 1
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
+  for (int e = 0; e < graph.edge_count(); ++e)
+    for (int side = 0; side < 2; ++side) {
+      const int i = graph.edge_vertices[e][side], j = graph.edge_vertices[e][1 - side];
+      if (i == 0) continue;
+      const double w = weight[e][side], c = side == 0 ? jump[e] : -jump[e];
+      entries.emplace_back(i - 1, i - 1, w);
+      if (j != 0 && (!symmetric || j < i)) entries.emplace_back(i - 1, j - 1, -w);
+      b[i - 1] += w * c;
+    }
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(entries.begin(), entries.end());
+  Eigen::VectorXd x;
+  if (symmetric) {
+    SparseSolver solver;  // reads the lower triangle only
+    solver.factor(A);
+    x = solver.solve(b);
+  } else {
+    Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+    lu.compute(A);
+    if (lu.info() != Eigen::Success) throw std::runtime_error("the annulus angle system is singular");
+    x = lu.solve(b);
+  }
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(graph.vertex_count);
+  theta.tail(n) = x;
+  return theta;
+}
+
+// Per vertex the latitude z in (-1, 1): -1 plus twice the share of the surface's area at smaller u (each vertex
+// holding a third of its triangles' area, half of it counted below the vertex itself).
+Eigen::VectorXd equal_area_latitude(const PuncturedSurface& annulus, const Eigen::VectorXd& u, double below,
+                                    double total) {
+  const Eigen::Index n = u.size();
+  Eigen::VectorXd mass = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index f = 0; f < annulus.F.rows(); ++f) {
+    const double a =
+        triangle_area(annulus.V.row(annulus.F(f, 0)).transpose(), annulus.V.row(annulus.F(f, 1)).transpose(),
+                      annulus.V.row(annulus.F(f, 2)).transpose());
+    for (int k = 0; k < 3; ++k) mass[annulus.F(f, k)] += a / 3.0;
+  }
+  std::vector<int> order(static_cast<size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return u[a] < u[b]; });
+  Eigen::VectorXd z(n);
+  double accumulated = below;
+  for (int v : order) {
+    z[v] = -1.0 + 2.0 * (accumulated + 0.5 * mass[v]) / total;
+    accumulated += mass[v];
+  }
+  return z;
+}
+
+}  // namespace
+
+RowMatrixX3d cylinder_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                            const SurfaceGraph& graph, std::array<int, 2> poles) {
+  const ShortestPaths from_south = shortest_paths(graph, {poles[0]}, std::vector<double>(graph.edge_count(), 1.0));
+  if (!(from_south.distance[poles[1]] >= 3.0))
+    throw std::invalid_argument("the poles of a cylinder start must be at least three edges apart");
+  std::vector<int> path = from_south.path_to_source(poles[1]);
+  std::reverse(path.begin(), path.end());  // south pole ... north pole
+  const std::vector<std::array<char, 3>> offset = right_side_corners(F, graph, path);
+
+  const PuncturedSurface annulus = puncture_surface(V, F, {poles[0], poles[1]});
+  const SurfaceGraph annulus_graph = build_surface_graph(annulus.V, annulus.F);
+  if (boundary_loops(annulus_graph).size() != 2 || euler_characteristic(annulus_graph) != 0 ||
+      face_components(annulus_graph) != 1)
+    throw std::invalid_argument("the surface without its poles' stars is not an annulus");
+  // The kept faces in the surface's numbering, to carry the corner offsets over.
+  std::vector<std::array<char, 3>> annulus_offset;
+  annulus_offset.reserve(static_cast<size_t>(annulus.F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (annulus.local[F(f, 0)] >= 0 && annulus.local[F(f, 1)] >= 0 && annulus.local[F(f, 2)] >= 0)
+      annulus_offset.push_back(offset[f]);
+
+  // Height: harmonic from the south link (0) to the north link (1).
+  std::vector<int> links;
+  std::vector<double> values;
+  for (int s = 0; s < 2; ++s)
+    for (int k = graph.vertex_edge_start[poles[s]]; k < graph.vertex_edge_start[poles[s] + 1]; ++k) {
+      links.push_back(annulus.local[graph.other_vertex(graph.vertex_edges[k], poles[s])]);
+      values.push_back(static_cast<double>(s));
+    }
+  bool symmetric = true;
+  const std::vector<std::array<double, 2>> weight =
+      positive_harmonic_weights(annulus.V, annulus.F, annulus_graph, symmetric);
+  RowMatrixX2d link_values = RowMatrixX2d::Zero(static_cast<Eigen::Index>(links.size()), 2);
+  for (size_t k = 0; k < links.size(); ++k) link_values(static_cast<Eigen::Index>(k), 0) = values[k];
+  const Eigen::VectorXd u = fixed_boundary_map(annulus_graph, links, link_values, weight, symmetric).col(0);
+  const Eigen::VectorXd theta = annulus_angle(annulus, annulus_graph, annulus_offset, weight, symmetric);
+
+  // The south star's area lies below every annulus vertex.
+  double south_area = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (F(f, 0) == poles[0] || F(f, 1) == poles[0] || F(f, 2) == poles[0])
+      south_area += triangle_area(V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(), V.row(F(f, 2)).transpose());
+  const Eigen::VectorXd z = equal_area_latitude(annulus, u, south_area, annulus.total_area);
+  RowMatrixX3d P(V.rows(), 3);
+  P.row(poles[0]) << 0.0, 0.0, -1.0;
+  P.row(poles[1]) << 0.0, 0.0, 1.0;
+  for (size_t i = 0; i < annulus.surface.size(); ++i) {
+    const double r = std::sqrt(std::max(0.0, 1.0 - z[i] * z[i]));
+    P.row(annulus.surface[i]) << r * std::cos(theta[i]), r * std::sin(theta[i]), z[i];
+  }
+  // theta's sense follows the side the path's jump was put on: mirror if that made the map reverse orientation.
+  double signed_volume = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) signed_volume += P.row(F(f, 0)).dot(P.row(F(f, 1)).cross(P.row(F(f, 2))));
+  if (signed_volume < 0.0) P.col(1) = -P.col(1);
+  return P;
+}
+
+}  // namespace genusmap

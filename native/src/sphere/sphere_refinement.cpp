@@ -1,0 +1,327 @@
+#include "genusmap/sphere/sphere_refinement.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace genusmap {
+
+namespace {
+
+constexpr double kArmijo = 1e-4;       // sufficient decrease: E(t) <= E(0) - kArmijo * t * |grad|^2
+constexpr int kHalvings = 12;          // backtracking steps before a vertex is left where it is
+constexpr double kFirstStep = 0.25;    // first trial moves a vertex this fraction of its shortest chordal edge
+constexpr size_t kKernelValence = 16;  // the kernel search tries every triple of a star's edges: up to this valence
+
+// One corner's view of a triangle: the surface edges from the corner and the triangle's area, fixed; the energy and
+// its gradient with respect to the corner's sphere position.
+struct CornerTriangle {
+  double area = 0.0;
+  double h00 = 0.0, h01 = 0.0, h11 = 0.0;  // inverse of the surface metric [e1.e1 e1.e2; e1.e2 e2.e2]
+  double det_h = 0.0;                      // det of the surface metric: (2 area)^2
+};
+
+CornerTriangle corner_triangle(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2) {
+  const Eigen::Vector3d e1 = x1 - x0, e2 = x2 - x0;
+  const double g00 = e1.dot(e1), g01 = e1.dot(e2), g11 = e2.dot(e2);
+  CornerTriangle c;
+  c.det_h = e1.cross(e2).squaredNorm();
+  c.area = 0.5 * std::sqrt(c.det_h);
+  if (c.det_h > 0.0) {
+    c.h00 = g11 / c.det_h;
+    c.h01 = -g01 / c.det_h;
+    c.h11 = g00 / c.det_h;
+  }
+  return c;
+}
+
+// Energy of the triangle with chordal edges e1, e2 from the corner (already scaled); with `gradient`, adds dE/dq0
+// (q0 the corner, unscaled: the caller multiplies by the scale).
+double triangle_energy(const CornerTriangle& t, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                       SphereEnergy energy, Eigen::Vector3d* gradient) {
+  if (!(t.det_h > 0.0)) return 0.0;  // a zero-area surface triangle has no metric to keep
+  const double g00 = e1.dot(e1), g01 = e1.dot(e2), g11 = e2.dot(e2);
+  const double det_g = g00 * g11 - g01 * g01;
+  if (!(det_g > 0.0)) return std::numeric_limits<double>::infinity();
+  const double tr = t.h00 * g00 + 2.0 * t.h01 * g01 + t.h11 * g11;
+  const Eigen::Vector3d dtr1 = 2.0 * (t.h00 * e1 + t.h01 * e2), dtr2 = 2.0 * (t.h01 * e1 + t.h11 * e2);
+  const Eigen::Vector3d ddet1 = 2.0 * (g11 * e1 - g01 * e2), ddet2 = 2.0 * (g00 * e2 - g01 * e1);
+  if (energy == SphereEnergy::conformal) {
+    const double k = 0.5 * t.area * std::sqrt(t.det_h), root = std::sqrt(det_g);
+    if (gradient) {
+      const double a = k / root, b = -0.5 * k * tr / (det_g * root);
+      *gradient -= a * (dtr1 + dtr2) + b * (ddet1 + ddet2);
+    }
+    return k * tr / root;
+  }
+  const double ratio = t.det_h / det_g;
+  if (gradient) {
+    const double a = t.area * (1.0 + ratio), b = -t.area * tr * ratio / det_g;
+    *gradient -= a * (dtr1 + dtr2) + b * (ddet1 + ddet2);
+  }
+  return t.area * tr * (1.0 + ratio);
+}
+
+bool positive(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  return a.dot(b.cross(c)) > 0.0;
+}
+
+// The faces around each vertex (CSR), with the corner the vertex is in.
+struct VertexFaces {
+  std::vector<int> start, face, corner;
+};
+
+VertexFaces vertex_faces(const Eigen::Ref<const RowMatrixX3i>& F, Eigen::Index vertices) {
+  VertexFaces vf;
+  vf.start.assign(static_cast<size_t>(vertices) + 1, 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) ++vf.start[F(f, k) + 1];
+  for (size_t v = 0; v + 1 < vf.start.size(); ++v) vf.start[v + 1] += vf.start[v];
+  vf.face.resize(vf.start.back());
+  vf.corner.resize(vf.start.back());
+  std::vector<int> fill(vf.start.begin(), vf.start.end() - 1);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int slot = fill[F(f, k)]++;
+      vf.face[slot] = static_cast<int>(f);
+      vf.corner[slot] = k;
+    }
+  return vf;
+}
+
+// Moves vertex v to the point of its star's kernel farthest from the kernel's edges, if the kernel is not empty.
+// Seen in the gnomonic projection onto the tangent plane at v (central projection, which maps great circles to
+// lines), the chordal triangle (v, a, b) is positive exactly when v lies left of the line a -> b, so the kernel is an
+// intersection of half-planes, and its deepest point (the Chebyshev centre) is where three of the lines are equally
+// far: found by trying every triple (a vertex has a handful of neighbours).
+void move_into_kernel(const Eigen::Ref<const RowMatrixX3i>& F, const VertexFaces& faces, int v, RowMatrixX3d& P) {
+  const Eigen::Vector3d q = P.row(v).transpose();
+  const Eigen::Vector3d t1 = q.unitOrthogonal(), t2 = q.cross(t1);
+  struct Line {
+    Eigen::Vector2d normal;  // unit, pointing into the half-plane
+    double offset;           // the half-plane is normal . x >= offset
+  };
+  std::vector<Line> lines;
+  auto plane = [&](int w, Eigen::Vector2d& x) {
+    const Eigen::Vector3d p = P.row(w).transpose();
+    const double h = p.dot(q);
+    if (!(h > 1e-3)) return false;  // not within the hemisphere around v
+    x = Eigen::Vector2d(p.dot(t1), p.dot(t2)) / h;
+    return true;
+  };
+  for (int s = faces.start[v]; s < faces.start[v + 1]; ++s) {
+    const int f = faces.face[s], k = faces.corner[s];
+    Eigen::Vector2d a, b;
+    if (!plane(F(f, (k + 1) % 3), a) || !plane(F(f, (k + 2) % 3), b)) return;
+    const Eigen::Vector2d d = b - a;
+    const double length = d.norm();
+    if (!(length > 0.0)) return;
+    const Eigen::Vector2d normal(-d.y() / length, d.x() / length);  // left of a -> b
+    lines.push_back({normal, normal.dot(a)});
+  }
+  if (lines.size() < 3 || lines.size() > kKernelValence) return;
+  double best_depth = 0.0;
+  Eigen::Vector2d best(0.0, 0.0);
+  bool found = false;
+  for (size_t i = 0; i < lines.size(); ++i)
+    for (size_t j = i + 1; j < lines.size(); ++j)
+      for (size_t l = j + 1; l < lines.size(); ++l) {
+        // normal . x - depth = offset for the three lines
+        Eigen::Matrix3d A;
+        Eigen::Vector3d b;
+        const size_t idx[3] = {i, j, l};
+        for (int r = 0; r < 3; ++r) {
+          A.row(r) << lines[idx[r]].normal.x(), lines[idx[r]].normal.y(), -1.0;
+          b[r] = lines[idx[r]].offset;
+        }
+        const Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
+        if (!lu.isInvertible()) continue;
+        const Eigen::Vector3d x = lu.solve(b);
+        const double depth = x[2];
+        if (!(depth > best_depth)) continue;
+        const Eigen::Vector2d point(x[0], x[1]);
+        bool inside = true;
+        for (const Line& line : lines)
+          if (line.normal.dot(point) - line.offset < depth * (1.0 - 1e-9)) {
+            inside = false;
+            break;
+          }
+        if (!inside) continue;
+        best_depth = depth;
+        best = point;
+        found = true;
+      }
+  if (found) P.row(v) = (q + best.x() * t1 + best.y() * t2).normalized().transpose();
+}
+
+class Relaxation {
+ public:
+  Relaxation(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F, RowMatrixX3d& P,
+             SphereEnergy energy)
+      : F_(F), P_(P), energy_(energy), faces_(vertex_faces(F, P.rows())) {
+    corners_.resize(static_cast<size_t>(3 * F.rows()));
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k)
+        corners_[3 * f + k] = corner_triangle(V.row(F(f, k)).transpose(), V.row(F(f, (k + 1) % 3)).transpose(),
+                                              V.row(F(f, (k + 2) % 3)).transpose());
+    for (Eigen::Index f = 0; f < F.rows(); ++f) surface_area_ += corners_[3 * f].area;
+    step_.assign(static_cast<size_t>(P.rows()), 0.0);
+  }
+
+  double surface_area() const { return surface_area_; }
+
+  // Chordal triangles are scaled by `scale` (symmetric Dirichlet: to the surface's total area; 1 for conformal).
+  void set_scale() {
+    scale_ = 1.0;
+    if (energy_ != SphereEnergy::symmetric_dirichlet) return;
+    double chordal = 0.0;
+    for (Eigen::Index f = 0; f < F_.rows(); ++f)
+      chordal += 0.5 * (p(F_(f, 1)) - p(F_(f, 0))).cross(p(F_(f, 2)) - p(F_(f, 0))).norm();
+    scale_ = chordal > 0.0 ? std::sqrt(surface_area_ / chordal) : 1.0;
+  }
+
+  double total_energy() const {
+    double e = 0.0;
+    for (Eigen::Index f = 0; f < F_.rows(); ++f) e += face_energy(static_cast<int>(f), 0, p(F_(f, 0)), nullptr);
+    return e;
+  }
+
+  // One pass over the vertices; returns the energy change.
+  double sweep() {
+    double change = 0.0;
+    for (Eigen::Index v = 0; v < P_.rows(); ++v) change += relax(static_cast<int>(v));
+    return change;
+  }
+
+ private:
+  Eigen::Vector3d p(int v) const { return P_.row(v).transpose(); }
+
+  // Energy of face f with its corner k at position q (the other corners where they are).
+  double face_energy(int f, int k, const Eigen::Vector3d& q, Eigen::Vector3d* gradient) const {
+    const Eigen::Vector3d e1 = scale_ * (p(F_(f, (k + 1) % 3)) - q), e2 = scale_ * (p(F_(f, (k + 2) % 3)) - q);
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    const double e = triangle_energy(corners_[3 * f + k], e1, e2, energy_, gradient ? &g : nullptr);
+    if (gradient) *gradient += scale_ * g;
+    return e;
+  }
+
+  double local_energy(int v, const Eigen::Vector3d& q, Eigen::Vector3d* gradient) const {
+    double e = 0.0;
+    for (int s = faces_.start[v]; s < faces_.start[v + 1]; ++s) {
+      const int f = faces_.face[s], k = faces_.corner[s];
+      if (!positive(q, p(F_(f, (k + 1) % 3)), p(F_(f, (k + 2) % 3)))) return std::numeric_limits<double>::infinity();
+      e += face_energy(f, k, q, gradient);
+    }
+    return e;
+  }
+
+  double relax(int v) {
+    if (faces_.start[v] == faces_.start[v + 1]) return 0.0;
+    const Eigen::Vector3d q = p(v);
+    Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+    const double e0 = local_energy(v, q, &gradient);
+    if (!std::isfinite(e0)) return 0.0;
+    const Eigen::Vector3d direction = -(gradient - gradient.dot(q) * q);  // in the tangent plane
+    const double slope = direction.squaredNorm();
+    if (!(slope > 0.0)) return 0.0;
+    double t = step_[v];
+    if (!(t > 0.0)) {
+      double shortest = std::numeric_limits<double>::infinity();
+      for (int s = faces_.start[v]; s < faces_.start[v + 1]; ++s) {
+        const int f = faces_.face[s], k = faces_.corner[s];
+        shortest = std::min({shortest, (p(F_(f, (k + 1) % 3)) - q).norm(), (p(F_(f, (k + 2) % 3)) - q).norm()});
+      }
+      t = kFirstStep * shortest / std::sqrt(slope);
+    } else {
+      t *= 2.0;  // the last accepted step, tried a little longer
+    }
+    for (int halving = 0; halving <= kHalvings; ++halving, t *= 0.5) {
+      const Eigen::Vector3d moved = (q + t * direction).normalized();
+      const double e = local_energy(v, moved, nullptr);
+      if (e <= e0 - kArmijo * t * slope) {
+        P_.row(v) = moved.transpose();
+        step_[v] = t;
+        return e - e0;
+      }
+    }
+    step_[v] = 0.0;
+    return 0.0;
+  }
+
+  const Eigen::Ref<const RowMatrixX3i>& F_;
+  RowMatrixX3d& P_;
+  SphereEnergy energy_;
+  VertexFaces faces_;
+  std::vector<CornerTriangle> corners_;
+  std::vector<double> step_;  // per vertex: its last accepted step length (0: none yet)
+  double surface_area_ = 0.0;
+  double scale_ = 1.0;
+};
+
+}  // namespace
+
+SphereRefineResult refine_sphere_map(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                                     RowMatrixX3d& P, const SphereRefineOptions& options) {
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (!positive(P.row(F(f, 0)).transpose(), P.row(F(f, 1)).transpose(), P.row(F(f, 2)).transpose()))
+      throw std::invalid_argument("refine_sphere_map needs a map whose triangles are all positive; triangle " +
+                                  std::to_string(f) + " is not");
+  Relaxation relaxation(V, F, P, options.energy);
+  SphereRefineResult result;
+  const double area = std::max(relaxation.surface_area(), std::numeric_limits<double>::min());
+  relaxation.set_scale();
+  double energy = relaxation.total_energy();
+  result.initial_energy = result.energy = energy / area;
+  for (; result.sweeps < options.sweeps; ++result.sweeps) {
+    report_progress(options.progress, static_cast<double>(result.sweeps) / options.sweeps, "refining");
+    relaxation.sweep();
+    relaxation.set_scale();
+    const double next = relaxation.total_energy();
+    const double drop = energy - next;
+    energy = next;
+    if (!(drop > options.tolerance * std::abs(energy))) {
+      ++result.sweeps;
+      break;
+    }
+  }
+  result.energy = energy / area;
+  return result;
+}
+
+int untangle_sphere_map(const Eigen::Ref<const RowMatrixX3i>& F, RowMatrixX3d& P, int rounds) {
+  const VertexFaces faces = vertex_faces(F, P.rows());
+  auto det = [&](int f) { return P.row(F(f, 0)).dot(P.row(F(f, 1)).cross(P.row(F(f, 2)))); };
+  auto count_bad = [&]() {
+    int bad = 0;
+    for (Eigen::Index f = 0; f < F.rows(); ++f) bad += det(static_cast<int>(f)) > 0.0 ? 0 : 1;
+    return bad;
+  };
+  int bad = count_bad();
+  for (int round = 0; round < rounds && bad > 0; ++round) {
+    std::vector<char> moving(static_cast<size_t>(P.rows()), 0);
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      if (!(det(static_cast<int>(f)) > 0.0))
+        for (int k = 0; k < 3; ++k) moving[F(f, k)] = 1;
+    for (Eigen::Index v = 0; v < P.rows(); ++v)
+      if (moving[v]) move_into_kernel(F, faces, static_cast<int>(v), P);
+    const int now = count_bad();
+    if (now >= bad && round > 0) break;
+    bad = now;
+  }
+  return bad;
+}
+
+double sphere_map_energy(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                         const Eigen::Ref<const RowMatrixX3d>& P, SphereEnergy energy) {
+  RowMatrixX3d copy = P;
+  Relaxation relaxation(V, F, copy, energy);
+  relaxation.set_scale();
+  return relaxation.total_energy() / std::max(relaxation.surface_area(), std::numeric_limits<double>::min());
+}
+
+}  // namespace genusmap

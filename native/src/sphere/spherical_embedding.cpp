@@ -1,0 +1,281 @@
+#include "genusmap/sphere/spherical_embedding.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "genusmap/common/stopwatch.h"
+#include "genusmap/cut/fill_holes.h"
+#include "genusmap/geometry/graph_primitives.h"
+#include "genusmap/geometry/shortest_paths.h"
+#include "genusmap/geometry/surface_graph.h"
+#include "genusmap/geometry/triangle_kernels.h"
+#include "genusmap/mesh/component_submesh.h"
+#include "genusmap/sphere/cylinder_start.h"
+#include "genusmap/sphere/mobius_centering.h"
+#include "genusmap/sphere/sphere_refinement.h"
+#include "genusmap/sphere/stereographic_start.h"
+
+namespace genusmap {
+
+namespace {
+
+constexpr int kConformalSweeps = 10;
+constexpr int kAreaSweeps = 300;
+
+// The component's surface ready for a sphere map: its own arrays, holes capped.
+struct SpherePiece {
+  Submesh sub;
+  RowMatrixX3d V;  // the component's vertices, then one cone vertex per capped hole
+  RowMatrixX3i F;  // its faces, then the caps' faces
+  int holes = 0;
+};
+
+std::string component_name(int c) { return "component " + std::to_string(c); }
+
+SpherePiece prepare_piece(const Mesh& mesh, int c, const SphereOptions& options) {
+  SpherePiece piece;
+  piece.sub = component_submesh(mesh, c);
+  if (!mesh.surface.component_orientable[c])
+    throw std::invalid_argument(component_name(c) + " is not orientable, so it has no map onto a sphere");
+  const SurfaceGraph graph = build_surface_graph(piece.sub.positions, piece.sub.faces);
+  const std::vector<std::vector<int>> loops = boundary_loops(graph);
+  const int b = static_cast<int>(loops.size());
+  const int genus = (2 - euler_characteristic(graph) - b) / 2;
+  if (genus != 0)
+    throw std::invalid_argument(component_name(c) + " has genus " + std::to_string(genus) +
+                                "; one sphere maps only a genus-0 surface (a genus-n surface must first be split into "
+                                "genus-0 pieces by removing its handles)");
+  double area = 0.0;
+  for (Eigen::Index f = 0; f < piece.sub.faces.rows(); ++f)
+    area += triangle_area(piece.sub.positions.row(piece.sub.faces(f, 0)).transpose(),
+                          piece.sub.positions.row(piece.sub.faces(f, 1)).transpose(),
+                          piece.sub.positions.row(piece.sub.faces(f, 2)).transpose());
+  if (!(area > 0.0))
+    throw std::invalid_argument(component_name(c) + " has no area (its vertices are collinear or coincide)");
+  if (b > 0 && options.holes == SphereHoles::refuse)
+    throw std::invalid_argument(component_name(c) + " has " + std::to_string(b) +
+                                " hole(s) (boundary loops), and holes='refuse'; holes='fill' caps them for the map");
+  piece.holes = b;
+  if (b == 0) {
+    piece.V = piece.sub.positions;
+    piece.F = piece.sub.faces;
+    return piece;
+  }
+  FilledSurface filled = cap_holes(piece.sub.positions, piece.sub.faces, loops);
+  piece.V = std::move(filled.positions);
+  piece.F = std::move(filled.faces);
+  return piece;
+}
+
+// Per vertex, a third of the area of its triangles: the surface's area as point masses for the Mobius centring.
+Eigen::VectorXd vertex_areas(const RowMatrixX3d& V, const RowMatrixX3i& F) {
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(V.rows());
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const double t = triangle_area(V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(), V.row(F(f, 2)).transpose());
+    for (int k = 0; k < 3; ++k) a[F(f, k)] += t / 3.0;
+  }
+  return a;
+}
+
+void normalise_rows(RowMatrixX3d& P) {
+  for (Eigen::Index i = 0; i < P.rows(); ++i) P.row(i).normalize();
+}
+
+// A start made positive where it can be, then Mobius-centred; the centred map if it certifies, else the start as it
+// is (certified or not: the caller compares).
+RowMatrixX3d settle(const SpherePiece& piece, RowMatrixX3d P, const Eigen::VectorXd& weight, int& mobius_iterations) {
+  normalise_rows(P);
+  if (!certify_sphere_map(piece.F, P).bijective()) untangle_sphere_map(piece.F, P);
+  RowMatrixX3d centred = P;
+  const MobiusCentering m = mobius_center(centred, weight);
+  normalise_rows(centred);
+  if (!certify_sphere_map(piece.F, centred).bijective()) untangle_sphere_map(piece.F, centred);
+  mobius_iterations = 0;
+  // Centring keeps every point's orientation on the sphere but not necessarily every chordal triangle's.
+  if (certify_sphere_map(piece.F, centred).bijective() || !certify_sphere_map(piece.F, P).bijective()) {
+    mobius_iterations = m.iterations;
+    return centred;
+  }
+  return P;
+}
+
+enum class StartKind { stereographic, cylinder };
+
+// The start of the map: in conformal mode the stereographic (conformal) start, or, if it does not certify (a long
+// shape's ends crowded below double precision), the cylinder start; in area-balanced mode whichever certified start
+// has the lower symmetric Dirichlet energy. Stereographic starts punctured elsewhere are the last resort.
+RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph, const SphereOptions& options,
+                             SphereComponent& report) {
+  const Eigen::VectorXd weight = vertex_areas(piece.V, piece.F);
+  struct Candidate {
+    RowMatrixX3d P;
+    bool bijective = false;
+    double energy = 0.0;
+    int puncture = -1, mobius = 0;
+  };
+  auto make = [&](StartKind kind, int puncture, std::array<int, 2> poles) {
+    Candidate c;
+    try {
+      c.P = kind == StartKind::stereographic ? stereographic_start(piece.V, piece.F, graph, puncture)
+                                             : cylinder_start(piece.V, piece.F, graph, poles);
+    } catch (const std::invalid_argument&) {
+      return c;  // this start does not apply to the surface (poles too close): the next one is tried
+    }
+    c.P = settle(piece, std::move(c.P), weight, c.mobius);
+    c.bijective = certify_sphere_map(piece.F, c.P).bijective();
+    c.puncture = kind == StartKind::stereographic ? puncture : poles[0];
+    if (c.bijective && options.mode == SphereMode::area_balanced)
+      c.energy = sphere_map_energy(piece.V, piece.F, c.P, SphereEnergy::symmetric_dirichlet);
+    return c;
+  };
+  const std::array<int, 2> ends = farthest_pair(graph, piece.F(0, 0));
+  std::vector<Candidate> tried;
+  tried.push_back(make(StartKind::stereographic, choose_puncture(piece.V, piece.F, graph), ends));
+  if (!tried.back().bijective || options.mode == SphereMode::area_balanced)
+    tried.push_back(make(StartKind::cylinder, -1, ends));
+  bool any = false;
+  for (const Candidate& c : tried) any = any || c.bijective;
+  if (!any) {
+    Eigen::Index smallest = 0;
+    weight.minCoeff(&smallest);
+    for (int puncture : {static_cast<int>(smallest), ends[0], ends[1]}) {
+      tried.push_back(make(StartKind::stereographic, puncture, ends));
+      if (tried.back().bijective) break;
+    }
+  }
+  const Candidate* best = nullptr;
+  for (const Candidate& c : tried) {
+    if (c.P.size() == 0) continue;
+    if (!best || (c.bijective && (!best->bijective || c.energy < best->energy))) best = &c;
+  }
+  if (!best) throw std::logic_error("no sphere start could be built for a closed genus-0 surface");
+  report.puncture =
+      best->puncture >= 0 && best->puncture < piece.sub.mesh_vertex.size() ? piece.sub.mesh_vertex[best->puncture] : -1;
+  report.mobius_iterations = best->mobius;
+  return best->P;
+}
+
+void refine(const SpherePiece& piece, RowMatrixX3d& P, const SphereOptions& options, SphereComponent& report) {
+  SphereRefineOptions refine;
+  refine.energy = options.mode == SphereMode::conformal ? SphereEnergy::conformal : SphereEnergy::symmetric_dirichlet;
+  refine.sweeps = options.iterations >= 0 ? options.iterations
+                                          : (options.mode == SphereMode::conformal ? kConformalSweeps : kAreaSweeps);
+  refine.tolerance = options.tolerance;
+  refine.progress = options.progress;
+  if (refine.sweeps == 0 || !certify_sphere_map(piece.F, P).bijective()) return;
+  RowMatrixX3d refined = P;
+  const SphereRefineResult r = refine_sphere_map(piece.V, piece.F, refined, refine);
+  normalise_rows(refined);
+  report.sweeps = r.sweeps;
+  report.initial_energy = r.initial_energy;
+  report.energy = r.energy;
+  if (options.mode == SphereMode::conformal) {
+    // The conformal energy is blind to Mobius transformations: centre again.
+    RowMatrixX3d centred = refined;
+    mobius_center(centred, vertex_areas(piece.V, piece.F));
+    normalise_rows(centred);
+    if (certify_sphere_map(piece.F, centred).bijective()) refined.swap(centred);
+  }
+  if (certify_sphere_map(piece.F, refined).bijective()) P.swap(refined);
+}
+
+void add_distortion(SphereDistortion& total, double& total_area, const SphereDistortion& d, double area) {
+  const double before = total_area, after = total_area + area;
+  auto mix = [&](double a, double b) { return after > 0.0 ? (a * before + b * area) / after : 0.0; };
+  total.triangles += d.triangles;
+  total.flipped += d.flipped;
+  total.quasi_conformal_mean = mix(total.quasi_conformal_mean, d.quasi_conformal_mean);
+  total.quasi_conformal_max = std::max(total.quasi_conformal_max, d.quasi_conformal_max);
+  total.symmetric_dirichlet = mix(total.symmetric_dirichlet, d.symmetric_dirichlet);
+  total.l2_stretch = std::sqrt(mix(total.l2_stretch * total.l2_stretch, d.l2_stretch * d.l2_stretch));
+  total.area_distortion = mix(total.area_distortion, d.area_distortion);
+  total_area = after;
+}
+
+// The result over the mesh's vertices, renumbered as the input's when the mesh has each input vertex exactly once.
+void to_input_numbering(const Mesh& mesh, SphereResult& result) {
+  const VectorXi& origin = mesh.surface.vertex_origin;
+  result.faces = mesh.surface.faces;
+  result.face_origin = mesh.surface.face_origin;
+  result.vertex_origin = origin;
+  std::vector<char> seen(static_cast<size_t>(mesh.input_vertex_count), 0);
+  bool one_to_one = origin.size() == mesh.input_vertex_count;
+  for (Eigen::Index v = 0; one_to_one && v < origin.size(); ++v) {
+    one_to_one = origin[v] >= 0 && origin[v] < mesh.input_vertex_count && !seen[origin[v]];
+    if (one_to_one) seen[origin[v]] = 1;
+  }
+  result.input_numbering = one_to_one;
+  if (!one_to_one) return;
+  RowMatrixX3d positions(result.positions.rows(), 3);
+  for (Eigen::Index v = 0; v < origin.size(); ++v) positions.row(origin[v]) = result.positions.row(v);
+  result.positions.swap(positions);
+  for (Eigen::Index f = 0; f < result.faces.rows(); ++f)
+    for (int k = 0; k < 3; ++k) result.faces(f, k) = origin[result.faces(f, k)];
+  result.vertex_origin = VectorXi::LinSpaced(origin.size(), 0, static_cast<int>(origin.size()) - 1);
+}
+
+}  // namespace
+
+SphereResult spherical_embedding(const Mesh& mesh, const SphereOptions& options) {
+  SphereResult result;
+  Stopwatch clock(result.findings.timings);
+  const int components = mesh.surface.component_count();
+  std::vector<SpherePiece> pieces;
+  pieces.reserve(static_cast<size_t>(components));
+  for (int c = 0; c < components; ++c) pieces.push_back(prepare_piece(mesh, c, options));
+  clock.lap("check");
+  result.positions = RowMatrixX3d::Zero(mesh.vertex_count(), 3);
+  result.bijective = components > 0;
+  double total_area = 0.0;
+  int capped = 0, first_capped = -1;
+  for (int c = 0; c < components; ++c) {
+    report_progress(options.progress, static_cast<double>(c) / components, "sphere");
+    const SpherePiece& piece = pieces[c];
+    SphereComponent report;
+    report.index = c;
+    report.vertices = static_cast<int>(piece.sub.positions.rows());
+    report.faces = static_cast<int>(piece.sub.faces.rows());
+    report.capped_holes = piece.holes;
+    if (piece.holes > 0 && first_capped < 0) first_capped = c;
+    capped += piece.holes;
+    const SurfaceGraph graph = build_surface_graph(piece.V, piece.F);
+    RowMatrixX3d P = certified_start(piece, graph, options, report);
+    clock.lap("start");
+    refine(piece, P, options, report);
+    clock.lap("refine");
+    report.certificate = certify_sphere_map(piece.F, P);
+    const RowMatrixX3d own = P.topRows(piece.sub.positions.rows());
+    report.distortion = sphere_distortion(piece.sub.positions, piece.sub.faces, own);
+    for (Eigen::Index v = 0; v < own.rows(); ++v) result.positions.row(piece.sub.mesh_vertex[v]) = own.row(v);
+    double area = 0.0;
+    for (Eigen::Index f = 0; f < piece.sub.faces.rows(); ++f)
+      area += triangle_area(piece.sub.positions.row(piece.sub.faces(f, 0)).transpose(),
+                            piece.sub.positions.row(piece.sub.faces(f, 1)).transpose(),
+                            piece.sub.positions.row(piece.sub.faces(f, 2)).transpose());
+    add_distortion(result.distortion, total_area, report.distortion, area);
+    if (!report.certificate.bijective()) {
+      result.bijective = false;
+      result.findings.warnings.push_back({"sphere_not_bijective", report.certificate.flipped, c,
+                                          "the sphere map of " + component_name(c) + " is not a certified bijection (" +
+                                              std::to_string(report.certificate.flipped) + " of " +
+                                              std::to_string(report.certificate.triangles) +
+                                              " triangles not positive, spherical areas summing to " +
+                                              std::to_string(report.certificate.area_sum / M_PI) + " pi)"});
+    }
+    clock.lap("certify");
+    result.components.push_back(std::move(report));
+  }
+  if (capped > 0)
+    result.findings.repairs.push_back(
+        {"holes_capped", capped, first_capped,
+         std::to_string(capped) + " hole(s) closed by a cone for the sphere map (first in " +
+             component_name(first_capped) + "); the result keeps only the mesh's own vertices"});
+  to_input_numbering(mesh, result);
+  report_progress(options.progress, 1.0, "done");
+  return result;
+}
+
+}  // namespace genusmap

@@ -1,0 +1,110 @@
+#include "genusmap/sphere/stereographic_start.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "genusmap/geometry/graph_primitives.h"
+#include "genusmap/geometry/shortest_paths.h"
+#include "genusmap/sphere/punctured_surface.h"
+#include "genusmap/uv/fixed_boundary_map.h"
+
+namespace genusmap {
+
+namespace {
+
+// Vertices within this fraction of the path length of halfway count as halfway.
+constexpr double kHalfwayBand = 0.05;
+
+double corner_angle(const Eigen::Vector3d& at, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d u = a - at, v = b - at;
+  return std::atan2(u.cross(v).norm(), u.dot(v));
+}
+
+// Per vertex, the ratio of its largest to its smallest corner angle (infinite if one is 0).
+std::vector<double> angle_spread(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
+  const Eigen::Index n = V.rows();
+  std::vector<double> low(static_cast<size_t>(n), std::numeric_limits<double>::infinity()), high(low.size(), 0.0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int v = F(f, k);
+      const double angle = corner_angle(V.row(v).transpose(), V.row(F(f, (k + 1) % 3)).transpose(),
+                                        V.row(F(f, (k + 2) % 3)).transpose());
+      low[v] = std::min(low[v], angle);
+      high[v] = std::max(high[v], angle);
+    }
+  std::vector<double> spread(low.size());
+  for (size_t v = 0; v < low.size(); ++v)
+    spread[v] = low[v] > 0.0 ? high[v] / low[v] : std::numeric_limits<double>::infinity();
+  return spread;
+}
+
+}  // namespace
+
+int choose_puncture(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                    const SurfaceGraph& graph) {
+  const std::array<int, 2> ends = farthest_pair(graph, F.rows() > 0 ? F(0, 0) : 0);
+  const ShortestPaths from_a = shortest_paths(graph, {ends[0]}), from_b = shortest_paths(graph, {ends[1]});
+  const double length = from_a.distance[ends[1]];
+  double best_offset = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < graph.vertex_count; ++v)
+    best_offset = std::min(best_offset, std::abs(from_a.distance[v] - from_b.distance[v]));
+  const std::vector<double> spread = angle_spread(V, F);
+  int best = -1;
+  for (int v = 0; v < graph.vertex_count; ++v) {
+    if (graph.vertex_edge_start[v + 1] == graph.vertex_edge_start[v]) continue;  // unused
+    if (std::abs(from_a.distance[v] - from_b.distance[v]) > best_offset + kHalfwayBand * length) continue;
+    if (best < 0 || spread[v] < spread[best]) best = v;
+  }
+  return best;
+}
+
+RowMatrixX3d stereographic_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                                 const SurfaceGraph& graph, int puncture) {
+  if (puncture < 0 || puncture >= graph.vertex_count) throw std::invalid_argument("no such puncture vertex");
+  const PuncturedSurface disk = puncture_surface(V, F, {puncture});
+  const SurfaceGraph disk_graph = build_surface_graph(disk.V, disk.F);
+  const std::vector<std::vector<int>> loops = boundary_loops(disk_graph);
+  if (loops.size() != 1 || euler_characteristic(disk_graph) != 1 || face_components(disk_graph) != 1)
+    throw std::invalid_argument("the surface without the star of vertex " + std::to_string(puncture) +
+                                " is not a disk (the surface is not a closed genus-0 surface)");
+  // The link, in the disk's boundary orientation, goes to the circle counter-clockwise at the angles its edges
+  // subtend at the removed vertex: the disk map then continues conformally into the removed star.
+  const std::vector<int>& loop = loops[0];
+  const Eigen::Vector3d centre = V.row(puncture).transpose();
+  std::vector<double> turn(loop.size());
+  double total_turn = 0.0;
+  for (size_t i = 0; i < loop.size(); ++i) {
+    const int a = disk.surface[loop[i]], b = disk.surface[loop[(i + 1) % loop.size()]];
+    turn[i] = std::max(corner_angle(centre, V.row(a).transpose(), V.row(b).transpose()), 1e-12);
+    total_turn += turn[i];
+  }
+  RowMatrixX2d loop_uv(static_cast<Eigen::Index>(loop.size()), 2);
+  double angle = 0.0;
+  for (size_t i = 0; i < loop.size(); ++i) {
+    loop_uv.row(static_cast<Eigen::Index>(i)) << std::cos(angle), std::sin(angle);
+    angle += 2.0 * M_PI * turn[i] / total_turn;
+  }
+  bool symmetric = true;
+  const std::vector<std::array<double, 2>> weights = positive_harmonic_weights(disk.V, disk.F, disk_graph, symmetric);
+  const RowMatrixX2d uv = fixed_boundary_map(disk_graph, loop, loop_uv, weights, symmetric);
+
+  // Scale the disk so the cap the star covers around the pole has the star's share of the sphere's area (the cap
+  // over a circle of radius R has area 4 pi / (1 + R^2)); then the inverse stereographic projection from the north
+  // pole, mirrored in y because the projection reverses orientation.
+  const double share = disk.removed_area / std::max(disk.total_area, std::numeric_limits<double>::min());
+  const double R = std::sqrt(std::max(1.0 / std::max(share, 1e-300) - 1.0, 1.0));
+  RowMatrixX3d P(V.rows(), 3);
+  P.row(puncture) << 0.0, 0.0, 1.0;
+  for (size_t i = 0; i < disk.surface.size(); ++i) {
+    const double x = R * uv(static_cast<Eigen::Index>(i), 0), y = -R * uv(static_cast<Eigen::Index>(i), 1);
+    const double r2 = x * x + y * y;
+    P.row(disk.surface[i]) << 2.0 * x / (r2 + 1.0), 2.0 * y / (r2 + 1.0), (r2 - 1.0) / (r2 + 1.0);
+  }
+  return P;
+}
+
+}  // namespace genusmap
