@@ -207,3 +207,14 @@ def capsule(length=20.0, radius=1.0, around=16, along=80):
             a, b, c, d = ring(i, j), ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j)
             F += [(a, b, c), (a, c, d)]
     return np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int32)
+
+
+def graded_sphere(level=3, area_ratio=1e4):
+    """An icosphere with its vertices moved along the sphere by a Mobius transformation, so its triangles (all
+    well shaped) shrink towards the south pole: the largest is about ``area_ratio`` times the smallest."""
+    V, F = icosphere(level)
+    t = (area_ratio ** 0.25 - 1.0) / (area_ratio ** 0.25 + 1.0)  # (1 + t) / (1 - t) = area_ratio^(1/4)
+    c = np.array([0.0, 0.0, t])
+    y = V + c
+    V = (1.0 - t * t) * y / np.sum(y * y, axis=1, keepdims=True) + c
+    return V / np.linalg.norm(V, axis=1, keepdims=True), F

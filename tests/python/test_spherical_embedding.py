@@ -1,0 +1,225 @@
+"""Spherical embeddings of genus-0 meshes: every result checked here from its positions alone (chordal triangles
+positive against the outward normal, signed spherical areas summing to 4 pi, unit length), on shared meshes and
+generated hard cases, in both modes; refusals name what is wrong."""
+
+import math
+
+import numpy as np
+import pytest
+
+import genusmap
+import shapes
+
+
+def chordal_dets(P, F):
+    return np.einsum("ij,ij->i", P[F[:, 0]], np.cross(P[F[:, 1]], P[F[:, 2]]))
+
+
+def spherical_area_sum(P, F):
+    a, b, c = P[F[:, 0]], P[F[:, 1]], P[F[:, 2]]
+    det = np.einsum("ij,ij->i", a, np.cross(b, c))
+    den = 1.0 + np.einsum("ij,ij->i", a, b) + np.einsum("ij,ij->i", b, c) + np.einsum("ij,ij->i", c, a)
+    return float(np.sum(2.0 * np.arctan2(det, den)))
+
+
+def component_faces(F):
+    """Face index lists per vertex-connected component."""
+    parent = np.arange(F.max() + 1)
+
+    def find(x):
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    for a, b, c in F:
+        for u, v in ((a, b), (b, c)):
+            ru, rv = find(u), find(v)
+            if ru != rv:
+                parent[ru] = rv
+    roots = np.array([find(f[0]) for f in F])
+    return [np.flatnonzero(roots == r) for r in np.unique(roots)]
+
+
+def check_bijective(result, closed=True):
+    P, F = result["positions"], result["faces"]
+    assert np.all(np.isfinite(P))
+    used = np.unique(F)
+    assert np.max(np.abs(np.linalg.norm(P[used], axis=1) - 1.0)) < 1e-9
+    assert np.count_nonzero(chordal_dets(P, F) <= 0.0) == 0
+    assert result["metrics"]["flipped"] == 0
+    if closed:  # each component covers its sphere exactly once
+        for faces in component_faces(F):
+            assert spherical_area_sum(P, F[faces]) == pytest.approx(4.0 * math.pi, rel=1e-9)
+    assert result["bijective"]
+    for key in ("quasi_conformal_mean", "quasi_conformal_max", "symmetric_dirichlet", "l2_stretch", "area_distortion"):
+        assert math.isfinite(result["metrics"][key]), key
+
+
+GENERATED = {
+    "icosahedron": lambda: shapes.icosphere(0),
+    "icosphere": lambda: shapes.icosphere(3),
+    "cube": lambda: shapes.voxel_triangles({(0, 0, 0)}),
+    "needles": lambda: shapes.needle_sphere(2, 7),
+    "graded 1e4": lambda: shapes.graded_sphere(3, 1e4),
+    "capsule 20:1": lambda: shapes.capsule(20.0),
+    "capsule 80:1": lambda: shapes.capsule(80.0, along=320),
+    "coarse bar 30:1": lambda: shapes.voxel_triangles({(0, 0, z) for z in range(30)}),
+    "coarse L": lambda: shapes.voxel_triangles({(0, 0, z) for z in range(15)} | {(x, 0, 0) for x in range(15)}),
+    "far away": lambda: (lambda V, F: (V * 1e-3 + 1e6, F))(*shapes.icosphere(3)),
+    "huge": lambda: (lambda V, F: (V * 1e200, F))(*shapes.icosphere(2)),
+    "tiny": lambda: (lambda V, F: (V * 1e-200, F))(*shapes.icosphere(2)),
+}
+
+
+@pytest.mark.parametrize("mode", ["conformal", "area_balanced"])
+@pytest.mark.parametrize("name", sorted(GENERATED))
+def test_generated_genus0_shapes_map_bijectively(name, mode):
+    V, F = GENERATED[name]()
+    result = genusmap.spherical_embedding(V, F, mode=mode)
+    check_bijective(result)
+    assert result["input_numbering"]
+    assert np.array_equal(result["faces"], F)
+
+
+@pytest.mark.parametrize("mode", ["conformal", "area_balanced"])
+@pytest.mark.parametrize("name", ["spot.obj", "messy/blobby-shuffled.off"])
+def test_closed_shared_meshes_map_bijectively(meshes, name, mode):
+    V, F = genusmap.read_mesh(meshes / name)
+    result = genusmap.spherical_embedding(V, F, mode=mode)
+    check_bijective(result)
+    assert result["input_numbering"]
+    assert result["repairs"] == [] or name.startswith("messy")  # blobby's misoriented faces are turned
+
+
+@pytest.mark.parametrize("name,holes", [("holes.off", 7), ("camelhead.off", 1), ("suzanne.obj", 4)])
+def test_holes_are_capped_for_the_map_and_reported(meshes, name, holes):
+    V, F = genusmap.read_mesh(meshes / name)
+    result = genusmap.spherical_embedding(V, F)
+    check_bijective(result, closed=False)  # the caps' cone vertices are not in the result
+    capped = [r for r in result["repairs"] if r["kind"] == "holes_capped"]
+    assert len(capped) == 1 and capped[0]["count"] == holes
+    assert sum(c["capped_holes"] for c in result["components"]) == holes
+    with pytest.raises(ValueError, match="hole"):
+        genusmap.spherical_embedding(V, F, holes="refuse")
+
+
+def test_float32_positions_of_spot_keep_every_triangle_positive(meshes):
+    """What a Blender shape key stores."""
+    V, F = genusmap.read_mesh(meshes / "spot.obj")
+    P = genusmap.spherical_embedding(V, F)["positions"].astype(np.float32).astype(np.float64)
+    assert np.count_nonzero(chordal_dets(P, F) <= 0.0) == 0
+
+
+def test_the_conformal_map_is_centred_and_near_conformal_on_spot(meshes):
+    V, F = genusmap.read_mesh(meshes / "spot.obj")
+    result = genusmap.spherical_embedding(V, F)
+    areas = np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1) / 2.0
+    weight = np.zeros(len(V))
+    for k in range(3):
+        np.add.at(weight, F[:, k], areas / 3.0)
+    centre = weight @ result["positions"] / weight.sum()
+    assert np.linalg.norm(centre) < 1e-9
+    assert result["metrics"]["quasi_conformal_mean"] < 1.2
+
+
+@pytest.mark.xfail(strict=True, reason="spot's conformal sphere map reaches a quasi-conformal mean of 1.15, not 1.05")
+def test_the_conformal_map_of_spot_reaches_quasi_conformal_1_05(meshes):
+    V, F = genusmap.read_mesh(meshes / "spot.obj")
+    assert genusmap.spherical_embedding(V, F)["metrics"]["quasi_conformal_mean"] <= 1.05
+
+
+def test_a_sphere_with_a_1e4_range_of_triangle_areas_keeps_its_shape():
+    """The graded sphere lies on the unit sphere, so the identity is a perfect map of it; the result stays near."""
+    V, F = shapes.graded_sphere(3, 1e4)
+    areas = np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
+    assert areas.max() / areas.min() > 5e3
+    metrics = genusmap.spherical_embedding(V, F)["metrics"]
+    assert metrics["quasi_conformal_mean"] < 1.1
+    assert metrics["area_distortion"] < 1.25
+
+
+@pytest.mark.parametrize("name", ["spot", "capsule"])
+def test_area_balanced_mode_evens_out_the_area(meshes, name):
+    V, F = genusmap.read_mesh(meshes / "spot.obj") if name == "spot" else shapes.capsule(20.0)
+    conformal = genusmap.spherical_embedding(V, F)["metrics"]
+    balanced = genusmap.spherical_embedding(V, F, mode="area_balanced")["metrics"]
+    assert balanced["area_distortion"] < 0.5 * conformal["area_distortion"]
+    assert balanced["symmetric_dirichlet"] < conformal["symmetric_dirichlet"]
+
+
+def test_a_long_tube_is_spread_over_the_sphere_instead_of_crowded():
+    """A conformal map shrinks a tube's ends like exp(-pi L / C); the cylinder start spreads it by area."""
+    V, F = shapes.capsule(80.0, along=320)
+    result = genusmap.spherical_embedding(V, F)
+    check_bijective(result)
+    assert result["metrics"]["area_distortion"] < 2.0
+    P = result["positions"].astype(np.float32).astype(np.float64)
+    assert np.count_nonzero(chordal_dets(P, F) <= 0.0) == 0
+
+
+def test_several_components_each_get_their_own_sphere():
+    V1, F1 = shapes.icosphere(2)
+    V2, F2 = shapes.capsule(10.0)
+    V = np.vstack([V1, V2 + 10.0])
+    F = np.vstack([F1, F2 + len(V1)])
+    result = genusmap.spherical_embedding(V, F)
+    check_bijective(result)
+    assert len(result["components"]) == 2
+    assert all(c["bijective"] for c in result["components"])
+
+
+def test_the_refinement_lowers_the_energy_it_minimises(meshes):
+    V, F = genusmap.read_mesh(meshes / "spot.obj")
+    for mode in ("conformal", "area_balanced"):
+        component = genusmap.spherical_embedding(V, F, mode=mode)["components"][0]
+        assert component["sweeps"] > 0
+        assert component["energy"] < component["initial_energy"]
+    start = genusmap.spherical_embedding(V, F, iterations=0)
+    assert start["components"][0]["sweeps"] == 0
+    check_bijective(start)
+
+
+@pytest.mark.parametrize("name,match", [("bob_small.ply", "genus 1"), ("eight.off", "genus 2"),
+                                        ("moebius.obj", "not orientable")])
+def test_surfaces_a_sphere_cannot_map_are_refused_with_the_reason(meshes, name, match):
+    V, F = genusmap.read_mesh(meshes / name)
+    with pytest.raises(ValueError, match=match):
+        genusmap.spherical_embedding(V, F)
+
+
+@pytest.mark.parametrize("options,match", [({"mode": "angle"}, "mode"), ({"holes": "keep"}, "holes"),
+                                           ({"iterations": -1}, "iterations"), ({"tolerance": float("nan")},
+                                                                                  "tolerance")])
+def test_bad_options_are_refused(options, match):
+    V, F = shapes.icosphere(1)
+    with pytest.raises(ValueError, match=match):
+        genusmap.spherical_embedding(V, F, **options)
+
+
+def test_bad_arrays_are_refused():
+    V, F = shapes.icosphere(1)
+    with pytest.raises(ValueError):
+        genusmap.spherical_embedding(V, F + len(V))
+    bad = V.copy()
+    bad[3, 1] = np.nan
+    with pytest.raises(ValueError):
+        genusmap.spherical_embedding(bad, F)
+    with pytest.raises(ValueError):
+        genusmap.spherical_embedding(np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int32))
+
+
+def test_cancelling_raises_and_returns_nothing():
+    V, F = shapes.icosphere(3)
+    with pytest.raises(genusmap.Cancelled):
+        genusmap.spherical_embedding(V, F, progress=lambda fraction, stage: False)
+    stages = []
+    genusmap.spherical_embedding(V, F, progress=lambda fraction, stage: stages.append(stage) or True)
+    assert stages and stages[-1] == "done"
+
+
+def test_the_input_arrays_are_not_changed():
+    V, F = shapes.capsule(10.0)
+    V0, F0 = V.copy(), F.copy()
+    genusmap.spherical_embedding(V, F, mode="area_balanced")
+    assert np.array_equal(V, V0) and np.array_equal(F, F0)
