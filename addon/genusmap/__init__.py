@@ -38,7 +38,7 @@ def _classes(native):
     if not native:
         return (preferences.GENUSMAP_AddonPreferences,)
     from . import props
-    from .ops import analyze_topology, cut_handles, unwrap
+    from .ops import analyze_topology, cut_handles, spherical_embedding, unwrap
     from .ui import view3d_pt_genusmap
 
     return (
@@ -48,10 +48,12 @@ def _classes(native):
         analyze_topology.GENUSMAP_OT_analyze_topology,
         cut_handles.GENUSMAP_OT_cut_handles,
         unwrap.GENUSMAP_OT_unwrap,
+        spherical_embedding.GENUSMAP_OT_spherical_embedding,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_topology,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_components,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_cut,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_unwrap,
+        view3d_pt_genusmap.VIEW3D_PT_genusmap_sphere,
     )
 
 

@@ -44,12 +44,19 @@ SEAMS_MODE_TEXT = {
             "handles automatically"),
 }
 
+SPHERE_MODE_TEXT = {
+    "conformal": ("Conformal", "Keep angles (shapes of small features); long parts get small on the sphere"),
+    "area_balanced": ("Area Balanced", "Trade angles for area: every part keeps about its share of the sphere "
+                      "(slower)"),
+}
+
 # Each choice tuple with its words, for the check that no name lacks them.
 CHOICES = (
     (api.UNWRAP_METHODS, UNWRAP_METHOD_TEXT),
     (api.CUT_MODES, CUT_MODE_TEXT),
     (api.JOIN_METHODS, JOIN_METHOD_TEXT),
     (SEAMS_MODES, SEAMS_MODE_TEXT),
+    (api.SPHERE_MODES, SPHERE_MODE_TEXT),
 )
 
 

@@ -36,7 +36,8 @@ void bind_names(py::module_& m) {
         add_names<SphereHoles>(out);
         return out;
       },
-      "option_names() -> dict option -> tuple of the names it accepts (method, mode, join, boundary, spacing, sphere_mode, holes), in "
+      "option_names() -> dict option -> tuple of the names it accepts (method, mode, join, boundary, spacing, "
+      "sphere_mode, holes), in "
       "the library's order; the first is not necessarily the default");
   m.def(
       "result_names",

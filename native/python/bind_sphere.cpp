@@ -77,6 +77,7 @@ void bind_sphere(py::module_& m) {
         out["positions"] = r.positions;
         out["faces"] = r.faces;
         out["vertex_origin"] = r.vertex_origin;
+        out["vertex_component"] = r.vertex_component;
         out["face_origin"] = r.face_origin;
         out["input_numbering"] = r.input_numbering;
         out["bijective"] = r.bijective;

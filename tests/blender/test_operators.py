@@ -38,6 +38,7 @@ def operator_class(name):
         "analyze": module(".ops.analyze_topology").GENUSMAP_OT_analyze_topology,
         "cut": module(".ops.cut_handles").GENUSMAP_OT_cut_handles,
         "unwrap": module(".ops.unwrap").GENUSMAP_OT_unwrap,
+        "sphere": module(".ops.spherical_embedding").GENUSMAP_OT_spherical_embedding,
     }[name]
 
 
@@ -74,7 +75,7 @@ class OperatorProtocolTest(unittest.TestCase):
 
     def test_every_operator_is_one_job_subclass(self):
         job = module(".ops.job")
-        for name in ("analyze", "cut", "unwrap"):
+        for name in ("analyze", "cut", "unwrap", "sphere"):
             with self.subTest(operator=name):
                 cls = operator_class(name)
                 self.assertTrue(issubclass(cls, job.JobOperator))

@@ -17,6 +17,8 @@ API_TUPLES = {
     "join": api.JOIN_METHODS,
     "boundary": api.BOUNDARY_SHAPES,
     "spacing": api.BOUNDARY_SPACINGS,
+    "sphere_mode": api.SPHERE_MODES,
+    "holes": api.SPHERE_HOLES,
 }
 
 
@@ -78,6 +80,7 @@ def test_api_tuples_are_the_native_tables():
     assert api.UNWRAP_METHODS == ("auto", "tutte", "mvc", "harmonic", "conformal", "bff")
     assert api.CUT_MODES == ("lee", "paragraph") and api.JOIN_METHODS == ("geodesic", "parameter")
     assert api.BOUNDARY_SHAPES == ("circle", "square") and api.BOUNDARY_SPACINGS == ("arc_length", "uniform")
+    assert api.SPHERE_MODES == ("conformal", "area_balanced") and api.SPHERE_HOLES == ("fill", "refuse")
 
 
 def test_result_names_are_the_values_results_take():
@@ -176,15 +179,16 @@ def listed(names):
 def test_a_wrong_name_is_refused_with_the_accepted_names(option):
     V, F = torus(8, 4)
     call = {"method": "unwrap", "boundary": "unwrap", "spacing": "unwrap", "mode": "cut_handles",
-            "join": "cut_handles"}[option]
+            "join": "cut_handles", "sphere_mode": "spherical_embedding", "holes": "spherical_embedding"}[option]
+    keyword = "mode" if option == "sphere_mode" else option  # spherical_embedding(mode=...): the table's own name
     with pytest.raises(ValueError) as info:
-        getattr(genusmap, call)(V, F, **{option: "lscm"})
+        getattr(genusmap, call)(V, F, **{keyword: "lscm"})
     message = str(info.value)
-    assert message.startswith(f"{option} must be") and message.endswith("got 'lscm'"), message
+    assert message.startswith(f"{keyword} must be") and message.endswith("got 'lscm'"), message
     assert all(f"'{name}'" in message for name in API_TUPLES[option]), message
     # the native module, which the API calls by keyword, says the same from the library's table
     with pytest.raises(ValueError) as native:
-        getattr(module(), call)(V, F, **{option: "lscm"})
+        getattr(module(), call)(V, F, **{keyword: "lscm"})
     assert str(native.value) == f"{option} must be {listed(API_TUPLES[option])}, got 'lscm'"
 
 

@@ -223,3 +223,38 @@ def test_the_input_arrays_are_not_changed():
     V0, F0 = V.copy(), F.copy()
     genusmap.spherical_embedding(V, F, mode="area_balanced")
     assert np.array_equal(V, V0) and np.array_equal(F, F0)
+
+
+def test_shape_key_positions_put_each_component_on_its_own_sphere_in_place():
+    from genusmap.core import sphere_keys
+
+    V1, F1 = shapes.icosphere(2)
+    V2, F2 = shapes.capsule(6.0)
+    loose = np.array([[50.0, 50.0, 50.0]])  # a vertex no face uses keeps its position
+    V = np.vstack([V1 * 2.0 + 5.0, V2, loose])
+    F = np.vstack([F1, F2 + len(V1)])
+    result = genusmap.spherical_embedding(V, F)
+    assert not result["input_numbering"]  # the loose vertex is not in the repaired mesh
+    positions, flips = sphere_keys.sphere_key_positions(V, result)
+    assert positions.dtype == np.float32 and positions.shape == V.shape and flips == 0
+    assert np.array_equal(positions[-1], loose[0].astype(np.float32))
+    for rows in (np.arange(len(V1)), np.arange(len(V1), len(V1) + len(V2))):
+        centre = V[rows].mean(axis=0)
+        radius = np.sqrt(np.mean(np.sum((V[rows] - centre) ** 2, axis=1)))
+        distance = np.linalg.norm(positions[rows] - centre, axis=1)
+        assert np.max(np.abs(distance / radius - 1.0)) < 1e-5
+
+
+def test_shape_key_positions_refuse_a_vertex_the_repair_split():
+    from genusmap.core import sphere_keys
+
+    V1, F1 = shapes.icosphere(1)
+    V2 = V1 + np.array([2.0, 0.0, 0.0])
+    # two spheres sharing one vertex: a non-manifold vertex the repair splits into two sphere points
+    shared = int(np.argmax(V1[:, 0]))
+    V = np.vstack([V1, V2])
+    F2 = F1 + len(V1)
+    F2[F2 == len(V1) + int(np.argmin(V1[:, 0]))] = shared
+    result = genusmap.spherical_embedding(V, np.vstack([F1, F2]))
+    with pytest.raises(ValueError, match="split"):
+        sphere_keys.sphere_key_positions(V, result, "pair")

@@ -318,7 +318,7 @@ def spherical_embedding(V, F, mode="conformal", holes="fill", iterations=None, t
 
     Returns a dict: ``positions`` float64 (n,3) on the unit sphere, one row per vertex of ``faces``; ``faces`` int32
     (m,3), the triangles the positions belong to; ``vertex_origin`` (n,) and ``face_origin`` (m,) the input vertex
-    and triangle of each row; ``input_numbering``: True when the repaired mesh has each input vertex exactly once
+    and triangle of each row; ``vertex_component`` (n,) the component (the sphere) of each row; ``input_numbering``: True when the repaired mesh has each input vertex exactly once
     (nothing split, welded or unused), and then ``positions`` rows are ``V``'s rows and ``faces`` is ``F`` (less
     dropped faces, any misoriented face turned); ``bijective``;
     ``metrics`` (``triangles, flipped, quasi_conformal_mean, quasi_conformal_max, symmetric_dirichlet, l2_stretch,
@@ -346,7 +346,7 @@ def spherical_embedding(V, F, mode="conformal", holes="fill", iterations=None, t
     except native.Cancelled:
         raise Cancelled("spherical_embedding was cancelled") from None
     result["positions"] = np.ascontiguousarray(result["positions"]).reshape(-1, 3)
-    for key in ("faces", "vertex_origin", "face_origin"):
+    for key in ("faces", "vertex_origin", "vertex_component", "face_origin"):
         result[key] = np.ascontiguousarray(result[key], dtype=np.int32)
     result["faces"] = result["faces"].reshape(-1, 3)
     return result

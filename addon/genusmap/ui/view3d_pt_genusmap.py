@@ -8,6 +8,7 @@ from .. import compat, props
 from ..core import report as reporting
 from ..ops.analyze_topology import GENUSMAP_OT_analyze_topology
 from ..ops.cut_handles import GENUSMAP_OT_cut_handles
+from ..ops.spherical_embedding import GENUSMAP_OT_spherical_embedding
 from ..ops.unwrap import GENUSMAP_OT_unwrap
 
 
@@ -171,4 +172,18 @@ class VIEW3D_PT_genusmap_unwrap(bpy.types.Panel):
         layout.operator(GENUSMAP_OT_unwrap.bl_idname, icon="UV")
         text = "Selected faces" if context.mode == "EDIT_MESH" else "Selected objects"
         draw_wrapped(layout, f"{text}; Esc cancels; options in the Adjust Last Operation panel", "INFO",
+                     label_width(context))
+
+
+class VIEW3D_PT_genusmap_sphere(bpy.types.Panel):
+    bl_label = "Spherical Embedding"
+    bl_idname = "VIEW3D_PT_genusmap_sphere"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "genusmap"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.operator(GENUSMAP_OT_spherical_embedding.bl_idname, icon="SPHERE")
+        draw_wrapped(layout, "Genus-0 objects: adds the shape key 'Sphere'; Esc cancels", "INFO",
                      label_width(context))

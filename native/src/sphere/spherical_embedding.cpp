@@ -210,8 +210,13 @@ void to_input_numbering(const Mesh& mesh, SphereResult& result) {
   result.input_numbering = one_to_one;
   if (!one_to_one) return;
   RowMatrixX3d positions(result.positions.rows(), 3);
-  for (Eigen::Index v = 0; v < origin.size(); ++v) positions.row(origin[v]) = result.positions.row(v);
+  VectorXi component(origin.size());
+  for (Eigen::Index v = 0; v < origin.size(); ++v) {
+    positions.row(origin[v]) = result.positions.row(v);
+    component[origin[v]] = result.vertex_component[v];
+  }
   result.positions.swap(positions);
+  result.vertex_component.swap(component);
   for (Eigen::Index f = 0; f < result.faces.rows(); ++f)
     for (int k = 0; k < 3; ++k) result.faces(f, k) = origin[result.faces(f, k)];
   result.vertex_origin = VectorXi::LinSpaced(origin.size(), 0, static_cast<int>(origin.size()) - 1);
@@ -228,6 +233,7 @@ SphereResult spherical_embedding(const Mesh& mesh, const SphereOptions& options)
   for (int c = 0; c < components; ++c) pieces.push_back(prepare_piece(mesh, c, options));
   clock.lap("check");
   result.positions = RowMatrixX3d::Zero(mesh.vertex_count(), 3);
+  result.vertex_component = VectorXi::Constant(mesh.vertex_count(), -1);
   result.bijective = components > 0;
   double total_area = 0.0;
   int capped = 0, first_capped = -1;
@@ -249,7 +255,10 @@ SphereResult spherical_embedding(const Mesh& mesh, const SphereOptions& options)
     report.certificate = certify_sphere_map(piece.F, P);
     const RowMatrixX3d own = P.topRows(piece.sub.positions.rows());
     report.distortion = sphere_distortion(piece.sub.positions, piece.sub.faces, own);
-    for (Eigen::Index v = 0; v < own.rows(); ++v) result.positions.row(piece.sub.mesh_vertex[v]) = own.row(v);
+    for (Eigen::Index v = 0; v < own.rows(); ++v) {
+      result.positions.row(piece.sub.mesh_vertex[v]) = own.row(v);
+      result.vertex_component[piece.sub.mesh_vertex[v]] = c;
+    }
     double area = 0.0;
     for (Eigen::Index f = 0; f < piece.sub.faces.rows(); ++f)
       area += triangle_area(piece.sub.positions.row(piece.sub.faces(f, 0)).transpose(),

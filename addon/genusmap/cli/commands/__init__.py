@@ -6,11 +6,12 @@ A command is a module with ``NAME``, ``HELP`` (one line for the command list), `
 write the module and append it to ``COMMANDS``.
 """
 
-from . import analyze, batch, cut, unwrap
+from . import analyze, batch, cut, sphere, unwrap
 
 COMMANDS = (
     analyze,
     batch,
     cut,
     unwrap,
+    sphere,
 )

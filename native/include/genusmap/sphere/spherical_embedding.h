@@ -65,6 +65,7 @@ struct SphereResult {
   RowMatrixX3d positions;
   RowMatrixX3i faces;            ///< the triangles the positions belong to (the repaired mesh's, over the rows above)
   VectorXi vertex_origin;        ///< per row of positions: the input vertex
+  VectorXi vertex_component;     ///< per row of positions: its component (the sphere it lies on)
   VectorXi face_origin;          ///< per row of faces: the input triangle
   bool input_numbering = false;  ///< the rows of positions are the input's vertices
   std::vector<SphereComponent> components;

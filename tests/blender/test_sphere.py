@@ -1,0 +1,140 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Spherical Embedding: the Sphere shape key on genus-0 samples (its positions checked on the stored float32
+values), refusals that change nothing, the modal run's Esc, and the sphere command line."""
+
+import json
+import os
+import tempfile
+import types
+import unittest
+
+import bpy
+import numpy as np
+
+from support import OPTIONS, genusmap_cli, grab_array, open_sample, operator_stub, snapshot
+from test_operators import operator_class
+
+ESC = types.SimpleNamespace(type="ESC", value="PRESS")
+TICK = types.SimpleNamespace(type="TIMER", value="NOTHING")
+
+
+def run_sphere(**kwargs):
+    return bpy.ops.object.genusmap_spherical_embedding(**kwargs)
+
+
+def sphere_key(obj):
+    keys = obj.data.shape_keys
+    if keys is None or "Sphere" not in keys.key_blocks:
+        return None
+    return grab_array(keys.key_blocks["Sphere"].data, "co", np.float32, 3)
+
+
+def triangles(mesh):
+    mesh.calc_loop_triangles()
+    return grab_array(mesh.loop_triangles, "vertices", np.int32, 3)
+
+
+def chordal_flips(P, F, centre):
+    P = P.astype(np.float64) - centre
+    det = np.einsum("ij,ij->i", P[F[:, 0]], np.cross(P[F[:, 1]], P[F[:, 2]]))
+    return int(np.count_nonzero(~(det > 0.0)))
+
+
+class SphericalEmbeddingTest(unittest.TestCase):
+    def check_sphere(self, obj):
+        co = grab_array(obj.data.vertices, "co", np.float32, 3).astype(np.float64)
+        key = sphere_key(obj)
+        self.assertIsNotNone(key)
+        centre = co.mean(axis=0)
+        radius = np.sqrt(np.mean(np.sum((co - centre) ** 2, axis=1)))
+        distance = np.linalg.norm(key.astype(np.float64) - centre, axis=1)
+        self.assertLess(np.max(np.abs(distance / radius - 1.0)), 1e-5)
+        self.assertEqual(chordal_flips(key, triangles(obj.data), centre), 0)
+        self.assertEqual(obj.data.shape_keys.key_blocks[0].name, "Basis")
+
+    def test_spot_gets_a_sphere_shape_key_and_keeps_its_mesh(self):
+        for mode in ("CONFORMAL", "AREA_BALANCED"):
+            with self.subTest(mode=mode):
+                obj = open_sample("spot")
+                before = snapshot(obj.data)
+                self.assertEqual(run_sphere(mode=mode), {"FINISHED"})
+                self.check_sphere(obj)
+                self.assertEqual(snapshot(obj.data), before)
+                # Running again refreshes the key instead of adding a second one.
+                self.assertEqual(run_sphere(mode=mode), {"FINISHED"})
+                self.assertEqual([k.name for k in obj.data.shape_keys.key_blocks], ["Basis", "Sphere"])
+
+    def test_holes_are_filled_for_the_map_or_refused(self):
+        obj = open_sample("holes")
+        self.assertEqual(run_sphere(), {"FINISHED"})
+        self.check_sphere(obj)
+        obj = open_sample("holes")
+        before = snapshot(obj.data)
+        with self.assertRaises(RuntimeError) as raised:
+            run_sphere(fill_holes=False)
+        self.assertIn("hole", str(raised.exception))
+        self.assertIsNone(obj.data.shape_keys)
+        self.assertEqual(snapshot(obj.data), before)
+
+    def test_a_genus_1_mesh_is_refused_and_nothing_is_added(self):
+        obj = open_sample("bob_small")
+        before = snapshot(obj.data)
+        with self.assertRaises(RuntimeError) as raised:
+            run_sphere()
+        self.assertIn("genus 1", str(raised.exception))
+        self.assertIsNone(obj.data.shape_keys)
+        self.assertEqual(snapshot(obj.data), before)
+
+    def test_one_refused_object_keeps_every_object_unchanged(self):
+        spot = open_sample("spot")
+        bpy.ops.wm.append(filepath=os.path.join(OPTIONS.samples, "eight.blend", "Object", "eight"),
+                          directory=os.path.join(OPTIONS.samples, "eight.blend", "Object"), filename="eight")
+        eight = bpy.data.objects["eight"]
+        spot.select_set(True)
+        eight.select_set(True)
+        with self.assertRaises(RuntimeError):
+            run_sphere()
+        self.assertIsNone(spot.data.shape_keys)
+        self.assertIsNone(eight.data.shape_keys)
+
+    def test_escape_adds_nothing_and_the_tick_adds_the_key(self):
+        for escape in (True, False):
+            with self.subTest(escape=escape):
+                obj = open_sample("spot")
+                stub = operator_stub(operator_class("sphere"))
+                stub._plans = stub._begin(bpy.context)
+                self.assertIsNotNone(stub._plans, stub.reports)
+                stub._worker = stub._new_worker(stub._plans)
+                stub._worker.start()
+                stub._worker.join(timeout=300)
+                if escape:
+                    self.assertEqual(stub.modal(bpy.context, ESC), {"RUNNING_MODAL"})
+                outcome = stub.modal(bpy.context, TICK)
+                if escape:
+                    self.assertEqual(outcome, {"CANCELLED"})
+                    self.assertIsNone(obj.data.shape_keys)
+                else:
+                    self.assertEqual(outcome, {"FINISHED"}, stub.reports)
+                    self.check_sphere(obj)
+                    summary = [text for level, text in stub.reports if level == {"INFO"}]
+                    self.assertTrue(summary[0].startswith("spot: 1 sphere, bijective"), stub.reports)
+
+    def test_the_sphere_command_writes_a_blend_and_obj_pieces(self):
+        with tempfile.TemporaryDirectory() as folder:
+            source = os.path.join(OPTIONS.meshes, "spot.obj")
+            out = os.path.join(folder, "spot-sphere.blend")
+            result = genusmap_cli("sphere", source, "--out", out, "--json")
+            self.assertEqual(result.returncode, 0, result.stderr)
+            report = json.loads(result.stdout)
+            self.assertTrue(report["bijective"])
+            self.assertEqual(report["metrics"]["flipped"], 0)
+            self.assertTrue(os.path.isfile(out))
+            pieces = os.path.join(folder, "pieces")
+            result = genusmap_cli("sphere", source, "--out", pieces, "--mode", "area_balanced")
+            self.assertEqual(result.returncode, 0, result.stderr)
+            written = sorted(os.listdir(pieces))
+            self.assertIn("spot.obj", written)
+            self.assertIn("spot-sphere.obj", written)
+            refused = genusmap_cli("sphere", os.path.join(OPTIONS.meshes, "bob_small.ply"), "--out", out)
+            self.assertNotEqual(refused.returncode, 0)
+            self.assertIn("genus 1", refused.stderr)
