@@ -218,3 +218,25 @@ def graded_sphere(level=3, area_ratio=1e4):
     y = V + c
     V = (1.0 - t * t) * y / np.sum(y * y, axis=1, keepdims=True) + c
     return V / np.linalg.norm(V, axis=1, keepdims=True), F
+
+
+def star_cells(arm):
+    """A cube with six arms of ``arm`` cubes along the axes (a coarse genus-0 shape with six long limbs)."""
+    cells = {(0, 0, 0)}
+    for axis in range(3):
+        for sign in (-1, 1):
+            for k in range(1, arm + 1):
+                cell = [0, 0, 0]
+                cell[axis] = sign * k
+                cells.add(tuple(cell))
+    return cells
+
+
+def animal_cells(leg, body=6):
+    """A 6 x 3 x 3 block body with four legs and a tail of ``leg`` cubes and a neck of half that: a coarse animal."""
+    cells = {(x, y, z) for x in range(body) for y in range(3) for z in range(3)}
+    for x, y in ((0, 0), (body - 1, 0), (0, 2), (body - 1, 2)):
+        cells |= {(x, y, -k) for k in range(1, leg + 1)}
+    cells |= {(body - 1 + k, 1, 2) for k in range(1, leg + 1)}
+    cells |= {(-k, 1, 2) for k in range(1, leg // 2 + 1)}
+    return cells

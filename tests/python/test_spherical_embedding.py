@@ -47,6 +47,8 @@ def check_bijective(result, closed=True):
     used = np.unique(F)
     assert np.max(np.abs(np.linalg.norm(P[used], axis=1) - 1.0)) < 1e-9
     assert np.count_nonzero(chordal_dets(P, F) <= 0.0) == 0
+    # and as float32 (a Blender shape key, a float32 mesh file)
+    assert np.count_nonzero(chordal_dets(P.astype(np.float32).astype(np.float64), F) <= 0.0) == 0
     assert result["metrics"]["flipped"] == 0
     if closed:  # each component covers its sphere exactly once
         for faces in component_faces(F):
@@ -61,6 +63,9 @@ GENERATED = {
     "icosphere": lambda: shapes.icosphere(3),
     "cube": lambda: shapes.voxel_triangles({(0, 0, 0)}),
     "needles": lambda: shapes.needle_sphere(2, 7),
+    "needles 8 levels": lambda: shapes.needle_sphere(2, 8),
+    "six long arms": lambda: shapes.voxel_triangles(shapes.star_cells(20)),
+    "four legs, tail, neck": lambda: shapes.voxel_triangles(shapes.animal_cells(15)),
     "graded 1e4": lambda: shapes.graded_sphere(3, 1e4),
     "capsule 20:1": lambda: shapes.capsule(20.0),
     "capsule 80:1": lambda: shapes.capsule(80.0, along=320),

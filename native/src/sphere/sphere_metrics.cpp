@@ -49,6 +49,18 @@ SphereCertificate certify_sphere_map(const Eigen::Ref<const RowMatrixX3i>& F, co
   return c;
 }
 
+int float32_flips(const Eigen::Ref<const RowMatrixX3i>& F, const Eigen::Ref<const RowMatrixX3d>& P) {
+  const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> rounded = P.cast<float>();
+  int flips = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = rounded.row(F(f, 0)).cast<double>().transpose(),
+                          b = rounded.row(F(f, 1)).cast<double>().transpose(),
+                          c = rounded.row(F(f, 2)).cast<double>().transpose();
+    if (!(a.dot(b.cross(c)) > 0.0)) ++flips;
+  }
+  return flips;
+}
+
 SphereDistortion sphere_distortion(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                                    const Eigen::Ref<const RowMatrixX3d>& P) {
   SphereDistortion d;

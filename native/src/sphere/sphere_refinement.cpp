@@ -1,7 +1,6 @@
 #include "genusmap/sphere/sphere_refinement.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,14 +8,15 @@
 #include <utility>
 #include <vector>
 
+#include "genusmap/sphere/star_kernel.h"
+
 namespace genusmap {
 
 namespace {
 
-constexpr double kArmijo = 1e-4;       // sufficient decrease: E(t) <= E(0) - kArmijo * t * |grad|^2
-constexpr int kHalvings = 12;          // backtracking steps before a vertex is left where it is
-constexpr double kFirstStep = 0.25;    // first trial moves a vertex this fraction of its shortest chordal edge
-constexpr size_t kKernelValence = 16;  // the kernel search tries every triple of a star's edges: up to this valence
+constexpr double kArmijo = 1e-4;     // sufficient decrease: E(t) <= E(0) - kArmijo * t * |grad|^2
+constexpr int kHalvings = 12;        // backtracking steps before a vertex is left where it is
+constexpr double kFirstStep = 0.25;  // first trial moves a vertex this fraction of its shortest chordal edge
 
 // One corner's view of a triangle: the surface edges from the corner and the triangle's area, fixed; the energy and
 // its gradient with respect to the corner's sphere position.
@@ -94,69 +94,16 @@ VertexFaces vertex_faces(const Eigen::Ref<const RowMatrixX3i>& F, Eigen::Index v
   return vf;
 }
 
-// Moves vertex v to the point of its star's kernel farthest from the kernel's edges, if the kernel is not empty.
-// Seen in the gnomonic projection onto the tangent plane at v (central projection, which maps great circles to
-// lines), the chordal triangle (v, a, b) is positive exactly when v lies left of the line a -> b, so the kernel is an
-// intersection of half-planes, and its deepest point (the Chebyshev centre) is where three of the lines are equally
-// far: found by trying every triple (a vertex has a handful of neighbours).
+// Moves vertex v to the deepest point of its star's kernel, if the kernel is not empty.
 void move_into_kernel(const Eigen::Ref<const RowMatrixX3i>& F, const VertexFaces& faces, int v, RowMatrixX3d& P) {
-  const Eigen::Vector3d q = P.row(v).transpose();
-  const Eigen::Vector3d t1 = q.unitOrthogonal(), t2 = q.cross(t1);
-  struct Line {
-    Eigen::Vector2d normal;  // unit, pointing into the half-plane
-    double offset;           // the half-plane is normal . x >= offset
-  };
-  std::vector<Line> lines;
-  auto plane = [&](int w, Eigen::Vector2d& x) {
-    const Eigen::Vector3d p = P.row(w).transpose();
-    const double h = p.dot(q);
-    if (!(h > 1e-3)) return false;  // not within the hemisphere around v
-    x = Eigen::Vector2d(p.dot(t1), p.dot(t2)) / h;
-    return true;
-  };
+  std::vector<std::array<Eigen::Vector3d, 2>> link;
   for (int s = faces.start[v]; s < faces.start[v + 1]; ++s) {
     const int f = faces.face[s], k = faces.corner[s];
-    Eigen::Vector2d a, b;
-    if (!plane(F(f, (k + 1) % 3), a) || !plane(F(f, (k + 2) % 3), b)) return;
-    const Eigen::Vector2d d = b - a;
-    const double length = d.norm();
-    if (!(length > 0.0)) return;
-    const Eigen::Vector2d normal(-d.y() / length, d.x() / length);  // left of a -> b
-    lines.push_back({normal, normal.dot(a)});
+    link.push_back({P.row(F(f, (k + 1) % 3)).transpose(), P.row(F(f, (k + 2) % 3)).transpose()});
   }
-  if (lines.size() < 3 || lines.size() > kKernelValence) return;
-  double best_depth = 0.0;
-  Eigen::Vector2d best(0.0, 0.0);
-  bool found = false;
-  for (size_t i = 0; i < lines.size(); ++i)
-    for (size_t j = i + 1; j < lines.size(); ++j)
-      for (size_t l = j + 1; l < lines.size(); ++l) {
-        // normal . x - depth = offset for the three lines
-        Eigen::Matrix3d A;
-        Eigen::Vector3d b;
-        const size_t idx[3] = {i, j, l};
-        for (int r = 0; r < 3; ++r) {
-          A.row(r) << lines[idx[r]].normal.x(), lines[idx[r]].normal.y(), -1.0;
-          b[r] = lines[idx[r]].offset;
-        }
-        const Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
-        if (!lu.isInvertible()) continue;
-        const Eigen::Vector3d x = lu.solve(b);
-        const double depth = x[2];
-        if (!(depth > best_depth)) continue;
-        const Eigen::Vector2d point(x[0], x[1]);
-        bool inside = true;
-        for (const Line& line : lines)
-          if (line.normal.dot(point) - line.offset < depth * (1.0 - 1e-9)) {
-            inside = false;
-            break;
-          }
-        if (!inside) continue;
-        best_depth = depth;
-        best = point;
-        found = true;
-      }
-  if (found) P.row(v) = (q + best.x() * t1 + best.y() * t2).normalized().transpose();
+  Eigen::Vector3d point;
+  const Eigen::Vector3d here = P.row(v).transpose();
+  if (star_kernel_point(link, &here, point)) P.row(v) = point.transpose();
 }
 
 class Relaxation {

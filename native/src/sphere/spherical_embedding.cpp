@@ -15,6 +15,7 @@
 #include "genusmap/mesh/component_submesh.h"
 #include "genusmap/sphere/cylinder_start.h"
 #include "genusmap/sphere/mobius_centering.h"
+#include "genusmap/sphere/progressive_start.h"
 #include "genusmap/sphere/sphere_refinement.h"
 #include "genusmap/sphere/stereographic_start.h"
 
@@ -84,29 +85,37 @@ void normalise_rows(RowMatrixX3d& P) {
   for (Eigen::Index i = 0; i < P.rows(); ++i) P.row(i).normalize();
 }
 
+// The certificate, and every chordal triangle still positive once the positions are rounded to float32 (what a
+// Blender shape key stores): a map that is a bijection only in double precision (a part crowded into a few ulps)
+// is not accepted where another is at hand.
+bool certified(const RowMatrixX3i& F, const RowMatrixX3d& P) {
+  return certify_sphere_map(F, P).bijective() && float32_flips(F, P) == 0;
+}
+
 // A start made positive where it can be, then Mobius-centred; the centred map if it certifies, else the start as it
 // is (certified or not: the caller compares).
 RowMatrixX3d settle(const SpherePiece& piece, RowMatrixX3d P, const Eigen::VectorXd& weight, int& mobius_iterations) {
   normalise_rows(P);
-  if (!certify_sphere_map(piece.F, P).bijective()) untangle_sphere_map(piece.F, P);
+  if (!certified(piece.F, P)) untangle_sphere_map(piece.F, P);
   RowMatrixX3d centred = P;
   const MobiusCentering m = mobius_center(centred, weight);
   normalise_rows(centred);
-  if (!certify_sphere_map(piece.F, centred).bijective()) untangle_sphere_map(piece.F, centred);
+  if (!certified(piece.F, centred)) untangle_sphere_map(piece.F, centred);
   mobius_iterations = 0;
   // Centring keeps every point's orientation on the sphere but not necessarily every chordal triangle's.
-  if (certify_sphere_map(piece.F, centred).bijective() || !certify_sphere_map(piece.F, P).bijective()) {
+  if (certified(piece.F, centred) || !certified(piece.F, P)) {
     mobius_iterations = m.iterations;
     return centred;
   }
   return P;
 }
 
-enum class StartKind { stereographic, cylinder };
+enum class StartKind { stereographic, cylinder, progressive };
 
 // The start of the map: in conformal mode the stereographic (conformal) start, or, if it does not certify (a long
-// shape's ends crowded below double precision), the cylinder start; in area-balanced mode whichever certified start
-// has the lower symmetric Dirichlet energy. Stereographic starts punctured elsewhere are the last resort.
+// shape's ends crowded below float32 or double precision), the cylinder start, then the progressive
+// (coarse-to-fine) one, which no number of limbs crowds; in area-balanced mode whichever certified start has the
+// lowest symmetric Dirichlet energy. Stereographic starts punctured elsewhere are the last resort.
 RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph, const SphereOptions& options,
                              SphereComponent& report) {
   const Eigen::VectorXd weight = vertex_areas(piece.V, piece.F);
@@ -119,13 +128,19 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
   auto make = [&](StartKind kind, int puncture, std::array<int, 2> poles) {
     Candidate c;
     try {
-      c.P = kind == StartKind::stereographic ? stereographic_start(piece.V, piece.F, graph, puncture)
-                                             : cylinder_start(piece.V, piece.F, graph, poles);
+      if (kind == StartKind::stereographic)
+        c.P = stereographic_start(piece.V, piece.F, graph, puncture);
+      else if (kind == StartKind::cylinder)
+        c.P = cylinder_start(piece.V, piece.F, graph, poles);
+      else
+        c.P = progressive_start(piece.V, piece.F);
     } catch (const std::invalid_argument&) {
       return c;  // this start does not apply to the surface (poles too close): the next one is tried
+    } catch (const std::runtime_error&) {
+      return c;  // this start could not be completed (a vertex found no place): the next one is tried
     }
     c.P = settle(piece, std::move(c.P), weight, c.mobius);
-    c.bijective = certify_sphere_map(piece.F, c.P).bijective();
+    c.bijective = certified(piece.F, c.P);
     c.puncture = kind == StartKind::stereographic ? puncture : poles[0];
     if (c.bijective && options.mode == SphereMode::area_balanced)
       c.energy = sphere_map_energy(piece.V, piece.F, c.P, SphereEnergy::symmetric_dirichlet);
@@ -136,6 +151,8 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
   tried.push_back(make(StartKind::stereographic, choose_puncture(piece.V, piece.F, graph), ends));
   if (!tried.back().bijective || options.mode == SphereMode::area_balanced)
     tried.push_back(make(StartKind::cylinder, -1, ends));
+  if (!tried.back().bijective || options.mode == SphereMode::area_balanced)
+    tried.push_back(make(StartKind::progressive, -1, ends));
   bool any = false;
   for (const Candidate& c : tried) any = any || c.bijective;
   if (!any) {
@@ -165,7 +182,7 @@ void refine(const SpherePiece& piece, RowMatrixX3d& P, const SphereOptions& opti
                                           : (options.mode == SphereMode::conformal ? kConformalSweeps : kAreaSweeps);
   refine.tolerance = options.tolerance;
   refine.progress = options.progress;
-  if (refine.sweeps == 0 || !certify_sphere_map(piece.F, P).bijective()) return;
+  if (refine.sweeps == 0 || !certified(piece.F, P)) return;
   RowMatrixX3d refined = P;
   const SphereRefineResult r = refine_sphere_map(piece.V, piece.F, refined, refine);
   normalise_rows(refined);
@@ -177,9 +194,9 @@ void refine(const SpherePiece& piece, RowMatrixX3d& P, const SphereOptions& opti
     RowMatrixX3d centred = refined;
     mobius_center(centred, vertex_areas(piece.V, piece.F));
     normalise_rows(centred);
-    if (certify_sphere_map(piece.F, centred).bijective()) refined.swap(centred);
+    if (certified(piece.F, centred)) refined.swap(centred);
   }
-  if (certify_sphere_map(piece.F, refined).bijective()) P.swap(refined);
+  if (certified(piece.F, refined)) P.swap(refined);
 }
 
 void add_distortion(SphereDistortion& total, double& total_area, const SphereDistortion& d, double area) {

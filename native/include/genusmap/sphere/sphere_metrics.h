@@ -37,6 +37,10 @@ struct SphereCertificate {
 /// @param[in] F  a closed genus-0 surface's triangles; P  per vertex its position on the unit sphere
 SphereCertificate certify_sphere_map(const Eigen::Ref<const RowMatrixX3i>& F, const Eigen::Ref<const RowMatrixX3d>& P);
 
+/// Triangles whose chordal triangle is not positive once the positions are rounded to float32 (as a Blender shape
+/// key or a float32 mesh file stores them).
+int float32_flips(const Eigen::Ref<const RowMatrixX3i>& F, const Eigen::Ref<const RowMatrixX3d>& P);
+
 struct SphereDistortion {
   int triangles = 0;                  ///< measured (the surface's non-degenerate ones)
   int flipped = 0;                    ///< as the certificate counts them, over the measured triangles
