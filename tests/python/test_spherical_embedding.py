@@ -66,6 +66,8 @@ GENERATED = {
     "needles 8 levels": lambda: shapes.needle_sphere(2, 8),
     "six long arms": lambda: shapes.voxel_triangles(shapes.star_cells(20)),
     "four legs, tail, neck": lambda: shapes.voxel_triangles(shapes.animal_cells(15)),
+    "four 60-cube legs": lambda: shapes.voxel_triangles(shapes.animal_cells(60)),
+    "six 40-cube arms": lambda: shapes.voxel_triangles(shapes.star_cells(40)),
     "graded 1e4": lambda: shapes.graded_sphere(3, 1e4),
     "capsule 20:1": lambda: shapes.capsule(20.0),
     "capsule 80:1": lambda: shapes.capsule(80.0, along=320),

@@ -48,15 +48,28 @@ std::vector<Collapse> simplify(const Eigen::Ref<const RowMatrixX3d>& V, const Ei
   mesh.request_halfedge_status();
   using Entry = std::pair<double, int>;  // (length, halfedge)
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
-  auto push = [&](OpenMeshTriMesh::HalfedgeHandle h) { queue.push({mesh.calc_edge_length(h), h.idx()}); };
+  // Priority: the edge's length times the valence the kept vertex would get, so the coarse levels stay free of
+  // hubs (a hub's star becomes a long thin polygon for the vertices put back into it).
+  auto priority = [&](OpenMeshTriMesh::HalfedgeHandle h) {
+    const double valence =
+        static_cast<double>(mesh.valence(mesh.from_vertex_handle(h)) + mesh.valence(mesh.to_vertex_handle(h)));
+    return mesh.calc_edge_length(h) * valence;
+  };
+  auto push = [&](OpenMeshTriMesh::HalfedgeHandle h) { queue.push({priority(h), h.idx()}); };
   for (const auto h : mesh.halfedges()) push(h);
   int alive = static_cast<int>(mesh.n_vertices());
   std::vector<Collapse> collapses;
   collapses.reserve(static_cast<size_t>(std::max(alive - 4, 0)));
   while (alive > 4 && !queue.empty()) {
     const auto h = OpenMeshTriMesh::HalfedgeHandle(queue.top().second);
+    const double stored = queue.top().first;
     queue.pop();
-    if (mesh.status(mesh.edge_handle(h)).deleted() || !mesh.is_collapse_ok(h)) continue;
+    if (mesh.status(mesh.edge_handle(h)).deleted()) continue;
+    if (priority(h) > stored) {  // a neighbour's collapse raised a valence since: queue it again at its new place
+      push(h);
+      continue;
+    }
+    if (!mesh.is_collapse_ok(h)) continue;
     const auto u = mesh.from_vertex_handle(h), v = mesh.to_vertex_handle(h);
     Collapse c;
     c.removed = u.idx();
@@ -228,6 +241,7 @@ RowMatrixX3d progressive_start(const Eigen::Ref<const RowMatrixX3d>& V, const Ei
   RowMatrixX3d P = RowMatrixX3d::Zero(V.rows(), 3);
   place_tetrahedron(base, P);
   Level level(static_cast<int>(V.rows()), base);
+
   int count = 4, next_report = 1024;
   for (size_t i = collapses.size(); i-- > 0;) {
     const Collapse& c = collapses[i];
@@ -247,6 +261,7 @@ RowMatrixX3d progressive_start(const Eigen::Ref<const RowMatrixX3d>& V, const Ei
         throw std::logic_error("undoing a collapse found a face missing");
     for (const Face& f : c.star) level.add(f);
     settle_neighbourhood(level, c, P);
+
     if (++count >= next_report) {
       next_report = 2 * count;
       report_progress(options.progress, static_cast<double>(count) / static_cast<double>(V.rows()), "sphere");

@@ -176,17 +176,15 @@ class Relaxation {
     const Eigen::Vector3d direction = -(gradient - gradient.dot(q) * q);  // in the tangent plane
     const double slope = direction.squaredNorm();
     if (!(slope > 0.0)) return 0.0;
-    double t = step_[v];
-    if (!(t > 0.0)) {
-      double shortest = std::numeric_limits<double>::infinity();
-      for (int s = faces_.start[v]; s < faces_.start[v + 1]; ++s) {
-        const int f = faces_.face[s], k = faces_.corner[s];
-        shortest = std::min({shortest, (p(F_(f, (k + 1) % 3)) - q).norm(), (p(F_(f, (k + 2) % 3)) - q).norm()});
-      }
-      t = kFirstStep * shortest / std::sqrt(slope);
-    } else {
-      t *= 2.0;  // the last accepted step, tried a little longer
+    // The step never moves the vertex more than kFirstStep of its shortest chordal edge: a longer one could carry it
+    // across its own link to where its triangles are positive again but cover the sphere a second time.
+    double shortest = std::numeric_limits<double>::infinity();
+    for (int s = faces_.start[v]; s < faces_.start[v + 1]; ++s) {
+      const int f = faces_.face[s], k = faces_.corner[s];
+      shortest = std::min({shortest, (p(F_(f, (k + 1) % 3)) - q).norm(), (p(F_(f, (k + 2) % 3)) - q).norm()});
     }
+    const double longest = kFirstStep * shortest / std::sqrt(slope);
+    double t = step_[v] > 0.0 ? std::min(2.0 * step_[v], longest) : longest;  // the last step, tried a little longer
     for (int halving = 0; halving <= kHalvings; ++halving, t *= 0.5) {
       const Eigen::Vector3d moved = (q + t * direction).normalized();
       const double e = local_energy(v, moved, nullptr);
