@@ -114,8 +114,10 @@ enum class StartKind { stereographic, cylinder, progressive };
 
 // The start of the map: in conformal mode the stereographic (conformal) start, or, if it does not certify (a long
 // shape's ends crowded below float32 or double precision), the cylinder start, then the progressive
-// (coarse-to-fine) one, which no number of limbs crowds; in area-balanced mode whichever certified start has the
-// lowest symmetric Dirichlet energy. Stereographic starts punctured elsewhere are the last resort.
+// (coarse-to-fine) one, which no number of limbs crowds; in area-balanced mode whichever of the first two certified
+// starts has the lower symmetric Dirichlet energy, else the progressive one (its triangles are only as round as
+// their neighbours allow, far from the surface's shapes: a last resort for the refinement to start from).
+// Stereographic starts punctured elsewhere come after.
 RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph, const SphereOptions& options,
                              SphereComponent& report) {
   const Eigen::VectorXd weight = vertex_areas(piece.V, piece.F);
@@ -151,10 +153,12 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
   tried.push_back(make(StartKind::stereographic, choose_puncture(piece.V, piece.F, graph), ends));
   if (!tried.back().bijective || options.mode == SphereMode::area_balanced)
     tried.push_back(make(StartKind::cylinder, -1, ends));
-  if (!tried.back().bijective || options.mode == SphereMode::area_balanced)
-    tried.push_back(make(StartKind::progressive, -1, ends));
   bool any = false;
   for (const Candidate& c : tried) any = any || c.bijective;
+  if (!any) {
+    tried.push_back(make(StartKind::progressive, -1, ends));
+    any = tried.back().bijective;
+  }
   if (!any) {
     Eigen::Index smallest = 0;
     weight.minCoeff(&smallest);
