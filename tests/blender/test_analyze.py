@@ -280,7 +280,7 @@ class UserInterfaceTest(unittest.TestCase):
         package = self.package()
         expected = {
             "VIEW3D_MT_object": ["mesh.genusmap_analyze_topology", "mesh.genusmap_cut_handles",
-                                 "mesh.genusmap_unwrap"],
+                                 "mesh.genusmap_unwrap", "object.genusmap_spherical_embedding"],
             "VIEW3D_MT_edit_mesh": ["mesh.genusmap_analyze_topology"],
             "VIEW3D_MT_edit_mesh_edges": ["mesh.genusmap_cut_handles"],
             "VIEW3D_MT_uv_map": ["mesh.genusmap_unwrap", "mesh.genusmap_cut_handles"],

@@ -50,6 +50,13 @@ the object, radius its RMS distance from the centre): scrubbing the key morphs t
             return False
         return analysis.poll_mesh_objects(cls, context)
 
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.prop(self, "mode")
+        layout.prop(self, "fill_holes")
+        layout.prop(self, "iterations")
+
     def plan_run(self, context):
         objects = analysis.mesh_objects_in_context(context)
         options = dict(mode=self.mode.lower(), holes="fill" if self.fill_holes else "refuse",
