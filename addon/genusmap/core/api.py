@@ -20,10 +20,12 @@ __all__ = [
     "cut_handles",
     "cut_open",
     "format_report",
+    "genus_n_sphere",
     "native_available",
     "native_error",
     "read_mesh",
     "read_polygons",
+    "remove_handles",
     "spherical_embedding",
     "summary_line",
     "unwrap",
@@ -350,3 +352,82 @@ def spherical_embedding(V, F, mode="conformal", holes="fill", iterations=None, t
         result[key] = np.ascontiguousarray(result[key], dtype=np.int32)
     result["faces"] = result["faces"].reshape(-1, 3)
     return result
+
+
+def remove_handles(V, F, prefer_tunnels=True, poisson=True, reconstruction=True, growth_steps=1.0, weld=False,
+                   progress=None):
+    """Remove every handle of a closed genus-n mesh (Lee et al.): a genus-0 positive mesh O and one closed genus-0
+    negative mesh per handle, with S = (O ∪ union parts) − difference parts.
+
+    Per component, in rounds: handle loops (tunnel loops first with ``prefer_tunnels``, min-cut smoothed); per loop a
+    strip grown on both sides by the seed's growth distance (times ``growth_steps``) with its boundary smoothed; the
+    strip removed and both boundaries closed by caps fitted by Poisson stitching (``poisson=False``: flat centroid
+    fans). A part encloses air (``"difference"``: a tunnel's plug, filling the hole) or material (``"union"``: a cut
+    tube), told by its signed volume. O and every part are checked: closed, manifold, genus 0, outward oriented, free
+    of self-intersections (CGAL); caps that fail are lowered, and a handle whose caps still fail waits for the next
+    round's loops. With ``reconstruction`` the Booleans (CGAL corefinement, exact constructions) are run and the
+    result's genus and its sampled symmetric Hausdorff distance to S checked (at most 0.5% of the diagonal).
+
+    Returns a dict: ``positive`` (V (n,3) float64, F (m,3) int32) in input units; ``negatives`` [(V, F), ...];
+    ``kinds`` per negative (``"difference"`` or ``"union"``); ``handles`` per negative (``component, round, loop``
+    (input vertices), ``loop_kind, kind, strip_faces, growth_distance, smoothed_faces, rim_vertices, cap_vertices,
+    bulge, rim_dihedral, fan_rim_dihedral``: the mean angle in radians between surface and cap normals across the
+    caps' rims, for these caps and for flat fans on the same rims); ``positive_origin`` (n,) and ``negative_origin``
+    [(k,), ...]: the input vertex each piece vertex is (-1: a cap vertex); ``genus``; ``reconstruction``
+    (``computed, ok, error, genus, hausdorff, hausdorff_ratio``); ``repairs, warnings, timings``. Raises ValueError
+    for bad arrays and for a component with holes or one that is not orientable; RuntimeError naming the component
+    when some handle cannot be removed; ``Cancelled`` when ``progress`` returns False.
+    """
+    V = arrays.positions(V)
+    F = arrays.faces(F)
+    options = dict(prefer_tunnels=arrays.bool_option("prefer_tunnels", prefer_tunnels),
+                   poisson=arrays.bool_option("poisson", poisson),
+                   reconstruction=arrays.bool_option("reconstruction", reconstruction),
+                   growth_steps=arrays.float_option("growth_steps", growth_steps, 0.0, 8.0))
+    weld = arrays.bool_option("weld", weld)
+    if progress is not None and not callable(progress):
+        raise ValueError("progress must be callable (fraction, stage) -> bool")
+    native = module()
+    try:
+        result = native.remove_handles(V, F, weld, progress, **options)
+    except native.Cancelled:
+        raise Cancelled("remove_handles was cancelled") from None
+
+    def piece(pair):
+        return (np.ascontiguousarray(pair[0], dtype=np.float64).reshape(-1, 3),
+                np.ascontiguousarray(pair[1], dtype=np.int32).reshape(-1, 3))
+
+    result["positive"] = piece(result["positive"])
+    result["negatives"] = [piece(n) for n in result["negatives"]]
+    result["positive_origin"] = np.ascontiguousarray(result["positive_origin"], dtype=np.int32)
+    result["negative_origin"] = [np.ascontiguousarray(o, dtype=np.int32) for o in result["negative_origin"]]
+    return result
+
+
+def genus_n_sphere(V, F, mode="conformal", iterations=None, weld=False, progress=None, **removal):
+    """Spherical parameterization of a closed genus-n mesh by n + 1 spheres (Lee et al.): ``remove_handles`` (its
+    keyword options pass through), then ``spherical_embedding`` of the positive mesh and of every negative mesh, each
+    certified on its own.
+
+    Returns a dict: ``removal`` (the ``remove_handles`` result); ``spheres``: per piece (the positive first, then
+    the negatives in order) the ``spherical_embedding`` result over that piece's (V, F); ``vertex_piece`` (n,) per
+    input vertex the piece it is mapped on (0: the positive, i: negative i - 1; a vertex on a strip's rim lies on both
+    and is given the positive; -1 for an input vertex no face uses) and ``positions`` (n,3) its position on that
+    piece's unit sphere; ``bijective``: every piece's certificate holds.
+    """
+    removed = remove_handles(V, F, weld=weld, progress=progress, **removal)
+    pieces = [removed["positive"]] + list(removed["negatives"])
+    origins = [removed["positive_origin"]] + list(removed["negative_origin"])
+    spheres = [spherical_embedding(PV, PF, mode=mode, iterations=iterations) for PV, PF in pieces]
+    n = len(arrays.positions(V))
+    vertex_piece = np.full(n, -1, dtype=np.int32)
+    positions = np.zeros((n, 3))
+    for index, (origin, sphere) in enumerate(zip(origins, spheres)):
+        rows = np.full(len(origin), -1, dtype=np.int64)
+        rows[sphere["vertex_origin"]] = np.arange(len(sphere["vertex_origin"]))
+        for local, vertex in enumerate(origin):
+            if vertex >= 0 and vertex_piece[vertex] < 0 and rows[local] >= 0:
+                vertex_piece[vertex] = index
+                positions[vertex] = sphere["positions"][rows[local]]
+    return {"removal": removed, "spheres": spheres, "vertex_piece": vertex_piece, "positions": positions,
+            "bijective": all(s["bijective"] for s in spheres)}

@@ -1,10 +1,12 @@
 #pragma once
 /// @file fill_holes.h
-/// Closes boundary loops of a surface with cones: one new vertex at the loop's centroid joined to each of its edges.
+/// Closes boundary loops of a surface with cones: one new vertex at the loop's centroid joined to each of its edges;
+/// and builds the refined disks that handle removal fits into holes (disk_cap, placed by Poisson stitching).
 /// The Reeb analysis of a bordered component runs on the surface with every hole closed (its Reeb graph then has
 /// exactly g loops: the holes add none, and handle loops are looked for away from the cones); unwrap closes all
 /// holes but the longest of each component, for the cut and the map only.
 
+#include <array>
 #include <vector>
 
 #include "genusmap/common/types.h"
@@ -29,5 +31,19 @@ FilledSurface cap_holes(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Re
 /// Closes every boundary loop of `graph` (cap_holes of boundary_loops(graph)).
 FilledSurface fill_holes(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                          const SurfaceGraph& graph);
+
+/// A triangulated unit disk: the template of a cap with a given boundary.
+struct DiskCap {
+  RowMatrixX2d disk;   ///< positions in the unit disk: the boundary vertices first (on the circle), then the interior
+  RowMatrixX3i faces;  ///< counter-clockwise in the disk
+  int boundary = 0;    ///< boundary vertices (the first rows of disk), counter-clockwise
+};
+
+/// Concentric rings of vertices spaced like the boundary (a ring every sqrt(3)/2 of the mean boundary spacing, each
+/// with as many vertices as its circumference holds at that spacing), consecutive rings zipped by angle, a fan at the
+/// centre; fewer than seven boundary vertices give the fan alone.
+/// @param[in] angles  the boundary vertices' angles, increasing, within [0, 2 pi) (e.g. by arc length of a hole)
+/// Throws std::invalid_argument for fewer than three angles or angles that do not increase within [0, 2 pi).
+DiskCap disk_cap(const std::vector<double>& angles);
 
 }  // namespace genusmap

@@ -1,0 +1,41 @@
+#pragma once
+/// @file mesh_booleans.h
+/// The exact-geometry checks and Booleans handle removal relies on, by CGAL (Polygon Mesh Processing): whether a
+/// closed surface intersects itself, the solid a positive mesh and its negatives make again (corefinement), and the
+/// symmetric sampled Hausdorff distance between two surfaces. The one file that includes CGAL, so that its compile
+/// time stays in one translation unit.
+
+#include <string>
+#include <vector>
+
+#include "genusmap/common/types.h"
+
+namespace genusmap {
+
+struct TriangleSurface {
+  RowMatrixX3d positions;
+  RowMatrixX3i faces;
+};
+
+/// True if two triangles of the surface that share no vertex intersect, or two that share one meet elsewhere
+/// (PMP::does_self_intersect). Degenerate triangles count as intersections.
+bool self_intersects(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F);
+
+struct BooleanResult {
+  bool ok = false;
+  std::string error;  ///< why the corefinement refused or failed (empty if ok)
+  TriangleSurface surface;
+};
+
+/// (positive ∪ added_1 ∪ ...) − removed_1 − ...: every operand closed, outward oriented and free of
+/// self-intersections (each may have several components; they may touch each other along shared faces and edges,
+/// which corefinement with exact predicates resolves). Exact constructions (EPECK) keep the cascade of operations
+/// robust where faces coincide.
+BooleanResult solid_combination(const TriangleSurface& positive, const std::vector<TriangleSurface>& added,
+                                const std::vector<TriangleSurface>& removed);
+
+/// Symmetric Hausdorff distance between two surfaces, approximated by sampling each on a grid of spacing
+/// `sample_spacing` (PMP::approximate_Hausdorff_distance, both ways, the larger).
+double hausdorff_distance(const TriangleSurface& a, const TriangleSurface& b, double sample_spacing);
+
+}  // namespace genusmap

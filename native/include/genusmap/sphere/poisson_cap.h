@@ -1,0 +1,39 @@
+#pragma once
+/// @file poisson_cap.h
+/// A cap fitted into a hole by Poisson stitching (Lee et al., after Yu et al. 2004): a template disk (disk_cap) with as
+/// many boundary vertices as the hole, spaced by the hole's arc length, is placed by the similarity that best fits its
+/// rim to the hole (its plane, rotation and size) and lifted into a dome whose rim slope follows the directions the
+/// caller asks the cap to leave the rim in; its gradient field is the guidance, and the cap's positions solve the
+/// Poisson equation of that field with the rim fixed on the hole's vertices (cotangent Laplacian of the template,
+/// CHOLMOD). What the similarity cannot fit (a hole far from planar or circular) spreads smoothly over the cap instead
+/// of folding its rim. Deviation: Yu et al. also rotate the guidance field per triangle by transforms interpolated from
+/// the boundary; one similarity serves the whole cap here because grown strip boundaries are close to planar loops.
+
+#include <array>
+#include <vector>
+
+#include "genusmap/common/types.h"
+
+namespace genusmap {
+
+struct PoissonCap {
+  RowMatrixX3d positions;  ///< the template's vertices: the hole's (in the order given) first, then the interior
+  RowMatrixX3i faces;      ///< oriented like a counter-clockwise run of the rim
+  int boundary = 0;
+  double bulge = 0.0;  ///< dome height over the fitted radius, signed along the rim's vector area (0: flat)
+};
+
+/// @param[in] rim        the hole's vertex positions, in the order the cap's faces run its edges
+/// @param[in] departure  per rim vertex, the direction the cap should leave it in (unit; zero: no preference): the
+///                       dome's height is set so that its rim slope is the mean slope of these over the rim's plane
+///                       (to either side), at most that of a hemisphere
+/// @param[in] max_apex   the dome's apex height at most (surface units); 0 gives a flat Poisson membrane
+PoissonCap poisson_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::Ref<const RowMatrixX3d>& departure,
+                       double max_apex);
+
+/// Mean angle (radians) between the normals of the two faces on each of the given edges of a closed surface: 0 where
+/// a cap continues the surface across its rim without a crease.
+double mean_dihedral(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                     const std::vector<std::array<int, 2>>& edges);
+
+}  // namespace genusmap

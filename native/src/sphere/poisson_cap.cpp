@@ -1,0 +1,149 @@
+#include "genusmap/sphere/poisson_cap.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <map>
+#include <stdexcept>
+
+#include "genusmap/cut/fill_holes.h"
+#include "genusmap/geometry/cotan_laplacian.h"
+#include "genusmap/geometry/surface_graph.h"
+#include "genusmap/solve/sparse_solver.h"
+
+namespace genusmap {
+
+namespace {
+
+// The rim's angles by arc length from its first vertex, increasing within [0, 2 pi).
+std::vector<double> arc_length_angles(const Eigen::Ref<const RowMatrixX3d>& rim) {
+  const Eigen::Index m = rim.rows();
+  std::vector<double> cumulative(static_cast<size_t>(m) + 1, 0.0);
+  for (Eigen::Index k = 0; k < m; ++k) cumulative[k + 1] = cumulative[k] + (rim.row((k + 1) % m) - rim.row(k)).norm();
+  const double total = cumulative[m];
+  std::vector<double> angles(static_cast<size_t>(m));
+  for (Eigen::Index k = 0; k < m; ++k) {
+    // equal spacing where the rim has no length; never two equal angles
+    angles[k] = total > 0.0 ? 2.0 * M_PI * cumulative[k] / total : 2.0 * M_PI * k / m;
+    if (k > 0) angles[k] = std::max(angles[k], angles[k - 1] + 1e-9);
+  }
+  if (angles.back() >= 2.0 * M_PI)
+    for (Eigen::Index k = 0; k < m; ++k) angles[k] = 2.0 * M_PI * k / m;
+  return angles;
+}
+
+}  // namespace
+
+PoissonCap poisson_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::Ref<const RowMatrixX3d>& departure,
+                       double max_apex) {
+  const Eigen::Index m = rim.rows();
+  if (m < 3) throw std::invalid_argument("poisson_cap: a hole needs at least 3 vertices");
+  // plane: the rim's centre and its vector area (whose direction the cap's faces face)
+  const Eigen::RowVector3d centre = rim.colwise().mean();
+  Eigen::RowVector3d area = Eigen::RowVector3d::Zero();
+  for (Eigen::Index k = 0; k < m; ++k) area += (rim.row(k) - centre).cross(rim.row((k + 1) % m) - centre);
+  if (!(area.norm() > 0.0)) area = Eigen::RowVector3d::UnitZ();
+  const Eigen::RowVector3d n = area.normalized();
+  Eigen::RowVector3d e1 = (rim.row(0) - centre) - (rim.row(0) - centre).dot(n) * n;
+  if (!(e1.norm() > 0.0)) e1 = n.unitOrthogonal();
+  e1.normalize();
+  const Eigen::RowVector3d e2 = n.cross(e1);
+
+  const std::vector<double> angles = arc_length_angles(rim);
+  const DiskCap disk = disk_cap(angles);
+  // the similarity a u + t (complex) taking the template's rim to the rim projected on the plane
+  using C = std::complex<double>;
+  std::vector<C> z(static_cast<size_t>(m)), w(static_cast<size_t>(m));
+  C zc = 0.0, wc = 0.0;
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const Eigen::RowVector3d d = rim.row(k) - centre;
+    z[k] = C(d.dot(e1), d.dot(e2));
+    w[k] = C(disk.disk(k, 0), disk.disk(k, 1));
+    zc += z[k], wc += w[k];
+  }
+  zc /= static_cast<double>(m), wc /= static_cast<double>(m);
+  C num = 0.0;
+  double den = 0.0;
+  for (Eigen::Index k = 0; k < m; ++k) num += (z[k] - zc) * std::conj(w[k] - wc), den += std::norm(w[k] - wc);
+  C a = den > 0.0 ? num / den : C(1.0, 0.0);
+  if (!(std::abs(a) > 0.0)) a = C(1.0, 0.0);
+  const C t = zc - a * wc;
+  const double radius = std::abs(a);
+
+  // the dome: height h * radius * (1 - |u|^2) along n, its rim slope 2 h the mean slope of the departures (each the
+  // tangent of its angle over the plane, kept below that of 75 degrees)
+  double slope = 0.0;
+  int counted = 0;
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const Eigen::RowVector3d d = departure.row(k);
+    if (!(d.norm() > 0.0)) continue;
+    const double s = std::clamp(d.normalized().dot(n), -1.0, 1.0);
+    slope += std::tan(std::clamp(std::asin(s), -1.3, 1.3));
+    ++counted;
+  }
+  double h = counted > 0 ? std::clamp(0.5 * slope / counted, -1.0, 1.0) : 0.0;
+  if (radius > 0.0 && std::abs(h) * radius > std::max(max_apex, 0.0))
+    h = std::copysign(std::max(max_apex, 0.0) / radius, h);
+
+  const Eigen::Index nv = disk.disk.rows();
+  RowMatrixX3d guide(nv, 3);
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    const C u(disk.disk(v, 0), disk.disk(v, 1));
+    const C p = a * u + t;
+    guide.row(v) = centre + p.real() * e1 + p.imag() * e2 + h * radius * (1.0 - std::norm(u)) * n;
+  }
+
+  PoissonCap cap;
+  cap.boundary = static_cast<int>(m);
+  cap.bulge = h;
+  cap.faces = disk.faces;
+  cap.positions = guide;
+  cap.positions.topRows(m) = rim;
+  if (nv == m) return cap;
+  // Poisson: the interior's Laplacian equals the guide's, the rim sits on the hole: x_f = g_f - A_ff^-1 A_fx (x_b -
+  // g_b)
+  RowMatrixX3d flat = RowMatrixX3d::Zero(nv, 3);
+  flat.leftCols(2) = disk.disk;
+  const SurfaceGraph graph = build_surface_graph(flat, disk.faces);
+  const std::vector<double> weight = cotan_edge_weights(flat, disk.faces, graph);
+  std::vector<int> fixed(static_cast<size_t>(m));
+  for (Eigen::Index k = 0; k < m; ++k) fixed[k] = static_cast<int>(k);
+  const DirichletLaplacian L = dirichlet_laplacian(graph, weight, fixed);
+  Eigen::MatrixXd offset(m, 3);
+  for (Eigen::Index k = 0; k < m; ++k) offset.row(k) = rim.row(k) - guide.row(k);
+  SparseSolver solver;
+  solver.factor(L.Aff);
+  const Eigen::MatrixXd correction = solver.solve(L.Afx * offset);
+  for (int i = 0; i < L.free_count(); ++i) {
+    const int v = L.free_vertex[i];
+    cap.positions.row(v) = guide.row(v) - correction.row(i);
+  }
+  if (!cap.positions.allFinite()) throw std::runtime_error("poisson_cap: the Poisson solve gave non-finite positions");
+  return cap;
+}
+
+double mean_dihedral(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                     const std::vector<std::array<int, 2>>& edges) {
+  std::map<std::pair<int, int>, std::vector<int>> faces;
+  for (const auto& e : edges) faces[{std::min(e[0], e[1]), std::max(e[0], e[1])}];
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int a = F(f, c), b = F(f, (c + 1) % 3);
+      const auto it = faces.find({std::min(a, b), std::max(a, b)});
+      if (it != faces.end()) it->second.push_back(static_cast<int>(f));
+    }
+  const auto normal = [&](int f) {
+    return (V.row(F(f, 1)) - V.row(F(f, 0))).cross(V.row(F(f, 2)) - V.row(F(f, 0))).normalized();
+  };
+  double sum = 0.0;
+  int count = 0;
+  for (const auto& [edge, around] : faces) {
+    if (around.size() != 2) continue;
+    sum += std::acos(std::clamp(normal(around[0]).dot(normal(around[1])), -1.0, 1.0));
+    ++count;
+  }
+  return count > 0 ? sum / count : 0.0;
+}
+
+}  // namespace genusmap

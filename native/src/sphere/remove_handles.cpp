@@ -1,0 +1,557 @@
+#include "genusmap/sphere/remove_handles.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "genusmap/common/stopwatch.h"
+#include "genusmap/geometry/graph_primitives.h"
+#include "genusmap/geometry/surface_graph.h"
+#include "genusmap/mesh/component_submesh.h"
+#include "genusmap/sphere/poisson_cap.h"
+
+namespace genusmap {
+
+namespace {
+
+// The surface of one component as handles come off it: positions in the mesh's normalised frame, per vertex the mesh
+// vertex it is (-1 for a cap vertex) and whether it is inside a cap (no later loop or strip may use it, so every cap
+// face stays on O; a later strip may reach a cap's rim, and parts then touch along it without overlapping).
+struct Working {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  std::vector<int> origin;
+  std::vector<char> capped;
+};
+
+struct Part {
+  TriangleSurface surface;
+  std::vector<int> origin;  // per vertex: mesh vertex or -1
+  PartKind kind = PartKind::difference;
+  RemovedHandle info;
+};
+
+struct Cap {
+  std::vector<int> rim;  // working vertices, in the order the cap's faces run them
+  PoissonCap shape;
+};
+
+struct Accepted {
+  HandleLoop loop;
+  HandleStrip strip;
+  std::array<Cap, 2> caps;
+};
+
+double signed_volume(const RowMatrixX3d& V, const RowMatrixX3i& F) {
+  double volume = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) volume += V.row(F(f, 0)).dot(V.row(F(f, 1)).cross(V.row(F(f, 2))));
+  return volume / 6.0;
+}
+
+// Closed, one component, genus 0; the reason otherwise.
+bool is_closed_sphere(const RowMatrixX3d& V, const RowMatrixX3i& F, std::string& why) {
+  const SurfaceGraph graph = build_surface_graph(V, F);
+  for (int e = 0; e < graph.edge_count(); ++e)
+    if (graph.is_boundary(e)) return why = "it has a boundary edge", false;
+  if (face_components(graph) != 1) return why = "it falls apart", false;
+  const int chi = euler_characteristic(graph);
+  if (chi != 2) return why = "its genus is " + std::to_string((2 - chi) / 2) + ", not 0", false;
+  return true;
+}
+
+// Unit direction from a vertex to the mean of the given neighbours (zero if none).
+Eigen::RowVector3d toward_mean(const Working& w, int v, const std::vector<int>& neighbours) {
+  if (neighbours.empty()) return Eigen::RowVector3d::Zero();
+  Eigen::RowVector3d mean = Eigen::RowVector3d::Zero();
+  for (int u : neighbours) mean += w.V.row(u);
+  const Eigen::RowVector3d d = mean / static_cast<double>(neighbours.size()) - w.V.row(v);
+  return d.norm() > 0.0 ? Eigen::RowVector3d(d.normalized()) : Eigen::RowVector3d::Zero();
+}
+
+// Per rim vertex, the direction a cap should leave it in: the bisector of the wedge between the surface that stays
+// and the strip, on the side of the part's solid (the air a tunnel's plug fills, or the material a cut tube loses),
+// so that the cap clears both, turned by the fraction `smooth` towards the surface's continuation across the rim
+// (while it stays on the part's side).
+RowMatrixX3d departures(const Working& w, const SurfaceGraph& graph, const std::vector<int>& rim,
+                        const std::vector<char>& strip_vertex, PartKind kind, double smooth) {
+  std::vector<char> on_rim(static_cast<size_t>(graph.vertex_count), 0);
+  for (int v : rim) on_rim[v] = 1;
+  RowMatrixX3d out = RowMatrixX3d::Zero(static_cast<Eigen::Index>(rim.size()), 3);
+  std::vector<int> stays, strip;
+  for (size_t k = 0; k < rim.size(); ++k) {
+    const int v = rim[k];
+    stays.clear(), strip.clear();
+    for (int j = graph.vertex_edge_start[v]; j < graph.vertex_edge_start[v + 1]; ++j) {
+      const int e = graph.vertex_edges[j], u = graph.other_vertex(e, v);
+      if (!on_rim[u]) (strip_vertex[u] ? strip : stays).push_back(u);
+    }
+    Eigen::RowVector3d normal = Eigen::RowVector3d::Zero();
+    for (int j = graph.vertex_edge_start[v]; j < graph.vertex_edge_start[v + 1]; ++j)
+      for (int f : graph.edge_faces[graph.vertex_edges[j]])
+        if (f >= 0) normal += (w.V.row(w.F(f, 1)) - w.V.row(w.F(f, 0))).cross(w.V.row(w.F(f, 2)) - w.V.row(w.F(f, 0)));
+    const Eigen::RowVector3d side = (kind == PartKind::difference ? 1.0 : -1.0) * normal;
+    const Eigen::RowVector3d d_stay = toward_mean(w, v, stays);
+    const Eigen::RowVector3d d_strip = strip.empty() ? Eigen::RowVector3d(-d_stay) : toward_mean(w, v, strip);
+    Eigen::RowVector3d bisector = d_stay + d_strip;
+    if (bisector.norm() < 1e-6) bisector = side;
+    if (bisector.dot(side) < 0.0) bisector = -bisector;
+    if (!(bisector.norm() > 0.0)) continue;
+    bisector.normalize();
+    // towards the surface's own continuation into the hole (a cap without a crease) as far as `smooth` asks
+    const Eigen::RowVector3d blended = (1.0 - smooth) * bisector - smooth * d_stay;
+    out.row(static_cast<Eigen::Index>(k)) =
+        blended.norm() > 1e-9 && blended.dot(side) > 0.0 ? Eigen::RowVector3d(blended.normalized()) : bisector;
+  }
+  return out;
+}
+
+PoissonCap cone_cap(const RowMatrixX3d& rim) {
+  const Eigen::Index m = rim.rows();
+  PoissonCap cap;
+  cap.boundary = static_cast<int>(m);
+  cap.positions.resize(m + 1, 3);
+  cap.positions.topRows(m) = rim;
+  cap.positions.row(m) = rim.colwise().mean();
+  cap.faces.resize(m, 3);
+  for (Eigen::Index k = 0; k < m; ++k)
+    cap.faces.row(k) << static_cast<int>(k), static_cast<int>((k + 1) % m), static_cast<int>(m);
+  return cap;
+}
+
+// Which part a strip makes (its volume with flat cone caps: material or air) and the rims of its two caps: each
+// boundary reversed (a cap runs the rim's edges against the surface's faces).
+PartKind part_kind(const Working& w, Accepted& a) {
+  double volume = 0.0;
+  for (int f : a.strip.faces) volume += w.V.row(w.F(f, 0)).dot(w.V.row(w.F(f, 1)).cross(w.V.row(w.F(f, 2))));
+  for (Cap& cap : a.caps) {
+    const Eigen::Index m = static_cast<Eigen::Index>(cap.rim.size());
+    Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
+    for (int v : cap.rim) centre += w.V.row(v);
+    centre /= static_cast<double>(m);
+    for (Eigen::Index k = 0; k < m; ++k)  // O's cap (rim k, rim k+1, centre), reversed for the part
+      volume += w.V.row(cap.rim[k]).dot(centre.cross(w.V.row(cap.rim[(k + 1) % m])));
+  }
+  return volume > 0.0 ? PartKind::addition : PartKind::difference;
+}
+
+// The caps of one strip, domes scaled by `dome` (1: as the departures ask, 0: flat membranes).
+void make_caps(const Working& w, const SurfaceGraph& graph, Accepted& a, bool poisson, double dome, double smooth,
+               PartKind& kind) {
+  for (int s = 0; s < 2; ++s) a.caps[s].rim.assign(a.strip.boundaries[s].rbegin(), a.strip.boundaries[s].rend());
+  kind = part_kind(w, a);
+  std::vector<char> strip_vertex(static_cast<size_t>(graph.vertex_count), 0);
+  for (int f : a.strip.faces)
+    for (int c = 0; c < 3; ++c) strip_vertex[w.F(f, c)] = 1;
+  for (const auto& b : a.strip.boundaries)
+    for (int v : b) strip_vertex[v] = 0;
+  std::array<Eigen::RowVector3d, 2> centre;
+  for (int s = 0; s < 2; ++s) {
+    centre[s].setZero();
+    for (int v : a.strip.boundaries[s]) centre[s] += w.V.row(v);
+    centre[s] /= static_cast<double>(a.strip.boundaries[s].size());
+  }
+  const double gap = (centre[0] - centre[1]).norm();
+  for (int s = 0; s < 2; ++s) {
+    Cap& cap = a.caps[s];
+    RowMatrixX3d rim(static_cast<Eigen::Index>(cap.rim.size()), 3);
+    double radius = 0.0;
+    for (size_t k = 0; k < cap.rim.size(); ++k) {
+      rim.row(static_cast<Eigen::Index>(k)) = w.V.row(cap.rim[k]);
+      radius = std::max(radius, (w.V.row(cap.rim[k]) - centre[s]).norm());
+    }
+    if (!poisson) {
+      cap.shape = cone_cap(rim);
+      continue;
+    }
+    const RowMatrixX3d leave = departures(w, graph, cap.rim, strip_vertex, kind, smooth);
+    // a dome toward the other cap stays within a third of the gap; one away from it within the rim's radius
+    const bool toward = leave.colwise().sum().dot(centre[1 - s] - centre[s]) > 0.0;
+    cap.shape = poisson_cap(rim, leave, dome * (toward ? 0.3 * gap : radius));
+  }
+}
+
+// Mean dihedral across a cap's rim: the surface's faces on the rim edges against the cap's faces.
+double rim_dihedral(const Working& w, const SurfaceGraph& graph, const std::vector<char>& in_strip, const Cap& cap) {
+  const int m = static_cast<int>(cap.rim.size());
+  const Eigen::Index extra = cap.shape.positions.rows() - m;
+  RowMatrixX3d V(w.V.rows() + extra, 3);
+  V.topRows(w.V.rows()) = w.V;
+  V.bottomRows(extra) = cap.shape.positions.bottomRows(extra);
+  const auto id = [&](int local) { return local < m ? cap.rim[local] : static_cast<int>(w.V.rows()) + local - m; };
+  std::vector<std::array<int, 3>> faces;
+  std::vector<std::array<int, 2>> edges;
+  for (int k = 0; k < m; ++k) {
+    const int a = cap.rim[k], b = cap.rim[(k + 1) % m];
+    edges.push_back({a, b});
+    const int e = find_edge(graph, a, b);
+    for (int f : graph.edge_faces[e])
+      if (f >= 0 && !in_strip[f]) faces.push_back({w.F(f, 0), w.F(f, 1), w.F(f, 2)});
+  }
+  for (Eigen::Index f = 0; f < cap.shape.faces.rows(); ++f)
+    faces.push_back({id(cap.shape.faces(f, 0)), id(cap.shape.faces(f, 1)), id(cap.shape.faces(f, 2))});
+  RowMatrixX3i F(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f)
+    F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
+  return mean_dihedral(V, F, edges);
+}
+
+// The working surface with the accepted strips replaced by their caps, and the negative part of each.
+Working assemble(const Working& w, const std::vector<Accepted>& accepted, std::vector<Part>& parts) {
+  const Eigen::Index n = w.V.rows();
+  std::vector<char> in_strip(static_cast<size_t>(w.F.rows()), 0), interior(static_cast<size_t>(n), 0);
+  for (const Accepted& a : accepted) {
+    for (int f : a.strip.faces) in_strip[f] = 1;
+    for (int v : a.strip.interior_vertices) interior[v] = 1;
+  }
+  Working out;
+  std::vector<int> index(static_cast<size_t>(n), -1);
+  int kept = 0;
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (!interior[v]) index[v] = kept++;
+  Eigen::Index cap_interiors = 0, cap_faces = 0;
+  for (const Accepted& a : accepted)
+    for (const Cap& c : a.caps) {
+      cap_interiors += c.shape.positions.rows() - c.shape.boundary;
+      cap_faces += c.shape.faces.rows();
+    }
+  out.V.resize(kept + cap_interiors, 3);
+  out.origin.assign(static_cast<size_t>(kept + cap_interiors), -1);
+  out.capped.assign(static_cast<size_t>(kept + cap_interiors), 1);
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (index[v] >= 0) {
+      out.V.row(index[v]) = w.V.row(v);
+      out.origin[index[v]] = w.origin[v];
+      out.capped[index[v]] = w.capped[v];
+    }
+  Eigen::Index kept_faces = 0;
+  for (Eigen::Index f = 0; f < w.F.rows(); ++f) kept_faces += in_strip[f] ? 0 : 1;
+  out.F.resize(kept_faces + cap_faces, 3);
+  Eigen::Index row = 0;
+  for (Eigen::Index f = 0; f < w.F.rows(); ++f)
+    if (!in_strip[f]) out.F.row(row++) << index[w.F(f, 0)], index[w.F(f, 1)], index[w.F(f, 2)];
+  int next = kept;
+  for (const Accepted& a : accepted) {
+    Part part;
+    std::vector<int> local(static_cast<size_t>(n), -1);  // working vertex -> part vertex
+    std::vector<Eigen::RowVector3d> pv;
+    const auto part_vertex = [&](int v) {
+      if (local[v] < 0) {
+        local[v] = static_cast<int>(pv.size());
+        pv.push_back(w.V.row(v));
+        part.origin.push_back(w.origin[v]);
+      }
+      return local[v];
+    };
+    std::vector<std::array<int, 3>> pf;
+    for (int f : a.strip.faces) pf.push_back({part_vertex(w.F(f, 0)), part_vertex(w.F(f, 1)), part_vertex(w.F(f, 2))});
+    for (const Cap& c : a.caps) {
+      const int m = c.shape.boundary;
+      const int first_new = next, first_part = static_cast<int>(pv.size());
+      for (Eigen::Index k = m; k < c.shape.positions.rows(); ++k) {
+        out.V.row(next++) = c.shape.positions.row(k);
+        pv.push_back(c.shape.positions.row(k));
+        part.origin.push_back(-1);
+      }
+      for (int k = 0; k < m; ++k) part_vertex(c.rim[k]);
+      for (Eigen::Index f = 0; f < c.shape.faces.rows(); ++f) {
+        std::array<int, 3> in_o{}, in_part{};
+        for (int j = 0; j < 3; ++j) {
+          const int l = c.shape.faces(f, j);
+          in_o[j] = l < m ? index[c.rim[l]] : first_new + l - m;
+          in_part[j] = l < m ? local[c.rim[l]] : first_part + l - m;
+        }
+        out.F.row(row++) << in_o[0], in_o[1], in_o[2];
+        pf.push_back({in_part[0], in_part[2], in_part[1]});  // against O's cap: the strip's side
+      }
+    }
+    part.surface.positions.resize(static_cast<Eigen::Index>(pv.size()), 3);
+    for (size_t v = 0; v < pv.size(); ++v) part.surface.positions.row(static_cast<Eigen::Index>(v)) = pv[v];
+    part.surface.faces.resize(static_cast<Eigen::Index>(pf.size()), 3);
+    for (size_t f = 0; f < pf.size(); ++f)
+      part.surface.faces.row(static_cast<Eigen::Index>(f)) << pf[f][0], pf[f][1], pf[f][2];
+    // strip + reversed caps face out of the strip's solid side: material (a union part) if that volume is positive,
+    // air (the plug of a tunnel, a difference part) otherwise, then turned to face outward
+    if (signed_volume(part.surface.positions, part.surface.faces) > 0.0) {
+      part.kind = PartKind::addition;
+    } else {
+      part.kind = PartKind::difference;
+      part.surface.faces.col(1).swap(part.surface.faces.col(2));
+    }
+    parts.push_back(std::move(part));
+  }
+  return out;
+}
+
+// One round on the working surface: loops, strips clear of each other, caps; the surface with them removed.
+int remove_round(Working& w, int component, int round, const HandleRemovalOptions& options, std::vector<Part>& parts,
+                 std::vector<std::string>& failures, Findings& findings) {
+  const SurfaceGraph graph = build_surface_graph(w.V, w.F);
+  // loops keep off caps and their rims (a loop through a rim would grow its strip into the cap's faces)
+  std::vector<char> near_cap(w.capped.begin(), w.capped.end());
+  for (Eigen::Index f = 0; f < w.F.rows(); ++f)
+    if (w.capped[w.F(f, 0)] || w.capped[w.F(f, 1)] || w.capped[w.F(f, 2)])
+      for (int c = 0; c < 3; ++c) near_cap[w.F(f, c)] = 1;
+  std::vector<char> blocked_edges(static_cast<size_t>(graph.edge_count()), 0);
+  for (int e = 0; e < graph.edge_count(); ++e)
+    blocked_edges[e] = near_cap[graph.edge_vertices[e][0]] || near_cap[graph.edge_vertices[e][1]];
+  HandleLoops loops = handle_loops(w.V, w.F, graph, options.loops, blocked_edges);
+  add_timings(findings.timings, loops.timings);
+
+  Stopwatch clock(findings.timings);
+  std::vector<char> taken(w.capped.begin(), w.capped.end());
+  std::vector<Accepted> accepted;
+  for (HandleLoop& loop : loops.loops) {
+    if (std::any_of(loop.vertices.begin(), loop.vertices.end(), [&](int v) { return taken[v] || near_cap[v]; }))
+      continue;
+    std::string why;
+    HandleStrip strip = grow_handle_strip(w.V, w.F, graph, loop.vertices, taken, options.strip, &why);
+    if (strip.faces.empty()) {
+      failures.push_back(why);
+      continue;
+    }
+    // the strip's vertices and their neighbours are taken: caps of one round never share a vertex or an edge
+    for (int f : strip.faces)
+      for (int c = 0; c < 3; ++c) {
+        const int v = w.F(f, c);
+        taken[v] = 1;
+        for (int j = graph.vertex_edge_start[v]; j < graph.vertex_edge_start[v + 1]; ++j)
+          taken[graph.other_vertex(graph.vertex_edges[j], v)] = 1;
+      }
+    accepted.push_back({std::move(loop), std::move(strip), {}});
+  }
+  if (accepted.empty()) return 0;
+
+  std::vector<char> in_strip(static_cast<size_t>(w.F.rows()), 0);
+  for (const Accepted& a : accepted)
+    for (int f : a.strip.faces) in_strip[f] = 1;
+  // Caps per handle: the first attempt (turn towards the surface's continuation, dome scale) whose part is a closed
+  // sphere free of self-intersections, smooth caps first, then ones that clear the strip better. Then all of them at
+  // once if O stays free of self-intersections; otherwise handle by handle, each at the first of its attempts that
+  // keeps O free of them. A handle none of whose attempts passes waits for the next round's loops.
+  const std::array<std::array<double, 2>, 6> attempts{
+      {{0.8, 1.0}, {0.5, 1.0}, {0.0, 1.0}, {0.0, 0.5}, {0.0, 0.25}, {0.0, 0.0}}};
+  const int levels = options.poisson ? static_cast<int>(attempts.size()) : 1;
+  const auto caps_at = [&](Accepted& a, int level) {
+    PartKind kind;
+    make_caps(w, graph, a, options.poisson, attempts[level][1], attempts[level][0], kind);
+  };
+  const auto part_passes = [&](const Accepted& a, std::string& why) {
+    std::vector<Part> one;
+    assemble(w, {a}, one);
+    if (!is_closed_sphere(one[0].surface.positions, one[0].surface.faces, why)) return false;
+    if (self_intersects(one[0].surface.positions, one[0].surface.faces)) return why = "it intersects itself", false;
+    return true;
+  };
+  std::vector<Accepted> candidates;
+  std::vector<int> first_level;
+  for (Accepted& a : accepted) {
+    std::string why;
+    bool found = false;
+    for (int level = 0; level < levels && !found; ++level) {
+      caps_at(a, level);
+      if ((found = part_passes(a, why))) {
+        candidates.push_back(a);
+        first_level.push_back(level);
+      }
+    }
+    if (!found)
+      failures.push_back("the negative part of a handle is not a closed sphere free of self-intersections: " + why);
+  }
+  std::vector<Part> round_parts;
+  Working next = assemble(w, candidates, round_parts);
+  std::vector<Accepted> chosen;
+  if (!self_intersects(next.V, next.F)) {
+    chosen = std::move(candidates);
+  } else {
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      bool placed = false;
+      for (int level = first_level[i]; level < levels && !placed; ++level) {
+        std::string why;
+        caps_at(candidates[i], level);
+        if (!part_passes(candidates[i], why)) continue;
+        std::vector<Accepted> trial(chosen);
+        trial.push_back(candidates[i]);
+        std::vector<Part> trial_parts;
+        const Working trial_surface = assemble(w, trial, trial_parts);
+        if (!self_intersects(trial_surface.V, trial_surface.F)) chosen = std::move(trial), placed = true;
+      }
+      if (!placed) failures.push_back("the caps of a handle make the positive mesh intersect itself");
+    }
+    round_parts.clear();
+    next = assemble(w, chosen, round_parts);
+  }
+  if (chosen.empty()) return 0;
+  accepted = std::move(chosen);
+  std::fill(in_strip.begin(), in_strip.end(), 0);
+  for (const Accepted& a : accepted)
+    for (int f : a.strip.faces) in_strip[f] = 1;
+  for (size_t i = 0; i < accepted.size(); ++i) {
+    Part& part = round_parts[i];
+    const Accepted& a = accepted[i];
+    RemovedHandle& info = part.info;
+    info.component = component;
+    info.round = round;
+    for (int v : a.loop.vertices) info.loop.push_back(w.origin[v]);
+    info.loop_kind = a.loop.kind;
+    info.kind = part.kind;
+    info.strip_faces = static_cast<int>(a.strip.faces.size());
+    info.growth_distance = a.strip.growth_distance;
+    info.smoothed_faces = a.strip.smoothed_faces;
+    for (int s = 0; s < 2; ++s) {
+      info.rim_vertices[s] = a.caps[s].shape.boundary;
+      info.cap_vertices += static_cast<int>(a.caps[s].shape.positions.rows()) - a.caps[s].shape.boundary;
+      info.bulge = std::max(info.bulge, a.caps[s].shape.bulge);
+      info.rim_dihedral += 0.5 * rim_dihedral(w, graph, in_strip, a.caps[s]);
+      Cap fan = a.caps[s];
+      fan.shape = cone_cap(fan.shape.positions.topRows(fan.shape.boundary));
+      info.fan_rim_dihedral += 0.5 * rim_dihedral(w, graph, in_strip, fan);
+    }
+  }
+  clock.lap("strips and caps");
+  for (Part& p : round_parts) parts.push_back(std::move(p));
+  w = std::move(next);
+  return static_cast<int>(accepted.size());
+}
+
+RowMatrixX3d to_input_units(const RowMatrixX3d& V, const Frame& frame) {
+  RowMatrixX3d out(V.rows(), 3);
+  for (Eigen::Index v = 0; v < V.rows(); ++v) out.row(v) = frame.centre + (V.row(v) * frame.half_diagonal) * 2.0;
+  return out;
+}
+
+int closed_genus(const TriangleSurface& s) {
+  const SurfaceGraph graph = build_surface_graph(s.positions, s.faces);
+  return (2 * face_components(graph) - euler_characteristic(graph)) / 2;
+}
+
+// (O ∪ unions) − differences against S, in the normalised frame (S's diagonal is 1).
+Reconstruction reconstruct(const Mesh& mesh, const TriangleSurface& positive, const std::vector<Part>& parts,
+                           int genus) {
+  Reconstruction r;
+  r.computed = true;
+  std::vector<TriangleSurface> added, removed;
+  for (const Part& p : parts) (p.kind == PartKind::addition ? added : removed).push_back(p.surface);
+  const BooleanResult solid = solid_combination(positive, added, removed);
+  if (!solid.ok) {
+    r.error = solid.error;
+    return r;
+  }
+  r.genus = closed_genus(solid.surface);
+  const TriangleSurface original{mesh.positions, mesh.surface.faces};
+  r.hausdorff_ratio = hausdorff_distance(solid.surface, original, 0.004);
+  r.hausdorff = mesh.frame.length(r.hausdorff_ratio);
+  r.ok = r.genus == genus && r.hausdorff_ratio <= 0.005;
+  if (!r.ok)
+    r.error = r.genus != genus
+                  ? "the reconstruction has genus " + std::to_string(r.genus) + ", not " + std::to_string(genus)
+                  : "the reconstruction lies " + std::to_string(100.0 * r.hausdorff_ratio) +
+                        "% of the diagonal from the surface";
+  return r;
+}
+
+}  // namespace
+
+HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions& options) {
+  HandleRemovalResult result;
+  const int components = mesh.surface.component_count();
+  std::vector<Working> positives;
+  std::vector<Part> parts;
+  int inward = 0;
+  for (int c = 0; c < components; ++c) {
+    if (!mesh.surface.component_orientable[c])
+      throw std::invalid_argument("component " + std::to_string(c) + " is not orientable: it has no inside and " +
+                                  "outside, so its handles cannot be filled or cut off");
+    const Submesh sub = component_submesh(mesh, c);
+    const SurfaceGraph graph = build_surface_graph(sub.positions, sub.faces);
+    const std::vector<std::vector<int>> holes = boundary_loops(graph);
+    if (!holes.empty())
+      throw std::invalid_argument("component " + std::to_string(c) + " has " + std::to_string(holes.size()) +
+                                  " hole(s) (the first at input vertex " +
+                                  std::to_string(mesh.surface.vertex_origin[sub.mesh_vertex[holes[0][0]]]) +
+                                  "): handle removal needs closed surfaces");
+    const int genus = (2 - euler_characteristic(graph)) / 2;
+    result.genus += genus;
+    Working w{sub.positions, sub.faces,
+              std::vector<int>(sub.mesh_vertex.data(), sub.mesh_vertex.data() + sub.mesh_vertex.size()),
+              std::vector<char>(static_cast<size_t>(sub.positions.rows()), 0)};
+    // inside and outside decide which parts are air and which material: the pieces face outward
+    if (signed_volume(w.V, w.F) < 0.0) {
+      w.F.col(1).swap(w.F.col(2));
+      ++inward;
+    }
+    std::vector<std::string> failures;
+    int left = genus;
+    for (int round = 0; round < options.max_rounds && left > 0; ++round) {
+      report_progress(options.progress, (c + (genus - left) / std::max(1.0, double(genus))) / components,
+                      "removing handles");
+      const int removed = remove_round(w, c, round, options, parts, failures, result.findings);
+      if (removed == 0) break;
+      left -= removed;
+    }
+    std::string why;
+    if (left > 0 || !is_closed_sphere(w.V, w.F, why))
+      throw std::runtime_error("component " + std::to_string(c) + ": " + std::to_string(genus - std::max(left, 0)) +
+                               " of its " + std::to_string(genus) + " handles could be removed" +
+                               (failures.empty() ? std::string() : " (" + failures.front() + ")") +
+                               (why.empty() ? std::string() : "; the positive mesh " + why));
+    positives.push_back(std::move(w));
+  }
+
+  if (inward > 0)
+    result.findings.repairs.push_back({"turned_inside_out", inward, -1,
+                                       std::to_string(inward) + " component(s) faced inward: the pieces face outward "
+                                                                "(their faces run the other way round)"});
+  // O: every component's positive surface, in the normalised frame
+  TriangleSurface positive;
+  Eigen::Index nv = 0, nf = 0;
+  for (const Working& w : positives) nv += w.V.rows(), nf += w.F.rows();
+  positive.positions.resize(nv, 3);
+  positive.faces.resize(nf, 3);
+  result.positive_origin.resize(nv);
+  Eigen::Index vrow = 0, frow = 0;
+  for (const Working& w : positives) {
+    positive.positions.middleRows(vrow, w.V.rows()) = w.V;
+    positive.faces.middleRows(frow, w.F.rows()) = w.F.array() + static_cast<int>(vrow);
+    for (Eigen::Index v = 0; v < w.V.rows(); ++v) result.positive_origin[vrow + v] = w.origin[v];
+    vrow += w.V.rows(), frow += w.F.rows();
+  }
+  if (self_intersects(positive.positions, positive.faces))
+    throw std::runtime_error("the positive mesh intersects itself (two components cross)");
+  if (options.reconstruction) {
+    report_progress(options.progress, 0.95, "checking the reconstruction");
+    Stopwatch clock(result.findings.timings);
+    result.reconstruction = reconstruct(mesh, positive, parts, result.genus);
+    clock.lap("reconstruction");
+  }
+
+  result.vertex_piece = VectorXi::Constant(mesh.vertex_count(), -1);
+  result.vertex_row = VectorXi::Constant(mesh.vertex_count(), -1);
+  for (Eigen::Index v = 0; v < nv; ++v)
+    if (result.positive_origin[v] >= 0) {
+      result.vertex_piece[result.positive_origin[v]] = 0;
+      result.vertex_row[result.positive_origin[v]] = static_cast<int>(v);
+    }
+  result.positive = {to_input_units(positive.positions, mesh.frame), positive.faces};
+  for (size_t i = 0; i < parts.size(); ++i) {
+    Part& p = parts[i];
+    VectorXi origin(static_cast<Eigen::Index>(p.origin.size()));
+    for (size_t v = 0; v < p.origin.size(); ++v) {
+      origin[static_cast<Eigen::Index>(v)] = p.origin[v];
+      if (p.origin[v] >= 0 && result.vertex_piece[p.origin[v]] < 0) {
+        result.vertex_piece[p.origin[v]] = static_cast<int>(i) + 1;
+        result.vertex_row[p.origin[v]] = static_cast<int>(v);
+      }
+    }
+    p.info.growth_distance = mesh.frame.length(p.info.growth_distance);
+    result.negatives.push_back({to_input_units(p.surface.positions, mesh.frame), p.surface.faces});
+    result.negative_origin.push_back(std::move(origin));
+    result.kinds.push_back(p.kind);
+    result.handles.push_back(std::move(p.info));
+  }
+  report_progress(options.progress, 1.0, "removing handles");
+  return result;
+}
+
+}  // namespace genusmap
