@@ -12,10 +12,8 @@ import shapes
 from genusmap.core.native import module
 from test_spherical_embedding import check_bijective
 
-GENUS_N = {"eight.off": 2, "bob_small.ply": 1, "3holes.off": 3, "rocker-arm.obj": 1}
-# Shared meshes whose handles are not all removed yet: a strip that is not an annulus or a part that intersects
-# itself where handles crowd (issue 14 stays open on them).
-NOT_YET = {"fertility.off": 4, "couplingdown.off": 9}
+GENUS_N = {"eight.off": 2, "bob_small.ply": 1, "3holes.off": 3, "rocker-arm.obj": 1, "fertility.off": 4,
+           "couplingdown.off": 9, "knot2.off": 2}
 
 
 def read(name, meshes):
@@ -26,13 +24,13 @@ def read(name, meshes):
 
 
 def closed_genus_zero(V, F):
-    """Every undirected edge in exactly two faces, run once each way; one component; Euler characteristic 2."""
+    """Every undirected edge in exactly two faces, run once each way; every component of genus 0 (Euler
+    characteristic twice the components). Returns the number of components."""
     directed = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
     assert len(np.unique(directed, axis=0)) == len(directed), "an edge is run twice the same way"
     undirected = np.unique(np.sort(directed, axis=1), axis=0)
     assert 2 * len(undirected) == len(directed), "an edge is not shared by exactly two faces"
     used = np.unique(F)
-    assert len(used) - len(undirected) + len(F) == 2
     parent = np.arange(V.shape[0])
 
     def find(x):
@@ -43,7 +41,9 @@ def closed_genus_zero(V, F):
 
     for a, b in undirected:
         parent[find(a)] = find(b)
-    assert len({find(v) for v in used}) == 1
+    components = len({find(v) for v in used})
+    assert len(used) - len(undirected) + len(F) == 2 * components
+    return components
 
 
 def signed_volume(V, F):
@@ -55,21 +55,22 @@ def check_removal(V, F, result, genus):
     assert len(result["negatives"]) == len(result["kinds"]) == len(result["handles"]) == genus
     pieces = [result["positive"]] + list(result["negatives"])
     origins = [result["positive_origin"]] + list(result["negative_origin"])
-    for (PV, PF), origin in zip(pieces, origins):
+    used = np.unique(F)
+    diagonal = np.linalg.norm(V[used].max(axis=0) - V[used].min(axis=0))
+    for index, ((PV, PF), origin) in enumerate(zip(pieces, origins)):
         assert np.all(np.isfinite(PV))
-        closed_genus_zero(PV, PF)
+        components = closed_genus_zero(PV, PF)
+        assert index == 0 or components == 1, "a negative mesh falls apart"
         assert signed_volume(PV, PF) > 0.0, "a piece faces inward"
         assert not module().self_intersects(PV, PF)
         kept = origin >= 0
-        assert np.allclose(PV[kept], V[origin[kept]], rtol=1e-12, atol=0.0), "an input vertex moved"
-    used = np.unique(F)
+        assert np.allclose(PV[kept], V[origin[kept]], rtol=0.0, atol=1e-12 * diagonal), "an input vertex moved"
     covered = np.unique(np.concatenate([o[o >= 0] for o in origins]))
     assert np.array_equal(covered, used), "some input vertex is on no piece"
     assert set(result["kinds"]) <= {"difference", "union"}
     rec = result["reconstruction"]
     assert rec["computed"] and rec["ok"], rec["error"]
     assert rec["genus"] == genus
-    diagonal = np.linalg.norm(V[used].max(axis=0) - V[used].min(axis=0))
     assert 0.0 <= rec["hausdorff"] <= 0.005 * diagonal
 
 
@@ -78,30 +79,43 @@ def test_every_handle_of_a_shared_mesh_comes_off(name, meshes):
     V, F = read(name, meshes)
     result = genusmap.remove_handles(V, F)
     check_removal(V, F, result, GENUS_N[name])
-    # Poisson caps meet the surface with a smaller crease than flat fans on the same rims
-    poisson = np.mean([h["rim_dihedral"] for h in result["handles"]])
-    fan = np.mean([h["fan_rim_dihedral"] for h in result["handles"]])
+    assert len({h["component"] for h in result["handles"]}) == (2 if name == "knot2.off" else 1)
+
+
+SMOOTHER = [pytest.param(name, marks=pytest.mark.xfail(strict=True, reason="crowded handles take the caps that clear "
+                                                       "their strips best, not the smoothest"))
+            if name == "couplingdown.off" else name for name in sorted(GENUS_N)]
+
+
+@pytest.mark.parametrize("name", SMOOTHER)
+def test_poisson_caps_crease_less_than_fans(name, meshes):
+    """The mean angle between surface and cap normals across the rims, against flat centroid fans on the same rims."""
+    V, F = read(name, meshes)
+    handles = genusmap.remove_handles(V, F, reconstruction=False)["handles"]
+    poisson = np.mean([h["rim_dihedral"] for h in handles])
+    fan = np.mean([h["fan_rim_dihedral"] for h in handles])
     assert poisson < fan, (poisson, fan)
 
 
-@pytest.mark.parametrize("name", sorted(NOT_YET))
-@pytest.mark.xfail(strict=True, raises=RuntimeError, reason="crowded handles: some strip or cap fails its checks")
-def test_meshes_whose_handles_crowd(name, meshes):
-    V, F = read(name, meshes)
-    check_removal(V, F, genusmap.remove_handles(V, F), NOT_YET[name])
-
-
-@pytest.mark.parametrize("columns, rows, factor", [(1, 1, 1), (2, 1, 1), (3, 3, 2)])
+@pytest.mark.parametrize("columns, rows, factor", [(1, 1, 1), (2, 1, 1), (3, 3, 1), (3, 3, 2), (5, 5, 1)])
 def test_hole_grids(columns, rows, factor):
+    """Plates with a grid of through holes: coarse ones (a voxel wide between holes) need rounds, both loop kinds
+    and subdivision before every strip is an annulus clear of the others."""
     V, F = shapes.voxel_triangles(shapes.hole_grid_cells(columns, rows, factor=factor))
-    check_removal(V, F, genusmap.remove_handles(V, F), columns * rows)
+    result = genusmap.remove_handles(V, F)
+    check_removal(V, F, result, columns * rows)
+    assert {h["kind"] for h in result["handles"]} <= {"difference", "union"}
 
 
-@pytest.mark.xfail(strict=True, raises=RuntimeError, reason="coarse voxel lattices: strips of neighbouring handles "
-                   "are not annuli once the earlier ones are capped")
-def test_a_coarse_lattice():
-    V, F = shapes.voxel_triangles(shapes.lattice_cells(2))
-    check_removal(V, F, genusmap.remove_handles(V, F), 28)
+@pytest.mark.parametrize("cells, genus", [(("lattice", 2), 28), (("grid", 10), 100), (("refined grid", 7), 49)])
+@pytest.mark.xfail(strict=True, raises=RuntimeError, reason="the last few handles of a crowded genus 28-100 mesh: "
+                   "their loops run between caps where no strip is an annulus")
+def test_crowded_high_genus(cells, genus):
+    kind, n = cells
+    grid = {"lattice": lambda: shapes.lattice_cells(n), "grid": lambda: shapes.hole_grid_cells(n, n),
+            "refined grid": lambda: shapes.hole_grid_cells(n, n, factor=2)}[kind]()
+    V, F = shapes.voxel_triangles(grid)
+    check_removal(V, F, genusmap.remove_handles(V, F), genus)
 
 
 @pytest.mark.parametrize("offset, scale", [(1e6, 1.0), (0.0, 1e-7), (-3e3, 1e5)])

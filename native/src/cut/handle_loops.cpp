@@ -532,10 +532,12 @@ std::vector<Candidate> candidate_cycles(const LoopSurface& s, const LoopSet& set
 // Adds the first candidate that passes the checks, smoothed when its smoothing passes them too. False if none does.
 bool take_loop(LoopSet& set, const LoopSurface& s, std::vector<Candidate>& cycles, int reeb_cycle,
                const HandleLoopOptions& options, Stopwatch& clock) {
-  if (options.prefer_tunnels)
+  if (options.prefer_tunnels || options.prefer_handles) {
+    const LoopKind first = options.prefer_tunnels ? LoopKind::tunnel : LoopKind::handle;
     std::stable_partition(cycles.begin(), cycles.end(), [&](const Candidate& c) {
-      return classify_loop(s.filled.positions, s.filled.faces, c.vertices) == LoopKind::tunnel;
+      return classify_loop(s.filled.positions, s.filled.faces, c.vertices) == first;
     });
+  }
   for (Candidate& cycle : cycles) {
     if (!set.independent(cycle.vertices)) continue;
     HandleLoop loop;
@@ -667,12 +669,13 @@ void add_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, const Handl
   while (static_cast<int>(set.loops.size()) < genus) {
     const LoopCut lc = loop_cut(s, set);
     std::vector<Candidate> cycles = cotree_cycles(s, set, true, lc);
-    // the loops that may run along the cut's boundary are drawn only if none kept inside passes (unless tunnels are
+    // the loops that may run along the cut's boundary are drawn only if none kept inside passes (unless a kind is
     // preferred: then all are ordered together)
-    bool taken = !options.prefer_tunnels && !cycles.empty() && take_loop(set, s, cycles, -1, options, clock);
+    const bool ordered = options.prefer_tunnels || options.prefer_handles;
+    bool taken = !ordered && !cycles.empty() && take_loop(set, s, cycles, -1, options, clock);
     if (!taken) {
       std::vector<Candidate> more = cotree_cycles(s, set, false, lc);
-      if (options.prefer_tunnels)
+      if (ordered)
         cycles.insert(cycles.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
       else
         cycles = std::move(more);

@@ -68,31 +68,23 @@ bool self_intersects(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
   return PMP::does_self_intersect(to_cgal<Inexact>(V, F));
 }
 
-BooleanResult solid_combination(const TriangleSurface& positive, const std::vector<TriangleSurface>& added,
-                                const std::vector<TriangleSurface>& removed) {
+BooleanResult solid_combination(const TriangleSurface& positive, const std::vector<SolidStep>& steps) {
   using Mesh = CGAL::Surface_mesh<Exact::Point_3>;
   BooleanResult result;
   try {
     Mesh solid = to_cgal<Exact>(positive.positions, positive.faces);
-    const auto apply = [&](const TriangleSurface& part, bool add) {
-      Mesh operand = to_cgal<Exact>(part.positions, part.faces);
+    for (size_t i = 0; i < steps.size(); ++i) {
+      Mesh operand = to_cgal<Exact>(steps[i].operand.positions, steps[i].operand.faces);
       Mesh out;
-      const bool ok = add ? PMP::corefine_and_compute_union(solid, operand, out)
-                          : PMP::corefine_and_compute_difference(solid, operand, out);
-      if (!ok) return false;
+      const bool ok = steps[i].add ? PMP::corefine_and_compute_union(solid, operand, out)
+                                   : PMP::corefine_and_compute_difference(solid, operand, out);
+      if (!ok) {
+        result.error = std::string(steps[i].add ? "the union with" : "the difference with") + " part " +
+                       std::to_string(i) + " does not bound a volume";
+        return result;
+      }
       solid = std::move(out);
-      return true;
-    };
-    for (size_t i = 0; i < added.size(); ++i)
-      if (!apply(added[i], true)) {
-        result.error = "the union with added part " + std::to_string(i) + " does not bound a volume";
-        return result;
-      }
-    for (size_t i = 0; i < removed.size(); ++i)
-      if (!apply(removed[i], false)) {
-        result.error = "the difference with removed part " + std::to_string(i) + " does not bound a volume";
-        return result;
-      }
+    }
     result.surface = from_cgal(solid);
     result.ok = true;
   } catch (const std::exception& e) {

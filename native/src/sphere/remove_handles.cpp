@@ -284,10 +284,51 @@ Working assemble(const Working& w, const std::vector<Accepted>& accepted, std::v
   return out;
 }
 
-// One round on the working surface: loops, strips clear of each other, caps; the surface with them removed.
-int remove_round(Working& w, int component, int round, const HandleRemovalOptions& options, std::vector<Part>& parts,
-                 std::vector<std::string>& failures, Findings& findings) {
+// Every triangle split in four at its edges' midpoints: the surface as a point set stays the same (each midpoint lies
+// on its edge) and every vertex keeps its place, while strips on a coarse mesh (a voxel lattice's bars) get the
+// triangles an annulus needs. A midpoint is inside a cap when either end of its edge is.
+Working subdivide(const Working& w) {
   const SurfaceGraph graph = build_surface_graph(w.V, w.F);
+  const Eigen::Index n = w.V.rows();
+  Working out;
+  out.V.resize(n + graph.edge_count(), 3);
+  out.V.topRows(n) = w.V;
+  out.origin = w.origin;
+  out.capped = w.capped;
+  for (int e = 0; e < graph.edge_count(); ++e) {
+    const int a = graph.edge_vertices[e][0], b = graph.edge_vertices[e][1];
+    out.V.row(n + e) = 0.5 * (w.V.row(a) + w.V.row(b));
+    out.origin.push_back(-1);
+    out.capped.push_back(w.capped[a] || w.capped[b]);
+  }
+  out.F.resize(4 * w.F.rows(), 3);
+  for (Eigen::Index f = 0; f < w.F.rows(); ++f) {
+    std::array<int, 3> m;  // midpoint of side i (corner i -> corner i + 1)
+    for (int i = 0; i < 3; ++i) m[i] = static_cast<int>(n) + graph.face_edges[f][i];
+    out.F.row(4 * f) << w.F(f, 0), m[0], m[2];
+    out.F.row(4 * f + 1) << m[0], w.F(f, 1), m[1];
+    out.F.row(4 * f + 2) << m[2], m[1], w.F(f, 2);
+    out.F.row(4 * f + 3) << m[0], m[1], m[2];
+  }
+  return out;
+}
+
+// Whether the surface intersects itself or the other components' surfaces.
+bool intersects(const Working& surface, const TriangleSurface& others) {
+  if (others.faces.rows() == 0) return self_intersects(surface.V, surface.F);
+  RowMatrixX3d V(surface.V.rows() + others.positions.rows(), 3);
+  RowMatrixX3i F(surface.F.rows() + others.faces.rows(), 3);
+  V << surface.V, others.positions;
+  F << surface.F, others.faces.array() + static_cast<int>(surface.V.rows());
+  return self_intersects(V, F);
+}
+
+// One round on the working surface: loops, strips clear of each other, caps; the surface with them removed.
+int remove_round(Working& w, const TriangleSurface& others, int component, int round,
+                 const HandleRemovalOptions& options, std::vector<Part>& parts, std::vector<std::string>& failures,
+                 Findings& findings) {
+  const SurfaceGraph graph = build_surface_graph(w.V, w.F);
+  const auto crosses = [&](const Working& surface) { return intersects(surface, others); };
   // loops keep off caps and their rims (a loop through a rim would grow its strip into the cap's faces)
   std::vector<char> near_cap(w.capped.begin(), w.capped.end());
   for (Eigen::Index f = 0; f < w.F.rows(); ++f)
@@ -296,7 +337,12 @@ int remove_round(Working& w, int component, int round, const HandleRemovalOption
   std::vector<char> blocked_edges(static_cast<size_t>(graph.edge_count()), 0);
   for (int e = 0; e < graph.edge_count(); ++e)
     blocked_edges[e] = near_cap[graph.edge_vertices[e][0]] || near_cap[graph.edge_vertices[e][1]];
-  HandleLoops loops = handle_loops(w.V, w.F, graph, options.loops, blocked_edges);
+  // tunnel loops first in even rounds (if asked), handle loops first in odd ones: where a tunnel's caps cannot be
+  // placed (a knotted tube's longitude spans no disk outside it) the next round cuts the tube instead
+  HandleLoopOptions loop_options = options.loops;
+  loop_options.prefer_tunnels = options.loops.prefer_tunnels && round % 2 == 0;
+  loop_options.prefer_handles = options.loops.prefer_tunnels && round % 2 == 1;
+  HandleLoops loops = handle_loops(w.V, w.F, graph, loop_options, blocked_edges);
   add_timings(findings.timings, loops.timings);
 
   Stopwatch clock(findings.timings);
@@ -349,11 +395,21 @@ int remove_round(Working& w, int component, int round, const HandleRemovalOption
   for (Accepted& a : accepted) {
     std::string why;
     bool found = false;
-    for (int level = 0; level < levels && !found; ++level) {
-      caps_at(a, level);
-      if ((found = part_passes(a, why))) {
-        candidates.push_back(a);
-        first_level.push_back(level);
+    // the strip as grown, then narrower ones (caps closer to the loop, where the surface is closer to a tube)
+    for (int narrower = 0; narrower < 3 && !found; ++narrower) {
+      if (narrower > 0) {
+        StripOptions strip_options = options.strip;
+        strip_options.growth_steps *= std::pow(0.5, narrower);
+        HandleStrip strip = grow_handle_strip(w.V, w.F, graph, a.loop.vertices, w.capped, strip_options, &why);
+        if (strip.faces.empty() || strip.faces == a.strip.faces) continue;
+        a.strip = std::move(strip);
+      }
+      for (int level = 0; level < levels && !found; ++level) {
+        caps_at(a, level);
+        if ((found = part_passes(a, why))) {
+          candidates.push_back(a);
+          first_level.push_back(level);
+        }
       }
     }
     if (!found)
@@ -362,7 +418,7 @@ int remove_round(Working& w, int component, int round, const HandleRemovalOption
   std::vector<Part> round_parts;
   Working next = assemble(w, candidates, round_parts);
   std::vector<Accepted> chosen;
-  if (!self_intersects(next.V, next.F)) {
+  if (!crosses(next)) {
     chosen = std::move(candidates);
   } else {
     for (size_t i = 0; i < candidates.size(); ++i) {
@@ -375,7 +431,7 @@ int remove_round(Working& w, int component, int round, const HandleRemovalOption
         trial.push_back(candidates[i]);
         std::vector<Part> trial_parts;
         const Working trial_surface = assemble(w, trial, trial_parts);
-        if (!self_intersects(trial_surface.V, trial_surface.F)) chosen = std::move(trial), placed = true;
+        if (!crosses(trial_surface)) chosen = std::move(trial), placed = true;
       }
       if (!placed) failures.push_back("the caps of a handle make the positive mesh intersect itself");
     }
@@ -431,9 +487,10 @@ Reconstruction reconstruct(const Mesh& mesh, const TriangleSurface& positive, co
                            int genus) {
   Reconstruction r;
   r.computed = true;
-  std::vector<TriangleSurface> added, removed;
-  for (const Part& p : parts) (p.kind == PartKind::addition ? added : removed).push_back(p.surface);
-  const BooleanResult solid = solid_combination(positive, added, removed);
+  // the parts undone last removed first: each round's parts were cut from the surface the earlier rounds left
+  std::vector<SolidStep> steps;
+  for (auto p = parts.rbegin(); p != parts.rend(); ++p) steps.push_back({p->surface, p->kind == PartKind::addition});
+  const BooleanResult solid = solid_combination(positive, steps);
   if (!solid.ok) {
     r.error = solid.error;
     return r;
@@ -457,6 +514,7 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
   HandleRemovalResult result;
   const int components = mesh.surface.component_count();
   std::vector<Working> positives;
+  std::vector<int> genus(static_cast<size_t>(components), 0);
   std::vector<Part> parts;
   int inward = 0;
   for (int c = 0; c < components; ++c) {
@@ -471,8 +529,8 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
                                   " hole(s) (the first at input vertex " +
                                   std::to_string(mesh.surface.vertex_origin[sub.mesh_vertex[holes[0][0]]]) +
                                   "): handle removal needs closed surfaces");
-    const int genus = (2 - euler_characteristic(graph)) / 2;
-    result.genus += genus;
+    genus[c] = (2 - euler_characteristic(graph)) / 2;
+    result.genus += genus[c];
     Working w{sub.positions, sub.faces,
               std::vector<int>(sub.mesh_vertex.data(), sub.mesh_vertex.data() + sub.mesh_vertex.size()),
               std::vector<char>(static_cast<size_t>(sub.positions.rows()), 0)};
@@ -481,22 +539,65 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
       w.F.col(1).swap(w.F.col(2));
       ++inward;
     }
-    std::vector<std::string> failures;
-    int left = genus;
-    for (int round = 0; round < options.max_rounds && left > 0; ++round) {
-      report_progress(options.progress, (c + (genus - left) / std::max(1.0, double(genus))) / components,
-                      "removing handles");
-      const int removed = remove_round(w, c, round, options, parts, failures, result.findings);
-      if (removed == 0) break;
-      left -= removed;
+    positives.push_back(std::move(w));
+  }
+  if (self_intersects(mesh.positions, mesh.surface.faces))
+    throw std::invalid_argument(
+        "the surface intersects itself: it bounds no solid for the positive and negative "
+        "meshes to make again (Booleans need a surface free of self-intersections)");
+
+  for (int c = 0; c < components; ++c) {
+    if (genus[c] == 0) continue;
+    // every other component as it stands: no cap may cross them
+    TriangleSurface others;
+    Eigen::Index ov = 0, of = 0;
+    for (int d = 0; d < components; ++d)
+      if (d != c) ov += positives[d].V.rows(), of += positives[d].F.rows();
+    others.positions.resize(ov, 3);
+    others.faces.resize(of, 3);
+    ov = of = 0;
+    for (int d = 0; d < components; ++d) {
+      if (d == c) continue;
+      others.positions.middleRows(ov, positives[d].V.rows()) = positives[d].V;
+      others.faces.middleRows(of, positives[d].F.rows()) = positives[d].F.array() + static_cast<int>(ov);
+      ov += positives[d].V.rows(), of += positives[d].F.rows();
     }
+    Working& w = positives[c];
+    std::vector<std::string> failures;
+    int left = genus[c], idle = 0, subdivisions = 0;
+    const size_t first_part = parts.size();
+    for (int round = 0; round < options.max_rounds && left > 0; ++round) {
+      report_progress(options.progress, (c + (genus[c] - left) / double(genus[c])) / components, "removing handles");
+      const int removed = remove_round(w, others, c, round, options, parts, failures, result.findings);
+      left -= removed;
+      idle = removed > 0 ? 0 : idle + 1;
+      // two rounds without progress (tunnel loops first, then handle loops): the mesh is too coarse for the strips
+      if (idle == 2 && subdivisions < options.max_subdivisions) {
+        w = subdivide(w);
+        // the parts taken so far are split the same way, so that their caps and rims stay the same triangles, to
+        // the bit, as the positive mesh's (the Booleans then meet coincident faces, not near-coincident ones)
+        for (size_t i = first_part; i < parts.size(); ++i) {
+          Working piece = subdivide({parts[i].surface.positions, parts[i].surface.faces, parts[i].origin,
+                                     std::vector<char>(parts[i].origin.size(), 0)});
+          parts[i].surface = {std::move(piece.V), std::move(piece.F)};
+          parts[i].origin = std::move(piece.origin);
+        }
+        ++subdivisions;
+        idle = 0;
+      }
+    }
+    if (subdivisions > 0)
+      result.findings.repairs.push_back(
+          {"subdivided_for_strips", subdivisions, c,
+           "component " + std::to_string(c) + " was subdivided " + std::to_string(subdivisions) +
+               " time(s) (each triangle split in four at its edge midpoints, every vertex in place) so that the "
+               "strips of crowded handles could be grown"});
     std::string why;
     if (left > 0 || !is_closed_sphere(w.V, w.F, why))
-      throw std::runtime_error("component " + std::to_string(c) + ": " + std::to_string(genus - std::max(left, 0)) +
-                               " of its " + std::to_string(genus) + " handles could be removed" +
+      throw std::runtime_error("component " + std::to_string(c) + ": " + std::to_string(genus[c] - std::max(left, 0)) +
+                               " of its " + std::to_string(genus[c]) + " handles could be removed" +
                                (failures.empty() ? std::string() : " (" + failures.front() + ")") +
                                (why.empty() ? std::string() : "; the positive mesh " + why));
-    positives.push_back(std::move(w));
   }
 
   if (inward > 0)

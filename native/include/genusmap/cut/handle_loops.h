@@ -74,6 +74,7 @@ struct HandleLoopOptions {
   /// cap over them closes the hole) before the handle-type ones; each candidate is then classified (one winding
   /// number, time in proportion to the faces)
   bool prefer_tunnels = false;
+  bool prefer_handles = false;  ///< the same with handle loops first (ignored if prefer_tunnels)
 };
 
 struct HandleLoop {

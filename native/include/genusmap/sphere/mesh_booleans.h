@@ -27,12 +27,17 @@ struct BooleanResult {
   TriangleSurface surface;
 };
 
-/// (positive ∪ added_1 ∪ ...) − removed_1 − ...: every operand closed, outward oriented and free of
-/// self-intersections (each may have several components; they may touch each other along shared faces and edges,
-/// which corefinement with exact predicates resolves). Exact constructions (EPECK) keep the cascade of operations
-/// robust where faces coincide.
-BooleanResult solid_combination(const TriangleSurface& positive, const std::vector<TriangleSurface>& added,
-                                const std::vector<TriangleSurface>& removed);
+/// One step of a solid combination: a closed, outward oriented operand without self-intersections, added (union) or
+/// removed (difference).
+struct SolidStep {
+  TriangleSurface operand;
+  bool add = false;
+};
+
+/// The positive solid with each step applied in order. Operands may touch the solid so far along shared faces and
+/// edges: corefinement with exact predicates and exact constructions (EPECK) resolves coincident faces and keeps the
+/// cascade of operations robust.
+BooleanResult solid_combination(const TriangleSurface& positive, const std::vector<SolidStep>& steps);
 
 /// Symmetric Hausdorff distance between two surfaces, approximated by sampling each on a grid of spacing
 /// `sample_spacing` (PMP::approximate_Hausdorff_distance, both ways, the larger).

@@ -43,7 +43,8 @@ struct HandleRemovalOptions {
   StripOptions strip;
   bool poisson = true;         ///< Poisson-stitched caps; false: flat cones (a centroid fan), for comparison
   bool reconstruction = true;  ///< check (O ∪ unions) − differences against S (genus, Hausdorff)
-  int max_rounds = 8;          ///< rounds of loop finding per component
+  int max_rounds = 20;         ///< rounds of loop finding per component
+  int max_subdivisions = 3;    ///< midpoint subdivisions of a component whose strips cannot be grown (two idle rounds)
   Progress progress;
 
   static HandleLoopOptions tunnel_first() {
