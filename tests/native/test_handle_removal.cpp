@@ -1,0 +1,112 @@
+// Handle removal's pieces checked on their geometry: the template disk of a cap is a disk of positive triangles with
+// the rim it was asked for, a Poisson cap stays on the rim and bulges the way its departures ask, and removing the
+// handles of a plate with a hole and of bob leaves a closed genus-0 positive mesh and one closed genus-0 negative
+// per handle from which the Booleans make the surface again.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <set>
+
+#include "genusmap/cut/fill_holes.h"
+#include "genusmap/geometry/graph_primitives.h"
+#include "genusmap/geometry/surface_graph.h"
+#include "genusmap/mesh/build_mesh.h"
+#include "genusmap/sphere/poisson_cap.h"
+#include "genusmap/sphere/remove_handles.h"
+#include "test_support.h"
+
+namespace genusmap::test {
+namespace {
+
+double disk_area(const DiskCap& cap, int f) {
+  const Eigen::RowVector2d a = cap.disk.row(cap.faces(f, 0)), b = cap.disk.row(cap.faces(f, 1)),
+                           c = cap.disk.row(cap.faces(f, 2));
+  return 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+}
+
+TEST(HandleRemoval, TheCapTemplateIsADiskOfPositiveTriangles) {
+  for (int m : {3, 5, 7, 12, 40, 200}) {
+    std::vector<double> angles;
+    for (int k = 0; k < m; ++k) angles.push_back(2.0 * M_PI * (k + 0.4 * std::sin(k)) / m + 0.3 / m);
+    const DiskCap cap = disk_cap(angles);
+    ASSERT_EQ(cap.boundary, m);
+    for (int k = 0; k < m; ++k) EXPECT_NEAR(cap.disk.row(k).norm(), 1.0, 1e-12);
+    for (Eigen::Index v = m; v < cap.disk.rows(); ++v) EXPECT_LT(cap.disk.row(v).norm(), 1.0);
+    for (int f = 0; f < cap.faces.rows(); ++f) EXPECT_GT(disk_area(cap, f), 0.0) << "m " << m << " face " << f;
+    RowMatrixX3d flat = RowMatrixX3d::Zero(cap.disk.rows(), 3);
+    flat.leftCols(2) = cap.disk;
+    const SurfaceGraph graph = build_surface_graph(flat, cap.faces);
+    EXPECT_EQ(euler_characteristic(graph), 1) << "m " << m;
+    const auto loops = boundary_loops(graph);
+    ASSERT_EQ(loops.size(), 1u);
+    EXPECT_EQ(static_cast<int>(loops[0].size()), m);
+  }
+  EXPECT_THROW(disk_cap({0.0, 1.0}), std::invalid_argument);
+  EXPECT_THROW(disk_cap({0.0, 2.0, 1.0}), std::invalid_argument);
+}
+
+TEST(HandleRemoval, APoissonCapKeepsItsRimAndBulgesAsAsked) {
+  const int m = 24;
+  RowMatrixX3d rim(m, 3);
+  for (int k = 0; k < m; ++k) rim.row(k) << 2.0 * std::cos(2.0 * M_PI * k / m), std::sin(2.0 * M_PI * k / m), 0.5;
+  const RowMatrixX3d none = RowMatrixX3d::Zero(m, 3);
+  const PoissonCap flat = poisson_cap(rim, none, 1.0);
+  EXPECT_EQ(flat.bulge, 0.0);
+  EXPECT_TRUE(flat.positions.topRows(m).isApprox(rim));
+  for (Eigen::Index v = m; v < flat.positions.rows(); ++v) EXPECT_NEAR(flat.positions(v, 2), 0.5, 1e-12);
+  // departures up, out of the plane at 45 degrees: a dome above it, within the apex bound
+  RowMatrixX3d up(m, 3);
+  for (int k = 0; k < m; ++k) up.row(k) = Eigen::RowVector3d(-rim(k, 0), -rim(k, 1), 1.0).normalized();
+  const PoissonCap dome = poisson_cap(rim, up, 0.4);
+  EXPECT_GT(dome.bulge, 0.0);
+  double top = 0.0;
+  for (Eigen::Index v = m; v < dome.positions.rows(); ++v) {
+    EXPECT_GT(dome.positions(v, 2), 0.5);
+    top = std::max(top, dome.positions(v, 2) - 0.5);
+  }
+  EXPECT_LE(top, 0.4 + 1e-9);
+  // every cap triangle faces the way of a counter-clockwise rim (+z)
+  for (Eigen::Index f = 0; f < dome.faces.rows(); ++f) {
+    const Eigen::RowVector3d a = dome.positions.row(dome.faces(f, 0)), b = dome.positions.row(dome.faces(f, 1)),
+                             c = dome.positions.row(dome.faces(f, 2));
+    EXPECT_GT((b - a).cross(c - a).z(), 0.0);
+  }
+}
+
+void expect_closed_genus_zero(const TriangleSurface& s, int components) {
+  const SurfaceGraph graph = build_surface_graph(s.positions, s.faces);
+  for (int e = 0; e < graph.edge_count(); ++e) ASSERT_FALSE(graph.is_boundary(e));
+  EXPECT_EQ(face_components(graph), components);
+  EXPECT_EQ(euler_characteristic(graph), 2 * components);
+  EXPECT_FALSE(self_intersects(s.positions, s.faces));
+}
+
+TEST(HandleRemoval, APlateWithAHoleAndBobComeApartAndBackTogether) {
+  std::set<Cell> plate;
+  for (int x = 0; x < 3; ++x)
+    for (int y = 0; y < 3; ++y)
+      if (x != 1 || y != 1) plate.insert({x, y, 0});
+  const auto [PV, PF] = voxel_surface(plate);
+  const Mesh plate_mesh = build_mesh(PV, PF);
+  const Mesh bob = analyse_file("bob_small.ply").mesh;
+  for (const Mesh* mesh : {&plate_mesh, &bob}) {
+    const HandleRemovalResult r = remove_handles(*mesh);
+    EXPECT_EQ(r.genus, 1);
+    ASSERT_EQ(r.negatives.size(), 1u);
+    expect_closed_genus_zero(r.positive, 1);
+    expect_closed_genus_zero(r.negatives[0], 1);
+    EXPECT_TRUE(r.reconstruction.ok) << r.reconstruction.error;
+    EXPECT_EQ(r.reconstruction.genus, 1);
+    EXPECT_LE(r.reconstruction.hausdorff_ratio, 1e-9);
+    for (Eigen::Index v = 0; v < r.vertex_piece.size(); ++v) EXPECT_GE(r.vertex_piece[v], 0);
+  }
+}
+
+TEST(HandleRemoval, ASurfaceWithHolesIsRefused) {
+  const Mesh m = analyse_file("double-torus-3-holes.off").mesh;
+  EXPECT_THROW(remove_handles(m), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace genusmap::test
