@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """Spherical Embedding: the Sphere shape key on genus-0 samples (its positions checked on the stored float32
-values), refusals that change nothing, the modal run's Esc, and the sphere command line."""
+values), the collection of pieces of genus-n samples (the evaluated positive, its Boolean modifiers applied, has the
+sample's genus again), refusals that change nothing, the modal run's Esc, and the sphere command line."""
 
 import json
 import os
@@ -76,31 +77,74 @@ class SphericalEmbeddingTest(unittest.TestCase):
         self.assertIsNone(obj.data.shape_keys)
         self.assertEqual(snapshot(obj.data), before)
 
-    def test_a_genus_1_mesh_is_refused_and_nothing_is_added(self):
-        obj = open_sample("bob_small")
+    def check_pieces(self, name, genus):
+        top = bpy.data.collections[f"{name} spheres"]
+        positive = bpy.data.objects[f"{name} positive"]
+        negatives = [o for o in top.all_objects if o is not positive]
+        self.assertEqual(len(negatives), genus)
+        for obj in [positive] + negatives:
+            self.check_sphere(obj)
+        for obj in negatives:
+            self.assertEqual(obj.display_type, "WIRE")
+            self.assertTrue(obj.hide_render)
+        modifiers = [(m.type, m.operation, m.operand_type, m.solver) for m in positive.modifiers]
+        self.assertTrue(modifiers)
+        self.assertTrue(all(m[0] == "BOOLEAN" and m[2] == "COLLECTION" and m[3] == "EXACT" for m in modifiers))
+        # at shape key value 0 the evaluated positive is the sample again: closed, one piece, its genus
+        depsgraph = bpy.context.evaluated_depsgraph_get()
+        evaluated = positive.evaluated_get(depsgraph)
+        mesh = evaluated.to_mesh()
+        try:
+            edges = grab_array(mesh.edges, "vertices", np.int32, 2)
+            chi = len(mesh.vertices) - len(edges) + len(mesh.polygons)
+            self.assertEqual(chi, 2 - 2 * genus)
+            mesh.calc_loop_triangles()
+            faces = grab_array(mesh.loop_triangles, "vertices", np.int32, 3)
+            directed = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+            self.assertEqual(len(np.unique(directed, axis=0)), len(directed))  # closed and oriented
+        finally:
+            evaluated.to_mesh_clear()
+
+    def test_a_genus_n_mesh_gets_a_positive_and_its_negatives(self):
+        for sample, genus in (("bob_small", 1), ("eight", 2)):
+            with self.subTest(sample=sample):
+                obj = open_sample(sample)
+                before = snapshot(obj.data)
+                self.assertEqual(run_sphere(), {"FINISHED"})
+                self.check_pieces(sample, genus)
+                self.assertIsNone(obj.data.shape_keys)
+                self.assertEqual(snapshot(obj.data), before)
+
+    def test_a_failed_genus_n_run_adds_nothing(self):
+        obj = open_sample("double-torus-3-holes")  # genus 2 with holes: handle removal needs a closed surface
         before = snapshot(obj.data)
+        collections, objects = len(bpy.data.collections), len(bpy.data.objects)
         with self.assertRaises(RuntimeError) as raised:
             run_sphere()
-        self.assertIn("genus 1", str(raised.exception))
-        self.assertIsNone(obj.data.shape_keys)
+        self.assertIn("hole", str(raised.exception))
+        self.assertEqual((len(bpy.data.collections), len(bpy.data.objects)), (collections, objects))
         self.assertEqual(snapshot(obj.data), before)
 
     def test_one_refused_object_keeps_every_object_unchanged(self):
         spot = open_sample("spot")
-        bpy.ops.wm.append(filepath=os.path.join(OPTIONS.samples, "eight.blend", "Object", "eight"),
-                          directory=os.path.join(OPTIONS.samples, "eight.blend", "Object"), filename="eight")
-        eight = bpy.data.objects["eight"]
+        source = os.path.join(OPTIONS.samples, "double-torus-3-holes.blend", "Object")
+        bpy.ops.wm.append(filepath=os.path.join(source, "double-torus-3-holes"), directory=source,
+                          filename="double-torus-3-holes")
+        other = bpy.data.objects["double-torus-3-holes"]
         spot.select_set(True)
-        eight.select_set(True)
+        other.select_set(True)
+        collections = len(bpy.data.collections)
         with self.assertRaises(RuntimeError):
             run_sphere()
         self.assertIsNone(spot.data.shape_keys)
-        self.assertIsNone(eight.data.shape_keys)
+        self.assertIsNone(other.data.shape_keys)
+        self.assertEqual(len(bpy.data.collections), collections)
 
     def test_escape_adds_nothing_and_the_tick_adds_the_key(self):
-        for escape in (True, False):
-            with self.subTest(escape=escape):
-                obj = open_sample("spot")
+        for escape, sample in ((True, "spot"), (False, "spot"), (True, "eight")):
+            with self.subTest(escape=escape, sample=sample):
+                obj = open_sample(sample)
+                collections = len(bpy.data.collections)
                 stub = operator_stub(operator_class("sphere"))
                 stub._plans = stub._begin(bpy.context)
                 self.assertIsNotNone(stub._plans, stub.reports)
@@ -113,6 +157,7 @@ class SphericalEmbeddingTest(unittest.TestCase):
                 if escape:
                     self.assertEqual(outcome, {"CANCELLED"})
                     self.assertIsNone(obj.data.shape_keys)
+                    self.assertEqual(len(bpy.data.collections), collections)
                 else:
                     self.assertEqual(outcome, {"FINISHED"}, stub.reports)
                     self.check_sphere(obj)
@@ -135,6 +180,28 @@ class SphericalEmbeddingTest(unittest.TestCase):
             written = sorted(os.listdir(pieces))
             self.assertIn("spot.obj", written)
             self.assertIn("spot-sphere.obj", written)
-            refused = genusmap_cli("sphere", os.path.join(OPTIONS.meshes, "bob_small.ply"), "--out", out)
+            refused = genusmap_cli("sphere", os.path.join(OPTIONS.meshes, "double-torus-3-holes.off"), "--out", out)
             self.assertNotEqual(refused.returncode, 0)
-            self.assertIn("genus 1", refused.stderr)
+            self.assertIn("hole", refused.stderr)
+
+    def test_the_sphere_command_writes_the_pieces_of_a_genus_n_mesh(self):
+        with tempfile.TemporaryDirectory() as folder:
+            source = os.path.join(OPTIONS.meshes, "eight.off")
+            pieces = os.path.join(folder, "pieces")
+            result = genusmap_cli("sphere", source, "--out", pieces, "--json")
+            self.assertEqual(result.returncode, 0, result.stderr)
+            report = json.loads(result.stdout)
+            self.assertEqual(report["genus"], 2)
+            self.assertTrue(report["bijective"] and report["reconstruction"]["ok"])
+            self.assertEqual([p["role"] for p in report["pieces"]][0], "positive")
+            self.assertTrue(all(p["metrics"]["flipped"] == 0 for p in report["pieces"]))
+            written = sorted(os.listdir(pieces))
+            for stem in ("eight-positive", "eight-negative-1", "eight-negative-2"):
+                self.assertIn(stem + ".obj", written)
+                self.assertIn(stem + "-sphere.obj", written)
+            out = os.path.join(folder, "eight-spheres.blend")
+            result = genusmap_cli("sphere", source, "--out", out)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            self.assertIn("genus 2: 1 positive + 2 negatives", result.stdout)
+            bpy.ops.wm.open_mainfile(filepath=out)
+            self.check_pieces("eight", 2)

@@ -1,19 +1,28 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Spherical Embedding on Blender mesh objects: read, compute (never writes), then add the shape keys in one step.
+"""Spherical Embedding on Blender mesh objects: read, compute (never writes), then add the results in one step.
 
 ``read_sphere`` reads the mesh with mesh_io (main thread); ``compute_sphere`` (bpy-free, any thread) runs
-``genusmap.spherical_embedding`` and turns its positions into the shape key's float32 positions
-(``core.sphere_keys``); ``write_all`` checks that no mesh changed since it was read, then adds (or refreshes) the
-``Sphere`` shape key of every object, or raises having added none.
+``genusmap.spherical_embedding`` on a genus-0 mesh and turns its positions into the shape key's float32 positions
+(``core.sphere_keys``), or, for a genus-n mesh, removes its handles and maps the positive mesh and every negative mesh
+onto its own sphere (``core.sphere_pieces``); ``write_all`` checks that no mesh changed since it was read, then adds
+(or refreshes) the ``Sphere`` shape key of every genus-0 object and the collection of pieces of every genus-n one,
+or raises having added nothing.
+
+A genus-n object gets a collection ``<object> spheres``: the positive mesh ``<object> positive`` and the negatives
+``<object> negative <i>`` (in the sub-collections ``<object> difference parts`` and ``<object> union parts``, drawn as
+wire, hidden in renders), every piece with its own ``Sphere`` shape key and the object's transform, and Boolean
+modifiers on the positive (Union with the union parts, then Difference with the difference parts, Exact solver), so
+that at shape key value 0 the evaluated positive is the object again.
 """
 
 from dataclasses import dataclass
 
+import bpy
 import numpy as np
 
 from ..core import api
 from ..core import report as reporting
-from ..core import sphere_keys
+from ..core import sphere_keys, sphere_pieces
 from . import mesh_io, new_objects
 
 SHAPE_KEY = "Sphere"
@@ -29,6 +38,7 @@ class SpherePlan:
     result: dict = None  # the genusmap.spherical_embedding result, once computed
     positions: np.ndarray = None  # (n,3) float32 shape key positions
     stored_flips: int = 0  # triangles not positive in those float32 positions
+    pieces: list = None  # a genus-n mesh: its sphere_pieces.Piece list (positive first) instead of positions
 
 
 def read_sphere(obj, mode="conformal", holes="fill", iterations=None):
@@ -48,6 +58,12 @@ def compute_sphere(plan, progress=None):
     Raises ValueError / RuntimeError naming the object (a genus-n or non-orientable mesh, a split vertex, a map
     that is not a certified bijection); ``api.Cancelled`` when ``progress`` returns False."""
     arrays = plan.arrays
+    if sphere_pieces.genus(arrays.vertices, arrays.triangles) > 0:
+        options = {k: v for k, v in plan.options.items() if k != "holes"}
+        plan.result, plan.pieces = sphere_pieces.genus_n_pieces(arrays.vertices, arrays.triangles, plan.name,
+                                                                progress=progress, **options)
+        plan.stored_flips = sum(p.stored_flips for p in plan.pieces)
+        return plan.result
     try:
         result = api.spherical_embedding(arrays.vertices, arrays.triangles, progress=progress, **plan.options)
         result = reporting.polygon_findings(result, arrays.tri_polygon)
@@ -78,12 +94,12 @@ def write_all(plans):
     that none of the meshes changed since it was read; if one fails, the keys added so far are removed again."""
     for plan in plans:
         check_unchanged(plan)
-        if plan.positions is None:
+        if plan.positions is None and plan.pieces is None:
             raise RuntimeError(f"'{plan.name}': not computed yet")
     written = []
     try:
         for plan in plans:
-            written.append(write_key(plan))
+            written.append(write_pieces(plan, bpy.context.scene) if plan.pieces is not None else write_key(plan))
     except BaseException:
         for undo in reversed(written):
             undo()
@@ -117,8 +133,62 @@ def write_key(plan):
     return remove
 
 
+def write_pieces(plan, scene):
+    """Write one genus-n plan's collection of pieces (see the module's description); returns a function that
+    removes everything it added."""
+    added_objects, added_collections = [], []
+
+    def remove():
+        for obj in reversed(added_objects):
+            new_objects.remove_object(obj)
+        for collection in reversed(added_collections):
+            bpy.data.collections.remove(collection)
+
+    try:
+        top = bpy.data.collections.new(f"{plan.name} spheres")
+        added_collections.append(top)
+        scene.collection.children.link(top)
+        groups = {}
+        for role in ("union", "difference"):
+            if any(p.role == role for p in plan.pieces):
+                groups[role] = bpy.data.collections.new(f"{plan.name} {role} parts")
+                added_collections.append(groups[role])
+                top.children.link(groups[role])
+        objects = []
+        for index, piece in enumerate(plan.pieces):
+            label = f"{plan.name} positive" if index == 0 else f"{plan.name} negative {index}"
+            mesh = new_objects.new_mesh(label, piece.vertices, piece.faces.reshape(-1), np.full(len(piece.faces), 3))
+            obj = bpy.data.objects.new(label, mesh)
+            added_objects.append(obj)
+            obj.matrix_world = plan.obj.matrix_world.copy()
+            (top if index == 0 else groups[piece.role]).objects.link(obj)
+            new_objects.add_shape_key(obj, SHAPE_KEY, piece.key)
+            if index > 0:
+                obj.display_type = "WIRE"
+                obj.hide_render = True
+            objects.append(obj)
+        for role, operation in (("union", "UNION"), ("difference", "DIFFERENCE")):
+            if role in groups:
+                modifier = objects[0].modifiers.new(f"genusmap {role} parts", "BOOLEAN")
+                modifier.operation = operation
+                modifier.operand_type = "COLLECTION"
+                modifier.collection = groups[role]
+                modifier.solver = "EXACT"
+    except BaseException:
+        remove()
+        raise
+    return remove
+
+
 def report_lines(plan):
     """The report of one mapped object: the summary line, then the repairs and warnings."""
+    if plan.pieces is not None:
+        details = []
+        if plan.stored_flips:
+            details.append(("WARNING", f"{plan.name}: {plan.stored_flips} triangle(s) of the stored float32 shape "
+                                       "keys are not positive"))
+        summary = sphere_pieces.pieces_summary_line(plan.result, plan.pieces, plan.name)
+        return reporting.report_lines(summary, plan.result["removal"], plan.name, details)
     details = []
     if plan.stored_flips:
         details.append(("WARNING", f"{plan.name}: {plan.stored_flips} triangle(s) of the stored float32 shape key "

@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Spherical Embedding: a ``Sphere`` shape key that morphs each selected genus-0 mesh into its bijective sphere map.
+"""Spherical Embedding: a ``Sphere`` shape key that morphs each selected genus-0 mesh into its bijective sphere map;
+for a genus-n mesh, a collection of its positive mesh and n negative meshes, each with its own ``Sphere`` key, and
+Boolean modifiers on the positive that make the mesh again.
 
 Follows ``job.JobOperator`` (plan, compute in a worker thread with progress and Esc, write all or nothing, report).
 """
@@ -13,8 +15,10 @@ from . import job
 
 
 class GENUSMAP_OT_spherical_embedding(job.JobOperator, bpy.types.Operator):
-    """Map each selected genus-0 mesh onto a sphere without folds and add it as the shape key 'Sphere' (centred on \
-the object, radius its RMS distance from the centre): scrubbing the key morphs the object into its sphere"""
+    """Map each selected mesh onto spheres without folds: a genus-0 mesh gets the shape key 'Sphere' (centred on the \
+object, radius its RMS distance from the centre); a closed genus-n mesh gets a collection '<object> spheres' with its \
+handles removed: a positive mesh and one negative mesh per handle, each with its own 'Sphere' key, and Boolean \
+modifiers on the positive that make the object again"""
 
     bl_idname = "object.genusmap_spherical_embedding"
     bl_label = "Spherical Embedding"
@@ -41,7 +45,7 @@ the object, radius its RMS distance from the centre): scrubbing the key morphs t
     )
 
     run_name = "Spherical Embedding"
-    others_verb = "given a Sphere shape key"
+    others_verb = "given their spheres"
 
     @classmethod
     def poll(cls, context):

@@ -185,5 +185,6 @@ class VIEW3D_PT_genusmap_sphere(bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         layout.operator(GENUSMAP_OT_spherical_embedding.bl_idname, icon="SPHERE")
-        draw_wrapped(layout, "Genus-0 objects: adds the shape key 'Sphere'; Esc cancels", "INFO",
+        draw_wrapped(layout, "Genus 0: adds the shape key 'Sphere'. Genus n: a collection of n + 1 pieces with "
+                     "their spheres and Boolean modifiers; Esc cancels", "INFO",
                      label_width(context))

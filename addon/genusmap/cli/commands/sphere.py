@@ -1,26 +1,32 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""genusmap sphere INPUT --out OUT.blend|DIR: map every genus-0 mesh onto a sphere, bijectively."""
+"""genusmap sphere INPUT --out OUT.blend|DIR: map every mesh onto spheres, bijectively: a genus-0 mesh onto one, a
+genus-n mesh as a positive mesh and n negative meshes (its handles removed) onto n + 1."""
 
 import os
+from dataclasses import dataclass
 
 import numpy as np
 
 from ... import jsonutil
 from ...core import api
 from ...core import report as reporting
-from ...core import sphere_keys
+from ...core import sphere_keys, sphere_pieces
 from .. import inputs, outputs
 from ..errors import CommandError
 
 NAME = "sphere"
-HELP = "map genus-0 meshes onto spheres: a .blend with a 'Sphere' shape key per mesh, or OBJ files"
+HELP = "map meshes onto spheres (genus n: n + 1 pieces): a .blend with 'Sphere' shape keys, or OBJ files"
 DESCRIPTION = (
     "Map every mesh of INPUT (a mesh file .obj .off .ply .stl, or a .blend: every mesh object) onto a sphere with "
     "no folds (every triangle positively oriented, spherical areas summing to 4 pi: checked on every result). "
     "OUT.blend gets one object per mesh with the shape key 'Sphere' (centred on the mesh, radius its RMS distance "
     "from the centre); OUT as a folder gets, per mesh, NAME.obj (its polygons as read) and NAME-sphere.obj (the "
-    "same polygons on the unit sphere), and report.json. Genus-0 meshes only; holes are closed for the map unless "
-    "--refuse-holes. Nothing is written if any mesh fails; the exit code is then non-zero with a one-line reason."
+    "same polygons on the unit sphere), and report.json. A closed genus-n mesh has its handles removed first: a "
+    "genus-0 positive mesh and one genus-0 negative mesh per handle, each mapped onto its own sphere; OUT.blend then "
+    "gets the mesh, a collection 'NAME spheres' with the pieces (each with its 'Sphere' key) and Boolean modifiers "
+    "on the positive that make the mesh again, and a folder gets NAME-positive.obj, NAME-negative-I.obj and their "
+    "-sphere.obj versions. Holes of a genus-0 mesh are closed for the map unless --refuse-holes. Nothing is written "
+    "if any mesh fails; the exit code is then non-zero with a one-line reason."
 )
 
 
@@ -41,32 +47,50 @@ def _options(args):
     return dict(mode=args.mode, holes="refuse" if args.refuse_holes else "fill", iterations=args.iterations)
 
 
+@dataclass
+class Entry:
+    """One mapped mesh: its polygons as read and either one sphere map or its genus-n pieces."""
+    name: str
+    V: np.ndarray
+    loops: np.ndarray
+    sizes: np.ndarray
+    result: dict
+    positions: np.ndarray = None  # genus 0: the Sphere shape key positions (float32)
+    flips: int = 0
+    pieces: list = None  # genus n: sphere_pieces.Piece list, the positive first
+
+
 def _sphere_mesh_file(path, options):
-    """[(name, V, loop_vertices, polygon_sizes, result, shape_key_positions, stored_flips)] for a mesh file."""
+    """[Entry] for a mesh file."""
     try:
         V, loop_vertices, sizes = api.read_polygons(path)
         _, F, tri_polygon = api.read_mesh(path, polygons=True)
+        name = os.path.splitext(os.path.basename(path))[0]
+        usable = sizes >= 3
+        if not usable.all():
+            loop_vertices, sizes = loop_vertices[np.repeat(usable, sizes)], sizes[usable]
+        if sphere_pieces.genus(V, F) > 0:
+            genus_options = {k: v for k, v in options.items() if k != "holes"}
+            result, pieces = sphere_pieces.genus_n_pieces(V, F, name, **genus_options)
+            return [Entry(name, V, loop_vertices, sizes, result, flips=sum(p.stored_flips for p in pieces),
+                          pieces=pieces)]
         result = api.spherical_embedding(V, F, **options)
         result = reporting.polygon_findings(result, tri_polygon)
-        name = os.path.splitext(os.path.basename(path))[0]
         if not result["bijective"]:
             raise RuntimeError("the sphere map is not a certified bijection: " + "; ".join(
                 w["message"] for w in result["warnings"] if w["kind"] == "sphere_not_bijective"))
         positions, flips = sphere_keys.sphere_key_positions(V, result, name)
     except (ValueError, OSError, RuntimeError) as error:
         raise CommandError(inputs.prefixed(path, error)) from error
-    usable = sizes >= 3
-    if not usable.all():
-        loop_vertices, sizes = loop_vertices[np.repeat(usable, sizes)], sizes[usable]
-    return [(name, V, loop_vertices, sizes, result, positions, flips)]
+    return [Entry(name, V, loop_vertices, sizes, result, positions, flips)]
 
 
 def _sphere_blend_file(path, options):
-    """(plans, parts) for every mesh object of a .blend; nothing written."""
+    """(plans, [Entry]) for every mesh object of a .blend; nothing written."""
     from ...blender import spheres
 
     objects = inputs.blend_mesh_objects(path, object_mode=True)
-    plans, parts = [], []
+    plans, entries = [], []
     base = os.path.basename(path)
     for obj in objects:
         try:
@@ -75,8 +99,9 @@ def _sphere_blend_file(path, options):
         except (ValueError, RuntimeError) as error:
             raise CommandError(inputs.prefixed(f"{base}:{obj.name}", error)) from error
         plans.append(plan)
-        parts.append((obj.name, *inputs.mesh_polygons(obj.data), plan.result, plan.positions, plan.stored_flips))
-    return plans, parts
+        entries.append(Entry(obj.name, *inputs.mesh_polygons(obj.data), plan.result, plan.positions,
+                             plan.stored_flips, plan.pieces))
+    return plans, entries
 
 
 def _unit_sphere_positions(V, result):
@@ -86,32 +111,67 @@ def _unit_sphere_positions(V, result):
     return P
 
 
-def _write_folder(folder, parts, records):
+def _stem(name):
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name)
+
+
+def _write_folder(folder, entries, records):
     os.makedirs(folder, exist_ok=True)
     no_seams = np.zeros((0, 2), dtype=np.int64)
-    for name, V, loops, sizes, result, _, _ in parts:
-        stem = "".join(c if c.isalnum() or c in "-_." else "_" for c in name)
-        outputs.write_obj(os.path.join(folder, stem + ".obj"), [(name, V, loops, sizes, no_seams)])
+
+    def write_pair(stem, V, loops, sizes, sphere):
+        outputs.write_obj(os.path.join(folder, stem + ".obj"), [(stem, V, loops, sizes, no_seams)])
         outputs.write_obj(os.path.join(folder, stem + "-sphere.obj"),
-                          [(name + "-sphere", _unit_sphere_positions(V, result), loops, sizes, no_seams)])
+                          [(stem + "-sphere", _unit_sphere_positions(V, sphere), loops, sizes, no_seams)])
+
+    for entry in entries:
+        if entry.pieces is None:
+            write_pair(_stem(entry.name), entry.V, entry.loops, entry.sizes, entry.result)
+            continue
+        for index, piece in enumerate(entry.pieces):
+            stem = _stem(entry.name) + ("-positive" if index == 0 else f"-negative-{index}")
+            write_pair(stem, piece.vertices, piece.faces.reshape(-1), np.full(len(piece.faces), 3), piece.sphere)
     outputs.write_text(os.path.join(folder, "report.json"),
                        lambda stream: stream.write(jsonutil.dumps(records, indent=2) + "\n"))
 
 
-def _new_blend_with_spheres(parts):
-    """Replace Blender's main file by an empty scene holding one object per part, each with its Sphere key."""
+def _new_blend_with_spheres(entries):
+    """Replace Blender's main file by an empty scene holding one object per mesh: with its Sphere key (genus 0), or
+    with the collection of its pieces (genus n)."""
     import bpy
 
     from ...blender import new_objects, spheres
 
     bpy.ops.wm.read_homefile(use_empty=True)
-    for name, V, loops, sizes, _, positions, _ in parts:
+    for entry in entries:
         try:
-            obj = new_objects.new_mesh_object(bpy.context.scene, name, V, loops, sizes)
-            centre, _ = new_objects.local_frame(V, name)  # the mesh holds V - centre; so does its key
-            new_objects.add_shape_key(obj, spheres.SHAPE_KEY, np.asarray(positions, dtype=np.float64) - centre)
+            obj = new_objects.new_mesh_object(bpy.context.scene, entry.name, entry.V, entry.loops, entry.sizes)
+            centre, _ = new_objects.local_frame(entry.V, entry.name)  # the mesh holds V - centre; so do the keys
+            if entry.pieces is None:
+                new_objects.add_shape_key(obj, spheres.SHAPE_KEY, np.asarray(entry.positions, dtype=np.float64) - centre)
+                continue
+            local = [sphere_pieces.Piece(p.role, p.vertices - centre, p.faces,
+                                         (np.asarray(p.key, dtype=np.float64) - centre).astype(np.float32),
+                                         p.stored_flips, p.sphere) for p in entry.pieces]
+            plan = spheres.SpherePlan(obj=obj, name=entry.name, arrays=None, options={}, counts=None,
+                                      result=entry.result, pieces=local)
+            spheres.write_pieces(plan, bpy.context.scene)
         except ValueError as error:
             raise CommandError(str(error)) from error
+
+
+def pieces_record(name, path, out, entry):
+    """The JSON record of a genus-n mesh: the removal's report and each piece's sphere certificate and metrics."""
+    removal = entry.result["removal"]
+    handles = [{k: v for k, v in h.items() if k != "loop"} for h in removal["handles"]]
+    pieces = [{"role": p.role, "vertices": len(p.vertices), "faces": len(p.faces),
+               "bijective": p.sphere["bijective"], "metrics": p.sphere["metrics"], "stored_flips": p.stored_flips}
+              for p in entry.pieces]
+    return jsonutil.to_jsonable({
+        "name": name, "path": os.path.abspath(path), "output": os.path.abspath(out), "genus": removal["genus"],
+        "bijective": entry.result["bijective"], "stored_flips": entry.flips, "kinds": removal["kinds"],
+        "reconstruction": removal["reconstruction"], "handles": handles, "pieces": pieces,
+        "repairs": removal["repairs"], "warnings": removal["warnings"], "timings": removal["timings"]})
 
 
 def result_record(name, path, out, result, flips):
@@ -139,33 +199,38 @@ def run(args, out):
     options = _options(args)
     try:
         if kind == "blend":
-            plans, parts = _sphere_blend_file(args.path, options)
-            names = [f"{os.path.basename(args.path)}:{part[0]}" for part in parts]
+            plans, entries = _sphere_blend_file(args.path, options)
+            names = [f"{os.path.basename(args.path)}:{entry.name}" for entry in entries]
         else:
-            plans, parts = None, _sphere_mesh_file(args.path, options)
+            plans, entries = None, _sphere_mesh_file(args.path, options)
             names = [os.path.basename(args.path)]
     except inputs.InputError as error:
         raise CommandError(str(error)) from error
 
-    records = [result_record(name, args.path, args.out, part[4], part[6]) for name, part in zip(names, parts)]
+    records = [result_record(name, args.path, args.out, e.result, e.flips) if e.pieces is None
+               else pieces_record(name, args.path, args.out, e) for name, e in zip(names, entries)]
     if to_blend:
         if plans is not None:
             from ...blender import spheres
 
             spheres.write_all(plans)
         else:
-            _new_blend_with_spheres(parts)
+            _new_blend_with_spheres(entries)
         outputs.save_blend(args.out)
     else:
-        _write_folder(args.out, parts, records)
+        _write_folder(args.out, entries, records)
 
     if args.json:
         out.write(jsonutil.dumps(records[0] if len(records) == 1 else records, indent=2) + "\n")
     else:
         lines = []
-        for name, part in zip(names, parts):
-            lines.extend(reporting.console_lines(reporting.report_lines(
-                sphere_keys.sphere_summary_line(part[4], name, part[6]), part[4], name)))
+        for name, entry in zip(names, entries):
+            if entry.pieces is None:
+                summary, findings = sphere_keys.sphere_summary_line(entry.result, name, entry.flips), entry.result
+            else:
+                summary = sphere_pieces.pieces_summary_line(entry.result, entry.pieces, name)
+                findings = entry.result["removal"]
+            lines.extend(reporting.console_lines(reporting.report_lines(summary, findings, name)))
         lines.append(f"wrote {args.out}")
         out.write("\n".join(lines) + "\n")
     return 0
