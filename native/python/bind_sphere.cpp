@@ -109,6 +109,7 @@ py::dict removal_dict(const HandleRemovalResult& r, const Mesh& mesh) {
   out["positive_origin"] = input_vertices(r.positive_origin, mesh);
   out["negative_origin"] = origins;
   out["genus"] = r.genus;
+  out["overlapping"] = r.overlapping;
   py::dict rec;
   rec["computed"] = r.reconstruction.computed;
   rec["ok"] = r.reconstruction.ok;

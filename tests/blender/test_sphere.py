@@ -115,6 +115,24 @@ class SphericalEmbeddingTest(unittest.TestCase):
                 self.assertIsNone(obj.data.shape_keys)
                 self.assertEqual(snapshot(obj.data), before)
 
+    def test_overlapping_parts_get_one_modifier_per_run(self):
+        """A coarse 2x2 hole grid: later loops run over earlier caps, so the parts are undone in reverse order."""
+        import shapes
+
+        bpy.ops.wm.read_homefile(use_empty=True)
+        V, F = shapes.voxel_triangles(shapes.hole_grid_cells(2, 2))
+        mesh = bpy.data.meshes.new("grid")
+        mesh.from_pydata(V.tolist(), [], F.tolist())
+        obj = bpy.data.objects.new("grid", mesh)
+        bpy.context.scene.collection.objects.link(obj)
+        obj.select_set(True)
+        bpy.context.view_layer.objects.active = obj
+        self.assertEqual(run_sphere(), {"FINISHED"})
+        self.check_pieces("grid", 4)
+        # one modifier per run of parts, in reverse order of removal, each with its numbered collection
+        names = [m.collection.name for m in bpy.data.objects["grid positive"].modifiers]
+        self.assertTrue(all(name.split()[-1].isdigit() for name in names), names)
+
     def test_a_failed_genus_n_run_adds_nothing(self):
         obj = open_sample("double-torus-3-holes")  # genus 2 with holes: handle removal needs a closed surface
         before = snapshot(obj.data)

@@ -107,12 +107,21 @@ def test_hole_grids(columns, rows, factor):
     assert {h["kind"] for h in result["handles"]} <= {"difference", "union"}
 
 
-@pytest.mark.parametrize("cells, genus", [(("lattice", 2), 28), (("grid", 10), 100), (("refined grid", 7), 49)])
-@pytest.mark.xfail(strict=True, raises=RuntimeError, reason="the last few handles of a crowded genus 28-100 mesh: "
-                   "their loops run between caps where no strip is an annulus")
+def test_genus_100():
+    """A 10x10 hole grid, a voxel between holes: cut bars merge holes, so late loops must run over earlier caps
+    (overlapping parts, undone in reverse order) and the reconstruction still has genus 100."""
+    V, F = shapes.voxel_triangles(shapes.hole_grid_cells(10, 10))
+    result = genusmap.remove_handles(V, F)
+    check_removal(V, F, result, 100)
+    assert result["overlapping"]
+
+
+@pytest.mark.parametrize("cells, genus", [(("lattice", 2), 28), (("refined grid", 7), 49)])
+@pytest.mark.xfail(strict=True, raises=RuntimeError, reason="the last handle of a crowded voxel lattice or plate: "
+                   "every cap of its loop crosses its own strip")
 def test_crowded_high_genus(cells, genus):
     kind, n = cells
-    grid = {"lattice": lambda: shapes.lattice_cells(n), "grid": lambda: shapes.hole_grid_cells(n, n),
+    grid = {"lattice": lambda: shapes.lattice_cells(n),
             "refined grid": lambda: shapes.hole_grid_cells(n, n, factor=2)}[kind]()
     V, F = shapes.voxel_triangles(grid)
     check_removal(V, F, genusmap.remove_handles(V, F), genus)

@@ -11,7 +11,8 @@ or raises having added nothing.
 A genus-n object gets a collection ``<object> spheres``: the positive mesh ``<object> positive`` and the negatives
 ``<object> negative <i>`` (in the sub-collections ``<object> difference parts`` and ``<object> union parts``, drawn as
 wire, hidden in renders), every piece with its own ``Sphere`` shape key and the object's transform, and Boolean
-modifiers on the positive (Union with the union parts, then Difference with the difference parts, Exact solver), so
+modifiers on the positive (Union with the union parts, then Difference with the difference parts, Exact solver; where
+parts overlap earlier ones, one modifier per run of parts in reverse order of removal, see ``modifier_runs``), so
 that at shape key value 0 the evaluated positive is the object again.
 """
 
@@ -133,6 +134,23 @@ def write_key(plan):
     return remove
 
 
+def modifier_runs(plan):
+    """The negatives (piece indices) grouped for the positive's Boolean modifiers, in the order they apply: all
+    union parts, then all difference parts, when the parts do not overlap; otherwise the parts undone in reverse
+    order of removal, consecutive parts of one kind sharing a modifier."""
+    pieces = plan.pieces
+    if not plan.result["removal"]["overlapping"]:
+        runs = [[i for i in range(1, len(pieces)) if pieces[i].role == role] for role in ("union", "difference")]
+        return [run for run in runs if run]
+    runs = []
+    for index in range(len(pieces) - 1, 0, -1):
+        if runs and pieces[runs[-1][0]].role == pieces[index].role:
+            runs[-1].append(index)
+        else:
+            runs.append([index])
+    return runs
+
+
 def write_pieces(plan, scene):
     """Write one genus-n plan's collection of pieces (see the module's description); returns a function that
     removes everything it added."""
@@ -148,12 +166,17 @@ def write_pieces(plan, scene):
         top = bpy.data.collections.new(f"{plan.name} spheres")
         added_collections.append(top)
         scene.collection.children.link(top)
-        groups = {}
-        for role in ("union", "difference"):
-            if any(p.role == role for p in plan.pieces):
-                groups[role] = bpy.data.collections.new(f"{plan.name} {role} parts")
-                added_collections.append(groups[role])
-                top.children.link(groups[role])
+        groups = []  # (collection, operation) in the order the positive's modifiers apply them
+        group_of = {}  # piece index -> its collection
+        for run in modifier_runs(plan):
+            role = plan.pieces[run[0]].role
+            label = f"{plan.name} {role} parts" + (f" {len(groups) + 1}" if plan.result["removal"]["overlapping"]
+                                                    else "")
+            collection = bpy.data.collections.new(label)
+            added_collections.append(collection)
+            top.children.link(collection)
+            groups.append((collection, "UNION" if role == "union" else "DIFFERENCE"))
+            group_of.update((index, collection) for index in run)
         objects = []
         for index, piece in enumerate(plan.pieces):
             label = f"{plan.name} positive" if index == 0 else f"{plan.name} negative {index}"
@@ -161,19 +184,18 @@ def write_pieces(plan, scene):
             obj = bpy.data.objects.new(label, mesh)
             added_objects.append(obj)
             obj.matrix_world = plan.obj.matrix_world.copy()
-            (top if index == 0 else groups[piece.role]).objects.link(obj)
+            (top if index == 0 else group_of[index]).objects.link(obj)
             new_objects.add_shape_key(obj, SHAPE_KEY, piece.key)
             if index > 0:
                 obj.display_type = "WIRE"
                 obj.hide_render = True
             objects.append(obj)
-        for role, operation in (("union", "UNION"), ("difference", "DIFFERENCE")):
-            if role in groups:
-                modifier = objects[0].modifiers.new(f"genusmap {role} parts", "BOOLEAN")
-                modifier.operation = operation
-                modifier.operand_type = "COLLECTION"
-                modifier.collection = groups[role]
-                modifier.solver = "EXACT"
+        for collection, operation in groups:
+            modifier = objects[0].modifiers.new(collection.name, "BOOLEAN")
+            modifier.operation = operation
+            modifier.operand_type = "COLLECTION"
+            modifier.collection = collection
+            modifier.solver = "EXACT"
     except BaseException:
         remove()
         raise

@@ -365,7 +365,8 @@ def remove_handles(V, F, prefer_tunnels=True, poisson=True, reconstruction=True,
     fans). A part encloses air (``"difference"``: a tunnel's plug, filling the hole) or material (``"union"``: a cut
     tube), told by its signed volume. O and every part are checked: closed, manifold, genus 0, outward oriented, free
     of self-intersections (CGAL); caps that fail are lowered, and a handle whose caps still fail waits for the next
-    round's loops. With ``reconstruction`` the Booleans (CGAL corefinement, exact constructions) are run and the
+    round's loops (tunnel and handle loops first in turn; after two idle rounds loops may cross earlier caps, after
+    two more the component is midpoint-subdivided, reported as a repair). With ``reconstruction`` the Booleans (CGAL corefinement, exact constructions) are run and the
     result's genus and its sampled symmetric Hausdorff distance to S checked (at most 0.5% of the diagonal).
 
     Returns a dict: ``positive`` (V (n,3) float64, F (m,3) int32) in input units; ``negatives`` [(V, F), ...];
@@ -373,7 +374,9 @@ def remove_handles(V, F, prefer_tunnels=True, poisson=True, reconstruction=True,
     (input vertices), ``loop_kind, kind, strip_faces, growth_distance, smoothed_faces, rim_vertices, cap_vertices,
     bulge, rim_dihedral, fan_rim_dihedral``: the mean angle in radians between surface and cap normals across the
     caps' rims, for these caps and for flat fans on the same rims); ``positive_origin`` (n,) and ``negative_origin``
-    [(k,), ...]: the input vertex each piece vertex is (-1: a cap vertex); ``genus``; ``reconstruction``
+    [(k,), ...]: the input vertex each piece vertex is (-1: a cap vertex); ``genus``; ``overlapping``: some part
+    runs over the caps of an earlier round (where no loop off them was left), so S is O with the parts undone in
+    reverse order rather than (O ∪ unions) − differences; ``reconstruction``
     (``computed, ok, error, genus, hausdorff, hausdorff_ratio``); ``repairs, warnings, timings``. Raises ValueError
     for bad arrays and for a component with holes or one that is not orientable; RuntimeError naming the component
     when some handle cannot be removed; ``Cancelled`` when ``progress`` returns False.

@@ -20,6 +20,7 @@ class Piece:
     key: np.ndarray  # (n,3) float32 sphere positions (centred on the piece, its RMS radius)
     stored_flips: int  # triangles not positive in those float32 positions
     sphere: dict  # the spherical_embedding result of the piece
+    mode: str = "conformal"  # the mode its sphere was mapped in
 
 
 def genus(V, F):
@@ -43,9 +44,18 @@ def genus_n_pieces(V, F, name, mode="conformal", iterations=None, progress=None)
         raise RuntimeError(f"'{name}': a piece's sphere map is not a certified bijection")
     roles = ["positive"] + list(removal["kinds"])
     pieces = []
-    for role, (PV, PF), sphere in zip(roles, [removal["positive"]] + list(removal["negatives"]), result["spheres"]):
+    for index, (role, (PV, PF)) in enumerate(zip(roles, [removal["positive"]] + list(removal["negatives"]))):
+        sphere = result["spheres"][index]
         key, flips = sphere_keys.sphere_key_positions(PV, sphere, name)
-        pieces.append(Piece(role, PV, PF, key, flips, sphere))
+        used = mode
+        if flips and mode != "area_balanced":
+            # a triangle too thin for the float32 key at the piece's place: the area-balanced map spreads it
+            again = api.spherical_embedding(PV, PF, mode="area_balanced", iterations=iterations)
+            again_key, again_flips = sphere_keys.sphere_key_positions(PV, again, name)
+            if again["bijective"] and again_flips < flips:
+                sphere, key, flips, used = again, again_key, again_flips, "area_balanced"
+                result["spheres"][index] = again
+        pieces.append(Piece(role, PV, PF, key, flips, sphere, used))
     return result, pieces
 
 

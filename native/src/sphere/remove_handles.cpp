@@ -324,15 +324,20 @@ bool intersects(const Working& surface, const TriangleSurface& others) {
 }
 
 // One round on the working surface: loops, strips clear of each other, caps; the surface with them removed.
-int remove_round(Working& w, const TriangleSurface& others, int component, int round,
+int remove_round(Working& w, const TriangleSurface& others, int component, int round, bool through_caps,
                  const HandleRemovalOptions& options, std::vector<Part>& parts, std::vector<std::string>& failures,
-                 Findings& findings) {
+                 Findings& findings, bool& crossed_caps) {
   const SurfaceGraph graph = build_surface_graph(w.V, w.F);
   const auto crosses = [&](const Working& surface) { return intersects(surface, others); };
-  // loops keep off caps and their rims (a loop through a rim would grow its strip into the cap's faces)
-  std::vector<char> near_cap(w.capped.begin(), w.capped.end());
+  // loops keep off caps and their rims (a loop through a rim would grow its strip into the cap's faces), unless
+  // `through_caps`: where handles are left that no loop off the caps can cut (a bar cut off between two holes makes
+  // its caps part of the merged hole's wall), loops and strips may run over earlier caps; the parts then overlap
+  // earlier ones and make S again only undone in reverse order
+  const std::vector<char> no_caps(w.capped.size(), 0);
+  const std::vector<char>& capped = through_caps ? no_caps : w.capped;
+  std::vector<char> near_cap(capped.begin(), capped.end());
   for (Eigen::Index f = 0; f < w.F.rows(); ++f)
-    if (w.capped[w.F(f, 0)] || w.capped[w.F(f, 1)] || w.capped[w.F(f, 2)])
+    if (capped[w.F(f, 0)] || capped[w.F(f, 1)] || capped[w.F(f, 2)])
       for (int c = 0; c < 3; ++c) near_cap[w.F(f, c)] = 1;
   std::vector<char> blocked_edges(static_cast<size_t>(graph.edge_count()), 0);
   for (int e = 0; e < graph.edge_count(); ++e)
@@ -346,7 +351,7 @@ int remove_round(Working& w, const TriangleSurface& others, int component, int r
   add_timings(findings.timings, loops.timings);
 
   Stopwatch clock(findings.timings);
-  std::vector<char> taken(w.capped.begin(), w.capped.end());
+  std::vector<char> taken(capped.begin(), capped.end());
   std::vector<Accepted> accepted;
   for (HandleLoop& loop : loops.loops) {
     if (std::any_of(loop.vertices.begin(), loop.vertices.end(), [&](int v) { return taken[v] || near_cap[v]; }))
@@ -400,7 +405,7 @@ int remove_round(Working& w, const TriangleSurface& others, int component, int r
       if (narrower > 0) {
         StripOptions strip_options = options.strip;
         strip_options.growth_steps *= std::pow(0.5, narrower);
-        HandleStrip strip = grow_handle_strip(w.V, w.F, graph, a.loop.vertices, w.capped, strip_options, &why);
+        HandleStrip strip = grow_handle_strip(w.V, w.F, graph, a.loop.vertices, capped, strip_options, &why);
         if (strip.faces.empty() || strip.faces == a.strip.faces) continue;
         a.strip = std::move(strip);
       }
@@ -440,6 +445,9 @@ int remove_round(Working& w, const TriangleSurface& others, int component, int r
   }
   if (chosen.empty()) return 0;
   accepted = std::move(chosen);
+  for (const Accepted& a : accepted)
+    for (int f : a.strip.faces)
+      for (int c = 0; c < 3; ++c) crossed_caps = crossed_caps || w.capped[w.F(f, c)];
   std::fill(in_strip.begin(), in_strip.end(), 0);
   for (const Accepted& a : accepted)
     for (int f : a.strip.faces) in_strip[f] = 1;
@@ -565,14 +573,22 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
     Working& w = positives[c];
     std::vector<std::string> failures;
     int left = genus[c], idle = 0, subdivisions = 0;
+    bool through_caps = false;
     const size_t first_part = parts.size();
-    for (int round = 0; round < options.max_rounds && left > 0; ++round) {
+    // rounds go on while they remove handles (at most the genus plus the idle rounds between subdivisions)
+    const int max_rounds = genus[c] + 2 * (options.max_subdivisions + 2);
+    for (int round = 0; round < max_rounds && left > 0 && idle < 2; ++round) {
       report_progress(options.progress, (c + (genus[c] - left) / double(genus[c])) / components, "removing handles");
-      const int removed = remove_round(w, others, c, round, options, parts, failures, result.findings);
+      const int removed = remove_round(w, others, c, round, through_caps, options, parts, failures, result.findings,
+                                       result.overlapping);
       left -= removed;
       idle = removed > 0 ? 0 : idle + 1;
-      // two rounds without progress (tunnel loops first, then handle loops): the mesh is too coarse for the strips
-      if (idle == 2 && subdivisions < options.max_subdivisions) {
+      // two rounds without progress (tunnel loops first, then handle loops): loops may cross earlier caps from now
+      // on; two more: the mesh is too coarse for the strips
+      if (idle == 2 && !through_caps) {
+        through_caps = true;
+        idle = 0;
+      } else if (idle == 2 && subdivisions < options.max_subdivisions) {
         w = subdivide(w);
         // the parts taken so far are split the same way, so that their caps and rims stay the same triangles, to
         // the bit, as the positive mesh's (the Booleans then meet coincident faces, not near-coincident ones)
@@ -586,6 +602,7 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
         idle = 0;
       }
     }
+    if (left > 0 && idle < 2) failures.insert(failures.begin(), "the rounds ran out: " + std::to_string(max_rounds));
     if (subdivisions > 0)
       result.findings.repairs.push_back(
           {"subdivided_for_strips", subdivisions, c,

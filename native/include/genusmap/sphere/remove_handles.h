@@ -43,7 +43,6 @@ struct HandleRemovalOptions {
   StripOptions strip;
   bool poisson = true;         ///< Poisson-stitched caps; false: flat cones (a centroid fan), for comparison
   bool reconstruction = true;  ///< check (O ∪ unions) − differences against S (genus, Hausdorff)
-  int max_rounds = 20;         ///< rounds of loop finding per component
   int max_subdivisions = 3;    ///< midpoint subdivisions of a component whose strips cannot be grown (two idle rounds)
   Progress progress;
 
@@ -89,6 +88,9 @@ struct HandleRemovalResult {
   /// per mesh vertex: 0 if it lies on O, i + 1 if only on N_i (a vertex inside a strip); and its row there
   VectorXi vertex_piece, vertex_row;
   int genus = 0;  ///< of S (all components)
+  /// Some part runs over the caps of an earlier round's parts (where no loop off the caps was left): S is then
+  /// O with the parts undone in reverse order (each a union or a difference), not (O ∪ unions) − differences.
+  bool overlapping = false;
   Reconstruction reconstruction;
   Findings findings;
 };
