@@ -130,7 +130,9 @@ def test_the_conformal_map_is_centred_and_near_conformal_on_spot(meshes):
     assert result["metrics"]["quasi_conformal_mean"] < 1.2
 
 
-@pytest.mark.xfail(strict=True, reason="spot's conformal sphere map reaches a quasi-conformal mean of 1.15, not 1.05")
+@pytest.mark.xfail(strict=True, reason="spot's conformal sphere map reaches a quasi-conformal mean of 1.14 (1.126 "
+                   "after 1000 sweeps, the conformal energy converged; the BFF disk map of punctured spot is 1.21 "
+                   "itself), not 1.05")
 def test_the_conformal_map_of_spot_reaches_quasi_conformal_1_05(meshes):
     V, F = genusmap.read_mesh(meshes / "spot.obj")
     assert genusmap.spherical_embedding(V, F)["metrics"]["quasi_conformal_mean"] <= 1.05

@@ -110,9 +110,10 @@ RowMatrixX3d settle(const SpherePiece& piece, RowMatrixX3d P, const Eigen::Vecto
   return P;
 }
 
-enum class StartKind { stereographic, cylinder, progressive };
+enum class StartKind { conformal, stereographic, cylinder, progressive };
 
-// The start of the map: in conformal mode the stereographic (conformal) start, or, if it does not certify (a long
+// The start of the map: in conformal mode the conformal (BFF) stereographic start, else the circle one, or, if neither
+// certifies (a long
 // shape's ends crowded below float32 or double precision), the cylinder start, then the progressive
 // (coarse-to-fine) one, which no number of limbs crowds; in area-balanced mode whichever of the first two certified
 // starts has the lower symmetric Dirichlet energy, else the progressive one (its triangles are only as round as
@@ -130,7 +131,9 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
   auto make = [&](StartKind kind, int puncture, std::array<int, 2> poles) {
     Candidate c;
     try {
-      if (kind == StartKind::stereographic)
+      if (kind == StartKind::conformal)
+        c.P = conformal_stereographic_start(piece.V, piece.F, graph, puncture);
+      else if (kind == StartKind::stereographic)
         c.P = stereographic_start(piece.V, piece.F, graph, puncture);
       else if (kind == StartKind::cylinder)
         c.P = cylinder_start(piece.V, piece.F, graph, poles);
@@ -143,14 +146,16 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
     }
     c.P = settle(piece, std::move(c.P), weight, c.mobius);
     c.bijective = certified(piece.F, c.P);
-    c.puncture = kind == StartKind::stereographic ? puncture : poles[0];
+    c.puncture = kind == StartKind::stereographic || kind == StartKind::conformal ? puncture : poles[0];
     if (c.bijective && options.mode == SphereMode::area_balanced)
       c.energy = sphere_map_energy(piece.V, piece.F, c.P, SphereEnergy::symmetric_dirichlet);
     return c;
   };
   const std::array<int, 2> ends = farthest_pair(graph, piece.F(0, 0));
   std::vector<Candidate> tried;
-  tried.push_back(make(StartKind::stereographic, choose_puncture(piece.V, piece.F, graph), ends));
+  const int puncture = choose_puncture(piece.V, piece.F, graph);
+  if (options.mode == SphereMode::conformal) tried.push_back(make(StartKind::conformal, puncture, ends));
+  if (tried.empty() || !tried.back().bijective) tried.push_back(make(StartKind::stereographic, puncture, ends));
   if (!tried.back().bijective || options.mode == SphereMode::area_balanced)
     tried.push_back(make(StartKind::cylinder, -1, ends));
   bool any = false;

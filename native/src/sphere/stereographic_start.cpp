@@ -10,6 +10,7 @@
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/shortest_paths.h"
 #include "genusmap/sphere/punctured_surface.h"
+#include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/fixed_boundary_map.h"
 
 namespace genusmap {
@@ -62,23 +63,57 @@ int choose_puncture(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<co
   return best;
 }
 
-RowMatrixX3d stereographic_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                                 const SurfaceGraph& graph, int puncture) {
+namespace {
+
+struct PuncturedDisk {
+  PuncturedSurface disk;
+  SurfaceGraph graph;
+  std::vector<int> loop;  // the link, in the disk's boundary orientation
+};
+
+PuncturedDisk punctured_disk(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                             const SurfaceGraph& graph, int puncture) {
   if (puncture < 0 || puncture >= graph.vertex_count) throw std::invalid_argument("no such puncture vertex");
-  const PuncturedSurface disk = puncture_surface(V, F, {puncture});
-  const SurfaceGraph disk_graph = build_surface_graph(disk.V, disk.F);
-  const std::vector<std::vector<int>> loops = boundary_loops(disk_graph);
-  if (loops.size() != 1 || euler_characteristic(disk_graph) != 1 || face_components(disk_graph) != 1)
+  PuncturedDisk d{puncture_surface(V, F, {puncture}), {}, {}};
+  d.graph = build_surface_graph(d.disk.V, d.disk.F);
+  const std::vector<std::vector<int>> loops = boundary_loops(d.graph);
+  if (loops.size() != 1 || euler_characteristic(d.graph) != 1 || face_components(d.graph) != 1)
     throw std::invalid_argument("the surface without the star of vertex " + std::to_string(puncture) +
                                 " is not a disk (the surface is not a closed genus-0 surface)");
+  d.loop = loops[0];
+  return d;
+}
+
+// The disk map `uv` (the link counter-clockwise around the origin, at radius about 1) wrapped onto the sphere: scaled
+// so the cap the star covers around the pole has the star's share of the sphere's area (the cap over a circle of
+// radius R has area 4 pi / (1 + R^2)), then the inverse stereographic projection from the north pole, mirrored in y
+// because the projection reverses orientation.
+RowMatrixX3d wrap_onto_sphere(const PuncturedDisk& d, const RowMatrixX2d& uv, int puncture, Eigen::Index vertices) {
+  const double share = d.disk.removed_area / std::max(d.disk.total_area, std::numeric_limits<double>::min());
+  const double R = std::sqrt(std::max(1.0 / std::max(share, 1e-300) - 1.0, 1.0));
+  RowMatrixX3d P(vertices, 3);
+  P.row(puncture) << 0.0, 0.0, 1.0;
+  for (size_t i = 0; i < d.disk.surface.size(); ++i) {
+    const double x = R * uv(static_cast<Eigen::Index>(i), 0), y = -R * uv(static_cast<Eigen::Index>(i), 1);
+    const double r2 = x * x + y * y;
+    P.row(d.disk.surface[i]) << 2.0 * x / (r2 + 1.0), 2.0 * y / (r2 + 1.0), (r2 - 1.0) / (r2 + 1.0);
+  }
+  return P;
+}
+
+}  // namespace
+
+RowMatrixX3d stereographic_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                                 const SurfaceGraph& graph, int puncture) {
+  const PuncturedDisk d = punctured_disk(V, F, graph, puncture);
   // The link, in the disk's boundary orientation, goes to the circle counter-clockwise at the angles its edges
   // subtend at the removed vertex: the disk map then continues conformally into the removed star.
-  const std::vector<int>& loop = loops[0];
+  const std::vector<int>& loop = d.loop;
   const Eigen::Vector3d centre = V.row(puncture).transpose();
   std::vector<double> turn(loop.size());
   double total_turn = 0.0;
   for (size_t i = 0; i < loop.size(); ++i) {
-    const int a = disk.surface[loop[i]], b = disk.surface[loop[(i + 1) % loop.size()]];
+    const int a = d.disk.surface[loop[i]], b = d.disk.surface[loop[(i + 1) % loop.size()]];
     turn[i] = std::max(corner_angle(centre, V.row(a).transpose(), V.row(b).transpose()), 1e-12);
     total_turn += turn[i];
   }
@@ -89,22 +124,30 @@ RowMatrixX3d stereographic_start(const Eigen::Ref<const RowMatrixX3d>& V, const 
     angle += 2.0 * M_PI * turn[i] / total_turn;
   }
   bool symmetric = true;
-  const std::vector<std::array<double, 2>> weights = positive_harmonic_weights(disk.V, disk.F, disk_graph, symmetric);
-  const RowMatrixX2d uv = fixed_boundary_map(disk_graph, loop, loop_uv, weights, symmetric);
+  const std::vector<std::array<double, 2>> weights = positive_harmonic_weights(d.disk.V, d.disk.F, d.graph, symmetric);
+  const RowMatrixX2d uv = fixed_boundary_map(d.graph, loop, loop_uv, weights, symmetric);
+  return wrap_onto_sphere(d, uv, puncture, V.rows());
+}
 
-  // Scale the disk so the cap the star covers around the pole has the star's share of the sphere's area (the cap
-  // over a circle of radius R has area 4 pi / (1 + R^2)); then the inverse stereographic projection from the north
-  // pole, mirrored in y because the projection reverses orientation.
-  const double share = disk.removed_area / std::max(disk.total_area, std::numeric_limits<double>::min());
-  const double R = std::sqrt(std::max(1.0 / std::max(share, 1e-300) - 1.0, 1.0));
-  RowMatrixX3d P(V.rows(), 3);
-  P.row(puncture) << 0.0, 0.0, 1.0;
-  for (size_t i = 0; i < disk.surface.size(); ++i) {
-    const double x = R * uv(static_cast<Eigen::Index>(i), 0), y = -R * uv(static_cast<Eigen::Index>(i), 1);
-    const double r2 = x * x + y * y;
-    P.row(disk.surface[i]) << 2.0 * x / (r2 + 1.0), 2.0 * y / (r2 + 1.0), (r2 - 1.0) / (r2 + 1.0);
+RowMatrixX3d conformal_stereographic_start(const Eigen::Ref<const RowMatrixX3d>& V,
+                                           const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
+                                           int puncture) {
+  const PuncturedDisk d = punctured_disk(V, F, graph, puncture);
+  RowMatrixX2d uv = boundary_first_flattening(d.disk.V, d.disk.F, d.graph, d.loop);
+  // centre the link's polygon on the origin (its area centroid) and scale it to the unit circle's area
+  double area = 0.0;
+  Eigen::RowVector2d centroid = Eigen::RowVector2d::Zero();
+  for (size_t i = 0; i < d.loop.size(); ++i) {
+    const Eigen::RowVector2d a = uv.row(d.loop[i]), b = uv.row(d.loop[(i + 1) % d.loop.size()]);
+    const double cross = a.x() * b.y() - a.y() * b.x();
+    area += 0.5 * cross;
+    centroid += (a + b) * cross / 6.0;
   }
-  return P;
+  if (!(area > 0.0)) throw std::runtime_error("the conformal disk map reverses the link");
+  centroid /= area;
+  uv.rowwise() -= centroid;
+  uv *= std::sqrt(M_PI / area);
+  return wrap_onto_sphere(d, uv, puncture, V.rows());
 }
 
 }  // namespace genusmap
