@@ -36,7 +36,7 @@ std::vector<double> arc_length_angles(const Eigen::Ref<const RowMatrixX3d>& rim)
 }  // namespace
 
 PoissonCap poisson_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::Ref<const RowMatrixX3d>& departure,
-                       double max_apex) {
+                       double max_apex, double dome_scale) {
   const Eigen::Index m = rim.rows();
   if (m < 3) throw std::invalid_argument("poisson_cap: a hole needs at least 3 vertices");
   // plane: the rim's centre and its vector area (whose direction the cap's faces face)
@@ -82,7 +82,7 @@ PoissonCap poisson_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::R
     slope += std::tan(std::clamp(std::asin(s), -1.3, 1.3));
     ++counted;
   }
-  double h = counted > 0 ? std::clamp(0.5 * slope / counted, -1.0, 1.0) : 0.0;
+  double h = counted > 0 ? std::clamp(0.5 * slope / counted, -1.0, 1.0) * std::clamp(dome_scale, 0.0, 1.0) : 0.0;
   if (radius > 0.0 && std::abs(h) * radius > std::max(max_apex, 0.0))
     h = std::copysign(std::max(max_apex, 0.0) / radius, h);
 

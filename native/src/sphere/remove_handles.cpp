@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include "genusmap/common/stopwatch.h"
 #include "genusmap/geometry/graph_primitives.h"
@@ -168,7 +169,7 @@ void make_caps(const Working& w, const SurfaceGraph& graph, Accepted& a, bool po
     const RowMatrixX3d leave = departures(w, graph, cap.rim, strip_vertex, kind, smooth);
     // a dome toward the other cap stays within a third of the gap; one away from it within the rim's radius
     const bool toward = leave.colwise().sum().dot(centre[1 - s] - centre[s]) > 0.0;
-    cap.shape = poisson_cap(rim, leave, dome * (toward ? 0.3 * gap : radius));
+    cap.shape = poisson_cap(rim, leave, toward ? 0.3 * gap : radius, dome);
   }
 }
 
@@ -195,6 +196,54 @@ double rim_dihedral(const Working& w, const SurfaceGraph& graph, const std::vect
   for (size_t f = 0; f < faces.size(); ++f)
     F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
   return mean_dihedral(V, F, edges);
+}
+
+// The working surface with the accepted strips replaced by their caps, and the negative part of each.
+// The negative part of one accepted handle: its strip and its two caps (their faces against O's), oriented outward.
+Part make_part(const Working& w, const Accepted& a) {
+  Part part;
+  std::unordered_map<int, int> local;  // working vertex -> part vertex
+  std::vector<Eigen::RowVector3d> pv;
+  const auto part_vertex = [&](int v) {
+    const auto [it, fresh] = local.emplace(v, static_cast<int>(pv.size()));
+    if (fresh) {
+      pv.push_back(w.V.row(v));
+      part.origin.push_back(w.origin[v]);
+    }
+    return it->second;
+  };
+  std::vector<std::array<int, 3>> pf;
+  for (int f : a.strip.faces) pf.push_back({part_vertex(w.F(f, 0)), part_vertex(w.F(f, 1)), part_vertex(w.F(f, 2))});
+  for (const Cap& c : a.caps) {
+    const int m = c.shape.boundary;
+    const int first = static_cast<int>(pv.size());
+    for (Eigen::Index k = m; k < c.shape.positions.rows(); ++k) {
+      pv.push_back(c.shape.positions.row(k));
+      part.origin.push_back(-1);
+    }
+    for (Eigen::Index f = 0; f < c.shape.faces.rows(); ++f) {
+      std::array<int, 3> corner{};
+      for (int j = 0; j < 3; ++j) {
+        const int l = c.shape.faces(f, j);
+        corner[j] = l < m ? part_vertex(c.rim[l]) : first + l - m;
+      }
+      pf.push_back({corner[0], corner[2], corner[1]});  // against O's cap: the strip's side
+    }
+  }
+  part.surface.positions.resize(static_cast<Eigen::Index>(pv.size()), 3);
+  for (size_t v = 0; v < pv.size(); ++v) part.surface.positions.row(static_cast<Eigen::Index>(v)) = pv[v];
+  part.surface.faces.resize(static_cast<Eigen::Index>(pf.size()), 3);
+  for (size_t f = 0; f < pf.size(); ++f)
+    part.surface.faces.row(static_cast<Eigen::Index>(f)) << pf[f][0], pf[f][1], pf[f][2];
+  // strip + reversed caps face out of the strip's solid side: material (a union part) if that volume is positive,
+  // air (the plug of a tunnel, a difference part) otherwise, then turned to face outward
+  if (signed_volume(part.surface.positions, part.surface.faces) > 0.0) {
+    part.kind = PartKind::addition;
+  } else {
+    part.kind = PartKind::difference;
+    part.surface.faces.col(1).swap(part.surface.faces.col(2));
+  }
+  return part;
 }
 
 // The working surface with the accepted strips replaced by their caps, and the negative part of each.
@@ -233,53 +282,19 @@ Working assemble(const Working& w, const std::vector<Accepted>& accepted, std::v
     if (!in_strip[f]) out.F.row(row++) << index[w.F(f, 0)], index[w.F(f, 1)], index[w.F(f, 2)];
   int next = kept;
   for (const Accepted& a : accepted) {
-    Part part;
-    std::vector<int> local(static_cast<size_t>(n), -1);  // working vertex -> part vertex
-    std::vector<Eigen::RowVector3d> pv;
-    const auto part_vertex = [&](int v) {
-      if (local[v] < 0) {
-        local[v] = static_cast<int>(pv.size());
-        pv.push_back(w.V.row(v));
-        part.origin.push_back(w.origin[v]);
-      }
-      return local[v];
-    };
-    std::vector<std::array<int, 3>> pf;
-    for (int f : a.strip.faces) pf.push_back({part_vertex(w.F(f, 0)), part_vertex(w.F(f, 1)), part_vertex(w.F(f, 2))});
     for (const Cap& c : a.caps) {
-      const int m = c.shape.boundary;
-      const int first_new = next, first_part = static_cast<int>(pv.size());
-      for (Eigen::Index k = m; k < c.shape.positions.rows(); ++k) {
-        out.V.row(next++) = c.shape.positions.row(k);
-        pv.push_back(c.shape.positions.row(k));
-        part.origin.push_back(-1);
-      }
-      for (int k = 0; k < m; ++k) part_vertex(c.rim[k]);
+      const int m = c.shape.boundary, first = next;
+      for (Eigen::Index k = m; k < c.shape.positions.rows(); ++k) out.V.row(next++) = c.shape.positions.row(k);
       for (Eigen::Index f = 0; f < c.shape.faces.rows(); ++f) {
-        std::array<int, 3> in_o{}, in_part{};
+        std::array<int, 3> corner{};
         for (int j = 0; j < 3; ++j) {
           const int l = c.shape.faces(f, j);
-          in_o[j] = l < m ? index[c.rim[l]] : first_new + l - m;
-          in_part[j] = l < m ? local[c.rim[l]] : first_part + l - m;
+          corner[j] = l < m ? index[c.rim[l]] : first + l - m;
         }
-        out.F.row(row++) << in_o[0], in_o[1], in_o[2];
-        pf.push_back({in_part[0], in_part[2], in_part[1]});  // against O's cap: the strip's side
+        out.F.row(row++) << corner[0], corner[1], corner[2];
       }
     }
-    part.surface.positions.resize(static_cast<Eigen::Index>(pv.size()), 3);
-    for (size_t v = 0; v < pv.size(); ++v) part.surface.positions.row(static_cast<Eigen::Index>(v)) = pv[v];
-    part.surface.faces.resize(static_cast<Eigen::Index>(pf.size()), 3);
-    for (size_t f = 0; f < pf.size(); ++f)
-      part.surface.faces.row(static_cast<Eigen::Index>(f)) << pf[f][0], pf[f][1], pf[f][2];
-    // strip + reversed caps face out of the strip's solid side: material (a union part) if that volume is positive,
-    // air (the plug of a tunnel, a difference part) otherwise, then turned to face outward
-    if (signed_volume(part.surface.positions, part.surface.faces) > 0.0) {
-      part.kind = PartKind::addition;
-    } else {
-      part.kind = PartKind::difference;
-      part.surface.faces.col(1).swap(part.surface.faces.col(2));
-    }
-    parts.push_back(std::move(part));
+    parts.push_back(make_part(w, a));
   }
   return out;
 }
@@ -323,6 +338,10 @@ bool intersects(const Working& surface, const TriangleSurface& others) {
   return self_intersects(V, F);
 }
 
+// Rounds cycle through the loop variants (tunnel or handle loops first, smoothed or not): a round of each without
+// progress is an idle spell.
+constexpr int kVariants = 4;
+
 // One round on the working surface: loops, strips clear of each other, caps; the surface with them removed.
 int remove_round(Working& w, const TriangleSurface& others, int component, int round, bool through_caps,
                  const HandleRemovalOptions& options, std::vector<Part>& parts, std::vector<std::string>& failures,
@@ -347,6 +366,9 @@ int remove_round(Working& w, const TriangleSurface& others, int component, int r
   HandleLoopOptions loop_options = options.loops;
   loop_options.prefer_tunnels = options.loops.prefer_tunnels && round % 2 == 0;
   loop_options.prefer_handles = options.loops.prefer_tunnels && round % 2 == 1;
+  // and every other pair of rounds the loops as drawn, without min-cut smoothing: a smoothed loop follows creases,
+  // where the strip around it can bend across its own caps
+  loop_options.smoothing = options.loops.smoothing && round % 4 < 2;
   HandleLoops loops = handle_loops(w.V, w.F, graph, loop_options, blocked_edges);
   add_timings(findings.timings, loops.timings);
 
@@ -389,10 +411,9 @@ int remove_round(Working& w, const TriangleSurface& others, int component, int r
     make_caps(w, graph, a, options.poisson, attempts[level][1], attempts[level][0], kind);
   };
   const auto part_passes = [&](const Accepted& a, std::string& why) {
-    std::vector<Part> one;
-    assemble(w, {a}, one);
-    if (!is_closed_sphere(one[0].surface.positions, one[0].surface.faces, why)) return false;
-    if (self_intersects(one[0].surface.positions, one[0].surface.faces)) return why = "it intersects itself", false;
+    const Part part = make_part(w, a);
+    if (!is_closed_sphere(part.surface.positions, part.surface.faces, why)) return false;
+    if (self_intersects(part.surface.positions, part.surface.faces)) return why = "it intersects itself", false;
     return true;
   };
   std::vector<Accepted> candidates;
@@ -576,19 +597,19 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
     bool through_caps = false;
     const size_t first_part = parts.size();
     // rounds go on while they remove handles (at most the genus plus the idle rounds between subdivisions)
-    const int max_rounds = genus[c] + 2 * (options.max_subdivisions + 2);
-    for (int round = 0; round < max_rounds && left > 0 && idle < 2; ++round) {
+    const int max_rounds = genus[c] + kVariants * (options.max_subdivisions + 2);
+    for (int round = 0; round < max_rounds && left > 0 && idle < kVariants; ++round) {
       report_progress(options.progress, (c + (genus[c] - left) / double(genus[c])) / components, "removing handles");
       const int removed = remove_round(w, others, c, round, through_caps, options, parts, failures, result.findings,
                                        result.overlapping);
       left -= removed;
       idle = removed > 0 ? 0 : idle + 1;
-      // two rounds without progress (tunnel loops first, then handle loops): loops may cross earlier caps from now
-      // on; two more: the mesh is too coarse for the strips
-      if (idle == 2 && !through_caps) {
+      // an idle spell (every loop variant without progress): loops may cross earlier caps from now on; another: the
+      // mesh is too coarse for the strips
+      if (idle == kVariants && !through_caps) {
         through_caps = true;
         idle = 0;
-      } else if (idle == 2 && subdivisions < options.max_subdivisions) {
+      } else if (idle == kVariants && subdivisions < options.max_subdivisions && w.F.rows() < options.subdivide_below) {
         w = subdivide(w);
         // the parts taken so far are split the same way, so that their caps and rims stay the same triangles, to
         // the bit, as the positive mesh's (the Booleans then meet coincident faces, not near-coincident ones)
@@ -602,7 +623,8 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
         idle = 0;
       }
     }
-    if (left > 0 && idle < 2) failures.insert(failures.begin(), "the rounds ran out: " + std::to_string(max_rounds));
+    if (left > 0 && idle < kVariants)
+      failures.insert(failures.begin(), "the rounds ran out: " + std::to_string(max_rounds));
     if (subdivisions > 0)
       result.findings.repairs.push_back(
           {"subdivided_for_strips", subdivisions, c,

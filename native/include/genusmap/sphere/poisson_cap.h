@@ -28,8 +28,9 @@ struct PoissonCap {
 ///                       dome's height is set so that its rim slope is the mean slope of these over the rim's plane
 ///                       (to either side), at most that of a hemisphere
 /// @param[in] max_apex   the dome's apex height at most (surface units); 0 gives a flat Poisson membrane
+/// @param[in] dome_scale the height the departures ask for is scaled by this (1: as asked, 0: flat)
 PoissonCap poisson_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::Ref<const RowMatrixX3d>& departure,
-                       double max_apex);
+                       double max_apex, double dome_scale = 1.0);
 
 /// Mean angle (radians) between the normals of the two faces on each of the given edges of a closed surface: 0 where
 /// a cap continues the surface across its rim without a crease.

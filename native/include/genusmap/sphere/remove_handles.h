@@ -43,7 +43,8 @@ struct HandleRemovalOptions {
   StripOptions strip;
   bool poisson = true;         ///< Poisson-stitched caps; false: flat cones (a centroid fan), for comparison
   bool reconstruction = true;  ///< check (O ∪ unions) − differences against S (genus, Hausdorff)
-  int max_subdivisions = 3;    ///< midpoint subdivisions of a component whose strips cannot be grown (two idle rounds)
+  int max_subdivisions = 3;  ///< midpoint subdivisions of a component whose strips cannot be grown (after idle spells)
+  int subdivide_below = 50000;  ///< ... only while it has fewer faces than this (a coarse mesh; a fine one gains none)
   Progress progress;
 
   static HandleLoopOptions tunnel_first() {
