@@ -19,19 +19,9 @@ import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(pathlib.Path(os.environ.get("GENUSMAP_BUILD", ROOT / "build")) / "python"))
+sys.path.insert(0, str(ROOT / "tests"))
 import genusmap  # noqa: E402
-
-
-def midpoint_subdivide(V, F):
-    edges = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
-    unique, inverse = np.unique(edges, axis=0, return_inverse=True)
-    mid = (len(V) + inverse).reshape(3, -1).T  # per face: midpoints of edges 01, 12, 20
-    V2 = np.vstack([V, 0.5 * (V[unique[:, 0]] + V[unique[:, 1]])])
-    a, b, c = F.T
-    m01, m12, m20 = mid.T
-    F2 = np.concatenate([np.stack(t, axis=1) for t in
-                         ((a, m01, m20), (m01, b, m12), (m20, m12, c), (m01, m12, m20))])
-    return V2, F2.astype(np.int32)
+from shapes import midpoint_subdivide  # noqa: E402,F401  (bench_cut, bench_unwrap, bench_sphere import it from here)
 
 
 def write_binary_ply(path, V, F):

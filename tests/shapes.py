@@ -240,3 +240,16 @@ def animal_cells(leg, body=6):
     cells |= {(body - 1 + k, 1, 2) for k in range(1, leg + 1)}
     cells |= {(-k, 1, 2) for k in range(1, leg // 2 + 1)}
     return cells
+
+
+def midpoint_subdivide(V, F):
+    """Every triangle split in four at its edge midpoints: the same surface, four times the triangles."""
+    edges = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    unique, inverse = np.unique(edges, axis=0, return_inverse=True)
+    mid = (len(V) + inverse).reshape(3, -1).T  # per face: midpoints of edges 01, 12, 20
+    V2 = np.vstack([V, 0.5 * (V[unique[:, 0]] + V[unique[:, 1]])])
+    a, b, c = F.T
+    m01, m12, m20 = mid.T
+    F2 = np.concatenate([np.stack(t, axis=1) for t in
+                         ((a, m01, m20), (m01, b, m12), (m20, m12, c), (m01, m12, m20))])
+    return V2, F2.astype(np.int32)

@@ -13,17 +13,6 @@ from genusmap.core.native import module
 from test_spherical_embedding import check_bijective
 
 
-def midpoint_subdivide(V, F):
-    """Every triangle split in four at its edge midpoints (the same surface, finer)."""
-    edges = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
-    unique, inverse = np.unique(edges, axis=0, return_inverse=True)
-    mid = len(V) + inverse.reshape(3, -1).T  # per face: midpoints of sides 01, 12, 20
-    V2 = np.vstack([V, 0.5 * (V[unique[:, 0]] + V[unique[:, 1]])])
-    a, b, c = F[:, 0], F[:, 1], F[:, 2]
-    m01, m12, m20 = mid[:, 0], mid[:, 1], mid[:, 2]
-    F2 = np.concatenate([np.c_[a, m01, m20], np.c_[m01, b, m12], np.c_[m20, m12, c], np.c_[m01, m12, m20]])
-    return V2, F2.astype(np.int32)
-
 GENUS_N = {"eight.off": 2, "bob_small.ply": 1, "3holes.off": 3, "rocker-arm.obj": 1, "fertility.off": 4,
            "couplingdown.off": 9, "knot2.off": 2}
 
@@ -142,7 +131,7 @@ def test_crowded_high_genus(kind, n, genus):
 def test_a_finer_couplingdown(meshes):
     V, F = read("couplingdown.off", meshes)
     for _ in range(2):
-        V, F = midpoint_subdivide(V, F)
+        V, F = shapes.midpoint_subdivide(V, F)
     check_removal(V, F, genusmap.remove_handles(V, F), 9)
 
 
