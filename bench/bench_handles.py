@@ -1,5 +1,6 @@
 """Benchmark: handle removal (genusmap.remove_handles) against one Cholesky solve of the same mesh's cotangent
-Laplacian, on the closed genus-n shared meshes and generated plates with a grid of holes (genus 4 to 25).
+Laplacian, on the closed genus-n shared meshes, three of them subdivided to 144k-321k faces, and generated plates with a
+grid of holes (genus 4 to 25).
 
 Per mesh: the time of remove_handles without and with the reconstruction check (the CGAL corefinement Booleans and
 the Hausdorff sampling), the ratio of the first to the floor (one Cholesky solve: symbolic analysis, factorization,
@@ -26,6 +27,8 @@ sys.path.insert(0, str(ROOT / "tests"))
 import genusmap  # noqa: E402
 from floor import laplacian_solve  # noqa: E402
 import shapes  # noqa: E402
+
+BIG = [("fertility.off", 2), ("eight.off", 4), ("rocker-arm.obj", 2)]  # midpoint subdivisions: 144k to 321k faces
 
 MESHES = pathlib.Path(os.environ.get("GENUSMAP_MESHES", ROOT.parent / "shared" / "meshes"))
 SHARED = ["bob_small.ply", "eight.off", "3holes.off", "knot2.off", "fertility.off", "rocker-arm.obj",
@@ -68,6 +71,11 @@ def main():
         V, F = genusmap.read_mesh(str(MESHES / name))
         backend = run(name, V, F)
     if not args.quick:
+        for name, times in BIG:
+            V, F = genusmap.read_mesh(str(MESHES / name))
+            for _ in range(times):
+                V, F = shapes.midpoint_subdivide(V, F)
+            run(f"{name} (x{4 ** times})", V, F)
         for n in (2, 3, 4, 5):
             V, F = shapes.voxel_triangles(shapes.hole_grid_cells(n, n, factor=2))
             run(f"hole grid {n}x{n} (x2)", V, F)
