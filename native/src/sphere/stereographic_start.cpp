@@ -19,6 +19,8 @@ namespace {
 
 // Vertices within this fraction of the path length of halfway count as halfway.
 constexpr double kHalfwayBand = 0.05;
+// Punctures with at least this many neighbours are preferred (see choose_puncture).
+constexpr int kRoundLink = 6;
 
 double corner_angle(const Eigen::Vector3d& at, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d u = a - at, v = b - at;
@@ -54,11 +56,14 @@ int choose_puncture(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<co
   for (int v = 0; v < graph.vertex_count; ++v)
     best_offset = std::min(best_offset, std::abs(from_a.distance[v] - from_b.distance[v]));
   const std::vector<double> spread = angle_spread(V, F);
+  // a link of few vertices makes the disk's boundary a polygon far inside its circle, whose long thin triangles
+  // along the chords have circumcircles so large that their chordal triangles on the sphere turn over
+  const auto few = [&](int v) { return graph.vertex_edge_start[v + 1] - graph.vertex_edge_start[v] < kRoundLink; };
   int best = -1;
   for (int v = 0; v < graph.vertex_count; ++v) {
     if (graph.vertex_edge_start[v + 1] == graph.vertex_edge_start[v]) continue;  // unused
     if (std::abs(from_a.distance[v] - from_b.distance[v]) > best_offset + kHalfwayBand * length) continue;
-    if (best < 0 || spread[v] < spread[best]) best = v;
+    if (best < 0 || std::make_pair(few(v), spread[v]) < std::make_pair(few(best), spread[best])) best = v;
   }
   return best;
 }

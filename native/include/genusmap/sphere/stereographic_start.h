@@ -15,8 +15,8 @@
 namespace genusmap {
 
 /// The vertex to remove: one halfway (along edges) between the two vertices farthest apart, so a long shape's two
-/// ends are both far from the disk's centre, where a conformal map crowds them most; among those near halfway the one
-/// whose corner angles are most even.
+/// ends are both far from the disk's centre, where a conformal map crowds them most; among those near halfway one with
+/// six or more neighbours (a rounder link), and of those the one whose corner angles are most even.
 int choose_puncture(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                     const SurfaceGraph& graph);
 
