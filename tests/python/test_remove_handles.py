@@ -197,3 +197,13 @@ def test_genus_n_sphere_maps_every_vertex_onto_a_certified_sphere(name, meshes):
         row = int(np.flatnonzero(sphere["vertex_origin"] == local)[0])
         assert np.array_equal(result["positions"][vertex], sphere["positions"][row])
     assert math.isfinite(max(s["metrics"]["quasi_conformal_mean"] for s in result["spheres"]))
+
+
+def test_genus_n_sphere_reports_progress_and_cancels_in_the_sphere_stage(meshes):
+    V, F = read("eight.off", meshes)
+    seen = []
+    genusmap.genus_n_sphere(V, F, progress=lambda fraction, stage: seen.append(fraction) or True)
+    assert seen and all(a <= b + 1e-12 for a, b in zip(seen, seen[1:])) and seen[-1] == pytest.approx(1.0)
+    assert any(f > 0.5 for f in seen) and any(f <= 0.5 for f in seen)  # both stages report
+    with pytest.raises(genusmap.Cancelled):
+        genusmap.genus_n_sphere(V, F, progress=lambda fraction, stage: fraction <= 0.5)

@@ -419,10 +419,23 @@ def genus_n_sphere(V, F, mode="conformal", iterations=None, weld=False, progress
     and is given the positive; -1 for an input vertex no face uses) and ``positions`` (n,3) its position on that
     piece's unit sphere; ``bijective``: every piece's certificate holds.
     """
-    removed = remove_handles(V, F, weld=weld, progress=progress, **removal)
+    if progress is not None and not callable(progress):
+        raise ValueError("progress must be callable (fraction, stage) -> bool")
+
+    def part(start, share):  # progress of one stage as its share of the whole
+        if progress is None:
+            return None
+        return lambda fraction, stage: progress(start + share * fraction, stage)
+
+    removed = remove_handles(V, F, weld=weld, progress=part(0.0, 0.5), **removal)
     pieces = [removed["positive"]] + list(removed["negatives"])
     origins = [removed["positive_origin"]] + list(removed["negative_origin"])
-    spheres = [spherical_embedding(PV, PF, mode=mode, iterations=iterations) for PV, PF in pieces]
+    total = sum(len(PF) for _, PF in pieces) or 1
+    spheres, done = [], 0
+    for PV, PF in pieces:
+        spheres.append(spherical_embedding(PV, PF, mode=mode, iterations=iterations,
+                                           progress=part(0.5 + 0.5 * done / total, 0.5 * len(PF) / total)))
+        done += len(PF)
     n = len(arrays.positions(V))
     vertex_piece = np.full(n, -1, dtype=np.int32)
     positions = np.zeros((n, 3))
