@@ -33,32 +33,36 @@ std::vector<double> arc_length_angles(const Eigen::Ref<const RowMatrixX3d>& rim)
   return angles;
 }
 
-}  // namespace
+// The rim's plane: its centre, the unit normal of its vector area (the way the cap's faces face) and two axes in it.
+struct RimPlane {
+  Eigen::RowVector3d centre, n, e1, e2;
+};
 
-PoissonCap poisson_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::Ref<const RowMatrixX3d>& departure,
-                       double max_apex, double dome_scale) {
+RimPlane rim_plane(const Eigen::Ref<const RowMatrixX3d>& rim) {
   const Eigen::Index m = rim.rows();
-  if (m < 3) throw std::invalid_argument("poisson_cap: a hole needs at least 3 vertices");
-  // plane: the rim's centre and its vector area (whose direction the cap's faces face)
-  const Eigen::RowVector3d centre = rim.colwise().mean();
+  RimPlane p;
+  p.centre = rim.colwise().mean();
   Eigen::RowVector3d area = Eigen::RowVector3d::Zero();
-  for (Eigen::Index k = 0; k < m; ++k) area += (rim.row(k) - centre).cross(rim.row((k + 1) % m) - centre);
+  for (Eigen::Index k = 0; k < m; ++k) area += (rim.row(k) - p.centre).cross(rim.row((k + 1) % m) - p.centre);
   if (!(area.norm() > 0.0)) area = Eigen::RowVector3d::UnitZ();
-  const Eigen::RowVector3d n = area.normalized();
-  Eigen::RowVector3d e1 = (rim.row(0) - centre) - (rim.row(0) - centre).dot(n) * n;
-  if (!(e1.norm() > 0.0)) e1 = n.unitOrthogonal();
-  e1.normalize();
-  const Eigen::RowVector3d e2 = n.cross(e1);
+  p.n = area.normalized();
+  p.e1 = (rim.row(0) - p.centre) - (rim.row(0) - p.centre).dot(p.n) * p.n;
+  if (!(p.e1.norm() > 0.0)) p.e1 = p.n.unitOrthogonal();
+  p.e1.normalize();
+  p.e2 = p.n.cross(p.e1);
+  return p;
+}
 
-  const std::vector<double> angles = arc_length_angles(rim);
-  const DiskCap disk = disk_cap(angles);
-  // the similarity a u + t (complex) taking the template's rim to the rim projected on the plane
+// The similarity a u + t (complex, in the plane's axes) taking the template's rim to the rim projected on the plane.
+std::pair<std::complex<double>, std::complex<double>> fit_similarity(const Eigen::Ref<const RowMatrixX3d>& rim,
+                                                                     const RimPlane& plane, const DiskCap& disk) {
   using C = std::complex<double>;
+  const Eigen::Index m = rim.rows();
   std::vector<C> z(static_cast<size_t>(m)), w(static_cast<size_t>(m));
   C zc = 0.0, wc = 0.0;
   for (Eigen::Index k = 0; k < m; ++k) {
-    const Eigen::RowVector3d d = rim.row(k) - centre;
-    z[k] = C(d.dot(e1), d.dot(e2));
+    const Eigen::RowVector3d d = rim.row(k) - plane.centre;
+    z[k] = C(d.dot(plane.e1), d.dot(plane.e2));
     w[k] = C(disk.disk(k, 0), disk.disk(k, 1));
     zc += z[k], wc += w[k];
   }
@@ -68,14 +72,17 @@ PoissonCap poisson_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::R
   for (Eigen::Index k = 0; k < m; ++k) num += (z[k] - zc) * std::conj(w[k] - wc), den += std::norm(w[k] - wc);
   C a = den > 0.0 ? num / den : C(1.0, 0.0);
   if (!(std::abs(a) > 0.0)) a = C(1.0, 0.0);
-  const C t = zc - a * wc;
-  const double radius = std::abs(a);
+  return {a, zc - a * wc};
+}
 
-  // the dome: height h * radius * (1 - |u|^2) along n, its rim slope 2 h the mean slope of the departures (each the
-  // tangent of its angle over the plane, kept below that of 75 degrees)
+// The dome's height over the radius, h (the dome is h * radius * (1 - |u|^2) along n): its rim slope 2 h is the mean
+// slope of the departures (each the tangent of its angle over the plane, kept below that of 75 degrees), scaled by
+// dome_scale, the apex at most max_apex.
+double dome_height(const Eigen::Ref<const RowMatrixX3d>& departure, const Eigen::RowVector3d& n, double radius,
+                   double max_apex, double dome_scale) {
   double slope = 0.0;
   int counted = 0;
-  for (Eigen::Index k = 0; k < m; ++k) {
+  for (Eigen::Index k = 0; k < departure.rows(); ++k) {
     const Eigen::RowVector3d d = departure.row(k);
     if (!(d.norm() > 0.0)) continue;
     const double s = std::clamp(d.normalized().dot(n), -1.0, 1.0);
@@ -85,41 +92,53 @@ PoissonCap poisson_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::R
   double h = counted > 0 ? std::clamp(0.5 * slope / counted, -1.0, 1.0) * std::clamp(dome_scale, 0.0, 1.0) : 0.0;
   if (radius > 0.0 && std::abs(h) * radius > std::max(max_apex, 0.0))
     h = std::copysign(std::max(max_apex, 0.0) / radius, h);
+  return h;
+}
 
-  const Eigen::Index nv = disk.disk.rows();
-  RowMatrixX3d guide(nv, 3);
-  for (Eigen::Index v = 0; v < nv; ++v) {
-    const C u(disk.disk(v, 0), disk.disk(v, 1));
-    const C p = a * u + t;
-    guide.row(v) = centre + p.real() * e1 + p.imag() * e2 + h * radius * (1.0 - std::norm(u)) * n;
+// Poisson: the interior's Laplacian (the template's cotangent weights) equals the guide's while the rim sits on the
+// hole: x_f = g_f - A_ff^-1 A_fx (x_b - g_b). The first rows of `guide` are the rim's.
+RowMatrixX3d stitch(const DiskCap& disk, const RowMatrixX3d& guide, const Eigen::Ref<const RowMatrixX3d>& rim) {
+  const Eigen::Index m = rim.rows(), nv = disk.disk.rows();
+  RowMatrixX3d out = guide;
+  out.topRows(m) = rim;
+  if (nv == m) return out;
+  RowMatrixX3d flat = RowMatrixX3d::Zero(nv, 3);
+  flat.leftCols(2) = disk.disk;
+  const SurfaceGraph graph = build_surface_graph(flat, disk.faces);
+  std::vector<int> fixed(static_cast<size_t>(m));
+  for (Eigen::Index k = 0; k < m; ++k) fixed[k] = static_cast<int>(k);
+  const DirichletLaplacian L = dirichlet_laplacian(graph, cotan_edge_weights(flat, disk.faces, graph), fixed);
+  const Eigen::MatrixXd offset = rim - guide.topRows(m);
+  SparseSolver solver;
+  solver.factor(L.Aff);
+  const Eigen::MatrixXd correction = solver.solve(L.Afx * offset);
+  for (int i = 0; i < L.free_count(); ++i) out.row(L.free_vertex[i]) = guide.row(L.free_vertex[i]) - correction.row(i);
+  if (!out.allFinite()) throw std::runtime_error("poisson_cap: the Poisson solve gave non-finite positions");
+  return out;
+}
+
+}  // namespace
+
+PoissonCap poisson_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::Ref<const RowMatrixX3d>& departure,
+                       double max_apex, double dome_scale) {
+  const Eigen::Index m = rim.rows();
+  if (m < 3) throw std::invalid_argument("poisson_cap: a hole needs at least 3 vertices");
+  const RimPlane plane = rim_plane(rim);
+  const DiskCap disk = disk_cap(arc_length_angles(rim));
+  const auto [a, t] = fit_similarity(rim, plane, disk);
+  const double radius = std::abs(a);
+  const double h = dome_height(departure, plane.n, radius, max_apex, dome_scale);
+  RowMatrixX3d guide(disk.disk.rows(), 3);
+  for (Eigen::Index v = 0; v < disk.disk.rows(); ++v) {
+    const std::complex<double> u(disk.disk(v, 0), disk.disk(v, 1)), p = a * u + t;
+    guide.row(v) =
+        plane.centre + p.real() * plane.e1 + p.imag() * plane.e2 + h * radius * (1.0 - std::norm(u)) * plane.n;
   }
-
   PoissonCap cap;
   cap.boundary = static_cast<int>(m);
   cap.bulge = h;
   cap.faces = disk.faces;
-  cap.positions = guide;
-  cap.positions.topRows(m) = rim;
-  if (nv == m) return cap;
-  // Poisson: the interior's Laplacian equals the guide's, the rim sits on the hole: x_f = g_f - A_ff^-1 A_fx (x_b -
-  // g_b)
-  RowMatrixX3d flat = RowMatrixX3d::Zero(nv, 3);
-  flat.leftCols(2) = disk.disk;
-  const SurfaceGraph graph = build_surface_graph(flat, disk.faces);
-  const std::vector<double> weight = cotan_edge_weights(flat, disk.faces, graph);
-  std::vector<int> fixed(static_cast<size_t>(m));
-  for (Eigen::Index k = 0; k < m; ++k) fixed[k] = static_cast<int>(k);
-  const DirichletLaplacian L = dirichlet_laplacian(graph, weight, fixed);
-  Eigen::MatrixXd offset(m, 3);
-  for (Eigen::Index k = 0; k < m; ++k) offset.row(k) = rim.row(k) - guide.row(k);
-  SparseSolver solver;
-  solver.factor(L.Aff);
-  const Eigen::MatrixXd correction = solver.solve(L.Afx * offset);
-  for (int i = 0; i < L.free_count(); ++i) {
-    const int v = L.free_vertex[i];
-    cap.positions.row(v) = guide.row(v) - correction.row(i);
-  }
-  if (!cap.positions.allFinite()) throw std::runtime_error("poisson_cap: the Poisson solve gave non-finite positions");
+  cap.positions = stitch(disk, guide, rim);
   return cap;
 }
 

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -138,10 +139,9 @@ PartKind part_kind(const Working& w, Accepted& a) {
 }
 
 // The caps of one strip, domes scaled by `dome` (1: as the departures ask, 0: flat membranes).
-void make_caps(const Working& w, const SurfaceGraph& graph, Accepted& a, bool poisson, double dome, double smooth,
-               PartKind& kind) {
+void make_caps(const Working& w, const SurfaceGraph& graph, Accepted& a, bool poisson, double dome, double smooth) {
   for (int s = 0; s < 2; ++s) a.caps[s].rim.assign(a.strip.boundaries[s].rbegin(), a.strip.boundaries[s].rend());
-  kind = part_kind(w, a);
+  const PartKind kind = part_kind(w, a);
   std::vector<char> strip_vertex(static_cast<size_t>(graph.vertex_count), 0);
   for (int f : a.strip.faces)
     for (int c = 0; c < 3; ++c) strip_vertex[w.F(f, c)] = 1;
@@ -328,6 +328,27 @@ Working subdivide(const Working& w) {
   return out;
 }
 
+// The surfaces as one (vertices and faces one after another), leaving out `skip`; `origin`, if given, receives the
+// joined vertices' origins.
+TriangleSurface join(const std::vector<Working>& surfaces, size_t skip = SIZE_MAX, std::vector<int>* origin = nullptr) {
+  TriangleSurface out;
+  Eigen::Index nv = 0, nf = 0;
+  for (size_t i = 0; i < surfaces.size(); ++i)
+    if (i != skip) nv += surfaces[i].V.rows(), nf += surfaces[i].F.rows();
+  out.positions.resize(nv, 3);
+  out.faces.resize(nf, 3);
+  nv = nf = 0;
+  for (size_t i = 0; i < surfaces.size(); ++i) {
+    if (i == skip) continue;
+    const Working& w = surfaces[i];
+    out.positions.middleRows(nv, w.V.rows()) = w.V;
+    out.faces.middleRows(nf, w.F.rows()) = w.F.array() + static_cast<int>(nv);
+    if (origin) origin->insert(origin->end(), w.origin.begin(), w.origin.end());
+    nv += w.V.rows(), nf += w.F.rows();
+  }
+  return out;
+}
+
 // Whether the surface intersects itself or the other components' surfaces.
 bool intersects(const Working& surface, const TriangleSurface& others) {
   if (others.faces.rows() == 0) return self_intersects(surface.V, surface.F);
@@ -342,49 +363,43 @@ bool intersects(const Working& surface, const TriangleSurface& others) {
 // progress is an idle spell.
 constexpr int kVariants = 4;
 
-// One round on the working surface: loops, strips clear of each other, caps; the surface with them removed.
-int remove_round(Working& w, const TriangleSurface& others, int component, int round, bool through_caps,
-                 const HandleRemovalOptions& options, std::vector<Part>& parts, std::vector<std::string>& failures,
-                 Findings& findings, bool& crossed_caps) {
-  const SurfaceGraph graph = build_surface_graph(w.V, w.F);
-  const auto crosses = [&](const Working& surface) { return intersects(surface, others); };
-  // loops keep off caps and their rims (a loop through a rim would grow its strip into the cap's faces), unless
-  // `through_caps`: where handles are left that no loop off the caps can cut (a bar cut off between two holes makes
-  // its caps part of the merged hole's wall), loops and strips may run over earlier caps; the parts then overlap
-  // earlier ones and make S again only undone in reverse order
-  const std::vector<char> no_caps(w.capped.size(), 0);
-  const std::vector<char>& capped = through_caps ? no_caps : w.capped;
-  std::vector<char> near_cap(capped.begin(), capped.end());
+// Per vertex: on a cap or on one of a cap's faces (loops keep off these, see remove_round).
+std::vector<char> near_caps(const Working& w, const std::vector<char>& capped) {
+  std::vector<char> near(capped.begin(), capped.end());
   for (Eigen::Index f = 0; f < w.F.rows(); ++f)
     if (capped[w.F(f, 0)] || capped[w.F(f, 1)] || capped[w.F(f, 2)])
-      for (int c = 0; c < 3; ++c) near_cap[w.F(f, c)] = 1;
-  std::vector<char> blocked_edges(static_cast<size_t>(graph.edge_count()), 0);
-  for (int e = 0; e < graph.edge_count(); ++e)
-    blocked_edges[e] = near_cap[graph.edge_vertices[e][0]] || near_cap[graph.edge_vertices[e][1]];
-  // tunnel loops first in even rounds (if asked), handle loops first in odd ones: where a tunnel's caps cannot be
-  // placed (a knotted tube's longitude spans no disk outside it) the next round cuts the tube instead
-  HandleLoopOptions loop_options = options.loops;
-  loop_options.prefer_tunnels = options.loops.prefer_tunnels && round % 2 == 0;
-  loop_options.prefer_handles = options.loops.prefer_tunnels && round % 2 == 1;
-  // and every other pair of rounds the loops as drawn, without min-cut smoothing: a smoothed loop follows creases,
-  // where the strip around it can bend across its own caps
-  loop_options.smoothing = options.loops.smoothing && round % 4 < 2;
-  HandleLoops loops = handle_loops(w.V, w.F, graph, loop_options, blocked_edges);
-  add_timings(findings.timings, loops.timings);
+      for (int c = 0; c < 3; ++c) near[w.F(f, c)] = 1;
+  return near;
+}
 
-  Stopwatch clock(findings.timings);
+// The round's loop variant: tunnel loops first in even rounds (if asked), handle loops first in odd ones (where a
+// tunnel's caps cannot be placed, e.g. a knotted tube's longitude spans no disk outside it, the tube is cut instead);
+// every other pair of rounds without min-cut smoothing (a smoothed loop follows creases, where the strip around it
+// can bend across its own caps).
+HandleLoopOptions round_loop_options(const HandleLoopOptions& asked, int round) {
+  HandleLoopOptions o = asked;
+  o.prefer_tunnels = asked.prefer_tunnels && round % 2 == 0;
+  o.prefer_handles = asked.prefer_tunnels && round % 2 == 1;
+  o.smoothing = asked.smoothing && round % 4 < 2;
+  return o;
+}
+
+// A strip per loop, clear of caps and of the round's other strips and their neighbours (caps of one round never
+// share a vertex or an edge); a loop that cannot have one waits.
+std::vector<Accepted> grow_round_strips(const Working& w, const SurfaceGraph& graph, std::vector<HandleLoop>& loops,
+                                        const std::vector<char>& capped, const std::vector<char>& near_cap,
+                                        const StripOptions& options, std::vector<std::string>& failures) {
   std::vector<char> taken(capped.begin(), capped.end());
   std::vector<Accepted> accepted;
-  for (HandleLoop& loop : loops.loops) {
+  for (HandleLoop& loop : loops) {
     if (std::any_of(loop.vertices.begin(), loop.vertices.end(), [&](int v) { return taken[v] || near_cap[v]; }))
       continue;
     std::string why;
-    HandleStrip strip = grow_handle_strip(w.V, w.F, graph, loop.vertices, taken, options.strip, &why);
+    HandleStrip strip = grow_handle_strip(w.V, w.F, graph, loop.vertices, taken, options, &why);
     if (strip.faces.empty()) {
       failures.push_back(why);
       continue;
     }
-    // the strip's vertices and their neighbours are taken: caps of one round never share a vertex or an edge
     for (int f : strip.faces)
       for (int c = 0; c < 3; ++c) {
         const int v = w.F(f, c);
@@ -394,108 +409,154 @@ int remove_round(Working& w, const TriangleSurface& others, int component, int r
       }
     accepted.push_back({std::move(loop), std::move(strip), {}});
   }
-  if (accepted.empty()) return 0;
+  return accepted;
+}
 
-  std::vector<char> in_strip(static_cast<size_t>(w.F.rows()), 0);
-  for (const Accepted& a : accepted)
-    for (int f : a.strip.faces) in_strip[f] = 1;
-  // Caps per handle: the first attempt (turn towards the surface's continuation, dome scale) whose part is a closed
-  // sphere free of self-intersections, smooth caps first, then ones that clear the strip better. Then all of them at
-  // once if O stays free of self-intersections; otherwise handle by handle, each at the first of its attempts that
-  // keeps O free of them. A handle none of whose attempts passes waits for the next round's loops.
-  const std::array<std::array<double, 2>, 6> attempts{
-      {{0.8, 1.0}, {0.5, 1.0}, {0.0, 1.0}, {0.0, 0.5}, {0.0, 0.25}, {0.0, 0.0}}};
-  const int levels = options.poisson ? static_cast<int>(attempts.size()) : 1;
-  const auto caps_at = [&](Accepted& a, int level) {
-    PartKind kind;
-    make_caps(w, graph, a, options.poisson, attempts[level][1], attempts[level][0], kind);
-  };
-  const auto part_passes = [&](const Accepted& a, std::string& why) {
+// Cap attempts, in order: (turn towards the surface's continuation, dome scale): smooth caps first, then ones that
+// clear the strip better.
+constexpr std::array<std::array<double, 2>, 6> kCapAttempts{
+    {{0.8, 1.0}, {0.5, 1.0}, {0.0, 1.0}, {0.0, 0.5}, {0.0, 0.25}, {0.0, 0.0}}};
+
+struct CapPlacer {
+  const Working& w;
+  const SurfaceGraph& graph;
+  const HandleRemovalOptions& options;
+  int levels() const { return options.poisson ? static_cast<int>(kCapAttempts.size()) : 1; }
+  void caps_at(Accepted& a, int level) const {
+    make_caps(w, graph, a, options.poisson, kCapAttempts[level][1], kCapAttempts[level][0]);
+  }
+  // the part is a closed sphere free of self-intersections
+  bool part_passes(const Accepted& a, std::string& why) const {
     const Part part = make_part(w, a);
     if (!is_closed_sphere(part.surface.positions, part.surface.faces, why)) return false;
     if (self_intersects(part.surface.positions, part.surface.faces)) return why = "it intersects itself", false;
     return true;
-  };
+  }
+};
+
+// Per handle the first cap attempt whose part passes, with the strip as grown, then narrower ones (caps closer to the
+// loop, where the surface is closer to a tube; each within the strip as grown, so it stays clear of the round's
+// others). Returns the handles that found one, each with its attempt in `level`.
+std::vector<Accepted> place_caps(const CapPlacer& placer, std::vector<Accepted>& accepted,
+                                 const std::vector<char>& capped, std::vector<int>& level,
+                                 std::vector<std::string>& failures) {
   std::vector<Accepted> candidates;
-  std::vector<int> first_level;
   for (Accepted& a : accepted) {
     std::string why;
     bool found = false;
-    // the strip as grown, then narrower ones (caps closer to the loop, where the surface is closer to a tube)
+    const std::vector<int> grown = a.strip.faces;
     for (int narrower = 0; narrower < 3 && !found; ++narrower) {
       if (narrower > 0) {
-        StripOptions strip_options = options.strip;
+        StripOptions strip_options = placer.options.strip;
         strip_options.growth_steps *= std::pow(0.5, narrower);
-        HandleStrip strip = grow_handle_strip(w.V, w.F, graph, a.loop.vertices, capped, strip_options, &why);
-        if (strip.faces.empty() || strip.faces == a.strip.faces) continue;
+        HandleStrip strip =
+            grow_handle_strip(placer.w.V, placer.w.F, placer.graph, a.loop.vertices, capped, strip_options, &why);
+        if (strip.faces.empty() || strip.faces == a.strip.faces ||
+            !std::includes(grown.begin(), grown.end(), strip.faces.begin(), strip.faces.end()))
+          continue;
         a.strip = std::move(strip);
       }
-      for (int level = 0; level < levels && !found; ++level) {
-        caps_at(a, level);
-        if ((found = part_passes(a, why))) {
+      for (int l = 0; l < placer.levels() && !found; ++l) {
+        placer.caps_at(a, l);
+        if ((found = placer.part_passes(a, why))) {
           candidates.push_back(a);
-          first_level.push_back(level);
+          level.push_back(l);
         }
       }
     }
     if (!found)
       failures.push_back("the negative part of a handle is not a closed sphere free of self-intersections: " + why);
   }
-  std::vector<Part> round_parts;
-  Working next = assemble(w, candidates, round_parts);
+  return candidates;
+}
+
+// The candidates whose caps keep O free of self-intersections (and clear of the other components): all at once if
+// they do together, else handle by handle, each at the first of its remaining attempts that keeps O clear.
+std::vector<Accepted> choose_compatible(const CapPlacer& placer, std::vector<Accepted>& candidates,
+                                        const std::vector<int>& level, const TriangleSurface& others,
+                                        std::vector<std::string>& failures) {
+  std::vector<Part> unused;
+  if (!intersects(assemble(placer.w, candidates, unused), others)) return std::move(candidates);
   std::vector<Accepted> chosen;
-  if (!crosses(next)) {
-    chosen = std::move(candidates);
-  } else {
-    for (size_t i = 0; i < candidates.size(); ++i) {
-      bool placed = false;
-      for (int level = first_level[i]; level < levels && !placed; ++level) {
-        std::string why;
-        caps_at(candidates[i], level);
-        if (!part_passes(candidates[i], why)) continue;
-        std::vector<Accepted> trial(chosen);
-        trial.push_back(candidates[i]);
-        std::vector<Part> trial_parts;
-        const Working trial_surface = assemble(w, trial, trial_parts);
-        if (!crosses(trial_surface)) chosen = std::move(trial), placed = true;
-      }
-      if (!placed) failures.push_back("the caps of a handle make the positive mesh intersect itself");
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    bool placed = false;
+    for (int l = level[i]; l < placer.levels() && !placed; ++l) {
+      std::string why;
+      placer.caps_at(candidates[i], l);
+      if (!placer.part_passes(candidates[i], why)) continue;
+      std::vector<Accepted> trial(chosen);
+      trial.push_back(candidates[i]);
+      unused.clear();
+      if (!intersects(assemble(placer.w, trial, unused), others)) chosen = std::move(trial), placed = true;
     }
-    round_parts.clear();
-    next = assemble(w, chosen, round_parts);
+    if (!placed) failures.push_back("the caps of a handle make the positive mesh intersect itself");
   }
-  if (chosen.empty()) return 0;
-  accepted = std::move(chosen);
+  return chosen;
+}
+
+// What the result reports of one removed handle.
+RemovedHandle describe(const Working& w, const SurfaceGraph& graph, const std::vector<char>& in_strip,
+                       const Accepted& a, PartKind kind, int component, int round) {
+  RemovedHandle info;
+  info.component = component;
+  info.round = round;
+  for (int v : a.loop.vertices) info.loop.push_back(w.origin[v]);
+  info.loop_kind = a.loop.kind;
+  info.kind = kind;
+  info.strip_faces = static_cast<int>(a.strip.faces.size());
+  info.growth_distance = a.strip.growth_distance;
+  info.smoothed_faces = a.strip.smoothed_faces;
+  for (int s = 0; s < 2; ++s) {
+    info.rim_vertices[s] = a.caps[s].shape.boundary;
+    info.cap_vertices += static_cast<int>(a.caps[s].shape.positions.rows()) - a.caps[s].shape.boundary;
+    info.bulge = std::max(info.bulge, a.caps[s].shape.bulge);
+    info.rim_dihedral += 0.5 * rim_dihedral(w, graph, in_strip, a.caps[s]);
+    Cap fan = a.caps[s];
+    fan.shape = cone_cap(fan.shape.positions.topRows(fan.shape.boundary));
+    info.fan_rim_dihedral += 0.5 * rim_dihedral(w, graph, in_strip, fan);
+  }
+  return info;
+}
+
+// One round on the working surface: loops, strips clear of each other, caps; the surface with them removed. Loops
+// keep off caps and their rims (a loop through a rim would grow its strip into the cap's faces), unless
+// `through_caps`: where handles are left that no loop off the caps can cut (a bar cut off between two holes makes its
+// caps part of the merged hole's wall), loops and strips may run over earlier caps; the parts then overlap earlier
+// ones and make S again only undone in reverse order (`crossed_caps`).
+int remove_round(Working& w, const TriangleSurface& others, int component, int round, bool through_caps,
+                 const HandleRemovalOptions& options, std::vector<Part>& parts, std::vector<std::string>& failures,
+                 Findings& findings, bool& crossed_caps) {
+  const SurfaceGraph graph = build_surface_graph(w.V, w.F);
+  const std::vector<char> no_caps(w.capped.size(), 0);
+  const std::vector<char>& capped = through_caps ? no_caps : w.capped;
+  const std::vector<char> near_cap = near_caps(w, capped);
+  std::vector<char> blocked_edges(static_cast<size_t>(graph.edge_count()), 0);
+  for (int e = 0; e < graph.edge_count(); ++e)
+    blocked_edges[e] = near_cap[graph.edge_vertices[e][0]] || near_cap[graph.edge_vertices[e][1]];
+  HandleLoops loops = handle_loops(w.V, w.F, graph, round_loop_options(options.loops, round), blocked_edges);
+  add_timings(findings.timings, loops.timings);
+
+  Stopwatch clock(findings.timings);
+  std::vector<Accepted> accepted = grow_round_strips(w, graph, loops.loops, capped, near_cap, options.strip, failures);
+  const CapPlacer placer{w, graph, options};
+  std::vector<int> level;
+  std::vector<Accepted> candidates = place_caps(placer, accepted, capped, level, failures);
+  accepted = choose_compatible(placer, candidates, level, others, failures);
+  if (accepted.empty()) return 0;
+
+  std::vector<Part> round_parts;
+  Working next = assemble(w, accepted, round_parts);
+  std::vector<char> in_strip(static_cast<size_t>(w.F.rows()), 0);
   for (const Accepted& a : accepted)
-    for (int f : a.strip.faces)
+    for (int f : a.strip.faces) {
+      in_strip[f] = 1;
       for (int c = 0; c < 3; ++c) crossed_caps = crossed_caps || w.capped[w.F(f, c)];
-  std::fill(in_strip.begin(), in_strip.end(), 0);
-  for (const Accepted& a : accepted)
-    for (int f : a.strip.faces) in_strip[f] = 1;
-  for (size_t i = 0; i < accepted.size(); ++i) {
-    Part& part = round_parts[i];
-    const Accepted& a = accepted[i];
-    RemovedHandle& info = part.info;
-    info.component = component;
-    info.round = round;
-    for (int v : a.loop.vertices) info.loop.push_back(w.origin[v]);
-    info.loop_kind = a.loop.kind;
-    info.kind = part.kind;
-    info.strip_faces = static_cast<int>(a.strip.faces.size());
-    info.growth_distance = a.strip.growth_distance;
-    info.smoothed_faces = a.strip.smoothed_faces;
-    for (int s = 0; s < 2; ++s) {
-      info.rim_vertices[s] = a.caps[s].shape.boundary;
-      info.cap_vertices += static_cast<int>(a.caps[s].shape.positions.rows()) - a.caps[s].shape.boundary;
-      info.bulge = std::max(info.bulge, a.caps[s].shape.bulge);
-      info.rim_dihedral += 0.5 * rim_dihedral(w, graph, in_strip, a.caps[s]);
-      Cap fan = a.caps[s];
-      fan.shape = cone_cap(fan.shape.positions.topRows(fan.shape.boundary));
-      info.fan_rim_dihedral += 0.5 * rim_dihedral(w, graph, in_strip, fan);
     }
+  for (size_t i = 0; i < accepted.size(); ++i) {
+    round_parts[i].info = describe(w, graph, in_strip, accepted[i], round_parts[i].kind, component, round);
+    parts.push_back(std::move(round_parts[i]));
   }
   clock.lap("strips and caps");
-  for (Part& p : round_parts) parts.push_back(std::move(p));
   w = std::move(next);
   return static_cast<int>(accepted.size());
 }
@@ -537,16 +598,12 @@ Reconstruction reconstruct(const Mesh& mesh, const TriangleSurface& positive, co
   return r;
 }
 
-}  // namespace
-
-HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions& options) {
-  HandleRemovalResult result;
-  const int components = mesh.surface.component_count();
-  std::vector<Working> positives;
-  std::vector<int> genus(static_cast<size_t>(components), 0);
-  std::vector<Part> parts;
+// Every component as a working surface facing outward (inside and outside decide which parts are air and which
+// material), with its genus; refuses non-orientable components and ones with holes.
+std::vector<Working> closed_components(const Mesh& mesh, std::vector<int>& genus, HandleRemovalResult& result) {
+  std::vector<Working> surfaces;
   int inward = 0;
-  for (int c = 0; c < components; ++c) {
+  for (int c = 0; c < mesh.surface.component_count(); ++c) {
     if (!mesh.surface.component_orientable[c])
       throw std::invalid_argument("component " + std::to_string(c) + " is not orientable: it has no inside and " +
                                   "outside, so its handles cannot be filled or cut off");
@@ -558,138 +615,128 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
                                   " hole(s) (the first at input vertex " +
                                   std::to_string(mesh.surface.vertex_origin[sub.mesh_vertex[holes[0][0]]]) +
                                   "): handle removal needs closed surfaces");
-    genus[c] = (2 - euler_characteristic(graph)) / 2;
-    result.genus += genus[c];
+    genus.push_back((2 - euler_characteristic(graph)) / 2);
+    result.genus += genus.back();
     Working w{sub.positions, sub.faces,
               std::vector<int>(sub.mesh_vertex.data(), sub.mesh_vertex.data() + sub.mesh_vertex.size()),
               std::vector<char>(static_cast<size_t>(sub.positions.rows()), 0)};
-    // inside and outside decide which parts are air and which material: the pieces face outward
     if (signed_volume(w.V, w.F) < 0.0) {
       w.F.col(1).swap(w.F.col(2));
       ++inward;
     }
-    positives.push_back(std::move(w));
+    surfaces.push_back(std::move(w));
   }
-  if (self_intersects(mesh.positions, mesh.surface.faces))
-    throw std::invalid_argument(
-        "the surface intersects itself: it bounds no solid for the positive and negative "
-        "meshes to make again (Booleans need a surface free of self-intersections)");
-
-  for (int c = 0; c < components; ++c) {
-    if (genus[c] == 0) continue;
-    // every other component as it stands: no cap may cross them
-    TriangleSurface others;
-    Eigen::Index ov = 0, of = 0;
-    for (int d = 0; d < components; ++d)
-      if (d != c) ov += positives[d].V.rows(), of += positives[d].F.rows();
-    others.positions.resize(ov, 3);
-    others.faces.resize(of, 3);
-    ov = of = 0;
-    for (int d = 0; d < components; ++d) {
-      if (d == c) continue;
-      others.positions.middleRows(ov, positives[d].V.rows()) = positives[d].V;
-      others.faces.middleRows(of, positives[d].F.rows()) = positives[d].F.array() + static_cast<int>(ov);
-      ov += positives[d].V.rows(), of += positives[d].F.rows();
-    }
-    Working& w = positives[c];
-    std::vector<std::string> failures;
-    int left = genus[c], idle = 0, subdivisions = 0;
-    bool through_caps = false;
-    const size_t first_part = parts.size();
-    // rounds go on while they remove handles (at most the genus plus the idle rounds between subdivisions)
-    const int max_rounds = genus[c] + kVariants * (options.max_subdivisions + 2);
-    for (int round = 0; round < max_rounds && left > 0 && idle < kVariants; ++round) {
-      report_progress(options.progress, (c + (genus[c] - left) / double(genus[c])) / components, "removing handles");
-      const int removed = remove_round(w, others, c, round, through_caps, options, parts, failures, result.findings,
-                                       result.overlapping);
-      left -= removed;
-      idle = removed > 0 ? 0 : idle + 1;
-      // an idle spell (every loop variant without progress): loops may cross earlier caps from now on; another: the
-      // mesh is too coarse for the strips
-      if (idle == kVariants && !through_caps) {
-        through_caps = true;
-        idle = 0;
-      } else if (idle == kVariants && subdivisions < options.max_subdivisions && w.F.rows() < options.subdivide_below) {
-        w = subdivide(w);
-        // the parts taken so far are split the same way, so that their caps and rims stay the same triangles, to
-        // the bit, as the positive mesh's (the Booleans then meet coincident faces, not near-coincident ones)
-        for (size_t i = first_part; i < parts.size(); ++i) {
-          Working piece = subdivide({parts[i].surface.positions, parts[i].surface.faces, parts[i].origin,
-                                     std::vector<char>(parts[i].origin.size(), 0)});
-          parts[i].surface = {std::move(piece.V), std::move(piece.F)};
-          parts[i].origin = std::move(piece.origin);
-        }
-        ++subdivisions;
-        idle = 0;
-      }
-    }
-    if (left > 0 && idle < kVariants)
-      failures.insert(failures.begin(), "the rounds ran out: " + std::to_string(max_rounds));
-    if (subdivisions > 0)
-      result.findings.repairs.push_back(
-          {"subdivided_for_strips", subdivisions, c,
-           "component " + std::to_string(c) + " was subdivided " + std::to_string(subdivisions) +
-               " time(s) (each triangle split in four at its edge midpoints, every vertex in place) so that the "
-               "strips of crowded handles could be grown"});
-    std::string why;
-    if (left > 0 || !is_closed_sphere(w.V, w.F, why))
-      throw std::runtime_error("component " + std::to_string(c) + ": " + std::to_string(genus[c] - std::max(left, 0)) +
-                               " of its " + std::to_string(genus[c]) + " handles could be removed" +
-                               (failures.empty() ? std::string() : " (" + failures.front() + ")") +
-                               (why.empty() ? std::string() : "; the positive mesh " + why));
-  }
-
   if (inward > 0)
     result.findings.repairs.push_back({"turned_inside_out", inward, -1,
                                        std::to_string(inward) + " component(s) faced inward: the pieces face outward "
                                                                 "(their faces run the other way round)"});
-  // O: every component's positive surface, in the normalised frame
-  TriangleSurface positive;
-  Eigen::Index nv = 0, nf = 0;
-  for (const Working& w : positives) nv += w.V.rows(), nf += w.F.rows();
-  positive.positions.resize(nv, 3);
-  positive.faces.resize(nf, 3);
-  result.positive_origin.resize(nv);
-  Eigen::Index vrow = 0, frow = 0;
-  for (const Working& w : positives) {
-    positive.positions.middleRows(vrow, w.V.rows()) = w.V;
-    positive.faces.middleRows(frow, w.F.rows()) = w.F.array() + static_cast<int>(vrow);
-    for (Eigen::Index v = 0; v < w.V.rows(); ++v) result.positive_origin[vrow + v] = w.origin[v];
-    vrow += w.V.rows(), frow += w.F.rows();
+  return surfaces;
+}
+
+// Rounds on one component until its handles are gone: they go on while they remove handles; an idle spell (every
+// loop variant without progress) lets loops cross earlier caps from then on, another subdivides a coarse mesh.
+// Throws naming the component if handles are left.
+void remove_component_handles(Working& w, const TriangleSurface& others, int component, int genus,
+                              const HandleRemovalOptions& options, std::vector<Part>& parts,
+                              HandleRemovalResult& result, double progress_from, double progress_share) {
+  std::vector<std::string> failures;
+  int left = genus, idle = 0, subdivisions = 0;
+  bool through_caps = false;
+  const size_t first_part = parts.size();
+  const int max_rounds = genus + kVariants * (options.max_subdivisions + 2);
+  for (int round = 0; round < max_rounds && left > 0 && idle < kVariants; ++round) {
+    report_progress(options.progress, progress_from + progress_share * (genus - left) / genus, "removing handles");
+    const int removed = remove_round(w, others, component, round, through_caps, options, parts, failures,
+                                     result.findings, result.overlapping);
+    left -= removed;
+    idle = removed > 0 ? 0 : idle + 1;
+    if (idle == kVariants && !through_caps) {
+      through_caps = true;
+      idle = 0;
+    } else if (idle == kVariants && subdivisions < options.max_subdivisions && w.F.rows() < options.subdivide_below) {
+      w = subdivide(w);
+      // the parts taken so far are split the same way, so that their caps and rims stay the same triangles, to the
+      // bit, as the positive mesh's (the Booleans then meet coincident faces, not near-coincident ones)
+      for (size_t i = first_part; i < parts.size(); ++i) {
+        Working piece = subdivide({parts[i].surface.positions, parts[i].surface.faces, parts[i].origin,
+                                   std::vector<char>(parts[i].origin.size(), 0)});
+        parts[i].surface = {std::move(piece.V), std::move(piece.F)};
+        parts[i].origin = std::move(piece.origin);
+      }
+      ++subdivisions;
+      idle = 0;
+    }
   }
-  if (self_intersects(positive.positions, positive.faces))
-    throw std::runtime_error("the positive mesh intersects itself (two components cross)");
+  if (left > 0 && idle < kVariants)
+    failures.insert(failures.begin(), "the rounds ran out: " + std::to_string(max_rounds));
+  if (subdivisions > 0)
+    result.findings.repairs.push_back(
+        {"subdivided_for_strips", subdivisions, component,
+         "component " + std::to_string(component) + " was subdivided " + std::to_string(subdivisions) +
+             " time(s) (each triangle split in four at its edge midpoints, every vertex in place) so that the "
+             "strips of crowded handles could be grown"});
+  std::string why;
+  if (left > 0 || !is_closed_sphere(w.V, w.F, why))
+    throw std::runtime_error("component " + std::to_string(component) + ": " +
+                             std::to_string(genus - std::max(left, 0)) + " of its " + std::to_string(genus) +
+                             " handles could be removed" +
+                             (failures.empty() ? std::string() : " (" + failures.front() + ")") +
+                             (why.empty() ? std::string() : "; the positive mesh " + why));
+}
+
+// The pieces in input units, and per mesh vertex its piece and row (the positive first: a rim vertex lies on both).
+void store_pieces(const Mesh& mesh, const TriangleSurface& positive, std::vector<Part>& parts,
+                  HandleRemovalResult& result) {
+  result.vertex_piece = VectorXi::Constant(mesh.vertex_count(), -1);
+  result.vertex_row = VectorXi::Constant(mesh.vertex_count(), -1);
+  const auto place = [&](int vertex, int piece, int row) {
+    if (vertex < 0 || result.vertex_piece[vertex] >= 0) return;
+    result.vertex_piece[vertex] = piece;
+    result.vertex_row[vertex] = row;
+  };
+  for (Eigen::Index v = 0; v < result.positive_origin.size(); ++v)
+    place(result.positive_origin[v], 0, static_cast<int>(v));
+  result.positive = {to_input_units(positive.positions, mesh.frame), positive.faces};
+  for (size_t i = 0; i < parts.size(); ++i) {
+    Part& p = parts[i];
+    for (size_t v = 0; v < p.origin.size(); ++v) place(p.origin[v], static_cast<int>(i) + 1, static_cast<int>(v));
+    p.info.growth_distance = mesh.frame.length(p.info.growth_distance);
+    result.negatives.push_back({to_input_units(p.surface.positions, mesh.frame), p.surface.faces});
+    result.negative_origin.push_back(
+        Eigen::Map<const VectorXi>(p.origin.data(), static_cast<Eigen::Index>(p.origin.size())));
+    result.kinds.push_back(p.kind);
+    result.handles.push_back(std::move(p.info));
+  }
+}
+
+}  // namespace
+
+HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions& options) {
+  HandleRemovalResult result;
+  std::vector<int> genus;
+  std::vector<Working> surfaces = closed_components(mesh, genus, result);
+  if (self_intersects(mesh.positions, mesh.surface.faces))
+    throw std::invalid_argument(
+        "the surface intersects itself: it bounds no solid for the positive and negative "
+        "meshes to make again (Booleans need a surface free of self-intersections)");
+  // Each round's caps are checked against every other component as it stands, so O as a whole is free of
+  // self-intersections once every component is done.
+  std::vector<Part> parts;
+  const double share = 1.0 / std::max<size_t>(surfaces.size(), 1);
+  for (size_t c = 0; c < surfaces.size(); ++c)
+    if (genus[c] > 0)
+      remove_component_handles(surfaces[c], join(surfaces, c), static_cast<int>(c), genus[c], options, parts, result,
+                               c * share, share);
+  std::vector<int> origin;
+  const TriangleSurface positive = join(surfaces, SIZE_MAX, &origin);
+  result.positive_origin = Eigen::Map<const VectorXi>(origin.data(), static_cast<Eigen::Index>(origin.size()));
   if (options.reconstruction) {
     report_progress(options.progress, 0.95, "checking the reconstruction");
     Stopwatch clock(result.findings.timings);
     result.reconstruction = reconstruct(mesh, positive, parts, result.genus);
     clock.lap("reconstruction");
   }
-
-  result.vertex_piece = VectorXi::Constant(mesh.vertex_count(), -1);
-  result.vertex_row = VectorXi::Constant(mesh.vertex_count(), -1);
-  for (Eigen::Index v = 0; v < nv; ++v)
-    if (result.positive_origin[v] >= 0) {
-      result.vertex_piece[result.positive_origin[v]] = 0;
-      result.vertex_row[result.positive_origin[v]] = static_cast<int>(v);
-    }
-  result.positive = {to_input_units(positive.positions, mesh.frame), positive.faces};
-  for (size_t i = 0; i < parts.size(); ++i) {
-    Part& p = parts[i];
-    VectorXi origin(static_cast<Eigen::Index>(p.origin.size()));
-    for (size_t v = 0; v < p.origin.size(); ++v) {
-      origin[static_cast<Eigen::Index>(v)] = p.origin[v];
-      if (p.origin[v] >= 0 && result.vertex_piece[p.origin[v]] < 0) {
-        result.vertex_piece[p.origin[v]] = static_cast<int>(i) + 1;
-        result.vertex_row[p.origin[v]] = static_cast<int>(v);
-      }
-    }
-    p.info.growth_distance = mesh.frame.length(p.info.growth_distance);
-    result.negatives.push_back({to_input_units(p.surface.positions, mesh.frame), p.surface.faces});
-    result.negative_origin.push_back(std::move(origin));
-    result.kinds.push_back(p.kind);
-    result.handles.push_back(std::move(p.info));
-  }
+  store_pieces(mesh, positive, parts, result);
   report_progress(options.progress, 1.0, "removing handles");
   return result;
 }
