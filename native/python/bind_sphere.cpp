@@ -30,8 +30,10 @@ py::dict component_dict(const SphereComponent& c, const Mesh& mesh) {
   d["vertices"] = c.vertices;
   d["faces"] = c.faces;
   d["capped_holes"] = c.capped_holes;
+  d["start"] = to_string(c.start);
   d["puncture"] = c.puncture >= 0 ? mesh.surface.vertex_origin[c.puncture] : -1;
   d["mobius_iterations"] = c.mobius_iterations;
+  d["steps"] = c.steps;
   d["sweeps"] = c.sweeps;
   d["initial_energy"] = c.initial_energy;
   d["energy"] = c.energy;

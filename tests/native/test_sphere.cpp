@@ -5,10 +5,13 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <map>
+#include <utility>
 
 #include "genusmap/common/types.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/sphere/mobius_centering.h"
+#include "genusmap/sphere/sobolev_refinement.h"
 #include "genusmap/sphere/sphere_metrics.h"
 #include "genusmap/sphere/sphere_refinement.h"
 #include "genusmap/sphere/stereographic_start.h"
@@ -97,13 +100,80 @@ TEST(Sphere, TheStereographicStartOfTheOctahedronIsCertifiedAndTheRefinementKeep
   }
 }
 
-TEST(Sphere, TheRefinementRefusesAFoldedStart) {
+// The octahedron with every face split into four `levels` times, its vertices pushed onto the unit sphere.
+void round_sphere(int levels, RowMatrixX3d& V, RowMatrixX3i& F) {
+  octahedron(V, F);
+  for (int level = 0; level < levels; ++level) {
+    std::map<std::pair<int, int>, int> midpoint;
+    std::vector<Eigen::RowVector3d> points(V.rows());
+    for (Eigen::Index v = 0; v < V.rows(); ++v) points[v] = V.row(v);
+    auto middle = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto found = midpoint.find(key);
+      if (found != midpoint.end()) return found->second;
+      points.push_back((points[a] + points[b]).normalized());
+      return midpoint[key] = static_cast<int>(points.size()) - 1;
+    };
+    RowMatrixX3i finer(4 * F.rows(), 3);
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+      const int ab = middle(a, b), bc = middle(b, c), ca = middle(c, a);
+      finer.middleRows(4 * f, 4) << a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca;
+    }
+    F = finer;
+    V.resize(static_cast<Eigen::Index>(points.size()), 3);
+    for (size_t v = 0; v < points.size(); ++v) V.row(static_cast<Eigen::Index>(v)) = points[v];
+  }
+}
+
+TEST(Sphere, TheWholeSurfaceDescentRemovesAShearThatVertexSweepsKeep) {
+  // The round sphere mapped to itself through a 1.6 : 1 stretch: bijective, sheared everywhere, and the identity (1
+  // per unit area) is the best conformal map.
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  round_sphere(4, V, F);
+  RowMatrixX3d sheared = V;
+  sheared.col(0) *= 1.6;
+  sheared.rowwise().normalize();
+  ASSERT_TRUE(certify_sphere_map(F, sheared).bijective());
+  SphereRefineOptions options;
+  options.sweeps = 30;
+  options.tolerance = 0.0;
+  RowMatrixX3d descended = sheared, swept = sheared;
+  const SphereRefineResult whole = sobolev_refine_sphere_map(V, F, descended, options);
+  const SphereRefineResult local = refine_sphere_map(V, F, swept, options);
+  EXPECT_GT(whole.initial_energy, 1.02);
+  EXPECT_LT(whole.energy - 1.0, 1e-3);
+  EXPECT_GT(local.energy - 1.0, 5.0 * (whole.energy - 1.0));
+  EXPECT_NEAR(whole.energy, sphere_map_energy(V, F, descended, SphereEnergy::conformal), 1e-12);
+  EXPECT_TRUE(certify_sphere_map(F, descended).bijective());
+  EXPECT_LT(sphere_distortion(V, F, descended).quasi_conformal_mean, 1.01);
+}
+
+TEST(Sphere, TheWholeSurfaceDescentLowersTheSymmetricDirichletEnergyAndStaysBijective) {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  round_sphere(3, V, F);
+  V.col(2) *= 2.5;  // a prolate ellipsoid, its round sphere's map as the start
+  RowMatrixX3d P = V;
+  P.rowwise().normalize();
+  SphereRefineOptions options;
+  options.energy = SphereEnergy::symmetric_dirichlet;
+  options.sweeps = 40;
+  const SphereRefineResult r = sobolev_refine_sphere_map(V, F, P, options);
+  EXPECT_GT(r.sweeps, 0);
+  EXPECT_LT(r.energy, r.initial_energy - 0.05);
+  EXPECT_TRUE(certify_sphere_map(F, P).bijective());
+}
+
+TEST(Sphere, TheRefinementsRefuseAFoldedStart) {
   RowMatrixX3d V;
   RowMatrixX3i F;
   octahedron(V, F);
   RowMatrixX3d mirrored = V;
   mirrored.col(2) *= -1.0;
   EXPECT_THROW(refine_sphere_map(V, F, mirrored, {}), std::invalid_argument);
+  EXPECT_THROW(sobolev_refine_sphere_map(V, F, mirrored, {}), std::invalid_argument);
 }
 
 }  // namespace

@@ -130,12 +130,29 @@ def test_the_conformal_map_is_centred_and_near_conformal_on_spot(meshes):
     assert result["metrics"]["quasi_conformal_mean"] < 1.2
 
 
-@pytest.mark.xfail(strict=True, reason="spot's conformal sphere map reaches a quasi-conformal mean of 1.14 (1.126 "
-                   "after 1000 sweeps, the conformal energy converged; the BFF disk map of punctured spot is 1.21 "
-                   "itself), not 1.05")
+@pytest.mark.xfail(strict=True, reason="spot's conformal sphere map reaches a quasi-conformal mean of 1.14, not 1.05: "
+                   "the whole-surface descent, 1000 vertex sweeps (1.126) and conformalized mean curvature flow "
+                   "(1.13) all end there; a triangle's distortion follows how much the conformal scale changes "
+                   "across it (1.02 where under 5%, 1.33 where over 40%, spot's coarse legs, ears and head), which "
+                   "a piecewise-linear map cannot follow; midpoint-subdivided spot reaches 1.05")
 def test_the_conformal_map_of_spot_reaches_quasi_conformal_1_05(meshes):
     V, F = genusmap.read_mesh(meshes / "spot.obj")
     assert genusmap.spherical_embedding(V, F)["metrics"]["quasi_conformal_mean"] <= 1.05
+
+
+@pytest.mark.parametrize("stretch,bound", [(2.0, 1.05), (3.0, 1.1)])
+@pytest.mark.parametrize("place", ["unit", "far and tiny"])
+def test_an_ellipsoid_maps_nearly_conformally(stretch, bound, place):
+    """A stretched icosphere punctured anywhere gives a start sheared as a whole (quasi-conformal 1.26 at 2:1 and
+    1.37 after vertex sweeps at 3:1); the whole-surface descent removes the shear."""
+    V, F = shapes.icosphere(4)
+    V = V * np.array([stretch, 1.0, 1.0])
+    if place != "unit":
+        V = V * 1e-4 + np.array([1e5, -2e5, 3e5])
+    result = genusmap.spherical_embedding(V, F)
+    check_bijective(result)
+    assert result["components"][0]["steps"] > 0
+    assert result["metrics"]["quasi_conformal_mean"] <= bound
 
 
 def test_a_sphere_with_a_1e4_range_of_triangle_areas_keeps_its_shape():

@@ -310,8 +310,12 @@ def spherical_embedding(V, F, mode="conformal", holes="fill", iterations=None, t
     onto a cylinder and spread over the sphere by equal-area latitudes); the Mobius normalisation that puts the
     surface's area centre at the sphere's centre; then a refinement that never lets a triangle flip, on the
     conformal energy (``mode="conformal"``) or the symmetric Dirichlet energy (``mode="area_balanced"``: angle traded
-    for area). ``iterations`` caps the refinement's sweeps over the vertices (None: 10 conformal, 300 area-balanced;
-    0: the start as it is); a sweep that lowers the energy by less than ``tolerance`` ends it.
+    for area): first up to 100 steps that move every vertex together (the energy's gradient smoothed by the
+    surface's Laplacian: what a start gets wrong over the whole surface, such as the shear a puncture leaves on an
+    elongated shape, goes in tens of steps; in conformal mode kept only if it lowers the quasi-conformal mean), then
+    sweeps that move one vertex at a time. ``iterations`` caps those sweeps (None: 10 conformal, 300 area-balanced;
+    0: the start as it is, with no refinement at all); a sweep that lowers the energy by less than ``tolerance`` ends
+    them.
 
     Every result is certified: every chordal triangle (the flat triangle through a face's three sphere points) is
     positively oriented against the outward normal and the signed spherical areas sum to 4 pi, so the map is a
@@ -326,8 +330,9 @@ def spherical_embedding(V, F, mode="conformal", holes="fill", iterations=None, t
     ``metrics`` (``triangles, flipped, quasi_conformal_mean, quasi_conformal_max, symmetric_dirichlet, l2_stretch,
     area_distortion``: DESIGN.md's terms on the chordal triangles scaled to the surface's area; area distortion is
     the area-weighted mean of max(s, 1/s), s a triangle's share of the sphere over its share of the surface);
-    ``components`` (per component ``index, vertices, faces, capped_holes, puncture`` (input vertex), ``sweeps,
-    initial_energy, energy, mobius_iterations, bijective, area_sum, min_det, radius_error, metrics``); ``repairs``,
+    ``components`` (per component ``index, vertices, faces, capped_holes, start`` (``conformal_disk``,
+    ``circle_disk``, ``cylinder`` or ``progressive``), ``puncture`` (input vertex), ``steps`` (whole-surface),
+    ``sweeps, initial_energy, energy, mobius_iterations, bijective, area_sum, min_det, radius_error, metrics``); ``repairs``,
     ``warnings``, ``timings``. ``progress(fraction, stage)`` is called now and then; returning False raises
     ``Cancelled``. Raises ValueError for bad arrays and for a component that is not genus 0 (its genus named), not
     orientable, of zero area, or with holes when ``holes="refuse"``.

@@ -9,67 +9,20 @@
 #include <vector>
 
 #include "genusmap/sphere/star_kernel.h"
+#include "sphere/chordal_energy.h"
 
 namespace genusmap {
 
 namespace {
 
+using sphere_internal::corner_triangle;
+using sphere_internal::CornerTriangle;
+using sphere_internal::positive;
+using sphere_internal::triangle_energy;
+
 constexpr double kArmijo = 1e-4;     // sufficient decrease: E(t) <= E(0) - kArmijo * t * |grad|^2
 constexpr int kHalvings = 12;        // backtracking steps before a vertex is left where it is
 constexpr double kFirstStep = 0.25;  // first trial moves a vertex this fraction of its shortest chordal edge
-
-// One corner's view of a triangle: the surface edges from the corner and the triangle's area, fixed; the energy and
-// its gradient with respect to the corner's sphere position.
-struct CornerTriangle {
-  double area = 0.0;
-  double h00 = 0.0, h01 = 0.0, h11 = 0.0;  // inverse of the surface metric [e1.e1 e1.e2; e1.e2 e2.e2]
-  double det_h = 0.0;                      // det of the surface metric: (2 area)^2
-};
-
-CornerTriangle corner_triangle(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2) {
-  const Eigen::Vector3d e1 = x1 - x0, e2 = x2 - x0;
-  const double g00 = e1.dot(e1), g01 = e1.dot(e2), g11 = e2.dot(e2);
-  CornerTriangle c;
-  c.det_h = e1.cross(e2).squaredNorm();
-  c.area = 0.5 * std::sqrt(c.det_h);
-  if (c.det_h > 0.0) {
-    c.h00 = g11 / c.det_h;
-    c.h01 = -g01 / c.det_h;
-    c.h11 = g00 / c.det_h;
-  }
-  return c;
-}
-
-// Energy of the triangle with chordal edges e1, e2 from the corner (already scaled); with `gradient`, adds dE/dq0
-// (q0 the corner, unscaled: the caller multiplies by the scale).
-double triangle_energy(const CornerTriangle& t, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
-                       SphereEnergy energy, Eigen::Vector3d* gradient) {
-  if (!(t.det_h > 0.0)) return 0.0;  // a zero-area surface triangle has no metric to keep
-  const double g00 = e1.dot(e1), g01 = e1.dot(e2), g11 = e2.dot(e2);
-  const double det_g = g00 * g11 - g01 * g01;
-  if (!(det_g > 0.0)) return std::numeric_limits<double>::infinity();
-  const double tr = t.h00 * g00 + 2.0 * t.h01 * g01 + t.h11 * g11;
-  const Eigen::Vector3d dtr1 = 2.0 * (t.h00 * e1 + t.h01 * e2), dtr2 = 2.0 * (t.h01 * e1 + t.h11 * e2);
-  const Eigen::Vector3d ddet1 = 2.0 * (g11 * e1 - g01 * e2), ddet2 = 2.0 * (g00 * e2 - g01 * e1);
-  if (energy == SphereEnergy::conformal) {
-    const double k = 0.5 * t.area * std::sqrt(t.det_h), root = std::sqrt(det_g);
-    if (gradient) {
-      const double a = k / root, b = -0.5 * k * tr / (det_g * root);
-      *gradient -= a * (dtr1 + dtr2) + b * (ddet1 + ddet2);
-    }
-    return k * tr / root;
-  }
-  const double ratio = t.det_h / det_g;
-  if (gradient) {
-    const double a = t.area * (1.0 + ratio), b = -t.area * tr * ratio / det_g;
-    *gradient -= a * (dtr1 + dtr2) + b * (ddet1 + ddet2);
-  }
-  return t.area * tr * (1.0 + ratio);
-}
-
-bool positive(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  return a.dot(b.cross(c)) > 0.0;
-}
 
 // The faces around each vertex (CSR), with the corner the vertex is in.
 struct VertexFaces {

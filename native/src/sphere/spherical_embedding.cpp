@@ -16,6 +16,7 @@
 #include "genusmap/sphere/cylinder_start.h"
 #include "genusmap/sphere/mobius_centering.h"
 #include "genusmap/sphere/progressive_start.h"
+#include "genusmap/sphere/sobolev_refinement.h"
 #include "genusmap/sphere/sphere_refinement.h"
 #include "genusmap/sphere/stereographic_start.h"
 
@@ -25,6 +26,10 @@ namespace {
 
 constexpr int kConformalSweeps = 10;
 constexpr int kAreaSweeps = 300;
+constexpr int kSobolevSteps = 100;
+constexpr double kSobolevTolerance = 1e-5;
+// Of each component's share of the progress, the part its start takes (the refinement takes the rest).
+constexpr double kStartShare = 0.3;
 
 // The component's surface ready for a sphere map: its own arrays, holes capped.
 struct SpherePiece {
@@ -110,8 +115,6 @@ RowMatrixX3d settle(const SpherePiece& piece, RowMatrixX3d P, const Eigen::Vecto
   return P;
 }
 
-enum class StartKind { conformal, stereographic, cylinder, progressive };
-
 // The start of the map: in conformal mode the conformal (BFF) stereographic start, else the circle one, or, if neither
 // certifies (a long
 // shape's ends crowded below float32 or double precision), the cylinder start, then the progressive
@@ -127,15 +130,17 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
     bool bijective = false;
     double energy = 0.0;
     int puncture = -1, mobius = 0;
+    SphereStart kind = SphereStart::none;
   };
-  auto make = [&](StartKind kind, int puncture, std::array<int, 2> poles) {
+  auto make = [&](SphereStart kind, int puncture, std::array<int, 2> poles) {
     Candidate c;
+    c.kind = kind;
     try {
-      if (kind == StartKind::conformal)
+      if (kind == SphereStart::conformal_disk)
         c.P = conformal_stereographic_start(piece.V, piece.F, graph, puncture);
-      else if (kind == StartKind::stereographic)
+      else if (kind == SphereStart::circle_disk)
         c.P = stereographic_start(piece.V, piece.F, graph, puncture);
-      else if (kind == StartKind::cylinder)
+      else if (kind == SphereStart::cylinder)
         c.P = cylinder_start(piece.V, piece.F, graph, poles);
       else
         c.P = progressive_start(piece.V, piece.F);
@@ -146,7 +151,7 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
     }
     c.P = settle(piece, std::move(c.P), weight, c.mobius);
     c.bijective = certified(piece.F, c.P);
-    c.puncture = kind == StartKind::stereographic || kind == StartKind::conformal ? puncture : poles[0];
+    c.puncture = kind == SphereStart::circle_disk || kind == SphereStart::conformal_disk ? puncture : poles[0];
     if (c.bijective && options.mode == SphereMode::area_balanced)
       c.energy = sphere_map_energy(piece.V, piece.F, c.P, SphereEnergy::symmetric_dirichlet);
     return c;
@@ -154,21 +159,21 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
   const std::array<int, 2> ends = farthest_pair(graph, piece.F(0, 0));
   std::vector<Candidate> tried;
   const int puncture = choose_puncture(piece.V, piece.F, graph);
-  if (options.mode == SphereMode::conformal) tried.push_back(make(StartKind::conformal, puncture, ends));
-  if (tried.empty() || !tried.back().bijective) tried.push_back(make(StartKind::stereographic, puncture, ends));
+  if (options.mode == SphereMode::conformal) tried.push_back(make(SphereStart::conformal_disk, puncture, ends));
+  if (tried.empty() || !tried.back().bijective) tried.push_back(make(SphereStart::circle_disk, puncture, ends));
   if (!tried.back().bijective || options.mode == SphereMode::area_balanced)
-    tried.push_back(make(StartKind::cylinder, -1, ends));
+    tried.push_back(make(SphereStart::cylinder, -1, ends));
   bool any = false;
   for (const Candidate& c : tried) any = any || c.bijective;
   if (!any) {
-    tried.push_back(make(StartKind::progressive, -1, ends));
+    tried.push_back(make(SphereStart::progressive, -1, ends));
     any = tried.back().bijective;
   }
   if (!any) {
     Eigen::Index smallest = 0;
     weight.minCoeff(&smallest);
     for (int puncture : {static_cast<int>(smallest), ends[0], ends[1]}) {
-      tried.push_back(make(StartKind::stereographic, puncture, ends));
+      tried.push_back(make(SphereStart::circle_disk, puncture, ends));
       if (tried.back().bijective) break;
     }
   }
@@ -181,22 +186,47 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
   report.puncture =
       best->puncture >= 0 && best->puncture < piece.sub.mesh_vertex.size() ? piece.sub.mesh_vertex[best->puncture] : -1;
   report.mobius_iterations = best->mobius;
+  report.start = best->kind;
   return best->P;
 }
 
-void refine(const SpherePiece& piece, RowMatrixX3d& P, const SphereOptions& options, SphereComponent& report) {
+// The whole-surface descent (sobolev_refinement.h) on `P`, which removes what a start got wrong over the whole
+// surface (a shear from a puncture's star longer one way than the other) before the vertex-wise sweeps polish what
+// is local. In conformal mode only after a disk start (the cylinder and progressive starts spread a shape that a
+// conformal map would crowd beyond float32: descending towards the conformal map as a whole would undo what they
+// were chosen for), and kept only where it also lowers the mean quasi-conformal distortion, the measure the mode
+// is for (on a polyhedral surface the energy's minimum spreads the distortion around cone-like vertices onto their
+// neighbours). Returns the steps kept.
+int descend_whole_surface(const SpherePiece& piece, RowMatrixX3d& P, const SphereRefineOptions& refine, SphereMode mode,
+                          SphereStart start) {
+  SphereRefineOptions global = refine;
+  global.sweeps = kSobolevSteps;
+  global.tolerance = kSobolevTolerance;
+  if (mode == SphereMode::area_balanced) return sobolev_refine_sphere_map(piece.V, piece.F, P, global).sweeps;
+  if (start != SphereStart::conformal_disk && start != SphereStart::circle_disk) return 0;
+  const MapMeasure quasi_conformal = [&](const RowMatrixX3d& Q) {
+    return sphere_distortion(piece.V, piece.F, Q).quasi_conformal_mean;
+  };
+  return sobolev_refine_sphere_map(piece.V, piece.F, P, global, quasi_conformal).sweeps;
+}
+
+// Refines P, reporting to `progress` over 0..1: the whole-surface descent the first half, the sweeps the second.
+void refine(const SpherePiece& piece, RowMatrixX3d& P, const SphereOptions& options, const Progress& progress,
+            SphereComponent& report) {
   SphereRefineOptions refine;
   refine.energy = options.mode == SphereMode::conformal ? SphereEnergy::conformal : SphereEnergy::symmetric_dirichlet;
   refine.sweeps = options.iterations >= 0 ? options.iterations
                                           : (options.mode == SphereMode::conformal ? kConformalSweeps : kAreaSweeps);
   refine.tolerance = options.tolerance;
-  refine.progress = options.progress;
+  refine.progress = progress_range(progress, 0.0, 0.5);
   if (refine.sweeps == 0 || !certified(piece.F, P)) return;
+  report.initial_energy = sphere_map_energy(piece.V, piece.F, P, refine.energy);
   RowMatrixX3d refined = P;
+  report.steps = descend_whole_surface(piece, refined, refine, options.mode, report.start);
+  refine.progress = progress_range(progress, 0.5, 1.0);
   const SphereRefineResult r = refine_sphere_map(piece.V, piece.F, refined, refine);
   normalise_rows(refined);
   report.sweeps = r.sweeps;
-  report.initial_energy = r.initial_energy;
   report.energy = r.energy;
   if (options.mode == SphereMode::conformal) {
     // The conformal energy is blind to Mobius transformations: centre again.
@@ -276,7 +306,8 @@ SphereResult spherical_embedding(const Mesh& mesh, const SphereOptions& options)
     const SurfaceGraph graph = build_surface_graph(piece.V, piece.F);
     RowMatrixX3d P = certified_start(piece, graph, options, report);
     clock.lap("start");
-    refine(piece, P, options, report);
+    refine(piece, P, options, progress_range(options.progress, (c + kStartShare) / components, (c + 1.0) / components),
+           report);
     clock.lap("refine");
     report.certificate = certify_sphere_map(piece.F, P);
     const RowMatrixX3d own = P.topRows(piece.sub.positions.rows());

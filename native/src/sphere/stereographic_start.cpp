@@ -10,6 +10,7 @@
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/shortest_paths.h"
 #include "genusmap/sphere/punctured_surface.h"
+#include "genusmap/sphere/sphere_metrics.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/fixed_boundary_map.h"
 
@@ -106,6 +107,48 @@ RowMatrixX3d wrap_onto_sphere(const PuncturedDisk& d, const RowMatrixX2d& uv, in
   return P;
 }
 
+// The boundary log scale factors of the conformal map of the punctured surface that extends conformally into the
+// removed star, to leading order in the star's size. Near the puncture the sphere map, seen from the plane of the
+// stereographic projection, is an inversion of the star's own conformal coordinates: the star, opened flat by
+// z = r^a e^{i a phi} (a = 2 pi / its angle sum, r the distance from the puncture), goes to w = 1 / z, whose scale
+// |dw/dr| = a r^{-(1 + a)} is the boundary's. Keeping the link's lengths instead (u = 0) turns a star longer one way
+// than the other into a polygon long the same way where the inversion makes it long the other way; an error in the
+// boundary's shape reaches the whole surface as one shear. The first rings around the puncture, whose scale changes
+// several-fold from ring to ring, add a shear of their own, which neither scale removes: the whole-surface
+// refinement does (sobolev_refinement.h).
+Eigen::VectorXd inversion_scale(const Eigen::Ref<const RowMatrixX3d>& V, const PuncturedDisk& d, int puncture) {
+  const Eigen::Vector3d centre = V.row(puncture).transpose();
+  double angle_sum = 0.0;
+  for (size_t i = 0; i < d.loop.size(); ++i)
+    angle_sum += corner_angle(centre, V.row(d.disk.surface[d.loop[i]]).transpose(),
+                              V.row(d.disk.surface[d.loop[(i + 1) % d.loop.size()]]).transpose());
+  const double a = angle_sum > 0.0 ? 2.0 * M_PI / angle_sum : 1.0;
+  Eigen::VectorXd u(static_cast<Eigen::Index>(d.loop.size()));
+  for (size_t i = 0; i < d.loop.size(); ++i) {
+    const double r = (V.row(d.disk.surface[d.loop[i]]).transpose() - centre).norm();
+    u[static_cast<Eigen::Index>(i)] = -(1.0 + a) * std::log(std::max(r, std::numeric_limits<double>::min()));
+  }
+  return u.array() - u.mean();
+}
+
+// The disk map with the link's polygon centred on the origin (its area centroid) and scaled to the unit circle's
+// area, as wrap_onto_sphere expects.
+RowMatrixX2d centred_on_unit_area(const PuncturedDisk& d, RowMatrixX2d uv) {
+  double area = 0.0;
+  Eigen::RowVector2d centroid = Eigen::RowVector2d::Zero();
+  for (size_t i = 0; i < d.loop.size(); ++i) {
+    const Eigen::RowVector2d a = uv.row(d.loop[i]), b = uv.row(d.loop[(i + 1) % d.loop.size()]);
+    const double cross = a.x() * b.y() - a.y() * b.x();
+    area += 0.5 * cross;
+    centroid += (a + b) * cross / 6.0;
+  }
+  if (!(area > 0.0)) throw std::runtime_error("the conformal disk map reverses the link");
+  centroid /= area;
+  uv.rowwise() -= centroid;
+  uv *= std::sqrt(M_PI / area);
+  return uv;
+}
+
 }  // namespace
 
 RowMatrixX3d stereographic_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
@@ -138,21 +181,20 @@ RowMatrixX3d conformal_stereographic_start(const Eigen::Ref<const RowMatrixX3d>&
                                            const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
                                            int puncture) {
   const PuncturedDisk d = punctured_disk(V, F, graph, puncture);
-  RowMatrixX2d uv = boundary_first_flattening(d.disk.V, d.disk.F, d.graph, d.loop);
-  // centre the link's polygon on the origin (its area centroid) and scale it to the unit circle's area
-  double area = 0.0;
-  Eigen::RowVector2d centroid = Eigen::RowVector2d::Zero();
-  for (size_t i = 0; i < d.loop.size(); ++i) {
-    const Eigen::RowVector2d a = uv.row(d.loop[i]), b = uv.row(d.loop[(i + 1) % d.loop.size()]);
-    const double cross = a.x() * b.y() - a.y() * b.x();
-    area += 0.5 * cross;
-    centroid += (a + b) * cross / 6.0;
+  const BoundaryFirstFlattening bff(d.disk.V, d.disk.F, d.graph, d.loop);
+  // Neither boundary scale is the exact one (that would need the map itself); which is nearer depends on the star:
+  // both are one solve with the same factorization, and the sphere shows which.
+  RowMatrixX3d best;
+  double best_distortion = std::numeric_limits<double>::infinity();
+  for (const Eigen::VectorXd& scale : {Eigen::VectorXd(), inversion_scale(V, d, puncture)}) {
+    RowMatrixX3d P = wrap_onto_sphere(d, centred_on_unit_area(d, bff.flatten(scale)), puncture, V.rows());
+    const double distortion = sphere_distortion(V, F, P).quasi_conformal_mean;
+    if (best.size() == 0 || distortion < best_distortion) {
+      best.swap(P);
+      best_distortion = distortion;
+    }
   }
-  if (!(area > 0.0)) throw std::runtime_error("the conformal disk map reverses the link");
-  centroid /= area;
-  uv.rowwise() -= centroid;
-  uv *= std::sqrt(M_PI / area);
-  return wrap_onto_sphere(d, uv, puncture, V.rows());
+  return best;
 }
 
 }  // namespace genusmap

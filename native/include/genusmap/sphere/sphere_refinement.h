@@ -5,7 +5,7 @@
 /// search that accepts a step only if the energy drops and every chordal triangle around the vertex stays positive.
 /// Both energies grow without bound as a triangle collapses, so the search never needs to cross a fold. This is the
 /// vertex-wise nonlinear relaxation of Praun and Hoppe (2003), without their coarse-to-fine hierarchy: each sweep is
-/// linear in the size of the mesh, and far-reaching changes take many sweeps.
+/// linear in the size of the mesh, and far-reaching changes take many sweeps (sobolev_refinement.h makes those).
 ///
 /// Energies, per triangle with the surface area A and M = (surface metric)^-1 (chordal metric):
 /// - conformal: A tr M / (2 sqrt det M) = A (sigma1 / sigma2 + sigma2 / sigma1) / 2, 1 per unit area for a conformal

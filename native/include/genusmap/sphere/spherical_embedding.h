@@ -45,14 +45,30 @@ struct SphereOptions {
   Progress progress;
 };
 
+/// How a component's map was started (spherical_embedding.cpp, certified_start): a punctured disk mapped
+/// conformally (BFF) or harmonically onto a circle, then wrapped onto the sphere; an annulus on a cylinder; the
+/// progressive coarse-to-fine start.
+enum class SphereStart { none, conformal_disk, circle_disk, cylinder, progressive };
+template <>
+struct EnumNames<SphereStart> {
+  static constexpr const char* option = "start";
+  static constexpr std::array<EnumName<SphereStart>, 5> names{{{SphereStart::none, "none"},
+                                                               {SphereStart::conformal_disk, "conformal_disk"},
+                                                               {SphereStart::circle_disk, "circle_disk"},
+                                                               {SphereStart::cylinder, "cylinder"},
+                                                               {SphereStart::progressive, "progressive"}}};
+};
+
 struct SphereComponent {
   int index = 0;  ///< the mesh's component
   int vertices = 0;
   int faces = 0;
-  int capped_holes = 0;  ///< holes closed for the map (their cone vertices are not in the result)
-  int puncture = -1;     ///< the mesh vertex whose star was removed for the start
+  int capped_holes = 0;                   ///< holes closed for the map (their cone vertices are not in the result)
+  SphereStart start = SphereStart::none;  ///< the start the refinement began from
+  int puncture = -1;                      ///< the mesh vertex whose star was removed for the start
   int mobius_iterations = 0;
-  int sweeps = 0;               ///< refinement sweeps run
+  int steps = 0;                ///< whole-surface (Sobolev) descent steps run
+  int sweeps = 0;               ///< vertex-wise refinement sweeps run
   double initial_energy = 0.0;  ///< of the refinement, per unit area, before and after
   double energy = 0.0;
   SphereCertificate certificate;  ///< of the map of the (capped) component

@@ -26,10 +26,12 @@ int choose_puncture(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<co
 RowMatrixX3d stereographic_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                                  const SurfaceGraph& graph, int puncture);
 
-/// The same with the punctured disk mapped conformally by Boundary First Flattening (exact cotangent weights, the
-/// link's lengths kept) instead of harmonically onto a circle: the link goes where conformality puts it, centred on
-/// the origin and scaled to the unit circle's area before the projection. Closer to conformal than the circle start
-/// but, with obtuse triangles, not guaranteed to keep every triangle positive: the caller certifies it.
+/// The same with the punctured disk mapped conformally by Boundary First Flattening (exact cotangent weights)
+/// instead of harmonically onto a circle: the link goes where conformality puts it, centred on the origin and scaled
+/// to the unit circle's area before the projection. Two boundary scales are tried, the link's lengths kept and the
+/// scale of an inversion of the star (see stereographic_start.cpp), and the map with the lower mean quasi-conformal
+/// distortion is returned. Closer to conformal than the circle start but, with obtuse triangles, not guaranteed to
+/// keep every triangle positive: the caller certifies it.
 /// Throws std::runtime_error if the disk map reverses the link.
 RowMatrixX3d conformal_stereographic_start(const Eigen::Ref<const RowMatrixX3d>& V,
                                            const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,

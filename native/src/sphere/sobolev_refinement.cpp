@@ -1,0 +1,203 @@
+#include "genusmap/sphere/sobolev_refinement.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/Sparse>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "genusmap/geometry/cotan_laplacian.h"
+#include "genusmap/geometry/triangle_kernels.h"
+#include "genusmap/solve/sparse_solver.h"
+#include "genusmap/sphere/sphere_metrics.h"
+#include "sphere/chordal_energy.h"
+
+namespace genusmap {
+
+namespace {
+
+using sphere_internal::CornerTriangle;
+using sphere_internal::triangle_energy;
+
+constexpr double kArmijo = 1e-4;       // sufficient decrease: E(t) <= E(0) - kArmijo * t * <g, d>
+constexpr int kHalvings = 20;          // backtracking steps before the descent gives up
+constexpr double kLongestMove = 0.25;  // no vertex moves farther than this (on the unit sphere) in one step
+constexpr double kMassWeight = 1.0;
+// Steps in a row that must each lower the energy by less than the tolerance before the descent stops: one step cut
+// short because a longer one would have flipped a triangle can gain little far from the minimum.
+constexpr int kPatience = 3;  // (L + kMassWeight M / area): below the sphere's first eigenvalue (8 pi / area)
+
+Eigen::Vector3d row(const RowMatrixX3d& P, int v) { return P.row(v).transpose(); }
+
+// The energy of every chordal triangle against its surface triangle, with the chordal triangles scaled by `scale`.
+class ChordalEnergy {
+ public:
+  ChordalEnergy(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F, SphereEnergy energy)
+      : F_(F), energy_(energy) {
+    corners_.resize(static_cast<size_t>(3 * F.rows()));
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      for (int k = 0; k < 3; ++k)
+        corners_[3 * f + k] = sphere_internal::corner_triangle(
+            V.row(F(f, k)).transpose(), V.row(F(f, (k + 1) % 3)).transpose(), V.row(F(f, (k + 2) % 3)).transpose());
+      surface_area_ += corners_[3 * f].area;
+    }
+  }
+
+  double surface_area() const { return surface_area_; }
+
+  // Symmetric Dirichlet compares the chordal triangles scaled to the surface's total area (conformal: scale 1).
+  void set_scale(const RowMatrixX3d& P) {
+    scale_ = 1.0;
+    if (energy_ != SphereEnergy::symmetric_dirichlet) return;
+    double chordal = 0.0;
+    for (Eigen::Index f = 0; f < F_.rows(); ++f)
+      chordal += triangle_area(row(P, F_(f, 0)), row(P, F_(f, 1)), row(P, F_(f, 2)));
+    scale_ = chordal > 0.0 ? std::sqrt(surface_area_ / chordal) : 1.0;
+  }
+
+  double value(const RowMatrixX3d& P) const {
+    double e = 0.0;
+    for (Eigen::Index f = 0; f < F_.rows(); ++f) {
+      const Eigen::Vector3d q = row(P, F_(f, 0));
+      e += triangle_energy(corners_[3 * f], scale_ * (row(P, F_(f, 1)) - q), scale_ * (row(P, F_(f, 2)) - q), energy_,
+                           nullptr);
+      if (!std::isfinite(e)) return e;
+    }
+    return e;
+  }
+
+  // The energy, and its gradient with respect to every position in G.
+  double gradient(const RowMatrixX3d& P, RowMatrixX3d& G) const {
+    G.setZero(P.rows(), 3);
+    double e = 0.0;
+    for (Eigen::Index f = 0; f < F_.rows(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d q = row(P, F_(f, k));
+        Eigen::Vector3d g = Eigen::Vector3d::Zero();
+        const double t = triangle_energy(corners_[3 * f + k], scale_ * (row(P, F_(f, (k + 1) % 3)) - q),
+                                         scale_ * (row(P, F_(f, (k + 2) % 3)) - q), energy_, &g);
+        if (k == 0) e += t;
+        G.row(F_(f, k)) += scale_ * g.transpose();
+      }
+    return e;
+  }
+
+ private:
+  const Eigen::Ref<const RowMatrixX3i>& F_;
+  SphereEnergy energy_;
+  std::vector<CornerTriangle> corners_;
+  double surface_area_ = 0.0;
+  double scale_ = 1.0;
+};
+
+// Each row of D without its component along the position of the same row of P (the unit normal there).
+void project_to_tangent_planes(const RowMatrixX3d& P, RowMatrixX3d& D) {
+  for (Eigen::Index v = 0; v < P.rows(); ++v) D.row(v) -= D.row(v).dot(P.row(v)) * P.row(v);
+}
+
+// Every chordal triangle positive and the spherical areas summing to 4 pi: a bijection onto the sphere.
+bool bijective(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P) {
+  double area = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = row(P, F(f, 0)), b = row(P, F(f, 1)), c = row(P, F(f, 2));
+    if (!sphere_internal::positive(a, b, c)) return false;
+    area += signed_spherical_area(a, b, c);
+  }
+  return std::abs(area / (4.0 * M_PI) - 1.0) < 1e-6;
+}
+
+// (L + kMassWeight M / area), L the surface's cotangent Laplacian and M its lumped (vertex) areas.
+Eigen::SparseMatrix<double> sobolev_metric(const Eigen::Ref<const RowMatrixX3d>& V,
+                                           const Eigen::Ref<const RowMatrixX3i>& F, double area) {
+  Eigen::SparseMatrix<double> A = cotan_laplacian(V, F);
+  Eigen::VectorXd mass = Eigen::VectorXd::Zero(V.rows());
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const double t = triangle_area(V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(), V.row(F(f, 2)).transpose());
+    for (int k = 0; k < 3; ++k) mass[F(f, k)] += t / 3.0;
+  }
+  const double floor = 1e-12 * mass.mean();
+  for (Eigen::Index v = 0; v < V.rows(); ++v) A.coeffRef(v, v) += kMassWeight * std::max(mass[v], floor) / area;
+  return A;
+}
+
+// A step from P along -D (slope = <G, D> > 0): the longest one that moves no vertex farther than kLongestMove and no
+// farther than twice the last accepted step, halved until the map stays a bijection and the energy drops enough.
+// Returns the energy after it (P moved, `step` its length), or NaN if no step was accepted (P unchanged).
+double line_search(const ChordalEnergy& energy, const Eigen::Ref<const RowMatrixX3i>& F, RowMatrixX3d& P,
+                   const RowMatrixX3d& D, double e, double slope, double& step) {
+  double t = kLongestMove / D.rowwise().norm().maxCoeff();
+  if (step > 0.0) t = std::min(t, 2.0 * step);
+  RowMatrixX3d trial;
+  for (int halving = 0; halving <= kHalvings; ++halving, t *= 0.5) {
+    trial = P - t * D;
+    trial.rowwise().normalize();
+    if (!bijective(F, trial)) continue;
+    const double next = energy.value(trial);
+    if (next <= e - kArmijo * t * slope) {
+      step = t;
+      P.swap(trial);
+      return next;
+    }
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d>& V,
+                                             const Eigen::Ref<const RowMatrixX3i>& F, RowMatrixX3d& P,
+                                             const SphereRefineOptions& options, const MapMeasure& measure) {
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (!sphere_internal::positive(row(P, F(f, 0)), row(P, F(f, 1)), row(P, F(f, 2))))
+      throw std::invalid_argument("sobolev_refine_sphere_map needs a map whose triangles are all positive; triangle " +
+                                  std::to_string(f) + " is not");
+  ChordalEnergy energy(V, F, options.energy);
+  const double area = std::max(energy.surface_area(), std::numeric_limits<double>::min());
+  SparseSolver solver;
+  solver.factor(sobolev_metric(V, F, area));
+  SphereRefineResult result;
+  energy.set_scale(P);
+  double e = energy.value(P);
+  result.initial_energy = e / area;
+  RowMatrixX3d G, best = measure ? P : RowMatrixX3d();
+  double best_measure = measure ? measure(P) : 0.0;
+  int best_steps = 0;
+  double step = 0.0;    // the last accepted step length (0: none yet)
+  int small_drops = 0;  // steps in a row that lowered the energy by less than the tolerance
+  int no_better = 0;    // steps in a row that did not lower the measure
+  while (result.sweeps < options.sweeps && small_drops < kPatience && no_better < kPatience) {
+    report_progress(options.progress, static_cast<double>(result.sweeps) / options.sweeps, "refining");
+    e = energy.gradient(P, G);
+    project_to_tangent_planes(P, G);
+    RowMatrixX3d D = solver.solve(G);
+    project_to_tangent_planes(P, D);
+    const double slope = (G.array() * D.array()).sum();
+    if (!(slope > 0.0)) break;
+    const double next = line_search(energy, F, P, D, e, slope, step);
+    if (!std::isfinite(next)) break;
+    ++result.sweeps;
+    small_drops = e - next <= options.tolerance * std::abs(next) ? small_drops + 1 : 0;
+    if (measure) {
+      const double m = measure(P);
+      no_better = m < best_measure ? 0 : no_better + 1;
+      if (m < best_measure) {
+        best = P;
+        best_measure = m;
+        best_steps = result.sweeps;
+      }
+    }
+    energy.set_scale(P);
+  }
+  if (measure) {
+    P.swap(best);
+    result.sweeps = best_steps;
+    energy.set_scale(P);
+  }
+  result.energy = energy.value(P) / area;
+  return result;
+}
+
+}  // namespace genusmap
