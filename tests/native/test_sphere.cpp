@@ -15,6 +15,7 @@
 #include "genusmap/sphere/sphere_metrics.h"
 #include "genusmap/sphere/sphere_refinement.h"
 #include "genusmap/sphere/stereographic_start.h"
+#include "sphere/chordal_energy.h"
 
 namespace genusmap::test {
 namespace {
@@ -164,6 +165,26 @@ TEST(Sphere, TheWholeSurfaceDescentLowersTheSymmetricDirichletEnergyAndStaysBije
   EXPECT_GT(r.sweeps, 0);
   EXPECT_LT(r.energy, r.initial_energy - 0.05);
   EXPECT_TRUE(certify_sphere_map(F, P).bijective());
+}
+
+TEST(Sphere, PointsAreRoundedAsFloat32StoresThemAndCrowdedTrianglesCountAsStored) {
+  // Many points through the same path the refinements use, so the compiler sees a loop it could vectorise.
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 1; i <= 64; ++i)
+    points.push_back(Eigen::Vector3d(std::sin(0.37 * i), std::cos(0.91 * i), std::sin(1.3 * i + 0.2)).normalized());
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d r = sphere_internal::rounded_to_float(p);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(r[k], static_cast<double>(static_cast<float>(p[k])));
+  }
+  // A sliver positive in double but folded once rounded to float32, and its corners in every cyclic order.
+  const Eigen::Vector3d a = Eigen::Vector3d(1.0, 0.0, 0.0), b = Eigen::Vector3d(1.0, 1e-8, 0.0).normalized(),
+                        c = Eigen::Vector3d(1.0, 0.5e-8, 1e-9).normalized();
+  ASSERT_GT(a.dot(b.cross(c)), 0.0);
+  EXPECT_FALSE(sphere_internal::positive_as_stored(a, b, c));
+  EXPECT_FALSE(sphere_internal::positive_as_stored(b, c, a));
+  EXPECT_FALSE(sphere_internal::positive_as_stored(c, a, b));
+  const Eigen::Vector3d d = Eigen::Vector3d(1.0, 0.0, 1e-3).normalized(), e = Eigen::Vector3d(1.0, 1e-3, 0.0);
+  EXPECT_TRUE(sphere_internal::positive_as_stored(a, e.normalized(), d));
 }
 
 TEST(Sphere, TheRefinementsRefuseAFoldedStart) {

@@ -199,6 +199,22 @@ def test_genus_n_sphere_maps_every_vertex_onto_a_certified_sphere(name, meshes):
     assert math.isfinite(max(s["metrics"]["quasi_conformal_mean"] for s in result["spheres"]))
 
 
+def test_a_crowded_positive_mesh_keeps_its_refinement_as_stored_in_float32(meshes):
+    """Fertility's positive mesh needs the progressive start (its limbs crowd a conformal map); the refinement
+    moves it towards conformal only as far as every triangle stays positive once rounded to float32, so the result
+    is refined (quasi-conformal 5.1 at the start), not thrown away for a triangle folded in storage."""
+    V, F = read("fertility.off", meshes)
+    PV, PF = genusmap.remove_handles(V, F)["positive"]
+    result = genusmap.spherical_embedding(PV, PF)
+    component = result["components"][0]
+    check_bijective(result)
+    assert component["start"] == "progressive" and component["sweeps"] > 0 and component["steps"] > 0
+    assert result["metrics"]["quasi_conformal_mean"] < 4.0
+    P = result["positions"].astype(np.float32).astype(np.float64)
+    dets = np.einsum("ij,ij->i", P[PF[:, 0]], np.cross(P[PF[:, 1]], P[PF[:, 2]]))
+    assert np.count_nonzero(dets <= 0.0) == 0
+
+
 def test_genus_n_sphere_reports_progress_and_cancels_in_the_sphere_stage(meshes):
     V, F = read("eight.off", meshes)
     seen = []

@@ -65,4 +65,24 @@ inline bool positive(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const E
   return a.dot(b.cross(c)) > 0.0;
 }
 
+// The point as float32 stores it. Through volatile floats: GCC 12 at -O3 vectorises a pair of
+// double -> float -> double conversions (written out or as Eigen's chained cast<float>().cast<double>()) into a
+// plain copy, so the first two coordinates came back unrounded.
+inline Eigen::Vector3d rounded_to_float(const Eigen::Vector3d& a) {
+  volatile float x = static_cast<float>(a.x()), y = static_cast<float>(a.y()), z = static_cast<float>(a.z());
+  return {static_cast<double>(x), static_cast<double>(y), static_cast<double>(z)};
+}
+
+// Below this, the sign of det(a, b, c) for unit vectors computed in double may depend on which corner comes first
+// (the rounding error of the triple product is about 1e-16).
+constexpr double kStoredDetMargin = 1e-13;
+
+// Positive, whichever corner comes first, in double precision and with the corners rounded to float32 as a Blender
+// shape key stores them: the refinements move only through maps that stay bijective once
+// stored.
+inline bool positive_as_stored(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  if (!(a.dot(b.cross(c)) > kStoredDetMargin)) return false;
+  return rounded_to_float(a).dot(rounded_to_float(b).cross(rounded_to_float(c))) > kStoredDetMargin;
+}
+
 }  // namespace genusmap::sphere_internal

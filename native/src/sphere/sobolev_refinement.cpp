@@ -98,12 +98,13 @@ void project_to_tangent_planes(const RowMatrixX3d& P, RowMatrixX3d& D) {
   for (Eigen::Index v = 0; v < P.rows(); ++v) D.row(v) -= D.row(v).dot(P.row(v)) * P.row(v);
 }
 
-// Every chordal triangle positive and the spherical areas summing to 4 pi: a bijection onto the sphere.
+// Every chordal triangle positive, also as stored in float32, and the spherical areas summing to 4 pi: a bijection
+// onto the sphere.
 bool bijective(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P) {
   double area = 0.0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d a = row(P, F(f, 0)), b = row(P, F(f, 1)), c = row(P, F(f, 2));
-    if (!sphere_internal::positive(a, b, c)) return false;
+    if (!sphere_internal::positive_as_stored(a, b, c)) return false;
     area += signed_spherical_area(a, b, c);
   }
   return std::abs(area / (4.0 * M_PI) - 1.0) < 1e-6;

@@ -114,7 +114,8 @@ class Relaxation {
     double e = 0.0;
     for (int s = faces_.start[v]; s < faces_.start[v + 1]; ++s) {
       const int f = faces_.face[s], k = faces_.corner[s];
-      if (!positive(q, p(F_(f, (k + 1) % 3)), p(F_(f, (k + 2) % 3)))) return std::numeric_limits<double>::infinity();
+      if (!sphere_internal::positive_as_stored(q, p(F_(f, (k + 1) % 3)), p(F_(f, (k + 2) % 3))))
+        return std::numeric_limits<double>::infinity();
       e += face_energy(f, k, q, gradient);
     }
     return e;

@@ -192,18 +192,19 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
 
 // The whole-surface descent (sobolev_refinement.h) on `P`, which removes what a start got wrong over the whole
 // surface (a shear from a puncture's star longer one way than the other) before the vertex-wise sweeps polish what
-// is local. In conformal mode only after a disk start (the cylinder and progressive starts spread a shape that a
-// conformal map would crowd beyond float32: descending towards the conformal map as a whole would undo what they
-// were chosen for), and kept only where it also lowers the mean quasi-conformal distortion, the measure the mode
-// is for (on a polyhedral surface the energy's minimum spreads the distortion around cone-like vertices onto their
-// neighbours). Returns the steps kept.
+// is local. In conformal mode not after the cylinder start, which spreads a long shape by area on purpose (its
+// conformal map would shrink the ends exponentially: every step would be a step back towards that), and kept only
+// up to the map of lowest mean quasi-conformal distortion, the measure the mode is for (on a polyhedral surface the
+// energy's minimum spreads the distortion around cone-like vertices onto their neighbours). Every step keeps the
+// map bijective as stored in float32, so a crowded shape is refined only as far as storage allows. Returns the
+// steps kept.
 int descend_whole_surface(const SpherePiece& piece, RowMatrixX3d& P, const SphereRefineOptions& refine, SphereMode mode,
                           SphereStart start) {
   SphereRefineOptions global = refine;
   global.sweeps = kSobolevSteps;
   global.tolerance = kSobolevTolerance;
   if (mode == SphereMode::area_balanced) return sobolev_refine_sphere_map(piece.V, piece.F, P, global).sweeps;
-  if (start != SphereStart::conformal_disk && start != SphereStart::circle_disk) return 0;
+  if (start == SphereStart::cylinder) return 0;
   const MapMeasure quasi_conformal = [&](const RowMatrixX3d& Q) {
     return sphere_distortion(piece.V, piece.F, Q).quasi_conformal_mean;
   };
@@ -235,7 +236,12 @@ void refine(const SpherePiece& piece, RowMatrixX3d& P, const SphereOptions& opti
     normalise_rows(centred);
     if (certified(piece.F, centred)) refined.swap(centred);
   }
-  if (certified(piece.F, refined)) P.swap(refined);
+  if (certified(piece.F, refined)) {
+    P.swap(refined);
+    return;
+  }
+  report.steps = report.sweeps = 0;  // the start is kept as it was
+  report.energy = report.initial_energy;
 }
 
 void add_distortion(SphereDistortion& total, double& total_area, const SphereDistortion& d, double area) {
