@@ -48,7 +48,9 @@ def closed_genus_zero(V, F):
 
 
 def signed_volume(V, F):
-    return float(np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum() / 6.0)
+    # about the piece's own centre: far from the origin the triple products would cancel to noise
+    W = V - V[np.unique(F)].mean(axis=0)
+    return float(np.einsum("ij,ij->i", W[F[:, 0]], np.cross(W[F[:, 1]], W[F[:, 2]])).sum() / 6.0)
 
 
 def check_removal(V, F, result, genus):
@@ -126,9 +128,8 @@ def test_crowded_high_genus(kind, n, genus):
     check_removal(V, F, genusmap.remove_handles(V, F), genus)
 
 
-@pytest.mark.xfail(strict=True, raises=RuntimeError, reason="couplingdown subdivided twice (59k faces): the caps of "
-                   "four handles cross their own strips in every variant")
 def test_a_finer_couplingdown(meshes):
+    """59k faces: rims of a few hundred vertices, far longer than wide and bent out of their plane."""
     V, F = read("couplingdown.off", meshes)
     for _ in range(2):
         V, F = shapes.midpoint_subdivide(V, F)

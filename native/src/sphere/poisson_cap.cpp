@@ -9,6 +9,7 @@
 
 #include "genusmap/cut/fill_holes.h"
 #include "genusmap/geometry/cotan_laplacian.h"
+#include "genusmap/geometry/polygon_triangulation.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/solve/sparse_solver.h"
 
@@ -95,35 +96,104 @@ double dome_height(const Eigen::Ref<const RowMatrixX3d>& departure, const Eigen:
   return h;
 }
 
+// The template's interior Laplacian (cotangent weights of its flat positions) with the rim fixed, factored once for
+// the dome's solve and the stitch's.
+class TemplateSolve {
+ public:
+  explicit TemplateSolve(const DiskCap& disk) : m_(disk.boundary) {
+    RowMatrixX3d flat = RowMatrixX3d::Zero(disk.disk.rows(), 3);
+    flat.leftCols(2) = disk.disk;
+    const SurfaceGraph graph = build_surface_graph(flat, disk.faces);
+    std::vector<int> fixed(static_cast<size_t>(m_));
+    for (int k = 0; k < m_; ++k) fixed[k] = k;
+    L_ = dirichlet_laplacian(graph, cotan_edge_weights(flat, disk.faces, graph), fixed);
+    if (L_.free_count() > 0) solver_.factor(L_.Aff);
+  }
+  const std::vector<int>& free_vertex() const { return L_.free_vertex; }
+  // The interior of the solution x of A x = rhs (rhs given on the interior) with x = rim_values on the rim.
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs, const Eigen::MatrixXd& rim_values) const {
+    if (L_.free_count() == 0) return Eigen::MatrixXd(0, rim_values.cols());
+    return solver_.solve(rhs - L_.Afx * rim_values);
+  }
+
+ private:
+  int m_;
+  DirichletLaplacian L_;
+  SparseSolver solver_;
+};
+
 // Poisson: the interior's Laplacian (the template's cotangent weights) equals the guide's while the rim sits on the
 // hole: x_f = g_f - A_ff^-1 A_fx (x_b - g_b). The first rows of `guide` are the rim's.
-RowMatrixX3d stitch(const DiskCap& disk, const RowMatrixX3d& guide, const Eigen::Ref<const RowMatrixX3d>& rim) {
-  const Eigen::Index m = rim.rows(), nv = disk.disk.rows();
+RowMatrixX3d stitch(const TemplateSolve& solve, const RowMatrixX3d& guide, const Eigen::Ref<const RowMatrixX3d>& rim) {
+  const Eigen::Index m = rim.rows();
   RowMatrixX3d out = guide;
   out.topRows(m) = rim;
-  if (nv == m) return out;
-  RowMatrixX3d flat = RowMatrixX3d::Zero(nv, 3);
-  flat.leftCols(2) = disk.disk;
-  const SurfaceGraph graph = build_surface_graph(flat, disk.faces);
-  std::vector<int> fixed(static_cast<size_t>(m));
-  for (Eigen::Index k = 0; k < m; ++k) fixed[k] = static_cast<int>(k);
-  const DirichletLaplacian L = dirichlet_laplacian(graph, cotan_edge_weights(flat, disk.faces, graph), fixed);
-  const Eigen::MatrixXd offset = rim - guide.topRows(m);
-  SparseSolver solver;
-  solver.factor(L.Aff);
-  const Eigen::MatrixXd correction = solver.solve(L.Afx * offset);
-  for (int i = 0; i < L.free_count(); ++i) out.row(L.free_vertex[i]) = guide.row(L.free_vertex[i]) - correction.row(i);
+  const std::vector<int>& interior = solve.free_vertex();
+  if (interior.empty()) return out;
+  const Eigen::MatrixXd moved =
+      solve.solve(Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(interior.size()), 3), rim - guide.topRows(m));
+  for (size_t i = 0; i < interior.size(); ++i)
+    out.row(interior[i]) = guide.row(interior[i]) + moved.row(static_cast<Eigen::Index>(i));
   if (!out.allFinite()) throw std::runtime_error("poisson_cap: the Poisson solve gave non-finite positions");
   return out;
+}
+
+// The template over the rim's own outline: the rim projected on its plane, filled at the rim's spacing
+// (triangulate_polygon), when that projection is a simple polygon. Its dome is the torsion function (A psi = 1
+// inside, 0 on the rim) scaled to its apex, which over a circle is the round template's 1 - |u|^2. A cap built on
+// it is a height field over the plane (the stitch moves the interior only along the normal, as the rim differs from
+// its projection only along it), so it cannot fold over itself, however long or bent the rim: a round template
+// fitted by one similarity folds over a rim much longer than wide or bent out of its plane.
+bool outline_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::Ref<const RowMatrixX3d>& departure,
+                 const RimPlane& plane, double max_apex, double dome_scale, PoissonCap& cap) {
+  const Eigen::Index m = rim.rows();
+  RowMatrixX2d outline(m, 2);
+  double length = 0.0;
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const Eigen::RowVector3d d = rim.row(k) - plane.centre;
+    outline.row(k) << d.dot(plane.e1), d.dot(plane.e2);
+    length += (rim.row((k + 1) % m) - rim.row(k)).norm();
+  }
+  if (!is_simple_polygon(outline)) return false;
+  double area = 0.0;
+  for (Eigen::Index k = 0; k < m; ++k)
+    area += 0.5 * (outline(k, 0) * outline((k + 1) % m, 1) - outline(k, 1) * outline((k + 1) % m, 0));
+  if (!(area > 0.0) || !(length > 0.0)) return false;
+  const DiskCap disk = triangulate_polygon(outline, length / static_cast<double>(m));
+  const TemplateSolve solve(disk);
+  const std::vector<int>& interior = solve.free_vertex();
+  const Eigen::MatrixXd torsion =
+      solve.solve(Eigen::MatrixXd::Ones(static_cast<Eigen::Index>(interior.size()), 1), Eigen::MatrixXd::Zero(m, 1));
+  const double peak = torsion.size() > 0 ? torsion.maxCoeff() : 0.0;
+  const double radius = std::sqrt(area / M_PI);
+  const double h = dome_height(departure, plane.n, radius, max_apex, dome_scale);
+  RowMatrixX3d guide(disk.disk.rows(), 3);
+  for (Eigen::Index v = 0; v < disk.disk.rows(); ++v)
+    guide.row(v) = plane.centre + disk.disk(v, 0) * plane.e1 + disk.disk(v, 1) * plane.e2;
+  if (peak > 0.0)
+    for (size_t i = 0; i < interior.size(); ++i)
+      guide.row(interior[i]) += h * radius * (torsion(static_cast<Eigen::Index>(i), 0) / peak) * plane.n;
+  cap.boundary = static_cast<int>(m);
+  cap.bulge = h;
+  cap.faces = disk.faces;
+  cap.positions = stitch(solve, guide, rim);
+  return true;
 }
 
 }  // namespace
 
 PoissonCap poisson_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::Ref<const RowMatrixX3d>& departure,
-                       double max_apex, double dome_scale) {
+                       double max_apex, double dome_scale, CapTemplate shape) {
   const Eigen::Index m = rim.rows();
   if (m < 3) throw std::invalid_argument("poisson_cap: a hole needs at least 3 vertices");
   const RimPlane plane = rim_plane(rim);
+  PoissonCap cap;
+  try {
+    if (shape == CapTemplate::outline && outline_cap(rim, departure, plane, max_apex, dome_scale, cap)) return cap;
+  } catch (const std::exception&) {
+    // an outline CGAL finds degenerate (coinciding vertices) or a template the solver cannot factor: the round one
+  }
+  // the round template, fitted by a similarity (also for a rim whose projection crosses itself)
   const DiskCap disk = disk_cap(arc_length_angles(rim));
   const auto [a, t] = fit_similarity(rim, plane, disk);
   const double radius = std::abs(a);
@@ -134,11 +204,10 @@ PoissonCap poisson_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::R
     guide.row(v) =
         plane.centre + p.real() * plane.e1 + p.imag() * plane.e2 + h * radius * (1.0 - std::norm(u)) * plane.n;
   }
-  PoissonCap cap;
   cap.boundary = static_cast<int>(m);
   cap.bulge = h;
   cap.faces = disk.faces;
-  cap.positions = stitch(disk, guide, rim);
+  cap.positions = stitch(TemplateSolve(disk), guide, rim);
   return cap;
 }
 

@@ -139,7 +139,8 @@ PartKind part_kind(const Working& w, Accepted& a) {
 }
 
 // The caps of one strip, domes scaled by `dome` (1: as the departures ask, 0: flat membranes).
-void make_caps(const Working& w, const SurfaceGraph& graph, Accepted& a, bool poisson, double dome, double smooth) {
+void make_caps(const Working& w, const SurfaceGraph& graph, Accepted& a, bool poisson, double dome, double smooth,
+               CapTemplate shape) {
   for (int s = 0; s < 2; ++s) a.caps[s].rim.assign(a.strip.boundaries[s].rbegin(), a.strip.boundaries[s].rend());
   const PartKind kind = part_kind(w, a);
   std::vector<char> strip_vertex(static_cast<size_t>(graph.vertex_count), 0);
@@ -169,7 +170,7 @@ void make_caps(const Working& w, const SurfaceGraph& graph, Accepted& a, bool po
     const RowMatrixX3d leave = departures(w, graph, cap.rim, strip_vertex, kind, smooth);
     // a dome toward the other cap stays within a third of the gap; one away from it within the rim's radius
     const bool toward = leave.colwise().sum().dot(centre[1 - s] - centre[s]) > 0.0;
-    cap.shape = poisson_cap(rim, leave, toward ? 0.3 * gap : radius, dome);
+    cap.shape = poisson_cap(rim, leave, toward ? 0.3 * gap : radius, dome, shape);
   }
 }
 
@@ -413,17 +414,25 @@ std::vector<Accepted> grow_round_strips(const Working& w, const SurfaceGraph& gr
 }
 
 // Cap attempts, in order: (turn towards the surface's continuation, dome scale): smooth caps first, then ones that
-// clear the strip better.
+// clear the strip better; all of them on the round template (its rings follow a round hole smoothly), then, once
+// rounds of every loop variant have found no caps that way, also through earlier caps, on the hole's outline (which
+// cannot fold however long or bent the hole: a fine mesh's narrow strips).
 constexpr std::array<std::array<double, 2>, 6> kCapAttempts{
     {{0.8, 1.0}, {0.5, 1.0}, {0.0, 1.0}, {0.0, 0.5}, {0.0, 0.25}, {0.0, 0.0}}};
+constexpr std::array<CapTemplate, 2> kCapTemplates{CapTemplate::round, CapTemplate::outline};
 
 struct CapPlacer {
   const Working& w;
   const SurfaceGraph& graph;
   const HandleRemovalOptions& options;
-  int levels() const { return options.poisson ? static_cast<int>(kCapAttempts.size()) : 1; }
+  bool outline = false;  // the outline template's attempts too
+  int levels() const {
+    return options.poisson ? static_cast<int>((outline ? kCapTemplates.size() : 1) * kCapAttempts.size()) : 1;
+  }
   void caps_at(Accepted& a, int level) const {
-    make_caps(w, graph, a, options.poisson, kCapAttempts[level][1], kCapAttempts[level][0]);
+    const size_t attempt = static_cast<size_t>(level) % kCapAttempts.size();
+    make_caps(w, graph, a, options.poisson, kCapAttempts[attempt][1], kCapAttempts[attempt][0],
+              kCapTemplates[static_cast<size_t>(level) / kCapAttempts.size()]);
   }
   // the part is a closed sphere free of self-intersections
   bool part_passes(const Accepted& a, std::string& why) const {
@@ -518,16 +527,21 @@ RemovedHandle describe(const Working& w, const SurfaceGraph& graph, const std::v
   return info;
 }
 
+// What a component's rounds may do once rounds of every loop variant have removed nothing, in order: loops over
+// earlier caps, then the outline template's caps too (then subdivision, counted apart).
+enum class Escalation { none, through_caps, outline_caps };
+
 // One round on the working surface: loops, strips clear of each other, caps; the surface with them removed. Loops
 // keep off caps and their rims (a loop through a rim would grow its strip into the cap's faces), unless
 // `through_caps`: where handles are left that no loop off the caps can cut (a bar cut off between two holes makes its
 // caps part of the merged hole's wall), loops and strips may run over earlier caps; the parts then overlap earlier
 // ones and make S again only undone in reverse order (`crossed_caps`).
-int remove_round(Working& w, const TriangleSurface& others, int component, int round, bool through_caps,
+int remove_round(Working& w, const TriangleSurface& others, int component, int round, Escalation escalation,
                  const HandleRemovalOptions& options, std::vector<Part>& parts, std::vector<std::string>& failures,
                  Findings& findings, bool& crossed_caps) {
   const SurfaceGraph graph = build_surface_graph(w.V, w.F);
   const std::vector<char> no_caps(w.capped.size(), 0);
+  const bool through_caps = escalation >= Escalation::through_caps;
   const std::vector<char>& capped = through_caps ? no_caps : w.capped;
   const std::vector<char> near_cap = near_caps(w, capped);
   std::vector<char> blocked_edges(static_cast<size_t>(graph.edge_count()), 0);
@@ -538,7 +552,7 @@ int remove_round(Working& w, const TriangleSurface& others, int component, int r
 
   Stopwatch clock(findings.timings);
   std::vector<Accepted> accepted = grow_round_strips(w, graph, loops.loops, capped, near_cap, options.strip, failures);
-  const CapPlacer placer{w, graph, options};
+  const CapPlacer placer{w, graph, options, escalation >= Escalation::outline_caps};
   std::vector<int> level;
   std::vector<Accepted> candidates = place_caps(placer, accepted, capped, level, failures);
   accepted = choose_compatible(placer, candidates, level, others, failures);
@@ -641,17 +655,17 @@ void remove_component_handles(Working& w, const TriangleSurface& others, int com
                               HandleRemovalResult& result, double progress_from, double progress_share) {
   std::vector<std::string> failures;
   int left = genus, idle = 0, subdivisions = 0;
-  bool through_caps = false;
+  Escalation escalation = Escalation::none;
   const size_t first_part = parts.size();
-  const int max_rounds = genus + kVariants * (options.max_subdivisions + 2);
+  const int max_rounds = genus + kVariants * (options.max_subdivisions + 3);
   for (int round = 0; round < max_rounds && left > 0 && idle < kVariants; ++round) {
     report_progress(options.progress, progress_from + progress_share * (genus - left) / genus, "removing handles");
-    const int removed = remove_round(w, others, component, round, through_caps, options, parts, failures,
-                                     result.findings, result.overlapping);
+    const int removed = remove_round(w, others, component, round, escalation, options, parts, failures, result.findings,
+                                     result.overlapping);
     left -= removed;
     idle = removed > 0 ? 0 : idle + 1;
-    if (idle == kVariants && !through_caps) {
-      through_caps = true;
+    if (idle == kVariants && escalation < Escalation::outline_caps) {
+      escalation = static_cast<Escalation>(static_cast<int>(escalation) + 1);
       idle = 0;
     } else if (idle == kVariants && subdivisions < options.max_subdivisions && w.F.rows() < options.subdivide_below) {
       w = subdivide(w);
