@@ -74,6 +74,49 @@ TEST(HandleRemoval, APoissonCapKeepsItsRimAndBulgesAsAsked) {
   }
 }
 
+TEST(HandleRemoval, ACapOnTheOutlineOfALongBentRimIsAHeightFieldThatCannotFold) {
+  // 200 rim vertices around a thin crescent (a half annulus 8 times longer than wide), bent up at its ends, as a
+  // fine mesh's narrow strip around a curved hole leaves them
+  const int half = 100, m = 2 * half;
+  RowMatrixX3d rim(m, 3);
+  for (int i = 0; i < half; ++i) {
+    const double t = M_PI * i / (half - 1);
+    rim.row(i) << 4.0 * std::cos(t), 4.0 * std::sin(t), 0.05 * std::pow(4.0 * std::cos(t), 2);
+    rim.row(m - 1 - i) << 3.5 * std::cos(t), 3.5 * std::sin(t), 0.05 * std::pow(3.5 * std::cos(t), 2);
+  }
+  Eigen::RowVector3d area = Eigen::RowVector3d::Zero();
+  const Eigen::RowVector3d centre = rim.colwise().mean();
+  for (int k = 0; k < m; ++k) area += (rim.row(k) - centre).cross(rim.row((k + 1) % m) - centre);
+  const RowMatrixX3d none = RowMatrixX3d::Zero(m, 3);
+  for (const double dome : {0.0, 1.0}) {
+    RowMatrixX3d up(m, 3);
+    for (int k = 0; k < m; ++k) up.row(k) = Eigen::RowVector3d(0.0, -rim(k, 1), 1.0).normalized();
+    const PoissonCap cap = poisson_cap(rim, dome > 0.0 ? up : none, 0.3, dome, CapTemplate::outline);
+    ASSERT_EQ(cap.boundary, m);
+    EXPECT_TRUE(cap.positions.topRows(m).isApprox(rim));
+    EXPECT_GT(cap.positions.rows(), 2 * m);
+    EXPECT_FALSE(self_intersects(cap.positions, cap.faces));
+    const SurfaceGraph graph = build_surface_graph(cap.positions, cap.faces);
+    EXPECT_EQ(euler_characteristic(graph), 1);
+    ASSERT_EQ(boundary_loops(graph).size(), 1u);
+    // a height field over the rim's plane: every face turned the same way as the rim's vector area
+    for (Eigen::Index f = 0; f < cap.faces.rows(); ++f) {
+      const Eigen::RowVector3d a = cap.positions.row(cap.faces(f, 0)), b = cap.positions.row(cap.faces(f, 1)),
+                               c = cap.positions.row(cap.faces(f, 2));
+      EXPECT_GT((b - a).cross(c - a).dot(area), 0.0) << "dome " << dome << " face " << f;
+    }
+  }
+  // the round template fitted by one similarity turns faces over on this rim
+  const PoissonCap round = poisson_cap(rim, none, 0.3, 0.0, CapTemplate::round);
+  int turned = 0;
+  for (Eigen::Index f = 0; f < round.faces.rows(); ++f) {
+    const Eigen::RowVector3d a = round.positions.row(round.faces(f, 0)), b = round.positions.row(round.faces(f, 1)),
+                             c = round.positions.row(round.faces(f, 2));
+    turned += (b - a).cross(c - a).dot(area) > 0.0 ? 0 : 1;
+  }
+  EXPECT_GT(turned, 0);
+}
+
 void expect_closed_genus_zero(const TriangleSurface& s, int components) {
   const SurfaceGraph graph = build_surface_graph(s.positions, s.faces);
   for (int e = 0; e < graph.edge_count(); ++e) ASSERT_FALSE(graph.is_boundary(e));

@@ -128,10 +128,11 @@ def test_crowded_high_genus(kind, n, genus):
     check_removal(V, F, genusmap.remove_handles(V, F), genus)
 
 
-def test_a_finer_couplingdown(meshes):
-    """59k faces: rims of a few hundred vertices, far longer than wide and bent out of their plane."""
+@pytest.mark.parametrize("subdivisions", [1, 2])
+def test_a_finer_couplingdown(meshes, subdivisions):
+    """15k and 59k faces: rims of a few hundred vertices, far longer than wide and bent out of their plane."""
     V, F = read("couplingdown.off", meshes)
-    for _ in range(2):
+    for _ in range(subdivisions):
         V, F = shapes.midpoint_subdivide(V, F)
     check_removal(V, F, genusmap.remove_handles(V, F), 9)
 
