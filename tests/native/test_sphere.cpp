@@ -180,11 +180,22 @@ TEST(Sphere, PointsAreRoundedAsFloat32StoresThemAndCrowdedTrianglesCountAsStored
   const Eigen::Vector3d a = Eigen::Vector3d(1.0, 0.0, 0.0), b = Eigen::Vector3d(1.0, 1e-8, 0.0).normalized(),
                         c = Eigen::Vector3d(1.0, 0.5e-8, 1e-9).normalized();
   ASSERT_GT(a.dot(b.cross(c)), 0.0);
-  EXPECT_FALSE(sphere_internal::positive_as_stored(a, b, c));
-  EXPECT_FALSE(sphere_internal::positive_as_stored(b, c, a));
-  EXPECT_FALSE(sphere_internal::positive_as_stored(c, a, b));
+  EXPECT_LE(sphere_internal::storage_slack(a, b, c), 0.0);
+  EXPECT_LE(sphere_internal::storage_slack(b, c, a), 0.0);
+  EXPECT_LE(sphere_internal::storage_slack(c, a, b), 0.0);
+  // edges of 1e-3 keep their sign stored 64 radii from the origin; edges of 1e-6 would not, though positive in float32
   const Eigen::Vector3d d = Eigen::Vector3d(1.0, 0.0, 1e-3).normalized(), e = Eigen::Vector3d(1.0, 1e-3, 0.0);
-  EXPECT_TRUE(sphere_internal::positive_as_stored(a, e.normalized(), d));
+  EXPECT_GT(sphere_internal::storage_slack(a, e.normalized(), d), 0.0);
+  const Eigen::Vector3d g = Eigen::Vector3d(1.0, 0.0, 1e-6).normalized(), h = Eigen::Vector3d(1.0, 1e-6, 0.0);
+  ASSERT_GT(sphere_internal::rounded_to_float(a).dot(
+                sphere_internal::rounded_to_float(h.normalized()).cross(sphere_internal::rounded_to_float(g))),
+            0.0);
+  const double small = sphere_internal::storage_slack(a, h.normalized(), g);
+  EXPECT_LT(small, 0.0);
+  // such a triangle may move only to where it is no closer to turning over
+  EXPECT_TRUE(sphere_internal::storable_move(small, a, h.normalized(), g));
+  EXPECT_FALSE(sphere_internal::storable_move(small + 1e-15, a, h.normalized(), g));
+  EXPECT_TRUE(sphere_internal::storable_move(small, a, e.normalized(), d));
 }
 
 TEST(Sphere, TheRefinementsRefuseAFoldedStart) {

@@ -4,6 +4,7 @@
 // (sphere_refinement.cpp, sobolev_refinement.cpp). The energies are described in sphere_refinement.h.
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -77,12 +78,29 @@ inline Eigen::Vector3d rounded_to_float(const Eigen::Vector3d& a) {
 // (the rounding error of the triple product is about 1e-16).
 constexpr double kStoredDetMargin = 1e-13;
 
-// Positive, whichever corner comes first, in double precision and with the corners rounded to float32 as a Blender
-// shape key stores them: the refinements move only through maps that stay bijective once
-// stored.
-inline bool positive_as_stored(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  if (!(a.dot(b.cross(c)) > kStoredDetMargin)) return false;
-  return rounded_to_float(a).dot(rounded_to_float(b).cross(rounded_to_float(c))) > kStoredDetMargin;
+// A Blender shape key stores the sphere scaled by the object's radius and moved to its centre. For an object whose
+// centre lies within kStorageRadii radii of its origin, float32 moves each point by up to that many ulps of the unit
+// sphere (2^-24 each), which changes det(a, b, c) by at most three such moves times the longest edge.
+constexpr double kStorageRadii = 64.0;
+constexpr double kStorageTurn = 3.0 * kStorageRadii / 16777216.0;
+
+// How far the triangle is from turning over once stored: det(a, b, c) above that bound (and above kStoredDetMargin,
+// so the sign does not depend on which corner comes first), and with the corners rounded to float32 as stored.
+// Positive: it stays positive.
+inline double storage_slack(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const double longest = std::sqrt(std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()}));
+  const double det = a.dot(b.cross(c));
+  const double rounded = rounded_to_float(a).dot(rounded_to_float(b).cross(rounded_to_float(c)));
+  return std::min(det - std::max(kStoredDetMargin, kStorageTurn * longest), rounded - kStoredDetMargin);
+}
+
+// Whether the refinements may move a triangle whose slack was `before` to corners a, b, c: it ends with a positive
+// slack, or (a start's triangle already that small) positive and with no less slack than it had.
+inline bool storable_move(double before, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const double after = storage_slack(a, b, c);
+  if (after > 0.0) return true;
+  return after >= before && positive(a, b, c) &&
+         positive(rounded_to_float(a), rounded_to_float(b), rounded_to_float(c));
 }
 
 }  // namespace genusmap::sphere_internal

@@ -98,13 +98,21 @@ void project_to_tangent_planes(const RowMatrixX3d& P, RowMatrixX3d& D) {
   for (Eigen::Index v = 0; v < P.rows(); ++v) D.row(v) -= D.row(v).dot(P.row(v)) * P.row(v);
 }
 
-// Every chordal triangle positive, also as stored in float32, and the spherical areas summing to 4 pi: a bijection
-// onto the sphere.
-bool bijective(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P) {
+// Per triangle, its storage slack (chordal_energy.h).
+std::vector<double> storage_slacks(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P) {
+  std::vector<double> slack(static_cast<size_t>(F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    slack[f] = sphere_internal::storage_slack(row(P, F(f, 0)), row(P, F(f, 1)), row(P, F(f, 2)));
+  return slack;
+}
+
+// Every triangle's move from its slack before storable, and the spherical areas summing to 4 pi: a bijection onto the
+// sphere that stays one once stored.
+bool bijective(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P, const std::vector<double>& slack) {
   double area = 0.0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d a = row(P, F(f, 0)), b = row(P, F(f, 1)), c = row(P, F(f, 2));
-    if (!sphere_internal::positive_as_stored(a, b, c)) return false;
+    if (!sphere_internal::storable_move(slack[f], a, b, c)) return false;
     area += signed_spherical_area(a, b, c);
   }
   return std::abs(area / (4.0 * M_PI) - 1.0) < 1e-6;
@@ -129,13 +137,14 @@ Eigen::SparseMatrix<double> sobolev_metric(const Eigen::Ref<const RowMatrixX3d>&
 // Returns the energy after it (P moved, `step` its length), or NaN if no step was accepted (P unchanged).
 double line_search(const ChordalEnergy& energy, const Eigen::Ref<const RowMatrixX3i>& F, RowMatrixX3d& P,
                    const RowMatrixX3d& D, double e, double slope, double& step) {
+  const std::vector<double> slack = storage_slacks(F, P);
   double t = kLongestMove / D.rowwise().norm().maxCoeff();
   if (step > 0.0) t = std::min(t, 2.0 * step);
   RowMatrixX3d trial;
   for (int halving = 0; halving <= kHalvings; ++halving, t *= 0.5) {
     trial = P - t * D;
     trial.rowwise().normalize();
-    if (!bijective(F, trial)) continue;
+    if (!bijective(F, trial, slack)) continue;
     const double next = energy.value(trial);
     if (next <= e - kArmijo * t * slope) {
       step = t;

@@ -110,12 +110,15 @@ class Relaxation {
     return e;
   }
 
-  double local_energy(int v, const Eigen::Vector3d& q, Eigen::Vector3d* gradient) const {
+  // The energy of v's triangles with v at q; infinite if one is not positive or, with `slack` (per triangle of v, its
+  // storage slack before the move), if the move is not storable (chordal_energy.h).
+  double local_energy(int v, const Eigen::Vector3d& q, Eigen::Vector3d* gradient, const double* slack) const {
     double e = 0.0;
     for (int s = faces_.start[v]; s < faces_.start[v + 1]; ++s) {
       const int f = faces_.face[s], k = faces_.corner[s];
-      if (!sphere_internal::positive_as_stored(q, p(F_(f, (k + 1) % 3)), p(F_(f, (k + 2) % 3))))
-        return std::numeric_limits<double>::infinity();
+      const Eigen::Vector3d b = p(F_(f, (k + 1) % 3)), c = p(F_(f, (k + 2) % 3));
+      const bool ok = slack ? sphere_internal::storable_move(slack[s - faces_.start[v]], q, b, c) : positive(q, b, c);
+      if (!ok) return std::numeric_limits<double>::infinity();
       e += face_energy(f, k, q, gradient);
     }
     return e;
@@ -125,8 +128,13 @@ class Relaxation {
     if (faces_.start[v] == faces_.start[v + 1]) return 0.0;
     const Eigen::Vector3d q = p(v);
     Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
-    const double e0 = local_energy(v, q, &gradient);
+    const double e0 = local_energy(v, q, &gradient, nullptr);
     if (!std::isfinite(e0)) return 0.0;
+    slack_.clear();
+    for (int s = faces_.start[v]; s < faces_.start[v + 1]; ++s) {
+      const int f = faces_.face[s], k = faces_.corner[s];
+      slack_.push_back(sphere_internal::storage_slack(q, p(F_(f, (k + 1) % 3)), p(F_(f, (k + 2) % 3))));
+    }
     const Eigen::Vector3d direction = -(gradient - gradient.dot(q) * q);  // in the tangent plane
     const double slope = direction.squaredNorm();
     if (!(slope > 0.0)) return 0.0;
@@ -141,7 +149,7 @@ class Relaxation {
     double t = step_[v] > 0.0 ? std::min(2.0 * step_[v], longest) : longest;  // the last step, tried a little longer
     for (int halving = 0; halving <= kHalvings; ++halving, t *= 0.5) {
       const Eigen::Vector3d moved = (q + t * direction).normalized();
-      const double e = local_energy(v, moved, nullptr);
+      const double e = local_energy(v, moved, nullptr, slack_.data());
       if (e <= e0 - kArmijo * t * slope) {
         P_.row(v) = moved.transpose();
         step_[v] = t;
@@ -157,7 +165,8 @@ class Relaxation {
   SphereEnergy energy_;
   VertexFaces faces_;
   std::vector<CornerTriangle> corners_;
-  std::vector<double> step_;  // per vertex: its last accepted step length (0: none yet)
+  std::vector<double> step_;   // per vertex: its last accepted step length (0: none yet)
+  std::vector<double> slack_;  // the storage slack of the relaxed vertex's triangles before its move
   double surface_area_ = 0.0;
   double scale_ = 1.0;
 };
