@@ -116,12 +116,12 @@ RowMatrixX3d settle(const SpherePiece& piece, RowMatrixX3d P, const Eigen::Vecto
 }
 
 // The start of the map: in conformal mode the conformal (BFF) stereographic start, else the circle one, or, if neither
-// certifies (a long
-// shape's ends crowded below float32 or double precision), the cylinder start, then the progressive
-// (coarse-to-fine) one, which no number of limbs crowds; in area-balanced mode whichever of the first two certified
-// starts has the lower symmetric Dirichlet energy, else the progressive one (its triangles are only as round as
-// their neighbours allow, far from the surface's shapes: a last resort for the refinement to start from).
-// Stereographic starts punctured elsewhere come after.
+// certifies (a long shape's ends crowded below float32 or double precision), the cylinder start; in area-balanced
+// mode the cylinder start (spread by area, what the mode asks for; the whole-surface descent then reaches the same
+// energies as from the circle start, measured on spot, capsules, a graded sphere, an ellipsoid and blobby), else
+// the circle one. If none certifies, the progressive (coarse-to-fine) start, which no number of limbs crowds (its
+// triangles are only as round as their neighbours allow: a last resort for the refinement to start from), then
+// stereographic starts punctured elsewhere.
 RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph, const SphereOptions& options,
                              SphereComponent& report) {
   const Eigen::VectorXd weight = vertex_areas(piece.V, piece.F);
@@ -159,10 +159,14 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
   const std::array<int, 2> ends = farthest_pair(graph, piece.F(0, 0));
   std::vector<Candidate> tried;
   const int puncture = choose_puncture(piece.V, piece.F, graph);
-  if (options.mode == SphereMode::conformal) tried.push_back(make(SphereStart::conformal_disk, puncture, ends));
-  if (tried.empty() || !tried.back().bijective) tried.push_back(make(SphereStart::circle_disk, puncture, ends));
-  if (!tried.back().bijective || options.mode == SphereMode::area_balanced)
+  if (options.mode == SphereMode::conformal) {
+    tried.push_back(make(SphereStart::conformal_disk, puncture, ends));
+    if (!tried.back().bijective) tried.push_back(make(SphereStart::circle_disk, puncture, ends));
+    if (!tried.back().bijective) tried.push_back(make(SphereStart::cylinder, -1, ends));
+  } else {
     tried.push_back(make(SphereStart::cylinder, -1, ends));
+    if (!tried.back().bijective) tried.push_back(make(SphereStart::circle_disk, puncture, ends));
+  }
   bool any = false;
   for (const Candidate& c : tried) any = any || c.bijective;
   if (!any) {
