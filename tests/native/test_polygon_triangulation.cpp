@@ -12,13 +12,6 @@
 namespace genusmap::test {
 namespace {
 
-double polygon_area(const RowMatrixX2d& p) {
-  double a = 0.0;
-  for (Eigen::Index k = 0; k < p.rows(); ++k)
-    a += 0.5 * (p(k, 0) * p((k + 1) % p.rows(), 1) - p(k, 1) * p((k + 1) % p.rows(), 0));
-  return a;
-}
-
 void expect_disk(const RowMatrixX2d& polygon, const DiskCap& cap) {
   const Eigen::Index m = polygon.rows();
   ASSERT_EQ(cap.boundary, m);
@@ -33,7 +26,7 @@ void expect_disk(const RowMatrixX2d& polygon, const DiskCap& cap) {
     area += 0.5 * twice;
     for (int k = 0; k < 3; ++k) ++directed[{cap.faces(f, k), cap.faces(f, (k + 1) % 3)}];
   }
-  EXPECT_NEAR(area, polygon_area(polygon), 1e-9 * std::abs(polygon_area(polygon)));
+  EXPECT_NEAR(area, polygon_signed_area(polygon), 1e-9 * std::abs(polygon_signed_area(polygon)));
   int edges = 0;
   for (const auto& [e, count] : directed) {
     EXPECT_EQ(count, 1);
@@ -49,6 +42,7 @@ void expect_disk(const RowMatrixX2d& polygon, const DiskCap& cap) {
 TEST(PolygonTriangulation, ASquareIsFilledAtTheSpacing) {
   RowMatrixX2d square(4, 2);
   square << 0, 0, 1, 0, 1, 1, 0, 1;
+  EXPECT_DOUBLE_EQ(polygon_signed_area(square), 1.0);
   const DiskCap cap = triangulate_polygon(square, 0.1);
   expect_disk(square, cap);
   EXPECT_GT(cap.disk.rows(), 60);
@@ -63,7 +57,7 @@ TEST(PolygonTriangulation, ALongBentNonConvexOutlineIsFilled) {
     crescent.row(i) << 4.0 * std::cos(t), 4.0 * std::sin(t);
     crescent.row(2 * n - 1 - i) << 3.5 * std::cos(t), 3.5 * std::sin(t);
   }
-  ASSERT_GT(polygon_area(crescent), 0.0);
+  ASSERT_GT(polygon_signed_area(crescent), 0.0);
   expect_disk(crescent, triangulate_polygon(crescent, 0.2));
   expect_disk(crescent, triangulate_polygon(crescent, 2.0));  // no lattice point fits: chords split
 }

@@ -27,12 +27,6 @@ constexpr int kChordPasses = 8;
 
 double cross(const Eigen::RowVector2d& a, const Eigen::RowVector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-double signed_area(const Eigen::Ref<const RowMatrixX2d>& p) {
-  double area = 0.0;
-  for (Eigen::Index k = 0; k < p.rows(); ++k) area += 0.5 * cross(p.row(k), p.row((k + 1) % p.rows()));
-  return area;
-}
-
 // Exact orientation of (a, b, c): CGAL's filtered predicate.
 CGAL::Orientation orientation(const Eigen::RowVector2d& a, const Eigen::RowVector2d& b, const Eigen::RowVector2d& c) {
   return CGAL::orientation(Point(a.x(), a.y()), Point(b.x(), b.y()), Point(c.x(), c.y()));
@@ -103,6 +97,13 @@ std::vector<Cdt::Face_handle> inside_faces(const Cdt& cdt) {
 
 }  // namespace
 
+double polygon_signed_area(const Eigen::Ref<const RowMatrixX2d>& polygon) {
+  double area = 0.0;
+  for (Eigen::Index k = 0; k < polygon.rows(); ++k)
+    area += 0.5 * cross(polygon.row(k), polygon.row((k + 1) % polygon.rows()));
+  return area;
+}
+
 bool is_simple_polygon(const Eigen::Ref<const RowMatrixX2d>& polygon) {
   const Eigen::Index m = polygon.rows();
   if (m < 3 || !polygon.allFinite()) return false;
@@ -124,7 +125,7 @@ DiskCap triangulate_polygon(const Eigen::Ref<const RowMatrixX2d>& polygon, doubl
   const Eigen::Index m = polygon.rows();
   if (!(spacing > 0.0)) throw std::invalid_argument("triangulate_polygon: the spacing must be positive");
   if (!is_simple_polygon(polygon)) throw std::invalid_argument("triangulate_polygon: the polygon is not simple");
-  if (!(signed_area(polygon) > 0.0))
+  if (!(polygon_signed_area(polygon) > 0.0))
     throw std::invalid_argument("triangulate_polygon: the polygon is not counter-clockwise");
   Cdt cdt;
   std::vector<Cdt::Vertex_handle> rim(static_cast<size_t>(m));

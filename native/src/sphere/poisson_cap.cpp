@@ -155,9 +155,7 @@ bool outline_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::Ref<con
     length += (rim.row((k + 1) % m) - rim.row(k)).norm();
   }
   if (!is_simple_polygon(outline)) return false;
-  double area = 0.0;
-  for (Eigen::Index k = 0; k < m; ++k)
-    area += 0.5 * (outline(k, 0) * outline((k + 1) % m, 1) - outline(k, 1) * outline((k + 1) % m, 0));
+  const double area = polygon_signed_area(outline);
   if (!(area > 0.0) || !(length > 0.0)) return false;
   const DiskCap disk = triangulate_polygon(outline, length / static_cast<double>(m));
   const TemplateSolve solve(disk);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "genusmap/common/types.h"
+#include "genusmap/geometry/planar_disk.h"
 #include "genusmap/geometry/surface_graph.h"
 
 namespace genusmap {
@@ -32,14 +33,8 @@ FilledSurface cap_holes(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Re
 FilledSurface fill_holes(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                          const SurfaceGraph& graph);
 
-/// A triangulated unit disk: the template of a cap with a given boundary.
-struct DiskCap {
-  RowMatrixX2d disk;   ///< positions in the unit disk: the boundary vertices first (on the circle), then the interior
-  RowMatrixX3i faces;  ///< counter-clockwise in the disk
-  int boundary = 0;    ///< boundary vertices (the first rows of disk), counter-clockwise
-};
-
-/// Concentric rings of vertices spaced like the boundary (a ring every sqrt(3)/2 of the mean boundary spacing, each
+/// A triangulated unit disk (the boundary vertices on the circle), the template of a cap with a given boundary:
+/// concentric rings of vertices spaced like the boundary (a ring every sqrt(3)/2 of the mean boundary spacing, each
 /// with as many vertices as its circumference holds at that spacing), consecutive rings zipped by angle, a fan at the
 /// centre; fewer than seven boundary vertices give the fan alone.
 /// @param[in] angles  the boundary vertices' angles, increasing, within [0, 2 pi) (e.g. by arc length of a hole)

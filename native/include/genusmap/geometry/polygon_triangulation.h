@@ -7,9 +7,12 @@
 /// into a surface along the polygon would repeat an edge the surface may have.
 
 #include "genusmap/common/types.h"
-#include "genusmap/cut/fill_holes.h"
+#include "genusmap/geometry/planar_disk.h"
 
 namespace genusmap {
+
+/// The closed polygon's signed area (positive counter-clockwise).
+double polygon_signed_area(const Eigen::Ref<const RowMatrixX2d>& polygon);
 
 /// Whether the closed polygon's edges meet only at consecutive shared vertices (no crossing, no touching).
 bool is_simple_polygon(const Eigen::Ref<const RowMatrixX2d>& polygon);
