@@ -22,6 +22,7 @@ void bind_cut(pybind11::module_& m);
 void bind_uv(pybind11::module_& m);
 void bind_names(pybind11::module_& m);
 void bind_sphere(pybind11::module_& m);
+void bind_morph(pybind11::module_& m);
 
 /// One component of a handle cut as a plain dict (index, genus, method, loops, disk, reason, ...).
 pybind11::dict component_cut_dict(const ComponentCut& c);

@@ -10,5 +10,6 @@ PYBIND11_MODULE(_genusmap, m) {
   genusmap::python::bind_cut(m);
   genusmap::python::bind_uv(m);
   genusmap::python::bind_sphere(m);
+  genusmap::python::bind_morph(m);
   genusmap::python::bind_names(m);
 }

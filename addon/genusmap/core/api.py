@@ -21,6 +21,7 @@ __all__ = [
     "cut_open",
     "format_report",
     "genus_n_sphere",
+    "morph",
     "native_available",
     "native_error",
     "read_mesh",
@@ -453,3 +454,6 @@ def genus_n_sphere(V, F, mode="conformal", iterations=None, weld=False, progress
                 positions[vertex] = sphere["positions"][rows[local]]
     return {"removal": removed, "spheres": spheres, "vertex_piece": vertex_piece, "positions": positions,
             "bijective": all(s["bijective"] for s in spheres)}
+
+
+from .morph import morph  # noqa: E402  (the morph pipeline stands on the functions above)

@@ -1,0 +1,379 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Genus-n to genus-m morphs (Lee et al.): each mesh as a genus-0 positive minus (or plus) one genus-0 part per
+handle; the positives morph through consistent sphere maps on one common mesh; the parts are pseudo negatives.
+
+Schedule, as fractions u of the morph's time: the source's parts close (u in [0, a]), the positive morphs from the
+source's to the target's (u in [a, b]), the target's parts open (u in [b, 1]); a phase with nothing to do takes no
+time. A closing part is the handle's strip and caps squeezed towards the axis of its loop while stretched along it:
+the hole (or, for a union part, the tube) narrows to a needle and the part vanishes; an opening part is the same
+backwards. Squeezing and stretching are one affine map per time, so a part never intersects itself, and its caps
+never coincide with the positive's once u > 0: the Booleans see surfaces that cross, never ones that overlap.
+
+Why parts are not paired with each other (the seed pairs them and morphs N_i into N'_j): a part shares its caps with
+the positive, and its morph must move those caps exactly as the positive's morph moves them, or the difference
+leaves slivers of cap in the hole. Independent sphere correspondences for (O, O') and (N_i, N'_j) do not agree on
+the caps; a correspondence constrained to map each cap onto its partner's is not built yet.
+
+bpy-free: the add-on's Bake Morph writer and the command line both use it.
+"""
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import api
+from . import arrays
+from . import sphere_pieces
+from .native import module
+
+EASINGS = ("linear", "ease")
+PART_WAISTS = (0.02, 0.1, 0.3, 0.6)
+PART_RINGS = 8  # levels of the strip coordinate whose centres a closing strip is drawn towards  # a closed part's strip, as a fraction of its open size (narrowest that fits)
+ALIGNMENT_SAMPLES = 1500
+ALIGNMENT_ITERATIONS = 12
+RESOLUTION_MIN = 1e-5
+
+
+@dataclass
+class MorphPiece:
+    """One mesh of the morph with two shape keys: ``basis`` and ``key``, blended by ``value(u)``."""
+
+    name: str
+    role: str  # "positive", or the Boolean of a part: "difference" or "union"
+    side: str  # "both" (the positive), "source" (a source handle that closes), "target" (a target handle that opens)
+    faces: np.ndarray  # (m,3) int32
+    basis: np.ndarray  # (n,3) float64: the positive's source shape, or a part's open shape
+    key: np.ndarray  # (n,3) float64: the positive's target shape, or a part's needle
+    key_name: str  # "Target" or "Closed"
+    ramp: tuple  # (u0, u1, v0, v1): the key's value goes from v0 at u0 to v1 at u1 (constant outside)
+    present: tuple  # (u0, u1): it takes part in the Booleans for u0 <= u <= u1 (a part: not at its closed end)
+    waist: float = 1.0  # a part's strip when closed, as a fraction of its open size (1: it vanishes open)
+    caps_pushed: bool = False  # a part's caps move out of the way as it closes
+
+    def value(self, u, easing="linear"):
+        u0, u1, v0, v1 = self.ramp
+        if u1 <= u0:
+            w = 1.0 if u >= u1 else 0.0
+        else:
+            w = min(1.0, max(0.0, (u - u0) / (u1 - u0)))
+        if easing == "ease":
+            w = 0.5 - 0.5 * np.cos(np.pi * w)
+        return v0 + (v1 - v0) * w
+
+    def positions(self, u, easing="linear"):
+        return self.basis + self.value(u, easing) * (self.key - self.basis)
+
+    def is_present(self, u):
+        u0, u1 = self.present
+        if self.side == "source":
+            return u0 <= u < u1
+        if self.side == "target":
+            return u0 < u <= u1
+        return True
+
+
+def phases(source_parts, target_parts):
+    """(a, b): the source's parts close over [0, a], the positive morphs over [a, b], the target's open over [b, 1]."""
+    share = 0.25
+    a = share if source_parts else 0.0
+    b = 1.0 - share if target_parts else 1.0
+    return a, b
+
+
+def on_positive(PV, PF, positive):
+    """Which vertices of a part are vertices of the positive too (its caps' and rims'), and which faces are the
+    positive's faces (its caps), both by exact position: the decomposition gives caps the same coordinates in both."""
+    OV, OF = positive
+    index = {tuple(p): i for i, p in enumerate(OV.tolist())}
+    shared = np.array([index.get(tuple(p), -1) for p in PV.tolist()], dtype=np.int64)
+    faces = {tuple(sorted(f)) for f in OF.tolist()}
+    cap = np.array([all(shared[v] >= 0 for v in f) and tuple(sorted(shared[f].tolist())) in faces
+                    for f in PF.tolist()], dtype=bool)
+    return shared >= 0, cap
+
+
+def with_free_strip(PV, PF, fixed, cap):
+    """The part with a vertex inside every strip face whose corners are all fixed (on the positive), so that every
+    strip face has a corner free to move: (V, F, fixed, cap)."""
+    split = np.flatnonzero(~cap & fixed[PF].all(axis=1))
+    if len(split) == 0:
+        return PV, PF, fixed, cap
+    centres = PV[PF[split]].mean(axis=1)
+    new = np.arange(len(PV), len(PV) + len(split))
+    kept = np.delete(PF, split, axis=0)
+    a, b, c = PF[split, 0], PF[split, 1], PF[split, 2]
+    fans = np.concatenate([np.stack([a, b, new], 1), np.stack([b, c, new], 1), np.stack([c, a, new], 1)])
+    return (np.concatenate([PV, centres]), np.concatenate([kept, fans]).astype(np.int32),
+            np.concatenate([fixed, np.zeros(len(split), dtype=bool)]),
+            np.concatenate([np.delete(cap, split), np.zeros(3 * len(split), dtype=bool)]))
+
+
+def strip_coordinate(V, F, fixed, cap):
+    """A harmonic coordinate along the strip: 0 on one rim, 1 on the other (uniform weights, Jacobi iterations: a
+    strip has a few hundred vertices). None unless the strip's fixed vertices form exactly two rims."""
+    strip = F[~cap]
+    edges = np.concatenate([strip[:, [0, 1]], strip[:, [1, 2]], strip[:, [2, 0]]])
+    rim_edges = edges[fixed[edges].all(axis=1)]
+    label = np.arange(len(V))
+    for _ in range(len(V)):  # components of the rim-edge graph by label propagation
+        lo = np.minimum(label[rim_edges[:, 0]], label[rim_edges[:, 1]])
+        changed = (label[rim_edges[:, 0]] != lo) | (label[rim_edges[:, 1]] != lo)
+        label[rim_edges[:, 0]] = np.minimum(label[rim_edges[:, 0]], lo)
+        label[rim_edges[:, 1]] = np.minimum(label[rim_edges[:, 1]], lo)
+        if not changed.any():
+            break
+    rim_vertices = np.unique(strip[fixed[strip]])
+    rims = np.unique(label[rim_vertices])
+    if len(rims) != 2:
+        return None
+    phi = np.full(len(V), 0.5)
+    phi[rim_vertices] = (label[rim_vertices] == rims[1]).astype(float)
+    free = ~fixed
+    both = np.concatenate([edges, edges[:, ::-1]])
+    degree = np.bincount(both[:, 0], minlength=len(V)).astype(float)
+    for _ in range(2000):
+        total = np.bincount(both[:, 0], weights=phi[both[:, 1]], minlength=len(V))
+        new = np.where(free & (degree > 0), total / np.maximum(degree, 1.0), phi)
+        if np.abs(new - phi).max() < 1e-6:
+            phi = new
+            break
+        phi = new
+    return phi
+
+
+def caps_pushed_out(V, F, fixed, cap, phi):
+    """The part's cap vertices moved out of the slab between the caps, along the line between the rims' centres: a
+    cap's part that bulges towards the other cap is mirrored outwards, and every cap vertex is pushed out by a dome
+    from 0 at its rim to a quarter of the rims' distance at the axis. The rims stay. Returns the new positions."""
+    out = V.copy()
+    strip = F[~cap]
+    rim = np.unique(strip[fixed[strip]])
+    near, far = rim[phi[rim] < 0.5], rim[phi[rim] >= 0.5]
+    centre = (V[near].mean(axis=0), V[far].mean(axis=0))
+    gap = np.linalg.norm(centre[1] - centre[0])
+    if not gap > 0.0:
+        return out
+    inward = ((centre[1] - centre[0]) / gap, (centre[0] - centre[1]) / gap)
+    on_rim = np.zeros(len(V), dtype=bool)
+    on_rim[rim] = True
+    cap_vertices = np.unique(F[cap])
+    cap_vertices = cap_vertices[~on_rim[cap_vertices]]
+    for side, rim_side in enumerate((near, far)):
+        radius = np.linalg.norm(V[rim_side] - centre[side], axis=1).max()
+        mine = cap_vertices[np.linalg.norm(V[cap_vertices] - centre[side], axis=1) <
+                            np.linalg.norm(V[cap_vertices] - centre[1 - side], axis=1)]
+        d = V[mine] - centre[side]
+        along = d @ inward[side]
+        radial = np.linalg.norm(d - np.outer(along, inward[side]), axis=1)
+        dome = 0.25 * gap * np.clip(1.0 - radial / max(radius, 1e-300), 0.0, 1.0)
+        out[mine] -= np.outer(2.0 * np.maximum(along, 0.0) + dome, inward[side])
+    return out
+
+
+def drawn_in(V, F, fixed, cap, waist, push_caps):
+    """The part with its strip drawn in to an hourglass: every strip vertex off the rims moves towards the centre of
+    its ring around the tunnel (a level of the strip coordinate), by a factor from 1 at the rims to `waist` half-way;
+    with `push_caps` the caps move out of its way (caps_pushed_out), else they stay on the positive's caps, which
+    the Booleans then cut away exactly. The rims stay: the positive's own caps, which a closing hole uncovers, are
+    the faces of the membrane that grows in from the tunnel's wall. None without two rims."""
+    free = ~fixed
+    phi = strip_coordinate(V, F, fixed, cap)
+    if phi is None:
+        return None
+    out = caps_pushed_out(V, F, fixed, cap, phi) if push_caps else V.copy()
+    levels = np.clip((phi[free] * PART_RINGS).astype(int), 0, PART_RINGS - 1)
+    counts = np.bincount(levels, minlength=PART_RINGS)
+    sums = np.stack([np.bincount(levels, weights=V[free][:, k], minlength=PART_RINGS) for k in range(3)], axis=1)
+    centres = sums / np.maximum(counts, 1)[:, None]
+    factor = 1.0 - (1.0 - waist) * np.sin(np.pi * phi[free])
+    ring_centre = centres[levels]
+    out[free] = ring_centre + factor[:, None] * (V[free] - ring_centre)
+    return out
+
+
+def closing(V, F, fixed, cap):
+    """How the part closes: (closed positions, waist, caps pushed) for the narrowest waist of PART_WAISTS, caps
+    staying or else pushed out, at which the closed part and the one half-way there intersect themselves nowhere;
+    (V, 1.0, False) if none does: the part then stays open until it vanishes."""
+    self_intersects = module().self_intersects
+    for push_caps in (False, True):
+        for waist in PART_WAISTS:
+            closed = drawn_in(V, F, fixed, cap, waist, push_caps)
+            if closed is None:
+                return V, 1.0, False
+            if not self_intersects(closed, F) and not self_intersects(0.5 * (V + closed), F):
+                return closed, waist, push_caps
+    return V, 1.0, False
+
+
+def part_pieces(removal, side, a, b, label):
+    """The closing (side "source") or opening (side "target") parts of one decomposition as MorphPieces: open, the
+    part as the decomposition made it; closed, as ``closing`` draws it in; in the order of their Booleans."""
+    pieces = []
+    for index, ((PV, PF), kind) in enumerate(zip(removal["negatives"], removal["kinds"])):
+        fixed, cap = on_positive(PV, PF, removal["positive"])
+        PV, PF, fixed, cap = with_free_strip(PV, PF, fixed, cap)
+        closed, waist, pushed = closing(PV, PF, fixed, cap)
+        if side == "source":
+            ramp, present = (0.0, a, 0.0, 1.0), (0.0, a)
+        else:
+            ramp, present = (b, 1.0, 1.0, 0.0), (b, 1.0)
+        pieces.append(MorphPiece(f"{label} part {index + 1}", kind, side, PF, PV, closed, "Closed", ramp, present,
+                                 waist, pushed))
+    if removal["overlapping"]:  # parts over earlier parts' caps: undone in reverse order, as the decomposition does
+        return pieces[::-1]
+    return [p for p in pieces if p.role == "union"] + [p for p in pieces if p.role != "union"]
+
+
+def single_shell(result, name):
+    sphere = result["spheres"][0]
+    if len(sphere["components"]) != 1:
+        raise ValueError(f"'{name}' has {len(sphere['components'])} separate shells; a morph needs one closed shell "
+                         "on each side (separate the pieces and morph them one by one)")
+
+
+def positive_piece(source_pos, target_pos, correspondence, a, b):
+    F = np.ascontiguousarray(correspondence["faces"], dtype=np.int32).reshape(-1, 3)
+    return MorphPiece("positive", "positive", "both", F,
+                      np.ascontiguousarray(correspondence["source"]).reshape(-1, 3),
+                      np.ascontiguousarray(correspondence["target"]).reshape(-1, 3), "Target", (a, b, 0.0, 1.0),
+                      (0.0, 1.0))
+
+
+def evaluate_frame(pieces, exact_positives, u, easing):
+    """The morph at time u: the positive (at its ends the decomposition's own positive, exactly), with the parts
+    present united or subtracted in order (CGAL corefinement). Returns (V, F) or raises RuntimeError."""
+    positive = pieces[0]
+    w = positive.value(u, easing)
+    if w <= 0.0:
+        PV, PF = exact_positives[0]
+    elif w >= 1.0:
+        PV, PF = exact_positives[1]
+    else:
+        PV, PF = positive.positions(u, easing), positive.faces
+    parts = [p for p in pieces[1:] if p.is_present(u)]  # in the order of their Booleans
+    if not parts:
+        return np.ascontiguousarray(PV), np.ascontiguousarray(PF)
+    steps = [(np.ascontiguousarray(p.positions(u, easing)), p.faces, p.role == "union") for p in parts]
+    out = module().solid_combination(np.ascontiguousarray(PV), PF, steps)
+    if not out["ok"]:
+        raise RuntimeError(f"the Booleans of the morph at u = {u:.3f} failed: {out['error']}")
+    return np.asarray(out["V"]).reshape(-1, 3), np.asarray(out["F"], dtype=np.int32).reshape(-1, 3)
+
+
+def frame_topology(V, F):
+    """Closed, manifold (nothing to repair), shells and genus of a frame (``api.analyze``)."""
+    report = api.analyze(V, F)
+    return {"closed": bool(report["closed"]), "manifold": not report["repairs"], "shells": len(report["components"]),
+            "genus": int(report["genus"]), "orientable": bool(report["orientable"]),
+            "repairs": [r.get("kind", str(r)) if isinstance(r, dict) else str(r) for r in report["repairs"]]}
+
+
+def relative_hausdorff(VA, FA, VB, FB):
+    """Symmetric sampled Hausdorff distance over the bounding-box diagonal of (VB, FB)."""
+    diag = float(np.linalg.norm(VB.max(axis=0) - VB.min(axis=0)))
+    return module().hausdorff_distance(np.ascontiguousarray(VA), FA, np.ascontiguousarray(VB), FB, diag / 200.0) / diag
+
+
+def morph(source, target, frames=5, resolution=0.001, easing="linear", progress=None):
+    """Morph a closed mesh of genus n into one of genus m (Lee et al.), as pieces with shape keys and as frames with
+    the Booleans applied.
+
+    ``source`` and ``target`` are ``(V, F)`` pairs, each one closed orientable shell. Both are decomposed
+    (``genus_n_sphere``: a genus-0 positive and one genus-0 part per handle, every sphere map certified); the two
+    positives' spheres are aligned (the rotation that best pairs the two shapes, centred and scaled, from their own
+    orientation and from their principal axes) and resampled onto one common mesh: the source positive's triangles
+    with the target's vertices inserted and refined until the target positions trace the target within
+    ``resolution`` times its bounding-box diagonal. The source's handles close first (each part squeezed to a
+    needle), then the positive morphs, then the target's handles open; ``easing`` ("linear" or "ease": sine in/out
+    per phase).
+
+    Returns a dict: ``pieces`` (per piece ``name, role`` ("positive", "difference" or "union"), ``side`` ("both",
+    "source", "target"), ``faces`` (m,3), ``basis`` and ``key`` (n,3) positions and ``key_name`` ("Target" or
+    "Closed"), ``ramp`` (u0, u1, v0, v1: the key's value v0 at u0 to v1 at u1) and ``present`` (the span of u in
+    which it takes part in the Booleans)); ``phases`` (a, b); ``times`` the u of each evaluated frame (``frames``
+    evenly spread, 0 for none) and ``frames`` their ``(V, F)`` with the Booleans applied (CGAL corefinement; at the
+    positive's ends the decomposition's own positive); ``metrics`` (``hausdorff_first`` and ``hausdorff_last``: of
+    the first and last frame to source and target over their diagonals; ``source_genus, target_genus``; per frame
+    ``genus, shells, closed, manifold``; ``correspondence``: the alignment's residual and start and the common
+    mesh's vertices, insertions, refinements and certificate); ``timings``. ``progress(fraction, stage)`` may return
+    False to cancel (``Cancelled``). Raises ValueError for bad arrays, open or non-orientable meshes or more than one
+    shell; RuntimeError when a decomposition or a frame's Booleans fail.
+    """
+    timings = {}
+    frames = arrays.int_option("frames", frames, 0, 10_000)
+    resolution = arrays.float_option("resolution", resolution, RESOLUTION_MIN, 0.1)
+    easing = arrays.choice_option("easing", easing, EASINGS)
+    if progress is not None and not callable(progress):
+        raise ValueError("progress must be callable (fraction, stage) -> bool")
+
+    def report(fraction, stage):
+        if progress is not None and progress(fraction, stage) is False:
+            raise api.Cancelled("morph was cancelled")
+
+    def part(start, share):
+        if progress is None:
+            return None
+        return lambda fraction, stage: progress(start + share * fraction, stage)
+
+    (VS, FS), (VT, FT) = [(arrays.positions(V), arrays.faces(F)) for V, F in (source, target)]
+    clock = time.perf_counter()
+    decomposed = []
+    for index, (name, V, F) in enumerate((("source", VS, FS), ("target", VT, FT))):
+        result, pieces = sphere_pieces.genus_n_pieces(V, F, name, progress=part(0.35 * index, 0.35))
+        single_shell(result, name)
+        decomposed.append((result, pieces))
+    timings["decomposition"] = time.perf_counter() - clock
+
+    report(0.7, "correspondence")
+    clock = time.perf_counter()
+    (rs, ps), (rt, pt) = decomposed
+    A, B = ps[0], pt[0]
+    corr = module().morph_correspondence(A.vertices, A.faces, A.sphere["positions"], B.vertices, B.faces,
+                                         B.sphere["positions"], ALIGNMENT_SAMPLES, ALIGNMENT_ITERATIONS, resolution, -1)
+    timings["correspondence"] = time.perf_counter() - clock
+    if not corr["bijective"]:
+        raise RuntimeError("the common mesh of the two positives is not a bijection of the sphere")
+
+    a, b = phases(rs["removal"]["negatives"], rt["removal"]["negatives"])
+    pieces = [positive_piece(A.vertices, B.vertices, corr, a, b)]
+    pieces += part_pieces(rs["removal"], "source", a, b, "source")
+    pieces += part_pieces(rt["removal"], "target", a, b, "target")
+    exact_positives = [(A.vertices, A.faces), (B.vertices, B.faces)]
+
+    clock = time.perf_counter()
+    times = list(np.linspace(0.0, 1.0, frames)) if frames > 1 else ([0.0] if frames == 1 else [])
+    evaluated, per_frame = [], []
+    for k, u in enumerate(times):
+        report(0.8 + 0.2 * k / max(1, len(times)), "frames")
+        V, F = evaluate_frame(pieces, exact_positives, u, easing)
+        evaluated.append((V, F))
+        per_frame.append(frame_topology(V, F))
+    timings["frames"] = time.perf_counter() - clock
+
+    metrics = {"source_genus": int(rs["removal"]["genus"]), "target_genus": int(rt["removal"]["genus"]),
+               "frames": per_frame,
+               "correspondence": {key: corr[key] for key in ("residual", "start", "inserted", "merged", "skipped",
+                                                             "edge_splits", "flips", "refined", "bijective",
+                                                             "min_det", "area_sum")}}
+    metrics["correspondence"]["vertices"] = len(pieces[0].basis)
+    if evaluated:
+        clock = time.perf_counter()
+        metrics["hausdorff_first"] = relative_hausdorff(*evaluated[0], VS, FS)
+        metrics["hausdorff_last"] = relative_hausdorff(*evaluated[-1], VT, FT)
+        timings["hausdorff"] = time.perf_counter() - clock
+    report(1.0, "done")
+    return {"pieces": [piece_dict(p) for p in pieces], "phases": (a, b), "times": times, "frames": evaluated,
+            "metrics": metrics, "timings": timings, "easing": easing}
+
+
+def piece_dict(piece):
+    return {"name": piece.name, "role": piece.role, "side": piece.side, "faces": piece.faces, "basis": piece.basis,
+            "key": piece.key, "key_name": piece.key_name, "ramp": piece.ramp, "present": piece.present,
+            "waist": piece.waist, "caps_pushed": piece.caps_pushed}
+
+
+def piece_from_dict(d):
+    return MorphPiece(d["name"], d["role"], d["side"], d["faces"], d["basis"], d["key"], d["key_name"],
+                      tuple(d["ramp"]), tuple(d["present"]), d.get("waist", 1.0), d.get("caps_pushed", False))

@@ -1,0 +1,119 @@
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "bindings.h"
+#include "genusmap/mesh/validate_mesh.h"
+#include "genusmap/morph/common_mesh.h"
+#include "genusmap/morph/sphere_alignment.h"
+#include "genusmap/sphere/mesh_booleans.h"
+
+namespace py = pybind11;
+
+namespace genusmap::python {
+namespace {
+
+MappedSurface mapped(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                     const Eigen::Ref<const RowMatrixX3d>& P) {
+  check_mesh_arrays(V, F);
+  if (P.rows() != V.rows()) throw std::invalid_argument("the sphere positions need one row per vertex");
+  return {V, F, P};
+}
+
+TriangleSurface surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
+  check_mesh_arrays(V, F);
+  return {V, F};
+}
+
+}  // namespace
+
+void bind_morph(py::module_& m) {
+  m.def(
+      "morph_correspondence",
+      [](const Eigen::Ref<const RowMatrixX3d>& VA, const Eigen::Ref<const RowMatrixX3i>& FA,
+         const Eigen::Ref<const RowMatrixX3d>& PA, const Eigen::Ref<const RowMatrixX3d>& VB,
+         const Eigen::Ref<const RowMatrixX3i>& FB, const Eigen::Ref<const RowMatrixX3d>& PB, int samples,
+         int iterations, double tolerance, int max_vertices) {
+        const MappedSurface a = mapped(VA, FA, PA), b = mapped(VB, FB, PB);
+        SphereAlignmentOptions options;
+        options.samples = samples;
+        options.iterations = iterations;
+        CommonMeshOptions resampling;
+        resampling.tolerance = tolerance;
+        resampling.max_vertices = max_vertices;
+        SphereAlignment alignment;
+        CommonMesh common;
+        {
+          py::gil_scoped_release release;
+          alignment = align_spheres(a, b, options);
+          common = common_mesh(a, b, alignment.rotation, resampling);
+        }
+        py::dict out;
+        out["rotation"] = Eigen::Matrix3d(alignment.rotation);
+        out["shape_turn"] = Eigen::Matrix3d(alignment.shape_turn);
+        out["residual"] = alignment.residual;
+        out["start"] = alignment.start;
+        out["faces"] = common.faces;
+        out["sphere"] = common.sphere;
+        out["source"] = common.source;
+        out["target"] = common.target;
+        out["source_vertex"] = common.source_vertex;
+        out["target_vertex"] = common.target_vertex;
+        out["inserted"] = common.inserted;
+        out["merged"] = common.merged;
+        out["edge_splits"] = common.edge_splits;
+        out["skipped"] = common.skipped;
+        out["flips"] = common.flips;
+        out["refined"] = common.refined;
+        out["bijective"] = common.certificate.bijective();
+        out["min_det"] = common.certificate.min_det;
+        out["area_sum"] = common.certificate.area_sum;
+        return out;
+      },
+      py::arg("VA"), py::arg("FA"), py::arg("PA"), py::arg("VB"), py::arg("FB"), py::arg("PB"), py::arg("samples"),
+      py::arg("iterations"), py::arg("tolerance"), py::arg("max_vertices"),
+      "morph_correspondence(VA, FA, PA, VB, FB, PB, samples, iterations, tolerance, max_vertices) -> dict: the sphere "
+      "rotation aligning two "
+      "certified sphere maps (align_spheres) and their common triangulation (common_mesh)");
+
+  m.def(
+      "solid_combination",
+      [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F, const py::list& steps) {
+        const TriangleSurface positive = surface(V, F);
+        std::vector<SolidStep> ops;
+        for (const py::handle step : steps) {
+          const auto t = step.cast<py::tuple>();
+          if (t.size() != 3) throw std::invalid_argument("a solid step is (V, F, add)");
+          ops.push_back({surface(t[0].cast<RowMatrixX3d>(), t[1].cast<RowMatrixX3i>()), t[2].cast<bool>()});
+        }
+        BooleanResult r;
+        {
+          py::gil_scoped_release release;
+          r = solid_combination(positive, ops);
+        }
+        py::dict out;
+        out["ok"] = r.ok;
+        out["error"] = r.error;
+        out["V"] = r.surface.positions;
+        out["F"] = r.surface.faces;
+        return out;
+      },
+      py::arg("V"), py::arg("F"), py::arg("steps"),
+      "solid_combination(V, F, steps) -> dict(ok, error, V, F): the closed solid (V, F) with each step (V, F, add) "
+      "united (add) or subtracted in order (CGAL corefinement, exact constructions)");
+
+  m.def(
+      "hausdorff_distance",
+      [](const Eigen::Ref<const RowMatrixX3d>& VA, const Eigen::Ref<const RowMatrixX3i>& FA,
+         const Eigen::Ref<const RowMatrixX3d>& VB, const Eigen::Ref<const RowMatrixX3i>& FB, double spacing) {
+        const TriangleSurface a = surface(VA, FA), b = surface(VB, FB);
+        if (!(spacing > 0.0)) throw std::invalid_argument("the sample spacing must be positive");
+        py::gil_scoped_release release;
+        return hausdorff_distance(a, b, spacing);
+      },
+      py::arg("VA"), py::arg("FA"), py::arg("VB"), py::arg("FB"), py::arg("spacing"),
+      "hausdorff_distance(VA, FA, VB, FB, spacing) -> float: symmetric Hausdorff distance sampled on a grid of the "
+      "given spacing (CGAL)");
+}
+
+}  // namespace genusmap::python
