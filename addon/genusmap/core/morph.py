@@ -292,7 +292,9 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", progress=
     Returns a dict: ``pieces`` (per piece ``name, role`` ("positive", "difference" or "union"), ``side`` ("both",
     "source", "target"), ``faces`` (m,3), ``basis`` and ``key`` (n,3) positions and ``key_name`` ("Target" or
     "Closed"), ``ramp`` (u0, u1, v0, v1: the key's value v0 at u0 to v1 at u1) and ``present`` (the span of u in
-    which it takes part in the Booleans)); ``phases`` (a, b); ``times`` the u of each evaluated frame (``frames``
+    which it takes part in the Booleans), ``waist`` (a part's strip when closed over its open size; 1: it does not
+    close gradually but vanishes open) and ``caps_pushed``); ``positives``: the two decompositions' own positives
+    (V, F), which the frames use at the positive's ends; ``phases`` (a, b); ``times`` the u of each evaluated frame (``frames``
     evenly spread, 0 for none) and ``frames`` their ``(V, F)`` with the Booleans applied (CGAL corefinement; at the
     positive's ends the decomposition's own positive); ``metrics`` (``hausdorff_first`` and ``hausdorff_last``: of
     the first and last frame to source and target over their diagonals; ``source_genus, target_genus``; per frame
@@ -365,7 +367,14 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", progress=
         timings["hausdorff"] = time.perf_counter() - clock
     report(1.0, "done")
     return {"pieces": [piece_dict(p) for p in pieces], "phases": (a, b), "times": times, "frames": evaluated,
-            "metrics": metrics, "timings": timings, "easing": easing}
+            "metrics": metrics, "timings": timings, "easing": easing, "positives": exact_positives}
+
+
+def frame_at(result, u):
+    """The morph of a ``morph`` result at time u in [0, 1] as (V, F), the Booleans applied (CGAL corefinement)."""
+    u = arrays.float_option("u", u, 0.0, 1.0)
+    pieces = [piece_from_dict(d) for d in result["pieces"]]
+    return evaluate_frame(pieces, result["positives"], u, result["easing"])
 
 
 def piece_dict(piece):

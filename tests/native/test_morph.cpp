@@ -1,0 +1,201 @@
+// The morph module's correspondence on shapes whose answer is known: spheres of subdivided polyhedra (certified
+// maps by construction) carrying a lumpy, asymmetric surface; a rotated copy must be found rotated back, and the
+// common mesh of two different triangulations must trace the first exactly and the second within its tolerance.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <map>
+#include <random>
+#include <utility>
+
+#include "genusmap/common/types.h"
+#include "genusmap/morph/common_mesh.h"
+#include "genusmap/morph/sphere_alignment.h"
+#include "genusmap/morph/sphere_locator.h"
+
+namespace genusmap::test {
+namespace {
+
+/// Midpoint subdivision of a triangulated unit sphere, new points pushed onto the sphere.
+void subdivide_on_sphere(RowMatrixX3d& V, RowMatrixX3i& F) {
+  std::map<std::pair<int, int>, int> middle;
+  std::vector<Eigen::Vector3d> points;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) points.emplace_back(V.row(v));
+  auto mid = [&](int a, int b) {
+    const auto key = std::minmax(a, b);
+    const auto it = middle.find(key);
+    if (it != middle.end()) return it->second;
+    points.push_back((points[static_cast<size_t>(a)] + points[static_cast<size_t>(b)]).normalized());
+    return middle[key] = static_cast<int>(points.size()) - 1;
+  };
+  RowMatrixX3i out(4 * F.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+    const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+    out.row(4 * f) << a, ab, ca;
+    out.row(4 * f + 1) << ab, b, bc;
+    out.row(4 * f + 2) << ca, bc, c;
+    out.row(4 * f + 3) << ab, bc, ca;
+  }
+  V.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i) V.row(static_cast<Eigen::Index>(i)) = points[i];
+  F = out;
+}
+
+void octahedron_sphere(int levels, RowMatrixX3d& V, RowMatrixX3i& F) {
+  V.resize(6, 3);
+  V << 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1;
+  F.resize(8, 3);
+  F << 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5;
+  for (int i = 0; i < levels; ++i) subdivide_on_sphere(V, F);
+}
+
+void icosahedron_sphere(int levels, RowMatrixX3d& V, RowMatrixX3i& F) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  V.resize(12, 3);
+  V << -1, t, 0, 1, t, 0, -1, -t, 0, 1, -t, 0, 0, -1, t, 0, 1, t, 0, -1, -t, 0, 1, -t, t, 0, -1, t, 0, 1, -t, 0, -1, -t,
+      0, 1;
+  V.rowwise().normalize();
+  F.resize(20, 3);
+  F << 0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3, 9, 4, 3, 4,
+      2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1;
+  for (int i = 0; i < levels; ++i) subdivide_on_sphere(V, F);
+}
+
+/// A lumpy, asymmetric star-shaped surface over the sphere: no rotation maps it onto itself.
+Eigen::Vector3d lumpy(const Eigen::Vector3d& p) {
+  const double r = 1.0 + 0.35 * p.x() + 0.2 * p.y() * p.y() + 0.25 * std::max(0.0, p.z()) * p.x() +
+                   0.15 * std::sin(3.0 * p.y() + 1.0);
+  return Eigen::Vector3d(2.0 * p.x(), p.y(), 0.7 * p.z()) * r;
+}
+
+MappedSurface lumpy_surface(const RowMatrixX3d& sphere, const RowMatrixX3i& faces) {
+  MappedSurface s{sphere, faces, sphere};
+  for (Eigen::Index v = 0; v < sphere.rows(); ++v) s.surface.row(v) = lumpy(sphere.row(v).transpose());
+  return s;
+}
+
+Eigen::Matrix3d turn(double angle, const Eigen::Vector3d& axis) {
+  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+}
+
+TEST(SphereLocator, FindsTheTriangleTheRayPassesThrough) {
+  RowMatrixX3d P;
+  RowMatrixX3i F;
+  icosahedron_sphere(2, P, F);
+  const SphereLocator locator(F, P);
+  std::mt19937 random(7);
+  std::normal_distribution<double> normal;
+  for (int i = 0; i < 500; ++i) {
+    const Eigen::Vector3d d = Eigen::Vector3d(normal(random), normal(random), normal(random)).normalized();
+    const SphereLocation l = locator.locate(d);
+    ASSERT_GE(l.face, 0);
+    EXPECT_GE(l.weights.minCoeff(), 0.0);
+    EXPECT_NEAR(l.weights.sum(), 1.0, 1e-12);
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) p += l.weights[k] * P.row(F(l.face, k)).transpose();
+    EXPECT_LT(p.normalized().cross(d).norm(), 1e-12) << "the barycentric point is not on the ray";
+  }
+}
+
+TEST(SphereAlignment, FindsTheRotationOfATurnedCopy) {
+  RowMatrixX3d P;
+  RowMatrixX3i F;
+  octahedron_sphere(4, P, F);
+  const MappedSurface a = lumpy_surface(P, F);
+  // b: the same shape turned in space by Q and mapped with its sphere turned by R; a's p pairs with b's R p
+  const Eigen::Matrix3d Q = turn(0.9, {1, 2, 3}), R = turn(2.1, {-2, 1, 0.5});
+  MappedSurface b = a;
+  for (Eigen::Index v = 0; v < P.rows(); ++v) {
+    b.surface.row(v) = (Q * a.surface.row(v).transpose()).transpose() + Eigen::RowVector3d(40.0, -3.0, 7.0);
+    b.sphere.row(v) = (R * P.row(v).transpose()).transpose();
+  }
+  const SphereAlignment found = align_spheres(a, b);
+  EXPECT_LT((found.rotation - R).norm(), 0.05) << "found\n" << found.rotation << "\nexpected\n" << R;
+  EXPECT_LT((found.shape_turn - Q).norm(), 0.05);
+  EXPECT_LT(found.residual, 0.02);
+}
+
+TEST(CommonMesh, TracesTheFirstSurfaceExactlyAndTheSecondWithinTheTolerance) {
+  RowMatrixX3d PA, PB;
+  RowMatrixX3i FA, FB;
+  octahedron_sphere(3, PA, FA);
+  icosahedron_sphere(2, PB, FB);
+  const MappedSurface a = lumpy_surface(PA, FA), b = lumpy_surface(PB, FB);
+  const Eigen::Matrix3d R = turn(0.3, {0, 1, 1});
+  CommonMeshOptions options;
+  options.tolerance = 0.002;
+  const CommonMesh c = common_mesh(a, b, R, options);
+  EXPECT_TRUE(c.certificate.bijective());
+  EXPECT_EQ(c.faces.rows(), 2 * c.sphere.rows() - 4);  // a closed genus-0 triangulation
+  EXPECT_EQ(c.inserted + c.merged + c.skipped, PB.rows());
+  EXPECT_GT(c.refined, 0);
+
+  // every vertex of the second surface is a vertex of the common mesh, at its own position
+  std::vector<int> seen(static_cast<size_t>(PB.rows()), 0);
+  for (Eigen::Index v = 0; v < c.sphere.rows(); ++v)
+    if (c.target_vertex[v] >= 0) {
+      ++seen[static_cast<size_t>(c.target_vertex[v])];
+      EXPECT_EQ((c.target.row(v) - b.surface.row(c.target_vertex[v])).norm(), 0.0);
+    }
+  int missing = 0;
+  for (int s : seen) missing += s == 0;
+  EXPECT_EQ(missing, c.skipped);
+
+  // source positions lie on the first surface: at points of its triangles, found by the locator
+  const SphereLocator locate_a(FA, PA), locate_b(FB, PB);
+  double source_error = 0.0, target_error = 0.0;
+  for (Eigen::Index v = 0; v < c.sphere.rows(); ++v) {
+    const Eigen::Vector3d p = c.sphere.row(v).transpose();
+    source_error = std::max(source_error, (locate_a.surface_point(a.surface, p) - c.source.row(v).transpose()).norm());
+  }
+  // the target chords at edge midpoints: within the tolerance of the second surface
+  const double diagonal = (b.surface.colwise().maxCoeff() - b.surface.colwise().minCoeff()).norm();
+  for (Eigen::Index f = 0; f < c.faces.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int u = c.faces(f, k), w = c.faces(f, (k + 1) % 3);
+      const Eigen::Vector3d mid = (c.sphere.row(u) + c.sphere.row(w)).normalized().transpose();
+      const Eigen::Vector3d chord = 0.5 * (c.target.row(u) + c.target.row(w)).transpose();
+      target_error = std::max(target_error, (locate_b.surface_point(b.surface, R * mid) - chord).norm());
+    }
+  EXPECT_LT(source_error, 1e-12);
+  EXPECT_LT(target_error, options.tolerance * diagonal * 1.0001);
+}
+
+TEST(CommonMesh, WithoutRefinementHasBothVertexSetsAndNoMore) {
+  RowMatrixX3d PA, PB;
+  RowMatrixX3i FA, FB;
+  octahedron_sphere(2, PA, FA);
+  icosahedron_sphere(1, PB, FB);
+  CommonMeshOptions options;
+  options.tolerance = 0.0;
+  const CommonMesh c = common_mesh(lumpy_surface(PA, FA), lumpy_surface(PB, FB), turn(0.7, {1, 0.3, 0.2}), options);
+  EXPECT_TRUE(c.certificate.bijective());
+  EXPECT_EQ(c.refined, 0);
+  EXPECT_EQ(c.sphere.rows(), PA.rows() + c.inserted);
+  EXPECT_EQ(c.inserted, PB.rows());  // generic positions: no point falls on a vertex
+  for (Eigen::Index v = 0; v < PA.rows(); ++v) EXPECT_EQ(c.source_vertex[v], v);
+}
+
+TEST(CommonMesh, APointOnAVertexOrAnEdgeMakesNoFlatTriangle) {
+  // the second sphere is the first one's own vertices plus its edge midpoints: every insertion lands on a vertex or
+  // an edge of the first
+  RowMatrixX3d PA, PB;
+  RowMatrixX3i FA, FB;
+  octahedron_sphere(2, PA, FA);
+  PB = PA;
+  FB = FA;
+  subdivide_on_sphere(PB, FB);
+  CommonMeshOptions options;
+  options.tolerance = 0.0;
+  const CommonMesh c = common_mesh(lumpy_surface(PA, FA), lumpy_surface(PB, FB), Eigen::Matrix3d::Identity(), options);
+  EXPECT_TRUE(c.certificate.bijective());
+  EXPECT_EQ(c.merged, PA.rows());
+  EXPECT_EQ(c.edge_splits, PB.rows() - PA.rows());
+  EXPECT_EQ(c.sphere.rows(), PB.rows());
+  EXPECT_GT(c.certificate.min_det, 1e-6);
+}
+
+}  // namespace
+}  // namespace genusmap::test

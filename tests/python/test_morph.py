@@ -1,0 +1,166 @@
+"""genus-n -> genus-m morphs: the first frame is the source and the last the target (genus and sampled Hausdorff
+distance), every frame between is one closed manifold shell whose genus changes only where a part vanishes or
+appears, and the pieces' shape keys are one mesh each."""
+
+import numpy as np
+import pytest
+
+import genusmap
+import shapes
+from genusmap.core import morph as morphs
+
+FRAMES = 9  # u = 0, 1/8, ...: two frames inside each closing or opening phase
+
+
+def read(meshes, name):
+    return genusmap.read_mesh(str(meshes / name))
+
+
+def expected_genus(result, u):
+    a, b = result["phases"]
+    m = result["metrics"]
+    if u < a:
+        return m["source_genus"]
+    if u > b:
+        return m["target_genus"]
+    return 0
+
+
+def check_morph(result):
+    m = result["metrics"]
+    frames = m["frames"]
+    assert len(frames) == len(result["times"]) >= 5
+    assert frames[0]["genus"] == m["source_genus"]
+    assert frames[-1]["genus"] == m["target_genus"]
+    for u, f in zip(result["times"], frames):
+        assert f["closed"] and f["manifold"] and f["orientable"], (u, f)
+        assert f["shells"] == 1, (u, f)
+        assert f["genus"] == expected_genus(result, u), (u, f, result["phases"])
+    assert m["hausdorff_first"] <= 0.002
+    assert m["hausdorff_last"] <= 0.005
+    assert m["correspondence"]["bijective"]
+    for piece in result["pieces"]:
+        assert piece["basis"].shape == piece["key"].shape
+        assert piece["faces"].max() < len(piece["basis"])
+        assert np.isfinite(piece["key"]).all()
+
+
+PAIRS = [("eight.off", "bob_small.ply", 2, 1), ("spot.obj", "bob_small.ply", 0, 1),
+         ("bob_small.ply", "spot.obj", 1, 0), ("rocker-arm.obj", "bob_small.ply", 1, 1),
+         ("fertility.off", "rocker-arm.obj", 4, 1)]
+
+
+@pytest.fixture(scope="module")
+def results(meshes):
+    return {}
+
+
+def morph_of(results, meshes, source, target):
+    if (source, target) not in results:
+        results[source, target] = genusmap.morph(read(meshes, source), read(meshes, target), frames=FRAMES)
+    return results[source, target]
+
+
+@pytest.mark.parametrize("source,target,gs,gt", PAIRS)
+def test_a_morph_starts_as_the_source_and_ends_as_the_target(results, meshes, source, target, gs, gt):
+    result = morph_of(results, meshes, source, target)
+    assert (result["metrics"]["source_genus"], result["metrics"]["target_genus"]) == (gs, gt)
+    check_morph(result)
+    kinds = [p["side"] for p in result["pieces"]]
+    assert kinds == ["both"] + ["source"] * gs + ["target"] * gt
+
+
+@pytest.mark.parametrize("source,target,gs,gt", PAIRS[:3])
+def test_the_positive_traces_the_source_positive_exactly_and_the_target_within_the_resolution(
+        results, meshes, source, target, gs, gt):
+    result = morph_of(results, meshes, source, target)
+    positive = result["pieces"][0]
+    (VA, FA), (VB, FB) = result["positives"]
+    assert morphs.relative_hausdorff(positive["basis"], positive["faces"], VA, FA) < 1e-9
+    assert morphs.relative_hausdorff(positive["key"], positive["faces"], VB, FB) < 0.005
+
+
+def test_frame_at_gives_the_frames_it_returned(results, meshes):
+    result = morph_of(results, meshes, "eight.off", "bob_small.ply")
+    for k in (0, 3, len(result["times"]) - 1):
+        V, F = morphs.frame_at(result, result["times"][k])
+        V0, F0 = result["frames"][k]
+        assert len(F) == len(F0)
+        assert np.allclose(np.sort(V, axis=0), np.sort(V0, axis=0))
+
+
+def test_a_part_takes_part_only_until_it_has_closed(results, meshes):
+    result = morph_of(results, meshes, "eight.off", "bob_small.ply")
+    a, b = result["phases"]
+    pieces = [morphs.piece_from_dict(p) for p in result["pieces"]]
+    for p in pieces[1:]:
+        if p.side == "source":
+            assert p.is_present(0.0) and not p.is_present(a) and not p.is_present(0.5)
+            assert p.value(0.0) == 0.0 and p.value(a) == 1.0
+        else:
+            assert not p.is_present(b) and p.is_present(1.0)
+            assert p.value(b) == 1.0 and p.value(1.0) == 0.0
+        # the open part is the decomposition's part as it was: the first and last frames are the exact solids
+        assert p.waist > 0.0
+
+
+def test_easing_moves_slowly_at_the_ends_of_a_phase(results, meshes):
+    result = morph_of(results, meshes, "eight.off", "bob_small.ply")
+    p = morphs.piece_from_dict(result["pieces"][0])
+    a, b = result["phases"]
+    early = a + 0.1 * (b - a)
+    assert p.value(early, "ease") < p.value(early, "linear")
+    assert p.value(0.5 * (a + b), "ease") == pytest.approx(0.5)
+
+
+def generated_block(columns, rows, offset=0.0, scale=1.0):
+    V, F = shapes.voxel_triangles(shapes.hole_grid_cells(columns, rows))
+    return V * scale + offset, F
+
+
+@pytest.mark.parametrize("offset,scale", [(0.0, 1.0), (1e4, 1.0), (0.0, 1e-3), (-5e3, 1e3)])
+def test_generated_shapes_far_from_the_origin_and_at_extreme_scales(offset, scale):
+    # a coarse genus-3 block (a few hundred faces) into a coarse sphere, both moved and scaled alike
+    source = generated_block(3, 1, offset, scale)
+    V, F = shapes.icosphere(2)
+    target = (V * 2.0 * scale + offset + np.array([3.0, 1.0, 0.5]) * scale, F)
+    result = genusmap.morph(source, target, frames=7)
+    assert result["metrics"]["source_genus"] == 3 and result["metrics"]["target_genus"] == 0
+    check_morph(result)
+
+
+def test_a_genus_0_morph_has_no_parts_and_no_booleans(meshes):
+    V, F = shapes.icosphere(3)
+    result = genusmap.morph(read(meshes, "spot.obj"), (V * 0.5, F), frames=5)
+    assert result["phases"] == (0.0, 1.0)
+    assert len(result["pieces"]) == 1
+    check_morph(result)
+
+
+def test_bad_input_is_refused_with_the_reason(meshes):
+    eight = read(meshes, "eight.off")
+    with pytest.raises(ValueError, match="frames"):
+        genusmap.morph(eight, eight, frames=-1)
+    with pytest.raises(ValueError, match="easing"):
+        genusmap.morph(eight, eight, easing="bounce")
+    with pytest.raises(ValueError, match="resolution"):
+        genusmap.morph(eight, eight, resolution=0.0)
+    V, F = shapes.icosphere(1)
+    two = (np.concatenate([V, V + 3.0]), np.concatenate([F, F + len(V)]))
+    with pytest.raises(ValueError, match="shells"):
+        genusmap.morph(two, eight)
+    opened = (V, F[1:])
+    with pytest.raises((ValueError, RuntimeError), match="hole|boundar|closed"):
+        genusmap.morph(eight, opened)
+
+
+def test_progress_can_cancel(meshes):
+    calls = []
+
+    def stop(fraction, stage):
+        calls.append(fraction)
+        return len(calls) < 3
+
+    with pytest.raises(genusmap.Cancelled):
+        genusmap.morph(read(meshes, "eight.off"), read(meshes, "bob_small.ply"), frames=3, progress=stop)
+    assert calls == sorted(calls)
