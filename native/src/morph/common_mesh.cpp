@@ -110,61 +110,82 @@ class Overlay {
   int refine(const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& target_at, double tolerance,
              size_t max_vertices) {
     const size_t before = mesh_.n_vertices();
+    // A check depends only on the corners, so edges are checked again only when they touch a vertex that a split
+    // added or a flip rewired in the round before, and faces (checked once no edge strays) when they touch one since
+    // the last face check. The first round checks everything.
+    std::vector<char> dirty(mesh_.n_vertices(), 1), pending(mesh_.n_vertices(), 1);
+    auto marked = [](const std::vector<char>& marks, TriMesh::VertexHandle v) {
+      return static_cast<size_t>(v.idx()) >= marks.size() || marks[static_cast<size_t>(v.idx())] != 0;
+    };
     for (int round = 0; round < 64 && mesh_.n_vertices() < max_vertices; ++round) {
       std::vector<std::pair<TriMesh::VertexHandle, TriMesh::VertexHandle>> long_edges;
       for (const auto eh : mesh_.edges()) {
         const auto v0 = eh.v0(), v1 = eh.v1();
+        if (!marked(dirty, v0) && !marked(dirty, v1)) continue;
         const Eigen::Vector3d mid = (vec(mesh_.point(v0)) + vec(mesh_.point(v1))).normalized();
-        const Eigen::Vector3d chord = 0.5 * (target(v0) + target(v1));
-        if ((target_at(mid) - chord).norm() > tolerance) long_edges.emplace_back(v0, v1);
+        if ((target_at(mid) - 0.5 * (target(v0) + target(v1))).norm() > tolerance) long_edges.emplace_back(v0, v1);
       }
-      std::vector<TriMesh::FaceHandle> wide_faces;
-      if (long_edges.empty()) {
+      std::vector<char> next(mesh_.n_vertices(), 0);
+      if (!long_edges.empty()) {
+        for (const auto& [v0, v1] : long_edges) {
+          if (mesh_.n_vertices() >= max_vertices) break;
+          const auto heh = mesh_.find_halfedge(v0, v1);
+          if (!heh.is_valid()) continue;
+          const Eigen::Vector3d mid = (vec(mesh_.point(v0)) + vec(mesh_.point(v1))).normalized();
+          if (edge_split_ok(mesh_.edge_handle(heh), mid)) split_edge(mesh_.edge_handle(heh), mid, -1, target_at(mid));
+        }
+      } else {
+        std::vector<std::pair<TriMesh::FaceHandle, Eigen::Vector3d>> wide_faces;
         for (const auto fh : mesh_.faces()) {
           Eigen::Vector3d centre = Eigen::Vector3d::Zero(), chord = Eigen::Vector3d::Zero();
-          for (const auto vh : mesh_.fv_range(fh)) centre += vec(mesh_.point(vh)), chord += target(vh) / 3.0;
-          if ((target_at(centre.normalized()) - chord).norm() > tolerance) wide_faces.push_back(fh);
+          bool touched = false;
+          for (const auto vh : mesh_.fv_range(fh)) {
+            centre += vec(mesh_.point(vh)), chord += target(vh) / 3.0;
+            touched = touched || marked(pending, vh);
+          }
+          centre.normalize();
+          if (touched && (target_at(centre) - chord).norm() > tolerance) wide_faces.emplace_back(fh, centre);
         }
         if (wide_faces.empty()) break;
+        std::fill(pending.begin(), pending.end(), 0);
+        for (const auto& [fh, centre] : wide_faces) {
+          if (mesh_.n_vertices() >= max_vertices) break;
+          if (face_split_ok(fh, centre)) split_face(fh, centre, -1, target_at(centre));
+        }
       }
-      for (const auto& [v0, v1] : long_edges) {
-        if (mesh_.n_vertices() >= max_vertices) break;
-        const auto heh = mesh_.find_halfedge(v0, v1);
-        if (!heh.is_valid()) continue;
-        const Eigen::Vector3d mid = (vec(mesh_.point(v0)) + vec(mesh_.point(v1))).normalized();
-        if (edge_split_ok(mesh_.edge_handle(heh), mid)) split_edge(mesh_.edge_handle(heh), mid, -1, target_at(mid));
-      }
-      for (const auto fh : wide_faces) {
-        if (mesh_.n_vertices() >= max_vertices) break;
-        Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-        for (const auto vh : mesh_.fv_range(fh)) centre += vec(mesh_.point(vh));
-        centre.normalize();
-        if (face_split_ok(fh, centre)) split_face(fh, centre, -1, target_at(centre));
-      }
-      delaunay_flips();
+      next.resize(mesh_.n_vertices(), 1);  // the new vertices
+      delaunay_flips(&next);
+      pending.resize(mesh_.n_vertices(), 0);
+      for (size_t v = 0; v < next.size(); ++v) pending[v] = pending[v] || next[v];
+      dirty.swap(next);
     }
     return static_cast<int>(mesh_.n_vertices() - before);
   }
 
-  /// Delaunay flips (on the sphere) of the edges inside the first surface's triangles; returns how many.
-  int delaunay_flips() {
+  /// Delaunay flips (on the sphere) of the edges inside the first surface's triangles; returns how many. With
+  /// `touched`, only edges of faces around a vertex marked there are tried, and the corners a flip joins are marked.
+  int delaunay_flips(std::vector<char>* touched = nullptr) {
     int flips = 0;
+    auto marked = [&](TriMesh::VertexHandle v) { return (*touched)[static_cast<size_t>(v.idx())] != 0; };
     for (int pass = 0; pass < 100; ++pass) {
       int this_pass = 0;
       for (const auto eh : mesh_.edges()) {
         if (mesh_.property(constrained_, eh) || !mesh_.is_flip_ok(eh)) continue;
         const auto h = mesh_.halfedge_handle(eh, 0), o = mesh_.halfedge_handle(eh, 1);
         if (mesh_.property(parent_, mesh_.face_handle(h)) != mesh_.property(parent_, mesh_.face_handle(o))) continue;
-        const Eigen::Vector3d u = vec(mesh_.point(mesh_.from_vertex_handle(h)));
-        const Eigen::Vector3d v = vec(mesh_.point(mesh_.to_vertex_handle(h)));
-        const Eigen::Vector3d w = vec(mesh_.point(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h))));
-        const Eigen::Vector3d z = vec(mesh_.point(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(o))));
+        const auto uh = mesh_.from_vertex_handle(h), vh = mesh_.to_vertex_handle(h);
+        const auto wh = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
+        const auto zh = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(o));
+        if (touched && !marked(uh) && !marked(vh) && !marked(wh) && !marked(zh)) continue;
+        const Eigen::Vector3d u = vec(mesh_.point(uh)), v = vec(mesh_.point(vh));
+        const Eigen::Vector3d w = vec(mesh_.point(wh)), z = vec(mesh_.point(zh));
         // z beyond the plane of (u, v, w) lies inside that triangle's circumcircle on the sphere
         if (triple(v - u, w - u, z - u) <= 0.0) continue;
         // the flipped triangles (w, u, z) and (z, v, w) must stay clearly positive: a rounding-error positive
         // triangle is flat, its vertices on one great circle
         if (!clearly_positive(w, u, z) || !clearly_positive(z, v, w)) continue;
         mesh_.flip(eh);  // both faces keep their handles, inside the same triangle of the first surface
+        if (touched) (*touched)[static_cast<size_t>(wh.idx())] = (*touched)[static_cast<size_t>(zh.idx())] = 1;
         ++this_pass;
       }
       flips += this_pass;
