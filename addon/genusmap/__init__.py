@@ -15,9 +15,11 @@ bl_info = {
     "version": (0, 1, 0),
     "blender": (3, 4, 0),
     "location": "View3D > Object / Mesh menu > Analyze Topology; Object / Edge / UV menu > Cut Handles; "
-    "Object / UV menu > Unwrap (any genus); View3D > Sidebar > genusmap",
+    "Object / UV menu > Unwrap (any genus); Object > Spherical Embedding; Object > Animation > Bake Morph; "
+    "View3D > Sidebar > genusmap",
     "description": "Topology analysis (genus, boundaries, components, orientability), handle cutting (seams "
-    "that open any genus into a disk) and flip-free unwrapping of meshes of any genus",
+    "that open any genus into a disk), flip-free unwrapping, spherical embedding and genus-n-to-m morphing of meshes "
+    "of any genus",
     "category": "Mesh",
 }
 
@@ -38,7 +40,7 @@ def _classes(native):
     if not native:
         return (preferences.GENUSMAP_AddonPreferences,)
     from . import props
-    from .ops import analyze_topology, cut_handles, spherical_embedding, unwrap
+    from .ops import analyze_topology, bake_morph, cut_handles, spherical_embedding, unwrap
     from .ui import view3d_pt_genusmap
 
     return (
@@ -49,21 +51,25 @@ def _classes(native):
         cut_handles.GENUSMAP_OT_cut_handles,
         unwrap.GENUSMAP_OT_unwrap,
         spherical_embedding.GENUSMAP_OT_spherical_embedding,
+        bake_morph.GENUSMAP_OT_bake_morph,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_topology,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_components,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_cut,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_unwrap,
         view3d_pt_genusmap.VIEW3D_PT_genusmap_sphere,
+        view3d_pt_genusmap.VIEW3D_PT_genusmap_morph,
     )
 
 
 def _menus():
     """(menu type, draw function) pairs appended to Blender's menus."""
     import bpy
-    from .ui import view3d_mt_edit_mesh, view3d_mt_edit_mesh_edges, view3d_mt_object, view3d_mt_uv_map
+    from .ui import (view3d_mt_edit_mesh, view3d_mt_edit_mesh_edges, view3d_mt_object, view3d_mt_object_animation,
+                     view3d_mt_uv_map)
 
     return (
         (bpy.types.VIEW3D_MT_object, view3d_mt_object.draw),
+        (bpy.types.VIEW3D_MT_object_animation, view3d_mt_object_animation.draw),
         (bpy.types.VIEW3D_MT_edit_mesh, view3d_mt_edit_mesh.draw),
         (bpy.types.VIEW3D_MT_edit_mesh_edges, view3d_mt_edit_mesh_edges.draw),
         (bpy.types.VIEW3D_MT_uv_map, view3d_mt_uv_map.draw),

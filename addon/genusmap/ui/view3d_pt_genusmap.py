@@ -1,12 +1,13 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The "genusmap" tab of the 3D view sidebar (N panel): last topology report per object with a button to run it,
-a Cut Handles button and an Unwrap (any genus) button."""
+a Cut Handles button, an Unwrap (any genus) button, Spherical Embedding and Bake Morph."""
 
 import bpy
 
 from .. import compat, props
 from ..core import report as reporting
 from ..ops.analyze_topology import GENUSMAP_OT_analyze_topology
+from ..ops.bake_morph import GENUSMAP_OT_bake_morph
 from ..ops.cut_handles import GENUSMAP_OT_cut_handles
 from ..ops.spherical_embedding import GENUSMAP_OT_spherical_embedding
 from ..ops.unwrap import GENUSMAP_OT_unwrap
@@ -188,3 +189,17 @@ class VIEW3D_PT_genusmap_sphere(bpy.types.Panel):
         draw_wrapped(layout, "Genus 0: adds the shape key 'Sphere'. Genus n: a collection of n + 1 pieces with "
                      "their spheres and Boolean modifiers; Esc cancels", "INFO",
                      label_width(context))
+
+
+class VIEW3D_PT_genusmap_morph(bpy.types.Panel):
+    bl_label = "Bake Morph"
+    bl_idname = "VIEW3D_PT_genusmap_morph"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "genusmap"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.operator(GENUSMAP_OT_bake_morph.bl_idname, icon="SHAPEKEY_DATA")
+        draw_wrapped(layout, "Select the target, then the source (active): a collection that morphs one into the "
+                     "other over the frame range, any genus; Esc cancels", "INFO", label_width(context))

@@ -1,0 +1,416 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Bake Morph on Blender mesh objects: read two objects, compute the morph (never writes), then add it to the scene
+in one step.
+
+``read_morph`` reads the source and the target in world space (main thread), so that the morph goes from where the
+source is to where the target is; ``compute_morph`` (bpy-free, any thread) runs ``core.morph.morph``;
+``write_all`` adds every plan's collection (and its mesh sequence, if asked for) or raises having added nothing.
+
+What a morph adds, in a collection ``<source> → <target> morph`` (every object with an identity matrix, its
+vertices in world coordinates):
+
+- ``<...> positive``: the common mesh of the two positives, with the shape keys ``Basis`` (the source's positive)
+  and ``Target`` (the target's positive), the key's value keyframed over the morph's middle phase.
+- ``<...> source`` / ``<...> target``: the decompositions' own positives, each with one Exact Boolean modifier per
+  part of its side, shown only while their parts close (at the start) or open (at the end). The common mesh only
+  traces the target's positive within the resolution, and cuts both positives' caps into other triangles than
+  the parts' caps, so Booleans of the parts with the common mesh meet near-coincident surfaces and leave slivers
+  and tunnels; the decompositions' own positives share the parts' cap triangles exactly, which the Booleans cut
+  away exactly. The positive does not move while parts close or open (its key is 0 before the middle phase and 1
+  after it), so showing these objects instead of it there changes nothing but the Booleans' inputs.
+- ``<...> <side> part <i>`` in the child collection ``<...> negatives`` (drawn as wire, hidden in renders): one
+  object per part, with the shape keys ``Basis`` (open) and ``Closed`` (drawn in to a needle), keyframed per its
+  ramp.
+
+The issue asked for one Boolean modifier with the negatives' collection as its operand; there is one modifier per
+part instead, because union parts need the UNION operation and every part takes part only within its own span of
+the morph (its modifier's ``show_viewport`` / ``show_render`` keyframed with CONSTANT interpolation).
+
+Time u in [0, 1] maps linearly onto the frame range; "linear" easing is keyframe interpolation LINEAR, "ease" is
+SINE with EASE_IN_OUT, which is exactly the core's sine in/out per ramp.
+"""
+
+import math
+import os
+import tempfile
+import time
+from dataclasses import dataclass
+
+import bpy
+import numpy as np
+
+from ..core import morph as morphing
+from ..core.report import plural
+from . import mesh_io, new_objects
+
+ARROW = "\u2192"
+# Blender keyframe (interpolation, easing) of each of the core's easings.
+INTERPOLATION = {"linear": ("LINEAR", "AUTO"), "ease": ("SINE", "EASE_IN_OUT")}
+SEQUENCE_NAME = "frame_{:04d}.ply"  # one file per frame of the range, numbered by the frame
+
+
+@dataclass
+class MorphPlan:
+    name: str  # "<source> → <target>": messages and the names of everything added
+    source_name: str
+    target_name: str
+    source: tuple  # (V, F): (n,3) float64 world-space positions, (m,3) int32 triangles
+    target: tuple
+    frame_start: int
+    frame_end: int
+    easing: str = "linear"
+    resolution: float = 0.001  # the fraction of the target's bounding-box diagonal the resampled target may stray
+    sequence: str = None  # a folder for frame_NNNN.ply of every frame, or None
+    result: dict = None  # the core.morph.morph result, once computed
+    seconds: float = 0.0  # the computation's wall time
+
+    def frame(self, u):
+        """The (fractional) frame of normalised time u."""
+        return self.frame_start + u * (self.frame_end - self.frame_start)
+
+    @property
+    def frame_numbers(self):
+        return list(range(self.frame_start, self.frame_end + 1))
+
+
+def morph_name(source_name, target_name):
+    return f"{source_name} {ARROW} {target_name}"
+
+
+def world_arrays(obj):
+    """``(V, F)`` of the mesh object ``obj`` in world space: its triangulated polygons, the positions moved by its
+    world matrix (float64), the triangles' winding reversed under a mirroring matrix so they still face outwards."""
+    arrays = mesh_io.read_object(obj)
+    mesh_io.require_faces(obj, arrays, "morph")
+    matrix = np.array(obj.matrix_world, dtype=np.float64)
+    V = arrays.vertices @ matrix[:3, :3].T + matrix[:3, 3]
+    F = arrays.triangles
+    if np.linalg.det(matrix[:3, :3]) < 0.0:
+        F = F[:, ::-1]
+    return np.ascontiguousarray(V), np.ascontiguousarray(F, dtype=np.int32)
+
+
+def check_frame_range(frame_start, frame_end):
+    if frame_end <= frame_start:
+        raise ValueError(f"the frame range {frame_start}-{frame_end} has no room for a morph: the end frame must come "
+                         "after the start frame")
+
+
+def check_sequence_folder(folder):
+    """ValueError if ``folder`` (absolute) cannot hold the mesh sequence: it is a file, or its parent is missing."""
+    if not os.path.isabs(folder):
+        raise ValueError(f"the mesh sequence folder '{folder}' is relative; give an absolute folder (or save the "
+                         ".blend first for a '//' folder)")
+    if os.path.exists(folder) and not os.path.isdir(folder):
+        raise ValueError(f"the mesh sequence folder '{folder}' is a file")
+
+
+def read_morph(source, target, frame_start, frame_end, easing="linear", resolution=0.001, sequence=None):
+    """A plan for the morph of the mesh object ``source`` into ``target`` over the frame range (main thread, writes
+    nothing). Raises ValueError naming the problem: an object that is no mesh or has no faces, a frame range
+    without two frames, a sequence folder that is a file."""
+    for obj in (source, target):
+        if obj.type != "MESH":
+            raise ValueError(f"object '{obj.name}' is a {obj.type.lower()}, not a mesh")
+    if source == target:
+        raise ValueError(f"'{source.name}' cannot morph into itself: select a second mesh object as the target")
+    check_frame_range(frame_start, frame_end)
+    if sequence:
+        check_sequence_folder(sequence)
+    return MorphPlan(name=morph_name(source.name, target.name), source_name=source.name, target_name=target.name,
+                     source=world_arrays(source), target=world_arrays(target), frame_start=int(frame_start),
+                     frame_end=int(frame_end), easing=easing, resolution=float(resolution), sequence=sequence or None)
+
+
+def compute_morph(plan, progress=None):
+    """Run ``core.morph.morph`` on a plan (bpy-free) and store the result: the first and last frames evaluated (their
+    genus and distances to the inputs go into the report), or every frame of the range when a mesh sequence is
+    written. Raises ValueError / RuntimeError naming the objects (an open, non-orientable or several-shell mesh, a
+    decomposition or frame that fails); ``api.Cancelled`` when ``progress`` returns False."""
+    frames = len(plan.frame_numbers) if plan.sequence else 2
+    clock = time.perf_counter()
+    try:
+        result = morphing.morph(plan.source, plan.target, frames=frames, resolution=plan.resolution,
+                                easing=plan.easing, progress=progress)
+    except (ValueError, RuntimeError) as error:
+        raise type(error)(f"{plan.name}: {named_inputs(str(error), plan)}") from error
+    plan.seconds = time.perf_counter() - clock
+    plan.result = result
+    return result
+
+
+def named_inputs(message, plan):
+    """The core's message with its names of the inputs ('source', 'target') replaced by the objects' names."""
+    return (message.replace("'source'", f"the source '{plan.source_name}'")
+            .replace("'target'", f"the target '{plan.target_name}'"))
+
+
+# ------------------------------------------------------------------------------------------ writing into Blender
+
+class Added:
+    """Everything a write adds (objects with their meshes, collections, actions), so that a failure removes it."""
+
+    def __init__(self):
+        self.objects, self.collections, self.actions = [], [], []
+
+    def collection(self, name, parent):
+        collection = bpy.data.collections.new(name)
+        self.collections.append(collection)
+        parent.children.link(collection)
+        return collection
+
+    def mesh_object(self, name, V, F, collection):
+        new_objects.local_frame(V, name)  # refuses positions float32 cannot hold; the objects keep world coordinates
+        mesh = new_objects.new_mesh(name, V, np.asarray(F).reshape(-1), np.full(len(F), 3))
+        obj = bpy.data.objects.new(name, mesh)
+        self.objects.append(obj)
+        collection.objects.link(obj)
+        return obj
+
+    def note_actions(self, *ids):
+        """Remember the actions keyframe_insert made on these datablocks (objects, shape keys)."""
+        for owner in ids:
+            data = owner.animation_data if owner is not None else None
+            if data is not None and data.action is not None and data.action not in self.actions:
+                self.actions.append(data.action)
+
+    def remove(self):
+        for obj in reversed(self.objects):
+            keys = obj.data.shape_keys if obj.type == "MESH" else None
+            self.note_actions(obj, keys)
+            new_objects.remove_object(obj)
+        for collection in reversed(self.collections):
+            bpy.data.collections.remove(collection)
+        for action in self.actions:
+            if action.users == 0:
+                bpy.data.actions.remove(action)
+
+
+def set_interpolation(id_data, data_path, interpolation, easing="AUTO"):
+    """Give every keyframe of the F-curve ``data_path`` of ``id_data``'s action the interpolation and easing."""
+    curve = id_data.animation_data.action.fcurves.find(data_path)
+    for point in curve.keyframe_points:
+        point.interpolation = interpolation
+        point.easing = easing
+    curve.update()
+
+
+def key_ramp(obj, key_block, ramp, plan):
+    """Keyframe the shape key's value per ``ramp`` (u0, u1, v0, v1): v0 at the frame of u0, v1 at that of u1, with
+    the plan's easing; constant outside (Blender's default extrapolation)."""
+    u0, u1, v0, v1 = ramp
+    f0, f1 = plan.frame(u0), plan.frame(u1)
+    interpolation, easing = INTERPOLATION[plan.easing]
+    if f1 <= f0:  # a ramp of no time: the value jumps to v1 at u1
+        f0, interpolation, easing = f1 - 1.0, "CONSTANT", "AUTO"
+    for frame, value in ((f0, v0), (f1, v1)):
+        key_block.value = value
+        key_block.keyframe_insert("value", frame=frame)
+    set_interpolation(obj.data.shape_keys, key_block.path_from_id("value"), interpolation, easing)
+
+
+def next_frame(frame):
+    """The first whole frame after ``frame``."""
+    return math.floor(frame) + 1
+
+
+def switches(plan, side, span):
+    """[(frame, on)] keyframes of something that takes part within ``span`` (u0, u1) of normalised time: a "source"
+    side for u0 <= u < u1 (on from the frame of u0, off from the frame of u1), a "target" side for u0 < u <= u1 (off
+    until the frame of u0, on from the next whole frame), "both" for u0 <= u <= u1."""
+    u0, u1 = span
+    f0, f1 = plan.frame(u0), plan.frame(u1)
+    if side == "target":
+        keys = [(f0, False), (next_frame(f0), True)]
+    else:
+        keys = [(f0, True)] if u0 <= 0.0 else [(plan.frame(0.0), False), (f0, True)]
+    if u1 < 1.0:
+        keys.append((f1, False) if side == "source" else (next_frame(f1), False))
+    return keys
+
+
+def keyframe_switch(owner, id_data, properties, keys, inverted=False):
+    """Keyframe the boolean ``properties`` of ``owner`` (an object or a modifier of ``id_data``) per ``keys``
+    [(frame, on)], CONSTANT interpolation; ``inverted`` for properties that hide (on: False)."""
+    for frame, on in keys:
+        for prop in properties:
+            setattr(owner, prop, (not on) if inverted else on)
+            owner.keyframe_insert(prop, frame=frame)
+    for prop in properties:
+        set_interpolation(id_data, owner.path_from_id(prop), "CONSTANT")
+
+
+def write_morph(plan, scene):
+    """Write one plan's collection into ``scene`` (see the module's description); returns ``(collection, remove)``,
+    ``remove`` a function that takes everything added away again. Raises ValueError / RuntimeError having added
+    nothing."""
+    result = plan.result
+    pieces = result["pieces"]
+    positive, parts = pieces[0], pieces[1:]
+    a, b = result["phases"]
+    added = Added()
+    try:
+        top = added.collection(f"{plan.name} morph", scene.collection)
+        negatives = added.collection(f"{plan.name} negatives", top)
+        middle = added.mesh_object(f"{plan.name} positive", positive["basis"], positive["faces"], top)
+        key = new_objects.add_shape_key(middle, positive["key_name"], positive["key"])
+        key_ramp(middle, key, positive["ramp"], plan)
+        added.note_actions(middle.data.shape_keys)
+        hide = ("hide_viewport", "hide_render")
+        if a > 0.0 or b < 1.0:
+            keyframe_switch(middle, middle, hide, switches(plan, "both", (a, b)), inverted=True)
+            added.note_actions(middle)
+        ends = {}  # side -> the decomposition's own positive that carries that side's Booleans
+        for side, index, span in (("source", 0, (0.0, a)), ("target", 1, (b, 1.0))):
+            if any(part["side"] == side for part in parts):
+                V, F = result["positives"][index]
+                end = added.mesh_object(f"{plan.name} {side}", V, F, top)
+                keyframe_switch(end, end, hide, switches(plan, side, span), inverted=True)
+                added.note_actions(end)
+                ends[side] = end
+        for part in parts:
+            obj = added.mesh_object(f"{plan.name} {part['name']}", part["basis"], part["faces"], negatives)
+            obj.display_type = "WIRE"
+            obj.hide_render = True
+            closed = new_objects.add_shape_key(obj, part["key_name"], part["key"])
+            key_ramp(obj, closed, part["ramp"], plan)
+            added.note_actions(obj.data.shape_keys)
+            end = ends[part["side"]]
+            modifier = end.modifiers.new(part["name"], "BOOLEAN")
+            modifier.operation = "UNION" if part["role"] == "union" else "DIFFERENCE"
+            modifier.operand_type = "OBJECT"
+            modifier.object = obj
+            modifier.solver = "EXACT"
+            modifier.use_self = True
+            keyframe_switch(modifier, end, ("show_viewport", "show_render"),
+                            switches(plan, part["side"], part["present"]))
+            added.note_actions(end)
+    except BaseException:
+        added.remove()
+        raise
+    return top, added.remove
+
+
+# ------------------------------------------------------------------------------------------ mesh sequence
+
+def ply_bytes(V, F, comment="genusmap morph frame"):
+    """A binary little-endian PLY file of the triangle mesh (float32 positions, int32 indices)."""
+    V = np.ascontiguousarray(V, dtype="<f4").reshape(-1, 3)
+    F = np.asarray(F).reshape(-1, 3)
+    header = ("ply\nformat binary_little_endian 1.0\n"
+              f"comment {comment}\n"
+              f"element vertex {len(V)}\nproperty float x\nproperty float y\nproperty float z\n"
+              f"element face {len(F)}\nproperty list uchar int vertex_indices\nend_header\n").encode("ascii")
+    faces = np.empty(len(F), dtype=[("count", "u1"), ("vertices", "<i4", (3,))])
+    faces["count"] = 3
+    faces["vertices"] = F
+    return header + V.tobytes() + faces.tobytes()
+
+
+def write_file_atomically(path, data):
+    """Write ``data`` to ``path`` through a temporary file in its folder and a rename: all of it or nothing."""
+    handle, temporary = tempfile.mkstemp(prefix=f".{os.path.basename(path)}.", suffix=".tmp",
+                                         dir=os.path.dirname(path))
+    try:
+        with os.fdopen(handle, "wb") as stream:
+            stream.write(data)
+        os.chmod(temporary, 0o644)
+        os.replace(temporary, path)
+    except BaseException:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+        raise
+
+
+def write_sequence(folder, frames, numbers):
+    """Write the frames [(V, F)] as ``folder``/frame_NNNN.ply, NNNN from ``numbers``; returns the paths and a
+    function that removes them again. Files of an earlier sequence with the same numbers are replaced. Raises
+    RuntimeError with the files of this run removed when one cannot be written."""
+    if len(frames) != len(numbers):
+        raise RuntimeError(f"{len(frames)} evaluated frames for {len(numbers)} frame numbers")
+    written = []
+
+    def remove():
+        for path in written:
+            if os.path.exists(path):
+                os.unlink(path)
+
+    try:
+        os.makedirs(folder, exist_ok=True)
+        for number, (V, F) in zip(numbers, frames):
+            path = os.path.join(folder, SEQUENCE_NAME.format(number))
+            write_file_atomically(path, ply_bytes(V, F, f"genusmap morph frame {number}"))
+            written.append(path)
+    except OSError as error:
+        remove()
+        raise RuntimeError(f"cannot write the mesh sequence in '{folder}': {error.strerror or error}") from error
+    return written, remove
+
+
+# ------------------------------------------------------------------------------------------ all plans, reports
+
+def write_all(plans, scene):
+    """Add every plan's collection (and write its mesh sequence), or raise having added nothing."""
+    for plan in plans:
+        if plan.result is None:
+            raise RuntimeError(f"{plan.name}: not computed yet")
+    undo = []
+    try:
+        for plan in plans:
+            _, remove = write_morph(plan, scene)
+            undo.append(remove)
+            if plan.sequence:
+                _, remove = write_sequence(plan.sequence, plan.result["frames"], plan.frame_numbers)
+                undo.append(remove)
+    except BaseException:
+        for remove in reversed(undo):
+            remove()
+        raise
+    scene.frame_set(scene.frame_current)  # show the keyframed values of the current frame
+
+
+def summary_line(result, name, frame_start, frame_end, seconds=None):
+    """One line for a morph: genus first → last, the pieces, the frame range, the distances of the first and last
+    frames to the inputs, the time."""
+    metrics = result["metrics"]
+    parts = result["pieces"][1:]
+    closing = sum(p["side"] == "source" for p in parts)
+    opening = len(parts) - closing
+    text = (f"{name}: genus {metrics['source_genus']} {ARROW} {metrics['target_genus']}, 1 positive of "
+            f"{plural(len(result['pieces'][0]['basis']), 'vertex', 'vertices')} + {plural(len(parts), 'part')} "
+            f"({closing} closing, {opening} opening), frames {frame_start}-{frame_end} ({result['easing']})")
+    if "hausdorff_first" in metrics:
+        text += (f", first/last frame within {100.0 * metrics['hausdorff_first']:.2g}% / "
+                 f"{100.0 * metrics['hausdorff_last']:.2g}% of the diagonal of source/target")
+    if seconds is not None:
+        text += f", {seconds:.1f} s"
+    return text
+
+
+def frame_warnings(result, name, numbers):
+    """Warnings for evaluated frames that are not closed, manifold, one shell, or at the ends not of the inputs'
+    genus."""
+    metrics = result["metrics"]
+    frames = metrics["frames"]
+    lines = []
+    for number, frame in zip(numbers, frames):
+        if not (frame["closed"] and frame["manifold"] and frame["shells"] == 1):
+            lines.append(("WARNING", f"{name}: frame {number} is not one closed manifold shell ("
+                                     f"{plural(frame['shells'], 'shell')}, closed {frame['closed']}, manifold "
+                                     f"{frame['manifold']})"))
+    if frames:
+        for frame, genus, which in ((frames[0], metrics["source_genus"], "first"),
+                                    (frames[-1], metrics["target_genus"], "last")):
+            if frame["genus"] != genus:
+                lines.append(("WARNING", f"{name}: the {which} frame has genus {frame['genus']}, not {genus}"))
+    return lines
+
+
+def report_lines(plan):
+    """The report of one baked morph: the summary line, warnings, where the mesh sequence went."""
+    numbers = plan.frame_numbers if plan.sequence else [plan.frame_start, plan.frame_end]
+    lines = [("INFO", summary_line(plan.result, plan.name, plan.frame_start, plan.frame_end, plan.seconds))]
+    lines += frame_warnings(plan.result, plan.name, numbers)
+    if plan.sequence:
+        lines.append(("INFO", f"{plan.name}: wrote {plural(len(numbers), 'frame')} to {plan.sequence}"))
+    return lines
