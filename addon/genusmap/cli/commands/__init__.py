@@ -6,7 +6,7 @@ A command is a module with ``NAME``, ``HELP`` (one line for the command list), `
 write the module and append it to ``COMMANDS``.
 """
 
-from . import analyze, batch, cut, sphere, unwrap
+from . import analyze, batch, cut, morph, sphere, unwrap
 
 COMMANDS = (
     analyze,
@@ -14,4 +14,5 @@ COMMANDS = (
     cut,
     unwrap,
     sphere,
+    morph,
 )
