@@ -46,7 +46,8 @@ class RegistrationTest(unittest.TestCase):
         for menu, draw in package._registered_menus:
             self.assertIn(draw, menu._dyn_ui_initialize())
         self.assertEqual({menu.__name__ for menu, _ in package._registered_menus},
-                         {"VIEW3D_MT_object", "VIEW3D_MT_edit_mesh", "VIEW3D_MT_edit_mesh_edges", "VIEW3D_MT_uv_map"})
+                         {"VIEW3D_MT_object", "VIEW3D_MT_object_animation", "VIEW3D_MT_edit_mesh",
+                          "VIEW3D_MT_edit_mesh_edges", "VIEW3D_MT_uv_map"})
 
     def test_poll_needs_a_mesh(self):
         bpy.ops.wm.read_homefile(use_empty=True)
@@ -281,6 +282,7 @@ class UserInterfaceTest(unittest.TestCase):
         expected = {
             "VIEW3D_MT_object": ["mesh.genusmap_analyze_topology", "mesh.genusmap_cut_handles",
                                  "mesh.genusmap_unwrap", "object.genusmap_spherical_embedding"],
+            "VIEW3D_MT_object_animation": ["object.genusmap_bake_morph"],
             "VIEW3D_MT_edit_mesh": ["mesh.genusmap_analyze_topology"],
             "VIEW3D_MT_edit_mesh_edges": ["mesh.genusmap_cut_handles"],
             "VIEW3D_MT_uv_map": ["mesh.genusmap_unwrap", "mesh.genusmap_cut_handles"],

@@ -1,0 +1,249 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Bake Morph: eight (genus 2) into bob_small (genus 1, moved, turned and scaled: the morph works in world space).
+The baked collection is evaluated by Blender's own depsgraph at frames across the range and the evaluated mesh
+counted independently (V - E + F, closed, oriented, one shell); refusals and Esc add nothing; the morph command
+line writes a .blend with the collection and a PLY sequence."""
+
+import json
+import os
+import tempfile
+import types
+import unittest
+
+import bpy
+import numpy as np
+
+from support import OPTIONS, MockLayout, UnionFind, genusmap_cli, grab_array, open_sample, operator_stub, snapshot
+from test_operators import computed_modal_run
+
+ESC = types.SimpleNamespace(type="ESC", value="PRESS")
+TICK = types.SimpleNamespace(type="TIMER", value="NOTHING")
+LABEL = "eight \u2192 bob_small"
+FRAMES = 9  # frames 1..9: u = 0, 1/8, ... 1; the phases (0.25, 0.75) fall on frames 3 and 7
+
+
+def module(name):
+    import importlib
+
+    return importlib.import_module(OPTIONS.module + name)
+
+
+def open_pair():
+    """(source, target): the eight sample (active) and bob_small appended from its sample, placed elsewhere, both
+    selected; the scene over frames 1..FRAMES."""
+    source = open_sample("eight")
+    folder = os.path.join(OPTIONS.samples, "bob_small.blend", "Object")
+    bpy.ops.wm.append(filepath=os.path.join(folder, "bob_small"), directory=folder, filename="bob_small")
+    target = bpy.data.objects["bob_small"]
+    target.location = (2.5, 0.5, 0.0)
+    target.rotation_euler = (0.0, 0.0, 0.6)
+    target.scale = (0.8, 0.8, 0.8)
+    bpy.context.view_layer.update()
+    source.select_set(True)
+    target.select_set(True)
+    bpy.context.view_layer.objects.active = source
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, FRAMES
+    scene.frame_set(1)
+    return source, target
+
+
+def world_positions(obj):
+    co = grab_array(obj.data.vertices, "co", np.float32, 3).astype(np.float64)
+    matrix = np.array(obj.matrix_world)
+    return co @ matrix[:3, :3].T + matrix[:3, 3]
+
+
+def data_names():
+    """The names of every datablock kind a bake adds: nothing of these may appear after a refused run."""
+    return {kind: sorted(item.name for item in getattr(bpy.data, kind))
+            for kind in ("meshes", "objects", "collections", "actions", "shape_keys")}
+
+
+def evaluated_topology(obj):
+    """(genus, closed and oriented, shells) of ``obj``'s evaluated mesh, counted here from its loop triangles."""
+    evaluated = obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
+    mesh = evaluated.to_mesh()
+    try:
+        mesh.calc_loop_triangles()
+        T = grab_array(mesh.loop_triangles, "vertices", np.int32, 3)
+    finally:
+        evaluated.to_mesh_clear()
+    directed = np.concatenate([T[:, [0, 1]], T[:, [1, 2]], T[:, [2, 0]]])
+    undirected, uses = np.unique(np.sort(directed, axis=1), axis=0, return_counts=True)
+    closed = bool((uses == 2).all()) and len(np.unique(directed, axis=0)) == len(directed)
+    vertices = np.unique(T)
+    chi = len(vertices) - len(undirected) + len(T)
+    shells = UnionFind(int(T.max()) + 1)
+    for a, b in undirected.tolist():
+        shells.union(a, b)
+    count = len({shells.find(v) for v in vertices.tolist()})
+    return (2 - chi) // 2, closed, count
+
+
+class BakeMorphTest(unittest.TestCase):
+    def test_the_baked_morph_goes_from_genus_2_to_genus_1(self):
+        source, target = open_pair()
+        before = (snapshot(source.data), snapshot(target.data))
+        self.assertEqual(bpy.ops.object.genusmap_bake_morph(), {"FINISHED"})
+        self.assertEqual((snapshot(source.data), snapshot(target.data)), before)
+
+        top = bpy.data.collections[f"{LABEL} morph"]
+        negatives = bpy.data.collections[f"{LABEL} negatives"]
+        self.assertEqual([c.name for c in top.children], [negatives.name])
+        positive, start, end = (bpy.data.objects[f"{LABEL} {name}"] for name in ("positive", "source", "target"))
+        self.assertEqual({o.name for o in top.objects}, {positive.name, start.name, end.name})
+        parts = sorted(negatives.objects, key=lambda o: o.name)
+        self.assertEqual([o.name for o in parts],
+                         [f"{LABEL} source part 1", f"{LABEL} source part 2", f"{LABEL} target part 1"])
+        for obj in parts:
+            self.assertEqual(obj.display_type, "WIRE")
+            self.assertTrue(obj.hide_render)
+        for obj, key in [(positive, "Target")] + [(o, "Closed") for o in parts]:
+            blocks = obj.data.shape_keys.key_blocks
+            self.assertEqual([k.name for k in blocks], ["Basis", key])
+            for block in blocks:
+                self.assertEqual(len(block.data), len(obj.data.vertices))
+        for obj in (positive, start, end) + tuple(parts):
+            self.assertEqual(np.abs(np.array(obj.matrix_world) - np.eye(4)).max(), 0.0)
+
+        # World space: the positive starts on the source where it is and ends on the target where it is.
+        keys = positive.data.shape_keys.key_blocks
+        ends = [grab_array(keys[name].data, "co", np.float32, 3) for name in ("Basis", "Target")]
+        for obj, positions in ((source, ends[0]), (target, ends[1])):
+            world = world_positions(obj)
+            diagonal = np.linalg.norm(world.max(axis=0) - world.min(axis=0))
+            self.assertLess(np.abs(positions.min(axis=0) - world.min(axis=0)).max(), 0.01 * diagonal, obj.name)
+            self.assertLess(np.abs(positions.max(axis=0) - world.max(axis=0)).max(), 0.01 * diagonal, obj.name)
+        curve = positive.data.shape_keys.animation_data.action.fcurves.find('key_blocks["Target"].value')
+        self.assertEqual([(p.co[0], p.co[1], p.interpolation) for p in curve.keyframe_points],
+                         [(3.0, 0.0, "LINEAR"), (7.0, 1.0, "LINEAR")])
+
+        # One Exact Boolean modifier per part, on the positive of its side, in the order of the parts.
+        for obj, names in ((start, ["source part 1", "source part 2"]), (end, ["target part 1"])):
+            self.assertEqual([m.name for m in obj.modifiers], names)
+            for modifier in obj.modifiers:
+                self.assertEqual((modifier.type, modifier.operation, modifier.solver, modifier.use_self),
+                                 ("BOOLEAN", "DIFFERENCE", "EXACT", True))
+                self.assertEqual(modifier.object.name, f"{LABEL} {modifier.name}")
+
+        # Blender's evaluation at frames across the range: one positive shown, closed, one shell, the phase's genus.
+        scene = bpy.context.scene
+        expected = {1: ("source", 2), 2: ("source", 2), 3: ("positive", 0), 5: ("positive", 0), 7: ("positive", 0),
+                    8: ("target", 1), 9: ("target", 1)}
+        shown = {"source": start, "positive": positive, "target": end}
+        for frame, (which, genus) in expected.items():
+            with self.subTest(frame=frame):
+                scene.frame_set(frame)
+                visible = [name for name, obj in shown.items() if not obj.hide_viewport]
+                self.assertEqual(visible, [which])
+                self.assertEqual([n for n, o in shown.items() if not o.hide_render], [which])
+                self.assertEqual(evaluated_topology(shown[which]), (genus, True, 1))
+                if frame == 5:
+                    self.assertAlmostEqual(keys["Target"].value, 0.5, places=5)
+                live = [m.name for obj in (start, end) for m in obj.modifiers if m.show_viewport and m.show_render]
+                self.assertEqual(live, {1: ["source part 1", "source part 2"], 2: ["source part 1", "source part 2"],
+                                        8: ["target part 1"], 9: ["target part 1"]}.get(frame, []))
+
+    def test_refusals_change_nothing(self):
+        source, target = open_pair()
+        target.select_set(False)
+        before, co = data_names(), snapshot(source.data)
+        with self.assertRaises(RuntimeError):  # its poll refuses one selected object
+            bpy.ops.object.genusmap_bake_morph()
+        stub = operator_stub(module(".ops.bake_morph").GENUSMAP_OT_bake_morph)
+        self.assertIsNone(stub._begin(bpy.context))
+        self.assertTrue(any("exactly two selected mesh objects" in text for _, text in stub.reports), stub.reports)
+
+        target.select_set(True)
+        with self.assertRaises(RuntimeError) as raised:  # no frame between start and end
+            bpy.ops.object.genusmap_bake_morph(use_scene_range=False, frame_start=5, frame_end=5)
+        self.assertIn("end frame must come after the start frame", str(raised.exception))
+        self.assertEqual(data_names(), before)
+
+        bpy.ops.mesh.primitive_plane_add(location=(0.0, 3.0, 0.0))  # open: it has a hole, not a handle
+        plane = bpy.context.active_object
+        source.select_set(True)
+        bpy.context.view_layer.objects.active = source
+        target.select_set(False)
+        before = data_names()
+        with self.assertRaises(RuntimeError) as raised:
+            bpy.ops.object.genusmap_bake_morph()
+        self.assertIn(f"the target '{plane.name}'", str(raised.exception))
+        self.assertIn("hole", str(raised.exception))
+        self.assertEqual(data_names(), before)
+        self.assertEqual(snapshot(source.data), co)
+
+    def test_escape_adds_nothing(self):
+        open_pair()
+        before = data_names()
+        stub = operator_stub(module(".ops.bake_morph").GENUSMAP_OT_bake_morph)
+        stub._plans = stub._begin(bpy.context)
+        self.assertIsNotNone(stub._plans, stub.reports)
+        stub._worker = worker = stub._new_worker(stub._plans)
+        worker.start()
+        for _ in range(600):  # Esc once the morph reports its first stage: the computation is under way
+            if worker.stage or not worker.is_alive():
+                break
+            worker.join(timeout=0.05)
+        self.assertEqual(stub.modal(bpy.context, ESC), {"RUNNING_MODAL"})
+        worker.join(timeout=300)
+        self.assertFalse(worker.is_alive())
+        self.assertEqual(stub.modal(bpy.context, TICK), {"CANCELLED"})
+        self.assertIn(({"WARNING"}, "Bake Morph cancelled (Esc); nothing was changed"), stub.reports)
+        self.assertEqual(data_names(), before)
+
+    def test_the_tick_after_a_modal_run_adds_the_morph(self):
+        open_pair()
+        stub = operator_stub(module(".ops.bake_morph").GENUSMAP_OT_bake_morph)
+        computed_modal_run(self, stub, bpy.context)
+        self.assertEqual(stub.modal(bpy.context, TICK), {"FINISHED"}, stub.reports)
+        summary = [text for level, text in stub.reports if level == {"INFO"}]
+        self.assertTrue(summary[0].startswith(f"{LABEL}: genus 2 \u2192 1, "), stub.reports)
+        self.assertIn(f"{LABEL} morph", bpy.data.collections)
+
+    def test_menu_and_sidebar_offer_it(self):
+        open_pair()
+        for draw in (module(".ui.view3d_mt_object_animation").draw,
+                     module(".ui.view3d_pt_genusmap").VIEW3D_PT_genusmap_morph.draw):
+            layout = MockLayout()
+            draw(types.SimpleNamespace(layout=layout), bpy.context)
+            self.assertEqual([op.idname for op in layout.operators], ["object.genusmap_bake_morph"])
+
+    def test_the_morph_command_writes_a_blend_and_a_ply_sequence(self):
+        package = module("")
+        with tempfile.TemporaryDirectory() as folder:
+            out, sequence = os.path.join(folder, "morph.blend"), os.path.join(folder, "frames")
+            result = genusmap_cli("morph", os.path.join(OPTIONS.meshes, "eight.off"),
+                                  os.path.join(OPTIONS.meshes, "bob_small.ply"), "--frames", "6", "--out", out,
+                                  "--sequence", sequence, "--easing", "ease", "--json")
+            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+            report = json.loads(result.stdout)
+            self.assertEqual((report["genus_first"], report["genus_last"]), (2, 1))
+            self.assertTrue(report["all_closed_manifold"])
+            self.assertEqual(len(report["pieces"]), 4)
+            self.assertEqual(sorted(os.listdir(sequence)), [f"frame_{k:04d}.ply" for k in range(1, 7)])
+            for k, genus in ((1, 2), (6, 1)):
+                V, F = package.read_mesh(os.path.join(sequence, f"frame_{k:04d}.ply"))
+                analysis = package.analyze(V, F)
+                self.assertEqual((analysis["genus"], analysis["closed"], len(analysis["components"])), (genus, True, 1))
+
+            refused = genusmap_cli("morph", os.path.join(OPTIONS.meshes, "eight.off"),
+                                   os.path.join(OPTIONS.meshes, "double-torus-3-holes.off"), "--frames", "4",
+                                   "--out", os.path.join(folder, "refused.blend"))
+            self.assertNotEqual(refused.returncode, 0)
+            self.assertIn("hole", refused.stderr)
+            self.assertFalse(os.path.exists(os.path.join(folder, "refused.blend")))
+
+            bpy.ops.wm.open_mainfile(filepath=out, load_ui=False)
+            scene = bpy.context.scene
+            self.assertEqual((scene.frame_start, scene.frame_end), (1, 6))
+            top = bpy.data.collections[f"{LABEL} morph"]
+            self.assertEqual(len(top.all_objects), 6)
+            keys = bpy.data.objects[f"{LABEL} positive"].data.shape_keys
+            curve = keys.animation_data.action.fcurves.find('key_blocks["Target"].value')
+            self.assertEqual({(p.interpolation, p.easing) for p in curve.keyframe_points}, {("SINE", "EASE_IN_OUT")})
+            scene.frame_set(1)
+            self.assertEqual(evaluated_topology(bpy.data.objects[f"{LABEL} source"]), (2, True, 1))
+            scene.frame_set(6)
+            self.assertEqual(evaluated_topology(bpy.data.objects[f"{LABEL} target"]), (1, True, 1))
