@@ -170,7 +170,7 @@ class Overlay {
     for (int pass = 0; pass < 100; ++pass) {
       int this_pass = 0;
       for (const auto eh : mesh_.edges()) {
-        if (mesh_.property(constrained_, eh) || !mesh_.is_flip_ok(eh)) continue;
+        if (mesh_.property(constrained_, eh)) continue;
         const auto h = mesh_.halfedge_handle(eh, 0), o = mesh_.halfedge_handle(eh, 1);
         if (mesh_.property(parent_, mesh_.face_handle(h)) != mesh_.property(parent_, mesh_.face_handle(o))) continue;
         const auto uh = mesh_.from_vertex_handle(h), vh = mesh_.to_vertex_handle(h);
@@ -184,6 +184,7 @@ class Overlay {
         // the flipped triangles (w, u, z) and (z, v, w) must stay clearly positive: a rounding-error positive
         // triangle is flat, its vertices on one great circle
         if (!clearly_positive(w, u, z) || !clearly_positive(z, v, w)) continue;
+        if (!mesh_.is_flip_ok(eh)) continue;  // last: it walks the corners' stars
         mesh_.flip(eh);  // both faces keep their handles, inside the same triangle of the first surface
         if (touched) (*touched)[static_cast<size_t>(wh.idx())] = (*touched)[static_cast<size_t>(zh.idx())] = 1;
         ++this_pass;
