@@ -66,8 +66,15 @@ def test_a_morph_starts_as_the_source_and_ends_as_the_target(results, meshes, so
     result = morph_of(results, meshes, source, target)
     assert (result["metrics"]["source_genus"], result["metrics"]["target_genus"]) == (gs, gt)
     check_morph(result)
-    kinds = [p["side"] for p in result["pieces"]]
-    assert kinds == ["both"] + ["source"] * gs + ["target"] * gt
+    sides = [(p["role"] == "positive", p["side"]) for p in result["pieces"]]
+    assert sides == ([(True, "both")] + [(True, "source")] * (gs > 0) + [(True, "target")] * (gt > 0) +
+                     [(False, "source")] * gs + [(False, "target")] * gt)
+    names = {p["name"] for p in result["pieces"]}
+    assert all(p["positive"] in names for p in result["pieces"] if p["role"] != "positive")
+    # exactly one positive at any time
+    pieces = [morphs.piece_from_dict(p) for p in result["pieces"]]
+    for u in np.linspace(0.0, 1.0, 41):
+        assert sum(p.is_present(u) for p in pieces if p.role == "positive") == 1, u
 
 
 @pytest.mark.parametrize("source,target,gs,gt", PAIRS[:3])
@@ -93,7 +100,9 @@ def test_a_part_takes_part_only_until_it_has_closed(results, meshes):
     result = morph_of(results, meshes, "eight.off", "bob_small.ply")
     a, b = result["phases"]
     pieces = [morphs.piece_from_dict(p) for p in result["pieces"]]
-    for p in pieces[1:]:
+    for p in pieces:
+        if p.role == "positive":
+            continue
         if p.side == "source":
             assert p.is_present(0.0) and not p.is_present(a) and not p.is_present(0.5)
             assert p.value(0.0) == 0.0 and p.value(a) == 1.0
@@ -133,7 +142,7 @@ def test_a_genus_0_morph_has_no_parts_and_no_booleans(meshes):
     V, F = shapes.icosphere(3)
     result = genusmap.morph(read(meshes, "spot.obj"), (V * 0.5, F), frames=5)
     assert result["phases"] == (0.0, 1.0)
-    assert len(result["pieces"]) == 1
+    assert len(result["pieces"]) == 1 and result["pieces"][0]["key_name"] == "Target"
     check_morph(result)
 
 

@@ -4,10 +4,13 @@ handle; the positives morph through consistent sphere maps on one common mesh; t
 
 Schedule, as fractions u of the morph's time: the source's parts close (u in [0, a]), the positive morphs from the
 source's to the target's (u in [a, b]), the target's parts open (u in [b, 1]); a phase with nothing to do takes no
-time. A closing part is the handle's strip and caps squeezed towards the axis of its loop while stretched along it:
-the hole (or, for a union part, the tube) narrows to a needle and the part vanishes; an opening part is the same
-backwards. Squeezing and stretching are one affine map per time, so a part never intersects itself, and its caps
-never coincide with the positive's once u > 0: the Booleans see surfaces that cross, never ones that overlap.
+time. A part closes by drawing its strip (the tunnel's wall between the two rims) in to an hourglass while its rims
+stay on the positive: the hole narrows, the positive's own caps (which the part no longer covers near the wall)
+becoming the membrane that grows in from the wall, and the part vanishes at the end of the phase. Where the strip
+cannot be drawn in without crossing the part's caps (caps that bulge towards each other), the caps are pushed out of
+the way; where neither works, the part vanishes at the end of the phase without narrowing first. An opening part is
+the same backwards. Open, a part is the decomposition's own, so the first and last frames are the decompositions'
+exact reconstructions; its caps coincide with the positive's and the exact Booleans cut them away exactly.
 
 Why parts are not paired with each other (the seed pairs them and morphs N_i into N'_j): a part shares its caps with
 the positive, and its morph must move those caps exactly as the positive's morph moves them, or the difference
@@ -41,15 +44,16 @@ class MorphPiece:
 
     name: str
     role: str  # "positive", or the Boolean of a part: "difference" or "union"
-    side: str  # "both" (the positive), "source" (a source handle that closes), "target" (a target handle that opens)
+    side: str  # "both" (the morphing positive); a part or positive of the "source" (closing) or "target" (opening)
     faces: np.ndarray  # (m,3) int32
-    basis: np.ndarray  # (n,3) float64: the positive's source shape, or a part's open shape
-    key: np.ndarray  # (n,3) float64: the positive's target shape, or a part's needle
-    key_name: str  # "Target" or "Closed"
+    basis: np.ndarray  # (n,3) float64: the morphing positive's source shape, an exact positive, a part's open shape
+    key: np.ndarray  # (n,3) float64: the morphing positive's target shape, a part's closed one (an exact positive: basis)
+    key_name: str  # "Target", "Closed", or "" for an exact positive (no shape key)
     ramp: tuple  # (u0, u1, v0, v1): the key's value goes from v0 at u0 to v1 at u1 (constant outside)
     present: tuple  # (u0, u1): it takes part in the Booleans for u0 <= u <= u1 (a part: not at its closed end)
     waist: float = 1.0  # a part's strip when closed, as a fraction of its open size (1: it vanishes open)
     caps_pushed: bool = False  # a part's caps move out of the way as it closes
+    positive: str = ""  # a part: the name of the positive piece it is united with or subtracted from
 
     def value(self, u, easing="linear"):
         u0, u1, v0, v1 = self.ramp
@@ -65,12 +69,19 @@ class MorphPiece:
         return self.basis + self.value(u, easing) * (self.key - self.basis)
 
     def is_present(self, u):
+        """Whether the piece is part of the morph at time u: a part while open or closing (a source part before u1,
+        a target part after u0); the source's positive up to u1, the target's from u0, the morphing positive in
+        between (and at an end where the decomposition there has no parts, so that no exact positive is needed)."""
         u0, u1 = self.present
+        if self.role == "positive":
+            if self.side == "source":
+                return u <= u1
+            if self.side == "target":
+                return u >= u0
+            return u0 < u < u1 or (u0 == 0.0 and u <= u0) or (u1 == 1.0 and u >= u1)
         if self.side == "source":
             return u0 <= u < u1
-        if self.side == "target":
-            return u0 < u <= u1
-        return True
+        return u0 < u <= u1
 
 
 def phases(source_parts, target_parts):
@@ -220,7 +231,7 @@ def part_pieces(removal, side, a, b, label):
         else:
             ramp, present = (b, 1.0, 1.0, 0.0), (b, 1.0)
         pieces.append(MorphPiece(f"{label} part {index + 1}", kind, side, PF, PV, closed, "Closed", ramp, present,
-                                 waist, pushed))
+                                 waist, pushed, f"{label} positive"))
     if removal["overlapping"]:  # parts over earlier parts' caps: undone in reverse order, as the decomposition does
         return pieces[::-1]
     return [p for p in pieces if p.role == "union"] + [p for p in pieces if p.role != "union"]
@@ -233,30 +244,32 @@ def single_shell(result, name):
                          "on each side (separate the pieces and morph them one by one)")
 
 
-def positive_piece(source_pos, target_pos, correspondence, a, b):
+def positive_pieces(correspondence, exact, a, b):
+    """The morphing positive (the common mesh with its source and target positions, morphing over [a, b]) and, for a
+    side that has parts, that side's own positive (exact, no shape key), which the side's parts are combined with:
+    the common mesh traces the source exactly but the target only within the resolution, and the Booleans need the
+    caps the parts share with the positive exactly."""
     F = np.ascontiguousarray(correspondence["faces"], dtype=np.int32).reshape(-1, 3)
-    return MorphPiece("positive", "positive", "both", F,
-                      np.ascontiguousarray(correspondence["source"]).reshape(-1, 3),
-                      np.ascontiguousarray(correspondence["target"]).reshape(-1, 3), "Target", (a, b, 0.0, 1.0),
-                      (0.0, 1.0))
+    pieces = [MorphPiece("positive", "positive", "both", F, np.ascontiguousarray(correspondence["source"]).reshape(-1, 3),
+                         np.ascontiguousarray(correspondence["target"]).reshape(-1, 3), "Target", (a, b, 0.0, 1.0),
+                         (a, b))]
+    for side, (V, F), has_parts in zip(("source", "target"), exact, (a > 0.0, b < 1.0)):
+        if has_parts:
+            span = (0.0, a) if side == "source" else (b, 1.0)
+            pieces.append(MorphPiece(f"{side} positive", "positive", side, F, V, V, "", (0.0, 0.0, 0.0, 0.0), span))
+    return pieces
 
 
-def evaluate_frame(pieces, exact_positives, u, easing):
-    """The morph at time u: the positive (at its ends the decomposition's own positive, exactly), with the parts
-    present united or subtracted in order (CGAL corefinement). Returns (V, F) or raises RuntimeError."""
-    positive = pieces[0]
-    w = positive.value(u, easing)
-    if w <= 0.0:
-        PV, PF = exact_positives[0]
-    elif w >= 1.0:
-        PV, PF = exact_positives[1]
-    else:
-        PV, PF = positive.positions(u, easing), positive.faces
-    parts = [p for p in pieces[1:] if p.is_present(u)]  # in the order of their Booleans
+def evaluate_frame(pieces, u, easing):
+    """The morph at time u: the positive present then, with the parts present united or subtracted in order (CGAL
+    corefinement). Returns (V, F) or raises RuntimeError."""
+    positive = next(p for p in pieces if p.role == "positive" and p.is_present(u))
+    PV, PF = np.ascontiguousarray(positive.positions(u, easing)), positive.faces
+    parts = [p for p in pieces if p.role != "positive" and p.is_present(u)]  # in the order of their Booleans
     if not parts:
-        return np.ascontiguousarray(PV), np.ascontiguousarray(PF)
+        return PV, np.ascontiguousarray(PF)
     steps = [(np.ascontiguousarray(p.positions(u, easing)), p.faces, p.role == "union") for p in parts]
-    out = module().solid_combination(np.ascontiguousarray(PV), PF, steps)
+    out = module().solid_combination(PV, PF, steps)
     if not out["ok"]:
         raise RuntimeError(f"the Booleans of the morph at u = {u:.3f} failed: {out['error']}")
     return np.asarray(out["V"]).reshape(-1, 3), np.asarray(out["F"], dtype=np.int32).reshape(-1, 3)
@@ -285,18 +298,20 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", progress=
     positives' spheres are aligned (the rotation that best pairs the two shapes, centred and scaled, from their own
     orientation and from their principal axes) and resampled onto one common mesh: the source positive's triangles
     with the target's vertices inserted and refined until the target positions trace the target within
-    ``resolution`` times its bounding-box diagonal. The source's handles close first (each part squeezed to a
-    needle), then the positive morphs, then the target's handles open; ``easing`` ("linear" or "ease": sine in/out
-    per phase).
+    ``resolution`` times its bounding-box diagonal. The source's handles close first (each part's strip drawn in,
+    see the module's notes), then the positive morphs, then the target's handles open; ``easing`` ("linear" or
+    "ease": sine in/out per phase).
 
-    Returns a dict: ``pieces`` (per piece ``name, role`` ("positive", "difference" or "union"), ``side`` ("both",
-    "source", "target"), ``faces`` (m,3), ``basis`` and ``key`` (n,3) positions and ``key_name`` ("Target" or
-    "Closed"), ``ramp`` (u0, u1, v0, v1: the key's value v0 at u0 to v1 at u1) and ``present`` (the span of u in
-    which it takes part in the Booleans), ``waist`` (a part's strip when closed over its open size; 1: it does not
-    close gradually but vanishes open) and ``caps_pushed``); ``positives``: the two decompositions' own positives
-    (V, F), which the frames use at the positive's ends; ``phases`` (a, b); ``times`` the u of each evaluated frame (``frames``
-    evenly spread, 0 for none) and ``frames`` their ``(V, F)`` with the Booleans applied (CGAL corefinement; at the
-    positive's ends the decomposition's own positive); ``metrics`` (``hausdorff_first`` and ``hausdorff_last``: of
+    Returns a dict: ``pieces``, in the order of their Booleans after the positives (per piece ``name, role``
+    ("positive", "difference" or "union"), ``side``, ``faces`` (m,3), ``basis`` and ``key`` (n,3) positions and
+    ``key_name`` ("Target", "Closed", or "" for no key), ``ramp`` (u0, u1, v0, v1: the key's value v0 at u0 to v1 at
+    u1), ``present`` (see ``MorphPiece.is_present``), ``waist`` (a part's strip when closed over its open size; 1:
+    it does not narrow but vanishes open), ``caps_pushed`` and ``positive`` (a part: the positive piece it is
+    combined with)). The first piece is the morphing positive (side "both": the common mesh, ``key`` its target
+    shape); a side with parts adds its own exact positive (side "source" or "target", present while its parts
+    are), and each part names it. ``positives``: the two decompositions' own positives (V, F); ``phases`` (a, b);
+    ``times`` the u of each evaluated frame (``frames`` evenly spread, 0 for none) and ``frames`` their ``(V, F)``
+    with the Booleans applied (CGAL corefinement); ``metrics`` (``hausdorff_first`` and ``hausdorff_last``: of
     the first and last frame to source and target over their diagonals; ``source_genus, target_genus``; per frame
     ``genus, shells, closed, manifold``; ``correspondence``: the alignment's residual and start and the common
     mesh's vertices, insertions, refinements and certificate); ``timings``. ``progress(fraction, stage)`` may return
@@ -339,17 +354,17 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", progress=
         raise RuntimeError("the common mesh of the two positives is not a bijection of the sphere")
 
     a, b = phases(rs["removal"]["negatives"], rt["removal"]["negatives"])
-    pieces = [positive_piece(A.vertices, B.vertices, corr, a, b)]
+    exact_positives = [(A.vertices, A.faces), (B.vertices, B.faces)]
+    pieces = positive_pieces(corr, exact_positives, a, b)
     pieces += part_pieces(rs["removal"], "source", a, b, "source")
     pieces += part_pieces(rt["removal"], "target", a, b, "target")
-    exact_positives = [(A.vertices, A.faces), (B.vertices, B.faces)]
 
     clock = time.perf_counter()
     times = list(np.linspace(0.0, 1.0, frames)) if frames > 1 else ([0.0] if frames == 1 else [])
     evaluated, per_frame = [], []
     for k, u in enumerate(times):
         report(0.8 + 0.2 * k / max(1, len(times)), "frames")
-        V, F = evaluate_frame(pieces, exact_positives, u, easing)
+        V, F = evaluate_frame(pieces, u, easing)
         evaluated.append((V, F))
         per_frame.append(frame_topology(V, F))
     timings["frames"] = time.perf_counter() - clock
@@ -374,15 +389,16 @@ def frame_at(result, u):
     """The morph of a ``morph`` result at time u in [0, 1] as (V, F), the Booleans applied (CGAL corefinement)."""
     u = arrays.float_option("u", u, 0.0, 1.0)
     pieces = [piece_from_dict(d) for d in result["pieces"]]
-    return evaluate_frame(pieces, result["positives"], u, result["easing"])
+    return evaluate_frame(pieces, u, result["easing"])
 
 
 def piece_dict(piece):
     return {"name": piece.name, "role": piece.role, "side": piece.side, "faces": piece.faces, "basis": piece.basis,
             "key": piece.key, "key_name": piece.key_name, "ramp": piece.ramp, "present": piece.present,
-            "waist": piece.waist, "caps_pushed": piece.caps_pushed}
+            "waist": piece.waist, "caps_pushed": piece.caps_pushed, "positive": piece.positive}
 
 
 def piece_from_dict(d):
     return MorphPiece(d["name"], d["role"], d["side"], d["faces"], d["basis"], d["key"], d["key_name"],
-                      tuple(d["ramp"]), tuple(d["present"]), d.get("waist", 1.0), d.get("caps_pushed", False))
+                      tuple(d["ramp"]), tuple(d["present"]), d.get("waist", 1.0), d.get("caps_pushed", False),
+                      d.get("positive", ""))
