@@ -237,6 +237,16 @@ def part_pieces(removal, side, a, b, label):
     return [p for p in pieces if p.role == "union"] + [p for p in pieces if p.role != "union"]
 
 
+def mapped_surface(piece):
+    """(V, F, sphere positions) of a piece, one sphere row per row of V: the sphere map's own numbering where its
+    repair renumbered the piece's vertices."""
+    sphere = piece.sphere
+    if sphere["input_numbering"]:
+        return piece.vertices, np.ascontiguousarray(sphere["faces"], dtype=np.int32), sphere["positions"]
+    return (np.ascontiguousarray(piece.vertices[sphere["vertex_origin"]]),
+            np.ascontiguousarray(sphere["faces"], dtype=np.int32), sphere["positions"])
+
+
 def single_shell(result, name):
     sphere = result["spheres"][0]
     if len(sphere["components"]) != 1:
@@ -346,15 +356,14 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", progress=
     report(0.7, "correspondence")
     clock = time.perf_counter()
     (rs, ps), (rt, pt) = decomposed
-    A, B = ps[0], pt[0]
-    corr = module().morph_correspondence(A.vertices, A.faces, A.sphere["positions"], B.vertices, B.faces,
-                                         B.sphere["positions"], ALIGNMENT_SAMPLES, ALIGNMENT_ITERATIONS, resolution, -1)
+    A, B = mapped_surface(ps[0]), mapped_surface(pt[0])
+    corr = module().morph_correspondence(*A, *B, ALIGNMENT_SAMPLES, ALIGNMENT_ITERATIONS, resolution, -1)
     timings["correspondence"] = time.perf_counter() - clock
     if not corr["bijective"]:
         raise RuntimeError("the common mesh of the two positives is not a bijection of the sphere")
 
     a, b = phases(rs["removal"]["negatives"], rt["removal"]["negatives"])
-    exact_positives = [(A.vertices, A.faces), (B.vertices, B.faces)]
+    exact_positives = [(A[0], A[1]), (B[0], B[1])]
     pieces = positive_pieces(corr, exact_positives, a, b)
     pieces += part_pieces(rs["removal"], "source", a, b, "source")
     pieces += part_pieces(rt["removal"], "target", a, b, "target")
