@@ -2,7 +2,7 @@
 engine: the frames side by side under one orthographic camera, one PNG.
 
 usage: blender --background --factory-startup --python bench/render_morph_strip.py -- SOURCE TARGET OUT.png
-       [--frames 7] [--width 1800]
+       [--frames 7] [--width 1800] [--path linear|sphere]
 (SOURCE and TARGET: mesh files; the build's Python package is taken from $GENUSMAP_BUILD or build/.)
 """
 
@@ -38,10 +38,11 @@ def main():
     parser.add_argument("out")
     parser.add_argument("--frames", type=int, default=7)
     parser.add_argument("--width", type=int, default=1800)
+    parser.add_argument("--path", default="linear", help="linear or sphere")
     args = parser.parse_args(argv)
 
     source, target = genusmap.read_mesh(args.source), genusmap.read_mesh(args.target)
-    result = genusmap.morph(source, target, frames=args.frames)
+    result = genusmap.morph(source, target, frames=args.frames, path=args.path)
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
     frames = result["frames"]

@@ -173,3 +173,22 @@ def test_progress_can_cancel(meshes):
     with pytest.raises(genusmap.Cancelled):
         genusmap.morph(read(meshes, "eight.off"), read(meshes, "bob_small.ply"), frames=3, progress=stop)
     assert calls == sorted(calls)
+
+
+def test_the_sphere_path_passes_through_a_round_ball(meshes):
+    result = genusmap.morph(read(meshes, "eight.off"), read(meshes, "bob_small.ply"), frames=5, path="sphere")
+    check_morph(result)
+    a, b = result["phases"]
+    positive = morphs.piece_from_dict(result["pieces"][0])
+    ball = positive.positions(0.5 * (a + b))
+    # the sphere through the points by least squares: |x|^2 = 2 c.x + k
+    solution = np.linalg.lstsq(np.c_[2.0 * ball, np.ones(len(ball))], (ball ** 2).sum(axis=1), rcond=None)[0]
+    radii = np.linalg.norm(ball - solution[:3], axis=1)
+    assert np.ptp(radii) < 1e-9 * radii.mean()
+    # the ends are the shapes themselves, and the path leaves and joins them continuously
+    assert np.allclose(positive.positions(a), positive.basis) and np.allclose(positive.positions(b), positive.key)
+    for u in np.linspace(a, b, 33)[1:]:
+        step = np.abs(positive.positions(u) - positive.positions(u - (b - a) / 32)).max()
+        assert step < 0.2 * np.ptp(positive.key, axis=0).max()
+    with pytest.raises(ValueError, match="path"):
+        genusmap.morph(read(meshes, "eight.off"), read(meshes, "eight.off"), path="spiral")

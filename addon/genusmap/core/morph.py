@@ -31,6 +31,7 @@ from . import sphere_pieces
 from .native import module
 
 EASINGS = ("linear", "ease")
+PATHS = ("linear", "sphere")
 PART_WAISTS = (0.02, 0.1, 0.3, 0.6)
 PART_RINGS = 8  # levels of the strip coordinate whose centres a closing strip is drawn towards  # a closed part's strip, as a fraction of its open size (narrowest that fits)
 ALIGNMENT_SAMPLES = 1500
@@ -54,19 +55,25 @@ class MorphPiece:
     waist: float = 1.0  # a part's strip when closed, as a fraction of its open size (1: it vanishes open)
     caps_pushed: bool = False  # a part's caps move out of the way as it closes
     positive: str = ""  # a part: the name of the positive piece it is united with or subtracted from
+    via: np.ndarray = None  # the morphing positive on the "sphere" path: a round ball it passes through
+    via_name: str = ""  # "Sphere"
+    via_ramp: tuple = ()  # (u0, um, u1): the via key's value rises from 0 at u0 to 1 at um and falls to 0 at u1
 
     def value(self, u, easing="linear"):
         u0, u1, v0, v1 = self.ramp
-        if u1 <= u0:
-            w = 1.0 if u >= u1 else 0.0
-        else:
-            w = min(1.0, max(0.0, (u - u0) / (u1 - u0)))
-        if easing == "ease":
-            w = 0.5 - 0.5 * np.cos(np.pi * w)
-        return v0 + (v1 - v0) * w
+        return v0 + (v1 - v0) * ramp_weight(u, u0, u1, easing)
+
+    def via_value(self, u, easing="linear"):
+        if not self.via_ramp:
+            return 0.0
+        u0, um, u1 = self.via_ramp
+        return ramp_weight(u, u0, um, easing) if u <= um else 1.0 - ramp_weight(u, um, u1, easing)
 
     def positions(self, u, easing="linear"):
-        return self.basis + self.value(u, easing) * (self.key - self.basis)
+        out = self.basis + self.value(u, easing) * (self.key - self.basis)
+        if self.via is not None:
+            out = out + self.via_value(u, easing) * (self.via - self.basis)
+        return out
 
     def is_present(self, u):
         """Whether the piece is part of the morph at time u: a part while open or closing (a source part before u1,
@@ -82,6 +89,17 @@ class MorphPiece:
         if self.side == "source":
             return u0 <= u < u1
         return u0 < u <= u1
+
+
+def ramp_weight(u, u0, u1, easing):
+    """0 before u0, 1 after u1, linear or sine in/out between (Blender's LINEAR and SINE EASE_IN_OUT keyframes)."""
+    if u1 <= u0:
+        w = 1.0 if u >= u1 else 0.0
+    else:
+        w = min(1.0, max(0.0, (u - u0) / (u1 - u0)))
+    if easing == "ease":
+        w = 0.5 - 0.5 * np.cos(np.pi * w)
+    return w
 
 
 def phases(source_parts, target_parts):
@@ -254,15 +272,43 @@ def single_shell(result, name):
                          "on each side (separate the pieces and morph them one by one)")
 
 
-def positive_pieces(correspondence, exact, a, b):
-    """The morphing positive (the common mesh with its source and target positions, morphing over [a, b]) and, for a
-    side that has parts, that side's own positive (exact, no shape key), which the side's parts are combined with:
-    the common mesh traces the source exactly but the target only within the resolution, and the Booleans need the
-    caps the parts share with the positive exactly."""
+def surface_frame(V, F):
+    """Area centre and the radius of the sphere of the same area."""
+    X = V[F]
+    areas = 0.5 * np.linalg.norm(np.cross(X[:, 1] - X[:, 0], X[:, 2] - X[:, 0]), axis=1)
+    total = areas.sum()
+    return (areas[:, None] * X.mean(axis=1)).sum(axis=0) / total, np.sqrt(total / (4.0 * np.pi))
+
+
+def ball(sphere, source, target, faces):
+    """The common mesh as a round ball between the two shapes: centred half-way, of their mean radius (by area), the
+    sphere turned so that each vertex lies as nearly as it can in its direction from both shapes' centres."""
+    (cs, rs), (ct, rt) = surface_frame(source, faces), surface_frame(target, faces)
+    ds = source - cs
+    dt = target - ct
+    d = np.concatenate([ds / np.maximum(np.linalg.norm(ds, axis=1), 1e-300)[:, None],
+                        dt / np.maximum(np.linalg.norm(dt, axis=1), 1e-300)[:, None]])
+    p = np.concatenate([sphere, sphere])
+    u, _, vt = np.linalg.svd(p.T @ d)
+    turn = (u @ np.diag([1.0, 1.0, np.sign(np.linalg.det(u @ vt))]) @ vt).T
+    return 0.5 * (cs + ct) + 0.5 * (rs + rt) * sphere @ turn.T
+
+
+def positive_pieces(correspondence, exact, a, b, path):
+    """The morphing positive (the common mesh with its source and target positions, morphing over [a, b], on the
+    "sphere" path through a round ball half-way) and, for a side that has parts, that side's own positive (exact,
+    no shape key), which the side's parts are combined with: the common mesh traces the source exactly but the
+    target only within the resolution, and the Booleans need the caps the parts share with the positive exactly."""
     F = np.ascontiguousarray(correspondence["faces"], dtype=np.int32).reshape(-1, 3)
-    pieces = [MorphPiece("positive", "positive", "both", F, np.ascontiguousarray(correspondence["source"]).reshape(-1, 3),
-                         np.ascontiguousarray(correspondence["target"]).reshape(-1, 3), "Target", (a, b, 0.0, 1.0),
-                         (a, b))]
+    source = np.ascontiguousarray(correspondence["source"]).reshape(-1, 3)
+    target = np.ascontiguousarray(correspondence["target"]).reshape(-1, 3)
+    morphing = MorphPiece("positive", "positive", "both", F, source, target, "Target", (a, b, 0.0, 1.0), (a, b))
+    if path == "sphere":
+        middle = 0.5 * (a + b)
+        sphere = np.ascontiguousarray(correspondence["sphere"]).reshape(-1, 3)
+        morphing.ramp = (middle, b, 0.0, 1.0)
+        morphing.via, morphing.via_name, morphing.via_ramp = ball(sphere, source, target, F), "Sphere", (a, middle, b)
+    pieces = [morphing]
     for side, (V, F), has_parts in zip(("source", "target"), exact, (a > 0.0, b < 1.0)):
         if has_parts:
             span = (0.0, a) if side == "source" else (b, 1.0)
@@ -299,7 +345,7 @@ def relative_hausdorff(VA, FA, VB, FB):
     return module().hausdorff_distance(np.ascontiguousarray(VA), FA, np.ascontiguousarray(VB), FB, diag / 200.0) / diag
 
 
-def morph(source, target, frames=5, resolution=0.001, easing="linear", progress=None):
+def morph(source, target, frames=5, resolution=0.001, easing="linear", path="linear", progress=None):
     """Morph a closed mesh of genus n into one of genus m (Lee et al.), as pieces with shape keys and as frames with
     the Booleans applied.
 
@@ -310,7 +356,9 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", progress=
     with the target's vertices inserted and refined until the target positions trace the target within
     ``resolution`` times its bounding-box diagonal. The source's handles close first (each part's strip drawn in,
     see the module's notes), then the positive morphs, then the target's handles open; ``easing`` ("linear" or
-    "ease": sine in/out per phase).
+    "ease": sine in/out per phase); ``path``: "linear" (every vertex on a straight line) or "sphere" (the positive
+    inflates into a round ball half-way and deflates into the target: shapes far apart in pose or size do not pass
+    through a collapsed in-between).
 
     Returns a dict: ``pieces``, in the order of their Booleans after the positives (per piece ``name, role``
     ("positive", "difference" or "union"), ``side``, ``faces`` (m,3), ``basis`` and ``key`` (n,3) positions and
@@ -318,7 +366,8 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", progress=
     u1), ``present`` (see ``MorphPiece.is_present``), ``waist`` (a part's strip when closed over its open size; 1:
     it does not narrow but vanishes open), ``caps_pushed`` and ``positive`` (a part: the positive piece it is
     combined with)). The first piece is the morphing positive (side "both": the common mesh, ``key`` its target
-    shape); a side with parts adds its own exact positive (side "source" or "target", present while its parts
+    shape; on the sphere path also ``via`` (the ball), ``via_name`` ("Sphere") and ``via_ramp`` (u0, um, u1: its
+    value 0 at u0, 1 at um, 0 at u1)); a side with parts adds its own exact positive (side "source" or "target", present while its parts
     are), and each part names it. ``positives``: the two decompositions' own positives (V, F); ``phases`` (a, b);
     ``times`` the u of each evaluated frame (``frames`` evenly spread, 0 for none) and ``frames`` their ``(V, F)``
     with the Booleans applied (CGAL corefinement); ``metrics`` (``hausdorff_first`` and ``hausdorff_last``: of
@@ -332,6 +381,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", progress=
     frames = arrays.int_option("frames", frames, 0, 10_000)
     resolution = arrays.float_option("resolution", resolution, RESOLUTION_MIN, 0.1)
     easing = arrays.choice_option("easing", easing, EASINGS)
+    path = arrays.choice_option("path", path, PATHS)
     if progress is not None and not callable(progress):
         raise ValueError("progress must be callable (fraction, stage) -> bool")
 
@@ -364,7 +414,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", progress=
 
     a, b = phases(rs["removal"]["negatives"], rt["removal"]["negatives"])
     exact_positives = [(A[0], A[1]), (B[0], B[1])]
-    pieces = positive_pieces(corr, exact_positives, a, b)
+    pieces = positive_pieces(corr, exact_positives, a, b, path)
     pieces += part_pieces(rs["removal"], "source", a, b, "source")
     pieces += part_pieces(rt["removal"], "target", a, b, "target")
 
@@ -391,7 +441,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", progress=
         timings["hausdorff"] = time.perf_counter() - clock
     report(1.0, "done")
     return {"pieces": [piece_dict(p) for p in pieces], "phases": (a, b), "times": times, "frames": evaluated,
-            "metrics": metrics, "timings": timings, "easing": easing, "positives": exact_positives}
+            "metrics": metrics, "timings": timings, "easing": easing, "path": path, "positives": exact_positives}
 
 
 def frame_at(result, u):
@@ -404,10 +454,11 @@ def frame_at(result, u):
 def piece_dict(piece):
     return {"name": piece.name, "role": piece.role, "side": piece.side, "faces": piece.faces, "basis": piece.basis,
             "key": piece.key, "key_name": piece.key_name, "ramp": piece.ramp, "present": piece.present,
-            "waist": piece.waist, "caps_pushed": piece.caps_pushed, "positive": piece.positive}
+            "waist": piece.waist, "caps_pushed": piece.caps_pushed, "positive": piece.positive, "via": piece.via,
+            "via_name": piece.via_name, "via_ramp": piece.via_ramp}
 
 
 def piece_from_dict(d):
     return MorphPiece(d["name"], d["role"], d["side"], d["faces"], d["basis"], d["key"], d["key_name"],
                       tuple(d["ramp"]), tuple(d["present"]), d.get("waist", 1.0), d.get("caps_pushed", False),
-                      d.get("positive", ""))
+                      d.get("positive", ""), d.get("via"), d.get("via_name", ""), tuple(d.get("via_ramp", ())))
