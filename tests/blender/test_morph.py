@@ -193,14 +193,21 @@ class BakeMorphTest(unittest.TestCase):
         self.assertIn(({"WARNING"}, "Bake Morph cancelled (Esc); nothing was changed"), stub.reports)
         self.assertEqual(data_names(), before)
 
-    def test_the_tick_after_a_modal_run_adds_the_morph(self):
+    def test_the_tick_after_a_modal_run_adds_the_morph_and_its_mesh_sequence(self):
+        package = module("")
         open_pair()
-        stub = operator_stub(module(".ops.bake_morph").GENUSMAP_OT_bake_morph)
-        computed_modal_run(self, stub, bpy.context)
-        self.assertEqual(stub.modal(bpy.context, TICK), {"FINISHED"}, stub.reports)
-        summary = [text for level, text in stub.reports if level == {"INFO"}]
-        self.assertTrue(summary[0].startswith(f"{LABEL}: genus 2 \u2192 1, "), stub.reports)
-        self.assertIn(f"{LABEL} morph", bpy.data.collections)
+        with tempfile.TemporaryDirectory() as folder:
+            sequence = os.path.join(folder, "frames")
+            stub = operator_stub(module(".ops.bake_morph").GENUSMAP_OT_bake_morph, sequence_folder=sequence)
+            computed_modal_run(self, stub, bpy.context)
+            self.assertEqual(stub.modal(bpy.context, TICK), {"FINISHED"}, stub.reports)
+            summary = [text for level, text in stub.reports if level == {"INFO"}]
+            self.assertTrue(summary[0].startswith(f"{LABEL}: genus 2 \u2192 1, "), stub.reports)
+            self.assertIn(f"{LABEL} morph", bpy.data.collections)
+            self.assertEqual(sorted(os.listdir(sequence)), [f"frame_{k:04d}.ply" for k in range(1, FRAMES + 1)])
+            for k, genus in ((1, 2), (5, 0), (FRAMES, 1)):
+                analysis = package.analyze(*package.read_mesh(os.path.join(sequence, f"frame_{k:04d}.ply")))
+                self.assertEqual((analysis["genus"], analysis["closed"], len(analysis["components"])), (genus, True, 1))
 
     def test_menu_and_sidebar_offer_it(self):
         open_pair()
