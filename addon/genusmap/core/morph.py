@@ -171,27 +171,44 @@ def strip_coordinate(V, F, fixed, cap):
     return phi
 
 
+def face_components(F):
+    """Component label per face (faces joined through shared vertices), by label propagation over the faces."""
+    label = np.arange(len(F))
+    vertex_label = np.full(F.max() + 1 if len(F) else 0, len(F))
+    while True:
+        np.minimum.at(vertex_label, F.ravel(), np.repeat(label, 3))
+        new = vertex_label[F].min(axis=1)
+        if np.array_equal(new, label):
+            return label
+        label = new
+
+
 def caps_pushed_out(V, F, fixed, cap, phi):
     """The part's cap vertices moved out of the slab between the caps, along the line between the rims' centres: a
     cap's part that bulges towards the other cap is mirrored outwards, and every cap vertex is pushed out by a dome
-    from 0 at its rim to a quarter of the rims' distance at the axis. The rims stay. Returns the new positions."""
+    from 0 at its rim to a quarter of the rims' distance at the axis. The rims stay. Returns the new positions, or
+    None unless the caps are two pieces, one on each rim."""
     out = V.copy()
     strip = F[~cap]
     rim = np.unique(strip[fixed[strip]])
-    near, far = rim[phi[rim] < 0.5], rim[phi[rim] >= 0.5]
-    centre = (V[near].mean(axis=0), V[far].mean(axis=0))
-    gap = np.linalg.norm(centre[1] - centre[0])
-    if not gap > 0.0:
-        return out
-    inward = ((centre[1] - centre[0]) / gap, (centre[0] - centre[1]) / gap)
     on_rim = np.zeros(len(V), dtype=bool)
     on_rim[rim] = True
-    cap_vertices = np.unique(F[cap])
-    cap_vertices = cap_vertices[~on_rim[cap_vertices]]
-    for side, rim_side in enumerate((near, far)):
-        radius = np.linalg.norm(V[rim_side] - centre[side], axis=1).max()
-        mine = cap_vertices[np.linalg.norm(V[cap_vertices] - centre[side], axis=1) <
-                            np.linalg.norm(V[cap_vertices] - centre[1 - side], axis=1)]
+    rims = (rim[phi[rim] < 0.5], rim[phi[rim] >= 0.5])
+    centre = [V[r].mean(axis=0) for r in rims]
+    gap = np.linalg.norm(centre[1] - centre[0])
+    caps = F[cap]
+    label = face_components(caps)
+    if not gap > 0.0 or len(np.unique(label)) != 2:
+        return None
+    inward = ((centre[1] - centre[0]) / gap, (centre[0] - centre[1]) / gap)
+    for piece in np.unique(label):
+        vertices = np.unique(caps[label == piece])
+        touching = vertices[on_rim[vertices]]
+        if len(touching) == 0:
+            return None
+        side = int(np.round(phi[touching].mean()))
+        mine = vertices[~on_rim[vertices]]
+        radius = np.linalg.norm(V[rims[side]] - centre[side], axis=1).max()
         d = V[mine] - centre[side]
         along = d @ inward[side]
         radial = np.linalg.norm(d - np.outer(along, inward[side]), axis=1)
@@ -211,12 +228,18 @@ def drawn_in(V, F, fixed, cap, waist, push_caps):
     if phi is None:
         return None
     out = caps_pushed_out(V, F, fixed, cap, phi) if push_caps else V.copy()
+    if out is None:
+        return None
+    # ring centres: the mean of each level's vertices, interpolated linearly in the coordinate between levels, so
+    # that neighbours on either side of a level's edge move towards nearly the same point
     levels = np.clip((phi[free] * PART_RINGS).astype(int), 0, PART_RINGS - 1)
     counts = np.bincount(levels, minlength=PART_RINGS)
     sums = np.stack([np.bincount(levels, weights=V[free][:, k], minlength=PART_RINGS) for k in range(3)], axis=1)
-    centres = sums / np.maximum(counts, 1)[:, None]
+    filled = counts > 0
+    middles = (np.arange(PART_RINGS)[filled] + 0.5) / PART_RINGS
+    centres = sums[filled] / counts[filled][:, None]
+    ring_centre = np.stack([np.interp(phi[free], middles, centres[:, k]) for k in range(3)], axis=1)
     factor = 1.0 - (1.0 - waist) * np.sin(np.pi * phi[free])
-    ring_centre = centres[levels]
     out[free] = ring_centre + factor[:, None] * (V[free] - ring_centre)
     return out
 
