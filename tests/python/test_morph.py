@@ -192,3 +192,25 @@ def test_the_sphere_path_passes_through_a_round_ball(meshes):
         assert step < 0.2 * np.ptp(positive.key, axis=0).max()
     with pytest.raises(ValueError, match="path"):
         genusmap.morph(read(meshes, "eight.off"), read(meshes, "eight.off"), path="spiral")
+
+
+def volume(V, F):
+    X = V[F]
+    return float(np.einsum("ij,ij->i", X[:, 0], np.cross(X[:, 1], X[:, 2])).sum() / 6.0)
+
+
+def test_a_closing_hole_narrows_before_it_vanishes(meshes):
+    # 3holes' three difference parts are drawn in: the solid gains volume as its holes narrow, keeping its genus
+    result = genusmap.morph(read(meshes, "3holes.off"), read(meshes, "spot.obj"), frames=0)
+    a, _ = result["phases"]
+    parts = [p for p in result["pieces"] if p["role"] == "difference"]
+    assert len(parts) == 3 and all(p["waist"] < 1.0 for p in parts)
+    volumes, genera = [], []
+    for u in np.linspace(0.0, a, 5)[:-1]:
+        V, F = morphs.frame_at(result, u)
+        volumes.append(volume(V, F))
+        genera.append(morphs.frame_topology(V, F)["genus"])
+    assert genera == [3, 3, 3, 3]
+    assert all(later > earlier for earlier, later in zip(volumes, volumes[1:]))
+    V, F = morphs.frame_at(result, a)  # closed: the parts are gone, the positive is whole
+    assert morphs.frame_topology(V, F)["genus"] == 0 and volume(V, F) > volumes[-1]
