@@ -91,7 +91,8 @@ class BakeMorphTest(unittest.TestCase):
         top = bpy.data.collections[f"{LABEL} morph"]
         negatives = bpy.data.collections[f"{LABEL} negatives"]
         self.assertEqual([c.name for c in top.children], [negatives.name])
-        positive, start, end = (bpy.data.objects[f"{LABEL} {name}"] for name in ("positive", "source", "target"))
+        positive, start, end = (bpy.data.objects[f"{LABEL} {name}"]
+                                for name in ("positive", "source positive", "target positive"))
         self.assertEqual({o.name for o in top.objects}, {positive.name, start.name, end.name})
         parts = sorted(negatives.objects, key=lambda o: o.name)
         self.assertEqual([o.name for o in parts],
@@ -127,10 +128,11 @@ class BakeMorphTest(unittest.TestCase):
                                  ("BOOLEAN", "DIFFERENCE", "EXACT", True))
                 self.assertEqual(modifier.object.name, f"{LABEL} {modifier.name}")
 
-        # Blender's evaluation at frames across the range: one positive shown, closed, one shell, the phase's genus.
+        # Blender's evaluation at frames across the range: one positive shown, closed, one shell, the phase's genus
+        # (at the ends of the middle phase the sides' own positives, their parts gone).
         scene = bpy.context.scene
-        expected = {1: ("source", 2), 2: ("source", 2), 3: ("positive", 0), 5: ("positive", 0), 7: ("positive", 0),
-                    8: ("target", 1), 9: ("target", 1)}
+        expected = {1: ("source", 2), 2: ("source", 2), 3: ("source", 0), 4: ("positive", 0), 5: ("positive", 0),
+                    6: ("positive", 0), 7: ("target", 0), 8: ("target", 1), 9: ("target", 1)}
         shown = {"source": start, "positive": positive, "target": end}
         for frame, (which, genus) in expected.items():
             with self.subTest(frame=frame):
@@ -223,12 +225,12 @@ class BakeMorphTest(unittest.TestCase):
             out, sequence = os.path.join(folder, "morph.blend"), os.path.join(folder, "frames")
             result = genusmap_cli("morph", os.path.join(OPTIONS.meshes, "eight.off"),
                                   os.path.join(OPTIONS.meshes, "bob_small.ply"), "--frames", "6", "--out", out,
-                                  "--sequence", sequence, "--easing", "ease", "--json")
+                                  "--sequence", sequence, "--easing", "ease", "--path", "sphere", "--json")
             self.assertEqual(result.returncode, 0, result.stderr[-2000:])
             report = json.loads(result.stdout)
             self.assertEqual((report["genus_first"], report["genus_last"]), (2, 1))
             self.assertTrue(report["all_closed_manifold"])
-            self.assertEqual(len(report["pieces"]), 4)
+            self.assertEqual([p["role"] for p in report["pieces"]], ["positive"] * 3 + ["difference"] * 3)
             self.assertEqual(sorted(os.listdir(sequence)), [f"frame_{k:04d}.ply" for k in range(1, 7)])
             for k, genus in ((1, 2), (6, 1)):
                 V, F = package.read_mesh(os.path.join(sequence, f"frame_{k:04d}.ply"))
@@ -248,9 +250,13 @@ class BakeMorphTest(unittest.TestCase):
             top = bpy.data.collections[f"{LABEL} morph"]
             self.assertEqual(len(top.all_objects), 6)
             keys = bpy.data.objects[f"{LABEL} positive"].data.shape_keys
-            curve = keys.animation_data.action.fcurves.find('key_blocks["Target"].value')
-            self.assertEqual({(p.interpolation, p.easing) for p in curve.keyframe_points}, {("SINE", "EASE_IN_OUT")})
-            scene.frame_set(1)
-            self.assertEqual(evaluated_topology(bpy.data.objects[f"{LABEL} source"]), (2, True, 1))
-            scene.frame_set(6)
-            self.assertEqual(evaluated_topology(bpy.data.objects[f"{LABEL} target"]), (1, True, 1))
+            self.assertEqual([k.name for k in keys.key_blocks], ["Basis", "Target", "Sphere"])
+            for name in ("Target", "Sphere"):
+                curve = keys.animation_data.action.fcurves.find(f'key_blocks["{name}"].value')
+                self.assertEqual({(p.interpolation, p.easing) for p in curve.keyframe_points},
+                                 {("SINE", "EASE_IN_OUT")})
+            self.assertEqual([p.co[1] for p in curve.keyframe_points], [0.0, 1.0, 0.0])  # Sphere: up and down
+            for frame, name, genus in ((1, "source positive", 2), (3, "positive", 0), (6, "target positive", 1)):
+                scene.frame_set(frame)
+                self.assertFalse(bpy.data.objects[f"{LABEL} {name}"].hide_viewport, frame)
+                self.assertEqual(evaluated_topology(bpy.data.objects[f"{LABEL} {name}"]), (genus, True, 1), frame)

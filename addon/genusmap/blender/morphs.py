@@ -6,25 +6,23 @@ in one step.
 source is to where the target is; ``compute_morph`` (bpy-free, any thread) runs ``core.morph.morph``;
 ``write_all`` adds every plan's collection (and its mesh sequence, if asked for) or raises having added nothing.
 
-What a morph adds, in a collection ``<source> → <target> morph`` (every object with an identity matrix, its
-vertices in world coordinates):
+A morph's pieces (``core.morph``) become, in a collection ``<source> → <target> morph`` (every object with an
+identity matrix, its vertices in world coordinates):
 
-- ``<...> positive``: the common mesh of the two positives, with the shape keys ``Basis`` (the source's positive)
-  and ``Target`` (the target's positive), the key's value keyframed over the morph's middle phase.
-- ``<...> source`` / ``<...> target``: the decompositions' own positives, each with one Exact Boolean modifier per
-  part of its side, shown only while their parts close (at the start) or open (at the end). The common mesh only
-  traces the target's positive within the resolution, and cuts both positives' caps into other triangles than
-  the parts' caps, so Booleans of the parts with the common mesh meet near-coincident surfaces and leave slivers
-  and tunnels; the decompositions' own positives share the parts' cap triangles exactly, which the Booleans cut
-  away exactly. The positive does not move while parts close or open (its key is 0 before the middle phase and 1
-  after it), so showing these objects instead of it there changes nothing but the Booleans' inputs.
+- ``<...> positive``: the morphing positive, the common mesh of the two positives, with the shape keys ``Basis``
+  (the source's positive) and ``Target`` (the target's), on the "sphere" path also ``Sphere`` (a round ball it
+  passes through half-way), the keys' values keyframed per their ramps.
+- ``<...> source positive`` / ``<...> target positive``: a side's own exact positive (no shape key), for a side
+  that has parts: its parts are combined with it, because the Booleans need the caps a part shares with its
+  positive exactly, which the common mesh does not keep. One Exact Boolean modifier per part, in the order of the
+  pieces.
 - ``<...> <side> part <i>`` in the child collection ``<...> negatives`` (drawn as wire, hidden in renders): one
-  object per part, with the shape keys ``Basis`` (open) and ``Closed`` (drawn in to a needle), keyframed per its
-  ramp.
+  object per part, with the shape keys ``Basis`` (open) and ``Closed``, keyframed per its ramp.
 
-The issue asked for one Boolean modifier with the negatives' collection as its operand; there is one modifier per
-part instead, because union parts need the UNION operation and every part takes part only within its own span of
-the morph (its modifier's ``show_viewport`` / ``show_render`` keyframed with CONSTANT interpolation).
+Each positive is shown (``hide_viewport`` / ``hide_render`` keyframed) exactly while the core's piece is present,
+and each part's modifier is on (``show_viewport`` / ``show_render``) while the part is: one modifier per part rather
+than one with the negatives' collection as its operand (as first planned), because union parts need the UNION
+operation and every part takes part only within its own span of the morph. Switches are CONSTANT keyframes.
 
 Time u in [0, 1] maps linearly onto the frame range; "linear" easing is keyframe interpolation LINEAR, "ease" is
 SINE with EASE_IN_OUT, which is exactly the core's sine in/out per ramp.
@@ -59,6 +57,7 @@ class MorphPlan:
     frame_start: int
     frame_end: int
     easing: str = "linear"
+    path: str = "linear"  # "linear", or "sphere": through a round ball half-way
     resolution: float = 0.001  # the fraction of the target's bounding-box diagonal the resampled target may stray
     sequence: str = None  # a folder for frame_NNNN.ply of every frame, or None
     result: dict = None  # the core.morph.morph result, once computed
@@ -105,7 +104,8 @@ def check_sequence_folder(folder):
         raise ValueError(f"the mesh sequence folder '{folder}' is a file")
 
 
-def read_morph(source, target, frame_start, frame_end, easing="linear", resolution=0.001, sequence=None):
+def read_morph(source, target, frame_start, frame_end, easing="linear", path="linear", resolution=0.001,
+               sequence=None):
     """A plan for the morph of the mesh object ``source`` into ``target`` over the frame range (main thread, writes
     nothing). Raises ValueError naming the problem: an object that is no mesh or has no faces, a frame range
     without two frames, a sequence folder that is a file."""
@@ -119,7 +119,8 @@ def read_morph(source, target, frame_start, frame_end, easing="linear", resoluti
         check_sequence_folder(sequence)
     return MorphPlan(name=morph_name(source.name, target.name), source_name=source.name, target_name=target.name,
                      source=world_arrays(source), target=world_arrays(target), frame_start=int(frame_start),
-                     frame_end=int(frame_end), easing=easing, resolution=float(resolution), sequence=sequence or None)
+                     frame_end=int(frame_end), easing=easing, path=path, resolution=float(resolution),
+                     sequence=sequence or None)
 
 
 def compute_morph(plan, progress=None):
@@ -131,7 +132,7 @@ def compute_morph(plan, progress=None):
     clock = time.perf_counter()
     try:
         result = morphing.morph(plan.source, plan.target, frames=frames, resolution=plan.resolution,
-                                easing=plan.easing, progress=progress)
+                                easing=plan.easing, path=plan.path, progress=progress)
     except (ValueError, RuntimeError) as error:
         raise type(error)(f"{plan.name}: {named_inputs(str(error), plan)}") from error
     plan.seconds = time.perf_counter() - clock
@@ -195,15 +196,16 @@ def set_interpolation(id_data, data_path, interpolation, easing="AUTO"):
     curve.update()
 
 
-def key_ramp(obj, key_block, ramp, plan):
-    """Keyframe the shape key's value per ``ramp`` (u0, u1, v0, v1): v0 at the frame of u0, v1 at that of u1, with
-    the plan's easing; constant outside (Blender's default extrapolation)."""
-    u0, u1, v0, v1 = ramp
-    f0, f1 = plan.frame(u0), plan.frame(u1)
+def keyframe_value(obj, key_block, points, plan):
+    """Keyframe the shape key's value at the (u, value) ``points`` with the plan's easing; constant outside
+    (Blender's default extrapolation). Two points at one frame make the value jump there instead."""
     interpolation, easing = INTERPOLATION[plan.easing]
-    if f1 <= f0:  # a ramp of no time: the value jumps to v1 at u1
-        f0, interpolation, easing = f1 - 1.0, "CONSTANT", "AUTO"
-    for frame, value in ((f0, v0), (f1, v1)):
+    frames = [plan.frame(u) for u, _ in points]
+    if any(f1 <= f0 for f0, f1 in zip(frames, frames[1:])):  # a ramp of no time: the last value from its frame on
+        frames = [frames[-1] - 1.0, frames[-1]]
+        points = [points[0], points[-1]]
+        interpolation, easing = "CONSTANT", "AUTO"
+    for frame, (_, value) in zip(frames, points):
         key_block.value = value
         key_block.keyframe_insert("value", frame=frame)
     set_interpolation(obj.data.shape_keys, key_block.path_from_id("value"), interpolation, easing)
@@ -214,24 +216,40 @@ def next_frame(frame):
     return math.floor(frame) + 1
 
 
-def switches(plan, side, span):
-    """[(frame, on)] keyframes of something that takes part within ``span`` (u0, u1) of normalised time: a "source"
-    side for u0 <= u < u1 (on from the frame of u0, off from the frame of u1), a "target" side for u0 < u <= u1 (off
-    until the frame of u0, on from the next whole frame), "both" for u0 <= u <= u1."""
-    u0, u1 = span
+def part_switches(plan, part):
+    """[(frame, on)] keyframes of a part's Boolean: a "source" part takes part for u0 <= u < u1 (on from the frame
+    of u0, off from the frame of u1), a "target" part for u0 < u <= u1 (off until the frame of u0, on from the next
+    whole frame)."""
+    u0, u1 = part["present"]
     f0, f1 = plan.frame(u0), plan.frame(u1)
-    if side == "target":
-        keys = [(f0, False), (next_frame(f0), True)]
+    if part["side"] == "source":
+        keys = [(plan.frame(0.0), False), (f0, True)] if u0 > 0.0 else [(f0, True)]
+        return keys + ([(f1, False)] if u1 < 1.0 else [])
+    return [(f0, False), (next_frame(f0), True)] + ([(next_frame(f1), False)] if u1 < 1.0 else [])
+
+
+def positive_switches(plan, piece):
+    """[(frame, shown)] keyframes of a positive, shown when the core's piece is present (``MorphPiece.is_present``):
+    a side's own positive up to the end of its parts' phase (the source's, u <= u1) or from its start (the
+    target's, u >= u0); the morphing positive in between (u0 < u < u1), and from the start or to the end where a side
+    has no parts. Empty for a positive shown throughout."""
+    u0, u1 = piece["present"]
+    start = plan.frame(0.0)
+    if piece["side"] == "source":
+        keys = [(start, True)] + ([(next_frame(plan.frame(u1)), False)] if u1 < 1.0 else [])
+    elif piece["side"] == "target":
+        keys = ([(start, False)] if u0 > 0.0 else []) + [(plan.frame(u0), True)]
     else:
-        keys = [(f0, True)] if u0 <= 0.0 else [(plan.frame(0.0), False), (f0, True)]
-    if u1 < 1.0:
-        keys.append((f1, False) if side == "source" else (next_frame(f1), False))
-    return keys
+        keys = [(start, True)] if u0 <= 0.0 else [(start, False), (next_frame(plan.frame(u0)), True)]
+        keys += [(plan.frame(u1), False)] if u1 < 1.0 else []
+    return [] if keys == [(start, True)] else keys
 
 
 def keyframe_switch(owner, id_data, properties, keys, inverted=False):
     """Keyframe the boolean ``properties`` of ``owner`` (an object or a modifier of ``id_data``) per ``keys``
     [(frame, on)], CONSTANT interpolation; ``inverted`` for properties that hide (on: False)."""
+    if not keys:
+        return
     for frame, on in keys:
         for prop in properties:
             setattr(owner, prop, (not on) if inverted else on)
@@ -240,51 +258,61 @@ def keyframe_switch(owner, id_data, properties, keys, inverted=False):
         set_interpolation(id_data, owner.path_from_id(prop), "CONSTANT")
 
 
+def write_positive(added, plan, piece, collection):
+    """The object of a positive piece: the morphing positive with its keys (``Target``, and ``Sphere`` on the
+    sphere path), or a side's exact positive without; shown while the piece is present."""
+    obj = added.mesh_object(f"{plan.name} {piece['name']}", piece["basis"], piece["faces"], collection)
+    if piece["key_name"]:
+        u0, u1, v0, v1 = piece["ramp"]
+        key = new_objects.add_shape_key(obj, piece["key_name"], piece["key"])
+        keyframe_value(obj, key, [(u0, v0), (u1, v1)], plan)
+        if piece.get("via") is not None:
+            u0, um, u1 = piece["via_ramp"]
+            via = new_objects.add_shape_key(obj, piece["via_name"], piece["via"])
+            keyframe_value(obj, via, [(u0, 0.0), (um, 1.0), (u1, 0.0)], plan)
+        added.note_actions(obj.data.shape_keys)
+    keyframe_switch(obj, obj, ("hide_viewport", "hide_render"), positive_switches(plan, piece), inverted=True)
+    added.note_actions(obj)
+    return obj
+
+
+def write_part(added, plan, part, collection, positive):
+    """The object of a part (wire, hidden in renders, its ``Closed`` key keyframed) and its Boolean modifier on
+    ``positive``, on while the part takes part."""
+    obj = added.mesh_object(f"{plan.name} {part['name']}", part["basis"], part["faces"], collection)
+    obj.display_type = "WIRE"
+    obj.hide_render = True
+    u0, u1, v0, v1 = part["ramp"]
+    closed = new_objects.add_shape_key(obj, part["key_name"], part["key"])
+    keyframe_value(obj, closed, [(u0, v0), (u1, v1)], plan)
+    added.note_actions(obj.data.shape_keys)
+    modifier = positive.modifiers.new(part["name"], "BOOLEAN")
+    modifier.operation = "UNION" if part["role"] == "union" else "DIFFERENCE"
+    modifier.operand_type = "OBJECT"
+    modifier.object = obj
+    modifier.solver = "EXACT"
+    modifier.use_self = True
+    keyframe_switch(modifier, positive, ("show_viewport", "show_render"), part_switches(plan, part))
+    added.note_actions(positive)
+    return obj
+
+
 def write_morph(plan, scene):
     """Write one plan's collection into ``scene`` (see the module's description); returns ``(collection, remove)``,
     ``remove`` a function that takes everything added away again. Raises ValueError / RuntimeError having added
     nothing."""
-    result = plan.result
-    pieces = result["pieces"]
-    positive, parts = pieces[0], pieces[1:]
-    a, b = result["phases"]
+    pieces = plan.result["pieces"]
     added = Added()
     try:
         top = added.collection(f"{plan.name} morph", scene.collection)
         negatives = added.collection(f"{plan.name} negatives", top)
-        middle = added.mesh_object(f"{plan.name} positive", positive["basis"], positive["faces"], top)
-        key = new_objects.add_shape_key(middle, positive["key_name"], positive["key"])
-        key_ramp(middle, key, positive["ramp"], plan)
-        added.note_actions(middle.data.shape_keys)
-        hide = ("hide_viewport", "hide_render")
-        if a > 0.0 or b < 1.0:
-            keyframe_switch(middle, middle, hide, switches(plan, "both", (a, b)), inverted=True)
-            added.note_actions(middle)
-        ends = {}  # side -> the decomposition's own positive that carries that side's Booleans
-        for side, index, span in (("source", 0, (0.0, a)), ("target", 1, (b, 1.0))):
-            if any(part["side"] == side for part in parts):
-                V, F = result["positives"][index]
-                end = added.mesh_object(f"{plan.name} {side}", V, F, top)
-                keyframe_switch(end, end, hide, switches(plan, side, span), inverted=True)
-                added.note_actions(end)
-                ends[side] = end
-        for part in parts:
-            obj = added.mesh_object(f"{plan.name} {part['name']}", part["basis"], part["faces"], negatives)
-            obj.display_type = "WIRE"
-            obj.hide_render = True
-            closed = new_objects.add_shape_key(obj, part["key_name"], part["key"])
-            key_ramp(obj, closed, part["ramp"], plan)
-            added.note_actions(obj.data.shape_keys)
-            end = ends[part["side"]]
-            modifier = end.modifiers.new(part["name"], "BOOLEAN")
-            modifier.operation = "UNION" if part["role"] == "union" else "DIFFERENCE"
-            modifier.operand_type = "OBJECT"
-            modifier.object = obj
-            modifier.solver = "EXACT"
-            modifier.use_self = True
-            keyframe_switch(modifier, end, ("show_viewport", "show_render"),
-                            switches(plan, part["side"], part["present"]))
-            added.note_actions(end)
+        positives = {p["name"]: write_positive(added, plan, p, top) for p in pieces if p["role"] == "positive"}
+        for part in pieces:
+            if part["role"] != "positive":
+                if part["positive"] not in positives:
+                    raise RuntimeError(f"{plan.name}: {part['name']} is combined with '{part['positive']}', which "
+                                       "the morph does not have")
+                write_part(added, plan, part, negatives, positives[part["positive"]])
     except BaseException:
         added.remove()
         raise
@@ -373,11 +401,13 @@ def summary_line(result, name, frame_start, frame_end, seconds=None):
     """One line for a morph: genus first → last, the pieces, the frame range, the distances of the first and last
     frames to the inputs, the time."""
     metrics = result["metrics"]
-    parts = result["pieces"][1:]
+    morphing = next(p for p in result["pieces"] if p["role"] == "positive" and p["side"] == "both")
+    parts = [p for p in result["pieces"] if p["role"] != "positive"]
     closing = sum(p["side"] == "source" for p in parts)
     opening = len(parts) - closing
-    text = (f"{name}: genus {metrics['source_genus']} {ARROW} {metrics['target_genus']}, 1 positive of "
-            f"{plural(len(result['pieces'][0]['basis']), 'vertex', 'vertices')} + {plural(len(parts), 'part')} "
+    path = " through a sphere" if result.get("path") == "sphere" else ""
+    text = (f"{name}: genus {metrics['source_genus']} {ARROW} {metrics['target_genus']}, a positive of "
+            f"{plural(len(morphing['basis']), 'vertex', 'vertices')}{path} + {plural(len(parts), 'part')} "
             f"({closing} closing, {opening} opening), frames {frame_start}-{frame_end} ({result['easing']})")
     if "hausdorff_first" in metrics:
         text += (f", first/last frame within {100.0 * metrics['hausdorff_first']:.2g}% / "

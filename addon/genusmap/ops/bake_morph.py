@@ -12,6 +12,11 @@ from ..blender import morphs
 from ..core import morph as morphing
 from . import job
 
+PATH_TEXT = {
+    "linear": ("Straight", "Every vertex of the positive moves on a straight line"),
+    "sphere": ("Through a Sphere", "The positive inflates into a round ball half-way and deflates into the target "
+               "(for shapes far apart in pose or size, which a straight path would collapse in between)"),
+}
 EASING_TEXT = {
     "linear": ("Linear", "Every phase at a constant speed"),
     "ease": ("Ease In/Out", "Every phase starts and ends slowly (sine in/out)"),
@@ -56,6 +61,12 @@ part per handle that closes or opens, and Exact Boolean modifiers switched on an
         items=[(name.upper(), *EASING_TEXT[name]) for name in morphing.EASINGS],
         default="LINEAR",
     )
+    path: bpy.props.EnumProperty(
+        name="Path",
+        description="The way the positive takes from the source's shape to the target's",
+        items=[(name.upper(), *PATH_TEXT[name]) for name in morphing.PATHS],
+        default="LINEAR",
+    )
     resolution: bpy.props.FloatProperty(
         name="Resolution",
         description="How far the morph's end may stray from the target, as a fraction of the target's bounding-box "
@@ -96,6 +107,7 @@ part per handle that closes or opens, and Exact Boolean modifiers switched on an
         column.prop(self, "frame_start")
         column.prop(self, "frame_end")
         layout.prop(self, "easing")
+        layout.prop(self, "path")
         layout.prop(self, "resolution")
         layout.prop(self, "sequence_folder")
 
@@ -115,7 +127,8 @@ part per handle that closes or opens, and Exact Boolean modifiers switched on an
                                                     "give an absolute folder"], objects=1)
         start, end = self.frame_range(context)
         return job.Planning.of_each([(source, target)], lambda pair: morphs.read_morph(
-            *pair, start, end, easing=self.easing.lower(), resolution=self.resolution, sequence=sequence))
+            *pair, start, end, easing=self.easing.lower(), path=self.path.lower(), resolution=self.resolution,
+            sequence=sequence))
 
     @staticmethod
     def compute_plan(plan, progress):

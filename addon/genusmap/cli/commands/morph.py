@@ -19,9 +19,10 @@ DESCRIPTION = (
     "space), each one closed orientable shell of any genus: the source's handles close, its positive mesh morphs "
     "into the target's on one common mesh, the target's handles open. OUT.blend gets what Bake Morph makes in "
     "Blender, over frames 1 to --frames: a collection 'SOURCE → TARGET morph' with the morphing positive (shape keys "
-    "Basis and Target, keyframed), the source's and target's own positives with one Exact Boolean modifier per "
-    "handle part, and the parts (shape keys Basis and Closed, keyframed) in 'SOURCE → TARGET negatives'. --sequence "
-    "DIR also writes every frame, the Booleans applied, as DIR/frame_0001.ply ... Every frame is evaluated and "
+    "Basis and Target, with --path sphere also Sphere, keyframed), the source's and target's own positives with one "
+    "Exact Boolean modifier per handle part, and the parts (shape keys Basis and Closed, keyframed) in "
+    "'SOURCE → TARGET negatives'. --sequence DIR also writes every frame, the Booleans applied, as "
+    "DIR/frame_0001.ply ... Every frame is evaluated and "
     "checked (closed, manifold, one shell; the first of the source's genus, the last of the target's). Nothing is "
     "written if the morph fails; the exit code is then non-zero with a one-line reason."
 )
@@ -35,6 +36,9 @@ def add_arguments(parser):
     parser.add_argument("--sequence", metavar="DIR", help="also write every frame as DIR/frame_NNNN.ply")
     parser.add_argument("--easing", choices=morphing.EASINGS, default="linear",
                         help="linear (default) or ease: every phase starts and ends slowly (sine in/out)")
+    parser.add_argument("--path", choices=morphing.PATHS, default="linear",
+                        help="linear (default): every vertex of the positive on a straight line; sphere: through a "
+                        "round ball half-way (for shapes far apart in pose or size)")
     parser.add_argument("--resolution", type=float, default=0.001, metavar="R",
                         help="how far the morph's end may stray from TARGET, a fraction of its bounding-box diagonal "
                         "(default 0.001)")
@@ -88,13 +92,14 @@ def record(args, names, plan, seconds):
     metrics = result["metrics"]
     frames = metrics["frames"]
     pieces = [{"name": p["name"], "role": p["role"], "side": p["side"], "vertices": len(p["basis"]),
-               "faces": len(p["faces"]), "ramp": p["ramp"], "present": p["present"], "waist": p["waist"]}
+               "faces": len(p["faces"]), "ramp": p["ramp"], "present": p["present"], "waist": p["waist"],
+               "positive": p["positive"]}
               for p in result["pieces"]]
     return jsonutil.to_jsonable({
         "source": os.path.abspath(args.source), "target": os.path.abspath(args.target), "name": plan.name,
         "source_name": names[0], "target_name": names[1], "output": os.path.abspath(args.out),
         "sequence": os.path.abspath(args.sequence) if args.sequence else None, "frames": args.frames,
-        "easing": result["easing"], "resolution": args.resolution,
+        "easing": result["easing"], "path": result["path"], "resolution": args.resolution,
         "source_genus": metrics["source_genus"], "target_genus": metrics["target_genus"],
         "genus_first": frames[0]["genus"], "genus_last": frames[-1]["genus"],
         "hausdorff_first": metrics["hausdorff_first"], "hausdorff_last": metrics["hausdorff_last"],
@@ -127,11 +132,12 @@ def run(args, out):
     (source_name, source), (target_name, target) = read_input(args.source), read_input(args.target)
     plan = morphs.MorphPlan(name=morphs.morph_name(source_name, target_name), source_name=source_name,
                             target_name=target_name, source=source, target=target, frame_start=1,
-                            frame_end=args.frames, easing=args.easing, resolution=args.resolution,
+                            frame_end=args.frames, easing=args.easing, path=args.path, resolution=args.resolution,
                             sequence=os.path.abspath(args.sequence) if args.sequence else None)
     try:
         # Every frame is evaluated (not only with --sequence), so that the report checks each one.
-        result = morphing.morph(source, target, frames=args.frames, resolution=args.resolution, easing=args.easing)
+        result = morphing.morph(source, target, frames=args.frames, resolution=args.resolution, easing=args.easing,
+                                path=args.path)
     except (ValueError, RuntimeError) as error:
         raise CommandError(f"{plan.name}: {morphs.named_inputs(inputs.one_line(error), plan)}") from error
     plan.result = result
