@@ -105,12 +105,16 @@ class BakeMorphTest(unittest.TestCase):
             self.assertEqual([k.name for k in blocks], ["Basis", key])
             for block in blocks:
                 self.assertEqual(len(block.data), len(obj.data.vertices))
+        # every object at one location (the morph's centre), turned and scaled by nothing
+        location = np.array(positive.matrix_world)[:3, 3]
         for obj in (positive, start, end) + tuple(parts):
-            self.assertEqual(np.abs(np.array(obj.matrix_world) - np.eye(4)).max(), 0.0)
+            matrix = np.array(obj.matrix_world)
+            self.assertEqual(np.abs(matrix[:3, :3] - np.eye(3)).max(), 0.0)
+            self.assertEqual(np.abs(matrix[:3, 3] - location).max(), 0.0)
 
         # World space: the positive starts on the source where it is and ends on the target where it is.
         keys = positive.data.shape_keys.key_blocks
-        ends = [grab_array(keys[name].data, "co", np.float32, 3) for name in ("Basis", "Target")]
+        ends = [grab_array(keys[name].data, "co", np.float32, 3) + location for name in ("Basis", "Target")]
         for obj, positions in ((source, ends[0]), (target, ends[1])):
             world = world_positions(obj)
             diagonal = np.linalg.norm(world.max(axis=0) - world.min(axis=0))
@@ -146,6 +150,22 @@ class BakeMorphTest(unittest.TestCase):
                 live = [m.name for obj in (start, end) for m in obj.modifiers if m.show_viewport and m.show_render]
                 self.assertEqual(live, {1: ["source part 1", "source part 2"], 2: ["source part 1", "source part 2"],
                                         8: ["target part 1"], 9: ["target part 1"]}.get(frame, []))
+
+    def test_far_from_the_origin_the_frames_keep_their_genus(self):
+        # both meshes 2e4 units away: the objects sit at the morph's centre, so float32 keeps the caps the parts
+        # share with their positives identical and Blender's Booleans exact
+        source, target = open_pair()
+        for obj in (source, target):
+            obj.location = (obj.location[0] + 2.0e4, obj.location[1] - 1.0e4, obj.location[2] + 5.0e3)
+        bpy.context.view_layer.update()
+        self.assertEqual(bpy.ops.object.genusmap_bake_morph(), {"FINISHED"})
+        start, end = (bpy.data.objects[f"{LABEL} {name}"] for name in ("source positive", "target positive"))
+        self.assertGreater(np.abs(np.array(start.matrix_world)[:3, 3]).max(), 1.0e4)
+        scene = bpy.context.scene
+        for frame, obj, genus in ((1, start, 2), (2, start, 2), (8, end, 1), (9, end, 1)):
+            with self.subTest(frame=frame):
+                scene.frame_set(frame)
+                self.assertEqual(evaluated_topology(obj), (genus, True, 1))
 
     def test_refusals_change_nothing(self):
         source, target = open_pair()

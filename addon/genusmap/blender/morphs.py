@@ -6,8 +6,9 @@ in one step.
 source is to where the target is; ``compute_morph`` (bpy-free, any thread) runs ``core.morph.morph``;
 ``write_all`` adds every plan's collection (and its mesh sequence, if asked for) or raises having added nothing.
 
-A morph's pieces (``core.morph``) become, in a collection ``<source> → <target> morph`` (every object with an
-identity matrix, its vertices in world coordinates):
+A morph's pieces (``core.morph``) become, in a collection ``<source> → <target> morph`` (every object at one
+location, the centre of the whole morph, with its vertices relative to it: float32 keeps its precision far from the
+world's origin):
 
 - ``<...> positive``: the morphing positive, the common mesh of the two positives, with the shape keys ``Basis``
   (the source's positive) and ``Target`` (the target's), on the "sphere" path also ``Sphere`` (a round ball it
@@ -36,6 +37,7 @@ from dataclasses import dataclass
 
 import bpy
 import numpy as np
+from mathutils import Matrix
 
 from ..core import morph as morphing
 from ..core.report import plural
@@ -160,10 +162,14 @@ class Added:
         parent.children.link(collection)
         return collection
 
-    def mesh_object(self, name, V, F, collection):
-        new_objects.local_frame(V, name)  # refuses positions float32 cannot hold; the objects keep world coordinates
-        mesh = new_objects.new_mesh(name, V, np.asarray(F).reshape(-1), np.full(len(F), 3))
+    def mesh_object(self, name, V, F, collection, origin):
+        """A mesh object at ``origin`` with the world positions V stored relative to it."""
+        local = np.asarray(V, dtype=np.float64) - origin
+        new_objects.local_frame(local, name)  # refuses positions float32 cannot hold
+        mesh = new_objects.new_mesh(name, local, np.asarray(F).reshape(-1), np.full(len(F), 3))
         obj = bpy.data.objects.new(name, mesh)
+        obj.location = origin
+        obj.matrix_world = Matrix.Translation(origin)  # also the world matrix now, not at the next depsgraph update
         self.objects.append(obj)
         collection.objects.link(obj)
         return obj
@@ -258,17 +264,17 @@ def keyframe_switch(owner, id_data, properties, keys, inverted=False):
         set_interpolation(id_data, owner.path_from_id(prop), "CONSTANT")
 
 
-def write_positive(added, plan, piece, collection):
+def write_positive(added, plan, piece, collection, origin):
     """The object of a positive piece: the morphing positive with its keys (``Target``, and ``Sphere`` on the
     sphere path), or a side's exact positive without; shown while the piece is present."""
-    obj = added.mesh_object(f"{plan.name} {piece['name']}", piece["basis"], piece["faces"], collection)
+    obj = added.mesh_object(f"{plan.name} {piece['name']}", piece["basis"], piece["faces"], collection, origin)
     if piece["key_name"]:
         u0, u1, v0, v1 = piece["ramp"]
-        key = new_objects.add_shape_key(obj, piece["key_name"], piece["key"])
+        key = new_objects.add_shape_key(obj, piece["key_name"], piece["key"] - origin)
         keyframe_value(obj, key, [(u0, v0), (u1, v1)], plan)
         if piece.get("via") is not None:
             u0, um, u1 = piece["via_ramp"]
-            via = new_objects.add_shape_key(obj, piece["via_name"], piece["via"])
+            via = new_objects.add_shape_key(obj, piece["via_name"], piece["via"] - origin)
             keyframe_value(obj, via, [(u0, 0.0), (um, 1.0), (u1, 0.0)], plan)
         added.note_actions(obj.data.shape_keys)
     keyframe_switch(obj, obj, ("hide_viewport", "hide_render"), positive_switches(plan, piece), inverted=True)
@@ -276,14 +282,14 @@ def write_positive(added, plan, piece, collection):
     return obj
 
 
-def write_part(added, plan, part, collection, positive):
+def write_part(added, plan, part, collection, positive, origin):
     """The object of a part (wire, hidden in renders, its ``Closed`` key keyframed) and its Boolean modifier on
     ``positive``, on while the part takes part."""
-    obj = added.mesh_object(f"{plan.name} {part['name']}", part["basis"], part["faces"], collection)
+    obj = added.mesh_object(f"{plan.name} {part['name']}", part["basis"], part["faces"], collection, origin)
     obj.display_type = "WIRE"
     obj.hide_render = True
     u0, u1, v0, v1 = part["ramp"]
-    closed = new_objects.add_shape_key(obj, part["key_name"], part["key"])
+    closed = new_objects.add_shape_key(obj, part["key_name"], part["key"] - origin)
     keyframe_value(obj, closed, [(u0, v0), (u1, v1)], plan)
     added.note_actions(obj.data.shape_keys)
     modifier = positive.modifiers.new(part["name"], "BOOLEAN")
@@ -297,6 +303,14 @@ def write_part(added, plan, part, collection, positive):
     return obj
 
 
+def morph_origin(pieces):
+    """The one location of all the morph's objects: the bounding-box centre of every piece's positions. Blender
+    stores vertices in float32, so world coordinates far from the origin would lose their precision; and every
+    object sharing it keeps the float32 caps a part shares with its positive identical."""
+    points = np.concatenate([np.concatenate([p["basis"], p["key"]]) for p in pieces])
+    return 0.5 * points.min(axis=0) + 0.5 * points.max(axis=0)
+
+
 def write_morph(plan, scene):
     """Write one plan's collection into ``scene`` (see the module's description); returns ``(collection, remove)``,
     ``remove`` a function that takes everything added away again. Raises ValueError / RuntimeError having added
@@ -306,13 +320,14 @@ def write_morph(plan, scene):
     try:
         top = added.collection(f"{plan.name} morph", scene.collection)
         negatives = added.collection(f"{plan.name} negatives", top)
-        positives = {p["name"]: write_positive(added, plan, p, top) for p in pieces if p["role"] == "positive"}
+        origin = morph_origin(pieces)
+        positives = {p["name"]: write_positive(added, plan, p, top, origin) for p in pieces if p["role"] == "positive"}
         for part in pieces:
             if part["role"] != "positive":
                 if part["positive"] not in positives:
                     raise RuntimeError(f"{plan.name}: {part['name']} is combined with '{part['positive']}', which "
                                        "the morph does not have")
-                write_part(added, plan, part, negatives, positives[part["positive"]])
+                write_part(added, plan, part, negatives, positives[part["positive"]], origin)
     except BaseException:
         added.remove()
         raise

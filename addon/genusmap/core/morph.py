@@ -51,7 +51,7 @@ class MorphPiece:
     key: np.ndarray  # (n,3) float64: the morphing positive's target shape, a part's closed one (an exact positive: basis)
     key_name: str  # "Target", "Closed", or "" for an exact positive (no shape key)
     ramp: tuple  # (u0, u1, v0, v1): the key's value goes from v0 at u0 to v1 at u1 (constant outside)
-    present: tuple  # (u0, u1): it takes part in the Booleans for u0 <= u <= u1 (a part: not at its closed end)
+    present: tuple  # (u0, u1): the span it takes part in (ends included or not: see is_present)
     waist: float = 1.0  # a part's strip when closed, as a fraction of its open size (1: it vanishes open)
     caps_pushed: bool = False  # a part's caps move out of the way as it closes
     positive: str = ""  # a part: the name of the positive piece it is united with or subtracted from
