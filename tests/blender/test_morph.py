@@ -167,6 +167,33 @@ class BakeMorphTest(unittest.TestCase):
                 scene.frame_set(frame)
                 self.assertEqual(evaluated_topology(obj), (genus, True, 1))
 
+    def test_union_parts_get_union_modifiers(self):
+        # couplingdown (genus 9) has union parts (cut tubes, added back by Union modifiers) and difference parts; the
+        # frames with all nine Exact Booleans on take Blender minutes, so only their switches are checked here (the
+        # core's frames of the same morph are checked in tests/python)
+        source = open_sample("couplingdown")
+        bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=2, radius=0.5, location=(3.0, 0.0, 0.0))
+        target = bpy.context.active_object
+        target.name = "ball"
+        bpy.context.view_layer.update()
+        source.select_set(True)
+        target.select_set(True)
+        bpy.context.view_layer.objects.active = source
+        scene = bpy.context.scene
+        scene.frame_start, scene.frame_end = 1, FRAMES
+        scene.frame_set(3)  # after the closing phase: the new objects are first evaluated without their Booleans
+        self.assertEqual(bpy.ops.object.genusmap_bake_morph(), {"FINISHED"})
+        label = "couplingdown \u2192 ball"
+        start = bpy.data.objects[f"{label} source positive"]
+        operations = [m.operation for m in start.modifiers]
+        self.assertIn("UNION", operations)
+        self.assertIn("DIFFERENCE", operations)
+        union = next(m for m in start.modifiers if m.operation == "UNION")
+        self.assertEqual((union.solver, union.use_self, union.object.display_type), ("EXACT", True, "WIRE"))
+        # the evaluated morph at the end of the closing phase: every part gone, the whole positive
+        self.assertEqual(evaluated_topology(start), (0, True, 1))
+        self.assertFalse(any(m.show_viewport for m in start.modifiers))
+
     def test_refusals_change_nothing(self):
         source, target = open_pair()
         target.select_set(False)
