@@ -91,10 +91,12 @@ class BakeMorphTest(unittest.TestCase):
         top = bpy.data.collections[f"{LABEL} morph"]
         negatives = bpy.data.collections[f"{LABEL} negatives"]
         self.assertEqual([c.name for c in top.children], [negatives.name])
+        self.assertEqual(sorted(c.name for c in negatives.children),
+                         [f"{LABEL} source difference parts", f"{LABEL} target difference parts"])
         positive, start, end = (bpy.data.objects[f"{LABEL} {name}"]
                                 for name in ("positive", "source positive", "target positive"))
         self.assertEqual({o.name for o in top.objects}, {positive.name, start.name, end.name})
-        parts = sorted(negatives.objects, key=lambda o: o.name)
+        parts = sorted(negatives.all_objects, key=lambda o: o.name)
         self.assertEqual([o.name for o in parts],
                          [f"{LABEL} source part 1", f"{LABEL} source part 2", f"{LABEL} target part 1"])
         for obj in parts:
@@ -125,12 +127,15 @@ class BakeMorphTest(unittest.TestCase):
                          [(3.0, 0.0, "LINEAR"), (7.0, 1.0, "LINEAR")])
 
         # One Exact Boolean modifier per part, on the positive of its side, in the order of the parts.
-        for obj, names in ((start, ["source part 1", "source part 2"]), (end, ["target part 1"])):
-            self.assertEqual([m.name for m in obj.modifiers], names)
-            for modifier in obj.modifiers:
-                self.assertEqual((modifier.type, modifier.operation, modifier.solver, modifier.use_self),
-                                 ("BOOLEAN", "DIFFERENCE", "EXACT", True))
-                self.assertEqual(modifier.object.name, f"{LABEL} {modifier.name}")
+        # One Exact Boolean modifier per run of parts of one operation, on the positive of their side, with the
+        # run's collection as its operand.
+        for obj, side, names in ((start, "source", ["source part 1", "source part 2"]), (end, "target",
+                                                                                         ["target part 1"])):
+            self.assertEqual([m.name for m in obj.modifiers], [f"{side} difference parts"])
+            modifier = obj.modifiers[0]
+            self.assertEqual((modifier.type, modifier.operation, modifier.solver, modifier.use_self,
+                              modifier.operand_type), ("BOOLEAN", "DIFFERENCE", "EXACT", True, "COLLECTION"))
+            self.assertEqual(sorted(o.name for o in modifier.collection.objects), [f"{LABEL} {n}" for n in names])
 
         # Blender's evaluation at frames across the range: one positive shown, closed, one shell, the phase's genus
         # (at the ends of the middle phase the sides' own positives, their parts gone).
@@ -148,8 +153,8 @@ class BakeMorphTest(unittest.TestCase):
                 if frame == 5:
                     self.assertAlmostEqual(keys["Target"].value, 0.5, places=5)
                 live = [m.name for obj in (start, end) for m in obj.modifiers if m.show_viewport and m.show_render]
-                self.assertEqual(live, {1: ["source part 1", "source part 2"], 2: ["source part 1", "source part 2"],
-                                        8: ["target part 1"], 9: ["target part 1"]}.get(frame, []))
+                self.assertEqual(live, {1: ["source difference parts"], 2: ["source difference parts"],
+                                        8: ["target difference parts"], 9: ["target difference parts"]}.get(frame, []))
 
     def test_far_from_the_origin_the_frames_keep_their_genus(self):
         # both meshes 2e4 units away: the objects sit at the morph's centre, so float32 keeps the caps the parts
@@ -185,11 +190,15 @@ class BakeMorphTest(unittest.TestCase):
         self.assertEqual(bpy.ops.object.genusmap_bake_morph(), {"FINISHED"})
         label = "couplingdown \u2192 ball"
         start = bpy.data.objects[f"{label} source positive"]
+        # one modifier per run of parts of one operation, in the core's order (couplingdown's later parts run over
+        # earlier caps, so they are undone in reverse order: difference, union, difference runs)
         operations = [m.operation for m in start.modifiers]
-        self.assertIn("UNION", operations)
-        self.assertIn("DIFFERENCE", operations)
-        union = next(m for m in start.modifiers if m.operation == "UNION")
-        self.assertEqual((union.solver, union.use_self, union.object.display_type), ("EXACT", True, "WIRE"))
+        self.assertEqual(set(operations), {"UNION", "DIFFERENCE"})
+        self.assertTrue(all(a != b for a, b in zip(operations, operations[1:])))
+        for modifier in start.modifiers:
+            self.assertEqual((modifier.solver, modifier.use_self, modifier.operand_type), ("EXACT", True, "COLLECTION"))
+            self.assertTrue(all(o.display_type == "WIRE" for o in modifier.collection.objects))
+        self.assertEqual(sum(len(m.collection.objects) for m in start.modifiers), 9)
         # the evaluated morph at the end of the closing phase: every part gone, the whole positive
         self.assertEqual(evaluated_topology(start), (0, True, 1))
         self.assertFalse(any(m.show_viewport for m in start.modifiers))

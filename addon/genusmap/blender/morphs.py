@@ -15,15 +15,15 @@ world's origin):
   passes through half-way), the keys' values keyframed per their ramps.
 - ``<...> source positive`` / ``<...> target positive``: a side's own exact positive (no shape key), for a side
   that has parts: its parts are combined with it, because the Booleans need the caps a part shares with its
-  positive exactly, which the common mesh does not keep. One Exact Boolean modifier per part, in the order of the
-  pieces.
-- ``<...> <side> part <i>`` in the child collection ``<...> negatives`` (drawn as wire, hidden in renders): one
-  object per part, with the shape keys ``Basis`` (open) and ``Closed``, keyframed per its ramp.
+  positive exactly, which the common mesh does not keep. One Exact Boolean modifier per run of parts of one
+  operation (write_booleans), with the run's collection as its operand: Union, then Difference, as the core does.
+- ``<...> <side> part <i>`` in the collections ``<...> <side> union parts`` / ``<...> <side> difference parts``
+  inside ``<...> negatives`` (drawn as wire, hidden in renders): one object per part, with the shape keys
+  ``Basis`` (open) and ``Closed``, keyframed per its ramp.
 
 Each positive is shown (``hide_viewport`` / ``hide_render`` keyframed) exactly while the core's piece is present,
-and each part's modifier is on (``show_viewport`` / ``show_render``) while the part is: one modifier per part rather
-than one with the negatives' collection as its operand (as first planned), because union parts need the UNION
-operation and every part takes part only within its own span of the morph. Switches are CONSTANT keyframes.
+and each modifier is on (``show_viewport`` / ``show_render``) while its parts are (a side's parts share one span).
+Switches are CONSTANT keyframes.
 
 Time u in [0, 1] maps linearly onto the frame range; "linear" easing is keyframe interpolation LINEAR, "ease" is
 SINE with EASE_IN_OUT, which is exactly the core's sine in/out per ramp.
@@ -282,9 +282,8 @@ def write_positive(added, plan, piece, collection, origin):
     return obj
 
 
-def write_part(added, plan, part, collection, positive, origin):
-    """The object of a part (wire, hidden in renders, its ``Closed`` key keyframed) and its Boolean modifier on
-    ``positive``, on while the part takes part."""
+def write_part(added, plan, part, collection, origin):
+    """The object of a part: drawn as wire, hidden in renders, its ``Closed`` key keyframed."""
     obj = added.mesh_object(f"{plan.name} {part['name']}", part["basis"], part["faces"], collection, origin)
     obj.display_type = "WIRE"
     obj.hide_render = True
@@ -292,15 +291,42 @@ def write_part(added, plan, part, collection, positive, origin):
     closed = new_objects.add_shape_key(obj, part["key_name"], part["key"] - origin)
     keyframe_value(obj, closed, [(u0, v0), (u1, v1)], plan)
     added.note_actions(obj.data.shape_keys)
-    modifier = positive.modifiers.new(part["name"], "BOOLEAN")
-    modifier.operation = "UNION" if part["role"] == "union" else "DIFFERENCE"
-    modifier.operand_type = "OBJECT"
-    modifier.object = obj
-    modifier.solver = "EXACT"
-    modifier.use_self = True
-    keyframe_switch(modifier, positive, ("show_viewport", "show_render"), part_switches(plan, part))
-    added.note_actions(positive)
     return obj
+
+
+def boolean_runs(parts):
+    """The parts of one positive, in the order of their Booleans, as runs of the same operation: [(role, parts)]."""
+    runs = []
+    for part in parts:
+        if runs and runs[-1][0] == part["role"]:
+            runs[-1][1].append(part)
+        else:
+            runs.append((part["role"], [part]))
+    return runs
+
+
+def write_booleans(added, plan, positive, parts, negatives, origin):
+    """The parts combined with one positive: per run of parts of the same operation (boolean_runs: a union run and a
+    difference run, usually) a collection of their objects and one Exact Boolean modifier with that collection as
+    its operand, on while the run's parts take part (a side's parts all share one span). One modifier per run, not
+    per part: Blender's Exact solver takes a third of the time for all of a run's operands at once (couplingdown's
+    nine parts, 59k faces: 36 s a frame instead of 109 s)."""
+    runs = boolean_runs(parts)
+    side = parts[0]["side"]
+    for index, (role, members) in enumerate(runs):
+        operation = "UNION" if role == "union" else "DIFFERENCE"
+        label = f"{side} {role} parts" + (f" {index + 1}" if len(runs) > 2 else "")
+        collection = added.collection(f"{plan.name} {label}", negatives)
+        for part in members:
+            write_part(added, plan, part, collection, origin)
+        modifier = positive.modifiers.new(label, "BOOLEAN")
+        modifier.operation = operation
+        modifier.operand_type = "COLLECTION"
+        modifier.collection = collection
+        modifier.solver = "EXACT"
+        modifier.use_self = True
+        keyframe_switch(modifier, positive, ("show_viewport", "show_render"), part_switches(plan, members[0]))
+    added.note_actions(positive)
 
 
 def morph_origin(pieces):
@@ -322,12 +348,15 @@ def write_morph(plan, scene):
         negatives = added.collection(f"{plan.name} negatives", top)
         origin = morph_origin(pieces)
         positives = {p["name"]: write_positive(added, plan, p, top, origin) for p in pieces if p["role"] == "positive"}
-        for part in pieces:
-            if part["role"] != "positive":
-                if part["positive"] not in positives:
-                    raise RuntimeError(f"{plan.name}: {part['name']} is combined with '{part['positive']}', which "
-                                       "the morph does not have")
-                write_part(added, plan, part, negatives, positives[part["positive"]], origin)
+        parts = [p for p in pieces if p["role"] != "positive"]
+        for part in parts:
+            if part["positive"] not in positives:
+                raise RuntimeError(f"{plan.name}: {part['name']} is combined with '{part['positive']}', which the "
+                                   "morph does not have")
+        for name, positive in positives.items():
+            mine = [p for p in parts if p["positive"] == name]
+            if mine:
+                write_booleans(added, plan, positive, mine, negatives, origin)
     except BaseException:
         added.remove()
         raise
