@@ -4,7 +4,7 @@ handle; the positives morph through consistent sphere maps on one common mesh; t
 
 Schedule, as fractions u of the morph's time: the source's parts close (u in [0, a]), the positive morphs from the
 source's to the target's (u in [a, b]), the target's parts open (u in [b, 1]); a phase with nothing to do takes no
-time. A part closes by drawing its strip (the tunnel's wall between the two rims) in to an hourglass while its rims
+time (how a part closes: closing_parts). A part closes by drawing its strip (the tunnel's wall between the two rims) in to an hourglass while its rims
 stay on the positive: the hole narrows, the positive's own caps (which the part no longer covers near the wall)
 becoming the membrane that grows in from the wall, and the part vanishes at the end of the phase. Where the strip
 cannot be drawn in without crossing the part's caps (caps that bulge towards each other), the caps are pushed out of
@@ -28,12 +28,11 @@ import numpy as np
 from . import api
 from . import arrays
 from . import sphere_pieces
+from .closing_parts import closing, on_positive, with_free_strip
 from .native import module
 
 EASINGS = ("linear", "ease")
 PATHS = ("linear", "sphere")
-PART_WAISTS = (0.02, 0.1, 0.3, 0.6)
-PART_RINGS = 8  # levels of the strip coordinate whose centres a closing strip is drawn towards  # a closed part's strip, as a fraction of its open size (narrowest that fits)
 ALIGNMENT_SAMPLES = 1500
 ALIGNMENT_ITERATIONS = 12
 RESOLUTION_MIN = 1e-5
@@ -41,7 +40,8 @@ RESOLUTION_MIN = 1e-5
 
 @dataclass
 class MorphPiece:
-    """One mesh of the morph with two shape keys: ``basis`` and ``key``, blended by ``value(u)``."""
+    """One mesh of the morph: ``basis`` and the shape key ``key`` blended by ``value(u)`` (and on the sphere path the
+    morphing positive's second key ``via``, by ``via_value(u)``)."""
 
     name: str
     role: str  # "positive", or the Boolean of a part: "difference" or "union"
@@ -108,155 +108,6 @@ def phases(source_parts, target_parts):
     a = share if source_parts else 0.0
     b = 1.0 - share if target_parts else 1.0
     return a, b
-
-
-def on_positive(PV, PF, positive):
-    """Which vertices of a part are vertices of the positive too (its caps' and rims'), and which faces are the
-    positive's faces (its caps), both by exact position: the decomposition gives caps the same coordinates in both."""
-    OV, OF = positive
-    index = {tuple(p): i for i, p in enumerate(OV.tolist())}
-    shared = np.array([index.get(tuple(p), -1) for p in PV.tolist()], dtype=np.int64)
-    faces = {tuple(sorted(f)) for f in OF.tolist()}
-    cap = np.array([all(shared[v] >= 0 for v in f) and tuple(sorted(shared[f].tolist())) in faces
-                    for f in PF.tolist()], dtype=bool)
-    return shared >= 0, cap
-
-
-def with_free_strip(PV, PF, fixed, cap):
-    """The part with a vertex inside every strip face whose corners are all fixed (on the positive), so that every
-    strip face has a corner free to move: (V, F, fixed, cap)."""
-    split = np.flatnonzero(~cap & fixed[PF].all(axis=1))
-    if len(split) == 0:
-        return PV, PF, fixed, cap
-    centres = PV[PF[split]].mean(axis=1)
-    new = np.arange(len(PV), len(PV) + len(split))
-    kept = np.delete(PF, split, axis=0)
-    a, b, c = PF[split, 0], PF[split, 1], PF[split, 2]
-    fans = np.concatenate([np.stack([a, b, new], 1), np.stack([b, c, new], 1), np.stack([c, a, new], 1)])
-    return (np.concatenate([PV, centres]), np.concatenate([kept, fans]).astype(np.int32),
-            np.concatenate([fixed, np.zeros(len(split), dtype=bool)]),
-            np.concatenate([np.delete(cap, split), np.zeros(3 * len(split), dtype=bool)]))
-
-
-def strip_coordinate(V, F, fixed, cap):
-    """A harmonic coordinate along the strip: 0 on one rim, 1 on the other (uniform weights, Jacobi iterations: a
-    strip has a few hundred vertices). None unless the strip's fixed vertices form exactly two rims."""
-    strip = F[~cap]
-    edges = np.concatenate([strip[:, [0, 1]], strip[:, [1, 2]], strip[:, [2, 0]]])
-    rim_edges = edges[fixed[edges].all(axis=1)]
-    label = np.arange(len(V))
-    for _ in range(len(V)):  # components of the rim-edge graph by label propagation
-        lo = np.minimum(label[rim_edges[:, 0]], label[rim_edges[:, 1]])
-        changed = (label[rim_edges[:, 0]] != lo) | (label[rim_edges[:, 1]] != lo)
-        label[rim_edges[:, 0]] = np.minimum(label[rim_edges[:, 0]], lo)
-        label[rim_edges[:, 1]] = np.minimum(label[rim_edges[:, 1]], lo)
-        if not changed.any():
-            break
-    rim_vertices = np.unique(strip[fixed[strip]])
-    rims = np.unique(label[rim_vertices])
-    if len(rims) != 2:
-        return None
-    phi = np.full(len(V), 0.5)
-    phi[rim_vertices] = (label[rim_vertices] == rims[1]).astype(float)
-    free = ~fixed
-    both = np.concatenate([edges, edges[:, ::-1]])
-    degree = np.bincount(both[:, 0], minlength=len(V)).astype(float)
-    for _ in range(2000):
-        total = np.bincount(both[:, 0], weights=phi[both[:, 1]], minlength=len(V))
-        new = np.where(free & (degree > 0), total / np.maximum(degree, 1.0), phi)
-        if np.abs(new - phi).max() < 1e-6:
-            phi = new
-            break
-        phi = new
-    return phi
-
-
-def face_components(F):
-    """Component label per face (faces joined through shared vertices), by label propagation over the faces."""
-    label = np.arange(len(F))
-    vertex_label = np.full(F.max() + 1 if len(F) else 0, len(F))
-    while True:
-        np.minimum.at(vertex_label, F.ravel(), np.repeat(label, 3))
-        new = vertex_label[F].min(axis=1)
-        if np.array_equal(new, label):
-            return label
-        label = new
-
-
-def caps_pushed_out(V, F, fixed, cap, phi):
-    """The part's cap vertices moved out of the slab between the caps, along the line between the rims' centres: a
-    cap's part that bulges towards the other cap is mirrored outwards, and every cap vertex is pushed out by a dome
-    from 0 at its rim to a quarter of the rims' distance at the axis. The rims stay. Returns the new positions, or
-    None unless the caps are two pieces, one on each rim."""
-    out = V.copy()
-    strip = F[~cap]
-    rim = np.unique(strip[fixed[strip]])
-    on_rim = np.zeros(len(V), dtype=bool)
-    on_rim[rim] = True
-    rims = (rim[phi[rim] < 0.5], rim[phi[rim] >= 0.5])
-    centre = [V[r].mean(axis=0) for r in rims]
-    gap = np.linalg.norm(centre[1] - centre[0])
-    caps = F[cap]
-    label = face_components(caps)
-    if not gap > 0.0 or len(np.unique(label)) != 2:
-        return None
-    inward = ((centre[1] - centre[0]) / gap, (centre[0] - centre[1]) / gap)
-    for piece in np.unique(label):
-        vertices = np.unique(caps[label == piece])
-        touching = vertices[on_rim[vertices]]
-        if len(touching) == 0:
-            return None
-        side = int(np.round(phi[touching].mean()))
-        mine = vertices[~on_rim[vertices]]
-        radius = np.linalg.norm(V[rims[side]] - centre[side], axis=1).max()
-        d = V[mine] - centre[side]
-        along = d @ inward[side]
-        radial = np.linalg.norm(d - np.outer(along, inward[side]), axis=1)
-        dome = 0.25 * gap * np.clip(1.0 - radial / max(radius, 1e-300), 0.0, 1.0)
-        out[mine] -= np.outer(2.0 * np.maximum(along, 0.0) + dome, inward[side])
-    return out
-
-
-def drawn_in(V, F, fixed, cap, waist, push_caps):
-    """The part with its strip drawn in to an hourglass: every strip vertex off the rims moves towards the centre of
-    its ring around the tunnel (a level of the strip coordinate), by a factor from 1 at the rims to `waist` half-way;
-    with `push_caps` the caps move out of its way (caps_pushed_out), else they stay on the positive's caps, which
-    the Booleans then cut away exactly. The rims stay: the positive's own caps, which a closing hole uncovers, are
-    the faces of the membrane that grows in from the tunnel's wall. None without two rims."""
-    free = ~fixed
-    phi = strip_coordinate(V, F, fixed, cap)
-    if phi is None:
-        return None
-    out = caps_pushed_out(V, F, fixed, cap, phi) if push_caps else V.copy()
-    if out is None:
-        return None
-    # ring centres: the mean of each level's vertices, interpolated linearly in the coordinate between levels, so
-    # that neighbours on either side of a level's edge move towards nearly the same point
-    levels = np.clip((phi[free] * PART_RINGS).astype(int), 0, PART_RINGS - 1)
-    counts = np.bincount(levels, minlength=PART_RINGS)
-    sums = np.stack([np.bincount(levels, weights=V[free][:, k], minlength=PART_RINGS) for k in range(3)], axis=1)
-    filled = counts > 0
-    middles = (np.arange(PART_RINGS)[filled] + 0.5) / PART_RINGS
-    centres = sums[filled] / counts[filled][:, None]
-    ring_centre = np.stack([np.interp(phi[free], middles, centres[:, k]) for k in range(3)], axis=1)
-    factor = 1.0 - (1.0 - waist) * np.sin(np.pi * phi[free])
-    out[free] = ring_centre + factor[:, None] * (V[free] - ring_centre)
-    return out
-
-
-def closing(V, F, fixed, cap):
-    """How the part closes: (closed positions, waist, caps pushed) for the narrowest waist of PART_WAISTS, caps
-    staying or else pushed out, at which the closed part and the one half-way there intersect themselves nowhere;
-    (V, 1.0, False) if none does: the part then stays open until it vanishes."""
-    self_intersects = module().self_intersects
-    for push_caps in (False, True):
-        for waist in PART_WAISTS:
-            closed = drawn_in(V, F, fixed, cap, waist, push_caps)
-            if closed is None:
-                return V, 1.0, False
-            if not self_intersects(closed, F) and not self_intersects(0.5 * (V + closed), F):
-                return closed, waist, push_caps
-    return V, 1.0, False
 
 
 def part_pieces(removal, side, a, b, label):
