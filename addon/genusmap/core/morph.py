@@ -4,13 +4,14 @@ handle; the positives morph through consistent sphere maps on one common mesh; t
 
 Schedule, as fractions u of the morph's time: the source's parts close (u in [0, a]), the positive morphs from the
 source's to the target's (u in [a, b]), the target's parts open (u in [b, 1]); a phase with nothing to do takes no
-time (how a part closes: closing_parts). A part closes by drawing its strip (the tunnel's wall between the two rims) in to an hourglass while its rims
-stay on the positive: the hole narrows, the positive's own caps (which the part no longer covers near the wall)
-becoming the membrane that grows in from the wall, and the part vanishes at the end of the phase. Where the strip
-cannot be drawn in without crossing the part's caps (caps that bulge towards each other), the caps are pushed out of
-the way; where neither works, the part vanishes at the end of the phase without narrowing first. An opening part is
-the same backwards. Open, a part is the decomposition's own, so the first and last frames are the decompositions'
-exact reconstructions; its caps coincide with the positive's and the exact Booleans cut them away exactly.
+time (how a part closes: closing_parts). A part closes by drawing its strip (the tunnel's wall between the two rims)
+in to an hourglass while its rims stay on the positive: the hole narrows, the positive's own caps (which the part no
+longer covers near the wall) becoming the membrane that grows in from the wall, and the part vanishes at the end of
+the phase. Where the strip cannot be drawn in without crossing the part's caps (caps that bulge towards each other),
+the caps are pushed out of the way; where neither works, the part vanishes at the end of the phase without narrowing
+first. An opening part is the same backwards. Open, a part is the decomposition's own, so the first and last frames
+are the decompositions' exact reconstructions; its caps coincide with the positive's and the exact Booleans cut them
+away exactly.
 
 Why parts are not paired with each other (the seed pairs them and morphs N_i into N'_j): a part shares its caps with
 the positive, and its morph must move those caps exactly as the positive's morph moves them, or the difference
@@ -48,7 +49,7 @@ class MorphPiece:
     side: str  # "both" (the morphing positive); a part or positive of the "source" (closing) or "target" (opening)
     faces: np.ndarray  # (m,3) int32
     basis: np.ndarray  # (n,3) float64: the morphing positive's source shape, an exact positive, a part's open shape
-    key: np.ndarray  # (n,3) float64: the morphing positive's target shape, a part's closed one (an exact positive: basis)
+    key: np.ndarray  # (n,3) float64: the morphing positive's target shape, a part's closed one (exact positive: basis)
     key_name: str  # "Target", "Closed", or "" for an exact positive (no shape key)
     ramp: tuple  # (u0, u1, v0, v1): the key's value goes from v0 at u0 to v1 at u1 (constant outside)
     present: tuple  # (u0, u1): the span it takes part in (ends included or not: see is_present)
@@ -241,15 +242,15 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     it does not narrow but vanishes open), ``caps_pushed`` and ``positive`` (a part: the positive piece it is
     combined with)). The first piece is the morphing positive (side "both": the common mesh, ``key`` its target
     shape; on the sphere path also ``via`` (the ball), ``via_name`` ("Sphere") and ``via_ramp`` (u0, um, u1: its
-    value 0 at u0, 1 at um, 0 at u1)); a side with parts adds its own exact positive (side "source" or "target", present while its parts
-    are), and each part names it. ``positives``: the two decompositions' own positives (V, F); ``phases`` (a, b);
-    ``times`` the u of each evaluated frame (``frames`` evenly spread, 0 for none) and ``frames`` their ``(V, F)``
-    with the Booleans applied (CGAL corefinement); ``metrics`` (``hausdorff_first`` and ``hausdorff_last``: of
-    the first and last frame to source and target over their diagonals; ``source_genus, target_genus``; per frame
-    ``genus, shells, closed, manifold``; ``correspondence``: the alignment's residual and start and the common
-    mesh's vertices, insertions, refinements and certificate); ``timings``. ``progress(fraction, stage)`` may return
-    False to cancel (``Cancelled``). Raises ValueError for bad arrays, open or non-orientable meshes or more than one
-    shell; RuntimeError when a decomposition or a frame's Booleans fail.
+    value 0 at u0, 1 at um, 0 at u1)); a side with parts adds its own exact positive (side "source" or "target",
+    present while its parts are), and each part names it. ``positives``: the two decompositions' own positives (V,
+    F); ``phases`` (a, b); ``times`` the u of each evaluated frame (``frames`` evenly spread, 0 for none) and
+    ``frames`` their ``(V, F)`` with the Booleans applied (CGAL corefinement); ``metrics`` (``hausdorff_first`` and
+    ``hausdorff_last``: of the first and last frame to source and target over their diagonals; ``source_genus,
+    target_genus``; per frame ``genus, shells, closed, manifold``; ``correspondence``: the alignment's residual and
+    start and the common mesh's vertices, insertions, refinements and certificate); ``timings``.
+    ``progress(fraction, stage)`` may return False to cancel (``Cancelled``). Raises ValueError for bad arrays, open
+    or non-orientable meshes or more than one shell; RuntimeError when a decomposition or a frame's Booleans fail.
     """
     timings = {}
     frames = arrays.int_option("frames", frames, 0, 10_000)
