@@ -10,8 +10,9 @@ longer covers near the wall) becoming the membrane that grows in from the wall, 
 the phase. Where the strip cannot be drawn in without crossing the part's caps (caps that bulge towards each other),
 the caps are pushed out of the way; where neither works, the part vanishes at the end of the phase without narrowing
 first. An opening part is the same backwards. Open, a part is the decomposition's own, so the first and last frames
-are the decompositions' exact reconstructions; its caps coincide with the positive's and the exact Booleans cut them
-away exactly.
+of a side with parts are that decomposition's exact reconstruction (its caps coincide with the positive's and the
+exact Booleans cut them away exactly); a side without parts starts or ends on the common mesh, which traces the
+source exactly and the target within the resolution.
 
 Why parts are not paired with each other (the seed pairs them and morphs N_i into N'_j): a part shares its caps with
 the positive, and its morph must move those caps exactly as the positive's morph moves them, or the difference
