@@ -173,9 +173,9 @@ class BakeMorphTest(unittest.TestCase):
                 self.assertEqual(evaluated_topology(obj), (genus, True, 1))
 
     def test_union_parts_get_union_modifiers(self):
-        # couplingdown (genus 9) has union parts (cut tubes, added back by Union modifiers) and difference parts; the
-        # frames with all nine Exact Booleans on take Blender minutes, so only their switches are checked here (the
-        # core's frames of the same morph are checked in tests/python)
+        # couplingdown (genus 9) has union parts (cut tubes, added back by Union modifiers) and difference parts;
+        # the frames with all nine Exact Booleans on take Blender half a minute each, so only their switches are
+        # checked here (the core's frames of the same morph are checked in tests/python)
         source = open_sample("couplingdown")
         bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=2, radius=0.5, location=(3.0, 0.0, 0.0))
         target = bpy.context.active_object
