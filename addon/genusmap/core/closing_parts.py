@@ -13,6 +13,7 @@ from .native import module
 
 PART_WAISTS = (0.02, 0.1, 0.3, 0.6)  # a closed part's strip, as a fraction of its open size (narrowest that fits)
 PART_RINGS = 8  # levels of the strip coordinate whose centres a closing strip is drawn towards
+PART_PROFILES = (1, 4)  # powers of the drawing-in profile along the strip (see drawn_in)
 
 
 def on_positive(PV, PF, positive):
@@ -122,16 +123,15 @@ def caps_pushed_out(V, F, fixed, cap, phi):
     return out
 
 
-def drawn_in(V, F, fixed, cap, waist, push_caps):
+def drawn_in(V, F, fixed, cap, phi, waist, push_caps, profile):
     """The part with its strip drawn in to an hourglass: every strip vertex off the rims moves towards the centre of
-    its ring around the tunnel (a level of the strip coordinate), by a factor from 1 at the rims to `waist` half-way;
-    with `push_caps` the caps move out of its way (caps_pushed_out), else they stay on the positive's caps, which
-    the Booleans then cut away exactly. The rims stay: the positive's own caps, which a closing hole uncovers, are
-    the faces of the membrane that grows in from the tunnel's wall. None without two rims."""
+    its ring around the tunnel (a level of the strip coordinate phi), by a factor from 1 at the rims to `waist`
+    half-way, 1 - (1 - waist) sin(pi phi)^profile (a higher profile keeps the strip on the wall longer near the rims
+    and draws in its middle); with `push_caps` the caps move out of its way (caps_pushed_out), else they stay on the
+    positive's caps, which the Booleans then cut away exactly. The rims stay: the positive's own caps, which a
+    closing hole uncovers, are the faces of the membrane that grows in from the tunnel's wall. None where the caps
+    cannot be pushed."""
     free = ~fixed
-    phi = strip_coordinate(V, F, fixed, cap)
-    if phi is None:
-        return None
     out = caps_pushed_out(V, F, fixed, cap, phi) if push_caps else V.copy()
     if out is None:
         return None
@@ -144,21 +144,35 @@ def drawn_in(V, F, fixed, cap, waist, push_caps):
     middles = (np.arange(PART_RINGS)[filled] + 0.5) / PART_RINGS
     centres = sums[filled] / counts[filled][:, None]
     ring_centre = np.stack([np.interp(phi[free], middles, centres[:, k]) for k in range(3)], axis=1)
-    factor = 1.0 - (1.0 - waist) * np.sin(np.pi * phi[free])
+    factor = 1.0 - (1.0 - waist) * np.sin(np.pi * phi[free]) ** profile
     out[free] = ring_centre + factor[:, None] * (V[free] - ring_centre)
     return out
 
 
-def closing(V, F, fixed, cap):
-    """How the part closes: (closed positions, waist, caps pushed) for the narrowest waist of PART_WAISTS, caps
-    staying or else pushed out, at which the closed part and the one half-way there intersect themselves nowhere;
-    (V, 1.0, False) if none does: the part then stays open until it vanishes."""
-    self_intersects = module().self_intersects
-    for push_caps in (False, True):
-        for waist in PART_WAISTS:
-            closed = drawn_in(V, F, fixed, cap, waist, push_caps)
-            if closed is None:
-                return V, 1.0, False
-            if not self_intersects(closed, F) and not self_intersects(0.5 * (V + closed), F):
+def closing(V, F, fixed, cap, positive, union):
+    """How the part closes: (closed positions, waist, caps pushed) for the narrowest waist of PART_WAISTS at which,
+    with the caps staying or pushed out and one of PART_PROFILES, the closed part and the one half-way there
+    intersect themselves nowhere, and, with pushed caps (which leave the positive's caps and may touch its surface
+    beyond the rims), the positive (V, F) united with (`union`) or less the part in both states is a solid (CGAL);
+    (V, 1.0, False) if none does or the strip has not two rims: the part then stays open until it vanishes."""
+    native = module()
+    phi = strip_coordinate(V, F, fixed, cap)
+    if phi is None:
+        return V, 1.0, False
+
+    def combines(states):
+        return all(native.solid_combination(positive[0], positive[1], [(state, F, union)])["ok"] for state in states)
+
+    for waist in PART_WAISTS:
+        for push_caps in (False, True):
+            for profile in PART_PROFILES:
+                closed = drawn_in(V, F, fixed, cap, phi, waist, push_caps, profile)
+                if closed is None:
+                    continue
+                half = 0.5 * (V + closed)
+                if native.self_intersects(closed, F) or native.self_intersects(half, F):
+                    continue
+                if push_caps and not combines((half, closed)):
+                    continue
                 return closed, waist, push_caps
     return V, 1.0, False

@@ -119,7 +119,7 @@ def part_pieces(removal, side, a, b, label):
     for index, ((PV, PF), kind) in enumerate(zip(removal["negatives"], removal["kinds"])):
         fixed, cap = on_positive(PV, PF, removal["positive"])
         PV, PF, fixed, cap = with_free_strip(PV, PF, fixed, cap)
-        closed, waist, pushed = closing(PV, PF, fixed, cap)
+        closed, waist, pushed = closing(PV, PF, fixed, cap, removal["positive"], kind == "union")
         if side == "source":
             ramp, present = (0.0, a, 0.0, 1.0), (0.0, a)
         else:
