@@ -2,7 +2,7 @@
 Laplacian, on the issue's pairs of shared meshes and one pair of subdivided meshes of more than 100k faces each.
 
 Per pair: the set-up time (both decompositions with their certified spheres; the correspondence: alignment, common
-mesh, refinement), the ratio of the set-up to the floor measured in the same run, the common mesh's vertices, the
+mesh, refinement; how each part closes), the ratio of the set-up to the floor measured in the same run, the common mesh's vertices, the
 time of one frame's Booleans (CGAL corefinement of the positive with the parts present, at the middle of the closing
 phase, or of the opening phase when the source has no handle), and the Hausdorff distances of the first and last
 frames to source and target over their diagonals (targets 0.2% and 0.5%), with the genus of every frame.
@@ -44,7 +44,7 @@ def run(label, source, target):
     result = genusmap.morph(source, target, frames=2)
     total = time.perf_counter() - start
     t = result["timings"]
-    setup = t["decomposition"] + t["correspondence"]
+    setup = t["decomposition"] + t["correspondence"] + t["parts"]
     a, b = result["phases"]
     u = 0.5 * a if a > 0 else 0.5 * (1.0 + b)
     start = time.perf_counter()

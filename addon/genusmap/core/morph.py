@@ -291,8 +291,10 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     a, b = phases(rs["removal"]["negatives"], rt["removal"]["negatives"])
     exact_positives = [(A[0], A[1]), (B[0], B[1])]
     pieces = positive_pieces(corr, exact_positives, a, b, path)
+    clock = time.perf_counter()
     pieces += part_pieces(rs["removal"], "source", a, b, "source")
     pieces += part_pieces(rt["removal"], "target", a, b, "target")
+    timings["parts"] = time.perf_counter() - clock
 
     clock = time.perf_counter()
     times = list(np.linspace(0.0, 1.0, frames)) if frames > 1 else ([0.0] if frames == 1 else [])
