@@ -40,8 +40,9 @@ def load(name, subdivisions=0):
 
 def run(label, source, target):
     floor, backend = laplacian_solve(*max(source, target, key=lambda m: len(m[1])), runs=3)
+    small = len(source[1]) < 50000  # the genus of 9 frames for the small pairs, of the 2 ends for the big one
     start = time.perf_counter()
-    result = genusmap.morph(source, target, frames=2)
+    result = genusmap.morph(source, target, frames=9 if small else 2)
     total = time.perf_counter() - start
     t = result["timings"]
     setup = t["decomposition"] + t["correspondence"] + t["parts"]
@@ -51,8 +52,7 @@ def run(label, source, target):
     morphs.frame_at(result, u)
     boolean = time.perf_counter() - start
     m = result["metrics"]
-    genus = [f["genus"] for f in genusmap.morph(source, target, frames=9)["metrics"]["frames"]] if len(
-        source[1]) < 50000 else [f["genus"] for f in m["frames"]]
+    genus = [f["genus"] for f in m["frames"]]
     faces = f"{len(source[1]):,d}/{len(target[1]):,d}"
     print(f"{label:34s} {faces:>17s} {m['source_genus']:>2d}->{m['target_genus']:<2d} {t['decomposition']:>7.2f} "
           f"{t['correspondence']:>7.2f} {floor:>7.4f} {setup / floor:>7.1f}x {m['correspondence']['vertices']:>8,d} "

@@ -38,14 +38,19 @@ def open_pair():
     target.location = (2.5, 0.5, 0.0)
     target.rotation_euler = (0.0, 0.0, 0.6)
     target.scale = (0.8, 0.8, 0.8)
+    select_pair(source, target, 1)
+    return source, target
+
+
+def select_pair(source, target, frame):
+    """Both selected, the source active, the scene over frames 1..FRAMES at ``frame``."""
     bpy.context.view_layer.update()
     source.select_set(True)
     target.select_set(True)
     bpy.context.view_layer.objects.active = source
     scene = bpy.context.scene
     scene.frame_start, scene.frame_end = 1, FRAMES
-    scene.frame_set(1)
-    return source, target
+    scene.frame_set(frame)
 
 
 def world_positions(obj):
@@ -180,13 +185,7 @@ class BakeMorphTest(unittest.TestCase):
         bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=2, radius=0.5, location=(3.0, 0.0, 0.0))
         target = bpy.context.active_object
         target.name = "ball"
-        bpy.context.view_layer.update()
-        source.select_set(True)
-        target.select_set(True)
-        bpy.context.view_layer.objects.active = source
-        scene = bpy.context.scene
-        scene.frame_start, scene.frame_end = 1, FRAMES
-        scene.frame_set(3)  # after the closing phase: the new objects are first evaluated without their Booleans
+        select_pair(source, target, 3)  # after the closing phase: the new objects are first evaluated without Booleans
         self.assertEqual(bpy.ops.object.genusmap_bake_morph(), {"FINISHED"})
         label = "couplingdown \u2192 ball"
         start = bpy.data.objects[f"{label} source positive"]

@@ -109,8 +109,10 @@ def test_a_part_takes_part_only_until_it_has_closed(results, meshes):
         else:
             assert not p.is_present(b) and p.is_present(1.0)
             assert p.value(b) == 1.0 and p.value(1.0) == 0.0
-        # the open part is the decomposition's part as it was: the first and last frames are the exact solids
-        assert p.waist > 0.0
+        # a part that narrows has a closed key that differs from its open shape, and only off its rims
+        moved = np.linalg.norm(p.key - p.basis, axis=1) > 0.0
+        assert moved.any() == (p.waist < 1.0)
+        assert not moved.all()
 
 
 def test_easing_moves_slowly_at_the_ends_of_a_phase(results, meshes):
