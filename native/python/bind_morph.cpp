@@ -5,6 +5,7 @@
 #include "bindings.h"
 #include "genusmap/mesh/validate_mesh.h"
 #include "genusmap/morph/common_mesh.h"
+#include "genusmap/morph/landmark_warp.h"
 #include "genusmap/morph/sphere_alignment.h"
 #include "genusmap/sphere/mesh_booleans.h"
 
@@ -33,8 +34,11 @@ void bind_morph(py::module_& m) {
       [](const Eigen::Ref<const RowMatrixX3d>& VA, const Eigen::Ref<const RowMatrixX3i>& FA,
          const Eigen::Ref<const RowMatrixX3d>& PA, const Eigen::Ref<const RowMatrixX3d>& VB,
          const Eigen::Ref<const RowMatrixX3i>& FB, const Eigen::Ref<const RowMatrixX3d>& PB, int samples,
-         int iterations, double tolerance, int max_vertices) {
-        const MappedSurface a = mapped(VA, FA, PA), b = mapped(VB, FB, PB);
+         int iterations, double tolerance, int max_vertices, const Eigen::Ref<const RowMatrixX2i>& landmarks) {
+        const MappedSurface a = mapped(VA, FA, PA);
+        const MappedSurface b = mapped(VB, FB, PB);
+        std::vector<std::array<int, 2>> pairs;
+        for (Eigen::Index i = 0; i < landmarks.rows(); ++i) pairs.push_back({landmarks(i, 0), landmarks(i, 1)});
         SphereAlignmentOptions options;
         options.samples = samples;
         options.iterations = iterations;
@@ -42,13 +46,21 @@ void bind_morph(py::module_& m) {
         resampling.tolerance = tolerance;
         resampling.max_vertices = max_vertices;
         SphereAlignment alignment;
+        LandmarkWarp warp;
         CommonMesh common;
         {
           py::gil_scoped_release release;
           alignment = align_spheres(a, b, options);
-          common = common_mesh(a, b, alignment.rotation, resampling);
+          if (!pairs.empty()) warp = warp_to_landmarks(a, b, alignment.rotation, pairs);
+          common = common_mesh(a, b, alignment.rotation, resampling, warp.warp);
         }
         py::dict out;
+        py::dict landmark_warp;
+        landmark_warp["steps"] = static_cast<int>(warp.warp.steps.size());
+        landmark_warp["largest_move"] = warp.largest_move;
+        landmark_warp["worst_inverse"] = warp.worst_inverse;
+        landmark_warp["turn"] = Eigen::Matrix3d(warp.warp.turn);
+        out["landmark_warp"] = landmark_warp;
         out["rotation"] = Eigen::Matrix3d(alignment.rotation);
         out["shape_turn"] = Eigen::Matrix3d(alignment.shape_turn);
         out["residual"] = alignment.residual;
@@ -71,10 +83,10 @@ void bind_morph(py::module_& m) {
         return out;
       },
       py::arg("VA"), py::arg("FA"), py::arg("PA"), py::arg("VB"), py::arg("FB"), py::arg("PB"), py::arg("samples"),
-      py::arg("iterations"), py::arg("tolerance"), py::arg("max_vertices"),
-      "morph_correspondence(VA, FA, PA, VB, FB, PB, samples, iterations, tolerance, max_vertices) -> dict: the sphere "
-      "rotation aligning two "
-      "certified sphere maps (align_spheres) and their common triangulation (common_mesh)");
+      py::arg("iterations"), py::arg("tolerance"), py::arg("max_vertices"), py::arg("landmarks"),
+      "morph_correspondence(VA, FA, PA, VB, FB, PB, samples, iterations, tolerance, max_vertices, landmarks) -> dict: "
+      "the sphere rotation aligning two certified sphere maps (align_spheres), the first warped to meet the landmarks "
+      "((k,2) rows of A and B; warp_to_landmarks), and their common triangulation (common_mesh)");
 
   m.def(
       "solid_combination",

@@ -7,10 +7,12 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <stdexcept>
 #include <utility>
 
 #include "genusmap/common/types.h"
 #include "genusmap/morph/common_mesh.h"
+#include "genusmap/morph/landmark_warp.h"
 #include "genusmap/morph/sphere_alignment.h"
 #include "genusmap/morph/sphere_locator.h"
 
@@ -195,6 +197,93 @@ TEST(CommonMesh, APointOnAVertexOrAnEdgeMakesNoFlatTriangle) {
   EXPECT_EQ(c.edge_splits, PB.rows() - PA.rows());
   EXPECT_EQ(c.sphere.rows(), PB.rows());
   EXPECT_GT(c.certificate.min_det, 1e-6);
+}
+
+/// k landmark pairs: evenly spread rows of a, each paired with the row of b nearest to a point moved off its
+/// rotated image by up to `spread` (radians, in a random direction), so the warp has real work to do.
+std::vector<std::array<int, 2>> spread_landmarks(const MappedSurface& a, const MappedSurface& b,
+                                                 const Eigen::Matrix3d& R, int k, double spread, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  std::vector<std::array<int, 2>> pairs;
+  const auto directions = fibonacci_directions(k);
+  for (const Eigen::Vector3d& d : directions) {
+    Eigen::Index va = 0, vb = 0;
+    (a.sphere * d).maxCoeff(&va);
+    const Eigen::Vector3d image = R * a.sphere.row(va).transpose();
+    const Eigen::Vector3d off = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).cross(image).normalized();
+    const Eigen::Vector3d wanted = Eigen::AngleAxisd(spread, off) * image;
+    (b.sphere * wanted).maxCoeff(&vb);
+    pairs.push_back({static_cast<int>(va), static_cast<int>(vb)});
+  }
+  return pairs;
+}
+
+TEST(LandmarkWarp, CarriesEachLandmarkOntoItsPartnerAndIsABijection) {
+  RowMatrixX3d PA, PB, PF;
+  RowMatrixX3i FA, FB, FF;
+  octahedron_sphere(4, PA, FA);
+  icosahedron_sphere(3, PB, FB);
+  icosahedron_sphere(4, PF, FF);  // a finer sphere to see the warp fold, if it did
+  const MappedSurface a = lumpy_surface(PA, FA), b = lumpy_surface(PB, FB);
+  const Eigen::Matrix3d R = turn(0.4, {1, 0.2, -0.5});
+  const auto pairs = spread_landmarks(a, b, R, 9, 0.35, 7);
+  const LandmarkWarp w = warp_to_landmarks(a, b, R, pairs);
+  EXPECT_GT(w.warp.steps.size(), 0u);
+  for (const auto& [va, vb] : pairs) {
+    EXPECT_LT((R * w.warp.forward(a.sphere.row(va).transpose()) - b.sphere.row(vb).transpose()).norm(), 1e-12);
+    EXPECT_LT((w.warp.inverse(R.transpose() * b.sphere.row(vb).transpose()) - a.sphere.row(va).transpose()).norm(),
+              1e-12);
+  }
+  // inverse undoes forward everywhere, and the warped fine sphere keeps every triangle positive
+  RowMatrixX3d warped(PF.rows(), 3);
+  double round_trip = 0.0;
+  for (Eigen::Index v = 0; v < PF.rows(); ++v) {
+    const Eigen::Vector3d p = PF.row(v).transpose(), q = w.warp.forward(p);
+    warped.row(v) = q.transpose();
+    round_trip = std::max(round_trip, (w.warp.inverse(q) - p).norm());
+  }
+  EXPECT_LT(round_trip, 1e-12);
+  EXPECT_TRUE(certify_sphere_map(FF, warped).bijective());
+}
+
+TEST(LandmarkWarp, TheCommonMeshMergesEachLandmarkWithItsPartner) {
+  RowMatrixX3d PA, PB;
+  RowMatrixX3i FA, FB;
+  octahedron_sphere(3, PA, FA);
+  icosahedron_sphere(2, PB, FB);
+  const MappedSurface a = lumpy_surface(PA, FA), b = lumpy_surface(PB, FB);
+  const Eigen::Matrix3d R = turn(0.3, {0, 1, 1});
+  const auto pairs = spread_landmarks(a, b, R, 6, 0.5, 3);
+  const LandmarkWarp w = warp_to_landmarks(a, b, R, pairs);
+  const CommonMesh c = common_mesh(a, b, R, {}, w.warp);
+  EXPECT_TRUE(c.certificate.bijective());
+  for (const auto& [va, vb] : pairs) {
+    Eigen::Index row = -1;
+    for (Eigen::Index v = 0; v < c.sphere.rows(); ++v)
+      if (c.source_vertex[v] == va) row = v;
+    ASSERT_GE(row, 0);
+    EXPECT_EQ(c.target_vertex[row], vb);
+    EXPECT_EQ((c.target.row(row) - b.surface.row(vb)).norm(), 0.0);
+    EXPECT_EQ((c.source.row(row) - a.surface.row(va)).norm(), 0.0);
+  }
+}
+
+TEST(LandmarkWarp, RefusesLandmarksItCannotMeet) {
+  RowMatrixX3d PA;
+  RowMatrixX3i FA;
+  octahedron_sphere(4, PA, FA);
+  const MappedSurface a = lumpy_surface(PA, FA);
+  // a step budget too small for landmarks that have far to go
+  LandmarkWarpOptions options;
+  options.max_steps = 1;
+  EXPECT_THROW(warp_to_landmarks(a, a, Eigen::Matrix3d::Identity(),
+                                 spread_landmarks(a, a, turn(0.0, {0, 0, 1}), 8, 0.8, 5), options),
+               std::runtime_error);
+  EXPECT_THROW(warp_to_landmarks(a, a, Eigen::Matrix3d::Identity(), {{0, 2}, {0, 3}}), std::invalid_argument);
+  EXPECT_THROW(warp_to_landmarks(a, a, Eigen::Matrix3d::Identity(), {{0, 2}, {1, 2}}), std::invalid_argument);
+  EXPECT_THROW(warp_to_landmarks(a, a, Eigen::Matrix3d::Identity(), {{0, static_cast<int>(PA.rows())}}),
+               std::invalid_argument);
 }
 
 }  // namespace

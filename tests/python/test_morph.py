@@ -216,3 +216,94 @@ def test_a_closing_hole_narrows_before_it_vanishes(meshes):
     assert all(later > earlier for earlier, later in zip(volumes, volumes[1:]))
     V, F = morphs.frame_at(result, a)  # closed: the parts are gone, the positive is whole
     assert morphs.frame_topology(V, F)["genus"] == 0 and volume(V, F) > volumes[-1]
+
+
+def positive_vertices(V, VP):
+    """The vertices of V that are vertices of the positive VP (exactly: the decomposition keeps their positions)."""
+    on = {tuple(p) for p in VP}
+    return np.array([i for i, p in enumerate(V) if tuple(p) in on])
+
+
+def spread_landmarks(result, source, target, k, shift, seed=0):
+    """k source vertices spread over the source positive (farthest points), each paired with the target positive's
+    vertex nearest to where the unlandmarked morph takes it, moved by up to ``shift`` of the target's diagonal."""
+    rng = np.random.default_rng(seed)
+    (VA, _), (VB, _) = result["positives"]
+    on_source, on_target = positive_vertices(source[0], VA), positive_vertices(target[0], VB)
+    positive = result["pieces"][0]
+    chosen = [int(on_source[0])]
+    distance = np.linalg.norm(source[0][on_source] - source[0][chosen[0]], axis=1)
+    for _ in range(k - 1):
+        chosen.append(int(on_source[np.argmax(distance)]))
+        distance = np.minimum(distance, np.linalg.norm(source[0][on_source] - source[0][chosen[-1]], axis=1))
+    diag = np.linalg.norm(np.ptp(target[0], axis=0))
+    pairs = []
+    for s in chosen:
+        row = int(np.argmin(np.linalg.norm(positive["basis"] - source[0][s], axis=1)))
+        wanted = positive["key"][row] + shift * diag * rng.normal(size=3) / np.sqrt(3.0)
+        pairs.append((s, int(on_target[np.argmin(np.linalg.norm(target[0][on_target] - wanted, axis=1))])))
+    return np.array(pairs)
+
+
+@pytest.mark.parametrize("source,target,k", [("eight.off", "bob_small.ply", 8), ("spot.obj", "bob_small.ply", 12),
+                                             ("bob_small.ply", "spot.obj", 6)])
+def test_landmarks_are_met_at_the_last_frame(results, meshes, source, target, k):
+    S, T = read(meshes, source), read(meshes, target)
+    pairs = spread_landmarks(morph_of(results, meshes, source, target), S, T, k, shift=0.05)
+    result = genusmap.morph(S, T, frames=5, landmarks=pairs)
+    check_morph(result)
+    m = result["metrics"]["landmarks"]
+    assert m["count"] == k and m["max_error"] <= 1e-6
+    diag = np.linalg.norm(np.ptp(T[0], axis=0))
+    positive = result["pieces"][0]
+    a, b = result["phases"]
+    for (s, t), row in zip(pairs, m["vertices"]):
+        assert np.array_equal(positive["basis"][row], S[0][s])
+        assert np.linalg.norm(positive["key"][row] - T[0][t]) <= 1e-6 * diag
+        # half-way through the positive's morph the landmark is half-way along its straight path
+        middle = morphs.piece_from_dict(positive).positions(0.5 * (a + b))[row]
+        assert np.allclose(middle, 0.5 * (S[0][s] + T[0][t]), atol=1e-9 * diag)
+    # the last frame has each target landmark vertex as a vertex
+    V, _ = result["frames"][-1]
+    for _, t in pairs:
+        assert np.linalg.norm(V - T[0][t], axis=1).min() <= 1e-6 * diag
+
+
+def test_landmarks_far_out_of_order_are_still_met(meshes):
+    # the extreme points along +x, -x, +y, +z of spot and of bob_small: the best turn leaves some 130 degrees to flow
+    S, T = read(meshes, "spot.obj"), read(meshes, "bob_small.ply")
+
+    def extremes(V):
+        d = V - V.mean(axis=0)
+        return [int(np.argmax(d[:, 0])), int(np.argmin(d[:, 0])), int(np.argmax(d[:, 1])), int(np.argmax(d[:, 2]))]
+
+    result = genusmap.morph(S, T, frames=5, landmarks=np.array(list(zip(extremes(S[0]), extremes(T[0])))))
+    check_morph(result)
+    assert result["metrics"]["landmarks"]["max_error"] <= 1e-6
+    assert result["metrics"]["landmarks"]["largest_move"] > 1.5
+
+
+def test_landmarks_on_a_generated_block_far_from_the_origin():
+    source = generated_block(3, 1, 1e4, 1.0)
+    V, F = shapes.icosphere(2)
+    target = (V * 2.0 + 1e4 + np.array([3.0, 1.0, 0.5]), F)
+    plain = genusmap.morph(source, target, frames=0)
+    pairs = spread_landmarks(plain, source, target, 5, shift=0.1, seed=2)
+    result = genusmap.morph(source, target, frames=7, landmarks=pairs)
+    check_morph(result)
+    assert result["metrics"]["landmarks"]["max_error"] <= 1e-6
+
+
+def test_bad_landmarks_are_refused_with_the_reason(results, meshes):
+    eight, bob = read(meshes, "eight.off"), read(meshes, "bob_small.ply")
+    with pytest.raises(ValueError, match="out of range"):
+        genusmap.morph(eight, bob, frames=0, landmarks=[[0, len(bob[0])]])
+    with pytest.raises(ValueError, match="more than one landmark"):
+        genusmap.morph(eight, bob, frames=0, landmarks=[[0, 1], [0, 2]])
+    with pytest.raises(ValueError, match=r"\(k,2\)"):
+        genusmap.morph(eight, bob, frames=0, landmarks=[0, 1, 2])
+    origin = genusmap.genus_n_sphere(*eight)["removal"]["positive_origin"]
+    off_positive = sorted(set(range(len(eight[0]))) - set(origin[origin >= 0].tolist()))
+    assert off_positive  # eight's tunnels have walls
+    with pytest.raises(ValueError, match="wall of a handle"):
+        genusmap.morph(eight, bob, frames=0, landmarks=[[off_positive[0], 0]])

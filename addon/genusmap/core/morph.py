@@ -19,6 +19,10 @@ the positive, and its morph must move those caps exactly as the positive's morph
 leaves slivers of cap in the hole. Independent sphere correspondences for (O, O') and (N_i, N'_j) do not agree on
 the caps; a correspondence constrained to map each cap onto its partner's is not built yet.
 
+Landmarks (pairs of a source and a target vertex that must correspond) turn and warp the source positive's sphere
+before the common mesh is built (native ``warp_to_landmarks``: a flow that is a bijection of the sphere by
+construction), so that each landmark's source vertex and its partner become one vertex of the common mesh.
+
 bpy-free: the add-on's Bake Morph writer and the command line both use it.
 """
 
@@ -141,6 +145,44 @@ def mapped_surface(piece):
             np.ascontiguousarray(sphere["faces"], dtype=np.int32), sphere["positions"])
 
 
+def positive_rows(result, piece, vertex_count):
+    """Per input vertex, its row in the positive's ``mapped_surface`` (-1: not on the positive: on a handle's wall,
+    which a part carries, or merged away by a repair)."""
+    origin = np.asarray(result["removal"]["positive_origin"])
+    vertex_origin = np.asarray(piece.sphere["vertex_origin"])
+    rows = np.full(vertex_count, -1, dtype=np.int64)
+    on_input = origin[vertex_origin]
+    keep = on_input >= 0
+    rows[on_input[keep]] = np.flatnonzero(keep)
+    return rows
+
+
+def landmark_rows(landmarks, decomposed, counts):
+    """The landmark pairs (input vertices of source and target) as rows of the two positives' mapped surfaces."""
+    rows = [positive_rows(result, pieces[0], n) for (result, pieces), n in zip(decomposed, counts)]
+    out = np.stack([rows[0][landmarks[:, 0]], rows[1][landmarks[:, 1]]], axis=1)
+    for i, side in np.argwhere(out < 0):
+        name = ("source", "target")[side]
+        raise ValueError(f"landmark {i}: {name} vertex {int(landmarks[i, side])} lies on the wall of a handle the "
+                         f"morph {'closes' if side == 0 else 'opens'} (a part, not the positive); pick a vertex off "
+                         "the tunnel's wall")
+    return np.ascontiguousarray(out, dtype=np.int32)
+
+
+def landmark_check(landmarks, rows, correspondence, target, diag):
+    """Per landmark, the common-mesh vertex that is the source's landmark vertex and how far its target position
+    lies from the target's landmark vertex, over the target's diagonal."""
+    source_vertex = np.asarray(correspondence["source_vertex"])
+    common = np.full(int(source_vertex.max()) + 1, -1, dtype=np.int64)
+    on_source = source_vertex >= 0
+    common[source_vertex[on_source]] = np.flatnonzero(on_source)
+    vertices = common[rows[:, 0]]
+    moved = np.asarray(correspondence["target"]).reshape(-1, 3)[vertices]
+    errors = np.linalg.norm(moved - target[landmarks[:, 1]], axis=1) / diag
+    return {"count": len(landmarks), "vertices": vertices, "errors": errors,
+            "max_error": float(errors.max()) if len(errors) else 0.0}
+
+
 def single_shell(result, name):
     sphere = result["spheres"][0]
     if len(sphere["components"]) != 1:
@@ -221,7 +263,8 @@ def relative_hausdorff(VA, FA, VB, FB):
     return module().hausdorff_distance(np.ascontiguousarray(VA), FA, np.ascontiguousarray(VB), FB, diag / 200.0) / diag
 
 
-def morph(source, target, frames=5, resolution=0.001, easing="linear", path="linear", progress=None):
+def morph(source, target, frames=5, resolution=0.001, easing="linear", path="linear", progress=None,
+          landmarks=None):
     """Morph a closed mesh of genus n into one of genus m (Lee et al.), as pieces with shape keys and as frames with
     the Booleans applied.
 
@@ -234,7 +277,10 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     see the module's notes), then the positive morphs, then the target's handles open; ``easing`` ("linear" or
     "ease": sine in/out per phase); ``path``: "linear" (every vertex on a straight line) or "sphere" (the positive
     inflates into a round ball half-way and deflates into the target: shapes far apart in pose or size do not pass
-    through a collapsed in-between).
+    through a collapsed in-between). ``landmarks``: an optional (k,2) array of (source vertex, target vertex) pairs
+    that must correspond: the source's sphere is turned and warped (the flow of a smooth field, a bijection of
+    the sphere by construction) so that each source landmark's vertex morphs exactly onto its target vertex; the vertices must lie on the positives (not on
+    the wall of a handle's tunnel).
 
     Returns a dict: ``pieces``, in the order of their Booleans after the positives (per piece ``name, role``
     ("positive", "difference" or "union"), ``side``, ``faces`` (m,3), ``basis`` and ``key`` (n,3) positions and
@@ -249,7 +295,10 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     ``frames`` their ``(V, F)`` with the Booleans applied (CGAL corefinement); ``metrics`` (``hausdorff_first`` and
     ``hausdorff_last``: of the first and last frame to source and target over their diagonals; ``source_genus,
     target_genus``; per frame ``genus, shells, closed, manifold``; ``correspondence``: the alignment's residual and
-    start and the common mesh's vertices, insertions, refinements and certificate); ``timings``.
+    start and the common mesh's vertices, insertions, refinements and certificate; ``landmarks``: ``count``,
+    per landmark the common mesh's ``vertices`` and ``errors`` (its end position from the target's landmark vertex
+    over the target's diagonal), ``max_error``, and the warp's ``steps``, ``largest_move`` (radians) and
+    ``worst_inverse`` (its inverse's error at the landmarks)); ``timings``.
     ``progress(fraction, stage)`` may return False to cancel (``Cancelled``). Raises ValueError for bad arrays, open
     or non-orientable meshes or more than one shell; RuntimeError when a decomposition or a frame's Booleans fail.
     """
@@ -271,6 +320,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
         return lambda fraction, stage: progress(start + share * fraction, stage)
 
     (VS, FS), (VT, FT) = [(arrays.positions(V), arrays.faces(F)) for V, F in (source, target)]
+    landmarks = np.zeros((0, 2), dtype=np.int32) if landmarks is None else landmark_pairs(landmarks, len(VS), len(VT))
     clock = time.perf_counter()
     decomposed = []
     for index, (name, V, F) in enumerate((("source", VS, FS), ("target", VT, FT))):
@@ -283,7 +333,13 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     clock = time.perf_counter()
     (rs, ps), (rt, pt) = decomposed
     A, B = mapped_surface(ps[0]), mapped_surface(pt[0])
-    corr = module().morph_correspondence(*A, *B, ALIGNMENT_SAMPLES, ALIGNMENT_ITERATIONS, resolution, -1)
+    rows = landmark_rows(landmarks, decomposed, (len(VS), len(VT)))
+    try:
+        corr = module().morph_correspondence(*A, *B, ALIGNMENT_SAMPLES, ALIGNMENT_ITERATIONS, resolution, -1, rows)
+    except RuntimeError as error:
+        if "warp_to_landmarks" in str(error):
+            raise ValueError(f"the landmarks cannot be met: {error}") from error
+        raise
     timings["correspondence"] = time.perf_counter() - clock
     if not corr["bijective"]:
         raise RuntimeError("the common mesh of the two positives is not a bijection of the sphere")
@@ -312,6 +368,9 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
                                                              "edge_splits", "flips", "refined", "bijective",
                                                              "min_det", "area_sum")}}
     metrics["correspondence"]["vertices"] = len(pieces[0].basis)
+    diag = float(np.linalg.norm(VT.max(axis=0) - VT.min(axis=0)))
+    metrics["landmarks"] = landmark_check(landmarks, rows, corr, VT, diag)
+    metrics["landmarks"].update({key: corr["landmark_warp"][key] for key in ("steps", "largest_move", "worst_inverse")})
     if evaluated:
         clock = time.perf_counter()
         metrics["hausdorff_first"] = relative_hausdorff(*evaluated[0], VS, FS)
@@ -320,6 +379,27 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     report(1.0, "done")
     return {"pieces": [piece_dict(p) for p in pieces], "phases": (a, b), "times": times, "frames": evaluated,
             "metrics": metrics, "timings": timings, "easing": easing, "path": path, "positives": exact_positives}
+
+
+def landmark_pairs(landmarks, source_count, target_count):
+    """(k,2) int32 (source vertex, target vertex) pairs, each vertex in range and used once on its side."""
+    arr = np.asarray(landmarks)
+    if arr.size == 0:
+        return np.zeros((0, 2), dtype=np.int32)
+    if arr.dtype.kind not in "iu" or arr.ndim != 2 or arr.shape[1] != 2:
+        raise ValueError(f"landmarks must be a (k,2) integer array of (source vertex, target vertex) pairs, got "
+                         f"shape {arr.shape} and dtype {arr.dtype}")
+    for side, (name, count) in enumerate((("source", source_count), ("target", target_count))):
+        column = arr[:, side]
+        bad = np.flatnonzero((column < 0) | (column >= count))
+        if len(bad):
+            raise ValueError(f"landmark {int(bad[0])}: {name} vertex {int(column[bad[0]])} is out of range (the "
+                             f"{name} has {count} vertices)")
+        values, counts = np.unique(column, return_counts=True)
+        if (counts > 1).any():
+            vertex = int(values[np.argmax(counts > 1)])
+            raise ValueError(f"landmarks: {name} vertex {vertex} is used by more than one landmark")
+    return np.ascontiguousarray(arr, dtype=np.int32)
 
 
 def frame_at(result, u):

@@ -315,14 +315,19 @@ class Overlay {
 }  // namespace
 
 CommonMesh common_mesh(const MappedSurface& a, const MappedSurface& b, const Eigen::Matrix3d& rotation,
-                       const CommonMeshOptions& options) {
+                       const CommonMeshOptions& options, const SphereWarp& warp) {
   const SphereLocator locate_a(a.faces, a.sphere), locate_b(b.faces, b.sphere);
-  const auto target_at = [&](const Eigen::Vector3d& p) { return locate_b.surface_point(b.surface, rotation * p); };
+  const bool warped = !warp.is_identity();
+  const auto target_at = [&](const Eigen::Vector3d& p) {
+    return locate_b.surface_point(b.surface, rotation * (warped ? warp.forward(p) : p));
+  };
   CommonMesh out;
   Overlay overlay(a, locate_a, target_at);
   const Eigen::Matrix3d back = rotation.transpose();
-  for (Eigen::Index v = 0; v < b.sphere.rows(); ++v)
-    overlay.insert((back * b.sphere.row(v).transpose()).normalized(), static_cast<int>(v), b.surface.row(v), out);
+  for (Eigen::Index v = 0; v < b.sphere.rows(); ++v) {
+    const Eigen::Vector3d q = (back * b.sphere.row(v).transpose()).normalized();
+    overlay.insert(warped ? warp.inverse(q) : q, static_cast<int>(v), b.surface.row(v), out);
+  }
   out.flips = overlay.delaunay_flips();
   if (options.tolerance > 0.0) {
     const Eigen::Vector3d lo = b.surface.colwise().minCoeff(), hi = b.surface.colwise().maxCoeff();

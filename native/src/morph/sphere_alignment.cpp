@@ -47,8 +47,9 @@ ShapeFrame shape_frame(const MappedSurface& s) {
   return frame;
 }
 
-/// The proper rotation R minimising sum |R x_i - y_i|^2 (Kabsch).
-Eigen::Matrix3d kabsch(const std::vector<Eigen::Vector3d>& x, const std::vector<Eigen::Vector3d>& y) {
+}  // namespace
+
+Eigen::Matrix3d best_rotation(const std::vector<Eigen::Vector3d>& x, const std::vector<Eigen::Vector3d>& y) {
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
   for (size_t i = 0; i < x.size(); ++i) H += x[i] * y[i].transpose();
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -56,6 +57,8 @@ Eigen::Matrix3d kabsch(const std::vector<Eigen::Vector3d>& x, const std::vector<
   D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
   return svd.matrixV() * D * svd.matrixU().transpose();
 }
+
+namespace {
 
 /// The samples of one surface: directions' surface points in the surface's normalised frame.
 std::vector<Eigen::Vector3d> normalised_points(const MappedSurface& s, const SphereLocator& locator,
@@ -118,7 +121,7 @@ SphereAlignment align_spheres(const MappedSurface& a, const MappedSurface& b, co
     Eigen::Matrix3d turn = starts[start];
     for (int it = 0; it < std::max(1, options.iterations); ++it) {
       for (size_t i = 0; i < dirs.size(); ++i) paired_dirs[i] = dirs[nearest(xb, turn * xa[i])];
-      const Eigen::Matrix3d rotation = kabsch(dirs, paired_dirs);
+      const Eigen::Matrix3d rotation = best_rotation(dirs, paired_dirs);
       double sum = 0.0;
       for (size_t i = 0; i < dirs.size(); ++i) {
         paired_points[i] = (locate_b.surface_point(b.surface, rotation * dirs[i]) - frame_b.centre) / frame_b.scale;
@@ -131,7 +134,7 @@ SphereAlignment align_spheres(const MappedSurface& a, const MappedSurface& b, co
         best.residual = residual;
         best.start = static_cast<int>(start);
       }
-      turn = kabsch(xa, paired_points);
+      turn = best_rotation(xa, paired_points);
     }
   }
   return best;

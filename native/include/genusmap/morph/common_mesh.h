@@ -12,6 +12,7 @@
 /// first surface exactly; the target positions pass through every vertex of the second, and edges and faces whose
 /// target chord strays from the second surface are split until it does not (up to a vertex budget).
 
+#include "genusmap/morph/landmark_warp.h"
 #include "genusmap/morph/sphere_locator.h"
 #include "genusmap/sphere/sphere_metrics.h"
 
@@ -42,8 +43,10 @@ struct CommonMesh {
 
 /// @param[in] a, b      closed genus-0 surfaces with certified sphere maps
 /// @param[in] rotation  sphere of a -> sphere of b (align_spheres)
+/// @param[in] warp      optional: a's sphere point p corresponds to b's point rotation * warp.forward(p)
+///                      (warp_to_landmarks); b's vertices are inserted at warp.inverse(rotation^T q)
 /// Throws std::runtime_error if the common triangulation does not certify (a map that was not bijective).
 CommonMesh common_mesh(const MappedSurface& a, const MappedSurface& b, const Eigen::Matrix3d& rotation,
-                       const CommonMeshOptions& options = {});
+                       const CommonMeshOptions& options = {}, const SphereWarp& warp = SphereWarp());
 
 }  // namespace genusmap

@@ -28,6 +28,9 @@ struct SphereAlignment {
   int start = 0;          ///< 0: the user's frame, 1-4: a turn of the principal axes
 };
 
+/// The proper rotation R minimising sum |R x_i - y_i|^2 over paired points (Kabsch; x and y of equal size).
+Eigen::Matrix3d best_rotation(const std::vector<Eigen::Vector3d>& x, const std::vector<Eigen::Vector3d>& y);
+
 /// Evenly spread unit directions (Fibonacci lattice), n >= 1.
 std::vector<Eigen::Vector3d> fibonacci_directions(int n);
 

@@ -1,0 +1,64 @@
+#pragma once
+/// @file landmark_warp.h
+/// Makes a sphere correspondence meet user landmarks: pairs (vertex of the first surface, vertex of the second) that
+/// must end up at the same sphere point, so that the morph carries each source landmark onto its partner.
+///
+/// The correspondence becomes p -> rotation * W(p), with W a bijection of the sphere built for the landmarks: first
+/// the rotation that best carries the landmarks onto their partners (Kabsch; the shortest turn for one landmark),
+/// then the flow of smooth fields of small rotations, one Gaussian bump per landmark (its width a fraction of the
+/// chord to the nearest other landmark, so that the bumps barely overlap and the interpolation is well conditioned),
+/// solved so that each step moves every landmark the same fraction of its way along its great circle. A step is
+/// short enough that its field's Lipschitz bound L stays below 1/2, which makes the step injective on the sphere
+/// (|S(x) - S(y)| >= (1 - L)|x - y|), so W is a bijection by construction, whatever the triangles of either mesh look
+/// like (a warp of the mesh's own vertices would have to keep every long, thin chordal triangle positive). The last
+/// step carries the landmarks onto their partners exactly; the inverse of each step is a fixed-point iteration
+/// (a contraction for L < 1/2).
+
+#include <array>
+#include <vector>
+
+#include "genusmap/morph/sphere_locator.h"
+
+namespace genusmap {
+
+/// A bijection of the unit sphere: a rotation, then a sequence of flow steps x -> exp(omega(x)) x, omega a sum of
+/// Gaussian bumps. Default-constructed: the identity.
+class SphereWarp {
+ public:
+  struct Step {
+    std::vector<Eigen::Vector3d> centres;
+    std::vector<double> width2;                 ///< 2 sigma^2 per bump
+    std::vector<Eigen::Vector3d> coefficients;  ///< rotation vector per bump
+    Eigen::Vector3d field(const Eigen::Vector3d& x) const;
+    double lipschitz() const;  ///< a bound on |omega(x) - omega(y)| / |x - y|
+  };
+
+  Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();
+  std::vector<Step> steps;
+
+  Eigen::Vector3d forward(const Eigen::Vector3d& p) const;
+  Eigen::Vector3d inverse(const Eigen::Vector3d& q) const;
+  bool is_identity() const { return steps.empty() && turn.isIdentity(0.0); }
+};
+
+struct LandmarkWarpOptions {
+  int max_steps = 2000;  ///< flow steps before giving up (landmarks far out of order need many short ones)
+};
+
+struct LandmarkWarp {
+  SphereWarp warp;
+  double largest_move = 0.0;   ///< the longest way a landmark flowed after the turn (radians)
+  double worst_inverse = 0.0;  ///< largest |inverse(forward(p)) - p| over the landmarks (a check on the inverse)
+};
+
+/// @param[in] a, b       closed genus-0 surfaces with certified sphere maps
+/// @param[in] rotation   sphere of a -> sphere of b (align_spheres)
+/// @param[in] landmarks  (row of a, row of b) pairs; no row twice on either side
+/// @return W with rotation * W(sphere of a's landmark) = sphere of b's partner (to rounding).
+/// Throws std::invalid_argument for a row out of range or used twice, or two landmarks at one sphere point;
+/// std::runtime_error if the step budget runs out.
+LandmarkWarp warp_to_landmarks(const MappedSurface& a, const MappedSurface& b, const Eigen::Matrix3d& rotation,
+                               const std::vector<std::array<int, 2>>& landmarks,
+                               const LandmarkWarpOptions& options = {});
+
+}  // namespace genusmap
