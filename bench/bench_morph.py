@@ -5,7 +5,8 @@ Per pair: the set-up time (both decompositions with their certified spheres; the
 mesh, refinement; how each part closes), the ratio of the set-up to the floor measured in the same run, the common mesh's vertices, the
 time of one frame's Booleans (CGAL corefinement of the positive with the parts present, at the middle of the closing
 phase, or of the opening phase when the source has no handle), and the Hausdorff distances of the first and last
-frames to source and target over their diagonals (targets 0.2% and 0.5%), with the genus of every frame.
+frames to source and target over their diagonals (targets 0.2% and 0.5%), with the genus of every frame. Then each
+pair again with 12 landmarks (tests/morph_landmarks.py): the correspondence's time with the landmark warp.
 
 usage: /usr/bin/python3 bench/bench_morph.py [--quick]
 """
@@ -24,6 +25,7 @@ import genusmap  # noqa: E402
 from genusmap.core import morph as morphs  # noqa: E402
 from floor import laplacian_solve  # noqa: E402
 import shapes  # noqa: E402
+from morph_landmarks import spread_landmarks  # noqa: E402
 
 MESHES = pathlib.Path(os.environ.get("GENUSMAP_MESHES", ROOT.parent / "shared" / "meshes"))
 PAIRS = [("eight.off", "bob_small.ply"), ("spot.obj", "bob_small.ply"), ("fertility.off", "rocker-arm.obj"),
@@ -58,7 +60,18 @@ def run(label, source, target):
           f"{t['correspondence']:>7.2f} {floor:>7.4f} {setup / floor:>7.1f}x {m['correspondence']['vertices']:>8,d} "
           f"{boolean:>7.2f} {100 * m['hausdorff_first']:>8.1e} {100 * m['hausdorff_last']:>8.1e}  "
           f"{' '.join(map(str, genus))}  ({total:.1f} s)", flush=True)
-    return backend
+    return backend, result
+
+
+def run_landmarks(label, source, target, plain, k):
+    """The same pair with k landmarks: the correspondence's time against the one without, and the warp."""
+    pairs = spread_landmarks(plain, source, target, k, shift=0.05)
+    result = genusmap.morph(source, target, frames=0, landmarks=pairs)
+    m = result["metrics"]["landmarks"]
+    print(f"{label:34s} {k:>3d} landmarks: correspondence {result['timings']['correspondence']:.2f} s (without "
+          f"{plain['timings']['correspondence']:.2f} s), {m['steps']} flow steps, largest move "
+          f"{m['largest_move']:.2f} rad, worst landmark error {m['max_error']:.1e} of the diagonal, common V "
+          f"{result['metrics']['correspondence']['vertices']:,d}", flush=True)
 
 
 def main():
@@ -68,12 +81,19 @@ def main():
     print("genusmap.morph: set-up against one Laplacian Cholesky solve of the larger mesh (the floor)\n")
     print(f"{'pair':34s} {'faces':>17s} {'g':>6s} {'decomp':>7s} {'corresp':>7s} {'floor s':>7s} {'setup':>8s} "
           f"{'common V':>8s} {'frame s':>7s} {'H first%':>8s} {'H last%':>8s}  genus per frame")
-    backend = None
+    backend, landmarked = None, []
     for a, b in PAIRS:
-        backend = run(f"{a} -> {b}", load(a), load(b))
+        source, target = load(a), load(b)
+        backend, result = run(f"{a} -> {b}", source, target)
+        landmarked.append((f"{a} -> {b}", source, target, result))
     if not args.quick:
         (a, sa), (b, sb) = BIG
-        run(f"{a} x{4 ** sa} -> {b} x{4 ** sb}", load(a, sa), load(b, sb))
+        source, target = load(a, sa), load(b, sb)
+        _, result = run(f"{a} x{4 ** sa} -> {b} x{4 ** sb}", source, target)
+        landmarked.append((f"{a} x{4 ** sa} -> {b} x{4 ** sb}", source, target, result))
+    print()
+    for label, source, target, result in landmarked:
+        run_landmarks(label, source, target, result, 12)
     print(f"\nfloor backend: {backend}")
 
 

@@ -30,29 +30,51 @@ TriangleSurface surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Re
 
 void bind_morph(py::module_& m) {
   m.def(
-      "morph_correspondence",
+      "sphere_alignment",
       [](const Eigen::Ref<const RowMatrixX3d>& VA, const Eigen::Ref<const RowMatrixX3i>& FA,
          const Eigen::Ref<const RowMatrixX3d>& PA, const Eigen::Ref<const RowMatrixX3d>& VB,
          const Eigen::Ref<const RowMatrixX3i>& FB, const Eigen::Ref<const RowMatrixX3d>& PB, int samples,
-         int iterations, double tolerance, int max_vertices, const Eigen::Ref<const RowMatrixX2i>& landmarks) {
-        const MappedSurface a = mapped(VA, FA, PA);
-        const MappedSurface b = mapped(VB, FB, PB);
-        std::vector<std::array<int, 2>> pairs;
-        for (Eigen::Index i = 0; i < landmarks.rows(); ++i) pairs.push_back({landmarks(i, 0), landmarks(i, 1)});
+         int iterations) {
+        const MappedSurface a = mapped(VA, FA, PA), b = mapped(VB, FB, PB);
         SphereAlignmentOptions options;
         options.samples = samples;
         options.iterations = iterations;
+        SphereAlignment alignment;
+        {
+          py::gil_scoped_release release;
+          alignment = align_spheres(a, b, options);
+        }
+        py::dict out;
+        out["rotation"] = Eigen::Matrix3d(alignment.rotation);
+        out["shape_turn"] = Eigen::Matrix3d(alignment.shape_turn);
+        out["residual"] = alignment.residual;
+        out["start"] = alignment.start;
+        return out;
+      },
+      py::arg("VA"), py::arg("FA"), py::arg("PA"), py::arg("VB"), py::arg("FB"), py::arg("PB"), py::arg("samples"),
+      py::arg("iterations"),
+      "sphere_alignment(VA, FA, PA, VB, FB, PB, samples, iterations) -> dict(rotation, shape_turn, residual, start): "
+      "the sphere rotation that best pairs two certified sphere maps (align_spheres)");
+
+  m.def(
+      "morph_correspondence",
+      [](const Eigen::Ref<const RowMatrixX3d>& VA, const Eigen::Ref<const RowMatrixX3i>& FA,
+         const Eigen::Ref<const RowMatrixX3d>& PA, const Eigen::Ref<const RowMatrixX3d>& VB,
+         const Eigen::Ref<const RowMatrixX3i>& FB, const Eigen::Ref<const RowMatrixX3d>& PB,
+         const Eigen::Matrix3d& rotation, double tolerance, int max_vertices,
+         const Eigen::Ref<const RowMatrixX2i>& landmarks) {
+        const MappedSurface a = mapped(VA, FA, PA), b = mapped(VB, FB, PB);
+        std::vector<std::array<int, 2>> pairs;
+        for (Eigen::Index i = 0; i < landmarks.rows(); ++i) pairs.push_back({landmarks(i, 0), landmarks(i, 1)});
         CommonMeshOptions resampling;
         resampling.tolerance = tolerance;
         resampling.max_vertices = max_vertices;
-        SphereAlignment alignment;
         LandmarkWarp warp;
         CommonMesh common;
         {
           py::gil_scoped_release release;
-          alignment = align_spheres(a, b, options);
-          if (!pairs.empty()) warp = warp_to_landmarks(a, b, alignment.rotation, pairs);
-          common = common_mesh(a, b, alignment.rotation, resampling, warp.warp);
+          if (!pairs.empty()) warp = warp_to_landmarks(a, b, rotation, pairs);
+          common = common_mesh(a, b, rotation, resampling, warp.warp);
         }
         py::dict out;
         py::dict landmark_warp;
@@ -61,10 +83,6 @@ void bind_morph(py::module_& m) {
         landmark_warp["worst_inverse"] = warp.worst_inverse;
         landmark_warp["turn"] = Eigen::Matrix3d(warp.warp.turn);
         out["landmark_warp"] = landmark_warp;
-        out["rotation"] = Eigen::Matrix3d(alignment.rotation);
-        out["shape_turn"] = Eigen::Matrix3d(alignment.shape_turn);
-        out["residual"] = alignment.residual;
-        out["start"] = alignment.start;
         out["faces"] = common.faces;
         out["sphere"] = common.sphere;
         out["source"] = common.source;
@@ -82,11 +100,11 @@ void bind_morph(py::module_& m) {
         out["area_sum"] = common.certificate.area_sum;
         return out;
       },
-      py::arg("VA"), py::arg("FA"), py::arg("PA"), py::arg("VB"), py::arg("FB"), py::arg("PB"), py::arg("samples"),
-      py::arg("iterations"), py::arg("tolerance"), py::arg("max_vertices"), py::arg("landmarks"),
-      "morph_correspondence(VA, FA, PA, VB, FB, PB, samples, iterations, tolerance, max_vertices, landmarks) -> dict: "
-      "the sphere rotation aligning two certified sphere maps (align_spheres), the first warped to meet the landmarks "
-      "((k,2) rows of A and B; warp_to_landmarks), and their common triangulation (common_mesh)");
+      py::arg("VA"), py::arg("FA"), py::arg("PA"), py::arg("VB"), py::arg("FB"), py::arg("PB"), py::arg("rotation"),
+      py::arg("tolerance"), py::arg("max_vertices"), py::arg("landmarks"),
+      "morph_correspondence(VA, FA, PA, VB, FB, PB, rotation, tolerance, max_vertices, landmarks) -> dict: the "
+      "common triangulation (common_mesh) of two certified sphere maps paired by the rotation (sphere_alignment), "
+      "the first warped to meet the landmarks ((k,2) rows of A and B; warp_to_landmarks)");
 
   m.def(
       "solid_combination",

@@ -7,7 +7,9 @@ import pytest
 
 import genusmap
 import shapes
+from morph_landmarks import positive_vertices, spread_landmarks
 from genusmap.core import morph as morphs
+from genusmap.core.native import module as native_module
 
 FRAMES = 9  # u = 0, 1/8, ...: two frames inside each closing or opening phase
 
@@ -67,8 +69,11 @@ def test_a_morph_starts_as_the_source_and_ends_as_the_target(results, meshes, so
     assert (result["metrics"]["source_genus"], result["metrics"]["target_genus"]) == (gs, gt)
     check_morph(result)
     sides = [(p["role"] == "positive", p["side"]) for p in result["pieces"]]
-    assert sides == ([(True, "both")] + [(True, "source")] * (gs > 0) + [(True, "target")] * (gt > 0) +
-                     [(False, "source")] * gs + [(False, "target")] * gt)
+    assert sides == ([(True, "both"), (True, "source"), (True, "target")] + [(False, "source")] * gs +
+                     [(False, "target")] * gt)
+    # the end frames are the inputs' own decompositions: no crossing chords of the common mesh
+    for V, F in (result["frames"][0], result["frames"][-1]):
+        assert not native_module().self_intersects(np.ascontiguousarray(V), np.ascontiguousarray(F, dtype=np.int32))
     names = {p["name"] for p in result["pieces"]}
     assert all(p["positive"] in names for p in result["pieces"] if p["role"] != "positive")
     # exactly one positive at any time
@@ -144,7 +149,8 @@ def test_a_genus_0_morph_has_no_parts_and_no_booleans(meshes):
     V, F = shapes.icosphere(3)
     result = genusmap.morph(read(meshes, "spot.obj"), (V * 0.5, F), frames=5)
     assert result["phases"] == (0.0, 1.0)
-    assert len(result["pieces"]) == 1 and result["pieces"][0]["key_name"] == "Target"
+    assert [p["role"] for p in result["pieces"]] == ["positive"] * 3 and result["pieces"][0]["key_name"] == "Target"
+    assert result["metrics"]["hausdorff_last"] < 1e-9  # the target itself
     check_morph(result)
 
 
@@ -216,33 +222,6 @@ def test_a_closing_hole_narrows_before_it_vanishes(meshes):
     assert all(later > earlier for earlier, later in zip(volumes, volumes[1:]))
     V, F = morphs.frame_at(result, a)  # closed: the parts are gone, the positive is whole
     assert morphs.frame_topology(V, F)["genus"] == 0 and volume(V, F) > volumes[-1]
-
-
-def positive_vertices(V, VP):
-    """The vertices of V that are vertices of the positive VP (exactly: the decomposition keeps their positions)."""
-    on = {tuple(p) for p in VP}
-    return np.array([i for i, p in enumerate(V) if tuple(p) in on])
-
-
-def spread_landmarks(result, source, target, k, shift, seed=0):
-    """k source vertices spread over the source positive (farthest points), each paired with the target positive's
-    vertex nearest to where the unlandmarked morph takes it, moved by up to ``shift`` of the target's diagonal."""
-    rng = np.random.default_rng(seed)
-    (VA, _), (VB, _) = result["positives"]
-    on_source, on_target = positive_vertices(source[0], VA), positive_vertices(target[0], VB)
-    positive = result["pieces"][0]
-    chosen = [int(on_source[0])]
-    distance = np.linalg.norm(source[0][on_source] - source[0][chosen[0]], axis=1)
-    for _ in range(k - 1):
-        chosen.append(int(on_source[np.argmax(distance)]))
-        distance = np.minimum(distance, np.linalg.norm(source[0][on_source] - source[0][chosen[-1]], axis=1))
-    diag = np.linalg.norm(np.ptp(target[0], axis=0))
-    pairs = []
-    for s in chosen:
-        row = int(np.argmin(np.linalg.norm(positive["basis"] - source[0][s], axis=1)))
-        wanted = positive["key"][row] + shift * diag * rng.normal(size=3) / np.sqrt(3.0)
-        pairs.append((s, int(on_target[np.argmin(np.linalg.norm(target[0][on_target] - wanted, axis=1))])))
-    return np.array(pairs)
 
 
 @pytest.mark.parametrize("source,target,k", [("eight.off", "bob_small.ply", 8), ("spot.obj", "bob_small.ply", 12),

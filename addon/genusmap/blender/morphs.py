@@ -237,8 +237,8 @@ def part_switches(plan, part):
 def positive_switches(plan, piece):
     """[(frame, shown)] keyframes of a positive, shown when the core's piece is present (``MorphPiece.is_present``):
     a side's own positive up to the end of its parts' phase (the source's, u <= u1) or from its start (the
-    target's, u >= u0); the morphing positive in between (u0 < u < u1), and from the start or to the end where a side
-    has no parts. Empty for a positive shown throughout."""
+    target's, u >= u0); the morphing positive strictly in between (u0 < u < u1: the end frames are the exact
+    positives). Empty for a positive shown throughout."""
     u0, u1 = piece["present"]
     start = plan.frame(0.0)
     if piece["side"] == "source":
@@ -246,8 +246,7 @@ def positive_switches(plan, piece):
     elif piece["side"] == "target":
         keys = ([(start, False)] if u0 > 0.0 else []) + [(plan.frame(u0), True)]
     else:
-        keys = [(start, True)] if u0 <= 0.0 else [(start, False), (next_frame(plan.frame(u0)), True)]
-        keys += [(plan.frame(u1), False)] if u1 < 1.0 else []
+        keys = [(start, False), (next_frame(plan.frame(u0)), True), (plan.frame(u1), False)]
     return [] if keys == [(start, True)] else keys
 
 

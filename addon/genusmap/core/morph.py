@@ -11,8 +11,9 @@ the phase. Where the strip cannot be drawn in without crossing the part's caps (
 the caps are pushed out of the way; where neither works, the part vanishes at the end of the phase without narrowing
 first. An opening part is the same backwards. Open, a part is the decomposition's own, so the first and last frames
 of a side with parts are that decomposition's exact reconstruction (its caps coincide with the positive's and the
-exact Booleans cut them away exactly); a side without parts starts or ends on the common mesh, which traces the
-source exactly and the target within the resolution.
+exact Booleans cut them away exactly). The first and the last frame are always the two decompositions' own exact
+positives with their parts: the common mesh traces the target only within the resolution, and its chords may cross
+each other where the target is thin or curved, so the morphing positive takes part only strictly between its ends.
 
 Why parts are not paired with each other (the seed pairs them and morphs N_i into N'_j): a part shares its caps with
 the positive, and its morph must move those caps exactly as the positive's morph moves them, or the difference
@@ -83,15 +84,15 @@ class MorphPiece:
 
     def is_present(self, u):
         """Whether the piece is part of the morph at time u: a part while open or closing (a source part before u1,
-        a target part after u0); the source's positive up to u1, the target's from u0, the morphing positive in
-        between (and at an end where the decomposition there has no parts, so that no exact positive is needed)."""
+        a target part after u0); the source's exact positive up to u1, the target's from u0, the morphing positive
+        strictly between."""
         u0, u1 = self.present
         if self.role == "positive":
             if self.side == "source":
                 return u <= u1
             if self.side == "target":
                 return u >= u0
-            return u0 < u < u1 or (u0 == 0.0 and u <= u0) or (u1 == 1.0 and u >= u1)
+            return u0 < u < u1
         if self.side == "source":
             return u0 <= u < u1
         return u0 < u <= u1
@@ -213,10 +214,11 @@ def ball(sphere, source, target, faces):
 
 
 def positive_pieces(correspondence, exact, a, b, path):
-    """The morphing positive (the common mesh with its source and target positions, morphing over [a, b], on the
-    "sphere" path through a round ball half-way) and, for a side that has parts, that side's own positive (exact,
-    no shape key), which the side's parts are combined with: the common mesh traces the source exactly but the
-    target only within the resolution, and the Booleans need the caps the parts share with the positive exactly."""
+    """The morphing positive (the common mesh with its source and target positions, morphing over (a, b), on the
+    "sphere" path through a round ball half-way) and each side's own positive (exact, no shape key), present at
+    the side's end and while its parts close or open, with which the parts are combined: the common mesh traces the
+    source exactly but the target only within the resolution, the Booleans need the caps the parts share with the
+    positive exactly, and an end frame should be its input itself."""
     F = np.ascontiguousarray(correspondence["faces"], dtype=np.int32).reshape(-1, 3)
     source = np.ascontiguousarray(correspondence["source"]).reshape(-1, 3)
     target = np.ascontiguousarray(correspondence["target"]).reshape(-1, 3)
@@ -227,10 +229,9 @@ def positive_pieces(correspondence, exact, a, b, path):
         morphing.ramp = (middle, b, 0.0, 1.0)
         morphing.via, morphing.via_name, morphing.via_ramp = ball(sphere, source, target, F), "Sphere", (a, middle, b)
     pieces = [morphing]
-    for side, (V, F), has_parts in zip(("source", "target"), exact, (a > 0.0, b < 1.0)):
-        if has_parts:
-            span = (0.0, a) if side == "source" else (b, 1.0)
-            pieces.append(MorphPiece(f"{side} positive", "positive", side, F, V, V, "", (0.0, 0.0, 0.0, 0.0), span))
+    for side, (V, F) in zip(("source", "target"), exact):
+        span = (0.0, a) if side == "source" else (b, 1.0)
+        pieces.append(MorphPiece(f"{side} positive", "positive", side, F, V, V, "", (0.0, 0.0, 0.0, 0.0), span))
     return pieces
 
 
@@ -289,8 +290,8 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     it does not narrow but vanishes open), ``caps_pushed`` and ``positive`` (a part: the positive piece it is
     combined with)). The first piece is the morphing positive (side "both": the common mesh, ``key`` its target
     shape; on the sphere path also ``via`` (the ball), ``via_name`` ("Sphere") and ``via_ramp`` (u0, um, u1: its
-    value 0 at u0, 1 at um, 0 at u1)); a side with parts adds its own exact positive (side "source" or "target",
-    present while its parts are), and each part names it. ``positives``: the two decompositions' own positives (V,
+    value 0 at u0, 1 at um, 0 at u1), present strictly inside its span); then each side's own exact positive
+    (side "source" or "target", present at its end and while its parts are), which each part names. ``positives``: the two decompositions' own positives (V,
     F); ``phases`` (a, b); ``times`` the u of each evaluated frame (``frames`` evenly spread, 0 for none) and
     ``frames`` their ``(V, F)`` with the Booleans applied (CGAL corefinement); ``metrics`` (``hausdorff_first`` and
     ``hausdorff_last``: of the first and last frame to source and target over their diagonals; ``source_genus,
@@ -334,8 +335,9 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     (rs, ps), (rt, pt) = decomposed
     A, B = mapped_surface(ps[0]), mapped_surface(pt[0])
     rows = landmark_rows(landmarks, decomposed, (len(VS), len(VT)))
+    alignment = module().sphere_alignment(*A, *B, ALIGNMENT_SAMPLES, ALIGNMENT_ITERATIONS)
     try:
-        corr = module().morph_correspondence(*A, *B, ALIGNMENT_SAMPLES, ALIGNMENT_ITERATIONS, resolution, -1, rows)
+        corr = module().morph_correspondence(*A, *B, alignment["rotation"], resolution, -1, rows)
     except RuntimeError as error:
         if "warp_to_landmarks" in str(error):
             raise ValueError(f"the landmarks cannot be met: {error}") from error
@@ -364,9 +366,9 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
 
     metrics = {"source_genus": int(rs["removal"]["genus"]), "target_genus": int(rt["removal"]["genus"]),
                "frames": per_frame,
-               "correspondence": {key: corr[key] for key in ("residual", "start", "inserted", "merged", "skipped",
-                                                             "edge_splits", "flips", "refined", "bijective",
-                                                             "min_det", "area_sum")}}
+               "correspondence": {key: corr[key] for key in ("inserted", "merged", "skipped", "edge_splits", "flips",
+                                                             "refined", "bijective", "min_det", "area_sum")}}
+    metrics["correspondence"].update({key: alignment[key] for key in ("residual", "start")})
     metrics["correspondence"]["vertices"] = len(pieces[0].basis)
     diag = float(np.linalg.norm(VT.max(axis=0) - VT.min(axis=0)))
     metrics["landmarks"] = landmark_check(landmarks, rows, corr, VT, diag)

@@ -21,6 +21,14 @@ using TriMesh = OpenMeshTriMesh;
 /// triangle of the common mesh is degenerate.
 constexpr double kSnap = 1e-10;
 
+/// det(a, b, c) of unit vectors carries a rounding error of a few 1e-16 whatever the triangle's size, so a triangle
+/// must clear this too to count as positive.
+constexpr double kDetFloor = 1e-15;
+
+/// Refinement splits no edge shorter than this on the sphere (and no face with one): below it the target's detail
+/// is finer than the sphere points resolve, and the splits would only make slivers.
+constexpr double kShortestSplit = 1e-7;
+
 Eigen::Vector3d vec(const TriMesh::Point& p) { return {p[0], p[1], p[2]}; }
 
 double triple(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
@@ -31,7 +39,7 @@ double triple(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::V
 /// a factor below 2) at least kSnap.
 bool clearly_positive(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const double scale = (b - a).norm() * (c - b).norm() * (a - c).norm();
-  return triple(a, b, c) > kSnap * scale;
+  return triple(a, b, c) > std::max(kSnap * scale, kDetFloor);
 }
 
 /// The common triangulation while points are inserted: the mesh on the sphere, per face the first surface's
@@ -123,6 +131,7 @@ class Overlay {
         const auto v0 = eh.v0(), v1 = eh.v1();
         if (!marked(dirty, v0) && !marked(dirty, v1)) continue;
         const Eigen::Vector3d mid = (vec(mesh_.point(v0)) + vec(mesh_.point(v1))).normalized();
+        if ((vec(mesh_.point(v0)) - vec(mesh_.point(v1))).norm() < kShortestSplit) continue;
         if ((target_at(mid) - 0.5 * (target(v0) + target(v1))).norm() > tolerance) long_edges.emplace_back(v0, v1);
       }
       std::vector<char> next(mesh_.n_vertices(), 0);
@@ -139,10 +148,14 @@ class Overlay {
         for (const auto fh : mesh_.faces()) {
           Eigen::Vector3d centre = Eigen::Vector3d::Zero(), chord = Eigen::Vector3d::Zero();
           bool touched = false;
-          for (const auto vh : mesh_.fv_range(fh)) {
+          double shortest = std::numeric_limits<double>::infinity();
+          for (const auto heh : mesh_.fh_range(fh)) {
+            const auto vh = heh.to();
             centre += vec(mesh_.point(vh)), chord += target(vh) / 3.0;
             touched = touched || marked(pending, vh);
+            shortest = std::min(shortest, (vec(mesh_.point(vh)) - vec(mesh_.point(heh.from()))).norm());
           }
+          if (shortest < kShortestSplit) continue;
           centre.normalize();
           if (touched && (target_at(centre) - chord).norm() > tolerance) wide_faces.emplace_back(fh, centre);
         }

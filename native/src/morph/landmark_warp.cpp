@@ -14,12 +14,12 @@ namespace genusmap {
 
 namespace {
 
-constexpr double kWidestBump = 1.0;     // chord length: a lone landmark's bump spans about a hemisphere
-constexpr double kBumpShare = 0.5;      // a bump's width over the chord to the nearest other landmark
-constexpr double kStepLipschitz = 0.5;  // each step's field stays below this Lipschitz bound
-constexpr double kArrived = 1e-13;      // radians: a landmark this close to its partner has arrived
-constexpr double kDistinct = 1e-9;      // chord: two landmarks closer than this are one point
-constexpr int kInverseIterations = 200;
+constexpr double kWidestBump = 1.0;      // chord length: a lone landmark's bump spans about a hemisphere
+constexpr double kBumpShare = 0.5;       // a bump's width over the chord to the nearest other landmark
+constexpr double kStepLipschitz = 0.5;   // each step's field stays below this Lipschitz bound
+constexpr double kArrived = 1e-13;       // radians: a landmark this close to its partner has arrived
+constexpr double kDistinct = 1e-9;       // chord: two landmarks closer than this are one point
+constexpr int kInverseIterations = 100;  // a contraction by 1/2 or better gains 1e-30 in 100
 
 /// The rotation vector (axis times angle) that carries unit a to unit b along their great circle.
 Eigen::Vector3d rotation_vector(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -120,11 +120,13 @@ Eigen::Vector3d SphereWarp::inverse(const Eigen::Vector3d& q) const {
   for (auto step = steps.rbegin(); step != steps.rend(); ++step) {
     // y with exp(omega(y)) y = x: y = exp(-omega(y)) x, a contraction in y for a Lipschitz bound below 1
     Eigen::Vector3d y = rotated(x, -step->field(x));
+    double last = std::numeric_limits<double>::infinity();
     for (int i = 0; i < kInverseIterations; ++i) {
       const Eigen::Vector3d next = rotated(x, -step->field(y));
       const double change = (next - y).norm();
       y = next;
-      if (change < 1e-16) break;
+      if (change < 1e-15 || change >= last) break;  // converged, or down to rounding
+      last = change;
     }
     x = y;
   }
