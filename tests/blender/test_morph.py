@@ -2,10 +2,13 @@
 """Bake Morph: eight (genus 2) into bob_small (genus 1, moved, turned and scaled: the morph works in world space).
 The baked collection is evaluated by Blender's own depsgraph at frames across the range and the evaluated mesh
 counted independently (V - E + F, closed, oriented, one shell); refusals and Esc add nothing; the morph command
-line writes a .blend with the collection and a PLY sequence."""
+line writes a .blend with the collection, a PLY sequence and rendered PNG frames; the glTF export is read back
+(its JSON chunk); landmarks come from gm_feature_<name> vertex groups."""
 
+import inspect
 import json
 import os
+import struct
 import tempfile
 import types
 import unittest
@@ -315,3 +318,316 @@ class BakeMorphTest(unittest.TestCase):
                 scene.frame_set(frame)
                 self.assertFalse(bpy.data.objects[f"{LABEL} {name}"].hide_viewport, frame)
                 self.assertEqual(evaluated_topology(bpy.data.objects[f"{LABEL} {name}"]), (genus, True, 1), frame)
+
+
+# ------------------------------------------------------------------------------------------ glTF, render, landmarks
+
+def glb_json(path):
+    """The JSON chunk of a .glb file, read here from its bytes: the 12-byte header (magic 'glTF', version 2, the
+    file's length), then the first chunk (length, type 'JSON', the text)."""
+    with open(path, "rb") as stream:
+        data = stream.read()
+    magic, version, length = struct.unpack_from("<4sII", data, 0)
+    if (magic, version, length) != (b"glTF", 2, len(data)):
+        raise AssertionError(f"{path}: not a glTF 2 binary of its length: {(magic, version, length, len(data))}")
+    chunk_length, chunk_type = struct.unpack_from("<I4s", data, 12)
+    if chunk_type != b"JSON":
+        raise AssertionError(f"{path}: the first chunk is {chunk_type!r}, not JSON")
+    return json.loads(data[20:20 + chunk_length].decode("utf-8"))
+
+
+def png_size(path):
+    """(width, height) from a PNG file's signature and IHDR chunk, read here from its bytes."""
+    with open(path, "rb") as stream:
+        head = stream.read(24)
+    if head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
+        raise AssertionError(f"{path}: no PNG signature and IHDR chunk")
+    return struct.unpack(">II", head[16:24])
+
+
+def view_state():
+    """What an export must leave as it was: the selected objects, the active object and collection, the frame."""
+    layer = bpy.context.view_layer
+    return (sorted(o.name for o in layer.objects if o.select_get()), layer.objects.active.name,
+            layer.active_layer_collection.name, bpy.context.scene.frame_current)
+
+
+def add_feature_group(obj, name, members):
+    """A vertex group ``gm_feature_<name>`` on ``obj`` with the [(vertex, weight)] members."""
+    group = obj.vertex_groups.new(name=f"gm_feature_{name}")
+    for vertex, weight in members:
+        group.add([vertex], weight, "REPLACE")
+    return group
+
+
+def extreme_vertex(obj, axis, sign):
+    """The index of the vertex of ``obj`` furthest along world ``axis`` (sign +1 / -1)."""
+    return int(np.argmax(sign * world_positions(obj)[:, axis]))
+
+
+class BakeMorphExportTest(unittest.TestCase):
+    def test_the_gltf_holds_the_pieces_as_morph_targets_and_their_animation(self):
+        source, target = open_pair()
+        before = view_state()
+        with tempfile.TemporaryDirectory() as folder:
+            path = os.path.join(folder, "morph.glb")
+            self.assertEqual(bpy.ops.object.genusmap_bake_morph(gltf_path=path), {"FINISHED"})
+            self.assertEqual(view_state(), before)  # the export left selection, active object, collection, frame
+            self.assertEqual(os.listdir(folder), ["morph.glb"])  # no temporary file left
+            gltf = glb_json(path)
+        top = bpy.data.collections[f"{LABEL} morph"]
+        # exactly the morph's objects (not the source and target), with their meshes as they are in Blender
+        self.assertEqual(sorted(n["name"] for n in gltf["nodes"]), sorted(o.name for o in top.all_objects))
+        meshes = {m["name"]: m for m in gltf["meshes"]}
+        for obj in top.all_objects:
+            with self.subTest(obj=obj.name):
+                mesh = meshes[obj.data.name]
+                keys = obj.data.shape_keys
+                names = [k.name for k in keys.key_blocks[1:]] if keys else []
+                for primitive in mesh["primitives"]:
+                    self.assertEqual(len(primitive.get("targets", [])), len(names))
+                    if names:
+                        self.assertIn("POSITION", primitive["targets"][0])
+                self.assertEqual(mesh.get("extras", {}).get("targetNames", []), names)
+        self.assertEqual(sum(len(p.get("targets", [])) > 0 for m in gltf["meshes"] for p in m["primitives"]), 4)
+        # one animation whose weights channels drive every node with shape keys, sampled over frames 1..FRAMES (the
+        # exporter's times are frame / fps)
+        self.assertEqual([a["name"] for a in gltf["animations"]], [f"{LABEL} morph"])
+        animation = gltf["animations"][0]
+        driven = {gltf["nodes"][c["target"]["node"]]["name"] for c in animation["channels"]
+                  if c["target"]["path"] == "weights"}
+        self.assertEqual(driven, {o.name for o in top.all_objects if o.data.shape_keys is not None})
+        times = [gltf["accessors"][s["input"]] for s in animation["samplers"]]
+        fps = bpy.context.scene.render.fps
+        self.assertAlmostEqual(min(t["min"][0] for t in times), 1 / fps, places=5)
+        self.assertAlmostEqual(max(t["max"][0] for t in times), FRAMES / fps, places=5)
+
+    def test_a_failing_gltf_export_adds_and_leaves_nothing(self):
+        source, target = open_pair()
+        morphs = module(".blender.morphs")
+        before, state = data_names(), view_state()
+        exporter = morphs.gltf_exporter
+
+        def failing_export(**options):  # stands in for Blender's exporter: half a file, then an error
+            with open(options["filepath"], "wb") as stream:
+                stream.write(b"glTF")
+            bpy.context.view_layer.objects.active = None  # and it changed the view on its way
+            raise RuntimeError("Error: disk full")
+
+        with tempfile.TemporaryDirectory() as folder:
+            path = os.path.join(folder, "morph.glb")
+            morphs.gltf_exporter = lambda: failing_export
+            try:
+                with self.assertRaises(RuntimeError) as raised:
+                    bpy.ops.object.genusmap_bake_morph(gltf_path=path)
+            finally:
+                morphs.gltf_exporter = exporter
+            self.assertIn("cannot write the glTF file", str(raised.exception))
+            self.assertIn("disk full", str(raised.exception))
+            self.assertEqual(os.listdir(folder), [])
+        self.assertEqual(data_names(), before)
+        self.assertEqual(view_state(), state)
+
+    def test_a_gltf_path_that_cannot_be_written_is_refused_before_the_morph(self):
+        open_pair()
+        before = data_names()
+        with tempfile.TemporaryDirectory() as folder:
+            for path, words in ((os.path.join(folder, "morph.fbx"), "must end in .glb"),
+                                (os.path.join(folder, "missing", "morph.glb"), "does not exist")):
+                with self.subTest(path=path), self.assertRaises(RuntimeError) as raised:
+                    bpy.ops.object.genusmap_bake_morph(gltf_path=path)
+                self.assertIn(words, str(raised.exception))
+        self.assertEqual(data_names(), before)
+
+    def test_the_morph_command_renders_frames_and_writes_a_gltf(self):
+        with tempfile.TemporaryDirectory() as folder:
+            out, frames, gltf = (os.path.join(folder, name) for name in ("morph.blend", "frames", "morph.glb"))
+            result = genusmap_cli("morph", os.path.join(OPTIONS.meshes, "eight.off"),
+                                  os.path.join(OPTIONS.meshes, "bob_small.ply"), "--frames", "3", "--out", out,
+                                  "--render", frames, "--gltf", gltf, "--json")
+            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+            report = json.loads(result.stdout)
+            self.assertEqual((report["render"], report["gltf"]), (frames, gltf))
+            self.assertEqual(sorted(os.listdir(frames)), [f"frame_{k:04d}.png" for k in range(1, 4)])
+            spreads = []
+            for k in range(1, 4):
+                path = os.path.join(frames, f"frame_{k:04d}.png")
+                self.assertEqual(png_size(path), (640, 480))
+                image = bpy.data.images.load(path)
+                try:
+                    self.assertEqual(tuple(image.size), (640, 480))
+                    channels = image.channels
+                    pixels = np.empty(640 * 480 * channels, dtype=np.float32)
+                    image.pixels.foreach_get(pixels)
+                finally:
+                    bpy.data.images.remove(image)
+                rgb = pixels.reshape(-1, channels)[:, :3]
+                spreads.append(float(rgb.std(axis=0).max()))
+                # the morph is in the picture: a good share of pixels differ from the background (the corner's)
+                background = rgb[0]
+                shown = np.abs(rgb - background).max(axis=1) > 0.05
+                self.assertGreater(shown.mean(), 0.01, f"frame {k}: only {shown.mean():.3%} of it is the morph")
+                self.assertLess(shown.mean(), 0.9, f"frame {k}: the morph fills {shown.mean():.3%} of it")
+            self.assertGreater(min(spreads), 0.02, spreads)
+            gltf_json = glb_json(gltf)
+            self.assertTrue(any("targets" in p for m in gltf_json["meshes"] for p in m["primitives"]))
+            self.assertTrue(any(c["target"]["path"] == "weights" for a in gltf_json["animations"]
+                                for c in a["channels"]))
+            # the .blend keeps the camera that framed it, rendering to the same files
+            bpy.ops.wm.open_mainfile(filepath=out, load_ui=False)
+            scene = bpy.context.scene
+            self.assertEqual(scene.camera.name, f"{LABEL} morph camera")
+            self.assertEqual(scene.render.filepath, os.path.join(frames, "frame_"))
+            self.assertEqual((scene.render.resolution_x, scene.render.resolution_y), (640, 480))
+
+            # Cycles (CPU, a sun) at a small size and few samples: the same files, an image that is not uniform
+            cycles = os.path.join(folder, "cycles")
+            result = genusmap_cli("morph", os.path.join(OPTIONS.meshes, "eight.off"),
+                                  os.path.join(OPTIONS.meshes, "bob_small.ply"), "--frames", "2", "--out",
+                                  os.path.join(folder, "cycles.blend"), "--render", cycles, "--render-engine",
+                                  "cycles", "--render-size", "160x120", "--render-samples", "4")
+            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+            self.assertEqual(sorted(os.listdir(cycles)), ["frame_0001.png", "frame_0002.png"])
+            image = bpy.data.images.load(os.path.join(cycles, "frame_0002.png"))
+            try:
+                self.assertEqual(tuple(image.size), (160, 120))
+                pixels = np.array(image.pixels[:], dtype=np.float32).reshape(-1, image.channels)[:, :3]
+            finally:
+                bpy.data.images.remove(image)
+            self.assertGreater(float(pixels.std(axis=0).max()), 0.02)
+            bpy.ops.wm.open_mainfile(filepath=os.path.join(folder, "cycles.blend"), load_ui=False)
+            self.assertEqual(bpy.context.scene.render.engine, "CYCLES")
+            self.assertEqual(sorted(o.type for o in bpy.context.scene.objects if o.type in {"CAMERA", "LIGHT"}),
+                             ["CAMERA", "LIGHT"])
+
+            refused = genusmap_cli("morph", os.path.join(OPTIONS.meshes, "eight.off"),
+                                   os.path.join(OPTIONS.meshes, "bob_small.ply"), "--out",
+                                   os.path.join(folder, "refused.blend"), "--render", frames, "--render-size", "640")
+            self.assertEqual(refused.returncode, 2, refused.stderr[-2000:])
+            self.assertIn("--render-size 640", refused.stderr)
+            self.assertFalse(os.path.exists(os.path.join(folder, "refused.blend")))
+
+
+class BakeMorphLandmarkTest(unittest.TestCase):
+    def test_landmarks_are_each_groups_heaviest_vertex(self):
+        source, target = open_pair()
+        morphs = module(".blender.morphs")
+        add_feature_group(source, "tip", [(5, 0.4), (9, 1.0), (2, 1.0)])  # a tie at 1.0: the lower index, 2
+        add_feature_group(target, "tip", [(30, 0.7), (31, 0.2)])
+        add_feature_group(source, "base", [(40, 1.0)])
+        add_feature_group(target, "base", [(12, 0.5)])
+        source.vertex_groups.new(name="Group")  # other groups count for nothing
+        plan = morphs.read_morph(source, target, 1, FRAMES)
+        self.assertEqual(plan.landmark_names, ["base", "tip"])
+        self.assertEqual(plan.landmarks.tolist(), [[40, 12], [2, 30]])
+        self.assertIsNone(morphs.read_morph(source, target, 1, FRAMES, use_landmarks=False).landmarks)
+
+    def test_groups_on_one_object_or_empty_are_skipped_with_a_warning(self):
+        source, target = open_pair()
+        add_feature_group(source, "tail", [(3, 1.0)])  # only on the source
+        add_feature_group(source, "ear", [])  # on both, empty on the target
+        add_feature_group(target, "ear", [])
+        stub = operator_stub(module(".ops.bake_morph").GENUSMAP_OT_bake_morph)
+        computed_modal_run(self, stub, bpy.context)  # no landmark left: the core morphs without
+        self.assertEqual(stub.modal(bpy.context, TICK), {"FINISHED"}, stub.reports)
+        warnings = [text for level, text in stub.reports if level == {"WARNING"}]
+        self.assertIn(f"{LABEL}: landmark 'ear' skipped: the vertex group 'gm_feature_ear' has no vertices on "
+                      "'eight' and 'bob_small'", warnings)
+        self.assertIn(f"{LABEL}: landmark 'tail' skipped: the vertex group 'gm_feature_tail' is on 'eight' but not "
+                      "on 'bob_small'", warnings)
+        self.assertIn(f"{LABEL} morph", bpy.data.collections)
+
+    def test_landmarks_are_met_at_the_last_frame(self):
+        if "landmarks" not in inspect.signature(module(".core.morph").morph).parameters:
+            self.skipTest("core.morph.morph does not take landmarks yet (being added to the core)")
+        source, target = open_pair()
+        ends = {}  # landmark -> (source vertex, target vertex): the two shapes' far ends along world x and z
+        for name, axis in (("east", 0), ("top", 2)):
+            ends[name] = (extreme_vertex(source, axis, 1), extreme_vertex(target, axis, 1))
+            add_feature_group(source, name, [(ends[name][0], 1.0)])
+            add_feature_group(target, name, [(ends[name][1], 1.0)])
+        self.assertEqual(bpy.ops.object.genusmap_bake_morph(), {"FINISHED"})
+        positive = bpy.data.objects[f"{LABEL} positive"]
+        location = np.array(positive.matrix_world)[:3, 3]
+        keys = positive.data.shape_keys.key_blocks
+        basis, final = (grab_array(keys[name].data, "co", np.float32, 3) + location for name in ("Basis", "Target"))
+        source_world, target_world = world_positions(source), world_positions(target)
+        diagonals = [np.linalg.norm(w.max(axis=0) - w.min(axis=0)) for w in (source_world, target_world)]
+        for name, (s, t) in ends.items():
+            with self.subTest(landmark=name):
+                # the common mesh keeps the source's landmark as a vertex, which the Target key puts on the
+                # target's landmark within 1e-6 of the diagonal (the issue's bound; float32 keys hold ~5e-8 here;
+                # without the landmarks this vertex ends about half a diagonal away)
+                nearest = int(np.argmin(np.linalg.norm(basis - source_world[s], axis=1)))
+                self.assertLess(np.linalg.norm(basis[nearest] - source_world[s]), 1e-6 * diagonals[0])
+                self.assertLess(np.linalg.norm(final[nearest] - target_world[t]), 1e-6 * diagonals[1])
+
+    def test_the_morph_command_meets_the_landmarks_of_a_file(self):
+        if "landmarks" not in inspect.signature(module(".core.morph").morph).parameters:
+            self.skipTest("core.morph.morph does not take landmarks yet (being added to the core)")
+        package = module("")
+        paths = [os.path.join(OPTIONS.meshes, name) for name in ("eight.off", "bob_small.ply")]
+        (VS, _), (VT, _) = (package.read_mesh(path) for path in paths)
+        pairs = [[int(np.argmax(VS[:, 0])), int(np.argmax(VT[:, 0]))], [int(np.argmin(VS[:, 2])),
+                                                                         int(np.argmin(VT[:, 2]))]]
+        with tempfile.TemporaryDirectory() as folder:
+            out, landmarks = os.path.join(folder, "morph.blend"), os.path.join(folder, "landmarks.json")
+            with open(landmarks, "w") as stream:
+                json.dump(pairs, stream)
+            result = genusmap_cli("morph", *paths, "--frames", "2", "--out", out, "--landmarks", landmarks, "--json")
+            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+            self.assertEqual(json.loads(result.stdout)["landmarks"], pairs)
+            bpy.ops.wm.open_mainfile(filepath=out, load_ui=False)
+        positive = bpy.data.objects[f"{LABEL} positive"]
+        keys = positive.data.shape_keys.key_blocks
+        basis, final = (grab_array(keys[name].data, "co", np.float32, 3) + np.array(positive.matrix_world)[:3, 3]
+                        for name in ("Basis", "Target"))
+        diagonal = np.linalg.norm(VT.max(axis=0) - VT.min(axis=0))
+        for s, t in pairs:  # the mesh files' vertices are world positions
+            nearest = int(np.argmin(np.linalg.norm(basis - VS[s], axis=1)))
+            self.assertLess(np.linalg.norm(final[nearest] - VT[t]), 1e-6 * diagonal, (s, t))
+
+    def test_the_morph_command_takes_the_landmark_groups_of_blend_inputs(self):
+        with tempfile.TemporaryDirectory() as folder:
+            inputs = []
+            for name, groups in (("eight", {"east": [(3, 1.0)], "tail": [(4, 1.0)]}),
+                                 ("bob_small", {"east": [(8, 1.0)]})):
+                obj = open_sample(name)
+                for group, members in groups.items():
+                    add_feature_group(obj, group, members)
+                inputs.append(os.path.join(folder, f"{name}.blend"))
+                bpy.ops.wm.save_as_mainfile(filepath=inputs[-1], copy=True)
+            result = genusmap_cli("morph", *inputs, "--frames", "2", "--out", os.path.join(folder, "morph.blend"),
+                                  "--json")
+            if "landmarks" not in inspect.signature(module(".core.morph").morph).parameters:
+                self.assertNotEqual(result.returncode, 0)  # a landmark the core cannot take yet is refused
+                self.assertIn("does not take landmarks yet", result.stderr)
+                return
+            self.assertEqual(result.returncode, 0, result.stderr[-2000:])
+            report = json.loads(result.stdout)
+            self.assertEqual((report["landmarks"], report["landmark_names"]), ([[3, 8]], ["east"]))
+            self.assertEqual(report["landmark_warnings"], ["landmark 'tail' skipped: the vertex group "
+                                                           "'gm_feature_tail' is on 'eight' but not on 'bob_small'"])
+
+    def test_the_morph_command_refuses_a_bad_landmark_file(self):
+        with tempfile.TemporaryDirectory() as folder:
+            out = os.path.join(folder, "morph.blend")
+            bob = package_mesh_vertices("bob_small.ply")
+            for name, text, words in (("shape.json", '{"nose": [1, 2]}', "expected a list"),
+                                      ("broken.json", "[[1, 2]", "broken.json: "),
+                                      ("range.json", f"[[0, 1], [2, {bob}]]", f"the target has no vertex {bob}")):
+                with self.subTest(file=name):
+                    path = os.path.join(folder, name)
+                    with open(path, "w") as stream:
+                        stream.write(text)
+                    result = genusmap_cli("morph", os.path.join(OPTIONS.meshes, "eight.off"),
+                                          os.path.join(OPTIONS.meshes, "bob_small.ply"), "--frames", "2", "--out",
+                                          out, "--landmarks", path)
+                    self.assertEqual(result.returncode, 1, result.stderr[-2000:])
+                    self.assertIn(words, result.stderr)
+                    self.assertFalse(os.path.exists(out))
+
+
+def package_mesh_vertices(name):
+    """How many vertices the shared mesh file ``name`` has as genusmap reads it."""
+    return len(module("").read_mesh(os.path.join(OPTIONS.meshes, name))[0])

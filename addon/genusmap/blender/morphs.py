@@ -4,7 +4,11 @@ in one step.
 
 ``read_morph`` reads the source and the target in world space (main thread), so that the morph goes from where the
 source is to where the target is; ``compute_morph`` (bpy-free, any thread) runs ``core.morph.morph``;
-``write_all`` adds every plan's collection (and its mesh sequence, if asked for) or raises having added nothing.
+``write_all`` adds every plan's collection (and its mesh sequence and glTF file, if asked for) or raises having
+added nothing.
+
+Landmarks: vertex groups ``gm_feature_<name>`` on both objects (``core.landmark_groups``), read by ``read_morph``
+in the numbering of the vertex arrays it reads (``mesh_io`` keeps the mesh's own vertex order and count).
 
 A morph's pieces (``core.morph``) become, in a collection ``<source> → <target> morph`` (every object at one
 location, the centre of the whole morph, with its vertices relative to it: float32 keeps its precision far from the
@@ -27,18 +31,25 @@ Switches are CONSTANT keyframes.
 
 Time u in [0, 1] maps linearly onto the frame range; "linear" easing is keyframe interpolation LINEAR, "ease" is
 SINE with EASE_IN_OUT, which is exactly the core's sine in/out per ramp.
+
+glTF (``write_gltf``): Blender's own exporter writes the morph collection's objects with their shape keys as morph
+targets and the keys' values as a sampled animation of the morph weights. glTF has no Booleans and no visibility
+animation, so a glTF holds the pieces, not the evaluated frames: the parts are separate meshes and the three
+positives are all shown.
 """
 
+import inspect
 import math
 import os
 import tempfile
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import bpy
 import numpy as np
 from mathutils import Matrix
 
+from ..core import landmark_groups
 from ..core import morph as morphing
 from ..core.report import plural
 from . import mesh_io, new_objects
@@ -47,6 +58,7 @@ ARROW = "\u2192"
 # Blender keyframe (interpolation, easing) of each of the core's easings.
 INTERPOLATION = {"linear": ("LINEAR", "AUTO"), "ease": ("SINE", "EASE_IN_OUT")}
 SEQUENCE_NAME = "frame_{:04d}.ply"  # one file per frame of the range, numbered by the frame
+GLTF_FORMATS = {".glb": "GLB", ".gltf": "GLTF_EMBEDDED"}  # the exporter's format of each extension (one file each)
 
 
 @dataclass
@@ -62,6 +74,10 @@ class MorphPlan:
     path: str = "linear"  # "linear", or "sphere": through a round ball half-way
     resolution: float = 0.001  # the fraction of the target's bounding-box diagonal the resampled target may stray
     sequence: str = None  # a folder for frame_NNNN.ply of every frame, or None
+    gltf: str = None  # a .glb / .gltf file for the pieces with their shape keys as morph targets, or None
+    landmarks: np.ndarray = None  # (k, 2) int64 (source vertex, target vertex), or None: the core aligns by itself
+    landmark_names: list = None  # the landmark name of each row of ``landmarks``
+    notes: list = field(default_factory=list)  # [(level, text)] found while reading (groups skipped), for the report
     result: dict = None  # the core.morph.morph result, once computed
     seconds: float = 0.0  # the computation's wall time
 
@@ -106,11 +122,55 @@ def check_sequence_folder(folder):
         raise ValueError(f"the mesh sequence folder '{folder}' is a file")
 
 
+def check_gltf_path(path):
+    """ValueError if the glTF file ``path`` (absolute) cannot be written: not .glb / .gltf, a folder, or in a folder
+    that does not exist."""
+    if not os.path.isabs(path):
+        raise ValueError(f"the glTF file '{path}' is relative; give an absolute path (or save the .blend first for a "
+                         "'//' path)")
+    extension = os.path.splitext(path)[1].lower()
+    if extension not in GLTF_FORMATS:
+        raise ValueError(f"the glTF file '{path}' must end in .glb (binary) or .gltf (JSON with the data embedded)")
+    if os.path.isdir(path):
+        raise ValueError(f"the glTF file '{path}' is a folder")
+    if not os.path.isdir(os.path.dirname(path)):
+        raise ValueError(f"the folder of the glTF file '{path}' does not exist")
+
+
+def feature_groups(obj):
+    """``{group name: [(vertex, weight)]}`` of the ``gm_feature_*`` vertex groups of the mesh object ``obj`` (object
+    mode: the weights are the mesh's). Visits every vertex's groups once, and only when there is such a group."""
+    wanted = {group.index: group.name for group in obj.vertex_groups
+              if landmark_groups.feature_name(group.name) is not None}
+    members = {name: [] for name in wanted.values()}
+    if wanted:
+        for vertex in obj.data.vertices:
+            for element in vertex.groups:
+                name = wanted.get(element.group)
+                if name is not None:
+                    members[name].append((vertex.index, element.weight))
+    return members
+
+
+def read_landmarks(source, target, source_arrays, target_arrays):
+    """``(pairs, names, notes)``: the landmarks of the objects' ``gm_feature_<name>`` groups (see
+    ``core.landmark_groups``), a warning note per group skipped. The indices are the mesh's vertex indices, which
+    are those of the arrays ``world_arrays`` read (``mesh_io`` reads every vertex in the mesh's order); checked."""
+    for obj, arrays in ((source, source_arrays), (target, target_arrays)):
+        if len(arrays[0]) != len(obj.data.vertices):
+            raise RuntimeError(f"'{obj.name}': read {len(arrays[0])} of {len(obj.data.vertices)} vertices; the "
+                               "landmarks' vertex indices would not match")
+    pairs, names, warnings = landmark_groups.landmark_pairs(feature_groups(source), feature_groups(target),
+                                                            source.name, target.name)
+    return pairs, names, [("WARNING", f"{morph_name(source.name, target.name)}: {text}") for text in warnings]
+
+
 def read_morph(source, target, frame_start, frame_end, easing="linear", path="linear", resolution=0.001,
-               sequence=None):
+               sequence=None, gltf=None, use_landmarks=True):
     """A plan for the morph of the mesh object ``source`` into ``target`` over the frame range (main thread, writes
-    nothing). Raises ValueError naming the problem: an object that is no mesh or has no faces, a frame range
-    without two frames, a sequence folder that is a file."""
+    nothing), with the landmarks of their ``gm_feature_<name>`` vertex groups when ``use_landmarks``. Raises
+    ValueError naming the problem: an object that is no mesh or has no faces, a frame range without two frames, a
+    sequence folder that is a file, a glTF path that cannot be written."""
     for obj in (source, target):
         if obj.type != "MESH":
             raise ValueError(f"object '{obj.name}' is a {obj.type.lower()}, not a mesh")
@@ -119,10 +179,22 @@ def read_morph(source, target, frame_start, frame_end, easing="linear", path="li
     check_frame_range(frame_start, frame_end)
     if sequence:
         check_sequence_folder(sequence)
+    if gltf:
+        check_gltf_path(gltf)
+    source_arrays, target_arrays = world_arrays(source), world_arrays(target)
+    pairs, names, notes = read_landmarks(source, target, source_arrays, target_arrays) if use_landmarks else \
+        (None, None, [])
     return MorphPlan(name=morph_name(source.name, target.name), source_name=source.name, target_name=target.name,
-                     source=world_arrays(source), target=world_arrays(target), frame_start=int(frame_start),
+                     source=source_arrays, target=target_arrays, frame_start=int(frame_start),
                      frame_end=int(frame_end), easing=easing, path=path, resolution=float(resolution),
-                     sequence=sequence or None)
+                     sequence=sequence or None, gltf=gltf or None,
+                     landmarks=pairs if pairs is not None and len(pairs) else None,
+                     landmark_names=names if pairs is not None and len(pairs) else None, notes=notes)
+
+
+def core_takes_landmarks():
+    """Whether ``core.morph.morph`` has the ``landmarks`` keyword (it is being added to the core)."""
+    return "landmarks" in inspect.signature(morphing.morph).parameters
 
 
 def compute_morph(plan, progress=None):
@@ -131,12 +203,21 @@ def compute_morph(plan, progress=None):
     written. Raises ValueError / RuntimeError naming the objects (an open, non-orientable or several-shell mesh, a
     decomposition or frame that fails); ``api.Cancelled`` when ``progress`` returns False."""
     frames = len(plan.frame_numbers) if plan.sequence else 2
+    options = {}
+    if plan.landmarks is not None and len(plan.landmarks):  # only then: the core may not have the keyword yet
+        if not core_takes_landmarks():
+            raise ValueError(f"{plan.name}: this genusmap's morph does not take landmarks yet; turn off Use "
+                             f"Landmarks (or rename the {landmark_groups.PREFIX}* vertex groups)")
+        options["landmarks"] = plan.landmarks
     clock = time.perf_counter()
     try:
         result = morphing.morph(plan.source, plan.target, frames=frames, resolution=plan.resolution,
-                                easing=plan.easing, path=plan.path, progress=progress)
+                                easing=plan.easing, path=plan.path, progress=progress, **options)
     except (ValueError, RuntimeError) as error:
-        raise type(error)(f"{plan.name}: {named_inputs(str(error), plan)}") from error
+        text = named_inputs(str(error), plan)
+        if options and plan.landmark_names:  # the core numbers the landmarks; say which is which
+            text += f" (landmarks in order: {', '.join(plan.landmark_names)})"
+        raise type(error)(f"{plan.name}: {text}") from error
     plan.seconds = time.perf_counter() - clock
     plan.result = result
     return result
@@ -418,21 +499,131 @@ def write_sequence(folder, frames, numbers):
     return written, remove
 
 
+# ------------------------------------------------------------------------------------------ glTF
+
+def gltf_exporter():
+    """Blender's glTF exporter operator, its bundled add-on (io_scene_gltf2) enabled for this session if it is not
+    (it is on in factory settings, but a user may have turned it off). RuntimeError if the build has none."""
+    if not hasattr(bpy.types, "EXPORT_SCENE_OT_gltf"):
+        import addon_utils
+
+        addon_utils.enable("io_scene_gltf2", default_set=False)
+        if not hasattr(bpy.types, "EXPORT_SCENE_OT_gltf"):
+            raise RuntimeError("Blender's glTF exporter (the add-on io_scene_gltf2) is not available")
+    return bpy.ops.export_scene.gltf
+
+
+def layer_collection_of(layer_collection, collection):
+    """The layer collection of ``collection`` under ``layer_collection`` (depth first), or None."""
+    if layer_collection.collection == collection:
+        return layer_collection
+    for child in layer_collection.children:
+        found = layer_collection_of(child, collection)
+        if found is not None:
+            return found
+    return None
+
+
+def set_frame_range(scene, start, end):
+    """Set the scene's frame range (in an order that Blender's clamping of start against end cannot undo)."""
+    scene.frame_end = max(scene.frame_end, start)
+    scene.frame_start = start
+    scene.frame_end = end
+
+
+def write_gltf(path, collection, animation_name, frame_range):
+    """Export the objects of ``collection`` (nested ones too) with Blender's exporter into the .glb / .gltf file
+    ``path``: their meshes without modifiers (glTF cannot express the Booleans), the shape keys as morph targets,
+    the keys' values sampled per frame of ``frame_range`` (start, end) into one animation ``animation_name``.
+
+    The exporter exports the active collection over the scene's frame range: this makes ``collection`` the active
+    one and ``frame_range`` the scene's for the export, and afterwards restores them, the selection, the active
+    object and the current frame. The file is written under a temporary name in its folder and renamed: on failure
+    (RuntimeError) no file is left, and a file there before is unchanged. Returns a function that removes the file
+    again."""
+    context = bpy.context
+    scene, view_layer = context.scene, context.view_layer
+    layer = layer_collection_of(view_layer.layer_collection, collection)
+    if layer is None:
+        raise RuntimeError(f"the collection '{collection.name}' is not in the view layer '{view_layer.name}'")
+    export = gltf_exporter()
+    extension = os.path.splitext(path)[1].lower()
+    selected = [obj for obj in view_layer.objects if obj.select_get()]
+    active, active_layer = view_layer.objects.active, view_layer.active_layer_collection
+    frame, subframe = scene.frame_current, scene.frame_subframe
+    scene_range = scene.frame_start, scene.frame_end
+    temporary = None
+    try:
+        handle, temporary = tempfile.mkstemp(prefix=f".{os.path.basename(path)}.", suffix=extension,
+                                             dir=os.path.dirname(path))
+        os.close(handle)
+        view_layer.active_layer_collection = layer
+        set_frame_range(scene, *frame_range)
+        result = export(filepath=temporary, check_existing=False, export_format=GLTF_FORMATS[extension],
+                        use_selection=False, use_visible=False, use_renderable=False, use_active_scene=True,
+                        use_active_collection=True, use_active_collection_with_nested=True,
+                        export_apply=False, export_morph=True, export_morph_normal=True, export_animations=True,
+                        export_frame_range=True, export_force_sampling=True, export_current_frame=False,
+                        export_nla_strips=False, export_nla_strips_merged_animation_name=animation_name,
+                        export_cameras=False, export_lights=False, will_save_settings=False)
+        if result != {"FINISHED"}:
+            raise RuntimeError(f"Blender's glTF exporter ended with {sorted(result)}")
+        os.chmod(temporary, 0o644)
+        os.replace(temporary, path)
+    except (RuntimeError, OSError) as error:
+        raise RuntimeError(f"cannot write the glTF file '{path}': {first_line(error)}") from error
+    finally:
+        if temporary is not None and os.path.exists(temporary):  # a failure's partial file (renamed if it worked)
+            os.unlink(temporary)
+        restore_view_state(view_layer, active_layer, selected, active)
+        set_frame_range(scene, *scene_range)
+        scene.frame_set(frame, subframe=subframe)
+
+    def remove():
+        if os.path.exists(path):
+            os.unlink(path)
+
+    return remove
+
+
+def restore_view_state(view_layer, active_layer, selected, active):
+    """Make ``active_layer`` the active collection, exactly the objects ``selected`` selected and ``active`` the
+    active object again (each only if it changed)."""
+    if view_layer.active_layer_collection != active_layer:
+        view_layer.active_layer_collection = active_layer
+    chosen = set(selected)
+    for obj in view_layer.objects:
+        if obj.select_get() != (obj in chosen):
+            obj.select_set(obj in chosen)
+    if view_layer.objects.active != active:
+        view_layer.objects.active = active
+
+
+def first_line(error):
+    """The first line of an error's text (Blender's operator errors carry a traceback after it)."""
+    text = str(error).strip()
+    return text.splitlines()[0] if text else type(error).__name__
+
+
 # ------------------------------------------------------------------------------------------ all plans, reports
 
 def write_all(plans, scene):
-    """Add every plan's collection (and write its mesh sequence), or raise having added nothing."""
+    """Add every plan's collection (and write its mesh sequence and its glTF file, the latter once the collection is
+    in the scene), or raise having added and written nothing."""
     for plan in plans:
         if plan.result is None:
             raise RuntimeError(f"{plan.name}: not computed yet")
     undo = []
     try:
         for plan in plans:
-            _, remove = write_morph(plan, scene)
+            collection, remove = write_morph(plan, scene)
             undo.append(remove)
             if plan.sequence:
                 _, remove = write_sequence(plan.sequence, plan.result["frames"], plan.frame_numbers)
                 undo.append(remove)
+            if plan.gltf:
+                undo.append(write_gltf(plan.gltf, collection, f"{plan.name} morph",
+                                       (plan.frame_start, plan.frame_end)))
     except BaseException:
         for remove in reversed(undo):
             remove()
@@ -484,6 +675,14 @@ def report_lines(plan):
     numbers = plan.frame_numbers if plan.sequence else [plan.frame_start, plan.frame_end]
     lines = [("INFO", summary_line(plan.result, plan.name, plan.frame_start, plan.frame_end, plan.seconds))]
     lines += frame_warnings(plan.result, plan.name, numbers)
+    if plan.landmarks is not None:
+        names = ", ".join(plan.landmark_names) if plan.landmark_names else ""
+        lines.append(("INFO", f"{plan.name}: {plural(len(plan.landmarks), 'landmark')} matched" +
+                      (f" ({names})" if names else "")))
+    lines += list(plan.notes)
     if plan.sequence:
         lines.append(("INFO", f"{plan.name}: wrote {plural(len(numbers), 'frame')} to {plan.sequence}"))
+    if plan.gltf:
+        lines.append(("INFO", f"{plan.name}: wrote the pieces with their shape keys as morph targets to {plan.gltf} "
+                              "(without the Booleans, which glTF cannot express)"))
     return lines

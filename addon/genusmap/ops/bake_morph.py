@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """Bake Morph: the active mesh object (the source) morphs into the other selected one (the target) over a frame
 range, genus n into genus m (Lee et al.): a collection with the morphing positive mesh, shape keys and keyframes, one
-object per handle part and Boolean modifiers; optionally every frame as a PLY file.
+object per handle part and Boolean modifiers; optionally every frame as a PLY file and the pieces as a glTF file;
+landmarks from vertex groups gm_feature_<name> on both objects.
 
 Follows ``job.JobOperator`` (plan, compute in a worker thread with progress and Esc, write all or nothing, report).
 """
@@ -84,6 +85,20 @@ part per handle that closes or opens, and Exact Boolean modifiers switched on an
         subtype="DIR_PATH",
         default="",
     )
+    gltf_path: bpy.props.StringProperty(
+        name="glTF File",
+        description="Also export the morph for game engines: a .glb or .gltf file with the pieces' shape keys as "
+        "morph targets and their animation (empty: none). glTF cannot express Booleans: the parts are separate "
+        "meshes and the positives are not switched, so the file holds the pieces, not the frames",
+        subtype="FILE_PATH",
+        default="",
+    )
+    use_landmarks: bpy.props.BoolProperty(
+        name="Use Landmarks",
+        description="Match vertex groups gm_feature_<name> of the same name on both objects (each group's vertex "
+        "of highest weight)",
+        default=True,
+    )
 
     run_name = "Bake Morph"
 
@@ -109,7 +124,9 @@ part per handle that closes or opens, and Exact Boolean modifiers switched on an
         layout.prop(self, "easing")
         layout.prop(self, "path")
         layout.prop(self, "resolution")
+        layout.prop(self, "use_landmarks")
         layout.prop(self, "sequence_folder")
+        layout.prop(self, "gltf_path")
 
     def frame_range(self, context):
         if self.use_scene_range:
@@ -120,15 +137,18 @@ part per handle that closes or opens, and Exact Boolean modifiers switched on an
         source, target, message = mesh_pair(context)
         if message is not None:
             return job.Planning(plans=[], failures=[message], objects=1)
-        sequence = bpy.path.abspath(self.sequence_folder) if self.sequence_folder.strip() else None
-        if sequence is not None and self.sequence_folder.startswith("//") and not bpy.data.filepath:
-            return job.Planning(plans=[], failures=["Bake Morph: the mesh sequence folder starts with '//' (beside "
-                                                    "the .blend), but the .blend is not saved yet: save it first or "
-                                                    "give an absolute folder"], objects=1)
+        paths = {}
+        for key, text, what in (("sequence", self.sequence_folder, "mesh sequence folder"),
+                                ("gltf", self.gltf_path, "glTF file")):
+            paths[key] = bpy.path.abspath(text) if text.strip() else None
+            if paths[key] is not None and text.startswith("//") and not bpy.data.filepath:
+                return job.Planning(plans=[], failures=[f"Bake Morph: the {what} starts with '//' (beside the "
+                                                        ".blend), but the .blend is not saved yet: save it first or "
+                                                        "give an absolute path"], objects=1)
         start, end = self.frame_range(context)
         return job.Planning.of_each([(source, target)], lambda pair: morphs.read_morph(
             *pair, start, end, easing=self.easing.lower(), path=self.path.lower(), resolution=self.resolution,
-            sequence=sequence))
+            use_landmarks=self.use_landmarks, **paths))
 
     @staticmethod
     def compute_plan(plan, progress):
