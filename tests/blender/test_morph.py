@@ -346,10 +346,11 @@ def png_size(path):
 
 
 def view_state():
-    """What an export must leave as it was: the selected objects, the active object and collection, the frame."""
-    layer = bpy.context.view_layer
+    """What an export must leave as it was: the selected objects, the active object and collection, the frame and
+    the frame range."""
+    layer, scene = bpy.context.view_layer, bpy.context.scene
     return (sorted(o.name for o in layer.objects if o.select_get()), layer.objects.active.name,
-            layer.active_layer_collection.name, bpy.context.scene.frame_current)
+            layer.active_layer_collection.name, scene.frame_current, scene.frame_start, scene.frame_end)
 
 
 def add_feature_group(obj, name, members):
@@ -408,7 +409,11 @@ class BakeMorphExportTest(unittest.TestCase):
         before, state = data_names(), view_state()
         exporter = morphs.gltf_exporter
 
+        exported = []
+
         def failing_export(**options):  # stands in for Blender's exporter: half a file, then an error
+            scene = bpy.context.scene
+            exported.append((bpy.context.collection.name, scene.frame_start, scene.frame_end))
             with open(options["filepath"], "wb") as stream:
                 stream.write(b"glTF")
             bpy.context.view_layer.objects.active = None  # and it changed the view on its way
@@ -419,9 +424,12 @@ class BakeMorphExportTest(unittest.TestCase):
             morphs.gltf_exporter = lambda: failing_export
             try:
                 with self.assertRaises(RuntimeError) as raised:
-                    bpy.ops.object.genusmap_bake_morph(gltf_path=path)
+                    bpy.ops.object.genusmap_bake_morph(gltf_path=path, use_scene_range=False, frame_start=2,
+                                                       frame_end=6)
             finally:
                 morphs.gltf_exporter = exporter
+            # the exporter saw the morph's collection active and the morph's own frame range as the scene's
+            self.assertEqual(exported, [(f"{LABEL} morph", 2, 6)])
             self.assertIn("cannot write the glTF file", str(raised.exception))
             self.assertIn("disk full", str(raised.exception))
             self.assertEqual(os.listdir(folder), [])
