@@ -163,6 +163,17 @@ TEST(CommonMesh, TracesTheFirstSurfaceExactlyAndTheSecondWithinTheTolerance) {
     }
   EXPECT_LT(source_error, 1e-12);
   EXPECT_LT(target_error, options.tolerance * diagonal * 1.0001);
+
+  // no slivers: in the source shape every triangle's height is a fair fraction of its longest edge (a sliver folds
+  // as soon as the morph moves its corners apart)
+  double thinnest = 1.0;
+  for (Eigen::Index f = 0; f < c.faces.rows(); ++f) {
+    const Eigen::Vector3d x0 = c.source.row(c.faces(f, 0)), x1 = c.source.row(c.faces(f, 1)),
+                          x2 = c.source.row(c.faces(f, 2));
+    const double longest = std::max({(x1 - x0).norm(), (x2 - x1).norm(), (x0 - x2).norm()});
+    thinnest = std::min(thinnest, (x1 - x0).cross(x2 - x0).norm() / (longest * longest));
+  }
+  EXPECT_GT(thinnest, 1e-4);
 }
 
 TEST(CommonMesh, WithoutRefinementHasBothVertexSetsAndNoMore) {

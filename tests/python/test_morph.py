@@ -286,3 +286,16 @@ def test_bad_landmarks_are_refused_with_the_reason(results, meshes):
     assert off_positive  # eight's tunnels have walls
     with pytest.raises(ValueError, match="wall of a handle"):
         genusmap.morph(eight, bob, frames=0, landmarks=[[off_positive[0], 0]])
+
+
+@pytest.mark.parametrize("source,target", [("rocker-arm.obj", "bob_small.ply"), ("bob_small.ply", "spot.obj")])
+def test_the_common_mesh_has_no_slivers(results, meshes, source, target):
+    # a sliver (height a tiny fraction of its longest edge) folds as soon as the morph moves its corners apart; in
+    # the source shape, which the common mesh subdivides, none is made (the target shape also carries the
+    # anisotropy of the target's sphere map)
+    positive = morph_of(results, meshes, source, target)["pieces"][0]
+    X = positive["basis"]
+    e = X[positive["faces"][:, [1, 2, 0]]] - X[positive["faces"]]
+    longest = np.linalg.norm(e, axis=2).max(axis=1)
+    height = np.linalg.norm(np.cross(e[:, 0], -e[:, 2]), axis=1) / longest
+    assert (height / longest).min() > 1e-6

@@ -21,9 +21,20 @@ using TriMesh = OpenMeshTriMesh;
 /// triangle of the common mesh is degenerate.
 constexpr double kSnap = 1e-10;
 
+/// A point of the second surface closer than this fraction of the local edge length to a corner is that corner, and
+/// closer than this fraction of an edge's length to the edge lies on the edge (moved onto it): a few per cent of an
+/// edge changes the correspondence by nothing visible and leaves no sliver triangles, which fold as soon as the morph
+/// moves their corners apart.
+constexpr double kRelativeSnap = 0.02;
+
 /// det(a, b, c) of unit vectors carries a rounding error of a few 1e-16 whatever the triangle's size, so a triangle
 /// must clear this too to count as positive.
 constexpr double kDetFloor = 1e-15;
+
+/// Refinement splits only where every new triangle's height is above this fraction of its longest edge: it adds
+/// vertices for the target's sake and may leave a chord straying rather than make a sliver or a needle, which folds
+/// once the morph moves its corners apart. (0: any clearly positive triangle will do.)
+constexpr double kRefineShape = 1e-3;
 
 /// Refinement splits no edge shorter than this on the sphere (and no face with one): below it the target's detail
 /// is finer than the sphere points resolve, and the splits would only make slivers.
@@ -40,6 +51,12 @@ double triple(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::V
 bool clearly_positive(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const double scale = (b - a).norm() * (c - b).norm() * (a - c).norm();
   return triple(a, b, c) > std::max(kSnap * scale, kDetFloor);
+}
+
+/// Positive and not thin: its height over its longest edge (det over the longest edge squared) above `share`.
+bool well_shaped(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double share) {
+  const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  return clearly_positive(a, b, c) && triple(a, b, c) > share * longest2;
 }
 
 /// The common triangulation while points are inserted: the mesh on the sphere, per face the first surface's
@@ -82,12 +99,14 @@ class Overlay {
   void insert(const Eigen::Vector3d& q, int vertex, const Eigen::Vector3d& target, CommonMesh& stats) {
     const TriMesh::FaceHandle face = containing_face(locate_a_.locate(q).face, q);
     // the corner q falls on, or else the edge q lies closest to (by the sine of its angle to the edge's great circle)
-    double closest_edge = std::numeric_limits<double>::infinity();
+    double closest_edge = std::numeric_limits<double>::infinity(), closest_length = 0.0, shortest = 1.0;
     TriMesh::HalfedgeHandle edge;
+    for (const auto heh : mesh_.fh_range(face))
+      shortest = std::min(shortest, (vec(mesh_.point(heh.from())) - vec(mesh_.point(heh.to()))).norm());
     for (const auto heh : mesh_.fh_range(face)) {
       const auto corner = heh.from();
       const Eigen::Vector3d p = vec(mesh_.point(corner));
-      if ((p - q).norm() < kSnap) {
+      if ((p - q).norm() < std::max(kSnap, kRelativeSnap * shortest)) {
         if (mesh_.property(target_vertex_, corner) < 0) {
           mesh_.property(target_vertex_, corner) = vertex;
           set_target(corner, target);
@@ -97,7 +116,22 @@ class Overlay {
       }
       const Eigen::Vector3d n = p.cross(vec(mesh_.point(heh.to())));
       const double sine = n.norm() > 0.0 ? std::abs(n.dot(q)) / n.norm() : 0.0;
-      if (sine < closest_edge) closest_edge = sine, edge = heh;
+      if (sine < closest_edge) {
+        closest_edge = sine, edge = heh;
+        closest_length = (p - vec(mesh_.point(heh.to()))).norm();
+      }
+    }
+    // near an edge (relative to its length): on the edge, so that no sliver triangle is left between q and the edge
+    if (closest_edge < kRelativeSnap * closest_length) {
+      const Eigen::Vector3d n =
+          vec(mesh_.point(mesh_.from_vertex_handle(edge))).cross(vec(mesh_.point(mesh_.to_vertex_handle(edge))));
+      const Eigen::Vector3d on_edge = (q - q.dot(n) / n.squaredNorm() * n).normalized();
+      if (edge_split_ok(mesh_.edge_handle(edge), on_edge)) {
+        split_edge(mesh_.edge_handle(edge), on_edge, vertex, target);
+        ++stats.edge_splits;
+        ++stats.inserted;
+        return;
+      }
     }
     if (closest_edge >= kSnap && face_split_ok(face, q)) {
       split_face(face, q, vertex, target);
@@ -141,7 +175,8 @@ class Overlay {
           const auto heh = mesh_.find_halfedge(v0, v1);
           if (!heh.is_valid()) continue;
           const Eigen::Vector3d mid = (vec(mesh_.point(v0)) + vec(mesh_.point(v1))).normalized();
-          if (edge_split_ok(mesh_.edge_handle(heh), mid)) split_edge(mesh_.edge_handle(heh), mid, -1, target_at(mid));
+          if (edge_split_ok(mesh_.edge_handle(heh), mid, kRefineShape))
+            split_edge(mesh_.edge_handle(heh), mid, -1, target_at(mid));
         }
       } else {
         std::vector<std::pair<TriMesh::FaceHandle, Eigen::Vector3d>> wide_faces;
@@ -163,7 +198,7 @@ class Overlay {
         std::fill(pending.begin(), pending.end(), 0);
         for (const auto& [fh, centre] : wide_faces) {
           if (mesh_.n_vertices() >= max_vertices) break;
-          if (face_split_ok(fh, centre)) split_face(fh, centre, -1, target_at(centre));
+          if (face_split_ok(fh, centre, kRefineShape)) split_face(fh, centre, -1, target_at(centre));
         }
       }
       next.resize(mesh_.n_vertices(), 1);  // the new vertices
@@ -230,22 +265,22 @@ class Overlay {
     return vh;
   }
 
-  /// Whether splitting the face at q leaves three clearly positive triangles.
-  bool face_split_ok(TriMesh::FaceHandle fh, const Eigen::Vector3d& q) const {
+  /// Whether splitting the face at q leaves three clearly positive triangles (no thinner than `shape`).
+  bool face_split_ok(TriMesh::FaceHandle fh, const Eigen::Vector3d& q, double shape = 0.0) const {
     std::array<Eigen::Vector3d, 3> p;
     int k = 0;
     for (const auto vh : mesh_.fv_range(fh)) p[static_cast<size_t>(k++)] = vec(mesh_.point(vh));
-    return clearly_positive(p[0], p[1], q) && clearly_positive(p[1], p[2], q) && clearly_positive(p[2], p[0], q);
+    return well_shaped(p[0], p[1], q, shape) && well_shaped(p[1], p[2], q, shape) && well_shaped(p[2], p[0], q, shape);
   }
 
-  /// Whether splitting the edge at q leaves four clearly positive triangles.
-  bool edge_split_ok(TriMesh::EdgeHandle eh, const Eigen::Vector3d& q) const {
+  /// Whether splitting the edge at q leaves four clearly positive triangles (no thinner than `shape`).
+  bool edge_split_ok(TriMesh::EdgeHandle eh, const Eigen::Vector3d& q, double shape = 0.0) const {
     for (int side = 0; side < 2; ++side) {
       const auto h = mesh_.halfedge_handle(eh, side);
       const Eigen::Vector3d u = vec(mesh_.point(mesh_.from_vertex_handle(h)));
       const Eigen::Vector3d v = vec(mesh_.point(mesh_.to_vertex_handle(h)));
       const Eigen::Vector3d w = vec(mesh_.point(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h))));
-      if (!clearly_positive(u, q, w) || !clearly_positive(q, v, w)) return false;
+      if (!well_shaped(u, q, w, shape) || !well_shaped(q, v, w, shape)) return false;
     }
     return true;
   }
