@@ -224,6 +224,23 @@ def test_a_closing_hole_narrows_before_it_vanishes(meshes):
     assert morphs.frame_topology(V, F)["genus"] == 0 and volume(V, F) > volumes[-1]
 
 
+def test_a_hole_whose_wall_cannot_be_drawn_in_is_squeezed_shut(results, meshes):
+    # rocker-arm's caps bulge towards each other, so its strip cannot be drawn in: the whole part is squeezed by one
+    # affine map instead (towards its axis, out along it), and the hole still narrows with the genus kept
+    result = morph_of(results, meshes, "rocker-arm.obj", "bob_small.ply")
+    part = next(p for p in result["pieces"] if p["role"] == "difference" and p["side"] == "source")
+    assert part["waist"] < 1.0 and part["caps_pushed"]
+    assert not native_module().self_intersects(np.ascontiguousarray(part["key"]), part["faces"])
+    a, _ = result["phases"]
+    volumes = []
+    for u in np.linspace(0.0, a, 6)[:-1]:
+        V, F = morphs.frame_at(result, u)
+        topology = morphs.frame_topology(V, F)
+        assert topology["genus"] == 1 and topology["shells"] == 1 and topology["manifold"], u
+        volumes.append(volume(V, F))
+    assert all(later > earlier for earlier, later in zip(volumes, volumes[1:]))
+
+
 @pytest.mark.parametrize("source,target,k", [("eight.off", "bob_small.ply", 8), ("spot.obj", "bob_small.ply", 12),
                                              ("bob_small.ply", "spot.obj", 6)])
 def test_landmarks_are_met_at_the_last_frame(results, meshes, source, target, k):

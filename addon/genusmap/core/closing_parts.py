@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """How a handle's part closes during a morph (core.morph): its strip (the tunnel's wall between the part's two rims)
 drawn in to an hourglass around the tunnel's axis while the rims stay on the positive, the caps staying or pushed
-out of the strip's way; the narrowest waist at which the part does not intersect itself.
+out of the strip's way; the narrowest waist at which the part does not intersect itself. A difference part whose
+strip cannot be drawn in (caps that bulge towards each other) is squeezed whole instead, by one affine map towards
+its axis and out along it, its caps leaving the solid: the hole narrows to a needle all the same.
 
 A part and its positive share the part's caps exactly (the decomposition gives them the same coordinates), so the
 caps are told by position; the rest of the part is its strip. bpy-free.
@@ -9,6 +11,7 @@ caps are told by position; the rest of the part is its strip. bpy-free.
 
 import numpy as np
 
+from . import api
 from .native import module
 
 PART_WAISTS = (0.02, 0.1, 0.3, 0.6)  # a closed part's strip, as a fraction of its open size (narrowest that fits)
@@ -149,12 +152,51 @@ def drawn_in(V, F, fixed, cap, phi, waist, push_caps, profile):
     return out
 
 
+def squeezed(V, F, fixed, cap, phi, waist):
+    """The part under one affine map: squeezed towards the line through its rims' centres to `waist` of its width,
+    and stretched along it so far that both caps leave the solid beyond the positive's caps (a difference part's
+    caps clear the domes they shared with the positive, whether those bulge out or in). An affine map, and every
+    blend of it with the identity, is a bijection of space, so the part never comes to intersect itself on the way.
+    None unless the strip has two rims."""
+    strip = F[~cap]
+    rim = np.unique(strip[fixed[strip]])
+    rims = (rim[phi[rim] < 0.5], rim[phi[rim] >= 0.5])
+    if min(len(r) for r in rims) == 0:
+        return None
+    c0, c1 = V[rims[0]].mean(axis=0), V[rims[1]].mean(axis=0)
+    length = float(np.linalg.norm(c1 - c0))
+    if not length > 0.0:
+        return None
+    axis, middle = (c1 - c0) / length, 0.5 * (c0 + c1)
+    d = V - middle
+    along = d @ axis
+    radial = d - np.outer(along, axis)
+    # How far out along the axis the caps must go. A squeezed cap point moves in by (1 - waist) of its distance from
+    # the axis and out by (stretch - 1) of its distance along it: it stays outside the positive's cap if that
+    # outward move beats the cap's slope times the inward one (steep caps near the rims need a long stretch), and
+    # beats the domes' depth (caps that bulge in, or out, from their rims' planes at +-length / 2).
+    caps = F[cap]
+    out_of_plane = np.abs(np.abs(along) - 0.5 * length)
+    dome = float(out_of_plane[np.unique(caps)].max())
+    edges = np.concatenate([caps[:, [0, 1]], caps[:, [1, 2]], caps[:, [2, 0]]])
+    width = np.linalg.norm(radial, axis=1)
+    d_width = np.abs(width[edges[:, 0]] - width[edges[:, 1]])
+    d_along = np.abs(np.abs(along[edges[:, 0]]) - np.abs(along[edges[:, 1]]))
+    slope = min(float((d_along / np.maximum(d_width, 1e-12 * length)).max()), 20.0)  # bounded: a cap edge along the axis
+    near = max(0.5 * length - dome, 0.1 * length)  # the smallest distance of a cap point from the middle
+    outward = max(dome + 0.05 * length, slope * (1.0 - waist) * float(width.max())) * 1.25
+    stretch = 1.0 + outward / near
+    return middle + waist * radial + np.outer(stretch * along, axis)
+
+
 def closing(V, F, fixed, cap, positive, union):
-    """How the part closes: (closed positions, waist, caps pushed) for the narrowest waist of PART_WAISTS at which,
+    """How the part closes: (closed positions, waist, caps moved) for the narrowest waist of PART_WAISTS at which,
     with the caps staying or pushed out and one of PART_PROFILES, the closed part and the one half-way there
     intersect themselves nowhere, and, with pushed caps (which leave the positive's caps and may touch its surface
     beyond the rims), the positive (V, F) united with (`union`) or less the part in both states is a solid (CGAL);
-    (V, 1.0, False) if none does or the strip has not two rims: the part then stays open until it vanishes."""
+    else, for a difference part, squeezed whole to the narrowest waist (``squeezed``) if the positive less it, a
+    tenth, half-way and all the way there, is one shell with the hole still through it; (V, 1.0, False) if none of
+    that works or the strip has not two rims: the part then stays open until it vanishes."""
     native = module()
     phi = strip_coordinate(V, F, fixed, cap)
     if phi is None:
@@ -162,6 +204,16 @@ def closing(V, F, fixed, cap, positive, union):
 
     def combines(states):
         return all(native.solid_combination(positive[0], positive[1], [(state, F, union)])["ok"] for state in states)
+
+    def keeps_the_hole(states):
+        for state in states:
+            out = native.solid_combination(positive[0], positive[1], [(state, F, False)])
+            if not out["ok"]:
+                return False
+            topology = api.analyze(np.asarray(out["V"]).reshape(-1, 3), np.asarray(out["F"]).reshape(-1, 3))
+            if topology["repairs"] or len(topology["components"]) != 1 or topology["genus"] != 1:
+                return False
+        return True
 
     for waist in PART_WAISTS:
         for push_caps in (False, True):
@@ -175,4 +227,8 @@ def closing(V, F, fixed, cap, positive, union):
                 if push_caps and not combines((half, closed)):
                     continue
                 return closed, waist, push_caps
+    if not union:
+        closed = squeezed(V, F, fixed, cap, phi, PART_WAISTS[0])
+        if closed is not None and keeps_the_hole([V + w * (closed - V) for w in (0.1, 0.5, 1.0)]):
+            return closed, PART_WAISTS[0], True
     return V, 1.0, False
