@@ -14,12 +14,13 @@ namespace genusmap {
 
 namespace {
 
-constexpr double kWidestBump = 1.0;      // chord length: a lone landmark's bump spans about a hemisphere
-constexpr double kBumpShare = 0.5;       // a bump's width over the chord to the nearest other landmark
-constexpr double kStepLipschitz = 0.5;   // each step's field stays below this Lipschitz bound
-constexpr double kArrived = 1e-13;       // radians: a landmark this close to its partner has arrived
-constexpr double kDistinct = 1e-9;       // chord: two landmarks closer than this are one point
-constexpr int kInverseIterations = 100;  // a contraction by 1/2 or better gains 1e-30 in 100
+constexpr double kWidestBump = 1.0;       // chord length: a lone landmark's bump spans about a hemisphere
+constexpr double kBumpShare = 0.5;        // a bump's width over the chord to the nearest other landmark
+constexpr double kStepLipschitz = 0.5;    // each step's field stays below this Lipschitz bound
+constexpr double kArrived = 1e-13;        // radians: a landmark this close to its partner has arrived
+constexpr double kDistinct = 1e-9;        // chord: two landmarks closer than this are one point
+constexpr double kNegligibleBump = 40.0;  // exp(-40) = 4e-18: a bump adds nothing this far out
+constexpr int kInverseIterations = 100;   // a contraction by 1/2 or better gains 1e-30 in 100
 
 /// The rotation vector (axis times angle) that carries unit a to unit b along their great circle.
 Eigen::Vector3d rotation_vector(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -96,8 +97,10 @@ SphereWarp::Step interpolating_step(const std::vector<Eigen::Vector3d>& c, const
 
 Eigen::Vector3d SphereWarp::Step::field(const Eigen::Vector3d& x) const {
   Eigen::Vector3d w = Eigen::Vector3d::Zero();
-  for (size_t j = 0; j < centres.size(); ++j)
-    w += std::exp(-(x - centres[j]).squaredNorm() / width2[j]) * coefficients[j];
+  for (size_t j = 0; j < centres.size(); ++j) {
+    const double e = (x - centres[j]).squaredNorm() / width2[j];
+    if (e < kNegligibleBump) w += std::exp(-e) * coefficients[j];
+  }
   return w;
 }
 
