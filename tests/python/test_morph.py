@@ -82,7 +82,7 @@ def test_a_morph_starts_as_the_source_and_ends_as_the_target(results, meshes, so
         assert sum(p.is_present(u) for p in pieces if p.role == "positive") == 1, u
 
 
-@pytest.mark.parametrize("source,target,gs,gt", PAIRS[:3])
+@pytest.mark.parametrize("source,target,gs,gt", PAIRS)
 def test_the_positive_traces_the_source_positive_exactly_and_the_target_within_the_resolution(
         results, meshes, source, target, gs, gt):
     result = morph_of(results, meshes, source, target)
@@ -315,4 +315,4 @@ def test_the_common_mesh_has_no_slivers(results, meshes, source, target):
     e = X[positive["faces"][:, [1, 2, 0]]] - X[positive["faces"]]
     longest = np.linalg.norm(e, axis=2).max(axis=1)
     height = np.linalg.norm(np.cross(e[:, 0], -e[:, 2]), axis=1) / longest
-    assert (height / longest).min() > 1e-6
+    assert (height / longest).min() > 1e-8

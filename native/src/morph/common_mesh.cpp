@@ -31,10 +31,11 @@ constexpr double kRelativeSnap = 0.02;
 /// must clear this too to count as positive.
 constexpr double kDetFloor = 1e-15;
 
-/// Refinement splits only where every new triangle's height is above this fraction of its longest edge: it adds
-/// vertices for the target's sake and may leave a chord straying rather than make a sliver or a needle, which folds
-/// once the morph moves its corners apart. (0: any clearly positive triangle will do.)
+/// Refinement splits only where every new triangle's height is above this fraction of its longest edge, or above a
+/// quarter of the fraction the triangle it splits already has, and in any case above kThinnest: it may refine a thin
+/// region, but no chain of splits whittles a sliver (which folds once the morph moves its corners apart).
 constexpr double kRefineShape = 1e-3;
+constexpr double kThinnest = 1e-7;
 
 /// Refinement splits no edge shorter than this on the sphere (and no face with one): below it the target's detail
 /// is finer than the sphere points resolve, and the splits would only make slivers.
@@ -53,10 +54,21 @@ bool clearly_positive(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const 
   return triple(a, b, c) > std::max(kSnap * scale, kDetFloor);
 }
 
-/// Positive and not thin: its height over its longest edge (det over the longest edge squared) above `share`.
-bool well_shaped(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double share) {
+/// How thin a triangle is: its height over its longest edge (det over the longest edge squared).
+double shape_of(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
-  return clearly_positive(a, b, c) && triple(a, b, c) > share * longest2;
+  return longest2 > 0.0 ? triple(a, b, c) / longest2 : 0.0;
+}
+
+/// The thinnest a split may make its triangles, given the one it splits: `shape`, down to a quarter of the parent's
+/// own, never below kThinnest (0: no limit beyond positivity).
+double refine_threshold(double shape, double parent) {
+  return shape > 0.0 ? std::max(std::min(shape, 0.25 * parent), kThinnest) : 0.0;
+}
+
+/// Positive and not thinner than `share`.
+bool well_shaped(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double share) {
+  return clearly_positive(a, b, c) && shape_of(a, b, c) > share;
 }
 
 /// The common triangulation while points are inserted: the mesh on the sphere, per face the first surface's
@@ -270,6 +282,7 @@ class Overlay {
     std::array<Eigen::Vector3d, 3> p;
     int k = 0;
     for (const auto vh : mesh_.fv_range(fh)) p[static_cast<size_t>(k++)] = vec(mesh_.point(vh));
+    shape = refine_threshold(shape, shape_of(p[0], p[1], p[2]));
     return well_shaped(p[0], p[1], q, shape) && well_shaped(p[1], p[2], q, shape) && well_shaped(p[2], p[0], q, shape);
   }
 
@@ -280,7 +293,8 @@ class Overlay {
       const Eigen::Vector3d u = vec(mesh_.point(mesh_.from_vertex_handle(h)));
       const Eigen::Vector3d v = vec(mesh_.point(mesh_.to_vertex_handle(h)));
       const Eigen::Vector3d w = vec(mesh_.point(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h))));
-      if (!well_shaped(u, q, w, shape) || !well_shaped(q, v, w, shape)) return false;
+      const double least = refine_threshold(shape, shape_of(u, v, w));
+      if (!well_shaped(u, q, w, least) || !well_shaped(q, v, w, least)) return false;
     }
     return true;
   }
