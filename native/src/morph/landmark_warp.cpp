@@ -15,7 +15,7 @@ namespace genusmap {
 namespace {
 
 constexpr double kWidestBump = 1.0;       // chord length: a lone landmark's bump spans about a hemisphere
-constexpr double kBumpShare = 0.5;        // a bump's width over the chord to the nearest other landmark
+constexpr double kBumpShare = 0.75;       // a bump's width over the chord to the nearest other landmark
 constexpr double kStepLipschitz = 0.5;    // each step's field stays below this Lipschitz bound
 constexpr double kArrived = 1e-13;        // radians: a landmark this close to its partner has arrived
 constexpr double kDistinct = 1e-9;        // chord: two landmarks closer than this are one point

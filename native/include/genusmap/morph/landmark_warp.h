@@ -5,8 +5,9 @@
 ///
 /// The correspondence becomes p -> rotation * W(p), with W a bijection of the sphere built for the landmarks: first
 /// the rotation that best carries the landmarks onto their partners (Kabsch; the shortest turn for one landmark),
-/// then the flow of smooth fields of small rotations, one Gaussian bump per landmark (its width a fraction of the
-/// chord to the nearest other landmark, so that the bumps barely overlap and the interpolation is well conditioned),
+/// then the flow of smooth fields of small rotations, one Gaussian bump per landmark (its width three quarters of
+/// the chord to the nearest other landmark: wide enough to spread the motion over the sphere, which the common mesh
+/// then needs fewer vertices to follow, narrow enough for a well-conditioned interpolation),
 /// solved so that each step moves every landmark the same fraction of its way along its great circle. A step is
 /// short enough that its field's Lipschitz bound L stays below 1/2, which makes the step injective on the sphere
 /// (|S(x) - S(y)| >= (1 - L)|x - y|), so W is a bijection by construction, whatever the triangles of either mesh look
