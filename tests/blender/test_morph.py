@@ -5,7 +5,6 @@ counted independently (V - E + F, closed, oriented, one shell); refusals and Esc
 line writes a .blend with the collection, a PLY sequence and rendered PNG frames; the glTF export is read back
 (its JSON chunk); landmarks come from gm_feature_<name> vertex groups."""
 
-import inspect
 import json
 import os
 import struct
@@ -546,8 +545,6 @@ class BakeMorphLandmarkTest(unittest.TestCase):
         self.assertIn(f"{LABEL} morph", bpy.data.collections)
 
     def test_landmarks_are_met_at_the_last_frame(self):
-        if "landmarks" not in inspect.signature(module(".core.morph").morph).parameters:
-            self.skipTest("core.morph.morph does not take landmarks yet (being added to the core)")
         source, target = open_pair()
         ends = {}  # landmark -> (source vertex, target vertex): the two shapes' far ends along world x and z
         for name, axis in (("east", 0), ("top", 2)):
@@ -571,8 +568,6 @@ class BakeMorphLandmarkTest(unittest.TestCase):
                 self.assertLess(np.linalg.norm(final[nearest] - target_world[t]), 1e-6 * diagonals[1])
 
     def test_the_morph_command_meets_the_landmarks_of_a_file(self):
-        if "landmarks" not in inspect.signature(module(".core.morph").morph).parameters:
-            self.skipTest("core.morph.morph does not take landmarks yet (being added to the core)")
         package = module("")
         paths = [os.path.join(OPTIONS.meshes, name) for name in ("eight.off", "bob_small.ply")]
         (VS, _), (VT, _) = (package.read_mesh(path) for path in paths)
@@ -607,10 +602,6 @@ class BakeMorphLandmarkTest(unittest.TestCase):
                 bpy.ops.wm.save_as_mainfile(filepath=inputs[-1], copy=True)
             result = genusmap_cli("morph", *inputs, "--frames", "2", "--out", os.path.join(folder, "morph.blend"),
                                   "--json")
-            if "landmarks" not in inspect.signature(module(".core.morph").morph).parameters:
-                self.assertNotEqual(result.returncode, 0)  # a landmark the core cannot take yet is refused
-                self.assertIn("does not take landmarks yet", result.stderr)
-                return
             self.assertEqual(result.returncode, 0, result.stderr[-2000:])
             report = json.loads(result.stdout)
             self.assertEqual((report["landmarks"], report["landmark_names"]), ([[3, 8]], ["east"]))
@@ -623,7 +614,7 @@ class BakeMorphLandmarkTest(unittest.TestCase):
             bob = package_mesh_vertices("bob_small.ply")
             for name, text, words in (("shape.json", '{"nose": [1, 2]}', "expected a list"),
                                       ("broken.json", "[[1, 2]", "broken.json: "),
-                                      ("range.json", f"[[0, 1], [2, {bob}]]", f"the target has no vertex {bob}")):
+                                      ("range.json", f"[[0, 1], [2, {bob}]]", f"target vertex {bob} is out of range")):
                 with self.subTest(file=name):
                     path = os.path.join(folder, name)
                     with open(path, "w") as stream:

@@ -7,7 +7,7 @@ import pytest
 
 import genusmap
 import shapes
-from morph_landmarks import positive_vertices, spread_landmarks
+from morph_landmarks import spread_landmarks
 from genusmap.core import morph as morphs
 from genusmap.core.native import module as native_module
 
@@ -290,13 +290,24 @@ def test_landmarks_on_a_generated_block_far_from_the_origin():
     assert result["metrics"]["landmarks"]["max_error"] <= 1e-6
 
 
+def test_landmark_pairs_are_checked_per_side():
+    assert morphs.landmark_pairs(np.array([[0, 9], [4, 0]]), 5, 10).tolist() == [[0, 9], [4, 0]]
+    with pytest.raises(ValueError, match=r"landmark 1: source vertex 5 is out of range \(the source has 5"):
+        morphs.landmark_pairs(np.array([[0, 9], [5, 0]]), 5, 10)
+    with pytest.raises(ValueError, match="landmark 0: target vertex 10 is out of range"):
+        morphs.landmark_pairs([[0, 10]], 5, 10)
+    with pytest.raises(ValueError, match="target vertex 3 is used by more than one landmark"):
+        morphs.landmark_pairs([[0, 3], [1, 3]], 5, 10)
+    assert morphs.landmark_pairs([], 5, 10).shape == (0, 2)
+
+
 def test_bad_landmarks_are_refused_with_the_reason(results, meshes):
     eight, bob = read(meshes, "eight.off"), read(meshes, "bob_small.ply")
     with pytest.raises(ValueError, match="out of range"):
         genusmap.morph(eight, bob, frames=0, landmarks=[[0, len(bob[0])]])
     with pytest.raises(ValueError, match="more than one landmark"):
         genusmap.morph(eight, bob, frames=0, landmarks=[[0, 1], [0, 2]])
-    with pytest.raises(ValueError, match=r"\(k,2\)"):
+    with pytest.raises(ValueError, match="shape"):
         genusmap.morph(eight, bob, frames=0, landmarks=[0, 1, 2])
     origin = genusmap.genus_n_sphere(*eight)["removal"]["positive_origin"]
     off_positive = sorted(set(range(len(eight[0]))) - set(origin[origin >= 0].tolist()))

@@ -67,11 +67,3 @@ def test_landmark_lists_parse_into_pairs():
 def test_bad_landmark_lists_are_refused(data, words):
     with pytest.raises(ValueError, match=words):
         lg.parse_landmark_pairs(data, "pairs.json")
-
-
-def test_vertex_range_is_checked_per_side():
-    lg.check_vertex_range(np.array([[0, 9], [4, 0]]), 5, 10)
-    with pytest.raises(ValueError, match=r"pair 1 \[5, 0\]: the source has no vertex 5 \(it has 5 vertices\)"):
-        lg.check_vertex_range(np.array([[0, 9], [5, 0]]), 5, 10)
-    with pytest.raises(ValueError, match="the target has no vertex 10"):
-        lg.check_vertex_range([[0, 10]], 5, 10)

@@ -38,8 +38,6 @@ animation, so a glTF holds the pieces, not the evaluated frames: the parts are s
 positives are all shown.
 """
 
-import inspect
-import math
 import os
 import tempfile
 import time
@@ -192,30 +190,19 @@ def read_morph(source, target, frame_start, frame_end, easing="linear", path="li
                      landmark_names=names if pairs is not None and len(pairs) else None, notes=notes)
 
 
-def core_takes_landmarks():
-    """Whether ``core.morph.morph`` has the ``landmarks`` keyword (it is being added to the core)."""
-    return "landmarks" in inspect.signature(morphing.morph).parameters
-
-
 def compute_morph(plan, progress=None):
     """Run ``core.morph.morph`` on a plan (bpy-free) and store the result: the first and last frames evaluated (their
     genus and distances to the inputs go into the report), or every frame of the range when a mesh sequence is
     written. Raises ValueError / RuntimeError naming the objects (an open, non-orientable or several-shell mesh, a
     decomposition or frame that fails); ``api.Cancelled`` when ``progress`` returns False."""
     frames = len(plan.frame_numbers) if plan.sequence else 2
-    options = {}
-    if plan.landmarks is not None and len(plan.landmarks):  # only then: the core may not have the keyword yet
-        if not core_takes_landmarks():
-            raise ValueError(f"{plan.name}: this genusmap's morph does not take landmarks yet; turn off Use "
-                             f"Landmarks (or rename the {landmark_groups.PREFIX}* vertex groups)")
-        options["landmarks"] = plan.landmarks
     clock = time.perf_counter()
     try:
         result = morphing.morph(plan.source, plan.target, frames=frames, resolution=plan.resolution,
-                                easing=plan.easing, path=plan.path, progress=progress, **options)
+                                easing=plan.easing, path=plan.path, progress=progress, landmarks=plan.landmarks)
     except (ValueError, RuntimeError) as error:
         text = named_inputs(str(error), plan)
-        if options and plan.landmark_names:  # the core numbers the landmarks; say which is which
+        if plan.landmark_names:  # the core numbers the landmarks; say which is which
             text += f" (landmarks in order: {', '.join(plan.landmark_names)})"
         raise type(error)(f"{plan.name}: {text}") from error
     plan.seconds = time.perf_counter() - clock
@@ -298,37 +285,18 @@ def keyframe_value(obj, key_block, points, plan):
     set_interpolation(obj.data.shape_keys, key_block.path_from_id("value"), interpolation, easing)
 
 
-def next_frame(frame):
-    """The first whole frame after ``frame``."""
-    return math.floor(frame) + 1
-
-
-def part_switches(plan, part):
-    """[(frame, on)] keyframes of a part's Boolean: a "source" part takes part for u0 <= u < u1 (on from the frame
-    of u0, off from the frame of u1), a "target" part for u0 < u <= u1 (off until the frame of u0, on from the next
-    whole frame)."""
-    u0, u1 = part["present"]
-    f0, f1 = plan.frame(u0), plan.frame(u1)
-    if part["side"] == "source":
-        keys = [(plan.frame(0.0), False), (f0, True)] if u0 > 0.0 else [(f0, True)]
-        return keys + ([(f1, False)] if u1 < 1.0 else [])
-    return [(f0, False), (next_frame(f0), True)] + ([(next_frame(f1), False)] if u1 < 1.0 else [])
-
-
-def positive_switches(plan, piece):
-    """[(frame, shown)] keyframes of a positive, shown when the core's piece is present (``MorphPiece.is_present``):
-    a side's own positive up to the end of its parts' phase (the source's, u <= u1) or from its start (the
-    target's, u >= u0); the morphing positive strictly in between (u0 < u < u1: the end frames are the exact
-    positives). Empty for a positive shown throughout."""
-    u0, u1 = piece["present"]
-    start = plan.frame(0.0)
-    if piece["side"] == "source":
-        keys = [(start, True)] + ([(next_frame(plan.frame(u1)), False)] if u1 < 1.0 else [])
-    elif piece["side"] == "target":
-        keys = ([(start, False)] if u0 > 0.0 else []) + [(plan.frame(u0), True)]
-    else:
-        keys = [(start, False), (next_frame(plan.frame(u0)), True), (plan.frame(u1), False)]
-    return [] if keys == [(start, True)] else keys
+def presence_switches(plan, piece):
+    """[(frame, on)] keyframes that switch with the core's piece (``MorphPiece.is_present``) at the plan's whole
+    frames: the first frame's state and each change; empty for a piece present throughout. Deriving them from the
+    core keeps Blender's frames exactly the core's, whatever spans and ends a piece has."""
+    present = morphing.piece_from_dict(piece).is_present
+    span = max(plan.frame_end - plan.frame_start, 1)
+    keys = []
+    for frame in plan.frame_numbers:
+        on = present((frame - plan.frame_start) / span)
+        if not keys or keys[-1][1] != on:
+            keys.append((frame, on))
+    return [] if keys == [(plan.frame_start, True)] else keys
 
 
 def keyframe_switch(owner, id_data, properties, keys, inverted=False):
@@ -357,7 +325,7 @@ def write_positive(added, plan, piece, collection, origin):
             via = new_objects.add_shape_key(obj, piece["via_name"], piece["via"] - origin)
             keyframe_value(obj, via, [(u0, 0.0), (um, 1.0), (u1, 0.0)], plan)
         added.note_actions(obj.data.shape_keys)
-    keyframe_switch(obj, obj, ("hide_viewport", "hide_render"), positive_switches(plan, piece), inverted=True)
+    keyframe_switch(obj, obj, ("hide_viewport", "hide_render"), presence_switches(plan, piece), inverted=True)
     added.note_actions(obj)
     return obj
 
@@ -405,7 +373,7 @@ def write_booleans(added, plan, positive, parts, negatives, origin):
         modifier.collection = collection
         modifier.solver = "EXACT"
         modifier.use_self = True
-        keyframe_switch(modifier, positive, ("show_viewport", "show_render"), part_switches(plan, members[0]))
+        keyframe_switch(modifier, positive, ("show_viewport", "show_render"), presence_switches(plan, members[0]))
     added.note_actions(positive)
 
 

@@ -11,8 +11,8 @@ caps are told by position; the rest of the part is its strip. bpy-free.
 
 import numpy as np
 
-from . import api
 from .native import module
+from .sphere_pieces import frame_topology
 
 PART_WAISTS = (0.02, 0.1, 0.3, 0.6)  # a closed part's strip, as a fraction of its open size (narrowest that fits)
 PART_RINGS = 8  # levels of the strip coordinate whose centres a closing strip is drawn towards
@@ -51,7 +51,7 @@ def strip_coordinate(V, F, fixed, cap):
     """A harmonic coordinate along the strip: 0 on one rim, 1 on the other (uniform weights, Jacobi iterations: a
     strip has a few hundred vertices). None unless the strip's fixed vertices form exactly two rims."""
     strip = F[~cap]
-    edges = np.concatenate([strip[:, [0, 1]], strip[:, [1, 2]], strip[:, [2, 0]]])
+    edges = face_edges(strip)
     rim_edges = edges[fixed[edges].all(axis=1)]
     label = np.arange(len(V))
     for _ in range(len(V)):  # components of the rim-edge graph by label propagation
@@ -92,18 +92,34 @@ def face_components(F):
         label = new
 
 
+def face_edges(F):
+    """The three edges of every face, (3m, 2)."""
+    return np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+
+
+def rims_of(V, F, fixed, cap, phi):
+    """The strip's two rims (vertex arrays, the rim at phi = 0 first) and their centres, or None unless both have
+    vertices."""
+    strip = F[~cap]
+    rim = np.unique(strip[fixed[strip]])
+    rims = (rim[phi[rim] < 0.5], rim[phi[rim] >= 0.5])
+    if min(len(r) for r in rims) == 0:
+        return None
+    return rims, [V[r].mean(axis=0) for r in rims]
+
+
 def caps_pushed_out(V, F, fixed, cap, phi):
     """The part's cap vertices moved out of the slab between the caps, along the line between the rims' centres: a
     cap's part that bulges towards the other cap is mirrored outwards, and every cap vertex is pushed out by a dome
     from 0 at its rim to a quarter of the rims' distance at the axis. The rims stay. Returns the new positions, or
     None unless the caps are two pieces, one on each rim."""
     out = V.copy()
-    strip = F[~cap]
-    rim = np.unique(strip[fixed[strip]])
+    found = rims_of(V, F, fixed, cap, phi)
+    if found is None:
+        return None
+    rims, centre = found
     on_rim = np.zeros(len(V), dtype=bool)
-    on_rim[rim] = True
-    rims = (rim[phi[rim] < 0.5], rim[phi[rim] >= 0.5])
-    centre = [V[r].mean(axis=0) for r in rims]
+    on_rim[np.concatenate(rims)] = True
     gap = np.linalg.norm(centre[1] - centre[0])
     caps = F[cap]
     label = face_components(caps)
@@ -158,12 +174,10 @@ def squeezed(V, F, fixed, cap, phi, waist):
     caps clear the domes they shared with the positive, whether those bulge out or in). An affine map, and every
     blend of it with the identity, is a bijection of space, so the part never comes to intersect itself on the way.
     None unless the strip has two rims."""
-    strip = F[~cap]
-    rim = np.unique(strip[fixed[strip]])
-    rims = (rim[phi[rim] < 0.5], rim[phi[rim] >= 0.5])
-    if min(len(r) for r in rims) == 0:
+    found = rims_of(V, F, fixed, cap, phi)
+    if found is None:
         return None
-    c0, c1 = V[rims[0]].mean(axis=0), V[rims[1]].mean(axis=0)
+    c0, c1 = found[1]
     length = float(np.linalg.norm(c1 - c0))
     if not length > 0.0:
         return None
@@ -178,11 +192,12 @@ def squeezed(V, F, fixed, cap, phi, waist):
     caps = F[cap]
     out_of_plane = np.abs(np.abs(along) - 0.5 * length)
     dome = float(out_of_plane[np.unique(caps)].max())
-    edges = np.concatenate([caps[:, [0, 1]], caps[:, [1, 2]], caps[:, [2, 0]]])
+    edges = face_edges(caps)
     width = np.linalg.norm(radial, axis=1)
     d_width = np.abs(width[edges[:, 0]] - width[edges[:, 1]])
     d_along = np.abs(np.abs(along[edges[:, 0]]) - np.abs(along[edges[:, 1]]))
-    slope = min(float((d_along / np.maximum(d_width, 1e-12 * length)).max()), 20.0)  # bounded: a cap edge along the axis
+    # bounded: a cap edge along the axis would ask for an endless stretch
+    slope = min(float((d_along / np.maximum(d_width, 1e-12 * length)).max()), 20.0)
     near = max(0.5 * length - dome, 0.1 * length)  # the smallest distance of a cap point from the middle
     outward = max(dome + 0.05 * length, slope * (1.0 - waist) * float(width.max())) * 1.25
     stretch = 1.0 + outward / near
@@ -210,8 +225,8 @@ def closing(V, F, fixed, cap, positive, union):
             out = native.solid_combination(positive[0], positive[1], [(state, F, False)])
             if not out["ok"]:
                 return False
-            topology = api.analyze(np.asarray(out["V"]).reshape(-1, 3), np.asarray(out["F"]).reshape(-1, 3))
-            if topology["repairs"] or len(topology["components"]) != 1 or topology["genus"] != 1:
+            topology = frame_topology(np.asarray(out["V"]).reshape(-1, 3), np.asarray(out["F"]).reshape(-1, 3))
+            if not topology["manifold"] or topology["shells"] != 1 or topology["genus"] != 1:
                 return False
         return True
 

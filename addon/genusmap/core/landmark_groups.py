@@ -86,12 +86,3 @@ def parse_landmark_pairs(data, what="landmarks"):
             raise ValueError(f"{what}: entry {index} {pair!r} has a negative vertex index")
         rows.append(pair)
     return np.array(rows, dtype=np.int64).reshape(-1, 2)
-
-
-def check_vertex_range(pairs, source_count, target_count, what="landmarks"):
-    """ValueError naming ``what`` when a pair's vertex is not a vertex of its mesh (``*_count`` vertices)."""
-    for index, (s, t) in enumerate(np.asarray(pairs).reshape(-1, 2).tolist()):
-        for vertex, count, side in ((s, source_count, "source"), (t, target_count, "target")):
-            if not 0 <= vertex < count:
-                raise ValueError(f"{what}: pair {index} [{s}, {t}]: the {side} has no vertex {vertex} (it has "
-                                 f"{count} vertices)")

@@ -9,11 +9,11 @@ in to an hourglass while its rims stay on the positive: the hole narrows, the po
 longer covers near the wall) becoming the membrane that grows in from the wall, and the part vanishes at the end of
 the phase. Where the strip cannot be drawn in without crossing the part's caps (caps that bulge towards each other),
 the caps are pushed out of the way; where neither works, the part vanishes at the end of the phase without narrowing
-first. An opening part is the same backwards. Open, a part is the decomposition's own, so the first and last frames
-of a side with parts are that decomposition's exact reconstruction (its caps coincide with the positive's and the
-exact Booleans cut them away exactly). The first and the last frame are always the two decompositions' own exact
-positives with their parts: the common mesh traces the target only within the resolution, and its chords may cross
-each other where the target is thin or curved, so the morphing positive takes part only strictly between its ends.
+first. An opening part is the same backwards. The first and the last frame are the two decompositions' own exact
+positives with their parts, open as the decompositions made them (a part's caps coincide with its positive's, and
+the exact Booleans cut them away exactly): the common mesh traces the target only within the resolution, and its
+chords may cross each other where the target is thin or curved, so the morphing positive takes part only strictly
+between the ends.
 
 Why parts are not paired with each other (the seed pairs them and morphs N_i into N'_j): a part shares its caps with
 the positive, and its morph must move those caps exactly as the positive's morph moves them, or the difference
@@ -36,6 +36,7 @@ from . import api
 from . import arrays
 from . import sphere_pieces
 from .closing_parts import closing, on_positive, with_free_strip
+from .sphere_pieces import frame_topology
 from .native import module
 
 EASINGS = ("linear", "ease")
@@ -250,14 +251,6 @@ def evaluate_frame(pieces, u, easing):
     return np.asarray(out["V"]).reshape(-1, 3), np.asarray(out["F"], dtype=np.int32).reshape(-1, 3)
 
 
-def frame_topology(V, F):
-    """Closed, manifold (nothing to repair), shells and genus of a frame (``api.analyze``)."""
-    report = api.analyze(V, F)
-    return {"closed": bool(report["closed"]), "manifold": not report["repairs"], "shells": len(report["components"]),
-            "genus": int(report["genus"]), "orientable": bool(report["orientable"]),
-            "repairs": [r.get("kind", str(r)) if isinstance(r, dict) else str(r) for r in report["repairs"]]}
-
-
 def relative_hausdorff(VA, FA, VB, FB):
     """Symmetric sampled Hausdorff distance over the bounding-box diagonal of (VB, FB)."""
     diag = float(np.linalg.norm(VB.max(axis=0) - VB.min(axis=0)))
@@ -280,8 +273,8 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     inflates into a round ball half-way and deflates into the target: shapes far apart in pose or size do not pass
     through a collapsed in-between). ``landmarks``: an optional (k,2) array of (source vertex, target vertex) pairs
     that must correspond: the source's sphere is turned and warped (the flow of a smooth field, a bijection of
-    the sphere by construction) so that each source landmark's vertex morphs exactly onto its target vertex; the vertices must lie on the positives (not on
-    the wall of a handle's tunnel).
+    the sphere by construction) so that each source landmark's vertex morphs exactly onto its target vertex; the
+    vertices must lie on the positives (not on the wall of a handle's tunnel).
 
     Returns a dict: ``pieces``, in the order of their Booleans after the positives (per piece ``name, role``
     ("positive", "difference" or "union"), ``side``, ``faces`` (m,3), ``basis`` and ``key`` (n,3) positions and
@@ -291,17 +284,18 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     combined with)). The first piece is the morphing positive (side "both": the common mesh, ``key`` its target
     shape; on the sphere path also ``via`` (the ball), ``via_name`` ("Sphere") and ``via_ramp`` (u0, um, u1: its
     value 0 at u0, 1 at um, 0 at u1), present strictly inside its span); then each side's own exact positive
-    (side "source" or "target", present at its end and while its parts are), which each part names. ``positives``: the two decompositions' own positives (V,
-    F); ``phases`` (a, b); ``times`` the u of each evaluated frame (``frames`` evenly spread, 0 for none) and
-    ``frames`` their ``(V, F)`` with the Booleans applied (CGAL corefinement); ``metrics`` (``hausdorff_first`` and
-    ``hausdorff_last``: of the first and last frame to source and target over their diagonals; ``source_genus,
+    (side "source" or "target", present at its end and while its parts are), which each part names. ``positives``:
+    the two decompositions' own positives (V, F); ``phases`` (a, b); ``times`` the u of each evaluated frame
+    (``frames`` evenly spread, 0 for none) and ``frames`` their ``(V, F)`` with the Booleans applied (CGAL
+    corefinement); ``metrics`` (``hausdorff_first`` and ``hausdorff_last``: of the first and last frame to source and target over their diagonals; ``source_genus,
     target_genus``; per frame ``genus, shells, closed, manifold``; ``correspondence``: the alignment's residual and
     start and the common mesh's vertices, insertions, refinements and certificate; ``landmarks``: ``count``,
     per landmark the common mesh's ``vertices`` and ``errors`` (its end position from the target's landmark vertex
     over the target's diagonal), ``max_error``, and the warp's ``steps``, ``largest_move`` (radians) and
     ``worst_inverse`` (its inverse's error at the landmarks)); ``timings``.
     ``progress(fraction, stage)`` may return False to cancel (``Cancelled``). Raises ValueError for bad arrays, open
-    or non-orientable meshes or more than one shell; RuntimeError when a decomposition or a frame's Booleans fail.
+    or non-orientable meshes, more than one shell or landmarks that cannot be met; RuntimeError when a
+    decomposition or a frame's Booleans fail.
     """
     timings = {}
     frames = arrays.int_option("frames", frames, 0, 10_000)
@@ -336,12 +330,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     A, B = mapped_surface(ps[0]), mapped_surface(pt[0])
     rows = landmark_rows(landmarks, decomposed, (len(VS), len(VT)))
     alignment = module().sphere_alignment(*A, *B, ALIGNMENT_SAMPLES, ALIGNMENT_ITERATIONS)
-    try:
-        corr = module().morph_correspondence(*A, *B, alignment["rotation"], resolution, -1, rows)
-    except RuntimeError as error:
-        if "warp_to_landmarks" in str(error):
-            raise ValueError(f"the landmarks cannot be met: {error}") from error
-        raise
+    corr = module().morph_correspondence(*A, *B, alignment["rotation"], resolution, -1, rows)
     timings["correspondence"] = time.perf_counter() - clock
     if not corr["bijective"]:
         raise RuntimeError("the common mesh of the two positives is not a bijection of the sphere")
@@ -385,12 +374,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
 
 def landmark_pairs(landmarks, source_count, target_count):
     """(k,2) int32 (source vertex, target vertex) pairs, each vertex in range and used once on its side."""
-    arr = np.asarray(landmarks)
-    if arr.size == 0:
-        return np.zeros((0, 2), dtype=np.int32)
-    if arr.dtype.kind not in "iu" or arr.ndim != 2 or arr.shape[1] != 2:
-        raise ValueError(f"landmarks must be a (k,2) integer array of (source vertex, target vertex) pairs, got "
-                         f"shape {arr.shape} and dtype {arr.dtype}")
+    arr = arrays.index_array(landmarks, 2, "landmarks")
     for side, (name, count) in enumerate((("source", source_count), ("target", target_count))):
         column = arr[:, side]
         bad = np.flatnonzero((column < 0) | (column >= count))
@@ -401,7 +385,7 @@ def landmark_pairs(landmarks, source_count, target_count):
         if (counts > 1).any():
             vertex = int(values[np.argmax(counts > 1)])
             raise ValueError(f"landmarks: {name} vertex {vertex} is used by more than one landmark")
-    return np.ascontiguousarray(arr, dtype=np.int32)
+    return arr
 
 
 def frame_at(result, u):

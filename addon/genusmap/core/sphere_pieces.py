@@ -28,6 +28,14 @@ def genus(V, F):
     return int(sum(c["genus"] for c in api.analyze(V, F)["components"] if c["orientable"]))
 
 
+def frame_topology(V, F):
+    """Closed, manifold (nothing to repair), shells and genus of a solid, e.g. a morph's frame (``api.analyze``)."""
+    report = api.analyze(V, F)
+    return {"closed": bool(report["closed"]), "manifold": not report["repairs"], "shells": len(report["components"]),
+            "genus": int(report["genus"]), "orientable": bool(report["orientable"]),
+            "repairs": [r.get("kind", str(r)) if isinstance(r, dict) else str(r) for r in report["repairs"]]}
+
+
 def genus_n_pieces(V, F, name, mode="conformal", iterations=None, progress=None):
     """``api.genus_n_sphere`` of ``V``, ``F`` and its pieces with their shape key positions: ``(result, pieces)``,
     the positive first. Raises ValueError / RuntimeError naming ``name`` when a handle cannot be removed, the

@@ -151,30 +151,26 @@ LandmarkWarp warp_to_landmarks(const MappedSurface& a, const MappedSurface& b, c
   const std::vector<Eigen::Vector3d> start = here;
   out.warp.turn = landmark_turn(here, goal);
   for (Eigen::Vector3d& c : here) c = (out.warp.turn * c).normalized();
-  for (size_t i = 0; i < here.size(); ++i)
-    out.largest_move = std::max(out.largest_move, rotation_vector(here[i], goal[i]).norm());
-
   auto left = [&] {
     double most = 0.0;
     for (size_t i = 0; i < here.size(); ++i) most = std::max(most, rotation_vector(here[i], goal[i]).norm());
     return most;
   };
+  out.largest_move = left();
   while (left() > kArrived) {
     if (static_cast<int>(out.warp.steps.size()) >= options.max_steps)
-      throw std::runtime_error("warp_to_landmarks: the landmarks are not reached after " +
-                               std::to_string(options.max_steps) +
-                               " flow steps (landmarks far out of order between the two shapes, or very close "
-                               "together on one and far apart on the other)");
+      throw std::invalid_argument("warp_to_landmarks: the landmarks are not reached after " +
+                                  std::to_string(options.max_steps) +
+                                  " flow steps (landmarks far out of order between the two shapes, or very close "
+                                  "together on one and far apart on the other)");
     std::vector<Eigen::Vector3d> whole(here.size());
     for (size_t i = 0; i < here.size(); ++i) whole[i] = rotation_vector(here[i], goal[i]);
     SphereWarp::Step step = interpolating_step(here, whole);
     const double bound = step.lipschitz();
     const double h = bound > kStepLipschitz ? kStepLipschitz / bound : 1.0;
-    if (h < 1.0) {
-      for (size_t i = 0; i < here.size(); ++i) whole[i] *= h;
-      step = interpolating_step(here, whole);  // same widths: the coefficients scale with h
-    }
-    for (size_t i = 0; i < here.size(); ++i) here[i] = h < 1.0 ? rotated(here[i], whole[i]) : goal[i];
+    // the interpolation is linear in the rotations asked for: a step of h of the way has h times the coefficients
+    for (Eigen::Vector3d& c : step.coefficients) c *= h;
+    for (size_t i = 0; i < here.size(); ++i) here[i] = h < 1.0 ? rotated(here[i], h * whole[i]) : goal[i];
     out.warp.steps.push_back(std::move(step));
   }
   for (size_t i = 0; i < start.size(); ++i) {

@@ -139,7 +139,7 @@ def read_landmarks(args, source, target, groups, names):
         try:
             with open(args.landmarks, encoding="utf-8") as stream:
                 pairs = landmark_groups.parse_landmark_pairs(json.load(stream), args.landmarks)
-            landmark_groups.check_vertex_range(pairs, len(source[0]), len(target[0]), args.landmarks)
+            pairs = morphing.landmark_pairs(pairs, len(source[0]), len(target[0]))
         except OSError as error:
             raise CommandError(f"{args.landmarks}: cannot read it: {error.strerror or error}") from error
         except ValueError as error:  # json.JSONDecodeError is a ValueError too
@@ -238,16 +238,10 @@ def run(args, out):
     plan.landmarks, plan.landmark_names, warnings = read_landmarks(args, source, target,
                                                                    (source_groups, target_groups),
                                                                    (source_name, target_name))
-    options = {}
-    if plan.landmarks is not None:  # only then: the core may not have the keyword yet
-        if not morphs.core_takes_landmarks():
-            raise CommandError(f"{plan.name}: this genusmap's morph does not take landmarks yet (leave out "
-                               "--landmarks, or rename the gm_feature_* vertex groups)")
-        options["landmarks"] = plan.landmarks
     try:
         # Every frame is evaluated (not only with --sequence), so that the report checks each one.
         result = morphing.morph(source, target, frames=args.frames, resolution=args.resolution, easing=args.easing,
-                                path=args.path, **options)
+                                path=args.path, landmarks=plan.landmarks)
     except (ValueError, RuntimeError) as error:
         raise CommandError(f"{plan.name}: {morphs.named_inputs(inputs.one_line(error), plan)}") from error
     plan.result = result

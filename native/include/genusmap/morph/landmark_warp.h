@@ -56,8 +56,8 @@ struct LandmarkWarp {
 /// @param[in] rotation   sphere of a -> sphere of b (align_spheres)
 /// @param[in] landmarks  (row of a, row of b) pairs; no row twice on either side
 /// @return W with rotation * W(sphere of a's landmark) = sphere of b's partner (to rounding).
-/// Throws std::invalid_argument for a row out of range or used twice, or two landmarks at one sphere point;
-/// std::runtime_error if the step budget runs out.
+/// Throws std::invalid_argument for landmarks it cannot meet: a row out of range or used twice, two landmarks at
+/// one sphere point, or so far out of order that the step budget runs out.
 LandmarkWarp warp_to_landmarks(const MappedSurface& a, const MappedSurface& b, const Eigen::Matrix3d& rotation,
                                const std::vector<std::array<int, 2>>& landmarks,
                                const LandmarkWarpOptions& options = {});
