@@ -194,3 +194,20 @@ def genus3_part(h=0.2):
         holes = [np.hypot(p[:, 0] - x, p[:, 1]) - 0.45 for x in (-1.35, 0.0, 1.35)]
         return np.maximum(block, -np.min(np.stack(holes), 0))
     return mesh(f, (-2.5, -1.2, -0.7), (2.5, 1.2, 0.7), h, steps=4)
+
+
+def punched(V, F, holes, rings=1, seed=0):
+    """The surface with ``holes`` holes punched at random vertices (``seed``): each removes the faces within ``rings``
+    edge rings of the vertex; unused vertices are dropped. Holes that meet make larger, ragged ones (like a scan's)."""
+    rng = np.random.default_rng(seed)
+    inside = np.zeros(len(V), bool)
+    inside[rng.choice(len(V), holes, replace=False)] = True
+    drop = inside[F].any(1)
+    for _ in range(rings - 1):
+        inside[F[drop].ravel()] = True
+        drop = inside[F].any(1)
+    kept = F[~drop]
+    used = np.unique(kept)
+    index = np.full(len(V), -1, np.int64)
+    index[used] = np.arange(len(used))
+    return V[used], index[kept].astype(np.int32)

@@ -196,16 +196,14 @@ def test_distortion_cones_cut_trees_to_the_boundary(meshes):
             genusmap.unwrap(V, F, **bad)
 
 
-@pytest.mark.parametrize("name", [
-    pytest.param("messy/polygon_mesh.off", marks=pytest.mark.xfail(strict=True, reason=(
-        "the handle cut puts boundary vertices of more than 360 degrees on the chart's boundary; no cone set maps "
-        "bijectively, and from the circle start the overlap-free line search stalls at symmetric Dirichlet 33"))),
-    "elephant-with-holes.off"])
-def test_many_kept_holes_do_not_jam_the_refinement(meshes, name):
-    # From a circle map that squeezes the kept holes, the refinement must not stall against the boundary.
+@pytest.mark.parametrize("fill_holes", [True, False])
+@pytest.mark.parametrize("name", ["messy/polygon_mesh.off", "elephant-with-holes.off"])
+def test_many_holes_do_not_jam_the_refinement(meshes, name, fill_holes):
+    # Kept holes squeezed by a circle map, or linked into one long boundary pressed against itself: the refinement
+    # (scaffolded once the boundary refuses a step) must not stall against it.
     V, F, tri_polygon = genusmap.read_mesh(meshes / name, polygons=True)
-    m = genusmap.unwrap(V, F, tri_polygon=tri_polygon)["metrics"]
-    assert m["flipped"] == 0 and m["overlaps"] == 0 and m["symmetric_dirichlet"] < 20
+    m = genusmap.unwrap(V, F, tri_polygon=tri_polygon, fill_holes=fill_holes)["metrics"]
+    assert m["flipped"] == 0 and m["overlaps"] == 0 and m["symmetric_dirichlet"] < 5
 
 
 def test_target_energy_stops_the_refinement(meshes):
@@ -381,7 +379,9 @@ def test_holes_stay_holes_or_are_linked(meshes, name):
         assert result["metrics"]["flipped"] == 0 and result["metrics"]["overlaps"] == 0
         assert np.all(signed_areas(result["uv"]) > 0)
         check_charts(V, F, result, holes_kept=holes_kept)
-    if name != "double-torus-3-holes.off":  # many holes: no seam to reach them, and far less distortion
+    # Kept holes need no seam to reach them. (Not so on the elephant: its 106 kept holes' cone caps make the chart
+    # curve, which 12 cone seams relieve, while its holes linked by seams map to 4.4 with none.)
+    if name == "holes.off":
         assert kept["metrics"]["seam_length"] < linked["metrics"]["seam_length"]
         assert kept["metrics"]["symmetric_dirichlet"] <= linked["metrics"]["symmetric_dirichlet"]
 

@@ -22,8 +22,7 @@ GENERATED = {  # name: (generator, genus)
 
 SHARED = ["bob_small.ply", "eight.off", "couplingdown.off", "3holes.off", "fertility.off", "knot2.off",
           "rocker-arm.obj", "spot.obj", "holes.off", "camelhead.off", "double-torus-3-holes.off", "suzanne.obj",
-          pytest.param("elephant-with-holes.off", marks=pytest.mark.xfail(
-              strict=True, reason="106 holes kept inside one chart get no cone: symmetric Dirichlet 7.89"))]
+          "elephant-with-holes.off", "messy/polygon_mesh.off"]
 
 
 @functools.lru_cache(maxsize=None)
@@ -110,6 +109,25 @@ def test_shared_meshes_reach_the_target(meshes, name):
     cut = genusmap.cut_handles(V, F, tri_polygon=tri_polygon)
     result = genusmap.unwrap(V, F, seams=cut["seams"], tri_polygon=tri_polygon)
     check_quality(V, F, result, user_seams=cut["seams"])
+
+
+PUNCHED = {  # name: (shape, holes, rings, unwrap options)
+    "animal, 40 holes": ("animal", 40, 1, {}),
+    "animal, 40 holes linked by seams": ("animal", 40, 1, dict(fill_holes=False)),
+    "animal, 30 ragged holes": ("animal", 30, 2, {}),
+    "pretzel, 100 holes linked by seams": ("pretzel", 100, 1, dict(fill_holes=False)),
+}
+
+
+@pytest.mark.parametrize("name", list(PUNCHED))
+def test_shapes_with_many_holes_reach_the_target(name):
+    """Long limbs with dozens of holes: a conformal map of the cut chart lays parts over each other, and linked
+    holes make one long boundary that the refinement presses against itself; both still reach the target, bijective."""
+    shape, holes, rings, options = PUNCHED[name]
+    V, F = limb_shapes.punched(*generated(shape)[:2], holes, rings)
+    report = genusmap.analyze(V, F)
+    assert report["boundary_loops"] >= 0.7 * holes  # (holes that touch at a vertex are split there: a repair)
+    check_quality(V, F, genusmap.unwrap(V, F, **options))
 
 
 def test_cones_on_top_of_seams_lower_the_energy_of_a_long_limbed_shape():

@@ -5,6 +5,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -73,9 +74,8 @@ std::vector<Eigen::RowVector2d> interior_points(const Eigen::Ref<const RowMatrix
   return points;
 }
 
-// The faces inside the constraints: those not reached from the infinite faces without crossing a constrained edge
-// (exact, unlike a point-in-polygon test of a sliver's centroid).
-std::vector<Cdt::Face_handle> inside_faces(const Cdt& cdt) {
+// The faces reached from the infinite face without crossing a constrained edge, the infinite faces included.
+std::set<Cdt::Face_handle> outside_faces(const Cdt& cdt) {
   std::set<Cdt::Face_handle> outside;
   std::vector<Cdt::Face_handle> stack{cdt.infinite_face()};
   outside.insert(cdt.infinite_face());
@@ -89,6 +89,13 @@ std::vector<Cdt::Face_handle> inside_faces(const Cdt& cdt) {
       stack.push_back(g);
     }
   }
+  return outside;
+}
+
+// The faces inside the constraints: those not reached from the infinite faces without crossing a constrained edge
+// (exact, unlike a point-in-polygon test of a sliver's centroid).
+std::vector<Cdt::Face_handle> inside_faces(const Cdt& cdt) {
+  const std::set<Cdt::Face_handle> outside = outside_faces(cdt);
   std::vector<Cdt::Face_handle> in;
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
     if (!outside.count(f)) in.push_back(f);
@@ -181,6 +188,49 @@ DiskCap triangulate_polygon(const Eigen::Ref<const RowMatrixX2d>& polygon, doubl
   for (size_t f = 0; f < faces.size(); ++f)
     cap.faces.row(static_cast<Eigen::Index>(f)) << index[faces[f][0]], index[faces[f][1]], index[faces[f][2]];
   return cap;
+}
+
+PolygonSurround triangulate_surround(const Eigen::Ref<const RowMatrixX2d>& polygon, double margin, int points) {
+  const Eigen::Index m = polygon.rows();
+  if (m < 3 || !polygon.allFinite()) throw std::invalid_argument("triangulate_surround: the polygon is degenerate");
+  if (!(margin > 0.0) || points < 3)
+    throw std::invalid_argument(
+        "triangulate_surround: the margin must be positive and the circle have 3 points or more");
+  const Eigen::RowVector2d low = polygon.colwise().minCoeff(), high = polygon.colwise().maxCoeff();
+  const Eigen::RowVector2d centre = 0.5 * (low + high);
+  const double radius = (1.0 + margin) * std::max(0.5 * (high - low).norm(), std::numeric_limits<double>::min());
+  PolygonSurround out;
+  out.box.resize(points, 2);
+  for (int k = 0; k < points; ++k) {
+    const double angle = 2.0 * M_PI * k / points;
+    out.box.row(k) = centre + radius * Eigen::RowVector2d(std::cos(angle), std::sin(angle));
+  }
+  Cdt cdt;
+  std::vector<Cdt::Vertex_handle> rim(static_cast<size_t>(m));
+  for (Eigen::Index k = 0; k < m; ++k) {
+    rim[k] = cdt.insert(Point(polygon(k, 0), polygon(k, 1)));
+    rim[k]->info() = static_cast<int>(k);
+  }
+  for (Eigen::Index k = 0; k < out.box.rows(); ++k)
+    cdt.insert(Point(out.box(k, 0), out.box(k, 1)))->info() = static_cast<int>(m + k);
+  for (Eigen::Index k = 0; k < m; ++k) cdt.insert_constraint(rim[k], rim[(k + 1) % m]);
+  // A polygon that crosses or touches itself makes CGAL add intersection points or merge vertices.
+  if (static_cast<Eigen::Index>(cdt.number_of_vertices()) != m + out.box.rows())
+    throw std::invalid_argument("triangulate_surround: the polygon is not simple");
+  std::vector<std::array<int, 3>> faces;
+  for (const Cdt::Face_handle f : outside_faces(cdt))
+    if (!cdt.is_infinite(f)) faces.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+  // Each polygon edge a -> b (counter-clockwise) must have the ring on its right: a face running b -> a.
+  std::set<std::pair<int, int>> runs;
+  for (const auto& f : faces)
+    for (int k = 0; k < 3; ++k) runs.insert({f[k], f[(k + 1) % 3]});
+  for (Eigen::Index k = 0; k < m; ++k)
+    if (!runs.count({static_cast<int>((k + 1) % m), static_cast<int>(k)}))
+      throw std::invalid_argument("triangulate_surround: the polygon is not simple and counter-clockwise");
+  out.faces.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f)
+    out.faces.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
+  return out;
 }
 
 }  // namespace genusmap

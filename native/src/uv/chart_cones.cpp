@@ -94,9 +94,12 @@ ConedChart cone_chart(const Chart& c, const SurfaceGraph& g, const std::vector<i
   clock.lap("cones: place");
   // Rounds: the greedy cones after the accepted ones (all of them at first: one check when they pass), then half of
   // them, and so on, until the cut chart maps bijectively; the longest prefix that does is accepted. When not even
-  // the first new cone passes, it is excluded and the next candidate takes its place in the following round. Where
-  // none passes (long thin triangles, e.g. around kept holes), the chart has no cone: the refinement then starts from
-  // a circle map, which a long cut boundary squeezes.
+  // the first new cone passes, it is excluded and the next candidate takes its place in the following round.
+  // The automatic method keeps the whole first round unverified instead when it fails (long thin triangles, many
+  // kept holes, limbs that a conformal map lays over each other): its refinement starts from a map onto a circle
+  // (bijective) and keeps the map bijective, so it needs no verified start, and with every greedy cone's seam it
+  // relieves the stretch they were placed for (a verified prefix of fewer cones settles far above the target).
+  const bool automatic = options.method == UnwrapMethod::automatic;
   ConedChart best;
   std::vector<int> accepted;
   std::vector<char> excluded(static_cast<size_t>(c.V.rows()), 0);
@@ -116,6 +119,11 @@ ConedChart cone_chart(const Chart& c, const SurfaceGraph& g, const std::vector<i
       for (int v : out.cones) joined[v] = 1;
       for (int v : trial)
         if (!joined[v]) excluded[v] = 1;
+      if (out.start_uv.rows() == 0 && automatic && accepted.empty() && k == batch.size() && rejected == 0 &&
+          !out.seams.empty()) {
+        out.unverified = true;
+        return out;
+      }
       if (out.start_uv.rows() == 0) continue;
       accepted = out.cones;
       best = std::move(out);

@@ -1,7 +1,8 @@
 #pragma once
 // Internal to the uv module: unwrap's cone stage for one disk chart. Distortion cones (distortion_cones.h) are placed
-// where a conformal map of the chart would stretch most and joined to its boundary; the seams are kept only if the
-// chart cut along them has a conformal map verified bijective, the map the refinement then starts from.
+// where a conformal map of the chart would stretch most and joined to its boundary; the seams are kept if the chart
+// cut along them has a conformal map verified bijective, the map the refinement then starts from, or, for the
+// automatic method where the first greedy set has none, that set unverified (its refinement starts from a circle map).
 
 #include <array>
 #include <string>
@@ -23,13 +24,15 @@ struct ConedChart {
   std::vector<std::vector<int>> loops;    // of `cut`: one loop
   RowMatrixX2d start_uv;                  // the verified bijective map of `cut` for the options' method
   std::string start_name;                 // which map that is (automatic method)
+  bool unverified = false;                // no conformal map of `cut` is bijective: start_uv is empty
 };
 
 // @param[in] c  a disk chart; g  its graph; loop  its boundary loop
 // @param[in] blocked  per edge of g: no seam may use it (cone faces, polygon diagonals)
 // Cones are added (ConePlacer) until the predicted scale is within options.cones.max_scale or the budget max_cones
 // is used; a candidate whose cut chart does not map bijectively is replaced by the next candidate (at most
-// max_rejected times). Laps "cones: place", "cones: join" and "cones: map" on `clock`.
+// max_rejected times). Where the first greedy set does not, the automatic method keeps it, unverified.
+// Laps "cones: place", "cones: join" and "cones: map" on `clock`.
 ConedChart cone_chart(const Chart& c, const SurfaceGraph& g, const std::vector<int>& loop,
                       const std::vector<char>& blocked, const UnwrapOptions& options, Stopwatch& clock);
 

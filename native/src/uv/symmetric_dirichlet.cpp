@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "genusmap/common/stopwatch.h"
+#include "genusmap/geometry/polygon_triangulation.h"
 #include "genusmap/solve/sparse_solver.h"
 #include "genusmap/uv/uv_overlaps.h"
 #include "uv/map_energy.h"
@@ -272,8 +273,9 @@ class ProxySolver {
 // The outcome of a backtracking line search along d.
 struct LineStep {
   bool accepted = false;
-  double length = 0.0;  // the step taken (a fraction of d)
-  double energy = 0.0;  // the energy sum at uv + length d
+  bool crossed = false;  // a longer step was refused because the boundary crossed itself there
+  double length = 0.0;   // the step taken (a fraction of d)
+  double energy = 0.0;   // the energy sum at uv + length d
   RowMatrixX2d uv;
 };
 
@@ -288,11 +290,64 @@ LineStep line_search(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>& F, 
     s.uv = uv + step * d;
     s.energy = energy_sum(fr, F, s.uv, beta);
     if (!(s.energy < energy)) continue;
-    if (prevent_overlap && boundary_self_intersects(s.uv, loop)) continue;
+    if (prevent_overlap && boundary_self_intersects(s.uv, loop)) {
+      s.crossed = true;
+      continue;
+    }
     s.accepted = true;
     break;
   }
   s.length = step;
+  return s;
+}
+
+// The chart with a scaffold (SCAF, Jiang et al. 2017): the ring between its boundary and a circle of points around
+// it, triangulated afresh from the current map, each ring triangle measured against its own present shape. A step
+// that flips no triangle of either keeps the boundary from crossing itself, and the proxy's direction sees the
+// boundary's other parts coming: the overlap test alone refuses whole steps, so a boundary pressed against itself
+// (many holes linked into one long boundary) stalls the refinement. The ring's triangles weigh the same each, together
+// kScaffoldWeight of the chart's area (weighted by their areas, the slivers where the boundary presses on itself
+// would weigh nothing, and the direction would run the boundary into itself).
+struct Scaffolded {
+  RowMatrixX3i F;      // the chart's faces, then the ring's
+  Frames fr;           // the chart's frames, then the ring's with their weighted areas
+  SurfaceGraph graph;  // of F
+  RowMatrixX2d uv;     // the chart's map, then the circle's points
+};
+
+constexpr double kScaffoldWeight = 1e-2;
+constexpr double kScaffoldMargin = 0.25;  // the circle's radius: 1.25 times half the map's bounding box diagonal
+constexpr int kScaffoldCirclePoints = 32;
+
+Scaffolded scaffolded(const Frames& chart, const Eigen::Ref<const RowMatrixX3i>& F, const std::vector<int>& loop,
+                      const RowMatrixX2d& uv) {
+  const Eigen::Index n = uv.rows(), m = static_cast<Eigen::Index>(loop.size());
+  RowMatrixX2d polygon(m, 2);
+  for (Eigen::Index k = 0; k < m; ++k) polygon.row(k) = uv.row(loop[k]);
+  const PolygonSurround ring = triangulate_surround(polygon, kScaffoldMargin, kScaffoldCirclePoints);
+  Scaffolded s;
+  s.uv.resize(n + ring.box.rows(), 2);
+  s.uv.topRows(n) = uv;
+  s.uv.bottomRows(ring.box.rows()) = ring.box;
+  const Eigen::Index r = ring.faces.rows();
+  s.F.resize(F.rows() + r, 3);
+  s.F.topRows(F.rows()) = F;
+  for (Eigen::Index f = 0; f < r; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int v = ring.faces(f, k);
+      s.F(F.rows() + f, k) = v < m ? loop[v] : static_cast<int>(n + v - m);
+    }
+  RowMatrixX3d flat = RowMatrixX3d::Zero(s.uv.rows(), 3);
+  flat.leftCols(2) = s.uv;
+  const Frames ring_frames = local_frames(flat, s.F.bottomRows(r));
+  const double weight = kScaffoldWeight * chart.total_area / std::max<double>(static_cast<double>(r), 1.0);
+  s.fr = chart;
+  for (size_t t = 0; t < ring_frames.area.size(); ++t) {
+    s.fr.area.push_back(ring_frames.area[t] > 0.0 ? weight : 0.0);
+    s.fr.g.push_back(ring_frames.g[t]);
+  }
+  s.fr.total_area += weight * static_cast<double>(r);
+  s.graph = build_surface_graph(flat, s.F);
   return s;
 }
 
@@ -345,20 +400,45 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
   ProxySolver solver(fr, F, graph);
   ProxyBlocks blocks;
   bool isotropic = options.isotropic_first;
+  // Once the boundary has refused a step by crossing itself, every later iteration is scaffolded (unless the ring
+  // cannot be built: a boundary that touches itself within rounding).
+  bool scaffold = false, no_scaffold = false;
   out.stop = RefineStop::max_iterations;
   clock.lap("refine: setup");
   for (int it = 0; it < options.max_iterations; ++it) {
     const double span = options.progress_to - options.progress_from;
     report_progress(options.progress, options.progress_from + span * it / std::max(options.max_iterations, 1),
                     "refining");
-    assemble_proxy(fr, F, graph, uv, beta, isotropic, blocks);
-    const RowMatrixX2d d = solver.direction(blocks, uv, isotropic, clock);
+    std::optional<Scaffolded> s;
+    if (scaffold && !no_scaffold) {
+      try {
+        s = scaffolded(fr, F, loop, uv);
+      } catch (const std::invalid_argument&) {
+        no_scaffold = true;
+      }
+      clock.lap("refine: scaffold");
+    }
+    // the problem this iteration solves: the chart alone, or with its scaffold (the chart's vertices first)
+    const Frames& pfr = s ? s->fr : fr;
+    const Eigen::Ref<const RowMatrixX3i> pF = s ? Eigen::Ref<const RowMatrixX3i>(s->F) : F;
+    const SurfaceGraph& pgraph = s ? s->graph : graph;
+    const RowMatrixX2d& puv = s ? s->uv : uv;
+    const double penergy = s ? energy_sum(pfr, pF, puv, beta) : energy;
+    assemble_proxy(pfr, pF, pgraph, puv, beta, isotropic, blocks);
+    // the scaffold's pattern changes every iteration: its solver analyses afresh
+    std::optional<ProxySolver> ring_solver;
+    if (s) ring_solver.emplace(pfr, pF, pgraph);
+    const RowMatrixX2d d = (s ? *ring_solver : solver).direction(blocks, puv, isotropic, clock);
     if (!d.allFinite()) {
       out.stop = RefineStop::proxy_solve_failed;
       break;
     }
-    LineStep step = line_search(fr, F, loop, uv, d, energy, beta, options.prevent_overlap);
+    LineStep step = line_search(pfr, pF, loop, puv, d, penergy, beta, options.prevent_overlap);
     clock.lap("refine: line search");
+    if (step.crossed && !scaffold) {
+      scaffold = true;
+      if (!step.accepted) continue;
+    }
     if (!step.accepted && isotropic) {  // the full proxy may still find a way down
       isotropic = false;
       continue;
@@ -367,11 +447,12 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
       out.stop = RefineStop::line_search_stalled;
       break;
     }
-    const double decrease = (energy - step.energy) / energy;
-    uv = std::move(step.uv);
-    energy = step.energy;
+    const double decrease = (penergy - step.energy) / penergy;
+    uv = step.uv.topRows(uv.rows());
+    energy = s ? energy_sum(fr, F, uv, beta) : step.energy;
     out.iterations = it + 1;
     if (isotropic) ++out.isotropic_iterations;
+    if (s) ++out.scaffolded_iterations;
     if (const auto stop = stop_after_step(decrease, energy / fr.total_area, step.length, isotropic, options)) {
       out.stop = *stop;
       break;

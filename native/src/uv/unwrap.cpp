@@ -80,6 +80,7 @@ std::vector<Chart> make_charts(const CutMesh& cut, const SurfaceGraph& cut_graph
 struct ConformalStart {
   RowMatrixX2d uv;
   std::string name;
+  bool none_bijective = false;  // the chart's conformal maps were tried: none is bijective
 };
 
 // A start map for the refinement: its UVs and name, its flipped triangles (-1: there is none) and its energy.
@@ -182,8 +183,9 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
   // Automatic: a bijective start, then the flip-free refinement. The candidate starts are the conformal map (BFF)
   // and the circle maps; the one with the lower energy is refined: BFF is often near the optimum, the circle maps are
   // better when many holes were linked into one long boundary.
-  StartMap first =
-      options.start_from_conformal ? conformal_start(c, graph, loop, options, known_uv, known.name) : StartMap{};
+  StartMap first = options.start_from_conformal && !known.none_bijective
+                       ? conformal_start(c, graph, loop, options, known_uv, known.name)
+                       : StartMap{};
   // A refinement that ends far from isometric (its boundary jammed against itself, e.g. many holes linked into one
   // long boundary) is tried again from the other start; the lower energy wins. A conformal start already below that
   // needs no circle map at all: the refinement only lowers the energy.
@@ -478,7 +480,7 @@ void replace_by_cut(ChartSet& cs, int i, ConedChart&& coned) {
   cs.charts[i] = std::move(opened);
   cs.graph[i] = std::move(coned.graph);
   cs.loops[i] = std::move(coned.loops);
-  cs.start[i] = {std::move(coned.start_uv), std::move(coned.start_name)};
+  cs.start[i] = {std::move(coned.start_uv), std::move(coned.start_name), coned.unverified};
 }
 
 // 2b. Automatic seams: cones where a conformal map would stretch a disk chart most, cut to its boundary (see

@@ -24,4 +24,20 @@ bool is_simple_polygon(const Eigen::Ref<const RowMatrixX2d>& polygon);
 /// Throws std::invalid_argument if the polygon is not simple or not counter-clockwise, or the spacing is not positive.
 DiskCap triangulate_polygon(const Eigen::Ref<const RowMatrixX2d>& polygon, double spacing);
 
+/// The ring between a polygon and a circle of points around it, triangulated (constrained Delaunay, CGAL, exact
+/// predicates): the scaffold that keeps a free-boundary map from overlapping itself (a map that flips no triangle of
+/// the chart and of this ring, whose outside is the convex circle polygon, is injective). Points on a circle are in
+/// convex position, no three collinear: the ring has no sliver along its outside.
+struct PolygonSurround {
+  RowMatrixX2d box;    ///< the circle's points, counter-clockwise
+  RowMatrixX3i faces;  ///< counter-clockwise; vertex k < m is polygon row k, m + j is box row j
+};
+
+/// @param[in] polygon  a simple polygon, counter-clockwise, at least 3 vertices
+/// @param[in] margin   the circle's radius over half its bounding box's diagonal, less one (> 0)
+/// @param[in] points   points on the circle (>= 3), evenly spaced
+/// Throws std::invalid_argument if the polygon is not simple or not counter-clockwise (found by the triangulation:
+/// linear-logarithmic, no quadratic test first), the margin is not positive or the points fewer than 3.
+PolygonSurround triangulate_surround(const Eigen::Ref<const RowMatrixX2d>& polygon, double margin, int points);
+
 }  // namespace genusmap

@@ -7,7 +7,10 @@
 /// analysed once; each iteration only refactors). The line search starts at 0.9 times the largest step before any
 /// triangle's orientation reverses (the smallest positive root of det J(t), a quadratic) and halves the step until
 /// the energy decreases and, with `prevent_overlap`, the boundary stays a simple polygon. Starting from a bijective
-/// map (Tutte) the result is therefore bijective: locally injective with a simple boundary.
+/// map (Tutte) the result is therefore bijective: locally injective with a simple boundary. Once the boundary has
+/// refused a step by crossing itself, each later iteration adds a scaffold (SCAF, Jiang et al. 2017): the ring between
+/// the boundary and a circle around it, triangulated afresh, its triangles flip-free like the chart's and weighted into
+/// the energy against their own present shapes, so the direction no longer runs the boundary into itself.
 
 #include <array>
 #include <vector>
@@ -55,8 +58,9 @@ struct EnumNames<RefineStop> {
 struct RefineResult {
   RowMatrixX2d uv;  ///< the refined map (scaled: UV area = 3D area at the start)
   int iterations = 0;
-  int isotropic_iterations = 0;  ///< of those, iterations with the isotropic proxy
-  double initial_energy = 0.0;   ///< area-weighted mean symmetric Dirichlet energy (4 = isometric)
+  int isotropic_iterations = 0;   ///< of those, iterations with the isotropic proxy
+  int scaffolded_iterations = 0;  ///< of those, iterations with the scaffold (after the boundary refused a step)
+  double initial_energy = 0.0;    ///< area-weighted mean symmetric Dirichlet energy (4 = isometric)
   double energy = 0.0;
   RefineStop stop = RefineStop::max_iterations;  ///< why it stopped (to_string gives its text)
   std::vector<StageTime> timings;                ///< setup, assemble, factor, line search
