@@ -217,9 +217,11 @@ PolygonSurround triangulate_surround(const Eigen::Ref<const RowMatrixX2d>& polyg
   // A polygon that crosses or touches itself makes CGAL add intersection points or merge vertices.
   if (static_cast<Eigen::Index>(cdt.number_of_vertices()) != m + out.box.rows())
     throw std::invalid_argument("triangulate_surround: the polygon is not simple");
+  // in the triangulation's own order (the set's order is the faces' addresses, which differ from run to run)
+  const std::set<Cdt::Face_handle> ring = outside_faces(cdt);
   std::vector<std::array<int, 3>> faces;
-  for (const Cdt::Face_handle f : outside_faces(cdt))
-    if (!cdt.is_infinite(f)) faces.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+    if (ring.count(f)) faces.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
   // Each polygon edge a -> b (counter-clockwise) must have the ring on its right: a face running b -> a.
   std::set<std::pair<int, int>> runs;
   for (const auto& f : faces)
