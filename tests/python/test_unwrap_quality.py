@@ -10,6 +10,7 @@ import pytest
 
 import genusmap
 import limb_shapes
+import shapes
 
 SD_LIMIT = 5.0  # symmetric Dirichlet: 4 is an isometry, the default target 4.4
 
@@ -18,6 +19,10 @@ GENERATED = {  # name: (generator, genus)
     "tube_with_handles": (limb_shapes.tube_with_handles, 2),
     "animal": (limb_shapes.animal, 2),
     "genus3_part": (limb_shapes.genus3_part, 3),
+    # high genus on coarse voxels: the cut chart's conformal map is not bijective, so the map starts on a circle
+    "lattice 3": (lambda: shapes.voxel_triangles(shapes.lattice_cells(3)), 81),
+    "lattice 2 refined": (lambda: shapes.voxel_triangles(shapes.lattice_cells(2, 2)), 28),
+    "14x14 hole grid": (lambda: shapes.voxel_triangles(shapes.hole_grid_cells(14, 14)), 196),
 }
 
 SHARED = ["bob_small.ply", "eight.off", "couplingdown.off", "3holes.off", "fertility.off", "knot2.off",

@@ -46,6 +46,9 @@ SPHERE_MODES = _OPTION_NAMES.get("sphere_mode", ())
 SPHERE_HOLES = _OPTION_NAMES.get("holes", ())
 # Ranges of the numeric options (the command line checks its options against the same numbers).
 ITERATIONS_MAX = 100_000  # refinement iterations per chart
+# Refinement iterations per chart by default: a chart that starts squeezed onto a circle (high genus, many holes) may
+# need 40-60 to reach the target; most stop far sooner, at the target energy or when an iteration gains little.
+ITERATIONS_DEFAULT = 100
 MAX_CONES_MAX = 10_000  # distortion cones per chart
 BALANCE_STEPS_MAX = 1_000  # conjugate-gradient steps of the boundary scale
 MARGIN_MAX = 0.25  # packing gap, a fraction of the unit square (below this)
@@ -181,10 +184,10 @@ def cut_open(V, F, seams, weld=False):
     return result
 
 
-def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle", spacing="arc_length", iterations=30,
-           pack=True, margin=0.01, weld=False, mode="lee", join="geodesic", prevent_overlap=True, tolerance=1e-3,
-           conformal_weight=0.0, fill_holes=True, max_cones=12, max_scale=4.0, target_energy=4.4,
-           balance_steps=3, progress=None):
+def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle", spacing="arc_length",
+           iterations=ITERATIONS_DEFAULT, pack=True, margin=0.01, weld=False, mode="lee", join="geodesic",
+           prevent_overlap=True, tolerance=1e-3, conformal_weight=0.0, fill_holes=True, max_cones=12, max_scale=4.0,
+           target_energy=4.4, balance_steps=3, progress=None):
     """UV-unwrap a triangle mesh of any genus into bijective disk charts.
 
     Charts: with ``seams=None`` every component is cut into one disk by ``cut_handles`` (``mode``, ``join`` as there);

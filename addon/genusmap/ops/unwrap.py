@@ -38,7 +38,7 @@ map each chart flip-free with low distortion, mark the seams and pack the charts
     iterations: bpy.props.IntProperty(
         name="Iterations",
         description="Maximum refinement iterations of the Automatic method",
-        default=30,
+        default=api.ITERATIONS_DEFAULT,
         min=0,
         max=10000,
     )

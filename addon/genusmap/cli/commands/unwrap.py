@@ -46,8 +46,9 @@ def add_arguments(parser):
                         help="how charts are mapped: auto (flip-free low-distortion refinement, default), tutte, "
                              "mvc, harmonic (fixed circular boundary), conformal (spectral, no pins), bff (boundary "
                              "first flattening)")
-    parser.add_argument("--iterations", type=options.whole_number(0, api.ITERATIONS_MAX), default=30, metavar="N",
-                        help="maximum refinement iterations of the auto method (default 30)")
+    parser.add_argument("--iterations", type=options.whole_number(0, api.ITERATIONS_MAX),
+                        default=api.ITERATIONS_DEFAULT, metavar="N",
+                        help=f"maximum refinement iterations of the auto method (default {api.ITERATIONS_DEFAULT})")
     parser.add_argument("--margin", type=options.number(0.0, api.MARGIN_MAX, hi_open=True), default=0.01, metavar="M",
                         help="gap between packed charts, as a fraction of the unit square (default 0.01)")
     parser.add_argument("--angle-weight", type=options.number(0.0, api.CONFORMAL_WEIGHT_MAX), default=0.0, metavar="W",

@@ -24,7 +24,7 @@
 namespace genusmap {
 
 struct RefineOptions {
-  int max_iterations = 30;
+  int max_iterations = 100;
   double tolerance = 1e-3;        ///< stop when an iteration lowers the energy by less than this fraction
   double target_energy = 0.0;     ///< stop (or do not start) once the mean energy is at most this (4 = isometric)
   bool prevent_overlap = true;    ///< reject steps after which the boundary crosses itself
