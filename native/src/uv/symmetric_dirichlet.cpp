@@ -402,22 +402,27 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
   bool isotropic = options.isotropic_first;
   // Once the boundary has refused a step by crossing itself, every later iteration is scaffolded (unless the ring
   // cannot be built: a boundary that touches itself within rounding).
-  bool scaffold = false, no_scaffold = false;
+  bool scaffold = false, no_scaffold = false, rebuild_ring = false;
+  std::optional<Scaffolded> ring;
+  std::optional<ProxySolver> ring_solver;  // of the ring's pattern, analysed once per ring
   out.stop = RefineStop::max_iterations;
   clock.lap("refine: setup");
   for (int it = 0; it < options.max_iterations; ++it) {
     const double span = options.progress_to - options.progress_from;
     report_progress(options.progress, options.progress_from + span * it / std::max(options.max_iterations, 1),
                     "refining");
-    std::optional<Scaffolded> s;
-    if (scaffold && !no_scaffold) {
+    if (scaffold && !no_scaffold && (!ring || rebuild_ring)) {
+      ring_solver.reset();
+      ring.reset();
       try {
-        s = scaffolded(fr, F, loop, uv);
+        ring = scaffolded(fr, F, loop, uv);
+        ring_solver.emplace(ring->fr, ring->F, ring->graph);
       } catch (const std::invalid_argument&) {
         no_scaffold = true;
       }
       clock.lap("refine: scaffold");
     }
+    const Scaffolded* s = ring ? &*ring : nullptr;
     // the problem this iteration solves: the chart alone, or with its scaffold (the chart's vertices first)
     const Frames& pfr = s ? s->fr : fr;
     const Eigen::Ref<const RowMatrixX3i> pF = s ? Eigen::Ref<const RowMatrixX3i>(s->F) : F;
@@ -425,9 +430,6 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     const RowMatrixX2d& puv = s ? s->uv : uv;
     const double penergy = s ? energy_sum(pfr, pF, puv, beta) : energy;
     assemble_proxy(pfr, pF, pgraph, puv, beta, isotropic, blocks);
-    // the scaffold's pattern changes every iteration: its solver analyses afresh
-    std::optional<ProxySolver> ring_solver;
-    if (s) ring_solver.emplace(pfr, pF, pgraph);
     const RowMatrixX2d d = (s ? *ring_solver : solver).direction(blocks, puv, isotropic, clock);
     if (!d.allFinite()) {
       out.stop = RefineStop::proxy_solve_failed;
@@ -435,6 +437,16 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     }
     LineStep step = line_search(pfr, pF, loop, puv, d, penergy, beta, options.prevent_overlap);
     clock.lap("refine: line search");
+    // The ring is kept (its pattern, analysis and triangles' rest shapes) until one of its triangles is what holds a
+    // step back: then the next iteration triangulates it afresh, so the boundary can slide along itself.
+    if (s && step.accepted) {
+      const Eigen::Index chart_faces = F.rows();
+      rebuild_ring =
+          step.crossed || (step.length < 1.0 && max_flip_free_step(pF.bottomRows(pF.rows() - chart_faces), puv, d) <
+                                                    max_flip_free_step(F, uv, d.topRows(uv.rows())));
+    } else {
+      rebuild_ring = true;
+    }
     if (step.crossed && !scaffold) {
       scaffold = true;
       if (!step.accepted) continue;
@@ -450,6 +462,7 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     const double decrease = (penergy - step.energy) / penergy;
     uv = step.uv.topRows(uv.rows());
     energy = s ? energy_sum(fr, F, uv, beta) : step.energy;
+    if (ring) ring->uv = std::move(step.uv);
     out.iterations = it + 1;
     if (isotropic) ++out.isotropic_iterations;
     if (s) ++out.scaffolded_iterations;

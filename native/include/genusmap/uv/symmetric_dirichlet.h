@@ -9,8 +9,10 @@
 /// the energy decreases and, with `prevent_overlap`, the boundary stays a simple polygon. Starting from a bijective
 /// map (Tutte) the result is therefore bijective: locally injective with a simple boundary. Once the boundary has
 /// refused a step by crossing itself, each later iteration adds a scaffold (SCAF, Jiang et al. 2017): the ring between
-/// the boundary and a circle around it, triangulated afresh, its triangles flip-free like the chart's and weighted into
-/// the energy against their own present shapes, so the direction no longer runs the boundary into itself.
+/// the boundary and a circle around it, its triangles flip-free like the chart's and weighted into the energy against
+/// their shapes when it was triangulated, so the direction no longer runs the boundary into itself. The ring is
+/// triangulated afresh whenever one of its triangles held a step back (SCAF: every iteration; kept, its pattern's
+/// analysis is reused, which on 71k faces takes the refinement from 28 s to 8 s).
 
 #include <array>
 #include <vector>
