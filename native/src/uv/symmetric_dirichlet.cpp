@@ -313,6 +313,7 @@ struct Scaffolded {
   Frames fr;           // the chart's frames, then the ring's with their weighted areas
   SurfaceGraph graph;  // of F
   RowMatrixX2d uv;     // the chart's map, then the circle's points
+  Eigen::Index circle_points = 0;
 };
 
 constexpr double kScaffoldWeight = 1e-2;
@@ -329,6 +330,7 @@ Scaffolded scaffolded(const Frames& chart, const Eigen::Ref<const RowMatrixX3i>&
   s.uv.resize(n + ring.box.rows(), 2);
   s.uv.topRows(n) = uv;
   s.uv.bottomRows(ring.box.rows()) = ring.box;
+  s.circle_points = ring.box.rows();
   const Eigen::Index r = ring.faces.rows();
   s.F.resize(F.rows() + r, 3);
   s.F.topRows(F.rows()) = F;
@@ -350,6 +352,57 @@ Scaffolded scaffolded(const Frames& chart, const Eigen::Ref<const RowMatrixX3i>&
   s.graph = build_surface_graph(flat, s.F);
   return s;
 }
+
+// The scaffold of the iterations after the boundary first refused a step: triangulated when first needed and again
+// whenever one of its triangles held a step back (then the boundary can slide along itself); kept otherwise, with its
+// pattern's analysis (SCAF triangulates it every iteration: a new symbolic analysis each time).
+class Scaffold {
+ public:
+  void engage() { engaged_ = true; }
+  bool engaged() const { return engaged_; }
+  // The chart with its ring for this iteration, or null (not engaged, or the ring cannot be built: a boundary that
+  // touches itself within rounding). `fresh()` says whether it was triangulated now.
+  const Scaffolded* prepare(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>& F, const std::vector<int>& loop,
+                            const RowMatrixX2d& uv, Stopwatch& clock) {
+    fresh_ = false;
+    if (!engaged_ || failed_) return nullptr;
+    if (!ring_ || due_) {
+      solver_.reset();
+      ring_.reset();
+      try {
+        ring_ = scaffolded(fr, F, loop, uv);
+        solver_.emplace(ring_->fr, ring_->F, ring_->graph);
+        fresh_ = true;
+        due_ = false;
+      } catch (const std::invalid_argument&) {
+        failed_ = true;
+      }
+      clock.lap("refine: scaffold");
+    }
+    return ring_ ? &*ring_ : nullptr;
+  }
+  bool fresh() const { return fresh_; }
+  ProxySolver& solver() { return *solver_; }
+  // After the line search along d from the ring's map: the ring is due again if the step was refused or a ring
+  // triangle, not a chart triangle, limited it; an accepted step moves the ring's points.
+  void after_step(LineStep& step, const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& d) {
+    if (!step.accepted) {
+      due_ = true;
+      return;
+    }
+    const Eigen::Index chart_faces = F.rows(), chart_vertices = ring_->uv.rows() - ring_->circle_points;
+    const Eigen::Ref<const RowMatrixX3i> ring_faces = ring_->F.bottomRows(ring_->F.rows() - chart_faces);
+    due_ = step.crossed || (step.length < 1.0 &&
+                            max_flip_free_step(ring_faces, ring_->uv, d) <
+                                max_flip_free_step(F, ring_->uv.topRows(chart_vertices), d.topRows(chart_vertices)));
+    ring_->uv = std::move(step.uv);
+  }
+
+ private:
+  bool engaged_ = false, failed_ = false, due_ = false, fresh_ = false;
+  std::optional<Scaffolded> ring_;
+  std::optional<ProxySolver> solver_;  // of the ring's pattern
+};
 
 // After an accepted step that lowered the energy by the fraction `decrease` to the mean `mean_energy`, with a step of
 // `step_length` times the proxy's direction: why the refinement stops, if it does.
@@ -400,58 +453,36 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
   ProxySolver solver(fr, F, graph);
   ProxyBlocks blocks;
   bool isotropic = options.isotropic_first;
-  // Once the boundary has refused a step by crossing itself, every later iteration is scaffolded (unless the ring
-  // cannot be built: a boundary that touches itself within rounding).
-  bool scaffold = false, no_scaffold = false, rebuild_ring = false;
-  std::optional<Scaffolded> ring;
-  std::optional<ProxySolver> ring_solver;  // of the ring's pattern, analysed once per ring
+  Scaffold scaffold;  // engaged once the boundary has refused a step by crossing itself
   out.stop = RefineStop::max_iterations;
   clock.lap("refine: setup");
   for (int it = 0; it < options.max_iterations; ++it) {
     const double span = options.progress_to - options.progress_from;
     report_progress(options.progress, options.progress_from + span * it / std::max(options.max_iterations, 1),
                     "refining");
-    if (scaffold && !no_scaffold && (!ring || rebuild_ring)) {
-      ring_solver.reset();
-      ring.reset();
-      try {
-        ring = scaffolded(fr, F, loop, uv);
-        ring_solver.emplace(ring->fr, ring->F, ring->graph);
-      } catch (const std::invalid_argument&) {
-        no_scaffold = true;
-      }
-      clock.lap("refine: scaffold");
-    }
-    const Scaffolded* s = ring ? &*ring : nullptr;
     // the problem this iteration solves: the chart alone, or with its scaffold (the chart's vertices first)
+    const Scaffolded* s = scaffold.prepare(fr, F, loop, uv, clock);
     const Frames& pfr = s ? s->fr : fr;
     const Eigen::Ref<const RowMatrixX3i> pF = s ? Eigen::Ref<const RowMatrixX3i>(s->F) : F;
     const SurfaceGraph& pgraph = s ? s->graph : graph;
     const RowMatrixX2d& puv = s ? s->uv : uv;
     const double penergy = s ? energy_sum(pfr, pF, puv, beta) : energy;
     assemble_proxy(pfr, pF, pgraph, puv, beta, isotropic, blocks);
-    const RowMatrixX2d d = (s ? *ring_solver : solver).direction(blocks, puv, isotropic, clock);
+    const RowMatrixX2d d = (s ? scaffold.solver() : solver).direction(blocks, puv, isotropic, clock);
     if (!d.allFinite()) {
       out.stop = RefineStop::proxy_solve_failed;
       break;
     }
     LineStep step = line_search(pfr, pF, loop, puv, d, penergy, beta, options.prevent_overlap);
     clock.lap("refine: line search");
-    // The ring is kept (its pattern, analysis and triangles' rest shapes) until one of its triangles is what holds a
-    // step back: then the next iteration triangulates it afresh, so the boundary can slide along itself.
-    if (s && step.accepted) {
-      const Eigen::Index chart_faces = F.rows();
-      rebuild_ring =
-          step.crossed || (step.length < 1.0 && max_flip_free_step(pF.bottomRows(pF.rows() - chart_faces), puv, d) <
-                                                    max_flip_free_step(F, uv, d.topRows(uv.rows())));
-    } else {
-      rebuild_ring = true;
-    }
-    if (step.crossed && !scaffold) {
-      scaffold = true;
+    const bool fresh = scaffold.fresh();
+    if (s) scaffold.after_step(step, F, d);
+    if (step.crossed && !scaffold.engaged()) {
+      scaffold.engage();
       if (!step.accepted) continue;
     }
-    if (!step.accepted && isotropic) {  // the full proxy may still find a way down
+    if (!step.accepted && s && !fresh) continue;  // a ring triangulated afresh may let it through
+    if (!step.accepted && isotropic) {            // the full proxy may still find a way down
       isotropic = false;
       continue;
     }
@@ -460,9 +491,8 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
       break;
     }
     const double decrease = (penergy - step.energy) / penergy;
-    uv = step.uv.topRows(uv.rows());
+    uv = s ? s->uv.topRows(uv.rows()) : std::move(step.uv);
     energy = s ? energy_sum(fr, F, uv, beta) : step.energy;
-    if (ring) ring->uv = std::move(step.uv);
     out.iterations = it + 1;
     if (isotropic) ++out.isotropic_iterations;
     if (s) ++out.scaffolded_iterations;
