@@ -1,8 +1,8 @@
 """Benchmark: genusmap.unwrap against Blender's and CGAL's parameterizations, with one Cholesky solve as floor.
 
-Meshes: camelhead (a disk), rocker-arm (genus 1), a generated torus with
-131,072 faces and two seam loops (one meridian, one longitude), and rocker-arm midpoint-subdivided to >= 1M faces
-(cut by genusmap). Every tool gets the same seams:
+Meshes: camelhead (a disk), rocker-arm (genus 1), elephant-with-holes (genus 3 and 106 holes, 105 of them kept inside
+its one chart), a generated torus with 131,072 faces and two seam loops (one meridian, one longitude), and rocker-arm
+midpoint-subdivided to >= 1M faces (cut by genusmap). Every tool gets the same seams:
 
 - genusmap.unwrap's default, the whole pipeline in one call: its own handle cut and cone seams (seams=None), or the
   given seams (torus); its seams are then given to every other row. Also the default refined to convergence
@@ -21,8 +21,8 @@ Times are the best of up to 7 runs that add up to less than 5 s (genusmap, the f
 the floor. Targets are reported, not asserted: >= 20x faster than Blender CONFORMAL at 0 flips, lower symmetric
 Dirichlet than Blender ABF, whole cut + unwrap <= 4x the floor.
 
-usage: /usr/bin/python3 bench/bench_unwrap.py [--meshes camelhead,rocker,torus,big] [--skip-blender] [--skip-cgal]
-                                             [--timeout 600] [--json out.json]
+usage: /usr/bin/python3 bench/bench_unwrap.py [--meshes camelhead,rocker,elephant,torus,big] [--skip-blender]
+                                             [--skip-cgal] [--timeout 600] [--json out.json]
 """
 
 import argparse
@@ -46,7 +46,7 @@ from bench_analyze import midpoint_subdivide  # noqa: E402
 from floor import laplacian_solve, write_off  # noqa: E402
 
 MESHES = pathlib.Path(os.environ.get("GENUSMAP_MESHES", ROOT.parent / "shared" / "meshes"))
-ALL_MESHES = ("camelhead", "rocker", "torus", "big")
+ALL_MESHES = ("camelhead", "rocker", "elephant", "torus", "big")
 METRIC_KEYS = ("flipped", "overlaps", "quasi_conformal_mean", "symmetric_dirichlet", "l2_stretch")
 
 
@@ -77,6 +77,9 @@ def load(name, big_faces):
     if name == "rocker":
         V, F = genusmap.read_mesh(MESHES / "rocker-arm.obj")
         return "rocker-arm", V, F, None
+    if name == "elephant":
+        V, F = genusmap.read_mesh(MESHES / "elephant-with-holes.off")
+        return "elephant-with-holes", V, F, None
     if name == "torus":
         V, F, seams = torus()
         return "torus", V, F, seams

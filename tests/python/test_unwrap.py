@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import genusmap
-from test_cut_handles import cut_open
+from test_cut_handles import cut_components, cut_open
 
 ORIENTED = ["bob_small.ply", "eight.off", "couplingdown.off", "3holes.off", "fertility.off", "knot2.off",
             "rocker-arm.obj", "spot.obj", "holes.off", "camelhead.off", "double-torus-3-holes.off", "suzanne.obj",
@@ -368,6 +368,17 @@ def test_non_orientable_strip_is_cut_along_its_orientation_clash(meshes):
     assert result["metrics"]["charts"] == 1 and result["metrics"]["flipped"] == 0
     assert len(result["seams"]) == 4  # the four edges where the strip's orientation clashes
     assert np.array_equal(result["repair_seams"], result["seams"]) and len(result["added_seams"]) == 0
+
+
+@pytest.mark.parametrize("name", ["elephant-with-holes.off", "messy/teapot.obj"])
+def test_cone_seams_cut_no_piece_off_between_kept_holes(meshes, name):
+    """A cone's seam never passes through a kept hole's rim: through two rim vertices of one hole it would cut the
+    mesh between them off (one chart, joined through the hole's virtual cone, but a UV island of its own)."""
+    V, F, tri_polygon = genusmap.read_mesh(meshes / name, polygons=True)
+    result = genusmap.unwrap(V, F, tri_polygon=tri_polygon)
+    assert len(result["cone_seams"]) > 0
+    before = len(genusmap.analyze(V, F)["components"])
+    assert len(cut_components(V, F, result["cone_seams"])) == before
 
 
 @pytest.mark.parametrize("name", ["holes.off", "elephant-with-holes.off", "double-torus-3-holes.off"])

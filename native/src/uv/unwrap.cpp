@@ -453,15 +453,21 @@ ChartSet chart_set(CutSurface cut) {
 }
 
 // Per edge of a chart's graph: no seam may use it (an edge to a cone apex, along a kept hole, i.e. of a cone face,
-// or a polygon's diagonal).
+// or a polygon's diagonal), nor any edge at a kept hole's rim: a seam through two rim vertices of a hole would cut
+// the mesh between them off from the rest (one chart still, joined through the hole's cone, but a UV island of its
+// own, which a packer then moves apart).
 std::vector<char> blocked_edges(const WorkingSurface& w, const Chart& c, const SurfaceGraph& g) {
   const SurfaceGraph& wgraph = w.graph();
+  std::vector<char> rim(static_cast<size_t>(w.V.rows()), 0);
+  for (int f = w.m; f < w.face_count(); ++f)
+    for (int k = 0; k < 3; ++k) rim[w.F(f, k)] = w.F(f, k) < w.n;
   std::vector<char> blocked(static_cast<size_t>(g.edge_count()), 0);
   for (int e = 0; e < g.edge_count(); ++e) {
-    const int we = find_edge(wgraph, c.work_vertex[g.edge_vertices[e][0]], c.work_vertex[g.edge_vertices[e][1]]);
+    const int wa = c.work_vertex[g.edge_vertices[e][0]], wb = c.work_vertex[g.edge_vertices[e][1]];
+    const int we = find_edge(wgraph, wa, wb);
     const int f0 = wgraph.edge_faces[we][0], f1 = wgraph.edge_faces[we][1];
-    blocked[e] =
-        f0 >= w.m || f1 >= w.m || (w.polygon.size() > 0 && f0 >= 0 && f1 >= 0 && w.polygon[f0] == w.polygon[f1]);
+    blocked[e] = f0 >= w.m || f1 >= w.m || rim[wa] || rim[wb] ||
+                 (w.polygon.size() > 0 && f0 >= 0 && f1 >= 0 && w.polygon[f0] == w.polygon[f1]);
   }
   return blocked;
 }
