@@ -103,13 +103,13 @@ TEST(PolygonTriangulation, TheRingAroundAPolygonIsAnAnnulusUpToTheCircle) {
     const Eigen::Index m = polygon.rows();
     const int points = 32;
     const PolygonSurround ring = triangulate_surround(polygon, 0.25, points);
-    ASSERT_EQ(ring.box.rows(), points);
+    ASSERT_EQ(ring.circle.rows(), points);
     RowMatrixX2d all(m + points, 2);
-    all << polygon, ring.box;
+    all << polygon, ring.circle;
     // the circle lies outside the polygon's bounding box, at the radius asked for
     const Eigen::RowVector2d low = polygon.colwise().minCoeff(), high = polygon.colwise().maxCoeff();
     for (int k = 0; k < points; ++k)
-      EXPECT_NEAR((ring.box.row(k) - 0.5 * (low + high)).norm(), 1.25 * 0.5 * (high - low).norm(), 1e-9);
+      EXPECT_NEAR((ring.circle.row(k) - 0.5 * (low + high)).norm(), 1.25 * 0.5 * (high - low).norm(), 1e-9);
     std::map<std::pair<int, int>, int> directed;
     double area = 0.0;
     for (Eigen::Index f = 0; f < ring.faces.rows(); ++f) {
@@ -135,7 +135,7 @@ TEST(PolygonTriangulation, TheRingAroundAPolygonIsAnAnnulusUpToTheCircle) {
     EXPECT_EQ(polygon_edges, m);
     EXPECT_EQ(circle_edges, points);
     EXPECT_EQ(all.rows() - edges + ring.faces.rows(), 0);  // an annulus
-    EXPECT_NEAR(area, polygon_signed_area(ring.box) - polygon_signed_area(polygon), 1e-9 * area);
+    EXPECT_NEAR(area, polygon_signed_area(ring.circle) - polygon_signed_area(polygon), 1e-9 * area);
   }
 }
 

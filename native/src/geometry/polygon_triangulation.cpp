@@ -200,10 +200,10 @@ PolygonSurround triangulate_surround(const Eigen::Ref<const RowMatrixX2d>& polyg
   const Eigen::RowVector2d centre = 0.5 * (low + high);
   const double radius = (1.0 + margin) * std::max(0.5 * (high - low).norm(), std::numeric_limits<double>::min());
   PolygonSurround out;
-  out.box.resize(points, 2);
+  out.circle.resize(points, 2);
   for (int k = 0; k < points; ++k) {
     const double angle = 2.0 * M_PI * k / points;
-    out.box.row(k) = centre + radius * Eigen::RowVector2d(std::cos(angle), std::sin(angle));
+    out.circle.row(k) = centre + radius * Eigen::RowVector2d(std::cos(angle), std::sin(angle));
   }
   Cdt cdt;
   std::vector<Cdt::Vertex_handle> rim(static_cast<size_t>(m));
@@ -211,11 +211,11 @@ PolygonSurround triangulate_surround(const Eigen::Ref<const RowMatrixX2d>& polyg
     rim[k] = cdt.insert(Point(polygon(k, 0), polygon(k, 1)));
     rim[k]->info() = static_cast<int>(k);
   }
-  for (Eigen::Index k = 0; k < out.box.rows(); ++k)
-    cdt.insert(Point(out.box(k, 0), out.box(k, 1)))->info() = static_cast<int>(m + k);
+  for (Eigen::Index k = 0; k < out.circle.rows(); ++k)
+    cdt.insert(Point(out.circle(k, 0), out.circle(k, 1)))->info() = static_cast<int>(m + k);
   for (Eigen::Index k = 0; k < m; ++k) cdt.insert_constraint(rim[k], rim[(k + 1) % m]);
   // A polygon that crosses or touches itself makes CGAL add intersection points or merge vertices.
-  if (static_cast<Eigen::Index>(cdt.number_of_vertices()) != m + out.box.rows())
+  if (static_cast<Eigen::Index>(cdt.number_of_vertices()) != m + out.circle.rows())
     throw std::invalid_argument("triangulate_surround: the polygon is not simple");
   // in the triangulation's own order (the set's order is the faces' addresses, which differ from run to run)
   const std::set<Cdt::Face_handle> ring = outside_faces(cdt);

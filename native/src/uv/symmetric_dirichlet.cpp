@@ -273,9 +273,10 @@ class ProxySolver {
 // The outcome of a backtracking line search along d.
 struct LineStep {
   bool accepted = false;
-  bool crossed = false;  // a longer step was refused because the boundary crossed itself there
-  double length = 0.0;   // the step taken (a fraction of d)
-  double energy = 0.0;   // the energy sum at uv + length d
+  bool crossed = false;    // a longer step was refused because the boundary crossed itself there
+  double flip_free = 0.0;  // the largest step before a triangle turns over (max_flip_free_step)
+  double length = 0.0;     // the step taken (a fraction of d)
+  double energy = 0.0;     // the energy sum at uv + length d
   RowMatrixX2d uv;
 };
 
@@ -285,7 +286,8 @@ LineStep line_search(const Frames& fr, const Eigen::Ref<const RowMatrixX3i>& F, 
                      const RowMatrixX2d& uv, const RowMatrixX2d& d, double energy, double beta, bool prevent_overlap) {
   LineStep s;
   s.energy = energy;
-  double step = std::min(1.0, 0.9 * max_flip_free_step(F, uv, d));
+  s.flip_free = max_flip_free_step(F, uv, d);
+  double step = std::min(1.0, 0.9 * s.flip_free);
   for (int halving = 0; halving < 40 && step > 1e-12; ++halving, step *= 0.5) {
     s.uv = uv + step * d;
     s.energy = energy_sum(fr, F, s.uv, beta);
@@ -313,7 +315,6 @@ struct Scaffolded {
   Frames fr;           // the chart's frames, then the ring's with their weighted areas
   SurfaceGraph graph;  // of F
   RowMatrixX2d uv;     // the chart's map, then the circle's points
-  Eigen::Index circle_points = 0;
 };
 
 constexpr double kScaffoldWeight = 1e-2;
@@ -327,10 +328,9 @@ Scaffolded scaffolded(const Frames& chart, const Eigen::Ref<const RowMatrixX3i>&
   for (Eigen::Index k = 0; k < m; ++k) polygon.row(k) = uv.row(loop[k]);
   const PolygonSurround ring = triangulate_surround(polygon, kScaffoldMargin, kScaffoldCirclePoints);
   Scaffolded s;
-  s.uv.resize(n + ring.box.rows(), 2);
+  s.uv.resize(n + ring.circle.rows(), 2);
   s.uv.topRows(n) = uv;
-  s.uv.bottomRows(ring.box.rows()) = ring.box;
-  s.circle_points = ring.box.rows();
+  s.uv.bottomRows(ring.circle.rows()) = ring.circle;
   const Eigen::Index r = ring.faces.rows();
   s.F.resize(F.rows() + r, 3);
   s.F.topRows(F.rows()) = F;
@@ -383,18 +383,16 @@ class Scaffold {
   }
   bool fresh() const { return fresh_; }
   ProxySolver& solver() { return *solver_; }
-  // After the line search along d from the ring's map: the ring is due again if the step was refused or a ring
-  // triangle, not a chart triangle, limited it; an accepted step moves the ring's points.
-  void after_step(LineStep& step, const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX2d& d) {
+  // After the line search along d from the ring's map (its first `chart_faces` faces the chart's): the ring is due
+  // again if the step was refused or a ring triangle is what bounded it (the search's flip-free bound is the least
+  // over chart and ring); an accepted step moves the ring's points.
+  void after_step(LineStep& step, Eigen::Index chart_faces, const RowMatrixX2d& d) {
     if (!step.accepted) {
       due_ = true;
       return;
     }
-    const Eigen::Index chart_faces = F.rows(), chart_vertices = ring_->uv.rows() - ring_->circle_points;
     const Eigen::Ref<const RowMatrixX3i> ring_faces = ring_->F.bottomRows(ring_->F.rows() - chart_faces);
-    due_ = step.crossed || (step.length < 1.0 &&
-                            max_flip_free_step(ring_faces, ring_->uv, d) <
-                                max_flip_free_step(F, ring_->uv.topRows(chart_vertices), d.topRows(chart_vertices)));
+    due_ = step.crossed || (step.length < 1.0 && max_flip_free_step(ring_faces, ring_->uv, d) <= step.flip_free);
     ring_->uv = std::move(step.uv);
   }
 
@@ -476,7 +474,7 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     LineStep step = line_search(pfr, pF, loop, puv, d, penergy, beta, options.prevent_overlap);
     clock.lap("refine: line search");
     const bool fresh = scaffold.fresh();
-    if (s) scaffold.after_step(step, F, d);
+    if (s) scaffold.after_step(step, F.rows(), d);
     if (step.crossed && !scaffold.engaged()) {
       scaffold.engage();
       if (!step.accepted) continue;
@@ -495,7 +493,6 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
     energy = s ? energy_sum(fr, F, uv, beta) : step.energy;
     out.iterations = it + 1;
     if (isotropic) ++out.isotropic_iterations;
-    if (s) ++out.scaffolded_iterations;
     if (const auto stop = stop_after_step(decrease, energy / fr.total_area, step.length, isotropic, options)) {
       out.stop = *stop;
       break;

@@ -255,10 +255,11 @@ void check_options(const UnwrapOptions& options, Eigen::Index triangles, const V
 struct WorkingSurface {
   RowMatrixX3d V;
   RowMatrixX3i F;
-  int m = 0, n = 0;      // the mesh's face and vertex counts
-  int filled_holes = 0;  // holes closed by a cone
-  VectorXi polygon;      // per face: the user's polygon, one more per cone (empty: each face is its own polygon)
-  SurfaceGraph filled;   // the graph of V, F when holes were closed
+  int m = 0, n = 0;       // the mesh's face and vertex counts
+  int filled_holes = 0;   // holes closed by a cone
+  VectorXi polygon;       // per face: the user's polygon, one more per cone (empty: each face is its own polygon)
+  std::vector<char> rim;  // per vertex: on a closed hole's rim (empty when none was closed)
+  SurfaceGraph filled;    // the graph of V, F when holes were closed
   const SurfaceGraph* mesh_graph = nullptr;  // the mesh's graph otherwise
   const SurfaceGraph& graph() const { return filled_holes > 0 ? filled : *mesh_graph; }
   int face_count() const { return static_cast<int>(F.rows()); }
@@ -320,6 +321,9 @@ WorkingSurface working_surface(const Mesh& mesh, const SurfaceGraph& graph, cons
       w.V = std::move(filled.positions);
       w.F = std::move(filled.faces);
       w.filled = build_surface_graph(w.V, w.F);
+      w.rim.assign(static_cast<size_t>(w.V.rows()), 0);
+      for (const std::vector<int>& hole : closed)
+        for (int v : hole) w.rim[v] = 1;
     }
   }
   w.polygon = working_polygons(mesh, w, tri_polygon);
@@ -458,15 +462,13 @@ ChartSet chart_set(CutSurface cut) {
 // own, which a packer then moves apart).
 std::vector<char> blocked_edges(const WorkingSurface& w, const Chart& c, const SurfaceGraph& g) {
   const SurfaceGraph& wgraph = w.graph();
-  std::vector<char> rim(static_cast<size_t>(w.V.rows()), 0);
-  for (int f = w.m; f < w.face_count(); ++f)
-    for (int k = 0; k < 3; ++k) rim[w.F(f, k)] = w.F(f, k) < w.n;
   std::vector<char> blocked(static_cast<size_t>(g.edge_count()), 0);
   for (int e = 0; e < g.edge_count(); ++e) {
     const int wa = c.work_vertex[g.edge_vertices[e][0]], wb = c.work_vertex[g.edge_vertices[e][1]];
     const int we = find_edge(wgraph, wa, wb);
     const int f0 = wgraph.edge_faces[we][0], f1 = wgraph.edge_faces[we][1];
-    blocked[e] = f0 >= w.m || f1 >= w.m || rim[wa] || rim[wb] ||
+    const bool at_rim = !w.rim.empty() && (w.rim[wa] || w.rim[wb]);
+    blocked[e] = f0 >= w.m || f1 >= w.m || at_rim ||
                  (w.polygon.size() > 0 && f0 >= 0 && f1 >= 0 && w.polygon[f0] == w.polygon[f1]);
   }
   return blocked;

@@ -29,8 +29,8 @@ DiskCap triangulate_polygon(const Eigen::Ref<const RowMatrixX2d>& polygon, doubl
 /// the chart and of this ring, whose outside is the convex circle polygon, is injective). Points on a circle are in
 /// convex position, no three collinear: the ring has no sliver along its outside.
 struct PolygonSurround {
-  RowMatrixX2d box;    ///< the circle's points, counter-clockwise
-  RowMatrixX3i faces;  ///< counter-clockwise; vertex k < m is polygon row k, m + j is box row j
+  RowMatrixX2d circle;  ///< the circle's points, counter-clockwise
+  RowMatrixX3i faces;   ///< counter-clockwise; vertex k < m is polygon row k, m + j is circle row j
 };
 
 /// @param[in] polygon  a simple polygon, counter-clockwise, at least 3 vertices

@@ -60,9 +60,8 @@ struct EnumNames<RefineStop> {
 struct RefineResult {
   RowMatrixX2d uv;  ///< the refined map (scaled: UV area = 3D area at the start)
   int iterations = 0;
-  int isotropic_iterations = 0;   ///< of those, iterations with the isotropic proxy
-  int scaffolded_iterations = 0;  ///< of those, iterations with the scaffold (after the boundary refused a step)
-  double initial_energy = 0.0;    ///< area-weighted mean symmetric Dirichlet energy (4 = isometric)
+  int isotropic_iterations = 0;  ///< of those, iterations with the isotropic proxy
+  double initial_energy = 0.0;   ///< area-weighted mean symmetric Dirichlet energy (4 = isometric)
   double energy = 0.0;
   RefineStop stop = RefineStop::max_iterations;  ///< why it stopped (to_string gives its text)
   std::vector<StageTime> timings;                ///< setup, assemble, factor, line search
