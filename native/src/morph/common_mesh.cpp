@@ -84,6 +84,7 @@ class Overlay {
     mesh_.add_property(constrained_);
     mesh_.add_property(source_vertex_);
     mesh_.add_property(target_vertex_);
+    mesh_.add_property(claim_);
     mesh_.add_property(target_);
     std::vector<TriMesh::VertexHandle> handles;
     handles.reserve(static_cast<size_t>(a.sphere.rows()));
@@ -91,6 +92,7 @@ class Overlay {
       handles.push_back(mesh_.add_vertex(TriMesh::Point(a.sphere(v, 0), a.sphere(v, 1), a.sphere(v, 2))));
       mesh_.property(source_vertex_, handles.back()) = static_cast<int>(v);
       mesh_.property(target_vertex_, handles.back()) = -1;
+      mesh_.property(claim_, handles.back()) = std::numeric_limits<double>::infinity();
       set_target(handles.back(), target_at(a.sphere.row(v).transpose()));
     }
     children_.resize(static_cast<size_t>(a.faces.rows()));
@@ -118,9 +120,13 @@ class Overlay {
     for (const auto heh : mesh_.fh_range(face)) {
       const auto corner = heh.from();
       const Eigen::Vector3d p = vec(mesh_.point(corner));
-      if ((p - q).norm() < std::max(kSnap, kRelativeSnap * shortest)) {
-        if (mesh_.property(target_vertex_, corner) < 0) {
+      const double distance = (p - q).norm();
+      if (distance < std::max(kSnap, kRelativeSnap * shortest)) {
+        // the nearest of the second surface's vertices that fall on a corner is its partner: a landmark's partner
+        // (distance 0) takes the corner back from an ordinary vertex merely near it
+        if (distance < mesh_.property(claim_, corner)) {
           mesh_.property(target_vertex_, corner) = vertex;
+          mesh_.property(claim_, corner) = distance;
           set_target(corner, target);
         }
         ++stats.merged;
@@ -172,26 +178,35 @@ class Overlay {
       return static_cast<size_t>(v.idx()) >= marks.size() || marks[static_cast<size_t>(v.idx())] != 0;
     };
     for (int round = 0; round < 64 && mesh_.n_vertices() < max_vertices; ++round) {
-      std::vector<std::pair<TriMesh::VertexHandle, TriMesh::VertexHandle>> long_edges;
+      // each split point with its target, found once (a warped target costs a warp and a point location)
+      struct EdgeSplit {
+        TriMesh::VertexHandle v0, v1;
+        Eigen::Vector3d mid, target;
+      };
+      std::vector<EdgeSplit> long_edges;
       for (const auto eh : mesh_.edges()) {
         const auto v0 = eh.v0(), v1 = eh.v1();
         if (!marked(dirty, v0) && !marked(dirty, v1)) continue;
-        const Eigen::Vector3d mid = (vec(mesh_.point(v0)) + vec(mesh_.point(v1))).normalized();
         if ((vec(mesh_.point(v0)) - vec(mesh_.point(v1))).norm() < kShortestSplit) continue;
-        if ((target_at(mid) - 0.5 * (target(v0) + target(v1))).norm() > tolerance) long_edges.emplace_back(v0, v1);
+        const Eigen::Vector3d mid = (vec(mesh_.point(v0)) + vec(mesh_.point(v1))).normalized();
+        const Eigen::Vector3d t = target_at(mid);
+        if ((t - 0.5 * (target(v0) + target(v1))).norm() > tolerance) long_edges.push_back({v0, v1, mid, t});
       }
       std::vector<char> next(mesh_.n_vertices(), 0);
       if (!long_edges.empty()) {
-        for (const auto& [v0, v1] : long_edges) {
+        for (const EdgeSplit& s : long_edges) {
           if (mesh_.n_vertices() >= max_vertices) break;
-          const auto heh = mesh_.find_halfedge(v0, v1);
+          const auto heh = mesh_.find_halfedge(s.v0, s.v1);
           if (!heh.is_valid()) continue;
-          const Eigen::Vector3d mid = (vec(mesh_.point(v0)) + vec(mesh_.point(v1))).normalized();
-          if (edge_split_ok(mesh_.edge_handle(heh), mid, kRefineShape))
-            split_edge(mesh_.edge_handle(heh), mid, -1, target_at(mid));
+          if (edge_split_ok(mesh_.edge_handle(heh), s.mid, kRefineShape))
+            split_edge(mesh_.edge_handle(heh), s.mid, -1, s.target);
         }
       } else {
-        std::vector<std::pair<TriMesh::FaceHandle, Eigen::Vector3d>> wide_faces;
+        struct FaceSplit {
+          TriMesh::FaceHandle face;
+          Eigen::Vector3d centre, target;
+        };
+        std::vector<FaceSplit> wide_faces;
         for (const auto fh : mesh_.faces()) {
           Eigen::Vector3d centre = Eigen::Vector3d::Zero(), chord = Eigen::Vector3d::Zero();
           bool touched = false;
@@ -202,15 +217,16 @@ class Overlay {
             touched = touched || marked(pending, vh);
             shortest = std::min(shortest, (vec(mesh_.point(vh)) - vec(mesh_.point(heh.from()))).norm());
           }
-          if (shortest < kShortestSplit) continue;
+          if (shortest < kShortestSplit || !touched) continue;
           centre.normalize();
-          if (touched && (target_at(centre) - chord).norm() > tolerance) wide_faces.emplace_back(fh, centre);
+          const Eigen::Vector3d t = target_at(centre);
+          if ((t - chord).norm() > tolerance) wide_faces.push_back({fh, centre, t});
         }
         if (wide_faces.empty()) break;
         std::fill(pending.begin(), pending.end(), 0);
-        for (const auto& [fh, centre] : wide_faces) {
+        for (const FaceSplit& s : wide_faces) {
           if (mesh_.n_vertices() >= max_vertices) break;
-          if (face_split_ok(fh, centre, kRefineShape)) split_face(fh, centre, -1, target_at(centre));
+          if (face_split_ok(s.face, s.centre, kRefineShape)) split_face(s.face, s.centre, -1, s.target);
         }
       }
       next.resize(mesh_.n_vertices(), 1);  // the new vertices
@@ -273,6 +289,7 @@ class Overlay {
     const auto vh = mesh_.add_vertex(TriMesh::Point(q.x(), q.y(), q.z()));
     mesh_.property(source_vertex_, vh) = -1;
     mesh_.property(target_vertex_, vh) = vertex;
+    mesh_.property(claim_, vh) = 0.0;  // placed exactly (a split point of its own, or a refinement point)
     set_target(vh, target);
     return vh;
   }
@@ -369,6 +386,7 @@ class Overlay {
   OpenMesh::FPropHandleT<int> parent_;
   OpenMesh::EPropHandleT<bool> constrained_;
   OpenMesh::VPropHandleT<int> source_vertex_, target_vertex_;
+  OpenMesh::VPropHandleT<double> claim_;  // sphere distance of the second surface's vertex that holds the vertex
   OpenMesh::VPropHandleT<OpenMesh::Vec3d> target_;
   std::vector<std::vector<TriMesh::FaceHandle>> children_;
   size_t known_faces_ = 0;
