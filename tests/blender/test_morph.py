@@ -439,10 +439,13 @@ class BakeMorphExportTest(unittest.TestCase):
         open_pair()
         before = data_names()
         with tempfile.TemporaryDirectory() as folder:
-            for path, words in ((os.path.join(folder, "morph.fbx"), "must end in .glb"),
-                                (os.path.join(folder, "missing", "morph.glb"), "does not exist")):
-                with self.subTest(path=path), self.assertRaises(RuntimeError) as raised:
-                    bpy.ops.object.genusmap_bake_morph(gltf_path=path)
+            # a relative path (as a '//' path stays in a .blend not saved yet) names the way out
+            for options, words in ((dict(gltf_path=os.path.join(folder, "morph.fbx")), "must end in .glb"),
+                                   (dict(gltf_path=os.path.join(folder, "missing", "morph.glb")), "does not exist"),
+                                   (dict(gltf_path="morph.glb"), "save the .blend first"),
+                                   (dict(sequence_folder="frames"), "save the .blend first")):
+                with self.subTest(options=options), self.assertRaises(RuntimeError) as raised:
+                    bpy.ops.object.genusmap_bake_morph(**options)
                 self.assertIn(words, str(raised.exception))
         self.assertEqual(data_names(), before)
 

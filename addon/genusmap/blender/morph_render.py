@@ -46,7 +46,7 @@ def morph_bounds(collection):
 def frame_camera(camera, low, high, aspect):
     """Place the perspective ``camera`` object looking at the centre of the box (``low``, ``high``) from
     ``VIEW_DIRECTION``, world Z up, just far enough (times ``MARGIN``) for the box's eight corners to be in its view.
-    ``aspect``: the image's width over its height. Returns the distance from the box's centre."""
+    ``aspect``: the image's width over its height."""
     low, high = np.asarray(low, dtype=np.float64), np.asarray(high, dtype=np.float64)
     centre = 0.5 * (low + high)
     radius = max(0.5 * float(np.linalg.norm(high - low)), 1e-6)
@@ -69,15 +69,14 @@ def frame_camera(camera, low, high, aspect):
     camera.rotation_quaternion = rotation
     data.clip_start = max(0.5 * (distance - radius), 1e-4 * distance)
     data.clip_end = 2.0 * (distance + radius)
-    return distance
 
 
 def setup_render(scene, collection, engine="workbench", size=(640, 480), samples=16):
     """Make ``scene`` render the morph of ``collection``: a camera ``<collection> camera`` framing it (the scene's
     camera now), for Cycles a sun ``<collection> sun``; the engine (``ENGINES``: Workbench's studio light and cavity,
     or Cycles on the CPU with ``samples`` samples and no denoiser), ``size`` (width, height) at 100%, opaque RGB PNG
-    output; a dark world where the scene has none. Returns the objects added (linked to the scene's own
-    collection). ValueError for an unknown engine, or Cycles not in this Blender."""
+    output; a dark world where the scene has none. The objects are linked to the scene's own collection. ValueError
+    for an unknown engine, or Cycles not in this Blender."""
     if engine not in ENGINES:
         raise ValueError(f"unknown render engine '{engine}' (one of {', '.join(ENGINES)})")
     width, height = (int(v) for v in size)
@@ -93,10 +92,8 @@ def setup_render(scene, collection, engine="workbench", size=(640, 480), samples
     if scene.world is None:
         scene.world = bpy.data.worlds.new(f"{collection.name} world")
         scene.world.color = BACKGROUND
-    added = []
     camera = bpy.data.objects.new(f"{collection.name} camera", bpy.data.cameras.new(f"{collection.name} camera"))
     scene.collection.objects.link(camera)
-    added.append(camera)
     frame_camera(camera, *morph_bounds(collection), width / height)
     scene.camera = camera
     if engine == "workbench":
@@ -113,14 +110,12 @@ def setup_render(scene, collection, engine="workbench", size=(640, 480), samples
         sun.rotation_mode = "QUATERNION"
         sun.rotation_quaternion = (-Vector(SUN_DIRECTION).normalized()).to_track_quat("-Z", "Y")  # shines down -Z
         scene.collection.objects.link(sun)
-        added.append(sun)
-    return added
 
 
 def render_frames(scene, folder, frames):
     """Render each frame number of ``frames`` into ``folder``/frame_NNNN.png (the folder made if missing; a file
     of an earlier render with the same number replaced, each written under a temporary name and renamed). Returns
-    the paths and a function that removes them again; RuntimeError with this run's files removed when a frame
+    a function that removes them again; RuntimeError with this run's files removed when a frame
     cannot be rendered or written. Leaves the scene at the frame it was at, and its output path at ``folder``/frame_, so
     that rendering the animation in Blender writes the same files."""
     written = []
@@ -153,4 +148,4 @@ def render_frames(scene, folder, frames):
     finally:
         scene.frame_set(current)
     scene.render.filepath = os.path.join(folder, "frame_")
-    return written, remove
+    return remove

@@ -575,6 +575,15 @@ def first_line(error):
 
 # ------------------------------------------------------------------------------------------ all plans, reports
 
+def write_files(plan, collection, undo):
+    """Write the plan's mesh sequence and its glTF file (from ``collection``, the plan's morph in the scene), in that
+    order, appending to ``undo`` a function that removes each again."""
+    if plan.sequence:
+        undo.append(write_sequence(plan.sequence, plan.result["frames"], plan.frame_numbers)[1])
+    if plan.gltf:
+        undo.append(write_gltf(plan.gltf, collection, f"{plan.name} morph", (plan.frame_start, plan.frame_end)))
+
+
 def write_all(plans, scene):
     """Add every plan's collection (and write its mesh sequence and its glTF file, the latter once the collection is
     in the scene), or raise having added and written nothing."""
@@ -586,12 +595,7 @@ def write_all(plans, scene):
         for plan in plans:
             collection, remove = write_morph(plan, scene)
             undo.append(remove)
-            if plan.sequence:
-                _, remove = write_sequence(plan.sequence, plan.result["frames"], plan.frame_numbers)
-                undo.append(remove)
-            if plan.gltf:
-                undo.append(write_gltf(plan.gltf, collection, f"{plan.name} morph",
-                                       (plan.frame_start, plan.frame_end)))
+            write_files(plan, collection, undo)
     except BaseException:
         for remove in reversed(undo):
             remove()

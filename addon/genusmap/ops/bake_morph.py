@@ -137,14 +137,9 @@ part per handle that closes or opens, and Exact Boolean modifiers switched on an
         source, target, message = mesh_pair(context)
         if message is not None:
             return job.Planning(plans=[], failures=[message], objects=1)
-        paths = {}
-        for key, text, what in (("sequence", self.sequence_folder, "mesh sequence folder"),
-                                ("gltf", self.gltf_path, "glTF file")):
-            paths[key] = bpy.path.abspath(text) if text.strip() else None
-            if paths[key] is not None and text.startswith("//") and not bpy.data.filepath:
-                return job.Planning(plans=[], failures=[f"Bake Morph: the {what} starts with '//' (beside the "
-                                                        ".blend), but the .blend is not saved yet: save it first or "
-                                                        "give an absolute path"], objects=1)
+        # a '//' path of an unsaved .blend stays relative, which read_morph refuses with the reason
+        paths = {key: bpy.path.abspath(text) if text.strip() else None
+                 for key, text in (("sequence", self.sequence_folder), ("gltf", self.gltf_path))}
         start, end = self.frame_range(context)
         return job.Planning.of_each([(source, target)], lambda pair: morphs.read_morph(
             *pair, start, end, easing=self.easing.lower(), path=self.path.lower(), resolution=self.resolution,

@@ -206,16 +206,12 @@ def write_extras(args, plan, collection):
 
     undo = []
     try:
-        if plan.sequence:
-            undo.append(morphs.write_sequence(plan.sequence, plan.result["frames"], plan.frame_numbers)[1])
-        if plan.gltf:
-            undo.append(morphs.write_gltf(plan.gltf, collection, f"{plan.name} morph",
-                                          (plan.frame_start, plan.frame_end)))
+        morphs.write_files(plan, collection, undo)
         if args.render:
             scene = bpy.context.scene
             morph_render.setup_render(scene, collection, engine=args.render_engine, size=args.render_size,
                                       samples=args.render_samples)
-            undo.append(morph_render.render_frames(scene, os.path.abspath(args.render), plan.frame_numbers)[1])
+            undo.append(morph_render.render_frames(scene, os.path.abspath(args.render), plan.frame_numbers))
     except (ValueError, RuntimeError) as error:
         for remove in reversed(undo):
             remove()
