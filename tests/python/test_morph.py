@@ -307,7 +307,7 @@ def test_bad_landmarks_are_refused_with_the_reason(results, meshes):
         genusmap.morph(eight, bob, frames=0, landmarks=[[0, len(bob[0])]])
     with pytest.raises(ValueError, match="more than one landmark"):
         genusmap.morph(eight, bob, frames=0, landmarks=[[0, 1], [0, 2]])
-    with pytest.raises(ValueError, match="shape"):
+    with pytest.raises(ValueError, match=r"landmarks must have shape \(m,2\), got \(3,\)"):
         genusmap.morph(eight, bob, frames=0, landmarks=[0, 1, 2])
     origin = genusmap.genus_n_sphere(*eight)["removal"]["positive_origin"]
     off_positive = sorted(set(range(len(eight[0]))) - set(origin[origin >= 0].tolist()))
