@@ -9,11 +9,12 @@ resolution and PNG output. ``render_frames`` renders a frame range into ``DIR/fr
 
 import math
 import os
-import tempfile
 
 import bpy
 import numpy as np
 from mathutils import Vector
+
+from .morphs import write_atomically
 
 ENGINES = {"workbench": "BLENDER_WORKBENCH", "cycles": "CYCLES"}
 FRAME_NAME = "frame_{:04d}.png"  # one file per frame, numbered by the frame (as the mesh sequence's PLY files)
@@ -132,15 +133,8 @@ def render_frames(scene, folder, frames):
             path = os.path.join(folder, FRAME_NAME.format(number))
             scene.frame_set(number)
             bpy.ops.render.render(scene=scene.name)
-            handle, temporary = tempfile.mkstemp(prefix=f".{os.path.basename(path)}.", suffix=".png", dir=folder)
-            os.close(handle)
-            try:
-                bpy.data.images["Render Result"].save_render(filepath=temporary, scene=scene)
-                os.chmod(temporary, 0o644)
-                os.replace(temporary, path)
-            finally:
-                if os.path.exists(temporary):
-                    os.unlink(temporary)
+            write_atomically(path, lambda temporary: bpy.data.images["Render Result"].save_render(
+                filepath=temporary, scene=scene), suffix=".png")
             written.append(path)
     except (RuntimeError, OSError) as error:
         remove()

@@ -427,19 +427,28 @@ def ply_bytes(V, F, comment="genusmap morph frame"):
     return header + V.tobytes() + faces.tobytes()
 
 
-def write_file_atomically(path, data):
-    """Write ``data`` to ``path`` through a temporary file in its folder and a rename: all of it or nothing."""
-    handle, temporary = tempfile.mkstemp(prefix=f".{os.path.basename(path)}.", suffix=".tmp",
+def write_atomically(path, write, suffix=".tmp"):
+    """``write(temporary)`` writes the file under a temporary name (ending in ``suffix``) in ``path``'s folder, which
+    is then renamed to ``path``: all of it or nothing, and a file there before is unchanged on failure."""
+    handle, temporary = tempfile.mkstemp(prefix=f".{os.path.basename(path)}.", suffix=suffix,
                                          dir=os.path.dirname(path))
+    os.close(handle)
     try:
-        with os.fdopen(handle, "wb") as stream:
-            stream.write(data)
+        write(temporary)
         os.chmod(temporary, 0o644)
         os.replace(temporary, path)
-    except BaseException:
-        if os.path.exists(temporary):
+    finally:
+        if os.path.exists(temporary):  # a failure's partial file (renamed away if it worked)
             os.unlink(temporary)
-        raise
+
+
+def write_file_atomically(path, data):
+    """Write the bytes ``data`` to ``path`` (write_atomically)."""
+    def write(temporary):
+        with open(temporary, "wb") as stream:
+            stream.write(data)
+
+    write_atomically(path, write)
 
 
 def write_sequence(folder, frames, numbers):
@@ -520,13 +529,8 @@ def write_gltf(path, collection, animation_name, frame_range):
     active, active_layer = view_layer.objects.active, view_layer.active_layer_collection
     frame, subframe = scene.frame_current, scene.frame_subframe
     scene_range = scene.frame_start, scene.frame_end
-    temporary = None
-    try:
-        handle, temporary = tempfile.mkstemp(prefix=f".{os.path.basename(path)}.", suffix=extension,
-                                             dir=os.path.dirname(path))
-        os.close(handle)
-        view_layer.active_layer_collection = layer
-        set_frame_range(scene, *frame_range)
+
+    def write(temporary):
         result = export(filepath=temporary, check_existing=False, export_format=GLTF_FORMATS[extension],
                         use_selection=False, use_visible=False, use_renderable=False, use_active_scene=True,
                         use_active_collection=True, use_active_collection_with_nested=True,
@@ -536,13 +540,14 @@ def write_gltf(path, collection, animation_name, frame_range):
                         export_cameras=False, export_lights=False, will_save_settings=False)
         if result != {"FINISHED"}:
             raise RuntimeError(f"Blender's glTF exporter ended with {sorted(result)}")
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
+
+    try:
+        view_layer.active_layer_collection = layer
+        set_frame_range(scene, *frame_range)
+        write_atomically(path, write, suffix=extension)
     except (RuntimeError, OSError) as error:
         raise RuntimeError(f"cannot write the glTF file '{path}': {first_line(error)}") from error
     finally:
-        if temporary is not None and os.path.exists(temporary):  # a failure's partial file (renamed if it worked)
-            os.unlink(temporary)
         restore_view_state(view_layer, active_layer, selected, active)
         set_frame_range(scene, *scene_range)
         scene.frame_set(frame, subframe=subframe)
