@@ -151,20 +151,23 @@ LandmarkWarp warp_to_landmarks(const MappedSurface& a, const MappedSurface& b, c
   const std::vector<Eigen::Vector3d> start = here;
   out.warp.turn = landmark_turn(here, goal);
   for (Eigen::Vector3d& c : here) c = (out.warp.turn * c).normalized();
+  // per landmark, the rotation still to go, and the largest of them
+  std::vector<Eigen::Vector3d> whole(here.size());
   auto left = [&] {
     double most = 0.0;
-    for (size_t i = 0; i < here.size(); ++i) most = std::max(most, rotation_vector(here[i], goal[i]).norm());
+    for (size_t i = 0; i < here.size(); ++i) {
+      whole[i] = rotation_vector(here[i], goal[i]);
+      most = std::max(most, whole[i].norm());
+    }
     return most;
   };
   out.largest_move = left();
-  while (left() > kArrived) {
+  for (double most = out.largest_move; most > kArrived; most = left()) {
     if (static_cast<int>(out.warp.steps.size()) >= options.max_steps)
       throw std::invalid_argument("warp_to_landmarks: the landmarks are not reached after " +
                                   std::to_string(options.max_steps) +
                                   " flow steps (landmarks far out of order between the two shapes, or very close "
                                   "together on one and far apart on the other)");
-    std::vector<Eigen::Vector3d> whole(here.size());
-    for (size_t i = 0; i < here.size(); ++i) whole[i] = rotation_vector(here[i], goal[i]);
     SphereWarp::Step step = interpolating_step(here, whole);
     const double bound = step.lipschitz();
     const double h = bound > kStepLipschitz ? kStepLipschitz / bound : 1.0;
