@@ -142,18 +142,16 @@ def caps_pushed_out(V, F, fixed, cap, phi):
     return out
 
 
-def drawn_in(V, F, fixed, cap, phi, waist, push_caps, profile):
+def drawn_in(V, caps, fixed, phi, waist, profile):
     """The part with its strip drawn in to an hourglass: every strip vertex off the rims moves towards the centre of
     its ring around the tunnel (a level of the strip coordinate phi), by a factor from 1 at the rims to `waist`
     half-way, 1 - (1 - waist) sin(pi phi)^profile (a higher profile keeps the strip on the wall longer near the rims
-    and draws in its middle); with `push_caps` the caps move out of its way (caps_pushed_out), else they stay on the
-    positive's caps, which the Booleans then cut away exactly. The rims stay: the positive's own caps, which a
-    closing hole uncovers, are the faces of the membrane that grows in from the tunnel's wall. None where the caps
-    cannot be pushed."""
+    and draws in its middle). The caps (and the rims) are where `caps` puts them: V itself, the caps then staying on
+    the positive's caps, which the Booleans cut away exactly, or caps_pushed_out(V, ...), out of the strip's way. The
+    rims stay: the positive's own caps, which a closing hole uncovers, are the faces of the membrane that grows in
+    from the tunnel's wall."""
     free = ~fixed
-    out = caps_pushed_out(V, F, fixed, cap, phi) if push_caps else V.copy()
-    if out is None:
-        return None
+    out = caps.copy()
     # ring centres: the mean of each level's vertices, interpolated linearly in the coordinate between levels, so
     # that neighbours on either side of a level's edge move towards nearly the same point
     levels = np.clip((phi[free] * PART_RINGS).astype(int), 0, PART_RINGS - 1)
@@ -217,25 +215,26 @@ def closing(V, F, fixed, cap, positive, union):
     if phi is None:
         return V, 1.0, False
 
-    def combines(states):
-        return all(native.solid_combination(positive[0], positive[1], [(state, F, union)])["ok"] for state in states)
-
-    def keeps_the_hole(states):
+    def combines(states, hole=False):
+        """Whether the positive united with (or less) the part in every state is a solid; with `hole`, one shell of
+        genus 1, the hole still through it."""
         for state in states:
-            out = native.solid_combination(positive[0], positive[1], [(state, F, False)])
+            out = native.solid_combination(positive[0], positive[1], [(state, F, union)])
             if not out["ok"]:
                 return False
-            topology = frame_topology(np.asarray(out["V"]).reshape(-1, 3), np.asarray(out["F"]).reshape(-1, 3))
-            if not topology["manifold"] or topology["shells"] != 1 or topology["genus"] != 1:
-                return False
+            if hole:
+                topology = frame_topology(np.asarray(out["V"]).reshape(-1, 3), np.asarray(out["F"]).reshape(-1, 3))
+                if not topology["manifold"] or topology["shells"] != 1 or topology["genus"] != 1:
+                    return False
         return True
 
+    pushed = caps_pushed_out(V, F, fixed, cap, phi)  # None where the caps cannot be pushed
     for waist in PART_WAISTS:
-        for push_caps in (False, True):
+        for push_caps, caps in ((False, V), (True, pushed)):
+            if caps is None:
+                continue
             for profile in PART_PROFILES:
-                closed = drawn_in(V, F, fixed, cap, phi, waist, push_caps, profile)
-                if closed is None:
-                    continue
+                closed = drawn_in(V, caps, fixed, phi, waist, profile)
                 half = 0.5 * (V + closed)
                 if native.self_intersects(closed, F) or native.self_intersects(half, F):
                     continue
@@ -244,6 +243,6 @@ def closing(V, F, fixed, cap, positive, union):
                 return closed, waist, push_caps
     if not union:
         closed = squeezed(V, F, fixed, cap, phi, PART_WAISTS[0])
-        if closed is not None and keeps_the_hole([V + w * (closed - V) for w in (0.1, 0.5, 1.0)]):
+        if closed is not None and combines([V + w * (closed - V) for w in (0.1, 0.5, 1.0)], hole=True):
             return closed, PART_WAISTS[0], True
     return V, 1.0, False
