@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 #include <stdexcept>
@@ -205,6 +206,58 @@ TEST(CommonMesh, APointOnAVertexOrAnEdgeMakesNoFlatTriangle) {
   EXPECT_EQ(c.edge_splits, PB.rows() - PA.rows());
   EXPECT_EQ(c.sphere.rows(), PB.rows());
   EXPECT_GT(c.certificate.min_det, 1e-6);
+}
+
+TEST(CommonMesh, TheNearestOfTheSecondSurfacesVerticesOnACornerIsItsPartner) {
+  // b is a's triangulation with its vertex 0 moved 1.5% of an edge off a's vertex 0 (within the 2% that snaps it
+  // onto that corner), and one more vertex, inserted last, exactly at a's vertex 0 (as a landmark's partner is):
+  // the exact one holds the corner.
+  RowMatrixX3d PA;
+  RowMatrixX3i FA;
+  octahedron_sphere(2, PA, FA);
+  const Eigen::Vector3d corner = PA.row(0).transpose();
+  // moved towards the centre of one of its faces (off every edge, so the corner falls inside a face of b)
+  double shortest = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d towards = Eigen::Vector3d::Zero();
+  for (Eigen::Index f = 0; f < FA.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (FA(f, k) == 0) {
+        const Eigen::Vector3d p1 = PA.row(FA(f, (k + 1) % 3)), p2 = PA.row(FA(f, (k + 2) % 3));
+        shortest = std::min({shortest, (p1 - corner).norm(), (p2 - corner).norm()});
+        if (towards.isZero()) towards = (0.5 * (p1 + p2) - corner).normalized();
+      }
+  RowMatrixX3d PB(PA.rows() + 1, 3);
+  PB.topRows(PA.rows()) = PA;
+  PB.row(0) = (corner + 0.015 * shortest * towards).normalized();
+  PB.row(PA.rows()) = corner;
+  // the new vertex splits b's face around it (the one whose edges all see it on their left)
+  std::vector<Eigen::RowVector3i> faces;
+  bool split = false;
+  for (Eigen::Index f = 0; f < FA.rows(); ++f) {
+    const Eigen::Vector3d p0 = PB.row(FA(f, 0)), p1 = PB.row(FA(f, 1)), p2 = PB.row(FA(f, 2));
+    const bool inside = p0.cross(p1).dot(corner) > 0 && p1.cross(p2).dot(corner) > 0 && p2.cross(p0).dot(corner) > 0;
+    if (!inside || split) {
+      faces.push_back(FA.row(f));
+      continue;
+    }
+    split = true;
+    const int n = static_cast<int>(PA.rows());
+    faces.emplace_back(FA(f, 0), FA(f, 1), n);
+    faces.emplace_back(FA(f, 1), FA(f, 2), n);
+    faces.emplace_back(FA(f, 2), FA(f, 0), n);
+  }
+  ASSERT_TRUE(split);
+  RowMatrixX3i FB(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f) FB.row(static_cast<Eigen::Index>(f)) = faces[f];
+  const MappedSurface a = lumpy_surface(PA, FA), b = lumpy_surface(PB, FB);
+  CommonMeshOptions options;
+  options.tolerance = 0.0;
+  const CommonMesh c = common_mesh(a, b, Eigen::Matrix3d::Identity(), options);
+  EXPECT_TRUE(c.certificate.bijective());
+  EXPECT_EQ(c.merged, PA.rows() + 1);  // all of b's vertices fall on a's corners, two of them on corner 0
+  ASSERT_EQ(c.source_vertex[0], 0);
+  EXPECT_EQ(c.target_vertex[0], PA.rows());
+  EXPECT_LT((c.target.row(0) - b.surface.row(PA.rows())).norm(), 1e-12);
 }
 
 /// k landmark pairs: evenly spread rows of a, each paired with the row of b nearest to a point moved off its
