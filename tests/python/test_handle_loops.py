@@ -35,6 +35,8 @@ SHAPES = {
     "thick 12x11 hole grid": (lambda: triangles(hole_grid_cells(12, 11, thickness=2)), 132, 0),
     "lattice 2": (lambda: triangles(lattice_cells(2)), 28, 0),
     "lattice 3": (lambda: triangles(lattice_cells(3)), 81, 0),
+    # every vertex a corner of a joint: the Reeb loops leave no completion, the shortest loops first do
+    "lattice 4": (lambda: triangles(lattice_cells(4)), 176, 0),
 }
 
 
@@ -66,7 +68,8 @@ def test_every_handle_gets_one_loop_and_the_cut_is_a_disk(name, mode):
 
 
 @pytest.mark.parametrize("name", ["genus3 plate (136 faces)", "10x10 hole grid", "10x10 hole grid, one border",
-                                  "lattice 2 refined", "thick 12x11 hole grid", "lattice 2", "lattice 3"])
+                                  "lattice 2 refined", "thick 12x11 hole grid", "lattice 2", "lattice 3",
+                                  "lattice 4"])
 def test_handles_only_leaves_one_connected_genus_zero_surface(name):
     make, genus, holes = SHAPES[name]
     V, F = make()
@@ -84,12 +87,3 @@ def test_loops_the_reeb_cycles_do_not_give_are_counted(meshes):
     V, F = SHAPES["lattice 3"][0]()
     (c,) = genusmap.cut_handles(V, F)["components"]
     assert c["loops"] == 81 and c["cotree_loops"] > 0
-
-
-@pytest.mark.xfail(strict=True, reason="on the one-cell-thick bars of the n=4 lattice the Reeb loops use up the "
-                   "joints' vertices: 170 of 176 loops, and the cotree completion finds no more (tree-cotree cut)")
-def test_every_handle_of_the_coarse_n4_lattice_gets_a_loop():
-    V, F = triangles(lattice_cells(4))
-    (c,) = genusmap.cut_handles(V, F)["components"]
-    assert c["genus"] == 176 and c["disk"] is True
-    assert (c["method"], c["loops"]) == ("reeb", 176), c["reason"]

@@ -686,6 +686,91 @@ void add_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, const Handl
   }
 }
 
+// Short loops through many roots, for a surface so coarse that the Reeb loops crowd its vertices (a lattice of bars one
+// cell thick, whose every vertex is a corner of a joint). From each root: the shortest-path tree over the edges a loop
+// may use, the dual spanning tree that crosses the edges closing the longest tree cycles first, and the cycles that
+// the edges in neither tree close: the shortest system of loops through the root (Erickson and Whittlesey 2005), 2g
+// cycles spanning the first homology. Taken from every root (on a large surface from evenly spaced ones, as many as
+// the budgets below allow), they hold each handle's shortest loops, such as a thin bar's ring, which leave the most
+// room for the other handles' loops. Distinct cycles, shortest first.
+constexpr size_t kShortCycleBudget = 400000;     // cycles drawn, over all roots
+constexpr size_t kShortSearchBudget = 10000000;  // edges searched, over all roots
+
+std::vector<Candidate> short_cycles(const LoopSurface& s, int genus) {
+  const SurfaceGraph& g = s.graph;
+  std::vector<int> usable;
+  for (int v = 0; v < g.vertex_count; ++v)
+    if (s.usable[v]) usable.push_back(v);
+  if (usable.empty() || genus <= 0) return {};
+  const size_t budget = std::min(kShortCycleBudget / (2 * static_cast<size_t>(genus)),
+                                 kShortSearchBudget / static_cast<size_t>(g.edge_count()));
+  const size_t roots = std::min(usable.size(), std::max<size_t>(1, budget));
+  std::vector<double> w = s.weights;
+  for (int e = 0; e < g.edge_count(); ++e)
+    if (!s.usable[g.edge_vertices[e][0]] || !s.usable[g.edge_vertices[e][1]]) w[e] = kBlocked;
+  std::vector<std::pair<double, std::vector<int>>> found;
+  std::vector<std::pair<double, int>> closing;  // (tree cycle length, edge) of the edges outside the tree
+  for (size_t r = 0; r < roots; ++r) {
+    const int root = usable[r * usable.size() / roots];
+    const ShortestPaths tree = shortest_paths(g, {root}, w);
+    auto in_tree = [&](int e) {
+      const auto [a, b] = g.edge_vertices[e];
+      return (tree.predecessor[a] == b && a != root) || (tree.predecessor[b] == a && b != root);
+    };
+    UnionFind dual(static_cast<size_t>(g.face_count));
+    closing.clear();
+    for (int e = 0; e < g.edge_count(); ++e) {
+      if (in_tree(e)) continue;
+      const auto [a, b] = g.edge_vertices[e];
+      if (w[e] < kBlocked && tree.distance[a] < kBlocked && tree.distance[b] < kBlocked)
+        closing.push_back({tree.distance[a] + tree.distance[b] + w[e], e});
+      else
+        dual.unite(g.edge_faces[e][0], g.edge_faces[e][1]);  // crossed by the dual tree first: it closes no loop
+    }
+    std::sort(closing.begin(), closing.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+    for (const auto& [length, e] : closing) {
+      const int f0 = g.edge_faces[e][0], f1 = g.edge_faces[e][1];
+      if (dual.find(f0) != dual.find(f1)) {
+        dual.unite(f0, f1);
+        continue;
+      }
+      std::vector<int> up_a = tree.path_to_source(g.edge_vertices[e][0]);
+      std::vector<int> up_b = tree.path_to_source(g.edge_vertices[e][1]);
+      while (up_a.size() > 1 && up_b.size() > 1 && up_a[up_a.size() - 2] == up_b[up_b.size() - 2]) {
+        up_a.pop_back();
+        up_b.pop_back();
+      }
+      std::vector<int> cycle(up_a.begin(), up_a.end());
+      cycle.insert(cycle.end(), up_b.rbegin() + 1, up_b.rend());
+      if (cycle.size() < 3) continue;
+      // one way of writing each cycle: from its least vertex, towards the lesser of that vertex's neighbours
+      std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
+      if (cycle.back() < cycle[1]) std::reverse(cycle.begin() + 1, cycle.end());
+      found.push_back({cycle_length(s.filled.positions, cycle), std::move(cycle)});
+    }
+  }
+  std::sort(found.begin(), found.end());
+  found.erase(
+      std::unique(found.begin(), found.end(), [](const auto& x, const auto& y) { return x.second == y.second; }),
+      found.end());
+  std::vector<Candidate> out;
+  out.reserve(found.size());
+  for (auto& [length, cycle] : found) out.push_back({std::move(cycle), LoopSource::cotree});
+  return out;
+}
+
+// Adds the short cycles that pass the checks, shortest first, until there are `genus` loops.
+void add_short_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleLoopOptions& options,
+                     Stopwatch& clock) {
+  std::vector<Candidate> cycles = short_cycles(s, genus);
+  clock.lap("loops");
+  for (Candidate& c : cycles) {
+    if (static_cast<int>(set.loops.size()) >= genus) return;
+    std::vector<Candidate> one{std::move(c)};
+    take_loop(set, s, one, -1, options, clock);
+  }
+}
+
 // Completes the loops when some handle got none from its Reeb cycle. Cotree loops first; the cut surface always has
 // a non-separating cycle while its genus is above zero, but on a coarse mesh the loops so far can cover so many of
 // its vertices that every such cycle runs along a loop's edge or through two copies of one vertex. Then one loop is
@@ -730,6 +815,27 @@ void complete_with_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, c
       for (const HandleLoop& loop : before) set.add(loop);
       return;
     }
+  }
+}
+
+// Completes the loops when some handle got none from its Reeb cycle, keeping the route with the most loops: cotree
+// loops of the surface the Reeb loops leave, with the exchange search of complete_with_cotree_loops; where that falls
+// short, cotree loops alone, completed the same way (the Reeb loops can sit so that no completion of them exists); and
+// where that falls short too (on a coarse mesh every route's first loops crowd the vertices the last ones need), the
+// shortest loops from scratch, completed the same way.
+void complete_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleLoopOptions& options, Stopwatch& clock) {
+  auto full = [&] { return static_cast<int>(set.loops.size()) >= genus; };
+  complete_with_cotree_loops(set, s, genus, options, clock);
+  std::vector<HandleLoop> best;
+  for (int route = 0; route < 2 && !full(); ++route) {
+    if (set.loops.size() > best.size()) best = set.loops;
+    set.clear();
+    if (route == 1) add_short_loops(set, s, genus, options, clock);
+    complete_with_cotree_loops(set, s, genus, options, clock);
+  }
+  if (!full() && set.loops.size() <= best.size()) {
+    set.clear();
+    for (const HandleLoop& loop : best) set.add(loop);
   }
 }
 
@@ -782,18 +888,7 @@ HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::R
     set.clear();
     for (HandleLoop& loop : first_pass) set.add(std::move(loop));
   }
-  complete_with_cotree_loops(set, surface, result.genus, options, clock);
-  if (static_cast<int>(set.loops.size()) < result.genus) {
-    // The Reeb loops can sit so that no completion of them exists (on a coarse lattice they use up the vertices of
-    // the bars' joints); then cotree loops alone are tried, and kept if they are more.
-    std::vector<HandleLoop> reeb_route = std::move(set.loops);
-    set.clear();
-    complete_with_cotree_loops(set, surface, result.genus, options, clock);
-    if (set.loops.size() <= reeb_route.size()) {
-      set.clear();
-      for (HandleLoop& loop : reeb_route) set.add(std::move(loop));
-    }
-  }
+  complete_loops(set, surface, result.genus, options, clock);
   result.loops = std::move(set.loops);
   return result;
 }
