@@ -20,8 +20,10 @@
 /// the same checks. Handles whose Reeb cycle gives no such loop get one from a tree-cotree decomposition of the
 /// surface cut open along the loops found so far (one at a time: each new loop changes that surface). Where no such
 /// loop passes the checks (on a coarse mesh the loops so far can cover nearly every vertex), one earlier loop is taken
-/// out and the rest redrawn from the cotree; and if the Reeb loops cannot be completed at all, cotree loops alone are
-/// used when they cut more handles.
+/// out and the rest redrawn from the cotree; if the Reeb loops cannot be completed at all, cotree loops alone are
+/// used when they cut more handles; and where neither completes (a coarse lattice of bars whose every vertex is a
+/// corner of a joint), the shortest loops through each vertex (Erickson and Whittlesey's systems of loops), shortest
+/// first, completed the same way.
 /// Nothing is cut: the loops are returned in the surface's own vertex numbering.
 
 #include <array>
