@@ -586,6 +586,18 @@ LoopCut loop_cut(const LoopSurface& s, const LoopSet& set) {
   return lc;
 }
 
+// The cycle an edge (a, b) outside a shortest-path tree closes: a, up the tree to the ends' common ancestor, down to b.
+std::vector<int> tree_cycle(const ShortestPaths& tree, int a, int b) {
+  std::vector<int> up_a = tree.path_to_source(a), up_b = tree.path_to_source(b);
+  while (up_a.size() > 1 && up_b.size() > 1 && up_a[up_a.size() - 2] == up_b[up_b.size() - 2]) {
+    up_a.pop_back();
+    up_b.pop_back();
+  }
+  std::vector<int> cycle(up_a.begin(), up_a.end());
+  cycle.insert(cycle.end(), up_b.rbegin() + 1, up_b.rend());
+  return cycle;
+}
+
 std::vector<Candidate> cotree_cycles(const LoopSurface& s, const LoopSet& set, bool keep_inside, const LoopCut& lc) {
   const CutMesh& cut = lc.cut;
   const SurfaceGraph& g = lc.g;
@@ -640,15 +652,7 @@ std::vector<Candidate> cotree_cycles(const LoopSurface& s, const LoopSet& set, b
       dual.unite(f0, f1);
       continue;
     }
-    // the tree paths of both ends up to their common ancestor, closed by e
-    std::vector<int> up_a = tree.path_to_source(g.edge_vertices[e][0]);
-    std::vector<int> up_b = tree.path_to_source(g.edge_vertices[e][1]);
-    while (up_a.size() > 1 && up_b.size() > 1 && up_a[up_a.size() - 2] == up_b[up_b.size() - 2]) {
-      up_a.pop_back();
-      up_b.pop_back();
-    }
-    std::vector<int> cycle(up_a.begin(), up_a.end());
-    cycle.insert(cycle.end(), up_b.rbegin() + 1, up_b.rend());  // ... ancestor, then down to b
+    std::vector<int> cycle = tree_cycle(tree, g.edge_vertices[e][0], g.edge_vertices[e][1]);
     // two copies of a loop's vertex make the cycle pass that vertex twice: each of its simple cycles is a candidate
     for (int& v : cycle) v = cut.vertex_origin[v];
     for (std::vector<int>& c : simple_cycles(cycle)) {
@@ -734,14 +738,7 @@ std::vector<Candidate> short_cycles(const LoopSurface& s, int genus) {
         dual.unite(f0, f1);
         continue;
       }
-      std::vector<int> up_a = tree.path_to_source(g.edge_vertices[e][0]);
-      std::vector<int> up_b = tree.path_to_source(g.edge_vertices[e][1]);
-      while (up_a.size() > 1 && up_b.size() > 1 && up_a[up_a.size() - 2] == up_b[up_b.size() - 2]) {
-        up_a.pop_back();
-        up_b.pop_back();
-      }
-      std::vector<int> cycle(up_a.begin(), up_a.end());
-      cycle.insert(cycle.end(), up_b.rbegin() + 1, up_b.rend());
+      std::vector<int> cycle = tree_cycle(tree, g.edge_vertices[e][0], g.edge_vertices[e][1]);
       if (cycle.size() < 3) continue;
       // one way of writing each cycle: from its least vertex, towards the lesser of that vertex's neighbours
       std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
