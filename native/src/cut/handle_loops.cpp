@@ -724,7 +724,7 @@ std::vector<Candidate> short_cycles(const LoopSurface& s, int genus) {
     UnionFind dual(static_cast<size_t>(g.face_count));
     closing.clear();
     for (int e = 0; e < g.edge_count(); ++e) {
-      if (in_tree(e)) continue;
+      if (in_tree(e) || g.is_boundary(e)) continue;  // (the surface is closed: its holes are capped)
       const auto [a, b] = g.edge_vertices[e];
       if (w[e] < kBlocked && tree.distance[a] < kBlocked && tree.distance[b] < kBlocked)
         closing.push_back({tree.distance[a] + tree.distance[b] + w[e], e});
