@@ -244,7 +244,9 @@ double winding_number(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<
 // slivers between holes.
 struct LoopSurface {
   FilledSurface filled;
-  SurfaceGraph graph;                  // of the closed surface
+  std::unique_ptr<SurfaceGraph> capped;  // the closed surface's graph, built when holes were capped
+  const SurfaceGraph* closed = nullptr;  // `capped`, or the component's own graph when it has no hole (not copied)
+  const SurfaceGraph& graph() const { return *closed; }
   std::vector<int> edge_in_component;  // per closed-surface edge: the component's edge (-1: a cone edge)
   std::vector<double> weights;         // per closed-surface edge: its length, kBlocked where no loop may go
   std::vector<char> blocked;           // per closed-surface edge: 1 where no loop may go
@@ -256,8 +258,9 @@ LoopSurface loop_surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::R
   LoopSurface s;
   s.filled = fill_holes(V, F, g);
   const FilledSurface& filled = s.filled;
-  s.graph = filled.cones > 0 ? build_surface_graph(filled.positions, filled.faces) : g;
-  const SurfaceGraph& gc = s.graph;
+  if (filled.cones > 0) s.capped = std::make_unique<SurfaceGraph>(build_surface_graph(filled.positions, filled.faces));
+  s.closed = filled.cones > 0 ? s.capped.get() : &g;
+  const SurfaceGraph& gc = s.graph();
   s.edge_in_component.assign(static_cast<size_t>(gc.edge_count()), -1);
   s.weights.assign(static_cast<size_t>(gc.edge_count()), kBlocked);
   s.blocked.assign(static_cast<size_t>(gc.edge_count()), 1);
@@ -287,18 +290,18 @@ LoopSurface loop_surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::R
 // Lee: f = 0 at a source, 1 at a sink, the farthest pair. Para-Graph: f = 0 at the source and 1 at the tip of every
 // protrusion (constrained extrema with equal values).
 Eigen::VectorXd loop_field(const LoopSurface& s, LoopStyle style, Stopwatch& clock) {
-  const auto seeds = farthest_pair(s.graph);
+  const auto seeds = farthest_pair(s.graph());
   clock.lap("seeds");
   std::vector<int> constrained{seeds[0]};
   std::vector<double> values{0.0};
   if (style == LoopStyle::paragraph) {
-    for (int tip : protrusion_extrema(s.graph, seeds[0]).maxima)
+    for (int tip : protrusion_extrema(s.graph(), seeds[0]).maxima)
       if (tip != seeds[0]) constrained.push_back(tip);
   } else {
     constrained.push_back(seeds[1]);
   }
   values.resize(constrained.size(), 1.0);
-  Eigen::VectorXd f = harmonic_field(s.filled.positions, s.filled.faces, s.graph, constrained, values);
+  Eigen::VectorXd f = harmonic_field(s.filled.positions, s.filled.faces, s.graph(), constrained, values);
   clock.lap("field");
   return f;
 }
@@ -320,10 +323,10 @@ struct Candidate {
 class LoopSet {
  public:
   LoopSet(const SurfaceGraph& component, const LoopSurface& surface, int genus)
-      : component_(component), surface_(surface), genus_(genus), search_(surface.graph, surface.weights) {
+      : component_(component), surface_(surface), genus_(genus), search_(surface.graph(), surface.weights) {
     try {
-      homology_ = std::make_unique<EdgeHomology>(edge_homology(surface.graph));
-      span_ = std::make_unique<HomologySpan>(surface.graph, *homology_);
+      homology_ = std::make_unique<EdgeHomology>(edge_homology(surface.graph()));
+      span_ = std::make_unique<HomologySpan>(surface.graph(), *homology_);
     } catch (const std::invalid_argument&) {  // not one closed orientable surface: every loop is searched
       homology_.reset();
     }
@@ -333,12 +336,12 @@ class LoopSet {
   bool independent(const std::vector<int>& cycle) const {
     bool touches = false;
     for (int v : cycle) touches = touches || on_loop_[v];
-    const std::vector<int> edges = cycle_edges(surface_.graph, cycle);
+    const std::vector<int> edges = cycle_edges(surface_.graph(), cycle);
     for (int e : edges)
       if (surface_.blocked[e] || seam_closed_[e]) return false;
     if (span_ && span_->connected()) {
       if (!span_->keeps_parts(cycle, edges)) return false;
-    } else if (!keeps_connected(surface_.graph, seam_closed_, cycle)) {
+    } else if (!keeps_connected(surface_.graph(), seam_closed_, cycle)) {
       return false;
     }
     // through a hole's cone two parts of the component could still meet
@@ -349,7 +352,7 @@ class LoopSet {
   // Whether the closed surface cut along the loops so far is connected with its genus lowered by one per loop (true
   // for loops added by `independent` checks; a subset of them can fall short where loops cross at vertices).
   bool each_cuts_a_handle() const {
-    return keeps_connected(surface_.graph, seam_closed_, {}) &&
+    return keeps_connected(surface_.graph(), seam_closed_, {}) &&
            cut_genus({}, {}) == genus_ - static_cast<int>(loops.size());
   }
 
@@ -377,7 +380,7 @@ class LoopSet {
   }
 
   void add(HandleLoop loop) {
-    const std::vector<int> edges = cycle_edges(surface_.graph, loop.vertices);
+    const std::vector<int> edges = cycle_edges(surface_.graph(), loop.vertices);
     if (span_) cut_boundaries_ = boundaries_with(loop.vertices, edges);
     loop_vertices_ += static_cast<int>(loop.vertices.size()) - touched(loop.vertices);
     loop_edges_ += static_cast<int>(edges.size());
@@ -394,15 +397,15 @@ class LoopSet {
   }
 
   void clear() {
-    seam_closed_.assign(static_cast<size_t>(surface_.graph.edge_count()), 0);
+    seam_closed_.assign(static_cast<size_t>(surface_.graph().edge_count()), 0);
     seam_.assign(static_cast<size_t>(component_.edge_count()), 0);
-    on_loop_.assign(static_cast<size_t>(surface_.graph.vertex_count), 0);
+    on_loop_.assign(static_cast<size_t>(surface_.graph().vertex_count), 0);
     for (int e : search_blocked_) search_.set_weight(e, surface_.weights[e]);  // the loops may have been moved out
     search_blocked_.clear();
     weights_ = surface_.weights;
     if (span_) span_->clear();
-    edge_mark_.assign(static_cast<size_t>(surface_.graph.edge_count()), 0);
-    dart_mark_.assign(2 * static_cast<size_t>(surface_.graph.edge_count()), 0);
+    edge_mark_.assign(static_cast<size_t>(surface_.graph().edge_count()), 0);
+    dart_mark_.assign(2 * static_cast<size_t>(surface_.graph().edge_count()), 0);
     cut_boundaries_ = loop_vertices_ = loop_edges_ = 0;
     loops.clear();
   }
@@ -417,7 +420,7 @@ class LoopSet {
     if (!span_) {
       std::vector<char> seam = seam_closed_;
       for (int e : edges) seam[e] = 1;
-      const CutMesh cut = cut_open(surface_.filled.positions, surface_.filled.faces, surface_.graph, seam, false);
+      const CutMesh cut = cut_open(surface_.filled.positions, surface_.filled.faces, surface_.graph(), seam, false);
       const GraphComponents c = graph_components(build_surface_graph(cut.positions, cut.faces));
       if (c.components.size() != 1) return -1;
       return (2 - c.components[0].euler_characteristic - c.components[0].boundary_loops) / 2;
@@ -448,7 +451,7 @@ class LoopSet {
   // (an edge with a direction) under "go along the edge, then turn around its end to the next seam edge".
   template <class Seam>
   int walks_through(const std::vector<int>& vertices, const Seam& seam) const {
-    const SurfaceGraph& g = surface_.graph;
+    const SurfaceGraph& g = surface_.graph();
     const RowMatrixX3i& F = surface_.filled.faces;
     const int mark = ++stamp_;
     auto dart = [&](int e, int from) { return 2 * e + (g.edge_vertices[e][0] == from ? 0 : 1); };
@@ -503,11 +506,11 @@ std::vector<Candidate> candidate_cycles(const LoopSurface& s, const LoopSet& set
   std::vector<Candidate> walks;
   auto add_lee = [&] {
     walks.push_back(
-        {lee_loop_walk(s.graph, s.filled.positions, reeb, cycle, set.weights(), set.search()), LoopSource::lee_walk});
+        {lee_loop_walk(s.graph(), s.filled.positions, reeb, cycle, set.weights(), set.search()), LoopSource::lee_walk});
   };
   auto add_meridians = [&] {
     for (auto it = cycle.arcs.rbegin(); it != cycle.arcs.rend(); ++it)
-      walks.push_back({meridian_walk(s.graph, reeb, reeb.arcs[*it]), LoopSource::meridian});
+      walks.push_back({meridian_walk(s.graph(), reeb, reeb.arcs[*it]), LoopSource::meridian});
   };
   if (lee_first) {
     add_lee();
@@ -523,7 +526,7 @@ std::vector<Candidate> candidate_cycles(const LoopSurface& s, const LoopSet& set
     std::vector<int>& w = walk.vertices;
     w.erase(std::remove_if(w.begin(), w.end(), [&](int v) { return !set.usable()[v]; }), w.end());
     if (w.size() < 3) continue;
-    w = route_on_allowed_edges(s.graph, w, set.weights(), set.search());
+    w = route_on_allowed_edges(s.graph(), w, set.weights(), set.search());
     for (std::vector<int>& c : simple_cycles(w)) cycles.push_back({std::move(c), walk.source});
   }
   return cycles;
@@ -546,7 +549,7 @@ bool take_loop(LoopSet& set, const LoopSurface& s, std::vector<Candidate>& cycle
     loop.reeb_cycle = reeb_cycle;
     clock.lap("loops");
     if (options.smoothing) {
-      std::vector<int> smooth = min_cut_smoothing(s.graph, s.filled.positions, s.filled.faces, cycle.vertices,
+      std::vector<int> smooth = min_cut_smoothing(s.graph(), s.filled.positions, s.filled.faces, cycle.vertices,
                                                   set.fixed_edges(), options.smoothing_options);
       if (smooth != cycle.vertices && set.independent(smooth)) {
         loop.vertices = std::move(smooth);
@@ -576,12 +579,12 @@ struct LoopCut {
 
 LoopCut loop_cut(const LoopSurface& s, const LoopSet& set) {
   LoopCut lc;
-  lc.cut = cut_open(s.filled.positions, s.filled.faces, s.graph, set.seam(), false);
+  lc.cut = cut_open(s.filled.positions, s.filled.faces, s.graph(), set.seam(), false);
   lc.g = build_surface_graph(lc.cut.positions, lc.cut.faces);
   lc.rim = boundary_vertices(lc.g);
   lc.original.resize(static_cast<size_t>(lc.g.edge_count()));
   for (int e = 0; e < lc.g.edge_count(); ++e)
-    lc.original[e] = find_edge(s.graph, lc.cut.vertex_origin[lc.g.edge_vertices[e][0]],
+    lc.original[e] = find_edge(s.graph(), lc.cut.vertex_origin[lc.g.edge_vertices[e][0]],
                                lc.cut.vertex_origin[lc.g.edge_vertices[e][1]]);
   return lc;
 }
@@ -616,8 +619,8 @@ std::vector<Candidate> cotree_cycles(const LoopSurface& s, const LoopSet& set, b
       continue;
     }
     const int original = lc.original[e];
-    if (original >= 0 && set.usable()[s.graph.edge_vertices[original][0]] &&
-        set.usable()[s.graph.edge_vertices[original][1]])
+    if (original >= 0 && set.usable()[s.graph().edge_vertices[original][0]] &&
+        set.usable()[s.graph().edge_vertices[original][1]])
       w[e] = set.weights()[original];
   }
   int root = -1;
@@ -701,7 +704,7 @@ constexpr size_t kShortCycleBudget = 400000;     // cycles drawn, over all roots
 constexpr size_t kShortSearchBudget = 10000000;  // edges searched, over all roots
 
 std::vector<Candidate> short_cycles(const LoopSurface& s, int genus) {
-  const SurfaceGraph& g = s.graph;
+  const SurfaceGraph& g = s.graph();
   std::vector<int> usable;
   for (int v = 0; v < g.vertex_count; ++v)
     if (s.usable[v]) usable.push_back(v);
@@ -780,15 +783,15 @@ void complete_with_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, c
     const std::vector<HandleLoop> before = set.loops;
     // First the loops that the rejected cotree cycles run along (without that loop, such a cycle may cut its
     // handle), most often hit first, then the others, latest first.
-    std::vector<int> owner(static_cast<size_t>(s.graph.edge_count()), -1);
+    std::vector<int> owner(static_cast<size_t>(s.graph().edge_count()), -1);
     for (size_t k = 0; k < before.size(); ++k)
-      for (int e : cycle_edges(s.graph, before[k].vertices)) owner[e] = static_cast<int>(k);
+      for (int e : cycle_edges(s.graph(), before[k].vertices)) owner[e] = static_cast<int>(k);
     std::vector<int> hits(before.size(), 0);
     const LoopCut lc = loop_cut(s, set);
     for (bool keep_inside : {true, false})
       for (const Candidate& c : cotree_cycles(s, set, keep_inside, lc)) {
         std::vector<int> hit;
-        for (int e : cycle_edges(s.graph, c.vertices))
+        for (int e : cycle_edges(s.graph(), c.vertices))
           if (owner[e] >= 0) hit.push_back(owner[e]);
         std::sort(hit.begin(), hit.end());
         hit.erase(std::unique(hit.begin(), hit.end()), hit.end());
@@ -862,7 +865,7 @@ HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::R
     if (blocked[e]) weights[e] = kBlocked;
   const LoopSurface surface = loop_surface(V, F, graph, weights);
   const Eigen::VectorXd f = loop_field(surface, options.style, clock);
-  const ReebGraph reeb = reeb_graph(surface.graph, f);
+  const ReebGraph reeb = reeb_graph(surface.graph(), f);
   result.reeb_loops = reeb.loop_count();
   result.critical_points = static_cast<int>(reeb.critical_vertices.size());
   clock.lap("reeb");
