@@ -59,7 +59,8 @@ struct EnumNames<LoopKind> {
 };
 
 /// What drew a handle loop (HandleLoop::source): Lee's walk or the meridian of a Reeb cycle, or, for a handle whose
-/// Reeb cycle gave no loop that passes the checks, the cycle of a cotree edge of the surface the other loops leave.
+/// Reeb cycle gave no loop that passes the checks, a cycle of a tree-cotree decomposition (of the surface the other
+/// loops leave, or, for the shortest loops, of the whole surface from one root).
 enum class LoopSource { lee_walk, meridian, cotree };
 template <>
 struct EnumNames<LoopSource> {
