@@ -556,19 +556,16 @@ class BakeMorphLandmarkTest(unittest.TestCase):
             add_feature_group(target, name, [(ends[name][1], 1.0)])
         self.assertEqual(bpy.ops.object.genusmap_bake_morph(), {"FINISHED"})
         positive = bpy.data.objects[f"{LABEL} positive"]
-        location = np.array(positive.matrix_world)[:3, 3]
-        keys = positive.data.shape_keys.key_blocks
-        basis, final = (grab_array(keys[name].data, "co", np.float32, 3) + location for name in ("Basis", "Target"))
         source_world, target_world = world_positions(source), world_positions(target)
         diagonals = [np.linalg.norm(w.max(axis=0) - w.min(axis=0)) for w in (source_world, target_world)]
         for name, (s, t) in ends.items():
             with self.subTest(landmark=name):
                 # the common mesh keeps the source's landmark as a vertex, which the Target key puts on the
-                # target's landmark within 1e-6 of the diagonal (the issue's bound; float32 keys hold ~5e-8 here;
-                # without the landmarks this vertex ends about half a diagonal away)
-                nearest = int(np.argmin(np.linalg.norm(basis - source_world[s], axis=1)))
-                self.assertLess(np.linalg.norm(basis[nearest] - source_world[s]), 1e-6 * diagonals[0])
-                self.assertLess(np.linalg.norm(final[nearest] - target_world[t]), 1e-6 * diagonals[1])
+                # target's landmark within 1e-6 of the diagonal (float32 keys hold ~5e-8 here; without the
+                # landmarks this vertex ends about half a diagonal away)
+                at_source, at_target = landmark_gaps(positive, source_world[s], target_world[t])
+                self.assertLess(at_source, 1e-6 * diagonals[0])
+                self.assertLess(at_target, 1e-6 * diagonals[1])
 
     def test_the_morph_command_meets_the_landmarks_of_a_file(self):
         package = module("")
@@ -585,13 +582,9 @@ class BakeMorphLandmarkTest(unittest.TestCase):
             self.assertEqual(json.loads(result.stdout)["landmarks"], pairs)
             bpy.ops.wm.open_mainfile(filepath=out, load_ui=False)
         positive = bpy.data.objects[f"{LABEL} positive"]
-        keys = positive.data.shape_keys.key_blocks
-        basis, final = (grab_array(keys[name].data, "co", np.float32, 3) + np.array(positive.matrix_world)[:3, 3]
-                        for name in ("Basis", "Target"))
         diagonal = np.linalg.norm(VT.max(axis=0) - VT.min(axis=0))
         for s, t in pairs:  # the mesh files' vertices are world positions
-            nearest = int(np.argmin(np.linalg.norm(basis - VS[s], axis=1)))
-            self.assertLess(np.linalg.norm(final[nearest] - VT[t]), 1e-6 * diagonal, (s, t))
+            self.assertLess(landmark_gaps(positive, VS[s], VT[t])[1], 1e-6 * diagonal, (s, t))
 
     def test_the_morph_command_takes_the_landmark_groups_of_blend_inputs(self):
         with tempfile.TemporaryDirectory() as folder:
@@ -628,6 +621,16 @@ class BakeMorphLandmarkTest(unittest.TestCase):
                     self.assertEqual(result.returncode, 1, result.stderr[-2000:])
                     self.assertIn(words, result.stderr)
                     self.assertFalse(os.path.exists(out))
+
+
+def landmark_gaps(positive, source_point, target_point):
+    """The morphing positive's vertex nearest a source landmark (in its Basis key): how far it lies from that landmark,
+    and in the Target key from the target's landmark, in world space (the positive is moved, never turned)."""
+    location = np.array(positive.matrix_world)[:3, 3]
+    keys = positive.data.shape_keys.key_blocks
+    basis, final = (grab_array(keys[name].data, "co", np.float32, 3) + location for name in ("Basis", "Target"))
+    nearest = int(np.argmin(np.linalg.norm(basis - source_point, axis=1)))
+    return float(np.linalg.norm(basis[nearest] - source_point)), float(np.linalg.norm(final[nearest] - target_point))
 
 
 def package_mesh_vertices(name):
