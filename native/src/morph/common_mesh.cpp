@@ -139,28 +139,26 @@ class Overlay {
         closest_length = (p - vec(mesh_.point(heh.to()))).norm();
       }
     }
+    // the edge split at `at`, if it leaves four clearly positive triangles
+    const auto split_edge_at = [&](const Eigen::Vector3d& at) {
+      if (!edge_split_ok(mesh_.edge_handle(edge), at)) return false;
+      split_edge(mesh_.edge_handle(edge), at, vertex, target);
+      ++stats.edge_splits;
+      ++stats.inserted;
+      return true;
+    };
     // near an edge (relative to its length): on the edge, so that no sliver triangle is left between q and the edge
     if (closest_edge < kRelativeSnap * closest_length) {
       const Eigen::Vector3d n =
           vec(mesh_.point(mesh_.from_vertex_handle(edge))).cross(vec(mesh_.point(mesh_.to_vertex_handle(edge))));
-      const Eigen::Vector3d on_edge = (q - q.dot(n) / n.squaredNorm() * n).normalized();
-      if (edge_split_ok(mesh_.edge_handle(edge), on_edge)) {
-        split_edge(mesh_.edge_handle(edge), on_edge, vertex, target);
-        ++stats.edge_splits;
-        ++stats.inserted;
-        return;
-      }
+      if (split_edge_at((q - q.dot(n) / n.squaredNorm() * n).normalized())) return;
     }
     if (closest_edge >= kSnap && face_split_ok(face, q)) {
       split_face(face, q, vertex, target);
-    } else if (edge_split_ok(mesh_.edge_handle(edge), q)) {
-      split_edge(mesh_.edge_handle(edge), q, vertex, target);
-      ++stats.edge_splits;
-    } else {
+      ++stats.inserted;
+    } else if (!split_edge_at(q)) {
       ++stats.skipped;  // so close to a corner and an edge that any split would leave a flat triangle
-      return;
     }
-    ++stats.inserted;
   }
 
   /// Splits edges and faces whose straight target-space chord strays from the second surface by more than
