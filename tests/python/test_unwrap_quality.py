@@ -23,6 +23,8 @@ GENERATED = {  # name: (generator, genus)
     "lattice 3": (lambda: shapes.voxel_triangles(shapes.lattice_cells(3)), 81),
     "lattice 2 refined": (lambda: shapes.voxel_triangles(shapes.lattice_cells(2, 2)), 28),
     "14x14 hole grid": (lambda: shapes.voxel_triangles(shapes.hole_grid_cells(14, 14)), 196),
+    # every vertex a joint's corner: the refinement creeps (a thousandth of the energy per step) and must not stop
+    "lattice 4": (lambda: shapes.voxel_triangles(shapes.lattice_cells(4)), 176),
 }
 
 SHARED = ["bob_small.ply", "eight.off", "couplingdown.off", "3holes.off", "fertility.off", "knot2.off",

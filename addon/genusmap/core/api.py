@@ -211,7 +211,8 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
         start is boundary first flattening whose boundary scale is chosen by ``balance_steps`` conjugate-gradient
         steps to even out the area scale (0: the boundary lengths kept), or a map onto a circle when that is lower
         in energy or BFF folds. The refinement stops once a chart's energy is at most ``target_energy`` (4 is an
-        isometry; 0 refines to convergence, at most ``iterations``). ``conformal_weight`` > 0 adds that times the
+        isometry; 0 refines to convergence, at most ``iterations``: until an iteration removes less than
+        ``tolerance`` of the energy left above the isometric 4). ``conformal_weight`` > 0 adds that times the
         conformal (MIPS) energy, trading area for angle preservation.
       * ``"tutte"``, ``"mvc"``, ``"harmonic"``: fixed convex boundary (``boundary`` "circle" | "square", ``spacing``
         "arc_length" | "uniform"), uniform / Floater mean-value / cotangent weights; bijective.

@@ -402,10 +402,27 @@ class Scaffold {
   std::optional<ProxySolver> solver_;  // of the ring's pattern
 };
 
-// After an accepted step that lowered the energy by the fraction `decrease` to the mean `mean_energy`, with a step of
-// `step_length` times the proxy's direction: why the refinement stops, if it does.
-std::optional<RefineStop> stop_after_step(double decrease, double mean_energy, double step_length, bool& isotropic,
-                                          const RefineOptions& options) {
+// After an accepted step that lowered the energy by the fraction `decrease`, and by the fraction `progress` of its
+// excess over the isometric bound (4 per unit area, which every triangle's energy is at least), to the mean
+// `mean_energy`, with a step of `step_length` times the proxy's direction: why the refinement stops, if it does.
+// Convergence is judged by the progress, averaged over the last kWindow steps of the full proxy: a chart far above the
+// bound that still gains a steady small fraction of its energy per step (0.1% of 5.1 is 0.5% of what is left above
+// 4) is still descending, and one step held back (by a ring triangle the next ring no longer has, or a collapse the
+// re-weighting relieves) among steady gains is no stall.
+constexpr int kWindow = 3;
+struct RecentGains {
+  std::array<double, kWindow> last{};
+  int steps = 0;
+  double mean() const {
+    const int k = std::min(steps, kWindow);
+    double sum = 0.0;
+    for (int i = 0; i < k; ++i) sum += last[static_cast<size_t>(i)];
+    return k > 0 ? sum / k : 0.0;
+  }
+};
+
+std::optional<RefineStop> stop_after_step(double decrease, double progress, double mean_energy, double step_length,
+                                          bool& isotropic, RecentGains& recent, const RefineOptions& options) {
   if (isotropic) {
     if (mean_energy <= options.target_energy) return RefineStop::target_reached;
     // the isotropic proxy cannot follow strong anisotropy: once an iteration removes less than a fifth of the
@@ -415,10 +432,13 @@ std::optional<RefineStop> stop_after_step(double decrease, double mean_energy, d
     if (decrease < kIsotropicGain) isotropic = false;
     return std::nullopt;
   }
-  // A small gain from a full step means converged; from a step the flip barrier or the boundary cut short, the map
-  // is pressed against a collapse or against itself and the next iterations (each re-weighted) still move it, unless
+  // A small gain from full steps means converged; from steps the flip barrier or the boundary cut short, the map is
+  // pressed against a collapse or against itself and the next iterations (each re-weighted) still move it, unless
   // nothing moves at all.
-  if (decrease < options.tolerance && (step_length >= 0.5 || decrease < 1e-3 * options.tolerance))
+  recent.last[static_cast<size_t>(recent.steps % kWindow)] = progress;
+  ++recent.steps;
+  const double gain = recent.mean();
+  if (gain < options.tolerance && (step_length >= 0.5 || gain < 1e-3 * options.tolerance))
     return step_length >= 0.5 ? RefineStop::converged : RefineStop::stalled_against_barrier;
   if (mean_energy <= options.target_energy) return RefineStop::target_reached;
   return std::nullopt;
@@ -451,7 +471,8 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
   ProxySolver solver(fr, F, graph);
   ProxyBlocks blocks;
   bool isotropic = options.isotropic_first;
-  Scaffold scaffold;  // engaged once the boundary has refused a step by crossing itself
+  RecentGains recent;  // the full proxy's last steps' progress (stop_after_step)
+  Scaffold scaffold;   // engaged once the boundary has refused a step by crossing itself
   out.stop = RefineStop::max_iterations;
   clock.lap("refine: setup");
   for (int it = 0; it < options.max_iterations; ++it) {
@@ -489,11 +510,14 @@ RefineResult refine_symmetric_dirichlet(const Eigen::Ref<const RowMatrixX3d>& V,
       break;
     }
     const double decrease = (penergy - step.energy) / penergy;
+    const double excess = penergy - 4.0 * pfr.total_area;
+    const double progress = excess > 0.0 ? (penergy - step.energy) / excess : 0.0;
     uv = s ? s->uv.topRows(uv.rows()) : std::move(step.uv);
     energy = s ? energy_sum(fr, F, uv, beta) : step.energy;
     out.iterations = it + 1;
     if (isotropic) ++out.isotropic_iterations;
-    if (const auto stop = stop_after_step(decrease, energy / fr.total_area, step.length, isotropic, options)) {
+    if (const auto stop =
+            stop_after_step(decrease, progress, energy / fr.total_area, step.length, isotropic, recent, options)) {
       out.stop = *stop;
       break;
     }

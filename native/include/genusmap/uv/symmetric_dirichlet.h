@@ -27,7 +27,8 @@ namespace genusmap {
 
 struct RefineOptions {
   int max_iterations = 100;
-  double tolerance = 1e-3;        ///< stop when an iteration lowers the energy by less than this fraction
+  double tolerance = 1e-3;        ///< stop when an iteration lowers the energy by less than this fraction of its
+                                  ///< excess over the isometric bound (4 per unit area)
   double target_energy = 0.0;     ///< stop (or do not start) once the mean energy is at most this (4 = isometric)
   bool prevent_overlap = true;    ///< reject steps after which the boundary crosses itself
   bool isotropic_first = true;    ///< start with SLIM's isotropic proxy (n x n, cheaper) until its gains get small
@@ -39,7 +40,7 @@ struct RefineOptions {
 /// Why a refinement stopped. Converged: target_reached, converged and stalled_against_barrier.
 enum class RefineStop {
   target_reached,           ///< the mean energy is at most target_energy (possibly from the start: no iteration)
-  converged,                ///< a full step lowered the energy by less than `tolerance`
+  converged,                ///< a full step lowered the energy's excess over 4 by less than `tolerance`
   stalled_against_barrier,  ///< a step the flip barrier or the boundary cut short moved the energy by almost nothing
   max_iterations,           ///< max_iterations done without stopping otherwise
   line_search_stalled,      ///< no step along the full proxy's direction lowered the energy

@@ -38,7 +38,8 @@ struct UnwrapOptions {
   BoundaryShape boundary = BoundaryShape::circle;  ///< fixed boundary of tutte / mean_value / harmonic
   BoundarySpacing spacing = BoundarySpacing::arc_length;
   int iterations = 100;         ///< most refinement iterations per chart (automatic)
-  double tolerance = 1e-3;      ///< refinement stops when an iteration gains less than this fraction
+  double tolerance = 1e-3;      ///< refinement stops when an iteration gains less than this fraction (of the energy
+                                ///< above the isometric 4)
   double target_energy = 4.4;   ///< refinement stops (or is skipped) once a chart's mean energy is at most this:
                                 ///< 4 is an isometry, 4.4 is within 10% of one; 0 refines to convergence
   bool prevent_overlap = true;  ///< refinement keeps each chart's boundary a simple polygon
