@@ -758,6 +758,15 @@ TEST(SparseSolver, GivenOrderSolvesTheSameSystem) {
   EXPECT_THROW(ordered.factor(A, {0, 1, 2}), std::invalid_argument);
   EXPECT_THROW(ordered.factor(A, {0, 1, 1, 2}), std::invalid_argument);
   EXPECT_THROW(ordered.factor(A, {0, 1, 2, 4}), std::invalid_argument);
+  // a matrix without rows (CHOLMOD would crash on it) or not square is refused by every entry point
+  const Eigen::SparseMatrix<double> empty(0, 0), wide(2, 3);
+  for (const Eigen::SparseMatrix<double>* m : {&empty, &wide}) {
+    SparseSolver s;
+    EXPECT_THROW(s.factor(*m), std::invalid_argument);
+    EXPECT_THROW(s.analyze_pattern(*m), std::invalid_argument);
+    EXPECT_THROW(s.refactor(*m), std::invalid_argument);
+  }
+  EXPECT_THROW(SparseSolver().factor(empty, {}), std::invalid_argument);
 }
 
 TEST(ConePlacer, LendsItsFactorizationToTheDiskCutAlongTheConeSeams) {

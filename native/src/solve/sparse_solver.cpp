@@ -1,6 +1,7 @@
 #include "genusmap/solve/sparse_solver.h"
 
 #include <stdexcept>
+#include <string>
 
 #ifdef GENUSMAP_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
@@ -78,6 +79,13 @@ class Cholmod : public Eigen::CholmodBase<Eigen::SparseMatrix<double>, Eigen::Lo
   }
 };
 #endif
+// CHOLMOD crashes on a matrix without rows: every entry point refuses one (and a non-square one) instead.
+void check_square(const Eigen::SparseMatrix<double>& A) {
+  if (A.rows() == 0 || A.rows() != A.cols())
+    throw std::invalid_argument("sparse factorization needs a square matrix with rows (got " +
+                                std::to_string(A.rows()) + " x " + std::to_string(A.cols()) + ")");
+}
+
 }  // namespace
 
 struct SparseSolver::Impl {
@@ -94,6 +102,7 @@ SparseSolver::SparseSolver() : impl_(std::make_unique<Impl>()) {}
 SparseSolver::~SparseSolver() = default;
 
 void SparseSolver::factor(const Eigen::SparseMatrix<double>& A) {
+  check_square(A);
   impl_->choose(A);
   impl_->solver.compute(A);
   if (impl_->solver.info() != Eigen::Success)
@@ -101,6 +110,7 @@ void SparseSolver::factor(const Eigen::SparseMatrix<double>& A) {
 }
 
 void SparseSolver::factor(const Eigen::SparseMatrix<double>& A, const std::vector<int>& order) {
+  check_square(A);
   if (order.size() != static_cast<size_t>(A.rows())) throw std::invalid_argument("the order needs one entry per row");
   std::vector<char> seen(order.size(), 0);
   for (int r : order) {
@@ -133,6 +143,7 @@ std::vector<int> SparseSolver::ordering() const {
 }
 
 void SparseSolver::analyze_pattern(const Eigen::SparseMatrix<double>& A) {
+  check_square(A);
   impl_->choose(A);
 #ifdef GENUSMAP_HAVE_CHOLMOD
   impl_->solver.analyze(A);
@@ -144,6 +155,7 @@ void SparseSolver::analyze_pattern(const Eigen::SparseMatrix<double>& A) {
 }
 
 void SparseSolver::refactor(const Eigen::SparseMatrix<double>& A) {
+  check_square(A);
   impl_->solver.factorize(A);
   if (impl_->solver.info() != Eigen::Success)
     throw std::runtime_error("sparse factorization failed (" + backend() + "): the matrix is not positive definite");

@@ -18,7 +18,8 @@ class SparseSolver {
   SparseSolver& operator=(const SparseSolver&) = delete;
 
   /// Factors A (symmetric positive definite). Only A's lower triangle (diagonal included) is read, so a matrix
-  /// may store just that. Throws std::runtime_error if the factorization fails.
+  /// may store just that. Throws std::runtime_error if the factorization fails, std::invalid_argument for a matrix
+  /// without rows or not square (every entry point below refuses those too).
   void factor(const Eigen::SparseMatrix<double>& A);
   /// Factors A eliminating its rows in the given order (a permutation of 0..n-1: order[i] is the row eliminated i-th),
   /// e.g. the ordering() of a matrix A is part of, restricted to A's rows: no fill-reducing ordering is computed.
