@@ -65,10 +65,10 @@ std::vector<std::array<char, 3>> right_side_corners(const Eigen::Ref<const RowMa
 
 // The angle around the annulus: per vertex i, sum_j w_ij (theta_i - theta_j) = sum_j w_ij c_ij with c_ij the jump of
 // 2 pi across the path from i to j (theta on the surface cut open along the path is single-valued), natural
-// conditions on the links, theta pinned to 0 at vertex 0.
-Eigen::VectorXd annulus_angle(const PuncturedSurface& annulus, const SurfaceGraph& graph,
-                              const std::vector<std::array<char, 3>>& offset,
-                              const std::vector<std::array<double, 2>>& weight, bool symmetric) {
+// conditions on the links. Per vertex the right-hand side sum_j w_ij c_ij.
+Eigen::VectorXd angle_rhs(const PuncturedSurface& annulus, const SurfaceGraph& graph,
+                          const std::vector<std::array<char, 3>>& offset,
+                          const std::vector<std::array<double, 2>>& weight) {
   // Per edge, the jump of theta from its first to its second vertex, read from a face on it.
   std::vector<double> jump(static_cast<size_t>(graph.edge_count()), 0.0);
   for (Eigen::Index f = 0; f < annulus.F.rows(); ++f)
@@ -77,34 +77,111 @@ Eigen::VectorXd annulus_angle(const PuncturedSurface& annulus, const SurfaceGrap
       const double d = 2.0 * M_PI * (offset[f][(k + 1) % 3] - offset[f][k]);
       jump[e] = graph.edge_vertices[e][0] == annulus.F(f, k) ? d : -d;
     }
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(graph.vertex_count);
+  for (int e = 0; e < graph.edge_count(); ++e)
+    for (int side = 0; side < 2; ++side)
+      b[graph.edge_vertices[e][side]] += weight[e][side] * (side == 0 ? jump[e] : -jump[e]);
+  return b;
+}
+
+// The angle with asymmetric weights, theta pinned to 0 at vertex 0 (sparse LU).
+Eigen::VectorXd annulus_angle_lu(const SurfaceGraph& graph, const std::vector<std::array<double, 2>>& weight,
+                                 const Eigen::VectorXd& rhs) {
   const int n = graph.vertex_count - 1;  // unknowns: every vertex but the pinned vertex 0, as vertex - 1
   std::vector<Eigen::Triplet<double>> entries;
-  Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
   for (int e = 0; e < graph.edge_count(); ++e)
     for (int side = 0; side < 2; ++side) {
       const int i = graph.edge_vertices[e][side], j = graph.edge_vertices[e][1 - side];
       if (i == 0) continue;
-      const double w = weight[e][side], c = side == 0 ? jump[e] : -jump[e];
-      entries.emplace_back(i - 1, i - 1, w);
-      if (j != 0 && (!symmetric || j < i)) entries.emplace_back(i - 1, j - 1, -w);
-      b[i - 1] += w * c;
+      entries.emplace_back(i - 1, i - 1, weight[e][side]);
+      if (j != 0) entries.emplace_back(i - 1, j - 1, -weight[e][side]);
     }
   Eigen::SparseMatrix<double> A(n, n);
   A.setFromTriplets(entries.begin(), entries.end());
-  Eigen::VectorXd x;
-  if (symmetric) {
-    SparseSolver solver;  // reads the lower triangle only
-    solver.factor(A);
-    x = solver.solve(b);
-  } else {
-    Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-    lu.compute(A);
-    if (lu.info() != Eigen::Success) throw std::runtime_error("the annulus angle system is singular");
-    x = lu.solve(b);
-  }
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  lu.compute(A);
+  if (lu.info() != Eigen::Success) throw std::runtime_error("the annulus angle system is singular");
   Eigen::VectorXd theta = Eigen::VectorXd::Zero(graph.vertex_count);
-  theta.tail(n) = x;
+  theta.tail(n) = lu.solve(rhs.tail(n));
   return theta;
+}
+
+// Height u (0 on the south link, 1 on the north link, harmonic between) and angle theta (pinned to 0 at vertex 0)
+// with symmetric weights, from one factorization. u's system is the Laplacian on the vertices off the links; theta's
+// is the Laplacian on every vertex but a pinned one, and with a link vertex pinned its leading block is u's matrix.
+// So theta comes by block elimination: x = A^-1 (b_I - B y), S y = b_L - B^T A^-1 b_I with S = C - B^T A^-1 B over
+// the k other link vertices (k + 1 right-hand sides through u's factorization, instead of a second factorization),
+// then shifted by a constant to be 0 at vertex 0.
+std::array<Eigen::VectorXd, 2> annulus_coordinates(const SurfaceGraph& graph, const std::vector<int>& links,
+                                                   const std::vector<double>& link_values,
+                                                   const std::vector<std::array<double, 2>>& weight,
+                                                   const Eigen::VectorXd& rhs) {
+  const int n = graph.vertex_count;
+  std::vector<int> index(static_cast<size_t>(n), -1);       // per vertex: its row in A (off the links), or -1
+  std::vector<int> link_index(static_cast<size_t>(n), -1);  // per link vertex but the pinned one: its row in C
+  Eigen::VectorXd value = Eigen::VectorXd::Zero(n);
+  for (size_t k = 0; k < links.size(); ++k) {
+    index[links[k]] = -2;
+    value[links[k]] = link_values[k];
+  }
+  const int pinned = links[0];
+  int unknowns = 0, others = 0;
+  for (int v = 0; v < n; ++v) {
+    if (index[v] == -1) index[v] = unknowns++;
+    if (index[v] == -2) index[v] = -1;
+    if (index[v] < 0 && v != pinned) link_index[v] = others++;
+  }
+  // A (as fixed_boundary_map assembles it, so u is the same), B (rows of A's vertices, columns of C's), C
+  std::vector<Eigen::Triplet<double>> a_entries, b_entries, c_entries;
+  Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(n), u_rhs = Eigen::VectorXd::Zero(unknowns);
+  for (int e = 0; e < graph.edge_count(); ++e)
+    for (int side = 0; side < 2; ++side) {
+      const int i = graph.edge_vertices[e][side], j = graph.edge_vertices[e][1 - side];
+      const double w = weight[e][side];
+      diagonal[i] += w;
+      if (index[i] >= 0) {
+        if (index[j] >= 0)
+          a_entries.emplace_back(index[i], index[j], -w);
+        else
+          u_rhs[index[i]] += w * value[j];
+        if (link_index[j] >= 0) b_entries.emplace_back(index[i], link_index[j], -w);
+      } else if (link_index[i] >= 0 && link_index[j] >= 0) {
+        c_entries.emplace_back(link_index[i], link_index[j], -w);
+      }
+    }
+  for (int v = 0; v < n; ++v) {
+    if (index[v] >= 0) a_entries.emplace_back(index[v], index[v], diagonal[v]);
+    if (link_index[v] >= 0) c_entries.emplace_back(link_index[v], link_index[v], diagonal[v]);
+  }
+  Eigen::SparseMatrix<double> A(unknowns, unknowns), B(unknowns, others), C(others, others);
+  A.setFromTriplets(a_entries.begin(), a_entries.end());
+  B.setFromTriplets(b_entries.begin(), b_entries.end());
+  C.setFromTriplets(c_entries.begin(), c_entries.end());
+  Eigen::MatrixXd right(unknowns, others + 2);
+  right.col(0) = u_rhs;
+  for (int v = 0; v < n; ++v)
+    if (index[v] >= 0) right(index[v], 1) = rhs[v];
+  right.rightCols(others) = Eigen::MatrixXd(B);
+  Eigen::MatrixXd x(unknowns, others + 2);  // u, A^-1 b_I, A^-1 B
+  if (unknowns > 0) {                       // (none where every annulus vertex is on a link: an icosahedron)
+    SparseSolver solver;                    // symmetric weights: A is symmetric positive definite
+    solver.factor(A);
+    x = solver.solve(right);
+  }
+  Eigen::VectorXd b_link(others);
+  for (int v = 0; v < n; ++v)
+    if (link_index[v] >= 0) b_link[link_index[v]] = rhs[v];
+  const Eigen::MatrixXd S = Eigen::MatrixXd(C) - Eigen::MatrixXd(B.transpose() * x.rightCols(others));
+  const Eigen::VectorXd y = S.ldlt().solve(b_link - B.transpose() * x.col(1));
+  const Eigen::VectorXd inner = x.col(1) - x.rightCols(others) * y;
+  Eigen::VectorXd u(n), theta(n);
+  for (int v = 0; v < n; ++v) {
+    u[v] = index[v] >= 0 ? x(index[v], 0) : value[v];
+    theta[v] = index[v] >= 0 ? inner[index[v]] : link_index[v] >= 0 ? y[link_index[v]] : 0.0;
+  }
+  theta.array() -= theta[0];
+  if (!u.allFinite() || !theta.allFinite()) throw std::runtime_error("the annulus coordinates are not finite");
+  return {u, theta};
 }
 
 // Per vertex the latitude z in (-1, 1): -1 plus twice the share of the surface's area at smaller u (each vertex
@@ -165,10 +242,18 @@ RowMatrixX3d cylinder_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen
   bool symmetric = true;
   const std::vector<std::array<double, 2>> weight =
       positive_harmonic_weights(annulus.V, annulus.F, annulus_graph, symmetric);
-  RowMatrixX2d link_values = RowMatrixX2d::Zero(static_cast<Eigen::Index>(links.size()), 2);
-  for (size_t k = 0; k < links.size(); ++k) link_values(static_cast<Eigen::Index>(k), 0) = values[k];
-  const Eigen::VectorXd u = fixed_boundary_map(annulus_graph, links, link_values, weight, symmetric).col(0);
-  const Eigen::VectorXd theta = annulus_angle(annulus, annulus_graph, annulus_offset, weight, symmetric);
+  const Eigen::VectorXd rhs = angle_rhs(annulus, annulus_graph, annulus_offset, weight);
+  Eigen::VectorXd u, theta;
+  if (symmetric) {
+    auto coordinates = annulus_coordinates(annulus_graph, links, values, weight, rhs);
+    u = std::move(coordinates[0]);
+    theta = std::move(coordinates[1]);
+  } else {
+    RowMatrixX2d link_values = RowMatrixX2d::Zero(static_cast<Eigen::Index>(links.size()), 2);
+    for (size_t k = 0; k < links.size(); ++k) link_values(static_cast<Eigen::Index>(k), 0) = values[k];
+    u = fixed_boundary_map(annulus_graph, links, link_values, weight, symmetric).col(0);
+    theta = annulus_angle_lu(annulus_graph, weight, rhs);
+  }
 
   // The south star's area lies below every annulus vertex.
   double south_area = 0.0;
