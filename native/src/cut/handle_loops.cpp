@@ -775,9 +775,14 @@ void add_short_loops(LoopSet& set, const LoopSurface& s, int genus, const Handle
 // a non-separating cycle while its genus is above zero, but on a coarse mesh the loops so far can cover so many of
 // its vertices that every such cycle runs along a loop's edge or through two copies of one vertex. Then one loop is
 // taken out and the cotree loops are drawn again on the surface cut along the others (if those still cut one handle
-// each); the first removal that ends with more loops than before is kept, and this repeats while it helps.
+// each); the first removal that ends with more loops than before is kept, and this repeats while it helps. Each
+// removal tried redraws on a cut of the whole surface, so at most kRemovalsPerHandle per handle are tried in all (time
+// in proportion to the genus times the surface); then the caller's next route takes over.
+constexpr int kRemovalsPerHandle = 4;
+
 void complete_with_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleLoopOptions& options,
                                 Stopwatch& clock) {
+  int removals = kRemovalsPerHandle * genus + 64;
   add_cotree_loops(set, s, genus, options, clock);
   while (static_cast<int>(set.loops.size()) < genus) {
     const std::vector<HandleLoop> before = set.loops;
@@ -801,7 +806,7 @@ void complete_with_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, c
     for (size_t k = 0; k < before.size(); ++k) order.push_back({-hits[k], before.size() - 1 - k});
     std::sort(order.begin(), order.end());
     bool improved = false;
-    for (size_t i = 0; i < order.size() && !improved; ++i) {
+    for (size_t i = 0; i < order.size() && !improved && removals > 0; ++i, --removals) {
       const size_t out = before.size() - 1 - order[i].second;
       set.clear();
       for (size_t k = 0; k < before.size(); ++k)
