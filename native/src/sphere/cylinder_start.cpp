@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "genusmap/geometry/cotan_laplacian.h"
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/shortest_paths.h"
 #include "genusmap/geometry/triangle_kernels.h"
@@ -117,67 +118,42 @@ std::array<Eigen::VectorXd, 2> annulus_coordinates(const SurfaceGraph& graph, co
                                                    const std::vector<std::array<double, 2>>& weight,
                                                    const Eigen::VectorXd& rhs) {
   const int n = graph.vertex_count;
-  std::vector<int> index(static_cast<size_t>(n), -1);       // per vertex: its row in A (off the links), or -1
-  std::vector<int> link_index(static_cast<size_t>(n), -1);  // per link vertex but the pinned one: its row in C
-  Eigen::VectorXd value = Eigen::VectorXd::Zero(n);
-  for (size_t k = 0; k < links.size(); ++k) {
-    index[links[k]] = -2;
-    value[links[k]] = link_values[k];
-  }
-  const int pinned = links[0];
-  int unknowns = 0, others = 0;
-  for (int v = 0; v < n; ++v) {
-    if (index[v] == -1) index[v] = unknowns++;
-    if (index[v] == -2) index[v] = -1;
-    if (index[v] < 0 && v != pinned) link_index[v] = others++;
-  }
-  // A (as fixed_boundary_map assembles it, so u is the same), B (rows of A's vertices, columns of C's), C
-  std::vector<Eigen::Triplet<double>> a_entries, b_entries, c_entries;
-  Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(n), u_rhs = Eigen::VectorXd::Zero(unknowns);
-  for (int e = 0; e < graph.edge_count(); ++e)
-    for (int side = 0; side < 2; ++side) {
-      const int i = graph.edge_vertices[e][side], j = graph.edge_vertices[e][1 - side];
-      const double w = weight[e][side];
-      diagonal[i] += w;
-      if (index[i] >= 0) {
-        if (index[j] >= 0)
-          a_entries.emplace_back(index[i], index[j], -w);
-        else
-          u_rhs[index[i]] += w * value[j];
-        if (link_index[j] >= 0) b_entries.emplace_back(index[i], link_index[j], -w);
-      } else if (link_index[i] >= 0 && link_index[j] >= 0) {
-        c_entries.emplace_back(link_index[i], link_index[j], -w);
-      }
+  std::vector<double> w(weight.size());
+  for (size_t e = 0; e < weight.size(); ++e) w[e] = weight[e][0];
+  // A = Aff (off the links), B = Afx without the pinned links[0]'s column, C the other links' block of the Laplacian
+  const DirichletLaplacian d = dirichlet_laplacian(graph, w, links);
+  const int unknowns = d.free_count(), others = static_cast<int>(links.size()) - 1;
+  const Eigen::SparseMatrix<double> B = d.Afx.rightCols(others);
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(others, others);
+  for (int k = 0; k < others; ++k) {
+    const int v = links[static_cast<size_t>(k) + 1];
+    for (int j = graph.vertex_edge_start[v]; j < graph.vertex_edge_start[v + 1]; ++j) {
+      const int e = graph.vertex_edges[j], other = d.fixed_position[graph.other_vertex(e, v)];
+      C(k, k) += w[e];
+      if (other > 0) C(k, other - 1) -= w[e];
     }
-  for (int v = 0; v < n; ++v) {
-    if (index[v] >= 0) a_entries.emplace_back(index[v], index[v], diagonal[v]);
-    if (link_index[v] >= 0) c_entries.emplace_back(link_index[v], link_index[v], diagonal[v]);
   }
-  Eigen::SparseMatrix<double> A(unknowns, unknowns), B(unknowns, others), C(others, others);
-  A.setFromTriplets(a_entries.begin(), a_entries.end());
-  B.setFromTriplets(b_entries.begin(), b_entries.end());
-  C.setFromTriplets(c_entries.begin(), c_entries.end());
-  Eigen::MatrixXd right(unknowns, others + 2);
-  right.col(0) = u_rhs;
-  for (int v = 0; v < n; ++v)
-    if (index[v] >= 0) right(index[v], 1) = rhs[v];
+  const Eigen::Map<const Eigen::VectorXd> g(link_values.data(), static_cast<Eigen::Index>(link_values.size()));
+  Eigen::MatrixXd right(unknowns, others + 2);  // u's right-hand side, b_I, B
+  right.col(0) = -(d.Afx * g);
+  for (int i = 0; i < unknowns; ++i) right(i, 1) = rhs[d.free_vertex[i]];
   right.rightCols(others) = Eigen::MatrixXd(B);
   Eigen::MatrixXd x(unknowns, others + 2);  // u, A^-1 b_I, A^-1 B
   if (unknowns > 0) {                       // (none where every annulus vertex is on a link: an icosahedron)
     SparseSolver solver;                    // symmetric weights: A is symmetric positive definite
-    solver.factor(A);
+    solver.factor(d.Aff);
     x = solver.solve(right);
   }
   Eigen::VectorXd b_link(others);
-  for (int v = 0; v < n; ++v)
-    if (link_index[v] >= 0) b_link[link_index[v]] = rhs[v];
-  const Eigen::MatrixXd S = Eigen::MatrixXd(C) - Eigen::MatrixXd(B.transpose() * x.rightCols(others));
+  for (int k = 0; k < others; ++k) b_link[k] = rhs[links[static_cast<size_t>(k) + 1]];
+  const Eigen::MatrixXd S = C - Eigen::MatrixXd(B.transpose() * x.rightCols(others));
   const Eigen::VectorXd y = S.ldlt().solve(b_link - B.transpose() * x.col(1));
   const Eigen::VectorXd inner = x.col(1) - x.rightCols(others) * y;
   Eigen::VectorXd u(n), theta(n);
   for (int v = 0; v < n; ++v) {
-    u[v] = index[v] >= 0 ? x(index[v], 0) : value[v];
-    theta[v] = index[v] >= 0 ? inner[index[v]] : link_index[v] >= 0 ? y[link_index[v]] : 0.0;
+    const int i = d.index[v], k = d.fixed_position[v];
+    u[v] = i >= 0 ? x(i, 0) : link_values[static_cast<size_t>(k)];
+    theta[v] = i >= 0 ? inner[i] : k > 0 ? y[k - 1] : 0.0;
   }
   theta.array() -= theta[0];
   if (!u.allFinite() || !theta.allFinite()) throw std::runtime_error("the annulus coordinates are not finite");
