@@ -396,6 +396,12 @@ class LoopSet {
     loops.push_back(std::move(loop));
   }
 
+  // The loops `loops` instead of the ones so far (in their order, each added as by `add`).
+  void assign(const std::vector<HandleLoop>& loops) {
+    clear();
+    for (const HandleLoop& loop : loops) add(loop);
+  }
+
   void clear() {
     seam_closed_.assign(static_cast<size_t>(surface_.graph().edge_count()), 0);
     seam_.assign(static_cast<size_t>(component_.edge_count()), 0);
@@ -712,14 +718,16 @@ std::vector<Candidate> short_cycles(const LoopSurface& s, int genus) {
   const size_t budget = std::min(kShortCycleBudget / (2 * static_cast<size_t>(genus)),
                                  kShortSearchBudget / static_cast<size_t>(g.edge_count()));
   const size_t roots = std::min(usable.size(), std::max<size_t>(1, budget));
-  std::vector<double> w = s.weights;
-  for (int e = 0; e < g.edge_count(); ++e)
-    if (!s.usable[g.edge_vertices[e][0]] || !s.usable[g.edge_vertices[e][1]]) w[e] = kBlocked;
+  // s.weights block every edge at an unusable vertex already (loop_surface); one edge graph serves every root
+  const std::vector<double>& w = s.weights;
+  GrowingShortestPaths search(g, w);
   std::vector<std::pair<double, std::vector<int>>> found;
   std::vector<std::pair<double, int>> closing;  // (tree cycle length, edge) of the edges outside the tree
   for (size_t r = 0; r < roots; ++r) {
     const int root = usable[r * usable.size() / roots];
-    const ShortestPaths tree = shortest_paths(g, {root}, w);
+    search.clear();
+    search.add_sources({root});
+    const ShortestPaths& tree = search.paths();
     auto in_tree = [&](int e) {
       const auto [a, b] = g.edge_vertices[e];
       return (tree.predecessor[a] == b && a != root) || (tree.predecessor[b] == a && b != root);
@@ -816,8 +824,7 @@ void complete_with_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, c
       improved = set.loops.size() > before.size();
     }
     if (!improved) {
-      set.clear();
-      for (const HandleLoop& loop : before) set.add(loop);
+      set.assign(before);
       return;
     }
   }
@@ -838,10 +845,7 @@ void complete_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleL
     if (route == 1) add_short_loops(set, s, genus, options, clock);
     complete_with_cotree_loops(set, s, genus, options, clock);
   }
-  if (!full() && set.loops.size() <= best.size()) {
-    set.clear();
-    for (const HandleLoop& loop : best) set.add(loop);
-  }
+  if (!full() && set.loops.size() <= best.size()) set.assign(best);
 }
 
 }  // namespace
@@ -889,10 +893,7 @@ HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::R
       clock.lap("loops");
     }
   }
-  if (first_pass.size() > set.loops.size()) {
-    set.clear();
-    for (HandleLoop& loop : first_pass) set.add(std::move(loop));
-  }
+  if (first_pass.size() > set.loops.size()) set.assign(first_pass);
   complete_loops(set, surface, result.genus, options, clock);
   result.loops = std::move(set.loops);
   return result;
