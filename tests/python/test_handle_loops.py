@@ -35,7 +35,7 @@ SHAPES = {
     "thick 12x11 hole grid": (lambda: triangles(hole_grid_cells(12, 11, thickness=2)), 132, 0),
     "lattice 2": (lambda: triangles(lattice_cells(2)), 28, 0),
     "lattice 3": (lambda: triangles(lattice_cells(3)), 81, 0),
-    # every vertex a corner of a joint: the Reeb loops leave no completion, the shortest loops first do
+    # every vertex a joint corner: the exchange search completes neither Reeb nor cotree loops; the shortest loops do
     "lattice 4": (lambda: triangles(lattice_cells(4)), 176, 0),
 }
 
