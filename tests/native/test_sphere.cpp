@@ -7,9 +7,11 @@
 #include <cmath>
 #include <map>
 #include <utility>
+#include <vector>
 
 #include "genusmap/common/types.h"
 #include "genusmap/geometry/surface_graph.h"
+#include "genusmap/sphere/cylinder_start.h"
 #include "genusmap/sphere/mobius_centering.h"
 #include "genusmap/sphere/sobolev_refinement.h"
 #include "genusmap/sphere/sphere_metrics.h"
@@ -124,6 +126,59 @@ void round_sphere(int levels, RowMatrixX3d& V, RowMatrixX3i& F) {
     F = finer;
     V.resize(static_cast<Eigen::Index>(points.size()), 3);
     for (size_t v = 0; v < points.size(); ++v) V.row(static_cast<Eigen::Index>(v)) = points[v];
+  }
+}
+
+// A latitude-longitude sphere stretched along z: the poles, then `rings` - 1 rings of n vertices (ring r at polar
+// angle pi r / rings), each quad between rings split by the same diagonal, faces counter-clockwise from outside.
+void stretched_globe(int rings, int n, double stretch, RowMatrixX3d& V, RowMatrixX3i& F) {
+  V.resize(2 + (rings - 1) * n, 3);
+  const int north = static_cast<int>(V.rows()) - 1;
+  V.row(0) << 0, 0, -stretch;
+  V.row(north) << 0, 0, stretch;
+  auto at = [&](int r, int k) { return 1 + (r - 1) * n + (k % n); };
+  for (int r = 1; r < rings; ++r)
+    for (int k = 0; k < n; ++k) {
+      const double polar = M_PI * r / rings, azimuth = 2.0 * M_PI * k / n;
+      V.row(at(r, k)) << std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth),
+          -stretch * std::cos(polar);
+    }
+  std::vector<Eigen::RowVector3i> faces;
+  for (int k = 0; k < n; ++k) {
+    faces.emplace_back(0, at(1, k + 1), at(1, k));
+    faces.emplace_back(north, at(rings - 1, k), at(rings - 1, k + 1));
+    for (int r = 1; r + 1 < rings; ++r) {
+      faces.emplace_back(at(r, k), at(r, k + 1), at(r + 1, k + 1));
+      faces.emplace_back(at(r, k), at(r + 1, k + 1), at(r + 1, k));
+    }
+  }
+  F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f) F.row(static_cast<Eigen::Index>(f)) = faces[f];
+}
+
+TEST(Sphere, TheCylinderStartOfARoundTubeTurnsEachRingEvenly) {
+  // The globe is symmetric under a turn by 2 pi / n about z, so the annulus's angle (solved from the height's
+  // factorization by block elimination over the pole links) steps by exactly 2 pi / n along every ring, and the
+  // latitude climbs ring by ring; the map is certified.
+  const int rings = 12, n = 16;
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  stretched_globe(rings, n, 4.0, V, F);
+  const SurfaceGraph graph = build_surface_graph(V, F);
+  const RowMatrixX3d P = cylinder_start(V, F, graph, {0, static_cast<int>(V.rows()) - 1});
+  EXPECT_TRUE(certify_sphere_map(F, P).bijective());
+  double sense = 0.0;
+  for (int r = 1; r < rings; ++r) {
+    const int first = 1 + (r - 1) * n;
+    if (r > 1)  // every vertex of the ring above every one of the ring below
+      EXPECT_GT(P.block(first, 2, n, 1).minCoeff(), P.block(first - n, 2, n, 1).maxCoeff()) << "ring " << r;
+    for (int k = 0; k < n; ++k) {
+      const int a = first + k, b = first + (k + 1) % n;
+      double step = std::atan2(P(b, 1), P(b, 0)) - std::atan2(P(a, 1), P(a, 0));
+      step = std::remainder(step, 2.0 * M_PI);
+      if (sense == 0.0) sense = step > 0.0 ? 1.0 : -1.0;
+      EXPECT_NEAR(sense * step, 2.0 * M_PI / n, 1e-9) << "ring " << r << ", vertex " << k;
+    }
   }
 }
 
