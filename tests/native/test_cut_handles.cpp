@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <map>
+#include <random>
 #include <set>
 
 #include "genusmap/cut/cut_handles.h"
 #include "genusmap/cut/cut_open.h"
 #include "genusmap/cut/handle_loops.h"
+#include "genusmap/cut/tree_cotree.h"
 #include "genusmap/mesh/component_submesh.h"
 #include "genusmap/topology/graph_components.h"
 #include "test_support.h"
@@ -148,6 +150,56 @@ TEST(GraphComponents, EulerCharacteristicAndLoopsFromTheEdgeGraph) {
   const CutMesh open = cut_open(a.mesh.positions, a.mesh.surface.faces, g, seam);
   EXPECT_TRUE(open.is_disk());
   EXPECT_TRUE(graph_components(build_surface_graph(open.positions, open.faces)).one_disk());
+}
+
+// cut_is_disk counts the cut without building it; it must say what building the cut and analysing it says, for disk
+// cuts (Cut Handles', tree-cotree's, a genus-0 path) and for everything else (too few seams, seams to spare, a stray
+// edge, random walks, no seam), on a closed genus-1 part, a plate with holes and border, and a closed genus-0 animal.
+TEST(CutIsDisk, AgreesWithTheBuiltCutOnDiskAndNonDiskSeams) {
+  std::mt19937 random(7);
+  int disks = 0, others = 0;
+  for (const char* file : {"rocker-arm.obj", "holes.off", "spot.obj", "3holes.off"}) {
+    SCOPED_TRACE(file);
+    const Analysed a = analyse_file(file);
+    const RowMatrixX3i& F = a.mesh.surface.faces;
+    const SurfaceGraph g = build_surface_graph(a.mesh.positions, F);
+    const int edges = g.edge_count();
+    std::vector<std::vector<char>> trials;
+    std::vector<char> handles(static_cast<size_t>(edges), 0);
+    for (const auto& [p, q] : cut_handles(a.mesh).seams) handles[find_edge(g, p, q)] = 1;
+    trials.push_back(handles);
+    trials.push_back(tree_cotree_cut(g, std::vector<char>(static_cast<size_t>(edges), 0)));
+    trials.emplace_back(static_cast<size_t>(edges), 0);
+    for (int k = 0; k < 6; ++k) {
+      std::vector<char> fewer = handles, more = handles;
+      std::vector<int> seams;
+      for (int e = 0; e < edges; ++e)
+        if (handles[e]) seams.push_back(e);
+      if (!seams.empty()) fewer[seams[random() % seams.size()]] = 0;
+      more[random() % edges] = 1;
+      trials.push_back(fewer);
+      trials.push_back(more);
+    }
+    for (int walk = 0; walk < 8; ++walk) {  // a random walk along edges, 1 to 400 steps
+      std::vector<char> seam(static_cast<size_t>(edges), 0);
+      int v = static_cast<int>(random() % g.vertex_count);
+      const int steps = 1 + static_cast<int>(random() % 400);
+      for (int s = 0; s < steps; ++s) {
+        const int degree = g.vertex_edge_start[v + 1] - g.vertex_edge_start[v];
+        const int e = g.vertex_edges[g.vertex_edge_start[v] + static_cast<int>(random() % degree)];
+        seam[e] = 1;
+        v = g.other_vertex(e, v);
+      }
+      trials.push_back(seam);
+    }
+    for (const std::vector<char>& seam : trials) {
+      const bool built = cut_open(a.mesh.positions, F, g, seam).is_disk();
+      EXPECT_EQ(cut_is_disk(F, g, seam), built);
+      (built ? disks : others) += 1;
+    }
+  }
+  EXPECT_GE(disks, 8);  // both answers were put to the test
+  EXPECT_GE(others, 40);
 }
 
 TEST(CutGenerated, PlatesWithOneToFiveHoles) {

@@ -19,12 +19,12 @@ namespace genusmap {
 
 namespace {
 
-// The component cut along `seam` is one disk (handles_only: one genus-0 surface, chi + loops = 2), read from the cut
-// surface's edge graph.
+// The component cut along `seam` is one disk (handles_only: one genus-0 surface, chi + loops = 2). The disk test
+// counts the cut's vertices, edges and faces; the genus-0 test reads the cut surface's edge graph.
 bool verify(const Submesh& s, const SurfaceGraph& g, const std::vector<char>& seam, bool handles_only) {
+  if (!handles_only) return cut_is_disk(s.faces, g, seam);
   const CutMesh cut = cut_open(s.positions, s.faces, g, seam, /*analyse=*/false);
   const GraphComponents c = graph_components(build_surface_graph(cut.positions, cut.faces));
-  if (!handles_only) return c.one_disk();
   return !c.shared_vertex && c.components.size() == 1 &&
          c.components[0].euler_characteristic + c.components[0].boundary_loops == 2;
 }
@@ -35,7 +35,9 @@ struct ComponentWork {
   const Mesh& mesh;
   const CutOptions& options;
   Submesh s;
-  SurfaceGraph g;
+  SurfaceGraph own_graph;                // the component's graph, unless it is the mesh's
+  const SurfaceGraph* graph_ = nullptr;  // own_graph or the mesh's
+  const SurfaceGraph& graph() const { return *graph_; }
   std::vector<char> blocked;    // per edge: a triangulation diagonal (both faces from one user polygon)
   std::vector<double> weights;  // per edge: its length, kBlocked where blocked
   std::vector<char> seam;       // per edge: cut
@@ -44,8 +46,20 @@ struct ComponentWork {
   bool done = false;  // a cut was made that is to be verified
 };
 
-// Why the component cannot be cut (empty: it can): it is non-orientable, or has no area. Builds its arrays if it can.
-std::string prepare(ComponentWork& w, const ComponentTopology& component, const VectorXi* face_polygon) {
+// The submesh is the mesh itself, in its numbering.
+bool whole_mesh(const Submesh& s, const Mesh& mesh) {
+  if (s.mesh_vertex.size() != mesh.vertex_count() || s.mesh_face.size() != mesh.face_count()) return false;
+  for (Eigen::Index v = 0; v < s.mesh_vertex.size(); ++v)
+    if (s.mesh_vertex[v] != v) return false;
+  for (Eigen::Index f = 0; f < s.mesh_face.size(); ++f)
+    if (s.mesh_face[f] != f) return false;
+  return true;
+}
+
+// Why the component cannot be cut (empty: it can): it is non-orientable, or has no area. Builds its arrays if it can
+// (its graph: the mesh's, when it is the whole mesh and the caller has that).
+std::string prepare(ComponentWork& w, const ComponentTopology& component, const VectorXi* face_polygon,
+                    const SurfaceGraph* mesh_graph) {
   if (!component.orientable)
     return "non-orientable (" + std::to_string(component.crosscaps) +
            " crosscap(s)): it has no handles to cut and cannot be cut into an orientable disk chart";
@@ -54,8 +68,13 @@ std::string prepare(ComponentWork& w, const ComponentTopology& component, const 
     // no surface to cut (collinear or coincident vertices): no field, path or disk is defined on it
     return "it has zero area: its " + std::to_string(w.s.faces.rows()) + " face(s) (first: input face " +
            std::to_string(w.mesh.surface.face_origin[w.s.mesh_face[0]]) + ") have collinear or coincident vertices";
-  w.g = build_surface_graph(w.s.positions, w.s.faces);
-  const SurfaceGraph& g = w.g;
+  if (mesh_graph && whole_mesh(w.s, w.mesh)) {
+    w.graph_ = mesh_graph;
+  } else {
+    w.own_graph = build_surface_graph(w.s.positions, w.s.faces);
+    w.graph_ = &w.own_graph;
+  }
+  const SurfaceGraph& g = w.graph();
   w.blocked.assign(static_cast<size_t>(g.edge_count()), 0);
   if (face_polygon)
     for (int e = 0; e < g.edge_count(); ++e) {
@@ -72,14 +91,14 @@ std::string prepare(ComponentWork& w, const ComponentTopology& component, const 
 // Joins every boundary of the component cut along w.seam into one.
 bool link(ComponentWork& w) {
   return w.options.join == JoinMethod::parameter
-             ? link_boundaries_in_parameter_domain(w.s.positions, w.s.faces, w.g, w.seam, w.weights)
-             : link_boundaries_geodesic(w.s.positions, w.s.faces, w.g, w.seam, w.weights);
+             ? link_boundaries_in_parameter_domain(w.s.positions, w.s.faces, w.graph(), w.seam, w.weights)
+             : link_boundaries_geodesic(w.s.positions, w.s.faces, w.graph(), w.seam, w.weights);
 }
 
 // A closed genus-0 component opens into a disk along one path; the path between the two farthest vertices is where
 // Lee's field has its source and sink.
 void single_cut(ComponentWork& w) {
-  const SurfaceGraph& g = w.g;
+  const SurfaceGraph& g = w.graph();
   const auto ends = farthest_pair(g);
   const ShortestPaths sp = shortest_paths(g, {ends[0]}, w.weights);
   if (!(sp.distance[ends[1]] < kBlocked)) return;
@@ -105,7 +124,7 @@ void single_cut(ComponentWork& w) {
 
 // Keeps the Reeb loops cut so far; the tree-cotree cut graph of the surface cut along them does the rest.
 void complete_with_tree_cotree(ComponentWork& w) {
-  const SurfaceGraph& g = w.g;
+  const SurfaceGraph& g = w.graph();
   const CutMesh partial = cut_open(w.s.positions, w.s.faces, g, w.seam);
   const SurfaceGraph pg = build_surface_graph(partial.positions, partial.faces);
   std::vector<int> original(static_cast<size_t>(pg.edge_count()));
@@ -130,7 +149,7 @@ void cut_reeb_loops(ComponentWork& w, const ComponentTopology& component, Findin
   loop_options.smoothing = w.options.smoothing;
   loop_options.smoothing_options = w.options.smoothing_options;
   loop_options.prefer_tunnels = w.options.prefer_tunnels;
-  HandleLoops found = handle_loops(w.s.positions, w.s.faces, w.g, loop_options, w.blocked);
+  HandleLoops found = handle_loops(w.s.positions, w.s.faces, w.graph(), loop_options, w.blocked);
   add_timings(findings.timings, found.timings);
   clock.restart();
   cc.reeb_loops = found.reeb_loops;
@@ -139,7 +158,7 @@ void cut_reeb_loops(ComponentWork& w, const ComponentTopology& component, Findin
   for (HandleLoop& h : found.loops) {
     if (h.source == LoopSource::cotree) ++cc.cotree_loops;
     CutLoop loop;
-    for (int e : cycle_edges(w.g, h.vertices)) w.seam[e] = 1;
+    for (int e : cycle_edges(w.graph(), h.vertices)) w.seam[e] = 1;
     loop.length = w.mesh.frame.length(cycle_length(w.s.positions, h.vertices));  // in input units
     loop.vertices = std::move(h.vertices);
     loop.kind = h.kind;
@@ -162,7 +181,7 @@ void cut_reeb_loops(ComponentWork& w, const ComponentTopology& component, Findin
   cc.method = CutMethod::reeb;
   w.done = w.options.handles_only || link(w);
   if (!w.done) cc.reason = "linking the boundaries of the cut surface failed";
-  if (w.done && !w.options.handles_only) prune_dangling_seams(w.g, w.seam);
+  if (w.done && !w.options.handles_only) prune_dangling_seams(w.graph(), w.seam);
   clock.lap("joining");
 }
 
@@ -174,8 +193,8 @@ double seam_length(const SurfaceGraph& g, const std::vector<char>& seam) {
 
 // A partial Reeb cut completed by tree-cotree is kept only if it is shorter than the plain tree-cotree cut.
 void prefer_shorter_tree_cotree(ComponentWork& w) {
-  const std::vector<char> plain = tree_cotree_cut(w.g, w.blocked);
-  if (seam_length(w.g, plain) < seam_length(w.g, w.seam) && verify(w.s, w.g, plain, false)) {
+  const std::vector<char> plain = tree_cotree_cut(w.graph(), w.blocked);
+  if (seam_length(w.graph(), plain) < seam_length(w.graph(), w.seam) && verify(w.s, w.graph(), plain, false)) {
     w.seam = plain;
     w.loops.clear();
     w.cc.loops = 0;
@@ -187,7 +206,7 @@ void prefer_shorter_tree_cotree(ComponentWork& w) {
 
 // The component's seams and loops in Mesh numbering, and the warning its cut calls for.
 void emit(ComponentWork& w, CutResult& result) {
-  const SurfaceGraph& g = w.g;
+  const SurfaceGraph& g = w.graph();
   for (int e = 0; e < g.edge_count(); ++e) {
     if (!w.seam[e]) continue;
     result.seams.push_back({w.s.mesh_vertex[g.edge_vertices[e][0]], w.s.mesh_vertex[g.edge_vertices[e][1]]});
@@ -224,7 +243,7 @@ void cut_component(ComponentWork& w, const ComponentTopology& component, Finding
   } else if (cc.genus == 0) {
     cc.method = CutMethod::reeb;  // no handle: only the boundaries are linked
     w.done = handles_only || link(w);
-    if (w.done) prune_dangling_seams(w.g, w.seam);
+    if (w.done) prune_dangling_seams(w.graph(), w.seam);
     clock.lap("joining");
   } else if (!w.options.force_tree_cotree) {
     cut_reeb_loops(w, component, findings, clock);
@@ -232,7 +251,7 @@ void cut_component(ComponentWork& w, const ComponentTopology& component, Finding
     cc.reason = "tree-cotree requested";
   }
   if (w.done) {
-    cc.disk = verify(w.s, w.g, w.seam, handles_only);
+    cc.disk = verify(w.s, w.graph(), w.seam, handles_only);
     if (!cc.disk) cc.reason = (cc.reason.empty() ? "" : cc.reason + "; ") + "the cut did not verify as a disk";
     clock.lap("verify");
   }
@@ -242,20 +261,21 @@ void cut_component(ComponentWork& w, const ComponentTopology& component, Finding
   }
   if (!cc.disk && !(cc.genus == 0 && cc.boundary_loops == 1)) {
     // guaranteed fallback
-    w.seam = tree_cotree_cut(w.g, w.blocked);
+    w.seam = tree_cotree_cut(w.graph(), w.blocked);
     w.loops.clear();
     cc.loops = 0;
     cc.cotree_loops = 0;
     cc.method = CutMethod::tree_cotree;
     clock.lap("tree-cotree");
-    cc.disk = verify(w.s, w.g, w.seam, false);
+    cc.disk = verify(w.s, w.graph(), w.seam, false);
     clock.lap("verify");
   }
 }
 
 }  // namespace
 
-CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorXi* face_polygon) {
+CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorXi* face_polygon,
+                      const SurfaceGraph* mesh_graph) {
   if (face_polygon && face_polygon->size() != mesh.face_count())
     throw std::invalid_argument("the face-to-polygon map needs one entry per face");
   CutResult result;
@@ -269,7 +289,7 @@ CutResult cut_handles(const Mesh& mesh, const CutOptions& options, const VectorX
     cc.boundary_loops = component.boundary_loops();
     cc.genus = component.orientable ? component.genus : -1;
     clock.restart();
-    cc.reason = prepare(w, component, face_polygon);
+    cc.reason = prepare(w, component, face_polygon, mesh_graph);
     if (!cc.reason.empty()) {
       result.findings.warnings.push_back(
           {"component_skipped", 1, cc.index, "component " + std::to_string(cc.index) + " was not cut: " + cc.reason});

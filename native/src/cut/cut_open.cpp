@@ -11,21 +11,34 @@
 
 namespace genusmap {
 
-CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                 const SurfaceGraph& graph, const std::vector<char>& seam, bool analyse) {
-  // Corners are glued across every interior edge that is not a seam; each class of corners is one cut vertex.
-  const int m = static_cast<int>(F.rows());
-  UnionFind corners(static_cast<size_t>(3 * m));
-  auto corner_of = [&](int f, int v) {
-    for (int k = 0; k < 3; ++k)
-      if (F(f, k) == v) return 3 * f + k;
-    return -1;
-  };
+namespace {
+
+// The corner (3 f + k) of face f at vertex v.
+int corner_of(const Eigen::Ref<const RowMatrixX3i>& F, int f, int v) {
+  for (int k = 0; k < 3; ++k)
+    if (F(f, k) == v) return 3 * f + k;
+  return -1;
+}
+
+// Corners glued across every interior edge that is not a seam: each class of corners is one vertex of the surface
+// cut along the seams (a fan of corners around one vertex, so the cut surface is manifold).
+UnionFind glued_corners(const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
+                        const std::vector<char>& seam) {
+  UnionFind corners(static_cast<size_t>(3 * F.rows()));
   for (int e = 0; e < graph.edge_count(); ++e) {
     if (seam[e] || graph.is_boundary(e)) continue;
     const int f = graph.edge_faces[e][0], g = graph.edge_faces[e][1];
-    for (int v : graph.edge_vertices[e]) corners.unite(corner_of(f, v), corner_of(g, v));
+    for (int v : graph.edge_vertices[e]) corners.unite(corner_of(F, f, v), corner_of(F, g, v));
   }
+  return corners;
+}
+
+}  // namespace
+
+CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                 const SurfaceGraph& graph, const std::vector<char>& seam, bool analyse) {
+  const int m = static_cast<int>(F.rows());
+  UnionFind corners = glued_corners(F, graph, seam);
   CutMesh cut;
   std::vector<int> id(static_cast<size_t>(3 * m), -1);
   std::vector<int> origin;
@@ -48,6 +61,35 @@ CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const
   const Mesh built = build_mesh(cut.positions, cut.faces, build);
   cut.topology = analyze_topology(built);
   return cut;
+}
+
+bool cut_is_disk(const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph, const std::vector<char>& seam) {
+  const int m = static_cast<int>(F.rows());
+  if (m == 0) return false;
+  // Vertices of the cut: the corner classes. Edges: the surface's, each interior seam twice, except a seam that
+  // splits neither of its vertices (an isolated slit: both copies join the same two cut vertices, so cut_open's faces
+  // share the edge again). Faces: the same.
+  UnionFind corners = glued_corners(F, graph, seam);
+  std::int64_t vertices = 0;
+  for (int c = 0; c < 3 * m; ++c) vertices += corners.find(c) == c;
+  std::int64_t edges = graph.edge_count();
+  UnionFind faces(static_cast<size_t>(m));
+  for (int e = 0; e < graph.edge_count(); ++e) {
+    if (graph.is_boundary(e)) continue;
+    const int f = graph.edge_faces[e][0], g = graph.edge_faces[e][1];
+    bool split = false;
+    if (seam[e])
+      for (int v : graph.edge_vertices[e])
+        split = split || corners.find(corner_of(F, f, v)) != corners.find(corner_of(F, g, v));
+    if (split)
+      ++edges;
+    else
+      faces.unite(f, g);
+  }
+  for (int f = 1; f < m; ++f)
+    if (faces.find(f) != 0) return false;  // more than one piece
+  // A connected orientable manifold surface with chi = 2 - 2 genus - boundaries = 1 has genus 0 and one boundary.
+  return vertices - edges + m == 1;
 }
 
 std::vector<char> seam_flags(const SurfaceGraph& graph, const VectorXi& origin,

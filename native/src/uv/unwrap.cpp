@@ -376,7 +376,8 @@ void add_handle_cut(const Mesh& mesh, const WorkingSurface& w, const CutSurface*
       chart_polygon[f] = w.polygon[the_mesh ? f : charts.surface.face_origin[f]];
   }
   clock.lap("cut open");
-  const CutResult handle_cut = cut_handles(charts, options.cut, w.polygon.size() > 0 ? &chart_polygon : nullptr);
+  const CutResult handle_cut = cut_handles(charts, options.cut, w.polygon.size() > 0 ? &chart_polygon : nullptr,
+                                           the_mesh ? w.mesh_graph : nullptr);
   for (const auto& [a, b] : handle_cut.seams) {
     const int e = find_edge(w.graph(), working_vertex(a), working_vertex(b));
     if (e < 0) throw std::logic_error("a handle cut seam is not an edge of the mesh");

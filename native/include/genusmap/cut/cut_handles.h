@@ -12,6 +12,7 @@
 #include "genusmap/common/findings.h"
 #include "genusmap/cut/handle_loops.h"
 #include "genusmap/cut/min_cut_smoothing.h"
+#include "genusmap/geometry/surface_graph.h"
 #include "genusmap/mesh/mesh.h"
 
 namespace genusmap {
@@ -82,9 +83,12 @@ struct CutResult {
 /// @param[in] mesh  from build_mesh; non-orientable components are skipped with a reason
 /// @param[in] face_polygon  optional, per Mesh face: the user's polygon it belongs to. An edge between two faces of
 ///            the same polygon (a triangulation diagonal) never becomes a seam, so seams land on the user's own edges.
+/// @param[in] mesh_graph  optional: build_surface_graph(mesh.positions, mesh.surface.faces), when the caller has it
+///            (a component that is the whole mesh then works on it instead of building its own)
 /// Throws std::invalid_argument for an unsupported option.
 /// @return the cut in the Mesh's vertex numbering (pass it to to_input_numbering for the input's)
-CutResult cut_handles(const Mesh& mesh, const CutOptions& options = {}, const VectorXi* face_polygon = nullptr);
+CutResult cut_handles(const Mesh& mesh, const CutOptions& options = {}, const VectorXi* face_polygon = nullptr,
+                      const SurfaceGraph* mesh_graph = nullptr);
 
 /// The cut `cut` (Mesh vertex numbering, from cut_handles(mesh, ...)) in the input's vertex numbering: every seam
 /// vertex and loop vertex v becomes mesh.surface.vertex_origin[v]; everything else is copied. Welded or split

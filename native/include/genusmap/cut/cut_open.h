@@ -31,6 +31,12 @@ struct CutMesh {
 CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                  const SurfaceGraph& graph, const std::vector<char>& seam, bool analyse = true);
 
+/// True when the surface cut along `seam` is one disk, counted without building it: its vertices (the fans of
+/// corners the seams separate), edges and faces give chi = 1, and its faces are connected. A connected orientable
+/// manifold surface with chi = 1 has genus 0 and one boundary loop, so this is the disk test of cut_open's mesh.
+/// @param[in] F, graph  an oriented manifold surface and its SurfaceGraph; seam  per edge of graph: cut along it
+bool cut_is_disk(const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph, const std::vector<char>& seam);
+
 /// Seam flags per edge of `graph` from vertex pairs in another numbering (the user's): an edge is a seam when its two
 /// vertices copy the pair's two vertices, `origin` mapping graph vertices to that numbering. Every copy of the pair is
 /// flagged (a split non-manifold edge has several).
