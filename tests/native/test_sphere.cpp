@@ -159,7 +159,7 @@ void stretched_globe(int rings, int n, double stretch, RowMatrixX3d& V, RowMatri
 TEST(Sphere, TheCylinderStartOfARoundTubeTurnsEachRingEvenly) {
   // The globe is symmetric under a turn by 2 pi / n about z, so the annulus's angle (solved from the height's
   // factorization by block elimination over the pole links) steps by exactly 2 pi / n along every ring, and the
-  // latitude climbs ring by ring; the map is certified.
+  // latitude climbs ring by ring, one latitude per ring; the map is certified.
   const int rings = 12, n = 16;
   RowMatrixX3d V;
   RowMatrixX3i F;
@@ -172,6 +172,7 @@ TEST(Sphere, TheCylinderStartOfARoundTubeTurnsEachRingEvenly) {
     const int first = 1 + (r - 1) * n;
     if (r > 1)  // every vertex of the ring above every one of the ring below
       EXPECT_GT(P.block(first, 2, n, 1).minCoeff(), P.block(first - n, 2, n, 1).maxCoeff()) << "ring " << r;
+    EXPECT_LT(P.block(first, 2, n, 1).maxCoeff() - P.block(first, 2, n, 1).minCoeff(), 1e-9) << "ring " << r;
     for (int k = 0; k < n; ++k) {
       const int a = first + k, b = first + (k + 1) % n;
       double step = std::atan2(P(b, 1), P(b, 0)) - std::atan2(P(a, 1), P(a, 0));

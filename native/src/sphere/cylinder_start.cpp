@@ -161,7 +161,9 @@ std::array<Eigen::VectorXd, 2> annulus_coordinates(const SurfaceGraph& graph, co
 }
 
 // Per vertex the latitude z in (-1, 1): -1 plus twice the share of the surface's area at smaller u (each vertex
-// holding a third of its triangles' area, half of it counted below the vertex itself).
+// holding a third of its triangles' area, half of it counted below the vertex itself). Vertices whose heights differ
+// by no more than rounding (a ring of a symmetric mesh) count as one: they share one latitude, with half of their
+// joint area below it.
 Eigen::VectorXd equal_area_latitude(const PuncturedSurface& annulus, const Eigen::VectorXd& u, double below,
                                     double total) {
   const Eigen::Index n = u.size();
@@ -175,11 +177,17 @@ Eigen::VectorXd equal_area_latitude(const PuncturedSurface& annulus, const Eigen
   std::vector<int> order(static_cast<size_t>(n));
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return u[a] < u[b]; });
+  const double tied = 1e-12 * std::max(1.0, u.cwiseAbs().maxCoeff());  // u runs from 0 to 1
   Eigen::VectorXd z(n);
   double accumulated = below;
-  for (int v : order) {
-    z[v] = -1.0 + 2.0 * (accumulated + 0.5 * mass[v]) / total;
-    accumulated += mass[v];
+  for (size_t first = 0; first < order.size();) {
+    size_t last = first + 1;  // the tied run order[first .. last)
+    double run = mass[order[first]];
+    while (last < order.size() && u[order[last]] - u[order[last - 1]] <= tied) run += mass[order[last++]];
+    const double latitude = -1.0 + 2.0 * (accumulated + 0.5 * run) / total;
+    for (size_t k = first; k < last; ++k) z[order[k]] = latitude;
+    accumulated += run;
+    first = last;
   }
   return z;
 }
