@@ -34,32 +34,68 @@ inline CornerTriangle corner_triangle(const Eigen::Vector3d& x0, const Eigen::Ve
   return c;
 }
 
-// Energy of the triangle whose chordal edges from the corner are e1, e2 (already scaled); with `gradient`, adds
-// dE/dq0 for the corner q0 (unscaled: the caller multiplies by the scale). Infinite for a degenerate chordal
-// triangle; 0 for a zero-area surface triangle (no metric to keep).
-inline double triangle_energy(const CornerTriangle& t, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
-                              SphereEnergy energy, Eigen::Vector3d* gradient) {
-  if (!(t.det_h > 0.0)) return 0.0;
+// A chordal triangle's energy and, when asked for, the pieces of its gradient: with edges e1, e2 from a corner,
+// dE/de_i = a dtr_i + b ddet_i.
+struct TriangleEnergy {
+  double value = 0.0;
+  double a = 0.0, b = 0.0;
+  Eigen::Vector3d dtr1, dtr2, ddet1, ddet2;
+};
+
+// Energy of the triangle whose chordal edges from a corner are e1, e2 (already scaled), with the gradient pieces if
+// `with_gradient`. Infinite for a degenerate chordal triangle; 0 for a zero-area surface triangle (no metric to
+// keep: a = b = 0).
+inline TriangleEnergy energy_pieces(const CornerTriangle& t, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                                    SphereEnergy energy, bool with_gradient) {
+  TriangleEnergy out;
+  if (!(t.det_h > 0.0)) return out;
   const double g00 = e1.dot(e1), g01 = e1.dot(e2), g11 = e2.dot(e2);
   const double det_g = g00 * g11 - g01 * g01;
-  if (!(det_g > 0.0)) return std::numeric_limits<double>::infinity();
+  if (!(det_g > 0.0)) {
+    out.value = std::numeric_limits<double>::infinity();
+    return out;
+  }
   const double tr = t.h00 * g00 + 2.0 * t.h01 * g01 + t.h11 * g11;
-  const Eigen::Vector3d dtr1 = 2.0 * (t.h00 * e1 + t.h01 * e2), dtr2 = 2.0 * (t.h01 * e1 + t.h11 * e2);
-  const Eigen::Vector3d ddet1 = 2.0 * (g11 * e1 - g01 * e2), ddet2 = 2.0 * (g00 * e2 - g01 * e1);
+  if (with_gradient) {
+    out.dtr1 = 2.0 * (t.h00 * e1 + t.h01 * e2);
+    out.dtr2 = 2.0 * (t.h01 * e1 + t.h11 * e2);
+    out.ddet1 = 2.0 * (g11 * e1 - g01 * e2);
+    out.ddet2 = 2.0 * (g00 * e2 - g01 * e1);
+  }
   if (energy == SphereEnergy::conformal) {
     const double k = 0.5 * t.area * std::sqrt(t.det_h), root = std::sqrt(det_g);
-    if (gradient) {
-      const double a = k / root, b = -0.5 * k * tr / (det_g * root);
-      *gradient -= a * (dtr1 + dtr2) + b * (ddet1 + ddet2);
-    }
-    return k * tr / root;
+    out.a = k / root;
+    out.b = -0.5 * k * tr / (det_g * root);
+    out.value = k * tr / root;
+    return out;
   }
   const double ratio = t.det_h / det_g;
-  if (gradient) {
-    const double a = t.area * (1.0 + ratio), b = -t.area * tr * ratio / det_g;
-    *gradient -= a * (dtr1 + dtr2) + b * (ddet1 + ddet2);
-  }
-  return t.area * tr * (1.0 + ratio);
+  out.a = t.area * (1.0 + ratio);
+  out.b = -t.area * tr * ratio / det_g;
+  out.value = t.area * tr * (1.0 + ratio);
+  return out;
+}
+
+// The energy (energy_pieces); with `gradient`, adds dE/dq0 for the corner q0 the edges start from (unscaled: the
+// caller multiplies by the scale).
+inline double triangle_energy(const CornerTriangle& t, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                              SphereEnergy energy, Eigen::Vector3d* gradient) {
+  const TriangleEnergy p = energy_pieces(t, e1, e2, energy, gradient != nullptr);
+  if (gradient && std::isfinite(p.value) && (p.a != 0.0 || p.b != 0.0))
+    *gradient -= p.a * (p.dtr1 + p.dtr2) + p.b * (p.ddet1 + p.ddet2);
+  return p.value;
+}
+
+// The energy with the edges from corner q0 to q1 and q2; adds dE/dq for all three corners to g0, g1, g2 (unscaled).
+inline double triangle_energy(const CornerTriangle& t, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                              SphereEnergy energy, Eigen::Vector3d& g0, Eigen::Vector3d& g1, Eigen::Vector3d& g2) {
+  const TriangleEnergy p = energy_pieces(t, e1, e2, energy, true);
+  if (!std::isfinite(p.value) || (p.a == 0.0 && p.b == 0.0)) return p.value;
+  const Eigen::Vector3d d1 = p.a * p.dtr1 + p.b * p.ddet1, d2 = p.a * p.dtr2 + p.b * p.ddet2;
+  g1 += d1;
+  g2 += d2;
+  g0 -= d1 + d2;
+  return p.value;
 }
 
 inline bool positive(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
@@ -87,20 +123,35 @@ constexpr double kStorageTurn = 3.0 * kStorageRadii / 16777216.0;
 // How far the triangle is from turning over once stored: det(a, b, c) above that bound (and above kStoredDetMargin,
 // so the sign does not depend on which corner comes first), and with the corners rounded to float32 as stored.
 // Positive: it stays positive.
-inline double storage_slack(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+// ra, rb, rc: the corners rounded to float32 (rounded_to_float), for callers that round each vertex once.
+inline double storage_slack(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                            const Eigen::Vector3d& ra, const Eigen::Vector3d& rb, const Eigen::Vector3d& rc) {
   const double longest = std::sqrt(std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()}));
   const double det = a.dot(b.cross(c));
-  const double rounded = rounded_to_float(a).dot(rounded_to_float(b).cross(rounded_to_float(c)));
+  const double rounded = ra.dot(rb.cross(rc));
   return std::min(det - std::max(kStoredDetMargin, kStorageTurn * longest), rounded - kStoredDetMargin);
+}
+inline double storage_slack(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  return storage_slack(a, b, c, rounded_to_float(a), rounded_to_float(b), rounded_to_float(c));
 }
 
 // Whether the refinements may move a triangle whose slack was `before` to corners a, b, c: it ends with a positive
 // slack, or (a start's triangle already that small) positive and with no less slack than it had.
-inline bool storable_move(double before, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const double after = storage_slack(a, b, c);
+inline bool storable_move(double before, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                          const Eigen::Vector3d& ra, const Eigen::Vector3d& rb, const Eigen::Vector3d& rc) {
+  // Most triangles clear both bounds by far: told from the squared bound, without the square root (its rounding and
+  // the squares' covered by the factor), the slack computed only for the others.
+  const double det = a.dot(b.cross(c));
+  if (det > kStoredDetMargin && ra.dot(rb.cross(rc)) > kStoredDetMargin) {
+    const double longest2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
+    if (det * det > (1.0 + 1e-9) * kStorageTurn * kStorageTurn * longest2) return true;
+  }
+  const double after = storage_slack(a, b, c, ra, rb, rc);
   if (after > 0.0) return true;
-  return after >= before && positive(a, b, c) &&
-         positive(rounded_to_float(a), rounded_to_float(b), rounded_to_float(c));
+  return after >= before && positive(a, b, c) && positive(ra, rb, rc);
+}
+inline bool storable_move(double before, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  return storable_move(before, a, b, c, rounded_to_float(a), rounded_to_float(b), rounded_to_float(c));
 }
 
 }  // namespace genusmap::sphere_internal

@@ -37,12 +37,11 @@ class ChordalEnergy {
  public:
   ChordalEnergy(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F, SphereEnergy energy)
       : F_(F), energy_(energy) {
-    corners_.resize(static_cast<size_t>(3 * F.rows()));
+    corners_.resize(static_cast<size_t>(F.rows()));
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      for (int k = 0; k < 3; ++k)
-        corners_[3 * f + k] = sphere_internal::corner_triangle(
-            V.row(F(f, k)).transpose(), V.row(F(f, (k + 1) % 3)).transpose(), V.row(F(f, (k + 2) % 3)).transpose());
-      surface_area_ += corners_[3 * f].area;
+      corners_[f] = sphere_internal::corner_triangle(V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(),
+                                                     V.row(F(f, 2)).transpose());
+      surface_area_ += corners_[f].area;
     }
   }
 
@@ -62,33 +61,34 @@ class ChordalEnergy {
     double e = 0.0;
     for (Eigen::Index f = 0; f < F_.rows(); ++f) {
       const Eigen::Vector3d q = row(P, F_(f, 0));
-      e += triangle_energy(corners_[3 * f], scale_ * (row(P, F_(f, 1)) - q), scale_ * (row(P, F_(f, 2)) - q), energy_,
+      e += triangle_energy(corners_[f], scale_ * (row(P, F_(f, 1)) - q), scale_ * (row(P, F_(f, 2)) - q), energy_,
                            nullptr);
       if (!std::isfinite(e)) return e;
     }
     return e;
   }
 
-  // The energy, and its gradient with respect to every position in G.
+  // The energy, and its gradient with respect to every position in G (one evaluation per triangle gives all three
+  // corners' gradients).
   double gradient(const RowMatrixX3d& P, RowMatrixX3d& G) const {
     G.setZero(P.rows(), 3);
     double e = 0.0;
-    for (Eigen::Index f = 0; f < F_.rows(); ++f)
-      for (int k = 0; k < 3; ++k) {
-        const Eigen::Vector3d q = row(P, F_(f, k));
-        Eigen::Vector3d g = Eigen::Vector3d::Zero();
-        const double t = triangle_energy(corners_[3 * f + k], scale_ * (row(P, F_(f, (k + 1) % 3)) - q),
-                                         scale_ * (row(P, F_(f, (k + 2) % 3)) - q), energy_, &g);
-        if (k == 0) e += t;
-        G.row(F_(f, k)) += scale_ * g.transpose();
-      }
+    for (Eigen::Index f = 0; f < F_.rows(); ++f) {
+      const Eigen::Vector3d q = row(P, F_(f, 0));
+      Eigen::Vector3d g0 = Eigen::Vector3d::Zero(), g1 = Eigen::Vector3d::Zero(), g2 = Eigen::Vector3d::Zero();
+      e += triangle_energy(corners_[f], scale_ * (row(P, F_(f, 1)) - q), scale_ * (row(P, F_(f, 2)) - q), energy_, g0,
+                           g1, g2);
+      G.row(F_(f, 0)) += scale_ * g0.transpose();
+      G.row(F_(f, 1)) += scale_ * g1.transpose();
+      G.row(F_(f, 2)) += scale_ * g2.transpose();
+    }
     return e;
   }
 
  private:
   const Eigen::Ref<const RowMatrixX3i>& F_;
   SphereEnergy energy_;
-  std::vector<CornerTriangle> corners_;
+  std::vector<CornerTriangle> corners_;  // per triangle, from its corner 0
   double surface_area_ = 0.0;
   double scale_ = 1.0;
 };
@@ -98,21 +98,38 @@ void project_to_tangent_planes(const RowMatrixX3d& P, RowMatrixX3d& D) {
   for (Eigen::Index v = 0; v < P.rows(); ++v) D.row(v) -= D.row(v).dot(P.row(v)) * P.row(v);
 }
 
-// Per triangle, its storage slack (chordal_energy.h).
-std::vector<double> storage_slacks(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P) {
-  std::vector<double> slack(static_cast<size_t>(F.rows()));
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    slack[f] = sphere_internal::storage_slack(row(P, F(f, 0)), row(P, F(f, 1)), row(P, F(f, 2)));
-  return slack;
+// Every position of P as float32 stores it, into R.
+void round_to_float(const RowMatrixX3d& P, RowMatrixX3d& R) {
+  R.resize(P.rows(), 3);
+  for (Eigen::Index v = 0; v < P.rows(); ++v) R.row(v) = sphere_internal::rounded_to_float(row(P, v)).transpose();
 }
 
-// Every triangle's move from its slack before storable, and the spherical areas summing to 4 pi: a bijection onto the
-// sphere that stays one once stored.
-bool bijective(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P, const std::vector<double>& slack) {
+// The line search's arrays, kept from step to step: fine meshes would otherwise take fresh pages for each.
+struct Scratch {
+  RowMatrixX3d trial, rounded;
+  std::vector<double> slack;
+};
+
+// Per triangle of P, its storage slack (chordal_energy.h), into scratch.slack.
+void storage_slacks(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P, Scratch& scratch) {
+  const RowMatrixX3d& R = scratch.rounded;
+  round_to_float(P, scratch.rounded);
+  scratch.slack.resize(static_cast<size_t>(F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    scratch.slack[f] = sphere_internal::storage_slack(row(P, F(f, 0)), row(P, F(f, 1)), row(P, F(f, 2)),
+                                                      row(R, F(f, 0)), row(R, F(f, 1)), row(R, F(f, 2)));
+}
+
+// Every triangle's move from its slack before (scratch.slack) storable, and the spherical areas summing to 4 pi: a
+// bijection onto the sphere that stays one once stored.
+bool bijective(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P, Scratch& scratch) {
+  const RowMatrixX3d& R = scratch.rounded;
+  round_to_float(P, scratch.rounded);
   double area = 0.0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d a = row(P, F(f, 0)), b = row(P, F(f, 1)), c = row(P, F(f, 2));
-    if (!sphere_internal::storable_move(slack[f], a, b, c)) return false;
+    if (!sphere_internal::storable_move(scratch.slack[f], a, b, c, row(R, F(f, 0)), row(R, F(f, 1)), row(R, F(f, 2))))
+      return false;
     area += signed_spherical_area(a, b, c);
   }
   return std::abs(area / (4.0 * M_PI) - 1.0) < 1e-6;
@@ -136,15 +153,15 @@ Eigen::SparseMatrix<double> sobolev_metric(const Eigen::Ref<const RowMatrixX3d>&
 // farther than twice the last accepted step, halved until the map stays a bijection and the energy drops enough.
 // Returns the energy after it (P moved, `step` its length), or NaN if no step was accepted (P unchanged).
 double line_search(const ChordalEnergy& energy, const Eigen::Ref<const RowMatrixX3i>& F, RowMatrixX3d& P,
-                   const RowMatrixX3d& D, double e, double slope, double& step) {
-  const std::vector<double> slack = storage_slacks(F, P);
+                   const RowMatrixX3d& D, double e, double slope, double& step, Scratch& scratch) {
+  storage_slacks(F, P, scratch);
   double t = kLongestMove / D.rowwise().norm().maxCoeff();
   if (step > 0.0) t = std::min(t, 2.0 * step);
-  RowMatrixX3d trial;
+  RowMatrixX3d& trial = scratch.trial;
   for (int halving = 0; halving <= kHalvings; ++halving, t *= 0.5) {
     trial = P - t * D;
     trial.rowwise().normalize();
-    if (!bijective(F, trial, slack)) continue;
+    if (!bijective(F, trial, scratch)) continue;
     const double next = energy.value(trial);
     if (next <= e - kArmijo * t * slope) {
       step = t;
@@ -175,6 +192,7 @@ SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d
   RowMatrixX3d G, best = measure ? P : RowMatrixX3d();
   double best_measure = measure ? measure(P) : 0.0;
   int best_steps = 0;
+  Scratch scratch;
   double step = 0.0;    // the last accepted step length (0: none yet)
   int small_drops = 0;  // steps in a row that lowered the energy by less than the tolerance
   int no_better = 0;    // steps in a row that did not lower the measure
@@ -186,7 +204,7 @@ SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d
     project_to_tangent_planes(P, D);
     const double slope = (G.array() * D.array()).sum();
     if (!(slope > 0.0)) break;
-    const double next = line_search(energy, F, P, D, e, slope, step);
+    const double next = line_search(energy, F, P, D, e, slope, step, scratch);
     if (!std::isfinite(next)) break;
     ++result.sweeps;
     small_drops = e - next <= options.tolerance * std::abs(next) ? small_drops + 1 : 0;

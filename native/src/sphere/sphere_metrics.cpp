@@ -19,6 +19,12 @@ Eigen::Vector3d row(const Eigen::Ref<const RowMatrixX3d>& P, int v) { return P.r
 double signed_spherical_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const double det = a.dot(b.cross(c));
   const double denominator = 1.0 + a.dot(b) + b.dot(c) + c.dot(a);
+  // A small triangle (det far below the denominator, both of the triangle's size): atan's odd series, exact to
+  // rounding there and several times faster than atan2, which dominates the bijectivity checks of fine meshes.
+  if (denominator > 0.0 && std::abs(det) < 1e-3 * denominator) {
+    const double x = det / denominator, x2 = x * x;
+    return 2.0 * x * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 * (1.0 / 7.0 - x2 / 9.0))));
+  }
   return 2.0 * std::atan2(det, denominator);
 }
 
