@@ -198,6 +198,41 @@ TEST(Sphere, TheCylinderStartOfARoundTubeTurnsEachRingEvenly) {
   }
 }
 
+TEST(Sphere, TheCylinderStartPutsAVertexOfDegreeThreeBesideAPoleBetweenTheLinkAndThePole) {
+  // A face at the south pole split at its centroid: the new vertex's neighbours are the pole and two link vertices,
+  // so its only face outside the pole's star has all three corners on the link and lies on the pole's side of the
+  // link edge. The map is certified whichever number the new vertex has (first after the pole, or last; tied
+  // latitudes used to go by number), and the new vertex lies below the link.
+  RowMatrixX3d globe;
+  RowMatrixX3i faces;
+  stretched_globe(8, 12, 2.0, globe, faces);
+  Eigen::Index cap = 0;
+  while (faces(cap, 0) != 0 && faces(cap, 1) != 0 && faces(cap, 2) != 0) ++cap;
+  for (bool first : {true, false}) {
+    SCOPED_TRACE(first ? "numbered 1" : "numbered last");
+    const Eigen::Index n = globe.rows();
+    // new numbering: the pole 0, then the new vertex (first) or the old vertices then the new one (last)
+    auto renumber = [&](int v) { return first && v > 0 ? v + 1 : v; };
+    const int tip = first ? 1 : static_cast<int>(n);
+    RowMatrixX3d V(n + 1, 3);
+    for (Eigen::Index v = 0; v < n; ++v) V.row(renumber(static_cast<int>(v))) = globe.row(v);
+    V.row(tip) = (globe.row(faces(cap, 0)) + globe.row(faces(cap, 1)) + globe.row(faces(cap, 2))) / 3.0;
+    RowMatrixX3i F(faces.rows() + 2, 3);
+    for (Eigen::Index f = 0; f < faces.rows(); ++f)
+      for (int k = 0; k < 3; ++k) F(f, k) = renumber(faces(f, k));
+    const int a = F(cap, 0), b = F(cap, 1), c = F(cap, 2);
+    F.row(cap) << a, b, tip;
+    F.row(faces.rows()) << b, c, tip;
+    F.row(faces.rows() + 1) << c, a, tip;
+    const SurfaceGraph graph = build_surface_graph(V, F);
+    const int north = renumber(static_cast<int>(n) - 1);
+    const RowMatrixX3d P = cylinder_start(V, F, graph, {0, north});
+    EXPECT_TRUE(certify_sphere_map(F, P).bijective());
+    const int link = a == 0 ? b : a;  // a link vertex of the same face
+    EXPECT_LT(P(tip, 2), P(link, 2));
+  }
+}
+
 TEST(Sphere, TheWholeSurfaceDescentRemovesAShearThatVertexSweepsKeep) {
   // The round sphere mapped to itself through a 1.6 : 1 stretch: bijective, sheared everywhere, and the identity (1
   // per unit area) is the best conformal map.

@@ -4,6 +4,7 @@
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <vector>
@@ -162,12 +163,13 @@ std::array<Eigen::VectorXd, 2> annulus_coordinates(const SurfaceGraph& graph, co
 
 // Per vertex the latitude z in (-1, 1): -1 plus twice the share of the surface's area at smaller u (each vertex
 // holding a third of its triangles' area, half of it counted below the vertex itself). Vertices whose heights differ
-// by no more than rounding (a ring of a symmetric mesh) count as one: they share one latitude, with half of their
-// joint area below it.
+// from the lowest of them by no more than rounding (a ring of a symmetric mesh, a link) count as one: they share one
+// latitude, with half of their joint area below it.
 Eigen::VectorXd equal_area_latitude(const PuncturedSurface& annulus, const Eigen::VectorXd& u, double below,
                                     double total) {
   const Eigen::Index n = u.size();
-  Eigen::VectorXd mass = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd mass = Eigen::VectorXd::Zero(n), z(n);
+  if (n == 0) return z;
   for (Eigen::Index f = 0; f < annulus.F.rows(); ++f) {
     const double a =
         triangle_area(annulus.V.row(annulus.F(f, 0)).transpose(), annulus.V.row(annulus.F(f, 1)).transpose(),
@@ -178,18 +180,33 @@ Eigen::VectorXd equal_area_latitude(const PuncturedSurface& annulus, const Eigen
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return u[a] < u[b]; });
   const double tied = 1e-12 * std::max(1.0, u.cwiseAbs().maxCoeff());  // u runs from 0 to 1
-  Eigen::VectorXd z(n);
   double accumulated = below;
   for (size_t first = 0; first < order.size();) {
     size_t last = first + 1;  // the tied run order[first .. last)
     double run = mass[order[first]];
-    while (last < order.size() && u[order[last]] - u[order[last - 1]] <= tied) run += mass[order[last++]];
+    while (last < order.size() && u[order[last]] - u[order[first]] <= tied) run += mass[order[last++]];
     const double latitude = -1.0 + 2.0 * (accumulated + 0.5 * run) / total;
     for (size_t k = first; k < last; ++k) z[order[k]] = latitude;
     accumulated += run;
     first = last;
   }
   return z;
+}
+
+// A link vertex with only one face of the annulus (a vertex of degree 3 beside a pole) lies inside the pole's
+// triangle fan: its face's other two corners are its neighbours on the link, and the face lies between the link edge
+// joining them and the pole. On the link's latitude it would fold that face over the edge: it goes half way to the
+// pole instead.
+void lower_ear_tips(const PuncturedSurface& annulus, const Eigen::VectorXd& u, Eigen::VectorXd& z) {
+  const Eigen::Index n = u.size();
+  std::vector<int> faces(static_cast<size_t>(n), 0);
+  for (Eigen::Index f = 0; f < annulus.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) ++faces[annulus.F(f, k)];
+  for (Eigen::Index v = 0; v < n; ++v) {
+    if (faces[v] != 1 || (u[v] != 0.0 && u[v] != 1.0)) continue;  // the links' heights, exactly (Dirichlet values)
+    const double pole = u[v] == 0.0 ? -1.0 : 1.0;
+    z[v] = 0.5 * (z[v] + pole);
+  }
 }
 
 }  // namespace
@@ -244,7 +261,8 @@ RowMatrixX3d cylinder_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     if (F(f, 0) == poles[0] || F(f, 1) == poles[0] || F(f, 2) == poles[0])
       south_area += triangle_area(V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(), V.row(F(f, 2)).transpose());
-  const Eigen::VectorXd z = equal_area_latitude(annulus, u, south_area, annulus.total_area);
+  Eigen::VectorXd z = equal_area_latitude(annulus, u, south_area, annulus.total_area);
+  lower_ear_tips(annulus, u, z);
   RowMatrixX3d P(V.rows(), 3);
   P.row(poles[0]) << 0.0, 0.0, -1.0;
   P.row(poles[1]) << 0.0, 0.0, 1.0;
