@@ -166,8 +166,27 @@ TEST(CutIsDisk, AgreesWithTheBuiltCutOnDiskAndNonDiskSeams) {
     const int edges = g.edge_count();
     std::vector<std::vector<char>> trials;
     std::vector<char> handles(static_cast<size_t>(edges), 0);
-    for (const auto& [p, q] : cut_handles(a.mesh).seams) handles[find_edge(g, p, q)] = 1;
+    for (const auto& [p, q] : cut_handles(a.mesh).seams) {
+      const int e = find_edge(g, p, q);
+      ASSERT_GE(e, 0);
+      handles[e] = 1;
+    }
     trials.push_back(handles);
+    std::vector<char> with_border = handles;  // the mesh's own boundary flagged too: already open, so no change
+    for (int e = 0; e < edges; ++e) with_border[e] = with_border[e] || g.is_boundary(e);
+    trials.push_back(with_border);
+    std::vector<char> slit = handles;  // one interior edge away from every seam and boundary: a slit of one edge
+    for (int e = 0; e < edges; ++e) {
+      bool apart = !g.is_boundary(e) && !handles[e];
+      for (int v : g.edge_vertices[e])
+        for (int k = g.vertex_edge_start[v]; k < g.vertex_edge_start[v + 1] && apart; ++k)
+          apart = !handles[g.vertex_edges[k]] && !g.is_boundary(g.vertex_edges[k]);
+      if (apart) {
+        slit[e] = 1;
+        break;
+      }
+    }
+    trials.push_back(slit);
     trials.push_back(tree_cotree_cut(g, std::vector<char>(static_cast<size_t>(edges), 0)));
     trials.emplace_back(static_cast<size_t>(edges), 0);
     for (int k = 0; k < 6; ++k) {

@@ -41,7 +41,7 @@ TEST(Sphere, SmallAndLargeTrianglesHaveTheirSphericalAreaToRounding) {
   // triangle's area scales with the square of its size down to 1e-7 radians.
   const Eigen::Vector3d centre = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
   const Eigen::Vector3d u = centre.cross(Eigen::Vector3d::UnitX()).normalized(), v = centre.cross(u);
-  for (double size : {1.0, 0.3, 0.06, 0.05, 1e-2, 1e-3, 1e-5, 1e-7}) {
+  for (double size : {1.0, 0.3, 0.06, 0.05, 0.04, 0.03, 1e-2, 1e-3, 1e-5, 1e-7}) {
     const Eigen::Vector3d a = (centre + size * u).normalized(), b = (centre + size * (0.4 * u + v)).normalized(),
                           c = (centre - size * (0.6 * u + 0.3 * v)).normalized();
     const double det = a.dot(b.cross(c)), reference = 2.0 * std::atan2(det, 1.0 + a.dot(b) + b.dot(c) + c.dot(a));

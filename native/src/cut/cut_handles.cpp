@@ -32,6 +32,8 @@ bool verify(const Submesh& s, const SurfaceGraph& g, const std::vector<char>& se
 // One component while it is cut: its arrays, which edges may not be seams, and the cut so far.
 struct ComponentWork {
   ComponentWork(const Mesh& m, const CutOptions& o) : mesh(m), options(o) {}
+  ComponentWork(const ComponentWork&) = delete;  // graph_ may point into own_graph
+  ComponentWork& operator=(const ComponentWork&) = delete;
   const Mesh& mesh;
   const CutOptions& options;
   Submesh s;
