@@ -39,12 +39,13 @@ inline CornerTriangle corner_triangle(const Eigen::Vector3d& x0, const Eigen::Ve
 struct TriangleEnergy {
   double value = 0.0;
   double a = 0.0, b = 0.0;
-  Eigen::Vector3d dtr1, dtr2, ddet1, ddet2;
+  Eigen::Vector3d dtr1 = Eigen::Vector3d::Zero(), dtr2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ddet1 = Eigen::Vector3d::Zero(), ddet2 = Eigen::Vector3d::Zero();
 };
 
 // Energy of the triangle whose chordal edges from a corner are e1, e2 (already scaled), with the gradient pieces if
-// `with_gradient`. Infinite for a degenerate chordal triangle; 0 for a zero-area surface triangle (no metric to
-// keep: a = b = 0).
+// `with_gradient`. Infinite for a degenerate chordal triangle and 0 for a zero-area surface triangle (no metric to
+// keep), both with a zero gradient.
 inline TriangleEnergy energy_pieces(const CornerTriangle& t, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
                                     SphereEnergy energy, bool with_gradient) {
   TriangleEnergy out;
@@ -81,8 +82,7 @@ inline TriangleEnergy energy_pieces(const CornerTriangle& t, const Eigen::Vector
 inline double triangle_energy(const CornerTriangle& t, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
                               SphereEnergy energy, Eigen::Vector3d* gradient) {
   const TriangleEnergy p = energy_pieces(t, e1, e2, energy, gradient != nullptr);
-  if (gradient && std::isfinite(p.value) && (p.a != 0.0 || p.b != 0.0))
-    *gradient -= p.a * (p.dtr1 + p.dtr2) + p.b * (p.ddet1 + p.ddet2);
+  if (gradient) *gradient -= p.a * (p.dtr1 + p.dtr2) + p.b * (p.ddet1 + p.ddet2);
   return p.value;
 }
 
@@ -90,7 +90,6 @@ inline double triangle_energy(const CornerTriangle& t, const Eigen::Vector3d& e1
 inline double triangle_energy(const CornerTriangle& t, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
                               SphereEnergy energy, Eigen::Vector3d& g0, Eigen::Vector3d& g1, Eigen::Vector3d& g2) {
   const TriangleEnergy p = energy_pieces(t, e1, e2, energy, true);
-  if (!std::isfinite(p.value) || (p.a == 0.0 && p.b == 0.0)) return p.value;
   const Eigen::Vector3d d1 = p.a * p.dtr1 + p.b * p.ddet1, d2 = p.a * p.dtr2 + p.b * p.ddet2;
   g1 += d1;
   g2 += d2;
@@ -123,35 +122,20 @@ constexpr double kStorageTurn = 3.0 * kStorageRadii / 16777216.0;
 // How far the triangle is from turning over once stored: det(a, b, c) above that bound (and above kStoredDetMargin,
 // so the sign does not depend on which corner comes first), and with the corners rounded to float32 as stored.
 // Positive: it stays positive.
-// ra, rb, rc: the corners rounded to float32 (rounded_to_float), for callers that round each vertex once.
-inline double storage_slack(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                            const Eigen::Vector3d& ra, const Eigen::Vector3d& rb, const Eigen::Vector3d& rc) {
+inline double storage_slack(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const double longest = std::sqrt(std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()}));
   const double det = a.dot(b.cross(c));
-  const double rounded = ra.dot(rb.cross(rc));
+  const double rounded = rounded_to_float(a).dot(rounded_to_float(b).cross(rounded_to_float(c)));
   return std::min(det - std::max(kStoredDetMargin, kStorageTurn * longest), rounded - kStoredDetMargin);
-}
-inline double storage_slack(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  return storage_slack(a, b, c, rounded_to_float(a), rounded_to_float(b), rounded_to_float(c));
 }
 
 // Whether the refinements may move a triangle whose slack was `before` to corners a, b, c: it ends with a positive
 // slack, or (a start's triangle already that small) positive and with no less slack than it had.
-inline bool storable_move(double before, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                          const Eigen::Vector3d& ra, const Eigen::Vector3d& rb, const Eigen::Vector3d& rc) {
-  // Most triangles clear both bounds by far: told from the squared bound, without the square root (its rounding and
-  // the squares' covered by the factor), the slack computed only for the others.
-  const double det = a.dot(b.cross(c));
-  if (det > kStoredDetMargin && ra.dot(rb.cross(rc)) > kStoredDetMargin) {
-    const double longest2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
-    if (det * det > (1.0 + 1e-9) * kStorageTurn * kStorageTurn * longest2) return true;
-  }
-  const double after = storage_slack(a, b, c, ra, rb, rc);
-  if (after > 0.0) return true;
-  return after >= before && positive(a, b, c) && positive(ra, rb, rc);
-}
 inline bool storable_move(double before, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  return storable_move(before, a, b, c, rounded_to_float(a), rounded_to_float(b), rounded_to_float(c));
+  const double after = storage_slack(a, b, c);
+  if (after > 0.0) return true;
+  return after >= before && positive(a, b, c) &&
+         positive(rounded_to_float(a), rounded_to_float(b), rounded_to_float(c));
 }
 
 }  // namespace genusmap::sphere_internal

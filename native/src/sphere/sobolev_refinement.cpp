@@ -98,38 +98,21 @@ void project_to_tangent_planes(const RowMatrixX3d& P, RowMatrixX3d& D) {
   for (Eigen::Index v = 0; v < P.rows(); ++v) D.row(v) -= D.row(v).dot(P.row(v)) * P.row(v);
 }
 
-// Every position of P as float32 stores it, into R.
-void round_to_float(const RowMatrixX3d& P, RowMatrixX3d& R) {
-  R.resize(P.rows(), 3);
-  for (Eigen::Index v = 0; v < P.rows(); ++v) R.row(v) = sphere_internal::rounded_to_float(row(P, v)).transpose();
-}
-
-// The line search's arrays, kept from step to step: fine meshes would otherwise take fresh pages for each.
-struct Scratch {
-  RowMatrixX3d trial, rounded;
-  std::vector<double> slack;
-};
-
-// Per triangle of P, its storage slack (chordal_energy.h), into scratch.slack.
-void storage_slacks(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P, Scratch& scratch) {
-  const RowMatrixX3d& R = scratch.rounded;
-  round_to_float(P, scratch.rounded);
-  scratch.slack.resize(static_cast<size_t>(F.rows()));
+// Per triangle, its storage slack (chordal_energy.h).
+std::vector<double> storage_slacks(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P) {
+  std::vector<double> slack(static_cast<size_t>(F.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f)
-    scratch.slack[f] = sphere_internal::storage_slack(row(P, F(f, 0)), row(P, F(f, 1)), row(P, F(f, 2)),
-                                                      row(R, F(f, 0)), row(R, F(f, 1)), row(R, F(f, 2)));
+    slack[f] = sphere_internal::storage_slack(row(P, F(f, 0)), row(P, F(f, 1)), row(P, F(f, 2)));
+  return slack;
 }
 
-// Every triangle's move from its slack before (scratch.slack) storable, and the spherical areas summing to 4 pi: a
-// bijection onto the sphere that stays one once stored.
-bool bijective(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P, Scratch& scratch) {
-  const RowMatrixX3d& R = scratch.rounded;
-  round_to_float(P, scratch.rounded);
+// Every triangle's move from its slack before storable, and the spherical areas summing to 4 pi: a bijection onto the
+// sphere that stays one once stored.
+bool bijective(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P, const std::vector<double>& slack) {
   double area = 0.0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d a = row(P, F(f, 0)), b = row(P, F(f, 1)), c = row(P, F(f, 2));
-    if (!sphere_internal::storable_move(scratch.slack[f], a, b, c, row(R, F(f, 0)), row(R, F(f, 1)), row(R, F(f, 2))))
-      return false;
+    if (!sphere_internal::storable_move(slack[f], a, b, c)) return false;
     area += signed_spherical_area(a, b, c);
   }
   return std::abs(area / (4.0 * M_PI) - 1.0) < 1e-6;
@@ -153,15 +136,15 @@ Eigen::SparseMatrix<double> sobolev_metric(const Eigen::Ref<const RowMatrixX3d>&
 // farther than twice the last accepted step, halved until the map stays a bijection and the energy drops enough.
 // Returns the energy after it (P moved, `step` its length), or NaN if no step was accepted (P unchanged).
 double line_search(const ChordalEnergy& energy, const Eigen::Ref<const RowMatrixX3i>& F, RowMatrixX3d& P,
-                   const RowMatrixX3d& D, double e, double slope, double& step, Scratch& scratch) {
-  storage_slacks(F, P, scratch);
+                   const RowMatrixX3d& D, double e, double slope, double& step) {
+  const std::vector<double> slack = storage_slacks(F, P);
   double t = kLongestMove / D.rowwise().norm().maxCoeff();
   if (step > 0.0) t = std::min(t, 2.0 * step);
-  RowMatrixX3d& trial = scratch.trial;
+  RowMatrixX3d trial;
   for (int halving = 0; halving <= kHalvings; ++halving, t *= 0.5) {
     trial = P - t * D;
     trial.rowwise().normalize();
-    if (!bijective(F, trial, scratch)) continue;
+    if (!bijective(F, trial, slack)) continue;
     const double next = energy.value(trial);
     if (next <= e - kArmijo * t * slope) {
       step = t;
@@ -192,7 +175,6 @@ SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d
   RowMatrixX3d G, best = measure ? P : RowMatrixX3d();
   double best_measure = measure ? measure(P) : 0.0;
   int best_steps = 0;
-  Scratch scratch;
   double step = 0.0;    // the last accepted step length (0: none yet)
   int small_drops = 0;  // steps in a row that lowered the energy by less than the tolerance
   int no_better = 0;    // steps in a row that did not lower the measure
@@ -204,7 +186,7 @@ SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d
     project_to_tangent_planes(P, D);
     const double slope = (G.array() * D.array()).sum();
     if (!(slope > 0.0)) break;
-    const double next = line_search(energy, F, P, D, e, slope, step, scratch);
+    const double next = line_search(energy, F, P, D, e, slope, step);
     if (!std::isfinite(next)) break;
     ++result.sweeps;
     small_drops = e - next <= options.tolerance * std::abs(next) ? small_drops + 1 : 0;
