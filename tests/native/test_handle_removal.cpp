@@ -12,6 +12,7 @@
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/mesh/build_mesh.h"
+#include "genusmap/sphere/mesh_booleans.h"
 #include "genusmap/sphere/poisson_cap.h"
 #include "genusmap/sphere/remove_handles.h"
 #include "test_support.h"
@@ -144,6 +145,43 @@ TEST(HandleRemoval, APlateWithAHoleAndBobComeApartAndBackTogether) {
     EXPECT_LE(r.reconstruction.hausdorff_ratio, 1e-9);
     for (Eigen::Index v = 0; v < r.vertex_piece.size(); ++v) EXPECT_GE(r.vertex_piece[v], 0);
   }
+}
+
+// A 3 x 3 x 1 block of voxels, as one closed surface.
+TriangleSurface block() {
+  std::set<Cell> cells;
+  for (int x = 0; x < 3; ++x)
+    for (int y = 0; y < 3; ++y) cells.insert({x, y, 0});
+  const auto [V, F] = voxel_surface(cells);
+  return {V, F};
+}
+
+TEST(HandleRemoval, TheHausdorffDistanceSamplesWhereTheSurfacesDifferAndCountsTheFacesTheyShare) {
+  const TriangleSurface a = block();
+  EXPECT_EQ(hausdorff_distance(a, a, 0.05), 0.0);
+  // One corner pushed out along its diagonal by 0.01: its normal cone holds the diagonal, so the pushed corner lies
+  // exactly 0.01 from the block, and every other point of either surface nearer to the other.
+  Eigen::Index corner = 0;
+  for (Eigen::Index v = 1; v < a.positions.rows(); ++v)
+    if (a.positions.row(v).sum() > a.positions.row(corner).sum()) corner = v;
+  TriangleSurface pushed = a;
+  pushed.positions.row(corner) += 0.01 * Eigen::RowVector3d::Ones().normalized();
+  EXPECT_NEAR(hausdorff_distance(pushed, a, 0.05), 0.01, 1e-15);
+  EXPECT_NEAR(hausdorff_distance(a, pushed, 0.05), 0.01, 1e-15);
+  // Moved as a whole by 0.01 along x: no face is shared, every face is sampled.
+  TriangleSurface moved = a;
+  moved.positions.col(0).array() += 0.01;
+  EXPECT_NEAR(hausdorff_distance(moved, a, 0.05), 0.01, 1e-15);
+  // Far from the origin and off in the last bit of every coordinate (as positions scaled back from a normalised
+  // frame are): the faces are found alike and count with their corners' largest offset (a sample would see only the
+  // offset across its face, less than that).
+  TriangleSurface far = a, off = a;
+  far.positions.rowwise() += Eigen::RowVector3d(1e4, -2e4, 3e4);
+  for (Eigen::Index v = 0; v < far.positions.rows(); ++v)
+    for (int c = 0; c < 3; ++c) off.positions(v, c) = std::nextafter(far.positions(v, c), (v + c) % 2 ? 1e9 : -1e9);
+  const double rounding = (off.positions - far.positions).rowwise().norm().maxCoeff();
+  ASSERT_GT(rounding, 0.0);
+  EXPECT_EQ(hausdorff_distance(off, far, 0.05), rounding);
 }
 
 TEST(HandleRemoval, ASurfaceWithHolesIsRefused) {

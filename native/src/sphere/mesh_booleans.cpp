@@ -8,7 +8,12 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
 #include <exception>
+#include <utility>
+#include <vector>
 
 namespace genusmap {
 
@@ -62,6 +67,92 @@ TriangleSurface from_cgal(const CGAL::Surface_mesh<Point>& mesh) {
   return out;
 }
 
+// Per face of a and of b: whether the other surface has a face with the same three corners, each within one cell of a
+// grid far finer than the surfaces (positions scaled back from a normalised frame differ in the last bits; faces whose
+// corners straddle a cell wall are not found, which only costs sampling them). Returns the largest distance between
+// the corners of two faces found alike: every point of such a face lies that near to the other face.
+double shared_faces(const TriangleSurface& a, const TriangleSurface& b, std::vector<char>& shared_a,
+                    std::vector<char>& shared_b) {
+  const Eigen::Vector3d lo = a.positions.colwise().minCoeff().cwiseMin(b.positions.colwise().minCoeff()).transpose();
+  const Eigen::Vector3d hi = a.positions.colwise().maxCoeff().cwiseMax(b.positions.colwise().maxCoeff()).transpose();
+  const double reach = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
+  const double cell = 1e-9 * std::max((hi - lo).norm(), 1e-6 * reach);
+  shared_a.assign(static_cast<size_t>(a.faces.rows()), 0);
+  shared_b.assign(static_cast<size_t>(b.faces.rows()), 0);
+  if (!(cell > 0.0) || !std::isfinite(reach)) return 0.0;  // a point, or positions that are not finite: none alike
+  using Key = std::array<std::int64_t, 9>;                 // the corners' cells, in lexicographic order
+  auto keys = [&](const TriangleSurface& s) {
+    std::vector<std::pair<Key, int>> out(static_cast<size_t>(s.faces.rows()));
+    for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
+      std::array<std::array<std::int64_t, 3>, 3> corner;
+      for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 3; ++c)
+          corner[k][c] = static_cast<std::int64_t>(std::floor((s.positions(s.faces(f, k), c) - lo[c]) / cell));
+      std::sort(corner.begin(), corner.end());
+      Key& key = out[f].first;
+      for (int k = 0; k < 3; ++k) std::copy(corner[k].begin(), corner[k].end(), key.begin() + 3 * k);
+      out[f].second = static_cast<int>(f);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  // a face's corners in the order of their cells (two corners in one cell: the grid is too coarse for the face)
+  auto corners = [&](const TriangleSurface& s, int f, const Key& key, std::array<Eigen::Vector3d, 3>& out) {
+    for (int k = 0; k < 3; ++k) {
+      int found = 0;
+      for (int j = 0; j < 3; ++j) {
+        const Eigen::Vector3d p = s.positions.row(s.faces(f, j)).transpose();
+        bool same = true;
+        for (int c = 0; c < 3; ++c)
+          same = same && static_cast<std::int64_t>(std::floor((p[c] - lo[c]) / cell)) == key[3 * k + c];
+        if (same) out[k] = p, ++found;
+      }
+      if (found != 1) return false;
+    }
+    return true;
+  };
+  const auto ka = keys(a), kb = keys(b);
+  double deviation = 0.0;
+  for (size_t i = 0, j = 0; i < ka.size() && j < kb.size();) {
+    if (ka[i].first < kb[j].first) {
+      ++i;
+    } else if (kb[j].first < ka[i].first) {
+      ++j;
+    } else {
+      std::array<Eigen::Vector3d, 3> pa, pb;
+      if (corners(a, ka[i].second, ka[i].first, pa) && corners(b, kb[j].second, kb[j].first, pb)) {
+        for (int k = 0; k < 3; ++k) deviation = std::max(deviation, (pa[k] - pb[k]).norm());
+        shared_a[ka[i].second] = 1;
+        shared_b[kb[j].second] = 1;
+      }
+      ++i, ++j;
+    }
+  }
+  return deviation;
+}
+
+// The surface's faces not flagged, with only the vertices they use.
+TriangleSurface without_faces(const TriangleSurface& s, const std::vector<char>& flagged) {
+  std::vector<int> index(static_cast<size_t>(s.positions.rows()), -1);
+  TriangleSurface out;
+  out.faces.resize(static_cast<Eigen::Index>(std::count(flagged.begin(), flagged.end(), 0)), 3);
+  int vertices = 0;
+  Eigen::Index row = 0;
+  for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
+    if (flagged[f]) continue;
+    for (int k = 0; k < 3; ++k) {
+      int& v = index[s.faces(f, k)];
+      if (v < 0) v = vertices++;
+      out.faces(row, k) = v;
+    }
+    ++row;
+  }
+  out.positions.resize(vertices, 3);
+  for (Eigen::Index v = 0; v < s.positions.rows(); ++v)
+    if (index[v] >= 0) out.positions.row(index[v]) = s.positions.row(v);
+  return out;
+}
+
 }  // namespace
 
 bool self_intersects(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
@@ -97,8 +188,23 @@ double hausdorff_distance(const TriangleSurface& a, const TriangleSurface& b, do
   const auto A = to_cgal<Inexact>(a.positions, a.faces);
   const auto B = to_cgal<Inexact>(b.positions, b.faces);
   const auto sampling = PMP::parameters::use_grid_sampling(true).grid_spacing(sample_spacing);
-  return std::max(PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(A, B, sampling),
-                  PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(B, A, sampling));
+  std::vector<char> shared_a, shared_b;
+  const double shared = shared_faces(a, b, shared_a, shared_b);
+  // Sampled from each side: the faces the other surface does not also have (a shared face is within `shared`).
+  auto one_way = [&](const TriangleSurface& from, const std::vector<char>& alike, const auto& from_mesh,
+                     const auto& to_mesh) {
+    if (std::find(alike.begin(), alike.end(), 0) == alike.end()) return 0.0;
+    if (std::find(alike.begin(), alike.end(), 1) == alike.end())
+      return PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(from_mesh, to_mesh, sampling);
+    const TriangleSurface rest = without_faces(from, alike);
+    try {
+      return PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(to_cgal<Inexact>(rest.positions, rest.faces),
+                                                                       to_mesh, sampling);
+    } catch (const std::invalid_argument&) {  // the unshared faces alone do not make a manifold surface
+      return PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(from_mesh, to_mesh, sampling);
+    }
+  };
+  return std::max({shared, one_way(a, shared_a, A, B), one_way(b, shared_b, B, A)});
 }
 
 }  // namespace genusmap
