@@ -4,13 +4,21 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <array>
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace genusmap {
 
 namespace {
+
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
 
 /// A surface's area centre and the square root of its area: the frame its samples are compared in.
 struct ShapeFrame {
@@ -70,16 +78,28 @@ std::vector<Eigen::Vector3d> normalised_points(const MappedSurface& s, const Sph
   return points;
 }
 
-/// Index of the point of `cloud` nearest to p (brute force: the clouds have a few thousand points).
-size_t nearest(const std::vector<Eigen::Vector3d>& cloud, const Eigen::Vector3d& p) {
-  size_t best = 0;
-  double best_d = std::numeric_limits<double>::infinity();
-  for (size_t j = 0; j < cloud.size(); ++j) {
-    const double d = (cloud[j] - p).squaredNorm();
-    if (d < best_d) best_d = d, best = j;
+/// The points of a cloud in an R-tree (Boost.Geometry): the index of the one nearest to a query point.
+class NearestPoint {
+ public:
+  explicit NearestPoint(const std::vector<Eigen::Vector3d>& cloud) {
+    std::vector<Entry> entries;
+    entries.reserve(cloud.size());
+    for (size_t j = 0; j < cloud.size(); ++j) entries.emplace_back(point(cloud[j]), j);
+    tree_ = Tree(entries.begin(), entries.end());  // bulk-loaded (packed)
   }
-  return best;
-}
+  size_t operator()(const Eigen::Vector3d& p) const {
+    std::vector<Entry> found;
+    tree_.query(bgi::nearest(point(p), 1), std::back_inserter(found));
+    return found.front().second;
+  }
+
+ private:
+  using Point = bg::model::point<double, 3, bg::cs::cartesian>;
+  using Entry = std::pair<Point, size_t>;
+  using Tree = bgi::rtree<Entry, bgi::quadratic<16>>;
+  static Point point(const Eigen::Vector3d& p) { return Point(p[0], p[1], p[2]); }
+  Tree tree_;
+};
 
 }  // namespace
 
@@ -116,11 +136,12 @@ SphereAlignment align_spheres(const MappedSurface& a, const MappedSurface& b, co
 
   SphereAlignment best;
   best.residual = std::numeric_limits<double>::infinity();
-  std::vector<Eigen::Vector3d> turned(dirs.size()), paired_dirs(dirs.size()), paired_points(dirs.size());
+  const NearestPoint nearest_b(xb);
+  std::vector<Eigen::Vector3d> paired_dirs(dirs.size()), paired_points(dirs.size());
   for (size_t start = 0; start < starts.size(); ++start) {
     Eigen::Matrix3d turn = starts[start];
     for (int it = 0; it < std::max(1, options.iterations); ++it) {
-      for (size_t i = 0; i < dirs.size(); ++i) paired_dirs[i] = dirs[nearest(xb, turn * xa[i])];
+      for (size_t i = 0; i < dirs.size(); ++i) paired_dirs[i] = dirs[nearest_b(turn * xa[i])];
       const Eigen::Matrix3d rotation = best_rotation(dirs, paired_dirs);
       double sum = 0.0;
       for (size_t i = 0; i < dirs.size(); ++i) {
