@@ -381,6 +381,15 @@ def test_cone_seams_cut_no_piece_off_between_kept_holes(meshes, name):
     assert len(cut_components(V, F, result["cone_seams"])) == before
 
 
+def test_the_elephant_with_kept_holes_maps_to_one_uv_island(meshes):
+    """Its handle cut's paths touch kept holes' rims twice in six places (six pieces cut off between path and rim,
+    seven UV islands): the seams run along those rims instead."""
+    V, F, tri_polygon = genusmap.read_mesh(meshes / "elephant-with-holes.off", polygons=True)
+    result = genusmap.unwrap(V, F, tri_polygon=tri_polygon)
+    assert result["metrics"]["flipped"] == 0 and result["metrics"]["overlaps"] == 0
+    assert genusmap.uv_metrics(V, F, result["uv"], overlaps=False)["charts"] == 1
+
+
 @pytest.mark.parametrize("name", ["holes.off", "elephant-with-holes.off", "double-torus-3-holes.off"])
 def test_holes_stay_holes_or_are_linked(meshes, name):
     V, F, tri_polygon = genusmap.read_mesh(meshes / name, polygons=True)
@@ -391,7 +400,7 @@ def test_holes_stay_holes_or_are_linked(meshes, name):
         assert np.all(signed_areas(result["uv"]) > 0)
         check_charts(V, F, result, holes_kept=holes_kept)
     # Kept holes need no seam to reach them. (Not so on the elephant: its 106 kept holes' cone caps make the chart
-    # curve, which 12 cone seams relieve, while its holes linked by seams map to 4.4 with none.)
+    # curve, which cone seams relieve, while its holes linked by seams map to 4.4 with none.)
     if name == "holes.off":
         assert kept["metrics"]["seam_length"] < linked["metrics"]["seam_length"]
         assert kept["metrics"]["symmetric_dirichlet"] <= linked["metrics"]["symmetric_dirichlet"]

@@ -137,6 +137,17 @@ def test_shapes_with_many_holes_reach_the_target(name):
     check_quality(V, F, genusmap.unwrap(V, F, **options))
 
 
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_handle_seams_cut_no_piece_off_at_kept_holes(seed):
+    """A handle cut path that touches a kept hole's rim twice cuts off the region between itself and the rim, which
+    only the hole's virtual cone holds to the chart: a UV island of its own once the cone is gone (2 or 3 islands on
+    these pretzels). The seam runs along the rim there instead, and the map stays one island."""
+    V, F = limb_shapes.punched(*generated("pretzel")[:2], 60, 2, seed)
+    result = genusmap.unwrap(V, F)
+    check_quality(V, F, result)
+    assert genusmap.uv_metrics(V, F, result["uv"], overlaps=False)["charts"] == 1
+
+
 def test_cones_on_top_of_seams_lower_the_energy_of_a_long_limbed_shape():
     """The legs, head and tail of the animal are tubes the handle seams do not open: without cones a map of them
     compresses their tips; with cones (each joined to the chart's boundary by a seam) they unroll."""

@@ -27,6 +27,7 @@
 #include "genusmap/uv/pack_charts.h"
 #include "genusmap/uv/symmetric_dirichlet.h"
 #include "genusmap/uv/uv_overlaps.h"
+#include "kept_hole_seams.h"
 
 namespace genusmap {
 
@@ -410,6 +411,10 @@ CutSurface cut_into_disks(const Mesh& mesh, const WorkingSurface& w, const Unwra
   clock.lap("cut open");
   if (!all_disks) {
     add_handle_cut(mesh, w, any_seam ? &cut : nullptr, options, flags, result, clock);
+    if (w.filled_holes > 0) {
+      uv_internal::reroute_seams_along_kept_holes(w.V, w.F, w.graph(), w.m, flags.seam, flags.added);
+      clock.lap("kept holes");
+    }
     cut = cut_along(w, flags.seam);
     clock.lap("cut open");
   } else if (!any_seam) {
