@@ -9,14 +9,18 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <numeric>
 #include <set>
 #include <utility>
 
 #include "genusmap/cut/cut_open.h"
+#include "genusmap/cut/fill_holes.h"
 #include "genusmap/cut/handle_loops.h"
+#include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/shortest_paths.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/solve/sparse_solver.h"
+#include "genusmap/topology/graph_components.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/boundary_map.h"
 #include "genusmap/uv/conformal_map.h"
@@ -28,6 +32,7 @@
 #include "genusmap/uv/uv_metrics.h"
 #include "genusmap/uv/uv_overlaps.h"
 #include "test_support.h"
+#include "uv/kept_hole_seams.h"
 
 namespace genusmap {
 namespace {
@@ -883,6 +888,105 @@ TEST(Unwrap, ConesAreAddedOnTopOfUserSeamsUnlessMaxConesIsZero) {
   EXPECT_EQ(above->count, 1);
   EXPECT_NE(above->message.find("the target 4.4"), std::string::npos) << above->message;
   EXPECT_EQ(test::find_kind(coned.findings.warnings, "above_target_energy"), nullptr);
+}
+
+// A 6 x 6 grid of squares with a 2 x 2 hole in the middle, closed by a cone as unwrap keeps it; vertex (x, y) is
+// 7 y + x. Faces before `real` are the grid's.
+struct KeptHoleGrid {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  int real = 0;
+  SurfaceGraph graph;
+  static int at(int x, int y) { return 7 * y + x; }
+  KeptHoleGrid() {
+    V.resize(49, 3);
+    for (int y = 0; y < 7; ++y)
+      for (int x = 0; x < 7; ++x) V.row(at(x, y)) << x, y, 0.0;
+    std::vector<std::array<int, 3>> faces;
+    for (int y = 0; y < 6; ++y)
+      for (int x = 0; x < 6; ++x) {
+        if (x >= 2 && x < 4 && y >= 2 && y < 4) continue;
+        faces.push_back({at(x, y), at(x + 1, y), at(x + 1, y + 1)});
+        faces.push_back({at(x, y), at(x + 1, y + 1), at(x, y + 1)});
+      }
+    RowMatrixX3i grid(static_cast<Eigen::Index>(faces.size()), 3);
+    for (size_t f = 0; f < faces.size(); ++f)
+      grid.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
+    real = static_cast<int>(grid.rows());
+    std::vector<std::vector<int>> loops = boundary_loops(build_surface_graph(V, grid));
+    std::sort(loops.begin(), loops.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    const FilledSurface filled = cap_holes(V, grid, {loops[0]});  // the hole's rim, not the outer boundary
+    V = filled.positions;
+    F = filled.faces;
+    graph = build_surface_graph(V, F);
+  }
+  std::vector<char> seams(const std::vector<std::array<int, 2>>& cells) const {
+    std::vector<char> seam(static_cast<size_t>(graph.edge_count()), 0);
+    for (const auto& [a, b] : cells) seam[find_edge(graph, a, b)] = 1;
+    return seam;
+  }
+  // UV islands once the cone is gone: grid faces joined across edges that are not seams
+  int islands(const std::vector<char>& seam) const {
+    std::vector<int> id(static_cast<size_t>(real));
+    std::iota(id.begin(), id.end(), 0);
+    std::function<int(int)> root = [&](int f) { return id[f] == f ? f : id[f] = root(id[f]); };
+    for (int e = 0; e < graph.edge_count(); ++e) {
+      const int f = graph.edge_faces[e][0], g = graph.edge_faces[e][1];
+      if (f >= 0 && g >= 0 && f < real && g < real && !seam[e]) id[root(f)] = root(g);
+    }
+    int count = 0;
+    for (int f = 0; f < real; ++f) count += root(f) == f;
+    return count;
+  }
+  bool one_disk(const std::vector<char>& seam) const {
+    const CutMesh cut = cut_open(V, F, graph, seam, false);
+    return graph_components(build_surface_graph(cut.positions, cut.faces)).one_disk();
+  }
+};
+
+TEST(KeptHoleSeams, ASeamThatLeavesAHolesRimAndComesBackRunsAlongTheRimInstead) {
+  const KeptHoleGrid g;
+  using K = KeptHoleGrid;
+  // from the outer boundary to the rim at (2, 2), round the square below the hole, back to the rim at (3, 2)
+  std::vector<char> seam = g.seams({{K::at(0, 2), K::at(1, 2)},
+                                    {K::at(1, 2), K::at(2, 2)},
+                                    {K::at(2, 2), K::at(2, 1)},
+                                    {K::at(2, 1), K::at(3, 1)},
+                                    {K::at(3, 1), K::at(3, 2)}});
+  ASSERT_TRUE(g.one_disk(seam));
+  ASSERT_EQ(g.islands(seam), 2);  // the square below the hole is held on by the cone only
+  std::vector<char> added = seam;
+  EXPECT_EQ(uv_internal::reroute_seams_along_kept_holes(g.V, g.F, g.graph, g.real, seam, added), 1);
+  EXPECT_EQ(seam, g.seams({{K::at(0, 2), K::at(1, 2)}, {K::at(1, 2), K::at(2, 2)}, {K::at(2, 2), K::at(3, 2)}}));
+  EXPECT_EQ(added, seam);
+  EXPECT_TRUE(g.one_disk(seam));
+  EXPECT_EQ(g.islands(seam), 1);
+}
+
+TEST(KeptHoleSeams, APieceThatOtherSeamsMeetMovesOnlyPastTheLastOfThem) {
+  const KeptHoleGrid g;
+  using K = KeptHoleGrid;
+  // the same path round the square below the hole, entered from below at (2, 1) and leaving the rim at (2, 2)
+  std::vector<char> seam = g.seams(
+      {{K::at(2, 0), K::at(2, 1)}, {K::at(2, 1), K::at(2, 2)}, {K::at(2, 1), K::at(3, 1)}, {K::at(3, 1), K::at(3, 2)}});
+  ASSERT_TRUE(g.one_disk(seam));
+  ASSERT_EQ(g.islands(seam), 2);
+  std::vector<char> added = seam;
+  EXPECT_EQ(uv_internal::reroute_seams_along_kept_holes(g.V, g.F, g.graph, g.real, seam, added), 1);
+  EXPECT_TRUE(g.one_disk(seam));
+  EXPECT_EQ(g.islands(seam), 1);
+  EXPECT_EQ(seam, g.seams({{K::at(2, 0), K::at(2, 1)}, {K::at(2, 1), K::at(2, 2)}, {K::at(2, 2), K::at(3, 2)}}));
+}
+
+TEST(KeptHoleSeams, AnIslandThatIsNotHeldByOneRimArcIsLeftAlone) {
+  const KeptHoleGrid g;
+  using K = KeptHoleGrid;
+  // a path between two points of the outer boundary cuts the corner square off: a chart of its own, not a piece
+  // held on by a cone, so nothing moves
+  std::vector<char> seam = g.seams({{K::at(0, 5), K::at(1, 5)}, {K::at(1, 5), K::at(1, 6)}});
+  std::vector<char> before = seam, added = seam;
+  EXPECT_EQ(uv_internal::reroute_seams_along_kept_holes(g.V, g.F, g.graph, g.real, seam, added), 0);
+  EXPECT_EQ(seam, before);
 }
 
 }  // namespace

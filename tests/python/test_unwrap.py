@@ -382,8 +382,8 @@ def test_cone_seams_cut_no_piece_off_between_kept_holes(meshes, name):
 
 
 def test_the_elephant_with_kept_holes_maps_to_one_uv_island(meshes):
-    """Its handle cut's paths touch kept holes' rims twice in six places (six pieces cut off between path and rim,
-    seven UV islands): the seams run along those rims instead."""
+    """Its handle cut's paths touch kept holes' rims twice in six places: the seams run along those rims, so no piece
+    between a path and a rim becomes a UV island of its own."""
     V, F, tri_polygon = genusmap.read_mesh(meshes / "elephant-with-holes.off", polygons=True)
     result = genusmap.unwrap(V, F, tri_polygon=tri_polygon)
     assert result["metrics"]["flipped"] == 0 and result["metrics"]["overlaps"] == 0

@@ -139,9 +139,8 @@ def test_shapes_with_many_holes_reach_the_target(name):
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_handle_seams_cut_no_piece_off_at_kept_holes(seed):
-    """A handle cut path that touches a kept hole's rim twice cuts off the region between itself and the rim, which
-    only the hole's virtual cone holds to the chart: a UV island of its own once the cone is gone (2 or 3 islands on
-    these pretzels). The seam runs along the rim there instead, and the map stays one island."""
+    """Where a handle cut path touches a kept hole's rim twice, the region between path and rim is held to the chart
+    only by the hole's virtual cone; the seam runs along the rim there instead, and the map is one UV island."""
     V, F = limb_shapes.punched(*generated("pretzel")[:2], 60, 2, seed)
     result = genusmap.unwrap(V, F)
     check_quality(V, F, result)

@@ -7,7 +7,6 @@
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
 #include <cmath>
-#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -88,9 +87,9 @@ class NearestPoint {
     tree_ = Tree(entries.begin(), entries.end());  // bulk-loaded (packed)
   }
   size_t operator()(const Eigen::Vector3d& p) const {
-    std::vector<Entry> found;
-    tree_.query(bgi::nearest(point(p), 1), std::back_inserter(found));
-    return found.front().second;
+    Entry found;
+    tree_.query(bgi::nearest(point(p), 1), &found);
+    return found.second;
   }
 
  private:

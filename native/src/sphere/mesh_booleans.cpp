@@ -73,14 +73,19 @@ TriangleSurface from_cgal(const CGAL::Surface_mesh<Point>& mesh) {
 // the corners of two faces found alike: every point of such a face lies that near to the other face.
 double shared_faces(const TriangleSurface& a, const TriangleSurface& b, std::vector<char>& shared_a,
                     std::vector<char>& shared_b) {
+  if (a.faces.rows() == 0 || b.faces.rows() == 0 || !a.positions.allFinite() || !b.positions.allFinite()) {
+    shared_a.assign(static_cast<size_t>(a.faces.rows()), 0);
+    shared_b.assign(static_cast<size_t>(b.faces.rows()), 0);
+    return 0.0;
+  }
   const Eigen::Vector3d lo = a.positions.colwise().minCoeff().cwiseMin(b.positions.colwise().minCoeff()).transpose();
   const Eigen::Vector3d hi = a.positions.colwise().maxCoeff().cwiseMax(b.positions.colwise().maxCoeff()).transpose();
   const double reach = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
   const double cell = 1e-9 * std::max((hi - lo).norm(), 1e-6 * reach);
   shared_a.assign(static_cast<size_t>(a.faces.rows()), 0);
   shared_b.assign(static_cast<size_t>(b.faces.rows()), 0);
-  if (!(cell > 0.0) || !std::isfinite(reach)) return 0.0;  // a point, or positions that are not finite: none alike
-  using Key = std::array<std::int64_t, 9>;                 // the corners' cells, in lexicographic order
+  if (!(cell > 0.0) || !std::isfinite(cell)) return 0.0;  // a point, or far beyond any grid: none alike
+  using Key = std::array<std::int64_t, 9>;                // the corners' cells, in lexicographic order
   auto keys = [&](const TriangleSurface& s) {
     std::vector<std::pair<Key, int>> out(static_cast<size_t>(s.faces.rows()));
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
@@ -185,15 +190,17 @@ BooleanResult solid_combination(const TriangleSurface& positive, const std::vect
 }
 
 double hausdorff_distance(const TriangleSurface& a, const TriangleSurface& b, double sample_spacing) {
+  std::vector<char> shared_a, shared_b;
+  const double shared = shared_faces(a, b, shared_a, shared_b);
+  auto all = [](const std::vector<char>& flags) { return std::find(flags.begin(), flags.end(), 0) == flags.end(); };
+  if (all(shared_a) && all(shared_b)) return shared;
   const auto A = to_cgal<Inexact>(a.positions, a.faces);
   const auto B = to_cgal<Inexact>(b.positions, b.faces);
   const auto sampling = PMP::parameters::use_grid_sampling(true).grid_spacing(sample_spacing);
-  std::vector<char> shared_a, shared_b;
-  const double shared = shared_faces(a, b, shared_a, shared_b);
   // Sampled from each side: the faces the other surface does not also have (a shared face is within `shared`).
   auto one_way = [&](const TriangleSurface& from, const std::vector<char>& alike, const auto& from_mesh,
                      const auto& to_mesh) {
-    if (std::find(alike.begin(), alike.end(), 0) == alike.end()) return 0.0;
+    if (all(alike)) return 0.0;
     if (std::find(alike.begin(), alike.end(), 1) == alike.end())
       return PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(from_mesh, to_mesh, sampling);
     const TriangleSurface rest = without_faces(from, alike);

@@ -1,6 +1,7 @@
 #include "kept_hole_seams.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <map>
 
@@ -12,12 +13,15 @@ namespace genusmap::uv_internal {
 
 namespace {
 
+constexpr size_t kSingleChecks = 16;  // moves checked one by one when together they do not keep every chart a disk
+
 // A region's seam path (the part of it that moves) and rim arc (edges of the working graph).
 struct Move {
   std::vector<int> seam_path, rim_arc;
 };
 
-// The ends of a set of edges if they form one simple open path (two ends, every other vertex on two of the edges).
+// The ends of a set of edges if they can be one simple open path (two ends, every other vertex on two of the edges;
+// a path and a separate cycle pass too, which `ordered` tells).
 bool path_ends(const SurfaceGraph& graph, const std::vector<int>& edges, std::map<int, int>& degree, int ends[2]) {
   degree.clear();
   for (int e : edges)
@@ -42,7 +46,7 @@ bool other_seam_at(const SurfaceGraph& graph, int v, const std::vector<char>& se
   return false;
 }
 
-// The edges of a simple open path in order from its end `from`.
+// The edges of a path in order from its end `from`, as far as they join up (all of them for one simple open path).
 std::vector<int> ordered(const SurfaceGraph& graph, const std::vector<int>& edges, int from) {
   std::map<int, std::vector<int>> at;  // per vertex: its path edges
   for (int e : edges)
@@ -51,7 +55,10 @@ std::vector<int> ordered(const SurfaceGraph& graph, const std::vector<int>& edge
   int v = from, previous = -1;
   while (out.size() < edges.size()) {
     const std::vector<int>& here = at[v];
-    const int e = here[0] != previous ? here[0] : here[1];
+    int e = -1;
+    for (int candidate : here)
+      if (candidate != previous) e = candidate;
+    if (e < 0) break;
     out.push_back(e);
     v = graph.other_vertex(e, v);
     previous = e;
@@ -106,16 +113,24 @@ bool plan_move(const RowMatrixX3i& F, const SurfaceGraph& graph, int real_faces,
   for (int e : move.rim_arc) own[e] = 1;
   for (const auto& [v, d] : rim_degree)
     if (d == 2 && other_seam_at(graph, v, seam, own)) return false;
-  // Where other seams meet the seam path, it keeps its part from one end to the last of them (the cut stays connected
-  // through it) and only the rest moves onto the arc.
+  // Where other seams meet the seam path, it keeps its part from one end to the farthest of them (the cut stays
+  // connected through it) and only the rest moves onto the arc: from the end that leaves the shorter part.
   const std::vector<int> path = ordered(graph, move.seam_path, seam_ends[0]);
-  size_t keep = 0;  // edges kept from the start
+  if (path.size() != move.seam_path.size()) return false;
+  size_t first = path.size(), last = 0;  // the path's vertices met by other seams, as edges before them
   int v = seam_ends[0];
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     v = graph.other_vertex(path[i], v);
-    if (other_seam_at(graph, v, seam, own)) keep = i + 1;
+    if (!other_seam_at(graph, v, seam, own)) continue;
+    first = std::min(first, i + 1);
+    last = i + 1;
   }
-  move.seam_path.assign(path.begin() + static_cast<std::ptrdiff_t>(keep), path.end());
+  if (first == path.size())
+    move.seam_path = path;
+  else if (path.size() - last >= first)
+    move.seam_path.assign(path.begin() + static_cast<std::ptrdiff_t>(last), path.end());
+  else
+    move.seam_path.assign(path.begin(), path.begin() + static_cast<std::ptrdiff_t>(first));
   return true;
 }
 
@@ -177,10 +192,11 @@ int reroute_seams_along_kept_holes(const RowMatrixX3d& V, const RowMatrixX3i& F,
   const std::vector<char> seam_before = seam, added_before = added;
   for (const Move& m : moves) apply(m, seam, added);
   if (disk_charts(V, F, graph, seam) == charts) return static_cast<int>(moves.size());
-  // some move does not keep the charts disks: each on its own
+  // some move does not keep the charts disks: each on its own (the first few: each check cuts the whole surface)
   seam = seam_before;
   added = added_before;
   int kept = 0;
+  if (moves.size() > kSingleChecks) moves.resize(kSingleChecks);
   for (const Move& m : moves) {
     const std::vector<char> seam_now = seam, added_now = added;
     apply(m, seam, added);

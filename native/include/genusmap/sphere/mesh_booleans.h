@@ -40,9 +40,9 @@ struct SolidStep {
 BooleanResult solid_combination(const TriangleSurface& positive, const std::vector<SolidStep>& steps);
 
 /// Symmetric Hausdorff distance between two surfaces, approximated by sampling each on a grid of spacing
-/// `sample_spacing` (PMP::approximate_Hausdorff_distance, both ways, the larger). Faces both surfaces have (three
-/// corners each within 1e-9 of the diagonal of the other face's) are not sampled but count with the largest distance
-/// between their corners: a Boolean's result against its input samples only where the Boolean changed it.
+/// `sample_spacing` (PMP::approximate_Hausdorff_distance, both ways, the larger). Faces both surfaces have (their
+/// three corners in the same cells of a grid 1e-9 of the diagonal fine) are not sampled but count with the largest
+/// distance between their corners: a Boolean's result against its input samples only where the Boolean changed it.
 double hausdorff_distance(const TriangleSurface& a, const TriangleSurface& b, double sample_spacing);
 
 }  // namespace genusmap
