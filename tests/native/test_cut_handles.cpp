@@ -152,12 +152,13 @@ TEST(GraphComponents, EulerCharacteristicAndLoopsFromTheEdgeGraph) {
   EXPECT_TRUE(graph_components(build_surface_graph(open.positions, open.faces)).one_disk());
 }
 
-// cut_is_disk counts the cut without building it; it must say what building the cut and analysing it says, for disk
-// cuts (Cut Handles', tree-cotree's, a genus-0 path) and for everything else (too few seams, seams to spare, a stray
-// edge, random walks, no seam), on a closed genus-1 part, a plate with holes and border, and a closed genus-0 animal.
+// cut_disk_count counts the cut without building it; it must say what building the cut and analysing it says, for
+// disk cuts (Cut Handles', tree-cotree's, a genus-0 path), cuts into several disks (vertex stars cut out of a sphere)
+// and everything else (too few seams, seams to spare, a stray edge, random walks, no seam, a star cut out of a disk),
+// on a closed genus-1 part, a plate with holes and border, a closed genus-0 animal and a closed genus-3 part.
 TEST(CutIsDisk, AgreesWithTheBuiltCutOnDiskAndNonDiskSeams) {
   std::mt19937 random(7);
-  int disks = 0, others = 0;
+  int disks = 0, several = 0, others = 0;
   for (const char* file : {"rocker-arm.obj", "holes.off", "spot.obj", "3holes.off"}) {
     SCOPED_TRACE(file);
     const Analysed a = analyse_file(file);
@@ -211,13 +212,43 @@ TEST(CutIsDisk, AgreesWithTheBuiltCutOnDiskAndNonDiskSeams) {
       }
       trials.push_back(seam);
     }
+    // the links of one or two vertex stars away from the handle seams: each star a piece of its own
+    std::vector<char> one_star(static_cast<size_t>(edges), 0), two_stars = one_star, handles_and_star = handles;
+    int stars = 0;
+    std::vector<char> near(static_cast<size_t>(g.vertex_count), 0);
+    for (int v = 0; v < g.vertex_count && stars < 2; ++v) {
+      bool apart = !near[v];
+      for (int k = g.vertex_edge_start[v]; k < g.vertex_edge_start[v + 1] && apart; ++k) {
+        const int e = g.vertex_edges[k];
+        apart = !g.is_boundary(e) && !handles[e] && !near[g.other_vertex(e, v)];
+      }
+      if (!apart) continue;
+      for (int k = g.vertex_edge_start[v]; k < g.vertex_edge_start[v + 1]; ++k) {
+        const int e = g.vertex_edges[k];
+        near[g.other_vertex(e, v)] = near[v] = 1;
+        for (int f : g.edge_faces[e])
+          for (int side : g.face_edges[f])
+            if (g.edge_vertices[side][0] != v && g.edge_vertices[side][1] != v) {
+              if (stars == 0) one_star[side] = handles_and_star[side] = 1;
+              two_stars[side] = 1;
+            }
+      }
+      ++stars;
+    }
+    trials.push_back(one_star);
+    trials.push_back(two_stars);
+    trials.push_back(handles_and_star);
     for (const std::vector<char>& seam : trials) {
-      const bool built = cut_open(a.mesh.positions, F, g, seam).is_disk();
-      EXPECT_EQ(cut_is_disk(F, g, seam), built);
-      (built ? disks : others) += 1;
+      const CutMesh cut = cut_open(a.mesh.positions, F, g, seam);
+      const GraphComponents pieces = graph_components(build_surface_graph(cut.positions, cut.faces));
+      const int built = pieces.all_disks() ? static_cast<int>(pieces.components.size()) : -1;
+      EXPECT_EQ(cut_disk_count(F, g, seam), built);
+      EXPECT_EQ(cut_is_disk(F, g, seam), cut.is_disk());
+      (built == 1 ? disks : built > 1 ? several : others) += 1;
     }
   }
-  EXPECT_GE(disks, 8);  // both answers were put to the test
+  EXPECT_GE(disks, 8);  // every answer was put to the test
+  EXPECT_GE(several, 2);
   EXPECT_GE(others, 40);
 }
 

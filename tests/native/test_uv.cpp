@@ -956,7 +956,7 @@ TEST(KeptHoleSeams, ASeamThatLeavesAHolesRimAndComesBackRunsAlongTheRimInstead) 
   ASSERT_TRUE(g.one_disk(seam));
   ASSERT_EQ(g.islands(seam), 2);  // the square below the hole is held on by the cone only
   std::vector<char> added = seam;
-  EXPECT_EQ(uv_internal::reroute_seams_along_kept_holes(g.V, g.F, g.graph, g.real, seam, added), 1);
+  EXPECT_EQ(uv_internal::reroute_seams_along_kept_holes(g.F, g.graph, g.real, seam, added), 1);
   EXPECT_EQ(seam, g.seams({{K::at(0, 2), K::at(1, 2)}, {K::at(1, 2), K::at(2, 2)}, {K::at(2, 2), K::at(3, 2)}}));
   EXPECT_EQ(added, seam);
   EXPECT_TRUE(g.one_disk(seam));
@@ -972,7 +972,7 @@ TEST(KeptHoleSeams, APieceThatOtherSeamsMeetMovesOnlyPastTheLastOfThem) {
   ASSERT_TRUE(g.one_disk(seam));
   ASSERT_EQ(g.islands(seam), 2);
   std::vector<char> added = seam;
-  EXPECT_EQ(uv_internal::reroute_seams_along_kept_holes(g.V, g.F, g.graph, g.real, seam, added), 1);
+  EXPECT_EQ(uv_internal::reroute_seams_along_kept_holes(g.F, g.graph, g.real, seam, added), 1);
   EXPECT_TRUE(g.one_disk(seam));
   EXPECT_EQ(g.islands(seam), 1);
   EXPECT_EQ(seam, g.seams({{K::at(2, 0), K::at(2, 1)}, {K::at(2, 1), K::at(2, 2)}, {K::at(2, 2), K::at(3, 2)}}));
@@ -985,7 +985,7 @@ TEST(KeptHoleSeams, AnIslandThatIsNotHeldByOneRimArcIsLeftAlone) {
   // held on by a cone, so nothing moves
   std::vector<char> seam = g.seams({{K::at(0, 5), K::at(1, 5)}, {K::at(1, 5), K::at(1, 6)}});
   std::vector<char> before = seam, added = seam;
-  EXPECT_EQ(uv_internal::reroute_seams_along_kept_holes(g.V, g.F, g.graph, g.real, seam, added), 0);
+  EXPECT_EQ(uv_internal::reroute_seams_along_kept_holes(g.F, g.graph, g.real, seam, added), 0);
   EXPECT_EQ(seam, before);
 }
 

@@ -63,33 +63,46 @@ CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const
   return cut;
 }
 
-bool cut_is_disk(const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph, const std::vector<char>& seam) {
+int cut_disk_count(const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph, const std::vector<char>& seam) {
   const int m = static_cast<int>(F.rows());
-  if (m == 0) return false;
+  if (m == 0) return 0;
   // Vertices of the cut: the corner classes. Edges: the surface's, each interior seam twice, except a seam that
   // splits neither of its vertices (an isolated slit: both copies join the same two cut vertices, so cut_open's faces
-  // share the edge again). Faces: the same.
+  // share the edge again). Faces: the same. Pieces: faces joined across every edge the cut does not split.
   UnionFind corners = glued_corners(F, graph, seam);
-  std::int64_t vertices = 0;
-  for (int c = 0; c < 3 * m; ++c) vertices += corners.find(c) == c;
-  std::int64_t edges = graph.edge_count();
   UnionFind faces(static_cast<size_t>(m));
+  std::vector<char> split(static_cast<size_t>(graph.edge_count()), 0);
   for (int e = 0; e < graph.edge_count(); ++e) {
     if (graph.is_boundary(e)) continue;
     const int f = graph.edge_faces[e][0], g = graph.edge_faces[e][1];
-    bool split = false;
     if (seam[e])
       for (int v : graph.edge_vertices[e])
-        split = split || corners.find(corner_of(F, f, v)) != corners.find(corner_of(F, g, v));
-    if (split)
-      ++edges;
-    else
-      faces.unite(f, g);
+        split[e] = split[e] || corners.find(corner_of(F, f, v)) != corners.find(corner_of(F, g, v));
+    if (!split[e]) faces.unite(f, g);
   }
-  for (int f = 1; f < m; ++f)
-    if (faces.find(f) != 0) return false;  // more than one piece
+  // chi = vertices - edges + faces per piece (a corner class lies in one piece: its faces are joined across edges
+  // that are not seams)
+  std::vector<std::int64_t> chi(static_cast<size_t>(m), 0);
+  for (int c = 0; c < 3 * m; ++c)
+    if (corners.find(c) == c) ++chi[faces.find(c / 3)];
+  for (int e = 0; e < graph.edge_count(); ++e)
+    for (int f : graph.edge_faces[e]) {
+      if (f < 0) continue;
+      if (split[e] || graph.is_boundary(e) || f == graph.edge_faces[e][0]) --chi[faces.find(f)];
+    }
+  for (int f = 0; f < m; ++f) ++chi[faces.find(f)];
   // A connected orientable manifold surface with chi = 2 - 2 genus - boundaries = 1 has genus 0 and one boundary.
-  return vertices - edges + m == 1;
+  int pieces = 0;
+  for (int f = 0; f < m; ++f) {
+    if (faces.find(f) != f) continue;
+    if (chi[f] != 1) return -1;
+    ++pieces;
+  }
+  return pieces;
+}
+
+bool cut_is_disk(const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph, const std::vector<char>& seam) {
+  return cut_disk_count(F, graph, seam) == 1;
 }
 
 std::vector<char> seam_flags(const SurfaceGraph& graph, const VectorXi& origin,

@@ -7,7 +7,6 @@
 
 #include "common/union_find.h"
 #include "genusmap/cut/cut_open.h"
-#include "genusmap/topology/graph_components.h"
 
 namespace genusmap::uv_internal {
 
@@ -134,14 +133,6 @@ bool plan_move(const RowMatrixX3i& F, const SurfaceGraph& graph, int real_faces,
   return true;
 }
 
-// The number of charts of the cut, or -1 if one is not a disk.
-int disk_charts(const RowMatrixX3d& V, const RowMatrixX3i& F, const SurfaceGraph& graph,
-                const std::vector<char>& seam) {
-  const CutMesh cut = cut_open(V, F, graph, seam, /*analyse=*/false);
-  const GraphComponents c = graph_components(build_surface_graph(cut.positions, cut.faces));
-  return c.all_disks() ? static_cast<int>(c.components.size()) : -1;
-}
-
 // The seam from the region's seam path onto its rim arc.
 void apply(const Move& move, std::vector<char>& seam, std::vector<char>& added) {
   for (int e : move.seam_path) seam[e] = added[e] = 0;
@@ -175,8 +166,8 @@ std::vector<std::vector<int>> cut_off_regions(const SurfaceGraph& graph, int rea
 
 }  // namespace
 
-int reroute_seams_along_kept_holes(const RowMatrixX3d& V, const RowMatrixX3i& F, const SurfaceGraph& graph,
-                                   int real_faces, std::vector<char>& seam, std::vector<char>& added) {
+int reroute_seams_along_kept_holes(const RowMatrixX3i& F, const SurfaceGraph& graph, int real_faces,
+                                   std::vector<char>& seam, std::vector<char>& added) {
   if (real_faces >= graph.face_count) return 0;  // no hole kept
   std::vector<Move> moves;
   std::vector<char> in_region(static_cast<size_t>(graph.face_count), 0);
@@ -187,12 +178,12 @@ int reroute_seams_along_kept_holes(const RowMatrixX3d& V, const RowMatrixX3i& F,
     for (int f : faces) in_region[f] = 0;
   }
   if (moves.empty()) return 0;
-  const int charts = disk_charts(V, F, graph, seam);
+  const int charts = cut_disk_count(F, graph, seam);
   if (charts < 0) return 0;
   const std::vector<char> seam_before = seam, added_before = added;
   for (const Move& m : moves) apply(m, seam, added);
-  if (disk_charts(V, F, graph, seam) == charts) return static_cast<int>(moves.size());
-  // some move does not keep the charts disks: each on its own (the first few: each check cuts the whole surface)
+  if (cut_disk_count(F, graph, seam) == charts) return static_cast<int>(moves.size());
+  // some move does not keep the charts disks: each on its own (the first few: each check counts the whole cut)
   seam = seam_before;
   added = added_before;
   int kept = 0;
@@ -200,7 +191,7 @@ int reroute_seams_along_kept_holes(const RowMatrixX3d& V, const RowMatrixX3i& F,
   for (const Move& m : moves) {
     const std::vector<char> seam_now = seam, added_now = added;
     apply(m, seam, added);
-    if (disk_charts(V, F, graph, seam) == charts) {
+    if (cut_disk_count(F, graph, seam) == charts) {
       ++kept;
     } else {
       seam = seam_now;

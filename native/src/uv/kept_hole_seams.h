@@ -13,12 +13,12 @@
 
 namespace genusmap::uv_internal {
 
-// @param[in] V, F, graph  the working surface: faces 0..real_faces-1 the mesh's, the rest the kept holes' cones
+// @param[in] F, graph  the working surface: faces 0..real_faces-1 the mesh's, the rest the kept holes' cones
 //                         (each cone face has two rim vertices and the cone's apex)
 // @param[in,out] seam, added  per edge of graph: cut along it; made by the handle cut (both updated)
-// Every chart of V, F cut along `seam` must be a disk, and stays one: the seams are moved only if the cut then has
+// Every chart of F cut along `seam` must be a disk, and stays one: the seams are moved only if the cut then has
 // as many charts, all disks. Returns the regions moved.
-int reroute_seams_along_kept_holes(const RowMatrixX3d& V, const RowMatrixX3i& F, const SurfaceGraph& graph,
-                                   int real_faces, std::vector<char>& seam, std::vector<char>& added);
+int reroute_seams_along_kept_holes(const RowMatrixX3i& F, const SurfaceGraph& graph, int real_faces,
+                                   std::vector<char>& seam, std::vector<char>& added);
 
 }  // namespace genusmap::uv_internal

@@ -412,7 +412,7 @@ CutSurface cut_into_disks(const Mesh& mesh, const WorkingSurface& w, const Unwra
   if (!all_disks) {
     add_handle_cut(mesh, w, any_seam ? &cut : nullptr, options, flags, result, clock);
     if (w.filled_holes > 0) {
-      uv_internal::reroute_seams_along_kept_holes(w.V, w.F, w.graph(), w.m, flags.seam, flags.added);
+      uv_internal::reroute_seams_along_kept_holes(w.F, w.graph(), w.m, flags.seam, flags.added);
       clock.lap("kept holes");
     }
     cut = cut_along(w, flags.seam);

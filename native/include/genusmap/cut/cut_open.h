@@ -31,10 +31,14 @@ struct CutMesh {
 CutMesh cut_open(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                  const SurfaceGraph& graph, const std::vector<char>& seam, bool analyse = true);
 
-/// True when the surface cut along `seam` is one disk, counted without building it: its vertices (the fans of
-/// corners the seams separate), edges and faces give chi = 1, and its faces are connected. A connected orientable
-/// manifold surface with chi = 1 has genus 0 and one boundary loop, so this is the disk test of cut_open's mesh.
+/// The pieces of the surface cut along `seam` if every one is a disk, -1 if one is not (0 for no faces), counted
+/// without building the cut: per piece (faces joined across every edge the cut leaves whole), its vertices (the fans
+/// of corners the seams separate), edges and faces give chi = 1. A connected orientable manifold surface with chi = 1
+/// has genus 0 and one boundary loop, so this is the disk test of cut_open's mesh, piece by piece.
 /// @param[in] F, graph  an oriented manifold surface and its SurfaceGraph; seam  per edge of graph: cut along it
+int cut_disk_count(const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph, const std::vector<char>& seam);
+
+/// True when the surface cut along `seam` is one disk (cut_disk_count is 1).
 bool cut_is_disk(const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph, const std::vector<char>& seam);
 
 /// Seam flags per edge of `graph` from vertex pairs in another numbering (the user's): an edge is a seam when its two
