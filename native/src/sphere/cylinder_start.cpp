@@ -178,12 +178,12 @@ Eigen::VectorXd equal_area_latitude(const PuncturedSurface& annulus, const Eigen
   std::vector<int> order(static_cast<size_t>(n));
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return u[a] < u[b]; });
-  const double tied = 1e-12 * std::max(1.0, u.cwiseAbs().maxCoeff());  // u runs from 0 to 1
+  constexpr double kTied = 1e-12;  // heights equal but for rounding (u runs from 0 to 1)
   double accumulated = below;
   for (size_t first = 0; first < order.size();) {
     size_t last = first + 1;  // the tied run order[first .. last)
     double run = mass[order[first]];
-    while (last < order.size() && u[order[last]] - u[order[first]] <= tied) run += mass[order[last++]];
+    while (last < order.size() && u[order[last]] - u[order[first]] <= kTied) run += mass[order[last++]];
     const double latitude = -1.0 + 2.0 * (accumulated + 0.5 * run) / total;
     for (size_t k = first; k < last; ++k) z[order[k]] = latitude;
     accumulated += run;

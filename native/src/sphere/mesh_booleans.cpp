@@ -67,70 +67,59 @@ TriangleSurface from_cgal(const CGAL::Surface_mesh<Point>& mesh) {
   return out;
 }
 
-// Per face of a and of b: whether the other surface has a face with the same three corners, each within one cell of a
-// grid far finer than the surfaces (positions scaled back from a normalised frame differ in the last bits; faces whose
-// corners straddle a cell wall are not found, which only costs sampling them). Returns the largest distance between
+// Per face of a and of b: whether the other surface has a face with its three corners in the same cells of a grid far
+// finer than the surfaces (positions scaled back from a normalised frame differ in the last bits; faces whose corners
+// straddle a cell wall are not found, which only costs sampling them). Returns the largest distance between
 // the corners of two faces found alike: every point of such a face lies that near to the other face.
 double shared_faces(const TriangleSurface& a, const TriangleSurface& b, std::vector<char>& shared_a,
                     std::vector<char>& shared_b) {
-  if (a.faces.rows() == 0 || b.faces.rows() == 0 || !a.positions.allFinite() || !b.positions.allFinite()) {
-    shared_a.assign(static_cast<size_t>(a.faces.rows()), 0);
-    shared_b.assign(static_cast<size_t>(b.faces.rows()), 0);
-    return 0.0;
-  }
+  shared_a.assign(static_cast<size_t>(a.faces.rows()), 0);
+  shared_b.assign(static_cast<size_t>(b.faces.rows()), 0);
+  if (a.faces.rows() == 0 || b.faces.rows() == 0 || !a.positions.allFinite() || !b.positions.allFinite()) return 0.0;
   const Eigen::Vector3d lo = a.positions.colwise().minCoeff().cwiseMin(b.positions.colwise().minCoeff()).transpose();
   const Eigen::Vector3d hi = a.positions.colwise().maxCoeff().cwiseMax(b.positions.colwise().maxCoeff()).transpose();
   const double reach = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
   const double cell = 1e-9 * std::max((hi - lo).norm(), 1e-6 * reach);
-  shared_a.assign(static_cast<size_t>(a.faces.rows()), 0);
-  shared_b.assign(static_cast<size_t>(b.faces.rows()), 0);
   if (!(cell > 0.0) || !std::isfinite(cell)) return 0.0;  // a point, or far beyond any grid: none alike
-  using Key = std::array<std::int64_t, 9>;                // the corners' cells, in lexicographic order
-  auto keys = [&](const TriangleSurface& s) {
-    std::vector<std::pair<Key, int>> out(static_cast<size_t>(s.faces.rows()));
+  // Per face: its corners' cells in lexicographic order (the key) and the corners in that order; a face with two
+  // corners in one cell (the grid too coarse for it) has no key and is sampled.
+  using Cell = std::array<std::int64_t, 3>;
+  struct Face {
+    std::array<Cell, 3> key;
+    std::array<Eigen::Vector3d, 3> corner;
+    int index;
+    bool operator<(const Face& o) const { return key < o.key; }
+  };
+  auto keyed = [&](const TriangleSurface& s) {
+    std::vector<Face> out;
+    out.reserve(static_cast<size_t>(s.faces.rows()));
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
-      std::array<std::array<std::int64_t, 3>, 3> corner;
-      for (int k = 0; k < 3; ++k)
+      std::array<std::pair<Cell, int>, 3> corners;
+      for (int k = 0; k < 3; ++k) {
+        corners[k].second = s.faces(f, k);
         for (int c = 0; c < 3; ++c)
-          corner[k][c] = static_cast<std::int64_t>(std::floor((s.positions(s.faces(f, k), c) - lo[c]) / cell));
-      std::sort(corner.begin(), corner.end());
-      Key& key = out[f].first;
-      for (int k = 0; k < 3; ++k) std::copy(corner[k].begin(), corner[k].end(), key.begin() + 3 * k);
-      out[f].second = static_cast<int>(f);
+          corners[k].first[c] = static_cast<std::int64_t>(std::floor((s.positions(s.faces(f, k), c) - lo[c]) / cell));
+      }
+      std::sort(corners.begin(), corners.end());
+      if (corners[0].first == corners[1].first || corners[1].first == corners[2].first) continue;
+      Face face{{corners[0].first, corners[1].first, corners[2].first}, {}, static_cast<int>(f)};
+      for (int k = 0; k < 3; ++k) face.corner[k] = s.positions.row(corners[k].second).transpose();
+      out.push_back(face);
     }
     std::sort(out.begin(), out.end());
     return out;
   };
-  // a face's corners in the order of their cells (two corners in one cell: the grid is too coarse for the face)
-  auto corners = [&](const TriangleSurface& s, int f, const Key& key, std::array<Eigen::Vector3d, 3>& out) {
-    for (int k = 0; k < 3; ++k) {
-      int found = 0;
-      for (int j = 0; j < 3; ++j) {
-        const Eigen::Vector3d p = s.positions.row(s.faces(f, j)).transpose();
-        bool same = true;
-        for (int c = 0; c < 3; ++c)
-          same = same && static_cast<std::int64_t>(std::floor((p[c] - lo[c]) / cell)) == key[3 * k + c];
-        if (same) out[k] = p, ++found;
-      }
-      if (found != 1) return false;
-    }
-    return true;
-  };
-  const auto ka = keys(a), kb = keys(b);
+  const std::vector<Face> ka = keyed(a), kb = keyed(b);
   double deviation = 0.0;
   for (size_t i = 0, j = 0; i < ka.size() && j < kb.size();) {
-    if (ka[i].first < kb[j].first) {
+    if (ka[i] < kb[j]) {
       ++i;
-    } else if (kb[j].first < ka[i].first) {
+    } else if (kb[j] < ka[i]) {
       ++j;
     } else {
-      std::array<Eigen::Vector3d, 3> pa, pb;
-      if (corners(a, ka[i].second, ka[i].first, pa) && corners(b, kb[j].second, kb[j].first, pb)) {
-        for (int k = 0; k < 3; ++k) deviation = std::max(deviation, (pa[k] - pb[k]).norm());
-        shared_a[ka[i].second] = 1;
-        shared_b[kb[j].second] = 1;
-      }
-      ++i, ++j;
+      for (int k = 0; k < 3; ++k) deviation = std::max(deviation, (ka[i].corner[k] - kb[j].corner[k]).norm());
+      shared_a[ka[i++].index] = 1;
+      shared_b[kb[j++].index] = 1;
     }
   }
   return deviation;
