@@ -6,6 +6,7 @@
 #include "genusmap/mesh/validate_mesh.h"
 #include "genusmap/morph/common_mesh.h"
 #include "genusmap/morph/landmark_warp.h"
+#include "genusmap/morph/part_pairing.h"
 #include "genusmap/morph/sphere_alignment.h"
 #include "genusmap/sphere/mesh_booleans.h"
 
@@ -89,6 +90,7 @@ void bind_morph(py::module_& m) {
         out["target"] = common.target;
         out["source_vertex"] = common.source_vertex;
         out["target_vertex"] = common.target_vertex;
+        out["source_face"] = common.source_face;
         out["inserted"] = common.inserted;
         out["merged"] = common.merged;
         out["edge_splits"] = common.edge_splits;
@@ -144,6 +146,18 @@ void bind_morph(py::module_& m) {
       py::arg("VA"), py::arg("FA"), py::arg("VB"), py::arg("FB"), py::arg("spacing"),
       "hausdorff_distance(VA, FA, VB, FB, spacing) -> float: symmetric Hausdorff distance sampled on a grid of the "
       "given spacing (CGAL)");
+
+  m.def(
+      "pair_by_cost",
+      [](const Eigen::MatrixXd& cost, double max_cost) {
+        std::vector<std::array<int, 2>> pairs = pair_by_cost(cost, max_cost);
+        RowMatrixX2i out(static_cast<Eigen::Index>(pairs.size()), 2);
+        for (size_t k = 0; k < pairs.size(); ++k) out.row(static_cast<Eigen::Index>(k)) << pairs[k][0], pairs[k][1];
+        return out;
+      },
+      py::arg("cost"), py::arg("max_cost"),
+      "pair_by_cost(cost, max_cost) -> (k,2) int32 (row, column): each row and column in at most one pair, pairs "
+      "cheaper than max_cost only, as many as it allows and the cheapest of those (maximum weighted matching)");
 }
 
 }  // namespace genusmap::python

@@ -92,7 +92,7 @@ class BakeMorphTest(unittest.TestCase):
     def test_the_baked_morph_goes_from_genus_2_to_genus_1(self):
         source, target = open_pair()
         before = (snapshot(source.data), snapshot(target.data))
-        self.assertEqual(bpy.ops.object.genusmap_bake_morph(), {"FINISHED"})
+        self.assertEqual(bpy.ops.object.genusmap_bake_morph(pairing="NONE"), {"FINISHED"})
         self.assertEqual((snapshot(source.data), snapshot(target.data)), before)
 
         top = bpy.data.collections[f"{LABEL} morph"]
@@ -163,6 +163,28 @@ class BakeMorphTest(unittest.TestCase):
                 self.assertEqual(live, {1: ["source difference parts"], 2: ["source difference parts"],
                                         8: ["target difference parts"], 9: ["target difference parts"]}.get(frame, []))
 
+    def test_a_paired_handle_stays_open_through_the_morph(self):
+        # eight's handle nearer bob_small's is paired with it: it stays open while the positive morphs (one handle
+        # in the morphing mesh), the other closes first; at the ends the sides' own positives with the paired
+        # handle's part held open
+        source, target = open_pair()
+        self.assertEqual(bpy.ops.object.genusmap_bake_morph(), {"FINISHED"})
+        positive, start, end = (bpy.data.objects[f"{LABEL} {name}"]
+                                for name in ("positive", "source positive", "target positive"))
+        held = bpy.data.collections[f"{LABEL} source held difference parts"]
+        self.assertEqual(len(held.objects), 1)
+        self.assertIsNone(held.objects[0].data.shape_keys)
+        self.assertEqual(len(bpy.data.collections[f"{LABEL} target held difference parts"].objects), 1)
+        scene = bpy.context.scene
+        shown = {"source": start, "positive": positive, "target": end}
+        for frame, which, genus in ((1, "source", 2), (3, "source", 1), (4, "positive", 1), (6, "positive", 1),
+                                    (8, "positive", 1), (9, "target", 1)):
+            with self.subTest(frame=frame):
+                scene.frame_set(frame)
+                visible = [name for name, obj in shown.items() if not obj.hide_viewport]
+                self.assertEqual(visible, [which])
+                self.assertEqual(evaluated_topology(shown[which]), (genus, True, 1))
+
     def test_far_from_the_origin_the_frames_keep_their_genus(self):
         # both meshes 2e4 units away: the objects sit at the morph's centre, so float32 keeps the caps the parts
         # share with their positives identical and Blender's Booleans exact
@@ -170,7 +192,7 @@ class BakeMorphTest(unittest.TestCase):
         for obj in (source, target):
             obj.location = (obj.location[0] + 2.0e4, obj.location[1] - 1.0e4, obj.location[2] + 5.0e3)
         bpy.context.view_layer.update()
-        self.assertEqual(bpy.ops.object.genusmap_bake_morph(), {"FINISHED"})
+        self.assertEqual(bpy.ops.object.genusmap_bake_morph(pairing="NONE"), {"FINISHED"})
         start, end = (bpy.data.objects[f"{LABEL} {name}"] for name in ("source positive", "target positive"))
         self.assertGreater(np.abs(np.array(start.matrix_world)[:3, 3]).max(), 1.0e4)
         scene = bpy.context.scene
@@ -264,7 +286,7 @@ class BakeMorphTest(unittest.TestCase):
             self.assertTrue(summary[0].startswith(f"{LABEL}: genus 2 \u2192 1, "), stub.reports)
             self.assertIn(f"{LABEL} morph", bpy.data.collections)
             self.assertEqual(sorted(os.listdir(sequence)), [f"frame_{k:04d}.ply" for k in range(1, FRAMES + 1)])
-            for k, genus in ((1, 2), (5, 0), (FRAMES, 1)):
+            for k, genus in ((1, 2), (5, 1), (FRAMES, 1)):  # the paired handle stays open half-way
                 analysis = package.analyze(*package.read_mesh(os.path.join(sequence, f"frame_{k:04d}.ply")))
                 self.assertEqual((analysis["genus"], analysis["closed"], len(analysis["components"])), (genus, True, 1))
 
@@ -389,7 +411,8 @@ class BakeMorphExportTest(unittest.TestCase):
                     if names:
                         self.assertIn("POSITION", primitive["targets"][0])
                 self.assertEqual(mesh.get("extras", {}).get("targetNames", []), names)
-        self.assertEqual(sum(len(p.get("targets", [])) > 0 for m in gltf["meshes"] for p in m["primitives"]), 4)
+        # the morphing positive and the one closing part (the paired handle's two parts are held open: no key)
+        self.assertEqual(sum(len(p.get("targets", [])) > 0 for m in gltf["meshes"] for p in m["primitives"]), 2)
         # one animation whose weights channels drive every node with shape keys, sampled over frames 1..FRAMES (the
         # exporter's times are frame / fps)
         self.assertEqual([a["name"] for a in gltf["animations"]], [f"{LABEL} morph"])

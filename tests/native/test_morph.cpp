@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -14,6 +16,7 @@
 #include "genusmap/common/types.h"
 #include "genusmap/morph/common_mesh.h"
 #include "genusmap/morph/landmark_warp.h"
+#include "genusmap/morph/part_pairing.h"
 #include "genusmap/morph/sphere_alignment.h"
 #include "genusmap/morph/sphere_locator.h"
 
@@ -175,6 +178,52 @@ TEST(CommonMesh, TracesTheFirstSurfaceExactlyAndTheSecondWithinTheTolerance) {
     }
   EXPECT_LT(source_error, 1e-12);
   EXPECT_LT(target_error, options.tolerance * diagonal * 1.0001);
+
+  // each common triangle lies in the first surface's triangle it names: its centre's sphere point is there
+  ASSERT_EQ(c.source_face.size(), c.faces.rows());
+  for (Eigen::Index f = 0; f < c.faces.rows(); ++f) {
+    const Eigen::Vector3d centre =
+        (c.sphere.row(c.faces(f, 0)) + c.sphere.row(c.faces(f, 1)) + c.sphere.row(c.faces(f, 2)))
+            .normalized()
+            .transpose();
+    EXPECT_EQ(locate_a.locate(centre).face, c.source_face[f]) << f;
+  }
+}
+
+TEST(PairByCost, FindsTheCheapestAssignmentAndLeavesFarMembersUnpaired) {
+  // greedy would pair (0, 0) at 0.1 and leave row 1 with column 1 at 0.9; the optimum pairs (0, 1) and (1, 0)
+  Eigen::MatrixXd cost(3, 2);
+  cost << 0.1, 0.2,  //
+      0.15, 0.9,     //
+      0.8, 0.85;
+  const auto pairs = pair_by_cost(cost, 0.5);
+  ASSERT_EQ(pairs.size(), 2u);
+  EXPECT_EQ(pairs[0], (std::array<int, 2>{0, 1}));
+  EXPECT_EQ(pairs[1], (std::array<int, 2>{1, 0}));
+  // nothing under the threshold: nothing paired; a cost matrix with no rows or columns: nothing
+  EXPECT_TRUE(pair_by_cost(Eigen::MatrixXd::Constant(2, 2, 0.7), 0.5).empty());
+  EXPECT_TRUE(pair_by_cost(Eigen::MatrixXd(0, 3), 0.5).empty());
+  // every row paired when all can be, whatever the order: the sum is the least
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Eigen::MatrixXd square(5, 5);
+  for (Eigen::Index i = 0; i < 25; ++i) square(i) = unit(random);
+  const auto all = pair_by_cost(square, 2.0);
+  ASSERT_EQ(all.size(), 5u);
+  double sum = 0.0;
+  for (const auto& p : all) sum += square(p[0], p[1]);
+  std::array<int, 5> order = {0, 1, 2, 3, 4};
+  double best = std::numeric_limits<double>::infinity();
+  do {
+    double s = 0.0;
+    for (int i = 0; i < 5; ++i) s += square(i, order[static_cast<size_t>(i)]);
+    best = std::min(best, s);
+  } while (std::next_permutation(order.begin(), order.end()));
+  EXPECT_NEAR(sum, best, 1e-6);
+  EXPECT_THROW(pair_by_cost(square, 0.0), std::invalid_argument);
+  Eigen::MatrixXd bad = square;
+  bad(2, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(pair_by_cost(bad, 1.0), std::invalid_argument);
 }
 
 TEST(CommonMesh, WithoutRefinementHasBothVertexSetsAndNoMore) {

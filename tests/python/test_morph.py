@@ -25,7 +25,7 @@ def expected_genus(result, u):
         return m["source_genus"]
     if u > b:
         return m["target_genus"]
-    return 0
+    return len(result["pairs"])  # paired handles stay open while the positive morphs
 
 
 def check_morph(result):
@@ -88,8 +88,14 @@ def test_the_positive_traces_the_source_positive_exactly_and_the_target_within_t
     result = morph_of(results, meshes, source, target)
     positive = result["pieces"][0]
     (VA, FA), (VB, FB) = result["positives"]
+    gap = 0.005
+    if result["pairs"]:  # the morphing mesh has the paired handles: it is the frame at either end of its morph
+        a, b = result["phases"]
+        (VA, FA), (VB, FB) = morphs.frame_at(result, a), morphs.frame_at(result, b)
+        gap = result["metrics"]["pairing"]["target_gap"] + 1e-6
+        assert gap < 0.03  # where the positives' correspondence and the target's rims disagree between landmarks
     assert morphs.relative_hausdorff(positive["basis"], positive["faces"], VA, FA) < 1e-9
-    assert morphs.relative_hausdorff(positive["key"], positive["faces"], VB, FB) < 0.005
+    assert morphs.relative_hausdorff(positive["key"], positive["faces"], VB, FB) < gap
 
 
 def test_frame_at_gives_the_frames_it_returned(results, meshes):
@@ -107,6 +113,11 @@ def test_a_part_takes_part_only_until_it_has_closed(results, meshes):
     pieces = [morphs.piece_from_dict(p) for p in result["pieces"]]
     for p in pieces:
         if p.role == "positive":
+            continue
+        if p.held:  # a paired handle's part: open at its side's end, its handle in the morphing mesh between
+            assert p.key_name == "" and np.array_equal(p.key, p.basis)
+            assert p.is_present(0.0) and p.is_present(a) and not p.is_present(0.5) if p.side == "source" else \
+                p.is_present(1.0) and p.is_present(b) and not p.is_present(0.5 * (a + b))
             continue
         if p.side == "source":
             assert p.is_present(0.0) and not p.is_present(a) and not p.is_present(0.5)
@@ -227,7 +238,8 @@ def test_a_closing_hole_narrows_before_it_vanishes(meshes):
 def test_a_hole_whose_wall_cannot_be_drawn_in_is_squeezed_shut(results, meshes):
     # rocker-arm's caps bulge towards each other, so its strip cannot be drawn in: the whole part is squeezed by one
     # affine map instead (towards its axis, out along it), and the hole still narrows with the genus kept
-    result = morph_of(results, meshes, "rocker-arm.obj", "bob_small.ply")
+    result = genusmap.morph(read(meshes, "rocker-arm.obj"), read(meshes, "bob_small.ply"), frames=2, pairs="none")
+    assert result["pairs"] == [] and result["metrics"]["pairing"]["mode"] == "none"
     part = next(p for p in result["pieces"] if p["role"] == "difference" and p["side"] == "source")
     assert part["waist"] < 1.0 and part["caps_pushed"]
     assert not native_module().self_intersects(np.ascontiguousarray(part["key"]), part["faces"])

@@ -16,14 +16,16 @@ world's origin):
 
 - ``<...> positive``: the morphing positive, the common mesh of the two positives, with the shape keys ``Basis``
   (the source's positive) and ``Target`` (the target's), on the "sphere" path also ``Sphere`` (a round ball it
-  passes through half-way), the keys' values keyframed per their ramps.
+  passes through half-way), the keys' values keyframed per their ramps. Handles paired between the two sides are
+  part of it (their walls sewn in, core.paired_handles), so it has one handle per pair.
 - ``<...> source positive`` / ``<...> target positive``: a side's own exact positive (no shape key), for a side
   that has parts: its parts are combined with it, because the Booleans need the caps a part shares with its
   positive exactly, which the common mesh does not keep. One Exact Boolean modifier per run of parts of one
   operation (write_booleans), with the run's collection as its operand: Union, then Difference, as the core does.
 - ``<...> <side> part <i>`` in the collections ``<...> <side> union parts`` / ``<...> <side> difference parts``
   inside ``<...> negatives`` (drawn as wire, hidden in renders): one object per part, with the shape keys
-  ``Basis`` (open) and ``Closed``, keyframed per its ramp.
+  ``Basis`` (open) and ``Closed``, keyframed per its ramp; a paired handle's part, in ``<...> <side> held ...
+  parts``, has no key: it keeps its side's exact positive open at that end.
 
 Each positive is shown (``hide_viewport`` / ``hide_render`` keyframed) exactly while the core's piece is present,
 and each modifier is on (``show_viewport`` / ``show_render``) while its parts are (a side's parts share one span).
@@ -75,6 +77,8 @@ class MorphPlan:
     gltf: str = None  # a .glb / .gltf file for the pieces with their shape keys as morph targets, or None
     landmarks: np.ndarray = None  # (k, 2) int64 (source vertex, target vertex), or None: the core aligns by itself
     landmark_names: list = None  # the landmark name of each row of ``landmarks``
+    pairing: str = "auto"  # handles paired by position ("auto"), not at all ("none"), or the (k,2) vertex pairs of
+    # the objects' gm_hole_<name> groups
     notes: list = field(default_factory=list)  # [(level, text)] found while reading (groups skipped), for the report
     result: dict = None  # the core.morph.morph result, once computed
     seconds: float = 0.0  # the computation's wall time
@@ -135,11 +139,12 @@ def check_gltf_path(path):
         raise ValueError(f"the folder of the glTF file '{path}' does not exist")
 
 
-def feature_groups(obj):
-    """``{group name: [(vertex, weight)]}`` of the ``gm_feature_*`` vertex groups of the mesh object ``obj`` (object
-    mode: the weights are the mesh's). Visits every vertex's groups once, and only when there is such a group."""
+def feature_groups(obj, prefix=landmark_groups.PREFIX):
+    """``{group name: [(vertex, weight)]}`` of the ``gm_feature_*`` (or ``prefix``) vertex groups of the mesh object
+    ``obj`` (object mode: the weights are the mesh's). Visits every vertex's groups once, and only when there is
+    such a group."""
     wanted = {group.index: group.name for group in obj.vertex_groups
-              if landmark_groups.feature_name(group.name) is not None}
+              if landmark_groups.feature_name(group.name, prefix) is not None}
     members = {name: [] for name in wanted.values()}
     if wanted:
         for vertex in obj.data.vertices:
@@ -150,7 +155,7 @@ def feature_groups(obj):
     return members
 
 
-def read_landmarks(source, target, source_arrays, target_arrays):
+def read_landmarks(source, target, source_arrays, target_arrays, prefix=landmark_groups.PREFIX):
     """``(pairs, names, notes)``: the landmarks of the objects' ``gm_feature_<name>`` groups (see
     ``core.landmark_groups``), a warning note per group skipped. The indices are the mesh's vertex indices, which
     are those of the arrays ``world_arrays`` read (``mesh_io`` reads every vertex in the mesh's order); checked."""
@@ -158,15 +163,17 @@ def read_landmarks(source, target, source_arrays, target_arrays):
         if len(arrays[0]) != len(obj.data.vertices):
             raise RuntimeError(f"'{obj.name}': read {len(arrays[0])} of {len(obj.data.vertices)} vertices; the "
                                "landmarks' vertex indices would not match")
-    pairs, names, warnings = landmark_groups.landmark_pairs(feature_groups(source), feature_groups(target),
-                                                            source.name, target.name)
+    pairs, names, warnings = landmark_groups.landmark_pairs(feature_groups(source, prefix),
+                                                            feature_groups(target, prefix), source.name, target.name,
+                                                            prefix)
     return pairs, names, [("WARNING", f"{morph_name(source.name, target.name)}: {text}") for text in warnings]
 
 
 def read_morph(source, target, frame_start, frame_end, easing="linear", path="linear", resolution=0.001,
-               sequence=None, gltf=None, use_landmarks=True):
+               sequence=None, gltf=None, use_landmarks=True, pairing="auto"):
     """A plan for the morph of the mesh object ``source`` into ``target`` over the frame range (main thread, writes
-    nothing), with the landmarks of their ``gm_feature_<name>`` vertex groups when ``use_landmarks``. Raises
+    nothing), with the landmarks of their ``gm_feature_<name>`` vertex groups when ``use_landmarks``, and the
+    handles paired per ``pairing`` ("auto", "none", or "groups": by their ``gm_hole_<name>`` groups). Raises
     ValueError naming the problem: an object that is no mesh or has no faces, a frame range without two frames, a
     sequence folder that is a file, a glTF path that cannot be written."""
     for obj in (source, target):
@@ -182,12 +189,21 @@ def read_morph(source, target, frame_start, frame_end, easing="linear", path="li
     source_arrays, target_arrays = world_arrays(source), world_arrays(target)
     pairs, names, notes = read_landmarks(source, target, source_arrays, target_arrays) if use_landmarks else \
         (None, None, [])
+    if pairing == "groups":
+        holes, _, hole_notes = read_landmarks(source, target, source_arrays, target_arrays,
+                                              landmark_groups.HOLE_PREFIX)
+        notes = notes + hole_notes
+        if not len(holes):
+            raise ValueError(f"{morph_name(source.name, target.name)}: pairing by vertex groups needs groups "
+                             f"{landmark_groups.HOLE_PREFIX}<name> of the same name on both objects")
+        pairing = holes
     return MorphPlan(name=morph_name(source.name, target.name), source_name=source.name, target_name=target.name,
                      source=source_arrays, target=target_arrays, frame_start=int(frame_start),
                      frame_end=int(frame_end), easing=easing, path=path, resolution=float(resolution),
                      sequence=sequence or None, gltf=gltf or None,
                      landmarks=pairs if pairs is not None and len(pairs) else None,
-                     landmark_names=names if pairs is not None and len(pairs) else None, notes=notes)
+                     landmark_names=names if pairs is not None and len(pairs) else None, notes=notes,
+                     pairing=pairing)
 
 
 def compute_morph(plan, progress=None):
@@ -199,7 +215,8 @@ def compute_morph(plan, progress=None):
     clock = time.perf_counter()
     try:
         result = morphing.morph(plan.source, plan.target, frames=frames, resolution=plan.resolution,
-                                easing=plan.easing, path=plan.path, progress=progress, landmarks=plan.landmarks)
+                                easing=plan.easing, path=plan.path, progress=progress, landmarks=plan.landmarks,
+                                pairs=plan.pairing)
     except (ValueError, RuntimeError) as error:
         text = named_inputs(str(error), plan)
         if plan.landmark_names:  # the core numbers the landmarks; say which is which
@@ -331,10 +348,13 @@ def write_positive(added, plan, piece, collection, origin):
 
 
 def write_part(added, plan, part, collection, origin):
-    """The object of a part: drawn as wire, hidden in renders, its ``Closed`` key keyframed."""
+    """The object of a part: drawn as wire, hidden in renders, its ``Closed`` key keyframed (a paired handle's part,
+    held open at its side's end, has no key)."""
     obj = added.mesh_object(f"{plan.name} {part['name']}", part["basis"], part["faces"], collection, origin)
     obj.display_type = "WIRE"
     obj.hide_render = True
+    if not part["key_name"]:
+        return obj
     u0, u1, v0, v1 = part["ramp"]
     closed = new_objects.add_shape_key(obj, part["key_name"], part["key"] - origin)
     keyframe_value(obj, closed, [(u0, v0), (u1, v1)], plan)
@@ -343,10 +363,11 @@ def write_part(added, plan, part, collection, origin):
 
 
 def boolean_runs(parts):
-    """The parts of one positive, in the order of their Booleans, as runs of the same operation: [(role, parts)]."""
+    """The parts of one positive, in the order of their Booleans, as runs of the same operation and span (closing or
+    opening parts, or paired handles' parts held open): [(role, parts)]."""
     runs = []
     for part in parts:
-        if runs and runs[-1][0] == part["role"]:
+        if runs and runs[-1][0] == part["role"] and runs[-1][1][0].get("held", False) == part.get("held", False):
             runs[-1][1].append(part)
         else:
             runs.append((part["role"], [part]))
@@ -363,7 +384,8 @@ def write_booleans(added, plan, positive, parts, negatives, origin):
     side = parts[0]["side"]
     for index, (role, members) in enumerate(runs):
         operation = "UNION" if role == "union" else "DIFFERENCE"
-        label = f"{side} {role} parts" + (f" {index + 1}" if len(runs) > 2 else "")
+        held = " held" if members[0].get("held", False) else ""
+        label = f"{side}{held} {role} parts" + (f" {index + 1}" if len(runs) > 2 else "")
         collection = added.collection(f"{plan.name} {label}", negatives)
         for part in members:
             write_part(added, plan, part, collection, origin)

@@ -13,13 +13,14 @@ else is here, so plain pytest covers it.
 import numpy as np
 
 PREFIX = "gm_feature_"
+HOLE_PREFIX = "gm_hole_"  # groups that pair a handle of the source with one of the target, the same way
 
 
-def feature_name(group_name):
+def feature_name(group_name, prefix=PREFIX):
     """The landmark name of a vertex group (``gm_feature_nose`` -> ``nose``), or None for any other group (also for
     the bare prefix, which names nothing)."""
-    if group_name.startswith(PREFIX) and len(group_name) > len(PREFIX):
-        return group_name[len(PREFIX):]
+    if group_name.startswith(prefix) and len(group_name) > len(prefix):
+        return group_name[len(prefix):]
     return None
 
 
@@ -34,25 +35,25 @@ def peak_vertex(members):
     return None if best is None else best[1]
 
 
-def landmark_pairs(source_groups, target_groups, source_name="source", target_name="target"):
+def landmark_pairs(source_groups, target_groups, source_name="source", target_name="target", prefix=PREFIX):
     """``(pairs, names, warnings)`` of the landmarks two objects' vertex groups define.
 
     ``source_groups`` / ``target_groups``: ``{group name: [(vertex, weight)]}`` of each object (other groups than
-    ``gm_feature_*`` are ignored). ``pairs``: (k, 2) int64 array of (source vertex, target vertex), one row per
+    ``gm_feature_*``, or ``prefix``, are ignored). ``pairs``: (k, 2) int64 array of (source vertex, target vertex), one row per
     landmark in the order of their names; ``names``: the landmark names of the rows; ``warnings``: one line per
     feature group that is skipped, because it is on only one of the objects or has no vertex on one of them.
     """
     features = {}  # landmark name -> [source members or None, target members or None]
     for side, groups in enumerate((source_groups, target_groups)):
         for group, members in groups.items():
-            name = feature_name(group)
+            name = feature_name(group, prefix)
             if name is not None:
                 features.setdefault(name, [None, None])[side] = list(members)
     pairs, names, warnings = [], [], []
     objects = (source_name, target_name)
     for name in sorted(features):
         sides = features[name]
-        group = PREFIX + name
+        group = prefix + name
         missing = [objects[side] for side in (0, 1) if sides[side] is None]
         if missing:
             having = objects[1] if sides[0] is None else objects[0]

@@ -15,10 +15,12 @@ the exact Booleans cut them away exactly): the common mesh traces the target onl
 chords may cross each other where the target is thin or curved, so the morphing positive takes part only strictly
 between the ends.
 
-Why parts are not paired with each other (the seed pairs them and morphs N_i into N'_j): a part shares its caps with
-the positive, and its morph must move those caps exactly as the positive's morph moves them, or the difference
-leaves slivers of cap in the hole. Independent sphere correspondences for (O, O') and (N_i, N'_j) do not agree on
-the caps; a correspondence constrained to map each cap onto its partner's is not built yet.
+Paired handles (core.paired_handles): a source handle and a target handle at corresponding places after
+alignment (or named by the caller) are paired, as the seed pairs negatives: the hole stays open while the positive
+morphs and moves and changes shape with it. Its wall is sewn into the morphing mesh (which then has one handle per
+pair) rather than subtracted from it per frame, so that no in-between frame needs a Boolean; at the two ends the
+pair's parts are held open on the exact positives like any part. Only the unpaired handles close and open, so a
+phase with no unpaired handle takes no time. The "sphere" path pairs nothing: a round ball has no handles.
 
 Landmarks (pairs of a source and a target vertex that must correspond) turn and warp the source positive's sphere
 before the common mesh is built (native ``warp_to_landmarks``: a flow that is a bijection of the sphere by
@@ -34,6 +36,7 @@ import numpy as np
 
 from . import api
 from . import arrays
+from . import paired_handles
 from . import sphere_pieces
 from .closing_parts import closing, on_positive, with_free_strip
 from .sphere_pieces import frame_topology
@@ -66,6 +69,7 @@ class MorphPiece:
     via: np.ndarray = None  # the morphing positive on the "sphere" path: a round ball it passes through
     via_name: str = ""  # "Sphere"
     via_ramp: tuple = ()  # (u0, um, u1): the via key's value rises from 0 at u0 to 1 at um and falls to 0 at u1
+    held: bool = False  # a paired handle's part: open as its decomposition made it over its whole span, ends included
 
     def value(self, u, easing="linear"):
         u0, u1, v0, v1 = self.ramp
@@ -88,6 +92,8 @@ class MorphPiece:
         a target part after u0); the source's exact positive up to u1, the target's from u0, the morphing positive
         strictly between."""
         u0, u1 = self.present
+        if self.held:
+            return u0 <= u <= u1
         if self.role == "positive":
             if self.side == "source":
                 return u <= u1
@@ -118,11 +124,17 @@ def phases(source_parts, target_parts):
     return a, b
 
 
-def part_pieces(removal, side, a, b, label):
+def part_pieces(removal, side, a, b, label, paired=()):
     """The closing (side "source") or opening (side "target") parts of one decomposition as MorphPieces: open, the
-    part as the decomposition made it; closed, as ``closing`` draws it in; in the order of their Booleans."""
+    part as the decomposition made it; closed, as ``closing`` draws it in; in the order of their Booleans. A part
+    in ``paired`` (indices) is held open instead, at its side's end (its handle is in the morphing mesh between)."""
     pieces = []
     for index, ((PV, PF), kind) in enumerate(zip(removal["negatives"], removal["kinds"])):
+        if index in paired:
+            span = (0.0, a) if side == "source" else (b, 1.0)
+            pieces.append(MorphPiece(f"{label} part {index + 1}", kind, side, PF, PV, PV, "", (0.0, 0.0, 0.0, 0.0),
+                                     span, positive=f"{label} positive", held=True))
+            continue
         fixed, cap = on_positive(PV, PF, removal["positive"])
         PV, PF, fixed, cap = with_free_strip(PV, PF, fixed, cap)
         closed, waist, pushed = closing(PV, PF, fixed, cap, removal["positive"], kind == "union")
@@ -171,15 +183,18 @@ def landmark_rows(landmarks, decomposed, counts):
     return np.ascontiguousarray(out, dtype=np.int32)
 
 
-def landmark_check(landmarks, rows, correspondence, target, diag):
-    """Per landmark, the common-mesh vertex that is the source's landmark vertex and how far its target position
+def landmark_check(landmarks, rows, correspondence, morphing_mesh, target, diag):
+    """Per landmark, the morphing mesh's vertex that is the source's landmark vertex and how far its target position
     lies from the target's landmark vertex, over the target's diagonal."""
+    _, _, T, origin = morphing_mesh
     source_vertex = np.asarray(correspondence["source_vertex"])
     common = np.full(int(source_vertex.max()) + 1, -1, dtype=np.int64)
     on_source = source_vertex >= 0
     common[source_vertex[on_source]] = np.flatnonzero(on_source)
-    vertices = common[rows[:, 0]]
-    moved = np.asarray(correspondence["target"]).reshape(-1, 3)[vertices]
+    mine = np.full(len(source_vertex), -1, dtype=np.int64)
+    mine[origin[origin >= 0]] = np.flatnonzero(origin >= 0)
+    vertices = mine[common[rows[:, 0]]]
+    moved = T[vertices]
     errors = np.linalg.norm(moved - target[landmarks[:, 1]], axis=1) / diag
     return {"count": len(landmarks), "vertices": vertices, "errors": errors,
             "max_error": float(errors.max()) if len(errors) else 0.0}
@@ -214,19 +229,17 @@ def ball(sphere, source, target, faces):
     return 0.5 * (cs + ct) + 0.5 * (rs + rt) * sphere @ turn.T
 
 
-def positive_pieces(correspondence, exact, a, b, path):
-    """The morphing positive (the common mesh with its source and target positions, morphing over (a, b), on the
+def positive_pieces(morphing_mesh, sphere, exact, a, b, path):
+    """The morphing positive (the common mesh (F, S, T) with its source and target positions, or with paired
+    handles the common mesh with their strips sewn in (core.paired_handles); morphing over (a, b), on the
     "sphere" path through a round ball half-way) and each side's own positive (exact, no shape key), present at
     the side's end and while its parts close or open, with which the parts are combined: the common mesh traces the
     source exactly but the target only within the resolution, the Booleans need the caps the parts share with the
     positive exactly, and an end frame should be its input itself."""
-    F = np.ascontiguousarray(correspondence["faces"], dtype=np.int32).reshape(-1, 3)
-    source = np.ascontiguousarray(correspondence["source"]).reshape(-1, 3)
-    target = np.ascontiguousarray(correspondence["target"]).reshape(-1, 3)
+    F, source, target = morphing_mesh
     morphing = MorphPiece("positive", "positive", "both", F, source, target, "Target", (a, b, 0.0, 1.0), (a, b))
     if path == "sphere":
         middle = 0.5 * (a + b)
-        sphere = np.ascontiguousarray(correspondence["sphere"]).reshape(-1, 3)
         morphing.ramp = (middle, b, 0.0, 1.0)
         morphing.via, morphing.via_name, morphing.via_ramp = ball(sphere, source, target, F), "Sphere", (a, middle, b)
     pieces = [morphing]
@@ -234,6 +247,74 @@ def positive_pieces(correspondence, exact, a, b, path):
         span = (0.0, a) if side == "source" else (b, 1.0)
         pieces.append(MorphPiece(f"{side} positive", "positive", side, F, V, V, "", (0.0, 0.0, 0.0, 0.0), span))
     return pieces
+
+
+def hole_pairs(request, decomposed, source, target):
+    """The pairing ``morph`` was asked for: "auto", "none", or [(source part, target part)] from (k,2) vertex pairs,
+    each vertex standing for the part of its side nearest it."""
+    if request is None or (isinstance(request, str) and request == "auto"):
+        return "auto"
+    if isinstance(request, str):
+        if request != "none":
+            raise ValueError(f"pairs must be None, 'auto', 'none' or (k,2) vertex pairs, not '{request}'")
+        return "none"
+    arr = arrays.index_array(request, 2, "pairs")
+    out = []
+    for side, (name, V) in enumerate((("source", source), ("target", target))):
+        parts = decomposed[side][0]["removal"]["negatives"]
+        column = arr[:, side]
+        bad = np.flatnonzero((column < 0) | (column >= len(V)))
+        if len(bad):
+            raise ValueError(f"hole pair {int(bad[0])}: {name} vertex {int(column[bad[0]])} is out of range (the "
+                             f"{name} has {len(V)} vertices)")
+        if len(arr) and not parts:
+            raise ValueError(f"hole pairs: the {name} has no handles to pair")
+        nearest = [int(np.argmin([np.linalg.norm(PV - V[v], axis=1).min() for PV, _ in parts])) if parts else -1
+                   for v in column.tolist()]
+        values, counts = np.unique(nearest, return_counts=True)
+        if (counts > 1).any():
+            raise ValueError(f"hole pairs: two pairs name the same {name} handle ({int(values[counts > 1][0]) + 1})")
+        out.append(nearest)
+    return list(zip(out[0], out[1]))
+
+
+def paired_correspondence(decomposed, alignment, rows, resolution, request):
+    """The positives' common mesh and the morphing mesh with the requested handles paired: (correspondence,
+    (F, S, T), pairs, note). Pairing that cannot be built (a rim that does not fit, a sewn mesh that is not one
+    closed manifold shell of one handle per pair) falls back to none, ``note`` saying why."""
+    (rs, ps), (rt, pt) = decomposed
+    turn = np.asarray(alignment["shape_turn"])
+    pairs = [] if request == "none" else paired_handles.plan_pairs(decomposed, turn, request)
+    note = ""
+    if pairs:
+        try:
+            maps = [paired_handles.side_maps(pairs, pieces, side, mapped_surface)
+                    for side, (_, pieces) in enumerate(decomposed)]
+            frames = [paired_handles.surface_frame(*r["removal"]["positive"]) for r in (rs, rt)]
+            landmarks = paired_handles.pair_landmarks(pairs, maps, turn, frames)
+            taken = [set(rows[:, 0].tolist()), set(rows[:, 1].tolist())]
+            extra = [(a, b) for positive_rows, _ in landmarks for a, b in positive_rows.tolist()
+                     if a not in taken[0] and b not in taken[1]]
+            both = np.concatenate([rows, np.array(extra, dtype=np.int32).reshape(-1, 2)]).astype(np.int32)
+            corr = module().morph_correspondence(*maps[0]["map"], *maps[1]["map"], alignment["rotation"],
+                                                 resolution, -1, both)
+            if not corr["bijective"]:
+                raise ValueError("the common mesh with the handles' landmarks is not a bijection of the sphere")
+            mesh = paired_handles.sewn_positive(corr, maps, landmarks, resolution)
+            shape = frame_topology(mesh[1], mesh[0])
+            if not (shape["closed"] and shape["manifold"] and shape["shells"] == 1 and
+                    shape["genus"] == len(pairs)):
+                raise ValueError(f"the sewn mesh is not one closed manifold shell of genus {len(pairs)} ({shape})")
+            return corr, mesh, pairs, note
+        except ValueError as error:
+            note = f"the handles were not paired: {error}"
+            pairs = []
+    A, B = mapped_surface(ps[0]), mapped_surface(pt[0])
+    corr = module().morph_correspondence(*A, *B, alignment["rotation"], resolution, -1, rows)
+    S = np.ascontiguousarray(corr["source"]).reshape(-1, 3)
+    mesh = (np.ascontiguousarray(corr["faces"], dtype=np.int32).reshape(-1, 3), S,
+            np.ascontiguousarray(corr["target"]).reshape(-1, 3), np.arange(len(S)))
+    return corr, mesh, pairs, note
 
 
 def evaluate_frame(pieces, u, easing):
@@ -258,7 +339,7 @@ def relative_hausdorff(VA, FA, VB, FB):
 
 
 def morph(source, target, frames=5, resolution=0.001, easing="linear", path="linear", progress=None,
-          landmarks=None):
+          landmarks=None, pairs=None):
     """Morph a closed mesh of genus n into one of genus m (Lee et al.), as pieces with shape keys and as frames with
     the Booleans applied.
 
@@ -274,25 +355,31 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     through a collapsed in-between). ``landmarks``: an optional (k,2) array of (source vertex, target vertex) pairs
     that must correspond: the source's sphere is turned and warped (the flow of a smooth field, a bijection of
     the sphere by construction) so that each source landmark's vertex morphs exactly onto its target vertex; the
-    vertices must lie on the positives (not on the wall of a handle's tunnel).
+    vertices must lie on the positives (not on the wall of a handle's tunnel). ``pairs``: None or "auto" (pair
+    handles at corresponding places after alignment, see paired_handles), "none", or a (k,2) array of (source
+    vertex, target vertex), each pair naming the two handles nearest its vertices.
 
     Returns a dict: ``pieces``, in the order of their Booleans after the positives (per piece ``name, role``
     ("positive", "difference" or "union"), ``side``, ``faces`` (m,3), ``basis`` and ``key`` (n,3) positions and
     ``key_name`` ("Target", "Closed", or "" for no key), ``ramp`` (u0, u1, v0, v1: the key's value v0 at u0 to v1 at
     u1), ``present`` (see ``MorphPiece.is_present``), ``waist`` (a part's strip when closed over its open size; 1:
     it does not narrow but vanishes open), ``caps_pushed`` and ``positive`` (a part: the positive piece it is
-    combined with)). The first piece is the morphing positive (side "both": the common mesh, ``key`` its target
+    combined with), ``held``). The first piece is the morphing positive (side "both": the common mesh, with the
+    paired handles' walls sewn in; ``key`` its target
     shape; on the sphere path also ``via`` (the ball), ``via_name`` ("Sphere") and ``via_ramp`` (u0, um, u1: its
     value 0 at u0, 1 at um, 0 at u1), present strictly inside its span); then each side's own exact positive
     (side "source" or "target", present at its end and while its parts are), which each part names. ``positives``:
     the two decompositions' own positives (V, F); ``phases`` (a, b); ``times`` the u of each evaluated frame
     (``frames`` evenly spread, 0 for none) and ``frames`` their ``(V, F)`` with the Booleans applied (CGAL
-    corefinement); ``metrics`` (``hausdorff_first`` and ``hausdorff_last``: of the first and last frame to source and target over their diagonals; ``source_genus,
-    target_genus``; per frame ``genus, shells, closed, manifold``; ``correspondence``: the alignment's residual and
+    corefinement); ``pairs``: [(source part, target part)] paired (their parts ``held``: open at their side's end,
+    no key); ``metrics`` (``hausdorff_first`` and ``hausdorff_last``: of the first and last frame to source and
+    target over their diagonals; ``source_genus, target_genus``; per frame ``genus, shells, closed, manifold``; ``correspondence``: the alignment's residual and
     start and the common mesh's vertices, insertions, refinements and certificate; ``landmarks``: ``count``,
     per landmark the common mesh's ``vertices`` and ``errors`` (its end position from the target's landmark vertex
     over the target's diagonal), ``max_error``, and the warp's ``steps``, ``largest_move`` (radians) and
-    ``worst_inverse`` (its inverse's error at the landmarks)); ``timings``.
+    ``worst_inverse`` (its inverse's error at the landmarks)); ``pairs`` (per pair ``source``, ``target``, ``cost``)
+    and ``pairing`` (``mode``, ``note``: why nothing was paired where it could have been, and with pairs
+    ``target_gap``: the morphing mesh's target shape from the target, over its diagonal); ``timings``.
     ``progress(fraction, stage)`` may return False to cancel (``Cancelled``). Raises ValueError for bad arrays, open
     or non-orientable meshes, more than one shell or landmarks that cannot be met; RuntimeError when a
     decomposition or a frame's Booleans fail.
@@ -323,6 +410,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
         single_shell(result, name)
         decomposed.append((result, pieces))
     timings["decomposition"] = time.perf_counter() - clock
+    requested = hole_pairs(pairs, decomposed, VS, VT)
 
     report(0.7, "correspondence")
     clock = time.perf_counter()
@@ -330,17 +418,23 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     A, B = mapped_surface(ps[0]), mapped_surface(pt[0])
     rows = landmark_rows(landmarks, decomposed, (len(VS), len(VT)))
     alignment = module().sphere_alignment(*A, *B, ALIGNMENT_SAMPLES, ALIGNMENT_ITERATIONS)
-    corr = module().morph_correspondence(*A, *B, alignment["rotation"], resolution, -1, rows)
+    request = "none" if path == "sphere" else requested
+    corr, mesh, paired, pairing_note = paired_correspondence(decomposed, alignment, rows, resolution, request)
+    if path == "sphere" and requested != "none" and rs["removal"]["negatives"] and rt["removal"]["negatives"]:
+        pairing_note = "the sphere path passes through a ball, which has no handles: every handle closes and opens"
     timings["correspondence"] = time.perf_counter() - clock
     if not corr["bijective"]:
         raise RuntimeError("the common mesh of the two positives is not a bijection of the sphere")
 
-    a, b = phases(rs["removal"]["negatives"], rt["removal"]["negatives"])
+    held = [{p["source"] for p in paired}, {p["target"] for p in paired}]
+    a, b = phases([k for k in range(len(rs["removal"]["negatives"])) if k not in held[0]],
+                  [k for k in range(len(rt["removal"]["negatives"])) if k not in held[1]])
     exact_positives = [(A[0], A[1]), (B[0], B[1])]
-    pieces = positive_pieces(corr, exact_positives, a, b, path)
+    sphere = np.ascontiguousarray(corr["sphere"]).reshape(-1, 3)
+    pieces = positive_pieces(mesh[:3], sphere, exact_positives, a, b, path)
     clock = time.perf_counter()
-    pieces += part_pieces(rs["removal"], "source", a, b, "source")
-    pieces += part_pieces(rt["removal"], "target", a, b, "target")
+    pieces += part_pieces(rs["removal"], "source", a, b, "source", held[0])
+    pieces += part_pieces(rt["removal"], "target", a, b, "target", held[1])
     timings["parts"] = time.perf_counter() - clock
 
     clock = time.perf_counter()
@@ -359,8 +453,12 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
                                                              "refined", "bijective", "min_det", "area_sum")}}
     metrics["correspondence"].update({key: alignment[key] for key in ("residual", "start")})
     metrics["correspondence"]["vertices"] = len(pieces[0].basis)
+    metrics["pairs"] = [{"source": p["source"], "target": p["target"], "cost": p["cost"]} for p in paired]
+    metrics["pairing"] = {"mode": requested if isinstance(requested, str) else "given", "note": pairing_note}
+    if paired:
+        metrics["pairing"]["target_gap"] = relative_hausdorff(mesh[2], mesh[0], VT, FT)
     diag = float(np.linalg.norm(VT.max(axis=0) - VT.min(axis=0)))
-    metrics["landmarks"] = landmark_check(landmarks, rows, corr, VT, diag)
+    metrics["landmarks"] = landmark_check(landmarks, rows, corr, mesh, VT, diag)
     metrics["landmarks"].update({key: corr["landmark_warp"][key] for key in ("steps", "largest_move", "worst_inverse")})
     if evaluated:
         clock = time.perf_counter()
@@ -369,6 +467,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
         timings["hausdorff"] = time.perf_counter() - clock
     report(1.0, "done")
     return {"pieces": [piece_dict(p) for p in pieces], "phases": (a, b), "times": times, "frames": evaluated,
+            "pairs": [(p["source"], p["target"]) for p in paired],
             "metrics": metrics, "timings": timings, "easing": easing, "path": path, "positives": exact_positives}
 
 
@@ -399,10 +498,11 @@ def piece_dict(piece):
     return {"name": piece.name, "role": piece.role, "side": piece.side, "faces": piece.faces, "basis": piece.basis,
             "key": piece.key, "key_name": piece.key_name, "ramp": piece.ramp, "present": piece.present,
             "waist": piece.waist, "caps_pushed": piece.caps_pushed, "positive": piece.positive, "via": piece.via,
-            "via_name": piece.via_name, "via_ramp": piece.via_ramp}
+            "via_name": piece.via_name, "via_ramp": piece.via_ramp, "held": piece.held}
 
 
 def piece_from_dict(d):
     return MorphPiece(d["name"], d["role"], d["side"], d["faces"], d["basis"], d["key"], d["key_name"],
                       tuple(d["ramp"]), tuple(d["present"]), d.get("waist", 1.0), d.get("caps_pushed", False),
-                      d.get("positive", ""), d.get("via"), d.get("via_name", ""), tuple(d.get("via_ramp", ())))
+                      d.get("positive", ""), d.get("via"), d.get("via_name", ""), tuple(d.get("via_ramp", ())),
+                      d.get("held", False))

@@ -100,6 +100,16 @@ part per handle that closes or opens, and Exact Boolean modifiers switched on an
         default=True,
     )
 
+    pairing: bpy.props.EnumProperty(
+        name="Pair Handles",
+        description="Which handles of the source become which of the target (the rest close or open)",
+        items=[("AUTO", "Automatic", "Pair handles that lie at corresponding places after alignment"),
+               ("GROUPS", "By Vertex Groups", "Pair the handles nearest vertex groups gm_hole_<name> of the same "
+                "name on both objects"),
+               ("NONE", "None", "Every handle of the source closes, every handle of the target opens")],
+        default="AUTO",
+    )
+
     run_name = "Bake Morph"
 
     @classmethod
@@ -125,6 +135,7 @@ part per handle that closes or opens, and Exact Boolean modifiers switched on an
         layout.prop(self, "path")
         layout.prop(self, "resolution")
         layout.prop(self, "use_landmarks")
+        layout.prop(self, "pairing")
         layout.prop(self, "sequence_folder")
         layout.prop(self, "gltf_path")
 
@@ -143,7 +154,7 @@ part per handle that closes or opens, and Exact Boolean modifiers switched on an
         start, end = self.frame_range(context)
         return job.Planning.of_each([(source, target)], lambda pair: morphs.read_morph(
             *pair, start, end, easing=self.easing.lower(), path=self.path.lower(), resolution=self.resolution,
-            use_landmarks=self.use_landmarks, **paths))
+            use_landmarks=self.use_landmarks, pairing=self.pairing.lower(), **paths))
 
     @staticmethod
     def compute_plan(plan, progress):

@@ -271,6 +271,7 @@ class Overlay {
 
   const TriMesh& mesh() const { return mesh_; }
   int source_vertex(TriMesh::VertexHandle v) const { return mesh_.property(source_vertex_, v); }
+  int source_face(TriMesh::FaceHandle f) const { return mesh_.property(parent_, f); }
   Eigen::Vector3d target_position(TriMesh::VertexHandle v) const { return target(v); }
   int target_vertex(TriMesh::VertexHandle v) const { return mesh_.property(target_vertex_, v); }
 
@@ -432,7 +433,9 @@ CommonMesh common_mesh(const MappedSurface& a, const MappedSurface& b, const Eig
     out.target.row(row) = overlay.target_position(vh);
   }
   out.faces.resize(static_cast<Eigen::Index>(mesh.n_faces()), 3);
+  out.source_face.resize(static_cast<Eigen::Index>(mesh.n_faces()));
   for (const auto fh : mesh.faces()) {
+    out.source_face[fh.idx()] = overlay.source_face(fh);
     int k = 0;
     for (const auto vh : mesh.fv_range(fh)) out.faces(fh.idx(), k++) = vh.idx();
   }

@@ -33,7 +33,9 @@ DESCRIPTION = (
     "... (Workbench, or Cycles on the CPU at --render-samples), with a camera framing the whole morph; the .blend "
     "keeps that camera. Landmarks: --landmarks FILE.json, a list of [source vertex, target vertex] pairs (the "
     "vertex indices of the files as read), or else, for two .blend inputs, their vertex groups gm_feature_<name> "
-    "of the same name. Every frame is evaluated and "
+    "of the same name. Handles: --pairing auto (default) pairs a source handle with the target handle at the "
+    "corresponding place, which then stays open through the morph; the others close or open; --hole-pairs "
+    "FILE.json pairs the handles nearest each [source vertex, target vertex]. Every frame is evaluated and "
     "checked (closed, manifold, one shell; the first of the source's genus, the last of the target's). Nothing is "
     "written if the morph fails; the exit code is then non-zero with a one-line reason."
 )
@@ -65,13 +67,19 @@ def add_arguments(parser):
                         help="Cycles samples per pixel (default 16)")
     parser.add_argument("--landmarks", metavar="FILE.json",
                         help="landmarks: a JSON list of [source vertex, target vertex] pairs")
+    parser.add_argument("--pairing", choices=("auto", "none", "groups"), default="auto",
+                        help="which handles of the source become which of the target (the rest close or open): "
+                        "auto (by position after alignment), none, or groups (vertex groups gm_hole_<name> of the "
+                        "same name on two .blend inputs; default auto)")
+    parser.add_argument("--hole-pairs", metavar="FILE.json",
+                        help="pair the handles nearest each [source vertex, target vertex] of a JSON list instead")
     parser.add_argument("--json", action="store_true", help="print a JSON report instead of a summary")
 
 
 def read_input(path):
     """``(name, (V, F), groups)`` of one input: a mesh file's triangles, or the one mesh object of a .blend in world
-    space with its ``gm_feature_*`` vertex groups ({name: [(vertex, weight)]}; None for a mesh file, which has
-    none). CommandError naming the file when it cannot be used."""
+    space with its ``gm_feature_*`` and ``gm_hole_*`` vertex groups ({name: [(vertex, weight)]}; None for a mesh
+    file, which has none). CommandError naming the file when it cannot be used."""
     try:
         inputs.check_exists(path)
         kind = inputs.kind_of(path)
@@ -85,7 +93,9 @@ def read_input(path):
             names = ", ".join(obj.name for obj in objects)
             raise inputs.InputError(f"{path}: {len(objects)} mesh objects ({names}); a morph takes one mesh per file "
                                     "(save each in its own .blend or export it as a mesh file)")
-        return objects[0].name, morphs.world_arrays(objects[0]), morphs.feature_groups(objects[0])
+        groups = dict(morphs.feature_groups(objects[0]),
+                      **morphs.feature_groups(objects[0], landmark_groups.HOLE_PREFIX))
+        return objects[0].name, morphs.world_arrays(objects[0]), groups
     except inputs.InputError as error:
         raise CommandError(str(error)) from error
     except (ValueError, OSError, RuntimeError) as error:
@@ -151,6 +161,29 @@ def read_landmarks(args, source, target, groups, names):
     return (pairs if len(pairs) else None), found, warnings
 
 
+def read_hole_pairs(args, source, target, groups, names):
+    """The morph's ``pairs``: "auto" or "none", or the (k,2) vertex pairs of --hole-pairs or of the .blend inputs'
+    gm_hole_<name> groups (--pairing groups). CommandError for a file that cannot be read or groups that are not
+    there."""
+    if args.hole_pairs is not None:
+        try:
+            with open(args.hole_pairs, encoding="utf-8") as stream:
+                return landmark_groups.parse_landmark_pairs(json.load(stream), args.hole_pairs)
+        except OSError as error:
+            raise CommandError(f"{args.hole_pairs}: cannot read it: {error.strerror or error}") from error
+        except ValueError as error:
+            raise CommandError(inputs.prefixed(args.hole_pairs, error)) from error
+    if args.pairing != "groups":
+        return args.pairing
+    if groups[0] is None or groups[1] is None:
+        raise CommandError("--pairing groups reads vertex groups gm_hole_<name>: give two .blend inputs")
+    pairs, _, _ = landmark_groups.landmark_pairs(groups[0], groups[1], *names, prefix=landmark_groups.HOLE_PREFIX)
+    if not len(pairs):
+        raise CommandError(f"--pairing groups: no vertex groups {landmark_groups.HOLE_PREFIX}<name> of the same name "
+                           "on both inputs")
+    return pairs
+
+
 def record(args, names, plan, seconds):
     """The JSON report: inputs, outputs, the genus and distances of the first and last frames, every frame's
     topology, the pieces, the common mesh and the times."""
@@ -175,6 +208,7 @@ def record(args, names, plan, seconds):
         "hausdorff_first": metrics["hausdorff_first"], "hausdorff_last": metrics["hausdorff_last"],
         "all_closed_manifold": all(f["closed"] and f["manifold"] and f["shells"] == 1 for f in frames),
         "frame_topology": frames, "phases": result["phases"], "pieces": pieces,
+        "pairs": result["pairs"], "pairing": metrics["pairing"],
         "correspondence": metrics["correspondence"], "timings": dict(result["timings"], total=seconds)})
 
 
@@ -234,10 +268,11 @@ def run(args, out):
     plan.landmarks, plan.landmark_names, warnings = read_landmarks(args, source, target,
                                                                    (source_groups, target_groups),
                                                                    (source_name, target_name))
+    plan.pairing = read_hole_pairs(args, source, target, (source_groups, target_groups), (source_name, target_name))
     try:
         # Every frame is evaluated (not only with --sequence), so that the report checks each one.
         result = morphing.morph(source, target, frames=args.frames, resolution=args.resolution, easing=args.easing,
-                                path=args.path, landmarks=plan.landmarks)
+                                path=args.path, landmarks=plan.landmarks, pairs=plan.pairing)
     except (ValueError, RuntimeError) as error:
         raise CommandError(f"{plan.name}: {morphs.named_inputs(inputs.one_line(error), plan)}") from error
     plan.result = result

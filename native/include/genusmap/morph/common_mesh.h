@@ -32,6 +32,7 @@ struct CommonMesh {
   RowMatrixX3d target;            ///< positions on the second surface
   VectorXi source_vertex;         ///< per row: the first surface's vertex it is, or -1
   VectorXi target_vertex;         ///< per row: the second surface's vertex it is, or -1
+  VectorXi source_face;           ///< per face: the first surface's triangle it lies in
   int inserted = 0;               ///< vertices of the second surface added
   int merged = 0;                 ///< vertices of the second surface that fell on a vertex already there
   int edge_splits = 0;            ///< insertions on an edge
