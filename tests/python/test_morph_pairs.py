@@ -116,7 +116,8 @@ def test_bad_pair_requests_are_refused_with_the_reason(meshes):
 
 
 def fake_handle(centroids, normals):
-    return {"caps": [{"centroid": np.array(c, float), "normal": np.array(n, float)} for c, n in zip(centroids, normals)]}
+    return {"caps": [{"centroid": np.array(c, float), "normal": np.array(n, float)}
+                     for c, n in zip(centroids, normals)]}
 
 
 def test_automatic_pairs_are_an_optimal_assignment_under_the_threshold():

@@ -39,9 +39,10 @@ def landmark_pairs(source_groups, target_groups, source_name="source", target_na
     """``(pairs, names, warnings)`` of the landmarks two objects' vertex groups define.
 
     ``source_groups`` / ``target_groups``: ``{group name: [(vertex, weight)]}`` of each object (other groups than
-    ``gm_feature_*``, or ``prefix``, are ignored). ``pairs``: (k, 2) int64 array of (source vertex, target vertex), one row per
-    landmark in the order of their names; ``names``: the landmark names of the rows; ``warnings``: one line per
-    feature group that is skipped, because it is on only one of the objects or has no vertex on one of them.
+    ``gm_feature_*``, or ``prefix``, are ignored). ``pairs``: (k, 2) int64 array of (source vertex, target
+    vertex), one row per landmark in the order of their names; ``names``: the landmark names of the rows;
+    ``warnings``: one line per feature group that is skipped, because it is on only one of the objects or has no
+    vertex on one of them.
     """
     features = {}  # landmark name -> [source members or None, target members or None]
     for side, groups in enumerate((source_groups, target_groups)):
