@@ -332,10 +332,12 @@ def evaluate_frame(pieces, u, easing):
     return np.asarray(out["V"]).reshape(-1, 3), np.asarray(out["F"], dtype=np.int32).reshape(-1, 3)
 
 
-def relative_hausdorff(VA, FA, VB, FB):
-    """Symmetric sampled Hausdorff distance over the bounding-box diagonal of (VB, FB)."""
+def relative_hausdorff(VA, FA, VB, FB, samples=200):
+    """Symmetric Hausdorff distance over the bounding-box diagonal of (VB, FB), sampled ``samples`` to a
+    diagonal."""
     diag = float(np.linalg.norm(VB.max(axis=0) - VB.min(axis=0)))
-    return module().hausdorff_distance(np.ascontiguousarray(VA), FA, np.ascontiguousarray(VB), FB, diag / 200.0) / diag
+    return module().hausdorff_distance(np.ascontiguousarray(VA), FA, np.ascontiguousarray(VB), FB,
+                                       diag / samples) / diag
 
 
 def morph(source, target, frames=5, resolution=0.001, easing="linear", path="linear", progress=None,
@@ -456,7 +458,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     metrics["pairs"] = [{"source": p["source"], "target": p["target"], "cost": p["cost"]} for p in paired]
     metrics["pairing"] = {"mode": requested if isinstance(requested, str) else "given", "note": pairing_note}
     if paired:
-        metrics["pairing"]["target_gap"] = relative_hausdorff(mesh[2], mesh[0], VT, FT)
+        metrics["pairing"]["target_gap"] = relative_hausdorff(mesh[2], mesh[0], VT, FT, samples=100)
     diag = float(np.linalg.norm(VT.max(axis=0) - VT.min(axis=0)))
     metrics["landmarks"] = landmark_check(landmarks, rows, corr, mesh, VT, diag)
     metrics["landmarks"].update({key: corr["landmark_warp"][key] for key in ("steps", "largest_move", "worst_inverse")})

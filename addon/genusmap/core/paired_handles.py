@@ -37,17 +37,23 @@ RIM_SAMPLES = 64  # arc-length samples per rim for finding the offset at which t
 ON_CHAIN = 1e-9  # a point this close (as a fraction of a rim edge) to an edge's end is that end
 
 
+def half_edge_keys(F):
+    """Every oriented edge (a, b) of the faces as one integer key, and the keys of their reverses."""
+    F = np.asarray(F, dtype=np.int64)
+    n = int(F.max()) + 1 if F.size else 1
+    a, b = F.ravel(), F[:, [1, 2, 0]].ravel()
+    return a * n + b, b * n + a, n
+
+
 def boundary_loops(F):
     """The boundary loops of a set of oriented faces, each as an array of vertices in the faces' orientation
     (interior on the left). Raises ValueError where the boundary touches itself at a vertex."""
-    half = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
-    inner = {(int(a), int(b)) for a, b in half}
-    nxt = {}
-    for a, b in half.tolist():
-        if (b, a) not in inner:
-            if a in nxt:
-                raise ValueError("a cap's rim touches itself")
-            nxt[a] = b
+    keys, reverse, n = half_edge_keys(F)
+    outer = ~np.isin(reverse, keys)
+    starts, ends = keys[outer] // n, keys[outer] % n
+    if len(np.unique(starts)) != len(starts):
+        raise ValueError("a cap's rim touches itself")
+    nxt = dict(zip(starts.tolist(), ends.tolist()))
     loops = []
     while nxt:
         start, loop = next(iter(nxt)), []
@@ -229,12 +235,17 @@ def split_faces(F, inserts, arrays):
     return np.concatenate(faces).astype(np.int64), np.concatenate(parents), arrays
 
 
-def face_slots(F):
-    """(a, b) -> (face, slot) for every oriented edge of the faces."""
+def edge_slots(F, edges):
+    """(a, b) -> (face, slot) of each of the oriented ``edges`` that is an edge of the faces (slot k: from corner k
+    to the next)."""
+    keys, _, n = half_edge_keys(F)
+    order = np.argsort(keys)
+    wanted = np.array([a * n + b for a, b in edges], dtype=np.int64)
+    at = np.minimum(np.searchsorted(keys, wanted, sorter=order), len(keys) - 1)
     out = {}
-    for f, face in enumerate(F.tolist()):
-        for k in range(3):
-            out[(face[k], face[(k + 1) % 3])] = (f, k)
+    for (a, b), k, w in zip(edges, order[at].tolist(), wanted.tolist()):
+        if keys[k] == w:
+            out[(a, b)] = (k // 3, k % 3)
     return out
 
 
@@ -265,7 +276,8 @@ class Sewing:
     def add_points(self, wanted, rims):
         """Split the boundary edges at every (rim, tau) in ``wanted`` not already a vertex; the new vertices'
         targets are interpolated along their edge."""
-        corners = face_slots(self.F)
+        edges = [(u, v) for loop in self.loops for u, v in zip(loop.tolist(), np.roll(loop, -1).tolist())]
+        corners = edge_slots(self.F, edges)
         inserts = {}  # (face, edge slot) -> [new vertex], ordered from the edge's first corner
         S, T = [self.S], [self.T]
         count = len(self.S)
@@ -344,10 +356,9 @@ def sew(positive, strips, rims, tolerance):
         S.append(q.S[free])
         T.append(q.T[free])
         F = mapping[q.F]
-        halves = {(int(a), int(b)) for a, b in np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])}
-        mine = {(int(a), int(b)) for a, b in np.concatenate([faces[0][:, [0, 1]], faces[0][:, [1, 2]],
-                                                             faces[0][:, [2, 0]]])}
-        if any(h in mine for h in halves):
+        n_all = count + 1
+        mine = faces[0][:, 0:3].ravel() * n_all + faces[0][:, [1, 2, 0]].ravel()
+        if np.isin(F.ravel() * n_all + F[:, [1, 2, 0]].ravel(), mine).any():  # runs along the positive's rims
             F = F[:, ::-1]
         faces.append(F)
     S, T = np.concatenate(S), np.concatenate(T)
@@ -394,7 +405,8 @@ def split_rims(surface, labels, chains, pieces):
     ``labels`` pass to their pieces. Returns (surface, labels, chains with their new rows in order)."""
     V, F, P = surface
     F = np.asarray(F, dtype=np.int64)
-    slots = face_slots(F)
+    slots = edge_slots(F, [e for chain in chains for a, b in zip(chain.tolist(), np.roll(chain, -1).tolist())
+                           for e in ((a, b), (b, a))])
     inserts, newV, newP, out = {}, [], [], []
     count = len(V)
     for chain, k in zip(chains, pieces):
