@@ -6,7 +6,10 @@ mesh, refinement; how each part closes), the ratio of the set-up to the floor me
 time of one frame's Booleans (CGAL corefinement of the positive with the parts present, at the middle of the closing
 phase, or of the opening phase when the source has no handle), and the Hausdorff distances of the first and last
 frames to source and target over their diagonals (targets 0.2% and 0.5%), with the genus of every frame. Then each
-pair again with 12 landmarks (tests/morph_landmarks.py): the correspondence's time with the landmark warp.
+pair again with 12 landmarks (tests/morph_landmarks.py): the correspondence's time with the landmark warp. The
+handles paired (source part -> target part) and the morphing mesh's target gap (its target shape from the target,
+over the diagonal: where the correspondence and the target's rims disagree between the rims' landmarks) are printed
+per pair, and each small pair with paired handles again without pairing (pairs="none") for the time it costs.
 
 usage: /usr/bin/python3 bench/bench_morph.py [--quick]
 """
@@ -40,11 +43,11 @@ def load(name, subdivisions=0):
     return V, F
 
 
-def run(label, source, target):
+def run(label, source, target, pairs=None):
     floor, backend = laplacian_solve(*max(source, target, key=lambda m: len(m[1])), runs=3)
     small = len(source[1]) < 50000  # the genus of 9 frames for the small pairs, of the 2 ends for the big one
     start = time.perf_counter()
-    result = genusmap.morph(source, target, frames=9 if small else 2)
+    result = genusmap.morph(source, target, frames=9 if small else 2, pairs=pairs)
     total = time.perf_counter() - start
     t = result["timings"]
     setup = t["decomposition"] + t["correspondence"] + t["parts"]
@@ -60,6 +63,12 @@ def run(label, source, target):
           f"{t['correspondence']:>7.2f} {floor:>7.4f} {setup / floor:>7.1f}x {m['correspondence']['vertices']:>8,d} "
           f"{boolean:>7.2f} {100 * m['hausdorff_first']:>8.1e} {100 * m['hausdorff_last']:>8.1e}  "
           f"{' '.join(map(str, genus))}  ({total:.1f} s)", flush=True)
+    if result["pairs"]:
+        paired = ", ".join(f"{i + 1}->{j + 1}" for i, j in result["pairs"])
+        print(f"{'':34s} paired handles {paired}: target gap {100 * m['pairing']['target_gap']:.2f}% of the "
+              "diagonal", flush=True)
+    elif m["pairing"]["note"]:
+        print(f"{'':34s} {m['pairing']['note']}", flush=True)
     return backend, result
 
 
@@ -86,6 +95,8 @@ def main():
         source, target = load(a), load(b)
         backend, result = run(f"{a} -> {b}", source, target)
         landmarked.append((f"{a} -> {b}", source, target, result))
+        if result["pairs"]:
+            run(f"{a} -> {b} (pairs none)", source, target, pairs="none")
     if not args.quick:
         (a, sa), (b, sb) = BIG
         source, target = load(a, sa), load(b, sb)

@@ -310,6 +310,8 @@ class BakeMorphTest(unittest.TestCase):
             self.assertEqual((report["genus_first"], report["genus_last"]), (2, 1))
             self.assertTrue(report["all_closed_manifold"])
             self.assertEqual([p["role"] for p in report["pieces"]], ["positive"] * 3 + ["difference"] * 3)
+            self.assertEqual(report["pairs"], [])  # the sphere path passes through a ball: no handle stays open
+            self.assertIn("ball", report["pairing"]["note"])
             self.assertEqual(sorted(os.listdir(sequence)), [f"frame_{k:04d}.ply" for k in range(1, 7)])
             for k, genus in ((1, 2), (6, 1)):
                 V, F = package.read_mesh(os.path.join(sequence, f"frame_{k:04d}.ply"))
@@ -339,6 +341,29 @@ class BakeMorphTest(unittest.TestCase):
                 scene.frame_set(frame)
                 self.assertFalse(bpy.data.objects[f"{LABEL} {name}"].hide_viewport, frame)
                 self.assertEqual(evaluated_topology(bpy.data.objects[f"{LABEL} {name}"]), (genus, True, 1), frame)
+
+
+    def test_the_morph_command_pairs_handles_as_asked(self):
+        eight, bob = (os.path.join(OPTIONS.meshes, name) for name in ("eight.off", "bob_small.ply"))
+        with tempfile.TemporaryDirectory() as folder:
+            pairs = os.path.join(folder, "pairs.json")
+            with open(pairs, "w", encoding="utf-8") as stream:
+                json.dump([[0, 0]], stream)
+            given = genusmap_cli("morph", eight, bob, "--frames", "3", "--out", os.path.join(folder, "a.blend"),
+                                 "--hole-pairs", pairs, "--json")
+            self.assertEqual(given.returncode, 0, given.stderr[-2000:])
+            report = json.loads(given.stdout)
+            self.assertEqual((len(report["pairs"]), report["pairing"]["mode"]), (1, "given"))
+            self.assertEqual([f["genus"] for f in report["frame_topology"]][1:], [1, 1])
+            none = genusmap_cli("morph", eight, bob, "--frames", "3", "--out", os.path.join(folder, "b.blend"),
+                                "--pairing", "none", "--json")
+            self.assertEqual(none.returncode, 0, none.stderr[-2000:])
+            self.assertEqual([f["genus"] for f in json.loads(none.stdout)["frame_topology"]], [2, 0, 1])
+            groups = genusmap_cli("morph", eight, bob, "--frames", "3", "--out", os.path.join(folder, "c.blend"),
+                                  "--pairing", "groups")
+            self.assertNotEqual(groups.returncode, 0)
+            self.assertIn("give two .blend inputs", groups.stderr)
+            self.assertFalse(os.path.exists(os.path.join(folder, "c.blend")))
 
 
 # ------------------------------------------------------------------------------------------ glTF, render, landmarks

@@ -91,6 +91,9 @@ def test_pairs_can_be_given_by_vertices_or_switched_off(meshes):
     t = int(np.argmin(np.linalg.norm(bob[0] - bob_part.mean(axis=0), axis=1)))
     given = genusmap.morph(eight, bob, frames=5, pairs=[[s, t]])
     assert given["pairs"] == [(other, 0)] and given["metrics"]["pairing"]["mode"] == "given"
+    # the two shapes' correspondence carries that handle far from bob's: kept as asked, and the note says so
+    if given["metrics"]["pairing"]["target_gap"] > morphs.PAIR_MAX_GAP:
+        assert "paired as asked" in given["metrics"]["pairing"]["note"]
     check_frames(given)
     assert genus_per_frame(given)[2:] == [1, 1, 1]
     none = genusmap.morph(eight, bob, frames=5, pairs="none")
@@ -146,3 +149,12 @@ def test_boundary_loops_follow_the_faces_orientation():
     assert loop[start:] + loop[:start] == [0, 1, 2, 3]
     with pytest.raises(ValueError, match="touches itself"):
         paired_handles.boundary_loops(np.array([[0, 1, 2], [0, 3, 4]]))
+
+
+def test_a_pairing_that_would_end_off_the_target_falls_back_with_the_reason(meshes, monkeypatch):
+    # with a bound no sewn mesh meets, the handles close and open as unpaired ones, and the note says why
+    monkeypatch.setattr(morphs, "PAIR_MAX_GAP", 1e-6)
+    result = genusmap.morph(read(meshes, "rocker-arm.obj"), read(meshes, "bob_small.ply"), frames=5)
+    assert result["pairs"] == [] and "off the target near the paired rims" in result["metrics"]["pairing"]["note"]
+    assert genus_per_frame(result) == [1, 0, 0, 0, 1]
+    check_frames(result)

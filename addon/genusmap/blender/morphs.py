@@ -635,13 +635,15 @@ def summary_line(result, name, frame_start, frame_end, seconds=None):
     frames to the inputs, the time."""
     metrics = result["metrics"]
     morphing = next(p for p in result["pieces"] if p["role"] == "positive" and p["side"] == "both")
-    parts = [p for p in result["pieces"] if p["role"] != "positive"]
+    parts = [p for p in result["pieces"] if p["role"] != "positive" and not p.get("held", False)]
     closing = sum(p["side"] == "source" for p in parts)
     opening = len(parts) - closing
     path = " through a sphere" if result.get("path") == "sphere" else ""
+    paired = len(result.get("pairs", ()))
+    kept = f", {plural(paired, 'handle')} kept open" if paired else ""
     text = (f"{name}: genus {metrics['source_genus']} {ARROW} {metrics['target_genus']}, a positive of "
             f"{plural(len(morphing['basis']), 'vertex', 'vertices')}{path} + {plural(len(parts), 'part')} "
-            f"({closing} closing, {opening} opening), frames {frame_start}-{frame_end} ({result['easing']})")
+            f"({closing} closing, {opening} opening){kept}, frames {frame_start}-{frame_end} ({result['easing']})")
     if "hausdorff_first" in metrics:
         text += (f", first/last frame within {100.0 * metrics['hausdorff_first']:.2g}% / "
                  f"{100.0 * metrics['hausdorff_last']:.2g}% of the diagonal of source/target")
@@ -679,6 +681,10 @@ def report_lines(plan):
         lines.append(("INFO", f"{plan.name}: {plural(len(plan.landmarks), 'landmark')} matched" +
                       (f" ({names})" if names else "")))
     lines += list(plan.notes)
+    note = plan.result["metrics"].get("pairing", {}).get("note", "")
+    if note:
+        lines.append(("WARNING" if "not paired" in note or "off the target" in note else "INFO",
+                      f"{plan.name}: {note}"))
     if plan.sequence:
         lines.append(("INFO", f"{plan.name}: wrote {plural(len(numbers), 'frame')} to {plan.sequence}"))
     if plan.gltf:

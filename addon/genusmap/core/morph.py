@@ -47,6 +47,8 @@ PATHS = ("linear", "sphere")
 ALIGNMENT_SAMPLES = 1500
 ALIGNMENT_ITERATIONS = 12
 RESOLUTION_MIN = 1e-5
+PAIR_MAX_GAP = 0.03  # paired handles whose morphing mesh ends further than this (of the diagonal) off the target
+# near the rims are not paired (see paired_handles: where the two correspondences disagree between landmarks)
 
 
 @dataclass
@@ -278,10 +280,12 @@ def hole_pairs(request, decomposed, source, target):
     return list(zip(out[0], out[1]))
 
 
-def paired_correspondence(decomposed, alignment, rows, resolution, request):
+def paired_correspondence(decomposed, alignment, rows, resolution, request, target):
     """The positives' common mesh and the morphing mesh with the requested handles paired: (correspondence,
-    (F, S, T), pairs, note). Pairing that cannot be built (a rim that does not fit, a sewn mesh that is not one
-    closed manifold shell of one handle per pair) falls back to none, ``note`` saying why."""
+    (F, S, T, origin), pairs, note, gap). Pairing that cannot be built (a rim that does not fit, a sewn mesh that is
+    not one closed manifold shell of one handle per pair) falls back to none, and so does an automatic pairing whose
+    morphing mesh ends more than PAIR_MAX_GAP of the ``target``'s diagonal off it (pairs the caller named are kept
+    then), ``note`` saying why; ``gap``: that distance (None unpaired)."""
     (rs, ps), (rt, pt) = decomposed
     turn = np.asarray(alignment["shape_turn"])
     pairs = [] if request == "none" else paired_handles.plan_pairs(decomposed, turn, request)
@@ -305,7 +309,14 @@ def paired_correspondence(decomposed, alignment, rows, resolution, request):
             if not (shape["closed"] and shape["manifold"] and shape["shells"] == 1 and
                     shape["genus"] == len(pairs)):
                 raise ValueError(f"the sewn mesh is not one closed manifold shell of genus {len(pairs)} ({shape})")
-            return corr, mesh, pairs, note
+            gap = relative_hausdorff(mesh[2], mesh[0], *target, samples=100)
+            if gap > PAIR_MAX_GAP:
+                why = (f"the morphing mesh would end {100 * gap:.1f}% of the diagonal off the target near the paired "
+                       f"rims (more than {100 * PAIR_MAX_GAP:.0f}%)")
+                if isinstance(request, str):
+                    raise ValueError(why)
+                note = f"paired as asked, but {why}; the last frame is the target itself"
+            return corr, mesh, pairs, note, gap
         except ValueError as error:
             note = f"the handles were not paired: {error}"
             pairs = []
@@ -314,7 +325,7 @@ def paired_correspondence(decomposed, alignment, rows, resolution, request):
     S = np.ascontiguousarray(corr["source"]).reshape(-1, 3)
     mesh = (np.ascontiguousarray(corr["faces"], dtype=np.int32).reshape(-1, 3), S,
             np.ascontiguousarray(corr["target"]).reshape(-1, 3), np.arange(len(S)))
-    return corr, mesh, pairs, note
+    return corr, mesh, pairs, note, None
 
 
 def evaluate_frame(pieces, u, easing):
@@ -421,7 +432,8 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     rows = landmark_rows(landmarks, decomposed, (len(VS), len(VT)))
     alignment = module().sphere_alignment(*A, *B, ALIGNMENT_SAMPLES, ALIGNMENT_ITERATIONS)
     request = "none" if path == "sphere" else requested
-    corr, mesh, paired, pairing_note = paired_correspondence(decomposed, alignment, rows, resolution, request)
+    corr, mesh, paired, pairing_note, gap = paired_correspondence(decomposed, alignment, rows, resolution, request,
+                                                                   (VT, FT))
     if path == "sphere" and requested != "none" and rs["removal"]["negatives"] and rt["removal"]["negatives"]:
         pairing_note = "the sphere path passes through a ball, which has no handles: every handle closes and opens"
     timings["correspondence"] = time.perf_counter() - clock
@@ -458,7 +470,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     metrics["pairs"] = [{"source": p["source"], "target": p["target"], "cost": p["cost"]} for p in paired]
     metrics["pairing"] = {"mode": requested if isinstance(requested, str) else "given", "note": pairing_note}
     if paired:
-        metrics["pairing"]["target_gap"] = relative_hausdorff(mesh[2], mesh[0], VT, FT, samples=100)
+        metrics["pairing"]["target_gap"] = gap
     diag = float(np.linalg.norm(VT.max(axis=0) - VT.min(axis=0)))
     metrics["landmarks"] = landmark_check(landmarks, rows, corr, mesh, VT, diag)
     metrics["landmarks"].update({key: corr["landmark_warp"][key] for key in ("steps", "largest_move", "worst_inverse")})
