@@ -211,10 +211,8 @@ def single_shell(result, name):
 
 def surface_frame(V, F):
     """Area centre and the radius of the sphere of the same area."""
-    X = V[F]
-    areas = 0.5 * np.linalg.norm(np.cross(X[:, 1] - X[:, 0], X[:, 2] - X[:, 0]), axis=1)
-    total = areas.sum()
-    return (areas[:, None] * X.mean(axis=1)).sum(axis=0) / total, np.sqrt(total / (4.0 * np.pi))
+    centre, root_area = paired_handles.surface_frame(V, F)
+    return centre, root_area / np.sqrt(4.0 * np.pi)
 
 
 def ball(sphere, source, target, faces):
@@ -225,9 +223,7 @@ def ball(sphere, source, target, faces):
     dt = target - ct
     d = np.concatenate([ds / np.maximum(np.linalg.norm(ds, axis=1), 1e-300)[:, None],
                         dt / np.maximum(np.linalg.norm(dt, axis=1), 1e-300)[:, None]])
-    p = np.concatenate([sphere, sphere])
-    u, _, vt = np.linalg.svd(p.T @ d)
-    turn = (u @ np.diag([1.0, 1.0, np.sign(np.linalg.det(u @ vt))]) @ vt).T
+    turn = paired_handles.kabsch(np.concatenate([sphere, sphere]), d)
     return 0.5 * (cs + ct) + 0.5 * (rs + rt) * sphere @ turn.T
 
 

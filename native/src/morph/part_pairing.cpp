@@ -28,9 +28,11 @@ std::vector<std::array<int, 2>> pair_by_cost(const Eigen::MatrixXd& cost, double
         const double gain = (max_cost - std::max(cost(i, j), 0.0)) / max_cost;
         boost::add_edge(i, rows + j, std::max(1LL, std::llround(gain * kWeightScale)), graph);
       }
+  std::vector<std::array<int, 2>> pairs;
+  // without an edge the matcher's dual variables start at twice the weight type's minimum, which overflows
+  if (boost::num_edges(graph) == 0) return pairs;
   std::vector<boost::graph_traits<Graph>::vertex_descriptor> mate(static_cast<size_t>(rows + columns));
   boost::maximum_weighted_matching(graph, mate.data());
-  std::vector<std::array<int, 2>> pairs;
   for (int i = 0; i < rows; ++i) {
     const auto partner = mate[static_cast<size_t>(i)];
     if (partner != boost::graph_traits<Graph>::null_vertex()) pairs.push_back({i, static_cast<int>(partner) - rows});
