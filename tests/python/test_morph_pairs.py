@@ -158,3 +158,17 @@ def test_a_pairing_that_would_end_off_the_target_falls_back_with_the_reason(mesh
     assert result["pairs"] == [] and "off the target near the paired rims" in result["metrics"]["pairing"]["note"]
     assert genus_per_frame(result) == [1, 0, 0, 0, 1]
     check_frames(result)
+
+
+@pytest.mark.parametrize("name,genus", [("eight.off", 2), ("3holes.off", 3)])
+def test_a_morph_into_a_moved_scaled_copy_keeps_every_handle(meshes, name, genus):
+    # every handle finds its own copy; the correspondence is the identity up to rounding, so the morphing mesh ends
+    # on the copy exactly and the genus never changes
+    V, F = read(meshes, name)
+    copy = (V * 1.1 + np.array([3.0, 0.5, 0.0]) * np.ptp(V, axis=0).max(), F)
+    result = genusmap.morph((V, F), copy, frames=5)
+    assert sorted(result["pairs"]) == [(k, k) for k in range(genus)]
+    assert result["phases"] == (0.0, 1.0)
+    assert genus_per_frame(result) == [genus] * 5
+    assert result["metrics"]["pairing"]["target_gap"] < 1e-9
+    check_frames(result)
