@@ -185,6 +185,29 @@ class BakeMorphTest(unittest.TestCase):
                 self.assertEqual(visible, [which])
                 self.assertEqual(evaluated_topology(shown[which]), (genus, True, 1))
 
+    def test_hole_groups_pair_the_handles_they_mark(self):
+        # gm_hole_lower on eight's handle that the automatic pairing closes and on bob's one handle: that handle is
+        # the one held open at the ends instead
+        source, target = open_pair()
+        package = module("")
+        meshes = [module(".blender.morphs").world_arrays(obj) for obj in (source, target)]  # what the bake reads
+        (kept, _), = package.morph(*meshes, frames=0)["pairs"]
+        other = 1 - kept
+        for obj, (V, F), index in ((source, meshes[0], other), (target, meshes[1], 0)):
+            centre = package.genus_n_sphere(V, F)["removal"]["negatives"][index][0].mean(axis=0)
+            group = obj.vertex_groups.new(name="gm_hole_lower")
+            group.add([int(np.argmin(np.linalg.norm(V - centre, axis=1)))], 1.0, "REPLACE")
+        self.assertEqual(bpy.ops.object.genusmap_bake_morph(pairing="GROUPS"), {"FINISHED"})
+        held = bpy.data.collections[f"{LABEL} source held difference parts"]
+        self.assertEqual([o.name for o in held.objects], [f"{LABEL} source part {other + 1}"])
+        # without the groups on the target, By Vertex Groups is refused and nothing is added
+        target.vertex_groups.clear()
+        before = data_names()
+        with self.assertRaises(RuntimeError) as raised:
+            bpy.ops.object.genusmap_bake_morph(pairing="GROUPS")
+        self.assertIn("gm_hole_<name>", str(raised.exception))
+        self.assertEqual(data_names(), before)
+
     def test_far_from_the_origin_the_frames_keep_their_genus(self):
         # both meshes 2e4 units away: the objects sit at the morph's centre, so float32 keeps the caps the parts
         # share with their positives identical and Blender's Booleans exact

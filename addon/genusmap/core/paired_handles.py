@@ -308,9 +308,10 @@ def sew(positive, strips, rims, tolerance):
     """The positives' common mesh without the paired caps, with the strips sewn in along the rims.
 
     ``positive`` and each of ``strips`` are (F, S, T): faces and source and target positions, boundaries on the
-    ``rims`` (closed polylines of source positions, in the source caps' orientation). Returns (F, S, T): the rim
-    points are the same vertices in both, at their exact place on the source rim, with the positive's target
-    positions; each strip oriented to match the positive. Raises ValueError where the pieces do not fit."""
+    ``rims`` (closed polylines of source positions, in the source caps' orientation). Returns (F, S, T, origin):
+    the rim points are the same vertices in both, at their exact place on the source rim, with the positive's
+    target positions; each strip oriented to match the positive; ``origin`` per vertex its vertex in ``positive``
+    (-1: a strip's, or added by a split). Raises ValueError where the pieces do not fit."""
     P = Sewing(*positive, rims, tolerance)
     n = len(positive[1])
     Q = [Sewing(*strip, rims, tolerance) for strip in strips]
@@ -337,12 +338,11 @@ def sew(positive, strips, rims, tolerance):
         if index[v] >= 0:
             at_rim[(r, round(t / tol))] = index[v]
     count = len(used)
-    rim_key = lambda r, t: (r, round(t / tol))
     for q in Q:
         mapping = np.full(len(q.S), -1, dtype=np.int64)
         on_rim = np.zeros(len(q.S), dtype=bool)
         for v, (r, t) in q.rim_of.items():
-            key = rim_key(r, t)
+            key = (r, round(t / tol))
             if key not in at_rim:
                 near = [k for k in at_rim if k[0] == r and abs(k[1] - key[1]) <= 2]
                 if not near:
