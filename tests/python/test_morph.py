@@ -92,8 +92,8 @@ def test_the_positive_traces_the_source_positive_exactly_and_the_target_within_t
     if result["pairs"]:  # the morphing mesh has the paired handles: it is the frame at either end of its morph
         a, b = result["phases"]
         (VA, FA), (VB, FB) = morphs.frame_at(result, a), morphs.frame_at(result, b)
-        gap = result["metrics"]["pairing"]["target_gap"] + 1e-6
-        assert gap < 0.03  # where the positives' correspondence and the target's rims disagree between landmarks
+        gap = result["metrics"]["pairing"]["target_gap"] + 0.001  # sampled at half this test's density
+        assert gap < 0.01  # near the paired rims, where the target positions were moved onto the target's rims
     assert morphs.relative_hausdorff(positive["basis"], positive["faces"], VA, FA) < 1e-9
     assert morphs.relative_hausdorff(positive["key"], positive["faces"], VB, FB) < gap
 

@@ -39,7 +39,7 @@ def test_a_paired_handle_stays_open_through_the_morph(meshes):
     assert genus_per_frame(result) == [1] * 9
     m = result["metrics"]
     assert m["hausdorff_first"] <= 0.002 and m["hausdorff_last"] <= 0.005
-    assert 0.0 < m["pairing"]["target_gap"] < 0.03
+    assert 0.0 < m["pairing"]["target_gap"] < 0.01
     # the morphing mesh is one shell of genus 1 at every time, not only at the evaluated frames
     positive = morphs.piece_from_dict(result["pieces"][0])
     for u in (0.1, 0.37, 0.9):

@@ -48,7 +48,7 @@ ALIGNMENT_SAMPLES = 1500
 ALIGNMENT_ITERATIONS = 12
 RESOLUTION_MIN = 1e-5
 PAIR_MAX_GAP = 0.03  # paired handles whose morphing mesh ends further than this (of the diagonal) off the target
-# near the rims are not paired (see paired_handles: where the two correspondences disagree between landmarks)
+# near the rims are not paired (paired_handles.onto_target_rims: what is left where the rims' images stray)
 
 
 @dataclass
@@ -293,14 +293,14 @@ def paired_correspondence(decomposed, alignment, rows, resolution, request, targ
             frames = [paired_handles.surface_frame(*r["removal"]["positive"]) for r in (rs, rt)]
             landmarks = paired_handles.pair_landmarks(pairs, maps, turn, frames)
             taken = [set(rows[:, 0].tolist()), set(rows[:, 1].tolist())]
-            extra = [(a, b) for positive_rows, _ in landmarks for a, b in positive_rows.tolist()
+            extra = [(a, b) for positive_rows, _, _ in landmarks for a, b in positive_rows.tolist()
                      if a not in taken[0] and b not in taken[1]]
             both = np.concatenate([rows, np.array(extra, dtype=np.int32).reshape(-1, 2)]).astype(np.int32)
             corr = module().morph_correspondence(*maps[0]["map"], *maps[1]["map"], alignment["rotation"],
                                                  resolution, -1, both)
             if not corr["bijective"]:
                 raise ValueError("the common mesh with the handles' landmarks is not a bijection of the sphere")
-            mesh = paired_handles.sewn_positive(corr, maps, landmarks, resolution)
+            mesh = paired_handles.sewn_positive(corr, maps, pairs, landmarks, resolution)
             shape = frame_topology(mesh[1], mesh[0])
             if not (shape["closed"] and shape["manifold"] and shape["shells"] == 1 and
                     shape["genus"] == len(pairs)):

@@ -20,8 +20,9 @@ with each pair's strip (from the parts' common mesh) sewn in along the rims. A r
 edges in both common meshes, split at different points; each mesh gets the other's points, so that both have the
 same chain, and the chain's target positions are the positives' (the strip's rim follows the positive's morph).
 Every common triangle lies in one source triangle, so the sewn mesh's source positions are the source surface
-exactly; its target positions trace the target's positive and strips within the resolution, except where the
-positive's correspondence and the target's rims disagree between landmarks. bpy-free.
+exactly; its target positions trace the target's positive and strips within the resolution, except near the rims:
+the correspondences meet the target's rims only at the landmarks, and between them the rim's image strays onto the
+target's caps or off them, which onto_target_rims corrects. bpy-free.
 """
 
 import numpy as np
@@ -311,7 +312,8 @@ def sew(positive, strips, rims, tolerance):
     ``rims`` (closed polylines of source positions, in the source caps' orientation). Returns (F, S, T, origin):
     the rim points are the same vertices in both, at their exact place on the source rim, with the positive's
     target positions; each strip oriented to match the positive; ``origin`` per vertex its vertex in ``positive``
-    (-1: a strip's, or added by a split). Raises ValueError where the pieces do not fit."""
+    (-1: a strip's, or added by a split). Also (rim, tau) per vertex: the rim it is on (-1: none) and where
+    (rim_parameters). Raises ValueError where the pieces do not fit."""
     P = Sewing(*positive, rims, tolerance)
     n = len(positive[1])
     Q = [Sewing(*strip, rims, tolerance) for strip in strips]
@@ -367,7 +369,11 @@ def sew(positive, strips, rims, tolerance):
             S[index[v]] = chain_point(rims[r], np.array([t]))[0]
     origin = np.full(len(S), -1, dtype=np.int64)
     origin[:len(used)] = np.where(used < n, used, -1)
-    return np.ascontiguousarray(np.concatenate(faces), dtype=np.int32), S, T, origin
+    rim, tau = np.full(len(S), -1, dtype=np.int64), np.zeros(len(S))
+    for v, (r, t) in P.rim_of.items():
+        if index[v] >= 0:
+            rim[index[v]], tau[index[v]] = r, t
+    return np.ascontiguousarray(np.concatenate(faces), dtype=np.int32), S, T, origin, (rim, tau)
 
 
 def mapped_rows(piece):
@@ -493,13 +499,13 @@ def side_maps(pairs, pieces, side, mapped_surface):
 
 
 def pair_landmarks(pairs, maps, turn, frames):
-    """Per pair, its landmarks as (k,2) rows of the two positives' maps and of the two parts' maps: both caps'
-    centres and rim points (rim_pairs)."""
+    """Per pair, its landmarks as (k,2) rows of the two positives' maps and of the two parts' maps (both caps'
+    centres and rim points, rim_pairs), and per cap the rim points' positions (i, j) in the two rim chains."""
     (cs, ss), (ct, st) = frames
     out = []
     for h, pair in enumerate(pairs):
         a, b = maps[0]["parts"][h], maps[1]["parts"][h]
-        positive_rows, part_rows = [], []
+        positive_rows, part_rows, matches = [], [], []
         for c in range(2):
             d = 1 - c if pair["swapped"] else c
             if a["centres"][c] is not None and b["centres"][d] is not None:
@@ -508,10 +514,11 @@ def pair_landmarks(pairs, maps, turn, frames):
             ra, rb = a["positive_rims"][c], b["positive_rims"][d]
             xs = ((maps[0]["map"][0][ra] - cs) / ss) @ turn.T
             xt = (maps[1]["map"][0][rb] - ct) / st
-            for i, j in rim_pairs(np.arange(len(ra)), np.arange(len(rb)), xs, xt):
+            matches.append(rim_pairs(np.arange(len(ra)), np.arange(len(rb)), xs, xt))
+            for i, j in matches[-1]:
                 positive_rows.append((ra[i], rb[j]))
                 part_rows.append((a["rims"][c][i], b["rims"][d][j]))
-        out.append((np.array(positive_rows, dtype=np.int32), np.array(part_rows, dtype=np.int32)))
+        out.append((np.array(positive_rows, dtype=np.int32), np.array(part_rows, dtype=np.int32), matches))
     return out
 
 
@@ -534,14 +541,78 @@ def strip_of(h, maps, rows, resolution):
     return F[keep], np.asarray(common["source"]).reshape(-1, 3), np.asarray(common["target"]).reshape(-1, 3)
 
 
-def sewn_positive(correspondence, maps, landmarks, resolution):
-    """The morphing mesh with the pairs' handles (module notes): (F, S, T, origin) (sew)."""
+def sewn_positive(correspondence, maps, pairs, landmarks, resolution):
+    """The morphing mesh with the pairs' handles (module notes): (F, S, T, origin) (sew), its target rims moved
+    onto the target's (onto_target_rims)."""
     V = maps[0]["map"][0]
     rims = [V[r] for part in maps[0]["parts"] for r in part["positive_rims"]]
-    strips = [strip_of(h, maps, part_rows, resolution) for h, (_, part_rows) in enumerate(landmarks)]
+    strips = [strip_of(h, maps, part_rows, resolution) for h, (_, part_rows, _) in enumerate(landmarks)]
     F = np.asarray(correspondence["faces"]).reshape(-1, 3)
     keep = maps[0]["labels"][np.asarray(correspondence["source_face"])] < 0
     S = np.asarray(correspondence["source"]).reshape(-1, 3)
     T = np.asarray(correspondence["target"]).reshape(-1, 3)
     diag = float(np.linalg.norm(S.max(axis=0) - S.min(axis=0)))
-    return sew((F[keep], S, T), strips, rims, 1e-7 * diag)
+    F, S, T, origin, at_rim = sew((F[keep], S, T), strips, rims, 1e-7 * diag)
+    return F, S, onto_target_rims(T, at_rim, maps, pairs, landmarks), origin
+
+
+def on_triangles(X, triangles, tolerance):
+    """Which points of X lie on one of the triangles (m,3,3), within ``tolerance``."""
+    out = np.zeros(len(X), dtype=bool)
+    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
+    u, v = b - a, c - a
+    n = np.cross(u, v)
+    nn = np.einsum("ij,ij->i", n, n)
+    for start in range(0, len(X), 256):
+        w = X[start:start + 256, None] - a[None]
+        height = np.einsum("pij,ij->pi", w, n) / np.sqrt(np.maximum(nn, 1e-300))
+        beta = np.einsum("pij,ij->pi", np.cross(w, v[None]), n) / np.maximum(nn, 1e-300)
+        gamma = np.einsum("pij,ij->pi", np.cross(u[None], w), n) / np.maximum(nn, 1e-300)
+        inside = (beta >= -1e-9) & (gamma >= -1e-9) & (beta + gamma <= 1 + 1e-9) & (np.abs(height) <= tolerance)
+        out[start:start + 256] = inside.any(axis=1)
+    return out
+
+
+def closed_point(P, fractions, f):
+    """Points of the closed polyline P (its vertices at arc ``fractions``) at arc fractions f."""
+    knots = np.concatenate([fractions, [1.0]])
+    closed = np.concatenate([P, P[:1]])
+    return np.stack([np.interp(f % 1.0, knots, closed[:, k]) for k in range(3)], axis=1)
+
+
+def onto_target_rims(T, at_rim, maps, pairs, landmarks):
+    """The morphing mesh's target positions with each paired rim on the target's rim and nothing on the target's
+    caps. The positives' correspondence meets the rims only at their landmarks; between them the source rim's image
+    strays onto the target's caps or off them. So each rim point goes where its arc fraction falls on the target
+    rim (piecewise linear between the landmarks' fractions), and a vertex whose target lies on a target cap goes to
+    the nearest point of that cap's rim. Both change the target shape only, and only there."""
+    rim, tau = at_rim
+    VA, VB = maps[0]["map"][0], maps[1]["map"][0]
+    T = T.copy()
+    diag = float(np.linalg.norm(np.ptp(VB, axis=0)))
+    for h, pair in enumerate(pairs):
+        for c in range(2):
+            d = 1 - c if pair["swapped"] else c
+            ra, rb = maps[0]["parts"][h]["positive_rims"][c], maps[1]["parts"][h]["positive_rims"][d]
+            fs, ft = arc_fractions(VA[ra]), arc_fractions(VB[rb])
+            matches = sorted((fs[i], ft[j]) for i, j in landmarks[h][2][c])
+            if len(matches) < 3:
+                continue
+            x = np.array([m[0] for m in matches])
+            y = np.unwrap(np.array([m[1] for m in matches]) * 2.0 * np.pi) / (2.0 * np.pi)
+            xs, ys = np.concatenate([x - 1.0, x, x + 1.0]), np.concatenate([y - 1.0, y, y + 1.0])
+            mine = np.flatnonzero(rim == 2 * h + c)
+            k = np.floor(tau[mine]).astype(np.int64) % len(ra)
+            ahead = np.where(k + 1 < len(ra), fs[(k + 1) % len(ra)], 1.0)
+            source_fraction = fs[k] + (tau[mine] - np.floor(tau[mine])) * (ahead - fs[k])
+            T[mine] = closed_point(VB[rb], ft, np.interp(source_fraction, xs, ys))
+            cap = maps[1]["map"][1][maps[1]["labels"] == 2 * h + d]
+            corners = VB[cap]
+            lo, hi = corners.reshape(-1, 3).min(axis=0), corners.reshape(-1, 3).max(axis=0)
+            near = np.flatnonzero(np.all((T >= lo - 1e-9 * diag) & (T <= hi + 1e-9 * diag), axis=1) & (rim < 0))
+            on_cap = near[on_triangles(T[near], corners, 1e-9 * diag)]
+            if len(on_cap):
+                where, _ = rim_parameters(VB[rb], T[on_cap])
+                T[on_cap] = chain_point(VB[rb], where)
+    return T
+
