@@ -172,3 +172,18 @@ def test_a_morph_into_a_moved_scaled_copy_keeps_every_handle(meshes, name, genus
     assert genus_per_frame(result) == [genus] * 5
     assert result["metrics"]["pairing"]["target_gap"] < 1e-9
     check_frames(result)
+
+
+def test_a_target_handle_left_unpaired_opens_after_the_paired_one_has_morphed(meshes):
+    # bob_small's one handle pairs with one of eight's; eight's other handle opens at the end. The morphing mesh ends
+    # as eight with only the paired handle open, which is what its distance is measured from
+    result = genusmap.morph(read(meshes, "bob_small.ply"), read(meshes, "eight.off"), frames=9)
+    assert len(result["pairs"]) == 1 and result["phases"] == (0.0, 0.75)
+    assert genus_per_frame(result) == [1] * 7 + [2, 2]
+    assert result["metrics"]["pairing"]["target_gap"] < morphs.PAIR_MAX_GAP
+    check_frames(result)
+    a, b = result["phases"]
+    positive = result["pieces"][0]
+    VB, FB = morphs.frame_at(result, b)  # the target positive with the held part only
+    gap = morphs.relative_hausdorff(positive["key"], positive["faces"], VB, FB)
+    assert gap < result["metrics"]["pairing"]["target_gap"] + 0.002

@@ -146,9 +146,29 @@ def part_pieces(removal, side, a, b, label, paired=()):
             ramp, present = (b, 1.0, 1.0, 0.0), (b, 1.0)
         pieces.append(MorphPiece(f"{label} part {index + 1}", kind, side, PF, PV, closed, "Closed", ramp, present,
                                  waist, pushed, f"{label} positive"))
-    if removal["overlapping"]:  # parts over earlier parts' caps: undone in reverse order, as the decomposition does
-        return pieces[::-1]
-    return [p for p in pieces if p.role == "union"] + [p for p in pieces if p.role != "union"]
+    return [pieces[k] for k in boolean_order(removal)]
+
+
+def boolean_order(removal):
+    """The decomposition's parts in the order of their Booleans: unions, then differences; parts over earlier parts'
+    caps are undone in reverse order, as the decomposition does."""
+    count = len(removal["negatives"])
+    if removal["overlapping"]:
+        return list(range(count))[::-1]
+    kinds = list(removal["kinds"])
+    return [k for k in range(count) if kinds[k] == "union"] + [k for k in range(count) if kinds[k] != "union"]
+
+
+def held_open(removal, held):
+    """The decomposition's positive with only the ``held`` parts (indices) combined with it: what the morphing mesh
+    with paired handles ends as, where the side's other handles are closed."""
+    OV, OF = removal["positive"]
+    steps = [(np.ascontiguousarray(removal["negatives"][k][0]), np.ascontiguousarray(removal["negatives"][k][1]),
+              removal["kinds"][k] == "union") for k in boolean_order(removal) if k in held]
+    out = module().solid_combination(np.ascontiguousarray(OV), np.ascontiguousarray(OF), steps)
+    if not out["ok"]:
+        raise ValueError(f"the target with only its paired handles cannot be built: {out['error']}")
+    return np.asarray(out["V"]).reshape(-1, 3), np.asarray(out["F"], dtype=np.int32).reshape(-1, 3)
 
 
 def mapped_surface(piece):
@@ -276,12 +296,13 @@ def hole_pairs(request, decomposed, source, target):
     return list(zip(out[0], out[1]))
 
 
-def paired_correspondence(decomposed, alignment, rows, resolution, request, target):
+def paired_correspondence(decomposed, alignment, rows, resolution, request):
     """The positives' common mesh and the morphing mesh with the requested handles paired: (correspondence,
     (F, S, T, origin), pairs, note, gap). Pairing that cannot be built (a rim that does not fit, a sewn mesh that is
     not one closed manifold shell of one handle per pair) falls back to none, and so does an automatic pairing whose
     morphing mesh ends more than PAIR_MAX_GAP of the ``target``'s diagonal off it (pairs the caller named are kept
-    then), ``note`` saying why; ``gap``: that distance (None unpaired)."""
+    then), ``note`` saying why; ``gap``: that distance (None unpaired), from the target with only the paired
+    handles (held_open: the target's other handles are closed then)."""
     (rs, ps), (rt, pt) = decomposed
     turn = np.asarray(alignment["shape_turn"])
     pairs = [] if request == "none" else paired_handles.plan_pairs(decomposed, turn, request)
@@ -305,7 +326,8 @@ def paired_correspondence(decomposed, alignment, rows, resolution, request, targ
             if not (shape["closed"] and shape["manifold"] and shape["shells"] == 1 and
                     shape["genus"] == len(pairs)):
                 raise ValueError(f"the sewn mesh is not one closed manifold shell of genus {len(pairs)} ({shape})")
-            gap = relative_hausdorff(mesh[2], mesh[0], *target, samples=100)
+            end = held_open(rt["removal"], {p["target"] for p in pairs})
+            gap = relative_hausdorff(mesh[2], mesh[0], *end, samples=100)
             if gap > PAIR_MAX_GAP:
                 why = (f"the morphing mesh would end {100 * gap:.1f}% of the diagonal off the target near the paired "
                        f"rims (more than {100 * PAIR_MAX_GAP:.0f}%)")
@@ -388,7 +410,8 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     over the target's diagonal), ``max_error``, and the warp's ``steps``, ``largest_move`` (radians) and
     ``worst_inverse`` (its inverse's error at the landmarks)); ``pairs`` (per pair ``source``, ``target``, ``cost``)
     and ``pairing`` (``mode``, ``note``: why nothing was paired where it could have been, and with pairs
-    ``target_gap``: the morphing mesh's target shape from the target, over its diagonal); ``timings``.
+    ``target_gap``: the morphing mesh's target shape from the target with only its paired handles open, over its
+    diagonal); ``timings``.
     ``progress(fraction, stage)`` may return False to cancel (``Cancelled``). Raises ValueError for bad arrays, open
     or non-orientable meshes, more than one shell or landmarks that cannot be met; RuntimeError when a
     decomposition or a frame's Booleans fail.
@@ -428,8 +451,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     rows = landmark_rows(landmarks, decomposed, (len(VS), len(VT)))
     alignment = module().sphere_alignment(*A, *B, ALIGNMENT_SAMPLES, ALIGNMENT_ITERATIONS)
     request = "none" if path == "sphere" else requested
-    corr, mesh, paired, pairing_note, gap = paired_correspondence(decomposed, alignment, rows, resolution, request,
-                                                                   (VT, FT))
+    corr, mesh, paired, pairing_note, gap = paired_correspondence(decomposed, alignment, rows, resolution, request)
     if path == "sphere" and requested != "none" and rs["removal"]["negatives"] and rt["removal"]["negatives"]:
         pairing_note = "the sphere path passes through a ball, which has no handles: every handle closes and opens"
     timings["correspondence"] = time.perf_counter() - clock
