@@ -187,3 +187,13 @@ def test_a_target_handle_left_unpaired_opens_after_the_paired_one_has_morphed(me
     VB, FB = morphs.frame_at(result, b)  # the target positive with the held part only
     gap = morphs.relative_hausdorff(positive["key"], positive["faces"], VB, FB)
     assert gap < result["metrics"]["pairing"]["target_gap"] + 0.002
+
+
+def test_a_pairing_step_that_fails_leaves_an_unpaired_morph(meshes, monkeypatch):
+    def refuse(*args, **kwargs):
+        raise RuntimeError("common_mesh: the common triangulation has 3 folded triangles")
+
+    monkeypatch.setattr(paired_handles, "sewn_positive", refuse)
+    result = genusmap.morph(read(meshes, "rocker-arm.obj"), read(meshes, "bob_small.ply"), frames=5)
+    assert result["pairs"] == [] and "folded triangles" in result["metrics"]["pairing"]["note"]
+    assert genus_per_frame(result) == [1, 0, 0, 0, 1]

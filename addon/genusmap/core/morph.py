@@ -298,8 +298,9 @@ def hole_pairs(request, decomposed, source, target):
 
 def paired_correspondence(decomposed, alignment, rows, resolution, request):
     """The positives' common mesh and the morphing mesh with the requested handles paired: (correspondence,
-    (F, S, T, origin), pairs, note, gap). Pairing that cannot be built (a rim that does not fit, a sewn mesh that is
-    not one closed manifold shell of one handle per pair) falls back to none, and so does an automatic pairing whose
+    (F, S, T, origin), pairs, note, gap). Pairing that cannot be built (a rim that does not fit, landmarks the warp
+    or the common mesh refuse, a sewn mesh that is not one closed manifold shell of one handle per pair) falls back
+    to none, and so does an automatic pairing whose
     morphing mesh ends more than PAIR_MAX_GAP of the ``target``'s diagonal off it (pairs the caller named are kept
     then), ``note`` saying why; ``gap``: that distance (None unpaired), from the target with only the paired
     handles (held_open: the target's other handles are closed then)."""
@@ -335,7 +336,7 @@ def paired_correspondence(decomposed, alignment, rows, resolution, request):
                     raise ValueError(why)
                 note = f"paired as asked, but {why}; the last frame is the target itself"
             return corr, mesh, pairs, note, gap
-        except ValueError as error:
+        except (ValueError, RuntimeError) as error:  # the native steps' refusals: a failed pairing is no failed morph
             note = f"the handles were not paired: {error}"
             pairs = []
     A, B = mapped_surface(ps[0]), mapped_surface(pt[0])
