@@ -27,6 +27,73 @@ TriangleSurface surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Re
   return {V, F};
 }
 
+py::dict alignment_dict(const SphereAlignment& alignment) {
+  py::dict out;
+  out["rotation"] = Eigen::Matrix3d(alignment.rotation);
+  out["shape_turn"] = Eigen::Matrix3d(alignment.shape_turn);
+  out["residual"] = alignment.residual;
+  out["start"] = alignment.start;
+  return out;
+}
+
+std::vector<std::array<int, 2>> index_pairs(const Eigen::Ref<const RowMatrixX2i>& rows) {
+  std::vector<std::array<int, 2>> pairs;
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) pairs.push_back({rows(i, 0), rows(i, 1)});
+  return pairs;
+}
+
+py::dict common_mesh_dict(const CommonMesh& common, const LandmarkWarp& warp) {
+  py::dict out;
+  py::dict landmark_warp;
+  landmark_warp["steps"] = static_cast<int>(warp.warp.steps.size());
+  landmark_warp["largest_move"] = warp.largest_move;
+  landmark_warp["worst_inverse"] = warp.worst_inverse;
+  landmark_warp["turn"] = Eigen::Matrix3d(warp.warp.turn);
+  out["landmark_warp"] = landmark_warp;
+  out["faces"] = common.faces;
+  out["sphere"] = common.sphere;
+  out["source"] = common.source;
+  out["target"] = common.target;
+  out["source_vertex"] = common.source_vertex;
+  out["target_vertex"] = common.target_vertex;
+  out["source_face"] = common.source_face;
+  out["inserted"] = common.inserted;
+  out["merged"] = common.merged;
+  out["edge_splits"] = common.edge_splits;
+  out["skipped"] = common.skipped;
+  out["flips"] = common.flips;
+  out["refined"] = common.refined;
+  out["bijective"] = common.certificate.bijective();
+  out["min_det"] = common.certificate.min_det;
+  out["area_sum"] = common.certificate.area_sum;
+  return out;
+}
+
+std::vector<SolidStep> solid_steps(const py::list& steps) {
+  std::vector<SolidStep> ops;
+  for (const py::handle step : steps) {
+    const auto t = step.cast<py::tuple>();
+    if (t.size() != 3) throw std::invalid_argument("a solid step is (V, F, add)");
+    ops.push_back({surface(t[0].cast<RowMatrixX3d>(), t[1].cast<RowMatrixX3i>()), t[2].cast<bool>()});
+  }
+  return ops;
+}
+
+py::dict boolean_dict(const BooleanResult& r) {
+  py::dict out;
+  out["ok"] = r.ok;
+  out["error"] = r.error;
+  out["V"] = r.surface.positions;
+  out["F"] = r.surface.faces;
+  return out;
+}
+
+RowMatrixX2i pair_rows(const std::vector<std::array<int, 2>>& pairs) {
+  RowMatrixX2i out(static_cast<Eigen::Index>(pairs.size()), 2);
+  for (size_t k = 0; k < pairs.size(); ++k) out.row(static_cast<Eigen::Index>(k)) << pairs[k][0], pairs[k][1];
+  return out;
+}
+
 }  // namespace
 
 void bind_morph(py::module_& m) {
@@ -45,12 +112,7 @@ void bind_morph(py::module_& m) {
           py::gil_scoped_release release;
           alignment = align_spheres(a, b, options);
         }
-        py::dict out;
-        out["rotation"] = Eigen::Matrix3d(alignment.rotation);
-        out["shape_turn"] = Eigen::Matrix3d(alignment.shape_turn);
-        out["residual"] = alignment.residual;
-        out["start"] = alignment.start;
-        return out;
+        return alignment_dict(alignment);
       },
       py::arg("VA"), py::arg("FA"), py::arg("PA"), py::arg("VB"), py::arg("FB"), py::arg("PB"), py::arg("samples"),
       py::arg("iterations"),
@@ -65,8 +127,7 @@ void bind_morph(py::module_& m) {
          const Eigen::Matrix3d& rotation, double tolerance, int max_vertices,
          const Eigen::Ref<const RowMatrixX2i>& landmarks) {
         const MappedSurface a = mapped(VA, FA, PA), b = mapped(VB, FB, PB);
-        std::vector<std::array<int, 2>> pairs;
-        for (Eigen::Index i = 0; i < landmarks.rows(); ++i) pairs.push_back({landmarks(i, 0), landmarks(i, 1)});
+        const std::vector<std::array<int, 2>> pairs = index_pairs(landmarks);
         CommonMeshOptions resampling;
         resampling.tolerance = tolerance;
         resampling.max_vertices = max_vertices;
@@ -77,30 +138,7 @@ void bind_morph(py::module_& m) {
           if (!pairs.empty()) warp = warp_to_landmarks(a, b, rotation, pairs);
           common = common_mesh(a, b, rotation, resampling, warp.warp);
         }
-        py::dict out;
-        py::dict landmark_warp;
-        landmark_warp["steps"] = static_cast<int>(warp.warp.steps.size());
-        landmark_warp["largest_move"] = warp.largest_move;
-        landmark_warp["worst_inverse"] = warp.worst_inverse;
-        landmark_warp["turn"] = Eigen::Matrix3d(warp.warp.turn);
-        out["landmark_warp"] = landmark_warp;
-        out["faces"] = common.faces;
-        out["sphere"] = common.sphere;
-        out["source"] = common.source;
-        out["target"] = common.target;
-        out["source_vertex"] = common.source_vertex;
-        out["target_vertex"] = common.target_vertex;
-        out["source_face"] = common.source_face;
-        out["inserted"] = common.inserted;
-        out["merged"] = common.merged;
-        out["edge_splits"] = common.edge_splits;
-        out["skipped"] = common.skipped;
-        out["flips"] = common.flips;
-        out["refined"] = common.refined;
-        out["bijective"] = common.certificate.bijective();
-        out["min_det"] = common.certificate.min_det;
-        out["area_sum"] = common.certificate.area_sum;
-        return out;
+        return common_mesh_dict(common, warp);
       },
       py::arg("VA"), py::arg("FA"), py::arg("PA"), py::arg("VB"), py::arg("FB"), py::arg("PB"), py::arg("rotation"),
       py::arg("tolerance"), py::arg("max_vertices"), py::arg("landmarks"),
@@ -112,23 +150,13 @@ void bind_morph(py::module_& m) {
       "solid_combination",
       [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F, const py::list& steps) {
         const TriangleSurface positive = surface(V, F);
-        std::vector<SolidStep> ops;
-        for (const py::handle step : steps) {
-          const auto t = step.cast<py::tuple>();
-          if (t.size() != 3) throw std::invalid_argument("a solid step is (V, F, add)");
-          ops.push_back({surface(t[0].cast<RowMatrixX3d>(), t[1].cast<RowMatrixX3i>()), t[2].cast<bool>()});
-        }
+        const std::vector<SolidStep> ops = solid_steps(steps);
         BooleanResult r;
         {
           py::gil_scoped_release release;
           r = solid_combination(positive, ops);
         }
-        py::dict out;
-        out["ok"] = r.ok;
-        out["error"] = r.error;
-        out["V"] = r.surface.positions;
-        out["F"] = r.surface.faces;
-        return out;
+        return boolean_dict(r);
       },
       py::arg("V"), py::arg("F"), py::arg("steps"),
       "solid_combination(V, F, steps) -> dict(ok, error, V, F): the closed solid (V, F) with each step (V, F, add) "
@@ -149,12 +177,7 @@ void bind_morph(py::module_& m) {
 
   m.def(
       "pair_by_cost",
-      [](const Eigen::MatrixXd& cost, double max_cost) {
-        std::vector<std::array<int, 2>> pairs = pair_by_cost(cost, max_cost);
-        RowMatrixX2i out(static_cast<Eigen::Index>(pairs.size()), 2);
-        for (size_t k = 0; k < pairs.size(); ++k) out.row(static_cast<Eigen::Index>(k)) << pairs[k][0], pairs[k][1];
-        return out;
-      },
+      [](const Eigen::MatrixXd& cost, double max_cost) { return pair_rows(pair_by_cost(cost, max_cost)); },
       py::arg("cost"), py::arg("max_cost"),
       "pair_by_cost(cost, max_cost) -> (k,2) int32 (row, column): each row and column in at most one pair, pairs "
       "cheaper than max_cost only, as many as it allows and the cheapest of those (maximum weighted matching)");

@@ -91,9 +91,10 @@ def test_pairs_can_be_given_by_vertices_or_switched_off(meshes):
     t = int(np.argmin(np.linalg.norm(bob[0] - bob_part.mean(axis=0), axis=1)))
     given = genusmap.morph(eight, bob, frames=5, pairs=[[s, t]])
     assert given["pairs"] == [(other, 0)] and given["metrics"]["pairing"]["mode"] == "given"
-    # the two shapes' correspondence carries that handle far from bob's: kept as asked, and the note says so
-    if given["metrics"]["pairing"]["target_gap"] > morphs.PAIR_MAX_GAP:
-        assert "paired as asked" in given["metrics"]["pairing"]["note"]
+    # kept as asked; the note (a warning) says so exactly when it ends further off the target than pairing allows
+    pairing = given["metrics"]["pairing"]
+    assert ("paired as asked" in pairing["note"]) == (pairing["target_gap"] > morphs.PAIR_MAX_GAP)
+    assert pairing["warning"] == bool(pairing["note"])
     check_frames(given)
     assert genus_per_frame(given)[2:] == [1, 1, 1]
     none = genusmap.morph(eight, bob, frames=5, pairs="none")

@@ -681,10 +681,9 @@ def report_lines(plan):
         lines.append(("INFO", f"{plan.name}: {plural(len(plan.landmarks), 'landmark')} matched" +
                       (f" ({names})" if names else "")))
     lines += list(plan.notes)
-    note = plan.result["metrics"].get("pairing", {}).get("note", "")
-    if note:
-        lines.append(("WARNING" if "not paired" in note or "off the target" in note else "INFO",
-                      f"{plan.name}: {note}"))
+    pairing = plan.result["metrics"].get("pairing", {})
+    if pairing.get("note"):
+        lines.append(("WARNING" if pairing["warning"] else "INFO", f"{plan.name}: {pairing['note']}"))
     if plan.sequence:
         lines.append(("INFO", f"{plan.name}: wrote {plural(len(numbers), 'frame')} to {plan.sequence}"))
     if plan.gltf:

@@ -410,7 +410,8 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     refinements and certificate; ``landmarks``: ``count``, per landmark the morphing mesh's ``vertices`` and ``errors`` (its end position from the target's landmark vertex
     over the target's diagonal), ``max_error``, and the warp's ``steps``, ``largest_move`` (radians) and
     ``worst_inverse`` (its inverse's error at the landmarks)); ``pairs`` (per pair ``source``, ``target``, ``cost``)
-    and ``pairing`` (``mode``, ``note``: why nothing was paired where it could have been, and with pairs
+    and ``pairing`` (``mode``, ``note``: why nothing was paired where it could have been, ``warning``: whether the
+    note reports a pairing undone or kept off the target (not the sphere path's), and with pairs
     ``target_gap``: the morphing mesh's target shape from the target with only its paired handles open, over its
     diagonal); ``timings``.
     ``progress(fraction, stage)`` may return False to cancel (``Cancelled``). Raises ValueError for bad arrays, open
@@ -487,7 +488,8 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     metrics["correspondence"].update({key: alignment[key] for key in ("residual", "start")})
     metrics["correspondence"]["vertices"] = len(pieces[0].basis)
     metrics["pairs"] = [{"source": p["source"], "target": p["target"], "cost": p["cost"]} for p in paired]
-    metrics["pairing"] = {"mode": requested if isinstance(requested, str) else "given", "note": pairing_note}
+    metrics["pairing"] = {"mode": requested if isinstance(requested, str) else "given", "note": pairing_note,
+                          "warning": bool(pairing_note) and path != "sphere"}
     if paired:
         metrics["pairing"]["target_gap"] = gap
     diag = float(np.linalg.norm(VT.max(axis=0) - VT.min(axis=0)))

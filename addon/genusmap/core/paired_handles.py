@@ -38,10 +38,12 @@ RIM_SAMPLES = 64  # arc-length samples per rim for finding the offset at which t
 ON_CHAIN = 1e-9  # a point this close (as a fraction of a rim edge) to an edge's end is that end
 
 
-def half_edge_keys(F):
-    """Every oriented edge (a, b) of the faces as one integer key, and the keys of their reverses."""
+def half_edge_keys(F, n=None):
+    """Every oriented edge (a, b) of the faces as one integer key a n + b (n: more than any vertex, by default the
+    faces' own count), the keys of their reverses, and n."""
     F = np.asarray(F, dtype=np.int64)
-    n = int(F.max()) + 1 if F.size else 1
+    if n is None:
+        n = int(F.max()) + 1 if F.size else 1
     a, b = F.ravel(), F[:, [1, 2, 0]].ravel()
     return a * n + b, b * n + a, n
 
@@ -150,33 +152,36 @@ def arc_fractions(P):
     return np.concatenate([[0.0], np.cumsum(lengths)[:-1]]) / max(total, 1e-300)
 
 
-def resampled(P, n):
-    """n points evenly spaced by arc length along the closed polyline P."""
-    f = arc_fractions(P)
+def closed_point(P, fractions, f):
+    """Points of the closed polyline P (its vertices at arc ``fractions``) at arc fractions f."""
+    knots = np.concatenate([fractions, [1.0]])
     closed = np.concatenate([P, P[:1]])
-    knots = np.concatenate([f, [1.0]])
-    t = np.arange(n) / n
-    return np.stack([np.interp(t, knots, closed[:, k]) for k in range(3)], axis=1)
+    return np.stack([np.interp(np.asarray(f) % 1.0, knots, closed[:, k]) for k in range(3)], axis=1)
 
 
-def rim_pairs(source_rim, target_rim, source_points, target_points):
-    """[(source vertex, target vertex)] on two corresponding rims (loops in the same orientation; points in the
-    aligned frames): RIM_LANDMARKS source vertices evenly spread by arc length, each with the target vertex nearest
-    (by arc length) to where it falls at the best cyclic offset; no vertex twice."""
-    a, b = resampled(source_points, RIM_SAMPLES), resampled(target_points, RIM_SAMPLES)
+def nearest_fraction(fractions, f):
+    """The index of the arc fraction nearest f, around the loop."""
+    return int(np.argmin(np.abs((fractions - f + 0.5) % 1.0 - 0.5)))
+
+
+def rim_pairs(source_points, target_points):
+    """[(i, j)] on two corresponding rims (loops in the same orientation; points in the aligned frames):
+    RIM_LANDMARKS source vertices i evenly spread by arc length, each with the target vertex j nearest (by arc
+    length) to where it falls at the best cyclic offset; no vertex twice."""
+    fs, ft = arc_fractions(source_points), arc_fractions(target_points)
+    samples = np.arange(RIM_SAMPLES) / RIM_SAMPLES
+    a, b = closed_point(source_points, fs, samples), closed_point(target_points, ft, samples)
     gaps = [np.sum((a - np.roll(b, -k, axis=0)) ** 2) for k in range(RIM_SAMPLES)]
     offset = int(np.argmin(gaps)) / RIM_SAMPLES
-    fs, ft = arc_fractions(source_points), arc_fractions(target_points)
-    count = min(RIM_LANDMARKS, len(source_rim), len(target_rim))
+    count = min(RIM_LANDMARKS, len(source_points), len(target_points))
     out, used_s, used_t = [], set(), set()
     for k in range(count):
-        i = int(np.argmin(np.abs((fs - k / count + 0.5) % 1.0 - 0.5)))
-        want = (fs[i] + offset) % 1.0
-        j = int(np.argmin(np.abs((ft - want + 0.5) % 1.0 - 0.5)))
+        i = nearest_fraction(fs, k / count)
+        j = nearest_fraction(ft, fs[i] + offset)
         if i not in used_s and j not in used_t:
             used_s.add(i)
             used_t.add(j)
-            out.append((int(source_rim[i]), int(target_rim[j])))
+            out.append((i, j))
     return out
 
 
@@ -340,6 +345,8 @@ def sew(positive, strips, rims, tolerance):
         if index[v] >= 0:
             at_rim[(r, round(t / tol))] = index[v]
     count = len(used)
+    bound = len(used) + sum(len(q.S) for q in Q)  # more than any vertex of the sewn mesh
+    positive_edges = half_edge_keys(faces[0], bound)[0]
     for q in Q:
         mapping = np.full(len(q.S), -1, dtype=np.int64)
         on_rim = np.zeros(len(q.S), dtype=bool)
@@ -358,9 +365,7 @@ def sew(positive, strips, rims, tolerance):
         S.append(q.S[free])
         T.append(q.T[free])
         F = mapping[q.F]
-        n_all = count + 1
-        mine = faces[0][:, 0:3].ravel() * n_all + faces[0][:, [1, 2, 0]].ravel()
-        if np.isin(F.ravel() * n_all + F[:, [1, 2, 0]].ravel(), mine).any():  # runs along the positive's rims
+        if np.isin(half_edge_keys(F, bound)[0], positive_edges).any():  # runs along the positive's rims
             F = F[:, ::-1]
         faces.append(F)
     S, T = np.concatenate(S), np.concatenate(T)
@@ -388,16 +393,25 @@ def mapped_rows(piece):
     return rows
 
 
-def on_piece(vertices, piece):
-    """Rows in ``piece``'s sphere map of points that are vertices of the piece (by exact position)."""
-    index = {tuple(p): i for i, p in enumerate(piece.vertices.tolist())}
+def vertex_rows(piece):
+    """Position -> row in ``piece``'s sphere map, for every vertex of the piece (a part's caps are told on its
+    positive by exact position)."""
     rows = mapped_rows(piece)
-    return np.array([rows[index[tuple(p)]] for p in vertices.tolist()], dtype=np.int64)
+    return {tuple(p): int(rows[i]) for i, p in enumerate(piece.vertices.tolist())}
 
 
-def face_labels(mapped_faces, faces, label, labels):
-    """Set ``labels`` of the rows of ``mapped_faces`` that are ``faces`` (corners as rows of the same map)."""
-    lookup = {tuple(sorted(f)): k for k, f in enumerate(np.asarray(mapped_faces).tolist())}
+def rows_at(index, points):
+    """The rows (vertex_rows) of points that are vertices."""
+    return np.array([index[tuple(p)] for p in points.tolist()], dtype=np.int64)
+
+
+def face_lookup(mapped_faces):
+    """Sorted corners -> row, for every face of a sphere map."""
+    return {tuple(sorted(f)): k for k, f in enumerate(np.asarray(mapped_faces).tolist())}
+
+
+def face_labels(lookup, faces, label, labels):
+    """Set ``labels`` of the faces (face_lookup) that are ``faces`` (corners as rows of the same map)."""
     for f in faces.tolist():
         k = lookup.get(tuple(sorted(f)), -1)
         if k < 0:
@@ -472,6 +486,7 @@ def side_maps(pairs, pieces, side, mapped_surface):
     key = "source" if side == 0 else "target"
     positive = mapped_surface(pieces[0])
     labels = np.full(len(positive[1]), -1, dtype=np.int64)
+    on_positive_map, positive_faces = vertex_rows(pieces[0]), face_lookup(positive[1])
     chains, parts = [], []
     for h, pair in enumerate(pairs):
         handle, piece = pair[f"{key}_handle"], pieces[1 + pair[key]]
@@ -479,16 +494,17 @@ def side_maps(pairs, pieces, side, mapped_surface):
         part_labels = np.full(len(part[1]), -1, dtype=np.int64)
         rows = mapped_rows(piece)
         part_chains, centres = [], []
+        part_faces = face_lookup(part[1])
         for c, cap in enumerate(handle["caps"]):
             corners = handle["faces"][cap["faces"]]
-            face_labels(positive[1], on_piece(handle["vertices"][corners.ravel()], pieces[0]).reshape(-1, 3),
+            face_labels(positive_faces, rows_at(on_positive_map, handle["vertices"][corners.ravel()]).reshape(-1, 3),
                         2 * h + c, labels)
-            face_labels(part[1], rows[corners], 2 * h + c, part_labels)
-            chains.append(on_piece(handle["vertices"][cap["rim"]], pieces[0]))
+            face_labels(part_faces, rows[corners], 2 * h + c, part_labels)
+            chains.append(rows_at(on_positive_map, handle["vertices"][cap["rim"]]))
             part_chains.append(rows[cap["rim"]])
             centre = cap["centre"]
-            centres.append((on_piece(handle["vertices"][[centre]], pieces[0])[0], rows[centre]) if centre >= 0
-                           else None)
+            centres.append((rows_at(on_positive_map, handle["vertices"][[centre]])[0], rows[centre])
+                           if centre >= 0 else None)
         part, part_labels, part_chains = split_rims(part, part_labels, part_chains,
                                                     [rim_pieces(len(r)) for r in part_chains])
         parts.append({"map": part, "labels": part_labels, "rims": part_chains, "centres": centres})
@@ -514,7 +530,7 @@ def pair_landmarks(pairs, maps, turn, frames):
             ra, rb = a["positive_rims"][c], b["positive_rims"][d]
             xs = ((maps[0]["map"][0][ra] - cs) / ss) @ turn.T
             xt = (maps[1]["map"][0][rb] - ct) / st
-            matches.append(rim_pairs(np.arange(len(ra)), np.arange(len(rb)), xs, xt))
+            matches.append(rim_pairs(xs, xt))
             for i, j in matches[-1]:
                 positive_rows.append((ra[i], rb[j]))
                 part_rows.append((a["rims"][c][i], b["rims"][d][j]))
@@ -571,13 +587,6 @@ def on_triangles(X, triangles, tolerance):
         inside = (beta >= -1e-9) & (gamma >= -1e-9) & (beta + gamma <= 1 + 1e-9) & (np.abs(height) <= tolerance)
         out[start:start + 256] = inside.any(axis=1)
     return out
-
-
-def closed_point(P, fractions, f):
-    """Points of the closed polyline P (its vertices at arc ``fractions``) at arc fractions f."""
-    knots = np.concatenate([fractions, [1.0]])
-    closed = np.concatenate([P, P[:1]])
-    return np.stack([np.interp(f % 1.0, knots, closed[:, k]) for k in range(3)], axis=1)
 
 
 def onto_target_rims(T, at_rim, maps, pairs, landmarks):

@@ -146,14 +146,8 @@ def read_landmarks(args, source, target, groups, names):
     else those of the two .blend inputs' gm_feature_<name> vertex groups, else none (``pairs`` None). CommandError
     for a file that cannot be read or names a vertex the inputs do not have."""
     if args.landmarks is not None:
-        try:
-            with open(args.landmarks, encoding="utf-8") as stream:
-                pairs = landmark_groups.parse_landmark_pairs(json.load(stream), args.landmarks)
-            pairs = morphing.landmark_pairs(pairs, len(source[0]), len(target[0]))
-        except OSError as error:
-            raise CommandError(f"{args.landmarks}: cannot read it: {error.strerror or error}") from error
-        except ValueError as error:  # json.JSONDecodeError is a ValueError too
-            raise CommandError(inputs.prefixed(args.landmarks, error)) from error
+        pairs = read_vertex_pairs(args.landmarks,
+                                  lambda pairs: morphing.landmark_pairs(pairs, len(source[0]), len(target[0])))
         return (pairs if len(pairs) else None), [f"{s}-{t}" for s, t in pairs.tolist()], []
     if groups[0] is None or groups[1] is None:
         return None, None, []
@@ -161,18 +155,24 @@ def read_landmarks(args, source, target, groups, names):
     return (pairs if len(pairs) else None), found, warnings
 
 
-def read_hole_pairs(args, source, target, groups, names):
+def read_vertex_pairs(path, check=lambda pairs: pairs):
+    """The (k,2) [source vertex, target vertex] pairs of a JSON file, passed through ``check``; CommandError naming
+    the file when it cannot be read or its pairs are refused."""
+    try:
+        with open(path, encoding="utf-8") as stream:
+            return check(landmark_groups.parse_landmark_pairs(json.load(stream), path))
+    except OSError as error:
+        raise CommandError(f"{path}: cannot read it: {error.strerror or error}") from error
+    except ValueError as error:  # json.JSONDecodeError is a ValueError too
+        raise CommandError(inputs.prefixed(path, error)) from error
+
+
+def read_hole_pairs(args, groups, names):
     """The morph's ``pairs``: "auto" or "none", or the (k,2) vertex pairs of --hole-pairs or of the .blend inputs'
     gm_hole_<name> groups (--pairing groups). CommandError for a file that cannot be read or groups that are not
     there."""
     if args.hole_pairs is not None:
-        try:
-            with open(args.hole_pairs, encoding="utf-8") as stream:
-                return landmark_groups.parse_landmark_pairs(json.load(stream), args.hole_pairs)
-        except OSError as error:
-            raise CommandError(f"{args.hole_pairs}: cannot read it: {error.strerror or error}") from error
-        except ValueError as error:
-            raise CommandError(inputs.prefixed(args.hole_pairs, error)) from error
+        return read_vertex_pairs(args.hole_pairs)
     if args.pairing != "groups":
         return args.pairing
     if groups[0] is None or groups[1] is None:
@@ -268,7 +268,7 @@ def run(args, out):
     plan.landmarks, plan.landmark_names, warnings = read_landmarks(args, source, target,
                                                                    (source_groups, target_groups),
                                                                    (source_name, target_name))
-    plan.pairing = read_hole_pairs(args, source, target, (source_groups, target_groups), (source_name, target_name))
+    plan.pairing = read_hole_pairs(args, (source_groups, target_groups), (source_name, target_name))
     try:
         # Every frame is evaluated (not only with --sequence), so that the report checks each one.
         result = morphing.morph(source, target, frames=args.frames, resolution=args.resolution, easing=args.easing,
