@@ -407,9 +407,10 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     no key); ``metrics`` (``hausdorff_first`` and ``hausdorff_last``: of the first and last frame to source and
     target over their diagonals; ``source_genus, target_genus``; per frame ``genus, shells, closed, manifold``;
     ``correspondence``: the alignment's residual and start and the common mesh's vertices, insertions,
-    refinements and certificate; ``landmarks``: ``count``, per landmark the morphing mesh's ``vertices`` and ``errors`` (its end position from the target's landmark vertex
-    over the target's diagonal), ``max_error``, and the warp's ``steps``, ``largest_move`` (radians) and
-    ``worst_inverse`` (its inverse's error at the landmarks)); ``pairs`` (per pair ``source``, ``target``, ``cost``)
+    refinements and certificate; ``landmarks``: ``count``, per landmark the morphing mesh's ``vertices`` and
+    ``errors`` (its end position from the target's landmark vertex over the target's diagonal), ``max_error``,
+    and the warp's ``steps``, ``largest_move`` (radians) and ``worst_inverse`` (its inverse's error at the
+    landmarks)); ``pairs`` (per pair ``source``, ``target``, ``cost``)
     and ``pairing`` (``mode``, ``note``: why nothing was paired where it could have been, ``warning``: whether the
     note reports a pairing undone or kept off the target (not the sphere path's), and with pairs
     ``target_gap``: the morphing mesh's target shape from the target with only its paired handles open, over its
