@@ -42,10 +42,13 @@ std::vector<std::array<int, 2>> index_pairs(const Eigen::Ref<const RowMatrixX2i>
   return pairs;
 }
 
-py::dict common_mesh_dict(const CommonMesh& common, const LandmarkWarp& warp) {
+py::dict common_mesh_dict(const CommonMesh& common, const LandmarkWarp& warp,
+                          const std::vector<std::string>& rims_skipped) {
   py::dict out;
   py::dict landmark_warp;
   landmark_warp["steps"] = static_cast<int>(warp.warp.steps.size());
+  landmark_warp["bands"] = static_cast<int>(warp.warp.bands.size());
+  landmark_warp["rims_skipped"] = rims_skipped;
   landmark_warp["largest_move"] = warp.largest_move;
   landmark_warp["worst_inverse"] = warp.worst_inverse;
   landmark_warp["turn"] = Eigen::Matrix3d(warp.warp.turn);
@@ -66,6 +69,20 @@ py::dict common_mesh_dict(const CommonMesh& common, const LandmarkWarp& warp) {
   out["bijective"] = common.certificate.bijective();
   out["min_det"] = common.certificate.min_det;
   out["area_sum"] = common.certificate.area_sum;
+  return out;
+}
+
+std::vector<RimRows> rim_pairs(const py::list& rims) {
+  std::vector<RimRows> out;
+  for (const py::handle rim : rims) {
+    const auto t = rim.cast<py::tuple>();
+    if (t.size() != 3) throw std::invalid_argument("a rim pair is (rows of A, rows of B, centre row of B)");
+    RimRows r;
+    r.a = t[0].cast<std::vector<int>>();
+    r.b = t[1].cast<std::vector<int>>();
+    r.b_centre = t[2].cast<int>();
+    out.push_back(std::move(r));
+  }
   return out;
 }
 
@@ -125,26 +142,30 @@ void bind_morph(py::module_& m) {
          const Eigen::Ref<const RowMatrixX3d>& PA, const Eigen::Ref<const RowMatrixX3d>& VB,
          const Eigen::Ref<const RowMatrixX3i>& FB, const Eigen::Ref<const RowMatrixX3d>& PB,
          const Eigen::Matrix3d& rotation, double tolerance, int max_vertices,
-         const Eigen::Ref<const RowMatrixX2i>& landmarks) {
+         const Eigen::Ref<const RowMatrixX2i>& landmarks, const py::list& rims) {
         const MappedSurface a = mapped(VA, FA, PA), b = mapped(VB, FB, PB);
         const std::vector<std::array<int, 2>> pairs = index_pairs(landmarks);
+        const std::vector<RimRows> rim_rows = rim_pairs(rims);
         CommonMeshOptions resampling;
         resampling.tolerance = tolerance;
         resampling.max_vertices = max_vertices;
         LandmarkWarp warp;
+        std::vector<std::string> skipped;
         CommonMesh common;
         {
           py::gil_scoped_release release;
           if (!pairs.empty()) warp = warp_to_landmarks(a, b, rotation, pairs);
+          if (!rim_rows.empty()) skipped = warp_rims(a, b, rotation, rim_rows, pairs, warp.warp);
           common = common_mesh(a, b, rotation, resampling, warp.warp);
         }
-        return common_mesh_dict(common, warp);
+        return common_mesh_dict(common, warp, skipped);
       },
       py::arg("VA"), py::arg("FA"), py::arg("PA"), py::arg("VB"), py::arg("FB"), py::arg("PB"), py::arg("rotation"),
-      py::arg("tolerance"), py::arg("max_vertices"), py::arg("landmarks"),
-      "morph_correspondence(VA, FA, PA, VB, FB, PB, rotation, tolerance, max_vertices, landmarks) -> dict: the "
-      "common triangulation (common_mesh) of two certified sphere maps paired by the rotation (sphere_alignment), "
-      "the first warped to meet the landmarks ((k,2) rows of A and B; warp_to_landmarks)");
+      py::arg("tolerance"), py::arg("max_vertices"), py::arg("landmarks"), py::arg("rims") = py::list(),
+      "morph_correspondence(VA, FA, PA, VB, FB, PB, rotation, tolerance, max_vertices, landmarks, rims=[]) -> dict: "
+      "the common triangulation (common_mesh) of two certified sphere maps paired by the rotation "
+      "(sphere_alignment), the first warped to meet the landmarks ((k,2) rows of A and B; warp_to_landmarks) and to "
+      "carry each rim (rows of A, rows of B, row of B at the caps' centre or -1) onto its partner (warp_rims)");
 
   m.def(
       "solid_combination",

@@ -40,6 +40,7 @@ def test_a_paired_handle_stays_open_through_the_morph(meshes):
     m = result["metrics"]
     assert m["hausdorff_first"] <= 0.002 and m["hausdorff_last"] <= 0.005
     assert 0.0 < m["pairing"]["target_gap"] < 0.01
+    assert m["pairing"]["rims_carried"] == 2
     # the morphing mesh is one shell of genus 1 at every time, not only at the evaluated frames
     positive = morphs.piece_from_dict(result["pieces"][0])
     for u in (0.1, 0.37, 0.9):
@@ -177,11 +178,14 @@ def test_a_morph_into_a_moved_scaled_copy_keeps_every_handle(meshes, name, genus
 
 def test_a_target_handle_left_unpaired_opens_after_the_paired_one_has_morphed(meshes):
     # bob_small's one handle pairs with one of eight's; eight's other handle opens at the end. The morphing mesh ends
-    # as eight with only the paired handle open, which is what its distance is measured from
+    # as eight with only the paired handle open, which is what its distance is measured from. Both rims are carried
+    # onto eight's whole: coarse eight's rims lie between vertices 5% of its diagonal apart, which a morphing mesh
+    # that meets them only at landmarks misses by about 1%
     result = genusmap.morph(read(meshes, "bob_small.ply"), read(meshes, "eight.off"), frames=9)
     assert len(result["pairs"]) == 1 and result["phases"] == (0.0, 0.75)
     assert genus_per_frame(result) == [1] * 7 + [2, 2]
-    assert result["metrics"]["pairing"]["target_gap"] < morphs.PAIR_MAX_GAP
+    assert result["metrics"]["pairing"]["rims_carried"] == 2
+    assert result["metrics"]["pairing"]["target_gap"] < 0.005
     check_frames(result)
     a, b = result["phases"]
     positive = result["pieces"][0]

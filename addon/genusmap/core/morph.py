@@ -306,8 +306,7 @@ def paired_correspondence(decomposed, alignment, rows, resolution, request):
     handles (held_open: the target's other handles are closed then)."""
     (rs, ps), (rt, pt) = decomposed
     turn = np.asarray(alignment["shape_turn"])
-    pairs = [] if request == "none" else paired_handles.plan_pairs(decomposed, turn, request)
-    note = ""
+    pairs, note = ([], "") if request == "none" else paired_handles.plan_pairs(decomposed, turn, request)
     if pairs:
         try:
             maps = [paired_handles.side_maps(pairs, pieces, side, mapped_surface)
@@ -319,7 +318,7 @@ def paired_correspondence(decomposed, alignment, rows, resolution, request):
                      if a not in taken[0] and b not in taken[1]]
             both = np.concatenate([rows, np.array(extra, dtype=np.int32).reshape(-1, 2)]).astype(np.int32)
             corr = module().morph_correspondence(*maps[0]["map"], *maps[1]["map"], alignment["rotation"],
-                                                 resolution, -1, both)
+                                                 resolution, -1, both, paired_handles.rim_rows(maps, pairs))
             if not corr["bijective"]:
                 raise ValueError("the common mesh with the handles' landmarks is not a bijection of the sphere")
             mesh = paired_handles.sewn_positive(corr, maps, pairs, landmarks, resolution)
@@ -414,7 +413,8 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     and ``pairing`` (``mode``, ``note``: why nothing was paired where it could have been, ``warning``: whether the
     note reports a pairing undone or kept off the target (not the sphere path's), and with pairs
     ``target_gap``: the morphing mesh's target shape from the target with only its paired handles open, over its
-    diagonal); ``timings``.
+    diagonal, and ``rims_carried``: of the paired rims, how many the correspondence carries onto their partners
+    whole (see paired_handles.onto_target_rims)); ``timings``.
     ``progress(fraction, stage)`` may return False to cancel (``Cancelled``). Raises ValueError for bad arrays, open
     or non-orientable meshes, more than one shell or landmarks that cannot be met; RuntimeError when a
     decomposition or a frame's Booleans fail.
@@ -493,6 +493,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
                           "warning": bool(pairing_note) and path != "sphere"}
     if paired:
         metrics["pairing"]["target_gap"] = gap
+        metrics["pairing"]["rims_carried"] = int(corr["landmark_warp"]["bands"])
     diag = float(np.linalg.norm(VT.max(axis=0) - VT.min(axis=0)))
     metrics["landmarks"] = landmark_check(landmarks, rows, corr, mesh, VT, diag)
     metrics["landmarks"].update({key: corr["landmark_warp"][key] for key in ("steps", "largest_move", "worst_inverse")})

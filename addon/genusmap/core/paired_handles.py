@@ -460,14 +460,42 @@ def rim_pieces(length):
     return max(1, int(np.ceil(RIM_VERTICES / max(length, 1))))
 
 
+def cap_points(handle):
+    """The positions of a handle's cap vertices (the positive's own), as a set of tuples."""
+    return {tuple(p) for cap in handle["caps"] for p in handle["vertices"][handle["faces"][cap["faces"]]]
+            .reshape(-1, 3).tolist()}
+
+
+def apart(chosen, source_handles, target_handles):
+    """The pairs of ``chosen`` (cheapest first) whose caps touch no cheaper pair's caps on either side, and the
+    others: two paired handles whose caps share a vertex (neighbouring holes whose strips meet) would sew two strips
+    to one vertex, which no manifold mesh has."""
+    kept, dropped, taken = [], [], (set(), set())
+    for pair in sorted(chosen, key=lambda p: p[3]):
+        points = cap_points(source_handles[pair[0]]), cap_points(target_handles[pair[1]])
+        if points[0] & taken[0] or points[1] & taken[1]:
+            dropped.append(pair)
+            continue
+        kept.append(pair)
+        taken[0].update(points[0])
+        taken[1].update(points[1])
+    return kept, dropped
+
+
 def plan_pairs(decomposed, turn, request):
-    """The handles to pair: [dict(source, target, swapped, cost, source_handle, target_handle)]. ``request``:
-    "auto" (automatic_pairs), "none", or a list of (source part, target part)."""
+    """The handles to pair: ([dict(source, target, swapped, cost, source_handle, target_handle)], note). ``request``:
+    "auto" (automatic_pairs, less those whose caps touch a cheaper pair's, see apart; ``note`` says how many), "none",
+    or a list of (source part, target part) (ValueError where two of them touch)."""
     (rs, ps), (rt, pt) = decomposed
     hs, ht = handles_of(rs["removal"]), handles_of(rt["removal"])
     fs, ft = surface_frame(*rs["removal"]["positive"]), surface_frame(*rt["removal"]["positive"])
+    note = ""
     if isinstance(request, str):
         chosen = [] if request == "none" else automatic_pairs(hs, ht, fs, ft, turn)
+        chosen, dropped = apart(chosen, hs, ht)
+        if dropped:
+            note = (f"{len(dropped)} more handle{'s' if len(dropped) > 1 else ''} could pair but touch a paired "
+                    f"one's caps; they close and open")
     else:
         chosen = []
         for i, j in request:
@@ -475,8 +503,12 @@ def plan_pairs(decomposed, turn, request):
                 raise ValueError(f"handle pair ({i + 1}, {j + 1}): a part has no two caps with one rim each")
             cost, swapped = pair_cost(hs[i], ht[j], fs, ft, turn)
             chosen.append((i, j, swapped, cost))
+        _, dropped = apart(chosen, hs, ht)
+        if dropped:
+            i, j = dropped[0][:2]
+            raise ValueError(f"handle pair ({i + 1}, {j + 1}): its caps touch another pair's; pair one of the two")
     return [{"source": i, "target": j, "swapped": swapped, "cost": cost, "source_handle": hs[i],
-             "target_handle": ht[j]} for i, j, swapped, cost in chosen]
+             "target_handle": ht[j]} for i, j, swapped, cost in chosen], note
 
 
 def side_maps(pairs, pieces, side, mapped_surface):
@@ -544,12 +576,26 @@ def kabsch(X, Y):
     return u @ np.diag([1.0, 1.0, np.sign(np.linalg.det(u @ vt))]) @ vt
 
 
-def strip_of(h, maps, rows, resolution):
-    """Pair h's strip as (F, S, T): the source part's strip faces of the two parts' common mesh (landmarks met),
-    with source and target positions."""
+def rim_rows(maps, pairs, h=None):
+    """The rims a correspondence carries onto their partners (native warp_rims): of every pair on the positives'
+    maps, or of pair h's two caps on its parts' maps, as (source rows, target rows, target centre row or -1)."""
+    out = []
+    for k in (range(len(pairs)) if h is None else [h]):
+        a, b = maps[0]["parts"][k], maps[1]["parts"][k]
+        rims, column = ("positive_rims", 0) if h is None else ("rims", 1)
+        for c in range(2):
+            d = 1 - c if pairs[k]["swapped"] else c
+            centre = b["centres"][d][column] if b["centres"][d] is not None else -1
+            out.append((a[rims][c].tolist(), b[rims][d].tolist(), int(centre)))
+    return out
+
+
+def strip_of(h, maps, pairs, rows, resolution):
+    """Pair h's strip as (F, S, T): the source part's strip faces of the two parts' common mesh (landmarks met, rims
+    carried onto rims), with source and target positions."""
     A, B = maps[0]["parts"][h]["map"], maps[1]["parts"][h]["map"]
     rotation = kabsch(A[2][rows[:, 0]], B[2][rows[:, 1]])
-    common = module().morph_correspondence(*A, *B, rotation, resolution, -1, rows)
+    common = module().morph_correspondence(*A, *B, rotation, resolution, -1, rows, rim_rows(maps, pairs, h))
     if not common["bijective"]:
         raise ValueError("the parts' common mesh is not a bijection of the sphere")
     F = np.asarray(common["faces"]).reshape(-1, 3)
@@ -562,14 +608,15 @@ def sewn_positive(correspondence, maps, pairs, landmarks, resolution):
     onto the target's (onto_target_rims)."""
     V = maps[0]["map"][0]
     rims = [V[r] for part in maps[0]["parts"] for r in part["positive_rims"]]
-    strips = [strip_of(h, maps, part_rows, resolution) for h, (_, part_rows, _) in enumerate(landmarks)]
+    strips = [strip_of(h, maps, pairs, part_rows, resolution) for h, (_, part_rows, _) in enumerate(landmarks)]
     F = np.asarray(correspondence["faces"]).reshape(-1, 3)
     keep = maps[0]["labels"][np.asarray(correspondence["source_face"])] < 0
     S = np.asarray(correspondence["source"]).reshape(-1, 3)
     T = np.asarray(correspondence["target"]).reshape(-1, 3)
     diag = float(np.linalg.norm(S.max(axis=0) - S.min(axis=0)))
     F, S, T, origin, at_rim = sew((F[keep], S, T), strips, rims, 1e-7 * diag)
-    return F, S, onto_target_rims(T, at_rim, maps, pairs, landmarks), origin
+    carried = [not why for why in correspondence["landmark_warp"]["rims_skipped"]]
+    return F, S, onto_target_rims(T, at_rim, maps, pairs, landmarks, carried), origin
 
 
 def on_triangles(X, triangles, tolerance):
@@ -589,13 +636,17 @@ def on_triangles(X, triangles, tolerance):
     return out
 
 
-def onto_target_rims(T, at_rim, maps, pairs, landmarks):
+def onto_target_rims(T, at_rim, maps, pairs, landmarks, carried=None):
     """The morphing mesh's target positions with each paired rim on the target's rim and nothing on the target's
-    caps. The positives' correspondence meets the rims only at their landmarks; between them the source rim's image
-    strays onto the target's caps or off them. So each rim point goes where its arc fraction falls on the target
-    rim (piecewise linear between the landmarks' fractions), and a vertex whose target lies on a target cap goes to
-    the nearest point of that cap's rim. Both change the target shape only, and only there."""
+    caps. Where the correspondence carried a rim onto its partner (``carried``, per rim 2 h + c: a band of the
+    native warp_rims), its vertices lie on the target rim and the points the common mesh added between them nearly
+    so: each goes to the nearest point of the target rim. Elsewhere the correspondence meets the rim only at its
+    landmarks, and between them the source rim's image strays onto the target's caps or off them: each rim point
+    goes where its arc fraction falls on the target rim (piecewise linear between the landmarks' fractions). In both
+    cases a vertex whose target lies on a target cap goes to the nearest point of that cap's rim. This changes the
+    target shape only, and only there."""
     rim, tau = at_rim
+    carried = [False] * (2 * len(pairs)) if carried is None else carried
     VA, VB = maps[0]["map"][0], maps[1]["map"][0]
     T = T.copy()
     diag = float(np.linalg.norm(np.ptp(VB, axis=0)))
@@ -604,17 +655,20 @@ def onto_target_rims(T, at_rim, maps, pairs, landmarks):
             d = 1 - c if pair["swapped"] else c
             ra, rb = maps[0]["parts"][h]["positive_rims"][c], maps[1]["parts"][h]["positive_rims"][d]
             fs, ft = arc_fractions(VA[ra]), arc_fractions(VB[rb])
-            matches = sorted((fs[i], ft[j]) for i, j in landmarks[h][2][c])
-            if len(matches) < 3:
-                continue
-            x = np.array([m[0] for m in matches])
-            y = np.unwrap(np.array([m[1] for m in matches]) * 2.0 * np.pi) / (2.0 * np.pi)
-            xs, ys = np.concatenate([x - 1.0, x, x + 1.0]), np.concatenate([y - 1.0, y, y + 1.0])
             mine = np.flatnonzero(rim == 2 * h + c)
-            k = np.floor(tau[mine]).astype(np.int64) % len(ra)
-            ahead = np.where(k + 1 < len(ra), fs[(k + 1) % len(ra)], 1.0)
-            source_fraction = fs[k] + (tau[mine] - np.floor(tau[mine])) * (ahead - fs[k])
-            T[mine] = closed_point(VB[rb], ft, np.interp(source_fraction, xs, ys))
+            matches = sorted((fs[i], ft[j]) for i, j in landmarks[h][2][c])
+            if carried[2 * h + c]:
+                T[mine] = chain_point(VB[rb], rim_parameters(VB[rb], T[mine])[0])
+            elif len(matches) < 3:
+                continue
+            else:
+                x = np.array([m[0] for m in matches])
+                y = np.unwrap(np.array([m[1] for m in matches]) * 2.0 * np.pi) / (2.0 * np.pi)
+                xs, ys = np.concatenate([x - 1.0, x, x + 1.0]), np.concatenate([y - 1.0, y, y + 1.0])
+                k = np.floor(tau[mine]).astype(np.int64) % len(ra)
+                ahead = np.where(k + 1 < len(ra), fs[(k + 1) % len(ra)], 1.0)
+                source_fraction = fs[k] + (tau[mine] - np.floor(tau[mine])) * (ahead - fs[k])
+                T[mine] = closed_point(VB[rb], ft, np.interp(source_fraction, xs, ys))
             cap = maps[1]["map"][1][maps[1]["labels"] == 2 * h + d]
             corners = VB[cap]
             lo, hi = corners.reshape(-1, 3).min(axis=0), corners.reshape(-1, 3).max(axis=0)

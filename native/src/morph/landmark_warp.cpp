@@ -115,11 +115,13 @@ double SphereWarp::Step::lipschitz() const {
 Eigen::Vector3d SphereWarp::forward(const Eigen::Vector3d& p) const {
   Eigen::Vector3d x = (turn * p).normalized();
   for (const Step& step : steps) x = rotated(x, step.field(x));
+  for (const RimBand& band : bands) x = band.forward(x);
   return x;
 }
 
 Eigen::Vector3d SphereWarp::inverse(const Eigen::Vector3d& q) const {
   Eigen::Vector3d x = q.normalized();
+  for (auto band = bands.rbegin(); band != bands.rend(); ++band) x = band->inverse(x);
   for (auto step = steps.rbegin(); step != steps.rend(); ++step) {
     // y with exp(omega(y)) y = x: y = exp(-omega(y)) x, a contraction in y for a Lipschitz bound below 1
     Eigen::Vector3d y = rotated(x, -step->field(x));
@@ -181,6 +183,28 @@ LandmarkWarp warp_to_landmarks(const MappedSurface& a, const MappedSurface& b, c
     out.worst_inverse = std::max(out.worst_inverse, (out.warp.forward(start[i]) - goal[i]).norm());
   }
   return out;
+}
+
+std::vector<std::string> warp_rims(const MappedSurface& a, const MappedSurface& b, const Eigen::Matrix3d& rotation,
+                                   const std::vector<RimRows>& rims, const std::vector<std::array<int, 2>>& landmarks,
+                                   SphereWarp& warp) {
+  auto row = [](const MappedSurface& s, int r) -> Eigen::Vector3d {
+    if (r < 0 || r >= s.sphere.rows()) throw std::invalid_argument("warp_rims: a rim row is out of range");
+    return s.sphere.row(r).transpose().normalized();
+  };
+  std::vector<RimCurves> curves;
+  for (const RimRows& rim : rims) {
+    RimCurves c;
+    for (int r : rim.a) c.first.push_back(warp.forward(row(a, r)));
+    for (int r : rim.b) c.second.push_back((rotation.transpose() * row(b, r)).normalized());
+    if (rim.b_centre >= 0) c.centre = (rotation.transpose() * row(b, rim.b_centre)).normalized();
+    curves.push_back(std::move(c));
+  }
+  std::vector<Eigen::Vector3d> fixed;
+  for (const auto& [va, vb] : landmarks) fixed.push_back((rotation.transpose() * row(b, vb)).normalized());
+  RimFit fit = fit_rims(curves, fixed);
+  for (RimBand& band : fit.bands) warp.bands.push_back(std::move(band));
+  return fit.skipped;
 }
 
 }  // namespace genusmap

@@ -16,14 +16,16 @@
 /// (a contraction for L < 1/2).
 
 #include <array>
+#include <string>
 #include <vector>
 
+#include "genusmap/morph/rim_warp.h"
 #include "genusmap/morph/sphere_locator.h"
 
 namespace genusmap {
 
 /// A bijection of the unit sphere: a rotation, then a sequence of flow steps x -> exp(omega(x)) x, omega a sum of
-/// Gaussian bumps. Default-constructed: the identity.
+/// Gaussian bumps, then radial maps in disjoint bands (fit_rims). Default-constructed: the identity.
 class SphereWarp {
  public:
   struct Step {
@@ -36,10 +38,11 @@ class SphereWarp {
 
   Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();
   std::vector<Step> steps;
+  std::vector<RimBand> bands;
 
   Eigen::Vector3d forward(const Eigen::Vector3d& p) const;
   Eigen::Vector3d inverse(const Eigen::Vector3d& q) const;
-  bool is_identity() const { return steps.empty() && turn.isIdentity(0.0); }
+  bool is_identity() const { return steps.empty() && bands.empty() && turn.isIdentity(0.0); }
 };
 
 struct LandmarkWarpOptions {
@@ -61,5 +64,20 @@ struct LandmarkWarp {
 LandmarkWarp warp_to_landmarks(const MappedSurface& a, const MappedSurface& b, const Eigen::Matrix3d& rotation,
                                const std::vector<std::array<int, 2>>& landmarks,
                                const LandmarkWarpOptions& options = {});
+
+/// A rim of a (rows of a, a closed chain) and its partner rim of b, with the row of b at their caps' shared centre
+/// (-1: none; the band is then centred on the rim's mean direction).
+struct RimRows {
+  std::vector<int> a, b;
+  int b_centre = -1;
+};
+
+/// Adds radial bands (fit_rims) to `warp` so that rotation * warp carries each rim of a onto its partner rim of b,
+/// leaving the landmarks (as warp_to_landmarks met them) where they are.
+/// @return per rim, why it was left unwarped ("" for a warped one)
+/// Throws std::invalid_argument for a row out of range.
+std::vector<std::string> warp_rims(const MappedSurface& a, const MappedSurface& b, const Eigen::Matrix3d& rotation,
+                                   const std::vector<RimRows>& rims, const std::vector<std::array<int, 2>>& landmarks,
+                                   SphereWarp& warp);
 
 }  // namespace genusmap

@@ -1,0 +1,160 @@
+// Rim bands (fit_rims) on curves whose answer is known: wavy closed curves about a centre, drawn with different
+// vertex counts, so that each rim's vertices must land on the other's arcs, not on its vertices.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "genusmap/common/types.h"
+#include "genusmap/morph/rim_warp.h"
+#include "genusmap/sphere/sphere_metrics.h"
+
+namespace genusmap::test {
+namespace {
+
+/// The point at geodesic radius r from the centre c in direction theta of the frame (e1, e2).
+Eigen::Vector3d at(const Eigen::Vector3d& c, double r, double theta) {
+  const Eigen::Vector3d e1 = c.unitOrthogonal(), e2 = c.cross(e1);
+  return std::cos(r) * c + std::sin(r) * (std::cos(theta) * e1 + std::sin(theta) * e2);
+}
+
+/// A closed curve of n points about c with radius r(theta), counter-clockwise or clockwise.
+std::vector<Eigen::Vector3d> curve(const Eigen::Vector3d& c, int n, const std::function<double(double)>& r,
+                                   bool clockwise = false) {
+  std::vector<Eigen::Vector3d> out;
+  for (int k = 0; k < n; ++k) {
+    const double theta = 2.0 * M_PI * k / n * (clockwise ? -1.0 : 1.0) + 0.1;
+    out.push_back(at(c, r(theta), theta));
+  }
+  return out;
+}
+
+/// Angular distance from x to the closed chain of great-circle arcs.
+double off_chain(const std::vector<Eigen::Vector3d>& chain, const Eigen::Vector3d& x) {
+  double best = M_PI;
+  for (size_t k = 0; k < chain.size(); ++k) {
+    const Eigen::Vector3d& p = chain[k];
+    const Eigen::Vector3d& q = chain[(k + 1) % chain.size()];
+    const Eigen::Vector3d n = p.cross(q).normalized();
+    const Eigen::Vector3d foot = (x - x.dot(n) * n).normalized();
+    const bool within = p.cross(foot).dot(n) >= 0.0 && foot.cross(q).dot(n) >= 0.0;
+    const double to_arc = within ? std::asin(std::min(1.0, std::abs(x.dot(n)))) : M_PI;
+    best = std::min({best, to_arc, std::acos(std::min(1.0, x.dot(p)))});
+  }
+  return best;
+}
+
+void subdivided_icosahedron(int levels, RowMatrixX3d& V, RowMatrixX3i& F) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Eigen::Vector3d> points = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  for (Eigen::Vector3d& p : points) p.normalize();
+  std::vector<std::array<int, 3>> faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                           {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                           {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                           {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int level = 0; level < levels; ++level) {
+    std::map<std::pair<int, int>, int> middle;
+    auto mid = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto it = middle.find(key);
+      if (it != middle.end()) return it->second;
+      points.push_back((points[static_cast<size_t>(a)] + points[static_cast<size_t>(b)]).normalized());
+      return middle[key] = static_cast<int>(points.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> next;
+    for (const auto& [a, b, c] : faces) {
+      const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+      next.insert(next.end(), {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}});
+    }
+    faces = next;
+  }
+  V.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i) V.row(static_cast<Eigen::Index>(i)) = points[i];
+  F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f)
+    F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
+}
+
+const Eigen::Vector3d kCentre = Eigen::Vector3d(0.3, -0.2, 1.0).normalized();
+
+RimCurves wavy_pair() {
+  RimCurves rim;
+  rim.first = curve(kCentre, 41, [](double t) { return 0.30 + 0.06 * std::sin(3.0 * t); });
+  rim.second = curve(
+      kCentre, 57, [](double t) { return 0.36 + 0.05 * std::cos(2.0 * t); }, true);
+  rim.centre = kCentre;
+  return rim;
+}
+
+TEST(RimWarp, CarriesEachRimOntoItsPartnerAndIsABijectionThatEndsAtItsBand) {
+  const RimCurves rim = wavy_pair();
+  const RimFit fit = fit_rims({rim}, {});
+  ASSERT_EQ(fit.bands.size(), 1u);
+  EXPECT_EQ(fit.skipped[0], "");
+  const RimBand& band = fit.bands[0];
+  double first_off = 0.0, second_off = 0.0;
+  for (const Eigen::Vector3d& p : rim.first) first_off = std::max(first_off, off_chain(rim.second, band.forward(p)));
+  for (const Eigen::Vector3d& q : rim.second) second_off = std::max(second_off, off_chain(rim.first, band.inverse(q)));
+  EXPECT_LT(first_off, 1e-12);
+  EXPECT_LT(second_off, 1e-12);
+  // inverse undoes forward, the map is the identity beyond twice the farther rim, and a fine sphere warped by it
+  // keeps every triangle positive
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  subdivided_icosahedron(5, V, F);
+  RowMatrixX3d warped(V.rows(), 3);
+  double round_trip = 0.0, moved_far = 0.0, moved = 0.0;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const Eigen::Vector3d p = V.row(v).transpose(), q = band.forward(p);
+    warped.row(v) = q.transpose();
+    round_trip = std::max(round_trip, (band.inverse(q) - p).norm());
+    const double r = std::acos(std::min(1.0, p.dot(kCentre)));
+    if (r > 2.0 * 0.41 + 1e-9) moved_far = std::max(moved_far, (q - p).norm());
+    moved = std::max(moved, (q - p).norm());
+  }
+  EXPECT_LT(round_trip, 1e-12);
+  EXPECT_EQ(moved_far, 0.0);
+  EXPECT_GT(moved, 0.03);  // it does move the inside of the band
+  EXPECT_TRUE(certify_sphere_map(F, warped).bijective());
+}
+
+TEST(RimWarp, LeavesFixedPointsAndOtherRimsWhereTheyAre) {
+  const RimCurves rim = wavy_pair();
+  // a landmark just outside the rims, and a second rim pair near the first
+  const Eigen::Vector3d landmark = at(kCentre, 0.5, 1.0);
+  RimCurves other;
+  const Eigen::Vector3d elsewhere = at(kCentre, 1.05, 2.5).normalized();
+  other.first = curve(elsewhere, 30, [](double) { return 0.2; });
+  other.second = curve(elsewhere, 30, [](double t) { return 0.22 + 0.02 * std::sin(t); });
+  const RimFit fit = fit_rims({rim, other}, {landmark});
+  ASSERT_EQ(fit.bands.size(), 2u);
+  for (const RimBand& band : fit.bands) {
+    EXPECT_LT((band.forward(landmark) - landmark).norm(), 1e-10);
+  }
+  // each band leaves the other pair's rims as they are
+  for (const Eigen::Vector3d& p : other.first) EXPECT_LT((fit.bands[0].forward(p) - p).norm(), 1e-10);
+  for (const Eigen::Vector3d& p : rim.second) EXPECT_LT((fit.bands[1].forward(p) - p).norm(), 1e-10);
+  // and still carries its own first rim onto its second
+  double off = 0.0;
+  for (const Eigen::Vector3d& p : other.first) off = std::max(off, off_chain(other.second, fit.bands[1].forward(p)));
+  EXPECT_LT(off, 1e-12);
+}
+
+TEST(RimWarp, LeavesARimThatIsNoStarUnwarpedAndSaysWhy) {
+  RimCurves rim = wavy_pair();
+  // a rim that doubles back: the directions from the centre run backwards over three of its points
+  rim.first[10] = at(kCentre, 0.3, 2.0 * M_PI * 14 / 41 + 0.1);
+  const RimFit fit = fit_rims({rim, wavy_pair()}, {});
+  EXPECT_EQ(fit.skipped[0], "a rim that is not star-shaped about its cap's centre");
+  // the same pair drawn well is warped, unless the unwarped one leaves it no room: here they coincide
+  EXPECT_EQ(fit.bands.size(), 0u);
+  EXPECT_EQ(fit.skipped[1], "no room around the rim (another rim or a landmark is too near)");
+}
+
+}  // namespace
+}  // namespace genusmap::test
