@@ -142,6 +142,25 @@ def test_automatic_pairs_are_an_optimal_assignment_under_the_threshold():
     assert paired_handles.automatic_pairs([None], target, frame, frame, np.eye(3)) == []
 
 
+def capped_handle(*corners):
+    """A handle whose one cap is the triangle of the given corners (its strip plays no part here)."""
+    return {"vertices": np.array(corners, float), "faces": np.array([[0, 1, 2]]), "caps": [{"faces": [0]}]}
+
+
+def test_of_two_pairs_whose_caps_touch_only_the_cheaper_is_kept():
+    # source handles 0 and 1 share a cap corner (neighbouring holes whose strips meet); target handles are apart
+    source = [capped_handle((0, 0, 0), (1, 0, 0), (0, 1, 0)), capped_handle((1, 0, 0), (2, 0, 0), (1, 1, 0)),
+              capped_handle((5, 0, 0), (6, 0, 0), (5, 1, 0))]
+    target = [capped_handle((0, 0, 1), (1, 0, 1), (0, 1, 1)), capped_handle((3, 0, 1), (4, 0, 1), (3, 1, 1)),
+              capped_handle((5, 0, 1), (6, 0, 1), (5, 1, 1))]
+    chosen = [(1, 1, False, 0.1), (0, 0, False, 0.2), (2, 2, False, 0.3)]
+    kept, dropped = paired_handles.apart(chosen, source, target)
+    assert kept == [(1, 1, False, 0.1), (2, 2, False, 0.3)] and dropped == [(0, 0, False, 0.2)]
+    # handles that touch on the target side are kept apart the same way
+    kept, dropped = paired_handles.apart([(0, 0, False, 0.1), (2, 1, False, 0.2)], target, source)
+    assert [p[:2] for p in kept] == [(0, 0)] and [p[:2] for p in dropped] == [(2, 1)]
+
+
 def test_boundary_loops_follow_the_faces_orientation():
     # a square of two triangles: one loop, counter-clockwise; a bow tie (touching itself at a vertex) is refused
     loops = paired_handles.boundary_loops(np.array([[0, 1, 2], [0, 2, 3]]))
