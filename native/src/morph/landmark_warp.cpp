@@ -200,8 +200,15 @@ std::vector<std::string> warp_rims(const MappedSurface& a, const MappedSurface& 
     if (rim.b_centre >= 0) c.centre = (rotation.transpose() * row(b, rim.b_centre)).normalized();
     curves.push_back(std::move(c));
   }
+  // the caps' centres may move: the caps are what the rims bound, and no morph keeps them
+  std::vector<char> centre(static_cast<size_t>(b.sphere.rows()), 0);
+  for (const RimRows& rim : rims)
+    if (rim.b_centre >= 0) centre[static_cast<size_t>(rim.b_centre)] = 1;
   std::vector<Eigen::Vector3d> fixed;
-  for (const auto& [va, vb] : landmarks) fixed.push_back((rotation.transpose() * row(b, vb)).normalized());
+  for (const auto& [va, vb] : landmarks) {
+    const Eigen::Vector3d q = row(b, vb);
+    if (!centre[static_cast<size_t>(vb)]) fixed.push_back((rotation.transpose() * q).normalized());
+  }
   RimFit fit = fit_rims(curves, fixed);
   for (RimBand& band : fit.bands) warp.bands.push_back(std::move(band));
   return fit.skipped;

@@ -151,29 +151,45 @@ void RimBand::reach(double share) {
 
 namespace {
 
-/// The band of one rim pair without its radius (RimBand::reach), or why there is none.
+/// The mean direction of the chain's points (zero for none).
+Eigen::Vector3d mean_direction(const std::vector<Eigen::Vector3d>& chain) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : chain) c += p.normalized();
+  return c;
+}
+
+/// The band of one rim pair without its radius (RimBand::reach), or why there is none. Its centre is the first of
+/// the given centre, the second rim's mean direction, the first's, and the mean of both, about which both rims are
+/// stars.
 bool band_of(const RimCurves& rim, RimBand& band, std::string& why) {
-  Eigen::Vector3d c = rim.centre;
-  if (c.squaredNorm() == 0.0)
-    for (const Eigen::Vector3d& p : rim.second) c += p.normalized();
-  if (!(c.norm() > 1e-12)) {
-    why = "a rim around no centre";
-    return false;
+  const Eigen::Vector3d second = mean_direction(rim.second), first = mean_direction(rim.first);
+  StarChain a, b;
+  why = "a rim around no centre";
+  bool star = false;
+  for (const Eigen::Vector3d& c :
+       {rim.centre, second, first, Eigen::Vector3d(first.normalized() + second.normalized())}) {
+    if (!(c.norm() > 1e-12)) continue;
+    band.centre = c.normalized();
+    band.e1 = band.centre.unitOrthogonal();
+    band.e2 = band.centre.cross(band.e1);
+    std::string reason;
+    if (star_chain(band, rim.first, a, reason) && star_chain(band, rim.second, b, reason)) {
+      star = true;
+      break;
+    }
+    if (why == "a rim around no centre") why = reason;  // the first centre's reason is the one reported
   }
-  band.centre = c.normalized();
-  band.e1 = band.centre.unitOrthogonal();
-  band.e2 = band.centre.cross(band.e1);
+  if (!star) return false;
+  why.clear();
   double widest = 0.0;
   for (const std::vector<Eigen::Vector3d>* chain : {&rim.first, &rim.second})
     for (const Eigen::Vector3d& p : *chain) widest = std::max(widest, polar(band, p.normalized()).r);
-  StarChain first, second;
-  if (!star_chain(band, rim.first, first, why) || !star_chain(band, rim.second, second, why)) return false;
   if (widest > kWidestRim) {
     why = "a rim too wide for a cap";
     return false;
   }
   band.angle.clear();
-  for (const StarChain* chain : {&first, &second})
+  for (const StarChain* chain : {&a, &b})
     for (double t : chain->turn) band.angle.push_back(wrapped(t));
   std::sort(band.angle.begin(), band.angle.end());
   band.angle.erase(
@@ -182,8 +198,8 @@ bool band_of(const RimCurves& rim, RimBand& band, std::string& why) {
   band.from.resize(band.angle.size());
   band.to.resize(band.angle.size());
   for (size_t i = 0; i < band.angle.size(); ++i) {
-    band.from[i] = radius_at(band, first, band.angle[i]);
-    band.to[i] = radius_at(band, second, band.angle[i]);
+    band.from[i] = radius_at(band, a, band.angle[i]);
+    band.to[i] = radius_at(band, b, band.angle[i]);
   }
   return true;
 }
