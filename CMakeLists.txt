@@ -30,6 +30,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
 find_package(Boost 1.71 REQUIRED)            # Boost Graph is header-only: max-flow, Dijkstra
 find_package(CGAL REQUIRED)                   # self-intersection checks and corefinement Booleans (sphere, morph)
+find_package(Threads REQUIRED)                # parallel_for: the morph's correspondence evaluations
 
 # CHOLMOD (SuiteSparse) behind Eigen's CholmodSupport; Eigen's SimplicialLDLT otherwise.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
@@ -48,7 +49,7 @@ add_library(genusmap_native STATIC ${GENUSMAP_SOURCES})
 target_include_directories(genusmap_native
   PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/native/include"
   PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/native/src")
-target_link_libraries(genusmap_native PUBLIC Eigen3::Eigen PRIVATE OpenMeshCore Boost::headers CGAL::CGAL)
+target_link_libraries(genusmap_native PUBLIC Eigen3::Eigen Threads::Threads PRIVATE OpenMeshCore Boost::headers CGAL::CGAL)
 target_compile_definitions(genusmap_native PRIVATE _USE_MATH_DEFINES)
 if(GENUSMAP_HAVE_CHOLMOD)
   target_include_directories(genusmap_native PRIVATE "${CHOLMOD_INCLUDE_DIR}")

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "../mesh/halfedge_mesh.h"
+#include "genusmap/common/parallel_for.h"
 
 namespace genusmap {
 
@@ -88,12 +89,15 @@ class Overlay {
     mesh_.add_property(target_);
     std::vector<TriMesh::VertexHandle> handles;
     handles.reserve(static_cast<size_t>(a.sphere.rows()));
+    std::vector<Eigen::Vector3d> targets(static_cast<size_t>(a.sphere.rows()));
+    parallel_for(targets.size(),
+                 [&](size_t v) { targets[v] = target_at(a.sphere.row(static_cast<Eigen::Index>(v)).transpose()); });
     for (Eigen::Index v = 0; v < a.sphere.rows(); ++v) {
       handles.push_back(mesh_.add_vertex(TriMesh::Point(a.sphere(v, 0), a.sphere(v, 1), a.sphere(v, 2))));
       mesh_.property(source_vertex_, handles.back()) = static_cast<int>(v);
       mesh_.property(target_vertex_, handles.back()) = -1;
       mesh_.property(claim_, handles.back()) = std::numeric_limits<double>::infinity();
-      set_target(handles.back(), target_at(a.sphere.row(v).transpose()));
+      set_target(handles.back(), targets[static_cast<size_t>(v)]);
     }
     children_.resize(static_cast<size_t>(a.faces.rows()));
     for (Eigen::Index f = 0; f < a.faces.rows(); ++f) {
@@ -181,15 +185,16 @@ class Overlay {
         TriMesh::VertexHandle v0, v1;
         Eigen::Vector3d mid, target;
       };
-      std::vector<EdgeSplit> long_edges;
+      std::vector<EdgeSplit> candidates, long_edges;
       for (const auto eh : mesh_.edges()) {
         const auto v0 = eh.v0(), v1 = eh.v1();
         if (!marked(dirty, v0) && !marked(dirty, v1)) continue;
         if ((vec(mesh_.point(v0)) - vec(mesh_.point(v1))).norm() < kShortestSplit) continue;
-        const Eigen::Vector3d mid = (vec(mesh_.point(v0)) + vec(mesh_.point(v1))).normalized();
-        const Eigen::Vector3d t = target_at(mid);
-        if ((t - 0.5 * (target(v0) + target(v1))).norm() > tolerance) long_edges.push_back({v0, v1, mid, t});
+        candidates.push_back({v0, v1, (vec(mesh_.point(v0)) + vec(mesh_.point(v1))).normalized(), {}});
       }
+      parallel_for(candidates.size(), [&](size_t i) { candidates[i].target = target_at(candidates[i].mid); });
+      for (const EdgeSplit& s : candidates)
+        if ((s.target - 0.5 * (target(s.v0) + target(s.v1))).norm() > tolerance) long_edges.push_back(s);
       std::vector<char> next(mesh_.n_vertices(), 0);
       if (!long_edges.empty()) {
         for (const EdgeSplit& s : long_edges) {
@@ -204,7 +209,8 @@ class Overlay {
           TriMesh::FaceHandle face;
           Eigen::Vector3d centre, target;
         };
-        std::vector<FaceSplit> wide_faces;
+        std::vector<FaceSplit> candidates, wide_faces;
+        std::vector<Eigen::Vector3d> chords;
         for (const auto fh : mesh_.faces()) {
           Eigen::Vector3d centre = Eigen::Vector3d::Zero(), chord = Eigen::Vector3d::Zero();
           bool touched = false;
@@ -216,10 +222,12 @@ class Overlay {
             shortest = std::min(shortest, (vec(mesh_.point(vh)) - vec(mesh_.point(heh.from()))).norm());
           }
           if (shortest < kShortestSplit || !touched) continue;
-          centre.normalize();
-          const Eigen::Vector3d t = target_at(centre);
-          if ((t - chord).norm() > tolerance) wide_faces.push_back({fh, centre, t});
+          candidates.push_back({fh, centre.normalized(), {}});
+          chords.push_back(chord);
         }
+        parallel_for(candidates.size(), [&](size_t i) { candidates[i].target = target_at(candidates[i].centre); });
+        for (size_t i = 0; i < candidates.size(); ++i)
+          if ((candidates[i].target - chords[i]).norm() > tolerance) wide_faces.push_back(candidates[i]);
         if (wide_faces.empty()) break;
         std::fill(pending.begin(), pending.end(), 0);
         for (const FaceSplit& s : wide_faces) {
@@ -403,10 +411,13 @@ CommonMesh common_mesh(const MappedSurface& a, const MappedSurface& b, const Eig
   CommonMesh out;
   Overlay overlay(a, locate_a, target_at);
   const Eigen::Matrix3d back = rotation.transpose();
-  for (Eigen::Index v = 0; v < b.sphere.rows(); ++v) {
-    const Eigen::Vector3d q = (back * b.sphere.row(v).transpose()).normalized();
-    overlay.insert(warped ? warp.inverse(q) : q, static_cast<int>(v), b.surface.row(v), out);
-  }
+  std::vector<Eigen::Vector3d> at(static_cast<size_t>(b.sphere.rows()));
+  parallel_for(at.size(), [&](size_t v) {
+    const Eigen::Vector3d q = (back * b.sphere.row(static_cast<Eigen::Index>(v)).transpose()).normalized();
+    at[v] = warped ? warp.inverse(q) : q;
+  });
+  for (Eigen::Index v = 0; v < b.sphere.rows(); ++v)
+    overlay.insert(at[static_cast<size_t>(v)], static_cast<int>(v), b.surface.row(v), out);
   out.flips = overlay.delaunay_flips();
   if (options.tolerance > 0.0) {
     const Eigen::Vector3d lo = b.surface.colwise().minCoeff(), hi = b.surface.colwise().maxCoeff();
