@@ -1,15 +1,16 @@
 """Benchmark: genus-n -> genus-m morphs (genusmap.morph) against one Cholesky solve of the larger mesh's cotangent
 Laplacian, on the issue's pairs of shared meshes and one pair of subdivided meshes of more than 100k faces each.
 
-Per pair: the set-up time (both decompositions with their certified spheres; the correspondence: alignment, common
-mesh, refinement; how each part closes), the ratio of the set-up to the floor measured in the same run, the common mesh's vertices, the
-time of one frame's Booleans (CGAL corefinement of the positive with the parts present, at the middle of the closing
-phase, or of the opening phase when the source has no handle), and the Hausdorff distances of the first and last
-frames to source and target over their diagonals (targets 0.2% and 0.5%), with the genus of every frame. Then each
-pair again with 12 landmarks (tests/morph_landmarks.py): the correspondence's time with the landmark warp. The
-handles paired (source part -> target part) and the morphing mesh's target gap (its target shape from the target,
-over the diagonal: where the correspondence and the target's rims disagree between the rims' landmarks) are printed
-per pair, and each small pair with paired handles again without pairing (pairs="none") for the time it costs.
+Per pair: the set-up time (both decompositions with their certified spheres; the correspondence: alignment, common mesh,
+refinement; how each part closes), the ratio of the set-up to the floor measured in the same run, the common mesh's
+vertices, the time of one frame's Booleans (CGAL corefinement of the positive with the parts present, at the middle of
+the closing phase, or of the opening phase when the source has no handle), and the Hausdorff distances of the first and
+last frames to source and target over their diagonals (targets 0.2% and 0.5%), with the genus of every frame. Then each
+pair again with 12 landmarks (tests/morph_landmarks.py): the correspondence's time with the landmark warp. The handles
+paired (source part -> target part) and the morphing mesh's target gap (its target shape from the target, over the
+diagonal, with only the paired handles open) and how many paired rims the correspondence carries onto their partners
+whole are printed per pair, and each small pair with paired handles again without pairing (pairs="none") for the time it
+costs.
 
 usage: /usr/bin/python3 bench/bench_morph.py [--quick]
 """
@@ -66,7 +67,7 @@ def run(label, source, target, pairs=None):
     if result["pairs"]:
         paired = ", ".join(f"{i + 1}->{j + 1}" for i, j in result["pairs"])
         print(f"{'':34s} paired handles {paired}: target gap {100 * m['pairing']['target_gap']:.2f}% of the "
-              "diagonal", flush=True)
+              f"diagonal, {m['pairing']['rims_carried']} of {2 * len(result['pairs'])} rims carried whole", flush=True)
     elif m["pairing"]["note"]:
         print(f"{'':34s} {m['pairing']['note']}", flush=True)
     return backend, result

@@ -376,8 +376,9 @@ def print_mesh(info):
             print(f"{info['mesh']:14s} {info['faces']:>9,} {row['tool']:24s} {row.get('note') or 'failed'}")
             continue
         flipped = row.get("flipped")
+        overlaps = fmt(row.get("overlaps"), "d") + ("+" if row.get("overlaps_capped") else "")
         print(f"{info['mesh']:14s} {info['faces']:>9,} {row['tool']:24s} {row['seconds']:>9.3f} "
-              f"{fmt(flipped, 'd'):>8s} {fmt(row.get('overlaps'), 'd') + ('+' if row.get('overlaps_capped') else ''):>8s} "
+              f"{fmt(flipped, 'd'):>8s} {overlaps:>8s} "
               f"{fmt(row.get('quasi_conformal_mean'), '.4f'):>9s} {fmt(row.get('symmetric_dirichlet'), '.4f'):>9s} "
               f"{fmt(row.get('l2_stretch'), '.4f'):>9s} {times(row.get('x_blender_conformal')):>9s} "
               f"{times(row.get('x_floor')):>8s}" + (f"  {row['note']}" if row.get("note") else ""))

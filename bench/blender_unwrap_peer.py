@@ -3,11 +3,11 @@
     blender --background --factory-startup --python-exit-code 1 --python bench/blender_unwrap_peer.py -- \
         IN.npz OUT.npz METHOD
 
-IN.npz holds ``V`` (n,3) float64, ``F`` (m,3) int triangles and ``seams`` (k,2) vertex pairs (mesh edges).
-The mesh is built with one polygon per triangle (loop 3*i + j is corner j of triangle i), the seams are marked,
-everything is selected in Edit Mode and only ``bpy.ops.uv.unwrap(method=METHOD, margin=0.0)`` is timed
-(time.perf_counter; the best of up to 7 runs that add up to less than 5 s); METHOD is ANGLE_BASED or CONFORMAL, all other options are Blender's defaults.
-OUT.npz receives ``uv`` (m,3,2) float64 per triangle corner, ``seconds``, ``method``, ``seams_marked`` and
+IN.npz holds ``V`` (n,3) float64, ``F`` (m,3) int triangles and ``seams`` (k,2) vertex pairs (mesh edges). The mesh is
+built with one polygon per triangle (loop 3*i + j is corner j of triangle i), the seams are marked, everything is
+selected in Edit Mode and only ``bpy.ops.uv.unwrap(method=METHOD, margin=0.0)`` is timed (time.perf_counter; the best of
+up to 7 runs that add up to less than 5 s); METHOD is ANGLE_BASED or CONFORMAL, all other options are Blender's
+defaults. OUT.npz receives ``uv`` (m,3,2) float64 per triangle corner, ``seconds``, ``method``, ``seams_marked`` and
 ``blender_version``. Errors raise (exit code 1 with --python-exit-code 1).
 """
 

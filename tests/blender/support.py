@@ -368,8 +368,8 @@ def read_obj(path):
                 faces.append([(int(c[0]) - 1, int(c[1]) - 1 if len(c) > 1 and c[1] else None) for c in corners])
             elif fields[0] == "l":
                 lines.append([int(value.split("/")[0]) - 1 for value in fields[1:]])
-    return ObjFile(np.array(vertices, dtype=np.float64).reshape(-1, 3), np.array(texture, dtype=np.float64).reshape(-1, 2),
-                   faces, lines)
+    return ObjFile(np.array(vertices, dtype=np.float64).reshape(-1, 3),
+                   np.array(texture, dtype=np.float64).reshape(-1, 2), faces, lines)
 
 
 UNWRAP_SAMPLES = ("eight", "double-torus-3-holes")

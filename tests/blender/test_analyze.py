@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Analyze Topology: registration, the samples' topology, the sidebar, modifiers, bad input and the analyze command line."""
+"""Analyze Topology: registration, the samples' topology, the sidebar, modifiers, bad input and the analyze command
+line."""
 
 import json
 import os

@@ -1,6 +1,6 @@
 """genusmap.unwrap through the Python API, checked with independent numpy code: UV orientation per triangle, UV
-continuity exactly across non-seam edges, each chart a disk (cut open and counted here), the metrics recomputed, polygons
-kept in one piece, user seams, progress and cancel, clear errors."""
+continuity exactly across non-seam edges, each chart a disk (cut open and counted here), the metrics recomputed,
+polygons kept in one piece, user seams, progress and cancel, clear errors."""
 
 import numpy as np
 import pytest
@@ -280,7 +280,8 @@ def torus(n=40, k=20):
     F = []
     for ii in range(n):
         for jj in range(k):
-            F += [[idx(ii, jj), idx(ii + 1, jj), idx(ii + 1, jj + 1)], [idx(ii, jj), idx(ii + 1, jj + 1), idx(ii, jj + 1)]]
+            F += [[idx(ii, jj), idx(ii + 1, jj), idx(ii + 1, jj + 1)],
+                  [idx(ii, jj), idx(ii + 1, jj + 1), idx(ii, jj + 1)]]
     return V, np.array(F, dtype=np.int32)
 
 
@@ -451,7 +452,8 @@ def test_report_lines_say_what_the_unwrap_did(meshes):
     folding = [chart for chart in folded["charts"] if chart["overlaps"] > 0]
     assert folding
     for chart in folding:
-        assert ("WARNING", f"spot: chart {chart['index']}: {chart['overlaps']} overlapping triangle pair(s)") in messages
+        expected = f"spot: chart {chart['index']}: {chart['overlaps']} overlapping triangle pair(s)"
+        assert ("WARNING", expected) in messages
     V, F = genusmap.read_mesh(meshes / "elephant-with-holes.off")
     conformal = genusmap.unwrap(V, F, method="conformal")  # not flip-free there: the warning says how many
     messages = uvmaps.unwrap_messages(conformal, "elephant")

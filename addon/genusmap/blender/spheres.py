@@ -50,7 +50,8 @@ def read_sphere(obj, mode="conformal", holes="fill", iterations=None):
         raise ValueError(f"'{obj.name}' is in edit mode: the Sphere shape key is added in object mode")
     arrays = mesh_io.read_object(obj)
     mesh_io.require_faces(obj, arrays, "map onto a sphere")
-    return SpherePlan(obj=obj, name=obj.name, arrays=arrays, options=dict(mode=mode, holes=holes, iterations=iterations),
+    options = dict(mode=mode, holes=holes, iterations=iterations)
+    return SpherePlan(obj=obj, name=obj.name, arrays=arrays, options=options,
                       counts=(len(mesh.vertices), len(mesh.edges), len(mesh.polygons)))
 
 

@@ -144,12 +144,13 @@ def cut_handles(V, F, tri_polygon=None, mode="lee", join="geodesic", handles_onl
 
     ``tri_polygon`` (m,) maps triangles to the user's polygons: seams then never use triangulation diagonals.
 
-    Returns a dict: ``seams`` int32 (k,2) input vertex pairs (mesh edges), ``loops`` (list of dicts ``vertices,
-    kind`` ("handle" | "tunnel" | "unknown"), ``length, component, smoothed``), ``components`` (list of dicts ``index,
-    genus, boundary_loops, method`` ("reeb" | "reeb+tree-cotree" | "tree-cotree" | "already-disk" | "single-cut" | "skipped"), ``loops,
-    reeb_loops, cotree_loops`` (loops the Reeb cycles did not give, drawn from a tree-cotree decomposition), ``critical_points, disk, reason``), ``seam_length``, ``repairs``, ``warnings``, ``timings``. Lengths are
-    in the units of V. Non-orientable components and components of zero area (collinear or coincident vertices) are
-    skipped (method "skipped", reason given, and a warning).
+    Returns a dict: ``seams`` int32 (k,2) input vertex pairs (mesh edges), ``loops`` (list of dicts ``vertices, kind``
+    ("handle" | "tunnel" | "unknown"), ``length, component, smoothed``), ``components`` (list of dicts ``index, genus,
+    boundary_loops, method`` ("reeb" | "reeb+tree-cotree" | "tree-cotree" | "already-disk" | "single-cut" | "skipped"),
+    ``loops, reeb_loops, cotree_loops`` (loops the Reeb cycles did not give, drawn from a tree-cotree decomposition),
+    ``critical_points, disk, reason``), ``seam_length``, ``repairs``, ``warnings``, ``timings``. Lengths are in the
+    units of V. Non-orientable components and components of zero area (collinear or coincident vertices) are skipped
+    (method "skipped", reason given, and a warning).
     """
     V = arrays.positions(V)
     F = arrays.faces(F)
@@ -226,13 +227,13 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
     Returns a dict: ``uv`` float64 (m,3,2) per input triangle corner, ``chart`` int32 (m,) (-1: triangle dropped by the
     repair or in a chart that could not be mapped), ``seams`` int32 (k,2) every seam used: the user's, ``added_seams``
     (those the handle cut added) and ``repair_seams`` (edges the repair cut open: where a non-orientable strip's
-    orientation clashes, split non-manifold edges), ``charts`` (per chart: ``index, faces, method, iterations, initial_energy, disk, note`` and its
-    metrics), ``metrics`` (``flipped, degenerate, overlaps, overlaps_capped, quasi_conformal_mean,
-    quasi_conformal_max, symmetric_dirichlet, l2_stretch, area`` (in the units of V), ``charts, triangles,
-    seam_length`` (/ sqrt(area)), ``packing_efficiency``; as ``uv_metrics``), ``cut`` (per component of the handle
-    cut, as ``cut_handles``'s ``components``), ``repairs``, ``warnings``, ``timings``. Bad input raises ValueError
-    naming the face, vertex or seam; so does a mesh with no surface (every vertex at one point, every face of zero
-    area). A component of zero area beside others is left unmapped (chart -1) with a ``chart_zero_area`` warning
+    orientation clashes, split non-manifold edges), ``charts`` (per chart: ``index, faces, method, iterations,
+    initial_energy, disk, note`` and its metrics), ``metrics`` (``flipped, degenerate, overlaps, overlaps_capped,
+    quasi_conformal_mean, quasi_conformal_max, symmetric_dirichlet, l2_stretch, area`` (in the units of V), ``charts,
+    triangles, seam_length`` (/ sqrt(area)), ``packing_efficiency``; as ``uv_metrics``), ``cut`` (per component of the
+    handle cut, as ``cut_handles``'s ``components``), ``repairs``, ``warnings``, ``timings``. Bad input raises
+    ValueError naming the face, vertex or seam; so does a mesh with no surface (every vertex at one point, every face of
+    zero area). A component of zero area beside others is left unmapped (chart -1) with a ``chart_zero_area`` warning
     naming it and its faces. The result never holds a non-finite UV, and does not depend on the mesh's scale or
     position: the computation runs on the mesh moved and scaled to a unit bounding-box diagonal.
     """
@@ -328,19 +329,19 @@ def spherical_embedding(V, F, mode="conformal", holes="fill", iterations=None, t
     named in a ``sphere_not_bijective`` warning. Orientation follows the faces (as repaired: ``faces``).
 
     Returns a dict: ``positions`` float64 (n,3) on the unit sphere, one row per vertex of ``faces``; ``faces`` int32
-    (m,3), the triangles the positions belong to; ``vertex_origin`` (n,) and ``face_origin`` (m,) the input vertex
-    and triangle of each row; ``vertex_component`` (n,) the component (the sphere) of each row; ``input_numbering``: True when the repaired mesh has each input vertex exactly once
-    (nothing split, welded or unused), and then ``positions`` rows are ``V``'s rows and ``faces`` is ``F`` (less
-    dropped faces, any misoriented face turned); ``bijective``;
+    (m,3), the triangles the positions belong to; ``vertex_origin`` (n,) and ``face_origin`` (m,) the input vertex and
+    triangle of each row; ``vertex_component`` (n,) the component (the sphere) of each row; ``input_numbering``: True
+    when the repaired mesh has each input vertex exactly once (nothing split, welded or unused), and then ``positions``
+    rows are ``V``'s rows and ``faces`` is ``F`` (less dropped faces, any misoriented face turned); ``bijective``;
     ``metrics`` (``triangles, flipped, quasi_conformal_mean, quasi_conformal_max, symmetric_dirichlet, l2_stretch,
-    area_distortion``: DESIGN.md's terms on the chordal triangles scaled to the surface's area; area distortion is
-    the area-weighted mean of max(s, 1/s), s a triangle's share of the sphere over its share of the surface);
-    ``components`` (per component ``index, vertices, faces, capped_holes, start`` (``conformal_disk``,
-    ``circle_disk``, ``cylinder`` or ``progressive``), ``puncture`` (input vertex), ``steps`` (whole-surface),
-    ``sweeps, initial_energy, energy, mobius_iterations, bijective, area_sum, min_det, radius_error, metrics``); ``repairs``,
-    ``warnings``, ``timings``. ``progress(fraction, stage)`` is called now and then; returning False raises
-    ``Cancelled``. Raises ValueError for bad arrays and for a component that is not genus 0 (its genus named), not
-    orientable, of zero area, or with holes when ``holes="refuse"``.
+    area_distortion``: DESIGN.md's terms on the chordal triangles scaled to the surface's area; area distortion is the
+    area-weighted mean of max(s, 1/s), s a triangle's share of the sphere over its share of the surface); ``components``
+    (per component ``index, vertices, faces, capped_holes, start`` (``conformal_disk``, ``circle_disk``, ``cylinder`` or
+    ``progressive``), ``puncture`` (input vertex), ``steps`` (whole-surface), ``sweeps, initial_energy, energy,
+    mobius_iterations, bijective, area_sum, min_det, radius_error, metrics``); ``repairs``, ``warnings``, ``timings``.
+    ``progress(fraction, stage)`` is called now and then; returning False raises ``Cancelled``. Raises ValueError for
+    bad arrays and for a component that is not genus 0 (its genus named), not orientable, of zero area, or with holes
+    when ``holes="refuse"``.
     """
     V = arrays.positions(V)
     F = arrays.faces(F)

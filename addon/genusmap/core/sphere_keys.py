@@ -33,9 +33,10 @@ def chordal_flips(P, F, centre=None):
 def sphere_key_positions(V, result, name="mesh"):
     """Per vertex of ``V`` (the arrays ``spherical_embedding`` was given) its sphere position in ``V``'s frame, as
     float32 values, and how many triangles are not positive in those float32 positions. Each component's sphere is
-    centred on that component's vertices with their RMS distance as radius (``sphere_frame``), so a shape key
-    morphs every piece into its own sphere in place. A vertex no face uses keeps its own position. Raises ValueError naming ``name`` when the
-    repair split a vertex into several sphere points (a non-manifold vertex: one shape key cannot hold both)."""
+    centred on that component's vertices with their RMS distance as radius (``sphere_frame``), so a shape key morphs
+    every piece into its own sphere in place. A vertex no face uses keeps its own position. Raises ValueError naming
+    ``name`` when the repair split a vertex into several sphere points (a non-manifold vertex: one shape key cannot hold
+    both)."""
     V = np.asarray(V, dtype=np.float64)
     origin = np.asarray(result["vertex_origin"])
     counts = np.bincount(origin, minlength=len(V))

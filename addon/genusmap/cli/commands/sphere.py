@@ -148,7 +148,8 @@ def _new_blend_with_spheres(entries):
             obj = new_objects.new_mesh_object(bpy.context.scene, entry.name, entry.V, entry.loops, entry.sizes)
             centre, _ = new_objects.local_frame(entry.V, entry.name)  # the mesh holds V - centre; so do the keys
             if entry.pieces is None:
-                new_objects.add_shape_key(obj, spheres.SHAPE_KEY, np.asarray(entry.positions, dtype=np.float64) - centre)
+                keyed = np.asarray(entry.positions, dtype=np.float64) - centre
+                new_objects.add_shape_key(obj, spheres.SHAPE_KEY, keyed)
                 continue
             local = [sphere_pieces.Piece(p.role, p.vertices - centre, p.faces,
                                          (np.asarray(p.key, dtype=np.float64) - centre).astype(np.float32),
