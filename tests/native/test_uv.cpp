@@ -714,6 +714,34 @@ TEST(ShortestPaths, GrowingWithTargetsIsExactForTheTargets) {
   EXPECT_THROW(growing.add_sources({5}, {-3}), std::out_of_range);
 }
 
+TEST(SparseSolver, SolvingIntoAKeptBufferGivesTheSameSolutions) {
+  // the same system solved again and again into one buffer, then a larger one factored with the same solver: each
+  // answer is the plain solve's, whatever the buffer held before
+  auto path = [](int n) {
+    Eigen::SparseMatrix<double> A(n, n);
+    std::vector<Eigen::Triplet<double>> t;
+    for (int i = 0; i < n; ++i) {
+      t.emplace_back(i, i, 3.0 + i % 2);
+      if (i > 0) t.emplace_back(i, i - 1, -1.0), t.emplace_back(i - 1, i, -1.0);
+    }
+    A.setFromTriplets(t.begin(), t.end());
+    return A;
+  };
+  SparseSolver solver;
+  Eigen::MatrixXd x;
+  for (int n : {5, 5, 40}) {
+    const Eigen::SparseMatrix<double> A = path(n);
+    solver.factor(A);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, 3);
+      solver.solve(b, x);
+      ASSERT_EQ(x.rows(), n);
+      EXPECT_LT((x - solver.solve(b)).cwiseAbs().maxCoeff(), 1e-15);
+      EXPECT_LT((A * x - b).cwiseAbs().maxCoeff(), 1e-12);
+    }
+  }
+}
+
 TEST(SparseSolver, GivenOrderSolvesTheSameSystem) {
   // The cone prediction's elimination order, restricted to the disk cut along its cone seams, orders that disk's
   // factorization: the same solution as CHOLMOD's own order, and BFF's map of the cut disk is the same.

@@ -66,6 +66,18 @@ class Cholmod : public Eigen::CholmodBase<Eigen::SparseMatrix<double>, Eigen::Lo
     m_analysisIsOk = m_cholmodFactor != nullptr;
     m_factorizationIsOk = false;
   }
+  ~Cholmod() { free_workspace(); }
+  // A x = b into x, CHOLMOD's solution and workspace kept from one call to the next (cholmod_solve2): a descent
+  // that solves once a step then allocates nothing there, where fresh tens-of-megabyte buffers a step cost page
+  // faults that outweigh the solve. Returns false if CHOLMOD fails.
+  bool solve_reusing(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
+    cholmod_dense rhs = Eigen::viewAsCholmod(const_cast<Eigen::MatrixXd&>(b));  // read only
+    if (!cholmod_solve2(CHOLMOD_A, m_cholmodFactor, &rhs, nullptr, &solution_, nullptr, &work_y_, &work_e_, &m_cholmod))
+      return false;
+    x.resize(b.rows(), b.cols());
+    x = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(solution_->x), b.rows(), b.cols());
+    return true;
+  }
   std::vector<int> order() const {
     if (!m_cholmodFactor || !m_cholmodFactor->Perm) return {};
     const int* p = static_cast<const int*>(m_cholmodFactor->Perm);
@@ -77,6 +89,13 @@ class Cholmod : public Eigen::CholmodBase<Eigen::SparseMatrix<double>, Eigen::Lo
     if (m_cholmodFactor) cholmod_free_factor(&m_cholmodFactor, &m_cholmod);
     m_cholmodFactor = nullptr;
   }
+  void free_workspace() {
+    for (cholmod_dense** d : {&solution_, &work_y_, &work_e_})
+      if (*d) cholmod_free_dense(d, &m_cholmod);
+  }
+  mutable cholmod_dense* solution_ = nullptr;
+  mutable cholmod_dense* work_y_ = nullptr;
+  mutable cholmod_dense* work_e_ = nullptr;
 };
 #endif
 // CHOLMOD crashes on a matrix without rows: every entry point refuses one (and a non-square one) instead.
@@ -165,6 +184,16 @@ Eigen::MatrixXd SparseSolver::solve(const Eigen::MatrixXd& b) const {
   Eigen::MatrixXd x = impl_->solver.solve(b);
   if (impl_->solver.info() != Eigen::Success) throw std::runtime_error("sparse solve failed (" + backend() + ")");
   return x;
+}
+
+void SparseSolver::solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
+#ifdef GENUSMAP_HAVE_CHOLMOD
+  const bool ok = impl_->solver.solve_reusing(b, x);
+#else
+  x = impl_->solver.solve(b);
+  const bool ok = impl_->solver.info() == Eigen::Success;
+#endif
+  if (!ok) throw std::runtime_error("sparse solve failed (" + backend() + ")");
 }
 
 std::string SparseSolver::backend() {

@@ -98,13 +98,20 @@ void project_to_tangent_planes(const RowMatrixX3d& P, RowMatrixX3d& D) {
   for (Eigen::Index v = 0; v < P.rows(); ++v) D.row(v) -= D.row(v).dot(P.row(v)) * P.row(v);
 }
 
-// Per triangle, its storage slack (chordal_energy.h).
-std::vector<double> storage_slacks(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P) {
-  std::vector<double> slack(static_cast<size_t>(F.rows()));
+// Per triangle, its storage slack (chordal_energy.h), into `slack`.
+void storage_slacks(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P, std::vector<double>& slack) {
+  slack.resize(static_cast<size_t>(F.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     slack[f] = sphere_internal::storage_slack(row(P, F(f, 0)), row(P, F(f, 1)), row(P, F(f, 2)));
-  return slack;
 }
+
+// The arrays a step needs, kept from one step to the next: on a million-triangle map each is tens of megabytes, and
+// fresh ones every step cost more page faults than the solve.
+struct StepBuffers {
+  RowMatrixX3d G, D, trial;
+  Eigen::MatrixXd rhs, solution;  // the solver's column-major copies of G and D
+  std::vector<double> slack;
+};
 
 // Every triangle's move from its slack before storable, and the spherical areas summing to 4 pi: a bijection onto the
 // sphere that stays one once stored.
@@ -136,19 +143,18 @@ Eigen::SparseMatrix<double> sobolev_metric(const Eigen::Ref<const RowMatrixX3d>&
 // farther than twice the last accepted step, halved until the map stays a bijection and the energy drops enough.
 // Returns the energy after it (P moved, `step` its length), or NaN if no step was accepted (P unchanged).
 double line_search(const ChordalEnergy& energy, const Eigen::Ref<const RowMatrixX3i>& F, RowMatrixX3d& P,
-                   const RowMatrixX3d& D, double e, double slope, double& step) {
-  const std::vector<double> slack = storage_slacks(F, P);
-  double t = kLongestMove / D.rowwise().norm().maxCoeff();
+                   StepBuffers& b, double e, double slope, double& step) {
+  storage_slacks(F, P, b.slack);
+  double t = kLongestMove / b.D.rowwise().norm().maxCoeff();
   if (step > 0.0) t = std::min(t, 2.0 * step);
-  RowMatrixX3d trial;
   for (int halving = 0; halving <= kHalvings; ++halving, t *= 0.5) {
-    trial = P - t * D;
-    trial.rowwise().normalize();
-    if (!bijective(F, trial, slack)) continue;
-    const double next = energy.value(trial);
+    b.trial = P - t * b.D;
+    b.trial.rowwise().normalize();
+    if (!bijective(F, b.trial, b.slack)) continue;
+    const double next = energy.value(b.trial);
     if (next <= e - kArmijo * t * slope) {
       step = t;
-      P.swap(trial);
+      P.swap(b.trial);
       return next;
     }
   }
@@ -172,7 +178,8 @@ SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d
   energy.set_scale(P);
   double e = energy.value(P);
   result.initial_energy = e / area;
-  RowMatrixX3d G, best = measure ? P : RowMatrixX3d();
+  StepBuffers b;
+  RowMatrixX3d best = measure ? P : RowMatrixX3d();
   double best_measure = measure ? measure(P) : 0.0;
   int best_steps = 0;
   double step = 0.0;    // the last accepted step length (0: none yet)
@@ -180,13 +187,15 @@ SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d
   int no_better = 0;    // steps in a row that did not lower the measure
   while (result.sweeps < options.sweeps && small_drops < kPatience && no_better < kPatience) {
     report_progress(options.progress, static_cast<double>(result.sweeps) / options.sweeps, "refining");
-    e = energy.gradient(P, G);
-    project_to_tangent_planes(P, G);
-    RowMatrixX3d D = solver.solve(G);
-    project_to_tangent_planes(P, D);
-    const double slope = (G.array() * D.array()).sum();
+    e = energy.gradient(P, b.G);
+    project_to_tangent_planes(P, b.G);
+    b.rhs = b.G;
+    solver.solve(b.rhs, b.solution);
+    b.D = b.solution;
+    project_to_tangent_planes(P, b.D);
+    const double slope = (b.G.array() * b.D.array()).sum();
     if (!(slope > 0.0)) break;
-    const double next = line_search(energy, F, P, D, e, slope, step);
+    const double next = line_search(energy, F, P, b, e, slope, step);
     if (!std::isfinite(next)) break;
     ++result.sweeps;
     small_drops = e - next <= options.tolerance * std::abs(next) ? small_drops + 1 : 0;

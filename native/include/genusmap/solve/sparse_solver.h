@@ -33,6 +33,10 @@ class SparseSolver {
   void refactor(const Eigen::SparseMatrix<double>& A);
   /// Solves A x = b for the factored A.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
+  /// The same into x, reusing x's storage and the solver's own workspace from the last call: for loops that solve
+  /// once a step with right-hand sides of one size (large fresh buffers each step cost page faults). Not for
+  /// concurrent use of one solver.
+  void solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const;
   /// "cholmod" or "eigen-ldlt"
   static std::string backend();
 
