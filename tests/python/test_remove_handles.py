@@ -110,6 +110,15 @@ def test_hole_grids(columns, rows, factor):
     assert {h["kind"] for h in result["handles"]} <= {"difference", "union"}
 
 
+@pytest.mark.xfail(strict=True, raises=RuntimeError,
+                   reason="the fiftieth handle finds no cap that clears its neighbours' Poisson domes (flat fans "
+                          "on every rim would, but they leave the positive touching itself once it is moved back "
+                          "to the input's units)")
+def test_every_handle_of_a_10x5_hole_grid_comes_off():
+    V, F = shapes.voxel_triangles(shapes.hole_grid_cells(10, 5))
+    check_removal(V, F, genusmap.remove_handles(V, F), 50)
+
+
 def test_genus_100():
     """A 10x10 hole grid, a voxel between holes: cut bars merge holes, so late loops must run over earlier caps
     (overlapping parts, undone in reverse order) and the reconstruction still has genus 100."""

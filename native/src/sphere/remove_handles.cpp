@@ -694,7 +694,7 @@ void remove_component_handles(Working& w, const TriangleSurface& others, int com
     throw std::runtime_error("component " + std::to_string(component) + ": " +
                              std::to_string(genus - std::max(left, 0)) + " of its " + std::to_string(genus) +
                              " handles could be removed" +
-                             (failures.empty() ? std::string() : " (" + failures.front() + ")") +
+                             (failures.empty() ? std::string() : " (last: " + failures.back() + ")") +
                              (why.empty() ? std::string() : "; the positive mesh " + why));
 }
 
