@@ -119,6 +119,19 @@ def test_every_handle_of_a_10x5_hole_grid_comes_off():
     check_removal(V, F, genusmap.remove_handles(V, F), 50)
 
 
+def test_flat_caps_never_leave_the_positive_touching_itself():
+    """Flat fans on the rims of a 10x5 hole grid: where two rounds' caps would meet at one point (apart by rounding
+    in the working frame, one point once moved back to the input's units), the round is refused, so the result is
+    either valid pieces or an error, never a positive that touches itself."""
+    V, F = shapes.voxel_triangles(shapes.hole_grid_cells(10, 5))
+    try:
+        result = genusmap.remove_handles(V, F, poisson=False)
+    except RuntimeError as error:
+        assert "handles could be removed (last: " in str(error)
+        return
+    check_removal(V, F, result, 50)
+
+
 def test_genus_100():
     """A 10x10 hole grid, a voxel between holes: cut bars merge holes, so late loops must run over earlier caps
     (overlapping parts, undone in reverse order) and the reconstruction still has genus 100."""

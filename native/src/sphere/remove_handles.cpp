@@ -350,14 +350,44 @@ TriangleSurface join(const std::vector<Working>& surfaces, size_t skip = SIZE_MA
   return out;
 }
 
-// Whether the surface intersects itself or the other components' surfaces.
+// Whether two distinct vertices lie within kTouching of each other (the working frame's diagonal is about 1): the
+// surface then touches itself to within rounding, which the exact test may pass while the same surface moved back to
+// the input's units (where two caps' vertices can round to one point) does not.
+constexpr double kTouching = 1e-12;
+
+bool touches_itself(const RowMatrixX3d& V) {
+  struct CellHash {
+    size_t operator()(const std::array<std::int64_t, 3>& c) const {
+      return static_cast<size_t>(c[0] * 73856093LL ^ c[1] * 19349663LL ^ c[2] * 83492791LL);
+    }
+  };
+  constexpr double cell = 1e3 * kTouching;  // a vertex's neighbours within kTouching lie in its cell or the next
+  std::unordered_map<std::array<std::int64_t, 3>, std::vector<Eigen::Index>, CellHash> cells;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const std::array<std::int64_t, 3> c = {static_cast<std::int64_t>(std::floor(V(v, 0) / cell)),
+                                           static_cast<std::int64_t>(std::floor(V(v, 1) / cell)),
+                                           static_cast<std::int64_t>(std::floor(V(v, 2) / cell))};
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == cells.end()) continue;
+          for (Eigen::Index u : it->second)
+            if ((V.row(u) - V.row(v)).norm() <= kTouching) return true;
+        }
+    cells[c].push_back(v);
+  }
+  return false;
+}
+
+// Whether the surface intersects or touches itself or the other components' surfaces.
 bool intersects(const Working& surface, const TriangleSurface& others) {
-  if (others.faces.rows() == 0) return self_intersects(surface.V, surface.F);
+  if (others.faces.rows() == 0) return touches_itself(surface.V) || self_intersects(surface.V, surface.F);
   RowMatrixX3d V(surface.V.rows() + others.positions.rows(), 3);
   RowMatrixX3i F(surface.F.rows() + others.faces.rows(), 3);
   V << surface.V, others.positions;
   F << surface.F, others.faces.array() + static_cast<int>(surface.V.rows());
-  return self_intersects(V, F);
+  return touches_itself(V) || self_intersects(V, F);
 }
 
 // Rounds cycle through the loop variants (tunnel or handle loops first, smoothed or not): a round of each without
