@@ -36,7 +36,7 @@ TEST(ParallelFor, AnItemsExceptionReachesTheCaller) {
                    },
                    16),
                std::runtime_error);
-  EXPECT_GE(done.load(), 1);  // the other threads' items ran to their end
+  EXPECT_GE(done.load(), 1);  // items before the failing one ran
 }
 
 }  // namespace

@@ -151,9 +151,9 @@ TEST(RimWarp, LeavesARimThatIsNoStarUnwarpedAndSaysWhy) {
   rim.first[10] = at(kCentre, 0.3, 2.0 * M_PI * 14 / 41 + 0.1);
   const RimFit fit = fit_rims({rim, wavy_pair()}, {});
   EXPECT_EQ(fit.skipped[0], "a rim that is not star-shaped about its cap's centre");
-  // the same pair drawn well is warped, unless the unwarped one leaves it no room: here they coincide
+  // the same pair drawn well would be warped, but the unwarped rim lies between its rims, where a band moves it
   EXPECT_EQ(fit.bands.size(), 0u);
-  EXPECT_EQ(fit.skipped[1], "no room around the rim (another rim or a landmark is too near)");
+  EXPECT_EQ(fit.skipped[1], "a landmark or another rim lies between the rims");
 }
 
 }  // namespace

@@ -740,6 +740,11 @@ TEST(SparseSolver, SolvingIntoAKeptBufferGivesTheSameSolutions) {
       EXPECT_LT((A * x - b).cwiseAbs().maxCoeff(), 1e-12);
     }
   }
+  // a factorization that failed leaves nothing to solve with: the solve says so instead of answering
+  Eigen::SparseMatrix<double> indefinite = path(5);
+  indefinite.coeffRef(2, 2) = -10.0;
+  EXPECT_THROW(solver.factor(indefinite), std::runtime_error);
+  EXPECT_THROW(solver.solve(Eigen::MatrixXd::Ones(5, 1), x), std::runtime_error);
 }
 
 TEST(SparseSolver, GivenOrderSolvesTheSameSystem) {

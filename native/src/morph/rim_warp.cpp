@@ -9,13 +9,14 @@ namespace genusmap {
 namespace {
 
 constexpr double kTwoPi = 2.0 * M_PI;
-constexpr double kWidestRim = 0.75 * M_PI;  // radians: a rim further out than this from its centre is no cap of its
+constexpr double kWidestRim = 0.75 * M_PI;  // radians: no cap's rim lies further from its centre
 constexpr double kReach = 1.0;  // a band reaches past its farther rim by this share of its radius, room allowing
 constexpr double kFarthest = 0.95 * M_PI;  // a band reaches no further from its centre (polar coordinates end at pi)
 constexpr double kLeastReach = 0.05;       // below this the band would squeeze the ring outside the rims too hard
 constexpr double kShrink = 0.7;            // a band that meets another, or moves a fixed point, shrinks by this
 constexpr double kOverlapSafety = 1.05;    // a band's boundary must stay this far out of another band
 constexpr double kUnmoved = 1e-10;         // a fixed point the band moves less than this is left where it is
+constexpr double kNearCentre = 1e-9;       // radians: a rim this close to the centre leaves the radial map no room
 
 double wrapped(double a) {
   a = std::fmod(a, kTwoPi);
@@ -200,6 +201,10 @@ bool band_of(const RimCurves& rim, RimBand& band, std::string& why) {
   for (size_t i = 0; i < band.angle.size(); ++i) {
     band.from[i] = radius_at(band, a, band.angle[i]);
     band.to[i] = radius_at(band, b, band.angle[i]);
+    if (std::min(band.from[i], band.to[i]) < kNearCentre) {
+      why = "a rim that passes through its cap's centre";
+      return false;
+    }
   }
   return true;
 }
@@ -257,7 +262,9 @@ RimFit fit_rims(const std::vector<RimCurves>& rims, const std::vector<Eigen::Vec
   }
   auto give_up = [&](size_t i) {
     live[i] = 0;
-    fit.skipped[i] = "no room around the rim (another rim or a landmark is too near)";
+    bands[i].reach(1e-6);  // what still moves with next to no ring outside the rims lies between them
+    fit.skipped[i] = moves_any(bands[i], keep[i]) ? "a landmark or another rim lies between the rims"
+                                                  : "no room around the rim (another rim or a landmark is too near)";
   };
   for (size_t i = 0; i < n; ++i) {
     if (!live[i]) continue;

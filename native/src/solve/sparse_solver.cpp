@@ -71,6 +71,7 @@ class Cholmod : public Eigen::CholmodBase<Eigen::SparseMatrix<double>, Eigen::Lo
   // that solves once a step then allocates nothing there, where fresh tens-of-megabyte buffers a step cost page
   // faults that outweigh the solve. Returns false if CHOLMOD fails.
   bool solve_reusing(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
+    if (!m_factorizationIsOk || m_info != Eigen::Success) return false;         // no factor, or a failed one
     cholmod_dense rhs = Eigen::viewAsCholmod(const_cast<Eigen::MatrixXd&>(b));  // read only
     if (!cholmod_solve2(CHOLMOD_A, m_cholmodFactor, &rhs, nullptr, &solution_, nullptr, &work_y_, &work_e_, &m_cholmod))
       return false;

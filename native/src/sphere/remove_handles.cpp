@@ -350,12 +350,13 @@ TriangleSurface join(const std::vector<Working>& surfaces, size_t skip = SIZE_MA
   return out;
 }
 
-// Whether two distinct vertices lie within kTouching of each other (the working frame's diagonal is about 1): the
-// surface then touches itself to within rounding, which the exact test may pass while the same surface moved back to
-// the input's units (where two caps' vertices can round to one point) does not.
+// Whether two distinct vertices, one of them new (`fresh`: a cap's, not the input's), lie within kTouching of each
+// other (the working frame's diagonal is about 1): the surface then touches itself to within rounding, which the
+// exact test may pass while the same surface moved back to the input's units (where two caps' vertices can round to
+// one point) does not. Pairs of input vertices are the input's own business.
 constexpr double kTouching = 1e-12;
 
-bool touches_itself(const RowMatrixX3d& V) {
+bool touches_itself(const RowMatrixX3d& V, const std::vector<char>& fresh) {
   struct CellHash {
     size_t operator()(const std::array<std::int64_t, 3>& c) const {
       return static_cast<size_t>(c[0] * 73856093LL ^ c[1] * 19349663LL ^ c[2] * 83492791LL);
@@ -373,7 +374,9 @@ bool touches_itself(const RowMatrixX3d& V) {
           const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
           if (it == cells.end()) continue;
           for (Eigen::Index u : it->second)
-            if ((V.row(u) - V.row(v)).norm() <= kTouching) return true;
+            if ((fresh[static_cast<size_t>(u)] || fresh[static_cast<size_t>(v)]) &&
+                (V.row(u) - V.row(v)).norm() <= kTouching)
+              return true;
         }
     cells[c].push_back(v);
   }
@@ -382,12 +385,14 @@ bool touches_itself(const RowMatrixX3d& V) {
 
 // Whether the surface intersects or touches itself or the other components' surfaces.
 bool intersects(const Working& surface, const TriangleSurface& others) {
-  if (others.faces.rows() == 0) return touches_itself(surface.V) || self_intersects(surface.V, surface.F);
+  std::vector<char> fresh(static_cast<size_t>(surface.V.rows() + others.positions.rows()), 0);
+  for (size_t v = 0; v < surface.origin.size(); ++v) fresh[v] = surface.origin[v] < 0;
+  if (others.faces.rows() == 0) return touches_itself(surface.V, fresh) || self_intersects(surface.V, surface.F);
   RowMatrixX3d V(surface.V.rows() + others.positions.rows(), 3);
   RowMatrixX3i F(surface.F.rows() + others.faces.rows(), 3);
   V << surface.V, others.positions;
   F << surface.F, others.faces.array() + static_cast<int>(surface.V.rows());
-  return touches_itself(V) || self_intersects(V, F);
+  return touches_itself(V, fresh) || self_intersects(V, F);
 }
 
 // Rounds cycle through the loop variants (tunnel or handle loops first, smoothed or not): a round of each without

@@ -41,7 +41,7 @@ struct RimBand {
 /// after its warp, the second's turned back by the alignment), and the centre both caps share.
 struct RimCurves {
   std::vector<Eigen::Vector3d> first, second;
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< zero: the second rim's mean direction
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< zero: none given (see fit_rims for the others tried)
 };
 
 struct RimFit {
