@@ -36,12 +36,6 @@ py::dict alignment_dict(const SphereAlignment& alignment) {
   return out;
 }
 
-std::vector<std::array<int, 2>> index_pairs(const Eigen::Ref<const RowMatrixX2i>& rows) {
-  std::vector<std::array<int, 2>> pairs;
-  for (Eigen::Index i = 0; i < rows.rows(); ++i) pairs.push_back({rows(i, 0), rows(i, 1)});
-  return pairs;
-}
-
 py::dict common_mesh_dict(const CommonMesh& common, const LandmarkWarp& warp,
                           const std::vector<std::string>& rims_skipped) {
   py::dict out;
@@ -66,9 +60,7 @@ py::dict common_mesh_dict(const CommonMesh& common, const LandmarkWarp& warp,
   out["skipped"] = common.skipped;
   out["flips"] = common.flips;
   out["refined"] = common.refined;
-  out["bijective"] = common.certificate.bijective();
-  out["min_det"] = common.certificate.min_det;
-  out["area_sum"] = common.certificate.area_sum;
+  put_certificate(common.certificate, out);
   return out;
 }
 
@@ -105,12 +97,6 @@ py::dict boolean_dict(const BooleanResult& r) {
   return out;
 }
 
-RowMatrixX2i pair_rows(const std::vector<std::array<int, 2>>& pairs) {
-  RowMatrixX2i out(static_cast<Eigen::Index>(pairs.size()), 2);
-  for (size_t k = 0; k < pairs.size(); ++k) out.row(static_cast<Eigen::Index>(k)) << pairs[k][0], pairs[k][1];
-  return out;
-}
-
 }  // namespace
 
 void bind_morph(py::module_& m) {
@@ -144,7 +130,7 @@ void bind_morph(py::module_& m) {
          const Eigen::Matrix3d& rotation, double tolerance, int max_vertices,
          const Eigen::Ref<const RowMatrixX2i>& landmarks, const py::list& rims) {
         const MappedSurface a = mapped(VA, FA, PA), b = mapped(VB, FB, PB);
-        const std::vector<std::array<int, 2>> pairs = index_pairs(landmarks);
+        const std::vector<std::array<int, 2>> pairs = pair_vector(landmarks);
         const std::vector<RimRows> rim_rows = rim_pairs(rims);
         CommonMeshOptions resampling;
         resampling.tolerance = tolerance;
@@ -198,7 +184,7 @@ void bind_morph(py::module_& m) {
 
   m.def(
       "pair_by_cost",
-      [](const Eigen::MatrixXd& cost, double max_cost) { return pair_rows(pair_by_cost(cost, max_cost)); },
+      [](const Eigen::MatrixXd& cost, double max_cost) { return pair_array(pair_by_cost(cost, max_cost)); },
       py::arg("cost"), py::arg("max_cost"),
       "pair_by_cost(cost, max_cost) -> (k,2) int32 (row, column): each row and column in at most one pair, pairs "
       "cheaper than max_cost only, as many as it allows and the cheapest of those (maximum weighted matching)");

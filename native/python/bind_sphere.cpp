@@ -37,9 +37,7 @@ py::dict component_dict(const SphereComponent& c, const Mesh& mesh) {
   d["sweeps"] = c.sweeps;
   d["initial_energy"] = c.initial_energy;
   d["energy"] = c.energy;
-  d["bijective"] = c.certificate.bijective();
-  d["area_sum"] = c.certificate.area_sum;
-  d["min_det"] = c.certificate.min_det;
+  put_certificate(c.certificate, d);
   d["radius_error"] = c.certificate.max_radius_error;
   py::dict metrics;
   put_distortion(c.distortion, metrics);
@@ -124,6 +122,12 @@ py::dict removal_dict(const HandleRemovalResult& r, const Mesh& mesh) {
 }
 
 }  // namespace
+
+void put_certificate(const SphereCertificate& certificate, py::dict& out) {
+  out["bijective"] = certificate.bijective();
+  out["area_sum"] = certificate.area_sum;
+  out["min_det"] = certificate.min_det;
+}
 
 void bind_sphere(py::module_& m) {
   m.def(

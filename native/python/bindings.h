@@ -14,6 +14,10 @@
 #include "genusmap/common/progress.h"
 #include "genusmap/cut/cut_handles.h"
 
+namespace genusmap {
+struct SphereCertificate;
+}
+
 namespace genusmap::python {
 
 void bind_io(pybind11::module_& m);
@@ -35,6 +39,9 @@ Progress python_progress(const pybind11::function* callback);
 void put_findings(const Findings& findings, pybind11::dict& out);
 /// put_findings of the mesh build's findings followed by the warnings and timings of the computation on it.
 void put_findings(const Findings& build, const Findings& computation, pybind11::dict& out);
+
+/// A sphere triangulation's certificate (sphere_metrics.h) as the keys bijective, area_sum and min_det of `out`.
+void put_certificate(const SphereCertificate& certificate, pybind11::dict& out);
 
 using PairArray = Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor>;
 /// Vertex pairs between a numpy (k,2) int32 array and the library's vector of pairs.

@@ -19,55 +19,10 @@
 #include "genusmap/morph/part_pairing.h"
 #include "genusmap/morph/sphere_alignment.h"
 #include "genusmap/morph/sphere_locator.h"
+#include "test_support.h"
 
 namespace genusmap::test {
 namespace {
-
-/// Midpoint subdivision of a triangulated unit sphere, new points pushed onto the sphere.
-void subdivide_on_sphere(RowMatrixX3d& V, RowMatrixX3i& F) {
-  std::map<std::pair<int, int>, int> middle;
-  std::vector<Eigen::Vector3d> points;
-  for (Eigen::Index v = 0; v < V.rows(); ++v) points.emplace_back(V.row(v));
-  auto mid = [&](int a, int b) {
-    const auto key = std::minmax(a, b);
-    const auto it = middle.find(key);
-    if (it != middle.end()) return it->second;
-    points.push_back((points[static_cast<size_t>(a)] + points[static_cast<size_t>(b)]).normalized());
-    return middle[key] = static_cast<int>(points.size()) - 1;
-  };
-  RowMatrixX3i out(4 * F.rows(), 3);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
-    const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
-    out.row(4 * f) << a, ab, ca;
-    out.row(4 * f + 1) << ab, b, bc;
-    out.row(4 * f + 2) << ca, bc, c;
-    out.row(4 * f + 3) << ab, bc, ca;
-  }
-  V.resize(static_cast<Eigen::Index>(points.size()), 3);
-  for (size_t i = 0; i < points.size(); ++i) V.row(static_cast<Eigen::Index>(i)) = points[i];
-  F = out;
-}
-
-void octahedron_sphere(int levels, RowMatrixX3d& V, RowMatrixX3i& F) {
-  V.resize(6, 3);
-  V << 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1;
-  F.resize(8, 3);
-  F << 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5;
-  for (int i = 0; i < levels; ++i) subdivide_on_sphere(V, F);
-}
-
-void icosahedron_sphere(int levels, RowMatrixX3d& V, RowMatrixX3i& F) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  V.resize(12, 3);
-  V << -1, t, 0, 1, t, 0, -1, -t, 0, 1, -t, 0, 0, -1, t, 0, 1, t, 0, -1, -t, 0, 1, -t, t, 0, -1, t, 0, 1, -t, 0, -1, -t,
-      0, 1;
-  V.rowwise().normalize();
-  F.resize(20, 3);
-  F << 0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3, 9, 4, 3, 4,
-      2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1;
-  for (int i = 0; i < levels; ++i) subdivide_on_sphere(V, F);
-}
 
 /// A lumpy, asymmetric star-shaped surface over the sphere: no rotation maps it onto itself.
 Eigen::Vector3d lumpy(const Eigen::Vector3d& p) {

@@ -5,13 +5,12 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
-#include <map>
-#include <utility>
 #include <vector>
 
 #include "genusmap/common/types.h"
 #include "genusmap/morph/rim_warp.h"
 #include "genusmap/sphere/sphere_metrics.h"
+#include "test_support.h"
 
 namespace genusmap::test {
 namespace {
@@ -48,38 +47,6 @@ double off_chain(const std::vector<Eigen::Vector3d>& chain, const Eigen::Vector3
   return best;
 }
 
-void subdivided_icosahedron(int levels, RowMatrixX3d& V, RowMatrixX3i& F) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> points = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-                                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-  for (Eigen::Vector3d& p : points) p.normalize();
-  std::vector<std::array<int, 3>> faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                           {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                           {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                           {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (int level = 0; level < levels; ++level) {
-    std::map<std::pair<int, int>, int> middle;
-    auto mid = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      const auto it = middle.find(key);
-      if (it != middle.end()) return it->second;
-      points.push_back((points[static_cast<size_t>(a)] + points[static_cast<size_t>(b)]).normalized());
-      return middle[key] = static_cast<int>(points.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> next;
-    for (const auto& [a, b, c] : faces) {
-      const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
-      next.insert(next.end(), {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}});
-    }
-    faces = next;
-  }
-  V.resize(static_cast<Eigen::Index>(points.size()), 3);
-  for (size_t i = 0; i < points.size(); ++i) V.row(static_cast<Eigen::Index>(i)) = points[i];
-  F.resize(static_cast<Eigen::Index>(faces.size()), 3);
-  for (size_t f = 0; f < faces.size(); ++f)
-    F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
-}
-
 const Eigen::Vector3d kCentre = Eigen::Vector3d(0.3, -0.2, 1.0).normalized();
 
 RimCurves wavy_pair() {
@@ -106,7 +73,7 @@ TEST(RimWarp, CarriesEachRimOntoItsPartnerAndIsABijectionThatEndsAtItsBand) {
   // keeps every triangle positive
   RowMatrixX3d V;
   RowMatrixX3i F;
-  subdivided_icosahedron(5, V, F);
+  icosahedron_sphere(5, V, F);
   RowMatrixX3d warped(V.rows(), 3);
   double round_trip = 0.0, moved_far = 0.0, moved = 0.0;
   for (Eigen::Index v = 0; v < V.rows(); ++v) {
