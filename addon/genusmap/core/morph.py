@@ -297,13 +297,12 @@ def hole_pairs(request, decomposed, source, target):
 
 
 def paired_correspondence(decomposed, alignment, rows, resolution, request):
-    """The positives' common mesh and the morphing mesh with the requested handles paired: (correspondence,
-    (F, S, T, origin), pairs, note, gap). Pairing that cannot be built (a rim that does not fit, landmarks the warp
-    or the common mesh refuse, a sewn mesh that is not one closed manifold shell of one handle per pair) falls back
-    to none, and so does an automatic pairing whose
-    morphing mesh ends more than PAIR_MAX_GAP of the ``target``'s diagonal off it (pairs the caller named are kept
-    then), ``note`` saying why; ``gap``: that distance (None unpaired), from the target with only the paired
-    handles (held_open: the target's other handles are closed then)."""
+    """The positives' common mesh and the morphing mesh with the requested handles paired: (correspondence, (F, S, T,
+    origin), pairs, note, gap). Pairing that cannot be built (a rim that does not fit, landmarks the warp or the common
+    mesh refuse, a sewn mesh that is not one closed manifold shell of one handle per pair) falls back to none, and so
+    does an automatic pairing whose morphing mesh ends more than PAIR_MAX_GAP of the ``target``'s diagonal off it (pairs
+    the caller named are kept then), ``note`` saying why; ``gap``: that distance (None unpaired), from the target with
+    only the paired handles (held_open: the target's other handles are closed then)."""
     (rs, ps), (rt, pt) = decomposed
     turn = np.asarray(alignment["shape_turn"])
     pairs, note = ([], "") if request == "none" else paired_handles.plan_pairs(decomposed, turn, request)
