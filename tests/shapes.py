@@ -37,9 +37,9 @@ def voxel_quads(cells):
                     p[u] += du
                     p[w] += dw
                     corners.append(vertex(tuple(p)))
-                # (u, w, axis) is right-handed when axis - u = 1 (mod 3); the face looks along +axis when side = 1.
+                # (u, w, axis) is right-handed when u - axis = 1 (mod 3); the face looks along +axis when side = 1.
                 # Reversed as a, d, c, b so that the diagonal a-c of triangulate_quads stays the same either way.
-                if ((axis - u) % 3 == 1) != bool(side):
+                if ((u - axis) % 3 == 1) != bool(side):
                     corners = [corners[0], corners[3], corners[2], corners[1]]
                 quads.append(corners)
     return np.asarray(V, dtype=np.float64), np.asarray(quads, dtype=np.int32)

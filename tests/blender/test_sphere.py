@@ -116,11 +116,11 @@ class SphericalEmbeddingTest(unittest.TestCase):
                 self.assertEqual(snapshot(obj.data), before)
 
     def test_overlapping_parts_get_one_modifier_per_run(self):
-        """A coarse 2x2 hole grid: later loops run over earlier caps, so the parts are undone in reverse order."""
+        """A coarse 4x2 hole grid: later loops run over earlier caps, so the parts are undone in reverse order."""
         import shapes
 
         bpy.ops.wm.read_homefile(use_empty=True)
-        V, F = shapes.voxel_triangles(shapes.hole_grid_cells(2, 2))
+        V, F = shapes.voxel_triangles(shapes.hole_grid_cells(4, 2))
         mesh = bpy.data.meshes.new("grid")
         mesh.from_pydata(V.tolist(), [], F.tolist())
         obj = bpy.data.objects.new("grid", mesh)
@@ -128,7 +128,7 @@ class SphericalEmbeddingTest(unittest.TestCase):
         obj.select_set(True)
         bpy.context.view_layer.objects.active = obj
         self.assertEqual(run_sphere(), {"FINISHED"})
-        self.check_pieces("grid", 4)
+        self.check_pieces("grid", 8)
         # one modifier per run of parts, in reverse order of removal, each with its numbered collection
         names = [m.collection.name for m in bpy.data.objects["grid positive"].modifiers]
         self.assertTrue(all(name.split()[-1].isdigit() for name in names), names)

@@ -110,13 +110,19 @@ def test_hole_grids(columns, rows, factor):
     assert {h["kind"] for h in result["handles"]} <= {"difference", "union"}
 
 
-@pytest.mark.xfail(strict=True, raises=RuntimeError,
-                   reason="the fiftieth handle finds no cap that clears its neighbours' Poisson domes (flat fans "
-                          "on every rim would, but they leave the positive touching itself once it is moved back "
-                          "to the input's units)")
-def test_every_handle_of_a_10x5_hole_grid_comes_off():
-    V, F = shapes.voxel_triangles(shapes.hole_grid_cells(10, 5))
-    check_removal(V, F, genusmap.remove_handles(V, F), 50)
+def faces_run(F, way):
+    """F as generated (outward) or with every face turned round (inward: the same surface, other tie-breaks)."""
+    return F if way == "outward" else np.ascontiguousarray(F[:, ::-1])
+
+
+@pytest.mark.parametrize("way", ["outward", "inward"])
+@pytest.mark.parametrize("columns, rows", [(10, 5), (12, 6)])
+def test_every_handle_of_a_crowded_hole_grid_comes_off(columns, rows, way):
+    """A voxel between holes: the last handles' first loops wind between earlier caps where no strip or pair of caps
+    fits, so they are tried along other loops; either way the faces run."""
+    V, F = shapes.voxel_triangles(shapes.hole_grid_cells(columns, rows))
+    F = faces_run(F, way)
+    check_removal(V, F, genusmap.remove_handles(V, F), columns * rows)
 
 
 def test_flat_caps_never_leave_the_positive_touching_itself():
@@ -132,13 +138,21 @@ def test_flat_caps_never_leave_the_positive_touching_itself():
     check_removal(V, F, result, 50)
 
 
-def test_genus_100():
+@pytest.mark.parametrize("way", ["outward", "inward"])
+def test_genus_100(way):
     """A 10x10 hole grid, a voxel between holes: cut bars merge holes, so late loops must run over earlier caps
     (overlapping parts, undone in reverse order) and the reconstruction still has genus 100."""
     V, F = shapes.voxel_triangles(shapes.hole_grid_cells(10, 10))
+    F = faces_run(F, way)
     result = genusmap.remove_handles(V, F)
     check_removal(V, F, result, 100)
     assert result["overlapping"]
+
+
+def test_genus_144():
+    """A 12x12 hole grid: the crowded grid's last handles at the highest genus the tests generate."""
+    V, F = shapes.voxel_triangles(shapes.hole_grid_cells(12, 12))
+    check_removal(V, F, genusmap.remove_handles(V, F), 144)
 
 
 @pytest.mark.parametrize("kind, n, genus", [("lattice", 2, 28), ("refined grid", 7, 49)])

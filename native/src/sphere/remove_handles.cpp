@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -420,11 +421,33 @@ HandleLoopOptions round_loop_options(const HandleLoopOptions& asked, int round) 
   return o;
 }
 
+// Where loops went that could not take their handle off once the rounds had escalated to their last means (no
+// strip grew around them, or every cap attempt failed): their vertices' positions, which subdivisions keep. Later
+// rounds keep loops off these vertices, so such a handle is tried along another loop rather than the same one
+// again: on crowded surfaces (a hole grid a voxel between holes, whose late loops cross earlier caps) the first loop
+// of the last handles can wind between caps where no strip and no pair of caps fits, while another loop of the same
+// handle takes it off.
+struct FailedLoops {
+  std::set<std::array<double, 3>> at;
+  void add(const Working& w, const std::vector<int>& loop) {
+    for (int v : loop) at.insert({w.V(v, 0), w.V(v, 1), w.V(v, 2)});
+  }
+  // per vertex of w: on a loop that failed
+  std::vector<char> vertices(const Working& w) const {
+    std::vector<char> on(static_cast<size_t>(w.V.rows()), 0);
+    if (at.empty()) return on;
+    for (Eigen::Index v = 0; v < w.V.rows(); ++v) on[v] = at.count({w.V(v, 0), w.V(v, 1), w.V(v, 2)}) > 0;
+    return on;
+  }
+};
+
 // A strip per loop, clear of caps and of the round's other strips and their neighbours (caps of one round never
-// share a vertex or an edge); a loop that cannot have one waits.
+// share a vertex or an edge); a loop that cannot have one waits, and is `failed` if it cannot have one even without
+// the round's other strips.
 std::vector<Accepted> grow_round_strips(const Working& w, const SurfaceGraph& graph, std::vector<HandleLoop>& loops,
                                         const std::vector<char>& capped, const std::vector<char>& near_cap,
-                                        const StripOptions& options, std::vector<std::string>& failures) {
+                                        const StripOptions& options, std::vector<std::string>& failures,
+                                        FailedLoops& failed) {
   std::vector<char> taken(capped.begin(), capped.end());
   std::vector<Accepted> accepted;
   for (HandleLoop& loop : loops) {
@@ -434,6 +457,10 @@ std::vector<Accepted> grow_round_strips(const Working& w, const SurfaceGraph& gr
     HandleStrip strip = grow_handle_strip(w.V, w.F, graph, loop.vertices, taken, options, &why);
     if (strip.faces.empty()) {
       failures.push_back(why);
+      // failed for good only if it fails without the round's other strips too (else it waits for a later round)
+      std::string alone;
+      if (accepted.empty() || grow_handle_strip(w.V, w.F, graph, loop.vertices, capped, options, &alone).faces.empty())
+        failed.add(w, loop.vertices);
       continue;
     }
     for (int f : strip.faces)
@@ -483,7 +510,7 @@ struct CapPlacer {
 // others). Returns the handles that found one, each with its attempt in `level`.
 std::vector<Accepted> place_caps(const CapPlacer& placer, std::vector<Accepted>& accepted,
                                  const std::vector<char>& capped, std::vector<int>& level,
-                                 std::vector<std::string>& failures) {
+                                 std::vector<std::string>& failures, FailedLoops& failed) {
   std::vector<Accepted> candidates;
   for (Accepted& a : accepted) {
     std::string why;
@@ -508,8 +535,10 @@ std::vector<Accepted> place_caps(const CapPlacer& placer, std::vector<Accepted>&
         }
       }
     }
-    if (!found)
+    if (!found) {
       failures.push_back("the negative part of a handle is not a closed sphere free of self-intersections: " + why);
+      failed.add(placer.w, a.loop.vertices);
+    }
   }
   return candidates;
 }
@@ -573,23 +602,31 @@ enum class Escalation { none, through_caps, outline_caps };
 // ones and make S again only undone in reverse order (`crossed_caps`).
 int remove_round(Working& w, const TriangleSurface& others, int component, int round, Escalation escalation,
                  const HandleRemovalOptions& options, std::vector<Part>& parts, std::vector<std::string>& failures,
-                 Findings& findings, bool& crossed_caps) {
+                 FailedLoops& failed, Findings& findings, bool& crossed_caps) {
   const SurfaceGraph graph = build_surface_graph(w.V, w.F);
   const std::vector<char> no_caps(w.capped.size(), 0);
   const bool through_caps = escalation >= Escalation::through_caps;
   const std::vector<char>& capped = through_caps ? no_caps : w.capped;
   const std::vector<char> near_cap = near_caps(w, capped);
+  const std::vector<char> on_failed = failed.vertices(w);
+  // before the last escalation a failed loop may still come off by its means (other loop variants, loops over caps,
+  // the outline template), so only failures at the last one are kept
+  FailedLoops unkept;
+  FailedLoops& record = escalation >= Escalation::outline_caps ? failed : unkept;
   std::vector<char> blocked_edges(static_cast<size_t>(graph.edge_count()), 0);
-  for (int e = 0; e < graph.edge_count(); ++e)
-    blocked_edges[e] = near_cap[graph.edge_vertices[e][0]] || near_cap[graph.edge_vertices[e][1]];
+  for (int e = 0; e < graph.edge_count(); ++e) {
+    const int a = graph.edge_vertices[e][0], b = graph.edge_vertices[e][1];
+    blocked_edges[e] = near_cap[a] || near_cap[b] || on_failed[a] || on_failed[b];
+  }
   HandleLoops loops = handle_loops(w.V, w.F, graph, round_loop_options(options.loops, round), blocked_edges);
   add_timings(findings.timings, loops.timings);
 
   Stopwatch clock(findings.timings);
-  std::vector<Accepted> accepted = grow_round_strips(w, graph, loops.loops, capped, near_cap, options.strip, failures);
+  std::vector<Accepted> accepted =
+      grow_round_strips(w, graph, loops.loops, capped, near_cap, options.strip, failures, record);
   const CapPlacer placer{w, graph, options, escalation >= Escalation::outline_caps};
   std::vector<int> level;
-  std::vector<Accepted> candidates = place_caps(placer, accepted, capped, level, failures);
+  std::vector<Accepted> candidates = place_caps(placer, accepted, capped, level, failures, record);
   accepted = choose_compatible(placer, candidates, level, others, failures);
   if (accepted.empty()) return 0;
 
@@ -689,14 +726,15 @@ void remove_component_handles(Working& w, const TriangleSurface& others, int com
                               const HandleRemovalOptions& options, std::vector<Part>& parts,
                               HandleRemovalResult& result, double progress_from, double progress_share) {
   std::vector<std::string> failures;
+  FailedLoops failed;
   int left = genus, idle = 0, subdivisions = 0;
   Escalation escalation = Escalation::none;
   const size_t first_part = parts.size();
   const int max_rounds = genus + kVariants * (options.max_subdivisions + 3);
   for (int round = 0; round < max_rounds && left > 0 && idle < kVariants; ++round) {
     report_progress(options.progress, progress_from + progress_share * (genus - left) / genus, "removing handles");
-    const int removed = remove_round(w, others, component, round, escalation, options, parts, failures, result.findings,
-                                     result.overlapping);
+    const int removed = remove_round(w, others, component, round, escalation, options, parts, failures, failed,
+                                     result.findings, result.overlapping);
     left -= removed;
     idle = removed > 0 ? 0 : idle + 1;
     if (idle == kVariants && escalation < Escalation::outline_caps) {
