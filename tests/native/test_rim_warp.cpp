@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <vector>
@@ -110,6 +111,48 @@ TEST(RimWarp, LeavesFixedPointsAndOtherRimsWhereTheyAre) {
   double off = 0.0;
   for (const Eigen::Vector3d& p : other.first) off = std::max(off, off_chain(other.second, fit.bands[1].forward(p)));
   EXPECT_LT(off, 1e-12);
+}
+
+/// A closed curve about c with a spike towards theta = 0, its points crowded along the spike (`crowd` of them within
+/// 0.4 of its axis, `spread` over the whole turn): their mean direction lies inside the narrow spike, from where the
+/// curve is no star, while from c it is one.
+std::vector<Eigen::Vector3d> spike(const Eigen::Vector3d& c, int crowd, int spread, double scale) {
+  std::vector<std::pair<double, double>> polar;  // (theta, r)
+  auto r = [&](double t) { return scale * (0.1 + 0.3 * std::exp(-(t / 0.25) * (t / 0.25))); };
+  for (int k = 0; k < spread; ++k) {
+    const double t = -M_PI + 2.0 * M_PI * (k + 0.5) / spread;
+    if (std::abs(t) >= 0.4) polar.push_back({t, r(t)});
+  }
+  for (int k = 0; k < crowd; ++k) {
+    const double t = -0.4 + 0.8 * (k + 0.5) / crowd;
+    polar.push_back({t, r(t)});
+  }
+  std::sort(polar.begin(), polar.end());
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& [t, radius] : polar) out.push_back(at(c, radius, t));
+  return out;
+}
+
+TEST(RimWarp, CentresABandInTheRimsCommonStarKernelWhenTheirMeanDirectionsSeeNoStar) {
+  RimCurves rim;  // no centre given
+  rim.first = spike(kCentre, 60, 30, 1.0);
+  rim.second = spike(kCentre, 45, 37, 1.15);
+  std::reverse(rim.second.begin(), rim.second.end());  // clockwise: either way round
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : rim.first) mean += p;
+  const RimFit fit = fit_rims({rim}, {});
+  ASSERT_EQ(fit.bands.size(), 1u) << fit.skipped[0];
+  const RimBand& band = fit.bands[0];
+  EXPECT_GT(std::acos(std::min(1.0, band.centre.dot(mean.normalized()))), 0.05);  // not the mean direction
+  double off = 0.0;
+  for (const Eigen::Vector3d& p : rim.first) off = std::max(off, off_chain(rim.second, band.forward(p)));
+  EXPECT_LT(off, 1e-12);
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  icosahedron_sphere(5, V, F);
+  RowMatrixX3d warped(V.rows(), 3);
+  for (Eigen::Index v = 0; v < V.rows(); ++v) warped.row(v) = band.forward(V.row(v).transpose()).transpose();
+  EXPECT_TRUE(certify_sphere_map(F, warped).bijective());
 }
 
 TEST(RimWarp, LeavesARimThatIsNoStarUnwarpedAndSaysWhy) {

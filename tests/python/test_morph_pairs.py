@@ -221,3 +221,20 @@ def test_a_pairing_step_that_fails_leaves_an_unpaired_morph(meshes, monkeypatch)
     result = genusmap.morph(read(meshes, "rocker-arm.obj"), read(meshes, "bob_small.ply"), frames=5)
     assert result["pairs"] == [] and "folded triangles" in result["metrics"]["pairing"]["note"]
     assert genus_per_frame(result) == [1, 0, 0, 0, 1]
+
+
+def test_rims_that_are_stars_about_no_mean_direction_are_carried(meshes):
+    # eight's handles into 3holes': three of the four rims are stars about no mean direction of theirs but about
+    # directions beside them (their common star kernel), where their bands are centred; the fourth is no star at all
+    result = genusmap.morph(read(meshes, "eight.off"), read(meshes, "3holes.off"), frames=5)
+    assert len(result["pairs"]) == 2
+    pairing = result["metrics"]["pairing"]
+    assert pairing["rims_carried"] >= 3
+    assert pairing["target_gap"] < 0.01
+    check_frames(result)
+    # a coarse 3x3 voxel hole grid into eight: with the rims carried the pairing ends close enough to be kept
+    V, F = shapes.voxel_triangles(shapes.hole_grid_cells(3, 3))
+    result = genusmap.morph((V, F), read(meshes, "eight.off"), frames=3)
+    assert len(result["pairs"]) == 2 and genus_per_frame(result) == [9, 2, 2]
+    assert result["metrics"]["pairing"]["rims_carried"] == 4
+    check_frames(result)

@@ -2,7 +2,10 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
+
+#include "genusmap/sphere/star_kernel.h"
 
 namespace genusmap {
 
@@ -159,27 +162,54 @@ Eigen::Vector3d mean_direction(const std::vector<Eigen::Vector3d>& chain) {
   return c;
 }
 
+void centre_at(RimBand& band, const Eigen::Vector3d& c) {
+  band.centre = c.normalized();
+  band.e1 = band.centre.unitOrthogonal();
+  band.e2 = band.centre.cross(band.e1);
+}
+
+/// The deepest direction about which both rims are stars: each rim's arcs, run counter-clockwise about `about`, bound
+/// the hemispheres p . (a x b) > 0 a centre must lie in, so the directions are the intersection of those
+/// hemispheres (star_kernel_point; a rim with corners, like a square hole's, is a star about no mean direction yet
+/// about a region beside it). False if a rim does not go once around `about` or no such direction is found.
+bool common_kernel(const RimCurves& rim, const Eigen::Vector3d& about, Eigen::Vector3d& centre) {
+  RimBand seen;
+  centre_at(seen, about);
+  std::vector<std::array<Eigen::Vector3d, 2>> arcs;
+  for (const std::vector<Eigen::Vector3d>* chain : {&rim.first, &rim.second}) {
+    std::vector<double> steps;
+    const double total = steps_about(seen, *chain, steps);
+    if (std::abs(std::abs(total) - kTwoPi) > 1e-6) return false;
+    const size_t n = chain->size();
+    for (size_t k = 0; k < n; ++k) {
+      const Eigen::Vector3d p = (*chain)[k].normalized(), q = (*chain)[(k + 1) % n].normalized();
+      arcs.push_back(total > 0.0 ? std::array<Eigen::Vector3d, 2>{p, q} : std::array<Eigen::Vector3d, 2>{q, p});
+    }
+  }
+  return star_kernel_point(arcs, &seen.centre, centre);
+}
+
 /// The band of one rim pair without its radius (RimBand::reach), or why there is none. Its centre is the first of
-/// the given centre, the second rim's mean direction, the first's, and the mean of both, about which both rims are
-/// stars.
+/// the given centre, the second rim's mean direction, the first's, the mean of both, and the deepest direction of
+/// their common star kernel, about which both rims are stars.
 bool band_of(const RimCurves& rim, RimBand& band, std::string& why) {
   const Eigen::Vector3d second = mean_direction(rim.second), first = mean_direction(rim.first);
+  const Eigen::Vector3d both = first.normalized() + second.normalized();
   StarChain a, b;
   why = "a rim around no centre";
-  bool star = false;
-  for (const Eigen::Vector3d& c :
-       {rim.centre, second, first, Eigen::Vector3d(first.normalized() + second.normalized())}) {
-    if (!(c.norm() > 1e-12)) continue;
-    band.centre = c.normalized();
-    band.e1 = band.centre.unitOrthogonal();
-    band.e2 = band.centre.cross(band.e1);
+  auto stars_about = [&](const Eigen::Vector3d& c) {
+    if (!(c.norm() > 1e-12)) return false;
+    centre_at(band, c);
     std::string reason;
-    if (star_chain(band, rim.first, a, reason) && star_chain(band, rim.second, b, reason)) {
-      star = true;
-      break;
-    }
+    if (star_chain(band, rim.first, a, reason) && star_chain(band, rim.second, b, reason)) return true;
     if (why == "a rim around no centre") why = reason;  // the first centre's reason is the one reported
-  }
+    return false;
+  };
+  bool star = false;
+  for (const Eigen::Vector3d& c : {rim.centre, second, first, both})
+    if ((star = stars_about(c))) break;
+  Eigen::Vector3d deepest;
+  if (!star && both.norm() > 1e-12 && common_kernel(rim, both, deepest)) star = stars_about(deepest);
   if (!star) return false;
   why.clear();
   double widest = 0.0;

@@ -11,9 +11,11 @@
 /// R(theta) the band's radius there (up to twice the farther rim's, less where another band, rim or landmark is
 /// near). So rho is increasing in r for every theta and the band map is a bijection of the disk by construction; the
 /// first rim lands on the second at every one of either rim's vertices (the directions where r_a and r_b are taken
-/// exactly; linear in theta between them). This needs each rim to be star-shaped about the centre (every direction
-/// meets it once), which the round caps of a handle removal are; a rim that is not, or a band that would reach
-/// another band or a landmark, is left unwarped.
+/// exactly; linear in theta between them). This needs both rims to be star-shaped about the centre (every direction
+/// meets each once): the caps' centre or the rims' mean directions, else the deepest direction of the rims' common
+/// star kernel (rims with corners, e.g. square holes', are often stars only about directions beside their means). A
+/// rim pair that is a star about no direction, or a band that would reach another band or a landmark, is left
+/// unwarped.
 
 #include <string>
 #include <vector>
