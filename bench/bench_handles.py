@@ -1,6 +1,6 @@
 """Benchmark: handle removal (genusmap.remove_handles) against one Cholesky solve of the same mesh's cotangent
 Laplacian, on the closed genus-n shared meshes, three of them subdivided to 144k-321k faces, and generated plates with a
-grid of holes (genus 4 to 25).
+grid of holes (genus 4 to 25, and 100 and 144 a voxel between holes).
 
 Per mesh: the time of remove_handles without and with the reconstruction check (the CGAL corefinement Booleans and
 the Hausdorff sampling), the ratio of the first to the floor (one Cholesky solve: symbolic analysis, factorization,
@@ -79,6 +79,9 @@ def main():
         for n in (2, 3, 4, 5):
             V, F = shapes.voxel_triangles(shapes.hole_grid_cells(n, n, factor=2))
             run(f"hole grid {n}x{n} (x2)", V, F)
+        for n in (10, 12):  # a voxel between holes: the crowded grids whose last handles need other loops
+            V, F = shapes.voxel_triangles(shapes.hole_grid_cells(n, n))
+            run(f"hole grid {n}x{n}", V, F)
     print(f"\nfloor backend: {backend}; ratio = remove s / floor s; crease and fans in degrees")
 
 
