@@ -17,6 +17,7 @@
 #include "genusmap/morph/common_mesh.h"
 #include "genusmap/morph/landmark_warp.h"
 #include "genusmap/morph/part_pairing.h"
+#include "genusmap/morph/rim_warp.h"
 #include "genusmap/morph/sphere_alignment.h"
 #include "genusmap/morph/sphere_locator.h"
 #include "test_support.h"
@@ -308,6 +309,43 @@ TEST(LandmarkWarp, CarriesEachLandmarkOntoItsPartnerAndIsABijection) {
   }
   EXPECT_LT(round_trip, 1e-12);
   EXPECT_TRUE(certify_sphere_map(FF, warped).bijective());
+}
+
+TEST(LandmarkWarp, BandsBeforeTheFlowComeFirstAndAreUndoneLast) {
+  const MappedSurface a = lumpy_octahedron(4), b = lumpy_icosahedron(3);
+  const Eigen::Matrix3d R = turn(0.4, {1, 0.2, -0.5});
+  LandmarkWarp w = warp_to_landmarks(a, b, R, spread_landmarks(a, b, R, 9, 0.35, 7));
+  // a band between two circles about a direction away from the landmarks, before the flow
+  const Eigen::Vector3d c = Eigen::Vector3d(0.2, 0.9, -0.4).normalized();
+  const Eigen::Vector3d e1 = c.unitOrthogonal(), e2 = c.cross(e1);
+  RimCurves rim;
+  for (int k = 0; k < 24; ++k) {
+    const double t = 2.0 * M_PI * k / 24;
+    const Eigen::Vector3d d = std::cos(t) * e1 + std::sin(t) * e2;
+    rim.first.push_back(std::cos(0.15) * c + std::sin(0.15) * d);
+    rim.second.push_back(std::cos(0.22 + 0.03 * std::sin(2 * t)) * c + std::sin(0.22 + 0.03 * std::sin(2 * t)) * d);
+  }
+  rim.centre = c;
+  RimFit fit = fit_rims({rim}, {});
+  ASSERT_EQ(fit.bands.size(), 1u);
+  const RimBand band = fit.bands[0];
+  const SphereWarp flow_only = w.warp;
+  w.warp.pre_bands.push_back(band);
+  RowMatrixX3d PF;
+  RowMatrixX3i FF;
+  icosahedron_sphere(4, PF, FF);
+  RowMatrixX3d warped(PF.rows(), 3);
+  double order = 0.0, round_trip = 0.0;
+  for (Eigen::Index v = 0; v < PF.rows(); ++v) {
+    const Eigen::Vector3d p = PF.row(v).transpose(), q = w.warp.forward(p);
+    warped.row(v) = q.transpose();
+    order = std::max(order, (q - flow_only.flow(band.forward((w.warp.turn * p).normalized()))).norm());
+    round_trip = std::max(round_trip, (w.warp.inverse(q) - p).norm());
+  }
+  EXPECT_LT(order, 1e-15);
+  EXPECT_LT(round_trip, 1e-12);
+  EXPECT_TRUE(certify_sphere_map(FF, warped).bijective());
+  for (const Eigen::Vector3d& x : rim.second) EXPECT_LT((flow_only.unflow(flow_only.flow(x)) - x).norm(), 1e-12);
 }
 
 TEST(LandmarkWarp, TheCommonMeshMergesEachLandmarkWithItsPartner) {

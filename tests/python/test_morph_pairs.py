@@ -223,13 +223,14 @@ def test_a_pairing_step_that_fails_leaves_an_unpaired_morph(meshes, monkeypatch)
     assert genus_per_frame(result) == [1, 0, 0, 0, 1]
 
 
-def test_rims_that_are_stars_about_no_mean_direction_are_carried(meshes):
+def test_rims_that_are_stars_about_no_mean_direction_or_only_before_the_flow_are_carried(meshes):
     # eight's handles into 3holes': three of the four rims are stars about no mean direction of theirs but about
-    # directions beside them (their common star kernel), where their bands are centred; the fourth is no star at all
+    # directions beside them (their common star kernel), where their bands are centred; the fourth is a star about no
+    # direction after the flow, but before it, against its partner taken back through the flow
     result = genusmap.morph(read(meshes, "eight.off"), read(meshes, "3holes.off"), frames=5)
     assert len(result["pairs"]) == 2
     pairing = result["metrics"]["pairing"]
-    assert pairing["rims_carried"] >= 3
+    assert pairing["rims_carried"] == 4
     assert pairing["target_gap"] < 0.01
     check_frames(result)
     # a coarse 3x3 voxel hole grid into eight: with the rims carried the pairing ends close enough to be kept

@@ -112,9 +112,34 @@ double SphereWarp::Step::lipschitz() const {
   return bound;
 }
 
+Eigen::Vector3d SphereWarp::flow(const Eigen::Vector3d& x) const {
+  Eigen::Vector3d y = x;
+  for (const Step& step : steps) y = rotated(y, step.field(y));
+  return y;
+}
+
+Eigen::Vector3d SphereWarp::unflow(const Eigen::Vector3d& y) const {
+  Eigen::Vector3d x = y;
+  for (auto step = steps.rbegin(); step != steps.rend(); ++step) {
+    // z with exp(omega(z)) z = x: z = exp(-omega(z)) x, a contraction in z for a Lipschitz bound below 1
+    Eigen::Vector3d z = rotated(x, -step->field(x));
+    double last = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kInverseIterations; ++i) {
+      const Eigen::Vector3d next = rotated(x, -step->field(z));
+      const double change = (next - z).norm();
+      z = next;
+      if (change < 1e-15 || change >= last) break;  // converged, or down to rounding
+      last = change;
+    }
+    x = z;
+  }
+  return x;
+}
+
 Eigen::Vector3d SphereWarp::forward(const Eigen::Vector3d& p) const {
   Eigen::Vector3d x = (turn * p).normalized();
-  for (const Step& step : steps) x = rotated(x, step.field(x));
+  for (const RimBand& band : pre_bands) x = band.forward(x);
+  x = flow(x);
   for (const RimBand& band : bands) x = band.forward(x);
   return x;
 }
@@ -122,19 +147,8 @@ Eigen::Vector3d SphereWarp::forward(const Eigen::Vector3d& p) const {
 Eigen::Vector3d SphereWarp::inverse(const Eigen::Vector3d& q) const {
   Eigen::Vector3d x = q.normalized();
   for (auto band = bands.rbegin(); band != bands.rend(); ++band) x = band->inverse(x);
-  for (auto step = steps.rbegin(); step != steps.rend(); ++step) {
-    // y with exp(omega(y)) y = x: y = exp(-omega(y)) x, a contraction in y for a Lipschitz bound below 1
-    Eigen::Vector3d y = rotated(x, -step->field(x));
-    double last = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < kInverseIterations; ++i) {
-      const Eigen::Vector3d next = rotated(x, -step->field(y));
-      const double change = (next - y).norm();
-      y = next;
-      if (change < 1e-15 || change >= last) break;  // converged, or down to rounding
-      last = change;
-    }
-    x = y;
-  }
+  x = unflow(x);
+  for (auto band = pre_bands.rbegin(); band != pre_bands.rend(); ++band) x = band->inverse(x);
   return (turn.transpose() * x).normalized();
 }
 
@@ -192,26 +206,55 @@ std::vector<std::string> warp_rims(const MappedSurface& a, const MappedSurface& 
     if (r < 0 || r >= s.sphere.rows()) throw std::invalid_argument("warp_rims: a rim row is out of range");
     return s.sphere.row(r).transpose().normalized();
   };
-  std::vector<RimCurves> curves;
+  auto of_b = [&](int r) -> Eigen::Vector3d { return (rotation.transpose() * row(b, r)).normalized(); };
+  auto turned = [&](int r) -> Eigen::Vector3d { return (warp.turn * row(a, r)).normalized(); };
+  // after the flow: a's rims carried by the whole warp so far, b's as they are
+  std::vector<RimCurves> after;
   for (const RimRows& rim : rims) {
     RimCurves c;
     for (int r : rim.a) c.first.push_back(warp.forward(row(a, r)));
-    for (int r : rim.b) c.second.push_back((rotation.transpose() * row(b, r)).normalized());
-    if (rim.b_centre >= 0) c.centre = (rotation.transpose() * row(b, rim.b_centre)).normalized();
-    curves.push_back(std::move(c));
+    for (int r : rim.b) c.second.push_back(of_b(r));
+    if (rim.b_centre >= 0) c.centre = of_b(rim.b_centre);
+    after.push_back(std::move(c));
   }
   // the caps' centres may move: the caps are what the rims bound, and no morph keeps them
   std::vector<char> centre(static_cast<size_t>(b.sphere.rows()), 0);
   for (const RimRows& rim : rims)
     if (rim.b_centre >= 0) centre[static_cast<size_t>(rim.b_centre)] = 1;
-  std::vector<Eigen::Vector3d> fixed;
+  std::vector<Eigen::Vector3d> fixed_after, fixed_before;  // the landmarks after and before the flow
   for (const auto& [va, vb] : landmarks) {
-    const Eigen::Vector3d q = row(b, vb);
-    if (!centre[static_cast<size_t>(vb)]) fixed.push_back((rotation.transpose() * q).normalized());
+    if (centre[static_cast<size_t>(vb)]) continue;
+    fixed_after.push_back(of_b(vb));
+    fixed_before.push_back(turned(va));
   }
-  RimFit fit = fit_rims(curves, fixed);
-  for (RimBand& band : fit.bands) warp.bands.push_back(std::move(band));
-  return fit.skipped;
+  RimFit fit = fit_rims(after, fixed_after);
+  std::vector<std::string> skipped = fit.skipped;
+  // before the flow, for the rims left: a's rims turned, b's taken back through the flow; the rims carried after
+  // the flow stay where they are (as the landmarks)
+  std::vector<size_t> left;
+  std::vector<RimCurves> before;
+  for (size_t i = 0; i < rims.size(); ++i) {
+    if (skipped[i].empty()) {
+      for (int r : rims[i].a) fixed_before.push_back(turned(r));
+      for (int r : rims[i].b) fixed_before.push_back(warp.unflow(of_b(r)));
+      continue;
+    }
+    RimCurves c;
+    for (int r : rims[i].a) c.first.push_back(turned(r));
+    for (int r : rims[i].b) c.second.push_back(warp.unflow(of_b(r)));
+    if (rims[i].b_centre >= 0) c.centre = warp.unflow(of_b(rims[i].b_centre));
+    before.push_back(std::move(c));
+    left.push_back(i);
+  }
+  RimFit early = before.empty() ? RimFit{} : fit_rims(before, fixed_before);
+  size_t band = 0;
+  for (size_t k = 0; k < left.size(); ++k) {
+    if (!early.skipped[k].empty()) continue;  // the reason after the flow is the one reported
+    skipped[left[k]].clear();
+    warp.pre_bands.push_back(std::move(early.bands[band++]));
+  }
+  for (RimBand& b_after : fit.bands) warp.bands.push_back(std::move(b_after));
+  return skipped;
 }
 
 }  // namespace genusmap

@@ -24,8 +24,10 @@
 
 namespace genusmap {
 
-/// A bijection of the unit sphere: a rotation, then a sequence of flow steps x -> exp(omega(x)) x, omega a sum of
-/// Gaussian bumps, then radial maps in disjoint bands (fit_rims). Default-constructed: the identity.
+/// A bijection of the unit sphere: a rotation, radial maps in disjoint bands before the flow (`pre_bands`), a
+/// sequence of flow steps x -> exp(omega(x)) x, omega a sum of Gaussian bumps, then radial maps in disjoint bands
+/// after it (`bands`; fit_rims). Each part is a bijection, so their composition is. Default-constructed: the
+/// identity.
 class SphereWarp {
  public:
   struct Step {
@@ -37,12 +39,16 @@ class SphereWarp {
   };
 
   Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();
+  std::vector<RimBand> pre_bands;
   std::vector<Step> steps;
   std::vector<RimBand> bands;
 
   Eigen::Vector3d forward(const Eigen::Vector3d& p) const;
   Eigen::Vector3d inverse(const Eigen::Vector3d& q) const;
-  bool is_identity() const { return steps.empty() && bands.empty() && turn.isIdentity(0.0); }
+  /// The flow steps alone, and their inverse (x after the turn and the pre-flow bands).
+  Eigen::Vector3d flow(const Eigen::Vector3d& x) const;
+  Eigen::Vector3d unflow(const Eigen::Vector3d& y) const;
+  bool is_identity() const { return steps.empty() && bands.empty() && pre_bands.empty() && turn.isIdentity(0.0); }
 };
 
 struct LandmarkWarpOptions {
@@ -73,7 +79,10 @@ struct RimRows {
 };
 
 /// Adds radial bands (fit_rims) to `warp` so that rotation * warp carries each rim of a onto its partner rim of b,
-/// leaving the landmarks (as warp_to_landmarks met them) where they are.
+/// leaving the landmarks (as warp_to_landmarks met them) where they are: after the flow where both rims are stars
+/// there about a common direction, else before it, between the rim of a and the rim of b taken back through the
+/// flow (the flow can bend a rim into no star, while its partner taken back is one; the rim then meets its partner
+/// exactly at the partner's vertices, and between them within the flow's bend of its arcs).
 /// @return per rim, why it was left unwarped ("" for a warped one)
 /// Throws std::invalid_argument for a row out of range.
 std::vector<std::string> warp_rims(const MappedSurface& a, const MappedSurface& b, const Eigen::Matrix3d& rotation,
