@@ -41,8 +41,6 @@ py::dict common_mesh_dict(const CommonMesh& common, const LandmarkWarp& warp,
   py::dict out;
   py::dict landmark_warp;
   landmark_warp["steps"] = static_cast<int>(warp.warp.steps.size());
-  landmark_warp["bands"] = static_cast<int>(warp.warp.bands.size() + warp.warp.pre_bands.size());
-  landmark_warp["bands_before_flow"] = static_cast<int>(warp.warp.pre_bands.size());
   landmark_warp["rims_skipped"] = rims_skipped;
   landmark_warp["largest_move"] = warp.largest_move;
   landmark_warp["worst_inverse"] = warp.worst_inverse;

@@ -317,14 +317,9 @@ TEST(LandmarkWarp, BandsBeforeTheFlowComeFirstAndAreUndoneLast) {
   LandmarkWarp w = warp_to_landmarks(a, b, R, spread_landmarks(a, b, R, 9, 0.35, 7));
   // a band between two circles about a direction away from the landmarks, before the flow
   const Eigen::Vector3d c = Eigen::Vector3d(0.2, 0.9, -0.4).normalized();
-  const Eigen::Vector3d e1 = c.unitOrthogonal(), e2 = c.cross(e1);
   RimCurves rim;
-  for (int k = 0; k < 24; ++k) {
-    const double t = 2.0 * M_PI * k / 24;
-    const Eigen::Vector3d d = std::cos(t) * e1 + std::sin(t) * e2;
-    rim.first.push_back(std::cos(0.15) * c + std::sin(0.15) * d);
-    rim.second.push_back(std::cos(0.22 + 0.03 * std::sin(2 * t)) * c + std::sin(0.22 + 0.03 * std::sin(2 * t)) * d);
-  }
+  rim.first = polar_curve(c, 24, [](double) { return 0.15; });
+  rim.second = polar_curve(c, 24, [](double t) { return 0.22 + 0.03 * std::sin(2.0 * t); });
   rim.centre = c;
   RimFit fit = fit_rims({rim}, {});
   ASSERT_EQ(fit.bands.size(), 1u);

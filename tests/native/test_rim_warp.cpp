@@ -5,7 +5,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <vector>
 
 #include "genusmap/common/types.h"
@@ -15,23 +14,6 @@
 
 namespace genusmap::test {
 namespace {
-
-/// The point at geodesic radius r from the centre c in direction theta of the frame (e1, e2).
-Eigen::Vector3d at(const Eigen::Vector3d& c, double r, double theta) {
-  const Eigen::Vector3d e1 = c.unitOrthogonal(), e2 = c.cross(e1);
-  return std::cos(r) * c + std::sin(r) * (std::cos(theta) * e1 + std::sin(theta) * e2);
-}
-
-/// A closed curve of n points about c with radius r(theta), counter-clockwise or clockwise.
-std::vector<Eigen::Vector3d> curve(const Eigen::Vector3d& c, int n, const std::function<double(double)>& r,
-                                   bool clockwise = false) {
-  std::vector<Eigen::Vector3d> out;
-  for (int k = 0; k < n; ++k) {
-    const double theta = 2.0 * M_PI * k / n * (clockwise ? -1.0 : 1.0) + 0.1;
-    out.push_back(at(c, r(theta), theta));
-  }
-  return out;
-}
 
 /// Angular distance from x to the closed chain of great-circle arcs.
 double off_chain(const std::vector<Eigen::Vector3d>& chain, const Eigen::Vector3d& x) {
@@ -52,8 +34,8 @@ const Eigen::Vector3d kCentre = Eigen::Vector3d(0.3, -0.2, 1.0).normalized();
 
 RimCurves wavy_pair() {
   RimCurves rim;
-  rim.first = curve(kCentre, 41, [](double t) { return 0.30 + 0.06 * std::sin(3.0 * t); });
-  rim.second = curve(
+  rim.first = polar_curve(kCentre, 41, [](double t) { return 0.30 + 0.06 * std::sin(3.0 * t); });
+  rim.second = polar_curve(
       kCentre, 57, [](double t) { return 0.36 + 0.05 * std::cos(2.0 * t); }, true);
   rim.centre = kCentre;
   return rim;
@@ -94,11 +76,11 @@ TEST(RimWarp, CarriesEachRimOntoItsPartnerAndIsABijectionThatEndsAtItsBand) {
 TEST(RimWarp, LeavesFixedPointsAndOtherRimsWhereTheyAre) {
   const RimCurves rim = wavy_pair();
   // a landmark just outside the rims, and a second rim pair near the first
-  const Eigen::Vector3d landmark = at(kCentre, 0.5, 1.0);
+  const Eigen::Vector3d landmark = polar_point(kCentre, 0.5, 1.0);
   RimCurves other;
-  const Eigen::Vector3d elsewhere = at(kCentre, 1.05, 2.5).normalized();
-  other.first = curve(elsewhere, 30, [](double) { return 0.2; });
-  other.second = curve(elsewhere, 30, [](double t) { return 0.22 + 0.02 * std::sin(t); });
+  const Eigen::Vector3d elsewhere = polar_point(kCentre, 1.05, 2.5).normalized();
+  other.first = polar_curve(elsewhere, 30, [](double) { return 0.2; });
+  other.second = polar_curve(elsewhere, 30, [](double t) { return 0.22 + 0.02 * std::sin(t); });
   const RimFit fit = fit_rims({rim, other}, {landmark});
   ASSERT_EQ(fit.bands.size(), 2u);
   for (const RimBand& band : fit.bands) {
@@ -129,7 +111,7 @@ std::vector<Eigen::Vector3d> spike(const Eigen::Vector3d& c, int crowd, int spre
   }
   std::sort(polar.begin(), polar.end());
   std::vector<Eigen::Vector3d> out;
-  for (const auto& [t, radius] : polar) out.push_back(at(c, radius, t));
+  for (const auto& [t, radius] : polar) out.push_back(polar_point(c, radius, t));
   return out;
 }
 
@@ -158,7 +140,7 @@ TEST(RimWarp, CentresABandInTheRimsCommonStarKernelWhenTheirMeanDirectionsSeeNoS
 TEST(RimWarp, LeavesARimThatIsNoStarUnwarpedAndSaysWhy) {
   RimCurves rim = wavy_pair();
   // a rim that doubles back: the directions from the centre run backwards over three of its points
-  rim.first[10] = at(kCentre, 0.3, 2.0 * M_PI * 14 / 41 + 0.1);
+  rim.first[10] = polar_point(kCentre, 0.3, 2.0 * M_PI * 14 / 41 + 0.1);
   const RimFit fit = fit_rims({rim, wavy_pair()}, {});
   EXPECT_EQ(fit.skipped[0], "a rim that is not star-shaped about its cap's centre");
   // the same pair drawn well would be warped, but the unwarped rim lies between its rims, where a band moves it

@@ -1,10 +1,12 @@
 #pragma once
 // Shared helpers for the native tests: where the shared meshes are, reading one into a built mesh, and the surface of
 // a union of voxels (generated shapes of any genus), and subdivided polyhedra on the unit sphere.
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -133,6 +135,23 @@ inline void icosahedron_sphere(int levels, RowMatrixX3d& V, RowMatrixX3i& F) {
   F << 0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3, 9, 4, 3, 4,
       2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1;
   for (int i = 0; i < levels; ++i) subdivide_on_sphere(V, F);
+}
+
+/// The point at geodesic radius r from the centre c in direction theta of the frame (e1, e2).
+inline Eigen::Vector3d polar_point(const Eigen::Vector3d& c, double r, double theta) {
+  const Eigen::Vector3d e1 = c.unitOrthogonal(), e2 = c.cross(e1);
+  return std::cos(r) * c + std::sin(r) * (std::cos(theta) * e1 + std::sin(theta) * e2);
+}
+
+/// A closed curve of n points about c with radius r(theta), counter-clockwise or clockwise.
+inline std::vector<Eigen::Vector3d> polar_curve(const Eigen::Vector3d& c, int n, const std::function<double(double)>& r,
+                                                bool clockwise = false) {
+  std::vector<Eigen::Vector3d> out;
+  for (int k = 0; k < n; ++k) {
+    const double theta = 2.0 * M_PI * k / n * (clockwise ? -1.0 : 1.0) + 0.1;
+    out.push_back(polar_point(c, r(theta), theta));
+  }
+  return out;
 }
 
 }  // namespace genusmap::test

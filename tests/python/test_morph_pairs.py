@@ -238,4 +238,5 @@ def test_rims_that_are_stars_about_no_mean_direction_or_only_before_the_flow_are
     result = genusmap.morph((V, F), read(meshes, "eight.off"), frames=3)
     assert len(result["pairs"]) == 2 and genus_per_frame(result) == [9, 2, 2]
     assert result["metrics"]["pairing"]["rims_carried"] == 4
+    assert result["metrics"]["pairing"]["target_gap"] < 0.02
     check_frames(result)

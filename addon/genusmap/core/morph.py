@@ -492,7 +492,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
                           "warning": bool(pairing_note) and path != "sphere"}
     if paired:
         metrics["pairing"]["target_gap"] = gap
-        metrics["pairing"]["rims_carried"] = int(corr["landmark_warp"]["bands"])
+        metrics["pairing"]["rims_carried"] = sum(not why for why in corr["landmark_warp"]["rims_skipped"])
     diag = float(np.linalg.norm(VT.max(axis=0) - VT.min(axis=0)))
     metrics["landmarks"] = landmark_check(landmarks, rows, corr, mesh, VT, diag)
     metrics["landmarks"].update({key: corr["landmark_warp"][key] for key in ("steps", "largest_move", "worst_inverse")})

@@ -208,15 +208,20 @@ std::vector<std::string> warp_rims(const MappedSurface& a, const MappedSurface& 
   };
   auto of_b = [&](int r) -> Eigen::Vector3d { return (rotation.transpose() * row(b, r)).normalized(); };
   auto turned = [&](int r) -> Eigen::Vector3d { return (warp.turn * row(a, r)).normalized(); };
+  auto unflowed = [&](int r) -> Eigen::Vector3d { return warp.unflow(of_b(r)); };
+  // a rim pair with a's points and b's points (and the caps' centre) as the given maps place them
+  auto curves = [&](const RimRows& rim, auto&& first, auto&& second) {
+    RimCurves c;
+    for (int r : rim.a) c.first.push_back(first(r));
+    for (int r : rim.b) c.second.push_back(second(r));
+    if (rim.b_centre >= 0) c.centre = second(rim.b_centre);
+    return c;
+  };
   // after the flow: a's rims carried by the whole warp so far, b's as they are
   std::vector<RimCurves> after;
-  for (const RimRows& rim : rims) {
-    RimCurves c;
-    for (int r : rim.a) c.first.push_back(warp.forward(row(a, r)));
-    for (int r : rim.b) c.second.push_back(of_b(r));
-    if (rim.b_centre >= 0) c.centre = of_b(rim.b_centre);
-    after.push_back(std::move(c));
-  }
+  for (const RimRows& rim : rims)
+    after.push_back(curves(
+        rim, [&](int r) { return warp.forward(row(a, r)); }, of_b));
   // the caps' centres may move: the caps are what the rims bound, and no morph keeps them
   std::vector<char> centre(static_cast<size_t>(b.sphere.rows()), 0);
   for (const RimRows& rim : rims)
@@ -229,31 +234,29 @@ std::vector<std::string> warp_rims(const MappedSurface& a, const MappedSurface& 
   }
   RimFit fit = fit_rims(after, fixed_after);
   std::vector<std::string> skipped = fit.skipped;
-  // before the flow, for the rims left: a's rims turned, b's taken back through the flow; the rims carried after
-  // the flow stay where they are (as the landmarks)
+  for (RimBand& band : fit.bands) warp.bands.push_back(std::move(band));
+  if (std::all_of(skipped.begin(), skipped.end(), [](const std::string& why) { return why.empty(); })) return skipped;
+  // before the flow, for the rims left: a's rims turned, b's taken back through the flow; the rims carried after the
+  // flow stay where they are (as the landmarks)
   std::vector<size_t> left;
   std::vector<RimCurves> before;
   for (size_t i = 0; i < rims.size(); ++i) {
+    RimCurves c = curves(rims[i], turned, unflowed);
     if (skipped[i].empty()) {
-      for (int r : rims[i].a) fixed_before.push_back(turned(r));
-      for (int r : rims[i].b) fixed_before.push_back(warp.unflow(of_b(r)));
+      fixed_before.insert(fixed_before.end(), c.first.begin(), c.first.end());
+      fixed_before.insert(fixed_before.end(), c.second.begin(), c.second.end());
       continue;
     }
-    RimCurves c;
-    for (int r : rims[i].a) c.first.push_back(turned(r));
-    for (int r : rims[i].b) c.second.push_back(warp.unflow(of_b(r)));
-    if (rims[i].b_centre >= 0) c.centre = warp.unflow(of_b(rims[i].b_centre));
     before.push_back(std::move(c));
     left.push_back(i);
   }
-  RimFit early = before.empty() ? RimFit{} : fit_rims(before, fixed_before);
+  RimFit early = fit_rims(before, fixed_before);
   size_t band = 0;
   for (size_t k = 0; k < left.size(); ++k) {
     if (!early.skipped[k].empty()) continue;  // the reason after the flow is the one reported
     skipped[left[k]].clear();
     warp.pre_bands.push_back(std::move(early.bands[band++]));
   }
-  for (RimBand& b_after : fit.bands) warp.bands.push_back(std::move(b_after));
   return skipped;
 }
 

@@ -442,12 +442,12 @@ struct FailedLoops {
 };
 
 // A strip per loop, clear of caps and of the round's other strips and their neighbours (caps of one round never
-// share a vertex or an edge); a loop that cannot have one waits, and is `failed` if it cannot have one even without
-// the round's other strips.
+// share a vertex or an edge); a loop that cannot have one waits, and goes to `failed` (if given) when it cannot have
+// one even without the round's other strips.
 std::vector<Accepted> grow_round_strips(const Working& w, const SurfaceGraph& graph, std::vector<HandleLoop>& loops,
                                         const std::vector<char>& capped, const std::vector<char>& near_cap,
                                         const StripOptions& options, std::vector<std::string>& failures,
-                                        FailedLoops& failed) {
+                                        FailedLoops* failed) {
   std::vector<char> taken(capped.begin(), capped.end());
   std::vector<Accepted> accepted;
   for (HandleLoop& loop : loops) {
@@ -459,8 +459,9 @@ std::vector<Accepted> grow_round_strips(const Working& w, const SurfaceGraph& gr
       failures.push_back(why);
       // failed for good only if it fails without the round's other strips too (else it waits for a later round)
       std::string alone;
-      if (accepted.empty() || grow_handle_strip(w.V, w.F, graph, loop.vertices, capped, options, &alone).faces.empty())
-        failed.add(w, loop.vertices);
+      if (failed && (accepted.empty() ||
+                     grow_handle_strip(w.V, w.F, graph, loop.vertices, capped, options, &alone).faces.empty()))
+        failed->add(w, loop.vertices);
       continue;
     }
     for (int f : strip.faces)
@@ -510,7 +511,7 @@ struct CapPlacer {
 // others). Returns the handles that found one, each with its attempt in `level`.
 std::vector<Accepted> place_caps(const CapPlacer& placer, std::vector<Accepted>& accepted,
                                  const std::vector<char>& capped, std::vector<int>& level,
-                                 std::vector<std::string>& failures, FailedLoops& failed) {
+                                 std::vector<std::string>& failures, FailedLoops* failed) {
   std::vector<Accepted> candidates;
   for (Accepted& a : accepted) {
     std::string why;
@@ -537,7 +538,7 @@ std::vector<Accepted> place_caps(const CapPlacer& placer, std::vector<Accepted>&
     }
     if (!found) {
       failures.push_back("the negative part of a handle is not a closed sphere free of self-intersections: " + why);
-      failed.add(placer.w, a.loop.vertices);
+      if (failed) failed->add(placer.w, a.loop.vertices);
     }
   }
   return candidates;
@@ -611,8 +612,7 @@ int remove_round(Working& w, const TriangleSurface& others, int component, int r
   const std::vector<char> on_failed = failed.vertices(w);
   // before the last escalation a failed loop may still come off by its means (other loop variants, loops over caps,
   // the outline template), so only failures at the last one are kept
-  FailedLoops unkept;
-  FailedLoops& record = escalation >= Escalation::outline_caps ? failed : unkept;
+  FailedLoops* record = escalation >= Escalation::outline_caps ? &failed : nullptr;
   std::vector<char> blocked_edges(static_cast<size_t>(graph.edge_count()), 0);
   for (int e = 0; e < graph.edge_count(); ++e) {
     const int a = graph.edge_vertices[e][0], b = graph.edge_vertices[e][1];
