@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <map>
 #include <stdexcept>
 
 #include "genusmap/cut/fill_holes.h"
@@ -207,29 +206,6 @@ PoissonCap poisson_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::R
   cap.faces = disk.faces;
   cap.positions = stitch(TemplateSolve(disk), guide, rim);
   return cap;
-}
-
-double mean_dihedral(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                     const std::vector<std::array<int, 2>>& edges) {
-  std::map<std::pair<int, int>, std::vector<int>> faces;
-  for (const auto& e : edges) faces[{std::min(e[0], e[1]), std::max(e[0], e[1])}];
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) {
-      const int a = F(f, c), b = F(f, (c + 1) % 3);
-      const auto it = faces.find({std::min(a, b), std::max(a, b)});
-      if (it != faces.end()) it->second.push_back(static_cast<int>(f));
-    }
-  const auto normal = [&](int f) {
-    return (V.row(F(f, 1)) - V.row(F(f, 0))).cross(V.row(F(f, 2)) - V.row(F(f, 0))).normalized();
-  };
-  double sum = 0.0;
-  int count = 0;
-  for (const auto& [edge, around] : faces) {
-    if (around.size() != 2) continue;
-    sum += std::acos(std::clamp(normal(around[0]).dot(normal(around[1])), -1.0, 1.0));
-    ++count;
-  }
-  return count > 0 ? sum / count : 0.0;
 }
 
 }  // namespace genusmap

@@ -175,29 +175,41 @@ void make_caps(const Working& w, const SurfaceGraph& graph, Accepted& a, bool po
   }
 }
 
-// Mean dihedral across a cap's rim: the surface's faces on the rim edges against the cap's faces.
+// Mean dihedral across a cap's rim: per rim edge, the angle between the normals of the surface's face on it (the one
+// outside the strip) and the cap's face on it.
 double rim_dihedral(const Working& w, const SurfaceGraph& graph, const std::vector<char>& in_strip, const Cap& cap) {
   const int m = static_cast<int>(cap.rim.size());
-  const Eigen::Index extra = cap.shape.positions.rows() - m;
-  RowMatrixX3d V(w.V.rows() + extra, 3);
-  V.topRows(w.V.rows()) = w.V;
-  V.bottomRows(extra) = cap.shape.positions.bottomRows(extra);
-  const auto id = [&](int local) { return local < m ? cap.rim[local] : static_cast<int>(w.V.rows()) + local - m; };
-  std::vector<std::array<int, 3>> faces;
-  std::vector<std::array<int, 2>> edges;
+  const RowMatrixX3d& P = cap.shape.positions;
+  const RowMatrixX3i& C = cap.shape.faces;
+  std::vector<int> cap_face(static_cast<size_t>(m), -1);  // per rim edge k (rim[k] to rim[k + 1]): the cap's face on it
+  for (Eigen::Index f = 0; f < C.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int i = C(f, c), j = C(f, (c + 1) % 3);
+      if (i >= m || j >= m) continue;
+      if (j == (i + 1) % m) cap_face[i] = static_cast<int>(f);
+      if (i == (j + 1) % m) cap_face[j] = static_cast<int>(f);
+    }
+  const auto unit_normal = [](const Eigen::RowVector3d& a, const Eigen::RowVector3d& b, const Eigen::RowVector3d& c) {
+    const Eigen::RowVector3d n = (b - a).cross(c - a);
+    return n.norm() > 0.0 ? Eigen::RowVector3d(n.normalized()) : Eigen::RowVector3d::Zero();
+  };
+  double sum = 0.0;
+  int count = 0;
   for (int k = 0; k < m; ++k) {
-    const int a = cap.rim[k], b = cap.rim[(k + 1) % m];
-    edges.push_back({a, b});
-    const int e = find_edge(graph, a, b);
+    const int e = find_edge(graph, cap.rim[k], cap.rim[(k + 1) % m]);
+    if (e < 0 || cap_face[k] < 0) continue;
+    int surface = -1, outside = 0;  // an edge with the strip on neither side has no one surface face to compare
     for (int f : graph.edge_faces[e])
-      if (f >= 0 && !in_strip[f]) faces.push_back({w.F(f, 0), w.F(f, 1), w.F(f, 2)});
+      if (f >= 0 && !in_strip[f]) surface = f, ++outside;
+    if (outside != 1) continue;
+    const Eigen::RowVector3d n0 =
+        unit_normal(w.V.row(w.F(surface, 0)), w.V.row(w.F(surface, 1)), w.V.row(w.F(surface, 2)));
+    const int f = cap_face[k];
+    const Eigen::RowVector3d n1 = unit_normal(P.row(C(f, 0)), P.row(C(f, 1)), P.row(C(f, 2)));
+    sum += std::acos(std::clamp(n0.dot(n1), -1.0, 1.0));
+    ++count;
   }
-  for (Eigen::Index f = 0; f < cap.shape.faces.rows(); ++f)
-    faces.push_back({id(cap.shape.faces(f, 0)), id(cap.shape.faces(f, 1)), id(cap.shape.faces(f, 2))});
-  RowMatrixX3i F(static_cast<Eigen::Index>(faces.size()), 3);
-  for (size_t f = 0; f < faces.size(); ++f)
-    F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
-  return mean_dihedral(V, F, edges);
+  return count > 0 ? sum / count : 0.0;
 }
 
 // The working surface with the accepted strips replaced by their caps, and the negative part of each.

@@ -41,9 +41,4 @@ struct PoissonCap {
 PoissonCap poisson_cap(const Eigen::Ref<const RowMatrixX3d>& rim, const Eigen::Ref<const RowMatrixX3d>& departure,
                        double max_apex, double dome_scale = 1.0, CapTemplate shape = CapTemplate::outline);
 
-/// Mean angle (radians) between the normals of the two faces on each of the given edges of a closed surface: 0 where
-/// a cap continues the surface across its rim without a crease.
-double mean_dihedral(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                     const std::vector<std::array<int, 2>>& edges);
-
 }  // namespace genusmap
