@@ -155,6 +155,17 @@ def test_genus_144():
     check_removal(V, F, genusmap.remove_handles(V, F), 144)
 
 
+def test_a_crowded_grid_turned_far_from_the_origin_loses_every_handle():
+    """A 6x6 hole grid turned and moved 3e5 away: its rounds leave the last handle (the tie-breaks the rounding
+    makes), so the component is done again with its vertices numbered otherwise; progress never goes back."""
+    V, F = shapes.voxel_triangles(shapes.hole_grid_cells(6, 6))
+    V = V @ np.linalg.qr(np.random.default_rng(3).normal(size=(3, 3)))[0].T - 3e5
+    fractions = []
+    result = genusmap.remove_handles(V, F, progress=lambda f, stage: fractions.append(f) or True)
+    check_removal(V, F, result, 36)
+    assert fractions == sorted(fractions) and fractions[-1] == 1.0
+
+
 @pytest.mark.parametrize("kind, n, genus", [("lattice", 2, 28), ("refined grid", 7, 49)])
 def test_crowded_high_genus(kind, n, genus):
     """A voxel lattice (bars one voxel thick) and a plate with 7x7 holes: every loop variant, caps crossed by later

@@ -378,7 +378,8 @@ def remove_handles(V, F, prefer_tunnels=True, poisson=True, reconstruction=True,
     of self-intersections (CGAL); caps that fail are lowered, and a handle whose caps still fail waits for the next
     round's loops (rounds cycle through tunnel or handle loops first, min-cut smoothed or not; after a cycle without
     progress loops may cross earlier caps, after another a coarse component is midpoint-subdivided, reported as a
-    repair). With ``reconstruction`` the Booleans (CGAL corefinement, exact constructions) are run and the
+    repair; a component left with handles is done again, up to twice, with its vertices numbered otherwise, which
+    gives its loops and strips other tie-breaks). With ``reconstruction`` the Booleans (CGAL corefinement, exact constructions) are run and the
     result's genus and its sampled symmetric Hausdorff distance to S checked (at most 0.5% of the diagonal).
 
     Returns a dict: ``positive`` (V (n,3) float64, F (m,3) int32) in input units; ``negatives`` [(V, F), ...];

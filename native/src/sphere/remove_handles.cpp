@@ -783,6 +783,63 @@ void remove_component_handles(Working& w, const TriangleSurface& others, int com
                              (why.empty() ? std::string() : "; the positive mesh " + why));
 }
 
+// The same surface with its vertices numbered otherwise (pass 1: the other way round; pass 2: from the middle on),
+// which gives every path and strip other tie-breaks.
+Working renumbered(const Working& w, int pass) {
+  const int n = static_cast<int>(w.V.rows());
+  std::vector<int> to(static_cast<size_t>(n));  // old vertex -> new
+  for (int v = 0; v < n; ++v) to[v] = pass == 1 ? n - 1 - v : (v + n / 2) % n;
+  Working r{RowMatrixX3d(n, 3), RowMatrixX3i(w.F.rows(), 3), std::vector<int>(static_cast<size_t>(n)),
+            std::vector<char>(static_cast<size_t>(n))};
+  for (int v = 0; v < n; ++v) {
+    r.V.row(to[v]) = w.V.row(v);
+    r.origin[to[v]] = w.origin[v];
+    r.capped[to[v]] = w.capped[v];
+  }
+  for (Eigen::Index f = 0; f < w.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) r.F(f, c) = to[w.F(f, c)];
+  return r;
+}
+
+// remove_component_handles, again on the surface renumbered while handles are left (up to kNumberings passes): on
+// crowded surfaces whether the last handles' loops find room is a matter of tie-breaks (a hole grid a voxel between
+// holes, turned and moved far from the origin, keeps one handle in about one case in fifty). Each pass starts afresh,
+// with the progress kept from going back; if every pass fails, the first one's reason is reported.
+constexpr int kNumberings = 3;
+
+void remove_handles_of(Working& w, const TriangleSurface& others, int component, int genus,
+                       const HandleRemovalOptions& options, std::vector<Part>& parts, HandleRemovalResult& result,
+                       double progress_from, double progress_share) {
+  const Working input = w;
+  const size_t first_part = parts.size(), repairs = result.findings.repairs.size();
+  const bool overlapping = result.overlapping;
+  double reached = 0.0;
+  HandleRemovalOptions watched = options;
+  if (options.progress)
+    watched.progress = [&](double fraction, const std::string& stage) {
+      reached = std::max(reached, fraction);
+      return options.progress(reached, stage);
+    };
+  std::string first_failure;
+  for (int pass = 0; pass < kNumberings; ++pass) {
+    if (pass > 0) {
+      w = renumbered(input, pass);
+      parts.resize(first_part);
+      result.findings.repairs.resize(repairs);
+      result.overlapping = overlapping;
+    }
+    try {
+      remove_component_handles(w, others, component, genus, watched, parts, result, progress_from, progress_share);
+      return;
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const std::runtime_error& failure) {
+      if (pass == 0) first_failure = failure.what();
+    }
+  }
+  throw std::runtime_error(first_failure);
+}
+
 // The pieces in input units, and per mesh vertex its piece and row (the positive first: a rim vertex lies on both).
 void store_pieces(const Mesh& mesh, const TriangleSurface& positive, std::vector<Part>& parts,
                   HandleRemovalResult& result) {
@@ -821,11 +878,11 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
   // Each round's caps are checked against every other component as it stands, so O as a whole is free of
   // self-intersections once every component is done.
   std::vector<Part> parts;
-  const double share = 1.0 / std::max<size_t>(surfaces.size(), 1);
+  const double share = 0.95 / std::max<size_t>(surfaces.size(), 1);  // then the reconstruction check
   for (size_t c = 0; c < surfaces.size(); ++c)
     if (genus[c] > 0)
-      remove_component_handles(surfaces[c], join(surfaces, c), static_cast<int>(c), genus[c], options, parts, result,
-                               c * share, share);
+      remove_handles_of(surfaces[c], join(surfaces, c), static_cast<int>(c), genus[c], options, parts, result,
+                        c * share, share);
   std::vector<int> origin;
   const TriangleSurface positive = join(surfaces, SIZE_MAX, &origin);
   result.positive_origin = Eigen::Map<const VectorXi>(origin.data(), static_cast<Eigen::Index>(origin.size()));
