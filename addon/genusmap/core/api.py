@@ -379,8 +379,9 @@ def remove_handles(V, F, prefer_tunnels=True, poisson=True, reconstruction=True,
     round's loops (rounds cycle through tunnel or handle loops first, min-cut smoothed or not; after a cycle without
     progress loops may cross earlier caps, after another a coarse component is midpoint-subdivided, reported as a
     repair; a component left with handles is done again, up to twice, with its vertices numbered otherwise, which
-    gives its loops and strips other tie-breaks). With ``reconstruction`` the Booleans (CGAL corefinement, exact constructions) are run and the
-    result's genus and its sampled symmetric Hausdorff distance to S checked (at most 0.5% of the diagonal).
+    gives its loops and strips other tie-breaks). With ``reconstruction`` the Booleans (CGAL corefinement, exact
+    constructions) are run and the result's genus and its sampled symmetric Hausdorff distance to S checked (at most
+    0.5% of the diagonal).
 
     Returns a dict: ``positive`` (V (n,3) float64, F (m,3) int32) in input units; ``negatives`` [(V, F), ...];
     ``kinds`` per negative (``"difference"`` or ``"union"``); ``handles`` per negative (``component, round, loop``
