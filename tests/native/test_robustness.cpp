@@ -14,6 +14,7 @@
 #include "genusmap/cut/cut_handles.h"
 #include "genusmap/cut/cut_open.h"
 #include "genusmap/cut/tree_cotree.h"
+#include "genusmap/geometry/cotan_laplacian.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/mesh/build_mesh.h"
 #include "genusmap/solve/sparse_solver.h"
@@ -303,6 +304,36 @@ TEST(RobustnessSolver, AFailedFactorizationThrowsAndPrintsNothing) {
   EXPECT_THROW(solver.factor(A), std::runtime_error);
   EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+}
+
+TEST(RobustnessSolver, ABlockFactoredInASharedEliminationRankSolvesIt) {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  test::icosahedron_sphere(3, V, F);
+  Eigen::SparseMatrix<double> L = cotan_laplacian(V, F);
+  Eigen::SparseMatrix<double> I(L.rows(), L.cols());
+  I.setIdentity();
+  L += 1e-3 * I;
+  const std::vector<int> rank = elimination_rank(L);
+  ASSERT_EQ(rank.size(), static_cast<size_t>(V.rows()));
+  EXPECT_EQ(std::set<int>(rank.begin(), rank.end()).size(), rank.size());  // a permutation
+  // the block on every vertex but the first ten, in the shared rank's order
+  std::vector<int> kept;
+  for (int v = 10; v < V.rows(); ++v) kept.push_back(v);
+  const std::vector<int> order = ranked_order(rank, kept);
+  ASSERT_EQ(order.size(), kept.size());
+  for (size_t j = 1; j < order.size(); ++j) EXPECT_LT(rank[kept[order[j - 1]]], rank[kept[order[j]]]);
+  const Eigen::Index n = static_cast<Eigen::Index>(kept.size());
+  const Eigen::SparseMatrix<double> A = L.bottomRightCorner(n, n);
+  SparseSolver solver;
+  solver.factor(A, order);
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, 2);
+  EXPECT_LT((A * solver.solve(b) - b).norm(), 1e-9 * b.norm());
+  // without a rank for every unknown, or with ranks shared, no order: the solver orders itself
+  EXPECT_TRUE(ranked_order({}, kept).empty());
+  std::vector<int> tied = rank;
+  tied[kept[1]] = tied[kept[0]];
+  EXPECT_TRUE(ranked_order(tied, kept).empty());
 }
 
 }  // namespace

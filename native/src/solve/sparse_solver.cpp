@@ -1,7 +1,9 @@
 #include "genusmap/solve/sparse_solver.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #ifdef GENUSMAP_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
@@ -203,6 +205,32 @@ std::string SparseSolver::backend() {
 #else
   return "eigen-ldlt";
 #endif
+}
+
+std::vector<int> elimination_rank(const Eigen::SparseMatrix<double>& A) {
+  SparseSolver solver;
+  solver.analyze_pattern(A);
+  const std::vector<int> order = solver.ordering();
+  std::vector<int> rank(order.size(), -1);
+  for (size_t step = 0; step < order.size(); ++step) rank[order[step]] = static_cast<int>(step);
+  return rank;
+}
+
+std::vector<int> ranked_order(const std::vector<int>& rank, const std::vector<int>& unknown_vertex) {
+  std::vector<std::pair<int, int>> ranked;  // (rank, unknown)
+  ranked.reserve(unknown_vertex.size());
+  for (size_t i = 0; i < unknown_vertex.size(); ++i) {
+    const int v = unknown_vertex[i];
+    if (v < 0 || static_cast<size_t>(v) >= rank.size() || rank[v] < 0) return {};
+    ranked.push_back({rank[v], static_cast<int>(i)});
+  }
+  std::sort(ranked.begin(), ranked.end());
+  for (size_t j = 1; j < ranked.size(); ++j)
+    if (ranked[j].first == ranked[j - 1].first) return {};
+  std::vector<int> order;
+  order.reserve(ranked.size());
+  for (const auto& r : ranked) order.push_back(r.second);
+  return order;
 }
 
 }  // namespace genusmap

@@ -116,7 +116,7 @@ Eigen::VectorXd annulus_angle_lu(const SurfaceGraph& graph, const std::vector<st
 std::array<Eigen::VectorXd, 2> annulus_coordinates(const SurfaceGraph& graph, const std::vector<int>& links,
                                                    const std::vector<double>& link_values,
                                                    const std::vector<std::array<double, 2>>& weight,
-                                                   const Eigen::VectorXd& rhs) {
+                                                   const Eigen::VectorXd& rhs, const std::vector<int>& vertex_rank) {
   const int n = graph.vertex_count;
   std::vector<double> w(weight.size());
   for (size_t e = 0; e < weight.size(); ++e) w[e] = weight[e][0];
@@ -141,7 +141,11 @@ std::array<Eigen::VectorXd, 2> annulus_coordinates(const SurfaceGraph& graph, co
   Eigen::MatrixXd x(unknowns, others + 2);  // u, A^-1 b_I, A^-1 B
   if (unknowns > 0) {                       // (none where every annulus vertex is on a link: an icosahedron)
     SparseSolver solver;                    // symmetric weights: A is symmetric positive definite
-    solver.factor(d.Aff);
+    const std::vector<int> order = ranked_order(vertex_rank, d.free_vertex);
+    if (order.empty())
+      solver.factor(d.Aff);
+    else
+      solver.factor(d.Aff, order);
     x = solver.solve(right);
   }
   Eigen::VectorXd b_link(others);
@@ -211,7 +215,7 @@ void lower_ear_tips(const PuncturedSurface& annulus, const Eigen::VectorXd& u, E
 }  // namespace
 
 RowMatrixX3d cylinder_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                            const SurfaceGraph& graph, std::array<int, 2> poles) {
+                            const SurfaceGraph& graph, std::array<int, 2> poles, const std::vector<int>& vertex_rank) {
   const ShortestPaths from_south = shortest_paths(graph, {poles[0]}, std::vector<double>(graph.edge_count(), 1.0));
   if (!(from_south.distance[poles[1]] >= 3.0))
     throw std::invalid_argument("the poles of a cylinder start must be at least three edges apart");
@@ -245,7 +249,10 @@ RowMatrixX3d cylinder_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen
   const Eigen::VectorXd rhs = angle_rhs(annulus, annulus_graph, annulus_offset, weight);
   Eigen::VectorXd u, theta;
   if (symmetric) {
-    auto coordinates = annulus_coordinates(annulus_graph, links, values, weight, rhs);
+    std::vector<int> annulus_rank;  // per annulus vertex
+    if (vertex_rank.size() == static_cast<size_t>(V.rows()))
+      for (int v : annulus.surface) annulus_rank.push_back(vertex_rank[v]);
+    auto coordinates = annulus_coordinates(annulus_graph, links, values, weight, rhs, annulus_rank);
     u = std::move(coordinates[0]);
     theta = std::move(coordinates[1]);
   } else {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -165,7 +166,8 @@ double line_search(const ChordalEnergy& energy, const Eigen::Ref<const RowMatrix
 
 SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d>& V,
                                              const Eigen::Ref<const RowMatrixX3i>& F, RowMatrixX3d& P,
-                                             const SphereRefineOptions& options, const MapMeasure& measure) {
+                                             const SphereRefineOptions& options, const MapMeasure& measure,
+                                             const std::vector<int>& vertex_rank) {
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     if (!sphere_internal::positive(row(P, F(f, 0)), row(P, F(f, 1)), row(P, F(f, 2))))
       throw std::invalid_argument("sobolev_refine_sphere_map needs a map whose triangles are all positive; triangle " +
@@ -173,7 +175,13 @@ SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d
   ChordalEnergy energy(V, F, options.energy);
   const double area = std::max(energy.surface_area(), std::numeric_limits<double>::min());
   SparseSolver solver;
-  solver.factor(sobolev_metric(V, F, area));
+  std::vector<int> every(static_cast<size_t>(V.rows()));
+  std::iota(every.begin(), every.end(), 0);
+  const std::vector<int> order = ranked_order(vertex_rank, every);
+  if (order.empty())
+    solver.factor(sobolev_metric(V, F, area));
+  else
+    solver.factor(sobolev_metric(V, F, area), order);
   SphereRefineResult result;
   energy.set_scale(P);
   double e = energy.value(P);

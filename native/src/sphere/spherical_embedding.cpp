@@ -1,10 +1,12 @@
 #include "genusmap/sphere/spherical_embedding.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "genusmap/common/stopwatch.h"
 #include "genusmap/cut/fill_holes.h"
@@ -13,6 +15,7 @@
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/geometry/triangle_kernels.h"
 #include "genusmap/mesh/component_submesh.h"
+#include "genusmap/solve/sparse_solver.h"
 #include "genusmap/sphere/cylinder_start.h"
 #include "genusmap/sphere/mobius_centering.h"
 #include "genusmap/sphere/progressive_start.h"
@@ -38,6 +41,24 @@ struct SpherePiece {
   RowMatrixX3i F;  // its faces, then the caps' faces
   int holes = 0;
 };
+
+// The pattern of the surface's Laplacian (every vertex and edge; the values only keep it definite): the one
+// fill-reducing elimination rank of it (elimination_rank) serves the start's and the descent's factorizations,
+// whose matrices are its blocks, instead of an ordering each (at 1.5M triangles an ordering costs more than the
+// numeric factorization).
+Eigen::SparseMatrix<double> laplacian_pattern(const SurfaceGraph& graph) {
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(static_cast<size_t>(graph.vertex_count + 2 * graph.edge_count()));
+  for (int v = 0; v < graph.vertex_count; ++v)
+    entries.emplace_back(v, v, 1.0 + graph.vertex_edge_start[v + 1] - graph.vertex_edge_start[v]);
+  for (const auto& ab : graph.edge_vertices) {
+    entries.emplace_back(ab[0], ab[1], -1.0);
+    entries.emplace_back(ab[1], ab[0], -1.0);
+  }
+  Eigen::SparseMatrix<double> A(graph.vertex_count, graph.vertex_count);
+  A.setFromTriplets(entries.begin(), entries.end());
+  return A;
+}
 
 std::string component_name(int c) { return "component " + std::to_string(c); }
 
@@ -123,7 +144,7 @@ RowMatrixX3d settle(const SpherePiece& piece, RowMatrixX3d P, const Eigen::Vecto
 // triangles are only as round as their neighbours allow: a last resort for the refinement to start from), then
 // stereographic starts punctured elsewhere.
 RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph, const SphereOptions& options,
-                             SphereComponent& report) {
+                             const std::vector<int>& rank, SphereComponent& report) {
   const Eigen::VectorXd weight = vertex_areas(piece.V, piece.F);
   struct Candidate {
     RowMatrixX3d P;
@@ -137,11 +158,11 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
     c.kind = kind;
     try {
       if (kind == SphereStart::conformal_disk)
-        c.P = conformal_stereographic_start(piece.V, piece.F, graph, puncture);
+        c.P = conformal_stereographic_start(piece.V, piece.F, graph, puncture, rank);
       else if (kind == SphereStart::circle_disk)
         c.P = stereographic_start(piece.V, piece.F, graph, puncture);
       else if (kind == SphereStart::cylinder)
-        c.P = cylinder_start(piece.V, piece.F, graph, poles);
+        c.P = cylinder_start(piece.V, piece.F, graph, poles, rank);
       else
         c.P = progressive_start(piece.V, piece.F);
     } catch (const std::invalid_argument&) {
@@ -203,21 +224,21 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
 // map bijective as stored in float32, so a crowded shape is refined only as far as storage allows. Returns the
 // steps kept.
 int descend_whole_surface(const SpherePiece& piece, RowMatrixX3d& P, const SphereRefineOptions& refine, SphereMode mode,
-                          SphereStart start) {
+                          SphereStart start, const std::vector<int>& rank) {
   SphereRefineOptions global = refine;
   global.sweeps = kSobolevSteps;
   global.tolerance = kSobolevTolerance;
-  if (mode == SphereMode::area_balanced) return sobolev_refine_sphere_map(piece.V, piece.F, P, global).sweeps;
+  if (mode == SphereMode::area_balanced) return sobolev_refine_sphere_map(piece.V, piece.F, P, global, {}, rank).sweeps;
   if (start == SphereStart::cylinder) return 0;
   const MapMeasure quasi_conformal = [&](const RowMatrixX3d& Q) {
     return sphere_distortion(piece.V, piece.F, Q).quasi_conformal_mean;
   };
-  return sobolev_refine_sphere_map(piece.V, piece.F, P, global, quasi_conformal).sweeps;
+  return sobolev_refine_sphere_map(piece.V, piece.F, P, global, quasi_conformal, rank).sweeps;
 }
 
 // Refines P, reporting to `progress` over 0..1: the whole-surface descent the first half, the sweeps the second.
-void refine(const SpherePiece& piece, RowMatrixX3d& P, const SphereOptions& options, const Progress& progress,
-            SphereComponent& report) {
+void refine(const SpherePiece& piece, RowMatrixX3d& P, const SphereOptions& options, const std::vector<int>& rank,
+            const Progress& progress, SphereComponent& report) {
   SphereRefineOptions refine;
   refine.energy = options.mode == SphereMode::conformal ? SphereEnergy::conformal : SphereEnergy::symmetric_dirichlet;
   refine.sweeps = options.iterations >= 0 ? options.iterations
@@ -227,7 +248,7 @@ void refine(const SpherePiece& piece, RowMatrixX3d& P, const SphereOptions& opti
   if (refine.sweeps == 0 || !certified(piece.F, P)) return;
   report.initial_energy = sphere_map_energy(piece.V, piece.F, P, refine.energy);
   RowMatrixX3d refined = P;
-  report.steps = descend_whole_surface(piece, refined, refine, options.mode, report.start);
+  report.steps = descend_whole_surface(piece, refined, refine, options.mode, report.start, rank);
   refine.progress = progress_range(progress, 0.5, 1.0);
   const SphereRefineResult r = refine_sphere_map(piece.V, piece.F, refined, refine);
   normalise_rows(refined);
@@ -314,10 +335,11 @@ SphereResult spherical_embedding(const Mesh& mesh, const SphereOptions& options)
     if (piece.holes > 0 && first_capped < 0) first_capped = c;
     capped += piece.holes;
     const SurfaceGraph graph = build_surface_graph(piece.V, piece.F);
-    RowMatrixX3d P = certified_start(piece, graph, options, report);
+    const std::vector<int> rank = elimination_rank(laplacian_pattern(graph));
+    RowMatrixX3d P = certified_start(piece, graph, options, rank, report);
     clock.lap("start");
-    refine(piece, P, options, progress_range(options.progress, (c + kStartShare) / components, (c + 1.0) / components),
-           report);
+    refine(piece, P, options, rank,
+           progress_range(options.progress, (c + kStartShare) / components, (c + 1.0) / components), report);
     clock.lap("refine");
     report.certificate = certify_sphere_map(piece.F, P);
     const RowMatrixX3d own = P.topRows(piece.sub.positions.rows());

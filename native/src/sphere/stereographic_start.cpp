@@ -179,9 +179,12 @@ RowMatrixX3d stereographic_start(const Eigen::Ref<const RowMatrixX3d>& V, const 
 
 RowMatrixX3d conformal_stereographic_start(const Eigen::Ref<const RowMatrixX3d>& V,
                                            const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
-                                           int puncture) {
+                                           int puncture, const std::vector<int>& vertex_rank) {
   const PuncturedDisk d = punctured_disk(V, F, graph, puncture);
-  const BoundaryFirstFlattening bff(d.disk.V, d.disk.F, d.graph, d.loop);
+  std::vector<int> disk_rank;  // per disk vertex
+  if (vertex_rank.size() == static_cast<size_t>(V.rows()))
+    for (int v : d.disk.surface) disk_rank.push_back(vertex_rank[v]);
+  const BoundaryFirstFlattening bff(d.disk.V, d.disk.F, d.graph, d.loop, 0.0, disk_rank);
   // Neither boundary scale is the exact one (that would need the map itself); which is nearer depends on the star:
   // both are one solve with the same factorization, and the sphere shows which.
   RowMatrixX3d best;

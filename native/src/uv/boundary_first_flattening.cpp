@@ -49,17 +49,9 @@ struct BoundaryFirstFlattening::Data {
   }
   // Factors A_II, in the order of `vertex_rank` where it ranks every interior unknown distinctly.
   void factor(const std::vector<int>& vertex_rank) {
-    std::vector<int> order;  // interior unknowns by rank
-    if (vertex_rank.size() == static_cast<size_t>(n)) {
-      std::vector<std::pair<int, int>> ranked;
-      ranked.reserve(static_cast<size_t>(interior()));
-      for (int i = 0; i < interior(); ++i) ranked.push_back({vertex_rank[lap.interior_vertex[i]], i});
-      std::sort(ranked.begin(), ranked.end());
-      bool distinct = !ranked.empty() && ranked[0].first >= 0;
-      for (size_t j = 1; j < ranked.size() && distinct; ++j) distinct = ranked[j].first != ranked[j - 1].first;
-      if (distinct)
-        for (const auto& r : ranked) order.push_back(r.second);
-    }
+    const std::vector<int> order = vertex_rank.size() == static_cast<size_t>(n)
+                                       ? ranked_order(vertex_rank, lap.interior_vertex)
+                                       : std::vector<int>();  // interior unknowns by rank
     if (order.empty())
       own.factor(lap.Aii);
     else

@@ -45,6 +45,15 @@ class SparseSolver {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Per row of A, the step at which a fill-reducing elimination of A's pattern eliminates it (CHOLMOD's ordering of a
+/// symbolic analysis alone, no numeric factorization); empty with a backend that does not say. Systems on subsets of
+/// the same mesh's vertices can then share it (ranked_order) instead of each computing an ordering of its own.
+std::vector<int> elimination_rank(const Eigen::SparseMatrix<double>& A);
+
+/// The unknowns (unknown_vertex[i]: the vertex of unknown i) in the order of their vertices' ranks, for
+/// SparseSolver::factor(A, order); empty (order yourself) unless `rank` ranks every one of them distinctly.
+std::vector<int> ranked_order(const std::vector<int>& rank, const std::vector<int>& unknown_vertex);
+
 /// A factorization lent to a smaller system: `solver` has factored a matrix whose principal submatrix on the rows
 /// `row[i]` (one per unknown i of the smaller system, distinct) is the smaller system's matrix, every other row and
 /// column being the identity's. Solving it with right-hand sides placed at those rows (zero elsewhere) solves the

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <vector>
 
 #include "genusmap/common/types.h"
 #include "genusmap/geometry/surface_graph.h"
@@ -22,8 +23,11 @@ namespace genusmap {
 
 /// @param[in] V, F  a closed genus-0 surface; graph  its SurfaceGraph; poles  two vertices at least three edges apart
 /// @return per vertex its position on the unit sphere (poles[0] at (0, 0, -1), poles[1] at (0, 0, 1))
+/// @param[in] vertex_rank  optional, per vertex: a fill-reducing elimination rank (elimination_rank of the surface's
+///                         Laplacian) its factorization follows instead of ordering itself
 /// Throws std::invalid_argument if the poles are too close or the surface without their stars is not an annulus.
 RowMatrixX3d cylinder_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                            const SurfaceGraph& graph, std::array<int, 2> poles);
+                            const SurfaceGraph& graph, std::array<int, 2> poles,
+                            const std::vector<int>& vertex_rank = {});
 
 }  // namespace genusmap

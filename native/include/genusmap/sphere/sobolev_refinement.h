@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <vector>
 
 #include "genusmap/common/types.h"
 #include "genusmap/sphere/sphere_refinement.h"
@@ -29,8 +30,11 @@ using MapMeasure = std::function<double(const RowMatrixX3d&)>;
 /// options.sweeps is the number of steps at most; the descent stops after three steps in a row that each lowered
 /// the energy by less than options.tolerance of it. Throws std::invalid_argument if P has a non-positive triangle to
 /// begin with, std::runtime_error if the Laplacian cannot be factored.
+/// @param[in] vertex_rank  optional, per vertex: the elimination rank its factorization follows (elimination_rank of
+///                  the surface's Laplacian, shared with the start) instead of ordering itself
 SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d>& V,
                                              const Eigen::Ref<const RowMatrixX3i>& F, RowMatrixX3d& P,
-                                             const SphereRefineOptions& options, const MapMeasure& measure = {});
+                                             const SphereRefineOptions& options, const MapMeasure& measure = {},
+                                             const std::vector<int>& vertex_rank = {});
 
 }  // namespace genusmap

@@ -33,8 +33,9 @@ RowMatrixX3d stereographic_start(const Eigen::Ref<const RowMatrixX3d>& V, const 
 /// distortion is returned. Closer to conformal than the circle start but, with obtuse triangles, not guaranteed to
 /// keep every triangle positive: the caller certifies it.
 /// Throws std::runtime_error if the disk map reverses the link.
+/// vertex_rank: optional, as for cylinder_start.
 RowMatrixX3d conformal_stereographic_start(const Eigen::Ref<const RowMatrixX3d>& V,
                                            const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
-                                           int puncture);
+                                           int puncture, const std::vector<int>& vertex_rank = {});
 
 }  // namespace genusmap
