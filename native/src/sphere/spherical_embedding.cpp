@@ -179,14 +179,18 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
   };
   const std::array<int, 2> ends = farthest_pair(graph, piece.F(0, 0));
   std::vector<Candidate> tried;
-  const int puncture = choose_puncture(piece.V, piece.F, graph);
+  int puncture = -1;  // chosen when a disk start needs it (a pass over every vertex's angles)
+  const auto chosen_puncture = [&]() {
+    if (puncture < 0) puncture = choose_puncture(piece.V, piece.F, graph);
+    return puncture;
+  };
   if (options.mode == SphereMode::conformal) {
-    tried.push_back(make(SphereStart::conformal_disk, puncture, ends));
-    if (!tried.back().bijective) tried.push_back(make(SphereStart::circle_disk, puncture, ends));
+    tried.push_back(make(SphereStart::conformal_disk, chosen_puncture(), ends));
+    if (!tried.back().bijective) tried.push_back(make(SphereStart::circle_disk, chosen_puncture(), ends));
     if (!tried.back().bijective) tried.push_back(make(SphereStart::cylinder, -1, ends));
   } else {
     tried.push_back(make(SphereStart::cylinder, -1, ends));
-    if (!tried.back().bijective) tried.push_back(make(SphereStart::circle_disk, puncture, ends));
+    if (!tried.back().bijective) tried.push_back(make(SphereStart::circle_disk, chosen_puncture(), ends));
   }
   bool any = false;
   for (const Candidate& c : tried) any = any || c.bijective;
@@ -197,8 +201,8 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
   if (!any) {
     Eigen::Index smallest = 0;
     weight.minCoeff(&smallest);
-    for (int puncture : {static_cast<int>(smallest), ends[0], ends[1]}) {
-      tried.push_back(make(SphereStart::circle_disk, puncture, ends));
+    for (int elsewhere : {static_cast<int>(smallest), ends[0], ends[1]}) {
+      tried.push_back(make(SphereStart::circle_disk, elsewhere, ends));
       if (tried.back().bijective) break;
     }
   }
