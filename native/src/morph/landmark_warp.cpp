@@ -236,18 +236,16 @@ std::vector<std::string> warp_rims(const MappedSurface& a, const MappedSurface& 
   std::vector<std::string> skipped = fit.skipped;
   for (RimBand& band : fit.bands) warp.bands.push_back(std::move(band));
   if (std::all_of(skipped.begin(), skipped.end(), [](const std::string& why) { return why.empty(); })) return skipped;
-  // before the flow, for the rims left: a's rims turned, b's taken back through the flow; the rims carried after the
-  // flow stay where they are (as the landmarks)
+  // before the flow, for the rims left: a's rims turned, b's taken back through the flow; a's rims carried after the
+  // flow stay where they are (as the landmarks), which keeps their bands after the flow exact
   std::vector<size_t> left;
   std::vector<RimCurves> before;
   for (size_t i = 0; i < rims.size(); ++i) {
-    RimCurves c = curves(rims[i], turned, unflowed);
     if (skipped[i].empty()) {
-      fixed_before.insert(fixed_before.end(), c.first.begin(), c.first.end());
-      fixed_before.insert(fixed_before.end(), c.second.begin(), c.second.end());
+      for (int r : rims[i].a) fixed_before.push_back(turned(r));
       continue;
     }
-    before.push_back(std::move(c));
+    before.push_back(curves(rims[i], turned, unflowed));
     left.push_back(i);
   }
   RimFit early = fit_rims(before, fixed_before);
