@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/Sparse>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "genusmap/common/parallel_for.h"
 #include "genusmap/geometry/cotan_laplacian.h"
 #include "genusmap/geometry/triangle_kernels.h"
 #include "genusmap/solve/sparse_solver.h"
@@ -26,10 +28,16 @@ using sphere_internal::triangle_energy;
 constexpr double kArmijo = 1e-4;       // sufficient decrease: E(t) <= E(0) - kArmijo * t * <g, d>
 constexpr int kHalvings = 20;          // backtracking steps before the descent gives up
 constexpr double kLongestMove = 0.25;  // no vertex moves farther than this (on the unit sphere) in one step
-constexpr double kMassWeight = 1.0;
+constexpr double kMassWeight = 1.0;    // (L + kMassWeight M / area): below the sphere's first eigenvalue (8 pi / area)
 // Steps in a row that must each lower the energy by less than the tolerance before the descent stops: one step cut
 // short because a longer one would have flipped a triangle can gain little far from the minimum.
-constexpr int kPatience = 3;  // (L + kMassWeight M / area): below the sphere's first eigenvalue (8 pi / area)
+constexpr int kPatience = 3;
+// Loops over triangles and vertices run in kBlocks fixed blocks (parallel_blocks), their sums added in block order:
+// the same map on every machine. Below kLeast items a loop runs on one thread.
+constexpr size_t kBlocks = 8;
+constexpr size_t kLeast = 16384;
+
+size_t items(Eigen::Index n) { return static_cast<size_t>(n); }
 
 Eigen::Vector3d row(const RowMatrixX3d& P, int v) { return P.row(v).transpose(); }
 
@@ -59,31 +67,55 @@ class ChordalEnergy {
   }
 
   double value(const RowMatrixX3d& P) const {
-    double e = 0.0;
-    for (Eigen::Index f = 0; f < F_.rows(); ++f) {
-      const Eigen::Vector3d q = row(P, F_(f, 0));
-      e += triangle_energy(corners_[f], scale_ * (row(P, F_(f, 1)) - q), scale_ * (row(P, F_(f, 2)) - q), energy_,
+    std::array<double, kBlocks> e{};
+    parallel_blocks(
+        items(F_.rows()), kBlocks,
+        [&](size_t b, size_t begin, size_t end) {
+          double sum = 0.0;  // (a local sum: blocks' sums side by side in memory would share a cache line)
+          for (size_t f = begin; f < end && std::isfinite(sum); ++f) sum += triangle_value(P, f);
+          e[b] = sum;
+        },
+        kLeast);
+    return std::accumulate(e.begin(), e.end(), 0.0);
+  }
+
+  // The energy of triangle f.
+  double triangle_value(const RowMatrixX3d& P, size_t f) const {
+    const Eigen::Vector3d q = row(P, F_(f, 0));
+    return triangle_energy(corners_[f], scale_ * (row(P, F_(f, 1)) - q), scale_ * (row(P, F_(f, 2)) - q), energy_,
                            nullptr);
-      if (!std::isfinite(e)) return e;
-    }
-    return e;
   }
 
   // The energy, and its gradient with respect to every position in G (one evaluation per triangle gives all three
-  // corners' gradients).
-  double gradient(const RowMatrixX3d& P, RowMatrixX3d& G) const {
-    G.setZero(P.rows(), 3);
-    double e = 0.0;
-    for (Eigen::Index f = 0; f < F_.rows(); ++f) {
-      const Eigen::Vector3d q = row(P, F_(f, 0));
-      Eigen::Vector3d g0 = Eigen::Vector3d::Zero(), g1 = Eigen::Vector3d::Zero(), g2 = Eigen::Vector3d::Zero();
-      e += triangle_energy(corners_[f], scale_ * (row(P, F_(f, 1)) - q), scale_ * (row(P, F_(f, 2)) - q), energy_, g0,
-                           g1, g2);
-      G.row(F_(f, 0)) += scale_ * g0.transpose();
-      G.row(F_(f, 1)) += scale_ * g1.transpose();
-      G.row(F_(f, 2)) += scale_ * g2.transpose();
-    }
-    return e;
+  // corners' gradients). The triangles' two halves add into G and `half` on two threads, then `half` into G.
+  double gradient(const RowMatrixX3d& P, RowMatrixX3d& G, RowMatrixX3d& half) const {
+    std::array<double, 2> e{};
+    std::array<RowMatrixX3d*, 2> into{&G, &half};
+    parallel_blocks(
+        items(F_.rows()), 2,
+        [&](size_t b, size_t begin, size_t end) {
+          RowMatrixX3d& sum = *into[b];
+          sum.setZero(P.rows(), 3);
+          double energy = 0.0;
+          for (size_t f = begin; f < end; ++f) {
+            const Eigen::Vector3d q = row(P, F_(f, 0));
+            Eigen::Vector3d g0 = Eigen::Vector3d::Zero(), g1 = Eigen::Vector3d::Zero(), g2 = Eigen::Vector3d::Zero();
+            energy += triangle_energy(corners_[f], scale_ * (row(P, F_(f, 1)) - q), scale_ * (row(P, F_(f, 2)) - q),
+                                      energy_, g0, g1, g2);
+            sum.row(F_(f, 0)) += scale_ * g0.transpose();
+            sum.row(F_(f, 1)) += scale_ * g1.transpose();
+            sum.row(F_(f, 2)) += scale_ * g2.transpose();
+          }
+          e[b] = energy;
+        },
+        kLeast);
+    parallel_blocks(
+        items(G.rows()), kBlocks,
+        [&](size_t, size_t begin, size_t end) {
+          for (size_t v = begin; v < end; ++v) G.row(v) += half.row(v);
+        },
+        kLeast);
+    return e[0] + e[1];
   }
 
  private:
@@ -96,34 +128,65 @@ class ChordalEnergy {
 
 // Each row of D without its component along the position of the same row of P (the unit normal there).
 void project_to_tangent_planes(const RowMatrixX3d& P, RowMatrixX3d& D) {
-  for (Eigen::Index v = 0; v < P.rows(); ++v) D.row(v) -= D.row(v).dot(P.row(v)) * P.row(v);
+  parallel_blocks(
+      items(P.rows()), kBlocks,
+      [&](size_t, size_t begin, size_t end) {
+        for (size_t v = begin; v < end; ++v) D.row(v) -= D.row(v).dot(P.row(v)) * P.row(v);
+      },
+      kLeast);
 }
 
 // Per triangle, its storage slack (chordal_energy.h), into `slack`.
 void storage_slacks(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P, std::vector<double>& slack) {
-  slack.resize(static_cast<size_t>(F.rows()));
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    slack[f] = sphere_internal::storage_slack(row(P, F(f, 0)), row(P, F(f, 1)), row(P, F(f, 2)));
+  slack.resize(items(F.rows()));
+  parallel_blocks(
+      slack.size(), kBlocks,
+      [&](size_t, size_t begin, size_t end) {
+        for (size_t f = begin; f < end; ++f)
+          slack[f] = sphere_internal::storage_slack(row(P, F(f, 0)), row(P, F(f, 1)), row(P, F(f, 2)));
+      },
+      kLeast);
+}
+
+// trial = P - t D, each row normalised onto the unit sphere.
+void step_along(const RowMatrixX3d& P, const RowMatrixX3d& D, double t, RowMatrixX3d& trial) {
+  trial.resize(P.rows(), 3);
+  parallel_blocks(
+      items(P.rows()), kBlocks,
+      [&](size_t, size_t begin, size_t end) {
+        for (size_t v = begin; v < end; ++v) trial.row(v) = (P.row(v) - t * D.row(v)).normalized();
+      },
+      kLeast);
 }
 
 // The arrays a step needs, kept from one step to the next: on a million-triangle map each is tens of megabytes, and
 // fresh ones every step cost more page faults than the solve.
 struct StepBuffers {
-  RowMatrixX3d G, D, trial;
-  Eigen::MatrixXd rhs, solution;  // the solver's column-major copies of G and D
+  RowMatrixX3d G, D, trial, half;  // half: the gradient of the second half of the triangles
+  Eigen::MatrixXd rhs, solution;   // the solver's column-major copies of G and D
   std::vector<double> slack;
 };
 
 // Every triangle's move from its slack before storable, and the spherical areas summing to 4 pi: a bijection onto the
 // sphere that stays one once stored.
 bool bijective(const Eigen::Ref<const RowMatrixX3i>& F, const RowMatrixX3d& P, const std::vector<double>& slack) {
-  double area = 0.0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = row(P, F(f, 0)), b = row(P, F(f, 1)), c = row(P, F(f, 2));
-    if (!sphere_internal::storable_move(slack[f], a, b, c)) return false;
-    area += signed_spherical_area(a, b, c);
-  }
-  return std::abs(area / (4.0 * M_PI) - 1.0) < 1e-6;
+  std::array<double, kBlocks> area{};
+  std::array<char, kBlocks> storable{};
+  parallel_blocks(
+      items(F.rows()), kBlocks,
+      [&](size_t block, size_t begin, size_t end) {
+        double sum = 0.0;
+        for (size_t f = begin; f < end; ++f) {
+          const Eigen::Vector3d a = row(P, F(f, 0)), b = row(P, F(f, 1)), c = row(P, F(f, 2));
+          if (!sphere_internal::storable_move(slack[f], a, b, c)) return;
+          sum += signed_spherical_area(a, b, c);
+        }
+        area[block] = sum;
+        storable[block] = 1;
+      },
+      kLeast);
+  if (std::find(storable.begin(), storable.end(), 0) != storable.end()) return false;
+  return std::abs(std::accumulate(area.begin(), area.end(), 0.0) / (4.0 * M_PI) - 1.0) < 1e-6;
 }
 
 // (L + kMassWeight M / area), L the surface's cotangent Laplacian and M its lumped (vertex) areas.
@@ -149,8 +212,7 @@ double line_search(const ChordalEnergy& energy, const Eigen::Ref<const RowMatrix
   double t = kLongestMove / b.D.rowwise().norm().maxCoeff();
   if (step > 0.0) t = std::min(t, 2.0 * step);
   for (int halving = 0; halving <= kHalvings; ++halving, t *= 0.5) {
-    b.trial = P - t * b.D;
-    b.trial.rowwise().normalize();
+    step_along(P, b.D, t, b.trial);
     if (!bijective(F, b.trial, b.slack)) continue;
     const double next = energy.value(b.trial);
     if (next <= e - kArmijo * t * slope) {
@@ -195,7 +257,7 @@ SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d
   int no_better = 0;    // steps in a row that did not lower the measure
   while (result.sweeps < options.sweeps && small_drops < kPatience && no_better < kPatience) {
     report_progress(options.progress, static_cast<double>(result.sweeps) / options.sweeps, "refining");
-    e = energy.gradient(P, b.G);
+    e = energy.gradient(P, b.G, b.half);
     project_to_tangent_planes(P, b.G);
     b.rhs = b.G;
     solver.solve(b.rhs, b.solution);
