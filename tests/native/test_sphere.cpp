@@ -273,6 +273,33 @@ TEST(Sphere, TheWholeSurfaceDescentLowersTheSymmetricDirichletEnergyAndStaysBije
   EXPECT_TRUE(certify_sphere_map(F, P).bijective());
 }
 
+TEST(Sphere, TheWholeSurfaceDescentStopsWhereTenStepsGainLittle) {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  round_sphere(3, V, F);
+  V.col(2) *= 5.0;  // a long ellipsoid: without the rule, 80 steps
+  RowMatrixX3d P = V;
+  P.rowwise().normalize();
+  SphereRefineOptions options;
+  options.energy = SphereEnergy::symmetric_dirichlet;
+  options.sweeps = 1000;
+  options.tolerance = 0.0;  // no single small step stops it
+  std::vector<double> energies{sphere_map_energy(V, F, P, options.energy)};
+  const MapMeasure energy = [&](const RowMatrixX3d& Q) {  // (falls at every step: the last step's map is kept)
+    energies.push_back(sphere_map_energy(V, F, Q, options.energy));
+    return energies.back();
+  };
+  const SphereRefineResult r = sobolev_refine_sphere_map(V, F, P, options, energy);
+  size_t first_slow = 0;  // the first step that ends ten steps that together lowered the energy by less than 0.1%
+  for (size_t k = 10; k < energies.size() && first_slow == 0; ++k)
+    if (energies[k - 10] - energies[k] < 1e-3 * energies[k]) first_slow = k;
+  ASSERT_GT(first_slow, 0u);
+  EXPECT_LE(static_cast<size_t>(r.sweeps), first_slow + 1);
+  EXPECT_GE(static_cast<size_t>(r.sweeps), first_slow - 1);
+  EXPECT_LT(r.energy, r.initial_energy - 0.05);
+  EXPECT_TRUE(certify_sphere_map(F, P).bijective());
+}
+
 TEST(Sphere, PointsAreRoundedAsFloat32StoresThemAndCrowdedTrianglesCountAsStored) {
   // Many points through the same path the refinements use, so the compiler sees a loop it could vectorise.
   std::vector<Eigen::Vector3d> points;

@@ -32,6 +32,11 @@ constexpr double kMassWeight = 1.0;    // (L + kMassWeight M / area): below the 
 // Steps in a row that must each lower the energy by less than the tolerance before the descent stops: one step cut
 // short because a longer one would have flipped a triangle can gain little far from the minimum.
 constexpr int kPatience = 3;
+// Nor is a slow tail worth its steps: the descent also stops once the last kWindow steps together lowered the energy
+// by less than kWindowDrop of it (a step costs a solve; on a million-triangle surface such a tail is tens of steps
+// that change the area distortion in its fourth digit).
+constexpr int kWindow = 10;
+constexpr double kWindowDrop = 1e-3;
 // Loops over triangles and vertices run in kBlocks fixed blocks (parallel_blocks), their sums added in block order:
 // the same map on every machine. Below kLeast items a loop runs on one thread.
 constexpr size_t kBlocks = 8;
@@ -252,10 +257,15 @@ SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d
   RowMatrixX3d best = measure ? P : RowMatrixX3d();
   double best_measure = measure ? measure(P) : 0.0;
   int best_steps = 0;
-  double step = 0.0;    // the last accepted step length (0: none yet)
-  int small_drops = 0;  // steps in a row that lowered the energy by less than the tolerance
-  int no_better = 0;    // steps in a row that did not lower the measure
-  while (result.sweeps < options.sweeps && small_drops < kPatience && no_better < kPatience) {
+  double step = 0.0;                // the last accepted step length (0: none yet)
+  int small_drops = 0;              // steps in a row that lowered the energy by less than the tolerance
+  int no_better = 0;                // steps in a row that did not lower the measure
+  std::vector<double> energies{e};  // after each step
+  auto slow_tail = [&]() {
+    const size_t n = energies.size();
+    return n > kWindow && energies[n - 1 - kWindow] - energies[n - 1] < kWindowDrop * std::abs(energies[n - 1]);
+  };
+  while (result.sweeps < options.sweeps && small_drops < kPatience && no_better < kPatience && !slow_tail()) {
     report_progress(options.progress, static_cast<double>(result.sweeps) / options.sweeps, "refining");
     e = energy.gradient(P, b.G, b.half);
     project_to_tangent_planes(P, b.G);
@@ -269,6 +279,7 @@ SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d
     if (!std::isfinite(next)) break;
     ++result.sweeps;
     small_drops = e - next <= options.tolerance * std::abs(next) ? small_drops + 1 : 0;
+    energies.push_back(next);
     if (measure) {
       const double m = measure(P);
       no_better = m < best_measure ? 0 : no_better + 1;
