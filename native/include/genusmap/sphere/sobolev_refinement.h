@@ -28,8 +28,9 @@ using MapMeasure = std::function<double(const RowMatrixX3d&)>;
 ///                  minimum need not be the measure's), and the descent also stops after three steps in a row that
 ///                  did not lower it; the result's `sweeps` then counts the steps to that map
 /// options.sweeps is the number of steps at most; the descent stops after three steps in a row that each lowered
-/// the energy by less than options.tolerance of it, or once ten steps together lowered it by less than 0.1%. Throws std::invalid_argument if P has a non-positive triangle to
-/// begin with, std::runtime_error if the Laplacian cannot be factored.
+/// the energy by less than options.tolerance of it, or once ten steps together lowered it by less than 0.1%. Throws
+/// std::invalid_argument if P has a non-positive triangle to begin with, std::runtime_error if the Laplacian cannot be
+/// factored.
 /// @param[in] vertex_rank  optional, per vertex: the elimination rank its factorization follows (elimination_rank of
 ///                  the surface's Laplacian, shared with the start) instead of ordering itself
 SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d>& V,
