@@ -14,24 +14,14 @@
 namespace genusmap {
 
 namespace {
-// Measured on this project's 2-core machines (mesh Laplacians and SLIM's 2x2-block systems): CHOLMOD's simplicial
-// factorization is 2-5x faster than the supernodal one below ~1.5M non-zeros (the supernodes are small and BLAS calls
-// cost more than they save); above, the supernodal one wins.
-constexpr Eigen::Index kSupernodalFrom = 1500000;
-
-// Non-zeros of A as a full symmetric matrix (the measure above): a matrix that stores only its lower triangle counts
-// its off-diagonal entries twice.
-Eigen::Index symmetric_nonzeros(const Eigen::SparseMatrix<double>& A) {
-  Eigen::Index upper = 0, diagonal = 0;
-  for (Eigen::Index j = 0; j < A.outerSize(); ++j)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it) {
-      if (it.row() < j) ++upper;
-      if (it.row() == j) ++diagonal;
-    }
-  return upper > 0 ? A.nonZeros() : 2 * A.nonZeros() - diagonal;
-}
-
 #ifdef GENUSMAP_HAVE_CHOLMOD
+// CHOLMOD's supernodal factorization (dense blocks through BLAS) beats its simplicial one where the factor needs
+// many operations per non-zero (the large dense fronts of big meshes); where it needs few, the BLAS calls cost more
+// than they save, and its solves are slower at every size. CHOLMOD chooses after ordering, by this ratio: on this
+// project's 2-core machines the factorizations of mesh Laplacians break even near 200, and the switch sits above
+// that for the solves.
+constexpr double kSupernodalSwitch = 250.0;
+
 // Eigen's CHOLMOD wrapper, plus a symbolic analysis with a given fill-reducing order (CHOLMOD_GIVEN) and access to
 // the order a factorization used. Only the lower triangle of a matrix is read (stype -1).
 class Cholmod : public Eigen::CholmodBase<Eigen::SparseMatrix<double>, Eigen::Lower, Cholmod> {
@@ -44,11 +34,14 @@ class Cholmod : public Eigen::CholmodBase<Eigen::SparseMatrix<double>, Eigen::Lo
     m_cholmod.print = 0;
     m_cholmod.error_handler = nullptr;
   }
-  void choose(const Eigen::SparseMatrix<double>& A) {
-    const bool simplicial = symmetric_nonzeros(A) < kSupernodalFrom;
-    m_cholmod.final_asis = simplicial ? 0 : 1;
-    m_cholmod.supernodal = simplicial ? CHOLMOD_SIMPLICIAL : CHOLMOD_SUPERNODAL;
-    m_cholmod.final_ll = simplicial ? 1 : 0;
+  // Supernodal or simplicial, as CHOLMOD finds after ordering (kSupernodalSwitch); a simplicial factor ends as LL'
+  // (a supernodal one is).
+  void choose() {
+    m_cholmod.supernodal = CHOLMOD_AUTO;
+    m_cholmod.supernodal_switch = kSupernodalSwitch;
+    m_cholmod.final_asis = 0;
+    m_cholmod.final_super = 1;
+    m_cholmod.final_ll = 1;
   }
   // CHOLMOD's own choice of order (AMD, or METIS where it fills less), as Eigen's analyzePattern.
   void analyze(const Eigen::SparseMatrix<double>& A) { Base::analyzePattern(A); }
@@ -113,9 +106,9 @@ void check_square(const Eigen::SparseMatrix<double>& A) {
 struct SparseSolver::Impl {
 #ifdef GENUSMAP_HAVE_CHOLMOD
   Cholmod solver;
-  void choose(const Eigen::SparseMatrix<double>& A) { solver.choose(A); }
+  void choose() { solver.choose(); }
 #else
-  void choose(const Eigen::SparseMatrix<double>&) {}
+  void choose() {}
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
 #endif
 };
@@ -125,7 +118,7 @@ SparseSolver::~SparseSolver() = default;
 
 void SparseSolver::factor(const Eigen::SparseMatrix<double>& A) {
   check_square(A);
-  impl_->choose(A);
+  impl_->choose();
   impl_->solver.compute(A);
   if (impl_->solver.info() != Eigen::Success)
     throw std::runtime_error("sparse factorization failed (" + backend() + "): the matrix is not positive definite");
@@ -141,7 +134,7 @@ void SparseSolver::factor(const Eigen::SparseMatrix<double>& A, const std::vecto
     seen[r] = 1;
   }
 #ifdef GENUSMAP_HAVE_CHOLMOD
-  impl_->choose(A);
+  impl_->choose();
   impl_->solver.analyze(A, order);
   if (impl_->solver.info() != Eigen::Success)
     throw std::runtime_error("sparse symbolic analysis failed (" + backend() + ") for the given order");
@@ -166,7 +159,7 @@ std::vector<int> SparseSolver::ordering() const {
 
 void SparseSolver::analyze_pattern(const Eigen::SparseMatrix<double>& A) {
   check_square(A);
-  impl_->choose(A);
+  impl_->choose();
 #ifdef GENUSMAP_HAVE_CHOLMOD
   impl_->solver.analyze(A);
 #else
