@@ -41,7 +41,7 @@ TEST(ParallelFor, AnItemsExceptionReachesTheCaller) {
   EXPECT_GE(done.load(), 1);  // items before the failing one ran
 }
 
-TEST(ParallelBlocks, SplitsTheLoopIntoTheSameEvenBlocksOnEveryMachine) {
+TEST(ParallelBlocks, SplitsTheLoopIntoTheSameBlocksWhateverTheNumberOfCores) {
   for (size_t n : {0u, 1u, 5u, 7u, 100000u, 100003u}) {
     std::vector<std::pair<size_t, size_t>> range(8, {1, 0});
     std::vector<std::atomic<int>> calls(8);

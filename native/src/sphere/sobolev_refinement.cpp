@@ -33,12 +33,11 @@ constexpr double kMassWeight = 1.0;    // (L + kMassWeight M / area): below the 
 // short because a longer one would have flipped a triangle can gain little far from the minimum.
 constexpr int kPatience = 3;
 // Nor is a slow tail worth its steps: the descent also stops once the last kWindow steps together lowered the energy
-// by less than kWindowDrop of it (a step costs a solve; on a million-triangle surface such a tail is tens of steps
-// that change the area distortion in its fourth digit).
+// by less than kWindowDrop of it (each step costs a solve, and such a tail barely changes the map).
 constexpr int kWindow = 10;
 constexpr double kWindowDrop = 1e-3;
 // Loops over triangles and vertices run in kBlocks fixed blocks (parallel_blocks), their sums added in block order:
-// the same map on every machine. Below kLeast items a loop runs on one thread.
+// the map does not depend on the number of cores. A loop of fewer than 2 kLeast items runs on one thread.
 constexpr size_t kBlocks = 8;
 constexpr size_t kLeast = 16384;
 
@@ -92,7 +91,8 @@ class ChordalEnergy {
   }
 
   // The energy, and its gradient with respect to every position in G (one evaluation per triangle gives all three
-  // corners' gradients). The triangles' two halves add into G and `half` on two threads, then `half` into G.
+  // corners' gradients). The triangles' two halves add into G and `half` (two blocks: two threads where the machine
+  // has the cores), then `half` into G.
   double gradient(const RowMatrixX3d& P, RowMatrixX3d& G, RowMatrixX3d& half) const {
     std::array<double, 2> e{};
     std::array<RowMatrixX3d*, 2> into{&G, &half};
@@ -257,17 +257,19 @@ SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d
   RowMatrixX3d best = measure ? P : RowMatrixX3d();
   double best_measure = measure ? measure(P) : 0.0;
   int best_steps = 0;
-  double step = 0.0;                // the last accepted step length (0: none yet)
-  int small_drops = 0;              // steps in a row that lowered the energy by less than the tolerance
-  int no_better = 0;                // steps in a row that did not lower the measure
-  std::vector<double> energies{e};  // after each step
+  double step = 0.0;             // the last accepted step length (0: none yet)
+  int small_drops = 0;           // steps in a row that lowered the energy by less than the tolerance
+  int no_better = 0;             // steps in a row that did not lower the measure
+  std::vector<double> energies;  // of the start and after each step, each at its own scale (set_scale)
   auto slow_tail = [&]() {
     const size_t n = energies.size();
     return n > kWindow && energies[n - 1 - kWindow] - energies[n - 1] < kWindowDrop * std::abs(energies[n - 1]);
   };
-  while (result.sweeps < options.sweeps && small_drops < kPatience && no_better < kPatience && !slow_tail()) {
+  while (result.sweeps < options.sweeps && small_drops < kPatience && no_better < kPatience) {
     report_progress(options.progress, static_cast<double>(result.sweeps) / options.sweeps, "refining");
     e = energy.gradient(P, b.G, b.half);
+    energies.push_back(e);
+    if (slow_tail()) break;
     project_to_tangent_planes(P, b.G);
     b.rhs = b.G;
     solver.solve(b.rhs, b.solution);
@@ -279,7 +281,6 @@ SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d
     if (!std::isfinite(next)) break;
     ++result.sweeps;
     small_drops = e - next <= options.tolerance * std::abs(next) ? small_drops + 1 : 0;
-    energies.push_back(next);
     if (measure) {
       const double m = measure(P);
       no_better = m < best_measure ? 0 : no_better + 1;

@@ -2,13 +2,14 @@
 /// @file parallel_for.h
 /// Runs independent work on the machine's cores: loops whose items share nothing but read-only state (e.g. evaluating
 /// a sphere correspondence at many points), and loops split into a fixed number of blocks whose partial results the
-/// caller combines in block order (sums over a mesh's triangles that come out the same on every machine). An
-/// exception thrown by any item is rethrown in the caller after every thread has stopped.
+/// caller combines in block order (sums over a mesh's triangles that come out the same whatever the number of cores).
+/// An exception thrown by any item is rethrown in the caller after every thread has stopped.
 
 #include <algorithm>
 #include <cstddef>
 #include <exception>
 #include <functional>
+#include <new>
 #include <system_error>
 #include <thread>
 #include <vector>
@@ -16,7 +17,8 @@
 namespace genusmap {
 
 /// Calls block(b, begin, end) for every b in [0, blocks), [begin, end) the b-th of `blocks` contiguous ranges of
-/// [0, n) of equal size (the last one shorter): the blocks depend on n and `blocks` only, not on the machine. They run
+/// [0, n) of ceil(n / blocks) items (the last ones shorter or empty): the blocks depend on n and `blocks` only, not
+/// on the machine. They run
 /// on up to as many threads as the machine has cores, and on the caller's thread alone where n is below 2 `least`
 /// (starting a thread would cost more than it gains) or the system refuses to start threads.
 inline void parallel_blocks(size_t n, size_t blocks, const std::function<void(size_t, size_t, size_t)>& block,
@@ -45,8 +47,10 @@ inline void parallel_blocks(size_t n, size_t blocks, const std::function<void(si
   std::vector<std::thread> pool;
   size_t started = 1;
   try {
+    pool.reserve(threads - 1);
     for (; started < threads; ++started) pool.emplace_back(run, started);
   } catch (const std::system_error&) {  // no more threads: the blocks not started run here
+  } catch (const std::bad_alloc&) {
   }
   run(0);
   for (size_t t = started; t < threads; ++t) run(t);
@@ -55,9 +59,10 @@ inline void parallel_blocks(size_t n, size_t blocks, const std::function<void(si
     if (failure) std::rethrow_exception(failure);
 }
 
-/// Calls item(i) for every i in [0, n), on up to as many threads as the machine has cores, in contiguous chunks of at
-/// least `least` items each (below that, starting a thread costs more than it gains): a loop of fewer than 2 `least`
-/// items runs on the caller's thread, and so does the rest of one whose threads the system refuses to start.
+/// Calls item(i) for every i in [0, n), on up to as many threads as the machine has cores, in contiguous chunks of
+/// about n / threads items, no more threads than n / `least` (below that, starting a thread costs more than it
+/// gains): a loop of fewer than 2 `least` items runs on the caller's thread, and so does the rest of one whose
+/// threads the system refuses to start.
 inline void parallel_for(size_t n, const std::function<void(size_t)>& item, size_t least = 1024) {
   const size_t cores = std::max<size_t>(1, std::thread::hardware_concurrency());
   const size_t chunks = std::max<size_t>(1, std::min(cores, n / std::max<size_t>(1, least)));
