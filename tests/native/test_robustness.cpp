@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -329,8 +330,16 @@ TEST(RobustnessSolver, ABlockFactoredInASharedEliminationRankSolvesIt) {
   solver.factor(A, order);
   const Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, 2);
   EXPECT_LT((A * solver.solve(b) - b).norm(), 1e-9 * b.norm());
-  // without a rank for every unknown, or with ranks shared, no order: the solver orders itself
+  // the same order through the block's own vertex list: its part of the rank, unknowns numbered 0..n-1
+  std::vector<int> own(kept.size());
+  std::iota(own.begin(), own.end(), 0);
+  EXPECT_EQ(ranked_order(part_rank(rank, kept), own), order);
+  EXPECT_TRUE(part_rank({}, kept).empty());
+  // without a rank for every unknown, or with ranks shared, no order: the solver orders itself, and solves
   EXPECT_TRUE(ranked_order({}, kept).empty());
+  SparseSolver itself;
+  itself.factor(A, {});
+  EXPECT_LT((A * itself.solve(b) - b).norm(), 1e-9 * b.norm());
   std::vector<int> tied = rank;
   tied[kept[1]] = tied[kept[0]];
   EXPECT_TRUE(ranked_order(tied, kept).empty());

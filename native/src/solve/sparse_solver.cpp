@@ -126,6 +126,10 @@ void SparseSolver::factor(const Eigen::SparseMatrix<double>& A) {
 
 void SparseSolver::factor(const Eigen::SparseMatrix<double>& A, const std::vector<int>& order) {
   check_square(A);
+  if (order.empty()) {
+    factor(A);
+    return;
+  }
   if (order.size() != static_cast<size_t>(A.rows())) throw std::invalid_argument("the order needs one entry per row");
   std::vector<char> seen(order.size(), 0);
   for (int r : order) {

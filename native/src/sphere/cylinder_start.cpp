@@ -141,11 +141,7 @@ std::array<Eigen::VectorXd, 2> annulus_coordinates(const SurfaceGraph& graph, co
   Eigen::MatrixXd x(unknowns, others + 2);  // u, A^-1 b_I, A^-1 B
   if (unknowns > 0) {                       // (none where every annulus vertex is on a link: an icosahedron)
     SparseSolver solver;                    // symmetric weights: A is symmetric positive definite
-    const std::vector<int> order = ranked_order(vertex_rank, d.free_vertex);
-    if (order.empty())
-      solver.factor(d.Aff);
-    else
-      solver.factor(d.Aff, order);
+    solver.factor(d.Aff, ranked_order(vertex_rank, d.free_vertex));
     x = solver.solve(right);
   }
   Eigen::VectorXd b_link(others);
@@ -249,10 +245,8 @@ RowMatrixX3d cylinder_start(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen
   const Eigen::VectorXd rhs = angle_rhs(annulus, annulus_graph, annulus_offset, weight);
   Eigen::VectorXd u, theta;
   if (symmetric) {
-    std::vector<int> annulus_rank;  // per annulus vertex
-    if (vertex_rank.size() == static_cast<size_t>(V.rows()))
-      for (int v : annulus.surface) annulus_rank.push_back(vertex_rank[v]);
-    auto coordinates = annulus_coordinates(annulus_graph, links, values, weight, rhs, annulus_rank);
+    auto coordinates =
+        annulus_coordinates(annulus_graph, links, values, weight, rhs, part_rank(vertex_rank, annulus.surface));
     u = std::move(coordinates[0]);
     theta = std::move(coordinates[1]);
   } else {

@@ -244,11 +244,7 @@ SphereRefineResult sobolev_refine_sphere_map(const Eigen::Ref<const RowMatrixX3d
   SparseSolver solver;
   std::vector<int> every(static_cast<size_t>(V.rows()));
   std::iota(every.begin(), every.end(), 0);
-  const std::vector<int> order = ranked_order(vertex_rank, every);
-  if (order.empty())
-    solver.factor(sobolev_metric(V, F, area));
-  else
-    solver.factor(sobolev_metric(V, F, area), order);
+  solver.factor(sobolev_metric(V, F, area), ranked_order(vertex_rank, every));
   SphereRefineResult result;
   energy.set_scale(P);
   double e = energy.value(P);

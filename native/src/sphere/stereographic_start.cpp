@@ -9,6 +9,7 @@
 
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/shortest_paths.h"
+#include "genusmap/solve/sparse_solver.h"
 #include "genusmap/sphere/punctured_surface.h"
 #include "genusmap/sphere/sphere_metrics.h"
 #include "genusmap/uv/boundary_first_flattening.h"
@@ -181,10 +182,7 @@ RowMatrixX3d conformal_stereographic_start(const Eigen::Ref<const RowMatrixX3d>&
                                            const Eigen::Ref<const RowMatrixX3i>& F, const SurfaceGraph& graph,
                                            int puncture, const std::vector<int>& vertex_rank) {
   const PuncturedDisk d = punctured_disk(V, F, graph, puncture);
-  std::vector<int> disk_rank;  // per disk vertex
-  if (vertex_rank.size() == static_cast<size_t>(V.rows()))
-    for (int v : d.disk.surface) disk_rank.push_back(vertex_rank[v]);
-  const BoundaryFirstFlattening bff(d.disk.V, d.disk.F, d.graph, d.loop, 0.0, disk_rank);
+  const BoundaryFirstFlattening bff(d.disk.V, d.disk.F, d.graph, d.loop, 0.0, part_rank(vertex_rank, d.disk.surface));
   // Neither boundary scale is the exact one (that would need the map itself); which is nearer depends on the star:
   // both are one solve with the same factorization, and the sphere shows which.
   RowMatrixX3d best;

@@ -49,13 +49,8 @@ struct BoundaryFirstFlattening::Data {
   }
   // Factors A_II, in the order of `vertex_rank` where it ranks every interior unknown distinctly.
   void factor(const std::vector<int>& vertex_rank) {
-    const std::vector<int> order = vertex_rank.size() == static_cast<size_t>(n)
-                                       ? ranked_order(vertex_rank, lap.interior_vertex)
-                                       : std::vector<int>();  // interior unknowns by rank
-    if (order.empty())
-      own.factor(lap.Aii);
-    else
-      own.factor(lap.Aii, order);
+    own.factor(lap.Aii, vertex_rank.size() == static_cast<size_t>(n) ? ranked_order(vertex_rank, lap.interior_vertex)
+                                                                     : std::vector<int>());
   }
 
   int interior() const { return lap.interior(); }

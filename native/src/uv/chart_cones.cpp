@@ -4,6 +4,7 @@
 
 #include "bijective_conformal_start.h"
 #include "genusmap/geometry/graph_primitives.h"
+#include "genusmap/solve/sparse_solver.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/conformal_map.h"
 #include "genusmap/uv/distortion_cones.h"
@@ -46,14 +47,9 @@ RowMatrixX2d verified_map(const Chart& c, const ConedChart& coned, ConePlacer& p
         if (inside[v]) row[v] = lent.row[cut.vertex_origin[v]];
       lent.row = std::move(row);
     }
-    const std::vector<int>& rank = placer.elimination_rank();
-    std::vector<int> cut_rank;
-    if (rank.size() == static_cast<size_t>(c.V.rows())) {
-      cut_rank.resize(static_cast<size_t>(n));
-      for (Eigen::Index v = 0; v < n; ++v) cut_rank[v] = rank[cut.vertex_origin[v]];
-    }
     return bijective_conformal_start(cut.positions, cut.faces, coned.graph, loop, options.balance_steps, &name,
-                                     cut_rank, lent.solver ? &lent : nullptr);
+                                     part_rank(placer.elimination_rank(), cut.vertex_origin),
+                                     lent.solver ? &lent : nullptr);
   }
   RowMatrixX2d trial;
   try {

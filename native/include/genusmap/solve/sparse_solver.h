@@ -23,7 +23,8 @@ class SparseSolver {
   void factor(const Eigen::SparseMatrix<double>& A);
   /// Factors A eliminating its rows in the given order (a permutation of 0..n-1: order[i] is the row eliminated i-th),
   /// e.g. the ordering() of a matrix A is part of, restricted to A's rows: no fill-reducing ordering is computed.
-  /// The Eigen backend orders A itself. Throws std::invalid_argument if order is not a permutation of A's rows.
+  /// An empty order: as factor(A). The Eigen backend orders A itself. Throws std::invalid_argument if order is
+  /// neither empty nor a permutation of A's rows.
   void factor(const Eigen::SparseMatrix<double>& A, const std::vector<int>& order);
   /// The elimination order of the last factorization (see factor above); empty if the backend does not say.
   std::vector<int> ordering() const;
@@ -53,6 +54,20 @@ std::vector<int> elimination_rank(const Eigen::SparseMatrix<double>& A);
 /// The unknowns (unknown_vertex[i]: the vertex of unknown i) in the order of their vertices' ranks, for
 /// SparseSolver::factor(A, order); empty (order yourself) unless `rank` ranks every one of them distinctly.
 std::vector<int> ranked_order(const std::vector<int>& rank, const std::vector<int>& unknown_vertex);
+
+/// Per vertex of a part of a mesh (vertex[i]: the mesh's vertex it is, e.g. a sub-mesh's or a cut mesh's vertex
+/// list), the mesh's `rank` of it: the rank the part's own systems share; empty if `rank` is (no rank to share).
+template <class VertexList>
+std::vector<int> part_rank(const std::vector<int>& rank, const VertexList& vertex) {
+  std::vector<int> part;
+  if (rank.empty()) return part;
+  part.reserve(static_cast<size_t>(vertex.size()));
+  for (decltype(vertex.size()) i = 0; i < vertex.size(); ++i) {
+    const auto v = vertex[i];
+    part.push_back(v >= 0 && static_cast<size_t>(v) < rank.size() ? rank[static_cast<size_t>(v)] : -1);
+  }
+  return part;
+}
 
 /// A factorization lent to a smaller system: `solver` has factored a matrix whose principal submatrix on the rows
 /// `row[i]` (one per unknown i of the smaller system, distinct) is the smaller system's matrix, every other row and
