@@ -184,6 +184,48 @@ TEST(HandleRemoval, TheHausdorffDistanceSamplesWhereTheSurfacesDifferAndCountsTh
   EXPECT_EQ(hausdorff_distance(off, far, 0.05), rounding);
 }
 
+double enclosed_volume(const TriangleSurface& s) {
+  double six = 0.0;
+  for (Eigen::Index f = 0; f < s.faces.rows(); ++f)
+    six += s.positions.row(s.faces(f, 0)).dot(s.positions.row(s.faces(f, 1)).cross(s.positions.row(s.faces(f, 2))));
+  return six / 6.0;
+}
+
+// The boundary of unit cubes, outward.
+TriangleSurface voxels(const std::set<Cell>& cells) {
+  const auto [V, F] = voxel_surface(cells);
+  TriangleSurface s{V, F};
+  if (enclosed_volume(s) < 0.0) s.faces.col(1).swap(s.faces.col(2));
+  return s;
+}
+
+TEST(HandleRemoval, OperandsApartAreCombinedTogetherIntoTheSameSolidAsOneByOne) {
+  std::set<Cell> slab;
+  for (int x = 0; x < 7; ++x)
+    for (int y = 0; y < 7; ++y)
+      for (int z = 0; z < 3; ++z) slab.insert({x, y, z});
+  const TriangleSurface block = voxels(slab);
+  ASSERT_NEAR(enclosed_volume(block), 147.0, 1e-9);
+  // Five cavities (two of them side by side: their boxes meet), then two cubes on top (each on a face of the block).
+  std::vector<SolidStep> steps;
+  for (const Cell& c : std::vector<Cell>{{1, 1, 1}, {5, 1, 1}, {3, 5, 1}, {3, 3, 1}, {4, 3, 1}})
+    steps.push_back({voxels({c}), false});
+  for (const Cell& c : std::vector<Cell>{{1, 1, 3}, {5, 5, 3}}) steps.push_back({voxels({c}), true});
+  const BooleanResult together = solid_combination(block, steps);
+  ASSERT_TRUE(together.ok) << together.error;
+  TriangleSurface one_by_one = block;
+  for (const SolidStep& step : steps) {
+    const BooleanResult next = solid_combination(one_by_one, {step});
+    ASSERT_TRUE(next.ok) << next.error;
+    one_by_one = next.surface;
+  }
+  EXPECT_NEAR(enclosed_volume(together.surface), 147.0 - 5.0 + 2.0, 1e-9);
+  EXPECT_NEAR(enclosed_volume(one_by_one), 147.0 - 5.0 + 2.0, 1e-9);
+  // the outside, three single cavities and the double one
+  EXPECT_EQ(face_components(build_surface_graph(together.surface.positions, together.surface.faces)), 5);
+  EXPECT_LE(hausdorff_distance(together.surface, one_by_one, 0.05), 1e-12);
+}
+
 TEST(HandleRemoval, ASurfaceWithHolesIsRefused) {
   const Mesh m = analyse_file("double-torus-3-holes.off").mesh;
   EXPECT_THROW(remove_handles(m), std::invalid_argument);

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <exception>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -147,6 +148,62 @@ TriangleSurface without_faces(const TriangleSurface& s, const std::vector<char>&
   return out;
 }
 
+// Axis-aligned bounding box of an operand.
+struct Box {
+  Eigen::RowVector3d lo, hi;
+  explicit Box(const TriangleSurface& s)
+      : lo(s.positions.rows() ? Eigen::RowVector3d(s.positions.colwise().minCoeff()) : Eigen::RowVector3d::Zero()),
+        hi(s.positions.rows() ? Eigen::RowVector3d(s.positions.colwise().maxCoeff()) : Eigen::RowVector3d::Zero()) {}
+  bool apart(const Box& o) const { return (hi.array() < o.lo.array()).any() || (o.hi.array() < lo.array()).any(); }
+};
+
+// The steps as groups applied by one corefinement each, in order. Consecutive steps of one kind commute (removing A
+// and then B removes A u B), so a run of them is split into as few groups as first fit makes, each of operands whose
+// bounding boxes are pairwise apart: such a group joined into one mesh still bounds a volume without
+// self-intersections, and one corefinement of the solid with it costs about what one with a single operand does.
+// Operands whose boxes meet (parts touching along a cap's rim) stay in different groups, in their order.
+std::vector<std::vector<size_t>> operand_groups(const std::vector<SolidStep>& steps) {
+  std::vector<std::vector<size_t>> groups;
+  std::vector<Box> boxes;
+  for (const SolidStep& step : steps) boxes.emplace_back(step.operand);
+  for (size_t begin = 0; begin < steps.size();) {
+    size_t end = begin;
+    while (end < steps.size() && steps[end].add == steps[begin].add) ++end;
+    const size_t first_group = groups.size();
+    for (size_t i = begin; i < end; ++i) {
+      size_t g = first_group;
+      for (; g < groups.size(); ++g)
+        if (std::all_of(groups[g].begin(), groups[g].end(), [&](size_t j) { return boxes[i].apart(boxes[j]); })) break;
+      if (g == groups.size()) groups.emplace_back();
+      groups[g].push_back(i);
+    }
+    begin = end;
+  }
+  return groups;
+}
+
+// The operands of `group` as one mesh of several components.
+template <class Kernel>
+CGAL::Surface_mesh<typename Kernel::Point_3> to_cgal_joined(const std::vector<SolidStep>& steps,
+                                                            const std::vector<size_t>& group) {
+  Eigen::Index vertices = 0, faces = 0;
+  for (size_t i : group) {
+    vertices += steps[i].operand.positions.rows();
+    faces += steps[i].operand.faces.rows();
+  }
+  RowMatrixX3d V(vertices, 3);
+  RowMatrixX3i F(faces, 3);
+  vertices = faces = 0;
+  for (size_t i : group) {
+    const TriangleSurface& s = steps[i].operand;
+    V.middleRows(vertices, s.positions.rows()) = s.positions;
+    F.middleRows(faces, s.faces.rows()) = s.faces.array() + static_cast<int>(vertices);
+    vertices += s.positions.rows();
+    faces += s.faces.rows();
+  }
+  return to_cgal<Kernel>(V, F);
+}
+
 }  // namespace
 
 bool self_intersects(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
@@ -158,14 +215,18 @@ BooleanResult solid_combination(const TriangleSurface& positive, const std::vect
   BooleanResult result;
   try {
     Mesh solid = to_cgal<Exact>(positive.positions, positive.faces);
-    for (size_t i = 0; i < steps.size(); ++i) {
-      Mesh operand = to_cgal<Exact>(steps[i].operand.positions, steps[i].operand.faces);
+    for (const std::vector<size_t>& group : operand_groups(steps)) {
+      const SolidStep& first = steps[group[0]];
+      Mesh operand = group.size() == 1 ? to_cgal<Exact>(first.operand.positions, first.operand.faces)
+                                       : to_cgal_joined<Exact>(steps, group);
       Mesh out;
-      const bool ok = steps[i].add ? PMP::corefine_and_compute_union(solid, operand, out)
-                                   : PMP::corefine_and_compute_difference(solid, operand, out);
+      const bool ok = first.add ? PMP::corefine_and_compute_union(solid, operand, out)
+                                : PMP::corefine_and_compute_difference(solid, operand, out);
       if (!ok) {
-        result.error = std::string(steps[i].add ? "the union with" : "the difference with") + " part " +
-                       std::to_string(i) + " does not bound a volume";
+        std::string names;
+        for (size_t i : group) names += (names.empty() ? "" : ", ") + std::to_string(i);
+        result.error = std::string(first.add ? "the union with" : "the difference with") +
+                       (group.size() == 1 ? " part " : " parts ") + names + " does not bound a volume";
         return result;
       }
       solid = std::move(out);

@@ -27,6 +27,7 @@ struct Working {
   RowMatrixX3i F;
   std::vector<int> origin;
   std::vector<char> capped;
+  int subdivisions = 0;  // times subdivide() refined it
 };
 
 struct Part {
@@ -269,6 +270,7 @@ Working assemble(const Working& w, const std::vector<Accepted>& accepted, std::v
     for (int v : a.strip.interior_vertices) interior[v] = 1;
   }
   Working out;
+  out.subdivisions = w.subdivisions;
   std::vector<int> index(static_cast<size_t>(n), -1);
   int kept = 0;
   for (Eigen::Index v = 0; v < n; ++v)
@@ -320,6 +322,7 @@ Working subdivide(const Working& w) {
   const SurfaceGraph graph = build_surface_graph(w.V, w.F);
   const Eigen::Index n = w.V.rows();
   Working out;
+  out.subdivisions = w.subdivisions + 1;
   out.V.resize(n + graph.edge_count(), 3);
   out.V.topRows(n) = w.V;
   out.origin = w.origin;
@@ -670,23 +673,35 @@ int closed_genus(const TriangleSurface& s) {
   return (2 * face_components(graph) - euler_characteristic(graph)) / 2;
 }
 
-// (O ∪ unions) − differences against S, in the normalised frame (S's diagonal is 1).
-Reconstruction reconstruct(const Mesh& mesh, const TriangleSurface& positive, const std::vector<Part>& parts,
-                           int genus) {
+// S as the rounds left it refined: each component subdivided as often as its rounds did. The same point set as S (every
+// midpoint lies on its edge, to the rounding of its coordinates) made of the triangles the reconstruction is made of,
+// so the distance check below finds them shared instead of sampling every face of both.
+TriangleSurface refined_input(const std::vector<Working>& inputs, const std::vector<Working>& done) {
+  std::vector<Working> refined = inputs;
+  for (size_t c = 0; c < refined.size(); ++c)
+    while (refined[c].subdivisions < done[c].subdivisions) refined[c] = subdivide(refined[c]);
+  return join(refined);
+}
+
+// (O ∪ unions) − differences against S (`refined`, as refined_input makes it), in the normalised frame (S's
+// diagonal is 1).
+Reconstruction reconstruct(const TriangleSurface& refined, const TriangleSurface& positive,
+                           const std::vector<Part>& parts, bool overlapping, int genus) {
   Reconstruction r;
   r.computed = true;
-  // the parts undone last removed first: each round's parts were cut from the surface the earlier rounds left
+  // Parts over no earlier round's caps commute with each other: the unions, then the differences (so the Booleans
+  // meet long runs of one kind, which they apply together). Otherwise the parts undone last are removed first: each
+  // round's parts were cut from the surface the earlier rounds left.
   std::vector<SolidStep> steps;
   for (auto p = parts.rbegin(); p != parts.rend(); ++p) steps.push_back({p->surface, p->kind == PartKind::addition});
+  if (!overlapping) std::stable_partition(steps.begin(), steps.end(), [](const SolidStep& step) { return step.add; });
   const BooleanResult solid = solid_combination(positive, steps);
   if (!solid.ok) {
     r.error = solid.error;
     return r;
   }
   r.genus = closed_genus(solid.surface);
-  const TriangleSurface original{mesh.positions, mesh.surface.faces};
-  r.hausdorff_ratio = hausdorff_distance(solid.surface, original, 0.004);
-  r.hausdorff = mesh.frame.length(r.hausdorff_ratio);
+  r.hausdorff_ratio = hausdorff_distance(solid.surface, refined, 0.004);
   r.ok = r.genus == genus && r.hausdorff_ratio <= 0.005;
   if (!r.ok)
     r.error = r.genus != genus
@@ -790,7 +805,7 @@ Working renumbered(const Working& w, int pass) {
   std::vector<int> to(static_cast<size_t>(n));  // old vertex -> new
   for (int v = 0; v < n; ++v) to[v] = pass == 1 ? n - 1 - v : (v + n / 2) % n;
   Working r{RowMatrixX3d(n, 3), RowMatrixX3i(w.F.rows(), 3), std::vector<int>(static_cast<size_t>(n)),
-            std::vector<char>(static_cast<size_t>(n))};
+            std::vector<char>(static_cast<size_t>(n)), w.subdivisions};
   for (int v = 0; v < n; ++v) {
     r.V.row(to[v]) = w.V.row(v);
     r.origin[to[v]] = w.origin[v];
@@ -871,6 +886,7 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
   HandleRemovalResult result;
   std::vector<int> genus;
   std::vector<Working> surfaces = closed_components(mesh, genus, result);
+  const std::vector<Working> inputs = options.reconstruction ? surfaces : std::vector<Working>();
   if (self_intersects(mesh.positions, mesh.surface.faces))
     throw std::invalid_argument(
         "the surface intersects itself: it bounds no solid for the positive and negative "
@@ -889,7 +905,9 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
   if (options.reconstruction) {
     report_progress(options.progress, 0.95, "checking the reconstruction");
     Stopwatch clock(result.findings.timings);
-    result.reconstruction = reconstruct(mesh, positive, parts, result.genus);
+    result.reconstruction =
+        reconstruct(refined_input(inputs, surfaces), positive, parts, result.overlapping, result.genus);
+    result.reconstruction.hausdorff = mesh.frame.length(result.reconstruction.hausdorff_ratio);
     clock.lap("reconstruction");
   }
   store_pieces(mesh, positive, parts, result);
