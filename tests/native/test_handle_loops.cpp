@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <tuple>
@@ -129,6 +130,54 @@ TEST(HandleLoops, KindsOnATorusPlate) {
   EXPECT_EQ(b.loops[0].source, LoopSource::meridian);
   EXPECT_EQ(b.loops[0].kind, LoopKind::handle);
   EXPECT_EQ(classify_loop(V, F, a.loops[0].vertices), LoopKind::tunnel);
+}
+
+// An n x n quad grid on a torus (major radius 2, minor 0.5), two triangles a quad, outward.
+std::pair<RowMatrixX3d, RowMatrixX3i> grid_torus(int n) {
+  RowMatrixX3d V(n * n, 3);
+  RowMatrixX3i F(2 * n * n, 3);
+  auto index = [n](int i, int j) { return (i % n) * n + (j % n); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double u = 2.0 * M_PI * i / n, v = 2.0 * M_PI * j / n;
+      V.row(index(i, j)) << (2.0 + 0.5 * std::cos(v)) * std::cos(u), (2.0 + 0.5 * std::cos(v)) * std::sin(u),
+          0.5 * std::sin(v);
+      F.row(2 * index(i, j)) << index(i, j), index(i + 1, j), index(i + 1, j + 1);
+      F.row(2 * index(i, j) + 1) << index(i, j), index(i + 1, j + 1), index(i, j + 1);
+    }
+  return {V, F};
+}
+
+TEST(HandleLoops, ManyLoopsOnOneSurfaceAreClassedAsOneLoopIs) {
+  const auto [V, F] = grid_torus(24);
+  LoopClassifier kind(V, F);
+  // Around the tube at every u (a disk inside the solid) and around the hole at every v (a disk across the hole),
+  // more loops than the classifier tells by the winding number before it builds its tree.
+  for (int round = 0; round < 2; ++round)
+    for (int k = 0; k < 24; ++k) {
+      std::vector<int> meridian, longitude;
+      for (int t = 0; t < 24; ++t) {
+        meridian.push_back(k * 24 + t);
+        longitude.push_back(t * 24 + k);
+      }
+      EXPECT_EQ(kind(meridian), LoopKind::handle) << k;
+      EXPECT_EQ(kind(longitude), LoopKind::tunnel) << k;
+      EXPECT_EQ(classify_loop(V, F, meridian), LoopKind::handle) << k;
+      EXPECT_EQ(classify_loop(V, F, longitude), LoopKind::tunnel) << k;
+    }
+  // Turned inside out, the same kinds: the side of the surface, not its orientation, tells them.
+  RowMatrixX3i inward = F;
+  inward.col(1).swap(inward.col(2));
+  LoopClassifier flipped(V, inward);
+  for (int k = 0; k < 24; ++k) {
+    std::vector<int> meridian, longitude;
+    for (int t = 0; t < 24; ++t) {
+      meridian.push_back(k * 24 + t);
+      longitude.push_back(t * 24 + k);
+    }
+    EXPECT_EQ(flipped(meridian), LoopKind::handle) << k;
+    EXPECT_EQ(flipped(longitude), LoopKind::tunnel) << k;
+  }
 }
 
 TEST(HandleLoops, BlockedEdgesAreNeverUsed) {

@@ -222,21 +222,6 @@ std::vector<int> meridian_walk(const SurfaceGraph& graph, const ReebGraph& reeb,
   return walk;
 }
 
-// Generalized winding number of the closed surface around p (1 inside, 0 outside, sign by orientation).
-double winding_number(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                      const Eigen::RowVector3d& p) {
-  double total = 0.0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = (V.row(F(f, 0)) - p).transpose(), b = (V.row(F(f, 1)) - p).transpose(),
-                          c = (V.row(F(f, 2)) - p).transpose();
-    const double la = a.norm(), lb = b.norm(), lc = c.norm();
-    const double numerator = a.dot(b.cross(c));
-    const double denominator = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
-    total += 2.0 * std::atan2(numerator, denominator);
-  }
-  return total / (4.0 * M_PI);
-}
-
 // The surface loops are looked for on: the component with its holes closed by cones, so holes add no Reeb loops.
 // Loops use only the component's own edges, never a boundary edge (cutting there would cut nothing: the loop would
 // act as an arc between boundary points) and never a blocked one; and they keep off boundary vertices: through a
@@ -251,6 +236,13 @@ struct LoopSurface {
   std::vector<double> weights;         // per closed-surface edge: its length, kBlocked where no loop may go
   std::vector<char> blocked;           // per closed-surface edge: 1 where no loop may go
   std::vector<char> usable;            // per closed-surface vertex: off the boundary, with an edge a loop may use
+  // The kind of a loop on the closed surface. The classifier refers to `filled`, so it is made on first use, once the
+  // surface has its place (it is not moved after).
+  LoopKind kind(const std::vector<int>& loop) const {
+    if (!classifier) classifier = std::make_unique<LoopClassifier>(filled.positions, filled.faces);
+    return (*classifier)(loop);
+  }
+  mutable std::unique_ptr<LoopClassifier> classifier;
 };
 
 LoopSurface loop_surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
@@ -543,9 +535,8 @@ bool take_loop(LoopSet& set, const LoopSurface& s, std::vector<Candidate>& cycle
                const HandleLoopOptions& options, Stopwatch& clock) {
   if (options.prefer_tunnels || options.prefer_handles) {
     const LoopKind first = options.prefer_tunnels ? LoopKind::tunnel : LoopKind::handle;
-    std::stable_partition(cycles.begin(), cycles.end(), [&](const Candidate& c) {
-      return classify_loop(s.filled.positions, s.filled.faces, c.vertices) == first;
-    });
+    std::stable_partition(cycles.begin(), cycles.end(),
+                          [&](const Candidate& c) { return s.kind(c.vertices) == first; });
   }
   for (Candidate& cycle : cycles) {
     if (!set.independent(cycle.vertices)) continue;
@@ -563,7 +554,7 @@ bool take_loop(LoopSet& set, const LoopSurface& s, std::vector<Candidate>& cycle
       }
       clock.lap("smoothing");
     }
-    loop.kind = classify_loop(s.filled.positions, s.filled.faces, loop.vertices);
+    loop.kind = s.kind(loop.vertices);
     set.add(std::move(loop));
     return true;
   }
@@ -849,14 +840,6 @@ void complete_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleL
 }
 
 }  // namespace
-
-LoopKind classify_loop(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                       const std::vector<int>& loop) {
-  Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
-  for (int v : loop) centroid += V.row(v);
-  centroid /= static_cast<double>(loop.size());
-  return std::abs(winding_number(V, F, centroid)) > 0.5 ? LoopKind::handle : LoopKind::tunnel;
-}
 
 HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                          const SurfaceGraph& graph, const HandleLoopOptions& options,

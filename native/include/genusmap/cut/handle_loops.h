@@ -32,6 +32,7 @@
 #include "genusmap/common/enum_names.h"
 #include "genusmap/common/findings.h"
 #include "genusmap/common/types.h"
+#include "genusmap/cut/loop_kind.h"
 #include "genusmap/cut/min_cut_smoothing.h"
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/shortest_paths.h"
@@ -46,16 +47,6 @@ struct EnumNames<LoopStyle> {
   static constexpr const char* option = "mode";
   static constexpr std::array<EnumName<LoopStyle>, 2> names{
       {{LoopStyle::lee, "lee"}, {LoopStyle::paragraph, "paragraph"}}};
-};
-
-/// What a loop cuts (HandleLoop::kind, CutLoop::kind): a handle loop spans a disk inside the solid, a tunnel loop one
-/// outside it.
-enum class LoopKind { handle, tunnel, unknown };
-template <>
-struct EnumNames<LoopKind> {
-  static constexpr const char* option = "loop kind";
-  static constexpr std::array<EnumName<LoopKind>, 3> names{
-      {{LoopKind::handle, "handle"}, {LoopKind::tunnel, "tunnel"}, {LoopKind::unknown, "unknown"}}};
 };
 
 /// What drew a handle loop (HandleLoop::source): Lee's walk or the meridian of a Reeb cycle, or, for a handle whose
@@ -110,12 +101,6 @@ HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::R
 /// The same, building the edge graph itself.
 HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                          const HandleLoopOptions& options = {});
-
-/// Whether a closed loop on a closed surface spans a disk inside it (handle) or outside it (tunnel), told by the
-/// winding number of the surface around the loop's vertex centroid.
-/// @param[in] V, F  a closed oriented surface (a bordered one with its holes closed, e.g. by fill_holes)
-LoopKind classify_loop(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                       const std::vector<int>& loop);
 
 /// Edge ids of a closed vertex cycle (v0 v1 ... vk-1, back to v0); throws std::logic_error if two consecutive
 /// vertices are not joined by an edge.
