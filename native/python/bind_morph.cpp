@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.h"
+#include "genusmap/geometry/triangle_distances.h"
 #include "genusmap/mesh/validate_mesh.h"
 #include "genusmap/morph/common_mesh.h"
 #include "genusmap/morph/landmark_warp.h"
@@ -180,6 +181,17 @@ void bind_morph(py::module_& m) {
       py::arg("VA"), py::arg("FA"), py::arg("VB"), py::arg("FB"), py::arg("spacing"),
       "hausdorff_distance(VA, FA, VB, FB, spacing) -> float: symmetric Hausdorff distance sampled on a grid of the "
       "given spacing (CGAL)");
+
+  m.def(
+      "distances_to_triangles",
+      [](const Eigen::Ref<const RowMatrixX3d>& X, const Eigen::Ref<const RowMatrixX3d>& V,
+         const Eigen::Ref<const RowMatrixX3i>& F) {
+        py::gil_scoped_release release;
+        return Eigen::VectorXd(distances_to_triangles(X, V, F));
+      },
+      py::arg("X"), py::arg("V"), py::arg("F"),
+      "distances_to_triangles(X, V, F) -> (m,) float64: per point of X its distance to the nearest triangle of (V, F) "
+      "(a soup; zero-area triangles left out; inf if none is left), through an AABB tree (CGAL)");
 
   m.def(
       "pair_by_cost",

@@ -12,6 +12,7 @@
 #include "genusmap/cut/handle_loops.h"
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/surface_graph.h"
+#include "genusmap/geometry/triangle_distances.h"
 #include "genusmap/topology/edge_homology.h"
 
 namespace genusmap {
@@ -288,6 +289,35 @@ TEST(EdgeHomology, RefusesSurfacesThatAreNotClosed) {
   const Grid disk = grid(4, 3, false, false), annulus = grid(6, 2, true, false);
   EXPECT_THROW(edge_homology(build_surface_graph(disk.V, disk.F)), std::invalid_argument);
   EXPECT_THROW(edge_homology(build_surface_graph(annulus.V, annulus.F)), std::invalid_argument);
+}
+
+TEST(TriangleDistances, EachPointGetsItsDistanceToTheNearestTriangle) {
+  // the unit square in z = 0 as two triangles, and a zero-area triangle far off that must not count
+  RowMatrixX3d V(7, 3);
+  V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 5, 5, 5, 6, 6, 6, 7, 7, 7;
+  RowMatrixX3i F(3, 3);
+  F << 0, 1, 2, 0, 2, 3, 4, 5, 6;
+  RowMatrixX3d X(5, 3);
+  X << 0.5, 0.5, 0.3,    // above the square
+      0.25, 0.75, -2.0,  // below it
+      2.0, 0.5, 0.0,     // beside an edge, in its plane
+      2.0, 2.0, 1.0,     // off a corner
+      6.0, 6.0, 6.0;     // on the zero-area triangle only
+  const Eigen::VectorXd d = distances_to_triangles(X, V, F);
+  ASSERT_EQ(d.size(), 5);
+  EXPECT_NEAR(d[0], 0.3, 1e-15);
+  EXPECT_NEAR(d[1], 2.0, 1e-15);
+  EXPECT_NEAR(d[2], 1.0, 1e-15);
+  EXPECT_NEAR(d[3], std::sqrt(3.0), 1e-15);
+  EXPECT_NEAR(d[4], std::sqrt(2.0 * 25.0 + 36.0), 1e-12);  // to the corner (1, 1, 0)
+  const RowMatrixX3i only_degenerate = F.bottomRows(1);
+  EXPECT_TRUE(std::isinf(distances_to_triangles(X, V, only_degenerate)[0]));
+  RowMatrixX3i bad = F;
+  bad(1, 2) = 7;
+  EXPECT_THROW(distances_to_triangles(X, V, bad), std::invalid_argument);
+  RowMatrixX3d nan = X;
+  nan(2, 1) = std::nan("");
+  EXPECT_THROW(distances_to_triangles(nan, V, F), std::invalid_argument);
 }
 
 }  // namespace

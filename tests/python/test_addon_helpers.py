@@ -295,3 +295,40 @@ def test_command_line_without_the_native_module_says_why_before_parsing_choices(
     assert report["command"] == "unwrap" and "native module not loaded" in report["error"]
     assert "invalid choice" not in run.stderr and "native module not loaded" in run.stderr
     assert not (tmp_path / "y.obj").exists()
+
+
+def test_matching_rows_finds_the_last_equal_row_and_nothing_else():
+    from genusmap.core.closing_parts import matching_rows
+    A = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 3.0], [0.0, 0.0, 0.0], [-0.0, 1.0, 1.5]])
+    B = np.array([[0.0, 0.0, 0.0], [0.0, 1.0, 1.5], [9.0, 9.0, 9.0], [1.0, 2.0, 3.0], [1.0, 2.0, 3.0 + 1e-15]])
+    assert matching_rows(A, B).tolist() == [2, 3, -1, 1, -1]
+    assert matching_rows(A, B[:0]).tolist() == []
+    assert matching_rows(A[:0], B).tolist() == [-1] * 5
+
+
+def test_on_positive_finds_shared_vertices_and_the_positives_own_faces():
+    from genusmap.core.closing_parts import on_positive
+    OV = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]])
+    OF = np.array([[0, 1, 2], [1, 3, 2]])
+    # a part with the positive's second face (corners in another order and numbering), a face of shared vertices
+    # that is no face of the positive, and a face with a vertex of its own
+    PV = np.array([[1.0, 1, 0], [0, 1, 0], [1, 0, 0], [0, 0, 0], [5, 5, 5]])
+    PF = np.array([[2, 0, 1], [3, 2, 0], [0, 1, 4]])
+    shared, cap = on_positive(PV, PF, (OV, OF))
+    assert shared.tolist() == [True, True, True, True, False]
+    assert cap.tolist() == [True, False, False]
+
+
+def test_on_triangles_agrees_with_the_projection_onto_each_triangle():
+    from genusmap.core.paired_handles import on_triangles
+    rng = np.random.default_rng(7)
+    V = rng.normal(size=(40, 3))
+    F = np.array([[i, i + 1, i + 2] for i in range(0, 38, 3)], dtype=np.int32)
+    weights = rng.dirichlet(np.ones(3), size=60)
+    on = np.einsum("pk,pkj->pj", weights, V[F[rng.integers(0, len(F), 60)]])  # points on a triangle
+    off = on + rng.normal(size=on.shape) * 1e-3  # points near one, 1e-3 off
+    X = np.concatenate([on, off])
+    got = on_triangles(X, V, F, 1e-9)
+    assert got[:60].all()
+    assert not got[60:].any()
+    assert on_triangles(X[:0], V, F, 1e-9).shape == (0,)

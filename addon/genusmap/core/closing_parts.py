@@ -19,15 +19,25 @@ PART_RINGS = 8  # levels of the strip coordinate whose centres a closing strip i
 PART_PROFILES = (1, 4)  # powers of the drawing-in profile along the strip (see drawn_in)
 
 
+def matching_rows(A, B):
+    """Per row of B, the last row of A equal to it (exact values), or -1 where none is."""
+    A, B = np.asarray(A), np.asarray(B)
+    if len(A) == 0 or len(B) == 0:
+        return np.full(len(B), -1, dtype=np.int64)
+    _, first, inverse = np.unique(np.concatenate([A[::-1], B]), axis=0, return_index=True, return_inverse=True)
+    found = first[np.ravel(inverse)[len(A):]]
+    return np.where(found < len(A), len(A) - 1 - found, -1)
+
+
 def on_positive(PV, PF, positive):
     """Which vertices of a part are vertices of the positive too (its caps' and rims'), and which faces are the
     positive's faces (its caps), both by exact position: the decomposition gives caps the same coordinates in both."""
     OV, OF = positive
-    index = {tuple(p): i for i, p in enumerate(OV.tolist())}
-    shared = np.array([index.get(tuple(p), -1) for p in PV.tolist()], dtype=np.int64)
-    faces = {tuple(sorted(f)) for f in OF.tolist()}
-    cap = np.array([all(shared[v] >= 0 for v in f) and tuple(sorted(shared[f].tolist())) in faces
-                    for f in PF.tolist()], dtype=bool)
+    shared = matching_rows(OV, PV)
+    PF = np.asarray(PF, dtype=np.int64).reshape(-1, 3)
+    corners = shared[PF]
+    cap = (corners >= 0).all(axis=1) & (matching_rows(np.sort(np.asarray(OF).reshape(-1, 3), axis=1),
+                                                      np.sort(corners, axis=1)) >= 0)
     return shared >= 0, cap
 
 

@@ -619,21 +619,13 @@ def sewn_positive(correspondence, maps, pairs, landmarks, resolution):
     return F, S, onto_target_rims(T, at_rim, maps, pairs, landmarks, carried), origin
 
 
-def on_triangles(X, triangles, tolerance):
-    """Which points of X lie on one of the triangles (m,3,3), within ``tolerance``."""
-    out = np.zeros(len(X), dtype=bool)
-    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
-    u, v = b - a, c - a
-    n = np.cross(u, v)
-    nn = np.einsum("ij,ij->i", n, n)
-    for start in range(0, len(X), 256):
-        w = X[start:start + 256, None] - a[None]
-        height = np.einsum("pij,ij->pi", w, n) / np.sqrt(np.maximum(nn, 1e-300))
-        beta = np.einsum("pij,ij->pi", np.cross(w, v[None]), n) / np.maximum(nn, 1e-300)
-        gamma = np.einsum("pij,ij->pi", np.cross(u[None], w), n) / np.maximum(nn, 1e-300)
-        inside = (beta >= -1e-9) & (gamma >= -1e-9) & (beta + gamma <= 1 + 1e-9) & (np.abs(height) <= tolerance)
-        out[start:start + 256] = inside.any(axis=1)
-    return out
+def on_triangles(X, V, F, tolerance):
+    """Which points of X lie within ``tolerance`` of one of the triangles F of V (the native AABB tree query)."""
+    if len(X) == 0:
+        return np.zeros(0, dtype=bool)
+    return module().distances_to_triangles(np.ascontiguousarray(X, dtype=np.float64),
+                                           np.ascontiguousarray(V, dtype=np.float64),
+                                           np.ascontiguousarray(F, dtype=np.int32)) <= tolerance
 
 
 def onto_target_rims(T, at_rim, maps, pairs, landmarks, carried=None):
@@ -673,7 +665,7 @@ def onto_target_rims(T, at_rim, maps, pairs, landmarks, carried=None):
             corners = VB[cap]
             lo, hi = corners.reshape(-1, 3).min(axis=0), corners.reshape(-1, 3).max(axis=0)
             near = np.flatnonzero(np.all((T >= lo - 1e-9 * diag) & (T <= hi + 1e-9 * diag), axis=1) & (rim < 0))
-            on_cap = near[on_triangles(T[near], corners, 1e-9 * diag)]
+            on_cap = near[on_triangles(T[near], VB, cap, 1e-9 * diag)]
             if len(on_cap):
                 where, _ = rim_parameters(VB[rb], T[on_cap])
                 T[on_cap] = chain_point(VB[rb], where)
