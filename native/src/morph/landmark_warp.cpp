@@ -30,10 +30,13 @@ Eigen::Vector3d rotation_vector(const Eigen::Vector3d& a, const Eigen::Vector3d&
   return std::atan2(s, c) * axis / s;
 }
 
+// x turned about the axis of w by |w| (Rodrigues' formula), back on the unit sphere.
 Eigen::Vector3d rotated(const Eigen::Vector3d& x, const Eigen::Vector3d& w) {
   const double angle = w.norm();
   if (angle == 0.0) return x;
-  return (Eigen::AngleAxisd(angle, w / angle) * x).normalized();
+  const Eigen::Vector3d k = w / angle;
+  const double c = std::cos(angle), s = std::sin(angle);
+  return (c * x + s * k.cross(x) + ((1.0 - c) * k.dot(x)) * k).normalized();
 }
 
 void check_landmarks(const MappedSurface& a, const MappedSurface& b, const std::vector<std::array<int, 2>>& pairs) {
