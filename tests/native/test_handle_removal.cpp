@@ -206,11 +206,18 @@ TEST(HandleRemoval, OperandsApartAreCombinedTogetherIntoTheSameSolidAsOneByOne) 
       for (int z = 0; z < 3; ++z) slab.insert({x, y, z});
   const TriangleSurface block = voxels(slab);
   ASSERT_NEAR(enclosed_volume(block), 147.0, 1e-9);
-  // Five cavities (two of them side by side: their boxes meet), then two cubes on top (each on a face of the block).
+  // Five cavities (two of them side by side: their boxes meet) and two cubes on top (each on a face of the block),
+  // in turns, then one of the side-by-side cavities filled again: the union must follow that difference.
   std::vector<SolidStep> steps;
-  for (const Cell& c : std::vector<Cell>{{1, 1, 1}, {5, 1, 1}, {3, 5, 1}, {3, 3, 1}, {4, 3, 1}})
-    steps.push_back({voxels({c}), false});
-  for (const Cell& c : std::vector<Cell>{{1, 1, 3}, {5, 5, 3}}) steps.push_back({voxels({c}), true});
+  for (const auto& [c, add] : std::vector<std::pair<Cell, bool>>{{{1, 1, 1}, false},
+                                                                 {{1, 1, 3}, true},
+                                                                 {{5, 1, 1}, false},
+                                                                 {{5, 5, 3}, true},
+                                                                 {{3, 5, 1}, false},
+                                                                 {{3, 3, 1}, false},
+                                                                 {{4, 3, 1}, false},
+                                                                 {{3, 3, 1}, true}})
+    steps.push_back({voxels({c}), add});
   const BooleanResult together = solid_combination(block, steps);
   ASSERT_TRUE(together.ok) << together.error;
   TriangleSurface one_by_one = block;
@@ -219,9 +226,9 @@ TEST(HandleRemoval, OperandsApartAreCombinedTogetherIntoTheSameSolidAsOneByOne) 
     ASSERT_TRUE(next.ok) << next.error;
     one_by_one = next.surface;
   }
-  EXPECT_NEAR(enclosed_volume(together.surface), 147.0 - 5.0 + 2.0, 1e-9);
-  EXPECT_NEAR(enclosed_volume(one_by_one), 147.0 - 5.0 + 2.0, 1e-9);
-  // the outside, three single cavities and the double one
+  EXPECT_NEAR(enclosed_volume(together.surface), 147.0 - 5.0 + 2.0 + 1.0, 1e-9);
+  EXPECT_NEAR(enclosed_volume(one_by_one), 147.0 - 5.0 + 2.0 + 1.0, 1e-9);
+  // the outside and four single cavities
   EXPECT_EQ(face_components(build_surface_graph(together.surface.positions, together.surface.faces)), 5);
   EXPECT_LE(hausdorff_distance(together.surface, one_by_one, 0.05), 1e-12);
 }

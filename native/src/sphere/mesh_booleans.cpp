@@ -157,27 +157,24 @@ struct Box {
   bool apart(const Box& o) const { return (hi.array() < o.lo.array()).any() || (o.hi.array() < lo.array()).any(); }
 };
 
-// The steps as groups applied by one corefinement each, in order. Consecutive steps of one kind commute (removing A
-// and then B removes A u B), so a run of them is split into as few groups as first fit makes, each of operands whose
-// bounding boxes are pairwise apart: such a group joined into one mesh still bounds a volume without
-// self-intersections, and one corefinement of the solid with it costs about what one with a single operand does.
-// Operands whose boxes meet (parts touching along a cap's rim) stay in different groups, in their order.
+// The steps as groups applied by one corefinement each, in order. Two steps whose operands' bounding boxes are apart
+// commute whatever their kinds (the operands do not meet, so (S u A) - B = (S - B) u A), and steps of one kind
+// commute always; so each step joins the first group of its kind after the last group with an operand whose box
+// meets its own (the step it must follow), or starts a group at the end. A group's operands have boxes pairwise
+// apart: joined into one mesh they still bound a volume without self-intersections, and one corefinement of the
+// solid with them costs about what one with a single operand does. Steps whose boxes meet keep their order.
 std::vector<std::vector<size_t>> operand_groups(const std::vector<SolidStep>& steps) {
   std::vector<std::vector<size_t>> groups;
   std::vector<Box> boxes;
   for (const SolidStep& step : steps) boxes.emplace_back(step.operand);
-  for (size_t begin = 0; begin < steps.size();) {
-    size_t end = begin;
-    while (end < steps.size() && steps[end].add == steps[begin].add) ++end;
-    const size_t first_group = groups.size();
-    for (size_t i = begin; i < end; ++i) {
-      size_t g = first_group;
-      for (; g < groups.size(); ++g)
-        if (std::all_of(groups[g].begin(), groups[g].end(), [&](size_t j) { return boxes[i].apart(boxes[j]); })) break;
-      if (g == groups.size()) groups.emplace_back();
-      groups[g].push_back(i);
-    }
-    begin = end;
+  for (size_t i = 0; i < steps.size(); ++i) {
+    size_t g = groups.size();
+    while (g > 0 &&
+           std::all_of(groups[g - 1].begin(), groups[g - 1].end(), [&](size_t j) { return boxes[i].apart(boxes[j]); }))
+      --g;
+    while (g < groups.size() && steps[groups[g][0]].add != steps[i].add) ++g;
+    if (g == groups.size()) groups.emplace_back();
+    groups[g].push_back(i);
   }
   return groups;
 }

@@ -36,8 +36,8 @@ struct SolidStep {
 
 /// The positive solid with each step applied in order. Operands may touch the solid so far along shared faces and
 /// edges: corefinement with exact predicates and exact constructions (EPECK) resolves coincident faces and keeps the
-/// cascade of operations robust. Consecutive steps of one kind whose operands' bounding boxes are apart are applied
-/// together, in one corefinement (the same solid: such steps commute).
+/// cascade of operations robust. Steps whose operands' bounding boxes are apart commute (and steps of one kind always
+/// do): such steps of one kind are applied together, in one corefinement, which gives the same solid.
 BooleanResult solid_combination(const TriangleSurface& positive, const std::vector<SolidStep>& steps);
 
 /// Symmetric Hausdorff distance between two surfaces, approximated by sampling each on a grid of spacing
