@@ -217,8 +217,11 @@ int untangle_sphere_map(const Eigen::Ref<const RowMatrixX3i>& F, RowMatrixX3d& P
         for (int k = 0; k < 3; ++k) moving[F(f, k)] = 1;
     for (Eigen::Index v = 0; v < P.rows(); ++v)
       if (moving[v]) move_into_kernel(F, faces, static_cast<int>(v), P);
+    // Stop once a round unfolds less than a twentieth of what is still folded: the folds left are then a start's
+    // crowding below the precision of the coordinates, which moving vertices into their stars' kernels does not undo
+    // (measured: an 80:1 capsule's stereographic starts went on for 20 rounds from 2,700 folded to 1,300).
     const int now = count_bad();
-    if (now >= bad && round > 0) break;
+    if (round > 0 && (now >= bad || bad - now < bad / 20)) break;
     bad = now;
   }
   return bad;

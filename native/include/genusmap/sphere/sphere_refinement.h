@@ -46,8 +46,9 @@ SphereRefineResult refine_sphere_map(const Eigen::Ref<const RowMatrixX3d>& V, co
 /// Makes the chordal triangles of a spherical map positive where a start left some non-positive (a needle triangle
 /// whose planar image is positive can bend the wrong way over the sphere: inverse stereographic projection maps a
 /// straight edge to a circular arc, not to the great circle its chord lies over). Each round moves every vertex of
-/// a non-positive triangle towards the centre of its neighbours on the sphere, keeping a move only if it raises the
-/// smallest det(p0, p1, p2) around the vertex. Returns how many triangles are still non-positive.
+/// a non-positive triangle to the deepest point of its star's kernel on the sphere (star_kernel_point), where the
+/// kernel is not empty; the rounds stop once one unfolds less than a twentieth of the triangles still folded.
+/// Returns how many triangles are still non-positive.
 int untangle_sphere_map(const Eigen::Ref<const RowMatrixX3i>& F, RowMatrixX3d& P, int rounds = 100);
 
 /// The energy of the map per unit surface area (as refine_sphere_map reports it).
