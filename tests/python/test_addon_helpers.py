@@ -331,4 +331,14 @@ def test_on_triangles_agrees_with_the_projection_onto_each_triangle():
     got = on_triangles(X, V, F, 1e-9)
     assert got[:60].all()
     assert not got[60:].any()
+    # the projection onto every triangle's plane, inside it (barycentric) and within the tolerance of it
+    a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+    n = np.cross(b - a, c - a)
+    nn = np.einsum("ij,ij->i", n, n)
+    w = X[:, None] - a[None]
+    height = np.einsum("pij,ij->pi", w, n) / np.sqrt(nn)
+    beta = np.einsum("pij,ij->pi", np.cross(w, (c - a)[None]), n) / nn
+    gamma = np.einsum("pij,ij->pi", np.cross((b - a)[None], w), n) / nn
+    inside = (beta >= -1e-9) & (gamma >= -1e-9) & (beta + gamma <= 1 + 1e-9) & (np.abs(height) <= 1e-9)
+    assert got.tolist() == inside.any(axis=1).tolist()
     assert on_triangles(X[:0], V, F, 1e-9).shape == (0,)

@@ -56,7 +56,7 @@ LoopClassifier::LoopClassifier(const RowMatrixX3d& V, const RowMatrixX3i& F) : V
 LoopClassifier::~LoopClassifier() = default;
 
 LoopKind LoopClassifier::operator()(const std::vector<int>& loop) {
-  if (loop.empty()) throw std::invalid_argument("classify_loop needs a loop with vertices");
+  if (loop.empty()) throw std::invalid_argument("LoopClassifier needs a loop with vertices");
   if (!tree_ && !tree_failed_ && ++calls_ > kDirectCalls) {
     Tree::Mesh mesh;
     std::vector<Tree::Mesh::Vertex_index> vertex;

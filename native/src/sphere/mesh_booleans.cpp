@@ -221,7 +221,9 @@ BooleanResult solid_combination(const TriangleSurface& positive, const std::vect
                                 : PMP::corefine_and_compute_difference(solid, operand, out);
       if (!ok) {
         std::string names;
-        for (size_t i : group) names += (names.empty() ? "" : ", ") + std::to_string(i);
+        for (size_t i : group)
+          names +=
+              (names.empty() ? "" : ", ") + std::to_string(steps[i].part >= 0 ? steps[i].part : static_cast<int>(i));
         result.error = std::string(first.add ? "the union with" : "the difference with") +
                        (group.size() == 1 ? " part " : " parts ") + names + " does not bound a volume";
         return result;

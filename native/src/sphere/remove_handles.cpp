@@ -693,7 +693,8 @@ Reconstruction reconstruct(const TriangleSurface& refined, const TriangleSurface
   // meet long runs of one kind, which they apply together). Otherwise the parts undone last are removed first: each
   // round's parts were cut from the surface the earlier rounds left.
   std::vector<SolidStep> steps;
-  for (auto p = parts.rbegin(); p != parts.rend(); ++p) steps.push_back({p->surface, p->kind == PartKind::addition});
+  for (size_t i = parts.size(); i-- > 0;)
+    steps.push_back({parts[i].surface, parts[i].kind == PartKind::addition, static_cast<int>(i)});
   if (!overlapping) std::stable_partition(steps.begin(), steps.end(), [](const SolidStep& step) { return step.add; });
   const BooleanResult solid = solid_combination(positive, steps);
   if (!solid.ok) {
@@ -907,7 +908,8 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
     Stopwatch clock(result.findings.timings);
     result.reconstruction =
         reconstruct(refined_input(inputs, surfaces), positive, parts, result.overlapping, result.genus);
-    result.reconstruction.hausdorff = mesh.frame.length(result.reconstruction.hausdorff_ratio);
+    if (result.reconstruction.hausdorff_ratio >= 0.0)  // measured (the Booleans made a solid)
+      result.reconstruction.hausdorff = mesh.frame.length(result.reconstruction.hausdorff_ratio);
     clock.lap("reconstruction");
   }
   store_pieces(mesh, positive, parts, result);

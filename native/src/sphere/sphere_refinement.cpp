@@ -218,11 +218,11 @@ int untangle_sphere_map(const Eigen::Ref<const RowMatrixX3i>& F, RowMatrixX3d& P
     for (Eigen::Index v = 0; v < P.rows(); ++v)
       if (moving[v]) move_into_kernel(F, faces, static_cast<int>(v), P);
     // Stop once a round unfolds less than a twentieth of what is still folded: the folds left are then a start's
-    // crowding below the precision of the coordinates, which moving vertices into their stars' kernels does not undo
-    // (measured: an 80:1 capsule's stereographic starts went on for 20 rounds from 2,700 folded to 1,300).
+    // crowding below the precision of the coordinates, which moving vertices into their stars' kernels does not undo.
     const int now = count_bad();
-    if (round > 0 && (now >= bad || bad - now < bad / 20)) break;
+    const bool stalled = round > 0 && (now >= bad || bad - now < bad / 20);
     bad = now;
+    if (stalled) break;
   }
   return bad;
 }

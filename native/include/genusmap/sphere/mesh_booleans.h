@@ -32,6 +32,7 @@ struct BooleanResult {
 struct SolidStep {
   TriangleSurface operand;
   bool add = false;
+  int part = -1;  ///< the number errors name it by (-1: its index in the steps)
 };
 
 /// The positive solid with each step applied in order. Operands may touch the solid so far along shared faces and
