@@ -149,34 +149,30 @@ std::pair<RowMatrixX3d, RowMatrixX3i> grid_torus(int n) {
 }
 
 TEST(HandleLoops, ManyLoopsOnOneSurfaceAreClassedAsOneLoopIs) {
-  const auto [V, F] = grid_torus(24);
+  constexpr int n = 24;
+  const auto [V, F] = grid_torus(n);
+  // loop k around the tube (a disk inside the solid) or around the hole (a disk across the hole)
+  auto loop = [](int k, bool around_tube) {
+    std::vector<int> vertices;
+    for (int t = 0; t < n; ++t) vertices.push_back(around_tube ? k * n + t : t * n + k);
+    return vertices;
+  };
   LoopClassifier kind(V, F);
-  // Around the tube at every u (a disk inside the solid) and around the hole at every v (a disk across the hole),
-  // more loops than the classifier tells by the winding number before it builds its tree.
+  // twice round: more loops than the classifier tells by the winding number before it builds its tree
   for (int round = 0; round < 2; ++round)
-    for (int k = 0; k < 24; ++k) {
-      std::vector<int> meridian, longitude;
-      for (int t = 0; t < 24; ++t) {
-        meridian.push_back(k * 24 + t);
-        longitude.push_back(t * 24 + k);
-      }
-      EXPECT_EQ(kind(meridian), LoopKind::handle) << k;
-      EXPECT_EQ(kind(longitude), LoopKind::tunnel) << k;
-      EXPECT_EQ(classify_loop(V, F, meridian), LoopKind::handle) << k;
-      EXPECT_EQ(classify_loop(V, F, longitude), LoopKind::tunnel) << k;
+    for (int k = 0; k < n; ++k) {
+      EXPECT_EQ(kind(loop(k, true)), LoopKind::handle) << k;
+      EXPECT_EQ(kind(loop(k, false)), LoopKind::tunnel) << k;
+      EXPECT_EQ(classify_loop(V, F, loop(k, true)), LoopKind::handle) << k;
+      EXPECT_EQ(classify_loop(V, F, loop(k, false)), LoopKind::tunnel) << k;
     }
   // Turned inside out, the same kinds: the side of the surface, not its orientation, tells them.
   RowMatrixX3i inward = F;
   inward.col(1).swap(inward.col(2));
   LoopClassifier flipped(V, inward);
-  for (int k = 0; k < 24; ++k) {
-    std::vector<int> meridian, longitude;
-    for (int t = 0; t < 24; ++t) {
-      meridian.push_back(k * 24 + t);
-      longitude.push_back(t * 24 + k);
-    }
-    EXPECT_EQ(flipped(meridian), LoopKind::handle) << k;
-    EXPECT_EQ(flipped(longitude), LoopKind::tunnel) << k;
+  for (int k = 0; k < n; ++k) {
+    EXPECT_EQ(flipped(loop(k, true)), LoopKind::handle) << k;
+    EXPECT_EQ(flipped(loop(k, false)), LoopKind::tunnel) << k;
   }
 }
 
