@@ -110,6 +110,7 @@ py::dict removal_dict(const HandleRemovalResult& r, const Mesh& mesh) {
   out["negative_origin"] = origins;
   out["genus"] = r.genus;
   out["overlapping"] = r.overlapping;
+  out["boolean_order"] = r.boolean_order;
   py::dict rec;
   rec["computed"] = r.reconstruction.computed;
   rec["ok"] = r.reconstruction.ok;

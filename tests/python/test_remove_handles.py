@@ -71,6 +71,13 @@ def check_removal(V, F, result, genus):
     covered = np.unique(np.concatenate([o[o >= 0] for o in origins]))
     assert np.array_equal(covered, used), "some input vertex is on no piece"
     assert set(result["kinds"]) <= {"difference", "union"}
+    order = list(result["boolean_order"])  # the order the reconstruction below applied
+    assert sorted(order) == list(range(genus))
+    if result["overlapping"]:
+        assert order == list(range(genus))[::-1]
+    else:
+        ranks = [0 if result["kinds"][k] == "union" else 1 for k in order]
+        assert ranks == sorted(ranks), "a difference comes before a union"
     rec = result["reconstruction"]
     assert rec["computed"] and rec["ok"], rec["error"]
     assert rec["genus"] == genus

@@ -136,15 +136,12 @@ def write_key(plan):
 
 
 def modifier_runs(plan):
-    """The negatives (piece indices) grouped for the positive's Boolean modifiers, in the order they apply: all
-    union parts, then all difference parts, when the parts do not overlap; otherwise the parts undone in reverse
-    order of removal, consecutive parts of one kind sharing a modifier."""
+    """The negatives (piece indices) grouped for the positive's Boolean modifiers, in the order they apply: the
+    removal's Boolean order (all union parts, then all difference parts, when the parts do not overlap; otherwise
+    the parts undone in reverse order of removal), consecutive parts of one kind sharing a modifier."""
     pieces = plan.pieces
-    if not plan.result["removal"]["overlapping"]:
-        runs = [[i for i in range(1, len(pieces)) if pieces[i].role == role] for role in ("union", "difference")]
-        return [run for run in runs if run]
     runs = []
-    for index in range(len(pieces) - 1, 0, -1):
+    for index in (int(k) + 1 for k in plan.result["removal"]["boolean_order"]):
         if runs and pieces[runs[-1][0]].role == pieces[index].role:
             runs[-1].append(index)
         else:

@@ -390,7 +390,9 @@ def remove_handles(V, F, prefer_tunnels=True, poisson=True, reconstruction=True,
     caps' rims, for these caps and for flat fans on the same rims); ``positive_origin`` (n,) and ``negative_origin``
     [(k,), ...]: the input vertex each piece vertex is (-1: a cap vertex); ``genus``; ``overlapping``: some part
     runs over the caps of an earlier round (where no loop off them was left), so S is O with the parts undone in
-    reverse order rather than (O ∪ unions) − differences; ``reconstruction``
+    reverse order rather than (O ∪ unions) − differences; ``boolean_order``: the negatives (indices) in the order
+    their Booleans make S again (the unions, then the differences; with overlapping parts every part in reverse
+    order of removal), the order the reconstruction check, the morph and Blender's modifiers use; ``reconstruction``
     (``computed, ok, error, genus, hausdorff, hausdorff_ratio``); ``repairs, warnings, timings``. Raises ValueError
     for bad arrays and for a component with holes or one that is not orientable; RuntimeError naming the component
     when some handle cannot be removed; ``Cancelled`` when ``progress`` returns False.

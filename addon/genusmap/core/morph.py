@@ -150,13 +150,8 @@ def part_pieces(removal, side, a, b, label, paired=()):
 
 
 def boolean_order(removal):
-    """The decomposition's parts in the order of their Booleans: unions, then differences; parts over earlier parts'
-    caps are undone in reverse order, as the decomposition does."""
-    count = len(removal["negatives"])
-    if removal["overlapping"]:
-        return list(range(count))[::-1]
-    kinds = list(removal["kinds"])
-    return [k for k in range(count) if kinds[k] == "union"] + [k for k in range(count) if kinds[k] != "union"]
+    """The decomposition's parts (indices) in the order of their Booleans, as the decomposition applies them."""
+    return [int(k) for k in removal["boolean_order"]]
 
 
 def held_open(removal, held):

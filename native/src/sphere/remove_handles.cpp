@@ -685,17 +685,23 @@ TriangleSurface refined_input(const std::vector<Working>& inputs, const std::vec
 
 // (O ∪ unions) − differences against S (`refined`, as refined_input makes it), in the normalised frame (S's
 // diagonal is 1).
+// Parts over no earlier round's caps commute with each other: the unions, then the differences (so the Booleans meet
+// long runs of one kind, which they apply together). Otherwise the parts undone last are removed first: each round's
+// parts were cut from the surface the earlier rounds left.
+std::vector<int> boolean_order(const std::vector<Part>& parts, bool overlapping) {
+  std::vector<int> order;
+  for (size_t i = parts.size(); i-- > 0;) order.push_back(static_cast<int>(i));
+  if (!overlapping)
+    std::stable_partition(order.begin(), order.end(), [&](int i) { return parts[i].kind == PartKind::addition; });
+  return order;
+}
+
 Reconstruction reconstruct(const TriangleSurface& refined, const TriangleSurface& positive,
-                           const std::vector<Part>& parts, bool overlapping, int genus) {
+                           const std::vector<Part>& parts, const std::vector<int>& order, int genus) {
   Reconstruction r;
   r.computed = true;
-  // Parts over no earlier round's caps commute with each other: the unions, then the differences (so the Booleans
-  // meet long runs of one kind, which they apply together). Otherwise the parts undone last are removed first: each
-  // round's parts were cut from the surface the earlier rounds left.
   std::vector<SolidStep> steps;
-  for (size_t i = parts.size(); i-- > 0;)
-    steps.push_back({parts[i].surface, parts[i].kind == PartKind::addition, static_cast<int>(i)});
-  if (!overlapping) std::stable_partition(steps.begin(), steps.end(), [](const SolidStep& step) { return step.add; });
+  for (const int i : order) steps.push_back({parts[i].surface, parts[i].kind == PartKind::addition, i});
   const BooleanResult solid = solid_combination(positive, steps);
   if (!solid.ok) {
     r.error = solid.error;
@@ -903,11 +909,12 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
   std::vector<int> origin;
   const TriangleSurface positive = join(surfaces, SIZE_MAX, &origin);
   result.positive_origin = Eigen::Map<const VectorXi>(origin.data(), static_cast<Eigen::Index>(origin.size()));
+  result.boolean_order = boolean_order(parts, result.overlapping);
   if (options.reconstruction) {
     report_progress(options.progress, 0.95, "checking the reconstruction");
     Stopwatch clock(result.findings.timings);
     result.reconstruction =
-        reconstruct(refined_input(inputs, surfaces), positive, parts, result.overlapping, result.genus);
+        reconstruct(refined_input(inputs, surfaces), positive, parts, result.boolean_order, result.genus);
     if (result.reconstruction.hausdorff_ratio >= 0.0)  // measured (the Booleans made a solid)
       result.reconstruction.hausdorff = mesh.frame.length(result.reconstruction.hausdorff_ratio);
     clock.lap("reconstruction");

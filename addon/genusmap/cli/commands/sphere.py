@@ -171,7 +171,8 @@ def pieces_record(name, path, out, entry):
     return jsonutil.to_jsonable({
         "name": name, "path": os.path.abspath(path), "output": os.path.abspath(out), "genus": removal["genus"],
         "bijective": entry.result["bijective"], "stored_flips": entry.flips, "kinds": removal["kinds"],
-        "reconstruction": removal["reconstruction"], "handles": handles, "pieces": pieces,
+        "boolean_order": removal["boolean_order"], "reconstruction": removal["reconstruction"], "handles": handles,
+        "pieces": pieces,
         "repairs": removal["repairs"], "warnings": removal["warnings"], "timings": removal["timings"]})
 
 

@@ -92,6 +92,10 @@ struct HandleRemovalResult {
   /// Some part runs over the caps of an earlier round's parts (where no loop off the caps was left): S is then
   /// O with the parts undone in reverse order (each a union or a difference), not (O ∪ unions) − differences.
   bool overlapping = false;
+  /// The negatives (indices) in the order their Booleans make S again from O: without overlapping parts the unions,
+  /// then the differences (parts apart commute); with them, every part in reverse order of removal. The reconstruction
+  /// check, the morph and Blender's modifiers all apply them in this order.
+  std::vector<int> boolean_order;
   Reconstruction reconstruction;
   Findings findings;
 };
