@@ -115,6 +115,13 @@ inline double determinant(const Jacobian2& J) { return J[0] * J[3] - J[1] * J[2]
 /// Squared Frobenius norm a^2 + b^2 + c^2 + d^2 = sigma1^2 + sigma2^2.
 inline double frobenius_squared(const Jacobian2& J) { return J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3]; }
 
+/// |(x, y)|: sqrt(x^2 + y^2) where the squares neither overflow nor underflow (a few times cheaper than hypot, to the
+/// same last-bit accuracy), std::hypot outside that range and for NaN.
+inline double planar_norm(double x, double y) {
+  const double s = x * x + y * y;
+  return s > 1e-290 && s < 1e290 ? std::sqrt(s) : std::hypot(x, y);
+}
+
 /// Closed-form SVD of a 2x2 matrix with signed second singular value:
 /// J = Rot(phi) diag(sigma1, sigma2) Rot(rotation - phi), Rot(x) = [[cos x, -sin x], [sin x, cos x]].
 struct SignedSvd2 {
@@ -130,7 +137,7 @@ inline SignedSvd2 singular_values(const Jacobian2& J) {
   // J = (E + F, G - H; G + H, E - F): a similarity (E, H) plus an anti-similarity (F, G); sigma = |(E,H)| +- |(F,G)|
   const double a = J[0], b = J[1], c = J[2], d = J[3];
   const double E = 0.5 * (a + d), F = 0.5 * (a - d), G = 0.5 * (c + b), H = 0.5 * (c - b);
-  const double Q = std::hypot(E, H), R = std::hypot(F, G);
+  const double Q = planar_norm(E, H), R = planar_norm(F, G);
   SignedSvd2 s;
   s.sigma1 = Q + R;
   s.sigma2 = Q - R;
