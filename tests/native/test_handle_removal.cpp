@@ -233,6 +233,40 @@ TEST(HandleRemoval, OperandsApartAreCombinedTogetherIntoTheSameSolidAsOneByOne) 
   EXPECT_LE(hausdorff_distance(together.surface, one_by_one, 0.05), 1e-12);
 }
 
+TEST(HandleRemoval, BooleansRefuseADegenerateFaceOfAnyOperandByName) {
+  std::set<Cell> two{{0, 0, 0}, {1, 0, 0}};
+  TriangleSurface block = voxels(two);
+  const TriangleSurface cube = voxels({{0, 0, 1}});
+  ASSERT_TRUE(solid_combination(block, {{cube, true}}).ok);
+  EXPECT_EQ(first_degenerate_face(block.positions, block.faces), -1);
+  // a corner moved onto the middle of its face's opposite side: exactly collinear (coordinates 0, 0.5, 1)
+  TriangleSurface flat = cube;
+  const int f = 3, a = flat.faces(f, 0), b = flat.faces(f, 1), c = flat.faces(f, 2);
+  flat.positions.row(c) = 0.5 * (flat.positions.row(a) + flat.positions.row(b));
+  EXPECT_EQ(first_degenerate_face(flat.positions, flat.faces), f);
+  const BooleanResult refused = solid_combination(block, {{cube, true}, {flat, false, 7}});
+  EXPECT_FALSE(refused.ok);
+  EXPECT_NE(refused.error.find("face 3 of part 7 is degenerate"), std::string::npos) << refused.error;
+  const BooleanResult positive = solid_combination(flat, {{block, false}});
+  EXPECT_NE(positive.error.find("of the positive is degenerate"), std::string::npos) << positive.error;
+}
+
+TEST(HandleRemoval, TwoCrossingFacesAreNamed) {
+  const TriangleSurface a = voxels({{0, 0, 0}});
+  TriangleSurface b = voxels({{0, 0, 0}});
+  b.positions.rowwise() += Eigen::RowVector3d(0.5, 0.25, 0.125);
+  EXPECT_EQ(intersecting_faces(a.positions, a.faces), (std::array<int, 2>{-1, -1}));
+  RowMatrixX3d V(a.positions.rows() + b.positions.rows(), 3);
+  V << a.positions, b.positions;
+  RowMatrixX3i F(a.faces.rows() + b.faces.rows(), 3);
+  F << a.faces, b.faces.array() + static_cast<int>(a.positions.rows());
+  const std::array<int, 2> pair = intersecting_faces(V, F);
+  ASSERT_GE(pair[0], 0);
+  // one face of each cube
+  EXPECT_NE(pair[0] < a.faces.rows(), pair[1] < a.faces.rows());
+  EXPECT_TRUE(self_intersects(V, F));
+}
+
 TEST(HandleRemoval, ASurfaceWithHolesIsRefused) {
   const Mesh m = analyse_file("double-torus-3-holes.off").mesh;
   EXPECT_THROW(remove_handles(m), std::invalid_argument);

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <boost/iterator/function_output_iterator.hpp>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -203,13 +204,52 @@ CGAL::Surface_mesh<typename Kernel::Point_3> to_cgal_joined(const std::vector<So
 
 }  // namespace
 
+int first_degenerate_face(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
+  const auto point = [&](int v) { return Inexact::Point_3(V(v, 0), V(v, 1), V(v, 2)); };
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (CGAL::collinear(point(F(f, 0)), point(F(f, 1)), point(F(f, 2)))) return static_cast<int>(f);
+  return -1;
+}
+
 bool self_intersects(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
   return PMP::does_self_intersect(to_cgal<Inexact>(V, F));
+}
+
+std::array<int, 2> intersecting_faces(const Eigen::Ref<const RowMatrixX3d>& V,
+                                      const Eigen::Ref<const RowMatrixX3i>& F) {
+  using Mesh = CGAL::Surface_mesh<Inexact::Point_3>;
+  struct Found {
+    std::array<int, 2> faces;
+  };
+  const Mesh mesh = to_cgal<Inexact>(V, F);  // faces in the rows' order
+  // the search stops at the first pair: the output iterator throws it
+  auto stop = boost::make_function_output_iterator([](const std::pair<Mesh::Face_index, Mesh::Face_index>& pair) {
+    throw Found{{static_cast<int>(pair.first.idx()), static_cast<int>(pair.second.idx())}};
+  });
+  try {
+    PMP::self_intersections(mesh, stop);
+  } catch (const Found& found) {
+    return found.faces;
+  }
+  return {-1, -1};
 }
 
 BooleanResult solid_combination(const TriangleSurface& positive, const std::vector<SolidStep>& steps) {
   using Mesh = CGAL::Surface_mesh<Exact::Point_3>;
   BooleanResult result;
+  // A degenerate face can keep the corefinement from terminating: refused up front, named.
+  const auto degenerate = [&](const TriangleSurface& s, const std::string& name) {
+    const int f = first_degenerate_face(s.positions, s.faces);
+    if (f >= 0)
+      result.error = "face " + std::to_string(f) + " of " + name +
+                     " is degenerate (its corners are collinear): the Booleans need every face to span a triangle";
+    return f >= 0;
+  };
+  if (degenerate(positive, "the positive")) return result;
+  for (size_t i = 0; i < steps.size(); ++i)
+    if (degenerate(steps[i].operand,
+                   "part " + std::to_string(steps[i].part >= 0 ? steps[i].part : static_cast<int>(i))))
+      return result;
   try {
     Mesh solid = to_cgal<Exact>(positive.positions, positive.faces);
     for (const std::vector<size_t>& group : operand_groups(steps)) {

@@ -887,6 +887,28 @@ void store_pieces(const Mesh& mesh, const TriangleSurface& positive, std::vector
   }
 }
 
+// A face whose corners are collinear, in the working frame or in input units (the pieces are returned in input
+// units, where the Booleans that make S again run too): refused, named by its input face.
+void refuse_degenerate_faces(const Mesh& mesh) {
+  int f = first_degenerate_face(mesh.positions, mesh.surface.faces);
+  if (f < 0) f = first_degenerate_face(to_input_units(mesh.positions, mesh.frame), mesh.surface.faces);
+  if (f >= 0)
+    throw std::invalid_argument("input face " + std::to_string(mesh.surface.face_origin[f]) +
+                                " is degenerate (its corners are collinear): the Booleans that make the surface again "
+                                "from its pieces need every face to span a triangle (dissolve or re-triangulate it)");
+}
+
+// A surface that intersects itself: refused, naming two input faces that meet.
+void refuse_self_intersections(const Mesh& mesh) {
+  const std::array<int, 2> pair = intersecting_faces(mesh.positions, mesh.surface.faces);
+  if (pair[0] < 0) return;
+  throw std::invalid_argument("the surface intersects itself (input faces " +
+                              std::to_string(mesh.surface.face_origin[pair[0]]) + " and " +
+                              std::to_string(mesh.surface.face_origin[pair[1]]) +
+                              " meet): it bounds no solid for the positive and negative meshes to make again (Booleans "
+                              "need a surface free of self-intersections)");
+}
+
 }  // namespace
 
 HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions& options) {
@@ -894,10 +916,8 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
   std::vector<int> genus;
   std::vector<Working> surfaces = closed_components(mesh, genus, result);
   const std::vector<Working> inputs = options.reconstruction ? surfaces : std::vector<Working>();
-  if (self_intersects(mesh.positions, mesh.surface.faces))
-    throw std::invalid_argument(
-        "the surface intersects itself: it bounds no solid for the positive and negative "
-        "meshes to make again (Booleans need a surface free of self-intersections)");
+  refuse_degenerate_faces(mesh);
+  refuse_self_intersections(mesh);
   // Each round's caps are checked against every other component as it stands, so O as a whole is free of
   // self-intersections once every component is done.
   std::vector<Part> parts;

@@ -5,6 +5,7 @@
 /// symmetric sampled Hausdorff distance between two surfaces. The one file that includes CGAL, so that its compile
 /// time stays in one translation unit.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,13 @@ struct TriangleSurface {
 /// True if two triangles of the surface that share no vertex intersect, or two that share one meet elsewhere
 /// (PMP::does_self_intersect). Degenerate triangles count as intersections.
 bool self_intersects(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F);
+
+/// Two faces (rows of F) that intersect as self_intersects() defines it, the first pair CGAL finds; {-1, -1} if none.
+std::array<int, 2> intersecting_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F);
+
+/// The first face whose three corners are collinear (or two of them equal), decided exactly on the given doubles;
+/// -1 if none. Corefinement needs every face to span a plane: on a degenerate one it may not terminate.
+int first_degenerate_face(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F);
 
 struct BooleanResult {
   bool ok = false;
