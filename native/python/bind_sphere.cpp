@@ -111,6 +111,7 @@ py::dict removal_dict(const HandleRemovalResult& r, const Mesh& mesh) {
   out["genus"] = r.genus;
   out["overlapping"] = r.overlapping;
   out["boolean_order"] = r.boolean_order;
+  out["welded_to"] = mesh.welded_to;
   py::dict rec;
   rec["computed"] = r.reconstruction.computed;
   rec["ok"] = r.reconstruction.ok;

@@ -227,6 +227,27 @@ def test_holes_and_non_orientable_surfaces_are_refused(meshes):
         genusmap.remove_handles(V, F)
 
 
+def test_degenerate_and_self_intersecting_surfaces_are_refused_by_face(meshes):
+    """A face whose corners are collinear (eight's face 10 with a corner moved onto the middle of its opposite side:
+    exactly collinear in input units) would stall the Booleans that make S again: it is refused by its input face, as
+    is a surface that intersects itself, by two faces that meet."""
+    V, F = read("eight.off", meshes)
+    W = V.copy()
+    a, b, c = F[10]
+    W[c] = 0.5 * (W[a] + W[b])
+    with pytest.raises(ValueError, match="input face 10 is degenerate"):
+        genusmap.remove_handles(W, F)
+    with pytest.raises(ValueError, match="'source': input face 10 is degenerate"):
+        genusmap.morph((W, F), shapes.icosphere(2), frames=3)
+    T, TF = shapes.voxel_triangles(shapes.hole_grid_cells(1, 1))
+    V2 = np.vstack([T, T + 0.5])
+    F2 = np.vstack([TF, TF + len(T)])
+    with pytest.raises(ValueError, match=r"intersects itself \(input faces \d+ and \d+ meet\)") as refused:
+        genusmap.remove_handles(V2, F2)
+    first, second = (int(x) for x in refused.value.args[0].split("input faces ")[1].split(" meet")[0].split(" and "))
+    assert (first < len(TF)) != (second < len(TF)), "the two faces named are not one of each copy"
+
+
 def test_cancel_stops_it(meshes):
     V, F = read("eight.off", meshes)
     with pytest.raises(genusmap.Cancelled):
@@ -253,6 +274,19 @@ def test_genus_n_sphere_maps_every_vertex_onto_a_certified_sphere(name, meshes):
         row = int(np.flatnonzero(sphere["vertex_origin"] == local)[0])
         assert np.array_equal(result["positions"][vertex], sphere["positions"][row])
     assert math.isfinite(max(s["metrics"]["quasi_conformal_mean"] for s in result["spheres"]))
+
+
+def test_genus_n_sphere_of_a_welded_soup_maps_every_corner_as_the_welded_mesh(meshes):
+    """A triangle soup (every corner its own vertex, as Blender's per-corner arrays are) welded by the call: every
+    copy of a vertex gets the piece and sphere position of the vertex it was welded into."""
+    V, F = read("eight.off", meshes)
+    soup = np.ascontiguousarray(V[F].reshape(-1, 3))
+    corners = np.arange(len(soup), dtype=np.int32).reshape(-1, 3)
+    welded = genusmap.genus_n_sphere(soup, corners, weld=True)
+    plain = genusmap.genus_n_sphere(V, F)
+    assert welded["bijective"] and np.all(welded["vertex_piece"] >= 0)
+    assert np.array_equal(welded["vertex_piece"].reshape(-1, 3), plain["vertex_piece"][F])
+    assert np.array_equal(welded["positions"].reshape(-1, 3, 3), plain["positions"][F])
 
 
 def test_a_crowded_positive_mesh_keeps_its_refinement_as_stored_in_float32(meshes):

@@ -392,7 +392,9 @@ def remove_handles(V, F, prefer_tunnels=True, poisson=True, reconstruction=True,
     runs over the caps of an earlier round (where no loop off them was left), so S is O with the parts undone in
     reverse order rather than (O ∪ unions) − differences; ``boolean_order``: the negatives (indices) in the order
     their Booleans make S again (the unions, then the differences; with overlapping parts every part in reverse
-    order of removal), the order the reconstruction check, the morph and Blender's modifiers use; ``reconstruction``
+    order of removal), the order the reconstruction check, the morph and Blender's modifiers use; ``welded_to`` (n,)
+    per input vertex the input vertex it was welded into (itself without ``weld``): a welded copy is on the pieces
+    as that vertex; ``reconstruction``
     (``computed, ok, error, genus, hausdorff, hausdorff_ratio``); ``repairs, warnings, timings``. Raises ValueError
     for bad arrays and for a component with holes or one that is not orientable; RuntimeError naming the component
     when some handle cannot be removed; ``Cancelled`` when ``progress`` returns False.
@@ -420,6 +422,7 @@ def remove_handles(V, F, prefer_tunnels=True, poisson=True, reconstruction=True,
     result["negatives"] = [piece(n) for n in result["negatives"]]
     result["positive_origin"] = np.ascontiguousarray(result["positive_origin"], dtype=np.int32)
     result["negative_origin"] = [np.ascontiguousarray(o, dtype=np.int32) for o in result["negative_origin"]]
+    result["welded_to"] = np.ascontiguousarray(result["welded_to"], dtype=np.int32)
     return result
 
 
@@ -461,6 +464,10 @@ def genus_n_sphere(V, F, mode="conformal", iterations=None, weld=False, progress
             if vertex >= 0 and vertex_piece[vertex] < 0 and rows[local] >= 0:
                 vertex_piece[vertex] = index
                 positions[vertex] = sphere["positions"][rows[local]]
+    welded = removed["welded_to"]  # a vertex welded into another is mapped where that one is
+    copies = np.flatnonzero(welded != np.arange(n))
+    vertex_piece[copies] = vertex_piece[welded[copies]]
+    positions[copies] = positions[welded[copies]]
     return {"removal": removed, "spheres": spheres, "vertex_piece": vertex_piece, "positions": positions,
             "bijective": all(s["bijective"] for s in spheres)}
 

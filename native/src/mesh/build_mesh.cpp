@@ -69,12 +69,14 @@ Mesh build_mesh(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const 
   mesh.input_face_count = static_cast<int>(F.rows());
 
   RowMatrixX3i faces = F;
+  mesh.welded_to = VectorXi::LinSpaced(V.rows(), 0, static_cast<int>(V.rows()) - 1);
   if (options.weld) {
     double distance = options.weld_distance;
     if (!(distance > 0.0)) distance = 1e-6 * bounding_box_diagonal(V);
     if (!(distance > 0.0)) distance = 1e-12;  // all vertices coincide: merge exact copies only
     std::int64_t merged = 0;
     const VectorXi remap = weld_vertices(V, distance, merged);
+    mesh.welded_to = remap;
     for (Eigen::Index f = 0; f < faces.rows(); ++f)
       for (int k = 0; k < 3; ++k) faces(f, k) = remap[faces(f, k)];
     if (merged > 0) {

@@ -33,6 +33,8 @@ struct Mesh {
   Findings findings;        ///< repairs, warnings and timings of the build
   int input_vertex_count = 0;
   int input_face_count = 0;
+  /// per input vertex: the input vertex it was welded into (the smallest index of its cluster; itself if not welded)
+  VectorXi welded_to;
   std::shared_ptr<const HalfedgeMesh> halfedge;  ///< the same faces as a half-edge mesh (null if not requested)
 
   int vertex_count() const { return static_cast<int>(positions.rows()); }
