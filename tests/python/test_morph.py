@@ -165,6 +165,23 @@ def test_a_genus_0_morph_has_no_parts_and_no_booleans(meshes):
     check_morph(result)
 
 
+def test_repaired_faces_and_a_single_frame_give_their_distances(meshes):
+    """A duplicated face and a face with a repeated corner are repairs (the decomposition drops them): the morph
+    measures its first frame against the input as given, triangles and all. One frame is the source only, so no
+    distance to the target is given for it."""
+    V, F = read(meshes, "eight.off")
+    target = shapes.icosphere(2)
+    plain = genusmap.morph((V, F), target, frames=3)["metrics"]
+    for extra in (F[:1], np.array([[0, 0, 1]], dtype=F.dtype), F[:1, ::-1]):
+        metrics = genusmap.morph((V, np.vstack([F, extra])), target, frames=3)["metrics"]
+        assert [f["genus"] for f in metrics["frames"]] == [2, 0, 0]
+        assert metrics["hausdorff_first"] < 1e-9 and metrics["hausdorff_first"] == pytest.approx(
+            plain["hausdorff_first"], abs=1e-12)
+    one = genusmap.morph((V, F), target, frames=1)
+    assert one["times"] == [0.0] and one["metrics"]["hausdorff_last"] is None
+    assert one["metrics"]["hausdorff_first"] < 1e-9
+
+
 def test_bad_input_is_refused_with_the_reason(meshes):
     eight = read(meshes, "eight.off")
     with pytest.raises(ValueError, match="frames"):

@@ -398,7 +398,8 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     (``frames`` evenly spread, 0 for none) and ``frames`` their ``(V, F)`` with the Booleans applied (CGAL
     corefinement); ``pairs``: [(source part, target part)] paired (their parts ``held``: open at their side's end,
     no key); ``metrics`` (``hausdorff_first`` and ``hausdorff_last``: of the first and last frame to source and
-    target over their diagonals; ``source_genus, target_genus``; per frame ``genus, shells, closed, manifold``;
+    target over their diagonals, ``hausdorff_last`` None when the one frame is the source; ``source_genus,
+    target_genus``; per frame ``genus, shells, closed, manifold``;
     ``correspondence``: the alignment's residual and start and the common mesh's vertices, insertions,
     refinements and certificate; ``landmarks``: ``count``, per landmark the morphing mesh's ``vertices`` and
     ``errors`` (its end position from the target's landmark vertex over the target's diagonal), ``max_error``,
@@ -494,7 +495,8 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     if evaluated:
         clock = time.perf_counter()
         metrics["hausdorff_first"] = relative_hausdorff(*evaluated[0], VS, FS)
-        metrics["hausdorff_last"] = relative_hausdorff(*evaluated[-1], VT, FT)
+        # one frame is the source only: no frame is the target's
+        metrics["hausdorff_last"] = relative_hausdorff(*evaluated[-1], VT, FT) if times[-1] == 1.0 else None
         timings["hausdorff"] = time.perf_counter() - clock
     report(1.0, "done")
     return {"pieces": [piece_dict(p) for p in pieces], "phases": (a, b), "times": times, "frames": evaluated,

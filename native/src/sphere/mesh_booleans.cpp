@@ -44,6 +44,25 @@ CGAL::Surface_mesh<typename Kernel::Point_3> to_cgal(const Eigen::Ref<const RowM
   return mesh;
 }
 
+// The faces as a surface mesh for distance queries, which need triangles, not a manifold: a face that does not fit
+// the faces before it (a duplicate, or one over a non-manifold edge or vertex) gets corners of its own; a face with a
+// repeated corner, a point or a segment on its other faces, is left out.
+CGAL::Surface_mesh<Inexact::Point_3> to_cgal_soup(const Eigen::Ref<const RowMatrixX3d>& V,
+                                                  const Eigen::Ref<const RowMatrixX3i>& F) {
+  using Mesh = CGAL::Surface_mesh<Inexact::Point_3>;
+  Mesh mesh;
+  const auto point = [&](int v) { return Inexact::Point_3(V(v, 0), V(v, 1), V(v, 2)); };
+  std::vector<Mesh::Vertex_index> vertex(static_cast<size_t>(V.rows()));
+  for (Eigen::Index v = 0; v < V.rows(); ++v) vertex[static_cast<size_t>(v)] = mesh.add_vertex(point(v));
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+    if (a == b || b == c || c == a) continue;
+    if (mesh.add_face(vertex[a], vertex[b], vertex[c]) == Mesh::null_face())
+      mesh.add_face(mesh.add_vertex(point(a)), mesh.add_vertex(point(b)), mesh.add_vertex(point(c)));
+  }
+  return mesh;
+}
+
 template <class Point>
 TriangleSurface from_cgal(const CGAL::Surface_mesh<Point>& mesh) {
   TriangleSurface out;
@@ -283,8 +302,8 @@ double hausdorff_distance(const TriangleSurface& a, const TriangleSurface& b, do
   const double shared = shared_faces(a, b, shared_a, shared_b);
   auto all = [](const std::vector<char>& flags) { return std::find(flags.begin(), flags.end(), 0) == flags.end(); };
   if (all(shared_a) && all(shared_b)) return shared;
-  const auto A = to_cgal<Inexact>(a.positions, a.faces);
-  const auto B = to_cgal<Inexact>(b.positions, b.faces);
+  const auto A = to_cgal_soup(a.positions, a.faces);
+  const auto B = to_cgal_soup(b.positions, b.faces);
   const auto sampling = PMP::parameters::use_grid_sampling(true).grid_spacing(sample_spacing);
   // Sampled from each side: the faces the other surface does not also have (a shared face is within `shared`).
   auto one_way = [&](const TriangleSurface& from, const std::vector<char>& alike, const auto& from_mesh,
@@ -293,12 +312,8 @@ double hausdorff_distance(const TriangleSurface& a, const TriangleSurface& b, do
     if (std::find(alike.begin(), alike.end(), 1) == alike.end())
       return PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(from_mesh, to_mesh, sampling);
     const TriangleSurface rest = without_faces(from, alike);
-    try {
-      return PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(to_cgal<Inexact>(rest.positions, rest.faces),
-                                                                       to_mesh, sampling);
-    } catch (const std::invalid_argument&) {  // the unshared faces alone do not make a manifold surface
-      return PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(from_mesh, to_mesh, sampling);
-    }
+    return PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(to_cgal_soup(rest.positions, rest.faces), to_mesh,
+                                                                     sampling);
   };
   return std::max({shared, one_way(a, shared_a, A, B), one_way(b, shared_b, B, A)});
 }

@@ -53,6 +53,8 @@ BooleanResult solid_combination(const TriangleSurface& positive, const std::vect
 /// `sample_spacing` (PMP::approximate_Hausdorff_distance, both ways, the larger). Faces both surfaces have (their
 /// three corners in the same cells of a grid 1e-9 of the diagonal fine) are not sampled but count with the largest
 /// distance between their corners: a Boolean's result against its input samples only where the Boolean changed it.
+/// Either may be a triangle soup (duplicate faces, non-manifold edges): only its triangles count; a face with a
+/// repeated corner is left out.
 double hausdorff_distance(const TriangleSurface& a, const TriangleSurface& b, double sample_spacing);
 
 }  // namespace genusmap
