@@ -9,6 +9,7 @@
 #include <set>
 
 #include "genusmap/cut/fill_holes.h"
+#include "genusmap/geometry/degenerate_faces.h"
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/mesh/build_mesh.h"
@@ -249,6 +250,36 @@ TEST(HandleRemoval, BooleansRefuseADegenerateFaceOfAnyOperandByName) {
   EXPECT_NE(refused.error.find("face 3 of part 7 is degenerate"), std::string::npos) << refused.error;
   const BooleanResult positive = solid_combination(flat, {{block, false}});
   EXPECT_NE(positive.error.find("of the positive is degenerate"), std::string::npos) << positive.error;
+}
+
+// An octahedron whose top vertex is moved onto the middle of the edge (+x, +y): its top faces lie flat, the face
+// (+x, +y, top) has collinear corners.
+TriangleSurface flattened_octahedron() {
+  TriangleSurface s;
+  s.positions.resize(6, 3);
+  s.positions << 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0, 0.5, 0.5, 0, 0, 0, -1;
+  s.faces.resize(8, 3);
+  s.faces << 0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4, 1, 0, 5, 2, 1, 5, 3, 2, 5, 0, 3, 5;
+  return s;
+}
+
+TEST(HandleRemoval, AFaceWithCollinearCornersIsFlippedIntoTwoTrianglesOverTheSamePoints) {
+  TriangleSurface s = flattened_octahedron();
+  ASSERT_EQ(first_degenerate_face(s.positions, s.faces), 0);
+  const double volume = enclosed_volume(s);
+  const DegenerateFlips flips = flip_degenerate_faces({s.positions}, s.faces);
+  EXPECT_EQ(flips.flips, 1);
+  EXPECT_EQ(flips.first, 0);
+  EXPECT_EQ(flips.unresolved, -1);
+  EXPECT_EQ(first_degenerate_face(s.positions, s.faces), -1);
+  EXPECT_NEAR(enclosed_volume(s), volume, 1e-15);                    // the same solid
+  const SurfaceGraph g = build_surface_graph(s.positions, s.faces);  // throws unless manifold and oriented
+  EXPECT_EQ(euler_characteristic(g), 2);
+  for (int e = 0; e < g.edge_count(); ++e) EXPECT_FALSE(g.is_boundary(e));
+  // two corners on one point: no flip mends it
+  TriangleSurface pinched = flattened_octahedron();
+  pinched.positions.row(4) = pinched.positions.row(0);
+  EXPECT_GE(flip_degenerate_faces({pinched.positions}, pinched.faces).unresolved, 0);
 }
 
 TEST(HandleRemoval, TwoCrossingFacesAreNamed) {

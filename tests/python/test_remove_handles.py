@@ -227,18 +227,24 @@ def test_holes_and_non_orientable_surfaces_are_refused(meshes):
         genusmap.remove_handles(V, F)
 
 
-def test_degenerate_and_self_intersecting_surfaces_are_refused_by_face(meshes):
+def test_degenerate_faces_are_flipped_and_self_intersecting_surfaces_refused_by_face(meshes):
     """A face whose corners are collinear (eight's face 10 with a corner moved onto the middle of its opposite side:
-    exactly collinear in input units) would stall the Booleans that make S again: it is refused by its input face, as
-    is a surface that intersects itself, by two faces that meet."""
+    exactly collinear in input units) would stall the Booleans that make S again: the edge opposite the middle corner
+    is flipped (a reported repair) and every piece checks; two corners on one point cannot be flipped away and are
+    refused by the input face. A surface that intersects itself is refused by two faces that meet."""
     V, F = read("eight.off", meshes)
     W = V.copy()
     a, b, c = F[10]
     W[c] = 0.5 * (W[a] + W[b])
-    with pytest.raises(ValueError, match="input face 10 is degenerate"):
+    result = genusmap.remove_handles(W, F)
+    check_removal(W, F, result, 2)
+    (flipped,) = [r for r in result["repairs"] if r["kind"] == "flipped_degenerate_edge"]
+    assert flipped["count"] == 1 and flipped["example"] == 10
+    morph = genusmap.morph((W, F), shapes.icosphere(2), frames=3)["metrics"]
+    assert [f["genus"] for f in morph["frames"]] == [2, 0, 0] and morph["hausdorff_first"] < 1e-9
+    W[c] = W[a]
+    with pytest.raises(ValueError, match=r"input face \d+ is degenerate \(two of its corners coincide"):
         genusmap.remove_handles(W, F)
-    with pytest.raises(ValueError, match="'source': input face 10 is degenerate"):
-        genusmap.morph((W, F), shapes.icosphere(2), frames=3)
     T, TF = shapes.voxel_triangles(shapes.hole_grid_cells(1, 1))
     V2 = np.vstack([T, T + 0.5])
     F2 = np.vstack([TF, TF + len(T)])

@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "genusmap/geometry/degenerate_faces.h"
+
 namespace genusmap {
 
 namespace PMP = CGAL::Polygon_mesh_processing;
@@ -222,13 +224,6 @@ CGAL::Surface_mesh<typename Kernel::Point_3> to_cgal_joined(const std::vector<So
 }
 
 }  // namespace
-
-int first_degenerate_face(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
-  const auto point = [&](int v) { return Inexact::Point_3(V(v, 0), V(v, 1), V(v, 2)); };
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    if (CGAL::collinear(point(F(f, 0)), point(F(f, 1)), point(F(f, 2)))) return static_cast<int>(f);
-  return -1;
-}
 
 bool self_intersects(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
   return PMP::does_self_intersect(to_cgal<Inexact>(V, F));

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "genusmap/common/stopwatch.h"
+#include "genusmap/geometry/degenerate_faces.h"
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/mesh/component_submesh.h"
@@ -718,11 +719,27 @@ Reconstruction reconstruct(const TriangleSurface& refined, const TriangleSurface
   return r;
 }
 
+// Flips the edges that make w's degenerate faces (collinear corners, in the working frame or in input units: the
+// pieces are returned in input units, where the Booleans that make S again run too) proper triangles; refuses a face
+// no flip mends. `input_face`: per face of w, its input face. Returns the flips.
+int mend_degenerate_faces(Working& w, const Frame& frame, const std::vector<int>& input_face, int& first) {
+  const DegenerateFlips flips = genusmap::flip_degenerate_faces({w.V, to_input_units(w.V, frame)}, w.F);
+  if (flips.unresolved >= 0)
+    throw std::invalid_argument("input face " + std::to_string(input_face[flips.unresolved]) +
+                                " is degenerate (two of its corners coincide, or its corners are collinear and no "
+                                "edge flip mends it): the Booleans that make the surface again from its pieces need "
+                                "every face to span a triangle (dissolve or re-triangulate it)");
+  if (flips.flips > 0 && first < 0) first = input_face[flips.first];
+  return flips.flips;
+}
+
 // Every component as a working surface facing outward (inside and outside decide which parts are air and which
-// material), with its genus; refuses non-orientable components and ones with holes.
-std::vector<Working> closed_components(const Mesh& mesh, std::vector<int>& genus, HandleRemovalResult& result) {
+// material), with its genus and degenerate faces flipped away; refuses non-orientable components and ones with holes.
+// Appends to `input_face` each face's input face, component by component.
+std::vector<Working> closed_components(const Mesh& mesh, std::vector<int>& genus, HandleRemovalResult& result,
+                                       std::vector<int>& input_face) {
   std::vector<Working> surfaces;
-  int inward = 0;
+  int inward = 0, flips = 0, first_flip = -1;
   for (int c = 0; c < mesh.surface.component_count(); ++c) {
     if (!mesh.surface.component_orientable[c])
       throw std::invalid_argument("component " + std::to_string(c) + " is not orientable: it has no inside and " +
@@ -744,8 +761,19 @@ std::vector<Working> closed_components(const Mesh& mesh, std::vector<int>& genus
       w.F.col(1).swap(w.F.col(2));
       ++inward;
     }
+    std::vector<int> faces(static_cast<size_t>(sub.faces.rows()));
+    for (Eigen::Index f = 0; f < sub.faces.rows(); ++f) faces[f] = mesh.surface.face_origin[sub.mesh_face[f]];
+    flips += mend_degenerate_faces(w, mesh.frame, faces, first_flip);
+    input_face.insert(input_face.end(), faces.begin(), faces.end());
     surfaces.push_back(std::move(w));
   }
+  if (flips > 0)
+    result.findings.repairs.push_back(
+        {"flipped_degenerate_edge", flips, first_flip,
+         "flipped " + std::to_string(flips) +
+             " edge(s) so that no face has collinear corners (each degenerate face and its neighbour became two "
+             "triangles over the same points); first: input face " +
+             std::to_string(first_flip)});
   if (inward > 0)
     result.findings.repairs.push_back({"turned_inside_out", inward, -1,
                                        std::to_string(inward) + " component(s) faced inward: the pieces face outward "
@@ -887,24 +915,13 @@ void store_pieces(const Mesh& mesh, const TriangleSurface& positive, std::vector
   }
 }
 
-// A face whose corners are collinear, in the working frame or in input units (the pieces are returned in input
-// units, where the Booleans that make S again run too): refused, named by its input face.
-void refuse_degenerate_faces(const Mesh& mesh) {
-  int f = first_degenerate_face(mesh.positions, mesh.surface.faces);
-  if (f < 0) f = first_degenerate_face(to_input_units(mesh.positions, mesh.frame), mesh.surface.faces);
-  if (f >= 0)
-    throw std::invalid_argument("input face " + std::to_string(mesh.surface.face_origin[f]) +
-                                " is degenerate (its corners are collinear): the Booleans that make the surface again "
-                                "from its pieces need every face to span a triangle (dissolve or re-triangulate it)");
-}
-
-// A surface that intersects itself: refused, naming two input faces that meet.
-void refuse_self_intersections(const Mesh& mesh) {
-  const std::array<int, 2> pair = intersecting_faces(mesh.positions, mesh.surface.faces);
+// A surface that intersects itself: refused, naming two input faces that meet (`input_face`: per face of the
+// components joined, its input face).
+void refuse_self_intersections(const TriangleSurface& surface, const std::vector<int>& input_face) {
+  const std::array<int, 2> pair = intersecting_faces(surface.positions, surface.faces);
   if (pair[0] < 0) return;
-  throw std::invalid_argument("the surface intersects itself (input faces " +
-                              std::to_string(mesh.surface.face_origin[pair[0]]) + " and " +
-                              std::to_string(mesh.surface.face_origin[pair[1]]) +
+  throw std::invalid_argument("the surface intersects itself (input faces " + std::to_string(input_face[pair[0]]) +
+                              " and " + std::to_string(input_face[pair[1]]) +
                               " meet): it bounds no solid for the positive and negative meshes to make again (Booleans "
                               "need a surface free of self-intersections)");
 }
@@ -914,10 +931,10 @@ void refuse_self_intersections(const Mesh& mesh) {
 HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions& options) {
   HandleRemovalResult result;
   std::vector<int> genus;
-  std::vector<Working> surfaces = closed_components(mesh, genus, result);
+  std::vector<int> input_face;
+  std::vector<Working> surfaces = closed_components(mesh, genus, result, input_face);
   const std::vector<Working> inputs = options.reconstruction ? surfaces : std::vector<Working>();
-  refuse_degenerate_faces(mesh);
-  refuse_self_intersections(mesh);
+  refuse_self_intersections(join(surfaces), input_face);
   // Each round's caps are checked against every other component as it stands, so O as a whole is free of
   // self-intersections once every component is done.
   std::vector<Part> parts;

@@ -25,10 +25,6 @@ bool self_intersects(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
 /// Two faces (rows of F) that intersect as self_intersects() defines it, the first pair CGAL finds; {-1, -1} if none.
 std::array<int, 2> intersecting_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F);
 
-/// The first face whose three corners are collinear (or two of them equal), decided exactly on the given doubles;
-/// -1 if none. Corefinement needs every face to span a plane: on a degenerate one it may not terminate.
-int first_degenerate_face(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F);
-
 struct BooleanResult {
   bool ok = false;
   std::string error;  ///< why the corefinement refused or failed (empty if ok)
