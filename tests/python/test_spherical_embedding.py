@@ -174,14 +174,22 @@ def test_area_balanced_mode_evens_out_the_area(meshes, name):
     assert balanced["symmetric_dirichlet"] < conformal["symmetric_dirichlet"]
 
 
-def test_a_long_tube_is_spread_over_the_sphere_instead_of_crowded():
-    """A conformal map shrinks a tube's ends like exp(-pi L / C); the cylinder start spreads it by area."""
-    V, F = shapes.capsule(80.0, along=320)
-    result = genusmap.spherical_embedding(V, F)
-    check_bijective(result)
-    assert result["metrics"]["area_distortion"] < 2.0
-    P = result["positions"].astype(np.float32).astype(np.float64)
-    assert np.count_nonzero(chordal_dets(P, F) <= 0.0) == 0
+@pytest.mark.parametrize("length", [40.0, 80.0, 150.0])
+def test_a_long_tube_is_spread_by_area_or_as_conformal_as_storage_allows(length):
+    """A conformal map shrinks a tube's ends like exp(-pi L / C): both modes start from the cylinder start, which
+    spreads it by area; area-balanced keeps it spread, conformal shrinks the ends as far as float32 storage keeps every
+    triangle positive, and is the more conformal of the two."""
+    V, F = shapes.capsule(length, along=int(4 * length))
+    metrics = {}
+    for mode in ("conformal", "area_balanced"):
+        result = genusmap.spherical_embedding(V, F, mode=mode)
+        check_bijective(result)
+        P = result["positions"].astype(np.float32).astype(np.float64)
+        assert np.count_nonzero(chordal_dets(P, F) <= 0.0) == 0
+        metrics[mode] = result["metrics"]
+    assert metrics["area_balanced"]["area_distortion"] < 3.5
+    assert metrics["conformal"]["quasi_conformal_mean"] < 0.75 * metrics["area_balanced"]["quasi_conformal_mean"]
+    assert metrics["conformal"]["area_distortion"] > 10.0 * metrics["area_balanced"]["area_distortion"]
 
 
 def test_several_components_each_get_their_own_sphere():

@@ -221,19 +221,17 @@ RowMatrixX3d certified_start(const SpherePiece& piece, const SurfaceGraph& graph
 
 // The whole-surface descent (sobolev_refinement.h) on `P`, which removes what a start got wrong over the whole
 // surface (a shear from a puncture's star longer one way than the other) before the vertex-wise sweeps polish what
-// is local. In conformal mode not after the cylinder start, which spreads a long shape by area on purpose (its
-// conformal map would shrink the ends exponentially: every step would be a step back towards that), and kept only
-// up to the map of lowest mean quasi-conformal distortion, the measure the mode is for (on a polyhedral surface the
-// energy's minimum spreads the distortion around cone-like vertices onto their neighbours). Every step keeps the
-// map bijective as stored in float32, so a crowded shape is refined only as far as storage allows. Returns the
-// steps kept.
+// is local. In conformal mode kept only up to the map of lowest mean quasi-conformal distortion, the measure the
+// mode is for (on a polyhedral surface the energy's minimum spreads the distortion around cone-like vertices onto
+// their neighbours); after the cylinder start, which spreads a long shape by area, it shrinks the ends toward the
+// conformal map's exponentially small ones. Every step keeps the map bijective as stored in float32, so a long or
+// crowded shape is refined only as far as storage allows. Returns the steps kept.
 int descend_whole_surface(const SpherePiece& piece, RowMatrixX3d& P, const SphereRefineOptions& refine, SphereMode mode,
-                          SphereStart start, const std::vector<int>& rank) {
+                          const std::vector<int>& rank) {
   SphereRefineOptions global = refine;
   global.sweeps = kSobolevSteps;
   global.tolerance = kSobolevTolerance;
   if (mode == SphereMode::area_balanced) return sobolev_refine_sphere_map(piece.V, piece.F, P, global, {}, rank).sweeps;
-  if (start == SphereStart::cylinder) return 0;
   const MapMeasure quasi_conformal = [&](const RowMatrixX3d& Q) {
     return sphere_distortion(piece.V, piece.F, Q).quasi_conformal_mean;
   };
@@ -252,7 +250,7 @@ void refine(const SpherePiece& piece, RowMatrixX3d& P, const SphereOptions& opti
   if (refine.sweeps == 0 || !certified(piece.F, P)) return;
   report.initial_energy = sphere_map_energy(piece.V, piece.F, P, refine.energy);
   RowMatrixX3d refined = P;
-  report.steps = descend_whole_surface(piece, refined, refine, options.mode, report.start, rank);
+  report.steps = descend_whole_surface(piece, refined, refine, options.mode, rank);
   refine.progress = progress_range(progress, 0.5, 1.0);
   const SphereRefineResult r = refine_sphere_map(piece.V, piece.F, refined, refine);
   normalise_rows(refined);
