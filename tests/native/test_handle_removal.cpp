@@ -276,6 +276,12 @@ TEST(HandleRemoval, AFaceWithCollinearCornersIsFlippedIntoTwoTrianglesOverTheSam
   const SurfaceGraph g = build_surface_graph(s.positions, s.faces);  // throws unless manifold and oriented
   EXPECT_EQ(euler_characteristic(g), 2);
   for (int e = 0; e < g.edge_count(); ++e) EXPECT_FALSE(g.is_boundary(e));
+  // the rows follow the faces they lie in: both triangles of the flip lie in the neighbour (row 4) across (+x, +y)
+  TriangleSurface t = flattened_octahedron();
+  std::vector<int> origin{10, 11, 12, 13, 14, 15, 16, 17};
+  const DegenerateFlips named = flip_degenerate_faces({t.positions}, t.faces, &origin);
+  EXPECT_EQ(named.first, 10);
+  EXPECT_EQ(origin, (std::vector<int>{14, 11, 12, 13, 14, 15, 16, 17}));
   // two corners on one point: no flip mends it
   TriangleSurface pinched = flattened_octahedron();
   pinched.positions.row(4) = pinched.positions.row(0);

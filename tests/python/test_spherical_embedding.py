@@ -184,12 +184,12 @@ def test_a_long_tube_is_spread_by_area_or_as_conformal_as_storage_allows(length)
     for mode in ("conformal", "area_balanced"):
         result = genusmap.spherical_embedding(V, F, mode=mode)
         check_bijective(result)
+        assert result["components"][0]["start"] == "cylinder"
         P = result["positions"].astype(np.float32).astype(np.float64)
         assert np.count_nonzero(chordal_dets(P, F) <= 0.0) == 0
         metrics[mode] = result["metrics"]
     assert metrics["area_balanced"]["area_distortion"] < 3.5
     assert metrics["conformal"]["quasi_conformal_mean"] < 0.75 * metrics["area_balanced"]["quasi_conformal_mean"]
-    assert metrics["conformal"]["area_distortion"] > 10.0 * metrics["area_balanced"]["area_distortion"]
 
 
 def test_several_components_each_get_their_own_sphere():

@@ -645,8 +645,9 @@ def summary_line(result, name, frame_start, frame_end, seconds=None):
             f"{plural(len(morphing['basis']), 'vertex', 'vertices')}{path} + {plural(len(parts), 'part')} "
             f"({closing} closing, {opening} opening){kept}, frames {frame_start}-{frame_end} ({result['easing']})")
     if "hausdorff_first" in metrics:
+        last = metrics["hausdorff_last"]
         text += (f", first/last frame within {100.0 * metrics['hausdorff_first']:.2g}% / "
-                 f"{100.0 * metrics['hausdorff_last']:.2g}% of the diagonal of source/target")
+                 f"{'-' if last is None else f'{100.0 * last:.2g}%'} of the diagonal of source/target")
     if seconds is not None:
         text += f", {seconds:.1f} s"
     return text

@@ -395,8 +395,10 @@ def remove_handles(V, F, prefer_tunnels=True, poisson=True, reconstruction=True,
     order of removal), the order the reconstruction check, the morph and Blender's modifiers use; ``welded_to`` (n,)
     per input vertex the input vertex it was welded into (itself without ``weld``): a welded copy is on the pieces
     as that vertex; ``reconstruction``
-    (``computed, ok, error, genus, hausdorff, hausdorff_ratio``); ``repairs, warnings, timings``. Raises ValueError
-    for bad arrays and for a component with holes or one that is not orientable; RuntimeError naming the component
+    (``computed, ok, error, genus, hausdorff, hausdorff_ratio``); ``repairs, warnings, timings`` (a face with
+    collinear corners is mended by an edge flip, reported). Raises ValueError for bad arrays, a component with holes
+    or one that is not orientable, a surface that intersects itself (naming two input faces that meet) and a
+    degenerate face no flip mends (naming it); RuntimeError naming the component
     when some handle cannot be removed; ``Cancelled`` when ``progress`` returns False.
     """
     V = arrays.positions(V)
@@ -435,7 +437,8 @@ def genus_n_sphere(V, F, mode="conformal", iterations=None, weld=False, progress
     the negatives in order) the ``spherical_embedding`` result over that piece's (V, F); ``vertex_piece`` (n,) per
     input vertex the piece it is mapped on (0: the positive, i: negative i - 1; a vertex on a strip's rim lies on both
     and is given the positive; -1 for an input vertex no face uses) and ``positions`` (n,3) its position on that
-    piece's unit sphere; ``bijective``: every piece's certificate holds.
+    piece's unit sphere (a vertex welded into another, with ``weld``, is mapped as that one); ``bijective``: every
+    piece's certificate holds.
     """
     if progress is not None and not callable(progress):
         raise ValueError("progress must be callable (fraction, stage) -> bool")

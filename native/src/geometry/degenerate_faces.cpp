@@ -45,7 +45,8 @@ int first_degenerate_face(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::
   return -1;
 }
 
-DegenerateFlips flip_degenerate_faces(const std::vector<RowMatrixX3d>& positions, RowMatrixX3i& F) {
+DegenerateFlips flip_degenerate_faces(const std::vector<RowMatrixX3d>& positions, RowMatrixX3i& F,
+                                      std::vector<int>* origin) {
   DegenerateFlips out;
   std::unordered_map<std::uint64_t, int> face_of;  // directed edge -> the face running it
   std::unordered_set<std::uint64_t> edges;         // undirected, as (min, max)
@@ -94,15 +95,22 @@ DegenerateFlips flip_degenerate_faces(const std::vector<RowMatrixX3d>& positions
     F.row(g) << d, b, c;
     add(f);
     add(g);
-    if (out.first < 0) out.first = f;
+    if (out.first < 0) out.first = origin ? (*origin)[f] : f;
+    if (origin) (*origin)[f] = (*origin)[g];  // both triangles lie in g's
     ++out.flips;
-    queue.push_back(f);
-    queue.push_back(g);
+    // the two new faces, and their neighbours: a flip there may have been blocked by the edge just removed
+    for (const int h : {f, g}) {
+      queue.push_back(h);
+      for (int j = 0; j < 3; ++j) {
+        const auto next = face_of.find(directed(F(h, (j + 1) % 3), F(h, j)));
+        if (next != face_of.end()) queue.push_back(next->second);
+      }
+    }
   }
   for (const RowMatrixX3d& V : positions) {
     const int f = first_degenerate_face(V, F);
     if (f >= 0) {
-      out.unresolved = f;
+      out.unresolved = origin ? (*origin)[f] : f;
       break;
     }
   }

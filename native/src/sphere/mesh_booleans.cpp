@@ -48,20 +48,28 @@ CGAL::Surface_mesh<typename Kernel::Point_3> to_cgal(const Eigen::Ref<const RowM
 
 // The faces as a surface mesh for distance queries, which need triangles, not a manifold: a face that does not fit
 // the faces before it (a duplicate, or one over a non-manifold edge or vertex) gets corners of its own; a face with a
-// repeated corner, a point or a segment on its other faces, is left out.
+// repeated corner, a point or a segment on its other faces, is left out, and so is every vertex no face keeps (the
+// distance samples vertices too).
 CGAL::Surface_mesh<Inexact::Point_3> to_cgal_soup(const Eigen::Ref<const RowMatrixX3d>& V,
                                                   const Eigen::Ref<const RowMatrixX3i>& F) {
   using Mesh = CGAL::Surface_mesh<Inexact::Point_3>;
   Mesh mesh;
   const auto point = [&](int v) { return Inexact::Point_3(V(v, 0), V(v, 1), V(v, 2)); };
-  std::vector<Mesh::Vertex_index> vertex(static_cast<size_t>(V.rows()));
-  for (Eigen::Index v = 0; v < V.rows(); ++v) vertex[static_cast<size_t>(v)] = mesh.add_vertex(point(v));
+  std::vector<Mesh::Vertex_index> vertex(static_cast<size_t>(V.rows()), Mesh::null_vertex());
+  const auto shared = [&](int v) {
+    if (vertex[v] == Mesh::null_vertex()) vertex[v] = mesh.add_vertex(point(v));
+    return vertex[v];
+  };
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
     if (a == b || b == c || c == a) continue;
-    if (mesh.add_face(vertex[a], vertex[b], vertex[c]) == Mesh::null_face())
+    if (mesh.add_face(shared(a), shared(b), shared(c)) == Mesh::null_face())
       mesh.add_face(mesh.add_vertex(point(a)), mesh.add_vertex(point(b)), mesh.add_vertex(point(c)));
   }
+  std::vector<Mesh::Vertex_index> isolated;  // made for a face that then took corners of its own
+  for (const auto v : mesh.vertices())
+    if (mesh.is_isolated(v)) isolated.push_back(v);
+  for (const auto v : isolated) mesh.remove_vertex(v);
   return mesh;
 }
 

@@ -684,8 +684,6 @@ TriangleSurface refined_input(const std::vector<Working>& inputs, const std::vec
   return join(refined);
 }
 
-// (O ∪ unions) − differences against S (`refined`, as refined_input makes it), in the normalised frame (S's
-// diagonal is 1).
 // Parts over no earlier round's caps commute with each other: the unions, then the differences (so the Booleans meet
 // long runs of one kind, which they apply together). Otherwise the parts undone last are removed first: each round's
 // parts were cut from the surface the earlier rounds left.
@@ -697,6 +695,8 @@ std::vector<int> boolean_order(const std::vector<Part>& parts, bool overlapping)
   return order;
 }
 
+// (O ∪ unions) − differences against S (`refined`, as refined_input makes it), in the normalised frame (S's
+// diagonal is 1), the parts in `order`.
 Reconstruction reconstruct(const TriangleSurface& refined, const TriangleSurface& positive,
                            const std::vector<Part>& parts, const std::vector<int>& order, int genus) {
   Reconstruction r;
@@ -721,15 +721,16 @@ Reconstruction reconstruct(const TriangleSurface& refined, const TriangleSurface
 
 // Flips the edges that make w's degenerate faces (collinear corners, in the working frame or in input units: the
 // pieces are returned in input units, where the Booleans that make S again run too) proper triangles; refuses a face
-// no flip mends. `input_face`: per face of w, its input face. Returns the flips.
-int mend_degenerate_faces(Working& w, const Frame& frame, const std::vector<int>& input_face, int& first) {
-  const DegenerateFlips flips = genusmap::flip_degenerate_faces({w.V, to_input_units(w.V, frame)}, w.F);
+// no flip mends. `input_face`: per face of w, its input face (a flipped pair takes the input face it lies in).
+// Returns the flips.
+int mend_degenerate_faces(Working& w, const Frame& frame, std::vector<int>& input_face, int& first) {
+  const DegenerateFlips flips = genusmap::flip_degenerate_faces({w.V, to_input_units(w.V, frame)}, w.F, &input_face);
   if (flips.unresolved >= 0)
-    throw std::invalid_argument("input face " + std::to_string(input_face[flips.unresolved]) +
+    throw std::invalid_argument("input face " + std::to_string(flips.unresolved) +
                                 " is degenerate (two of its corners coincide, or its corners are collinear and no "
                                 "edge flip mends it): the Booleans that make the surface again from its pieces need "
                                 "every face to span a triangle (dissolve or re-triangulate it)");
-  if (flips.flips > 0 && first < 0) first = input_face[flips.first];
+  if (flips.flips > 0 && first < 0) first = flips.first;
   return flips.flips;
 }
 

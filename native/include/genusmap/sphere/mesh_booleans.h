@@ -2,8 +2,8 @@
 /// @file mesh_booleans.h
 /// The exact-geometry checks and Booleans handle removal relies on, by CGAL (Polygon Mesh Processing): whether a
 /// closed surface intersects itself, the solid a positive mesh and its negatives make again (corefinement), and the
-/// symmetric sampled Hausdorff distance between two surfaces. The one file that includes CGAL, so that its compile
-/// time stays in one translation unit.
+/// symmetric sampled Hausdorff distance between two surfaces. CGAL's heavy parts (corefinement, self-intersection,
+/// distance) stay in this one translation unit, for compile time.
 
 #include <array>
 #include <string>

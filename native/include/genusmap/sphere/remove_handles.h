@@ -101,8 +101,10 @@ struct HandleRemovalResult {
 };
 
 /// @param[in] mesh  from build_mesh: every component closed and orientable
-/// Throws std::invalid_argument for a component with holes or one that is not orientable; std::runtime_error naming
-/// the handle and check that failed when some handle cannot be removed; Cancelled on request.
+/// Degenerate faces (collinear corners) are flipped away, reported. Throws std::invalid_argument for a component with
+/// holes or one that is not orientable, a surface that intersects itself, or a degenerate face no flip mends;
+/// std::runtime_error naming the handle and check that failed when some handle cannot be removed; Cancelled on
+/// request.
 HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions& options = {});
 
 }  // namespace genusmap
