@@ -63,6 +63,7 @@ const OptionFields<HandleRemovalOptions>& removal_fields() {
       {"growth_steps", field(&HandleRemovalOptions::strip, &StripOptions::growth_steps)},
       {"poisson", field(&HandleRemovalOptions::poisson)},
       {"reconstruction", field(&HandleRemovalOptions::reconstruction)},
+      {"fill_holes", field(&HandleRemovalOptions::fill_holes)},
   };
   return fields;
 }
@@ -191,7 +192,7 @@ void bind_sphere(py::module_& m) {
       },
       py::arg("V"), py::arg("F"), py::arg("weld") = false, py::arg("progress") = py::none(),
       "remove_handles(V, F, weld=False, progress=None, **options) -> dict; options mode, smoothing, prefer_tunnels, "
-      "growth_steps, poisson, reconstruction; see genusmap.remove_handles");
+      "growth_steps, poisson, reconstruction, fill_holes; see genusmap.remove_handles");
   m.def(
       "self_intersects",
       [](const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {

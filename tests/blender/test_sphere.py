@@ -133,12 +133,19 @@ class SphericalEmbeddingTest(unittest.TestCase):
         names = [m.collection.name for m in bpy.data.objects["grid positive"].modifiers]
         self.assertTrue(all(name.split()[-1].isdigit() for name in names), names)
 
+    def test_a_genus_n_mesh_with_holes_gets_its_holes_closed(self):
+        obj = open_sample("double-torus-3-holes")
+        before = snapshot(obj.data)
+        self.assertEqual(run_sphere(), {"FINISHED"})
+        self.check_pieces("double-torus-3-holes", 2)
+        self.assertEqual(snapshot(obj.data), before)  # the mesh itself keeps its holes
+
     def test_a_failed_genus_n_run_adds_nothing(self):
-        obj = open_sample("double-torus-3-holes")  # genus 2 with holes: handle removal needs a closed surface
+        obj = open_sample("double-torus-3-holes")  # genus 2 with holes, refused: handle removal needs a closed surface
         before = snapshot(obj.data)
         collections, objects = len(bpy.data.collections), len(bpy.data.objects)
         with self.assertRaises(RuntimeError) as raised:
-            run_sphere()
+            run_sphere(fill_holes=False)
         self.assertIn("hole", str(raised.exception))
         self.assertEqual((len(bpy.data.collections), len(bpy.data.objects)), (collections, objects))
         self.assertEqual(snapshot(obj.data), before)
@@ -153,7 +160,7 @@ class SphericalEmbeddingTest(unittest.TestCase):
         other.select_set(True)
         collections = len(bpy.data.collections)
         with self.assertRaises(RuntimeError):
-            run_sphere()
+            run_sphere(fill_holes=False)  # spot needs no filling; the other is refused for its holes
         self.assertIsNone(spot.data.shape_keys)
         self.assertIsNone(other.data.shape_keys)
         self.assertEqual(len(bpy.data.collections), collections)
@@ -198,7 +205,8 @@ class SphericalEmbeddingTest(unittest.TestCase):
             written = sorted(os.listdir(pieces))
             self.assertIn("spot.obj", written)
             self.assertIn("spot-sphere.obj", written)
-            refused = genusmap_cli("sphere", os.path.join(OPTIONS.meshes, "double-torus-3-holes.off"), "--out", out)
+            refused = genusmap_cli("sphere", os.path.join(OPTIONS.meshes, "double-torus-3-holes.off"), "--out", out,
+                                   "--refuse-holes")
             self.assertNotEqual(refused.returncode, 0)
             self.assertIn("hole", refused.stderr)
 

@@ -248,10 +248,31 @@ def test_degenerate_faces_are_flipped_and_self_intersecting_surfaces_refused_by_
     T, TF = shapes.voxel_triangles(shapes.hole_grid_cells(1, 1))
     V2 = np.vstack([T, T + 0.5])
     F2 = np.vstack([TF, TF + len(T)])
-    with pytest.raises(ValueError, match=r"intersects itself \(input faces \d+ and \d+ meet\)") as refused:
+    with pytest.raises(ValueError, match=r"intersects itself \(input face \d+ and input face \d+ meet\)") as refused:
         genusmap.remove_handles(V2, F2)
-    first, second = (int(x) for x in refused.value.args[0].split("input faces ")[1].split(" meet")[0].split(" and "))
+    named = refused.value.args[0].split("(input face ")[1].split(" meet")[0].split(" and input face ")
+    first, second = (int(x) for x in named)
     assert (first < len(TF)) != (second < len(TF)), "the two faces named are not one of each copy"
+
+
+def test_holes_are_closed_by_cones_when_asked(meshes):
+    """A genus-2 mesh with three holes: each hole closed by a cone (reported) that stays on the positive, then every
+    handle removed and checked as on a closed mesh, and every vertex on a certified sphere."""
+    V, F = read("double-torus-3-holes.off", meshes)
+    result = genusmap.remove_handles(V, F, holes="fill")
+    check_removal(V, F, result, 2)
+    (capped,) = [r for r in result["repairs"] if r["kind"] == "holes_capped"]
+    assert capped["count"] == 3
+    PV, PF = result["positive"]
+    cones = np.flatnonzero(result["positive_origin"] < 0)
+    assert len(cones) >= 3  # the three apexes (and any caps' interior vertices)
+    spheres = genusmap.genus_n_sphere(V, F)  # holes="fill" by default, as spherical_embedding
+    assert spheres["bijective"] and len(spheres["spheres"]) == 3
+    assert np.all(spheres["vertex_piece"][np.unique(F)] >= 0)
+    with pytest.raises(ValueError, match="3 hole"):
+        genusmap.genus_n_sphere(V, F, holes="refuse")
+    with pytest.raises(ValueError, match="hole"):
+        genusmap.morph((V, F), read("eight.off", meshes), frames=2)
 
 
 def test_cancel_stops_it(meshes):

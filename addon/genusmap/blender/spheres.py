@@ -61,9 +61,8 @@ def compute_sphere(plan, progress=None):
     that is not a certified bijection); ``api.Cancelled`` when ``progress`` returns False."""
     arrays = plan.arrays
     if sphere_pieces.genus(arrays.vertices, arrays.triangles) > 0:
-        options = {k: v for k, v in plan.options.items() if k != "holes"}
         plan.result, plan.pieces = sphere_pieces.genus_n_pieces(arrays.vertices, arrays.triangles, plan.name,
-                                                                progress=progress, **options)
+                                                                progress=progress, **plan.options)
         plan.stored_flips = sum(p.stored_flips for p in plan.pieces)
         return plan.result
     try:

@@ -366,9 +366,11 @@ def spherical_embedding(V, F, mode="conformal", holes="fill", iterations=None, t
 
 
 def remove_handles(V, F, prefer_tunnels=True, poisson=True, reconstruction=True, growth_steps=1.0, weld=False,
-                   progress=None):
+                   progress=None, holes="refuse"):
     """Remove every handle of a closed genus-n mesh (Lee et al.): a genus-0 positive mesh O and one closed genus-0
-    negative mesh per handle, with S = (O ∪ union parts) − difference parts.
+    negative mesh per handle, with S = (O ∪ union parts) − difference parts. ``holes="fill"`` closes the holes of a
+    mesh with holes first, each by a cone (a fan to its rim's centroid; reported under ``repairs``) that stays on O,
+    and S is the closed surface; ``"refuse"`` raises for them.
 
     Per component, in rounds: handle loops (tunnel loops first with ``prefer_tunnels``, min-cut smoothed); per loop a
     strip grown on both sides by the seed's growth distance (times ``growth_steps``) with its boundary smoothed; the
@@ -406,7 +408,8 @@ def remove_handles(V, F, prefer_tunnels=True, poisson=True, reconstruction=True,
     options = dict(prefer_tunnels=arrays.bool_option("prefer_tunnels", prefer_tunnels),
                    poisson=arrays.bool_option("poisson", poisson),
                    reconstruction=arrays.bool_option("reconstruction", reconstruction),
-                   growth_steps=arrays.float_option("growth_steps", growth_steps, 0.0, 8.0))
+                   growth_steps=arrays.float_option("growth_steps", growth_steps, 0.0, 8.0),
+                   fill_holes=arrays.choice_option("holes", holes, SPHERE_HOLES) == "fill")
     weld = arrays.bool_option("weld", weld)
     if progress is not None and not callable(progress):
         raise ValueError("progress must be callable (fraction, stage) -> bool")
@@ -428,10 +431,11 @@ def remove_handles(V, F, prefer_tunnels=True, poisson=True, reconstruction=True,
     return result
 
 
-def genus_n_sphere(V, F, mode="conformal", iterations=None, weld=False, progress=None, **removal):
-    """Spherical parameterization of a closed genus-n mesh by n + 1 spheres (Lee et al.): ``remove_handles`` (its
-    keyword options pass through), then ``spherical_embedding`` of the positive mesh and of every negative mesh, each
-    certified on its own.
+def genus_n_sphere(V, F, mode="conformal", iterations=None, weld=False, progress=None, holes="fill", **removal):
+    """Spherical parameterization of a genus-n mesh by n + 1 spheres (Lee et al.): ``remove_handles`` (its keyword
+    options pass through; ``holes="fill"`` closes a mesh's holes by cones first, reported, as spherical_embedding
+    does; ``"refuse"`` raises for them), then ``spherical_embedding`` of the positive mesh and of every negative
+    mesh, each certified on its own.
 
     Returns a dict: ``removal`` (the ``remove_handles`` result); ``spheres``: per piece (the positive first, then
     the negatives in order) the ``spherical_embedding`` result over that piece's (V, F); ``vertex_piece`` (n,) per
@@ -448,7 +452,7 @@ def genus_n_sphere(V, F, mode="conformal", iterations=None, weld=False, progress
             return None
         return lambda fraction, stage: progress(start + share * fraction, stage)
 
-    removed = remove_handles(V, F, weld=weld, progress=part(0.0, 0.5), **removal)
+    removed = remove_handles(V, F, weld=weld, progress=part(0.0, 0.5), holes=holes, **removal)
     pieces = [removed["positive"]] + list(removed["negatives"])
     origins = [removed["positive_origin"]] + list(removed["negative_origin"])
     total = sum(len(PF) for _, PF in pieces) or 1

@@ -436,7 +436,8 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     clock = time.perf_counter()
     decomposed = []
     for index, (name, V, F) in enumerate((("source", VS, FS), ("target", VT, FT))):
-        result, pieces = sphere_pieces.genus_n_pieces(V, F, name, progress=part(0.35 * index, 0.35))
+        # a morph's frames are solids: a mesh with holes is refused, not closed
+        result, pieces = sphere_pieces.genus_n_pieces(V, F, name, progress=part(0.35 * index, 0.35), holes="refuse")
         single_shell(result, name)
         decomposed.append((result, pieces))
     timings["decomposition"] = time.perf_counter() - clock

@@ -36,12 +36,12 @@ def frame_topology(V, F):
             "repairs": [r.get("kind", str(r)) if isinstance(r, dict) else str(r) for r in report["repairs"]]}
 
 
-def genus_n_pieces(V, F, name, mode="conformal", iterations=None, progress=None):
-    """``api.genus_n_sphere`` of ``V``, ``F`` and its pieces with their shape key positions: ``(result, pieces)``,
-    the positive first. Raises ValueError / RuntimeError naming ``name`` when a handle cannot be removed, the
-    reconstruction check fails or some piece's sphere map is not a certified bijection."""
+def genus_n_pieces(V, F, name, mode="conformal", iterations=None, progress=None, holes="fill"):
+    """``api.genus_n_sphere`` of ``V``, ``F`` (``holes`` as there) and its pieces with their shape key positions:
+    ``(result, pieces)``, the positive first. Raises ValueError / RuntimeError naming ``name`` when a handle cannot
+    be removed, the reconstruction check fails or some piece's sphere map is not a certified bijection."""
     try:
-        result = api.genus_n_sphere(V, F, mode=mode, iterations=iterations, progress=progress)
+        result = api.genus_n_sphere(V, F, mode=mode, iterations=iterations, progress=progress, holes=holes)
     except (ValueError, RuntimeError) as error:
         raise type(error)(f"'{name}': {error}") from error
     removal = result["removal"]

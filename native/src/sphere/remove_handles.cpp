@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "genusmap/common/stopwatch.h"
+#include "genusmap/cut/fill_holes.h"
 #include "genusmap/geometry/degenerate_faces.h"
 #include "genusmap/geometry/graph_primitives.h"
 #include "genusmap/geometry/surface_graph.h"
@@ -735,12 +736,13 @@ int mend_degenerate_faces(Working& w, const Frame& frame, std::vector<int>& inpu
 }
 
 // Every component as a working surface facing outward (inside and outside decide which parts are air and which
-// material), with its genus and degenerate faces flipped away; refuses non-orientable components and ones with holes.
-// Appends to `input_face` each face's input face, component by component.
-std::vector<Working> closed_components(const Mesh& mesh, std::vector<int>& genus, HandleRemovalResult& result,
-                                       std::vector<int>& input_face) {
+// material), with its genus, its holes closed by cones (`fill_holes`; else refused) and degenerate faces flipped
+// away; refuses non-orientable components. Appends to `input_face` each face's input face (-1: a hole's cone),
+// component by component.
+std::vector<Working> closed_components(const Mesh& mesh, bool fill_holes, std::vector<int>& genus,
+                                       HandleRemovalResult& result, std::vector<int>& input_face) {
   std::vector<Working> surfaces;
-  int inward = 0, flips = 0, first_flip = -1;
+  int inward = 0, flips = 0, first_flip = -1, capped = 0, first_capped = -1;
   for (int c = 0; c < mesh.surface.component_count(); ++c) {
     if (!mesh.surface.component_orientable[c])
       throw std::invalid_argument("component " + std::to_string(c) + " is not orientable: it has no inside and " +
@@ -748,26 +750,43 @@ std::vector<Working> closed_components(const Mesh& mesh, std::vector<int>& genus
     const Submesh sub = component_submesh(mesh, c);
     const SurfaceGraph graph = build_surface_graph(sub.positions, sub.faces);
     const std::vector<std::vector<int>> holes = boundary_loops(graph);
-    if (!holes.empty())
+    if (!holes.empty() && !fill_holes)
       throw std::invalid_argument("component " + std::to_string(c) + " has " + std::to_string(holes.size()) +
                                   " hole(s) (the first at input vertex " +
                                   std::to_string(mesh.surface.vertex_origin[sub.mesh_vertex[holes[0][0]]]) +
-                                  "): handle removal needs closed surfaces");
-    genus.push_back((2 - euler_characteristic(graph)) / 2);
+                                  "): handle removal needs closed surfaces (or its holes filled)");
+    genus.push_back((2 - euler_characteristic(graph) - static_cast<int>(holes.size())) / 2);
     result.genus += genus.back();
     Working w{sub.positions, sub.faces,
               std::vector<int>(sub.mesh_vertex.data(), sub.mesh_vertex.data() + sub.mesh_vertex.size()),
               std::vector<char>(static_cast<size_t>(sub.positions.rows()), 0)};
+    std::vector<int> faces(static_cast<size_t>(sub.faces.rows()));
+    for (Eigen::Index f = 0; f < sub.faces.rows(); ++f) faces[f] = mesh.surface.face_origin[sub.mesh_face[f]];
+    if (!holes.empty()) {
+      // the cones' apexes are caps: no loop or strip is drawn over them, so the cones stay on O
+      FilledSurface filled = cap_holes(sub.positions, sub.faces, holes);
+      w.V = std::move(filled.positions);
+      w.F = std::move(filled.faces);
+      w.origin.resize(static_cast<size_t>(w.V.rows()), -1);
+      w.capped.resize(static_cast<size_t>(w.V.rows()), 1);
+      faces.resize(static_cast<size_t>(w.F.rows()), -1);
+      if (first_capped < 0) first_capped = c;
+      capped += static_cast<int>(holes.size());
+    }
     if (signed_volume(w.V, w.F) < 0.0) {
       w.F.col(1).swap(w.F.col(2));
       ++inward;
     }
-    std::vector<int> faces(static_cast<size_t>(sub.faces.rows()));
-    for (Eigen::Index f = 0; f < sub.faces.rows(); ++f) faces[f] = mesh.surface.face_origin[sub.mesh_face[f]];
     flips += mend_degenerate_faces(w, mesh.frame, faces, first_flip);
     input_face.insert(input_face.end(), faces.begin(), faces.end());
     surfaces.push_back(std::move(w));
   }
+  if (capped > 0)
+    result.findings.repairs.push_back({"holes_capped", capped, first_capped,
+                                       std::to_string(capped) +
+                                           " hole(s) closed by a cone (a fan to the centroid of the rim) for the "
+                                           "handle removal; the cones stay on the positive mesh (first in component " +
+                                           std::to_string(first_capped) + ")"});
   if (flips > 0)
     result.findings.repairs.push_back(
         {"flipped_degenerate_edge", flips, first_flip,
@@ -921,8 +940,10 @@ void store_pieces(const Mesh& mesh, const TriangleSurface& positive, std::vector
 void refuse_self_intersections(const TriangleSurface& surface, const std::vector<int>& input_face) {
   const std::array<int, 2> pair = intersecting_faces(surface.positions, surface.faces);
   if (pair[0] < 0) return;
-  throw std::invalid_argument("the surface intersects itself (input faces " + std::to_string(input_face[pair[0]]) +
-                              " and " + std::to_string(input_face[pair[1]]) +
+  const auto name = [&](int f) {
+    return input_face[f] >= 0 ? "input face " + std::to_string(input_face[f]) : std::string("a hole's cone");
+  };
+  throw std::invalid_argument("the surface intersects itself (" + name(pair[0]) + " and " + name(pair[1]) +
                               " meet): it bounds no solid for the positive and negative meshes to make again (Booleans "
                               "need a surface free of self-intersections)");
 }
@@ -933,7 +954,7 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
   HandleRemovalResult result;
   std::vector<int> genus;
   std::vector<int> input_face;
-  std::vector<Working> surfaces = closed_components(mesh, genus, result, input_face);
+  std::vector<Working> surfaces = closed_components(mesh, options.fill_holes, genus, result, input_face);
   const std::vector<Working> inputs = options.reconstruction ? surfaces : std::vector<Working>();
   refuse_self_intersections(join(surfaces), input_face);
   // Each round's caps are checked against every other component as it stands, so O as a whole is free of

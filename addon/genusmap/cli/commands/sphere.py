@@ -25,7 +25,7 @@ DESCRIPTION = (
     "genus-0 positive mesh and one genus-0 negative mesh per handle, each mapped onto its own sphere; OUT.blend then "
     "gets the mesh, a collection 'NAME spheres' with the pieces (each with its 'Sphere' key) and Boolean modifiers "
     "on the positive that make the mesh again, and a folder gets NAME-positive.obj, NAME-negative-I.obj and their "
-    "-sphere.obj versions. Holes of a genus-0 mesh are closed for the map unless --refuse-holes. Nothing is written "
+    "-sphere.obj versions. Holes are closed for the map unless --refuse-holes. Nothing is written "
     "if any mesh fails; the exit code is then non-zero with a one-line reason."
 )
 
@@ -70,8 +70,7 @@ def _sphere_mesh_file(path, options):
         if not usable.all():
             loop_vertices, sizes = loop_vertices[np.repeat(usable, sizes)], sizes[usable]
         if sphere_pieces.genus(V, F) > 0:
-            genus_options = {k: v for k, v in options.items() if k != "holes"}
-            result, pieces = sphere_pieces.genus_n_pieces(V, F, name, **genus_options)
+            result, pieces = sphere_pieces.genus_n_pieces(V, F, name, **options)
             return [Entry(name, V, loop_vertices, sizes, result, flips=sum(p.stored_flips for p in pieces),
                           pieces=pieces)]
         result = api.spherical_embedding(V, F, **options)

@@ -43,6 +43,9 @@ struct HandleRemovalOptions {
   StripOptions strip;
   bool poisson = true;         ///< Poisson-stitched caps; false: flat cones (a centroid fan), for comparison
   bool reconstruction = true;  ///< check (O ∪ unions) − differences against S (genus, Hausdorff)
+  /// close each hole by a cone (a fan to the centroid of its rim) first, reported; the cones stay on O, and S is the
+  /// closed surface. false: a component with holes is refused.
+  bool fill_holes = false;
   int max_subdivisions = 3;  ///< midpoint subdivisions of a component whose strips cannot be grown (after idle spells)
   int subdivide_below = 50000;  ///< ... only while it has fewer faces than this (a coarse mesh; a fine one gains none)
   Progress progress;
@@ -100,11 +103,11 @@ struct HandleRemovalResult {
   Findings findings;
 };
 
-/// @param[in] mesh  from build_mesh: every component closed and orientable
+/// @param[in] mesh  from build_mesh: every component orientable, and closed unless options.fill_holes
 /// Degenerate faces (collinear corners) are flipped away, reported. Throws std::invalid_argument for a component with
-/// holes or one that is not orientable, a surface that intersects itself, or a degenerate face no flip mends;
-/// std::runtime_error naming the handle and check that failed when some handle cannot be removed; Cancelled on
-/// request.
+/// holes (unless options.fill_holes) or one that is not orientable, a surface that intersects itself, or a degenerate
+/// face no flip mends; std::runtime_error naming the handle and check that failed when some handle cannot be removed;
+/// Cancelled on request.
 HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions& options = {});
 
 }  // namespace genusmap
