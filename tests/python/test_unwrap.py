@@ -462,3 +462,24 @@ def test_report_lines_say_what_the_unwrap_did(meshes):
     for chart in flipping:
         assert ("WARNING", f"elephant: chart {chart['index']}: {chart['flipped']} flipped triangle(s)") in messages
     assert f"{conformal['metrics']['flipped']} flipped" in uvmaps.unwrap_summary_line(conformal)
+
+
+def test_a_face_of_zero_area_is_left_out_of_the_distortion(meshes):
+    """eight with one face made (numerically) flat, a corner moved onto the middle of its opposite side: it has no
+    shape to keep, so it neither counts as flipped nor makes the distortion of a flip-free map enormous."""
+    V, F = genusmap.read_mesh(str(meshes / "eight.off"))
+    V = V.copy()
+    a, b, c = F[100]
+    V[c] = 0.5 * (V[a] + V[b])
+    plain = genusmap.unwrap(*genusmap.read_mesh(str(meshes / "eight.off")))["metrics"]["symmetric_dirichlet"]
+    for method in ("auto", "tutte", "mvc"):
+        result = genusmap.unwrap(V, F, method=method)
+        metrics = result["metrics"]
+        assert metrics["flipped"] == 0 and metrics["degenerate"] == 0, method
+        assert np.isfinite(metrics["symmetric_dirichlet"]) and metrics["symmetric_dirichlet"] < 100.0, method
+        assert "chart_not_bijective" not in [w["kind"] for w in result["warnings"]], method
+        uv = result["uv"]
+        signed = (uv[:, 1, 0] - uv[:, 0, 0]) * (uv[:, 2, 1] - uv[:, 0, 1]) - \
+            (uv[:, 1, 1] - uv[:, 0, 1]) * (uv[:, 2, 0] - uv[:, 0, 0])
+        assert np.all(signed[result["chart"] >= 0] > 0.0), method  # every image, the flat face's too, turns one way
+    assert genusmap.unwrap(V, F)["metrics"]["symmetric_dirichlet"] < 1.05 * plain

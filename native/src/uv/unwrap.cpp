@@ -630,7 +630,7 @@ void measure_chart(const Chart& c, const std::vector<int>& loop, const VectorXi&
     findings.warnings.push_back({"chart_not_bijective", report.metrics.flipped + report.metrics.overlaps,
                                  static_cast<std::int64_t>(first_face),
                                  "chart " + std::to_string(i) + " (" + report.method + "): " + what +
-                                     "; the auto, tutte, mvc and harmonic methods are bijective"});
+                                     "; the auto method checks every map and falls back where one is not bijective"});
   }
 }
 

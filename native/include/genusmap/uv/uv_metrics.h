@@ -10,7 +10,9 @@
 /// A degenerate triangle (UV area <= 1e-14 times its 3D area after the chart's scaling: collapsed to a point or a
 /// segment) has no finite distortion: it is counted in `degenerate` and in `flipped` (det J <= 0), and any degenerate
 /// triangle makes quasi_conformal_mean/max, symmetric_dirichlet and l2_stretch infinite, so a collapsed map never
-/// reads as a good one. All metrics are invariant under scaling the UVs or the 3D positions (both are brought to a
+/// reads as a good one. A 3D triangle of numerically zero area (at most 1e-12 of the mean, as the refinement's energy
+/// counts it) has no shape to keep: it is left out of the distortion and counted flipped only if its UV image is
+/// reversed. All metrics are invariant under scaling the UVs or the 3D positions (both are brought to a
 /// unit frame before any determinant is taken); `area` is in the units of V.
 
 #include <cstdint>
@@ -21,7 +23,7 @@
 namespace genusmap {
 
 struct UVMetrics {
-  std::int64_t triangles = 0;   ///< triangles measured (with a chart and non-zero 3D area)
+  std::int64_t triangles = 0;   ///< triangles measured (with a chart and a 3D area above zero-area)
   std::int64_t flipped = 0;     ///< det J <= 0 (degenerate triangles included)
   std::int64_t degenerate = 0;  ///< UV area numerically zero: infinitely distorted (also counted in flipped)
   std::int64_t overlaps = 0;    ///< see count_uv_overlaps
