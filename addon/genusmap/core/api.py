@@ -224,20 +224,20 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
     every chart keeps UV area = 3D area in the units of V (one texel density), e.g. for Blender's own packer.
     ``progress(fraction, stage)`` is called now and then; returning False raises ``Cancelled``.
 
-    Returns a dict: ``uv`` float64 (m,3,2) per input triangle corner (counter-clockwise in the repaired orientation:
-    a face the repair flipped, listed under ``repairs``, turns clockwise in its input winding), ``chart`` int32 (m,)
-    (-1: triangle dropped by the repair or in a chart that could not be mapped), ``seams`` int32 (k,2) every seam
-    used: the user's, ``added_seams`` (those the handle cut added) and ``repair_seams`` (edges the repair cut open: where a non-orientable strip's
-    orientation clashes, split non-manifold edges), ``charts`` (per chart: ``index, faces, method, iterations,
-    initial_energy, disk, note`` and its metrics), ``metrics`` (``flipped, degenerate, overlaps, overlaps_capped,
-    quasi_conformal_mean, quasi_conformal_max, symmetric_dirichlet, l2_stretch, area`` (in the units of V), ``charts,
-    triangles, seam_length`` (/ sqrt(area)), ``packing_efficiency``; as ``uv_metrics``), ``cut`` (per component of the
-    handle cut, as ``cut_handles``'s ``components``), ``repairs``, ``warnings``, ``timings``. Bad input raises
-    ValueError naming the face, vertex or seam; so does a mesh with no surface (every vertex at one point, every face of
-    zero area). A component of zero area beside others is left unmapped (chart -1) with a ``chart_zero_area`` warning
-    naming it and its faces. The result never holds a non-finite UV, and does not depend on the mesh's scale or
-    position: the computation runs on the mesh moved and scaled to a unit bounding-box diagonal. The UVs are measured
-    as computed (float64); ``genusmap.uvmaps.measure_stored_uvs`` measures them again as stored (e.g. float32).
+    Returns a dict: ``uv`` float64 (m,3,2) per input triangle corner (counter-clockwise in the repaired orientation: a
+    face the repair flipped, listed under ``repairs``, turns clockwise in its input winding), ``chart`` int32 (m,) (-1:
+    triangle dropped by the repair or in a chart that could not be mapped), ``seams`` int32 (k,2) every seam used: the
+    user's, ``added_seams`` (those the handle cut added) and ``repair_seams`` (edges the repair cut open: where a
+    non-orientable strip's orientation clashes, split non-manifold edges), ``charts`` (per chart: ``index, faces,
+    method, iterations, initial_energy, disk, note`` and its metrics), ``metrics`` (``flipped, degenerate, overlaps,
+    overlaps_capped, quasi_conformal_mean, quasi_conformal_max, symmetric_dirichlet, l2_stretch, area`` (in the units of
+    V), ``charts, triangles, seam_length`` (/ sqrt(area)), ``packing_efficiency``; as ``uv_metrics``), ``cut`` (per
+    component of the handle cut, as ``cut_handles``'s ``components``), ``repairs``, ``warnings``, ``timings``. Bad input
+    raises ValueError naming the face, vertex or seam; so does a mesh with no surface (every vertex at one point, every
+    face of zero area). A component of zero area beside others is left unmapped (chart -1) with a ``chart_zero_area``
+    warning naming it and its faces. The result never holds a non-finite UV, and does not depend on the mesh's scale or
+    position: the computation runs on the mesh moved and scaled to a unit bounding-box diagonal. The UVs are measured as
+    computed (float64); ``genusmap.uvmaps.measure_stored_uvs`` measures them again as stored (e.g. float32).
     """
     V = arrays.positions(V)
     F = arrays.faces(F)
