@@ -483,3 +483,19 @@ def test_a_face_of_zero_area_is_left_out_of_the_distortion(meshes):
             (uv[:, 1, 1] - uv[:, 0, 1]) * (uv[:, 2, 0] - uv[:, 0, 0])
         assert np.all(signed[result["chart"] >= 0] > 0.0), method  # every image, the flat face's too, turns one way
     assert genusmap.unwrap(V, F)["metrics"]["symmetric_dirichlet"] < 1.05 * plain
+
+
+def test_a_dropped_duplicate_face_takes_the_corner_uvs_of_the_face_it_repeats(meshes):
+    """A face given twice (once reversed too) is dropped by the repair (chart -1); its corners take the UVs of the
+    kept face on the same vertices, not some other seam copy of each vertex, which would stretch it over the atlas."""
+    V, F = genusmap.read_mesh(str(meshes / "rocker-arm.obj"))
+    on_seam = np.zeros(len(V), dtype=bool)
+    on_seam[genusmap.unwrap(V, F)["seams"].reshape(-1)] = True
+    picks = np.flatnonzero(on_seam[F].any(axis=1))[::10]  # faces at a seam: their vertices have several UVs
+    assert len(picks) > 10
+    result = genusmap.unwrap(V, np.vstack([F, F[picks], F[picks][:, ::-1]]))
+    uv = result["uv"]
+    n = len(picks)
+    assert np.all(result["chart"][len(F):] == -1)
+    assert np.array_equal(uv[len(F):len(F) + n], uv[picks])
+    assert np.array_equal(uv[len(F) + n:], uv[picks][:, ::-1])

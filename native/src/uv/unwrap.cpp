@@ -763,8 +763,8 @@ VectorXi pack_and_measure(const WorkingSurface& w, const ChartSet& cs, const Cut
   return face_chart;
 }
 
-// 5. The UVs and charts per input triangle. A triangle the repair dropped takes, per corner, a UV of its vertex if
-//    it has one.
+// 5. The UVs and charts per input triangle. A triangle the repair dropped takes the corner UVs of a kept triangle on
+//    the same three vertices (the one it duplicates), else, per corner, a UV of its vertex if it has one.
 void write_input_uvs(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& input_faces, const CutArrays& cut,
                      const RowMatrixX2d& uv, const VectorXi& face_chart, UnwrapResult& result) {
   const ManifoldSurface& s = mesh.surface;
@@ -788,8 +788,26 @@ void write_input_uvs(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inp
   }
   std::vector<char> kept(static_cast<size_t>(input_m), 0);
   for (int f = 0; f < m; ++f) kept[s.face_origin[f]] = 1;
+  const auto sorted = [&](Eigen::Index t) {
+    std::array<int, 3> key{input_faces(t, 0), input_faces(t, 1), input_faces(t, 2)};
+    std::sort(key.begin(), key.end());
+    return key;
+  };
+  std::map<std::array<int, 3>, Eigen::Index> kept_on;  // three vertices -> a kept triangle on them
+  if (static_cast<Eigen::Index>(m) < input_m)
+    for (Eigen::Index t = 0; t < input_m; ++t)
+      if (kept[t]) kept_on.emplace(sorted(t), t);
   for (Eigen::Index t = 0; t < input_m; ++t) {
     if (kept[t]) continue;
+    const auto twin = kept_on.find(sorted(t));
+    if (twin != kept_on.end()) {
+      for (int k = 0; k < 3; ++k)
+        for (int j = 0; j < 3; ++j)
+          if (input_faces(twin->second, j) == input_faces(t, k))
+            result.uv(t, 2 * k) = result.uv(twin->second, 2 * j),
+                             result.uv(t, 2 * k + 1) = result.uv(twin->second, 2 * j + 1);
+      continue;
+    }
     for (int k = 0; k < 3; ++k) {
       const int v = input_faces(t, k);
       const int copy = v >= 0 && v < mesh.input_vertex_count ? some_copy[v] : -1;
