@@ -286,6 +286,9 @@ TEST(HandleRemoval, AFaceWithCollinearCornersIsFlippedIntoTwoTrianglesOverTheSam
   TriangleSurface pinched = flattened_octahedron();
   pinched.positions.row(4) = pinched.positions.row(0);
   EXPECT_GE(flip_degenerate_faces({pinched.positions}, pinched.faces).unresolved, 0);
+  // also when its faces name no input face (a hole's cone): the row is what tells it is there
+  std::vector<int> none(8, -1);
+  EXPECT_GE(flip_degenerate_faces({pinched.positions}, pinched.faces, &none).unresolved, 0);
 }
 
 TEST(HandleRemoval, TwoCrossingFacesAreNamed) {

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <unordered_map>
-#include <unordered_set>
 
 namespace genusmap {
 namespace {
@@ -22,17 +21,16 @@ std::uint64_t directed(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
 }
 
-// The corner of face f lying strictly between the other two in a frame where the face is collinear; -1 if the face
-// is degenerate with no such corner (two corners equal) or not degenerate at all.
-int middle_corner(const std::vector<RowMatrixX3d>& positions, const RowMatrixX3i& F, int f, bool& degenerate) {
-  degenerate = false;
+// The corner of face f lying strictly between the other two, in the first frame where its corners are collinear; -1
+// if they are collinear in none, or only with two corners equal (which no flip mends).
+int middle_corner(const std::vector<RowMatrixX3d>& positions, const RowMatrixX3i& F, int f) {
   for (const RowMatrixX3d& V : positions) {
     if (!collinear(V, F(f, 0), F(f, 1), F(f, 2))) continue;
-    degenerate = true;
     for (int k = 0; k < 3; ++k)
       if (CGAL::collinear_are_strictly_ordered_along_line(point(V, F(f, (k + 1) % 3)), point(V, F(f, k)),
                                                           point(V, F(f, (k + 2) % 3))))
         return k;
+    return -1;
   }
   return -1;
 }
@@ -48,25 +46,16 @@ int first_degenerate_face(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::
 DegenerateFlips flip_degenerate_faces(const std::vector<RowMatrixX3d>& positions, RowMatrixX3i& F,
                                       std::vector<int>* origin) {
   DegenerateFlips out;
-  std::unordered_map<std::uint64_t, int> face_of;  // directed edge -> the face running it
-  std::unordered_set<std::uint64_t> edges;         // undirected, as (min, max)
-  const auto add = [&](int f) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = F(f, k), b = F(f, (k + 1) % 3);
-      face_of[directed(a, b)] = f;
-      edges.insert(directed(std::min(a, b), std::max(a, b)));
-    }
-  };
-  const auto remove = [&](int f) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = F(f, k), b = F(f, (k + 1) % 3);
-      face_of.erase(directed(a, b));
-      edges.erase(directed(std::min(a, b), std::max(a, b)));
-    }
-  };
   bool any = false;
   for (const RowMatrixX3d& V : positions) any = any || first_degenerate_face(V, F) >= 0;
   if (!any) return out;
+  std::unordered_map<std::uint64_t, int> face_of;  // directed edge -> the face running it
+  const auto add = [&](int f) {
+    for (int k = 0; k < 3; ++k) face_of[directed(F(f, k), F(f, (k + 1) % 3))] = f;
+  };
+  const auto remove = [&](int f) {
+    for (int k = 0; k < 3; ++k) face_of.erase(directed(F(f, k), F(f, (k + 1) % 3)));
+  };
   for (Eigen::Index f = 0; f < F.rows(); ++f) add(static_cast<int>(f));
   // each flip leaves two proper triangles unless the neighbour's apex is collinear too; a bound keeps chains of
   // slivers from flipping back and forth
@@ -76,19 +65,16 @@ DegenerateFlips flip_degenerate_faces(const std::vector<RowMatrixX3d>& positions
   for (Eigen::Index step = 0; !queue.empty() && step < limit; ++step) {
     const int f = queue.back();
     queue.pop_back();
-    bool degenerate = false;
-    const int k = middle_corner(positions, F, f, degenerate);
-    if (!degenerate) continue;
+    const int k = middle_corner(positions, F, f);
+    if (k < 0) continue;
     // face (a, b, c) with c between a and b; its neighbour (b, a, d) across a -> b
-    const int c = k < 0 ? -1 : F(f, k), a = k < 0 ? -1 : F(f, (k + 1) % 3), b = k < 0 ? -1 : F(f, (k + 2) % 3);
-    const auto across = k < 0 ? face_of.end() : face_of.find(directed(b, a));
-    int g = -1, d = -1;
-    if (across != face_of.end()) {
-      g = across->second;
-      for (int j = 0; j < 3; ++j)
-        if (F(g, j) != a && F(g, j) != b) d = F(g, j);
-    }
-    if (g < 0 || d < 0 || d == c || edges.count(directed(std::min(c, d), std::max(c, d)))) continue;
+    const int c = F(f, k), a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3);
+    const auto across = face_of.find(directed(b, a));
+    if (across == face_of.end()) continue;  // a border
+    const int g = across->second;
+    const int d = F(g, 0) + F(g, 1) + F(g, 2) - a - b;
+    // the new edge c-d must not exist already (the flip would duplicate it)
+    if (d == c || face_of.count(directed(c, d)) || face_of.count(directed(d, c))) continue;
     remove(f);
     remove(g);
     F.row(f) << a, d, c;
@@ -110,7 +96,7 @@ DegenerateFlips flip_degenerate_faces(const std::vector<RowMatrixX3d>& positions
   for (const RowMatrixX3d& V : positions) {
     const int f = first_degenerate_face(V, F);
     if (f >= 0) {
-      out.unresolved = origin ? (*origin)[f] : f;
+      out.unresolved = f;
       break;
     }
   }

@@ -233,10 +233,6 @@ CGAL::Surface_mesh<typename Kernel::Point_3> to_cgal_joined(const std::vector<So
 
 }  // namespace
 
-bool self_intersects(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
-  return PMP::does_self_intersect(to_cgal<Inexact>(V, F));
-}
-
 std::array<int, 2> intersecting_faces(const Eigen::Ref<const RowMatrixX3d>& V,
                                       const Eigen::Ref<const RowMatrixX3i>& F) {
   using Mesh = CGAL::Surface_mesh<Inexact::Point_3>;
@@ -256,9 +252,14 @@ std::array<int, 2> intersecting_faces(const Eigen::Ref<const RowMatrixX3d>& V,
   return {-1, -1};
 }
 
+bool self_intersects(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
+  return intersecting_faces(V, F)[0] >= 0;
+}
+
 BooleanResult solid_combination(const TriangleSurface& positive, const std::vector<SolidStep>& steps) {
   using Mesh = CGAL::Surface_mesh<Exact::Point_3>;
   BooleanResult result;
+  const auto part = [&](size_t i) { return std::to_string(steps[i].part >= 0 ? steps[i].part : static_cast<int>(i)); };
   // A degenerate face can keep the corefinement from terminating: refused up front, named.
   const auto degenerate = [&](const TriangleSurface& s, const std::string& name) {
     const int f = first_degenerate_face(s.positions, s.faces);
@@ -269,9 +270,7 @@ BooleanResult solid_combination(const TriangleSurface& positive, const std::vect
   };
   if (degenerate(positive, "the positive")) return result;
   for (size_t i = 0; i < steps.size(); ++i)
-    if (degenerate(steps[i].operand,
-                   "part " + std::to_string(steps[i].part >= 0 ? steps[i].part : static_cast<int>(i))))
-      return result;
+    if (degenerate(steps[i].operand, "part " + part(i))) return result;
   try {
     Mesh solid = to_cgal<Exact>(positive.positions, positive.faces);
     for (const std::vector<size_t>& group : operand_groups(steps)) {
@@ -283,9 +282,7 @@ BooleanResult solid_combination(const TriangleSurface& positive, const std::vect
                                 : PMP::corefine_and_compute_difference(solid, operand, out);
       if (!ok) {
         std::string names;
-        for (size_t i : group)
-          names +=
-              (names.empty() ? "" : ", ") + std::to_string(steps[i].part >= 0 ? steps[i].part : static_cast<int>(i));
+        for (size_t i : group) names += (names.empty() ? "" : ", ") + part(i);
         result.error = std::string(first.add ? "the union with" : "the difference with") +
                        (group.size() == 1 ? " part " : " parts ") + names + " does not bound a volume";
         return result;

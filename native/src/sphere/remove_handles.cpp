@@ -727,7 +727,9 @@ Reconstruction reconstruct(const TriangleSurface& refined, const TriangleSurface
 int mend_degenerate_faces(Working& w, const Frame& frame, std::vector<int>& input_face, int& first) {
   const DegenerateFlips flips = genusmap::flip_degenerate_faces({w.V, to_input_units(w.V, frame)}, w.F, &input_face);
   if (flips.unresolved >= 0)
-    throw std::invalid_argument("input face " + std::to_string(flips.unresolved) +
+    throw std::invalid_argument((input_face[flips.unresolved] >= 0
+                                     ? "input face " + std::to_string(input_face[flips.unresolved])
+                                     : std::string("a hole's cone")) +
                                 " is degenerate (two of its corners coincide, or its corners are collinear and no "
                                 "edge flip mends it): the Booleans that make the surface again from its pieces need "
                                 "every face to span a triangle (dissolve or re-triangulate it)");

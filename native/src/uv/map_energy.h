@@ -33,7 +33,7 @@ inline Frames local_frames(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen:
     fr.area[t] = triangle_area(V.row(F(t, 0)), V.row(F(t, 1)), V.row(F(t, 2)));
     fr.total_area += fr.area[t];
   }
-  const double tiny = 1e-12 * fr.total_area / std::max<Eigen::Index>(m, 1);
+  const double tiny = kZeroAreaShare * fr.total_area / std::max<Eigen::Index>(m, 1);
   for (Eigen::Index t = 0; t < m; ++t) {
     if (!(fr.area[t] > tiny)) {
       fr.area[t] = 0.0;  // a zero-area 3D triangle has no Jacobian: it only has to keep its orientation

@@ -122,13 +122,13 @@ UVMetrics uv_metrics(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
   std::vector<double> scale(static_cast<size_t>(charts), 1.0);
   for (int c = 0; c < charts; ++c) scale[c] = area2[c] > 0.0 ? std::sqrt(area3[c] / area2[c]) : 1.0;
 
-  // A 3D triangle of (numerically) zero area, as the refinement's energy counts it (1e-12 of the mean), has no shape
-  // to keep: it is left out of the distortion and counted flipped only if its image is reversed.
+  // A 3D triangle of (numerically) zero area (kZeroAreaShare, as the refinement's energy counts it) has no shape to
+  // keep: it is left out of the distortion and counted flipped only if its image is reversed.
   double total3 = 0.0;
   Eigen::Index measured = 0;
   for (Eigen::Index t = 0; t < m; ++t)
     if (chart[t] >= 0) total3 += a3[t], ++measured;
-  const double tiny = 1e-12 * total3 / static_cast<double>(std::max<Eigen::Index>(measured, 1));
+  const double tiny = kZeroAreaShare * total3 / static_cast<double>(std::max<Eigen::Index>(measured, 1));
   double weight = 0.0, qc = 0.0, sd = 0.0, l2 = 0.0, area = 0.0;
   for (Eigen::Index t = 0; t < m; ++t) {
     if (chart[t] < 0) continue;

@@ -14,8 +14,8 @@ int first_degenerate_face(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::
 
 struct DegenerateFlips {
   int flips = 0;
-  int first = -1;       ///< the first face repaired (its row in F, or its origin)
-  int unresolved = -1;  ///< a face still degenerate after the flips (its row or origin; -1: none)
+  int first = -1;       ///< the first face repaired (its row in F, or its origin when given)
+  int unresolved = -1;  ///< a face still degenerate after the flips (its row in F; -1: none)
 };
 
 /// Repairs faces whose corners are collinear in any of `positions` (the same vertices in several frames, e.g. a
@@ -24,7 +24,7 @@ struct DegenerateFlips {
 /// corner (the same point set, every vertex kept). A face with two equal corners, on a border, or whose flip would
 /// duplicate an edge is left and reported in `unresolved`. F must be a consistently oriented manifold surface.
 /// `origin` (optional, per row of F: the face it names, e.g. its input face) follows the flips: both triangles of a
-/// flip lie in the neighbour's face and take its origin; `first` and `unresolved` are then given as origins.
+/// flip lie in the neighbour's face and take its origin; `first` is then given as an origin.
 DegenerateFlips flip_degenerate_faces(const std::vector<RowMatrixX3d>& positions, RowMatrixX3i& F,
                                       std::vector<int>* origin = nullptr);
 

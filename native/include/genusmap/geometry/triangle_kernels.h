@@ -33,6 +33,10 @@ inline double signed_area(const Point& p0, const Point& p1, const Point& p2) {
   return 0.5 * doubled_signed_area(p0, p1, p2);
 }
 
+/// A 3D triangle at or below this share of its surface's mean triangle area has (numerically) zero area: no shape for
+/// a map to keep. The refinement's energy and the UV metrics both leave such triangles out.
+constexpr double kZeroAreaShare = 1e-12;
+
 /// Area (unsigned) of the 3D triangle p0 p1 p2: |(p1 - p0) x (p2 - p0)| / 2; 0 for a degenerate triangle.
 inline double triangle_area(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& p2) {
   return 0.5 * (p1 - p0).cross(p2 - p0).norm();
