@@ -274,6 +274,29 @@ TEST(CutGenerated, PlatesWithOneToFiveHoles) {
   }
 }
 
+// The field's elimination order comes back per mesh vertex: within a component with handles every vertex has a rank
+// of its own (0 .. n-1, so a chart of it can order its systems by them), a genus-0 component solves no field.
+TEST(CutGenerated, VertexRankOrdersEachComponentWithHandlesOnce) {
+  const auto [P, Q] = holed_plate(3, 3);
+  RowMatrixX3d S;
+  RowMatrixX3i T;
+  icosahedron_sphere(2, S, T);
+  RowMatrixX3d V(P.rows() + S.rows(), 3);
+  RowMatrixX3i F(Q.rows() + T.rows(), 3);
+  V << P, S.rowwise() + Eigen::RowVector3d(10.0, 0.0, 0.0);
+  F << Q, T.array() + static_cast<int>(P.rows());
+  const Mesh mesh = build_mesh(V, F);
+  const CutResult cut = cut_handles(mesh);
+  ASSERT_EQ(cut.vertex_rank.size(), static_cast<size_t>(mesh.vertex_count()));
+  const Submesh plate = component_submesh(mesh, mesh.surface.face_component[0]);
+  std::vector<int> ranks;
+  for (Eigen::Index v = 0; v < plate.mesh_vertex.size(); ++v) ranks.push_back(cut.vertex_rank[plate.mesh_vertex[v]]);
+  std::sort(ranks.begin(), ranks.end());
+  for (size_t i = 0; i < ranks.size(); ++i) ASSERT_EQ(ranks[i], static_cast<int>(i));
+  EXPECT_EQ(std::count(cut.vertex_rank.begin(), cut.vertex_rank.end(), -1), static_cast<std::ptrdiff_t>(S.rows()));
+  EXPECT_TRUE(to_input_numbering(cut, mesh).vertex_rank.empty());
+}
+
 TEST(CutGenerated, HandlesOnlyLeavesAConnectedGenusZeroSurface) {
   const auto [V, F] = holed_plate(3, 3);
   const Mesh mesh = build_mesh(V, F);

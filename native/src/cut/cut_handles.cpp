@@ -44,6 +44,7 @@ struct ComponentWork {
   std::vector<double> weights;  // per edge: its length, kBlocked where blocked
   std::vector<char> seam;       // per edge: cut
   std::vector<CutLoop> loops;
+  std::vector<int> field_rank;  // per submesh vertex: the handle loops' field elimination step (empty: no field)
   ComponentCut cc;
   bool done = false;  // a cut was made that is to be verified
 };
@@ -154,6 +155,7 @@ void cut_reeb_loops(ComponentWork& w, const ComponentTopology& component, Findin
   HandleLoops found = handle_loops(w.s.positions, w.s.faces, w.graph(), loop_options, w.blocked);
   add_timings(findings.timings, found.timings);
   clock.restart();
+  w.field_rank = std::move(found.field_rank);
   cc.reeb_loops = found.reeb_loops;
   cc.critical_points = found.critical_points;
   cc.loops = static_cast<int>(found.loops.size());
@@ -217,6 +219,10 @@ void emit(ComponentWork& w, CutResult& result) {
   for (CutLoop& loop : w.loops) {
     for (int& v : loop.vertices) v = w.s.mesh_vertex[v];
     result.loops.push_back(std::move(loop));
+  }
+  if (!w.field_rank.empty()) {
+    result.vertex_rank.resize(static_cast<size_t>(w.mesh.vertex_count()), -1);
+    for (size_t v = 0; v < w.field_rank.size(); ++v) result.vertex_rank[w.s.mesh_vertex[v]] = w.field_rank[v];
   }
   const ComponentCut& cc = w.cc;
   if (!cc.disk)

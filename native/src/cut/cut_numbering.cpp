@@ -15,6 +15,7 @@ CutResult to_input_numbering(const CutResult& cut, const Mesh& mesh) {
     return origin[v];
   };
   CutResult out = cut;
+  out.vertex_rank.clear();  // ranks Mesh vertices: the input's welded or split ones have no rank of their own
   for (std::array<int, 2>& seam : out.seams)
     for (int& v : seam) v = input_vertex(v, "seam");
   for (CutLoop& loop : out.loops)

@@ -281,7 +281,9 @@ LoopSurface loop_surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::R
 
 // Lee: f = 0 at a source, 1 at a sink, the farthest pair. Para-Graph: f = 0 at the source and 1 at the tip of every
 // protrusion (constrained extrema with equal values).
-Eigen::VectorXd loop_field(const LoopSurface& s, LoopStyle style, Stopwatch& clock) {
+// `rank`: per vertex of the component (the closed surface's first vertices), the field factorization's elimination
+// step.
+Eigen::VectorXd loop_field(const LoopSurface& s, LoopStyle style, std::vector<int>& rank, Stopwatch& clock) {
   const auto seeds = farthest_pair(s.graph());
   clock.lap("seeds");
   std::vector<int> constrained{seeds[0]};
@@ -293,7 +295,8 @@ Eigen::VectorXd loop_field(const LoopSurface& s, LoopStyle style, Stopwatch& clo
     constrained.push_back(seeds[1]);
   }
   values.resize(constrained.size(), 1.0);
-  Eigen::VectorXd f = harmonic_field(s.filled.positions, s.filled.faces, s.graph(), constrained, values);
+  Eigen::VectorXd f = harmonic_field(s.filled.positions, s.filled.faces, s.graph(), constrained, values, &rank);
+  if (!rank.empty()) rank.resize(static_cast<size_t>(s.filled.original_vertices));  // the cones' apexes dropped
   clock.lap("field");
   return f;
 }
@@ -856,7 +859,7 @@ HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::R
   for (size_t e = 0; e < blocked.size(); ++e)
     if (blocked[e]) weights[e] = kBlocked;
   const LoopSurface surface = loop_surface(V, F, graph, weights);
-  const Eigen::VectorXd f = loop_field(surface, options.style, clock);
+  const Eigen::VectorXd f = loop_field(surface, options.style, result.field_rank, clock);
   const ReebGraph reeb = reeb_graph(surface.graph(), f);
   result.reeb_loops = reeb.loop_count();
   result.critical_points = static_cast<int>(reeb.critical_vertices.size());

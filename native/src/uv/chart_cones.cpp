@@ -84,9 +84,10 @@ ConedChart try_cones(const Chart& c, const SurfaceGraph& g, const std::vector<in
 }  // namespace
 
 ConedChart cone_chart(const Chart& c, const SurfaceGraph& g, const std::vector<int>& loop,
-                      const std::vector<char>& blocked, const UnwrapOptions& options, Stopwatch& clock) {
+                      const std::vector<char>& blocked, const UnwrapOptions& options,
+                      const std::vector<int>& vertex_rank, Stopwatch& clock) {
   const ConeOptions& co = options.cones;
-  ConePlacer placer(c.V, c.F, g, loop, blocked);
+  ConePlacer placer(c.V, c.F, g, loop, blocked, vertex_rank);
   clock.lap("cones: place");
   // Rounds: the greedy cones after the accepted ones (all of them at first: one check when they pass), then half of
   // them, and so on, until the cut chart maps bijectively; the longest prefix that does is accepted. When not even

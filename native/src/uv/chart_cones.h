@@ -32,8 +32,10 @@ struct ConedChart {
 // Cones are added (ConePlacer) until the predicted scale is within options.cones.max_scale or the budget max_cones
 // is used; a candidate whose cut chart does not map bijectively is replaced by the next candidate (at most
 // max_rejected times). Where the first greedy set does not, the automatic method keeps it, unverified.
-// Laps "cones: place", "cones: join" and "cones: map" on `clock`.
+// `vertex_rank`: per chart vertex, an elimination step to order the cone prediction's factorization by (the handle
+// cut's field; empty or incomplete: it orders its own). Laps "cones: place", "cones: join" and "cones: map" on `clock`.
 ConedChart cone_chart(const Chart& c, const SurfaceGraph& g, const std::vector<int>& loop,
-                      const std::vector<char>& blocked, const UnwrapOptions& options, Stopwatch& clock);
+                      const std::vector<char>& blocked, const UnwrapOptions& options,
+                      const std::vector<int>& vertex_rank, Stopwatch& clock);
 
 }  // namespace genusmap::uv_internal

@@ -73,7 +73,8 @@ struct ConePlacer::Data {
 };
 
 ConePlacer::ConePlacer(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                       const SurfaceGraph& graph, const std::vector<int>& loop, const std::vector<char>& blocked)
+                       const SurfaceGraph& graph, const std::vector<int>& loop, const std::vector<char>& blocked,
+                       const std::vector<int>& vertex_rank)
     : d_(std::make_unique<Data>()) {
   if (!blocked.empty() && blocked.size() != static_cast<size_t>(graph.edge_count()))
     throw std::invalid_argument("blocked needs one flag per edge");
@@ -84,12 +85,13 @@ ConePlacer::ConePlacer(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref
   D.d = uv_internal::disk_laplacian(V, F, graph, loop);
   const int interior = D.d.interior();
   if (interior == 0) return;
+  const std::vector<int> given = ranked_order(vertex_rank, D.d.interior_vertex);  // empty: order itself
   try {
-    D.solver.factor(D.d.Aii);
+    D.solver.factor(D.d.Aii, given);
   } catch (const std::runtime_error&) {
     D.d = uv_internal::disk_laplacian(V, F, graph, loop, 1e-8);
     D.exact = false;
-    D.solver.factor(D.d.Aii);
+    D.solver.factor(D.d.Aii, given);
   }
   const std::vector<int> order = D.solver.ordering();
   if (order.size() == static_cast<size_t>(interior)) {

@@ -342,6 +342,7 @@ struct SeamFlags {
 struct CutSurface {
   CutMesh mesh;
   SurfaceGraph graph;
+  std::vector<int> vertex_rank;  // per working vertex: the handle cut's field elimination step (empty: no field)
 };
 
 CutSurface cut_along(const WorkingSurface& w, const std::vector<char>& seam) {
@@ -352,9 +353,11 @@ CutSurface cut_along(const WorkingSurface& w, const std::vector<char>& seam) {
 }
 
 // Cut Handles on the charts the seams so far make: `cut`, or the working surface itself when null. Its seams are
-// flagged in `flags`; its per-component cut, warnings and timings go to `result`.
-void add_handle_cut(const Mesh& mesh, const WorkingSurface& w, const CutSurface* cut, const UnwrapOptions& options,
-                    SeamFlags& flags, UnwrapResult& result, Stopwatch& clock) {
+// flagged in `flags`; its per-component cut, warnings and timings go to `result`. Returns per working vertex the
+// elimination step of the handle cut's field factorization (CutResult::vertex_rank; empty if it solved none).
+std::vector<int> add_handle_cut(const Mesh& mesh, const WorkingSurface& w, const CutSurface* cut,
+                                const UnwrapOptions& options, SeamFlags& flags, UnwrapResult& result,
+                                Stopwatch& clock) {
   // The charts as a Mesh for the handle cut: the mesh itself (no seams, no filled holes: already built), else built
   // from the working surface (no seams) or from its cut.
   const bool the_mesh = !cut && w.filled_holes == 0;
@@ -390,7 +393,14 @@ void add_handle_cut(const Mesh& mesh, const WorkingSurface& w, const CutSurface*
                                   handle_cut.findings.warnings.end());
   for (const StageTime& t : handle_cut.findings.timings)
     result.findings.timings.push_back({"cut: " + t.stage, t.seconds});
+  std::vector<int> rank;
+  if (!handle_cut.vertex_rank.empty()) {
+    rank.assign(static_cast<size_t>(w.V.rows()), -1);
+    for (size_t v = 0; v < handle_cut.vertex_rank.size(); ++v)
+      if (handle_cut.vertex_rank[v] >= 0) rank[working_vertex(static_cast<int>(v))] = handle_cut.vertex_rank[v];
+  }
   clock.restart();
+  return rank;
 }
 
 // 1. Seams: the user's, then handle cuts wherever a chart is not yet a disk. Returns the working surface cut open
@@ -410,12 +420,13 @@ CutSurface cut_into_disks(const Mesh& mesh, const WorkingSurface& w, const Unwra
   const bool all_disks = graph_components(any_seam ? cut.graph : w.graph()).all_disks();
   clock.lap("cut open");
   if (!all_disks) {
-    add_handle_cut(mesh, w, any_seam ? &cut : nullptr, options, flags, result, clock);
+    std::vector<int> rank = add_handle_cut(mesh, w, any_seam ? &cut : nullptr, options, flags, result, clock);
     if (w.filled_holes > 0) {
       uv_internal::reroute_seams_along_kept_holes(w.F, w.graph(), w.m, flags.seam, flags.added);
       clock.lap("kept holes");
     }
     cut = cut_along(w, flags.seam);
+    cut.vertex_rank = std::move(rank);
     clock.lap("cut open");
   } else if (!any_seam) {
     cut = cut_along(w, flags.seam);
@@ -433,6 +444,7 @@ struct ChartSet {
   std::vector<char> known;                           // per chart: graph and loops are built
   std::vector<int> cones;                            // per chart: cones placed in it
   std::vector<ConformalStart> start;                 // per chart: the conformal map its cones were checked with
+  std::vector<int> work_rank;  // per working vertex: an elimination step for the charts' systems (empty: none)
   int count() const { return static_cast<int>(charts.size()); }
   // Builds chart i's graph and loops, once.
   void know(int i) {
@@ -454,6 +466,7 @@ ChartSet chart_set(CutSurface cut) {
   cs.known.assign(count, 0);
   cs.cones.assign(count, 0);
   cs.start.resize(count);
+  cs.work_rank = std::move(cut.vertex_rank);
   if (count == 1 && cs.charts[0].F == cut.mesh.faces) {
     cs.graph[0] = std::move(cut.graph);
     cs.loops[0] = boundary_loops(cs.graph[0]);
@@ -515,7 +528,8 @@ void add_cones(const WorkingSurface& w, const UnwrapOptions& options, ChartSet& 
     if (euler_characteristic(g) != 1 || loops.size() != 1 || zero_area_surface(c.V, c.F)) continue;
     const std::vector<char> blocked = blocked_edges(w, c, g);
     clock.lap("cones: setup");
-    ConedChart coned = uv_internal::cone_chart(c, g, loops[0], blocked, options, clock);
+    ConedChart coned =
+        uv_internal::cone_chart(c, g, loops[0], blocked, options, part_rank(cs.work_rank, c.work_vertex), clock);
     for (const auto& [a, b] : coned.seams) {
       const int we = find_edge(w.graph(), c.work_vertex[a], c.work_vertex[b]);
       if (we < 0 || flags.seam[we]) throw std::logic_error("a cone seam is not a new edge of the mesh");

@@ -77,7 +77,12 @@ struct CutResult {
   std::vector<CutLoop> loops;
   std::vector<ComponentCut> components;
   double seam_length = 0.0;  ///< total seam length, in the input's units
-  Findings findings;         ///< warnings and timings per stage
+  /// per Mesh vertex: the step at which its component's harmonic field factorization eliminated it (its seeds last;
+  /// -1 in a component that solved no field), so that systems on a chart of the component (its interior vertices) can order
+  /// their factorization by it (ranked_order) instead of computing an order of their own; empty if no component
+  /// solved a field. Mesh numbering only: to_input_numbering leaves it out.
+  std::vector<int> vertex_rank;
+  Findings findings;  ///< warnings and timings per stage
 };
 
 /// @param[in] mesh  from build_mesh; non-orientable components are skipped with a reason

@@ -80,11 +80,14 @@ struct HandleLoop {
 };
 
 struct HandleLoops {
-  int genus = 0;                   ///< (2 - chi - boundary loops) / 2
-  int boundary_loops = 0;          ///< holes of the surface (closed by cones for the search)
-  int reeb_loops = -1;             ///< independent loops of the Reeb graph (-1: not computed, genus 0)
-  int critical_points = -1;        ///< critical vertices of the field
-  std::vector<HandleLoop> loops;   ///< independent and non-separating, at most `genus` of them
+  int genus = 0;                  ///< (2 - chi - boundary loops) / 2
+  int boundary_loops = 0;         ///< holes of the surface (closed by cones for the search)
+  int reeb_loops = -1;            ///< independent loops of the Reeb graph (-1: not computed, genus 0)
+  int critical_points = -1;       ///< critical vertices of the field
+  std::vector<HandleLoop> loops;  ///< independent and non-separating, at most `genus` of them
+  /// per vertex of V: the step at which the field's factorization eliminated it (the seeds last), for later systems on
+  /// the same vertices to order theirs by (see harmonic_field); empty when no field was solved (genus 0)
+  std::vector<int> field_rank;
   std::vector<StageTime> timings;  ///< seeds, field, reeb, loops, smoothing
 };
 

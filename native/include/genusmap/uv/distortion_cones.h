@@ -58,8 +58,12 @@ struct ConeJoin {
 class ConePlacer {
  public:
   /// @param[in] V, F, graph, loop, blocked  as place_cones. Throws std::runtime_error if the scale factor solve fails.
+  /// @param[in] vertex_rank  per disk vertex, an elimination step that orders the factorization (e.g. that of a field
+  ///            solved on the surface the disk was cut from: no fill-reducing order is computed then); empty, or not
+  ///            ranking every interior vertex distinctly: the factorization orders itself
   ConePlacer(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-             const SurfaceGraph& graph, const std::vector<int>& loop, const std::vector<char>& blocked = {});
+             const SurfaceGraph& graph, const std::vector<int>& loop, const std::vector<char>& blocked = {},
+             const std::vector<int>& vertex_rank = {});
   ~ConePlacer();
   ConePlacer(const ConePlacer&) = delete;
   ConePlacer& operator=(const ConePlacer&) = delete;
