@@ -10,6 +10,7 @@
 #include "genusmap/cut/cut_open.h"
 #include "genusmap/geometry/surface_graph.h"
 #include "genusmap/mesh/build_mesh.h"
+#include "genusmap/topology/polygon_numbering.h"
 
 namespace py = pybind11;
 
@@ -49,7 +50,7 @@ const OptionFields<CutOptions>& cut_fields() {
 
 // Per Mesh face, the user's polygon of the input triangle it was built from.
 VectorXi mesh_face_polygon(const Mesh& mesh, const VectorXi& tri_polygon, Eigen::Index input_faces) {
-  if (tri_polygon.size() != input_faces) throw std::invalid_argument("tri_polygon needs one entry per triangle");
+  check_tri_polygon(tri_polygon, input_faces);
   VectorXi face_polygon(mesh.face_count());
   for (int f = 0; f < mesh.face_count(); ++f) face_polygon[f] = tri_polygon[mesh.surface.face_origin[f]];
   return face_polygon;

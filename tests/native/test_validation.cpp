@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 
+#include "genusmap/topology/polygon_numbering.h"
 #include "test_support.h"
 
 namespace genusmap::test {
@@ -170,6 +171,26 @@ TEST(Reader, OffCountsOnTheHeaderLineAreRead) {
   const PolygonSoup soup = read_polygons(path);
   EXPECT_EQ(soup.positions.rows(), 4);
   EXPECT_EQ(soup.polygon_sizes.size(), 4);
+}
+
+// The library checks a triangle-to-polygon map itself (the Python layer checks it too): one polygon index per
+// triangle, each in [0, triangles).
+TEST(Validation, TrianglePolygonMapIsCheckedByTheLibrary) {
+  const Mesh mesh = build_mesh(tetra_vertices(), tetra_faces());
+  auto message = [&](const VectorXi& tri_polygon) {
+    try {
+      analyze_topology(mesh, &tri_polygon);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message((VectorXi(4) << 0, 0, 1, 1).finished()), "accepted");
+  EXPECT_EQ(message((VectorXi(3) << 0, 1, 2).finished()),
+            "the triangle-to-polygon map has 3 entries but the mesh has 4 triangles");
+  EXPECT_NE(message((VectorXi(4) << 0, 1, 2, std::numeric_limits<int>::max()).finished()).find("triangle 3 polygon"),
+            std::string::npos);
+  EXPECT_NE(message((VectorXi(4) << 0, -1, 2, 3).finished()).find("triangle 1 polygon -1"), std::string::npos);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "genusmap/topology/polygon_numbering.h"
 #include "mesh/halfedge_mesh.h"
 
 namespace genusmap {
@@ -158,12 +159,7 @@ void cross_check(const Mesh& mesh, const TopologyReport& report) {
 
 TopologyReport analyze_topology(const Mesh& mesh, const VectorXi* tri_polygon) {
   const ManifoldSurface& s = mesh.surface;
-  if (tri_polygon && tri_polygon->size() != mesh.input_face_count) {
-    std::ostringstream t;
-    t << "the triangle-to-polygon map has " << tri_polygon->size() << " entries but the mesh has "
-      << mesh.input_face_count << " triangles";
-    throw std::invalid_argument(t.str());
-  }
+  if (tri_polygon) check_tri_polygon(*tri_polygon, mesh.input_face_count);
   TopologyReport report;
   const std::vector<int> boundary_sides = count_elements(s, report);
   std::vector<int> diagonals;

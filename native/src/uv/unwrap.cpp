@@ -20,6 +20,7 @@
 #include "genusmap/mesh/build_mesh.h"
 #include "genusmap/mesh/validate_mesh.h"
 #include "genusmap/topology/graph_components.h"
+#include "genusmap/topology/polygon_numbering.h"
 #include "genusmap/uv/boundary_first_flattening.h"
 #include "genusmap/uv/conformal_map.h"
 #include "genusmap/uv/distortion_cones.h"
@@ -242,8 +243,7 @@ void check_options(const UnwrapOptions& options, Eigen::Index triangles, const V
   if (options.balance_steps < 0) throw std::invalid_argument("balance_steps must be >= 0");
   if (!(options.target_energy >= 0.0)) throw std::invalid_argument("target_energy must be >= 0");
   if (!(options.margin >= 0.0 && options.margin < 0.25)) throw std::invalid_argument("margin must be in [0, 0.25)");
-  if (tri_polygon && tri_polygon->size() != triangles)
-    throw std::invalid_argument("tri_polygon needs one entry per triangle");
+  if (tri_polygon) check_tri_polygon(*tri_polygon, triangles);
   if (options.cones.max_cones < 0) throw std::invalid_argument("max_cones must be >= 0");
   if (!(options.cones.max_scale >= 1.0)) throw std::invalid_argument("max_scale must be >= 1");
   if (options.cones.max_rejected < 0) throw std::invalid_argument("max_rejected must be >= 0");

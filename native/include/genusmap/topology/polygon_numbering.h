@@ -11,6 +11,10 @@
 
 namespace genusmap {
 
+/// Throws std::invalid_argument unless `tri_polygon` has one entry per input triangle (`triangles`) and each is a
+/// polygon index in [0, triangles) (a triangulation has no more polygons than triangles), naming the first that is not.
+void check_tri_polygon(const VectorXi& tri_polygon, Eigen::Index triangles);
+
 /// @param[in] message  a library message naming input triangles as "face <t>", e.g. "face 27 (3, 4, 9) has zero area"
 /// @param[in] tri_polygon  #input triangles: the user's polygon of each triangle
 /// @return the message with every "face <t>" read as "polygon <tri_polygon[t]>" ("face 27 (3, 4, 9)" becomes
