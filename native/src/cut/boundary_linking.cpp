@@ -29,14 +29,20 @@ bool link_boundaries_geodesic(const Eigen::Ref<const RowMatrixX3d>& V, const Eig
   const size_t longest = longest_loop(cut.positions, loops);  // start from the outer boundary
   std::vector<char> merged(loops.size(), 0);
   merged[longest] = 1;
-  std::vector<int> sources(loops[longest].begin(), loops[longest].end());
+  // Each step joins the nearest loop not yet joined to everything joined so far (the loops and the paths between
+  // them): its loop and path become sources too, and the distances only drop near them, so one search grows over
+  // every step (GrowingShortestPaths) instead of a search of the whole surface per loop.
+  GrowingShortestPaths search(cut_graph, cut_weights);
+  search.add_sources(loops[longest]);
+  const ShortestPaths& sp = search.paths();
   for (size_t step = 1; step < loops.size(); ++step) {
-    const ShortestPaths sp = shortest_paths(cut_graph, sources, cut_weights);
     int target = -1;
-    for (int v = 0; v < cut_graph.vertex_count; ++v)
-      if (loop_of[v] >= 0 && !merged[loop_of[v]] && sp.distance[v] < kBlocked &&
-          (target < 0 || sp.distance[v] < sp.distance[target]))
-        target = v;
+    for (size_t l = 0; l < loops.size(); ++l)
+      if (!merged[l])
+        for (int v : loops[l])
+          if (sp.distance[v] < kBlocked && (target < 0 || sp.distance[v] < sp.distance[target] ||
+                                            (sp.distance[v] == sp.distance[target] && v < target)))
+            target = v;
     if (target < 0) return false;
     const std::vector<int> path = sp.path_to_source(target);
     for (size_t i = 0; i + 1 < path.size(); ++i) {
@@ -44,8 +50,9 @@ bool link_boundaries_geodesic(const Eigen::Ref<const RowMatrixX3d>& V, const Eig
       if (e >= 0 && !graph.is_boundary(e)) seam[e] = 1;
     }
     merged[loop_of[target]] = 1;
-    sources.insert(sources.end(), loops[loop_of[target]].begin(), loops[loop_of[target]].end());
+    std::vector<int> sources = loops[loop_of[target]];
     sources.insert(sources.end(), path.begin(), path.end());
+    search.add_sources(sources);
   }
   return true;
 }
