@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <boost/graph/compressed_sparse_row_graph.hpp>
+#include <boost/graph/detail/d_ary_heap.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
-#include <boost/graph/filtered_graph.hpp>
 #include <boost/property_map/function_property_map.hpp>
 #include <cstddef>
 #include <iterator>
@@ -116,7 +116,7 @@ struct GrowingShortestPaths::Impl {
   ShortestPaths paths;
   std::vector<int> unfinished;  // still queued when a search stopped at its targets: the next search resumes them
   std::vector<int> reached;     // every vertex a search gave a distance, for clear()
-  std::vector<std::pair<double, int>> heap;  // the search queue, kept to reuse its memory
+  std::vector<std::size_t> heap_index;  // per vertex: its place in the search's queue (size_t(-1): not queued)
 };
 
 GrowingShortestPaths::GrowingShortestPaths(const SurfaceGraph& graph, const std::vector<double>& weights)
@@ -130,6 +130,7 @@ GrowingShortestPaths::GrowingShortestPaths(const SurfaceGraph& graph, const std:
   impl_->paths.distance.assign(static_cast<size_t>(graph.vertex_count), kBlocked);
   impl_->paths.predecessor.resize(static_cast<size_t>(graph.vertex_count));
   for (int v = 0; v < graph.vertex_count; ++v) impl_->paths.predecessor[v] = v;
+  impl_->heap_index.assign(static_cast<size_t>(graph.vertex_count), static_cast<std::size_t>(-1));
 }
 
 GrowingShortestPaths::~GrowingShortestPaths() = default;
@@ -138,123 +139,51 @@ const ShortestPaths& GrowingShortestPaths::paths() const { return impl_->paths; 
 
 ShortestPaths GrowingShortestPaths::release() { return std::move(impl_->paths); }
 
-namespace {
-// Boost's filtered_graph predicate: arcs whose edge is not blocked.
-struct OpenArcs {
-  const CsrGraph* graph = nullptr;
-  const std::vector<double>* weights = nullptr;
-  bool operator()(const CsrGraph::edge_descriptor& d) const { return (*weights)[(*graph)[d].edge] < kBlocked; }
-};
-
-struct TargetsFinal {};  // thrown to stop the search
-
-// Stops the search once the vertex taken next is no nearer than every target: no target can come closer after.
-class StopAtTargets : public boost::default_dijkstra_visitor {
- public:
-  StopAtTargets(const std::vector<double>& distance, const std::vector<int>& targets, std::vector<int>& reached)
-      : distance_(&distance), targets_(&targets), reached_(&reached) {}
-  template <class Vertex, class Graph>
-  void discover_vertex(Vertex u, const Graph&) const {
-    reached_->push_back(static_cast<int>(u));
-  }
-  template <class Vertex, class Graph>
-  void examine_vertex(Vertex u, const Graph&) const {
-    if (targets_->empty()) return;
-    const double reached = (*distance_)[u];
-    for (int t : *targets_)
-      if ((*distance_)[t] > reached) return;
-    throw TargetsFinal{};
-  }
-
- private:
-  const std::vector<double>* distance_;
-  const std::vector<int>* targets_;
-  std::vector<int>* reached_;
-};
-}  // namespace
-
-// The first search from empty distances is Boost's Dijkstra. Later sources are a decrease-only update instead:
-// Boost's no-init Dijkstra would serve (the distances so far are upper bounds) but its breadth-first colouring queues
-// every white neighbour of a vertex it takes, improved or not, so each new source would take every vertex within
-// the targets' distance again, not only those it brings nearer. The update queues a vertex only when its distance
-// drops, over the same CSR graph.
+// Dijkstra's search over the CSR graph, its per-vertex state kept from one search to the next. Later sources
+// are a decrease-only update of the distances so far: a vertex is queued only when its distance drops, so each new
+// source takes only the vertices it brings nearer (Boost's no-init Dijkstra would queue every white neighbour of a
+// vertex it takes, improved or not). A first search costs in proportion to the vertices it reaches too, not to the
+// surface (Boost's sets up colours and heap positions for every vertex): the handle loops' thousands of short
+// searches between two nearby vertices take a few dozen vertices each. One search serves both, so a search that stops
+// at its targets gives exactly the paths (ties included) of one that does not.
 void GrowingShortestPaths::add_sources(const std::vector<int>& sources, const std::vector<int>& targets) {
   Impl& s = *impl_;
   for (int t : targets)
     if (t < 0 || t >= static_cast<int>(s.paths.distance.size())) throw std::out_of_range("target vertex out of range");
   for (int v : sources)
     if (v < 0 || v >= static_cast<int>(s.paths.distance.size())) throw std::out_of_range("source vertex out of range");
-  if (s.reached.empty())
-    first_search(s, sources, targets);
-  else
-    nearer_search(s, sources, targets);
+  search(s, sources, targets);
 }
 
-void GrowingShortestPaths::first_search(Impl& s, const std::vector<int>& sources, const std::vector<int>& targets) {
-  const CsrGraph& g = s.graph;
-  std::vector<int> starts;
-  for (int v : sources) {
-    if (s.paths.distance[v] == 0.0) continue;  // listed twice
-    s.paths.distance[v] = 0.0;
-    s.paths.predecessor[v] = v;
-    starts.push_back(v);
-    s.reached.push_back(v);
-  }
-  if (starts.empty()) return;
-  std::vector<boost::default_color_type> color(s.paths.distance.size(), boost::white_color);
-  auto index = boost::get(boost::vertex_index, g);
-  auto weight_map = boost::make_function_property_map<CsrGraph::edge_descriptor, double>(
-      [&](const CsrGraph::edge_descriptor& d) { return s.weights[g[d].edge]; });
-  // the edges blocked since construction are hidden (not merely infinitely long: Boost would still queue their ends)
-  const boost::filtered_graph<CsrGraph, OpenArcs> view(g, OpenArcs{&g, &s.weights});
-  try {
-    boost::dijkstra_shortest_paths_no_init(
-        view, starts.begin(), starts.end(), boost::make_iterator_property_map(s.paths.predecessor.begin(), index),
-        boost::make_iterator_property_map(s.paths.distance.begin(), index), weight_map, index, std::less<double>(),
-        boost::closed_plus<double>(kBlocked), 0.0, StopAtTargets(s.paths.distance, targets, s.reached),
-        boost::make_iterator_property_map(color.begin(), index));
-  } catch (const TargetsFinal&) {
-    // Every target is final. The vertices still queued (gray) keep upper bounds; the next search resumes them.
-    for (int v = 0; v < static_cast<int>(color.size()); ++v)
-      if (color[v] == boost::gray_color) s.unfinished.push_back(v);
-  }
-}
-
-void GrowingShortestPaths::nearer_search(Impl& s, const std::vector<int>& sources, const std::vector<int>& targets) {
+void GrowingShortestPaths::search(Impl& s, const std::vector<int>& sources, const std::vector<int>& targets) {
   const CsrGraph& g = s.graph;
   std::vector<double>& distance = s.paths.distance;
-  using Item = std::pair<double, int>;  // (distance when queued, vertex); an item is stale once the vertex got nearer
-  std::vector<Item>& heap = s.heap;     // a min-heap (std::greater)
-  heap.clear();
-  auto push = [&](double d, int v) {
-    heap.push_back({d, v});
-    std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
-  };
+  // Boost's 4-ary heap with decrease-key (the one its Dijkstra uses), its per-vertex places kept from one search to
+  // the next: every vertex popped, or left queued and popped into `unfinished` below, is back at "not queued".
+  using Places = boost::iterator_property_map<std::size_t*, boost::identity_property_map>;
+  using Keys = boost::iterator_property_map<double*, boost::identity_property_map>;
+  boost::d_ary_heap_indirect<int, 4, Places, Keys, std::less<double>> queue(Keys(distance.data()),
+                                                                            Places(s.heap_index.data()));
   for (int v : sources) {
     if (distance[v] == 0.0 && s.paths.predecessor[v] == v) continue;  // already a source (or listed twice)
     if (!(distance[v] < kBlocked)) s.reached.push_back(v);
     distance[v] = 0.0;
     s.paths.predecessor[v] = v;
-    push(0.0, v);
+    queue.push_or_update(v);
   }
   // what an earlier search left queued when it stopped at its targets resumes here
-  for (int v : s.unfinished) push(distance[v], v);
+  for (int v : s.unfinished) queue.push_or_update(v);
   s.unfinished.clear();
   auto targets_final = [&](double reached) {
     for (int t : targets)
       if (distance[t] > reached) return false;
     return true;
   };
-  while (!heap.empty()) {
-    const auto [d, u] = heap.front();
-    if (d > distance[u]) {
-      std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
-      heap.pop_back();
-      continue;
-    }
+  while (!queue.empty()) {
+    const int u = queue.top();
+    const double d = distance[u];
     if (!targets.empty() && targets_final(d)) break;
-    std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
-    heap.pop_back();
+    queue.pop();
     const auto [first, last] = boost::out_edges(u, g);
     for (auto it = first; it != last; ++it) {
       const auto arc = *it;
@@ -264,12 +193,14 @@ void GrowingShortestPaths::nearer_search(Impl& s, const std::vector<int>& source
       if (!(distance[v] < kBlocked)) s.reached.push_back(v);
       distance[v] = nearer;
       s.paths.predecessor[v] = u;
-      push(nearer, v);
+      queue.push_or_update(v);
     }
   }
   // Every target is final (or everything is); the vertices still queued keep upper bounds and resume next time.
-  for (const auto& [d, v] : heap)
-    if (!(d > distance[v])) s.unfinished.push_back(v);
+  while (!queue.empty()) {
+    s.unfinished.push_back(queue.top());
+    queue.pop();
+  }
 }
 
 void GrowingShortestPaths::set_weight(int edge, double weight) {

@@ -1,6 +1,7 @@
 #pragma once
 /// @file shortest_paths.h
-/// Dijkstra over mesh edges (Boost Graph), multi-source, with per-edge weights (infinite weight: edge blocked).
+/// Dijkstra over mesh edges (on a Boost Graph CSR graph), multi-source, with per-edge weights (infinite weight: edge
+/// blocked).
 
 #include <limits>
 #include <memory>
@@ -25,8 +26,8 @@ ShortestPaths shortest_paths(const SurfaceGraph& graph, const std::vector<int>& 
 
 /// Multi-source shortest paths to which sources are added over time (e.g. each new seam path becomes a source):
 /// the edge graph is built once and the distances so far are kept, so the result equals shortest_paths from all
-/// sources added so far. The first search is Boost's Dijkstra; a later one takes only the vertices its sources bring
-/// nearer (a decrease-only update). With targets a search stops once they are final.
+/// sources added so far. Each search takes only the vertices its sources bring nearer (a decrease-only update), so a
+/// first one costs in proportion to the vertices it reaches. With targets a search stops once they are final.
 class GrowingShortestPaths {
  public:
   /// @param[in] weights  per edge, as for shortest_paths (kBlocked excludes an edge; empty: edge lengths)
@@ -52,9 +53,8 @@ class GrowingShortestPaths {
 
  private:
   struct Impl;
-  // Boost's Dijkstra from empty distances; the decrease-only update after (see add_sources)
-  static void first_search(Impl& s, const std::vector<int>& sources, const std::vector<int>& targets);
-  static void nearer_search(Impl& s, const std::vector<int>& sources, const std::vector<int>& targets);
+  // Dijkstra's search, a decrease-only update of the distances so far (see add_sources)
+  static void search(Impl& s, const std::vector<int>& sources, const std::vector<int>& targets);
   std::unique_ptr<Impl> impl_;
 };
 
