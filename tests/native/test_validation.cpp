@@ -47,6 +47,28 @@ TEST(Validation, NonFiniteCoordinateNamesVertex) {
   EXPECT_NE(error_of(V, tetra_faces()).find("vertex 3"), std::string::npos);
 }
 
+// A vertex no face uses takes no part in the surface: a non-finite one is left out with the other unreferenced
+// vertices (and said so), not a reason to refuse the mesh; nor does a far one set the weld distance.
+TEST(Validation, UnusedVerticesAreLeftOutWhateverTheirCoordinates) {
+  RowMatrixX3d V(6, 3);
+  V << tetra_vertices(), std::numeric_limits<double>::quiet_NaN(), 0, 0, 1e6, 0, 0;
+  for (bool weld : {false, true}) {
+    MeshBuildOptions options;
+    options.weld = weld;
+    const Mesh mesh = build_mesh(V, tetra_faces(), options);
+    EXPECT_EQ(mesh.vertex_count(), 4) << weld;
+    EXPECT_TRUE(mesh.positions.allFinite());
+    EXPECT_TRUE(mesh.findings.repairs.empty()) << mesh.findings.repairs[0].message;  // nothing welded
+    const Finding* unused = find_kind(mesh.findings.warnings, "unreferenced_vertex");
+    ASSERT_NE(unused, nullptr);
+    EXPECT_EQ(unused->message,
+              "2 vertex/vertices are used by no face (1 of them with a non-finite coordinate); first: vertex 4");
+    EXPECT_EQ(analyze_topology(mesh).genus, 0);
+  }
+  V(0, 2) = std::numeric_limits<double>::infinity();  // a vertex the faces use is still refused
+  EXPECT_EQ(error_of(V, tetra_faces()), "vertex 0 has a non-finite coordinate (0, 0, inf)");
+}
+
 TEST(Validation, EmptyInput) {
   EXPECT_EQ(error_of(RowMatrixX3d(0, 3), RowMatrixX3i(0, 3)), "the mesh has no vertices");
   EXPECT_EQ(error_of(tetra_vertices(), RowMatrixX3i(0, 3)), "the mesh has no faces");

@@ -450,3 +450,24 @@ def test_stored_measurement_reports_collapsed_triangles_as_degenerate(eight_uv):
     assert measured["metrics"]["degenerate"] == 1
     assert measured["metrics"]["flipped"] >= 1
     assert measured["computed_metrics"]["degenerate"] == 0
+
+
+@pytest.mark.parametrize("value", [math.nan, math.inf])
+def test_a_vertex_no_face_uses_is_left_out_whatever_its_coordinates(value):
+    """Exported files keep stray vertices: one no face uses takes no part in any result, even with a non-finite
+    coordinate (a vertex the faces use is still refused by name)."""
+    V, F = combine(bipyramid(6), tetrahedron())
+    V = np.vstack([V, [[value, 0.0, 0.0], [1e9, 1e9, 1e9]]])
+    report = genusmap.analyze(V, F, weld=True)
+    assert report["vertices"] == 12 and report["genus"] == 0
+    unused = [w for w in report["warnings"] if w["kind"] == "unreferenced_vertex"]
+    assert unused and "(1 of them with a non-finite coordinate)" in unused[0]["message"]
+    r = genusmap.unwrap(V, F)
+    assert r["metrics"]["flipped"] == 0 and np.isfinite(r["uv"]).all() and (r["chart"] >= 0).all()
+    s = genusmap.spherical_embedding(V, F)
+    assert s["bijective"] and np.isfinite(s["positions"]).all()
+    m = genusmap.morph((V, F[:12]), tetrahedron(), frames=2)
+    assert all(np.isfinite(frame[0]).all() for frame in m["frames"])
+    V[F[0, 0]] = value
+    with pytest.raises(ValueError, match=f"vertex {F[0, 0]} has a non-finite coordinate"):
+        genusmap.analyze(V, F)

@@ -356,9 +356,10 @@ def evaluate_frame(pieces, u, easing):
 
 
 def relative_hausdorff(VA, FA, VB, FB, samples=200):
-    """Symmetric Hausdorff distance over the bounding-box diagonal of (VB, FB), sampled ``samples`` to a
-    diagonal."""
-    diag = float(np.linalg.norm(VB.max(axis=0) - VB.min(axis=0)))
+    """Symmetric Hausdorff distance over the bounding-box diagonal of (VB, FB) (of the vertices its faces use),
+    sampled ``samples`` to a diagonal."""
+    used = VB[np.unique(FB)]
+    diag = float(np.linalg.norm(used.max(axis=0) - used.min(axis=0)))
     return module().hausdorff_distance(np.ascontiguousarray(VA), FA, np.ascontiguousarray(VB), FB,
                                        diag / samples) / diag
 
@@ -490,7 +491,8 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     if paired:
         metrics["pairing"]["target_gap"] = gap
         metrics["pairing"]["rims_carried"] = sum(not why for why in corr["landmark_warp"]["rims_skipped"])
-    diag = float(np.linalg.norm(VT.max(axis=0) - VT.min(axis=0)))
+    used = VT[np.unique(FT)]  # a vertex no face uses (left out, whatever its coordinates) sets no scale
+    diag = float(np.linalg.norm(used.max(axis=0) - used.min(axis=0)))
     metrics["landmarks"] = landmark_check(landmarks, rows, corr, mesh, VT, diag)
     metrics["landmarks"].update({key: corr["landmark_warp"][key] for key in ("steps", "largest_move", "worst_inverse")})
     if evaluated:

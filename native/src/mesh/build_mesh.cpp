@@ -64,7 +64,7 @@ Mesh build_mesh(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const 
                 const MeshBuildOptions& options) {
   Mesh mesh;
   Stopwatch clock(mesh.findings.timings);
-  check_mesh_arrays(V, F);
+  check_mesh_arrays(V, F, /*used_only=*/true);  // a vertex no face uses is left out (reported as unreferenced)
   mesh.input_vertex_count = static_cast<int>(V.rows());
   mesh.input_face_count = static_cast<int>(F.rows());
 
@@ -72,10 +72,13 @@ Mesh build_mesh(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const 
   mesh.welded_to = VectorXi::LinSpaced(V.rows(), 0, static_cast<int>(V.rows()) - 1);
   if (options.weld) {
     double distance = options.weld_distance;
-    if (!(distance > 0.0)) distance = 1e-6 * bounding_box_diagonal(V);
+    if (!(distance > 0.0)) distance = 1e-6 * bounding_box_diagonal(V, F);
     if (!(distance > 0.0)) distance = 1e-12;  // all vertices coincide: merge exact copies only
     std::int64_t merged = 0;
-    const VectorXi remap = weld_vertices(V, distance, merged);
+    std::vector<char> used(static_cast<size_t>(V.rows()), 0);
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) used[F(f, k)] = 1;
+    const VectorXi remap = weld_vertices(V, distance, merged, used);
     mesh.welded_to = remap;
     for (Eigen::Index f = 0; f < faces.rows(); ++f)
       for (int k = 0; k < 3; ++k) faces(f, k) = remap[faces(f, k)];

@@ -95,7 +95,9 @@ Tally zero_area_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<
 }
 
 // Vertices no face of the user's uses.
-Tally unreferenced_vertices(Eigen::Index vertex_count, const Eigen::Ref<const RowMatrixX3i>& user_faces, bool strict) {
+Tally unreferenced_vertices(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& user_faces,
+                            bool strict, std::int64_t& non_finite) {
+  const Eigen::Index vertex_count = V.rows();
   std::vector<char> used(static_cast<size_t>(vertex_count), 0);
   for (Eigen::Index f = 0; f < user_faces.rows(); ++f)
     for (int k = 0; k < 3; ++k) used[user_faces(f, k)] = 1;
@@ -105,6 +107,7 @@ Tally unreferenced_vertices(Eigen::Index vertex_count, const Eigen::Ref<const Ro
       std::ostringstream s;
       s << "vertex " << v;
       unreferenced.add(v, s.str());
+      non_finite += !V.row(v).allFinite();
       if (strict) refuse("vertex " + std::to_string(v) + " is not used by any face");
     }
   }
@@ -113,10 +116,14 @@ Tally unreferenced_vertices(Eigen::Index vertex_count, const Eigen::Ref<const Ro
 
 }  // namespace
 
-double bounding_box_diagonal(const Eigen::Ref<const RowMatrixX3d>& V) {
-  if (V.rows() == 0) return 0.0;
+double bounding_box_diagonal(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
+  if (F.rows() == 0) return 0.0;
+  const double big = std::numeric_limits<double>::infinity();
+  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(big), hi = Eigen::RowVector3d::Constant(-big);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) lo = lo.cwiseMin(V.row(F(f, k))), hi = hi.cwiseMax(V.row(F(f, k)));
   // through the largest half side, so the squares neither overflow (sides of 1e200) nor underflow (1e-300)
-  const Eigen::RowVector3d half = 0.5 * V.colwise().maxCoeff() - 0.5 * V.colwise().minCoeff();
+  const Eigen::RowVector3d half = 0.5 * hi - 0.5 * lo;
   const double largest = half.maxCoeff();
   if (!(largest > 0.0)) return 0.0;
   return 2.0 * largest * (half / largest).norm();
@@ -142,17 +149,12 @@ bool zero_area_surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref
   return !(area > tolerance * diagonal * diagonal);
 }
 
-void check_mesh_arrays(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
+void check_mesh_arrays(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                       bool used_only) {
   if (V.rows() == 0) throw std::invalid_argument("the mesh has no vertices");
   if (F.rows() == 0) throw std::invalid_argument("the mesh has no faces");
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
-    if (!V.row(v).allFinite()) {
-      std::ostringstream s;
-      s << "vertex " << v << " has a non-finite coordinate (" << V(v, 0) << ", " << V(v, 1) << ", " << V(v, 2) << ")";
-      throw std::invalid_argument(s.str());
-    }
-  }
   const Eigen::Index n = V.rows();
+  std::vector<char> used(static_cast<size_t>(n), !used_only);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     for (int k = 0; k < 3; ++k) {
       const int v = F(f, k);
@@ -161,6 +163,14 @@ void check_mesh_arrays(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref
         s << face_text(F, f) << " uses vertex " << v << " but the mesh has " << n << " vertices";
         throw std::invalid_argument(s.str());
       }
+      used[v] = 1;
+    }
+  }
+  for (Eigen::Index v = 0; v < n; ++v) {
+    if (used[v] && !V.row(v).allFinite()) {
+      std::ostringstream s;
+      s << "vertex " << v << " has a non-finite coordinate (" << V(v, 0) << ", " << V(v, 1) << ", " << V(v, 2) << ")";
+      throw std::invalid_argument(s.str());
     }
   }
 }
@@ -174,7 +184,8 @@ VectorXi select_valid_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen
   const Tally repeated = drop_repeated_vertices(F, options.strict, keep);
   const Tally duplicate = drop_duplicates(F, options.strict, keep);
   const Tally zero_area = zero_area_faces(V, F, keep, options.zero_area_tolerance, options.strict);
-  const Tally unreferenced = unreferenced_vertices(V.rows(), unreferenced_F, options.strict);
+  std::int64_t non_finite = 0;  // of the unreferenced vertices
+  const Tally unreferenced = unreferenced_vertices(V, unreferenced_F, options.strict, non_finite);
 
   if (repeated.count > 0)
     findings.repairs.push_back(
@@ -192,7 +203,9 @@ VectorXi select_valid_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen
   if (unreferenced.count > 0)
     findings.warnings.push_back(
         {"unreferenced_vertex", unreferenced.count, unreferenced.example,
-         std::to_string(unreferenced.count) + " vertex/vertices are used by no face; first: " + unreferenced.first});
+         std::to_string(unreferenced.count) + " vertex/vertices are used by no face" +
+             (non_finite > 0 ? " (" + std::to_string(non_finite) + " of them with a non-finite coordinate)" : "") +
+             "; first: " + unreferenced.first});
 
   std::vector<int> kept;
   kept.reserve(static_cast<size_t>(m));

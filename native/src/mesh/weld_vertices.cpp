@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_map>
@@ -22,11 +23,17 @@ struct CellHash {
 
 }  // namespace
 
-VectorXi weld_vertices(const Eigen::Ref<const RowMatrixX3d>& V, double distance, std::int64_t& merged) {
+VectorXi weld_vertices(const Eigen::Ref<const RowMatrixX3d>& V, double distance, std::int64_t& merged,
+                       const std::vector<char>& only) {
   if (!(distance > 0.0) || !std::isfinite(distance))
     throw std::invalid_argument("weld distance must be a positive finite number, got " + std::to_string(distance));
   const int n = static_cast<int>(V.rows());
-  const Eigen::RowVector3d lo = n > 0 ? Eigen::RowVector3d(V.colwise().minCoeff()) : Eigen::RowVector3d::Zero();
+  if (!only.empty() && only.size() != static_cast<size_t>(n))
+    throw std::invalid_argument("weld_vertices: `only` needs one flag per vertex");
+  auto welded = [&](int v) { return only.empty() || only[v]; };
+  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity());
+  for (int v = 0; v < n; ++v)
+    if (welded(v)) lo = lo.cwiseMin(V.row(v));
 
   // Each vertex goes into the cell of side `distance` containing it; a partner within `distance` lies in one of the
   // 27 cells around it.
@@ -35,12 +42,14 @@ VectorXi weld_vertices(const Eigen::Ref<const RowMatrixX3d>& V, double distance,
   std::unordered_map<Cell, std::vector<int>, CellHash> grid;
   grid.reserve(static_cast<size_t>(n));
   for (int v = 0; v < n; ++v) {
+    if (!welded(v)) continue;
     for (int k = 0; k < 3; ++k) cell_of[v][k] = static_cast<std::int64_t>(std::floor((V(v, k) - lo[k]) / distance));
     grid[cell_of[v]].push_back(v);
   }
 
   UnionFind clusters(static_cast<size_t>(n));
   for (int v = 0; v < n; ++v) {
+    if (!welded(v)) continue;
     const Cell& c = cell_of[v];
     for (std::int64_t dx = -1; dx <= 1; ++dx)
       for (std::int64_t dy = -1; dy <= 1; ++dy)

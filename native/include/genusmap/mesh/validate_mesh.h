@@ -16,11 +16,13 @@ struct ValidationOptions {
   double zero_area_tolerance = 1e-14;  ///< zero-area face: area < tolerance * (its longest edge)^2
 };
 
-/// Throws std::invalid_argument naming the first problem: no vertices, no faces, a non-finite coordinate, or a face
-/// index outside [0, #V).
+/// Throws std::invalid_argument naming the first problem: no vertices, no faces, a face index outside [0, #V), or a
+/// non-finite coordinate (of any vertex, or with `used_only` of a vertex some face uses: one no face uses takes no
+/// part in the surface, and build_mesh reports it as unreferenced).
 /// @param[in] V  #V by 3 vertex positions
 /// @param[in] F  #F by 3 vertex indices
-void check_mesh_arrays(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F);
+void check_mesh_arrays(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                       bool used_only = false);
 
 /// Keeps the faces that can take part in a surface: drops faces that repeat a vertex and exact duplicates of an
 /// earlier face (same vertex set), reports zero-area faces and unreferenced vertices as warnings.
@@ -39,7 +41,7 @@ VectorXi select_valid_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen
 bool zero_area_surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                        double tolerance = 1e-14);
 
-/// Length of the diagonal of the axis-aligned bounding box of V (0 for a single point).
-double bounding_box_diagonal(const Eigen::Ref<const RowMatrixX3d>& V);
+/// Length of the diagonal of the axis-aligned bounding box of the vertices the faces F use (0 for a single point).
+double bounding_box_diagonal(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F);
 
 }  // namespace genusmap
