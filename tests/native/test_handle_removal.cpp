@@ -307,6 +307,41 @@ TEST(HandleRemoval, TwoCrossingFacesAreNamed) {
   EXPECT_TRUE(self_intersects(V, F));
 }
 
+// With the faces before `first_new` known to be free of intersections, only the new faces' surroundings are tested:
+// a new cube crossing an old one is found, one beside it is not, and two old cubes crossing far from the new faces
+// are not looked at (the caller's promise).
+TEST(HandleRemoval, NewFacesAreTestedAgainstTheirSurroundings) {
+  auto joined = [](const std::vector<Eigen::RowVector3d>& offsets) {
+    const TriangleSurface cube = voxels({{0, 0, 0}});
+    const Eigen::Index n = cube.positions.rows(), m = cube.faces.rows();
+    TriangleSurface out;
+    out.positions.resize(n * static_cast<Eigen::Index>(offsets.size()), 3);
+    out.faces.resize(m * static_cast<Eigen::Index>(offsets.size()), 3);
+    for (size_t i = 0; i < offsets.size(); ++i) {
+      const Eigen::Index k = static_cast<Eigen::Index>(i);
+      out.positions.middleRows(k * n, n) = cube.positions.rowwise() + offsets[i];
+      out.faces.middleRows(k * m, m) = cube.faces.array() + static_cast<int>(k * n);
+    }
+    return out;
+  };
+  const Eigen::Index m = voxels({{0, 0, 0}}).faces.rows();
+  const Eigen::RowVector3d x(20, 0, 0);  // old cubes elsewhere: the new one is a fifth of the faces
+  const TriangleSurface crossing = joined({{0, 0, 0}, x, 2 * x, 3 * x, {0.5, 0.25, 0.125}});
+  const std::array<int, 2> pair = intersecting_faces(crossing.positions, crossing.faces, 4 * m);
+  ASSERT_GE(pair[0], 0);
+  EXPECT_TRUE(pair[0] >= 4 * m || pair[1] >= 4 * m);
+  EXPECT_LT(std::min(pair[0], pair[1]), m);
+  const TriangleSurface apart = joined({{0, 0, 0}, x, 2 * x, 3 * x, {3, 0, 0}});
+  EXPECT_EQ(intersecting_faces(apart.positions, apart.faces, 4 * m), (std::array<int, 2>{-1, -1}));
+  // old cubes 0 and 1 cross each other; the new cube is far from them
+  const TriangleSurface far = joined({{0, 0, 0}, {0.5, 0.25, 0.125}, x, 2 * x, {10, 10, 10}});
+  EXPECT_EQ(intersecting_faces(far.positions, far.faces, 4 * m), (std::array<int, 2>{-1, -1}));
+  EXPECT_GE(intersecting_faces(far.positions, far.faces)[0], 0);
+  // new faces that are a good part of the surface: everything is tested
+  const TriangleSurface half = joined({{0, 0, 0}, {0.5, 0.25, 0.125}, {10, 10, 10}});
+  EXPECT_GE(intersecting_faces(half.positions, half.faces, 2 * m)[0], 0);
+}
+
 TEST(HandleRemoval, ASurfaceWithHolesIsRefused) {
   const Mesh m = analyse_file("double-torus-3-holes.off").mesh;
   EXPECT_THROW(remove_handles(m), std::invalid_argument);

@@ -1,11 +1,13 @@
 #include "genusmap/sphere/mesh_booleans.h"
 
+#include <CGAL/Bbox_3.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/distance.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/box_intersection_d.h>
 
 #include <algorithm>
 #include <array>
@@ -246,6 +248,49 @@ std::array<int, 2> intersecting_faces(const Eigen::Ref<const RowMatrixX3d>& V,
   });
   try {
     PMP::self_intersections(mesh, stop);
+  } catch (const Found& found) {
+    return found.faces;
+  }
+  return {-1, -1};
+}
+
+std::array<int, 2> intersecting_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                                      Eigen::Index first_new) {
+  using Mesh = CGAL::Surface_mesh<Inexact::Point_3>;
+  using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, int>;
+  struct Found {
+    std::array<int, 2> faces;
+  };
+  const Eigen::Index m = F.rows();
+  if (first_new >= m) return {-1, -1};
+  // Finding the surroundings takes about one pass of box intersections over the whole surface: worth it while the new
+  // faces are few (a round's caps on a fine mesh: a twentieth of the faces, a range a tenth), not when they are a good
+  // part of it (a knot's long caps: nearly a third, a range of a third).
+  if (4 * (m - first_new) > m) return intersecting_faces(V, F);
+  std::vector<Box> fresh, all;
+  all.reserve(static_cast<size_t>(m));
+  for (Eigen::Index f = 0; f < m; ++f) {
+    CGAL::Bbox_3 box;
+    for (int k = 0; k < 3; ++k) {
+      const auto p = V.row(F(f, k));
+      box += CGAL::Bbox_3(p[0], p[1], p[2], p[0], p[1], p[2]);
+    }
+    all.emplace_back(box, static_cast<int>(f));
+    if (f >= first_new) fresh.emplace_back(box, static_cast<int>(f));
+  }
+  // the new faces and every face whose box meets one of theirs (closed boxes: touching counts)
+  std::vector<char> near(static_cast<size_t>(m), 0);
+  CGAL::box_intersection_d(fresh.begin(), fresh.end(), all.begin(), all.end(),
+                           [&](const Box& a, const Box& b) { near[a.info()] = near[b.info()] = 1; });
+  const Mesh mesh = to_cgal<Inexact>(V, F);  // faces in the rows' order
+  std::vector<Mesh::Face_index> range;
+  for (Eigen::Index f = 0; f < m; ++f)
+    if (near[f] || f >= first_new) range.push_back(Mesh::Face_index(static_cast<Mesh::size_type>(f)));
+  auto stop = boost::make_function_output_iterator([](const std::pair<Mesh::Face_index, Mesh::Face_index>& pair) {
+    throw Found{{static_cast<int>(pair.first.idx()), static_cast<int>(pair.second.idx())}};
+  });
+  try {
+    PMP::self_intersections(range, mesh, stop);
   } catch (const Found& found) {
     return found.faces;
   }

@@ -30,6 +30,9 @@ struct Working {
   std::vector<int> origin;
   std::vector<char> capped;
   int subdivisions = 0;  // times subdivide() refined it
+  // Rows of F from here on are the caps assemble() just added; the rows before them are faces of a surface that was
+  // checked free of self-intersections (a new Working checks everything: 0).
+  Eigen::Index first_new_face = 0;
 };
 
 struct Part {
@@ -298,6 +301,7 @@ Working assemble(const Working& w, const std::vector<Accepted>& accepted, std::v
   Eigen::Index row = 0;
   for (Eigen::Index f = 0; f < w.F.rows(); ++f)
     if (!in_strip[f]) out.F.row(row++) << index[w.F(f, 0)], index[w.F(f, 1)], index[w.F(f, 2)];
+  out.first_new_face = kept_faces;  // w itself passed the test (the input did, and every surface a round accepted)
   int next = kept;
   for (const Accepted& a : accepted) {
     for (const Cap& c : a.caps) {
@@ -401,16 +405,19 @@ bool touches_itself(const RowMatrixX3d& V, const std::vector<char>& fresh) {
   return false;
 }
 
-// Whether the surface intersects or touches itself or the other components' surfaces.
+// Whether the surface intersects or touches itself or the other components' surfaces. The other components and the
+// surface's faces before its first new one are free of intersections among themselves (they passed this test), so
+// only pairs with a new face are looked for.
 bool intersects(const Working& surface, const TriangleSurface& others) {
-  std::vector<char> fresh(static_cast<size_t>(surface.V.rows() + others.positions.rows()), 0);
-  for (size_t v = 0; v < surface.origin.size(); ++v) fresh[v] = surface.origin[v] < 0;
-  if (others.faces.rows() == 0) return touches_itself(surface.V, fresh) || self_intersects(surface.V, surface.F);
-  RowMatrixX3d V(surface.V.rows() + others.positions.rows(), 3);
-  RowMatrixX3i F(surface.F.rows() + others.faces.rows(), 3);
-  V << surface.V, others.positions;
-  F << surface.F, others.faces.array() + static_cast<int>(surface.V.rows());
-  return touches_itself(V, fresh) || self_intersects(V, F);
+  const Eigen::Index n = others.positions.rows();
+  std::vector<char> fresh(static_cast<size_t>(n + surface.V.rows()), 0);
+  for (size_t v = 0; v < surface.origin.size(); ++v) fresh[static_cast<size_t>(n) + v] = surface.origin[v] < 0;
+  RowMatrixX3d V(n + surface.V.rows(), 3);
+  RowMatrixX3i F(others.faces.rows() + surface.F.rows(), 3);  // the other components first: the new faces last
+  V << others.positions, surface.V;
+  F << others.faces, surface.F.array() + static_cast<int>(n);
+  const Eigen::Index first_new = surface.first_new_face > 0 ? others.faces.rows() + surface.first_new_face : 0;
+  return touches_itself(V, fresh) || intersecting_faces(V, F, first_new)[0] >= 0;
 }
 
 // Rounds cycle through the loop variants (tunnel or handle loops first, smoothed or not): a round of each without

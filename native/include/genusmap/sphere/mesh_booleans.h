@@ -25,6 +25,13 @@ bool self_intersects(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
 /// Two faces (rows of F) that intersect as self_intersects() defines it, the first pair CGAL finds; {-1, -1} if none.
 std::array<int, 2> intersecting_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F);
 
+/// The same for a surface whose rows before `first_new` are known not to intersect each other (a surface that passed
+/// the test, with faces removed and new ones appended): only the faces whose bounding boxes meet a new face's are
+/// tested, so every intersecting pair with a new face in it is found, in time for the new faces' surroundings rather
+/// than the whole surface (when the new faces are more than a quarter of F, everything is tested).
+std::array<int, 2> intersecting_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
+                                      Eigen::Index first_new);
+
 struct BooleanResult {
   bool ok = false;
   std::string error;  ///< why the corefinement refused or failed (empty if ok)
