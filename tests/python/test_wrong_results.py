@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import genusmap
-from shapes import plate_cells, voxel_triangles
+from shapes import needle_sphere, plate_cells, voxel_triangles
 
 
 # ---------------------------------------------------------------------------------------------------------------------
@@ -471,3 +471,13 @@ def test_a_vertex_no_face_uses_is_left_out_whatever_its_coordinates(value):
     V[F[0, 0]] = value
     with pytest.raises(ValueError, match=f"vertex {F[0, 0]} has a non-finite coordinate"):
         genusmap.analyze(V, F)
+
+
+def test_each_charts_flips_are_counted_on_the_packed_uvs():
+    """A method that is not bijective on needles (harmonic, negative cotangent weights): the charts' flip counts are
+    those of the UVs returned (packed), so they add up to the total, and both match uv_metrics on the result."""
+    V, F = needle_sphere(2, 10)
+    r = genusmap.unwrap(V, F, method="harmonic")
+    assert r["metrics"]["flipped"] > 0  # the case this tests
+    assert sum(c["flipped"] for c in r["charts"]) == r["metrics"]["flipped"]
+    assert genusmap.uv_metrics(V, F, r["uv"], overlaps=False)["flipped"] == r["metrics"]["flipped"]

@@ -770,6 +770,10 @@ VectorXi pack_and_measure(const WorkingSurface& w, const ChartSet& cs, const Cut
   VectorXi face_chart = VectorXi::Constant(w.face_count(), -1);
   for (int f = 0; f < w.m; ++f) face_chart[f] = mapped.mapped[cs.face_chart[f]] ? cs.face_chart[f] : -1;
   result.metrics = uv_metrics(cut.positions, cut.faces, corner_uv(cut.faces, mapped.uv), face_chart, false);
+  // each chart's flips as stored, packed (a map that is not bijective can gain or lose one to the packing's rounding)
+  const std::vector<std::int64_t>& flipped = result.metrics.flipped_per_chart;
+  for (ChartReport& r : result.charts)
+    if (r.index >= 0 && r.index < static_cast<int>(flipped.size())) r.metrics.flipped = flipped[r.index];
   for (const ChartReport& r : result.charts) {
     result.metrics.overlaps += r.metrics.overlaps;
     result.metrics.overlaps_capped = result.metrics.overlaps_capped || r.metrics.overlaps_capped;

@@ -130,10 +130,15 @@ UVMetrics uv_metrics(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
     if (chart[t] >= 0) total3 += a3[t], ++measured;
   const double tiny = kZeroAreaShare * total3 / static_cast<double>(std::max<Eigen::Index>(measured, 1));
   double weight = 0.0, qc = 0.0, sd = 0.0, l2 = 0.0, area = 0.0;
+  out.flipped_per_chart.assign(static_cast<size_t>(charts), 0);
+  auto flip = [&](Eigen::Index t) {
+    ++out.flipped;
+    ++out.flipped_per_chart[chart[t]];
+  };
   for (Eigen::Index t = 0; t < m; ++t) {
     if (chart[t] < 0) continue;
     if (!(a3[t] > tiny)) {
-      if (det2[t] < 0.0) ++out.flipped;
+      if (det2[t] < 0.0) flip(t);
       area += a3[t];
       continue;
     }
@@ -144,7 +149,7 @@ UVMetrics uv_metrics(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
     // Collapsed to (numerically) zero UV area, relative to the triangle's 3D area: no finite distortion. Such a
     // triangle is degenerate, counted as flipped too (det J <= 0), and makes the distortion infinite.
     const bool collapsed = !(std::abs(uv_area) > 1e-14 * a3[t]);
-    if (collapsed || !(uv_area > 0.0)) ++out.flipped;
+    if (collapsed || !(uv_area > 0.0)) flip(t);
     if (collapsed) {
       ++out.degenerate;
       continue;
@@ -157,7 +162,7 @@ UVMetrics uv_metrics(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<c
     const double s1 = sv.sigma1, s2 = std::abs(sv.sigma2);  // |sigma2|: a flipped triangle is measured as its mirror
     if (!(s2 > 0.0)) {
       ++out.degenerate;
-      if (uv_area > 0.0) ++out.flipped;
+      if (uv_area > 0.0) flip(t);
       continue;
     }
     const double A = a3[t];

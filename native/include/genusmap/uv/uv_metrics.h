@@ -16,6 +16,7 @@
 /// unit frame before any determinant is taken); `area` is in the units of V.
 
 #include <cstdint>
+#include <vector>
 
 #include "genusmap/common/types.h"
 #include "genusmap/uv/uv_overlaps.h"
@@ -34,6 +35,7 @@ struct UVMetrics {
   double l2_stretch = 0.0;
   double area = 0.0;  ///< 3D area measured, in the units of V
   int charts = 0;
+  std::vector<std::int64_t> flipped_per_chart;  ///< per chart (0 .. charts-1): its part of `flipped`
 };
 
 /// UVs of each triangle's corners from per-vertex UVs.
