@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "genusmap/topology/polygon_numbering.h"
+#include "genusmap/uv/unwrap.h"
 #include "test_support.h"
 
 namespace genusmap::test {
@@ -196,7 +197,8 @@ TEST(Reader, OffCountsOnTheHeaderLineAreRead) {
 }
 
 // The library checks a triangle-to-polygon map itself (the Python layer checks it too): one polygon index per
-// triangle, each in [0, triangles).
+// triangle, each >= 0 (the user's numbering: a subset of an object's polygons keeps their indices), and for unwrap
+// with room after them for its own labels of filled holes.
 TEST(Validation, TrianglePolygonMapIsCheckedByTheLibrary) {
   const Mesh mesh = build_mesh(tetra_vertices(), tetra_faces());
   auto message = [&](const VectorXi& tri_polygon) {
@@ -208,11 +210,17 @@ TEST(Validation, TrianglePolygonMapIsCheckedByTheLibrary) {
     return std::string("accepted");
   };
   EXPECT_EQ(message((VectorXi(4) << 0, 0, 1, 1).finished()), "accepted");
+  EXPECT_EQ(message((VectorXi(4) << 7, 7, 1000, 3).finished()), "accepted");
   EXPECT_EQ(message((VectorXi(3) << 0, 1, 2).finished()),
             "the triangle-to-polygon map has 3 entries but the mesh has 4 triangles");
-  EXPECT_NE(message((VectorXi(4) << 0, 1, 2, std::numeric_limits<int>::max()).finished()).find("triangle 3 polygon"),
-            std::string::npos);
   EXPECT_NE(message((VectorXi(4) << 0, -1, 2, 3).finished()).find("triangle 1 polygon -1"), std::string::npos);
+  const VectorXi largest = (VectorXi(4) << 0, 1, 2, std::numeric_limits<int>::max()).finished();
+  try {
+    unwrap(mesh, tetra_faces(), UnwrapOptions{}, nullptr, &largest);
+    ADD_FAILURE() << "unwrap took a polygon index that leaves no room for its own";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("triangle 3 polygon 2147483647"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

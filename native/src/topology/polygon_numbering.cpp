@@ -28,15 +28,14 @@ std::int64_t face_number_at(const std::string& text, size_t at, const VectorXi& 
 
 }  // namespace
 
-void check_tri_polygon(const VectorXi& tri_polygon, Eigen::Index triangles) {
+void check_tri_polygon(const VectorXi& tri_polygon, Eigen::Index triangles, std::int64_t largest) {
   if (tri_polygon.size() != triangles)
     throw std::invalid_argument("the triangle-to-polygon map has " + std::to_string(tri_polygon.size()) +
                                 " entries but the mesh has " + std::to_string(triangles) + " triangles");
   for (Eigen::Index t = 0; t < triangles; ++t)
-    if (tri_polygon[t] < 0 || tri_polygon[t] >= triangles)
+    if (tri_polygon[t] < 0 || tri_polygon[t] > largest)
       throw std::invalid_argument("the triangle-to-polygon map gives triangle " + std::to_string(t) + " polygon " +
-                                  std::to_string(tri_polygon[t]) + ", outside 0.." + std::to_string(triangles - 1) +
-                                  " (one index per polygon, at most one polygon per triangle)");
+                                  std::to_string(tri_polygon[t]) + ", outside 0.." + std::to_string(largest));
 }
 
 std::string polygon_wording(const std::string& message, const VectorXi& tri_polygon) {

@@ -238,12 +238,15 @@ RowMatrixX2d map_chart(const Chart& c, const SurfaceGraph& graph, const std::vec
 }
 
 // Refuses option values no stage can use.
-void check_options(const UnwrapOptions& options, Eigen::Index triangles, const VectorXi* tri_polygon) {
+void check_options(const UnwrapOptions& options, Eigen::Index triangles, const VectorXi* tri_polygon, int vertices) {
   if (options.iterations < 0) throw std::invalid_argument("iterations must be >= 0");
   if (options.balance_steps < 0) throw std::invalid_argument("balance_steps must be >= 0");
   if (!(options.target_energy >= 0.0)) throw std::invalid_argument("target_energy must be >= 0");
   if (!(options.margin >= 0.0 && options.margin < 0.25)) throw std::invalid_argument("margin must be in [0, 0.25)");
-  if (tri_polygon) check_tri_polygon(*tri_polygon, triangles);
+  // room after the user's polygons for one of the working surface's own per filled hole (at most one per vertex)
+  if (tri_polygon)
+    check_tri_polygon(*tri_polygon, triangles,
+                      std::numeric_limits<int>::max() - 1 - static_cast<std::int64_t>(vertices));
   if (options.cones.max_cones < 0) throw std::invalid_argument("max_cones must be >= 0");
   if (!(options.cones.max_scale >= 1.0)) throw std::invalid_argument("max_scale must be >= 1");
   if (options.cones.max_rejected < 0) throw std::invalid_argument("max_rejected must be >= 0");
@@ -887,7 +890,7 @@ void collect_seams(const Mesh& mesh, const SurfaceGraph& graph, const WorkingSur
 
 UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& input_faces, const UnwrapOptions& options,
                     const std::vector<std::array<int, 2>>* seams, const VectorXi* tri_polygon) {
-  check_options(options, input_faces.rows(), tri_polygon);
+  check_options(options, input_faces.rows(), tri_polygon, mesh.vertex_count());
   UnwrapResult result;
   Stopwatch clock(result.findings.timings);
   const SurfaceGraph graph = build_surface_graph(mesh.positions, mesh.surface.faces);

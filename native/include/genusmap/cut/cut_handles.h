@@ -78,8 +78,8 @@ struct CutResult {
   std::vector<ComponentCut> components;
   double seam_length = 0.0;  ///< total seam length, in the input's units
   /// per Mesh vertex: the step at which its component's harmonic field factorization eliminated it (its seeds last;
-  /// -1 in a component that solved no field), so that systems on a chart of the component (its interior vertices) can order
-  /// their factorization by it (ranked_order) instead of computing an order of their own; empty if no component
+  /// -1 in a component that solved no field), so that systems on a chart of the component (its interior vertices) can
+  /// order their factorization by it (ranked_order) instead of computing an order of their own; empty if no component
   /// solved a field. Mesh numbering only: to_input_numbering leaves it out.
   std::vector<int> vertex_rank;
   Findings findings;  ///< warnings and timings per stage

@@ -20,9 +20,9 @@ struct SurfaceGraph;
 /// The same field, given the surface's edge graph (the overload above builds it): callers that already have the
 /// graph save building it again.
 /// @param[out] elimination_rank  if given: per vertex, the step at which the field's factorization eliminated it (the
-///             constrained vertices ranked after every free one; empty if the solver does not say). Later systems on the same surface's
-///             vertices (a cut of it: a chart's interior) can order their factorization by it (ranked_order) instead of
-///             computing a fill-reducing order of their own.
+///             constrained vertices ranked after every free one; empty if the solver does not say). Later systems on
+///             the same surface's vertices (a cut of it: a chart's interior) can order their factorization by it
+///             (ranked_order) instead of computing a fill-reducing order of their own.
 Eigen::VectorXd harmonic_field(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                                const SurfaceGraph& graph, const std::vector<int>& constrained,
                                const std::vector<double>& values, std::vector<int>* elimination_rank = nullptr);

@@ -4,6 +4,8 @@
 /// triangles come from the user's polygons (Blender's loop triangles, a file's triangulated polygons), a message must
 /// name the polygon the user can find, not a triangle of it.
 
+#include <cstdint>
+#include <limits>
 #include <string>
 
 #include "genusmap/common/findings.h"
@@ -12,8 +14,10 @@
 namespace genusmap {
 
 /// Throws std::invalid_argument unless `tri_polygon` has one entry per input triangle (`triangles`) and each is a
-/// polygon index in [0, triangles) (a triangulation has no more polygons than triangles), naming the first that is not.
-void check_tri_polygon(const VectorXi& tri_polygon, Eigen::Index triangles);
+/// polygon index in [0, largest] (the user's numbering, e.g. of a whole object's polygons when only some are given;
+/// a caller that numbers polygons of its own after the user's leaves room for them), naming the first that is not.
+void check_tri_polygon(const VectorXi& tri_polygon, Eigen::Index triangles,
+                       std::int64_t largest = std::numeric_limits<int>::max());
 
 /// @param[in] message  a library message naming input triangles as "face <t>", e.g. "face 27 (3, 4, 9) has zero area"
 /// @param[in] tri_polygon  #input triangles: the user's polygon of each triangle
