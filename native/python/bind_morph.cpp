@@ -173,8 +173,8 @@ void bind_morph(py::module_& m) {
       "hausdorff_distance",
       [](const Eigen::Ref<const RowMatrixX3d>& VA, const Eigen::Ref<const RowMatrixX3i>& FA,
          const Eigen::Ref<const RowMatrixX3d>& VB, const Eigen::Ref<const RowMatrixX3i>& FB, double spacing) {
-        check_mesh_arrays(VA, FA,
-                          /*used_only=*/true);  // the distance is between the faces: unused vertices take no part
+        // the distance is between the faces: a vertex no face uses takes no part, whatever its coordinates
+        check_mesh_arrays(VA, FA, /*used_only=*/true);
         check_mesh_arrays(VB, FB, /*used_only=*/true);
         const TriangleSurface a{VA, FA}, b{VB, FB};
         if (!(spacing > 0.0)) throw std::invalid_argument("the sample spacing must be positive");

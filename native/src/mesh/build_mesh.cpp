@@ -1,12 +1,12 @@
 #include "genusmap/mesh/build_mesh.h"
 
-#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "common/openmesh_log.h"
 #include "genusmap/common/stopwatch.h"
 #include "genusmap/mesh/make_manifold.h"
+#include "genusmap/mesh/validate_mesh.h"
 #include "genusmap/mesh/weld_vertices.h"
 #include "mesh/halfedge_mesh.h"
 
@@ -33,13 +33,7 @@ std::shared_ptr<const HalfedgeMesh> make_halfedge_mesh(const RowMatrixX3d& posit
 }
 
 Frame bounding_box_frame(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
-  const double big = std::numeric_limits<double>::infinity();
-  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(big), hi = Eigen::RowVector3d::Constant(-big);
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      lo = lo.cwiseMin(V.row(F(f, k)));
-      hi = hi.cwiseMax(V.row(F(f, k)));
-    }
+  const auto [lo, hi] = face_vertex_bounds(V, F);
   // Halves first: hi - lo and hi + lo can overflow, their halves cannot.
   const Eigen::RowVector3d half = 0.5 * hi - 0.5 * lo;
   const double largest = half.maxCoeff();
@@ -75,10 +69,7 @@ Mesh build_mesh(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const 
     if (!(distance > 0.0)) distance = 1e-6 * bounding_box_diagonal(V, F);
     if (!(distance > 0.0)) distance = 1e-12;  // all vertices coincide: merge exact copies only
     std::int64_t merged = 0;
-    std::vector<char> used(static_cast<size_t>(V.rows()), 0);
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) used[F(f, k)] = 1;
-    const VectorXi remap = weld_vertices(V, distance, merged, used);
+    const VectorXi remap = weld_vertices(V, distance, merged, used_vertices(V.rows(), F));
     mesh.welded_to = remap;
     for (Eigen::Index f = 0; f < faces.rows(); ++f)
       for (int k = 0; k < 3; ++k) faces(f, k) = remap[faces(f, k)];

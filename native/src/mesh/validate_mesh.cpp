@@ -98,9 +98,7 @@ Tally zero_area_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<
 Tally unreferenced_vertices(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& user_faces,
                             bool strict, std::int64_t& non_finite) {
   const Eigen::Index vertex_count = V.rows();
-  std::vector<char> used(static_cast<size_t>(vertex_count), 0);
-  for (Eigen::Index f = 0; f < user_faces.rows(); ++f)
-    for (int k = 0; k < 3; ++k) used[user_faces(f, k)] = 1;
+  const std::vector<char> used = used_vertices(vertex_count, user_faces);
   Tally unreferenced;
   for (Eigen::Index v = 0; v < vertex_count; ++v) {
     if (!used[v]) {
@@ -116,12 +114,25 @@ Tally unreferenced_vertices(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen
 
 }  // namespace
 
-double bounding_box_diagonal(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
-  if (F.rows() == 0) return 0.0;
+std::pair<Eigen::RowVector3d, Eigen::RowVector3d> face_vertex_bounds(const Eigen::Ref<const RowMatrixX3d>& V,
+                                                                     const Eigen::Ref<const RowMatrixX3i>& F) {
   const double big = std::numeric_limits<double>::infinity();
   Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(big), hi = Eigen::RowVector3d::Constant(-big);
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) lo = lo.cwiseMin(V.row(F(f, k))), hi = hi.cwiseMax(V.row(F(f, k)));
+  return {lo, hi};
+}
+
+std::vector<char> used_vertices(Eigen::Index vertex_count, const Eigen::Ref<const RowMatrixX3i>& F) {
+  std::vector<char> used(static_cast<size_t>(vertex_count), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) used[F(f, k)] = 1;
+  return used;
+}
+
+double bounding_box_diagonal(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {
+  if (F.rows() == 0) return 0.0;
+  const auto [lo, hi] = face_vertex_bounds(V, F);
   // through the largest half side, so the squares neither overflow (sides of 1e200) nor underflow (1e-300)
   const Eigen::RowVector3d half = 0.5 * hi - 0.5 * lo;
   const double largest = half.maxCoeff();
@@ -131,10 +142,7 @@ double bounding_box_diagonal(const Eigen::Ref<const RowMatrixX3d>& V, const Eige
 
 bool zero_area_surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                        double tolerance) {
-  const double big = std::numeric_limits<double>::infinity();
-  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(big), hi = Eigen::RowVector3d::Constant(-big);
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) lo = lo.cwiseMin(V.row(F(f, k))), hi = hi.cwiseMax(V.row(F(f, k)));
+  const auto [lo, hi] = face_vertex_bounds(V, F);
   const double half = F.rows() > 0 ? (0.5 * hi - 0.5 * lo).maxCoeff() : 0.0;
   if (!(half > 0.0)) return true;
   // in the unit frame of the faces' bounding box (largest half side 1), so no product over- or underflows

@@ -233,34 +233,38 @@ CGAL::Surface_mesh<typename Kernel::Point_3> to_cgal_joined(const std::vector<So
   return to_cgal<Kernel>(V, F);
 }
 
-}  // namespace
-
-std::array<int, 2> intersecting_faces(const Eigen::Ref<const RowMatrixX3d>& V,
-                                      const Eigen::Ref<const RowMatrixX3i>& F) {
-  using Mesh = CGAL::Surface_mesh<Inexact::Point_3>;
+// The first pair of faces of `range` that CGAL finds intersecting (as self_intersects() defines it, over the whole
+// mesh's connectivity), as rows of the faces the mesh was made from; {-1, -1} if none. The search stops at the first
+// pair: the output iterator throws it.
+template <class FaceRange>
+std::array<int, 2> first_intersecting_pair(const CGAL::Surface_mesh<Inexact::Point_3>& mesh, const FaceRange& range) {
+  using Face = CGAL::Surface_mesh<Inexact::Point_3>::Face_index;
   struct Found {
     std::array<int, 2> faces;
   };
-  const Mesh mesh = to_cgal<Inexact>(V, F);  // faces in the rows' order
-  // the search stops at the first pair: the output iterator throws it
-  auto stop = boost::make_function_output_iterator([](const std::pair<Mesh::Face_index, Mesh::Face_index>& pair) {
+  auto stop = boost::make_function_output_iterator([](const std::pair<Face, Face>& pair) {
     throw Found{{static_cast<int>(pair.first.idx()), static_cast<int>(pair.second.idx())}};
   });
   try {
-    PMP::self_intersections(mesh, stop);
+    PMP::self_intersections(range, mesh, stop);
   } catch (const Found& found) {
     return found.faces;
   }
   return {-1, -1};
 }
 
+}  // namespace
+
+std::array<int, 2> intersecting_faces(const Eigen::Ref<const RowMatrixX3d>& V,
+                                      const Eigen::Ref<const RowMatrixX3i>& F) {
+  const auto mesh = to_cgal<Inexact>(V, F);  // faces in the rows' order
+  return first_intersecting_pair(mesh, faces(mesh));
+}
+
 std::array<int, 2> intersecting_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                                       Eigen::Index first_new) {
   using Mesh = CGAL::Surface_mesh<Inexact::Point_3>;
   using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, int>;
-  struct Found {
-    std::array<int, 2> faces;
-  };
   const Eigen::Index m = F.rows();
   if (first_new >= m) return {-1, -1};
   // Finding the surroundings takes about one pass of box intersections over the whole surface: worth it while the new
@@ -282,19 +286,10 @@ std::array<int, 2> intersecting_faces(const Eigen::Ref<const RowMatrixX3d>& V, c
   std::vector<char> near(static_cast<size_t>(m), 0);
   CGAL::box_intersection_d(fresh.begin(), fresh.end(), all.begin(), all.end(),
                            [&](const Box& a, const Box& b) { near[a.info()] = near[b.info()] = 1; });
-  const Mesh mesh = to_cgal<Inexact>(V, F);  // faces in the rows' order
   std::vector<Mesh::Face_index> range;
   for (Eigen::Index f = 0; f < m; ++f)
     if (near[f] || f >= first_new) range.push_back(Mesh::Face_index(static_cast<Mesh::size_type>(f)));
-  auto stop = boost::make_function_output_iterator([](const std::pair<Mesh::Face_index, Mesh::Face_index>& pair) {
-    throw Found{{static_cast<int>(pair.first.idx()), static_cast<int>(pair.second.idx())}};
-  });
-  try {
-    PMP::self_intersections(range, mesh, stop);
-  } catch (const Found& found) {
-    return found.faces;
-  }
-  return {-1, -1};
+  return first_intersecting_pair(to_cgal<Inexact>(V, F), range);
 }
 
 bool self_intersects(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F) {

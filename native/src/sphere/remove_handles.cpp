@@ -31,7 +31,7 @@ struct Working {
   std::vector<char> capped;
   int subdivisions = 0;  // times subdivide() refined it
   // Rows of F from here on are the caps assemble() just added; the rows before them are faces of a surface that was
-  // checked free of self-intersections (a new Working checks everything: 0).
+  // checked free of self-intersections (0: every face is new).
   Eigen::Index first_new_face = 0;
 };
 
@@ -406,8 +406,8 @@ bool touches_itself(const RowMatrixX3d& V, const std::vector<char>& fresh) {
 }
 
 // Whether the surface intersects or touches itself or the other components' surfaces. The other components and the
-// surface's faces before its first new one are free of intersections among themselves (they passed this test), so
-// only pairs with a new face are looked for.
+// surface's faces before its first new one are free of intersections among themselves (they passed this test, or the
+// input's), so only pairs with a new face are looked for.
 bool intersects(const Working& surface, const TriangleSurface& others) {
   const Eigen::Index n = others.positions.rows();
   std::vector<char> fresh(static_cast<size_t>(n + surface.V.rows()), 0);
@@ -416,8 +416,7 @@ bool intersects(const Working& surface, const TriangleSurface& others) {
   RowMatrixX3i F(others.faces.rows() + surface.F.rows(), 3);  // the other components first: the new faces last
   V << others.positions, surface.V;
   F << others.faces, surface.F.array() + static_cast<int>(n);
-  const Eigen::Index first_new = surface.first_new_face > 0 ? others.faces.rows() + surface.first_new_face : 0;
-  return touches_itself(V, fresh) || intersecting_faces(V, F, first_new)[0] >= 0;
+  return touches_itself(V, fresh) || intersecting_faces(V, F, others.faces.rows() + surface.first_new_face)[0] >= 0;
 }
 
 // Rounds cycle through the loop variants (tunnel or handle loops first, smoothed or not): a round of each without
@@ -727,6 +726,11 @@ Reconstruction reconstruct(const TriangleSurface& refined, const TriangleSurface
   return r;
 }
 
+// How a message names face f of the joined components (`input_face`: per face, its input face; -1 on a hole's cone).
+std::string face_name(const std::vector<int>& input_face, int f) {
+  return input_face[f] >= 0 ? "input face " + std::to_string(input_face[f]) : std::string("a hole's cone");
+}
+
 // Flips the edges that make w's degenerate faces (collinear corners, in the working frame or in input units: the
 // pieces are returned in input units, where the Booleans that make S again run too) proper triangles; refuses a face
 // no flip mends. `input_face`: per face of w, its input face (a flipped pair takes the input face it lies in).
@@ -734,9 +738,7 @@ Reconstruction reconstruct(const TriangleSurface& refined, const TriangleSurface
 int mend_degenerate_faces(Working& w, const Frame& frame, std::vector<int>& input_face, int& first) {
   const DegenerateFlips flips = genusmap::flip_degenerate_faces({w.V, to_input_units(w.V, frame)}, w.F, &input_face);
   if (flips.unresolved >= 0)
-    throw std::invalid_argument((input_face[flips.unresolved] >= 0
-                                     ? "input face " + std::to_string(input_face[flips.unresolved])
-                                     : std::string("a hole's cone")) +
+    throw std::invalid_argument(face_name(input_face, flips.unresolved) +
                                 " is degenerate (two of its corners coincide, or its corners are collinear and no "
                                 "edge flip mends it): the Booleans that make the surface again from its pieces need "
                                 "every face to span a triangle (dissolve or re-triangulate it)");
@@ -949,10 +951,8 @@ void store_pieces(const Mesh& mesh, const TriangleSurface& positive, std::vector
 void refuse_self_intersections(const TriangleSurface& surface, const std::vector<int>& input_face) {
   const std::array<int, 2> pair = intersecting_faces(surface.positions, surface.faces);
   if (pair[0] < 0) return;
-  const auto name = [&](int f) {
-    return input_face[f] >= 0 ? "input face " + std::to_string(input_face[f]) : std::string("a hole's cone");
-  };
-  throw std::invalid_argument("the surface intersects itself (" + name(pair[0]) + " and " + name(pair[1]) +
+  throw std::invalid_argument("the surface intersects itself (" + face_name(input_face, pair[0]) + " and " +
+                              face_name(input_face, pair[1]) +
                               " meet): it bounds no solid for the positive and negative meshes to make again (Booleans "
                               "need a surface free of self-intersections)");
 }

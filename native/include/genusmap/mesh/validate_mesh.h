@@ -5,6 +5,8 @@
 /// that are either repaired and reported or, in strict mode, refused.
 
 #include <Eigen/Core>
+#include <utility>
+#include <vector>
 
 #include "genusmap/common/findings.h"
 #include "genusmap/common/types.h"
@@ -40,6 +42,14 @@ VectorXi select_valid_faces(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen
 /// @param[in] V  #V by 3 finite positions; F  #F by 3 indices into V
 bool zero_area_surface(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                        double tolerance = 1e-14);
+
+/// The axis-aligned bounding box (lo, hi) of the vertices the faces F use (a vertex no face uses has no say: it may lie
+/// anywhere, or be non-finite); lo = +inf, hi = -inf when F has no faces.
+std::pair<Eigen::RowVector3d, Eigen::RowVector3d> face_vertex_bounds(const Eigen::Ref<const RowMatrixX3d>& V,
+                                                                     const Eigen::Ref<const RowMatrixX3i>& F);
+
+/// Per vertex (vertex_count of them): 1 if some face of F uses it.
+std::vector<char> used_vertices(Eigen::Index vertex_count, const Eigen::Ref<const RowMatrixX3i>& F);
 
 /// Length of the diagonal of the axis-aligned bounding box of the vertices the faces F use (0 for a single point).
 double bounding_box_diagonal(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F);
