@@ -355,11 +355,17 @@ def evaluate_frame(pieces, u, easing):
     return np.asarray(out["V"]).reshape(-1, 3), np.asarray(out["F"], dtype=np.int32).reshape(-1, 3)
 
 
+def face_diagonal(V, F):
+    """The bounding-box diagonal of the vertices the faces F use (a vertex no face uses, left out whatever its
+    coordinates, sets no scale)."""
+    used = V[np.unique(F)]
+    return float(np.linalg.norm(used.max(axis=0) - used.min(axis=0)))
+
+
 def relative_hausdorff(VA, FA, VB, FB, samples=200):
-    """Symmetric Hausdorff distance over the bounding-box diagonal of (VB, FB) (of the vertices its faces use),
-    sampled ``samples`` to a diagonal."""
-    used = VB[np.unique(FB)]
-    diag = float(np.linalg.norm(used.max(axis=0) - used.min(axis=0)))
+    """Symmetric Hausdorff distance over the bounding-box diagonal of (VB, FB) (face_diagonal), sampled ``samples`` to
+    a diagonal."""
+    diag = face_diagonal(VB, FB)
     return module().hausdorff_distance(np.ascontiguousarray(VA), FA, np.ascontiguousarray(VB), FB,
                                        diag / samples) / diag
 
@@ -491,8 +497,7 @@ def morph(source, target, frames=5, resolution=0.001, easing="linear", path="lin
     if paired:
         metrics["pairing"]["target_gap"] = gap
         metrics["pairing"]["rims_carried"] = sum(not why for why in corr["landmark_warp"]["rims_skipped"])
-    used = VT[np.unique(FT)]  # a vertex no face uses (left out, whatever its coordinates) sets no scale
-    diag = float(np.linalg.norm(used.max(axis=0) - used.min(axis=0)))
+    diag = face_diagonal(VT, FT)
     metrics["landmarks"] = landmark_check(landmarks, rows, corr, mesh, VT, diag)
     metrics["landmarks"].update({key: corr["landmark_warp"][key] for key in ("steps", "largest_move", "worst_inverse")})
     if evaluated:
