@@ -923,22 +923,26 @@ TEST(Unwrap, ConesAreAddedOnTopOfUserSeamsUnlessMaxConesIsZero) {
   EXPECT_EQ(test::find_kind(coned.findings.warnings, "above_target_energy"), nullptr);
 }
 
-// A 6 x 6 grid of squares with a 2 x 2 hole in the middle, closed by a cone as unwrap keeps it; vertex (x, y) is
-// 7 y + x. Faces before `real` are the grid's.
+// An n x n grid of squares without the cells `hole` names (a 2 x 2 hole in the middle of a 6 x 6 grid by default),
+// the hole closed by a cone as unwrap keeps it; vertex (x, y) is (n + 1) y + x. Faces before `real` are the grid's.
 struct KeptHoleGrid {
+  int n = 6;
   RowMatrixX3d V;
   RowMatrixX3i F;
   int real = 0;
   SurfaceGraph graph;
-  static int at(int x, int y) { return 7 * y + x; }
-  KeptHoleGrid() {
-    V.resize(49, 3);
-    for (int y = 0; y < 7; ++y)
-      for (int x = 0; x < 7; ++x) V.row(at(x, y)) << x, y, 0.0;
+  int at(int x, int y) const { return (n + 1) * y + x; }
+  explicit KeptHoleGrid(
+      int cells = 6,
+      std::function<bool(int, int)> hole = [](int x, int y) { return x >= 2 && x < 4 && y >= 2 && y < 4; })
+      : n(cells) {
+    V.resize((n + 1) * (n + 1), 3);
+    for (int y = 0; y <= n; ++y)
+      for (int x = 0; x <= n; ++x) V.row(at(x, y)) << x, y, 0.0;
     std::vector<std::array<int, 3>> faces;
-    for (int y = 0; y < 6; ++y)
-      for (int x = 0; x < 6; ++x) {
-        if (x >= 2 && x < 4 && y >= 2 && y < 4) continue;
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        if (hole(x, y)) continue;
         faces.push_back({at(x, y), at(x + 1, y), at(x + 1, y + 1)});
         faces.push_back({at(x, y), at(x + 1, y + 1), at(x, y + 1)});
       }
@@ -979,18 +983,17 @@ struct KeptHoleGrid {
 
 TEST(KeptHoleSeams, ASeamThatLeavesAHolesRimAndComesBackRunsAlongTheRimInstead) {
   const KeptHoleGrid g;
-  using K = KeptHoleGrid;
   // from the outer boundary to the rim at (2, 2), round the square below the hole, back to the rim at (3, 2)
-  std::vector<char> seam = g.seams({{K::at(0, 2), K::at(1, 2)},
-                                    {K::at(1, 2), K::at(2, 2)},
-                                    {K::at(2, 2), K::at(2, 1)},
-                                    {K::at(2, 1), K::at(3, 1)},
-                                    {K::at(3, 1), K::at(3, 2)}});
+  std::vector<char> seam = g.seams({{g.at(0, 2), g.at(1, 2)},
+                                    {g.at(1, 2), g.at(2, 2)},
+                                    {g.at(2, 2), g.at(2, 1)},
+                                    {g.at(2, 1), g.at(3, 1)},
+                                    {g.at(3, 1), g.at(3, 2)}});
   ASSERT_TRUE(g.one_disk(seam));
   ASSERT_EQ(g.islands(seam), 2);  // the square below the hole is held on by the cone only
   std::vector<char> added = seam;
   EXPECT_EQ(uv_internal::reroute_seams_along_kept_holes(g.F, g.graph, g.real, seam, added), 1);
-  EXPECT_EQ(seam, g.seams({{K::at(0, 2), K::at(1, 2)}, {K::at(1, 2), K::at(2, 2)}, {K::at(2, 2), K::at(3, 2)}}));
+  EXPECT_EQ(seam, g.seams({{g.at(0, 2), g.at(1, 2)}, {g.at(1, 2), g.at(2, 2)}, {g.at(2, 2), g.at(3, 2)}}));
   EXPECT_EQ(added, seam);
   EXPECT_TRUE(g.one_disk(seam));
   EXPECT_EQ(g.islands(seam), 1);
@@ -998,28 +1001,58 @@ TEST(KeptHoleSeams, ASeamThatLeavesAHolesRimAndComesBackRunsAlongTheRimInstead) 
 
 TEST(KeptHoleSeams, APieceThatOtherSeamsMeetMovesOnlyPastTheLastOfThem) {
   const KeptHoleGrid g;
-  using K = KeptHoleGrid;
   // the same path round the square below the hole, entered from below at (2, 1) and leaving the rim at (2, 2)
-  std::vector<char> seam = g.seams(
-      {{K::at(2, 0), K::at(2, 1)}, {K::at(2, 1), K::at(2, 2)}, {K::at(2, 1), K::at(3, 1)}, {K::at(3, 1), K::at(3, 2)}});
+  std::vector<char> seam =
+      g.seams({{g.at(2, 0), g.at(2, 1)}, {g.at(2, 1), g.at(2, 2)}, {g.at(2, 1), g.at(3, 1)}, {g.at(3, 1), g.at(3, 2)}});
   ASSERT_TRUE(g.one_disk(seam));
   ASSERT_EQ(g.islands(seam), 2);
   std::vector<char> added = seam;
   EXPECT_EQ(uv_internal::reroute_seams_along_kept_holes(g.F, g.graph, g.real, seam, added), 1);
   EXPECT_TRUE(g.one_disk(seam));
   EXPECT_EQ(g.islands(seam), 1);
-  EXPECT_EQ(seam, g.seams({{K::at(2, 0), K::at(2, 1)}, {K::at(2, 1), K::at(2, 2)}, {K::at(2, 2), K::at(3, 2)}}));
+  EXPECT_EQ(seam, g.seams({{g.at(2, 0), g.at(2, 1)}, {g.at(2, 1), g.at(2, 2)}, {g.at(2, 2), g.at(3, 2)}}));
 }
 
 TEST(KeptHoleSeams, AnIslandThatIsNotHeldByOneRimArcIsLeftAlone) {
   const KeptHoleGrid g;
-  using K = KeptHoleGrid;
   // a path between two points of the outer boundary cuts the corner square off: a chart of its own, not a piece
   // held on by a cone, so nothing moves
-  std::vector<char> seam = g.seams({{K::at(0, 5), K::at(1, 5)}, {K::at(1, 5), K::at(1, 6)}});
+  std::vector<char> seam = g.seams({{g.at(0, 5), g.at(1, 5)}, {g.at(1, 5), g.at(1, 6)}});
   std::vector<char> before = seam, added = seam;
   EXPECT_EQ(uv_internal::reroute_seams_along_kept_holes(g.F, g.graph, g.real, seam, added), 0);
   EXPECT_EQ(seam, before);
+}
+
+TEST(KeptHoleSeams, TwoChordsAcrossTheGapOfAHoleSwapForItsRimEdges) {
+  // a ring of hole cells round a 3 x 3 block, open at one cell on the right: the gap cell's left and right sides
+  // are chords between rim vertices, its top and bottom the rim
+  const KeptHoleGrid g(9, [](int x, int y) {
+    const bool ring = x >= 2 && x <= 6 && y >= 2 && y <= 6 && (x == 2 || x == 6 || y == 2 || y == 6);
+    return ring && !(x == 6 && y == 4);
+  });
+  const int apex = static_cast<int>(g.V.rows()) - 1;
+  // from the outer boundary to the gap's right chord and into the cone, then out of it through the left chord into
+  // the block: the gap cell is held on by the cone only
+  std::vector<char> seam = g.seams({{g.at(9, 5), g.at(8, 5)},
+                                    {g.at(8, 5), g.at(7, 5)},
+                                    {g.at(7, 5), g.at(7, 4)},
+                                    {g.at(7, 4), apex},
+                                    {apex, g.at(6, 5)},
+                                    {g.at(6, 5), g.at(6, 4)},
+                                    {g.at(6, 4), g.at(5, 4)}});
+  ASSERT_TRUE(g.one_disk(seam));
+  ASSERT_EQ(g.islands(seam), 3);  // the outside, the gap cell and the block
+  std::vector<char> added = seam;
+  EXPECT_EQ(uv_internal::reroute_seams_along_kept_holes(g.F, g.graph, g.real, seam, added), 1);
+  EXPECT_TRUE(g.one_disk(seam));
+  EXPECT_EQ(g.islands(seam), 1);
+  EXPECT_EQ(seam, g.seams({{g.at(9, 5), g.at(8, 5)},
+                           {g.at(8, 5), g.at(7, 5)},
+                           {g.at(7, 5), g.at(6, 5)},
+                           {g.at(7, 4), g.at(6, 4)},
+                           {g.at(7, 4), apex},
+                           {apex, g.at(6, 5)},
+                           {g.at(6, 4), g.at(5, 4)}}));
 }
 
 }  // namespace

@@ -65,12 +65,51 @@ std::vector<int> ordered(const SurfaceGraph& graph, const std::vector<int>& edge
   return out;
 }
 
-// The move for a region (its faces flagged in `in_region`): its boundary must be one seam path and one arc of one
-// kept hole's rim with the same ends, no seam inside it or meeting the arc between its ends, and the region a disk
-// (Euler characteristic 1). False otherwise.
+// Narrows a move whose seam path is one simple path and whose rim arc is one arc with the same ends, with no other
+// seam meeting the arc between its ends: where other seams meet the seam path, it keeps its part from one end to the
+// farthest of them (the cut stays connected through it) and only the rest moves onto the arc, from the end that
+// leaves the shorter part. False, with the move unchanged, if the region's boundary is not of that shape.
+bool narrow_to_one_path(const SurfaceGraph& graph, const std::vector<char>& seam, Move& move) {
+  std::map<int, int> seam_degree, rim_degree;
+  int seam_ends[2], rim_ends[2];
+  if (!path_ends(graph, move.seam_path, seam_degree, seam_ends) ||
+      !path_ends(graph, move.rim_arc, rim_degree, rim_ends))
+    return false;
+  if (std::minmax(seam_ends[0], seam_ends[1]) != std::minmax(rim_ends[0], rim_ends[1])) return false;
+  std::vector<char> own(seam.size(), 0);
+  for (int e : move.seam_path) own[e] = 1;
+  for (int e : move.rim_arc) own[e] = 1;
+  for (const auto& [v, d] : rim_degree)
+    if (d == 2 && other_seam_at(graph, v, seam, own)) return false;
+  const std::vector<int> path = ordered(graph, move.seam_path, seam_ends[0]);
+  if (path.size() != move.seam_path.size()) return false;
+  size_t first = path.size(), last = 0;  // the path's vertices met by other seams, as edges before them
+  int v = seam_ends[0];
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    v = graph.other_vertex(path[i], v);
+    if (!other_seam_at(graph, v, seam, own)) continue;
+    first = std::min(first, i + 1);
+    last = i + 1;
+  }
+  if (first == path.size())
+    move.seam_path = path;
+  else if (path.size() - last >= first)
+    move.seam_path.assign(path.begin() + static_cast<std::ptrdiff_t>(last), path.end());
+  else
+    move.seam_path.assign(path.begin(), path.begin() + static_cast<std::ptrdiff_t>(first));
+  return true;
+}
+
+// The move for a region (its faces flagged in `in_region`), a disk (Euler characteristic 1) with no seam inside it,
+// off the mesh's own open boundary, bounded by seams and arcs of kept holes' rims. Bounded by one seam path and one
+// arc of one rim, only that path moves (narrow_to_one_path). Otherwise its whole boundary swaps: every seam edge of
+// it leaves the cut and every rim edge of it changes sides, e.g. two chords that cross the gap of one hole with a rim
+// edge on each side. The cut then changes by the boundary of a disk only; the caller checks that the charts stay
+// disks. False if the region is not such a disk.
 bool plan_move(const RowMatrixX3i& F, const SurfaceGraph& graph, int real_faces, const std::vector<char>& seam,
                const std::vector<int>& faces, const std::vector<char>& in_region, Move& move) {
   int apex = -1;
+  bool one_hole = true;
   std::map<int, int> vertex_seen;
   int edges = 0;
   for (int f : faces) {
@@ -92,7 +131,7 @@ bool plan_move(const RowMatrixX3i& F, const SurfaceGraph& graph, int real_faces,
       int tip = -1;  // the cone face's vertex off the edge: its apex
       for (int c = 0; c < 3; ++c)
         if (F(o, c) != graph.edge_vertices[e][0] && F(o, c) != graph.edge_vertices[e][1]) tip = F(o, c);
-      if (apex >= 0 && tip != apex) return false;  // along two holes
+      one_hole = one_hole && (apex < 0 || tip == apex);
       apex = tip;
       move.rim_arc.push_back(e);
     }
@@ -101,42 +140,15 @@ bool plan_move(const RowMatrixX3i& F, const SurfaceGraph& graph, int real_faces,
   const std::int64_t chi =
       static_cast<std::int64_t>(vertex_seen.size()) - edges + static_cast<std::int64_t>(faces.size());
   if (chi != 1) return false;
-  std::map<int, int> seam_degree, rim_degree;
-  int seam_ends[2], rim_ends[2];
-  if (!path_ends(graph, move.seam_path, seam_degree, seam_ends) ||
-      !path_ends(graph, move.rim_arc, rim_degree, rim_ends))
-    return false;
-  if (std::minmax(seam_ends[0], seam_ends[1]) != std::minmax(rim_ends[0], rim_ends[1])) return false;
-  std::vector<char> own(seam.size(), 0);
-  for (int e : move.seam_path) own[e] = 1;
-  for (int e : move.rim_arc) own[e] = 1;
-  for (const auto& [v, d] : rim_degree)
-    if (d == 2 && other_seam_at(graph, v, seam, own)) return false;
-  // Where other seams meet the seam path, it keeps its part from one end to the farthest of them (the cut stays
-  // connected through it) and only the rest moves onto the arc: from the end that leaves the shorter part.
-  const std::vector<int> path = ordered(graph, move.seam_path, seam_ends[0]);
-  if (path.size() != move.seam_path.size()) return false;
-  size_t first = path.size(), last = 0;  // the path's vertices met by other seams, as edges before them
-  int v = seam_ends[0];
-  for (size_t i = 0; i + 1 < path.size(); ++i) {
-    v = graph.other_vertex(path[i], v);
-    if (!other_seam_at(graph, v, seam, own)) continue;
-    first = std::min(first, i + 1);
-    last = i + 1;
-  }
-  if (first == path.size())
-    move.seam_path = path;
-  else if (path.size() - last >= first)
-    move.seam_path.assign(path.begin() + static_cast<std::ptrdiff_t>(last), path.end());
-  else
-    move.seam_path.assign(path.begin(), path.begin() + static_cast<std::ptrdiff_t>(first));
+  if (one_hole) narrow_to_one_path(graph, seam, move);
   return true;
 }
 
-// The seam from the region's seam path onto its rim arc.
+// The seam from the region's seam path onto its rim arc: the seam path leaves the cut, the rim arc changes sides (a rim
+// edge the cut already ran along leaves it, as the sum of the cut and the region's boundary does).
 void apply(const Move& move, std::vector<char>& seam, std::vector<char>& added) {
   for (int e : move.seam_path) seam[e] = added[e] = 0;
-  for (int e : move.rim_arc) seam[e] = added[e] = 1;
+  for (int e : move.rim_arc) seam[e] = added[e] = !seam[e];
 }
 
 // The regions the seams cut off from the largest island of their surface component: real faces joined across edges

@@ -4,7 +4,9 @@
 // comes back to it cuts off the region between itself and the rim, which only the cone held to the rest of the
 // chart: once the cone is gone, that region is a UV island of its own. Where the region is a disk bounded by one seam
 // path and one arc of the rim, the seam runs along that arc instead: the same cut up to the disk between the two
-// paths, so every chart stays a disk, and the arc is the mesh's own boundary, so the seam costs nothing.
+// paths, so every chart stays a disk, and the arc is the mesh's own boundary, so the seam costs nothing. A disk
+// bounded by several seam pieces and rim arcs (two chords across one hole's corner) swaps its whole boundary the same
+// way, where the charts stay disks.
 
 #include <vector>
 
