@@ -186,14 +186,22 @@ def tube_with_handles(h=0.04):
     return mesh(f, (-1.95, -0.4, -0.35), (1.95, 0.4, 0.85), h)
 
 
-def genus3_part(h=0.2):
-    """A coarse CAD-like genus-3 part: a rounded block with three round through holes. About 1k triangles at the
-    default ``h``."""
+def holed_block(centres, half, h, radius=0.45):
+    """A rounded block of half-sizes ``half`` with a round through hole of ``radius`` along z at each x of
+    ``centres``: a CAD-like part of genus len(centres)."""
+    half = np.asarray(half, dtype=float)
+
     def f(p):
-        block = rounded_box(p, np.zeros(3), (2.2, 0.9, 0.4), 0.15)
-        holes = [np.hypot(p[:, 0] - x, p[:, 1]) - 0.45 for x in (-1.35, 0.0, 1.35)]
+        block = rounded_box(p, np.zeros(3), tuple(half), 0.15)
+        holes = [np.hypot(p[:, 0] - x, p[:, 1]) - radius for x in centres]
         return np.maximum(block, -np.min(np.stack(holes), 0))
-    return mesh(f, (-2.5, -1.2, -0.7), (2.5, 1.2, 0.7), h, steps=4)
+    return mesh(f, tuple(-half - 0.3), tuple(half + 0.3), h, steps=4)
+
+
+def genus3_part(h=0.2):
+    """A coarse CAD-like genus-3 part: a rounded block with three round through holes. About 5k triangles at the
+    default ``h``, 2.5k at 0.3."""
+    return holed_block((-1.35, 0.0, 1.35), (2.2, 0.9, 0.4), h)
 
 
 def punched(V, F, holes, rings=1, seed=0):

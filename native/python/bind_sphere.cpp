@@ -83,6 +83,7 @@ py::dict handle_dict(const RemovedHandle& h) {
   d["bulge"] = h.bulge;
   d["rim_dihedral"] = h.rim_dihedral;
   d["fan_rim_dihedral"] = h.fan_rim_dihedral;
+  d["fan_caps"] = h.fan_caps;
   return d;
 }
 

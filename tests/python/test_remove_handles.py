@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import genusmap
+import limb_shapes
 import shapes
 from genusmap.core.native import module
 from test_spherical_embedding import check_bijective
@@ -215,6 +216,21 @@ def test_without_poisson_the_caps_are_fans(meshes):
     check_removal(V, F, result, 1)
     (h,) = result["handles"]
     assert h["cap_vertices"] == 2 and h["rim_dihedral"] == pytest.approx(h["fan_rim_dihedral"])
+
+
+@pytest.mark.parametrize("centres, half, h, depth", [((-0.7, 0.7), (1.5, 0.9, 0.4), 0.45, 15.0),
+                                                     ((-1.35, 0.0, 1.35), (2.2, 0.9, 0.4), 0.2, 20.0)])
+def test_long_coarse_tunnels_lose_every_handle(centres, half, h, depth):
+    """A coarse holed block made ``depth`` times deeper: tunnels 20-35 times longer than wide, lined with sliver faces,
+    where the stitched caps bend into their strips or fill the room the next tunnel's caps need. Fans close such
+    handles, each reported and counted in one warning."""
+    V, F = limb_shapes.holed_block(centres, half, h)
+    V = V * np.array([1.0, 1.0, depth])
+    result = genusmap.remove_handles(V, F)
+    check_removal(V, F, result, len(centres))
+    fans = [h for h in result["handles"] if h["fan_caps"]]
+    assert fans and all(h["cap_vertices"] == 2 for h in fans)
+    assert [w["count"] for w in result["warnings"] if w["kind"] == "fan_caps"] == [len(fans)]
 
 
 def test_holes_and_non_orientable_surfaces_are_refused(meshes):

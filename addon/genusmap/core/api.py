@@ -381,17 +381,19 @@ def remove_handles(V, F, prefer_tunnels=True, poisson=True, reconstruction=True,
     tube), told by its signed volume. O and every part are checked: closed, manifold, genus 0, outward oriented, free
     of self-intersections (CGAL); caps that fail are lowered, and a handle whose caps still fail waits for the next
     round's loops (rounds cycle through tunnel or handle loops first, min-cut smoothed or not; after a cycle without
-    progress loops may cross earlier caps, after another a coarse component is midpoint-subdivided, reported as a
-    repair; a component left with handles is done again, up to twice, with its vertices numbered otherwise, which
-    gives its loops and strips other tie-breaks). With ``reconstruction`` the Booleans (CGAL corefinement, exact
-    constructions) are run and the result's genus and its sampled symmetric Hausdorff distance to S checked (at most
-    0.5% of the diagonal).
+    progress loops may cross earlier caps, then caps follow the hole's outline or, last, are flat fans; after another
+    a coarse component is midpoint-subdivided, reported as a repair; a component left with handles is done again, up
+    to twice, with its vertices numbered otherwise, which gives its loops and strips other tie-breaks, and then once
+    with fans for every cap). With ``reconstruction`` the Booleans (CGAL corefinement, exact constructions) are run
+    and the result's genus and its sampled symmetric Hausdorff distance to S checked (at most 0.5% of the diagonal).
 
     Returns a dict: ``positive`` (V (n,3) float64, F (m,3) int32) in input units; ``negatives`` [(V, F), ...];
     ``kinds`` per negative (``"difference"`` or ``"union"``); ``handles`` per negative (``component, round, loop``
     (input vertices), ``loop_kind, kind, strip_faces, growth_distance, smoothed_faces, rim_vertices, cap_vertices,
     bulge, rim_dihedral, fan_rim_dihedral``: the mean angle in radians between surface and cap normals across the
-    caps' rims, for these caps and for flat fans on the same rims); ``positive_origin`` (n,) and ``negative_origin``
+    caps' rims, for these caps and for flat fans on the same rims; ``fan_caps``: the caps are flat centroid fans,
+    which close a handle where no stitched cap keeps the pieces free of self-intersections (long coarse tunnels),
+    named in a ``fan_caps`` warning); ``positive_origin`` (n,) and ``negative_origin``
     [(k,), ...]: the input vertex each piece vertex is (-1: a cap vertex); ``genus``; ``overlapping``: some part
     runs over the caps of an earlier round (where no loop off them was left), so S is O with the parts undone in
     reverse order rather than (O ∪ unions) − differences; ``boolean_order``: the negatives (indices) in the order

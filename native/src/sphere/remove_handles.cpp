@@ -51,6 +51,7 @@ struct Accepted {
   HandleLoop loop;
   HandleStrip strip;
   std::array<Cap, 2> caps;
+  bool fans = false;  // the caps are flat centroid fans, not Poisson caps
 };
 
 double signed_volume(const RowMatrixX3d& V, const RowMatrixX3i& F) {
@@ -149,6 +150,7 @@ PartKind part_kind(const Working& w, Accepted& a) {
 void make_caps(const Working& w, const SurfaceGraph& graph, Accepted& a, bool poisson, double dome, double smooth,
                CapTemplate shape) {
   for (int s = 0; s < 2; ++s) a.caps[s].rim.assign(a.strip.boundaries[s].rbegin(), a.strip.boundaries[s].rend());
+  a.fans = !poisson;
   const PartKind kind = part_kind(w, a);
   std::vector<char> strip_vertex(static_cast<size_t>(graph.vertex_count), 0);
   for (int f : a.strip.faces)
@@ -502,7 +504,9 @@ std::vector<Accepted> grow_round_strips(const Working& w, const SurfaceGraph& gr
 // Cap attempts, in order: (turn towards the surface's continuation, dome scale): smooth caps first, then ones that
 // clear the strip better; all of them on the round template (its rings follow a round hole smoothly), then, once
 // rounds of every loop variant have found no caps that way, also through earlier caps, on the hole's outline (which
-// cannot fold however long or bent the hole: a fine mesh's narrow strips).
+// cannot fold however long or bent the hole: a fine mesh's narrow strips), and last flat centroid fans (the caps of
+// `poisson = false`): a rim that zigzags along a long, coarse tunnel (sliver faces many times longer than the tunnel
+// is wide) can bend every stitched membrane into the strip, where the fan's straight spokes still clear it.
 constexpr std::array<std::array<double, 2>, 6> kCapAttempts{
     {{0.8, 1.0}, {0.5, 1.0}, {0.0, 1.0}, {0.0, 0.5}, {0.0, 0.25}, {0.0, 0.0}}};
 constexpr std::array<CapTemplate, 2> kCapTemplates{CapTemplate::round, CapTemplate::outline};
@@ -512,12 +516,19 @@ struct CapPlacer {
   const SurfaceGraph& graph;
   const HandleRemovalOptions& options;
   bool outline = false;  // the outline template's attempts too
-  int levels() const {
-    return options.poisson ? static_cast<int>((outline ? kCapTemplates.size() : 1) * kCapAttempts.size()) : 1;
+  bool fans = false;     // then flat fans (the only caps without options.poisson)
+  int poisson_levels() const {
+    return options.poisson ? static_cast<int>((outline ? kCapTemplates.size() : 1) * kCapAttempts.size()) : 0;
   }
+  int levels() const { return poisson_levels() + (fans || !options.poisson ? 1 : 0); }
+  bool fans_at(int level) const { return level >= poisson_levels(); }
   void caps_at(Accepted& a, int level) const {
+    if (fans_at(level)) {
+      make_caps(w, graph, a, false, 0.0, 0.0, CapTemplate::round);
+      return;
+    }
     const size_t attempt = static_cast<size_t>(level) % kCapAttempts.size();
-    make_caps(w, graph, a, options.poisson, kCapAttempts[attempt][1], kCapAttempts[attempt][0],
+    make_caps(w, graph, a, true, kCapAttempts[attempt][1], kCapAttempts[attempt][0],
               kCapTemplates[static_cast<size_t>(level) / kCapAttempts.size()]);
   }
   // the part is a closed sphere free of self-intersections
@@ -603,6 +614,7 @@ RemovedHandle describe(const Working& w, const SurfaceGraph& graph, const std::v
   info.strip_faces = static_cast<int>(a.strip.faces.size());
   info.growth_distance = a.strip.growth_distance;
   info.smoothed_faces = a.strip.smoothed_faces;
+  info.fan_caps = a.fans;
   for (int s = 0; s < 2; ++s) {
     info.rim_vertices[s] = a.caps[s].shape.boundary;
     info.cap_vertices += static_cast<int>(a.caps[s].shape.positions.rows()) - a.caps[s].shape.boundary;
@@ -616,8 +628,9 @@ RemovedHandle describe(const Working& w, const SurfaceGraph& graph, const std::v
 }
 
 // What a component's rounds may do once rounds of every loop variant have removed nothing, in order: loops over
-// earlier caps, then the outline template's caps too (then subdivision, counted apart).
-enum class Escalation { none, through_caps, outline_caps };
+// earlier caps, then the outline template's caps too, then flat fans where no stitched cap passes (then subdivision,
+// counted apart, for strips that cannot be grown).
+enum class Escalation { none, through_caps, outline_caps, fan_caps };
 
 // One round on the working surface: loops, strips clear of each other, caps; the surface with them removed. Loops
 // keep off caps and their rims (a loop through a rim would grow its strip into the cap's faces), unless
@@ -647,7 +660,7 @@ int remove_round(Working& w, const TriangleSurface& others, int component, int r
   Stopwatch clock(findings.timings);
   std::vector<Accepted> accepted =
       grow_round_strips(w, graph, loops.loops, capped, near_cap, options.strip, failures, record);
-  const CapPlacer placer{w, graph, options, escalation >= Escalation::outline_caps};
+  const CapPlacer placer{w, graph, options, escalation >= Escalation::outline_caps, escalation >= Escalation::fan_caps};
   std::vector<int> level;
   std::vector<Accepted> candidates = place_caps(placer, accepted, capped, level, failures, record);
   accepted = choose_compatible(placer, candidates, level, others, failures);
@@ -812,8 +825,9 @@ std::vector<Working> closed_components(const Mesh& mesh, bool fill_holes, std::v
   return surfaces;
 }
 
-// Rounds on one component until its handles are gone: they go on while they remove handles; an idle spell (every
-// loop variant without progress) lets loops cross earlier caps from then on, another subdivides a coarse mesh.
+// Rounds on one component until its handles are gone: they go on while they remove handles; each idle spell (every
+// loop variant without progress) escalates (see Escalation): loops cross earlier caps from then on, caps follow the
+// hole's outline, fans close what no stitched cap can, and last a coarse mesh is subdivided.
 // Throws naming the component if handles are left.
 void remove_component_handles(Working& w, const TriangleSurface& others, int component, int genus,
                               const HandleRemovalOptions& options, std::vector<Part>& parts,
@@ -823,15 +837,17 @@ void remove_component_handles(Working& w, const TriangleSurface& others, int com
   int left = genus, idle = 0, subdivisions = 0;
   Escalation escalation = Escalation::none;
   const size_t first_part = parts.size();
-  const int max_rounds = genus + kVariants * (options.max_subdivisions + 3);
+  const int max_rounds = genus + kVariants * (options.max_subdivisions + 4);
   for (int round = 0; round < max_rounds && left > 0 && idle < kVariants; ++round) {
     report_progress(options.progress, progress_from + progress_share * (genus - left) / genus, "removing handles");
     const int removed = remove_round(w, others, component, round, escalation, options, parts, failures, failed,
                                      result.findings, result.overlapping);
     left -= removed;
     idle = removed > 0 ? 0 : idle + 1;
-    if (idle == kVariants && escalation < Escalation::outline_caps) {
+    const Escalation last = options.poisson ? Escalation::fan_caps : Escalation::outline_caps;
+    if (idle == kVariants && escalation < last) {
       escalation = static_cast<Escalation>(static_cast<int>(escalation) + 1);
+      if (escalation == Escalation::fan_caps) failed = FailedLoops();  // loops no stitched cap closed may take fans
       idle = 0;
     } else if (idle == kVariants && subdivisions < options.max_subdivisions && w.F.rows() < options.subdivide_below) {
       w = subdivide(w);
@@ -902,13 +918,18 @@ void remove_handles_of(Working& w, const TriangleSurface& others, int component,
       return options.progress(reached, stage);
     };
   std::string first_failure;
-  for (int pass = 0; pass < kNumberings; ++pass) {
+  // After the numberings, where Poisson caps were asked for, one pass with flat fans for every cap: an earlier
+  // handle's stitched caps can fill the room a later handle's caps need (long coarse tunnels side by side), where
+  // fans, which keep to the plane of their rims, leave it.
+  const int passes = kNumberings + (options.poisson ? 1 : 0);
+  for (int pass = 0; pass < passes; ++pass) {
     if (pass > 0) {
-      w = renumbered(input, pass);
+      w = pass < kNumberings ? renumbered(input, pass) : input;
       parts.resize(first_part);
       result.findings.repairs.resize(repairs);
       result.overlapping = overlapping;
     }
+    if (pass == kNumberings) watched.poisson = false;
     try {
       remove_component_handles(w, others, component, genus, watched, parts, result, progress_from, progress_share);
       return;
@@ -957,6 +978,22 @@ void refuse_self_intersections(const TriangleSurface& surface, const std::vector
                               "need a surface free of self-intersections)");
 }
 
+// A warning naming the handles whose caps are flat fans although Poisson caps were asked for (the first by index).
+void warn_about_fans(HandleRemovalResult& result) {
+  int fans = 0, first = -1;
+  for (size_t i = 0; i < result.handles.size(); ++i)
+    if (result.handles[i].fan_caps) {
+      if (first < 0) first = static_cast<int>(i);
+      ++fans;
+    }
+  if (fans == 0) return;
+  result.findings.warnings.push_back(
+      {"fan_caps", fans, first,
+       std::to_string(fans) + " handle(s) closed by flat centroid fans instead of Poisson caps: no stitched cap on " +
+           "their rims kept the pieces free of self-intersections (first: negative " + std::to_string(first) +
+           "); the pieces are valid, with a crease along those rims"});
+}
+
 }  // namespace
 
 HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions& options) {
@@ -988,6 +1025,7 @@ HandleRemovalResult remove_handles(const Mesh& mesh, const HandleRemovalOptions&
     clock.lap("reconstruction");
   }
   store_pieces(mesh, positive, parts, result);
+  if (options.poisson) warn_about_fans(result);
   report_progress(options.progress, 1.0, "removing handles");
   return result;
 }

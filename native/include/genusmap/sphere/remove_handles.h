@@ -71,6 +71,7 @@ struct RemovedHandle {
   double bulge = 0.0;                 ///< the caps' dome height over their radius (the larger of the two)
   double rim_dihedral = 0.0;          ///< mean angle (radians) between surface and cap normals across the rims
   double fan_rim_dihedral = 0.0;      ///< the same for flat cone caps on the same rims
+  bool fan_caps = false;  ///< the caps are flat centroid fans: with options.poisson, no Poisson cap passed the checks
 };
 
 struct Reconstruction {
