@@ -209,6 +209,21 @@ def capsule(length=20.0, radius=1.0, around=16, along=80):
     return np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int32)
 
 
+def cad_cylinder(around=32, radius=1.0, height=10.0):
+    """A cylinder as CAD exports write it: one ring of long side triangles (each ``height`` long and about a
+    ``around``-th of the circumference wide) and a flat fan on each end, so every bit of its curvature sits at the
+    rims of its end caps."""
+    a = 2.0 * math.pi * np.arange(around) / around
+    ring = np.c_[radius * np.cos(a), radius * np.sin(a)]
+    V = np.vstack([np.c_[ring, np.zeros(around)], np.c_[ring, np.full(around, height)], [[0, 0, 0], [0, 0, height]]])
+    F = []
+    for i in range(around):
+        j = (i + 1) % around
+        F += [(i, j, around + j), (i, around + j, around + i)]  # the side
+        F += [(j, i, 2 * around), (around + i, around + j, 2 * around + 1)]  # the ends
+    return V.astype(np.float64), np.asarray(F, dtype=np.int32)
+
+
 def graded_sphere(level=3, area_ratio=1e4):
     """An icosphere with its vertices moved along the sphere by a Mobius transformation, so its triangles (all
     well shaped) shrink towards the south pole: the largest is about ``area_ratio`` times the smallest."""

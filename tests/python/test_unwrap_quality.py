@@ -118,6 +118,20 @@ def test_shared_meshes_reach_the_target(meshes, name):
     check_quality(V, F, result, user_seams=cut["seams"])
 
 
+@pytest.mark.parametrize("around, height", [(32, 10.0), (32, 60.0), (8, 10.0)])
+def test_a_cad_cylinder_reaches_the_target(around, height):
+    """Closed by a short slit, a CAD cylinder's one chart is predicted to stretch little and maps far above the
+    target; the chart takes cones again under a stricter limit until it reaches it."""
+    V, F = shapes.cad_cylinder(around, 1.0, height)
+    result = genusmap.unwrap(V, F)
+    check_quality(V, F, result)
+    assert not above_target(result)
+    assert sum(c["cones"] for c in result["charts"]) >= 1 and len(result["cone_seams"]) >= 1
+    # without cones the same chart stays far above the target, and says so
+    plain = genusmap.unwrap(V, F, max_cones=0)
+    assert plain["metrics"]["symmetric_dirichlet"] > 1.8 * SD_LIMIT and above_target(plain)
+
+
 PUNCHED = {  # name: (shape, holes, rings, unwrap options)
     "animal, 40 holes": ("animal", 40, 1, {}),
     "animal, 40 holes linked by seams": ("animal", 40, 1, dict(fill_holes=False)),

@@ -207,8 +207,11 @@ def unwrap(V, F, seams=None, method="auto", tri_polygon=None, boundary="circle",
         (``cone_seams``), until no part is predicted beyond it (at most ``max_cones`` per chart); a cone set is kept
         only if the cut chart's conformal map is bijective, else the next candidate is tried. Cones are added on top
         of given ``seams`` too (e.g. those of ``cut_handles``); ``max_cones=0`` keeps the charts exactly as the
-        seams (and any handle cuts) make them. A chart that stays above ``target_energy`` is named in a
-        ``above_target_energy`` warning with the value it reached. The
+        seams (and any handle cuts) make them. A chart the refinement leaves above ``target_energy`` takes cones
+        again under stricter limits (the square root of ``max_scale``, then of that, down to 1.03), each kept if it
+        maps lower and bijectively, until one reaches the target (a closed shape cut open by a short slit, such as a
+        CAD cylinder, is predicted to stretch little and does not). A chart that still stays above
+        ``target_energy`` is named in a ``above_target_energy`` warning with the value it reached. The
         start is boundary first flattening whose boundary scale is chosen by ``balance_steps`` conjugate-gradient
         steps to even out the area scale (0: the boundary lengths kept), or a map onto a circle when that is lower
         in energy or BFF folds. The refinement stops once a chart's energy is at most ``target_energy`` (4 is an

@@ -439,6 +439,13 @@ CutSurface cut_into_disks(const Mesh& mesh, const WorkingSurface& w, const Unwra
 }
 
 // The charts with what the stages learn about each.
+// A chart as the seams made it, before cones were cut into it, with its graph and boundary loops.
+struct PlainChart {
+  Chart chart;
+  SurfaceGraph graph;
+  std::vector<std::vector<int>> loops;
+};
+
 struct ChartSet {
   std::vector<Chart> charts;
   std::vector<int> face_chart;                       // per working face: its chart
@@ -447,6 +454,8 @@ struct ChartSet {
   std::vector<char> known;                           // per chart: graph and loops are built
   std::vector<int> cones;                            // per chart: cones placed in it
   std::vector<ConformalStart> start;                 // per chart: the conformal map its cones were checked with
+  std::vector<std::vector<int>> cone_edges;          // per chart: the working edges of its cone seams
+  std::vector<PlainChart> plain;                     // per chart cut for cones: the chart before (else empty)
   std::vector<int> work_rank;  // per working vertex: an elimination step for the charts' systems (empty: none)
   int count() const { return static_cast<int>(charts.size()); }
   // Builds chart i's graph and loops, once.
@@ -469,6 +478,8 @@ ChartSet chart_set(CutSurface cut) {
   cs.known.assign(count, 0);
   cs.cones.assign(count, 0);
   cs.start.resize(count);
+  cs.cone_edges.resize(count);
+  cs.plain.resize(count);
   cs.work_rank = std::move(cut.vertex_rank);
   if (count == 1 && cs.charts[0].F == cut.mesh.faces) {
     cs.graph[0] = std::move(cut.graph);
@@ -496,10 +507,24 @@ std::vector<char> blocked_edges(const WorkingSurface& w, const Chart& c, const S
   return blocked;
 }
 
-// Chart i becomes its cut along its cone seams (the same faces, in order; a seam vertex has two copies), with the
-// conformal map the cones were checked with.
+// Chart i as the seams made it: its plain form once cones were cut into it, else itself (graph and loops known).
+const Chart& plain_chart(ChartSet& cs, int i, const SurfaceGraph*& graph, const std::vector<std::vector<int>>*& loops) {
+  if (cs.plain[i].chart.F.rows() > 0) {
+    graph = &cs.plain[i].graph;
+    loops = &cs.plain[i].loops;
+    return cs.plain[i].chart;
+  }
+  cs.know(i);
+  graph = &cs.graph[i];
+  loops = &cs.loops[i];
+  return cs.charts[i];
+}
+
+// Chart i becomes its plain form cut along the cone seams (the same faces, in order; a seam vertex has two copies),
+// with the conformal map the cones were checked with; the plain form is kept for a later try with other cones.
 void replace_by_cut(ChartSet& cs, int i, ConedChart&& coned) {
-  const Chart& c = cs.charts[i];
+  if (cs.plain[i].chart.F.rows() == 0) cs.plain[i] = {std::move(cs.charts[i]), std::move(cs.graph[i]), cs.loops[i]};
+  const Chart& c = cs.plain[i].chart;
   Chart opened;
   opened.V = std::move(coned.cut.positions);
   opened.F = std::move(coned.cut.faces);
@@ -510,7 +535,49 @@ void replace_by_cut(ChartSet& cs, int i, ConedChart&& coned) {
   cs.charts[i] = std::move(opened);
   cs.graph[i] = std::move(coned.graph);
   cs.loops[i] = std::move(coned.loops);
+  cs.known[i] = 1;
   cs.start[i] = {std::move(coned.start_uv), std::move(coned.start_name), coned.unverified};
+}
+
+// Cones for disk chart i as the seams made it (cone_chart on its plain form) within `cones`' limits; an empty
+// result for a chart that takes none (not a disk, or no surface).
+ConedChart chart_cones(const WorkingSurface& w, const UnwrapOptions& options, const ConeOptions& cones, ChartSet& cs,
+                       int i, Stopwatch& clock) {
+  const SurfaceGraph* g = nullptr;
+  const std::vector<std::vector<int>>* loops = nullptr;
+  const Chart& c = plain_chart(cs, i, g, loops);
+  if (euler_characteristic(*g) != 1 || loops->size() != 1 || zero_area_surface(c.V, c.F)) return {};
+  const std::vector<char> blocked = blocked_edges(w, c, *g);
+  clock.lap("cones: setup");
+  UnwrapOptions limited = options;
+  limited.cones = cones;
+  return uv_internal::cone_chart(c, *g, (*loops)[0], blocked, limited, part_rank(cs.work_rank, c.work_vertex), clock);
+}
+
+// Chart i takes `coned`'s cones: their seams replace its earlier cone seams among the working surface's seams.
+void install_cones(const WorkingSurface& w, ChartSet& cs, int i, SeamFlags& flags, ConedChart&& coned) {
+  for (int we : cs.cone_edges[i]) flags.seam[we] = flags.cone[we] = 0;
+  cs.cone_edges[i].clear();
+  const SurfaceGraph* g = nullptr;
+  const std::vector<std::vector<int>>* loops = nullptr;
+  const Chart& c = plain_chart(cs, i, g, loops);
+  for (const auto& [a, b] : coned.seams) {
+    const int we = find_edge(w.graph(), c.work_vertex[a], c.work_vertex[b]);
+    if (we < 0 || flags.seam[we]) throw std::logic_error("a cone seam is not a new edge of the mesh");
+    flags.seam[we] = 1;
+    flags.cone[we] = 1;
+    cs.cone_edges[i].push_back(we);
+  }
+  cs.cones[i] = static_cast<int>(coned.cones.size());
+  if (!coned.seams.empty()) {
+    replace_by_cut(cs, i, std::move(coned));
+  } else if (cs.plain[i].chart.F.rows() > 0) {  // no cone now: the chart as the seams made it
+    cs.charts[i] = std::move(cs.plain[i].chart);
+    cs.graph[i] = std::move(cs.plain[i].graph);
+    cs.loops[i] = std::move(cs.plain[i].loops);
+    cs.plain[i] = {};
+    cs.start[i] = {};
+  }
 }
 
 // 2b. Automatic seams: cones where a conformal map would stretch a disk chart most, cut to its boundary (see
@@ -525,22 +592,8 @@ void add_cones(const WorkingSurface& w, const UnwrapOptions& options, ChartSet& 
     constexpr Eigen::Index kReported = 1000;  // charts this large take long enough to report (and to cancel in)
     if (c.F.rows() >= kReported) report_progress(options.progress, 0.03 + 0.02 * faces_done / w.face_count(), "cones");
     faces_done += static_cast<double>(c.F.rows());
-    cs.know(i);
-    const SurfaceGraph& g = cs.graph[i];
-    const std::vector<std::vector<int>>& loops = cs.loops[i];
-    if (euler_characteristic(g) != 1 || loops.size() != 1 || zero_area_surface(c.V, c.F)) continue;
-    const std::vector<char> blocked = blocked_edges(w, c, g);
-    clock.lap("cones: setup");
-    ConedChart coned =
-        uv_internal::cone_chart(c, g, loops[0], blocked, options, part_rank(cs.work_rank, c.work_vertex), clock);
-    for (const auto& [a, b] : coned.seams) {
-      const int we = find_edge(w.graph(), c.work_vertex[a], c.work_vertex[b]);
-      if (we < 0 || flags.seam[we]) throw std::logic_error("a cone seam is not a new edge of the mesh");
-      flags.seam[we] = 1;
-      flags.cone[we] = 1;
-    }
-    cs.cones[i] = static_cast<int>(coned.cones.size());
-    if (!coned.seams.empty()) replace_by_cut(cs, i, std::move(coned));
+    ConedChart coned = chart_cones(w, options, options.cones, cs, i, clock);
+    install_cones(w, cs, i, flags, std::move(coned));
   }
   clock.lap("cones: setup");
 }
@@ -693,16 +746,78 @@ void warn_above_target(const UnwrapOptions& options, const std::vector<int>& fir
   result.findings.warnings.push_back({"above_target_energy", count, first_face[worst], message});
 }
 
-// 3. Maps every chart, measures it and reports it in result.charts.
-MappedCharts map_charts(const Mesh& mesh, const WorkingSurface& w, ChartSet& cs, const UnwrapOptions& options,
-                        UnwrapResult& result) {
-  const ManifoldSurface& s = mesh.surface;
+// 3b. A chart the automatic method leaves above the target energy takes cones again with a stricter stretch limit
+//     (the square root of the last, down to kStrictestScale), each try mapped and measured, and kept if its energy
+//     is lower and its map bijective, until one reaches the target. The cone prediction measures the stretch of a
+//     map whose boundary is fixed in length, which the free-boundary map that follows undercuts on most charts but
+//     not on all: a closed chart cut open by a short slit (a CAD cylinder, its curvature all at its caps' rims) is
+//     predicted within the limit and maps far above the target.
+constexpr double kStrictestScale = 1.03;
+
+// Chart i's slot of the chart set, to put back after a try that is not kept.
+struct ChartSlot {
+  Chart chart;
+  SurfaceGraph graph;
+  std::vector<std::vector<int>> loops;
+  ConformalStart start;
+  int cones = 0;
+  std::vector<int> cone_edges;
+};
+
+void recone_above_target(const WorkingSurface& w, ChartSet& cs, int i, const UnwrapOptions& options, SeamFlags& flags,
+                         const VectorXi& real, int first_face, double done, RowMatrixX2d& uv, ChartReport& report,
+                         std::vector<StageTime>& timings, Findings& findings) {
+  if (options.method != UnwrapMethod::automatic || !(options.target_energy > 0.0) || options.cones.max_cones == 0)
+    return;
+  ConeOptions cones = options.cones;
+  Stopwatch clock(timings);
+  while (report.metrics.symmetric_dirichlet > options.target_energy) {
+    cones.max_scale = std::sqrt(cones.max_scale);
+    if (cones.max_scale < kStrictestScale) break;
+    ConedChart coned = chart_cones(w, options, cones, cs, i, clock);
+    if (static_cast<int>(coned.cones.size()) <= report.cones) continue;  // no cone more at this limit
+    ChartSlot kept{cs.charts[i], cs.graph[i], cs.loops[i], cs.start[i], cs.cones[i], cs.cone_edges[i]};
+    install_cones(w, cs, i, flags, std::move(coned));
+    ChartReport trial;
+    trial.index = report.index;
+    trial.faces = report.faces;
+    trial.disk = report.disk;
+    trial.cones = cs.cones[i];
+    Findings trial_findings;
+    std::vector<StageTime> trial_timings;
+    // progress stays where the chart's first map ended
+    RowMatrixX2d trial_uv = map_or_fall_back(cs.charts[i], cs.graph[i], cs.loops[i][0], options, cs.start[i], done,
+                                             done, i, first_face, trial, trial_timings, trial_findings);
+    if (trial_uv.rows() > 0)
+      measure_chart(cs.charts[i], cs.loops[i][0], real, i, first_face, trial_uv, trial, trial_findings);
+    clock.lap("cones: retry");
+    const bool better = trial_uv.rows() > 0 && trial.metrics.flipped == 0 && trial.metrics.overlaps == 0 &&
+                        trial.metrics.symmetric_dirichlet < report.metrics.symmetric_dirichlet;
+    if (better) {
+      uv = std::move(trial_uv);
+      report = std::move(trial);
+      add_timings(timings, trial_timings);
+      for (Finding& f : trial_findings.warnings) findings.warnings.push_back(std::move(f));
+      continue;
+    }
+    for (int we : cs.cone_edges[i]) flags.seam[we] = flags.cone[we] = 0;
+    for (int we : kept.cone_edges) flags.seam[we] = flags.cone[we] = 1;
+    cs.charts[i] = std::move(kept.chart);
+    cs.graph[i] = std::move(kept.graph);
+    cs.loops[i] = std::move(kept.loops);
+    cs.start[i] = std::move(kept.start);
+    cs.cones[i] = kept.cones;
+    if (kept.cone_edges.empty()) cs.plain[i] = {};  // the chart kept is the plain one
+    cs.cone_edges[i] = std::move(kept.cone_edges);
+  }
+}
+
+// 3. Maps every chart (3b where it stays above the target), then lays the charts side by side.
+MappedCharts map_charts(const WorkingSurface& w, ChartSet& cs, const UnwrapOptions& options, SeamFlags& flags,
+                        const ManifoldSurface& s, UnwrapResult& result) {
   const int chart_count = cs.count();
+  std::vector<RowMatrixX2d> chart_uv(static_cast<size_t>(chart_count));
   MappedCharts out;
-  out.first_vertex.assign(static_cast<size_t>(chart_count) + 1, 0);
-  for (int i = 0; i < chart_count; ++i)
-    out.first_vertex[i + 1] = out.first_vertex[i] + static_cast<int>(cs.charts[i].V.rows());
-  out.uv = RowMatrixX2d::Zero(out.first_vertex[chart_count], 2);
   out.mapped.assign(static_cast<size_t>(chart_count), 0);
   result.charts.resize(static_cast<size_t>(chart_count));
   const int mw = w.face_count();
@@ -727,11 +842,18 @@ MappedCharts map_charts(const Mesh& mesh, const WorkingSurface& w, ChartSet& cs,
     RowMatrixX2d uv = map_or_fall_back(c, cs.graph[i], loop, options, cs.start[i], from, to, i, first_face[i], report,
                                        refine_timings, result.findings);
     if (uv.rows() == 0) continue;
-    add_timings(result.findings.timings, refine_timings);
     measure_chart(c, loop, real, i, first_face[i], uv, report, result.findings);
-    out.uv.middleRows(out.first_vertex[i], c.V.rows()) = uv;
+    recone_above_target(w, cs, i, options, flags, real, first_face[i], to, uv, report, refine_timings, result.findings);
+    add_timings(result.findings.timings, refine_timings);
+    chart_uv[i] = std::move(uv);
     out.mapped[i] = 1;
   }
+  out.first_vertex.assign(static_cast<size_t>(chart_count) + 1, 0);
+  for (int i = 0; i < chart_count; ++i)
+    out.first_vertex[i + 1] = out.first_vertex[i] + static_cast<int>(cs.charts[i].V.rows());
+  out.uv = RowMatrixX2d::Zero(out.first_vertex[chart_count], 2);
+  for (int i = 0; i < chart_count; ++i)
+    if (out.mapped[i]) out.uv.middleRows(out.first_vertex[i], cs.charts[i].V.rows()) = chart_uv[i];
   warn_above_target(options, first_face, result);
   return out;
 }
@@ -912,7 +1034,7 @@ UnwrapResult unwrap(const Mesh& mesh, const Eigen::Ref<const RowMatrixX3i>& inpu
   if (free_boundary && options.cones.max_cones > 0) add_cones(w, options, cs, flags, clock);
 
   // 3. Map every chart.
-  MappedCharts mapped = map_charts(mesh, w, cs, options, result);
+  MappedCharts mapped = map_charts(w, cs, options, flags, mesh.surface, result);
   clock.lap("map");
 
   // 4. Pack, then measure everything together.
