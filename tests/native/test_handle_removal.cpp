@@ -148,6 +148,28 @@ TEST(HandleRemoval, APlateWithAHoleAndBobComeApartAndBackTogether) {
   }
 }
 
+// Rounds that take nothing off draw loops on the same surface again, and reuse its shortest-cycle candidates: the
+// pieces are those of the rounds that draw them anew each time. couplingdown's later rounds take the shortest-cycle
+// route on the same surface four times.
+TEST(HandleRemoval, ReusedShortCyclesGiveThePiecesOfCyclesDrawnAnew) {
+  const Mesh mesh = analyse_file("couplingdown.off").mesh;
+  HandleRemovalOptions reused, anew;
+  reused.reconstruction = anew.reconstruction = false;
+  anew.reuse_short_cycles = false;
+  const HandleRemovalResult a = remove_handles(mesh, reused), b = remove_handles(mesh, anew);
+  auto same = [](const TriangleSurface& x, const TriangleSurface& y) {
+    return x.positions.rows() == y.positions.rows() && x.faces.rows() == y.faces.rows() && x.positions == y.positions &&
+           x.faces == y.faces;
+  };
+  ASSERT_EQ(a.negatives.size(), 9u);
+  ASSERT_EQ(b.negatives.size(), a.negatives.size());
+  EXPECT_TRUE(same(a.positive, b.positive));
+  for (size_t i = 0; i < a.negatives.size(); ++i) {
+    EXPECT_TRUE(same(a.negatives[i], b.negatives[i])) << i;
+    EXPECT_EQ(a.handles[i].loop, b.handles[i].loop) << i;
+  }
+}
+
 // A 3 x 3 x 1 block of voxels, as one closed surface.
 TriangleSurface block() {
   std::set<Cell> cells;

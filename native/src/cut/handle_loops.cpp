@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "common/union_find.h"
+#include "genusmap/common/parallel_for.h"
 #include "genusmap/common/stopwatch.h"
 #include "genusmap/cut/cut_open.h"
 #include "genusmap/cut/fill_holes.h"
@@ -702,6 +703,7 @@ void add_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, const Handl
 // room for the other handles' loops. Distinct cycles, shortest first.
 constexpr size_t kShortCycleBudget = 400000;     // cycles drawn, over all roots
 constexpr size_t kShortSearchBudget = 10000000;  // edges searched, over all roots
+constexpr size_t kRootsPerThread = 32;           // fewer roots than this per core run on the caller's thread alone
 
 std::vector<Candidate> short_cycles(const LoopSurface& s, int genus) {
   const SurfaceGraph& g = s.graph();
@@ -712,45 +714,57 @@ std::vector<Candidate> short_cycles(const LoopSurface& s, int genus) {
   const size_t budget = std::min(kShortCycleBudget / (2 * static_cast<size_t>(genus)),
                                  kShortSearchBudget / static_cast<size_t>(g.edge_count()));
   const size_t roots = std::min(usable.size(), std::max<size_t>(1, budget));
-  // s.weights block every edge at an unusable vertex already (loop_surface); one edge graph serves every root
+  // s.weights block every edge at an unusable vertex already (loop_surface); one edge graph serves every root. The
+  // roots are independent: blocks of them run on the machine's cores, and the cycles found are sorted below, so
+  // the result does not depend on the blocks.
   const std::vector<double>& w = s.weights;
-  GrowingShortestPaths search(g, w);
+  constexpr size_t kBlocks = 16;
+  std::vector<std::vector<std::pair<double, std::vector<int>>>> found_in(kBlocks);
+  parallel_blocks(
+      roots, kBlocks,
+      [&](size_t block, size_t begin, size_t end) {
+        if (begin == end) return;
+        GrowingShortestPaths search(g, w);
+        std::vector<std::pair<double, int>> closing;  // (tree cycle length, edge) of the edges outside the tree
+        for (size_t r = begin; r < end; ++r) {
+          const int root = usable[r * usable.size() / roots];
+          search.clear();
+          search.add_sources({root});
+          const ShortestPaths& tree = search.paths();
+          auto in_tree = [&](int e) {
+            const auto [a, b] = g.edge_vertices[e];
+            return (tree.predecessor[a] == b && a != root) || (tree.predecessor[b] == a && b != root);
+          };
+          UnionFind dual(static_cast<size_t>(g.face_count));
+          closing.clear();
+          for (int e = 0; e < g.edge_count(); ++e) {
+            if (in_tree(e) || g.is_boundary(e)) continue;  // (the surface is closed: its holes are capped)
+            const auto [a, b] = g.edge_vertices[e];
+            if (w[e] < kBlocked && tree.distance[a] < kBlocked && tree.distance[b] < kBlocked)
+              closing.push_back({tree.distance[a] + tree.distance[b] + w[e], e});
+            else
+              dual.unite(g.edge_faces[e][0], g.edge_faces[e][1]);  // crossed by the dual tree first: it closes no loop
+          }
+          std::sort(closing.begin(), closing.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+          for (const auto& [length, e] : closing) {
+            const int f0 = g.edge_faces[e][0], f1 = g.edge_faces[e][1];
+            if (dual.find(f0) != dual.find(f1)) {
+              dual.unite(f0, f1);
+              continue;
+            }
+            std::vector<int> cycle = tree_cycle(tree, g.edge_vertices[e][0], g.edge_vertices[e][1]);
+            if (cycle.size() < 3) continue;
+            // one way of writing each cycle: from its least vertex, towards the lesser of that vertex's neighbours
+            std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
+            if (cycle.back() < cycle[1]) std::reverse(cycle.begin() + 1, cycle.end());
+            found_in[block].push_back({cycle_length(s.filled.positions, cycle), std::move(cycle)});
+          }
+        }
+      },
+      kRootsPerThread);
   std::vector<std::pair<double, std::vector<int>>> found;
-  std::vector<std::pair<double, int>> closing;  // (tree cycle length, edge) of the edges outside the tree
-  for (size_t r = 0; r < roots; ++r) {
-    const int root = usable[r * usable.size() / roots];
-    search.clear();
-    search.add_sources({root});
-    const ShortestPaths& tree = search.paths();
-    auto in_tree = [&](int e) {
-      const auto [a, b] = g.edge_vertices[e];
-      return (tree.predecessor[a] == b && a != root) || (tree.predecessor[b] == a && b != root);
-    };
-    UnionFind dual(static_cast<size_t>(g.face_count));
-    closing.clear();
-    for (int e = 0; e < g.edge_count(); ++e) {
-      if (in_tree(e) || g.is_boundary(e)) continue;  // (the surface is closed: its holes are capped)
-      const auto [a, b] = g.edge_vertices[e];
-      if (w[e] < kBlocked && tree.distance[a] < kBlocked && tree.distance[b] < kBlocked)
-        closing.push_back({tree.distance[a] + tree.distance[b] + w[e], e});
-      else
-        dual.unite(g.edge_faces[e][0], g.edge_faces[e][1]);  // crossed by the dual tree first: it closes no loop
-    }
-    std::sort(closing.begin(), closing.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
-    for (const auto& [length, e] : closing) {
-      const int f0 = g.edge_faces[e][0], f1 = g.edge_faces[e][1];
-      if (dual.find(f0) != dual.find(f1)) {
-        dual.unite(f0, f1);
-        continue;
-      }
-      std::vector<int> cycle = tree_cycle(tree, g.edge_vertices[e][0], g.edge_vertices[e][1]);
-      if (cycle.size() < 3) continue;
-      // one way of writing each cycle: from its least vertex, towards the lesser of that vertex's neighbours
-      std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
-      if (cycle.back() < cycle[1]) std::reverse(cycle.begin() + 1, cycle.end());
-      found.push_back({cycle_length(s.filled.positions, cycle), std::move(cycle)});
-    }
-  }
+  for (auto& part : found_in)
+    for (auto& c : part) found.push_back(std::move(c));
   std::sort(found.begin(), found.end());
   found.erase(
       std::unique(found.begin(), found.end(), [](const auto& x, const auto& y) { return x.second == y.second; }),
@@ -761,10 +775,39 @@ std::vector<Candidate> short_cycles(const LoopSurface& s, int genus) {
   return out;
 }
 
+}  // namespace
+
+struct ShortCycleMemo::Data {
+  RowMatrixX3d positions;
+  RowMatrixX3i faces;
+  std::vector<double> weights;
+  std::vector<char> usable;
+  int genus = -1;
+  std::vector<Candidate> cycles;
+  bool holds(const LoopSurface& s, int g) const {
+    return g == genus && s.weights == weights && s.usable == usable && s.filled.faces.rows() == faces.rows() &&
+           s.filled.positions.rows() == positions.rows() && s.filled.faces == faces && s.filled.positions == positions;
+  }
+};
+ShortCycleMemo::ShortCycleMemo() = default;
+ShortCycleMemo::~ShortCycleMemo() = default;
+void ShortCycleMemo::clear() { data.reset(); }
+
+namespace {
+
+// short_cycles, or the memo's copy of them for the same surface.
+std::vector<Candidate> memoised_short_cycles(const LoopSurface& s, int genus, ShortCycleMemo* memo) {
+  if (!memo) return short_cycles(s, genus);
+  if (memo->data && memo->data->holds(s, genus)) return memo->data->cycles;
+  memo->data = std::make_unique<ShortCycleMemo::Data>(
+      ShortCycleMemo::Data{s.filled.positions, s.filled.faces, s.weights, s.usable, genus, short_cycles(s, genus)});
+  return memo->data->cycles;
+}
+
 // Adds the short cycles that pass the checks, shortest first, until there are `genus` loops.
 void add_short_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleLoopOptions& options,
-                     Stopwatch& clock) {
-  std::vector<Candidate> cycles = short_cycles(s, genus);
+                     ShortCycleMemo* memo, Stopwatch& clock) {
+  std::vector<Candidate> cycles = memoised_short_cycles(s, genus, memo);
   clock.lap("loops");
   for (Candidate& c : cycles) {
     if (static_cast<int>(set.loops.size()) >= genus) return;
@@ -829,14 +872,15 @@ void complete_with_cotree_loops(LoopSet& set, const LoopSurface& s, int genus, c
 // short, cotree loops alone, completed the same way (the Reeb loops can sit so that no completion of them exists); and
 // where that falls short too (on a coarse mesh every route's first loops crowd the vertices the last ones need), the
 // shortest loops from scratch, completed the same way.
-void complete_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleLoopOptions& options, Stopwatch& clock) {
+void complete_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleLoopOptions& options,
+                    ShortCycleMemo* memo, Stopwatch& clock) {
   auto full = [&] { return static_cast<int>(set.loops.size()) >= genus; };
   complete_with_cotree_loops(set, s, genus, options, clock);
   std::vector<HandleLoop> best;
   for (int route = 0; route < 2 && !full(); ++route) {
     if (set.loops.size() > best.size()) best = set.loops;
     set.clear();
-    if (route == 1) add_short_loops(set, s, genus, options, clock);
+    if (route == 1) add_short_loops(set, s, genus, options, memo, clock);
     complete_with_cotree_loops(set, s, genus, options, clock);
   }
   if (!full() && set.loops.size() <= best.size()) set.assign(best);
@@ -845,8 +889,8 @@ void complete_loops(LoopSet& set, const LoopSurface& s, int genus, const HandleL
 }  // namespace
 
 HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
-                         const SurfaceGraph& graph, const HandleLoopOptions& options,
-                         const std::vector<char>& blocked) {
+                         const SurfaceGraph& graph, const HandleLoopOptions& options, const std::vector<char>& blocked,
+                         ShortCycleMemo* memo) {
   if (!blocked.empty() && blocked.size() != static_cast<size_t>(graph.edge_count()))
     throw std::invalid_argument("handle_loops: blocked has " + std::to_string(blocked.size()) +
                                 " entries but the surface has " + std::to_string(graph.edge_count()) + " edges");
@@ -880,7 +924,7 @@ HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::R
     }
   }
   if (first_pass.size() > set.loops.size()) set.assign(first_pass);
-  complete_loops(set, surface, result.genus, options, clock);
+  complete_loops(set, surface, result.genus, options, memo, clock);
   result.loops = std::move(set.loops);
   return result;
 }

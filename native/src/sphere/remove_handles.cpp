@@ -636,10 +636,11 @@ enum class Escalation { none, through_caps, outline_caps, fan_caps };
 // keep off caps and their rims (a loop through a rim would grow its strip into the cap's faces), unless
 // `through_caps`: where handles are left that no loop off the caps can cut (a bar cut off between two holes makes its
 // caps part of the merged hole's wall), loops and strips may run over earlier caps; the parts then overlap earlier
-// ones and make S again only undone in reverse order (`crossed_caps`).
+// ones and make S again only undone in reverse order (`crossed_caps`). `caps_failed` is set when a grown strip found
+// no caps that pass.
 int remove_round(Working& w, const TriangleSurface& others, int component, int round, Escalation escalation,
                  const HandleRemovalOptions& options, std::vector<Part>& parts, std::vector<std::string>& failures,
-                 FailedLoops& failed, Findings& findings, bool& crossed_caps) {
+                 FailedLoops& failed, Findings& findings, bool& crossed_caps, bool& caps_failed, ShortCycleMemo& memo) {
   const SurfaceGraph graph = build_surface_graph(w.V, w.F);
   const std::vector<char> no_caps(w.capped.size(), 0);
   const bool through_caps = escalation >= Escalation::through_caps;
@@ -654,7 +655,8 @@ int remove_round(Working& w, const TriangleSurface& others, int component, int r
     const int a = graph.edge_vertices[e][0], b = graph.edge_vertices[e][1];
     blocked_edges[e] = near_cap[a] || near_cap[b] || on_failed[a] || on_failed[b];
   }
-  HandleLoops loops = handle_loops(w.V, w.F, graph, round_loop_options(options.loops, round), blocked_edges);
+  HandleLoops loops = handle_loops(w.V, w.F, graph, round_loop_options(options.loops, round), blocked_edges,
+                                   options.reuse_short_cycles ? &memo : nullptr);
   add_timings(findings.timings, loops.timings);
 
   Stopwatch clock(findings.timings);
@@ -662,8 +664,10 @@ int remove_round(Working& w, const TriangleSurface& others, int component, int r
       grow_round_strips(w, graph, loops.loops, capped, near_cap, options.strip, failures, record);
   const CapPlacer placer{w, graph, options, escalation >= Escalation::outline_caps, escalation >= Escalation::fan_caps};
   std::vector<int> level;
+  const size_t grown = accepted.size();
   std::vector<Accepted> candidates = place_caps(placer, accepted, capped, level, failures, record);
   accepted = choose_compatible(placer, candidates, level, others, failures);
+  caps_failed = caps_failed || accepted.size() < grown;
   if (accepted.empty()) return 0;
 
   std::vector<Part> round_parts;
@@ -835,21 +839,29 @@ void remove_component_handles(Working& w, const TriangleSurface& others, int com
   std::vector<std::string> failures;
   FailedLoops failed;
   int left = genus, idle = 0, subdivisions = 0;
+  bool caps_failed = false;  // in the current idle spell
+  ShortCycleMemo memo;       // rounds that take nothing off draw loops on the same surface again
   Escalation escalation = Escalation::none;
   const size_t first_part = parts.size();
   const int max_rounds = genus + kVariants * (options.max_subdivisions + 4);
   for (int round = 0; round < max_rounds && left > 0 && idle < kVariants; ++round) {
     report_progress(options.progress, progress_from + progress_share * (genus - left) / genus, "removing handles");
     const int removed = remove_round(w, others, component, round, escalation, options, parts, failures, failed,
-                                     result.findings, result.overlapping);
+                                     result.findings, result.overlapping, caps_failed, memo);
     left -= removed;
     idle = removed > 0 ? 0 : idle + 1;
-    const Escalation last = options.poisson ? Escalation::fan_caps : Escalation::outline_caps;
-    if (idle == kVariants && escalation < last) {
+    if (removed > 0) caps_failed = false;
+    if (idle < kVariants) continue;
+    // Fans next where stitched caps were what failed, or once subdivision is spent; a spell whose strips could not
+    // even be grown subdivides first.
+    const bool may_fan = options.poisson && escalation == Escalation::outline_caps;
+    const bool can_subdivide = subdivisions < options.max_subdivisions && w.F.rows() < options.subdivide_below;
+    if (escalation < Escalation::outline_caps || (may_fan && (caps_failed || !can_subdivide))) {
       escalation = static_cast<Escalation>(static_cast<int>(escalation) + 1);
       if (escalation == Escalation::fan_caps) failed = FailedLoops();  // loops no stitched cap closed may take fans
       idle = 0;
-    } else if (idle == kVariants && subdivisions < options.max_subdivisions && w.F.rows() < options.subdivide_below) {
+      caps_failed = false;
+    } else if (can_subdivide) {
       w = subdivide(w);
       // the parts taken so far are split the same way, so that their caps and rims stay the same triangles, to the
       // bit, as the positive mesh's (the Booleans then meet coincident faces, not near-coincident ones)
@@ -861,6 +873,7 @@ void remove_component_handles(Working& w, const TriangleSurface& others, int com
       }
       ++subdivisions;
       idle = 0;
+      caps_failed = false;
     }
   }
   if (left > 0 && idle < kVariants)

@@ -27,6 +27,7 @@
 /// Nothing is cut: the loops are returned in the surface's own vertex numbering.
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "genusmap/common/enum_names.h"
@@ -96,10 +97,25 @@ struct HandleLoops {
 /// @param[in] F  #F by 3 faces, consistently oriented
 /// @param[in] graph  build_surface_graph(V, F)
 /// @param[in] blocked  per edge of `graph`: 1 if no loop may use it (e.g. polygon diagonals); empty: none
+/// The shortest-cycle candidates of the last surface a call drew them on, for a caller that draws loops on one surface
+/// several times with different options (handle removal's rounds that take nothing off): those candidates depend on
+/// the surface, its blocked edges and its genus only, and they are the costliest of the routes on a coarse mesh
+/// (a shortest-path tree from every vertex). Reused only where all of those are the same.
+class ShortCycleMemo {
+ public:
+  ShortCycleMemo();
+  ~ShortCycleMemo();
+  void clear();
+  bool empty() const { return !data; }  ///< no candidates kept yet
+  struct Data;
+  std::unique_ptr<Data> data;
+};
+
 /// @return the loops found; fewer than the genus when some handle got no loop that passes the checks
+/// @param[in,out] memo  optional: see ShortCycleMemo
 HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,
                          const SurfaceGraph& graph, const HandleLoopOptions& options = {},
-                         const std::vector<char>& blocked = {});
+                         const std::vector<char>& blocked = {}, ShortCycleMemo* memo = nullptr);
 
 /// The same, building the edge graph itself.
 HandleLoops handle_loops(const Eigen::Ref<const RowMatrixX3d>& V, const Eigen::Ref<const RowMatrixX3i>& F,

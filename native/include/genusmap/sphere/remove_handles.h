@@ -48,6 +48,9 @@ struct HandleRemovalOptions {
   bool fill_holes = false;
   int max_subdivisions = 3;  ///< midpoint subdivisions of a component whose strips cannot be grown (after idle spells)
   int subdivide_below = 50000;  ///< ... only while it has fewer faces than this (a coarse mesh; a fine one gains none)
+  /// rounds on an unchanged surface reuse its shortest-cycle loop candidates (ShortCycleMemo); false draws them
+  /// again each round, for comparison (the same loops, more time)
+  bool reuse_short_cycles = true;
   Progress progress;
 
   static HandleLoopOptions tunnel_first() {
