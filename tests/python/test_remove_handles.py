@@ -230,7 +230,8 @@ def test_long_coarse_tunnels_lose_every_handle(centres, half, h, depth):
     check_removal(V, F, result, len(centres))
     fans = [h for h in result["handles"] if h["fan_caps"]]
     assert fans and all(h["cap_vertices"] == 2 for h in fans)
-    assert [w["count"] for w in result["warnings"] if w["kind"] == "fan_caps"] == [len(fans)]
+    (warning,) = [w for w in result["warnings"] if w["kind"] == "fan_caps"]
+    assert warning["count"] == len(fans) and warning["example"] in fans[0]["loop"]
 
 
 def test_holes_and_non_orientable_surfaces_are_refused(meshes):

@@ -991,19 +991,25 @@ void refuse_self_intersections(const TriangleSurface& surface, const std::vector
                               "need a surface free of self-intersections)");
 }
 
-// A warning naming the handles whose caps are flat fans although Poisson caps were asked for (the first by index).
+// A warning counting the handles whose caps are flat fans although Poisson caps were asked for, naming the first
+// (by its negative's index and an input vertex of its loop, the finding's example).
 void warn_about_fans(HandleRemovalResult& result) {
-  int fans = 0, first = -1;
-  for (size_t i = 0; i < result.handles.size(); ++i)
-    if (result.handles[i].fan_caps) {
-      if (first < 0) first = static_cast<int>(i);
-      ++fans;
+  int fans = 0, first = -1, vertex = -1;
+  for (size_t i = 0; i < result.handles.size(); ++i) {
+    if (!result.handles[i].fan_caps) continue;
+    if (first < 0) {
+      first = static_cast<int>(i);
+      for (int v : result.handles[i].loop)
+        if (vertex < 0 && v >= 0) vertex = v;
     }
+    ++fans;
+  }
   if (fans == 0) return;
   result.findings.warnings.push_back(
-      {"fan_caps", fans, first,
+      {"fan_caps", fans, vertex,
        std::to_string(fans) + " handle(s) closed by flat centroid fans instead of Poisson caps: no stitched cap on " +
            "their rims kept the pieces free of self-intersections (first: negative " + std::to_string(first) +
+           (vertex >= 0 ? ", its loop through input vertex " + std::to_string(vertex) : std::string()) +
            "); the pieces are valid, with a crease along those rims"});
 }
 
