@@ -636,11 +636,12 @@ enum class Escalation { none, through_caps, outline_caps, fan_caps };
 // keep off caps and their rims (a loop through a rim would grow its strip into the cap's faces), unless
 // `through_caps`: where handles are left that no loop off the caps can cut (a bar cut off between two holes makes its
 // caps part of the merged hole's wall), loops and strips may run over earlier caps; the parts then overlap earlier
-// ones and make S again only undone in reverse order (`crossed_caps`). `caps_failed` is set when a grown strip found
-// no caps that pass.
+// ones and make S again only undone in reverse order (`crossed_caps`). `strips_failed` is set when a loop could have no
+// strip, `caps_failed` when a grown strip found no caps that pass.
 int remove_round(Working& w, const TriangleSurface& others, int component, int round, Escalation escalation,
                  const HandleRemovalOptions& options, std::vector<Part>& parts, std::vector<std::string>& failures,
-                 FailedLoops& failed, Findings& findings, bool& crossed_caps, bool& caps_failed, ShortCycleMemo& memo) {
+                 FailedLoops& failed, Findings& findings, bool& crossed_caps, bool& strips_failed, bool& caps_failed,
+                 ShortCycleMemo& memo) {
   const SurfaceGraph graph = build_surface_graph(w.V, w.F);
   const std::vector<char> no_caps(w.capped.size(), 0);
   const bool through_caps = escalation >= Escalation::through_caps;
@@ -660,8 +661,10 @@ int remove_round(Working& w, const TriangleSurface& others, int component, int r
   add_timings(findings.timings, loops.timings);
 
   Stopwatch clock(findings.timings);
+  const size_t failures_before = failures.size();
   std::vector<Accepted> accepted =
       grow_round_strips(w, graph, loops.loops, capped, near_cap, options.strip, failures, record);
+  strips_failed = strips_failed || failures.size() > failures_before;
   const CapPlacer placer{w, graph, options, escalation >= Escalation::outline_caps, escalation >= Escalation::fan_caps};
   std::vector<int> level;
   const size_t grown = accepted.size();
@@ -839,28 +842,30 @@ void remove_component_handles(Working& w, const TriangleSurface& others, int com
   std::vector<std::string> failures;
   FailedLoops failed;
   int left = genus, idle = 0, subdivisions = 0;
-  bool caps_failed = false;  // in the current idle spell
-  ShortCycleMemo memo;       // rounds that take nothing off draw loops on the same surface again
+  bool strips_failed = false, caps_failed = false;  // in the current idle spell
+  ShortCycleMemo memo;                              // rounds that take nothing off draw loops on the same surface again
   Escalation escalation = Escalation::none;
   const size_t first_part = parts.size();
   const int max_rounds = genus + kVariants * (options.max_subdivisions + 4);
   for (int round = 0; round < max_rounds && left > 0 && idle < kVariants; ++round) {
     report_progress(options.progress, progress_from + progress_share * (genus - left) / genus, "removing handles");
     const int removed = remove_round(w, others, component, round, escalation, options, parts, failures, failed,
-                                     result.findings, result.overlapping, caps_failed, memo);
+                                     result.findings, result.overlapping, strips_failed, caps_failed, memo);
     left -= removed;
     idle = removed > 0 ? 0 : idle + 1;
-    if (removed > 0) caps_failed = false;
+    if (removed > 0) strips_failed = caps_failed = false;
     if (idle < kVariants) continue;
     // Fans next where stitched caps were what failed, or once subdivision is spent; a spell whose strips could not
-    // even be grown subdivides first.
+    // even be grown subdivides first. Once fans are tried, only strips that could not be grown make subdivision
+    // worth its cost: where caps alone failed, the pass ends (the caller's next pass draws every cap as a fan).
     const bool may_fan = options.poisson && escalation == Escalation::outline_caps;
-    const bool can_subdivide = subdivisions < options.max_subdivisions && w.F.rows() < options.subdivide_below;
+    const bool can_subdivide = subdivisions < options.max_subdivisions && w.F.rows() < options.subdivide_below &&
+                               (escalation < Escalation::fan_caps || strips_failed);
     if (escalation < Escalation::outline_caps || (may_fan && (caps_failed || !can_subdivide))) {
       escalation = static_cast<Escalation>(static_cast<int>(escalation) + 1);
       if (escalation == Escalation::fan_caps) failed = FailedLoops();  // loops no stitched cap closed may take fans
       idle = 0;
-      caps_failed = false;
+      strips_failed = caps_failed = false;
     } else if (can_subdivide) {
       w = subdivide(w);
       // the parts taken so far are split the same way, so that their caps and rims stay the same triangles, to the
@@ -873,7 +878,7 @@ void remove_component_handles(Working& w, const TriangleSurface& others, int com
       }
       ++subdivisions;
       idle = 0;
-      caps_failed = false;
+      strips_failed = caps_failed = false;
     }
   }
   if (left > 0 && idle < kVariants)
