@@ -165,6 +165,22 @@ def test_a_sphere_with_a_1e4_range_of_triangle_areas_keeps_its_shape():
     assert metrics["area_distortion"] < 1.25
 
 
+def test_a_bijective_map_far_from_conformal_is_reported():
+    """Needle triangles (a centroid split ten times over) cannot stay as thin on the sphere: the certified conformal
+    map is reported with its distortion; a well-shaped sphere and the area-balanced mode, which trades angle for area
+    on purpose, are not."""
+    V, F = shapes.needle_sphere(2, 10)
+    result = genusmap.spherical_embedding(V, F)
+    check_bijective(result)
+    (warning,) = [w for w in result["warnings"] if w["kind"] == "sphere_far_from_conformal"]
+    qc = result["components"][0]["metrics"]["quasi_conformal_mean"]
+    assert qc > 10 and f"quasi-conformal mean {qc:.3g}" in warning["message"]
+    area = genusmap.spherical_embedding(V, F, mode="area_balanced")
+    assert not [w for w in area["warnings"] if w["kind"] == "sphere_far_from_conformal"]
+    V, F = shapes.icosphere(3)
+    assert not genusmap.spherical_embedding(V * np.array([2.0, 1.0, 1.0]), F)["warnings"]
+
+
 @pytest.mark.parametrize("name", ["spot", "capsule"])
 def test_area_balanced_mode_evens_out_the_area(meshes, name):
     V, F = genusmap.read_mesh(meshes / "spot.obj") if name == "spot" else shapes.capsule(20.0)

@@ -331,7 +331,9 @@ def spherical_embedding(V, F, mode="conformal", holes="fill", iterations=None, t
     Every result is certified: every chordal triangle (the flat triangle through a face's three sphere points) is
     positively oriented against the outward normal and the signed spherical areas sum to 4 pi, so the map is a
     bijection; ``bijective`` says whether that holds for every component, and a component where it does not is
-    named in a ``sphere_not_bijective`` warning. Orientation follows the faces (as repaired: ``faces``).
+    named in a ``sphere_not_bijective`` warning; a certified conformal map whose mean quasi-conformal distortion
+    stays above 10 (needle or sliver triangles, or a long thin shape crowded below float32) is named in a
+    ``sphere_far_from_conformal`` warning with its distortion. Orientation follows the faces (as repaired: ``faces``).
 
     Returns a dict: ``positions`` float64 (n,3) on the unit sphere, one row per vertex of ``faces``; ``faces`` int32
     (m,3), the triangles the positions belong to; ``vertex_origin`` (n,) and ``face_origin`` (m,) the input vertex and

@@ -33,6 +33,9 @@ constexpr int kSobolevSteps = 100;
 constexpr double kSobolevTolerance = 1e-5;
 // Of each component's share of the progress, the part its start takes (the refinement takes the rest).
 constexpr double kStartShare = 0.3;
+// A certified conformal map with a mean quasi-conformal distortion above this is reported (well-shaped meshes stay
+// within a few, needle or sliver triangles reach tens to hundreds).
+constexpr double kFarFromConformal = 10.0;
 
 // The component's surface ready for a sphere map: its own arrays, holes capped.
 struct SpherePiece {
@@ -365,6 +368,16 @@ SphereResult spherical_embedding(const Mesh& mesh, const SphereOptions& options)
                                               " triangles not positive, spherical areas summing to " +
                                               std::to_string(report.certificate.area_sum / M_PI) + " pi)"});
     }
+    if (options.mode == SphereMode::conformal && report.certificate.bijective() &&
+        report.distortion.quasi_conformal_mean > kFarFromConformal)
+      result.findings.warnings.push_back(
+          {"sphere_far_from_conformal", 1, c,
+           "the sphere map of " + component_name(c) + " is a bijection but far from conformal: quasi-conformal mean " +
+               short_number(report.distortion.quasi_conformal_mean) + ", max " +
+               short_number(report.distortion.quasi_conformal_max) +
+               " (1 is conformal). Needle or sliver triangles, which the map cannot keep as thin, or a long thin "
+               "shape, whose conformal map crowds below float32 precision, do this; a remesh into rounder "
+               "triangles lowers it"});
     clock.lap("certify");
     result.components.push_back(std::move(report));
   }

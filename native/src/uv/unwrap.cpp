@@ -712,13 +712,6 @@ struct MappedCharts {
   std::vector<char> mapped;  // per chart: it has a map (else it is neither packed nor measured)
 };
 
-// "%.3g" of x: the few digits a message needs.
-std::string short_number(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g", x);
-  return text;
-}
-
 // The automatic method refines each chart towards options.target_energy: one warning for the charts whose measured
 // symmetric Dirichlet energy stays above it, with the worst one's value. first_face: per chart, an input face of it.
 void warn_above_target(const UnwrapOptions& options, const std::vector<int>& first_face, UnwrapResult& result) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -41,5 +42,12 @@ struct Findings {
   std::vector<Finding> warnings;  ///< things kept as they are that the user should know about
   std::vector<StageTime> timings;
 };
+
+/// "%.3g" of x: the few digits a message needs.
+inline std::string short_number(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", x);
+  return text;
+}
 
 }  // namespace genusmap
