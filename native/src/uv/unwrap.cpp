@@ -520,19 +520,23 @@ const Chart& plain_chart(ChartSet& cs, int i, const SurfaceGraph*& graph, const 
   return cs.charts[i];
 }
 
+// `plain` cut along cone seams (`cut`, of plain's vertices): the same faces, in order; a seam vertex has two copies.
+Chart opened_chart(const Chart& plain, const CutMesh& cut) {
+  Chart opened;
+  opened.V = cut.positions;
+  opened.F = cut.faces;
+  opened.work_vertex.resize(static_cast<size_t>(cut.vertex_origin.size()));
+  for (Eigen::Index v = 0; v < cut.vertex_origin.size(); ++v)
+    opened.work_vertex[v] = plain.work_vertex[cut.vertex_origin[v]];
+  opened.cut_face = plain.cut_face;
+  return opened;
+}
+
 // Chart i becomes its plain form cut along the cone seams (the same faces, in order; a seam vertex has two copies),
 // with the conformal map the cones were checked with; the plain form is kept for a later try with other cones.
 void replace_by_cut(ChartSet& cs, int i, ConedChart&& coned) {
   if (cs.plain[i].chart.F.rows() == 0) cs.plain[i] = {std::move(cs.charts[i]), std::move(cs.graph[i]), cs.loops[i]};
-  const Chart& c = cs.plain[i].chart;
-  Chart opened;
-  opened.V = std::move(coned.cut.positions);
-  opened.F = std::move(coned.cut.faces);
-  opened.work_vertex.resize(static_cast<size_t>(coned.cut.vertex_origin.size()));
-  for (Eigen::Index v = 0; v < coned.cut.vertex_origin.size(); ++v)
-    opened.work_vertex[v] = c.work_vertex[coned.cut.vertex_origin[v]];
-  opened.cut_face = c.cut_face;
-  cs.charts[i] = std::move(opened);
+  cs.charts[i] = opened_chart(cs.plain[i].chart, coned.cut);
   cs.graph[i] = std::move(coned.graph);
   cs.loops[i] = std::move(coned.loops);
   cs.known[i] = 1;
@@ -569,15 +573,7 @@ void install_cones(const WorkingSurface& w, ChartSet& cs, int i, SeamFlags& flag
     cs.cone_edges[i].push_back(we);
   }
   cs.cones[i] = static_cast<int>(coned.cones.size());
-  if (!coned.seams.empty()) {
-    replace_by_cut(cs, i, std::move(coned));
-  } else if (cs.plain[i].chart.F.rows() > 0) {  // no cone now: the chart as the seams made it
-    cs.charts[i] = std::move(cs.plain[i].chart);
-    cs.graph[i] = std::move(cs.plain[i].graph);
-    cs.loops[i] = std::move(cs.plain[i].loops);
-    cs.plain[i] = {};
-    cs.start[i] = {};
-  }
+  if (!coned.seams.empty()) replace_by_cut(cs, i, std::move(coned));
 }
 
 // 2b. Automatic seams: cones where a conformal map would stretch a disk chart most, cut to its boundary (see
@@ -747,16 +743,6 @@ void warn_above_target(const UnwrapOptions& options, const std::vector<int>& fir
 //     predicted within the limit and maps far above the target.
 constexpr double kStrictestScale = 1.03;
 
-// Chart i's slot of the chart set, to put back after a try that is not kept.
-struct ChartSlot {
-  Chart chart;
-  SurfaceGraph graph;
-  std::vector<std::vector<int>> loops;
-  ConformalStart start;
-  int cones = 0;
-  std::vector<int> cone_edges;
-};
-
 void recone_above_target(const WorkingSurface& w, ChartSet& cs, int i, const UnwrapOptions& options, SeamFlags& flags,
                          const VectorXi& real, int first_face, double done, RowMatrixX2d& uv, ChartReport& report,
                          std::vector<StageTime>& timings, Findings& findings) {
@@ -769,39 +755,32 @@ void recone_above_target(const WorkingSurface& w, ChartSet& cs, int i, const Unw
     if (cones.max_scale < kStrictestScale) break;
     ConedChart coned = chart_cones(w, options, cones, cs, i, clock);
     if (static_cast<int>(coned.cones.size()) <= report.cones) continue;  // no cone more at this limit
-    ChartSlot kept{cs.charts[i], cs.graph[i], cs.loops[i], cs.start[i], cs.cones[i], cs.cone_edges[i]};
-    install_cones(w, cs, i, flags, std::move(coned));
+    // the try is mapped beside the chart set, which takes it only if it is kept
+    const SurfaceGraph* g = nullptr;
+    const std::vector<std::vector<int>>* loops = nullptr;
+    const Chart trial_chart = opened_chart(plain_chart(cs, i, g, loops), coned.cut);
+    const ConformalStart trial_start{coned.start_uv, coned.start_name, coned.unverified};
     ChartReport trial;
     trial.index = report.index;
     trial.faces = report.faces;
     trial.disk = report.disk;
-    trial.cones = cs.cones[i];
+    trial.cones = static_cast<int>(coned.cones.size());
     Findings trial_findings;
     std::vector<StageTime> trial_timings;
     // progress stays where the chart's first map ended
-    RowMatrixX2d trial_uv = map_or_fall_back(cs.charts[i], cs.graph[i], cs.loops[i][0], options, cs.start[i], done,
-                                             done, i, first_face, trial, trial_timings, trial_findings);
+    RowMatrixX2d trial_uv = map_or_fall_back(trial_chart, coned.graph, coned.loops[0], options, trial_start, done, done,
+                                             i, first_face, trial, trial_timings, trial_findings);
     if (trial_uv.rows() > 0)
-      measure_chart(cs.charts[i], cs.loops[i][0], real, i, first_face, trial_uv, trial, trial_findings);
+      measure_chart(trial_chart, coned.loops[0], real, i, first_face, trial_uv, trial, trial_findings);
     clock.lap("cones: retry");
-    const bool better = trial_uv.rows() > 0 && trial.metrics.flipped == 0 && trial.metrics.overlaps == 0 &&
-                        trial.metrics.symmetric_dirichlet < report.metrics.symmetric_dirichlet;
-    if (better) {
-      uv = std::move(trial_uv);
-      report = std::move(trial);
-      add_timings(timings, trial_timings);
-      for (Finding& f : trial_findings.warnings) findings.warnings.push_back(std::move(f));
+    if (trial_uv.rows() == 0 || trial.metrics.flipped > 0 || trial.metrics.overlaps > 0 ||
+        !(trial.metrics.symmetric_dirichlet < report.metrics.symmetric_dirichlet))
       continue;
-    }
-    for (int we : cs.cone_edges[i]) flags.seam[we] = flags.cone[we] = 0;
-    for (int we : kept.cone_edges) flags.seam[we] = flags.cone[we] = 1;
-    cs.charts[i] = std::move(kept.chart);
-    cs.graph[i] = std::move(kept.graph);
-    cs.loops[i] = std::move(kept.loops);
-    cs.start[i] = std::move(kept.start);
-    cs.cones[i] = kept.cones;
-    if (kept.cone_edges.empty()) cs.plain[i] = {};  // the chart kept is the plain one
-    cs.cone_edges[i] = std::move(kept.cone_edges);
+    install_cones(w, cs, i, flags, std::move(coned));
+    uv = std::move(trial_uv);
+    report = std::move(trial);
+    add_timings(timings, trial_timings);
+    for (Finding& f : trial_findings.warnings) findings.warnings.push_back(std::move(f));
   }
 }
 
